@@ -116,7 +116,7 @@ fn corrupt_cache_entry_is_recomputed_and_the_report_is_unchanged() {
 
 /// Only the (fast, orbit-free) appendix stage, for tests of the pipeline's mechanics.
 fn appendix_only() -> Registry {
-    Registry::empty().with("appendix-cassini-states", Section::Appendix, janus_epimetheus::paper::appendix::appendix_section)
+    Registry::empty().with("appendix-cassini-states", Section::Appendix, janus_epimetheus::report::stages::appendix::appendix_stage)
 }
 
 fn stage_with_bad_figure(_: &Context) -> Result<Vec<Artifact>, SectionError> {

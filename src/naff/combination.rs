@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A fundamental frequency with its phase at the epoch.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fundamental {
     /// ASCII name used in result keys (`lambda`, `phi`, `varpi_J`, ...).
     pub name: String,

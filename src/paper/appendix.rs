@@ -10,7 +10,6 @@
 use crate::analytic::cassini::{figure_cassini_states, CassiniCurve};
 use crate::analytic::AnalyticError;
 use crate::paper::artifact::{Artifact, Figure, Panel, Section, Series, TableRows};
-use crate::report::{Context, SectionError};
 
 /// Grid points per panel of `fig:cs` (the curve is smooth; 1201 points resolve it far beyond
 /// the printed resolution).
@@ -74,11 +73,6 @@ pub fn figure_cassini_states_artifact() -> Result<Artifact, AnalyticError> {
          states ordered 1, 4, 3, 2 from left to right, as in the caption.",
     );
     Ok(artifact)
-}
-
-/// Section function of the appendices: the artifacts that exist so far (`fig:cs`).
-pub fn appendix_section(_context: &Context) -> Result<Vec<Artifact>, SectionError> {
-    Ok(vec![figure_cassini_states_artifact()?])
 }
 
 #[cfg(test)]

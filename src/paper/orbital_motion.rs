@@ -288,17 +288,21 @@ pub fn linear_fit(t: &[f64], y: &[f64]) -> (f64, f64, f64, f64) {
     (slope, slope_sigma, value, value_sigma)
 }
 
+/// The linear drift fits of e and of I (arcmin) of one body: (slope, σ, value at J2000, σ) each.
+pub fn drift_fits(s: &ElementSeries) -> ((f64, f64, f64, f64), (f64, f64, f64, f64)) {
+    let t: Vec<f64> = (0..s.len()).map(|i| s.time_years(i)).collect();
+    let e: Vec<f64> = s.eccentricity_vector.iter().map(|z| z.norm()).collect();
+    let inc_arcmin: Vec<f64> = s.inclination_vector.iter().map(|z| 2.0 * z.norm().min(1.0).asin() * DEG_PER_RAD * 60.0).collect();
+    (linear_fit(&t, &e), linear_fit(&t, &inc_arcmin))
+}
+
 /// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
 pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
     let mut art = Artifact::new("text:drift", "Linear drifts of e and I", Section::OrbitalMotion);
     let mut rows = vec![];
     for s in series {
-        let t: Vec<f64> = (0..s.len()).map(|i| s.time_years(i)).collect();
-        let e: Vec<f64> = s.eccentricity_vector.iter().map(|z| z.norm()).collect();
-        let inc_arcmin: Vec<f64> = s.inclination_vector.iter().map(|z| 2.0 * z.norm().min(1.0).asin() * DEG_PER_RAD * 60.0).collect();
         let name = s.body.name();
-        let (es, ess, ev, evs) = linear_fit(&t, &e);
-        let (is, iss, iv, ivs) = linear_fit(&t, &inc_arcmin);
+        let ((es, ess, ev, evs), (is, iss, iv, ivs)) = drift_fits(s);
         art.push(RegeneratedValue::new(format!("text:drift/{name}:e/slope_per_year"), es, "y^-1"));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1"));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:I/slope_per_year"), is, "arcmin/y"));
@@ -367,8 +371,68 @@ pub fn swap_artifact(series: &[ElementSeries; 2]) -> Artifact {
     art
 }
 
-/// All section-2 artifacts from an ephemeris (sampled every `stride` epochs for the analysis).
-pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemModel, stride: usize, terms: &TermBudget) -> Result<(Vec<Artifact>, ProperModes), OrbitalAnalysisError> {
+/// The section-2 quantities that later sections of the paper take as inputs, all regenerated
+/// from the ephemeris: the proper modes, e and I at J2000 from the drift fits (as the paper's
+/// `tab:compamplibra` caption does for e), and the constant terms of a.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OrbitalSummary {
+    /// The proper modes (`tab:propmod` names: lambda, phi, varpi_J, varpi_E, Omega_J, Omega_E,
+    /// and omega when found); frequencies in rad/y, phases at J2000 in rad.
+    pub modes: ProperModes,
+    /// Eccentricity at J2000 of the linear drift fit, [Janus, Epimetheus].
+    pub eccentricity_at_j2000: [f64; 2],
+    /// Inclination on Saturn's equator at J2000 of the linear drift fit (rad), [Janus, Epimetheus].
+    pub inclination_at_j2000_rad: [f64; 2],
+    /// Constant term of the semi-major axis series (km), [Janus, Epimetheus].
+    pub mean_semi_major_axis_km: [f64; 2],
+}
+
+impl OrbitalSummary {
+    /// A proper mode by name.
+    pub fn mode(&self, name: &str) -> Option<&Fundamental> {
+        mode(&self.modes, name)
+    }
+
+    /// The frequency (rad/y) of a proper mode, or an error naming it.
+    pub fn frequency_rad_per_year(&self, name: &'static str) -> Result<f64, OrbitalAnalysisError> {
+        self.mode(name).map(|m| m.frequency).ok_or(OrbitalAnalysisError::ModeNotFound(name))
+    }
+
+    /// Index 0 for Janus, 1 for Epimetheus, in the arrays of the summary.
+    pub fn index(body: Body) -> usize {
+        match body {
+            Body::Janus => 0,
+            Body::Epimetheus => 1,
+        }
+    }
+}
+
+/// The constant term of a spectrum (its zero-frequency term), if the analysis found one.
+fn constant_term(spec: &Spectrum) -> Option<f64> {
+    spec.terms.iter().find(|t| t.frequency == 0.0).map(|t| t.amplitude.re)
+}
+
+/// The summary of section 2 from the element series and their analysis.
+pub fn orbital_summary(series: &[ElementSeries; 2], spectra: &OrbitalSpectra, modes: &ProperModes) -> OrbitalSummary {
+    let mut summary = OrbitalSummary {
+        modes: modes.clone(),
+        eccentricity_at_j2000: [0.0; 2],
+        inclination_at_j2000_rad: [0.0; 2],
+        mean_semi_major_axis_km: [0.0; 2],
+    };
+    for (b, s) in series.iter().enumerate() {
+        let ((_, _, e0, _), (_, _, i0_arcmin, _)) = drift_fits(s);
+        summary.eccentricity_at_j2000[b] = e0;
+        summary.inclination_at_j2000_rad[b] = i0_arcmin / 60.0 / DEG_PER_RAD;
+        summary.mean_semi_major_axis_km[b] = constant_term(&spectra.semi_major_axis[b])
+            .unwrap_or_else(|| s.semi_major_axis_km.iter().sum::<f64>() / s.len().max(1) as f64);
+    }
+    summary
+}
+
+/// All section-2 artifacts from an ephemeris (sampled every `stride` epochs for the analysis),
+/// and the summary the later sections use.
+pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemModel, stride: usize, terms: &TermBudget) -> Result<(Vec<Artifact>, OrbitalSummary), OrbitalAnalysisError> {
     let series = [element_series(eph, model, Body::Janus, stride)?, element_series(eph, model, Body::Epimetheus, stride)?];
     let (spectra, modes) = analyse_orbits(&series, terms)?;
     let mut out = vec![proper_modes_artifact(&modes)];
@@ -383,7 +447,7 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     out.push(term_table("tab:zetaepim", "ζ of Epimetheus", &spectra.inclination_vector[1], &modes, &["phi", "Omega_E", "omega"], vec![ae(3), ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(drift_artifact(&series));
     out.push(swap_artifact(&series));
-    Ok((out, modes))
+    Ok((out, orbital_summary(&series, &spectra, &modes)))
 }
 
 /// Largest position error (km, either body) of a natural cubic spline through every

@@ -176,8 +176,8 @@ impl Registry {
     /// The stages of the paper that exist so far.
     pub fn paper() -> Self {
         Registry::empty()
-            .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion_stage)
-            .with("appendix-cassini-states", Section::Appendix, crate::paper::appendix::appendix_section)
+            .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion::orbital_motion_stage)
+            .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
     }
 
     /// The stages, in run order.

@@ -1,0 +1,58 @@
+//! The orbital-motion stage (section 2 of the paper): the element analysis of the hourly
+//! ephemeris sampled every 3 hours, and the held-out interpolation check; cached on disk with
+//! the [`OrbitalSummary`] that later stages read.
+
+use super::{hourly_ephemeris, EPHEMERIS_STEP_DAYS};
+use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements, EMBEDDED_FIT_TOML};
+use crate::ephemeris::nbody::SaturnSystemModel;
+use crate::ephemeris::EphemerisConfig;
+use crate::paper::artifact::Artifact;
+use crate::paper::orbital_motion::{interpolation_artifact, orbital_motion_artifacts, OrbitalSummary, TermBudget};
+use crate::report::{Context, EphemerisChoice, SectionError};
+
+/// Sampling of the element analysis: 3 hours (the orbital periods are 16.7 h; the NAFF cost
+/// grows with the number of samples).
+pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
+
+/// Artifacts and summary of section 2, from the cache or computed.
+pub fn section_two(ctx: &Context) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
+    let source = ctx.ephemeris.to_string();
+    let key = crate::cache::Cache::key("orbital-motion", &(source.as_str(), EMBEDDED_FIT_TOML), &ctx.params)?;
+    let (value, _) = ctx
+        .cache
+        .get_or_compute(&key, || compute_section_two(ctx, &source))
+        .map_err(|e| -> SectionError { e.to_string().into() })?;
+    Ok(value)
+}
+
+fn compute_section_two(ctx: &Context, source: &str) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
+    let model = SaturnSystemModel::from_parameters(&ctx.params)?;
+    let bar = ctx.progress.bar("orbital motion", 3);
+    let hourly = hourly_ephemeris(ctx)?;
+    bar.inc(1);
+    let stride = (ANALYSIS_STEP_DAYS / hourly.grid().step_days()).round().max(1.0) as usize;
+    let (mut artifacts, summary) = orbital_motion_artifacts(&hourly, &model, stride, &TermBudget::default())?;
+    bar.inc(1);
+    if ctx.ephemeris == EphemerisChoice::Builtin {
+        // The held-out spline check needs samples finer than the 1 h grid: one year each side
+        // of J2000 every 30 min.
+        let init = committed_initial_elements()?;
+        let fine = EphemerisConfig { start_days: -365.25, end_days: 365.25, output_step_days: EPHEMERIS_STEP_DAYS / 2.0, steps_per_output: 2 };
+        let (fine, _, _) = builtin_ephemeris(&ctx.params, &init, &fine)?;
+        artifacts.push(interpolation_artifact(&fine)?);
+    }
+    bar.inc(1);
+    bar.finish_and_clear();
+    for a in artifacts.iter_mut() {
+        a.note(format!("Ephemeris: {source}."));
+        if source == "builtin" {
+            a.note("The built-in ephemeris is an N-body integration fitted to the paper's own orbital representation (data/ephemeris-fit.toml), standing in for the HORIZONS data the paper used: its agreement with the orbital tables is partly by construction.");
+        }
+    }
+    Ok((artifacts, summary))
+}
+
+/// Section function of section 2.
+pub fn orbital_motion_stage(ctx: &Context) -> Result<Vec<Artifact>, SectionError> {
+    Ok(section_two(ctx)?.0)
+}
