@@ -9,3 +9,4 @@ pub mod artifact;
 pub mod orbital_motion;
 pub mod orbital_representation;
 pub mod published;
+pub mod rotation;

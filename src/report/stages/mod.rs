@@ -10,6 +10,7 @@
 
 pub mod appendix;
 pub mod orbital_motion;
+pub mod rotation;
 
 use super::{Context, EphemerisChoice, SectionError};
 use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
