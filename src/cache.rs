@@ -142,7 +142,9 @@ impl Cache {
         let parameters = serialise("parameters", serde_json::to_vec(parameters))?;
         let mut hasher = Sha256::new();
         // Length-prefix each part so that no two different tuples hash the same byte stream.
-        for part in [stage.as_bytes(), &inputs, &parameters, env!("CARGO_PKG_VERSION").as_bytes()] {
+        // The source fingerprint (build.rs) stands for the code version: any change of code or
+        // data gives new keys, while every binary built from the same sources shares entries.
+        for part in [stage.as_bytes(), &inputs, &parameters, env!("JE_SOURCE_FINGERPRINT").as_bytes()] {
             hasher.update((part.len() as u64).to_le_bytes());
             hasher.update(part);
         }

@@ -55,11 +55,10 @@ fn target(body: Body, inclination_rad: f64) -> EquilibriumTarget {
 fn orbital_frequencies(o: &KeplerianPrecessingOrbit) -> OrbitalFrequencies {
     OrbitalFrequencies {
         fundamentals: vec![
-            ("lambda".into(), o.mean_motion_rad_per_day),
-            ("Omega".into(), o.node_rate_rad_per_day),
-            ("varpi".into(), o.pericentre_rate_rad_per_day),
+            ("lambda".into(), o.mean_motion_rad_per_day, 3),
+            ("Omega".into(), o.node_rate_rad_per_day, 3),
+            ("varpi".into(), o.pericentre_rate_rad_per_day, 3),
         ],
-        max_multiple: 3,
         tolerance_rad_per_day: 1e-5,
     }
 }

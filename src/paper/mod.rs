@@ -10,3 +10,4 @@ pub mod orbital_motion;
 pub mod orbital_representation;
 pub mod published;
 pub mod rotation;
+pub mod term_tables;

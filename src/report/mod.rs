@@ -177,6 +177,7 @@ impl Registry {
     pub fn paper() -> Self {
         Registry::empty()
             .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion::orbital_motion_stage)
+            .with("rotation", Section::Rotation, stages::rotation::rotation_stage)
             .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
     }
 

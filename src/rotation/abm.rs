@@ -407,6 +407,11 @@ pub struct StarterConfig {
     pub extrapolation_levels: usize,
     /// Accepted relative size of the extrapolation error estimate, per component.
     pub relative_tolerance: f64,
+    /// Smallest scale a component's error is measured against (default 0: purely relative).
+    /// A component that starts at zero (e.g. a wobble variable at the equilibrium) has only
+    /// its own tiny increment as scale, and the round-off of the node times (|t| ulp) then
+    /// dominates its estimate; a floor makes the test absolute below it.
+    pub absolute_scale_floor: f64,
     /// Largest number of sub-intervals a start step may be split into (powers of two are tried).
     pub max_substeps: u32,
 }
@@ -416,6 +421,7 @@ impl Default for StarterConfig {
         StarterConfig {
             extrapolation_levels: 8,
             relative_tolerance: 1e-14,
+            absolute_scale_floor: 0.0,
             max_substeps: 64,
         }
     }
@@ -655,6 +661,10 @@ impl AbmIntegrator {
         if config.starter.max_substeps == 0 {
             return Err(AbmConfigError::ZeroMaxSubsteps);
         }
+        let floor = config.starter.absolute_scale_floor;
+        if !(floor.is_finite() && floor >= 0.0) {
+            return Err(AbmConfigError::InvalidStarterTolerance { tolerance: floor });
+        }
         let predictor_weights: Vec<f64> = adams_bashforth_weights(order)?
             .into_iter()
             .map(Rational::to_f64)
@@ -768,7 +778,7 @@ impl AbmIntegrator {
             corrected_compensation: vec![0.0; dimension],
             final_derivative: vec![0.0; dimension],
             accumulator: vec![0.0; dimension],
-            starter: ExtrapolationWorkspace::new(dimension, levels),
+            starter: ExtrapolationWorkspace::new(dimension, levels, self.config.starter.absolute_scale_floor),
             max_local_error_estimates: vec![0.0; dimension],
             diagnostics: AbmDiagnostics::default(),
         };
@@ -848,6 +858,8 @@ pub struct AbmDiagnostics {
 #[derive(Debug, Clone)]
 struct ExtrapolationWorkspace {
     levels: usize,
+    /// [`StarterConfig::absolute_scale_floor`].
+    absolute_scale_floor: f64,
     /// State at the start of the current sub-interval, then its extrapolated end value.
     substep_state: Vec<f64>,
     /// Kahan compensation of `substep_state`.
@@ -866,9 +878,10 @@ struct ExtrapolationWorkspace {
 }
 
 impl ExtrapolationWorkspace {
-    fn new(dimension: usize, levels: usize) -> Self {
+    fn new(dimension: usize, levels: usize, absolute_scale_floor: f64) -> Self {
         ExtrapolationWorkspace {
             levels,
+            absolute_scale_floor,
             substep_state: vec![0.0; dimension],
             substep_compensation: vec![0.0; dimension],
             substep_derivative: vec![0.0; dimension],
@@ -981,7 +994,8 @@ impl ExtrapolationWorkspace {
             let scale = self.substep_state[j]
                 .abs()
                 .max((self.substep_state[j] + best).abs())
-                .max((interval * self.substep_derivative[j]).abs());
+                .max((interval * self.substep_derivative[j]).abs())
+                .max(self.absolute_scale_floor);
             let relative = if difference == 0.0 {
                 0.0
             } else {

@@ -7,6 +7,7 @@
 //! * [`linear`]: equilibrium and free periods on a circular precessing orbit (the "HS 2004" check);
 //! * [`equilibrium`]: the naive start near Cassini state 1 and the damping of the free librations;
 //! * [`outputs`]: ψ, η, ε, Q1, Q2 and γ from a state and the orbit;
+//! * [`spline_orbit`]: the spline-interpolated sampled ephemeris as orbit input (the paper's runs);
 //! * [`runs`]: the run driver, the damped initial conditions and the free periods by NAFF;
 //! * [`abm`]: the fixed-step 10th-order Adams–Bashforth–Moulton predictor–corrector used for
 //!   the integrations, with its self-starting phase.
@@ -19,6 +20,7 @@ pub mod linear;
 pub mod orbit_input;
 pub mod outputs;
 pub mod runs;
+pub mod spline_orbit;
 
 impl<O: orbit_input::OrbitInput> abm::OdeSystem for hamiltonian::RotationEquations<O> {
     type Error = hamiltonian::RotationError;

@@ -166,9 +166,15 @@ impl RunOutput {
 /// ~1e-5 to 1e-6 at the Cassini state, and its extrapolation error estimate, relative to R
 /// itself, cannot always reach 1e-14 (observed: 1.1e-13 with 64 sub-intervals); 1e-12 of R over
 /// the nine starting steps is far below the 1e-8 per 20 days of the Adams steps.
+///
+/// The wobble variables ξ_q, η_q start at zero in the naive start, so their own increments
+/// (~1e-11) are their only scale and the round-off of the node times at |t| ~ 18,000 d decides
+/// their estimate (differences of 5e-20 measured, i.e. 1e-7 relative); their errors are
+/// measured against a floor of 1e-6 instead (an absolute 1e-18 on variables of order 1).
 pub fn run_integrator_config() -> AbmConfig {
     let mut config = AbmConfig::default();
     config.starter.relative_tolerance = 1e-12;
+    config.starter.absolute_scale_floor = 1e-6;
     config.starter.max_substeps = 256;
     config
 }
@@ -274,14 +280,19 @@ fn drive<S: OdeSystem<Error = RotationError>>(
         Ok(())
     };
     check(t_from, &initial_state)?;
-    let mut integration = integrator.begin(system, t_from, &initial_state, step)?;
+    // The integrator runs on τ = t − t_from: its starting phase needs node times accurate to
+    // far below its sub-steps (~1e-6 d), which |t| ~ 18,000 d (1950 or 2050) would round to
+    // 4e-12 d, spoiling the extrapolation (observed: error estimates stuck at 1.7e-7).
+    let mut system = TimeShifted { inner: system, origin_days: t_from };
+    let system = &mut system;
+    let mut integration = integrator.begin(system, 0.0, &initial_state, step)?;
     times_days.push(t_from);
     states.push(initial_state);
     let report_every = (samples / 100).max(1);
     for k in 1..samples {
         integration.advance(system, every, every, |_, _, _| {})?;
         let y = integration.state();
-        let t = integration.time();
+        let t = t_from + integration.time();
         check(t, y)?;
         times_days.push(t);
         states.push([y[0], y[1], y[2], y[3], y[4], y[5]]);
@@ -297,13 +308,29 @@ fn drive<S: OdeSystem<Error = RotationError>>(
     })
 }
 
+/// A system seen in the shifted time τ = t − origin.
+struct TimeShifted<'a, S> {
+    inner: &'a mut S,
+    origin_days: f64,
+}
+
+impl<S: OdeSystem> OdeSystem for TimeShifted<'_, S> {
+    type Error = S::Error;
+    fn dimension(&self) -> usize {
+        self.inner.dimension()
+    }
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Self::Error> {
+        self.inner.derivative(self.origin_days + time, state, derivative)
+    }
+}
+
 /// The orbital frequencies the forced terms are combinations of (rad/day).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrbitalFrequencies {
-    /// Named frequencies, e.g. ("lambda", n), ("Omega", Ω̇), ("varpi", ϖ̇).
-    pub fundamentals: Vec<(String, f64)>,
-    /// Largest |k| of each fundamental in the combinations searched.
-    pub max_multiple: i32,
+    /// Named frequencies with the largest |k| searched for each, e.g. ("lambda", n, 3),
+    /// ("Omega", Ω̇, 1), ("varpi", ϖ̇, 1). Keep the node and pericentre multiples small: their
+    /// rates nearly cancel, so wide bounds fill the frequency axis with combinations.
+    pub fundamentals: Vec<(String, f64, i32)>,
     /// Frequency tolerance of the match (rad/day).
     pub tolerance_rad_per_day: f64,
 }
@@ -314,8 +341,8 @@ impl OrbitalFrequencies {
     /// node and pericentre rates nearly cancel, so wide bounds would make the combinations dense).
     pub fn is_combination(&self, frequency: f64, known_free: &[f64]) -> bool {
         let mut fundamentals: Vec<Fundamental> =
-            self.fundamentals.iter().map(|(name, w)| Fundamental { name: name.clone(), frequency: *w, phase_rad: 0.0 }).collect();
-        let mut bounds = vec![(-self.max_multiple, self.max_multiple); fundamentals.len()];
+            self.fundamentals.iter().map(|(name, w, _)| Fundamental { name: name.clone(), frequency: *w, phase_rad: 0.0 }).collect();
+        let mut bounds: Vec<(i32, i32)> = self.fundamentals.iter().map(|(_, _, k)| (-*k, *k)).collect();
         for (k, w) in known_free.iter().enumerate() {
             fundamentals.push(Fundamental { name: format!("free{k}"), frequency: *w, phase_rad: 0.0 });
             bounds.push((-1, 1));
@@ -380,6 +407,54 @@ pub fn free_librations(
             .by_amplitude()
             .into_iter()
             .find(|term| term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found))
+            .ok_or(RunError::NoFreeTerm { signal: name })?;
+        let w = free.frequency.abs();
+        found.push(w);
+        *slot = FreeTerm { frequency_rad_per_day: w, period_days: 2.0 * PI / w, amplitude: free.modulus() };
+    }
+    Ok(FreeLibrations { modes })
+}
+
+/// Free terms by contrast with a run without free librations: NAFF of ψ, R and ξ_q of a run
+/// started away from the equilibrium (`excited`), keeping in each signal the strongest line
+/// (i) that the reference run (same orbit and span, free librations damped) does not show —
+/// its amplitude there is below `contrast` times its amplitude in the excited run — and (ii) that
+/// is not a combination of the orbital frequencies with the free frequencies already found.
+/// Forced lines are the same in both runs whatever their frequency, so (i) needs no catalogue of
+/// forced combinations; (ii) discards the modulations of a free line found earlier (for Janus,
+/// ω_v + ϖ̇ − Ω̇ lies 0.025 rad/d from ω_w in ξ_q); (iii) lines within `sideband_half_width` of a
+/// free frequency already found are that mode's own sidebands (a slow modulation of the orbit,
+/// such as the swaps, spreads a free line over a band: for Epimetheus, whose ω_u changes between
+/// swaps, lines 0.005 rad/d from ω_u carry a third of its amplitude).
+#[allow(clippy::too_many_arguments)]
+pub fn free_librations_by_contrast(
+    excited: &RunOutput,
+    excited_psi: &[f64],
+    reference: &RunOutput,
+    reference_psi: &[f64],
+    orbital: &OrbitalFrequencies,
+    contrast: f64,
+    sideband_half_width_rad_per_day: f64,
+    max_terms: usize,
+) -> Result<FreeLibrations, RunError> {
+    let count = excited.times_days.len().min(reference.times_days.len());
+    let signals = mode_signals(&excited.times_days, &excited.states, excited_psi);
+    let reference_signals = mode_signals(&reference.times_days[..count], &reference.states[..count], &reference_psi[..count]);
+    let mut modes = [FreeTerm { frequency_rad_per_day: 0.0, period_days: 0.0, amplitude: 0.0 }; 3];
+    let mut found: Vec<f64> = Vec::with_capacity(3);
+    for ((slot, (name, values)), (_, reference_values)) in modes.iter_mut().zip(signals).zip(reference_signals) {
+        let signal = Signal::real_at(&excited.times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
+        let options = NaffOptions { max_terms, epoch: excited.times_days[0], ..NaffOptions::default() };
+        let spectrum = analyse(&signal, &options).map_err(|source| RunError::Naff { signal: name, source })?;
+        let free = spectrum
+            .by_amplitude()
+            .into_iter()
+            .filter(|term| term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found))
+            .filter(|term| found.iter().all(|f| (term.frequency.abs() - f).abs() > sideband_half_width_rad_per_day))
+            .find(|term| {
+                let in_reference = amplitude_at_frequency(&reference.times_days[..count], &reference_values, term.frequency.abs());
+                in_reference < contrast * term.modulus()
+            })
             .ok_or(RunError::NoFreeTerm { signal: name })?;
         let w = free.frequency.abs();
         found.push(w);
