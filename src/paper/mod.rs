@@ -6,7 +6,10 @@
 
 pub mod appendix;
 pub mod artifact;
+pub mod discussion;
+pub mod laplace_plane;
 pub mod orbital_motion;
 pub mod orbital_representation;
 pub mod published;
 pub mod rotation;
+pub mod validations;

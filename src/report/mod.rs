@@ -177,6 +177,8 @@ impl Registry {
     pub fn paper() -> Self {
         Registry::empty()
             .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion::orbital_motion_stage)
+            .with("validations", Section::Validations, stages::validations::validations_stage)
+            .with("discussion", Section::Discussion, stages::discussion::discussion_stage)
             .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
     }
 

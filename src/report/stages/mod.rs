@@ -9,8 +9,10 @@
 //!   the cache of the orbital-motion stage (or computed by it).
 
 pub mod appendix;
+pub mod discussion;
 pub mod orbital_motion;
 pub mod rotation;
+pub mod validations;
 
 use super::{Context, EphemerisChoice, SectionError};
 use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};

@@ -1,0 +1,307 @@
+//! Section 4 of the paper, "Discussion", regenerated: the propagation of the observed error bars
+//! of `tab:observ` into the librations and the mean obliquity (`tab:uncert`: `equ:libfor`,
+//! `equ:libtid` with ω_u of `equ:omegu`; (C − A)/C from the ellipsoid relation `equ:cma` into the
+//! Cassini state 1 of `equ:csavant`), the comparison with the observations (`tab:compobserv`)
+//! and the sensitivity of Epimetheus' libration to (B − A)/C near the secondary resonance
+//! (`fig:errepime`).
+//!
+//! Inputs: `tab:observ` and `tab:param` ([`crate::params`]), the regenerated orbit of section 2
+//! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.
+
+use crate::analytic::librations::{free_longitudinal_frequency, physical_libration_amplitude, tidal_libration_amplitude};
+use crate::analytic::uncertainty::{
+    c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval, tidal_libration_interval,
+    AsymmetricInterval, EllipsoidInterval,
+};
+use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::validations::{model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs, ValidationError};
+use crate::paper::orbital_motion::OrbitalSummary;
+use crate::params::{Body, Parameters};
+use crate::units::{ARCSEC_PER_RAD, DEG_PER_RAD};
+
+/// The uncertainty study of one body (`tab:uncert`), angles in rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncertaintyOfBody {
+    /// (B − A)/C of `tab:observ` with its bars.
+    pub b_minus_a_over_c: AsymmetricInterval,
+    /// γ over that interval (`equ:libfor` with `equ:omegu`).
+    pub gamma_rad: AsymmetricInterval,
+    /// ψ over that interval (`equ:libtid`).
+    pub psi_rad: AsymmetricInterval,
+    /// (C − A)/C of `equ:cma` at the central semi-axes, with its extremes over the error box.
+    pub c_minus_a_over_c_ellipsoid: EllipsoidInterval,
+    /// (C − A)/C of the model (`tab:param` moments).
+    pub c_minus_a_over_c_model: f64,
+    /// Mean obliquity (Cassini state 1): at the model's (C − A)/C, bounded by the ellipsoid box
+    /// extremes. Only for Janus (the paper: the ellipsoid relation does not hold for Epimetheus).
+    pub mean_obliquity_rad: Option<AsymmetricInterval>,
+    /// The same, but centred on the ellipsoid relation's own central (C − A)/C.
+    pub mean_obliquity_ellipsoid_centred_rad: Option<AsymmetricInterval>,
+}
+
+/// The uncertainty study of one body: the (B − A)/C bars into γ and ψ; for Janus, the box of the
+/// semi-axes into (C − A)/C by `equ:cma` and into the Cassini-state-1 obliquity.
+pub fn uncertainty_of(params: &Parameters, body: Body, orbit: &BodyOrbitInputs) -> Result<UncertaintyOfBody, ValidationError> {
+    let observed = params.observed(body);
+    let x = AsymmetricInterval::from_uncertain(observed.b_minus_a_over_c);
+    let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
+    let gamma = physical_libration_interval(n, e, x)?;
+    let psi = tidal_libration_interval(n, e, x)?;
+    let ellipsoid = c_minus_a_over_c_ellipsoid_interval(observed.a_km, observed.b_km, observed.c_km)?;
+    let model = model_c_minus_a_over_c(params, body)?;
+    let obliquity_over = |value: f64| {
+        let k = AsymmetricInterval { value, lower: ellipsoid.interval.lower, upper: ellipsoid.interval.upper };
+        cassini_state1_obliquity_interval(n, orbit.node_rate_rad_per_year, orbit.inclination_rad, k)
+    };
+    let (mean_obliquity, centred) = match body {
+        Body::Janus => (Some(obliquity_over(model)?), Some(obliquity_over(ellipsoid.interval.value)?)),
+        Body::Epimetheus => (None, None),
+    };
+    Ok(UncertaintyOfBody {
+        b_minus_a_over_c: x,
+        gamma_rad: gamma,
+        psi_rad: psi,
+        c_minus_a_over_c_ellipsoid: ellipsoid,
+        c_minus_a_over_c_model: model,
+        mean_obliquity_rad: mean_obliquity,
+        mean_obliquity_ellipsoid_centred_rad: centred,
+    })
+}
+
+/// The study for both bodies, [Janus, Epimetheus].
+pub fn uncertainty_study(params: &Parameters, orbits: &OrbitInputs) -> Result<[UncertaintyOfBody; 2], ValidationError> {
+    Ok([uncertainty_of(params, Body::Janus, orbits.body(Body::Janus))?, uncertainty_of(params, Body::Epimetheus, orbits.body(Body::Epimetheus))?])
+}
+
+/// "value +plus −minus" of an interval scaled by `scale`.
+fn interval_cell(i: &AsymmetricInterval, scale: f64, decimals: usize) -> String {
+    format!("{:.d$} +{:.d$} −{:.d$}", i.value * scale, i.plus() * scale, i.minus() * scale, d = decimals)
+}
+
+/// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
+/// carries the central value only).
+pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
+    let study = uncertainty_study(params, orbits)?;
+    let mut art = Artifact::new("tab:uncert", "Uncertainty of the librations and of the obliquity", Section::Discussion);
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let name = body.name();
+        let s = &study[b];
+        let e_reason = format!(
+            "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+            orbits.body(body).eccentricity
+        );
+        art.push(RegeneratedValue::new(format!("tab:uncert/gamma/{name}"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(e_reason.clone()));
+        art.push(RegeneratedValue::new(format!("tab:uncert/psi/{name}"), s.psi_rad.value * DEG_PER_RAD, "deg").because(e_reason));
+        if let Some(eps) = s.mean_obliquity_rad {
+            art.push(
+                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, "arcsec").because(format!(
+                    "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
+                    orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
+                )),
+            );
+        }
+    }
+    let [j, e] = &study;
+    let rows = vec![
+        vec!["(B − A)/C (tab:observ)".into(), interval_cell(&j.b_minus_a_over_c, 1.0, 3), interval_cell(&e.b_minus_a_over_c, 1.0, 3)],
+        vec!["γ (deg)".into(), interval_cell(&j.gamma_rad, DEG_PER_RAD, 3), interval_cell(&e.gamma_rad, DEG_PER_RAD, 2)],
+        vec!["ψ (deg)".into(), interval_cell(&j.psi_rad, DEG_PER_RAD, 3), interval_cell(&e.psi_rad, DEG_PER_RAD, 2)],
+        vec![
+            "(C − A)/C, equ:cma over the a, b, c box".into(),
+            interval_cell(&j.c_minus_a_over_c_ellipsoid.interval, 1.0, 4),
+            format!("{} (not used)", interval_cell(&e.c_minus_a_over_c_ellipsoid.interval, 1.0, 4)),
+        ],
+        vec!["(C − A)/C of the model (tab:param moments)".into(), format!("{:.5}", j.c_minus_a_over_c_model), format!("{:.5}", e.c_minus_a_over_c_model)],
+        vec![
+            "Mean obliquity (arcsec): model (C − A)/C, box extremes".into(),
+            j.mean_obliquity_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            "-".into(),
+        ],
+        vec![
+            "Mean obliquity (arcsec): centred on equ:cma".into(),
+            j.mean_obliquity_ellipsoid_centred_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            "-".into(),
+        ],
+    ];
+    art.table = Some(TableRows { header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(), rows });
+    art.note(
+        "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
+         the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
+         equ:csavant) over the extremes of (C − A)/C = (a² − c²)/(a² + b²) (equ:cma) on the 8 corners of the a, b, c error box.",
+    );
+    let jc = &j.c_minus_a_over_c_ellipsoid.interval;
+    art.note(format!(
+        "Finding: the ellipsoid relation at the central semi-axes gives (C − A)/C = {:.4}, not the model's {:.4} \
+         (tab:param moments); its box extremes are [{:.4}, {:.4}], i.e. {:.4} +{:.4} −{:.4} about the model's value. The paper's \
+         bars are reproduced by the second reading (box extremes taken about the moments' value), which is the one keyed here; \
+         centred on equ:cma the obliquity interval is shown in the last row.",
+        jc.value,
+        j.c_minus_a_over_c_model,
+        jc.lower,
+        jc.upper,
+        j.c_minus_a_over_c_model,
+        jc.upper - j.c_minus_a_over_c_model,
+        j.c_minus_a_over_c_model - jc.lower
+    ));
+    art.note(format!(
+        "Epimetheus: equ:cma gives (C − A)/C = {:.4} against {:.4} from the tab:param moments, confirming the paper's remark \
+         that the body is far from a homogeneous ellipsoid; its mean obliquity is therefore not propagated (as in the paper).",
+        e.c_minus_a_over_c_ellipsoid.interval.value, e.c_minus_a_over_c_model
+    ));
+    Ok(art)
+}
+
+/// The artifact `tab:compobserv`: our numerical results (section 3) and the uncertainty study
+/// beside the observations of Tiscareno et al. 2009 (shown from the published table only; they
+/// are not inputs of any computation here). The model has no offset of the sub-Saturn point:
+/// its principal axes are the geometric ones, so both offsets are 0 by construction.
+pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
+    let study = uncertainty_study(params, orbits)?;
+    let mut art = Artifact::new("tab:compobserv", "Comparison with the observations of Tiscareno et al. 2009", Section::Discussion);
+    let mut rows = vec![];
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let name = body.name();
+        let key = |row: &str, column: &str| format!("tab:compobserv/{name}:{row}/{column}");
+        let s = &study[b];
+        for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
+            art.owe(key(row, "ttb2009"), "observations of Tiscareno et al. (2009), quoted by the paper: not computed, and not inputs of this crate (data/parameters.toml holds tab:observ only)");
+        }
+        let e_reason = format!("γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).", orbits.body(body).eccentricity);
+        let mean_reason = match body {
+            Body::Janus => e_reason,
+            Body::Epimetheus => format!(
+                "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
+            ),
+        };
+        art.push(RegeneratedValue::new(key("gamma", "Mean values"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(mean_reason));
+        if let Some(eps) = s.mean_obliquity_rad {
+            art.push(
+                RegeneratedValue::new(key("Obliquity epsilon", "Mean values"), eps.value * ARCSEC_PER_RAD, "arcsec")
+                    .because("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
+            );
+        }
+        for row in ["Longitudinal offset", "Latitudinal offset"] {
+            art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, "deg"));
+        }
+        let r = numerical.ok().map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
+        match r {
+            Some(r) => {
+                art.push(RegeneratedValue::new(key("gamma", "Our simulations"), numerical_gamma_rad(r) * DEG_PER_RAD, "deg"));
+                art.push(RegeneratedValue::new(key("Obliquity epsilon", "Our simulations"), r.mean_obliquity_arcsec, "arcsec"));
+            }
+            None => {
+                let reason = format!("needs the numerical rotation results of section 3, not available: {}", numerical.err().unwrap_or_default());
+                art.owe(key("gamma", "Our simulations"), reason.clone());
+                art.owe(key("Obliquity epsilon", "Our simulations"), reason);
+            }
+        }
+        let sims_gamma = r.map_or("owed".to_string(), |r| {
+            let spread = 0.5 * (r.physical_libration_amplitude_deg[0].abs() - r.physical_libration_amplitude_deg[1].abs()).abs();
+            format!("{:.3} ± {:.3}", numerical_gamma_rad(r) * DEG_PER_RAD, spread)
+        });
+        rows.push(vec![format!("{name} γ (deg)"), "see published".into(), sims_gamma, interval_cell(&s.gamma_rad, DEG_PER_RAD, 2)]);
+        rows.push(vec![
+            format!("{name} obliquity ε (arcsec)"),
+            "-".into(),
+            r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
+            s.mean_obliquity_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
+        ]);
+        rows.push(vec![format!("{name} longitudinal / latitudinal offset (deg)"), "see published".into(), "-".into(), "0 / 0 (model)".into()]);
+    }
+    art.table = Some(TableRows { header: ["", "ttb2009", "Our simulations", "Mean values"].map(String::from).to_vec(), rows });
+    art.note(
+        "Our simulations: γ is minus the mean of the two spans' amplitudes (± half their difference), ε the mean obliquity \
+         of the runs (section 3). Mean values: the uncertainty study (tab:uncert). The offsets of the sub-Saturn point are 0 \
+         in the model, whose principal axes of inertia are aligned with the figure axes by construction.",
+    );
+    Ok(art)
+}
+
+/// Points of the analytical curve of `fig:errepime`.
+pub const ERREPIME_CURVE_SAMPLES: usize = 401;
+
+/// The (B − A)/C window of `fig:errepime`: from 0.02 below the lower bound of `tab:observ` to
+/// just below the resonance 1/3 (where |γ| diverges), or 0.015 beyond the upper bound if that
+/// comes first.
+pub fn errepime_window(b_minus_a_over_c: &AsymmetricInterval) -> (f64, f64) {
+    let lo = (b_minus_a_over_c.lower - 0.02).max(1e-3);
+    let hi = (b_minus_a_over_c.upper + 0.015).min(1.0 / 3.0 - 2e-3);
+    (lo, hi)
+}
+
+/// The artifact `fig:errepime`: |γ| and |ψ| of Epimetheus against (B − A)/C from `equ:libfor`,
+/// `equ:libtid` with `equ:omegu`, our e and n; the `tab:observ` interval marked, and the
+/// resonance (B − A)/C = 1/3 as a vertical line.
+pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
+    let body = Body::Epimetheus;
+    let orbit = orbits.body(body);
+    let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
+    let s = uncertainty_of(params, body, orbit)?;
+    let (lo, hi) = errepime_window(&s.b_minus_a_over_c);
+    let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64).collect();
+    let mut gamma = Vec::with_capacity(x.len());
+    let mut psi = Vec::with_capacity(x.len());
+    for &xi in &x {
+        let wu = free_longitudinal_frequency(n, xi)?;
+        gamma.push(physical_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
+        psi.push(tidal_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
+    }
+    let y_max = gamma.iter().chain(&psi).cloned().fold(0.0, f64::max);
+    let marks = [s.b_minus_a_over_c.lower, s.b_minus_a_over_c.value, s.b_minus_a_over_c.upper];
+    let gamma_at = |xi: f64| -> Result<f64, ValidationError> { Ok(physical_libration_amplitude(e, n, free_longitudinal_frequency(n, xi)?)?.abs() * DEG_PER_RAD) };
+    let marked_y = marks.iter().map(|&xi| gamma_at(xi)).collect::<Result<Vec<f64>, _>>()?;
+    let panel = Panel {
+        title: format!("Epimetheus, e = {e:.5}"),
+        x_label: "(B − A)/C".into(),
+        y_label: "amplitude (deg)".into(),
+        series: vec![
+            Series { name: "|γ| (equ:libfor)".into(), x: x.clone(), y: gamma, points: false },
+            Series { name: "|ψ| (equ:libtid)".into(), x: x.clone(), y: psi, points: false },
+            Series { name: "tab:observ: lower, central, upper".into(), x: marks.to_vec(), y: marked_y.clone(), points: true },
+            Series { name: "resonance ω_u = n ((B − A)/C = 1/3)".into(), x: vec![1.0 / 3.0, 1.0 / 3.0], y: vec![0.0, y_max], points: false },
+        ],
+    };
+    let mut art = Artifact::new("fig:errepime", "Sensitivity of the librations of Epimetheus to (B − A)/C", Section::Discussion);
+    art.figure = Some(Figure { panels: vec![panel], columns: 1 });
+    art.table = Some(TableRows {
+        header: ["(B − A)/C", "|γ| (deg)"].map(String::from).to_vec(),
+        rows: marks.iter().zip(&marked_y).map(|(xi, g)| vec![format!("{xi:.3}"), format!("{g:.3}")]).collect(),
+    });
+    art.note(
+        "Analytical curve: γ = 2e·3x/(3x − 1) with x = (B − A)/C (equ:libfor with equ:omegu), independent of n; it diverges at \
+         the secondary resonance x = 1/3, which the upper error bar of tab:observ approaches. No numerical points: short \
+         integrations of the full model across the bar were not run within the report's time budget.",
+    );
+    Ok(art)
+}
+
+/// All artifacts of section 4: `tab:observ` (inputs), `tab:uncert`, `tab:compobserv`, `fig:errepime`.
+pub fn discussion_artifacts(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Vec<Artifact>, ValidationError> {
+    Ok(vec![
+        observations_artifact(params),
+        uncertainty_artifact(params, orbits)?,
+        comparison_with_observations_artifact(params, orbits, numerical)?,
+        errepime_figure_artifact(params, orbits)?,
+    ])
+}
+
+/// The artifact `tab:observ`: the observed inputs of the uncertainty study as this crate reads
+/// them from `data/parameters.toml` (inputs, echoed so the report shows they match the print).
+pub fn observations_artifact(params: &Parameters) -> Artifact {
+    let mut art = Artifact::new("tab:observ", "Parameters derived from Cassini observations (inputs)", Section::Discussion);
+    let mut rows = vec![];
+    for body in Body::BOTH {
+        let o = params.observed(body);
+        let name = body.name();
+        let cells = [("B_minus_A_over_C", o.b_minus_a_over_c, "1"), ("a", o.a_km, "km"), ("b", o.b_km, "km"), ("c", o.c_km, "km")];
+        let mut row = vec![name.to_string()];
+        for (column, u, unit) in cells {
+            art.push(RegeneratedValue::new(format!("tab:observ/{name}/{column}"), u.value, unit));
+            row.push(format!("{} +{} −{}", u.value, u.plus, u.minus));
+        }
+        rows.push(row);
+    }
+    art.table = Some(TableRows { header: ["", "(B − A)/C", "a (km)", "b (km)", "c (km)"].map(String::from).to_vec(), rows });
+    art.note("Inputs (data/parameters.toml, Tiscareno et al. 2009), not results: shown so the report can check the transcription.");
+    art
+}

@@ -1,0 +1,148 @@
+//! Appendix "Approximation of the mean Laplace Plane", regenerated: the nodal precession budget
+//! of Janus (`equ:ascjanus`: Saturn's oblateness `equ:omegsat`, the eight major satellites
+//! `equ:omegi`, the Sun `equ:omegsun`, with b_{3/2}^{(1)} of `equ:laplacoeff`), shown as
+//! `tab:lapla`, and the bound on the inclination i0 of the Laplace plane on Saturn's equator
+//! (`equ:izero`, `text:laplace`).
+//!
+//! Two conventions are computed (see [`crate::analytic::laplace`]):
+//!
+//! * consistent: every ω in rad/y (the perturber rates carry the factor n/4 of the classical
+//!   secular theory), whose sum is the node rate and whose weighted mean of sin i_k is i0;
+//! * as printed: the perturber rows as −(M_i/M♄)(a/a_i)² b_{3/2}^{(1)}(a/a_i) (no n, no 1/4,
+//!   dimensionless) beside Saturn's row in rad/y, which is the mixture the printed ω column and
+//!   the printed bound come from.
+//!
+//! The `tab:lapla` ω keys (printed without unit) take the as-printed quantity, the only one that
+//! can be compared with them; the i0 key takes the consistent bound, and the note gives both.
+//! Inputs: GM, a and sin i of `tab:lapla` and Saturn's J2 and radius (`crate::params`), Janus'
+//! regenerated mean motion and mean semi-major axis (section 2).
+
+use crate::analytic::laplace::{laplace_plane_budget, laplace_plane_budget_as_printed, LaplacePlaneBudget};
+use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
+use crate::paper::validations::{BodyOrbitInputs, OrbitInputs, ValidationError};
+use crate::params::{Body, Parameters};
+
+/// Both budgets of one satellite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaplacePlaneBudgets {
+    /// Every rate in rad/y (`equ:omegi`, `equ:omegsun` with the factor n/4).
+    pub consistent: LaplacePlaneBudget,
+    /// The convention of the printed table (perturbers dimensionless, Saturn in rad/y).
+    pub as_printed: LaplacePlaneBudget,
+}
+
+/// The two budgets for a satellite of mean motion n and mean semi-major axis a.
+pub fn laplace_plane_budgets(params: &Parameters, orbit: &BodyOrbitInputs) -> Result<LaplacePlaneBudgets, ValidationError> {
+    let (n, a) = (orbit.mean_motion_rad_per_year, orbit.semi_major_axis_km);
+    let (j2, r) = (params.saturn.j2, params.saturn.radius_equatorial_km);
+    Ok(LaplacePlaneBudgets {
+        consistent: laplace_plane_budget(&params.laplace, n, a, j2, r)?,
+        as_printed: laplace_plane_budget_as_printed(&params.laplace, n, a, j2, r)?,
+    })
+}
+
+/// The artifacts `tab:lapla` (ω column as printed, input columns echoed) and `text:laplace`
+/// (the bound i0), for Janus (the table's a is Janus' mean semi-major axis).
+pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Result<Vec<Artifact>, ValidationError> {
+    let orbit = orbits.body(Body::Janus);
+    let budgets = laplace_plane_budgets(params, orbit)?;
+    let epimetheus = laplace_plane_budgets(params, orbits.body(Body::Epimetheus))?;
+    let mut table = Artifact::new("tab:lapla", "Determination of the Laplace plane", Section::Appendix);
+    let mut rows = vec![];
+    let printed_reason = "As-printed convention: −(M_i/M♄)(a/a_i)² b_{3/2}^{(1)}(a/a_i) with a our mean semi-major axis of Janus (equ:omegi without its 1/4 and without n); the consistent rate in rad/y is shown beside.";
+    for (k, (printed, consistent)) in budgets.as_printed.perturbers.iter().zip(&budgets.consistent.perturbers).enumerate() {
+        let input = &params.laplace.perturber[k];
+        let name = &printed.name;
+        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/omega"), printed.node_rate, "unprinted").because(printed_reason));
+        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/GM"), input.gm_km3_s2, "km^3/s^2"));
+        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/a"), input.semi_major_axis_km, "km"));
+        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/sin_i"), input.sin_inclination, "1"));
+        rows.push(vec![
+            name.clone(),
+            format!("{:.4e}", printed.node_rate),
+            format!("{:.4e}", consistent.node_rate),
+            format!("{:.4e}", epimetheus.consistent.perturbers[k].node_rate),
+            format!("{}", input.sin_inclination),
+        ]);
+    }
+    let saturn = budgets.consistent.saturn_node_rate_rad_per_year;
+    // Saturn's row: equ:omegsat is a rate in rad/y in both conventions; the printed column has
+    // no unit, so the value is keyed in that column's (absent) unit.
+    table.push(
+        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, "unprinted")
+            .because("equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus."),
+    );
+    table.push(RegeneratedValue::new("tab:lapla/Saturn/GM", params.laplace.saturn_gm_km3_s2, "km^3/s^2"));
+    table.push(RegeneratedValue::new("tab:lapla/Saturn/a", 0.0, "km"));
+    table.push(RegeneratedValue::new("tab:lapla/Saturn/sin_i", 0.0, "1"));
+    rows.push(vec![
+        "Saturn (equ:omegsat)".into(),
+        format!("{saturn:.4}"),
+        format!("{saturn:.4}"),
+        format!("{:.4}", epimetheus.consistent.saturn_node_rate_rad_per_year),
+        "0".into(),
+    ]);
+    rows.push(vec![
+        "sum (equ:ascjanus)".into(),
+        "(mixed units)".into(),
+        format!("{:.4}", budgets.consistent.total_node_rate),
+        format!("{:.4}", epimetheus.consistent.total_node_rate),
+        "".into(),
+    ]);
+    rows.push(vec![
+        "bound on i0 (rad), equ:izero".into(),
+        format!("{:.3e}", budgets.as_printed.inclination_bound_rad),
+        format!("{:.3e}", budgets.consistent.inclination_bound_rad),
+        format!("{:.3e}", epimetheus.consistent.inclination_bound_rad),
+        "".into(),
+    ]);
+    table.table = Some(TableRows {
+        header: ["", "ω as printed (Janus)", "ω (rad/y), Janus", "ω (rad/y), Epimetheus", "sin i_k"].map(String::from).to_vec(),
+        rows,
+    });
+    table.note(format!(
+        "Finding: the printed ω of the perturbers are −(M_i/M♄)(a/a_i)² b_{{3/2}}^{{(1)}}(a/a_i), dimensionless: equ:omegi taken \
+         literally has a factor 1/4 and no n, and the rate in rad/y has both (n/4); neither reproduces the print, this form does. \
+         Saturn's printed row is equ:omegsat in rad/y. Here a = {:.3} km and n = {:.4} rad/y (Janus, section 2); GM, a_i and \
+         sin i_k are the table's input columns (echoed). b_{{3/2}}^{{(1)}} by the trapezoidal rule, checked against its \
+         hypergeometric series to 1e-12.",
+        orbit.semi_major_axis_km, orbit.mean_motion_rad_per_year
+    ));
+    table.note(format!(
+        "In consistent units the satellites and the Sun add {:.4e} rad/y to Saturn's {:.4} rad/y: the node rate is {:.4} rad/y, \
+         against the proper node rate Ω_J = {:.4} rad/y regenerated in section 2 (the difference is the co-orbital partner, \
+         Saturn's J4 and higher-order terms, not in equ:ascjanus).",
+        budgets.consistent.total_node_rate - saturn,
+        saturn,
+        budgets.consistent.total_node_rate,
+        orbit.node_rate_rad_per_year
+    ));
+
+    let mut text = Artifact::new("text:laplace", "Bound on the inclination of the Laplace plane (equ:izero)", Section::Appendix);
+    let (printed_bound, consistent_bound) = (budgets.as_printed.inclination_bound_rad, budgets.consistent.inclination_bound_rad);
+    text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, "rad").because(format!(
+        "Keyed: the bound with every ω in rad/y, {consistent_bound:.3e} rad ({:.2} mas). The printed bound comes from the \
+         as-printed mixture (dimensionless perturber terms against Saturn's rad/y): that convention gives {printed_bound:.3e} rad \
+         here, which reproduces the print. The consistent bound is {:.0} times larger.",
+        consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3,
+        consistent_bound / printed_bound
+    )));
+    text.table = Some(TableRows {
+        header: ["convention", "sin i0 bound → i0 (rad)", "i0 (mas)"].map(String::from).to_vec(),
+        rows: vec![
+            vec!["consistent (rad/y)".into(), format!("{consistent_bound:.4e}"), format!("{:.3}", consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3)],
+            vec!["as printed (mixed)".into(), format!("{printed_bound:.4e}"), format!("{:.5}", printed_bound * crate::units::ARCSEC_PER_RAD * 1e3)],
+        ],
+    });
+    text.note(format!(
+        "The two bounds differ by a factor {:.0}: in consistent units the Laplace plane of Janus may lie up to {:.0} mas \
+         ({consistent_bound:.2e} rad) from Saturn's equator, not about 1 mas. Janus' own inclination on the equator \
+         ({:.2e} rad at J2000) is still {:.0} times larger than the consistent bound, so Saturn's equator remains an \
+         acceptable reference plane, with a margin smaller than the paper states.",
+        consistent_bound / printed_bound,
+        consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3,
+        orbit.inclination_rad,
+        orbit.inclination_rad / consistent_bound
+    ));
+    Ok(vec![table, text])
+}
