@@ -305,3 +305,10 @@ pub fn observations_artifact(params: &Parameters) -> Artifact {
     art.note("Inputs (data/parameters.toml, Tiscareno et al. 2009), not results: shown so the report can check the transcription.");
     art
 }
+
+/// The labels and titles of the section-4 artifacts that need the orbit of section 2.
+pub const DISCUSSION_ORBIT_LABELS: [(&str, &str); 3] = [
+    ("tab:uncert", "Uncertainty of the librations and of the obliquity"),
+    ("tab:compobserv", "Comparison with the observations of Tiscareno et al. 2009"),
+    ("fig:errepime", "Sensitivity of the librations of Epimetheus to (B − A)/C"),
+];

@@ -146,3 +146,7 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
     ));
     Ok(vec![table, text])
 }
+
+/// The labels and titles of the Laplace-plane artifacts, as [`laplace_plane_artifacts`] produces them.
+pub const LAPLACE_PLANE_LABELS: [(&str, &str); 2] =
+    [("tab:lapla", "Determination of the Laplace plane"), ("text:laplace", "Bound on the inclination of the Laplace plane (equ:izero)")];

@@ -547,3 +547,23 @@ pub fn validation_artifacts(params: &Parameters, orbits: &OrbitInputs, numerical
         libration_amplitudes_artifact(params, orbits, numerical)?,
     ])
 }
+
+/// Placeholder artifacts that owe every value of the given (label, title) pairs with one
+/// reason, for a stage whose inputs (e.g. the orbital summary of section 2) are not available.
+pub fn owed_artifacts(labels: &[(&str, &str)], section: Section, reason: &str) -> Vec<Artifact> {
+    labels
+        .iter()
+        .map(|(label, title)| {
+            let mut art = Artifact::new(*label, *title, section);
+            art.owe(format!("{label}/"), reason);
+            art
+        })
+        .collect()
+}
+
+/// The labels and titles of the section-3.5 artifacts, as [`validation_artifacts`] produces them.
+pub const VALIDATION_LABELS: [(&str, &str); 3] = [
+    ("tab:lescassini", "Theoretical Cassini states and numerical mean obliquities"),
+    ("tab:companafrek", "Free periods: numerical and analytical"),
+    ("tab:compamplibra", "Longitudinal librations: numerical and analytical"),
+];

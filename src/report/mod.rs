@@ -180,6 +180,7 @@ impl Registry {
             .with("validations", Section::Validations, stages::validations::validations_stage)
             .with("discussion", Section::Discussion, stages::discussion::discussion_stage)
             .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
+            .with("appendix-laplace-plane", Section::Appendix, stages::appendix::laplace_plane_stage)
     }
 
     /// The stages, in run order.
