@@ -15,7 +15,7 @@ use janus_epimetheus::analytic::librations::{frequency_rad_per_year, physical_li
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
 use janus_epimetheus::paper::artifact::Artifact;
-use janus_epimetheus::paper::discussion::{discussion_artifacts, uncertainty_of, uncertainty_study};
+use janus_epimetheus::paper::discussion::{discussion_artifacts, model_physical_libration_rad, uncertainty_of, uncertainty_study};
 use janus_epimetheus::paper::laplace_plane::{laplace_plane_artifacts, laplace_plane_budgets};
 use janus_epimetheus::paper::orbital_motion::orbital_motion_artifacts;
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
@@ -75,13 +75,14 @@ fn rel(label: &str, ours: f64, theirs: f64) -> f64 {
 
 /// The paper's own orbital inputs (printed results of its section 2), for the arithmetic checks.
 fn papers_orbit(body: Body) -> BodyOrbitInputs {
-    let (name, node) = match body {
-        Body::Janus => ("Janus", "Omega_J"),
-        Body::Epimetheus => ("Epimetheus", "Omega_E"),
+    let (name, node, pericentre) = match body {
+        Body::Janus => ("Janus", "Omega_J", "varpi_J"),
+        Body::Epimetheus => ("Epimetheus", "Omega_E", "varpi_E"),
     };
     BodyOrbitInputs {
         mean_motion_rad_per_year: printed("tab:propmod/lambda/frequency", "rad/y"),
         node_rate_rad_per_year: printed(&format!("tab:propmod/{node}/frequency"), "rad/y"),
+        pericentre_rate_rad_per_year: printed(&format!("tab:propmod/{pericentre}/frequency"), "rad/y"),
         inclination_rad: printed(&format!("text:drift/{name}:I/value_at_J2000"), "rad"),
         eccentricity: printed(&format!("text:drift/{name}:e/value_at_J2000"), "1"),
         semi_major_axis_km: printed("tab:smajan/0,0,0/amplitude", "km"),
@@ -385,6 +386,20 @@ fn errepime_curve_grows_towards_the_secondary_resonance() {
     assert!((marks.y[2] - u.gamma_rad.lower.abs() * DEG_PER_RAD).abs() < 1e-12);
     // The asymmetry of tab:uncert: the bar towards the resonance is the longer one.
     assert!(u.gamma_rad.minus() > 2.0 * u.gamma_rad.plus());
+    // Beyond the paper: runs of the full model across the bar. They follow the harmonic balance
+    // of the pendulum with the model's own frequencies, and fall well below the linear formula
+    // near the resonance (the libration's frequency drops with its amplitude).
+    let runs = fig.panels[0].series.iter().find(|s| s.name.contains("full-model runs")).unwrap();
+    assert_eq!(runs.x.len(), 5);
+    for (&x, &y) in runs.x.iter().zip(&runs.y) {
+        let (linear, balance) = model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x).unwrap();
+        let (linear, balance) = (linear * DEG_PER_RAD, balance * DEG_PER_RAD);
+        println!("(B−A)/C = {x:.4}: run {y:.4}°, harmonic balance {balance:.4}°, linear {linear:.4}°");
+        assert!((y / balance - 1.0).abs() < 5e-3, "x = {x}: run {y} vs balance {balance}");
+    }
+    let (x_top, y_top) = (runs.x[4], runs.y[4]);
+    let (linear_top, _) = model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x_top).unwrap();
+    assert!(y_top < 0.7 * linear_top * DEG_PER_RAD);
 }
 
 #[test]

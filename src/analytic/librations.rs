@@ -100,6 +100,78 @@ pub fn physical_libration_sensitivity_to_b_minus_a_over_c(eccentricity: f64, b_m
     Ok(-6.0 * e / (d * d))
 }
 
+/// Bessel function of the first kind J1(x), by its power series (accurate to rounding for
+/// |x| ≤ 4, the range of [`physical_libration_amplitude_harmonic_balance`]).
+pub fn bessel_j1(x: f64) -> Result<f64, AnalyticError> {
+    let x = require_finite("x", x)?;
+    if x.abs() > 4.0 {
+        return Err(AnalyticError::InvalidArgument { parameter: "x", value: x, reason: "the power series is used for |x| ≤ 4 only" });
+    }
+    let q = -0.25 * x * x;
+    let (mut term, mut sum) = (0.5 * x, 0.0);
+    for k in 1..60 {
+        sum += term;
+        term *= q / (k as f64 * (k as f64 + 1.0));
+        if term.abs() <= f64::EPSILON * sum.abs() * 1e-2 {
+            break;
+        }
+    }
+    Ok(sum + term)
+}
+
+/// Signed amplitude G (rad) of the physical libration at the forcing frequency beyond the linear
+/// `equ:libfor`: the first harmonic balance of the pendulum γ̈ = −(ω_u²/2) sin 2ψ (`equ:goldreich`
+/// in the tidal angle ψ = γ − 2e sin(ft), the optical libration being 2e sin(ft)). With
+/// γ = G sin(ft), the first harmonic of sin(2Ψ sin ft) is 2 J1(2Ψ) sin(ft), so
+/// f² G = ω_u² J1(2(G − 2e)); as Ψ grows the pendulum's frequency drops, which detunes a
+/// forcing above ω_u and caps the amplitude near the secondary resonance. Reduces to `equ:libfor`
+/// as e → 0. Solved by bisection on the branch continued from the linear solution, for
+/// 0 < ω_u < f (below the resonance, the case of both satellites).
+pub fn physical_libration_amplitude_harmonic_balance(
+    eccentricity: f64,
+    forcing_frequency: f64,
+    free_frequency: f64,
+) -> Result<f64, AnalyticError> {
+    check_libration_inputs(eccentricity, forcing_frequency, free_frequency)?;
+    if free_frequency > forcing_frequency {
+        return Err(AnalyticError::InvalidArgument {
+            parameter: "free_frequency",
+            value: free_frequency,
+            reason: "the harmonic balance is solved below the resonance only (ω_u < forcing frequency)",
+        });
+    }
+    let (e, f2, w2) = (eccentricity, forcing_frequency * forcing_frequency, free_frequency * free_frequency);
+    if e == 0.0 {
+        return Ok(0.0);
+    }
+    let balance = |g: f64| -> Result<f64, AnalyticError> { Ok(f2 * g - w2 * bessel_j1(2.0 * (g - 2.0 * e))?) };
+    // Bracket: at the linear solution f² G_lin = ω_u² Ψ_lin with Ψ_lin < 0, and J1(2Ψ) > Ψ for
+    // Ψ < 0, so balance(G_lin) < 0; balance(0) = ω_u² J1(4e) > 0. The lower end is capped where
+    // |2Ψ| reaches the range of the J1 series.
+    let linear = 2.0 * e / (1.0 - f2 / w2);
+    let lower = linear.max(2.0 * e - 2.0);
+    let (mut lo, mut hi) = (lower, 0.0_f64);
+    let (f_lo, f_hi) = (balance(lo)?, balance(hi)?);
+    if f_lo.signum() == f_hi.signum() {
+        return Err(AnalyticError::Numerical {
+            routine: "physical_libration_amplitude_harmonic_balance",
+            reason: format!("no sign change on [{lo}, 0] (balance {f_lo:e}, {f_hi:e})"),
+        });
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if balance(mid)?.signum() == f_lo.signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
 /// Free obliquity frequency ω_v = α + Ω̇ cos I, Eq. `equ:tv` (rad/y).
 pub fn free_obliquity_frequency(alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> Result<f64, AnalyticError> {
     let alpha = require_finite("alpha_rad_per_year", alpha_rad_per_year)?;
@@ -198,6 +270,39 @@ mod tests {
         let t1 = free_obliquity_period_days(alpha, node, inc).unwrap();
         let t2 = free_obliquity_period_from_obliquity_days(eps0, node, inc).unwrap();
         assert!(((t1 - t2) / t1).abs() < 1e-14);
+    }
+
+    #[test]
+    fn bessel_j1_values_and_derivative_at_zero() {
+        // J1(x) = x/2 − x³/16 + …; a reference value J1(1) = 0.44005058574493355; first zero 3.8317059702075125.
+        assert!((bessel_j1(1e-4).unwrap() - (0.5e-4 - 1e-12 / 16.0)).abs() < 1e-20);
+        assert!((bessel_j1(1.0).unwrap() - 0.440_050_585_744_933_55).abs() < 1e-15);
+        assert!(bessel_j1(3.831_705_970_207_512_5).unwrap().abs() < 1e-14);
+        assert!(bessel_j1(5.0).is_err());
+    }
+
+    #[test]
+    fn harmonic_balance_tends_to_the_linear_formula_and_caps_the_amplitude() {
+        let (n, wu) = (3290.0, 3200.0);
+        // Small e: the relative difference from equ:libfor is O(Ψ²) (J1(2Ψ)/Ψ = 1 − Ψ²/2 + …).
+        let mut previous = f64::NAN;
+        for e in [1e-4, 5e-5, 2.5e-5] {
+            let linear = physical_libration_amplitude(e, n, wu).unwrap();
+            let nonlinear = physical_libration_amplitude_harmonic_balance(e, n, wu).unwrap();
+            let r = (nonlinear / linear - 1.0).abs();
+            if previous.is_finite() {
+                assert!((previous / r - 4.0).abs() < 0.05, "e = {e}: ratio {}", previous / r);
+            }
+            previous = r;
+        }
+        // Large response: |G| is smaller than the linear one and satisfies the balance.
+        let e = 0.0104;
+        let g = physical_libration_amplitude_harmonic_balance(e, n, wu).unwrap();
+        let linear = physical_libration_amplitude(e, n, wu).unwrap();
+        assert!(g < 0.0 && g.abs() < linear.abs());
+        let residual = n * n * g - wu * wu * bessel_j1(2.0 * (g - 2.0 * e)).unwrap();
+        assert!(residual.abs() < 1e-9 * n * n * g.abs());
+        assert!(physical_libration_amplitude_harmonic_balance(e, wu, n).is_err());
     }
 
     #[test]

@@ -8,7 +8,9 @@
 //! Inputs: `tab:observ` and `tab:param` ([`crate::params`]), the regenerated orbit of section 2
 //! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.
 
-use crate::analytic::librations::{free_longitudinal_frequency, physical_libration_amplitude, tidal_libration_amplitude};
+use crate::analytic::librations::{
+    free_longitudinal_frequency, physical_libration_amplitude, physical_libration_amplitude_harmonic_balance, tidal_libration_amplitude,
+};
 use crate::analytic::uncertainty::{
     c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval, tidal_libration_interval,
     AsymmetricInterval, EllipsoidInterval,
@@ -17,7 +19,13 @@ use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section,
 use crate::paper::validations::{model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs, ValidationError};
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::params::{Body, Parameters};
-use crate::units::{ARCSEC_PER_RAD, DEG_PER_RAD};
+use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
+use crate::rotation::hamiltonian::RotationModel;
+use crate::rotation::linear::CircularPrecessingOrbit;
+use crate::rotation::orbit_input::KeplerianPrecessingOrbit;
+use crate::rotation::outputs::{output_series, physical_libration_on_span, PolarMotionScale};
+use crate::rotation::runs::{amplitude_at_frequency, RotationRun, RunSettings};
+use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 
 /// The uncertainty study of one body (`tab:uncert`), angles in rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,17 +229,98 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
 pub const ERREPIME_CURVE_SAMPLES: usize = 401;
 
 /// The (B − A)/C window of `fig:errepime`: from 0.02 below the lower bound of `tab:observ` to
-/// just below the resonance 1/3 (where |γ| diverges), or 0.015 beyond the upper bound if that
+/// just below the resonance 1/3 (where |γ| diverges), or 0.01 beyond the upper bound if that
 /// comes first.
 pub fn errepime_window(b_minus_a_over_c: &AsymmetricInterval) -> (f64, f64) {
     let lo = (b_minus_a_over_c.lower - 0.02).max(1e-3);
-    let hi = (b_minus_a_over_c.upper + 0.015).min(1.0 / 3.0 - 2e-3);
+    let hi = (b_minus_a_over_c.upper + 0.01).min(1.0 / 3.0 - 2e-3);
     (lo, hi)
 }
 
+/// Span (days) of the damped pass (then undamped back) that removes the free librations before
+/// each beyond-paper run of `fig:errepime` (damping rate [`ERREPIME_DAMPING_RATE_PER_DAY`]: 12
+/// e-foldings).
+pub const ERREPIME_DAMPING_DAYS: f64 = 400.0;
+/// Damping rate (1/day) of that pass.
+pub const ERREPIME_DAMPING_RATE_PER_DAY: f64 = 0.03;
+/// Span (days) over which γ is measured in each beyond-paper run.
+pub const ERREPIME_MEASURE_DAYS: f64 = 200.0;
+
+/// One beyond-paper point of `fig:errepime`: the full rotation model (`equ:Htotal`, ABM10) of
+/// Epimetheus with (B − A)/C set to `b_minus_a_over_c` (A moved, B and C of `tab:param` kept, so
+/// that A ≤ B ≤ C holds across the bar), on a Keplerian orbit of the regenerated n, e, I, Ω̇ and
+/// ϖ̇ (no co-orbital swap). Free librations are removed by the paper's damped/undamped passes;
+/// returns the amplitude (rad) of γ at the anomalistic frequency n − ϖ̇, measured by projection
+/// over [`ERREPIME_MEASURE_DAYS`].
+pub fn numerical_physical_libration_rad(params: &Parameters, body: Body, orbit: &BodyOrbitInputs, b_minus_a_over_c: f64) -> Result<f64, ValidationError> {
+    let fail = |reason: String| ValidationError::RotationRun { b_minus_a_over_c, reason };
+    let mut varied = params.clone();
+    let sat = varied.satellite_mut(body);
+    sat.a_over_mr2 = sat.b_over_mr2 - b_minus_a_over_c * sat.c_over_mr2;
+    sat.j2 = sat.j2_from_moments();
+    sat.c22 = sat.c22_from_moments();
+    let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
+    let (n, node, pericentre) = (per_day(orbit.mean_motion_rad_per_year), per_day(orbit.node_rate_rad_per_year), per_day(orbit.pericentre_rate_rad_per_year));
+    let model = RotationModel::from_parameters(&varied, body, n).map_err(|e| fail(e.to_string()))?;
+    let field = model.saturn.ok_or_else(|| fail("the model has no Saturn field".into()))?;
+    let circular = CircularPrecessingOrbit::from_mean_motion(n, node, orbit.inclination_rad, &field).map_err(|e| fail(e.to_string()))?;
+    let kepler = KeplerianPrecessingOrbit {
+        semi_major_axis_km: circular.radius_km,
+        eccentricity: orbit.eccentricity,
+        inclination_rad: orbit.inclination_rad,
+        mean_motion_rad_per_day: n,
+        mean_longitude_at_epoch_rad: 0.0,
+        node_at_epoch_rad: 0.0,
+        node_rate_rad_per_day: node,
+        pericentre_at_epoch_rad: 0.0,
+        pericentre_rate_rad_per_day: pericentre,
+        epoch_days: 0.0,
+        span_days: (-1.0, ERREPIME_DAMPING_DAYS.max(ERREPIME_MEASURE_DAYS) + 1.0),
+    };
+    let target = EquilibriumTarget::cassini_state_1(&model, n, node, orbit.inclination_rad).map_err(|e| fail(e.to_string()))?;
+    let naive = naive_start(&kepler, 0.0, &target).map_err(|e| fail(e.to_string()))?;
+    let damping = Damping::new(ERREPIME_DAMPING_RATE_PER_DAY, target).map_err(|e| fail(e.to_string()))?;
+    let mut damping_run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_DAMPING_DAYS)).map_err(|e| fail(e.to_string()))?;
+    let start = damping_run.damped_initial_conditions(naive, damping, |_| {}).map_err(|e| fail(e.to_string()))?;
+    let mut run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_MEASURE_DAYS)).map_err(|e| fail(e.to_string()))?;
+    let out = run.forward(start, |_| {}).map_err(|e| fail(e.to_string()))?;
+    let polar = PolarMotionScale::from_satellite(varied.satellite(body)).map_err(|e| fail(e.to_string()))?;
+    let samples = output_series(&out.times_days, &out.states, &kepler, &polar).map_err(|e| fail(e.to_string()))?;
+    let gamma = physical_libration_on_span(&samples, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.to_string()))?;
+    Ok(amplitude_at_frequency(&gamma.times_days, &gamma.libration_rad, n - pericentre))
+}
+
+/// |γ| (rad) with the forcing and free frequency of the full model of
+/// [`numerical_physical_libration_rad`] (forcing at n − ϖ̇, ω_u² = 3 (B − A)/C · G M♄ (1 + (5/2)
+/// J2 (R♄/a)²)/a³ for the orbit radius a of mean motion n about the oblate Saturn): `equ:libfor`
+/// (linear) and its first harmonic balance (the pendulum's amplitude-dependent frequency), as
+/// (linear, harmonic balance).
+pub fn model_physical_libration_rad(params: &Parameters, body: Body, orbit: &BodyOrbitInputs, b_minus_a_over_c: f64) -> Result<(f64, f64), ValidationError> {
+    let fail = |reason: String| ValidationError::RotationRun { b_minus_a_over_c, reason };
+    let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
+    let n = per_day(orbit.mean_motion_rad_per_year);
+    let model = RotationModel::from_parameters(params, body, n).map_err(|e| fail(e.to_string()))?;
+    let field = model.saturn.ok_or_else(|| fail("the model has no Saturn field".into()))?;
+    let circular = CircularPrecessingOrbit::from_mean_motion(n, per_day(orbit.node_rate_rad_per_year), orbit.inclination_rad, &field).map_err(|e| fail(e.to_string()))?;
+    let omega_u = (3.0 * b_minus_a_over_c * field.tidal_strength_per_day2(circular.radius_km)).sqrt();
+    let forcing = n - per_day(orbit.pericentre_rate_rad_per_year);
+    Ok((
+        physical_libration_amplitude(orbit.eccentricity, forcing, omega_u)?.abs(),
+        physical_libration_amplitude_harmonic_balance(orbit.eccentricity, forcing, omega_u)?.abs(),
+    ))
+}
+
+/// The (B − A)/C of the beyond-paper points: the ends and centre of the `tab:observ` bar and the
+/// midpoints between them.
+pub fn errepime_numerical_abscissae(b_minus_a_over_c: &AsymmetricInterval) -> [f64; 5] {
+    let (lo, mid, hi) = (b_minus_a_over_c.lower, b_minus_a_over_c.value, b_minus_a_over_c.upper);
+    [lo, 0.5 * (lo + mid), mid, 0.5 * (mid + hi), hi]
+}
+
 /// The artifact `fig:errepime`: |γ| and |ψ| of Epimetheus against (B − A)/C from `equ:libfor`,
-/// `equ:libtid` with `equ:omegu`, our e and n; the `tab:observ` interval marked, and the
-/// resonance (B − A)/C = 1/3 as a vertical line.
+/// `equ:libtid` with `equ:omegu`, our e and n; the `tab:observ` interval marked, the resonance
+/// (B − A)/C = 1/3 as a vertical line; beyond the paper, |γ| of short runs of the full model
+/// across the bar with, for them, `equ:libfor` evaluated with the model's own frequencies.
 pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
     let body = Body::Epimetheus;
     let orbit = orbits.body(body);
@@ -241,15 +330,23 @@ pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Re
     let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64).collect();
     let mut gamma = Vec::with_capacity(x.len());
     let mut psi = Vec::with_capacity(x.len());
+    let mut gamma_model = Vec::with_capacity(x.len());
+    let mut gamma_balance = Vec::with_capacity(x.len());
     for &xi in &x {
         let wu = free_longitudinal_frequency(n, xi)?;
         gamma.push(physical_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
         psi.push(tidal_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
+        let (linear, balance) = model_physical_libration_rad(params, body, orbit, xi)?;
+        gamma_model.push(linear * DEG_PER_RAD);
+        gamma_balance.push(balance * DEG_PER_RAD);
     }
-    let y_max = gamma.iter().chain(&psi).cloned().fold(0.0, f64::max);
+    let y_max = gamma.iter().chain(&psi).chain(&gamma_model).cloned().fold(0.0, f64::max);
     let marks = [s.b_minus_a_over_c.lower, s.b_minus_a_over_c.value, s.b_minus_a_over_c.upper];
     let gamma_at = |xi: f64| -> Result<f64, ValidationError> { Ok(physical_libration_amplitude(e, n, free_longitudinal_frequency(n, xi)?)?.abs() * DEG_PER_RAD) };
     let marked_y = marks.iter().map(|&xi| gamma_at(xi)).collect::<Result<Vec<f64>, _>>()?;
+    let runs_x = errepime_numerical_abscissae(&s.b_minus_a_over_c);
+    let runs_y = runs_x.iter().map(|&xi| Ok(numerical_physical_libration_rad(params, body, orbit, xi)? * DEG_PER_RAD)).collect::<Result<Vec<f64>, ValidationError>>()?;
+    let runs_model = runs_x.iter().map(|&xi| model_physical_libration_rad(params, body, orbit, xi)).collect::<Result<Vec<(f64, f64)>, ValidationError>>()?;
     let panel = Panel {
         title: format!("Epimetheus, e = {e:.5}"),
         x_label: "(B − A)/C".into(),
@@ -259,19 +356,52 @@ pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Re
             Series { name: "|ψ| (equ:libtid)".into(), x: x.clone(), y: psi, points: false },
             Series { name: "tab:observ: lower, central, upper".into(), x: marks.to_vec(), y: marked_y.clone(), points: true },
             Series { name: "resonance ω_u = n ((B − A)/C = 1/3)".into(), x: vec![1.0 / 3.0, 1.0 / 3.0], y: vec![0.0, y_max], points: false },
+            Series { name: "|γ|, equ:libfor at n − dϖ/dt with Saturn's J2 (beyond the paper)".into(), x: x.clone(), y: gamma_model, points: false },
+            Series { name: "|γ|, same, nonlinear (harmonic balance)".into(), x: x.clone(), y: gamma_balance, points: false },
+            Series { name: "|γ|, full-model runs (beyond the paper)".into(), x: runs_x.to_vec(), y: runs_y.clone(), points: true },
         ],
     };
     let mut art = Artifact::new("fig:errepime", "Sensitivity of the librations of Epimetheus to (B − A)/C", Section::Discussion);
     art.figure = Some(Figure { panels: vec![panel], columns: 1 });
+    let mut rows = vec![];
+    for (xi, (g, (linear, balance))) in runs_x.iter().zip(runs_y.iter().zip(&runs_model)) {
+        rows.push(vec![
+            format!("{xi:.4}"),
+            format!("{:.3}", gamma_at(*xi)?),
+            format!("{:.3}", linear * DEG_PER_RAD),
+            format!("{:.3}", balance * DEG_PER_RAD),
+            format!("{g:.3}"),
+        ]);
+    }
     art.table = Some(TableRows {
-        header: ["(B − A)/C", "|γ| (deg)"].map(String::from).to_vec(),
-        rows: marks.iter().zip(&marked_y).map(|(xi, g)| vec![format!("{xi:.3}"), format!("{g:.3}")]).collect(),
+        header: [
+            "(B − A)/C",
+            "|γ| equ:libfor (deg)",
+            "|γ| equ:libfor, model frequencies (deg)",
+            "|γ| harmonic balance, model frequencies (deg)",
+            "|γ| full-model run (deg)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
     });
     art.note(
         "Analytical curve: γ = 2e·3x/(3x − 1) with x = (B − A)/C (equ:libfor with equ:omegu), independent of n; it diverges at \
-         the secondary resonance x = 1/3, which the upper error bar of tab:observ approaches. No numerical points: short \
-         integrations of the full model across the bar were not run within the report's time budget.",
+         the secondary resonance x = 1/3, which the upper error bar of tab:observ approaches.",
     );
+    art.note(format!(
+        "Beyond the paper (which judged runs across the bar too costly): each point is a run of the full rotation model of \
+         Epimetheus with A moved to give the (B − A)/C shown, on a Keplerian orbit of our n, e, I, dΩ/dt and dϖ/dt (no \
+         co-orbital swap), damped for {ERREPIME_DAMPING_DAYS} d at {ERREPIME_DAMPING_RATE_PER_DAY}/d and integrated back, then \
+         measured over {ERREPIME_MEASURE_DAYS} d at the anomalistic frequency n − dϖ/dt. Two effects the paper's curve leaves \
+         out: (1) the model's own frequencies (forcing n − dϖ/dt, Saturn's J2 in the tidal strength) move the resonance below \
+         1/3, raising the linear curve; (2) the libration is a pendulum whose frequency drops with amplitude, which detunes it \
+         from the forcing: the first harmonic balance, f² G = ω_u² J1(2(G − 2e)), follows the runs (see the table), and at the \
+         upper end of the bar |γ| is {:.1}° in the runs against {:.1}° from equ:libfor. The lower bound of tab:uncert for \
+         Epimetheus, taken from the linear formula, is therefore too far from the centre.",
+        runs_y[4],
+        gamma_at(runs_x[4])?
+    ));
     Ok(art)
 }
 

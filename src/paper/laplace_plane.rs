@@ -108,16 +108,18 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
          hypergeometric series to 1e-12.",
         orbit.semi_major_axis_km, orbit.mean_motion_rad_per_year
     ));
+    let ratio = params.saturn.radius_equatorial_km / orbit.semi_major_axis_km;
+    let j4_term = 3.75 * params.saturn.j4 * orbit.mean_motion_rad_per_year * ratio.powi(4);
     table.note(format!(
-        "In consistent units the satellites and the Sun add {:.4e} rad/y to Saturn's {:.4} rad/y: the node rate is {:.4} rad/y, \
-         against the proper node rate Ω_J = {:.4} rad/y regenerated in section 2 (the difference is the co-orbital partner, \
-         Saturn's J4 and higher-order terms, not in equ:ascjanus).",
+        "In consistent units the satellites and the Sun add {:.4e} rad/y to Saturn's {:.4} rad/y: the node rate of \
+         equ:ascjanus is {:.4} rad/y, against the proper node rate Ω_J = {:.4} rad/y regenerated in section 2. equ:ascjanus \
+         keeps only Saturn's J2; the J4 term of the classical expansion, (15/4) J4 n (R♄/a)⁴ = {j4_term:.4} rad/y, accounts \
+         for most of the gap (J2², J6 and the co-orbital partner are not evaluated here).",
         budgets.consistent.total_node_rate - saturn,
         saturn,
         budgets.consistent.total_node_rate,
         orbit.node_rate_rad_per_year
     ));
-
     let mut text = Artifact::new("text:laplace", "Bound on the inclination of the Laplace plane (equ:izero)", Section::Appendix);
     let (printed_bound, consistent_bound) = (budgets.as_printed.inclination_bound_rad, budgets.consistent.inclination_bound_rad);
     text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, "rad").because(format!(

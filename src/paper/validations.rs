@@ -43,6 +43,9 @@ pub enum ValidationError {
     /// A proper mode needed as input is absent from the orbital summary.
     #[error("orbital summary: {0}")]
     Orbital(#[from] OrbitalAnalysisError),
+    /// A numerical rotation run (the beyond-paper points of `fig:errepime`) failed.
+    #[error("numerical rotation run at (B − A)/C = {b_minus_a_over_c}: {reason}")]
+    RotationRun { b_minus_a_over_c: f64, reason: String },
     /// An orbital input is not a finite number of the expected sign.
     #[error("orbital input `{parameter}` of {body} = {value} is invalid: {reason}")]
     InvalidOrbit { body: &'static str, parameter: &'static str, value: f64, reason: &'static str },
@@ -56,6 +59,8 @@ pub struct BodyOrbitInputs {
     pub mean_motion_rad_per_year: f64,
     /// Node rate Ω̇ on Saturn's equator (rad/y): the proper mode Ω_J or Ω_E.
     pub node_rate_rad_per_year: f64,
+    /// Pericentre rate ϖ̇ (rad/y): the proper mode ϖ_J or ϖ_E.
+    pub pericentre_rate_rad_per_year: f64,
     /// Inclination I on Saturn's equator at J2000 (rad), from the linear drift fit.
     pub inclination_rad: f64,
     /// Eccentricity at J2000, from the linear drift fit.
@@ -83,9 +88,11 @@ impl OrbitInputs {
     pub fn from_orbital_summary(summary: &OrbitalSummary) -> Result<Self, ValidationError> {
         let n = summary.frequency_rad_per_year("lambda")?;
         let nodes = [summary.frequency_rad_per_year("Omega_J")?, summary.frequency_rad_per_year("Omega_E")?];
+        let pericentres = [summary.frequency_rad_per_year("varpi_J")?, summary.frequency_rad_per_year("varpi_E")?];
         let mut bodies = [BodyOrbitInputs {
             mean_motion_rad_per_year: n,
             node_rate_rad_per_year: nodes[0],
+            pericentre_rate_rad_per_year: pericentres[0],
             inclination_rad: summary.inclination_at_j2000_rad[0],
             eccentricity: summary.eccentricity_at_j2000[0],
             semi_major_axis_km: summary.mean_semi_major_axis_km[0],
@@ -93,6 +100,7 @@ impl OrbitInputs {
         bodies[1] = BodyOrbitInputs {
             mean_motion_rad_per_year: n,
             node_rate_rad_per_year: nodes[1],
+            pericentre_rate_rad_per_year: pericentres[1],
             inclination_rad: summary.inclination_at_j2000_rad[1],
             eccentricity: summary.eccentricity_at_j2000[1],
             semi_major_axis_km: summary.mean_semi_major_axis_km[1],
@@ -109,6 +117,7 @@ impl OrbitInputs {
             let checks = [
                 ("mean_motion_rad_per_year", o.mean_motion_rad_per_year, o.mean_motion_rad_per_year > 0.0, "must be positive"),
                 ("node_rate_rad_per_year", o.node_rate_rad_per_year, o.node_rate_rad_per_year < 0.0, "must be negative (retrograde node)"),
+                ("pericentre_rate_rad_per_year", o.pericentre_rate_rad_per_year, o.pericentre_rate_rad_per_year.abs() < o.mean_motion_rad_per_year, "must be finite and slower than n"),
                 ("inclination_rad", o.inclination_rad, o.inclination_rad > 0.0 && o.inclination_rad < PI / 2.0, "must lie in (0, π/2)"),
                 ("eccentricity", o.eccentricity, (0.0..1.0).contains(&o.eccentricity), "must lie in [0, 1)"),
                 ("semi_major_axis_km", o.semi_major_axis_km, o.semi_major_axis_km > 0.0, "must be positive"),
