@@ -146,7 +146,7 @@ pub fn model_c_minus_a_over_c(params: &Parameters, body: Body) -> Result<f64, Va
     Ok(c_minus_a_over_c_from_gravity(s.j2, s.c22, s.c_over_mr2)?)
 }
 
-/// Formats a number for a display table with `digits` significant decimals.
+/// Formats a number for a display table with `decimals` digits after the point.
 fn cell(value: f64, decimals: usize) -> String {
     format!("{value:.decimals$}")
 }
@@ -410,6 +410,13 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
          T_u unchanged to 1e-6. The numerical runs of section 3 follow the unaveraged dynamics, so their T_v and T_w are to be \
          compared with the Floquet periods; most of the gap between the printed HS 2004 and Numerical columns is this averaging."
     ));
+    art.note(
+        "Where our linearisation and the printed HS 2004 column part (rows below): our T_u and T_v come out about 0.5 % longer \
+         for both bodies, a common factor such as a different mean motion or time scale in the printed computation would give \
+         (not identified; Henrard & Schwanen's expansion is not available here to check), and T_w about 0.8 % (Janus) and \
+         2.3 % (Epimetheus) longer, a difference whose origin is not identified either. The linearisation itself is checked \
+         against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (rotation::linear, tests/rotation_runs.rs).",
+    );
     Ok(art)
 }
 
