@@ -448,3 +448,22 @@ fn linearised_t_u_is_equ_omegu_shortened_by_saturns_oblateness() {
         println!("{body:?}: averaged T_v {:.5}, T_w {:.5}; Floquet T_v {:.5}, T_w {:.5}", p.linear_averaged_days[1], p.linear_averaged_days[2], p.linear_floquet_days[1], p.linear_floquet_days[2]);
     }
 }
+
+#[test]
+fn bad_orbital_inputs_are_errors_naming_the_parameter() {
+    use janus_epimetheus::paper::validations::ValidationError;
+    let mut orbits = OrbitInputs { bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)] };
+    assert!(orbits.validate().is_ok());
+    orbits.bodies[1].node_rate_rad_per_year = 13.0;
+    match orbits.validate() {
+        Err(ValidationError::InvalidOrbit { body: "Epimetheus", parameter: "node_rate_rad_per_year", .. }) => {}
+        other => panic!("expected an InvalidOrbit error naming the node rate, got {other:?}"),
+    }
+    orbits.bodies[1] = papers_orbit(Body::Epimetheus);
+    orbits.bodies[0].eccentricity = f64::NAN;
+    assert!(matches!(orbits.validate(), Err(ValidationError::InvalidOrbit { body: "Janus", parameter: "eccentricity", .. })));
+    // A (B − A)/C that puts A above B cannot be run: the error names the value.
+    let params = Parameters::paper_default().unwrap();
+    let err = janus_epimetheus::paper::discussion::numerical_physical_libration_rad(&params, Body::Epimetheus, &papers_orbit(Body::Epimetheus), -0.1).unwrap_err();
+    assert!(matches!(err, ValidationError::RotationRun { b_minus_a_over_c, .. } if b_minus_a_over_c == -0.1), "{err}");
+}
