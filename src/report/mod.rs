@@ -178,7 +178,10 @@ impl Registry {
         Registry::empty()
             .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion::orbital_motion_stage)
             .with("rotation", Section::Rotation, stages::rotation::rotation_stage)
+            .with("validations", Section::Validations, stages::validations::validations_stage)
+            .with("discussion", Section::Discussion, stages::discussion::discussion_stage)
             .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
+            .with("appendix-laplace-plane", Section::Appendix, stages::appendix::laplace_plane_stage)
     }
 
     /// The stages, in run order.
