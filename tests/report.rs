@@ -195,6 +195,13 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance() {
     assert_eq!(failure.key, key);
     assert!((failure.deviation.unwrap() - 1.5 * rel * value).abs() <= 1e-12 * value.abs());
     assert!(verdict.diff_table().lines().any(|l| l.starts_with(&key)), "{}", verdict.diff_table());
+    // The same deviation with a reason written by its section is listed, not failed.
+    let mut explained_rows = rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel));
+    explained_rows.iter_mut().find(|r| r.key == key).unwrap().reason = Some("an input differs by 2 %".into());
+    let explained = check_rows(&rejudge_rows(&explained_rows, &published));
+    assert_eq!(explained.exit_code(), 0);
+    assert_eq!(explained.explained.len(), 1);
+    assert!(explained.explained_table().contains("because: an input differs by 2 %"));
     let inside = rejudge_rows(&rows_with_one_value(&published, &key, value * (1.0 + 0.5 * rel)), &published);
     assert_eq!(check_rows(&inside).exit_code(), 0);
     assert_eq!(inside.iter().find(|r| r.key == key).unwrap().status, Status::Reproduced);

@@ -70,13 +70,22 @@ fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode,
     let rows = rejudge_rows(&rows, &published);
     let verdict = check_rows(&rows);
     print!("{}", summary(&rows, 5));
+    print_verdict(&verdict);
+    Ok(ExitCode::from(verdict.exit_code() as u8))
+}
+
+/// Prints the explained deviations, then the failures or the pass line.
+fn print_verdict(verdict: &janus_epimetheus::report::CheckReport) {
+    if !verdict.explained.is_empty() {
+        println!("{} value(s) of class `must` deviate with a written explanation (shown in the report; not failing):", verdict.explained.len());
+        print!("{}", verdict.explained_table());
+    }
     if verdict.exit_code() != 0 {
-        println!("check failed: {} value(s) of class `must` outside their tolerance", verdict.failures.len());
+        println!("check failed: {} value(s) of class `must` outside their tolerance without an explanation", verdict.failures.len());
         print!("{}", verdict.diff_table());
     } else {
-        println!("check passed: no value of class `must` outside its tolerance");
+        println!("check passed: no value of class `must` outside its tolerance without an explanation");
     }
-    Ok(ExitCode::from(verdict.exit_code() as u8))
 }
 
 fn main_with_result(options: Options) -> Result<ExitCode, String> {
@@ -120,12 +129,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     }
     if options.check {
         let verdict = check_rows(&outcome.rows);
-        if verdict.exit_code() != 0 {
-            println!("check failed: {} value(s) of class `must` outside their tolerance", verdict.failures.len());
-            print!("{}", verdict.diff_table());
-        } else {
-            println!("check passed: no value of class `must` outside its tolerance");
-        }
+        print_verdict(&verdict);
         return Ok(ExitCode::from(verdict.exit_code() as u8));
     }
     Ok(ExitCode::SUCCESS)

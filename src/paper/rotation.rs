@@ -193,6 +193,10 @@ pub fn run_body(
     let (model, target, orbit) = body_setting(params, eph, summary, body)?;
     let (eph_start, eph_end) = (eph.time_days(0), eph.time_days(eph.len() - 1));
     let (start, end) = setup.final_span_days.unwrap_or((eph_start, eph_end));
+    if !(start >= eph_start && end <= eph_end && start < end) {
+        let value = if start < eph_start { start } else { end };
+        return Err(RotationSectionError::Setup { setting: "final_span_days", value, reason: "the final span must be increasing and lie inside the ephemeris span" });
+    }
     for (setting, value) in [("damping_span_days", setup.damping_span_days), ("free_run_days", setup.free_run_days)] {
         if !(value > 0.0 && value <= end - start) {
             return Err(RotationSectionError::Setup { setting, value, reason: "must be positive and within the final span" });

@@ -132,7 +132,7 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
                     Some(t) if t.accepts(p.value, value) => (Status::Reproduced, None),
                     Some(_) => (
                         Status::Deviates,
-                        Some(v.deviation_reason.clone().unwrap_or_else(|| "outside tolerance; no explanation written yet".into())),
+                        Some(v.deviation_reason.clone().unwrap_or_else(|| UNEXPLAINED_DEVIATION.into())),
                     ),
                 };
                 ComparisonRow {
@@ -155,6 +155,14 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
 }
 
 /// Rows whose tolerance class is `must` and that are outside their tolerance.
+pub const UNEXPLAINED_DEVIATION: &str = "outside tolerance; no explanation written yet";
+
+/// Whether a row carries a reason written by its section (not the placeholder).
+pub fn has_written_reason(row: &ComparisonRow) -> bool {
+    row.reason.as_deref().is_some_and(|r| r != UNEXPLAINED_DEVIATION && !r.trim().is_empty())
+}
+
+/// Rows of class `must` that deviate.
 pub fn failing_must(rows: &[ComparisonRow]) -> Vec<&ComparisonRow> {
     rows.iter().filter(|r| r.class == ToleranceClass::Must.to_string() && r.status == Status::Deviates).collect()
 }

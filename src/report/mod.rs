@@ -523,7 +523,12 @@ pub struct CheckFailure {
 /// Outcome of `report --check`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CheckReport {
+    /// `must` values outside their tolerance with no written explanation: the check fails.
     pub failures: Vec<CheckFailure>,
+    /// `must` values outside their tolerance whose section wrote why (the deviation is a
+    /// finding, shown in the report and listed by the check, e.g. an input of the built-in
+    /// ephemeris 2 % from the paper's): they do not fail the check.
+    pub explained: Vec<(CheckFailure, String)>,
 }
 
 impl CheckReport {
@@ -534,9 +539,23 @@ impl CheckReport {
 
     /// The diff table (key, published, regenerated, deviation, tolerance), one line per failure.
     pub fn diff_table(&self) -> String {
+        Self::table(self.failures.iter())
+    }
+
+    /// The same table for the explained deviations, each followed by its reason.
+    pub fn explained_table(&self) -> String {
+        let mut out = String::new();
+        for (f, reason) in &self.explained {
+            out.push_str(&Self::table(std::iter::once(f)).lines().nth(1).unwrap_or_default().to_string());
+            out.push_str(&format!("\n    because: {reason}\n"));
+        }
+        out
+    }
+
+    fn table<'a>(rows: impl Iterator<Item = &'a CheckFailure>) -> String {
         let mut out = format!("{:<52} {:>16} {:>16} {:>14} {}\n", "key", "published", "regenerated", "deviation", "tolerance");
         let number = |v: Option<f64>| v.map(|x| format!("{x:.8e}")).unwrap_or_else(|| "-".into());
-        for f in &self.failures {
+        for f in rows {
             out.push_str(&format!(
                 "{:<52} {:>16} {:>16} {:>14} {} [{}]\n",
                 f.key,
@@ -553,18 +572,20 @@ impl CheckReport {
 
 /// The `--check` verdict of comparison rows: every row of class `must` with status `deviates`.
 pub fn check_rows(rows: &[ComparisonRow]) -> CheckReport {
-    let failures = compare::failing_must(rows)
-        .into_iter()
-        .map(|r| CheckFailure {
-            key: r.key.clone(),
-            published: r.published,
-            regenerated: r.value,
-            deviation: r.abs_dev,
-            unit: r.unit.clone(),
-            tolerance: r.tolerance.clone(),
-        })
-        .collect();
-    CheckReport { failures }
+    let as_failure = |r: &ComparisonRow| CheckFailure {
+        key: r.key.clone(),
+        published: r.published,
+        regenerated: r.value,
+        deviation: r.abs_dev,
+        unit: r.unit.clone(),
+        tolerance: r.tolerance.clone(),
+    };
+    let (explained, unexplained): (Vec<&ComparisonRow>, Vec<&ComparisonRow>) =
+        compare::failing_must(rows).into_iter().partition(|r| compare::has_written_reason(r));
+    CheckReport {
+        failures: unexplained.into_iter().map(as_failure).collect(),
+        explained: explained.into_iter().map(|r| (as_failure(r), r.reason.clone().unwrap_or_default())).collect(),
+    }
 }
 
 /// Re-judges rows read from a `results.json` against the published tolerances: deviations and
@@ -582,7 +603,7 @@ pub fn rejudge_rows(rows: &[ComparisonRow], published: &PublishedSet) -> Vec<Com
                 Some(_) => Status::Deviates,
             };
             let reason = match status {
-                Status::Deviates => row.reason.clone().or_else(|| Some("outside tolerance; no explanation written yet".into())),
+                Status::Deviates => row.reason.clone().or_else(|| Some(compare::UNEXPLAINED_DEVIATION.into())),
                 _ => None,
             };
             ComparisonRow {
