@@ -2,6 +2,10 @@
 //! Keplerian precessing orbit, ABM10 at the default step, hourly output. Target ≤ 10 s on one core.
 //!
 //! Run with `cargo bench --bench rotation_speed` (optionally `-- YEARS` for a shorter span).
+//!
+//! `cargo bench --bench rotation_speed -- section` times the whole of section 3 instead, on the
+//! built-in ephemeris: the ephemeris and section 2 (its inputs), then for each body the naive,
+//! damped, reverse, final and excited passes, then all the analyses. Target ≤ 60 s.
 
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::rotation::equilibrium::{naive_start, EquilibriumTarget};
@@ -10,7 +14,42 @@ use janus_epimetheus::rotation::linear::CircularPrecessingOrbit;
 use janus_epimetheus::rotation::orbit_input::KeplerianPrecessingOrbit;
 use janus_epimetheus::rotation::runs::{RotationRun, RunSettings, DEFAULT_STEP_DAYS};
 
+/// Times section 3 (see the module notes) and prints each phase.
+fn section() {
+    use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
+    use janus_epimetheus::ephemeris::EphemerisConfig;
+    use janus_epimetheus::paper::orbital_motion::{orbital_motion_artifacts, TermBudget};
+    use janus_epimetheus::paper::rotation::{rotation_artifacts, run_body, RotationSetup};
+    let params = Parameters::paper_default().expect("built-in parameters");
+    let clock = std::time::Instant::now();
+    let (eph, _, model) = builtin_ephemeris(&params, &committed_initial_elements().expect("fit"), &EphemerisConfig::default()).expect("ephemeris");
+    let (_, summary) = orbital_motion_artifacts(&eph, &model, 3, &TermBudget::default()).expect("section 2");
+    let inputs = clock.elapsed().as_secs_f64();
+    let setup = RotationSetup::default();
+    let mut runs = vec![];
+    let mut run_seconds = vec![];
+    for body in Body::BOTH {
+        let t = std::time::Instant::now();
+        runs.push(run_body(&params, &eph, &summary, body, &setup, &mut |_, _| {}).expect("runs"));
+        run_seconds.push(t.elapsed().as_secs_f64());
+    }
+    let t = std::time::Instant::now();
+    let runs: [_; 2] = [runs[0].clone(), runs[1].clone()];
+    let (artifacts, _) = rotation_artifacts(&runs, &eph, &model, &summary).expect("analyses");
+    let analyses = t.elapsed().as_secs_f64();
+    println!("section 3 inputs (ephemeris + section 2): {inputs:.1} s");
+    for (run, seconds) in runs.iter().zip(&run_seconds) {
+        println!("{}: all passes {seconds:.1} s (final 100-year pass {:.1} s)", run.body.name(), run.final_pass_seconds);
+    }
+    println!("analyses ({} artifacts): {analyses:.1} s", artifacts.len());
+    println!("section 3 on one core: {:.1} s (target ≤ 60 s; the report runs the two bodies on two threads)", run_seconds.iter().sum::<f64>() + analyses);
+}
+
 fn main() {
+    if std::env::args().any(|a| a == "section") {
+        section();
+        return;
+    }
     let years: f64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(100.0);
     let body = Body::Epimetheus;
     let n = 3304.0143 / 365.25;
