@@ -395,7 +395,7 @@ mod real {
                 }
                 data.copy_from_slice(r);
                 let (c, s) = (m.cos_coef[i], m.sin_coef[i]);
-                fourier::for_each_cos_sin(window, m.freqs[i], |j, cs, sn| data[j] += c * cs + s * sn);
+                fourier::add_real_terms(window, &mut data, &[m.freqs[i]], &[c], &[s], 1.0);
                 let w = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
                 largest_change = largest_change.max((w - m.freqs[i]).abs() / resolution);
                 new_freqs[i] = w;
@@ -498,7 +498,7 @@ mod complex {
     }
 
     fn add_term(window: &HanningWindow, out: &mut [Complex64], w: f64, a: Complex64, sign: f64) {
-        fourier::for_each_cos_sin(window, w, |j, cs, sn| out[j] += a * Complex64::new(cs, sn) * sign);
+        fourier::add_complex_terms(window, out, &[w], &[a], sign);
     }
 
     fn residual(window: &HanningWindow, signal: &[Complex64], m: &Model, out: &mut Vec<Complex64>) {
