@@ -69,39 +69,45 @@ fn taus_of(grid: CentredGrid, j0: usize) -> Lanes {
     out
 }
 
-/// Calls `visit(j0, cos ωτ, sin ωτ)` for every step of the grid, j0 = 0, LANES, 2·LANES, …,
-/// with the cosines and sines of the samples j0 .. j0 + LANES (lanes past the end of the
-/// grid carry values the caller must ignore or weight by zero).
-#[inline(always)]
-fn sweep(grid: CentredGrid, omega: f64, mut visit: impl FnMut(usize, &Lanes, &Lanes)) {
-    let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
-    let mut lane_cos = [0.0; LANES];
-    let mut lane_sin = [0.0; LANES];
-    for l in 0..LANES {
-        let (s, c) = (omega * grid.dt * l as f64).sin_cos();
-        lane_sin[l] = s;
-        lane_cos[l] = c;
-    }
-    let mut base = 0;
-    while base < grid.n {
-        let (s0, c0) = (omega * grid.tau(base)).sin_cos();
-        let mut cs = [0.0; LANES];
-        let mut sn = [0.0; LANES];
+/// Runs `$body` for every step of the grid, with `$j0` = 0, LANES, 2·LANES, … bound to the
+/// first sample of the step and `$cs`, `$sn` to the lanes of cos ωτ and sin ωτ of the samples
+/// j0 .. j0 + LANES (lanes past the end of the grid carry values the body must ignore or
+/// weight by zero). A macro rather than a function taking a closure, so that the body is
+/// always compiled inside the caller (and with its instruction set).
+macro_rules! sweep {
+    ($grid:expr, $omega:expr, |$j0:ident, $cs:ident, $sn:ident| $body:block) => {{
+        let grid: CentredGrid = $grid;
+        let omega: f64 = $omega;
+        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
+        let mut lane_cos = [0.0; LANES];
+        let mut lane_sin = [0.0; LANES];
         for l in 0..LANES {
-            cs[l] = c0 * lane_cos[l] - s0 * lane_sin[l];
-            sn[l] = s0 * lane_cos[l] + c0 * lane_sin[l];
+            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
+            lane_sin[l] = s;
+            lane_cos[l] = c;
         }
-        let steps = (grid.n - base).div_ceil(LANES).min(STEPS_PER_ANCHOR);
-        for i in 0..steps {
-            visit(base + i * LANES, &cs, &sn);
+        let mut base = 0;
+        while base < grid.n {
+            let (s0, c0) = (omega * grid.tau(base)).sin_cos();
+            let mut $cs: Lanes = [0.0; LANES];
+            let mut $sn: Lanes = [0.0; LANES];
             for l in 0..LANES {
-                let next = cs[l] * step_cos - sn[l] * step_sin;
-                sn[l] = sn[l] * step_cos + cs[l] * step_sin;
-                cs[l] = next;
+                $cs[l] = c0 * lane_cos[l] - s0 * lane_sin[l];
+                $sn[l] = s0 * lane_cos[l] + c0 * lane_sin[l];
             }
+            let steps = (grid.n - base).div_ceil(LANES).min(STEPS_PER_ANCHOR);
+            for i in 0..steps {
+                let $j0 = base + i * LANES;
+                $body
+                for l in 0..LANES {
+                    let next = $cs[l] * step_cos - $sn[l] * step_sin;
+                    $sn[l] = $sn[l] * step_cos + $cs[l] * step_sin;
+                    $cs[l] = next;
+                }
+            }
+            base += BLOCK_SAMPLES;
         }
-        base += BLOCK_SAMPLES;
-    }
+    }};
 }
 
 /// Sums `N` per-lane accumulators into `N` totals.
@@ -150,7 +156,7 @@ fn complex_moments(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f
     let grid = window.grid();
     let w = window.weights();
     let mut acc = [[0.0; LANES]; 6];
-    sweep(grid, omega, |j0, cs, sn| {
+    sweep!(grid, omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let tau = taus_of(grid, j0);
         let mut d_re = [0.0; LANES];
@@ -222,7 +228,7 @@ fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 9] {
     let grid = window.grid();
     let w = window.weights();
     let mut acc = [[0.0; LANES]; 9];
-    sweep(grid, omega, |j0, cs, sn| {
+    sweep!(grid, omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let dl = lanes_of(data, j0);
         let tau = taus_of(grid, j0);
@@ -260,7 +266,7 @@ dispatched!(fn real_sums_dispatched(window: &HanningWindow, data: &[f64], omega:
 fn real_sums(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 2] {
     let w = window.weights();
     let mut acc = [[0.0; LANES]; 2];
-    sweep(window.grid(), omega, |j0, cs, sn| {
+    sweep!(window.grid(), omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let dl = lanes_of(data, j0);
         for l in 0..LANES {
@@ -285,7 +291,7 @@ dispatched!(fn add_real_term_dispatched(grid: CentredGrid, out: &mut [f64], omeg
 /// out += c cos ωτ + s sin ωτ.
 #[inline(always)]
 fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
-    sweep(grid, omega, |j0, cs, sn| {
+    sweep!(grid, omega, |j0, cs, sn| {
         if j0 + LANES <= out.len() {
             let o = &mut out[j0..j0 + LANES];
             for l in 0..LANES {
@@ -312,7 +318,7 @@ dispatched!(fn add_complex_term_dispatched(grid: CentredGrid, out: &mut [Complex
 /// out += a e^{iωτ}.
 #[inline(always)]
 fn add_complex_term(grid: CentredGrid, out: &mut [Complex64], omega: f64, a: Complex64) {
-    sweep(grid, omega, |j0, cs, sn| {
+    sweep!(grid, omega, |j0, cs, sn| {
         for (l, o) in out.iter_mut().skip(j0).take(LANES).enumerate() {
             o.re += a.re * cs[l] - a.im * sn[l];
             o.im += a.re * sn[l] + a.im * cs[l];
