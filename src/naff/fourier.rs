@@ -326,8 +326,25 @@ fn add_complex_term(grid: CentredGrid, out: &mut [Complex64], omega: f64, a: Com
     });
 }
 
-/// Seeds the frequency search: the FFT of the windowed data, zero-padded to a power of two
-/// at least `pad_factor` times the sample count, and the frequency (rad per time unit) of its
+/// Smallest even length 2^a·3^b (a ≥ 1) not below `n`: a length the FFT handles quickly and
+/// that pads little (a bin is then at most the frequency resolution 2π/(2T)).
+pub fn fast_fft_length(n: usize) -> usize {
+    let target = n.max(2);
+    let mut best = target.next_power_of_two();
+    let mut power_of_three = 1usize;
+    while power_of_three * 2 <= best {
+        let mut length = power_of_three * 2;
+        while length < target {
+            length *= 2;
+        }
+        best = best.min(length);
+        power_of_three *= 3;
+    }
+    best
+}
+
+/// Seeds the frequency search: the FFT of the windowed data, zero-padded to the smallest
+/// length 2^a·3^b (a ≥ 1) not below the sample count, and the frequency (rad per time unit) of its
 /// largest bin, refined by a parabola through the neighbouring bins. With `non_negative`, only
 /// frequencies ≥ 0 are considered (real signals). Returns (frequency, bin width).
 pub struct SpectrumSeeder {
@@ -341,9 +358,9 @@ pub struct SpectrumSeeder {
 }
 
 impl SpectrumSeeder {
-    /// A seeder for `n` samples (zero-padded to the next power of two).
+    /// A seeder for `n` samples (zero-padded to the next length 2^a·3^b, a fast FFT size).
     pub fn new(n: usize) -> Self {
-        let size = n.next_power_of_two();
+        let size = fast_fft_length(n);
         let mut planner = rustfft::FftPlanner::new();
         let fft = planner.plan_fft_forward(size);
         let mut real_planner = realfft::RealFftPlanner::<f64>::new();
@@ -420,5 +437,67 @@ impl SpectrumSeeder {
         let bin = self.bin_width(window);
         let k = Self::peak(&self.buffer, true, |k| if k > size / 2 { k as f64 - size as f64 } else { k as f64 });
         (k * bin, bin)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::naff::window::{CentredGrid, HanningWindow};
+
+    #[test]
+    fn fast_fft_length_is_the_smallest_even_smooth_length() {
+        let smooth = |mut m: usize| {
+            for p in [2, 3] {
+                while m % p == 0 {
+                    m /= p;
+                }
+            }
+            m == 1
+        };
+        for n in [2usize, 3, 17, 1000, 292_200, 438_300] {
+            let len = fast_fft_length(n);
+            assert!(len >= n && len % 2 == 0 && smooth(len), "n = {n}: {len}");
+            assert!((n..len).all(|m| !(m % 2 == 0 && smooth(m))), "n = {n}: a smaller length exists below {len}");
+        }
+    }
+
+    /// The lane kernels with their rotation recurrence agree with sums of exact sines and
+    /// cosines to round-off, on a grid whose length is not a multiple of the lane block.
+    #[test]
+    fn lane_kernels_match_direct_sums() {
+        let grid = CentredGrid { n: 5003, dt: 0.013 };
+        let window = HanningWindow::new(grid, 2);
+        let data: Vec<f64> = (0..grid.n).map(|j| (0.37 * j as f64).sin() + 0.5).collect();
+        let zdata: Vec<Complex64> = data.iter().enumerate().map(|(j, &d)| Complex64::new(d, (0.11 * j as f64).cos())).collect();
+        let w = window.weights();
+        for &omega in &[0.3, 17.0, 211.7] {
+            let direct = |f: &dyn Fn(usize) -> f64| (0..grid.n).map(f).sum::<f64>();
+            let arg = |j: usize| omega * grid.tau(j);
+            let (c, s) = real_cos_sin_sums(&window, &data, omega);
+            assert!((c - direct(&|j| w[j] * data[j] * arg(j).cos())).abs() < 1e-13);
+            assert!((s - direct(&|j| w[j] * data[j] * arg(j).sin())).abs() < 1e-13);
+            let p = complex_projection(&window, &zdata, omega);
+            let tau2 = |j: usize| grid.tau(j) * grid.tau(j);
+            let phi = |m: &dyn Fn(usize) -> f64| -> Complex64 {
+                (0..grid.n).map(|j| zdata[j] * w[j] * m(j) * Complex64::from_polar(1.0, -arg(j))).sum()
+            };
+            assert!((p.value - phi(&|_| 1.0)).norm() < 1e-13);
+            assert!((p.d2 + phi(&tau2)).norm() < 1e-13 * grid.half_span().powi(2));
+            let mut out = vec![0.0; grid.n];
+            add_real_terms(&window, &mut out, &[omega, 2.0 * omega], &[1.5, -0.2], &[0.7, 0.1], -1.0);
+            let mut zout = vec![Complex64::new(0.0, 0.0); grid.n];
+            let a = Complex64::new(0.3, -1.1);
+            add_complex_terms(&window, &mut zout, &[omega], &[a], 2.0);
+            // Phases ωτ are themselves rounded, to about ε·|ωτ|: the comparison allows that.
+            let phase_round_off = 4.0 * f64::EPSILON * 2.0 * omega * grid.half_span();
+            for j in 0..grid.n {
+                let (x, x2) = (arg(j), 2.0 * omega * grid.tau(j));
+                let expected = -(1.5 * x.cos() + 0.7 * x.sin() - 0.2 * x2.cos() + 0.1 * x2.sin());
+                assert!((out[j] - expected).abs() < 1e-14 + 2.5 * phase_round_off, "sample {j}: {} vs {expected}", out[j]);
+                let expected = 2.0 * a * Complex64::from_polar(1.0, x);
+                assert!((zout[j] - expected).norm() < 1e-14 + 2.5 * phase_round_off, "sample {j}: {} vs {expected}", zout[j]);
+            }
+        }
     }
 }
