@@ -286,15 +286,31 @@ fn solve_symmetric(g: DMatrix<f64>, b: DVector<f64>) -> Result<DVector<f64>, Naf
     g.lu().solve(&b).ok_or(NaffError::SingularProjection)
 }
 
+/// Outcome of [`newton_maximise`]: the frequency found and the last evaluation made, at
+/// `evaluated_at` (within one Newton step of `frequency` when the iteration converged).
+struct NewtonResult<P> {
+    frequency: f64,
+    evaluated_at: f64,
+    evaluation: P,
+}
+
 /// Maximises a function of ω given its slope and curvature, with a safeguarded Newton
-/// iteration inside [lo, hi]. `eval` returns (slope, curvature). `scale` is the frequency
-/// resolution: the iteration stops once a Newton step is below `tolerance` of it (quadratic
-/// convergence then leaves an error of order its square), or the bracket has shrunk to
-/// 1e-12 of it.
-fn newton_maximise(mut lo: f64, mut hi: f64, start: f64, scale: f64, tolerance: f64, mut eval: impl FnMut(f64) -> (f64, f64)) -> f64 {
+/// iteration inside [lo, hi]. `eval` returns (slope, curvature, the evaluation it made).
+/// `scale` is the frequency resolution: the iteration stops once a Newton step is below
+/// `tolerance` of it (quadratic convergence then leaves an error of order its square), or
+/// the bracket has shrunk to 1e-12 of it.
+fn newton_maximise<P>(
+    mut lo: f64,
+    mut hi: f64,
+    start: f64,
+    scale: f64,
+    tolerance: f64,
+    mut eval: impl FnMut(f64) -> (f64, f64, P),
+) -> NewtonResult<P> {
     let mut w = start.clamp(lo, hi);
-    for _ in 0..60 {
-        let (slope, curvature) = eval(w);
+    let mut evaluations = 1;
+    let (mut slope, mut curvature, mut evaluation) = eval(w);
+    loop {
         if slope > 0.0 {
             lo = w;
         } else {
@@ -302,15 +318,25 @@ fn newton_maximise(mut lo: f64, mut hi: f64, start: f64, scale: f64, tolerance: 
         }
         let newton = if curvature < 0.0 { w - slope / curvature } else { f64::NAN };
         if newton.is_finite() && (newton - w).abs() <= tolerance * scale {
-            return newton.clamp(lo.min(w), hi.max(w));
+            return NewtonResult { frequency: newton.clamp(lo.min(w), hi.max(w)), evaluated_at: w, evaluation };
         }
-        w = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
-        if hi - lo <= 1e-12 * scale {
-            break;
+        let next = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if hi - lo <= 1e-12 * scale || evaluations >= MAX_NEWTON_EVALUATIONS {
+            return NewtonResult { frequency: next, evaluated_at: w, evaluation };
         }
+        w = next;
+        evaluations += 1;
+        (slope, curvature, evaluation) = eval(w);
     }
-    w
 }
+
+/// Most evaluations one Newton search makes.
+const MAX_NEWTON_EVALUATIONS: usize = 60;
+
+/// A projection evaluated within this many resolution units of the frequency finally
+/// chosen is carried to it by a Taylor expansion instead of a new pass over the data (the
+/// expansion error is then below 1e-17 relative).
+const TAYLOR_REACH: f64 = 1e-6;
 
 /// A remainder whose weighted power is below this fraction of the signal's (an rms of
 /// 1e-13 relative) is round-off: the analysis stops as exhausted.
@@ -367,13 +393,55 @@ mod real {
         fourier::add_real_terms(window, out, &m.freqs, &m.cos_coef, &m.sin_coef, -1.0);
     }
 
-    fn refine(window: &HanningWindow, data: &[f64], seed: f64, half_width: f64, resolution: f64, tolerance: f64) -> f64 {
+    fn refine(
+        window: &HanningWindow,
+        data: &[f64],
+        seed: f64,
+        half_width: f64,
+        resolution: f64,
+        tolerance: f64,
+    ) -> NewtonResult<fourier::RealProjection> {
         let lo = (seed - half_width).max(1e-3 * resolution);
         let hi = seed + half_width;
         newton_maximise(lo, hi, seed, resolution, tolerance, |w| {
             let p = fourier::real_projection(window, data, w);
-            (p.d1, p.d2)
+            (p.d1, p.d2, p)
         })
+    }
+
+    /// Σ over the model's terms (all but `skip`) of their windowed sums against cos ωτ and
+    /// sin ωτ, in closed form: <cos ω_j τ, cos ωτ> = ½[W(ω−ω_j) + W(ω+ω_j)],
+    /// <sin ω_j τ, sin ωτ> = ½[W(ω−ω_j) − W(ω+ω_j)], and the cross sums vanish because the
+    /// grid and the window are symmetric about the centre.
+    fn model_sums(window: &HanningWindow, m: &Model, skip: Option<usize>, omega: f64) -> (f64, f64) {
+        let (mut c, mut s) = (0.0, 0.0);
+        for j in (0..m.freqs.len()).filter(|&j| Some(j) != skip) {
+            let (minus, plus) = (window.transform(omega - m.freqs[j]), window.transform(omega + m.freqs[j]));
+            c += m.cos_coef[j] * 0.5 * (minus + plus);
+            s += m.sin_coef[j] * 0.5 * (minus - plus);
+        }
+        (c, s)
+    }
+
+    /// <signal, cos ωτ> and <signal, sin ωτ> at the frequency `found` located on
+    /// data = signal − (model terms other than `skip`): the search's last projection of the
+    /// data, carried to the frequency by Taylor expansion, plus the removed terms in closed
+    /// form. Falls back to a pass over the signal if the last projection is too far away.
+    fn signal_sums(
+        window: &HanningWindow,
+        signal: &[f64],
+        m: &Model,
+        skip: Option<usize>,
+        found: &NewtonResult<fourier::RealProjection>,
+    ) -> (f64, f64) {
+        let omega = found.frequency;
+        let delta = omega - found.evaluated_at;
+        if delta.abs() > TAYLOR_REACH * window.grid().frequency_resolution() {
+            return fourier::real_cos_sin_sums(window, signal, omega);
+        }
+        let (dc, ds) = found.evaluation.sums_shifted_by(delta);
+        let (mc, ms) = model_sums(window, m, skip, omega);
+        (dc + mc, ds + ms)
     }
 
     fn weighted_power(window: &HanningWindow, data: &[f64]) -> f64 {
@@ -389,6 +457,7 @@ mod real {
         for _ in 0..sweeps {
             let mut largest_change: f64 = 0.0;
             let mut new_freqs = m.freqs.clone();
+            let mut new_rhs = m.rhs.clone();
             for i in 0..m.freqs.len() {
                 if m.freqs[i] == 0.0 {
                     continue;
@@ -396,12 +465,13 @@ mod real {
                 data.copy_from_slice(r);
                 let (c, s) = (m.cos_coef[i], m.sin_coef[i]);
                 fourier::add_real_terms(window, &mut data, &[m.freqs[i]], &[c], &[s], 1.0);
-                let w = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
-                largest_change = largest_change.max((w - m.freqs[i]).abs() / resolution);
-                new_freqs[i] = w;
+                let found = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
+                largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
+                new_freqs[i] = found.frequency;
+                new_rhs[i] = signal_sums(window, signal, m, Some(i), &found);
             }
             m.freqs = new_freqs;
-            m.rhs = m.freqs.iter().map(|&w| fourier::real_cos_sin_sums(window, signal, w)).collect();
+            m.rhs = new_rhs;
             solve(window, m)?;
             residual(window, signal, m, r);
             if largest_change < SWEEP_CONVERGED {
@@ -436,7 +506,12 @@ mod real {
             }
             let (seed, bin) = seeder.strongest_real(window, &r);
             // A peak in the first bin is the constant part of the signal.
-            let w = if seed < 0.5 * bin { 0.0 } else { refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance) };
+            let (w, rhs) = if seed < 0.5 * bin {
+                (0.0, fourier::real_cos_sin_sums(window, signal, 0.0))
+            } else {
+                let found = refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance);
+                (found.frequency, signal_sums(window, signal, &m, None, &found))
+            };
             if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {
                 let sep = (near - w).abs() / resolution;
                 if sep < options.min_separation_resolutions {
@@ -453,7 +528,7 @@ mod real {
             }
             retried = false;
             m.freqs.push(w);
-            m.rhs.push(fourier::real_cos_sin_sums(window, signal, w));
+            m.rhs.push(rhs);
             solve(window, &mut m)?;
             let last = m.freqs.len() - 1;
             let modulus = m.cos_coef[last].hypot(m.sin_coef[last]);
@@ -507,11 +582,41 @@ mod complex {
         fourier::add_complex_terms(window, out, &m.freqs, &m.amps, -1.0);
     }
 
-    fn refine(window: &HanningWindow, data: &[Complex64], seed: f64, half_width: f64, resolution: f64, tolerance: f64) -> f64 {
+    fn refine(
+        window: &HanningWindow,
+        data: &[Complex64],
+        seed: f64,
+        half_width: f64,
+        resolution: f64,
+        tolerance: f64,
+    ) -> NewtonResult<fourier::ComplexProjection> {
         newton_maximise(seed - half_width, seed + half_width, seed, resolution, tolerance, |w| {
             let p = fourier::complex_projection(window, data, w);
-            (p.slope(), p.curvature())
+            (p.slope(), p.curvature(), p)
         })
+    }
+
+    /// <signal, e^{iωτ}> at the frequency `found` located on data = signal − (model terms
+    /// other than `skip`): the last projection of the data carried to the frequency by Taylor
+    /// expansion, plus the removed terms in closed form, <a_j e^{iω_j τ}, e^{iωτ}> = a_j W(ω − ω_j).
+    /// Falls back to a pass over the signal if the last projection is too far away.
+    fn signal_sum(
+        window: &HanningWindow,
+        signal: &[Complex64],
+        m: &Model,
+        skip: Option<usize>,
+        found: &NewtonResult<fourier::ComplexProjection>,
+    ) -> Complex64 {
+        let omega = found.frequency;
+        let delta = omega - found.evaluated_at;
+        if delta.abs() > TAYLOR_REACH * window.grid().frequency_resolution() {
+            return fourier::complex_projection(window, signal, omega).value;
+        }
+        let removed: Complex64 = (0..m.freqs.len())
+            .filter(|&j| Some(j) != skip)
+            .map(|j| m.amps[j] * window.transform(omega - m.freqs[j]))
+            .sum();
+        found.evaluation.value_shifted_by(delta) + removed
     }
 
     fn weighted_power(window: &HanningWindow, data: &[Complex64]) -> f64 {
@@ -527,15 +632,17 @@ mod complex {
         for _ in 0..sweeps {
             let mut largest_change: f64 = 0.0;
             let mut new_freqs = m.freqs.clone();
+            let mut new_rhs = m.rhs.clone();
             for i in 0..m.freqs.len() {
                 data.copy_from_slice(r);
                 add_term(window, &mut data, m.freqs[i], m.amps[i], 1.0);
-                let w = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
-                largest_change = largest_change.max((w - m.freqs[i]).abs() / resolution);
-                new_freqs[i] = w;
+                let found = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
+                largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
+                new_freqs[i] = found.frequency;
+                new_rhs[i] = signal_sum(window, signal, m, Some(i), &found);
             }
             m.freqs = new_freqs;
-            m.rhs = m.freqs.iter().map(|&w| fourier::complex_projection(window, signal, w).value).collect();
+            m.rhs = new_rhs;
             solve(window, m)?;
             residual(window, signal, m, r);
             if largest_change < SWEEP_CONVERGED {
@@ -569,7 +676,9 @@ mod complex {
                 break;
             }
             let (seed, bin) = seeder.strongest_complex(window, &r);
-            let w = refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance);
+            let found = refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance);
+            let w = found.frequency;
+            let rhs = signal_sum(window, signal, &m, None, &found);
             if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {
                 let sep = (near - w).abs() / resolution;
                 if sep < options.min_separation_resolutions {
@@ -586,7 +695,7 @@ mod complex {
             }
             retried = false;
             m.freqs.push(w);
-            m.rhs.push(fourier::complex_projection(window, signal, w).value);
+            m.rhs.push(rhs);
             solve(window, &mut m)?;
             let modulus = m.amps[m.freqs.len() - 1].norm();
             if modulus < options.amplitude_floor {

@@ -193,6 +193,29 @@ pub struct RealProjection {
     /// C = <d, cos ωτ> and S = <d, sin ωτ>.
     pub cos_part: f64,
     pub sin_part: f64,
+    /// dC/dω, d²C/dω², dS/dω, d²S/dω².
+    pub cos_d1: f64,
+    pub cos_d2: f64,
+    pub sin_d1: f64,
+    pub sin_d2: f64,
+}
+
+impl RealProjection {
+    /// (C, S) at ω + δ, by their second-order Taylor expansion about the ω of the
+    /// projection; the error is of order (δ·T)³ relative, negligible for |δ| ≪ 1/T.
+    pub fn sums_shifted_by(&self, delta: f64) -> (f64, f64) {
+        (
+            self.cos_part + delta * (self.cos_d1 + 0.5 * delta * self.cos_d2),
+            self.sin_part + delta * (self.sin_d1 + 0.5 * delta * self.sin_d2),
+        )
+    }
+}
+
+impl ComplexProjection {
+    /// φ at ω + δ, by its second-order Taylor expansion (see [`RealProjection::sums_shifted_by`]).
+    pub fn value_shifted_by(&self, delta: f64) -> Complex64 {
+        self.value + (self.d1 + self.d2 * (0.5 * delta)) * delta
+    }
 }
 
 /// Computes E(ω) and its derivatives for real data (ω > 0).
@@ -217,7 +240,17 @@ pub fn real_projection(window: &HanningWindow, data: &[f64], omega: f64) -> Real
     };
     let (ec, ec1, ec2) = part(c, cp, cpp, gc, gcp, gcpp);
     let (es, es1, es2) = part(s, sp, spp, gs, gsp, gspp);
-    RealProjection { energy: ec + es, d1: ec1 + es1, d2: ec2 + es2, cos_part: c, sin_part: s }
+    RealProjection {
+        energy: ec + es,
+        d1: ec1 + es1,
+        d2: ec2 + es2,
+        cos_part: c,
+        sin_part: s,
+        cos_d1: cp,
+        cos_d2: cpp,
+        sin_d1: sp,
+        sin_d2: spp,
+    }
 }
 
 dispatched!(fn real_moments_dispatched(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 9] = real_moments);
