@@ -393,18 +393,25 @@ mod real {
         fourier::add_real_terms(window, out, &m.freqs, &m.cos_coef, &m.sin_coef, -1.0);
     }
 
+    /// Locates the frequency of the strongest sinusoid of `data` plus `added` (a term
+    /// (ω, cos coefficient, sin coefficient) whose projection is added in closed form), near `seed`.
     fn refine(
         window: &HanningWindow,
         data: &[f64],
+        added: Option<(f64, f64, f64)>,
         seed: f64,
         half_width: f64,
-        resolution: f64,
         tolerance: f64,
     ) -> NewtonResult<fourier::RealProjection> {
+        let resolution = window.grid().frequency_resolution();
         let lo = (seed - half_width).max(1e-3 * resolution);
         let hi = seed + half_width;
         newton_maximise(lo, hi, seed, resolution, tolerance, |w| {
-            let p = fourier::real_projection(window, data, w);
+            let mut sums = fourier::real_sums_with_derivatives(window, data, w);
+            if let Some((frequency, c, s)) = added {
+                sums = sums.plus(&fourier::CosSinSums::of_term(window, w, frequency, c, s));
+            }
+            let p = fourier::RealProjection::from_sums(window, w, sums);
             (p.d1, p.d2, p)
         })
     }
@@ -453,7 +460,6 @@ mod real {
     fn refine_all(window: &HanningWindow, signal: &[f64], m: &mut Model, r: &mut Vec<f64>, sweeps: usize) -> Result<(), NaffError> {
         let resolution = window.grid().frequency_resolution();
         residual(window, signal, m, r);
-        let mut data = vec![0.0; r.len()];
         for _ in 0..sweeps {
             let mut largest_change: f64 = 0.0;
             let mut new_freqs = m.freqs.clone();
@@ -462,10 +468,9 @@ mod real {
                 if m.freqs[i] == 0.0 {
                     continue;
                 }
-                data.copy_from_slice(r);
-                let (c, s) = (m.cos_coef[i], m.sin_coef[i]);
-                fourier::add_real_terms(window, &mut data, &[m.freqs[i]], &[c], &[s], 1.0);
-                let found = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
+                // The remainder with term i put back (in closed form).
+                let term = (m.freqs[i], m.cos_coef[i], m.sin_coef[i]);
+                let found = refine(window, r, Some(term), m.freqs[i], 0.5 * resolution, FINE_TOLERANCE);
                 largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
                 new_freqs[i] = found.frequency;
                 new_rhs[i] = signal_sums(window, signal, m, Some(i), &found);
@@ -509,7 +514,7 @@ mod real {
             let (w, rhs) = if seed < 0.5 * bin {
                 (0.0, fourier::real_cos_sin_sums(window, signal, 0.0))
             } else {
-                let found = refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance);
+                let found = refine(window, &r, None, seed, 2.0 * bin, search_tolerance);
                 (found.frequency, signal_sums(window, signal, &m, None, &found))
             };
             if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {
@@ -572,26 +577,28 @@ mod complex {
         Ok(())
     }
 
-    fn add_term(window: &HanningWindow, out: &mut [Complex64], w: f64, a: Complex64, sign: f64) {
-        fourier::add_complex_terms(window, out, &[w], &[a], sign);
-    }
-
     fn residual(window: &HanningWindow, signal: &[Complex64], m: &Model, out: &mut Vec<Complex64>) {
         out.clear();
         out.extend_from_slice(signal);
         fourier::add_complex_terms(window, out, &m.freqs, &m.amps, -1.0);
     }
 
+    /// Locates the frequency of the strongest exponential of `data` plus `added` (a term
+    /// (ω, amplitude) whose projection is added in closed form), near `seed`.
     fn refine(
         window: &HanningWindow,
         data: &[Complex64],
+        added: Option<(f64, Complex64)>,
         seed: f64,
         half_width: f64,
-        resolution: f64,
         tolerance: f64,
     ) -> NewtonResult<fourier::ComplexProjection> {
+        let resolution = window.grid().frequency_resolution();
         newton_maximise(seed - half_width, seed + half_width, seed, resolution, tolerance, |w| {
-            let p = fourier::complex_projection(window, data, w);
+            let mut p = fourier::complex_projection(window, data, w);
+            if let Some((frequency, a)) = added {
+                p = p.plus_term(window, w, frequency, a);
+            }
             (p.slope(), p.curvature(), p)
         })
     }
@@ -628,15 +635,13 @@ mod complex {
     fn refine_all(window: &HanningWindow, signal: &[Complex64], m: &mut Model, r: &mut Vec<Complex64>, sweeps: usize) -> Result<(), NaffError> {
         let resolution = window.grid().frequency_resolution();
         residual(window, signal, m, r);
-        let mut data = vec![Complex64::new(0.0, 0.0); r.len()];
         for _ in 0..sweeps {
             let mut largest_change: f64 = 0.0;
             let mut new_freqs = m.freqs.clone();
             let mut new_rhs = m.rhs.clone();
             for i in 0..m.freqs.len() {
-                data.copy_from_slice(r);
-                add_term(window, &mut data, m.freqs[i], m.amps[i], 1.0);
-                let found = refine(window, &data, m.freqs[i], 0.5 * resolution, resolution, FINE_TOLERANCE);
+                // The remainder with term i put back (in closed form).
+                let found = refine(window, r, Some((m.freqs[i], m.amps[i])), m.freqs[i], 0.5 * resolution, FINE_TOLERANCE);
                 largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
                 new_freqs[i] = found.frequency;
                 new_rhs[i] = signal_sum(window, signal, m, Some(i), &found);
@@ -676,7 +681,7 @@ mod complex {
                 break;
             }
             let (seed, bin) = seeder.strongest_complex(window, &r);
-            let found = refine(window, &r, seed, 2.0 * bin, resolution, search_tolerance);
+            let found = refine(window, &r, None, seed, 2.0 * bin, search_tolerance);
             let w = found.frequency;
             let rhs = signal_sum(window, signal, &m, None, &found);
             if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {

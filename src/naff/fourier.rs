@@ -5,7 +5,8 @@
 //! Every sum walks the grid in steps of [`LANES`] contiguous samples. The values e^{iωτ} of
 //! a step are advanced to the next step by one complex rotation per lane, and the whole
 //! recurrence is re-anchored on an exact sine and cosine every [`STEPS_PER_ANCHOR`] steps,
-//! so round-off never accumulates over more than that many rotations. Lanes are independent
+//! so round-off never accumulates over more than that many rotations. The last
+//! `n mod LANES` samples, which do not fill a step, use exact sines and cosines. Lanes are independent
 //! element-wise operations on small arrays, which the compiler turns into vector
 //! instructions; on x86-64 processors with AVX2 the kernels are compiled a second time for
 //! that instruction set and chosen at run time (same operations in the same order, so the
@@ -45,34 +46,33 @@ macro_rules! dispatched {
     };
 }
 
-/// Copies `values[j0 .. j0 + LANES]` into lanes, with zeros past the end of the slice.
+/// The LANES values of `values` from j0 (j0 + LANES ≤ len, which the sweeps guarantee).
 #[inline(always)]
-fn lanes_of(values: &[f64], j0: usize) -> Lanes {
-    let mut out = [0.0; LANES];
-    if j0 + LANES <= values.len() {
-        out.copy_from_slice(&values[j0..j0 + LANES]);
-    } else if j0 < values.len() {
-        let rest = &values[j0..];
-        out[..rest.len()].copy_from_slice(rest);
-    }
-    out
+fn lanes_of(values: &[f64], j0: usize) -> &[f64] {
+    &values[j0..j0 + LANES]
 }
 
-/// Offsets τ_{j0+l} from the centre of the grid, for the lanes of the step starting at j0.
+/// First sample of the tail that does not fill a step of LANES samples.
+#[inline(always)]
+fn tail_start(grid: CentredGrid) -> usize {
+    grid.n - grid.n % LANES
+}
+
+/// Offsets τ_{j0+l} from the centre of the grid, for the lanes of the step starting at j0
+/// (τ_{j0} plus l·dt, which vectorises, unlike a conversion of each sample index).
 #[inline(always)]
 fn taus_of(grid: CentredGrid, j0: usize) -> Lanes {
-    let centre = (grid.n as f64 - 1.0) / 2.0;
+    let first = grid.tau(j0);
     let mut out = [0.0; LANES];
     for (l, t) in out.iter_mut().enumerate() {
-        *t = ((j0 + l) as f64 - centre) * grid.dt;
+        *t = first + l as f64 * grid.dt;
     }
     out
 }
 
-/// Runs `$body` for every step of the grid, with `$j0` = 0, LANES, 2·LANES, … bound to the
-/// first sample of the step and `$cs`, `$sn` to the lanes of cos ωτ and sin ωτ of the samples
-/// j0 .. j0 + LANES (lanes past the end of the grid carry values the body must ignore or
-/// weight by zero). A macro rather than a function taking a closure, so that the body is
+/// Runs `$body` for every full step of the grid, with `$j0` = 0, LANES, 2·LANES, … bound to
+/// the first sample of the step and `$cs`, `$sn` to the lanes of cos ωτ and sin ωτ of the
+/// samples j0 .. j0 + LANES; the samples from [`tail_start`] on are left to the caller. A macro rather than a function taking a closure, so that the body is
 /// always compiled inside the caller (and with its instruction set).
 macro_rules! sweep {
     ($grid:expr, $omega:expr, |$j0:ident, $cs:ident, $sn:ident| $body:block) => {{
@@ -86,8 +86,9 @@ macro_rules! sweep {
             lane_sin[l] = s;
             lane_cos[l] = c;
         }
+        let full = tail_start(grid);
         let mut base = 0;
-        while base < grid.n {
+        while base < full {
             let (s0, c0) = (omega * grid.tau(base)).sin_cos();
             let mut $cs: Lanes = [0.0; LANES];
             let mut $sn: Lanes = [0.0; LANES];
@@ -95,7 +96,7 @@ macro_rules! sweep {
                 $cs[l] = c0 * lane_cos[l] - s0 * lane_sin[l];
                 $sn[l] = s0 * lane_cos[l] + c0 * lane_sin[l];
             }
-            let steps = (grid.n - base).div_ceil(LANES).min(STEPS_PER_ANCHOR);
+            let steps = ((full - base) / LANES).min(STEPS_PER_ANCHOR);
             for i in 0..steps {
                 let $j0 = base + i * LANES;
                 $body
@@ -159,14 +160,9 @@ fn complex_moments(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f
     sweep!(grid, omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let tau = taus_of(grid, j0);
-        let mut d_re = [0.0; LANES];
-        let mut d_im = [0.0; LANES];
-        for (l, d) in data.iter().skip(j0).take(LANES).enumerate() {
-            d_re[l] = d.re;
-            d_im[l] = d.im;
-        }
+        let dl = &data[j0..j0 + LANES];
         for l in 0..LANES {
-            let (dr, di) = (d_re[l] * wl[l], d_im[l] * wl[l]);
+            let (dr, di) = (dl[l].re * wl[l], dl[l].im * wl[l]);
             // d · (cos − i sin)
             let re = dr * cs[l] + di * sn[l];
             let im = di * cs[l] - dr * sn[l];
@@ -179,7 +175,51 @@ fn complex_moments(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f
             acc[5][l] += tau[l] * tim;
         }
     });
-    totals(&acc)
+    let mut t = totals(&acc);
+    for j in tail_start(grid)..grid.n {
+        let tau = grid.tau(j);
+        let z = data[j] * w[j] * Complex64::from_polar(1.0, -omega * tau);
+        let moments = [z.re, z.im, tau * z.re, tau * z.im, tau * tau * z.re, tau * tau * z.im];
+        for (total, m) in t.iter_mut().zip(moments) {
+            *total += m;
+        }
+    }
+    t
+}
+
+/// C(ω) = Σ w d cos ωτ and S(ω) = Σ w d sin ωτ with their first two derivatives in ω, as
+/// [value, d/dω, d²/dω²]. Sums are linear in the data, so the sums of a sum of signals add.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CosSinSums {
+    pub cos: [f64; 3],
+    pub sin: [f64; 3],
+}
+
+impl CosSinSums {
+    /// The sums of the single term `c cos ω_t τ + s sin ω_t τ`, in closed form:
+    /// C = c·½[W(ω−ω_t) + W(ω+ω_t)], S = s·½[W(ω−ω_t) − W(ω+ω_t)] (the cross sums vanish on
+    /// the symmetric grid), and likewise for the derivatives.
+    pub fn of_term(window: &HanningWindow, omega: f64, term_frequency: f64, c: f64, s: f64) -> Self {
+        let (m0, m1, m2) = window.transform_with_derivatives(omega - term_frequency);
+        let (p0, p1, p2) = window.transform_with_derivatives(omega + term_frequency);
+        CosSinSums {
+            cos: [0.5 * c * (m0 + p0), 0.5 * c * (m1 + p1), 0.5 * c * (m2 + p2)],
+            sin: [0.5 * s * (m0 - p0), 0.5 * s * (m1 - p1), 0.5 * s * (m2 - p2)],
+        }
+    }
+    /// Sums of the sum of the two signals.
+    pub fn plus(&self, other: &CosSinSums) -> CosSinSums {
+        let add = |a: [f64; 3], b: [f64; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+        CosSinSums { cos: add(self.cos, other.cos), sin: add(self.sin, other.sin) }
+    }
+}
+
+/// C, S and their derivatives at ω for real data, in one pass.
+pub fn real_sums_with_derivatives(window: &HanningWindow, data: &[f64], omega: f64) -> CosSinSums {
+    debug_assert_eq!(data.len(), window.grid().n);
+    let [c0, s0, c1, s1, c2, s2] = real_moments_dispatched(window, data, omega);
+    // C' = −Σ w d τ sin, C'' = −Σ w d τ² cos; S' = Σ w d τ cos, S'' = −Σ w d τ² sin.
+    CosSinSums { cos: [c0, -s1, -c2], sin: [s0, c1, -s2] }
 }
 
 /// Projection of real data on the pair (cos ωτ, sin ωτ), with derivatives, for the
@@ -190,24 +230,39 @@ pub struct RealProjection {
     pub energy: f64,
     pub d1: f64,
     pub d2: f64,
-    /// C = <d, cos ωτ> and S = <d, sin ωτ>.
-    pub cos_part: f64,
-    pub sin_part: f64,
-    /// dC/dω, d²C/dω², dS/dω, d²S/dω².
-    pub cos_d1: f64,
-    pub cos_d2: f64,
-    pub sin_d1: f64,
-    pub sin_d2: f64,
+    /// The sums C, S and their derivatives the energy was formed from.
+    pub sums: CosSinSums,
 }
 
 impl RealProjection {
+    /// The energy of the sums `sums` at ω. The norms G_cc = ½(1 + W(2ω)) and
+    /// G_ss = ½(1 − W(2ω)) of cos ωτ and sin ωτ and their derivatives are in closed form.
+    pub fn from_sums(window: &HanningWindow, omega: f64, sums: CosSinSums) -> Self {
+        let [c, cp, cpp] = sums.cos;
+        let [s, sp, spp] = sums.sin;
+        // d/dω W(2ω) = 2 W'(2ω), d²/dω² W(2ω) = 4 W''(2ω).
+        let (w0, w1, w2) = window.transform_with_derivatives(2.0 * omega);
+        let (wv, wp, wpp) = (w0, 2.0 * w1, 4.0 * w2);
+        let (gc, gcp, gcpp) = (0.5 * (1.0 + wv), 0.5 * wp, 0.5 * wpp);
+        let (gs, gsp, gspp) = (0.5 * (1.0 - wv), -0.5 * wp, -0.5 * wpp);
+        // E = u/v terms: (x²/g)' = 2xx'/g − x²g'/g²; (x²/g)'' = 2x'²/g + 2xx''/g − 4xx'g'/g² − x²g''/g² + 2x²g'²/g³.
+        let part = |x: f64, xp: f64, xpp: f64, g: f64, gp: f64, gpp: f64| -> (f64, f64, f64) {
+            let e = x * x / g;
+            let e1 = 2.0 * x * xp / g - x * x * gp / (g * g);
+            let e2 = 2.0 * xp * xp / g + 2.0 * x * xpp / g - 4.0 * x * xp * gp / (g * g) - x * x * gpp / (g * g)
+                + 2.0 * x * x * gp * gp / (g * g * g);
+            (e, e1, e2)
+        };
+        let (ec, ec1, ec2) = part(c, cp, cpp, gc, gcp, gcpp);
+        let (es, es1, es2) = part(s, sp, spp, gs, gsp, gspp);
+        RealProjection { energy: ec + es, d1: ec1 + es1, d2: ec2 + es2, sums }
+    }
+
     /// (C, S) at ω + δ, by their second-order Taylor expansion about the ω of the
     /// projection; the error is of order (δ·T)³ relative, negligible for |δ| ≪ 1/T.
     pub fn sums_shifted_by(&self, delta: f64) -> (f64, f64) {
-        (
-            self.cos_part + delta * (self.cos_d1 + 0.5 * delta * self.cos_d2),
-            self.sin_part + delta * (self.sin_d1 + 0.5 * delta * self.sin_d2),
-        )
+        let taylor = |x: [f64; 3]| x[0] + delta * (x[1] + 0.5 * delta * x[2]);
+        (taylor(self.sums.cos), taylor(self.sums.sin))
     }
 }
 
@@ -216,51 +271,134 @@ impl ComplexProjection {
     pub fn value_shifted_by(&self, delta: f64) -> Complex64 {
         self.value + (self.d1 + self.d2 * (0.5 * delta)) * delta
     }
+    /// The projection of the data plus the term `a e^{iω_t τ}`, whose own projection is
+    /// a·W(ω − ω_t) (closed form, with its derivatives).
+    pub fn plus_term(&self, window: &HanningWindow, omega: f64, term_frequency: f64, a: Complex64) -> Self {
+        let (w0, w1, w2) = window.transform_with_derivatives(omega - term_frequency);
+        ComplexProjection { value: self.value + a * w0, d1: self.d1 + a * w1, d2: self.d2 + a * w2 }
+    }
 }
 
 /// Computes E(ω) and its derivatives for real data (ω > 0).
 pub fn real_projection(window: &HanningWindow, data: &[f64], omega: f64) -> RealProjection {
-    debug_assert_eq!(data.len(), window.grid().n);
-    let t = real_moments_dispatched(window, data, omega);
-    let [c0, s0, c1, s1, c2, s2, wc2, ws2t, wc2tt] = t;
-    // C(ω) = Σ w d cos ωτ: C' = −Σ w d τ sin, C'' = −Σ w d τ² cos; S' = Σ w d τ cos, S'' = −Σ w d τ² sin.
-    let (c, cp, cpp) = (c0, -s1, -c2);
-    let (s, sp, spp) = (s0, c1, -s2);
-    // G_cc = ½(1 + W(2ω)), G_ss = ½(1 − W(2ω)); d/dω W(2ω) = −2 Σ w τ sin 2ωτ, d² = −4 Σ w τ² cos 2ωτ.
-    let (wv, wp, wpp) = (wc2, -2.0 * ws2t, -4.0 * wc2tt);
-    let (gc, gcp, gcpp) = (0.5 * (1.0 + wv), 0.5 * wp, 0.5 * wpp);
-    let (gs, gsp, gspp) = (0.5 * (1.0 - wv), -0.5 * wp, -0.5 * wpp);
-    // E = u/v terms: (x²/g)' = 2xx'/g − x²g'/g²; (x²/g)'' = 2x'²/g + 2xx''/g − 4xx'g'/g² − x²g''/g² + 2x²g'²/g³.
-    let part = |x: f64, xp: f64, xpp: f64, g: f64, gp: f64, gpp: f64| -> (f64, f64, f64) {
-        let e = x * x / g;
-        let e1 = 2.0 * x * xp / g - x * x * gp / (g * g);
-        let e2 = 2.0 * xp * xp / g + 2.0 * x * xpp / g - 4.0 * x * xp * gp / (g * g) - x * x * gpp / (g * g)
-            + 2.0 * x * x * gp * gp / (g * g * g);
-        (e, e1, e2)
-    };
-    let (ec, ec1, ec2) = part(c, cp, cpp, gc, gcp, gcpp);
-    let (es, es1, es2) = part(s, sp, spp, gs, gsp, gspp);
-    RealProjection {
-        energy: ec + es,
-        d1: ec1 + es1,
-        d2: ec2 + es2,
-        cos_part: c,
-        sin_part: s,
-        cos_d1: cp,
-        cos_d2: cpp,
-        sin_d1: sp,
-        sin_d2: spp,
+    RealProjection::from_sums(window, omega, real_sums_with_derivatives(window, data, omega))
+}
+
+/// [`real_moments`], with explicit AVX2 vectors when the processor has them (the kernel
+/// that dominates the analysis; the compiler's own vectorisation of it is poor).
+fn real_moments_dispatched(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 6] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked just above).
+        return unsafe { avx2::real_moments(window, data, omega) };
+    }
+    real_moments(window, data, omega)
+}
+
+/// Sums of the samples from [`tail_start`] on, with exact sines and cosines, added to the
+/// totals of the full steps (as [c0, s0, c1, s1, c2, s2]).
+fn real_moments_tail(window: &HanningWindow, data: &[f64], omega: f64, mut t: [f64; 6]) -> [f64; 6] {
+    let grid = window.grid();
+    let w = window.weights();
+    for j in tail_start(grid)..grid.n {
+        let tau = grid.tau(j);
+        let (sn, cs) = (omega * tau).sin_cos();
+        let wd = w[j] * data[j];
+        let (wdc, wds) = (wd * cs, wd * sn);
+        let moments = [wdc, wds, tau * wdc, tau * wds, tau * tau * wdc, tau * tau * wds];
+        for (total, m) in t.iter_mut().zip(moments) {
+            *total += m;
+        }
+    }
+    t
+}
+
+/// Hand-vectorised kernels: the same operations, in the same order, as the portable ones,
+/// so that both give identical results.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::*;
+    use std::arch::x86_64::*;
+
+    /// Two 4-wide vectors make the LANES = 8 lanes.
+    const HALVES: usize = LANES / 4;
+
+    /// [`super::real_moments`] with AVX2 vectors.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 6] {
+        let grid = window.grid();
+        let w = window.weights();
+        let full = tail_start(grid);
+        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
+        let mut lane_cos = [0.0; LANES];
+        let mut lane_sin = [0.0; LANES];
+        let mut lane_offset = [0.0; LANES];
+        for l in 0..LANES {
+            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
+            lane_sin[l] = s;
+            lane_cos[l] = c;
+            lane_offset[l] = l as f64 * grid.dt;
+        }
+        let load = |values: &[f64]| -> [__m256d; HALVES] {
+            let lanes = &values[..LANES];
+            // SAFETY: each load reads 4 values inside `lanes`, which holds LANES = 8.
+            unsafe { [_mm256_loadu_pd(lanes.as_ptr()), _mm256_loadu_pd(lanes[4..].as_ptr())] }
+        };
+        let (lc, ls, offsets) = (load(&lane_cos), load(&lane_sin), load(&lane_offset));
+        let (vsc, vss) = (_mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin));
+        let mut acc = [[_mm256_setzero_pd(); HALVES]; 6];
+        let mut base = 0;
+        while base < full {
+            let (s0, c0) = (omega * grid.tau(base)).sin_cos();
+            let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
+            let mut cs = [_mm256_setzero_pd(); HALVES];
+            let mut sn = [_mm256_setzero_pd(); HALVES];
+            for h in 0..HALVES {
+                cs[h] = _mm256_sub_pd(_mm256_mul_pd(vc0, lc[h]), _mm256_mul_pd(vs0, ls[h]));
+                sn[h] = _mm256_add_pd(_mm256_mul_pd(vs0, lc[h]), _mm256_mul_pd(vc0, ls[h]));
+            }
+            let steps = ((full - base) / LANES).min(STEPS_PER_ANCHOR);
+            for i in 0..steps {
+                let j0 = base + i * LANES;
+                let (wv, dv) = (load(&w[j0..]), load(&data[j0..]));
+                let first = _mm256_set1_pd(grid.tau(j0));
+                for h in 0..HALVES {
+                    let tau = _mm256_add_pd(first, offsets[h]);
+                    let wd = _mm256_mul_pd(wv[h], dv[h]);
+                    let (wdc, wds) = (_mm256_mul_pd(wd, cs[h]), _mm256_mul_pd(wd, sn[h]));
+                    let (twdc, twds) = (_mm256_mul_pd(tau, wdc), _mm256_mul_pd(tau, wds));
+                    acc[0][h] = _mm256_add_pd(acc[0][h], wdc);
+                    acc[1][h] = _mm256_add_pd(acc[1][h], wds);
+                    acc[2][h] = _mm256_add_pd(acc[2][h], twdc);
+                    acc[3][h] = _mm256_add_pd(acc[3][h], twds);
+                    acc[4][h] = _mm256_add_pd(acc[4][h], _mm256_mul_pd(tau, twdc));
+                    acc[5][h] = _mm256_add_pd(acc[5][h], _mm256_mul_pd(tau, twds));
+                    let next = _mm256_sub_pd(_mm256_mul_pd(cs[h], vsc), _mm256_mul_pd(sn[h], vss));
+                    sn[h] = _mm256_add_pd(_mm256_mul_pd(sn[h], vsc), _mm256_mul_pd(cs[h], vss));
+                    cs[h] = next;
+                }
+            }
+            base += BLOCK_SAMPLES;
+        }
+        let mut lanes = [[0.0; LANES]; 6];
+        for (k, lane) in lanes.iter_mut().enumerate() {
+            let (low, high) = lane.split_at_mut(4);
+            // SAFETY: each store writes 4 values inside a half of `lane`, which holds 4.
+            unsafe {
+                _mm256_storeu_pd(low.as_mut_ptr(), acc[k][0]);
+                _mm256_storeu_pd(high.as_mut_ptr(), acc[k][1]);
+            }
+        }
+        real_moments_tail(window, data, omega, totals(&lanes))
     }
 }
 
-dispatched!(fn real_moments_dispatched(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 9] = real_moments);
-
-/// Σ w d (cos, sin) ωτ · (1, τ, τ²) and Σ w (cos 2ωτ, τ sin 2ωτ, τ² cos 2ωτ).
+/// Σ w d (cos, sin) ωτ · (1, τ, τ²), as [c0, s0, c1, s1, c2, s2].
 #[inline(always)]
-fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 9] {
+fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 6] {
     let grid = window.grid();
     let w = window.weights();
-    let mut acc = [[0.0; LANES]; 9];
+    let mut acc = [[0.0; LANES]; 6];
     sweep!(grid, omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let dl = lanes_of(data, j0);
@@ -269,21 +407,15 @@ fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 9] {
             let wd = wl[l] * dl[l];
             let (wdc, wds) = (wd * cs[l], wd * sn[l]);
             let (twdc, twds) = (tau[l] * wdc, tau[l] * wds);
-            let cos2 = cs[l] * cs[l] - sn[l] * sn[l];
-            let sin2 = 2.0 * sn[l] * cs[l];
-            let wt = wl[l] * tau[l];
             acc[0][l] += wdc;
             acc[1][l] += wds;
             acc[2][l] += twdc;
             acc[3][l] += twds;
             acc[4][l] += tau[l] * twdc;
             acc[5][l] += tau[l] * twds;
-            acc[6][l] += wl[l] * cos2;
-            acc[7][l] += wt * sin2;
-            acc[8][l] += wt * tau[l] * cos2;
         }
     });
-    totals(&acc)
+    real_moments_tail(window, data, omega, totals(&acc))
 }
 
 /// Windowed sums of real data against cos ωτ and sin ωτ (no derivatives).
@@ -297,9 +429,10 @@ dispatched!(fn real_sums_dispatched(window: &HanningWindow, data: &[f64], omega:
 /// Σ w d (cos ωτ, sin ωτ).
 #[inline(always)]
 fn real_sums(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 2] {
+    let grid = window.grid();
     let w = window.weights();
     let mut acc = [[0.0; LANES]; 2];
-    sweep!(window.grid(), omega, |j0, cs, sn| {
+    sweep!(grid, omega, |j0, cs, sn| {
         let wl = lanes_of(w, j0);
         let dl = lanes_of(data, j0);
         for l in 0..LANES {
@@ -308,7 +441,13 @@ fn real_sums(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 2] {
             acc[1][l] += wd * sn[l];
         }
     });
-    totals(&acc)
+    let [mut c, mut s] = totals(&acc);
+    for j in tail_start(grid)..grid.n {
+        let (sn, cs) = (omega * grid.tau(j)).sin_cos();
+        c += w[j] * data[j] * cs;
+        s += w[j] * data[j] * sn;
+    }
+    [c, s]
 }
 
 /// Adds `scale · Σ_k (c_k cos ω_k τ_j + s_k sin ω_k τ_j)` to `out[j]` for every sample.
@@ -325,17 +464,15 @@ dispatched!(fn add_real_term_dispatched(grid: CentredGrid, out: &mut [f64], omeg
 #[inline(always)]
 fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
     sweep!(grid, omega, |j0, cs, sn| {
-        if j0 + LANES <= out.len() {
-            let o = &mut out[j0..j0 + LANES];
-            for l in 0..LANES {
-                o[l] += c * cs[l] + s * sn[l];
-            }
-        } else {
-            for (l, o) in out[j0..].iter_mut().enumerate() {
-                *o += c * cs[l] + s * sn[l];
-            }
+        let o = &mut out[j0..j0 + LANES];
+        for l in 0..LANES {
+            o[l] += c * cs[l] + s * sn[l];
         }
     });
+    for (j, o) in out.iter_mut().enumerate().skip(tail_start(grid)) {
+        let (sn, cs) = (omega * grid.tau(j)).sin_cos();
+        *o += c * cs + s * sn;
+    }
 }
 
 /// Adds `scale · Σ_k a_k e^{iω_k τ_j}` to `out[j]` for every sample.
@@ -352,11 +489,15 @@ dispatched!(fn add_complex_term_dispatched(grid: CentredGrid, out: &mut [Complex
 #[inline(always)]
 fn add_complex_term(grid: CentredGrid, out: &mut [Complex64], omega: f64, a: Complex64) {
     sweep!(grid, omega, |j0, cs, sn| {
-        for (l, o) in out.iter_mut().skip(j0).take(LANES).enumerate() {
-            o.re += a.re * cs[l] - a.im * sn[l];
-            o.im += a.re * sn[l] + a.im * cs[l];
+        let o = &mut out[j0..j0 + LANES];
+        for l in 0..LANES {
+            o[l].re += a.re * cs[l] - a.im * sn[l];
+            o[l].im += a.re * sn[l] + a.im * cs[l];
         }
     });
+    for (j, o) in out.iter_mut().enumerate().skip(tail_start(grid)) {
+        *o += a * Complex64::from_polar(1.0, omega * grid.tau(j));
+    }
 }
 
 /// Smallest even length 2^a·3^b (a ≥ 1) not below `n`: a length the FFT handles quickly and
@@ -492,6 +633,24 @@ mod tests {
             let len = fast_fft_length(n);
             assert!(len >= n && len % 2 == 0 && smooth(len), "n = {n}: {len}");
             assert!((n..len).all(|m| !(m % 2 == 0 && smooth(m))), "n = {n}: a smaller length exists below {len}");
+        }
+    }
+
+    /// The hand-vectorised kernel gives exactly the portable kernel's result.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_kernel_is_identical_to_the_portable_one() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            println!("skipped: no AVX2 on this processor");
+            return;
+        }
+        let grid = CentredGrid { n: 5003, dt: 0.013 };
+        let window = HanningWindow::new(grid, 1);
+        let data: Vec<f64> = (0..grid.n).map(|j| (0.37 * j as f64).sin() + 0.5).collect();
+        for &omega in &[0.3, 17.0, 211.7] {
+            // SAFETY: AVX2 is present (checked above).
+            let vectorised = unsafe { avx2::real_moments(&window, &data, omega) };
+            assert_eq!(vectorised, real_moments(&window, &data, omega), "omega = {omega}");
         }
     }
 
