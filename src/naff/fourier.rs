@@ -323,6 +323,67 @@ mod avx2 {
     /// Two 4-wide vectors make the LANES = 8 lanes.
     const HALVES: usize = LANES / 4;
 
+    /// Loads the first LANES values of `values` (which must hold that many).
+    #[target_feature(enable = "avx2")]
+    fn load(values: &[f64]) -> [__m256d; HALVES] {
+        let lanes = &values[..LANES];
+        // SAFETY: each load reads 4 values inside `lanes`, which holds LANES = 8.
+        unsafe { [_mm256_loadu_pd(lanes.as_ptr()), _mm256_loadu_pd(lanes[4..].as_ptr())] }
+    }
+
+    /// Stores into the first LANES values of `values` (which must hold that many).
+    #[target_feature(enable = "avx2")]
+    fn store(values: &mut [f64], vectors: [__m256d; HALVES]) {
+        let (low, high) = values[..LANES].split_at_mut(4);
+        // SAFETY: each store writes 4 values inside a half of LANES = 8 values.
+        unsafe {
+            _mm256_storeu_pd(low.as_mut_ptr(), vectors[0]);
+            _mm256_storeu_pd(high.as_mut_ptr(), vectors[1]);
+        }
+    }
+
+    /// [`super::add_real_term`] with AVX2 vectors.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
+        let full = tail_start(grid);
+        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
+        let mut lane_cos = [0.0; LANES];
+        let mut lane_sin = [0.0; LANES];
+        for l in 0..LANES {
+            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
+            lane_sin[l] = s;
+            lane_cos[l] = c;
+        }
+        let (lc, ls) = (load(&lane_cos), load(&lane_sin));
+        let (vsc, vss) = (_mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin));
+        let (vc, vs) = (_mm256_set1_pd(c), _mm256_set1_pd(s));
+        let mut base = 0;
+        while base < full {
+            let (s0, c0) = (omega * grid.tau(base)).sin_cos();
+            let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
+            let mut cs = [_mm256_setzero_pd(); HALVES];
+            let mut sn = [_mm256_setzero_pd(); HALVES];
+            for h in 0..HALVES {
+                cs[h] = _mm256_sub_pd(_mm256_mul_pd(vc0, lc[h]), _mm256_mul_pd(vs0, ls[h]));
+                sn[h] = _mm256_add_pd(_mm256_mul_pd(vs0, lc[h]), _mm256_mul_pd(vc0, ls[h]));
+            }
+            let steps = ((full - base) / LANES).min(STEPS_PER_ANCHOR);
+            for i in 0..steps {
+                let j0 = base + i * LANES;
+                let mut o = load(&out[j0..]);
+                for h in 0..HALVES {
+                    o[h] = _mm256_add_pd(o[h], _mm256_add_pd(_mm256_mul_pd(vc, cs[h]), _mm256_mul_pd(vs, sn[h])));
+                    let next = _mm256_sub_pd(_mm256_mul_pd(cs[h], vsc), _mm256_mul_pd(sn[h], vss));
+                    sn[h] = _mm256_add_pd(_mm256_mul_pd(sn[h], vsc), _mm256_mul_pd(cs[h], vss));
+                    cs[h] = next;
+                }
+                store(&mut out[j0..], o);
+            }
+            base += BLOCK_SAMPLES;
+        }
+        add_real_term_tail(grid, out, omega, c, s);
+    }
+
     /// [`super::real_moments`] with AVX2 vectors.
     #[target_feature(enable = "avx2")]
     pub(super) fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 6] {
@@ -339,11 +400,6 @@ mod avx2 {
             lane_cos[l] = c;
             lane_offset[l] = l as f64 * grid.dt;
         }
-        let load = |values: &[f64]| -> [__m256d; HALVES] {
-            let lanes = &values[..LANES];
-            // SAFETY: each load reads 4 values inside `lanes`, which holds LANES = 8.
-            unsafe { [_mm256_loadu_pd(lanes.as_ptr()), _mm256_loadu_pd(lanes[4..].as_ptr())] }
-        };
         let (lc, ls, offsets) = (load(&lane_cos), load(&lane_sin), load(&lane_offset));
         let (vsc, vss) = (_mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin));
         let mut acc = [[_mm256_setzero_pd(); HALVES]; 6];
@@ -381,13 +437,8 @@ mod avx2 {
             base += BLOCK_SAMPLES;
         }
         let mut lanes = [[0.0; LANES]; 6];
-        for (k, lane) in lanes.iter_mut().enumerate() {
-            let (low, high) = lane.split_at_mut(4);
-            // SAFETY: each store writes 4 values inside a half of `lane`, which holds 4.
-            unsafe {
-                _mm256_storeu_pd(low.as_mut_ptr(), acc[k][0]);
-                _mm256_storeu_pd(high.as_mut_ptr(), acc[k][1]);
-            }
+        for (lane, vectors) in lanes.iter_mut().zip(acc) {
+            store(lane, vectors);
         }
         real_moments_tail(window, data, omega, totals(&lanes))
     }
@@ -458,7 +509,23 @@ pub fn add_real_terms(window: &HanningWindow, out: &mut [f64], freqs: &[f64], co
     }
 }
 
-dispatched!(fn add_real_term_dispatched(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) -> () = add_real_term);
+/// [`add_real_term`], with explicit AVX2 vectors when the processor has them.
+fn add_real_term_dispatched(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked just above).
+        return unsafe { avx2::add_real_term(grid, out, omega, c, s) };
+    }
+    add_real_term(grid, out, omega, c, s)
+}
+
+/// The samples from [`tail_start`] on of [`add_real_term`], with exact sines and cosines.
+fn add_real_term_tail(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
+    for (j, o) in out.iter_mut().enumerate().skip(tail_start(grid)) {
+        let (sn, cs) = (omega * grid.tau(j)).sin_cos();
+        *o += c * cs + s * sn;
+    }
+}
 
 /// out += c cos ωτ + s sin ωτ.
 #[inline(always)]
@@ -469,10 +536,7 @@ fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64)
             o[l] += c * cs[l] + s * sn[l];
         }
     });
-    for (j, o) in out.iter_mut().enumerate().skip(tail_start(grid)) {
-        let (sn, cs) = (omega * grid.tau(j)).sin_cos();
-        *o += c * cs + s * sn;
-    }
+    add_real_term_tail(grid, out, omega, c, s);
 }
 
 /// Adds `scale · Σ_k a_k e^{iω_k τ_j}` to `out[j]` for every sample.
@@ -636,7 +700,7 @@ mod tests {
         }
     }
 
-    /// The hand-vectorised kernel gives exactly the portable kernel's result.
+    /// The hand-vectorised kernels give exactly the portable kernels' results.
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx2_kernel_is_identical_to_the_portable_one() {
@@ -651,6 +715,11 @@ mod tests {
             // SAFETY: AVX2 is present (checked above).
             let vectorised = unsafe { avx2::real_moments(&window, &data, omega) };
             assert_eq!(vectorised, real_moments(&window, &data, omega), "omega = {omega}");
+            let (mut portable, mut vectorised) = (data.clone(), data.clone());
+            add_real_term(grid, &mut portable, omega, 1.3, -0.4);
+            // SAFETY: AVX2 is present (checked above).
+            unsafe { avx2::add_real_term(grid, &mut vectorised, omega, 1.3, -0.4) };
+            assert_eq!(vectorised, portable, "omega = {omega}");
         }
     }
 
