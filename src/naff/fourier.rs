@@ -6,11 +6,14 @@
 //! a step are advanced to the next step by one complex rotation per lane, and the whole
 //! recurrence is re-anchored on an exact sine and cosine every [`STEPS_PER_ANCHOR`] steps,
 //! so round-off never accumulates over more than that many rotations. The last
-//! `n mod LANES` samples, which do not fill a step, use exact sines and cosines. Lanes are independent
-//! element-wise operations on small arrays, which the compiler turns into vector
-//! instructions; on x86-64 processors with AVX2 the kernels are compiled a second time for
-//! that instruction set and chosen at run time (same operations in the same order, so the
-//! results do not depend on the choice).
+//! `n mod LANES` samples, which do not fill a step, use exact sines and cosines.
+//!
+//! Lanes are independent element-wise operations on small arrays, which the compiler turns
+//! into vector instructions. On x86-64 processors with AVX2 the kernels run compiled for that
+//! instruction set (chosen at run time); the two that dominate an analysis (the projection
+//! with derivatives and the evaluation of a term) are written with explicit AVX2 vectors.
+//! Every variant performs the same operations in the same order (no fused multiply-add), so
+//! the results do not depend on the choice; a unit test checks they agree bit for bit.
 
 use super::window::{CentredGrid, HanningWindow};
 use num_complex::Complex64;
