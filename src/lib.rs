@@ -16,6 +16,7 @@ pub mod ephemeris;
 pub mod ephemeris_io;
 pub mod frames;
 pub mod naff;
+pub mod notebook;
 pub mod paper;
 pub mod params;
 pub mod report;

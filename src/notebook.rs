@@ -1,0 +1,457 @@
+//! Display helpers for the notebooks (issue 7): tables of regenerated values shown beside the
+//! published ones, as aligned plain text and as HTML for the evcxr kernel.
+//!
+//! Nothing here computes anything of the paper. The helpers only arrange what the report's
+//! comparison (`crate::report::compare::compare`) already produced, and the rows of an
+//! [`Artifact`]'s own table, so that a notebook shows the same numbers as the report. The
+//! published digits are shown exactly as printed in the paper (`PublishedValue::printed`), and
+//! each regenerated number is rounded to the same number of decimals, so that the two can be read
+//! digit by digit.
+//!
+//! evcxr shows the value of a cell's last expression through its `evcxr_display` method, which
+//! writes each representation between `EVCXR_BEGIN_CONTENT <mime type>` and
+//! `EVCXR_END_CONTENT` on standard output; [`DisplayTable::evcxr_display`] writes a
+//! `text/plain` and a `text/html` one.
+
+use crate::paper::artifact::Artifact;
+use crate::paper::published::{PublishedSet, PublishedValue};
+use crate::report::compare::{ComparisonRow, Status};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// Errors of the display helpers.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DisplayError {
+    /// A row does not have one cell per header column.
+    #[error("table `{title}`: row {row} has {cells} cells, the header has {columns} columns")]
+    RowWidth { title: String, row: usize, cells: usize, columns: usize },
+    /// No published table carries this label.
+    #[error("no published table has the label `{label}` (is `data/published/` loaded?)")]
+    UnknownLabel { label: String },
+}
+
+/// A small table of already formatted cells, with an optional title.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DisplayTable {
+    /// Shown above the table.
+    pub title: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Cells, one vector per row, as many cells as `header` has names.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl DisplayTable {
+    /// An empty table with these column names.
+    pub fn new(title: impl Into<String>, header: Vec<String>) -> Self {
+        DisplayTable { title: title.into(), header, rows: Vec::new() }
+    }
+
+    /// Appends a row; it must have one cell per column.
+    pub fn push_row(&mut self, row: Vec<String>) -> Result<(), DisplayError> {
+        if row.len() != self.header.len() {
+            return Err(DisplayError::RowWidth {
+                title: self.title.clone(),
+                row: self.rows.len(),
+                cells: row.len(),
+                columns: self.header.len(),
+            });
+        }
+        self.rows.push(row);
+        Ok(())
+    }
+
+    /// Width in characters of each column (the longest of its name and cells).
+    fn column_widths(&self) -> Vec<usize> {
+        self.header
+            .iter()
+            .enumerate()
+            .map(|(c, name)| {
+                self.rows.iter().filter_map(|r| r.get(c)).map(|s| s.chars().count()).chain([name.chars().count()]).max().unwrap_or(0)
+            })
+            .collect()
+    }
+
+    /// Aligned plain text: title, header, a rule, then the rows; cells that read as numbers are
+    /// right-aligned, other cells left-aligned. Every line of the table has the same width.
+    pub fn to_text(&self) -> String {
+        let widths = self.column_widths();
+        let mut out = String::new();
+        if !self.title.is_empty() {
+            out.push_str(&self.title);
+            out.push('\n');
+        }
+        let line = |cells: &[String]| -> String {
+            let padded: Vec<String> = cells
+                .iter()
+                .zip(&widths)
+                .map(|(cell, &w)| if looks_numeric(cell) { format!("{cell:>w$}") } else { format!("{cell:<w$}") })
+                .collect();
+            padded.join("  ")
+        };
+        out.push_str(&line(&self.header));
+        out.push('\n');
+        out.push_str(&widths.iter().map(|w| "-".repeat(*w)).collect::<Vec<_>>().join("  "));
+        out.push('\n');
+        for row in &self.rows {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+        out
+    }
+
+    /// An HTML table (title as caption), every cell escaped; numeric cells right-aligned.
+    pub fn to_html(&self) -> String {
+        let mut out = String::from("<table style=\"border-collapse:collapse;font-size:90%\">");
+        if !self.title.is_empty() {
+            let _ = write!(out, "<caption style=\"text-align:left;font-weight:bold\">{}</caption>", escape_html(&self.title));
+        }
+        out.push_str("<thead><tr>");
+        for name in &self.header {
+            let _ = write!(out, "<th style=\"padding:2px 8px;border-bottom:1px solid #888\">{}</th>", escape_html(name));
+        }
+        out.push_str("</tr></thead><tbody>");
+        for row in &self.rows {
+            out.push_str("<tr>");
+            for cell in row {
+                let align = if looks_numeric(cell) { "right" } else { "left" };
+                let _ = write!(out, "<td style=\"padding:2px 8px;text-align:{align}\">{}</td>", escape_html(cell));
+            }
+            out.push_str("</tr>");
+        }
+        out.push_str("</tbody></table>");
+        out
+    }
+
+    /// The evcxr display protocol: plain text and HTML representations on standard output.
+    pub fn evcxr_display(&self) {
+        println!("EVCXR_BEGIN_CONTENT text/plain\n{}EVCXR_END_CONTENT", self.to_text());
+        println!("EVCXR_BEGIN_CONTENT text/html\n{}\nEVCXR_END_CONTENT", self.to_html());
+    }
+}
+
+impl std::fmt::Display for DisplayTable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.to_text())
+    }
+}
+
+/// Escapes the five characters HTML gives a meaning to.
+pub fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Whether a cell reads as a number (digits with sign, point, exponent, `×10^k`, `±`, `%`).
+fn looks_numeric(cell: &str) -> bool {
+    let t = cell.trim();
+    !t.is_empty()
+        && t.chars().any(|c| c.is_ascii_digit())
+        && t.chars().all(|c| c.is_ascii_digit() || "+-−.eE×^ ±%".contains(c))
+}
+
+/// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
+pub fn printed_decimals(printed: &str) -> usize {
+    let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
+    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
+}
+
+/// The published number as the paper prints it (`×10^k` appended when the cell has one).
+pub fn printed_text(published: &PublishedValue) -> String {
+    match published.exponent {
+        Some(k) => format!("{}×10^{k}", published.printed),
+        None => published.printed.clone(),
+    }
+}
+
+/// A regenerated number (already in the published unit) rounded like the printed one: same
+/// power of ten and, on the mantissa, one decimal more than printed (so that a rounding
+/// difference of the last printed digit stays visible).
+pub fn format_like_printed(value: f64, published: &PublishedValue) -> String {
+    let decimals = printed_decimals(&published.printed) + 1;
+    match published.exponent {
+        Some(k) => format!("{:.decimals$}×10^{k}", value / 10f64.powi(k)),
+        None => format!("{value:.decimals$}"),
+    }
+}
+
+/// A number with `significant` significant digits, in scientific notation when very small
+/// or very large.
+pub fn format_significant(value: f64, significant: usize) -> String {
+    if !value.is_finite() {
+        return value.to_string();
+    }
+    if value == 0.0 {
+        return "0".into();
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-3..7).contains(&magnitude) {
+        return format!("{:.*e}", significant.saturating_sub(1), value);
+    }
+    let decimals = (significant as i32 - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
+}
+
+/// The comparison rows whose key belongs to one of `labels` (`<label>/...`), in their order.
+pub fn rows_of_labels(rows: &[ComparisonRow], labels: &[&str]) -> Vec<ComparisonRow> {
+    rows.iter().filter(|r| labels.iter().any(|l| r.key.starts_with(&format!("{l}/")))).cloned().collect()
+}
+
+/// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
+/// deviates, missing, reported (statuses without rows are left out).
+pub fn status_counts_text(rows: &[ComparisonRow]) -> String {
+    let counts = crate::report::compare::status_counts(rows);
+    let mut out = format!("{} published values compared\n", rows.len());
+    for status in [Status::Reproduced, Status::Deviates, Status::Missing, Status::Reported] {
+        if let Some(count) = counts.get(&status) {
+            let _ = writeln!(out, "  {:<10} {count}", status.as_str());
+        }
+    }
+    out
+}
+
+/// The comparison rows as a table: key, regenerated, printed, unit, relative deviation,
+/// tolerance, status and the written reason (of a deviation or of a missing value).
+pub fn comparison_table(title: impl Into<String>, rows: &[ComparisonRow], published: &PublishedSet) -> DisplayTable {
+    let header = ["key", "regenerated", "paper", "unit", "rel. dev.", "tolerance", "status", "reason"];
+    let mut table = DisplayTable::new(title, header.iter().map(|h| h.to_string()).collect());
+    for r in rows {
+        let printed = published.get(&r.key);
+        let regenerated = match (r.value, printed) {
+            (Some(v), Some(p)) => format_like_printed(v, p),
+            (Some(v), None) => format_significant(v, 7),
+            (None, _) => "—".into(),
+        };
+        let paper = printed.map_or_else(|| format_significant(r.published, 7), printed_text);
+        let rel = r.rel_dev.map_or_else(|| "—".into(), |d| format!("{d:+.2e}"));
+        table.rows.push(vec![
+            r.key.clone(),
+            regenerated,
+            paper,
+            r.unit.clone(),
+            rel,
+            r.tolerance.clone(),
+            r.status.as_str().into(),
+            r.reason.clone().unwrap_or_default(),
+        ]);
+    }
+    table
+}
+
+/// Splits `<label>/<row>/<column>` into (row, column).
+fn row_and_column<'a>(key: &'a str, label: &str) -> Option<(&'a str, &'a str)> {
+    key.strip_prefix(label)?.strip_prefix('/')?.rsplit_once('/')
+}
+
+/// One published table laid out as in the paper, each regenerated cell beside the printed one.
+///
+/// One line per printed row (in the paper's order); for each printed column three cells: the
+/// regenerated value (rounded like the printed one, see [`format_like_printed`]), the printed
+/// value, and the comparison's status of that cell. Term tables start with the printed `N` and
+/// the integer combination (named in the header).
+pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSet) -> Result<DisplayTable, DisplayError> {
+    let table = published.table(label).ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
+    let by_key: BTreeMap<&str, &ComparisonRow> = rows.iter().map(|r| (r.key.as_str(), r)).collect();
+    let mut row_names: Vec<&str> = Vec::new();
+    let mut columns: Vec<&str> = Vec::new();
+    for v in &table.values {
+        if !row_names.contains(&v.row.as_str()) {
+            row_names.push(&v.row);
+        }
+        if !columns.contains(&v.column.as_str()) {
+            columns.push(&v.column);
+        }
+    }
+    let mut header = Vec::new();
+    if table.is_term_table() {
+        header.push("N".to_string());
+    }
+    header.push(match &table.combination {
+        Some(names) => format!("combination ({})", names.join(", ")),
+        None => "row".to_string(),
+    });
+    for c in &columns {
+        let unit = table.values.iter().find(|v| v.column == *c).map(|v| v.unit.as_str()).unwrap_or("");
+        header.push(format!("{c} ({unit})"));
+        header.push(format!("{c}, paper"));
+        header.push(format!("{c}, status"));
+    }
+    let mut out = DisplayTable::new(format!("{label}: {}", table.title), header);
+    for row in &row_names {
+        let mut cells = Vec::new();
+        if table.is_term_table() {
+            let n = table.values.iter().find(|v| v.row == *row).and_then(|v| v.n);
+            cells.push(n.map_or_else(String::new, |n| n.to_string()));
+        }
+        cells.push(row.to_string());
+        for c in &columns {
+            let printed = table.values.iter().find(|v| v.row == *row && v.column == *c);
+            match printed {
+                None => cells.extend(["".to_string(), "".to_string(), "".to_string()]),
+                Some(p) => {
+                    let comparison = by_key.get(p.key.as_str());
+                    let regenerated = comparison.and_then(|r| r.value).map_or_else(|| "—".into(), |v| format_like_printed(v, p));
+                    let status = comparison.map_or("not compared", |r| r.status.as_str());
+                    cells.extend([regenerated, printed_text(p), status.to_string()]);
+                }
+            }
+        }
+        out.push_row(cells)?;
+    }
+    Ok(out)
+}
+
+/// The rows of an artifact's own table (for CSV export and display), when it has one.
+pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
+    let rows = artifact.table.as_ref()?;
+    Some(DisplayTable { title: format!("{}: {}", artifact.label, artifact.title), header: rows.header.clone(), rows: rows.rows.clone() })
+}
+
+/// Keys (`<label>/<row>/<column>`) of the comparison rows that fall under `label`, with their
+/// (row, column) split; used to check that a table shows every compared cell.
+pub fn compared_cells<'a>(label: &str, rows: &'a [ComparisonRow]) -> Vec<(&'a str, &'a str)> {
+    rows.iter().filter_map(|r| row_and_column(&r.key, label)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper::artifact::{RegeneratedValue, Section};
+    use crate::paper::published::parse_published_table;
+    use crate::report::compare::compare;
+    use std::path::Path;
+
+    /// A synthetic published term table of two rows and two columns, one with an exponent.
+    fn synthetic_set() -> PublishedSet {
+        let text = r#"
+label = "tab:synthetic"
+title = "A synthetic series"
+series = "cosine"
+combination = ["lambda", "phi"]
+
+[[value]]
+key = "tab:synthetic/0,1/amplitude"
+row = "0,1"
+column = "amplitude"
+value = 13.25
+unit = "km"
+printed = "13.25"
+n = 2
+tolerance = { rel = 0.01, class = "must" }
+
+[[value]]
+key = "tab:synthetic/0,1/period"
+row = "0,1"
+column = "period"
+value = 2900.5
+unit = "d"
+printed = "2900.5"
+n = 2
+
+[[value]]
+key = "tab:synthetic/1,0/amplitude"
+row = "1,0"
+column = "amplitude"
+value = 4.5e-3
+unit = "km"
+printed = "4.5"
+exponent = -3
+n = 3
+tolerance = { rel = 0.01, class = "must" }
+"#;
+        let table = parse_published_table(text, Path::new("synthetic.toml")).expect("valid synthetic table");
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("synthetic.toml"), text).unwrap();
+        let set = crate::paper::published::load_published_dir(dir.path()).expect("loads");
+        assert_eq!(set.table("tab:synthetic").map(|t| t.values.len()), Some(table.values.len()));
+        set
+    }
+
+    fn synthetic_rows(set: &PublishedSet) -> Vec<ComparisonRow> {
+        let mut art = Artifact::new("tab:synthetic", "A synthetic series", Section::OrbitalMotion);
+        // One cell inside its tolerance, one outside, one without tolerance, none missing.
+        art.push(RegeneratedValue::new("tab:synthetic/0,1/amplitude", 13.2, "km"));
+        art.push(RegeneratedValue::new("tab:synthetic/0,1/period", 2901.0, "d"));
+        art.push(RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m").because("synthetic deviation"));
+        compare(set, &[art]).expect("comparable")
+    }
+
+    #[test]
+    fn side_by_side_puts_each_regenerated_cell_beside_its_printed_value() {
+        let set = synthetic_set();
+        let rows = synthetic_rows(&set);
+        let table = side_by_side("tab:synthetic", &rows, &set).unwrap();
+        // N, combination, then (regenerated, paper, status) per printed column.
+        assert_eq!(table.header.len(), 2 + 3 * 2);
+        assert_eq!(table.header[1], "combination (lambda, phi)");
+        assert_eq!(table.rows.len(), 2, "one line per printed row");
+        // Row 0,1: amplitude 13.2 vs 13.25 (rel 3.8e-3 < 1e-2), period reported (no tolerance).
+        assert_eq!(table.rows[0][..5], ["2", "0,1", "13.200", "13.25", "reproduced"].map(String::from));
+        assert_eq!(table.rows[0][5..], ["2901.00", "2900.5", "reported"].map(String::from));
+        // Row 1,0: 5 m = 5.0e-3 km, printed 4.5×10^-3 (rel 0.11): deviates; no period printed.
+        assert_eq!(table.rows[1][2..5], ["5.00×10^-3", "4.5×10^-3", "deviates"].map(String::from));
+        assert_eq!(table.rows[1][5..], ["", "", ""].map(String::from));
+        // Every compared cell of the label appears in the table.
+        assert_eq!(compared_cells("tab:synthetic", &rows).len(), 3);
+        assert!(matches!(side_by_side("tab:absent", &rows, &set), Err(DisplayError::UnknownLabel { .. })));
+    }
+
+    #[test]
+    fn comparison_table_and_counts_agree_with_the_statuses() {
+        let set = synthetic_set();
+        let rows = synthetic_rows(&set);
+        let table = comparison_table("synthetic", &rows, &set);
+        assert_eq!(table.rows.len(), rows.len());
+        let statuses: Vec<&str> = table.rows.iter().map(|r| r[6].as_str()).collect();
+        assert_eq!(statuses.iter().filter(|s| **s == "reproduced").count(), 1);
+        assert_eq!(statuses.iter().filter(|s| **s == "deviates").count(), 1);
+        assert_eq!(statuses.iter().filter(|s| **s == "reported").count(), 1);
+        let deviating = table.rows.iter().find(|r| r[6] == "deviates").unwrap();
+        assert_eq!(deviating[7], "synthetic deviation");
+        let counts = status_counts_text(&rows);
+        assert!(counts.starts_with("3 published values compared"));
+        assert!(counts.contains("reproduced 1") && counts.contains("deviates   1") && counts.contains("reported   1"));
+        assert!(!counts.contains("missing"));
+        assert_eq!(rows_of_labels(&rows, &["tab:synthetic"]).len(), 3);
+        assert!(rows_of_labels(&rows, &["tab:synth"]).is_empty(), "a label prefix is not a label");
+    }
+
+    #[test]
+    fn text_rendering_aligns_columns_and_html_escapes() {
+        let mut t = DisplayTable::new("T <1>", vec!["name".into(), "value".into()]);
+        t.push_row(vec!["a&b".into(), "1.5".into()]).unwrap();
+        t.push_row(vec!["longer name".into(), "-12.25e3".into()]).unwrap();
+        let err = t.push_row(vec!["only one".into()]).unwrap_err();
+        assert_eq!(err, DisplayError::RowWidth { title: "T <1>".into(), row: 2, cells: 1, columns: 2 });
+        let text = t.to_text();
+        let lines: Vec<&str> = text.lines().skip(1).collect();
+        let width = lines[0].chars().count();
+        assert!(lines.iter().all(|l| l.chars().count() == width), "{text}");
+        // Numbers right-aligned: both values end in the last column.
+        assert!(lines[2].ends_with(" 1.5") && lines[3].ends_with("-12.25e3"), "{text}");
+        let html = t.to_html();
+        assert!(html.contains("T &lt;1&gt;") && html.contains("a&amp;b") && !html.contains("a&b"));
+        assert_eq!(html.matches("<tr>").count(), 3);
+    }
+
+    #[test]
+    fn number_formats_keep_the_printed_precision() {
+        assert_eq!(printed_decimals("13.182"), 3);
+        assert_eq!(printed_decimals("-47"), 0);
+        assert_eq!(printed_decimals("1.5e-3"), 1);
+        assert_eq!(format_significant(3304.01449932, 7), "3304.014");
+        assert_eq!(format_significant(1.234567e-5, 3), "1.23e-5");
+        assert_eq!(format_significant(0.0, 3), "0");
+        assert!(looks_numeric("-1.5×10^-3") && looks_numeric("+2.00e-4") && !looks_numeric("0,1,0") && !looks_numeric("—"));
+    }
+}
