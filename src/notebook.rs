@@ -13,7 +13,7 @@
 //! `EVCXR_END_CONTENT` on standard output; [`DisplayTable::evcxr_display`] writes a
 //! `text/plain` and a `text/html` one.
 
-use crate::paper::artifact::Artifact;
+use crate::paper::artifact::{Artifact, Figure};
 use crate::paper::published::{PublishedSet, PublishedValue};
 use crate::report::compare::{ComparisonRow, Status};
 use std::collections::BTreeMap;
@@ -136,6 +136,26 @@ impl std::fmt::Display for DisplayTable {
     }
 }
 
+/// An SVG picture, shown inline by evcxr (`image/svg+xml`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SvgImage {
+    /// The SVG document.
+    pub svg: String,
+}
+
+impl SvgImage {
+    /// The evcxr display protocol: the SVG document on standard output.
+    pub fn evcxr_display(&self) {
+        println!("EVCXR_BEGIN_CONTENT image/svg+xml\n{}\nEVCXR_END_CONTENT", self.svg);
+    }
+}
+
+/// Figure data drawn by the report's own renderer (`report::plots::render_svg`, with the font
+/// shipped in `assets/`), so that a notebook's figure looks like the report's.
+pub fn figure_svg(label: &str, figure: &Figure) -> Result<SvgImage, crate::report::plots::PlotError> {
+    Ok(SvgImage { svg: crate::report::plots::render_svg(label, figure)? })
+}
+
 /// Escapes the five characters HTML gives a meaning to.
 pub fn escape_html(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
@@ -203,8 +223,8 @@ pub fn format_significant(value: f64, significant: usize) -> String {
 }
 
 /// The comparison rows whose key belongs to one of `labels` (`<label>/...`), in their order.
-pub fn rows_of_labels(rows: &[ComparisonRow], labels: &[&str]) -> Vec<ComparisonRow> {
-    rows.iter().filter(|r| labels.iter().any(|l| r.key.starts_with(&format!("{l}/")))).cloned().collect()
+pub fn rows_of_labels<S: AsRef<str>>(rows: &[ComparisonRow], labels: &[S]) -> Vec<ComparisonRow> {
+    rows.iter().filter(|r| labels.iter().any(|l| r.key.starts_with(&format!("{}/", l.as_ref())))).cloned().collect()
 }
 
 /// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
@@ -442,6 +462,21 @@ tolerance = { rel = 0.01, class = "must" }
         let html = t.to_html();
         assert!(html.contains("T &lt;1&gt;") && html.contains("a&amp;b") && !html.contains("a&b"));
         assert_eq!(html.matches("<tr>").count(), 3);
+    }
+
+    #[test]
+    fn figures_are_drawn_by_the_report_renderer() {
+        use crate::paper::artifact::{Panel, Series};
+        let line = Series { name: "a line".into(), x: vec![0.0, 1.0, 2.0], y: vec![1.0, 3.0, 2.0], points: false };
+        let marker = Series { name: "marker".into(), x: vec![1.5], y: vec![2.5], points: true };
+        let panel = Panel { title: "synthetic panel".into(), x_label: "x".into(), y_label: "y".into(), series: vec![line, marker] };
+        let figure = Figure { panels: vec![panel.clone(), panel], columns: 2 };
+        let image = figure_svg("fig:synthetic", &figure).expect("drawable");
+        let (w, h) = crate::report::plots::svg_size_px(&figure);
+        assert!(image.svg.starts_with("<svg") && image.svg.contains(&format!("width=\"{w}\"")) && image.svg.contains(&format!("height=\"{h}\"")));
+        assert_eq!(image.svg.matches("synthetic panel").count(), 2, "one caption per panel");
+        let empty = Figure { panels: vec![], columns: 1 };
+        assert!(figure_svg("fig:empty", &empty).is_err(), "a figure without panels is refused, not drawn blank");
     }
 
     #[test]
