@@ -61,6 +61,7 @@ fn section_two_from_the_built_in_ephemeris() {
         println!("swap near {year}: {nearest:.3}");
         assert!(nearest >= year && nearest <= year + 1.0 / 12.0, "swap at {nearest}, expected January {year}");
     }
+    figures_of_section_two(&arts, &swaps);
     // Held-out interpolation errors (paper: 850 km at 3 h, 9 km at 1 h).
     let fine = EphemerisConfig { start_days: -365.25, end_days: 365.25, output_step_days: 1.0 / 48.0, steps_per_output: 2 };
     let (fine_eph, _, _) = builtin_ephemeris(&params, &init, &fine).unwrap();
@@ -68,4 +69,56 @@ fn section_two_from_the_built_in_ephemeris() {
     let (e3, e1) = (value(&interp, "text:interpolation/3h/max_error_km"), value(&interp, "text:interpolation/1h/max_error_km"));
     println!("interpolation: {e3:.1} km at 3 h, {e1:.2} km at 1 h");
     assert!((600.0..=1100.0).contains(&e3) && (6.0..=12.0).contains(&e1));
+}
+
+/// fig:swap and fig:distance (issue 3 §4), from the artifacts of the century run.
+fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
+    let figure = |label: &str| arts.iter().find(|a| a.label == label).and_then(|a| a.figure.clone()).unwrap_or_else(|| panic!("{label} has no figure"));
+    for label in ["fig:swap", "fig:distance"] {
+        for panel in figure(label).panels {
+            for s in &panel.series {
+                assert!(s.x.len() == s.y.len() && !s.x.is_empty() && s.x.len() <= 4000, "{label} {}: {} points", panel.title, s.x.len());
+                assert!(s.x.windows(2).all(|w| w[0] < w[1]), "{label} {}: time not increasing", panel.title);
+            }
+        }
+    }
+    let swap = figure("fig:swap");
+    assert_eq!(swap.panels.len(), 4);
+    // (a) and (c): the plateaus of a_E and a_J are on opposite sides, the jumps in the mass ratio
+    // (the envelope keeps the extreme samples, so its spread is the swap jump plus the plateau thickness).
+    let spread = |p: usize| {
+        let y = &swap.panels[p].series[0].y;
+        y.iter().copied().fold(f64::MIN, f64::max) - y.iter().copied().fold(f64::MAX, f64::min)
+    };
+    println!("fig:swap spreads: a_E {:.1} km, a_J {:.1} km", spread(0), spread(2));
+    assert!(spread(0) > 2.5 * spread(2), "a_E must swing more than a_J");
+    // (b) is the zoom: it spans 1.2 y and contains the swap.
+    let zoom = &swap.panels[1].series[0];
+    let first_after = swaps_years.iter().copied().find(|&t| t > 0.0).unwrap() + 2000.0;
+    assert!(zoom.x[0] < first_after && *zoom.x.last().unwrap() > first_after);
+    assert!((zoom.x.last().unwrap() - zoom.x[0] - 1.2).abs() < 0.01);
+    // (d): a fitted line through λ_E over 100 y has the slope of the proper mode λ: the
+    // sawtooth and the short periods average out to far below 1e-6 relative.
+    let slope = value(arts, "text:swap/Epimetheus/lambda_slope_removed_rad_per_year");
+    let lambda = value(arts, "tab:propmod/lambda/frequency");
+    println!("fig:swap (d): slope {slope:.8} rad/y, proper λ {lambda:.8} rad/y");
+    assert!(((slope - lambda) / lambda).abs() < 1e-6);
+    let months = value(arts, "text:swap/transition/duration_months");
+    println!("swap duration (10-90 %): {months:.2} months");
+    assert!(months > 1.0 && months < 12.0);
+    // fig:distance: the representation errors come from the truncated series of the horseshoe
+    // libration, whose amplitudes in a and λ scale like the other body's mass: Epimetheus is
+    // worse represented than Janus by about the mass ratio m_J/m_E.
+    let dist = arts.iter().find(|a| a.label == "fig:distance").unwrap();
+    let (d_j, d_e) = (value(arts, "text:distance/Janus/max_qp_error_km"), value(arts, "text:distance/Epimetheus/max_qp_error_km"));
+    let table = dist.table.as_ref().unwrap();
+    let far: Vec<f64> = table.rows.iter().map(|r| r[2].parse().unwrap()).collect();
+    println!("fig:distance: max Janus {d_j:.0} km, Epimetheus {d_e:.0} km; away from swaps {:.0}, {:.0} km", far[0], far[1]);
+    let mass_ratio = Parameters::paper_default().map(|p| p.janus.gm_km3_s2 / p.epimetheus.gm_km3_s2).unwrap();
+    assert!(((d_e / d_j) / mass_ratio - 1.0).abs() < 0.1, "error ratio {} vs mass ratio {mass_ratio}", d_e / d_j);
+    assert!(far.iter().zip([d_j, d_e]).all(|(f, d)| *f <= d));
+    assert!((1_000.0..=30_000.0).contains(&d_e), "Epimetheus QP error {d_e} km not of the paper's order");
+    let least = value(arts, "text:distance/Janus-Epimetheus/least_distance_km");
+    println!("least Janus-Epimetheus distance: {least:.0} km");
+    assert!(least > 1_000.0 && least < 30_000.0);
 }

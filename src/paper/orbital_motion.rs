@@ -2,19 +2,23 @@
 //! (a, λ, z, ζ, section 2.1) from an ephemeris, their frequency analysis (NAFF, `equ:naff`),
 //! the seven proper modes (`tab:propmod`), the term tables (`tab:smajan`, `tab:smaepim`,
 //! and the supplemental `tab:lambjan`, `tab:zjan`, `tab:zetajan`, `tab:lambepim`, `tab:zepim`,
-//! `tab:zetaepim`), the linear drifts of e and I, and the orbital swaps (section 2.2).
+//! `tab:zetaepim`), the linear drifts of e and I, the orbital swaps (section 2.2) with
+//! `fig:swap`, and `fig:distance`: how far the positions rebuilt from the regenerated
+//! quasi-periodic series lie from the ephemeris (section 2.3).
 //!
 //! Every number here is computed from the ephemeris given as argument; the only paper
 //! conventions used are its series forms (cosine, sine with the sign documented in
 //! `orbital_representation::PAPER_SINE_SIGN`, complex) and its choice of phase for φ
 //! (the cos φ term of a_J has a positive amplitude).
 
-use crate::elements::OsculatingElements;
+use crate::elements::{ElementsError, OsculatingElements};
 use crate::ephemeris::nbody::SaturnSystemModel;
+use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation};
 use crate::ephemeris::SampledEphemeris;
+use crate::naff::series::QuasiPeriodicSeries;
 use crate::naff::combination::{fold_to_convention, CombinationSpace, Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffOptions, Signal, Spectrum};
-use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
+use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
 use crate::paper::orbital_representation::PAPER_SINE_SIGN;
 use crate::params::Body;
 use crate::units::{DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
@@ -30,6 +34,12 @@ pub enum OrbitalAnalysisError {
     Naff { signal: String, source: crate::naff::NaffError },
     #[error("proper mode {0} not found in its signal")]
     ModeNotFound(&'static str),
+    /// The quasi-periodic series gave elements with no cartesian state (e.g. e ≥ 1).
+    #[error("elements rebuilt from the series of {body} at t = {time_years} y: {source}")]
+    RebuiltElements { body: &'static str, time_years: f64, source: ElementsError },
+    /// The ephemeris is too short for the requested quantity.
+    #[error("ephemeris too short: {0}")]
+    TooShort(&'static str),
 }
 
 /// Osculating elements of one body sampled on a uniform grid (time in years from J2000).
@@ -314,6 +324,9 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
     art
 }
 
+/// Running-mean window (days) of a_J − a_E when locating the swaps.
+pub const SWAP_SMOOTHING_DAYS: f64 = 30.0;
+
 /// Swap epochs (years from J2000): sign changes of the smoothed a_J − a_E.
 pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Vec<f64> {
     let [j, e] = series;
@@ -339,7 +352,7 @@ pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Ve
 /// Swaps: epochs, amplitudes (half the jump between smoothed plateau levels) and ratio.
 pub fn swap_artifact(series: &[ElementSeries; 2]) -> Artifact {
     let mut art = Artifact::new("text:swap", "The orbital swaps", Section::OrbitalMotion);
-    let swaps = swap_epochs_years(series, 30.0);
+    let swaps = swap_epochs_years(series, SWAP_SMOOTHING_DAYS);
     let mut rows = vec![];
     let mut amplitudes = [vec![], vec![]];
     for (b, s) in series.iter().enumerate() {
@@ -447,7 +460,293 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     out.push(term_table("tab:zetaepim", "ζ of Epimetheus", &spectra.inclination_vector[1], &modes, &["phi", "Omega_E", "omega"], vec![ae(3), ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(drift_artifact(&series));
     out.push(swap_artifact(&series));
+    let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
+    out.push(swap_figure_artifact(&series, &swaps)?);
+    let representation = regenerated_representation(&spectra, &modes, "NAFF of the ephemeris's osculating elements")?;
+    let distances = representation_distances(eph, model, &representation, stride)?;
+    out.push(distance_figure_artifact(&distances, &swaps, least_separation_km(eph), 0.5));
     Ok((out, orbital_summary(&series, &spectra, &modes)))
+}
+
+/// Number of time bins of the long figure series: with at most two points per bin (see
+/// [`min_max_envelope`]) a series stays under 4,000 points.
+pub const FIGURE_BINS: usize = 1800;
+
+/// Downsamples (x, y) for plotting: the samples are cut into `bins` runs of equal length and
+/// each run keeps its smallest and its largest sample, in time order. A band (the thickness
+/// of a semi-major-axis plateau, drawn by the short-period terms) keeps its true width.
+pub fn min_max_envelope(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n == 0 || bins == 0 {
+        return (vec![], vec![]);
+    }
+    let run = n.div_ceil(bins);
+    let (mut xs, mut ys) = (Vec::with_capacity(2 * bins), Vec::with_capacity(2 * bins));
+    for start in (0..n).step_by(run) {
+        let end = (start + run).min(n);
+        let (mut lo, mut hi) = (start, start);
+        for i in start..end {
+            if y[i] < y[lo] {
+                lo = i;
+            }
+            if y[i] > y[hi] {
+                hi = i;
+            }
+        }
+        for i in if lo <= hi { [lo, hi] } else { [hi, lo] } {
+            if xs.last() != Some(&x[i]) {
+                xs.push(x[i]);
+                ys.push(y[i]);
+            }
+        }
+    }
+    (xs, ys)
+}
+
+/// Downsamples (x, y) for plotting by keeping the largest sample of each of `bins` runs of
+/// equal length (so that the peaks of an error curve survive).
+pub fn max_per_bin(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n == 0 || bins == 0 {
+        return (vec![], vec![]);
+    }
+    let run = n.div_ceil(bins);
+    (0..n)
+        .step_by(run)
+        .map(|start| {
+            let end = (start + run).min(n);
+            let best = (start..end).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(start);
+            (x[best], y[best])
+        })
+        .unzip()
+}
+
+/// Running mean of `values` over `window` samples, centred: entry i averages samples
+/// i − window/2 … i − window/2 + window − 1 (shorter windows at the ends).
+fn centred_running_mean(values: &[f64], window: usize) -> Vec<f64> {
+    let n = values.len();
+    let mut prefix = vec![0.0; n + 1];
+    for i in 0..n {
+        prefix[i + 1] = prefix[i] + values[i];
+    }
+    (0..n)
+        .map(|i| {
+            let lo = i.saturating_sub(window / 2);
+            let hi = (lo + window).min(n);
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
+}
+
+/// Duration (years) of one swap of a semi-major-axis series: the time the running mean over
+/// `smoothing_days` takes to go from 10 % to 90 % of its jump between the plateau levels (the
+/// means over 0.5–1.5 y before and after the swap at `swap_years`). `None` when the plateaus
+/// are not both inside the series.
+pub fn swap_transition_years(s: &ElementSeries, swap_years: f64, smoothing_days: f64) -> Option<f64> {
+    let index_of = |t: f64| ((t - s.start_years) / s.step_years).round();
+    let (first, last) = (index_of(swap_years - 1.5), index_of(swap_years + 1.5));
+    if first < 0.0 || last >= s.len() as f64 {
+        return None;
+    }
+    let (first, last) = (first as usize, last as usize);
+    let window = ((smoothing_days / DAYS_PER_JULIAN_YEAR) / s.step_years).round().max(1.0) as usize;
+    let smooth = centred_running_mean(&s.semi_major_axis_km[first..=last], window);
+    let time = |i: usize| s.time_years(first + i);
+    let mean_between = |t0: f64, t1: f64| {
+        let v: Vec<f64> = (0..smooth.len()).filter(|&i| time(i) >= t0 && time(i) <= t1).map(|i| s.semi_major_axis_km[first + i]).collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    let before = mean_between(swap_years - 1.5, swap_years - 0.5);
+    let after = mean_between(swap_years + 0.5, swap_years + 1.5);
+    let jump = after - before;
+    if jump == 0.0 {
+        return None;
+    }
+    // Fraction of the jump made, and the first epochs past 10 % and past 90 % (interpolated).
+    let fraction: Vec<f64> = smooth.iter().map(|v| (v - before) / jump).collect();
+    let crossing = |level: f64| -> Option<f64> {
+        (1..fraction.len()).find(|&i| fraction[i - 1] < level && fraction[i] >= level).map(|i| {
+            let f = (level - fraction[i - 1]) / (fraction[i] - fraction[i - 1]);
+            time(i - 1) + f * s.step_years
+        })
+    };
+    Some(crossing(0.9)? - crossing(0.1)?)
+}
+
+/// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
+/// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
+/// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
+/// `text:swap/Epimetheus/lambda_slope_removed_rad_per_year`) and the swap duration of (b)
+/// (`text:swap/transition/duration_months`, 10–90 % of the smoothed jump, mean over the swaps).
+pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) -> Result<Artifact, OrbitalAnalysisError> {
+    let [janus, epimetheus] = series;
+    if epimetheus.len() < 3 {
+        return Err(OrbitalAnalysisError::TooShort("fig:swap needs at least 3 epochs"));
+    }
+    let mut art = Artifact::new("fig:swap", "The orbital swap", Section::OrbitalMotion);
+    let years = |s: &ElementSeries| (0..s.len()).map(|i| 2000.0 + s.time_years(i)).collect::<Vec<f64>>();
+    let (t_e, t_j) = (years(epimetheus), years(janus));
+    let band = |name: &str, t: &[f64], y: &[f64]| {
+        let (x, y) = min_max_envelope(t, y, FIGURE_BINS);
+        Series { name: name.into(), x, y, points: false }
+    };
+    let panel_a = Panel {
+        title: "(a) semi-major axis of Epimetheus".into(),
+        x_label: "year (TDB)".into(),
+        y_label: "a (km)".into(),
+        series: vec![band("a_E (min/max per bin)", &t_e, &epimetheus.semi_major_axis_km)],
+    };
+    // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000).
+    let zoom_swap = swaps_years.iter().copied().find(|&t| t > 0.0).or_else(|| swaps_years.iter().copied().min_by(|a, b| a.abs().total_cmp(&b.abs())));
+    let panel_b = match zoom_swap {
+        Some(t0) => {
+            let idx: Vec<usize> = (0..epimetheus.len()).filter(|&i| (epimetheus.time_years(i) - t0).abs() <= 0.6).collect();
+            let x: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
+            let y: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
+            Panel {
+                title: format!("(b) zoom on the swap of {:.2}", 2000.0 + t0),
+                x_label: "year (TDB)".into(),
+                y_label: "a (km)".into(),
+                series: vec![band("a_E", &x, &y)],
+            }
+        }
+        None => {
+            art.owe("text:swap/transition/", "no swap inside the ephemeris span");
+            Panel { title: "(b) no swap in the span".into(), x_label: "year (TDB)".into(), y_label: "a (km)".into(), series: vec![] }
+        }
+    };
+    let panel_c = Panel {
+        title: "(c) semi-major axis of Janus".into(),
+        x_label: "year (TDB)".into(),
+        y_label: "a (km)".into(),
+        series: vec![band("a_J (min/max per bin)", &t_j, &janus.semi_major_axis_km)],
+    };
+    // (d): λ_E minus its least-squares line over the whole span (our own slope).
+    let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
+    let (slope, slope_sigma, intercept, _) = linear_fit(&t_rel, &epimetheus.mean_longitude_rad);
+    let detrended: Vec<f64> = t_rel.iter().zip(&epimetheus.mean_longitude_rad).map(|(t, l)| l - (slope * t + intercept)).collect();
+    let panel_d = Panel {
+        title: format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
+        x_label: "year (TDB)".into(),
+        y_label: "λ_E − fitted line (rad)".into(),
+        series: vec![band("λ_E detrended", &t_e, &detrended)],
+    };
+    art.figure = Some(Figure { panels: vec![panel_a, panel_b, panel_c, panel_d], columns: 2 });
+    art.push(RegeneratedValue::new("text:swap/Epimetheus/lambda_slope_removed_rad_per_year", slope, "rad/y"));
+    let durations: Vec<f64> = swaps_years.iter().filter_map(|&t| swap_transition_years(epimetheus, t, 10.0)).collect();
+    let mut rows = vec![vec!["slope removed from λ_E (rad/y)".to_string(), format!("{slope:.8} ± {slope_sigma:.1e}")]];
+    if !durations.is_empty() {
+        let mean_months = durations.iter().sum::<f64>() / durations.len() as f64 * 12.0;
+        art.push(RegeneratedValue::new("text:swap/transition/duration_months", mean_months, "month"));
+        rows.push(vec!["swap duration of a_E, 10–90 % of the jump (months)".into(), format!("{mean_months:.2} (mean of {} swaps)", durations.len())]);
+    }
+    art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
+    art.note("Panels (a), (c), (d): every sample kept as the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width.");
+    art.note("The slope removed in (d) is the least-squares line through the unwrapped mean longitude of Epimetheus over the whole span (1σ from the scatter about it). The swap duration is the time the 10-day running mean of a_E takes from 10 % to 90 % of its jump between the 1-year plateau means either side of each swap.");
+    Ok(art)
+}
+
+/// The quasi-periodic representation regenerated by the analysis: a, z, ζ are the NAFF
+/// spectra of each body; λ is the proper mode λ (minus π for Epimetheus) plus the spectrum of
+/// the mean-longitude residual.
+pub fn regenerated_representation(spectra: &OrbitalSpectra, modes: &ProperModes, origin: &str) -> Result<OrbitalRepresentation, OrbitalAnalysisError> {
+    let lambda = mode(modes, "lambda").ok_or(OrbitalAnalysisError::ModeNotFound("lambda"))?;
+    let body = |b: usize, body: Body, offset_rad: f64| {
+        let mut mean_longitude_rad = QuasiPeriodicSeries::from_spectrum(&spectra.mean_longitude_residual[b]);
+        // The linear part is rate·(t − epoch) + offset; the proper mode is given at J2000.
+        mean_longitude_rad.linear_rate = lambda.frequency;
+        mean_longitude_rad.linear_offset = lambda.phase_rad + offset_rad + lambda.frequency * mean_longitude_rad.epoch;
+        BodyRepresentation {
+            body,
+            semi_major_axis_km: QuasiPeriodicSeries::from_spectrum(&spectra.semi_major_axis[b]),
+            mean_longitude_rad,
+            eccentricity_vector: QuasiPeriodicSeries::from_spectrum(&spectra.eccentricity_vector[b]),
+            inclination_vector: QuasiPeriodicSeries::from_spectrum(&spectra.inclination_vector[b]),
+        }
+    };
+    Ok(OrbitalRepresentation { janus: body(0, Body::Janus, 0.0), epimetheus: body(1, Body::Epimetheus, -PI), origin: origin.into() })
+}
+
+/// Distances between the ephemeris positions and the positions rebuilt from a representation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RepresentationDistances {
+    /// Epochs, Julian years from J2000.
+    pub times_years: Vec<f64>,
+    /// Distance (km) at each epoch, [Janus, Epimetheus].
+    pub distance_km: [Vec<f64>; 2],
+}
+
+/// At every `stride`-th epoch of `eph`: the distance between each body's ephemeris position
+/// and the position rebuilt from `rep` (elements with μ = G(M♄ + m) of the model).
+pub fn representation_distances(eph: &SampledEphemeris, model: &SaturnSystemModel, rep: &OrbitalRepresentation, stride: usize) -> Result<RepresentationDistances, OrbitalAnalysisError> {
+    let sub = eph.subsample(0, stride)?;
+    let times_years: Vec<f64> = (0..sub.len()).map(|i| sub.time_days(i) / DAYS_PER_JULIAN_YEAR).collect();
+    let mut distance_km = [Vec::with_capacity(sub.len()), Vec::with_capacity(sub.len())];
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let series = rep.body(body);
+        let mu = model.two_body_mu_km3_s2(body);
+        for (i, &t) in times_years.iter().enumerate() {
+            let rebuilt = series.position_km(t, mu).map_err(|source| OrbitalAnalysisError::RebuiltElements { body: body.name(), time_years: t, source })?;
+            let truth = sub.body_state(i, body).ok_or(OrbitalAnalysisError::TooShort("epoch index outside the ephemeris"))?.position_km;
+            let d = ((rebuilt[0] - truth[0]).powi(2) + (rebuilt[1] - truth[1]).powi(2) + (rebuilt[2] - truth[2]).powi(2)).sqrt();
+            distance_km[b].push(d);
+        }
+    }
+    Ok(RepresentationDistances { times_years, distance_km })
+}
+
+/// Smallest Janus–Epimetheus distance over the epochs of `eph`: (epoch in years from J2000, km).
+pub fn least_separation_km(eph: &SampledEphemeris) -> Option<(f64, f64)> {
+    eph.states()
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (i, ((s[0] - s[6]).powi(2) + (s[1] - s[7]).powi(2) + (s[2] - s[8]).powi(2)).sqrt()))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, d)| (eph.time_days(i) / DAYS_PER_JULIAN_YEAR, d))
+}
+
+/// `fig:distance`: the distance between the ephemeris and the regenerated quasi-periodic
+/// representation, Janus (left) and Epimetheus (right), drawn as the largest value of each of
+/// [`FIGURE_BINS`] time bins. Values: the largest distance of each body
+/// (`text:distance/<body>/max_qp_error_km`), the largest one farther than `swap_margin_years`
+/// from every swap (shown in the table), and the least Janus–Epimetheus distance of the
+/// ephemeris (`text:distance/Janus-Epimetheus/least_distance_km`).
+pub fn distance_figure_artifact(distances: &RepresentationDistances, swaps_years: &[f64], least_separation: Option<(f64, f64)>, swap_margin_years: f64) -> Artifact {
+    let mut art = Artifact::new("fig:distance", "Distance between the ephemeris and the periodic representation", Section::OrbitalMotion);
+    let years: Vec<f64> = distances.times_years.iter().map(|t| 2000.0 + t).collect();
+    let mut panels = vec![];
+    let mut rows = vec![];
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let d = &distances.distance_km[b];
+        let (x, y) = max_per_bin(&years, d, FIGURE_BINS);
+        panels.push(Panel {
+            title: body.name().into(),
+            x_label: "year (TDB)".into(),
+            y_label: "distance (km)".into(),
+            series: vec![Series { name: "max per bin".into(), x, y, points: false }],
+        });
+        let worst = d.iter().copied().fold(0.0, f64::max);
+        let far = distances
+            .times_years
+            .iter()
+            .zip(d)
+            .filter(|(t, _)| swaps_years.iter().all(|s| (*t - s).abs() > swap_margin_years))
+            .map(|(_, v)| *v)
+            .fold(0.0, f64::max);
+        art.push(RegeneratedValue::new(format!("text:distance/{}/max_qp_error_km", body.name()), worst, "km"));
+        rows.push(vec![body.name().into(), format!("{worst:.0}"), format!("{far:.0}")]);
+    }
+    art.figure = Some(Figure { panels, columns: 2 });
+    if let Some((t, d)) = least_separation {
+        art.push(RegeneratedValue::new("text:distance/Janus-Epimetheus/least_distance_km", d, "km"));
+        art.note(format!("Least Janus–Epimetheus distance of the ephemeris: {d:.0} km, at {:.3}.", 2000.0 + t));
+    }
+    art.table = Some(TableRows {
+        header: vec!["body".into(), "largest distance (km)".into(), format!("largest distance farther than {swap_margin_years} y from a swap (km)")],
+        rows,
+    });
+    art.note("Positions rebuilt from the regenerated series of a, λ, z, ζ (every term the analysis kept; elements with μ = G(M♄ + m)) against the ephemeris positions at the analysis epochs; the curves keep the largest distance of each of 1,800 time bins.");
+    art
 }
 
 /// Largest position error (km, either body) of a natural cubic spline through every
@@ -494,4 +793,61 @@ pub fn interpolation_artifact(fine_30_min: &SampledEphemeris) -> Result<Artifact
         (fine_30_min.time_days(fine_30_min.len() - 1) - fine_30_min.time_days(0)) / DAYS_PER_JULIAN_YEAR
     ));
     Ok(art)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn envelopes_keep_the_extremes_and_the_point_budget() {
+        // A fast oscillation riding on a slow one, with one narrow spike.
+        let n: usize = 100_003;
+        let x: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+        let mut y: Vec<f64> = x.iter().map(|t| (0.01 * t).sin() + 0.1 * (7.0 * t).sin()).collect();
+        y[54_321] = 5.0;
+        let (ex, ey) = min_max_envelope(&x, &y, 500);
+        assert!(ex.len() <= 1000 && ex.len() >= 500);
+        assert!(ex.windows(2).all(|w| w[0] < w[1]));
+        let max = y.iter().copied().fold(f64::MIN, f64::max);
+        let min = y.iter().copied().fold(f64::MAX, f64::min);
+        assert_eq!(ey.iter().copied().fold(f64::MIN, f64::max), max);
+        assert_eq!(ey.iter().copied().fold(f64::MAX, f64::min), min);
+        // Each kept point is a sample of the original series.
+        assert!(ex.iter().zip(&ey).all(|(t, v)| y[(t / 0.01).round() as usize] == *v));
+        let (mx, my) = max_per_bin(&x, &y, 500);
+        assert!(mx.len() <= 500);
+        assert_eq!(my.iter().copied().fold(f64::MIN, f64::max), 5.0);
+        assert!(mx.contains(&x[54_321]));
+        // Within each bin the kept maximum is not below any sample of that bin.
+        let run = n.div_ceil(500);
+        for (k, v) in my.iter().enumerate() {
+            let bin = &y[k * run..((k + 1) * run).min(n)];
+            assert!(bin.iter().all(|s| s <= v));
+        }
+    }
+
+    #[test]
+    fn swap_transition_of_a_smooth_step_is_its_10_to_90_percent_time() {
+        // a(t) = a0 + A tanh((t − t0)/τ): 10 % → 90 % of the jump takes 2 τ atanh(0.8).
+        let tau = 0.1;
+        let t0 = 0.3;
+        let step = 1.0 / 365.25;
+        let n = (6.0 / step) as usize;
+        let a: Vec<f64> = (0..n).map(|i| 151_400.0 + 40.0 * ((-3.0 + i as f64 * step - t0) / tau).tanh()).collect();
+        let s = ElementSeries {
+            body: Body::Epimetheus,
+            start_years: -3.0,
+            step_years: step,
+            semi_major_axis_km: a,
+            mean_longitude_rad: vec![0.0; n],
+            eccentricity_vector: vec![Complex64::new(0.0, 0.0); n],
+            inclination_vector: vec![Complex64::new(0.0, 0.0); n],
+        };
+        let expected = 2.0 * tau * 0.8f64.atanh();
+        let got = swap_transition_years(&s, t0, 1.0).unwrap();
+        assert!((got - expected).abs() < 2.0 * step, "{got} vs {expected}");
+        // Plateaus outside the series: no duration.
+        assert!(swap_transition_years(&s, 2.0, 1.0).is_none());
+    }
 }
