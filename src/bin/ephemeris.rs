@@ -1,26 +1,40 @@
 //! `ephemeris`: the built-in ephemeris of Janus and Epimetheus (issue 3).
 //!
 //! * `--fit`: fit the initial elements at J2000 to the paper's published orbital
-//!   representation and write `data/ephemeris-fit.toml` (minutes);
-//! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states;
-//! * `--initial-state`: the fitted initial state as JSON.
+//!   representation and write `data/ephemeris-fit.toml` (about 20 minutes);
+//! * `--refine`: continue the fit in `--fit-file` (or the committed one) with its last stage,
+//!   until the steps fall below 0.1σ, and write it back (minutes);
+//! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states, columns
+//!   t_tdb_days_from_j2000, body, x, y, z (km), vx, vy, vz (km/s), Saturn-centred in Saturn's
+//!   equatorial frame (see `janus_epimetheus::ephemeris::export`);
+//! * `--initial-state`: the fitted initial state, GM values and J2/J4/J6 as JSON on stdout.
+//!
+//! Without `--fit`, the state comes from the fit file given by `--fit-file` if it exists,
+//! otherwise from the committed fit built into the binary.
 
 use clap::Parser;
-use janus_epimetheus::ephemeris::fit::{fit_to_representation, FitOptions, InitialElements};
+use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
+use janus_epimetheus::ephemeris::export::{parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport};
+use janus_epimetheus::ephemeris::fit::{fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements};
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
+use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;
+use janus_epimetheus::units::SECONDS_PER_DAY;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Debug, Parser)]
-#[command(name = "ephemeris", version)]
+#[command(name = "ephemeris", version, about = "Built-in ephemeris of Janus and Epimetheus: fit, export, initial state")]
 struct Args {
     /// Fit the initial state to the published representation and write the fit file.
     #[arg(long)]
     fit: bool,
-    /// Where the fit is written / read.
+    /// Continue the existing fit's last stage until its steps are below 0.1σ; rewrite the fit file.
+    #[arg(long, conflicts_with = "fit")]
+    refine: bool,
+    /// Where the fit is written (--fit) or read (otherwise; the built-in fit if absent).
     #[arg(long, default_value = "data/ephemeris-fit.toml")]
     fit_file: PathBuf,
     /// Directory of the published tables.
@@ -29,9 +43,46 @@ struct Args {
     /// Comma-separated half-spans (years) of the fit stages.
     #[arg(long)]
     stages: Option<String>,
+    /// Write the sampled states to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    export: Option<PathBuf>,
+    /// Output step of --export: a number and a unit s, min, h or d.
+    #[arg(long, default_value = "1h")]
+    step: String,
+    /// First epoch of --export, decimal year (J2000 + (year − 2000) × 365.25 d, TDB).
+    #[arg(long, default_value = "1950")]
+    from: String,
+    /// Last epoch of --export, decimal year.
+    #[arg(long, default_value = "2050")]
+    to: String,
+    /// Print the fitted initial state, GM values and J2/J4/J6 as JSON.
+    #[arg(long)]
+    initial_state: bool,
+}
+
+/// The fit to use: the file given, if it exists, else the committed one.
+fn load_fit(args: &Args) -> Result<FitResult, String> {
+    match std::fs::read_to_string(&args.fit_file) {
+        Ok(text) => parse_fit(&text, &args.fit_file.display().to_string()).map_err(|e| e.to_string()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => parse_fit(EMBEDDED_FIT_TOML, "data/ephemeris-fit.toml (built in)").map_err(|e| e.to_string()),
+        Err(e) => Err(format!("--fit-file {}: {e}", args.fit_file.display())),
+    }
+}
+
+/// Writes a fit file atomically (temporary file, then rename).
+fn write_fit(result: &FitResult, path: &std::path::Path) -> Result<(), String> {
+    let text = toml::to_string_pretty(result).map_err(|e| e.to_string())?;
+    let tmp = path.with_extension("toml.tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("fit written to {} ({:.0} s of fitting in all)", path.display(), result.elapsed_s);
+    Ok(())
 }
 
 fn run(args: &Args) -> Result<(), String> {
+    if !(args.fit || args.refine || args.export.is_some() || args.initial_state) {
+        return Err("nothing to do: give --fit, --refine, --export FILE.csv or --initial-state (see --help)".into());
+    }
     let params = Parameters::paper_default().map_err(|e| e.to_string())?;
     let model = SaturnSystemModel::from_parameters(&params).map_err(|e| e.to_string())?;
     if args.fit {
@@ -47,11 +98,46 @@ fn run(args: &Args) -> Result<(), String> {
             eprintln!("stage {stage} iteration {it}: rms {rms:.3} km");
         })
         .map_err(|e| e.to_string())?;
-        let text = toml::to_string_pretty(&result).map_err(|e| e.to_string())?;
-        let tmp = args.fit_file.with_extension("toml.tmp");
-        std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, &args.fit_file).map_err(|e| format!("{}: {e}", args.fit_file.display()))?;
-        eprintln!("fit written to {} in {:.0} s", args.fit_file.display(), result.elapsed_s);
+        write_fit(&result, &args.fit_file)?;
+    }
+    if args.refine {
+        let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
+        let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
+        let fit = load_fit(args)?;
+        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |_, it, rms| {
+            eprintln!("refinement iteration {it}: rms {rms:.4} km");
+        })
+        .map_err(|e| e.to_string())?;
+        write_fit(&result, &args.fit_file)?;
+    }
+    if args.export.is_none() && !args.initial_state {
+        return Ok(());
+    }
+    let fit = load_fit(args)?;
+    if args.initial_state {
+        let report = InitialStateReport::new(&model, &fit.fitted, &fit.sigma).map_err(|e| e.to_string())?;
+        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+    }
+    if let Some(path) = &args.export {
+        let span = ExportSpan {
+            from_days: parse_year_days(&args.from, "--from").map_err(|e| e.to_string())?,
+            to_days: parse_year_days(&args.to, "--to").map_err(|e| e.to_string())?,
+            step_days: parse_duration_days(&args.step, "--step").map_err(|e| e.to_string())?,
+        };
+        let default = EphemerisConfig::default();
+        let max_step_days = default.output_step_days / default.steps_per_output as f64;
+        let (config, rows) = span.integration(max_step_days).map_err(|e| e.to_string())?;
+        let state = fit.fitted.state(&model).map_err(|e| e.to_string())?;
+        let clock = std::time::Instant::now();
+        let (eph, summary) = integrate_ephemeris(&model, &state, 0.0, &config).map_err(|e| e.to_string())?;
+        let lines = write_states_csv(&eph, rows, path).map_err(|e| e.to_string())?;
+        eprintln!(
+            "{lines} rows written to {} (integration step {:.0} s, {:.1} s)",
+            path.display(),
+            summary.step_s,
+            clock.elapsed().as_secs_f64()
+        );
+        debug_assert!(summary.step_s <= max_step_days * SECONDS_PER_DAY * (1.0 + 1e-9));
     }
     Ok(())
 }

@@ -37,6 +37,16 @@ pub struct FitOptions {
     pub max_iterations_per_stage: usize,
     /// A stage ends when the rms improves by less than this fraction.
     pub relative_improvement_stop: f64,
+    /// The last stage also goes on (up to `max_iterations_per_stage`) until an iteration moves
+    /// every parameter by less than this many of its 1σ, so that the committed state sits on
+    /// the minimum to well within its stated uncertainty (the rms criterion alone stops up to
+    /// several σ away along weakly constrained directions such as λ of Epimetheus).
+    #[serde(default = "default_final_step_sigma_stop")]
+    pub final_step_sigma_stop: f64,
+}
+
+fn default_final_step_sigma_stop() -> f64 {
+    0.1
 }
 
 impl Default for FitOptions {
@@ -48,6 +58,7 @@ impl Default for FitOptions {
             steps_per_sample: 120,
             max_iterations_per_stage: 12,
             relative_improvement_stop: 1e-3,
+            final_step_sigma_stop: default_final_step_sigma_stop(),
         }
     }
 }
@@ -239,6 +250,39 @@ fn rms(r: &[f64]) -> f64 {
     (r.iter().map(|x| x * x).sum::<f64>() / r.len() as f64).sqrt()
 }
 
+/// 1σ of each parameter from a normal matrix JᵀJ and the residuals at the same point: the
+/// diagonal of (JᵀJ)⁻¹ scaled by the residual variance (NaN if JᵀJ is singular).
+fn parameter_sigma(normal: &DMatrix<f64>, residuals: &[f64]) -> [f64; FIT_PARAMETERS] {
+    let dof = (residuals.len() as f64 - FIT_PARAMETERS as f64).max(1.0);
+    let variance = residuals.iter().map(|v| v * v).sum::<f64>() / dof;
+    let mut sigma = [f64::NAN; FIT_PARAMETERS];
+    if let Some(inv) = normal.clone().try_inverse() {
+        for (j, s) in sigma.iter_mut().enumerate() {
+            *s = (inv[(j, j)] * variance).sqrt();
+        }
+    }
+    sigma
+}
+
+/// Continues a fit: runs its last stage again from its fitted state (until the rms stops
+/// improving and the steps fall below `options.final_step_sigma_stop` σ) and returns the
+/// fit with that stage appended; the starting guess and the earlier stages are kept, so a
+/// rerun from the starting guess can still be compared with it.
+pub fn refine_fit(
+    model: &SaturnSystemModel,
+    rep: &OrbitalRepresentation,
+    fit: &FitResult,
+    options: &FitOptions,
+    progress: impl FnMut(usize, usize, f64),
+) -> Result<FitResult, FitError> {
+    let last = fit.stages.last().ok_or(FitError::BadOption { name: "stages", reason: "the fit to refine has no stage".into() })?;
+    let stage_options = FitOptions { stage_half_spans_years: vec![last.half_span_years], ..options.clone() };
+    let refined = fit_to_representation(model, rep, fit.fitted, &stage_options, progress)?;
+    let mut stages = fit.stages.clone();
+    stages.extend(refined.stages);
+    Ok(FitResult { initial_guess: fit.initial_guess, stages, elapsed_s: fit.elapsed_s + refined.elapsed_s, ..refined })
+}
+
 /// Finite-difference steps of the parameters (a in km, the rest dimensionless).
 const FD_STEPS: [f64; 6] = [1e-4, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8];
 
@@ -288,6 +332,8 @@ pub fn fit_to_representation(
             let gradient = &jt * DVector::from_vec(r.clone());
             // Levenberg–Marquardt with Marquardt's diagonal scaling.
             let mut accepted = false;
+            let mut step_in_sigma = f64::INFINITY;
+            let sigma_now = parameter_sigma(&normal, &r);
             for _ in 0..10 {
                 let mut a = normal.clone();
                 for d in 0..FIT_PARAMETERS {
@@ -297,6 +343,7 @@ pub fn fit_to_representation(
                 let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
                 match residuals(model, &trial, &stage, scale_km) {
                     Ok(rt) if rms(&rt) < current => {
+                        step_in_sigma = step.iter().zip(&sigma_now).map(|(d, sg)| (d / sg).abs()).fold(0.0, f64::max);
                         x = trial;
                         r = rt;
                         mu = (mu / 3.0).max(1e-9);
@@ -311,7 +358,9 @@ pub fn fit_to_representation(
             progress(si, it, new);
             let improvement = (current - new) / current;
             current = new;
-            if !accepted || improvement < options.relative_improvement_stop {
+            let last_stage = si + 1 == options.stage_half_spans_years.len();
+            let settled = !last_stage || step_in_sigma < options.final_step_sigma_stop;
+            if !accepted || (improvement < options.relative_improvement_stop && settled) {
                 break;
             }
         }
@@ -320,14 +369,8 @@ pub fn fit_to_representation(
         last_r = r;
     }
     // Parameter uncertainties from the last normal matrix, scaled by the residual variance.
-    let dof = (last_r.len() as f64 - FIT_PARAMETERS as f64).max(1.0);
-    let variance = last_rms * last_rms * last_r.len() as f64 / dof;
-    let mut sigma = [f64::NAN; FIT_PARAMETERS];
-    if let Some(inv) = last_normal.try_inverse() {
-        for (j, s) in sigma.iter_mut().enumerate() {
-            *s = (inv[(j, j)] * variance).sqrt();
-        }
-    }
+    debug_assert!((rms(&last_r) - last_rms).abs() <= 1e-9 * last_rms.max(1.0));
+    let sigma = parameter_sigma(&last_normal, &last_r);
     let mut family = [0.0f64; 4];
     let mut counts = [0usize; 4];
     for (i, v) in last_r.iter().enumerate() {
