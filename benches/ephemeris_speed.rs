@@ -1,13 +1,20 @@
-//! Wall time of the built-in ephemeris: Saturn (J2, J4, J6) + Janus + Epimetheus, 1950–2050,
-//! 1 h output, from the synthetic horseshoe state at J2000 (target: ≤ 3 s on one core).
-//! Also times the natural cubic spline construction and evaluation on the result.
+//! Time of the built-in ephemeris: Saturn (J2, J4, J6) + Janus + Epimetheus, 1950–2050 at
+//! 1 h output, from the committed fitted state at J2000 (issue 3 target: ≤ 3 s on one core;
+//! REBOUND WHFast + REBOUNDx at a 10-min step takes about 13 s for the same sampling here).
 //!
-//! `cargo bench --bench ephemeris_speed` (optionally `-- 1 2 4` to time other numbers of
-//! integration steps per output hour).
+//! `cargo bench --bench ephemeris_speed` times the default configuration and the previous
+//! default (15-min step, sweeps until round-off convergence) as the baseline, and prints their
+//! ratio. Variants: `-- 4:converge 2:1e-9 3:1e-12 ...` (integration steps per output hour : sweep
+//! tolerance or `converge`). With `ACCURACY=1` each variant also reports the issue's accuracy
+//! measures: the largest relative energy deviation over the century and the largest position
+//! difference against the same run at half the step over 50 years. No assertion: timings
+//! depend on the machine; the accuracy bars are asserted in tests/ephemeris.rs.
 
-use janus_epimetheus::ephemeris::nbody::{synthetic_horseshoe_elements, SaturnSystemModel};
-use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
+use janus_epimetheus::ephemeris::builtin::committed_initial_elements;
+use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
+use janus_epimetheus::ephemeris::{integrate_ephemeris_with, EphemerisConfig, SampledEphemeris, SweepPolicy, DEFAULT_SWEEP_POLICY};
 use janus_epimetheus::params::Parameters;
+use janus_epimetheus::units::DAYS_PER_JULIAN_YEAR;
 use std::time::Instant;
 
 /// CPU time (user + system) of this process in seconds, from /proc/self/stat (Linux, 100 Hz
@@ -21,76 +28,92 @@ fn process_cpu_seconds() -> Option<f64> {
     Some((user + system) / 100.0)
 }
 
-fn main() {
-    let params = Parameters::paper_default().expect("built-in parameters");
-    let model = SaturnSystemModel::from_parameters(&params).expect("model");
-    let [janus, epimetheus] = synthetic_horseshoe_elements();
-    let initial = model.state_from_elements(&janus, &epimetheus).expect("initial state");
-    let mut steps: Vec<u32> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
-    if steps.is_empty() {
-        steps.push(EphemerisConfig::default().steps_per_output);
+/// One configuration to time.
+#[derive(Debug, Clone, Copy)]
+struct Variant {
+    steps_per_hour: u32,
+    sweeps: SweepPolicy,
+}
+
+impl Variant {
+    fn parse(text: &str) -> Option<Variant> {
+        let (steps, sweeps) = text.split_once(':')?;
+        let sweeps = if sweeps == "converge" { SweepPolicy::UntilConverged } else { SweepPolicy::Tolerance(sweeps.parse().ok()?) };
+        Some(Variant { steps_per_hour: steps.parse().ok()?, sweeps })
     }
-    if std::env::var("FORCE_ONLY").is_ok() {
-        force_only(&model, &initial);
-        return;
-    }
-    for steps_per_output in steps {
-        let config = EphemerisConfig { steps_per_output, ..EphemerisConfig::default() };
-        let start = Instant::now();
-        let cpu_start = process_cpu_seconds();
-        let (ephemeris, summary) = match integrate_ephemeris(&model, &initial, 0.0, &config) {
-            Ok(run) => run,
-            Err(e) => {
-                eprintln!("integration failed: {e}");
-                std::process::exit(1);
-            }
+    fn label(&self) -> String {
+        let sweeps = match self.sweeps {
+            SweepPolicy::UntilConverged => "sweeps until converged".to_string(),
+            SweepPolicy::Tolerance(t) => format!("sweeps until a change ≤ {t:e}"),
         };
-        let integrate_s = start.elapsed().as_secs_f64();
-        let cpu_s = match (cpu_start, process_cpu_seconds()) {
-            (Some(a), Some(b)) => format!("{:.2} s CPU", b - a),
-            _ => "CPU time unavailable".to_string(),
-        };
-        let evaluations = summary.stats.force_evaluations;
-        println!(
-            "ephemeris 1950-2050, 1 h output, step {:.0} s: {:.3} s wall, {cpu_s} ({} epochs, {} steps, {} force evaluations, {:.1} ns wall per evaluation incl. stages)",
-            summary.step_s,
-            integrate_s,
-            ephemeris.len(),
-            summary.stats.steps,
-            evaluations,
-            integrate_s * 1e9 / evaluations as f64
-        );
-        let start = Instant::now();
-        let spline = ephemeris.to_spline().expect("spline");
-        let build_s = start.elapsed().as_secs_f64();
-        let queries = 1_000_000;
-        let span = spline.grid().end_days() - spline.grid().start_days();
-        let start = Instant::now();
-        let mut checksum = 0.0;
-        for i in 0..queries {
-            let t = spline.grid().start_days() + span * (i as f64 + 0.5) / queries as f64;
-            let (value, derivative) = spline.evaluate_with_derivative(t).expect("inside grid");
-            checksum += value[0] + derivative[6];
-        }
-        let eval_s = start.elapsed().as_secs_f64();
-        println!(
-            "spline: build {:.3} s, {:.1} ns per 12-component evaluation with derivative (checksum {checksum:.3e})",
-            build_s,
-            eval_s * 1e9 / queries as f64
-        );
+        format!("step {:.0} min, {sweeps}", 60.0 / self.steps_per_hour as f64)
     }
 }
 
-#[allow(dead_code)]
-fn force_only(model: &SaturnSystemModel, initial: &[f64; 12]) {
-    let mut x = [initial[0], initial[1], initial[2], initial[6], initial[7], initial[8]];
-    let start = Instant::now();
-    let mut acc = 0.0;
-    let n = 10_000_000;
-    for i in 0..n {
-        x[0] += 1e-6 * (i & 1) as f64;
-        let a = model.accelerations(&x);
-        acc += a[0] + a[5];
+/// Times the century run; returns (CPU s or wall s when CPU time is unavailable, the run).
+fn time_century(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant) -> (f64, SampledEphemeris) {
+    let config = EphemerisConfig { steps_per_output: v.steps_per_hour, ..EphemerisConfig::default() };
+    let wall = Instant::now();
+    let cpu = process_cpu_seconds();
+    let (eph, summary) = integrate_ephemeris_with(model, initial, 0.0, &config, v.sweeps).unwrap_or_else(|e| {
+        eprintln!("integration failed: {e}");
+        std::process::exit(1)
+    });
+    let wall_s = wall.elapsed().as_secs_f64();
+    let cpu_s = cpu.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    println!(
+        "{}: {:.2} s CPU, {wall_s:.2} s wall ({} epochs, {} steps, {:.2} sweeps/step, {} force evaluations)",
+        v.label(),
+        cpu_s.unwrap_or(f64::NAN),
+        eph.len(),
+        summary.stats.steps,
+        summary.stats.iterations as f64 / summary.stats.steps as f64,
+        summary.stats.force_evaluations
+    );
+    (cpu_s.unwrap_or(wall_s), eph)
+}
+
+/// The issue's accuracy measures for a variant (energy drift over the century run `eph`;
+/// position difference after 50 y against the same policy at half the step).
+fn accuracy(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant, eph: &SampledEphemeris) {
+    let e0 = model.barycentric_energy(initial);
+    let drift = eph.states().iter().map(|s| ((model.barycentric_energy(s) - e0) / e0).abs()).fold(0.0, f64::max);
+    let run = |steps_per_hour: u32| {
+        let config = EphemerisConfig { start_days: 0.0, end_days: 50.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 0.5, steps_per_output: 12 * steps_per_hour };
+        integrate_ephemeris_with(model, initial, 0.0, &config, v.sweeps).expect("half-step run").0
+    };
+    let (coarse, fine) = (run(v.steps_per_hour), run(2 * v.steps_per_hour));
+    let mut worst: f64 = 0.0;
+    for (a, b) in coarse.states().iter().zip(fine.states()) {
+        for o in [0, 6] {
+            worst = worst.max(((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2)).sqrt());
+        }
     }
-    println!("force only: {:.1} ns per evaluation ({acc:e})", start.elapsed().as_secs_f64() * 1e9 / n as f64);
+    println!("    max |ΔE/E| over 100 y: {drift:.2e}; half-step position difference over 50 y: {:.2} m", worst * 1e3);
+}
+
+fn main() {
+    let params = Parameters::paper_default().expect("built-in parameters");
+    let model = SaturnSystemModel::from_parameters(&params).expect("model");
+    let initial = committed_initial_elements().expect("committed fit").state(&model).expect("initial state");
+    let with_accuracy = std::env::var("ACCURACY").is_ok();
+    let variants: Vec<Variant> = std::env::args().skip(1).filter_map(|a| Variant::parse(&a)).collect();
+    if !variants.is_empty() {
+        for v in variants {
+            let (_, eph) = time_century(&model, &initial, v);
+            if with_accuracy {
+                accuracy(&model, &initial, v, &eph);
+            }
+        }
+        return;
+    }
+    let default = Variant { steps_per_hour: EphemerisConfig::default().steps_per_output, sweeps: DEFAULT_SWEEP_POLICY };
+    let baseline = Variant { steps_per_hour: 4, sweeps: SweepPolicy::UntilConverged };
+    let (t_default, eph) = time_century(&model, &initial, default);
+    if with_accuracy {
+        accuracy(&model, &initial, default, &eph);
+    }
+    drop(eph);
+    let (t_baseline, _) = time_century(&model, &initial, baseline);
+    println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);
 }

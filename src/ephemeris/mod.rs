@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod builtin;
+pub mod export;
 pub mod fit;
 pub mod nbody;
 pub mod representation;
@@ -39,6 +40,9 @@ pub enum EphemerisError {
     /// Interpolation failed (e.g. a time outside the ephemeris).
     #[error("ephemeris interpolation: {0}")]
     Spline(#[from] SplineError),
+    /// A flat array (see [`SampledEphemeris::to_flat_f64`]) does not describe an ephemeris.
+    #[error("flat ephemeris array: {reason}")]
+    BadFlatLayout { reason: String },
     /// A sampled state has no elliptic elements.
     #[error("osculating elements of {body} at epoch {index} ({time_days} d): {source}")]
     Elements { body: &'static str, index: usize, time_days: f64, source: ElementsError },
@@ -69,7 +73,7 @@ impl Default for EphemerisConfig {
             start_days: -50.0 * DAYS_PER_JULIAN_YEAR,
             end_days: 50.0 * DAYS_PER_JULIAN_YEAR,
             output_step_days: 1.0 / 24.0,
-            steps_per_output: 4,
+            steps_per_output: 2,
         }
     }
 }
@@ -168,6 +172,48 @@ impl SampledEphemeris {
             .collect()
     }
 
+    /// Number of leading values of [`SampledEphemeris::to_flat_f64`]: start (days from
+    /// J2000), step (days), number of epochs.
+    pub const FLAT_HEADER_VALUES: usize = 3;
+
+    /// The ephemeris as one flat array, for binary storage (the disk cache): start day,
+    /// step (days), number of epochs, then the [`STATE_COMPONENTS`] values of each epoch.
+    pub fn to_flat_f64(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(Self::FLAT_HEADER_VALUES + STATE_COMPONENTS * self.len());
+        out.extend([self.grid.start_days(), self.grid.step_days(), self.len() as f64]);
+        for s in &self.states {
+            out.extend_from_slice(s);
+        }
+        out
+    }
+
+    /// Rebuilds an ephemeris from [`SampledEphemeris::to_flat_f64`], checking the layout.
+    pub fn from_flat_f64(values: &[f64]) -> Result<Self, EphemerisError> {
+        let bad = |reason: String| Err(EphemerisError::BadFlatLayout { reason });
+        let [start, step, count] = match values.get(..Self::FLAT_HEADER_VALUES) {
+            Some(&[a, b, c]) => [a, b, c],
+            _ => return bad(format!("{} values, fewer than the {}-value header", values.len(), Self::FLAT_HEADER_VALUES)),
+        };
+        if !(count >= 1.0 && count.fract() == 0.0 && count <= usize::MAX as f64) {
+            return bad(format!("epoch count {count} is not a positive integer"));
+        }
+        let epochs = count as usize;
+        let body = &values[Self::FLAT_HEADER_VALUES..];
+        if body.len() != epochs * STATE_COMPONENTS {
+            return bad(format!("{} state values for {epochs} epochs of {STATE_COMPONENTS}", body.len()));
+        }
+        let grid = UniformGrid::new(start, step, epochs)?;
+        let states = body
+            .chunks_exact(STATE_COMPONENTS)
+            .map(|c| {
+                let mut row = [0.0; STATE_COMPONENTS];
+                row.copy_from_slice(c);
+                row
+            })
+            .collect();
+        Ok(SampledEphemeris { grid, states })
+    }
+
     /// The sub-ephemeris of every `stride`-th epoch starting at `offset`.
     pub fn subsample(&self, offset: usize, stride: usize) -> Result<SampledEphemeris, EphemerisError> {
         if stride == 0 || offset >= self.len() {
@@ -209,6 +255,21 @@ impl SampledEphemeris {
     }
 }
 
+/// How the implicit stage equations of each Gauss–Radau step are solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SweepPolicy {
+    /// Gauss–Seidel sweeps until the node accelerations stop changing (round-off level).
+    UntilConverged,
+    /// Sweeps until one changes the node accelerations by at most this much, relative (see
+    /// [`Propagator::with_sweep_tolerance`]).
+    Tolerance(f64),
+}
+
+/// The policy of [`integrate_ephemeris`]: stop sweeping once a sweep changes the node
+/// accelerations by ≤ 1e-9 relative. With the default 30-min step that takes 2 sweeps per
+/// step (1 at 15 min); measured accuracy in [`EphemerisConfig::default`].
+pub const DEFAULT_SWEEP_POLICY: SweepPolicy = SweepPolicy::Tolerance(1e-9);
+
 /// Work and timing summary of a built-in ephemeris run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegrationSummary {
@@ -227,6 +288,17 @@ pub fn integrate_ephemeris(
     initial_epoch_days: f64,
     config: &EphemerisConfig,
 ) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
+    integrate_ephemeris_with(model, initial_state, initial_epoch_days, config, DEFAULT_SWEEP_POLICY)
+}
+
+/// [`integrate_ephemeris`] with an explicit [`SweepPolicy`] (for measurements).
+pub fn integrate_ephemeris_with(
+    model: &SaturnSystemModel,
+    initial_state: &[f64; STATE_COMPONENTS],
+    initial_epoch_days: f64,
+    config: &EphemerisConfig,
+    sweeps: SweepPolicy,
+) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
     if let Some(value) = initial_state.iter().find(|v| !v.is_finite()) {
         return Err(EphemerisError::InvalidConfig { parameter: "initial_state", value: *value, reason: "all components must be finite" });
     }
@@ -241,6 +313,9 @@ pub fn integrate_ephemeris(
     let start_s = initial_epoch_days * SECONDS_PER_DAY;
     for direction in [-1.0, 1.0] {
         let mut propagator = Propagator::new(model, &scheme, start_s, position, velocity, direction * step_s)?;
+        if let SweepPolicy::Tolerance(relative_change) = sweeps {
+            propagator = propagator.with_sweep_tolerance(relative_change);
+        }
         let indices: Box<dyn Iterator<Item = usize>> = if direction < 0.0 {
             Box::new((0..initial_index).rev())
         } else {

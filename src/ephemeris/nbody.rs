@@ -148,6 +148,45 @@ impl ZonalGravity {
         ]
     }
 
+    /// [`ZonalGravity::acceleration_km_s2`] at two points at once, with the same operations
+    /// in the same order (bit-identical results), written lane by lane so that the compiler
+    /// can evaluate both points in two-lane SIMD registers (one division and one square root
+    /// for both).
+    pub fn acceleration_pair_km_s2(&self, r_km: &[[f64; 3]; 2]) -> [[f64; 3]; 2] {
+        let (mut inv_r2, mut inv_r, mut s, mut s2, mut rho2) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        let radius2 = self.reference_radius_km * self.reference_radius_km;
+        for k in 0..2 {
+            let r2 = r_km[k][0] * r_km[k][0] + r_km[k][1] * r_km[k][1] + r_km[k][2] * r_km[k][2];
+            inv_r2[k] = 1.0 / r2;
+        }
+        for k in 0..2 {
+            inv_r[k] = inv_r2[k].sqrt();
+            rho2[k] = radius2 * inv_r2[k];
+        }
+        for k in 0..2 {
+            s[k] = r_km[k][2] * inv_r[k];
+            s2[k] = s[k] * s[k];
+        }
+        let [j2, j4, j6] = self.j2_j4_j6;
+        let mut out = [[0.0; 3]; 2];
+        for k in 0..2 {
+            let c2 = j2 * rho2[k];
+            let c4 = j4 * rho2[k] * rho2[k];
+            let c6 = j6 * rho2[k] * rho2[k] * rho2[k];
+            let radial_2 = 7.5 * s2[k] - 1.5;
+            let radial_4 = (39.375 * s2[k] - 26.25) * s2[k] + 1.875;
+            let radial_6 = ((187.6875 * s2[k] - 216.5625) * s2[k] + 59.0625) * s2[k] - 2.1875;
+            let dp_4 = 17.5 * s2[k] - 7.5;
+            let dp_6 = (86.625 * s2[k] - 78.75) * s2[k] + 13.125;
+            let radial = -1.0 + (c2 * radial_2 + (c4 * radial_4 + c6 * radial_6));
+            let along_z = -s[k] * (c2 * 3.0 + c4 * dp_4 + c6 * dp_6);
+            let scale = self.gm_km3_s2 * inv_r2[k];
+            let radial_over_r = scale * radial * inv_r[k];
+            out[k] = [radial_over_r * r_km[k][0], radial_over_r * r_km[k][1], radial_over_r * r_km[k][2] + scale * along_z];
+        }
+        out
+    }
+
     /// Field by the Legendre recurrence (reference implementation for tests).
     pub fn acceleration_by_recurrence_km_s2(&self, r_km: &[f64; 3]) -> [f64; 3] {
         let r2 = r_km[0] * r_km[0] + r_km[1] * r_km[1] + r_km[2] * r_km[2];
@@ -244,8 +283,7 @@ impl SaturnSystemModel {
     pub fn accelerations(&self, positions_km: &[f64; 6]) -> [f64; 6] {
         let r1 = [positions_km[0], positions_km[1], positions_km[2]];
         let r2 = [positions_km[3], positions_km[4], positions_km[5]];
-        let g1 = self.saturn.acceleration_km_s2(&r1);
-        let g2 = self.saturn.acceleration_km_s2(&r2);
+        let [g1, g2] = self.saturn.acceleration_pair_km_s2(&[r1, r2]);
         let [gm1, gm2] = self.satellite_gm_km3_s2;
         let ratio1 = gm1 / self.saturn.gm_km3_s2;
         let ratio2 = gm2 / self.saturn.gm_km3_s2;
@@ -656,6 +694,9 @@ pub struct Propagator<'a, M, const D: usize> {
     previous_nodes: [[f64; D]; RADAU_NODES],
     has_history: bool,
     stats: PropagationStats,
+    /// Relative change of the node accelerations below which a step stops sweeping
+    /// (`None`: sweep until round-off convergence).
+    sweep_tolerance: Option<f64>,
 }
 
 impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
@@ -687,7 +728,18 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             previous_nodes: [a0; RADAU_NODES],
             has_history: false,
             stats: PropagationStats { force_evaluations: 1, ..Default::default() },
+            sweep_tolerance: None,
         })
+    }
+
+    /// Stops the Gauss–Seidel sweeps of a step as soon as one changes the node accelerations
+    /// by at most `relative_change` (relative to the largest acceleration), instead of sweeping
+    /// until the change reaches round-off. Each further sweep shrinks the remaining error by
+    /// about (n h)², so the error left is far below `relative_change`; whether it matters is a
+    /// question of measurement (see [`crate::ephemeris::SweepPolicy`]).
+    pub fn with_sweep_tolerance(mut self, relative_change: f64) -> Self {
+        self.sweep_tolerance = Some(relative_change);
+        self
     }
 
     /// Current time (s).
@@ -735,6 +787,24 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
                 acc[j] = guess;
             }
         }
+        // The compensated velocity (stored value minus its pending correction), and the
+        // velocity part τⱼh·v of each node position (as high and low products), which the
+        // sweeps do not change.
+        let mut v = [0.0; D];
+        for c in 0..D {
+            v[c] = self.velocity[c] - self.velocity_compensation[c];
+        }
+        let mut drift_high = [[0.0; D]; RADAU_NODES];
+        let mut drift_low = [[0.0; D]; RADAU_NODES];
+        for j in 1..RADAU_NODES {
+            let tau = sc.nodes[j];
+            let tau_h = tau * h;
+            let tau_h_low = tau.mul_add(h, -tau_h) + sc.nodes_low[j] * h;
+            for c in 0..D {
+                drift_high[j][c] = tau_h * v[c];
+                drift_low[j][c] = tau_h_low * v[c];
+            }
+        }
         let mut previous_change = f64::INFINITY;
         let mut converged = false;
         let mut last_relative = f64::INFINITY;
@@ -744,20 +814,15 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             // Gauss–Seidel sweep: each node uses the freshest accelerations of the others.
             for j in 1..RADAU_NODES {
                 let row = &sc.node_position_matrix[j];
-                let tau = sc.nodes[j];
-                let tau_h = tau * h;
-                let tau_h_low = tau.mul_add(h, -tau_h) + sc.nodes_low[j] * h;
                 let mut x = [0.0; D];
                 for c in 0..D {
                     let mut sum = 0.0;
                     for l in 0..RADAU_NODES {
                         sum += row[l] * acc[l][c];
                     }
-                    // The compensated velocity (stored value minus its pending correction).
-                    let v = self.velocity[c] - self.velocity_compensation[c];
-                    x[c] = self.position[c] + (tau_h * v + (tau_h_low * v + (h2 * sum + h2_low * sum)));
+                    x[c] = self.position[c] + (drift_high[j][c] + (drift_low[j][c] + (h2 * sum + h2_low * sum)));
                 }
-                let a_new = self.model.acceleration(t0 + tau * h, &x);
+                let a_new = self.model.acceleration(t0 + sc.nodes[j] * h, &x);
                 for c in 0..D {
                     change = change.max((a_new[c] - acc[j][c]).abs());
                     scale = scale.max(a_new[c].abs());
@@ -772,6 +837,11 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             }
             // Converged at round-off level, or no longer improving (round-off floor reached).
             if last_relative <= 1e-15 || (iteration >= 2 && change >= previous_change) {
+                converged = true;
+                break;
+            }
+            // The requested tolerance is reached.
+            if self.sweep_tolerance.is_some_and(|tolerance| last_relative <= tolerance) {
                 converged = true;
                 break;
             }
@@ -791,7 +861,7 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             }
             let dx_acc = dx_acc + dx_low;
             let dv_acc = dv_acc + dv_low;
-            let dx = h * (self.velocity[c] - self.velocity_compensation[c]) + (h2 * dx_acc + h2_low * dx_acc);
+            let dx = h * v[c] + (h2 * dx_acc + h2_low * dx_acc);
             let dv = h * dv_acc;
             kahan_add(&mut self.position[c], &mut self.position_compensation[c], dx);
             kahan_add(&mut self.velocity[c], &mut self.velocity_compensation[c], dv);
@@ -917,6 +987,19 @@ mod field_tests {
             let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
             for c in 0..3 {
                 assert!((a[c] - b[c]).abs() < 1e-14 * norm, "{a:?} vs {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn paired_field_is_bit_identical_to_the_single_point_field() {
+        let g = saturn_like();
+        let points = [[151_000.0, 2_000.0, 400.0], [70_000.0, -30_000.0, 40_000.0], [-1e5, 3e4, -2e3], [1.2e5, -9e4, 1.0]];
+        for pair in points.windows(2) {
+            let both = g.acceleration_pair_km_s2(&[pair[0], pair[1]]);
+            for k in 0..2 {
+                let single = g.acceleration_km_s2(&pair[k]);
+                assert_eq!(both[k].map(f64::to_bits), single.map(f64::to_bits), "{:?}", pair[k]);
             }
         }
     }
