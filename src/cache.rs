@@ -20,6 +20,11 @@ use std::path::{Path, PathBuf};
 /// First line of every cache entry file (bump the version when the format changes).
 const ENTRY_MAGIC: &str = "janus-epimetheus cache entry v1";
 
+/// First line of a binary entry: the payload is raw little-endian f64 values instead of JSON
+/// (for large numeric arrays such as the hourly ephemeris, 876,601 × 12 values, which JSON
+/// would make ten times larger and far slower to read). Same header, checks and atomic write.
+const BINARY_ENTRY_MAGIC: &str = "janus-epimetheus binary f64le cache entry v1";
+
 /// Errors of the cache. Corrupt entries are not errors (they are recomputed); these are
 /// failures to serialise a value or to write the cache directory.
 #[derive(Debug, thiserror::Error)]
@@ -192,6 +197,62 @@ impl Cache {
         write_atomically(&path, &bytes).map_err(|source| CacheError::Write { path, source })
     }
 
+    /// Looks a binary entry up (see [`Cache::store_f64s`]) and checks it like a JSON entry
+    /// (header, key, length, checksum), plus a payload length that is a whole number of f64.
+    pub fn load_f64s(&self, key: &CacheKey) -> Lookup<Vec<f64>> {
+        if self.ignore_existing_entries {
+            return Lookup::Miss;
+        }
+        let Some(path) = self.binary_entry_path(key) else { return Lookup::Miss };
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
+            Err(e) => return Lookup::Corrupt(format!("{}: unreadable: {e}", path.display())),
+        };
+        match decode_entry_of_kind(&bytes, key, BINARY_ENTRY_MAGIC) {
+            Ok(payload) if payload.len() % 8 == 0 => Lookup::Hit(
+                payload.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect(),
+            ),
+            Ok(payload) => Lookup::Corrupt(format!("{}: payload of {} bytes is not a whole number of f64", path.display(), payload.len())),
+            Err(reason) => Lookup::Corrupt(format!("{}: {reason}", path.display())),
+        }
+    }
+
+    /// Stores `values` under `key` as a binary entry (raw little-endian f64 after the usual
+    /// header), atomically; no-op when the cache is disabled.
+    pub fn store_f64s(&self, key: &CacheKey, values: &[f64]) -> Result<(), CacheError> {
+        let Some(path) = self.binary_entry_path(key) else { return Ok(()) };
+        let mut payload = Vec::with_capacity(8 * values.len());
+        for v in values {
+            payload.extend_from_slice(&v.to_le_bytes());
+        }
+        let header = format!("{BINARY_ENTRY_MAGIC}\nkey {}\nlength {}\nsha256 {}\n", key.digest_hex, payload.len(), sha256_hex(&payload));
+        let mut bytes = header.into_bytes();
+        bytes.extend_from_slice(&payload);
+        write_atomically(&path, &bytes).map_err(|source| CacheError::Write { path, source })
+    }
+
+    /// File holding the binary entry of `key` (same name as a JSON entry, `.f64` extension).
+    pub fn binary_entry_path(&self, key: &CacheKey) -> Option<PathBuf> {
+        self.entry_path(key).map(|p| p.with_extension("f64"))
+    }
+
+    /// The binary counterpart of [`Cache::get_or_compute`]: cached f64 values of `key`, or
+    /// `compute`d, stored and returned (a corrupt entry is recomputed and overwritten).
+    pub fn get_or_compute_f64s<E, F>(&self, key: &CacheKey, compute: F) -> Result<(Vec<f64>, CacheOutcome), CachedComputeError<E>>
+    where
+        F: FnOnce() -> Result<Vec<f64>, E>,
+    {
+        let outcome = match self.load_f64s(key) {
+            Lookup::Hit(values) => return Ok((values, CacheOutcome::Hit)),
+            Lookup::Miss => CacheOutcome::Computed,
+            Lookup::Corrupt(reason) => CacheOutcome::RecomputedCorrupt(reason),
+        };
+        let values = compute().map_err(CachedComputeError::Compute)?;
+        self.store_f64s(key, &values)?;
+        Ok((values, outcome))
+    }
+
     /// Returns the cached value of `key`, or computes it with `compute`, stores it and returns it.
     pub fn get_or_compute<T, E, F>(&self, key: &CacheKey, compute: F) -> Result<(T, CacheOutcome), CachedComputeError<E>>
     where
@@ -212,6 +273,11 @@ impl Cache {
 /// Checks an entry's header against `key` and its payload against the recorded length and
 /// checksum; returns the payload or the reason it is rejected.
 fn decode_entry<'a>(bytes: &'a [u8], key: &CacheKey) -> Result<&'a [u8], String> {
+    decode_entry_of_kind(bytes, key, ENTRY_MAGIC)
+}
+
+/// [`decode_entry`] for an entry whose first line must be `magic`.
+fn decode_entry_of_kind<'a>(bytes: &'a [u8], key: &CacheKey, magic: &str) -> Result<&'a [u8], String> {
     let mut rest = bytes;
     let mut header_line = |name: &str| -> Result<String, String> {
         let end = rest.iter().position(|&b| b == b'\n').ok_or_else(|| format!("truncated header (no {name} line)"))?;
@@ -219,7 +285,7 @@ fn decode_entry<'a>(bytes: &'a [u8], key: &CacheKey) -> Result<&'a [u8], String>
         rest = &rest[end + 1..];
         Ok(line)
     };
-    if header_line("magic")? != ENTRY_MAGIC {
+    if header_line("magic")? != magic {
         return Err("not a cache entry of this format".into());
     }
     let field = |line: String, name: &str| -> Result<String, String> {
@@ -300,6 +366,41 @@ mod tests {
         assert!(matches!(outcome, CacheOutcome::RecomputedCorrupt(_)));
         // The rewritten entry is valid again and is used without computing.
         let (_, outcome) = cache.get_or_compute(&key, || Err::<Vec<f64>, _>("must not run")).unwrap();
+        assert_eq!(outcome, CacheOutcome::Hit);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn binary_entries_round_trip_bit_for_bit_and_corruption_is_recomputed() {
+        let (cache, dir) = temp_cache("binary");
+        let key = Cache::key("binary", &3u8, &()).unwrap();
+        let values = vec![0.1_f64, -0.0, 1.0 / 3.0, f64::MIN_POSITIVE, -1.5e300, 152_043.049];
+        assert_eq!(cache.load_f64s(&key), Lookup::Miss);
+        cache.store_f64s(&key, &values).unwrap();
+        let Lookup::Hit(back) = cache.load_f64s(&key) else { panic!("stored entry not found") };
+        assert!(back.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits()) && back.len() == values.len());
+        // A JSON lookup of the same key does not read the binary file (different kind).
+        assert_eq!(cache.load::<Vec<f64>>(&key), Lookup::Miss);
+        let path = cache.binary_entry_path(&key).unwrap();
+        let full = std::fs::read(&path).unwrap();
+        // Truncated by one byte: length check (and not a whole number of f64).
+        std::fs::write(&path, &full[..full.len() - 1]).unwrap();
+        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("truncated")));
+        // One bit flipped in the payload: only the checksum can tell.
+        let mut flipped = full.clone();
+        let last = flipped.len() - 3;
+        flipped[last] ^= 0x10;
+        std::fs::write(&path, &flipped).unwrap();
+        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("checksum")));
+        // A JSON entry's magic in a binary file is rejected.
+        let mut wrong_kind = full.clone();
+        let _ = wrong_kind.splice(0..BINARY_ENTRY_MAGIC.len(), ENTRY_MAGIC.bytes());
+        std::fs::write(&path, &wrong_kind).unwrap();
+        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("not a cache entry")));
+        let (again, outcome) = cache.get_or_compute_f64s(&key, || Ok::<_, std::convert::Infallible>(values.clone())).unwrap();
+        assert!(matches!(outcome, CacheOutcome::RecomputedCorrupt(_)));
+        assert_eq!(again.len(), values.len());
+        let (_, outcome) = cache.get_or_compute_f64s(&key, || Err::<Vec<f64>, _>("must not run")).unwrap();
         assert_eq!(outcome, CacheOutcome::Hit);
         let _ = std::fs::remove_dir_all(dir);
     }
