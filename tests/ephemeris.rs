@@ -431,3 +431,240 @@ fn bad_configurations_are_errors_naming_the_setting() {
     let zero_steps = EphemerisConfig { steps_per_output: 0, ..bad_epoch };
     assert!(integrate_ephemeris(&m, &init, 0.0, &zero_steps).unwrap_err().to_string().contains("steps_per_output"));
 }
+
+/// Runs the `ephemeris` binary in `dir` (no fit file there: it uses the committed fit).
+fn run_ephemeris_binary(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_ephemeris")).args(args).current_dir(dir).output().unwrap()
+}
+
+#[test]
+fn binary_exports_csv_states_and_the_initial_state_json() {
+    use janus_epimetheus::ephemeris::builtin::committed_initial_elements;
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("states.csv");
+    let out = run_ephemeris_binary(dir.path(), &["--export", csv.to_str().unwrap(), "--step", "10min", "--from", "1999.995", "--to", "2000.005"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_tdb_days_from_j2000,body,x,y,z,vx,vy,vz"));
+    let rows: Vec<(f64, String, [f64; 6])> = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f.len(), 8, "{l}");
+            let mut v = [0.0; 6];
+            for c in 0..6 {
+                v[c] = f[2 + c].parse().unwrap();
+            }
+            (f[0].parse().unwrap(), f[1].to_string(), v)
+        })
+        .collect();
+    // Epochs J2000 + k·10 min inside ±0.005 y, each with Janus then Epimetheus.
+    let step = 10.0 / 1440.0;
+    let span = 0.005 * DAYS_PER_JULIAN_YEAR;
+    let expected_epochs = 2 * (span / step).floor() as usize + 1;
+    assert_eq!(rows.len(), 2 * expected_epochs);
+    for (i, pair) in rows.chunks(2).enumerate() {
+        assert_eq!((pair[0].1.as_str(), pair[1].1.as_str()), ("Janus", "Epimetheus"));
+        assert_eq!(pair[0].0, pair[1].0);
+        let k = pair[0].0 / step;
+        assert!((k - k.round()).abs() < 1e-6 && pair[0].0.abs() <= span + 1e-9, "row {i}: t = {}", pair[0].0);
+    }
+    // At J2000 the rows are the committed fitted state (to the printed mm and µm/s).
+    let m = model();
+    let state = committed_initial_elements().unwrap().state(&m).unwrap();
+    let j2000 = rows.iter().position(|r| r.0 == 0.0).unwrap();
+    for b in 0..2 {
+        let v = rows[j2000 + b].2;
+        for c in 0..3 {
+            assert!((v[c] - state[6 * b + c]).abs() <= 5e-7 && (v[3 + c] - state[6 * b + 3 + c]).abs() <= 5e-10);
+        }
+    }
+    // The velocity column is the time derivative of the position column: a 4th-order central
+    // difference over 10-min spacing agrees to its truncation error, ≈ (nΔ)⁴/30 relative.
+    let n_delta = 2.0 * std::f64::consts::PI / (16.7 * 60.0) * 10.0;
+    let bound = 2.0 * n_delta.powi(4) / 30.0;
+    let mut worst = 0.0f64;
+    for b in 0..2 {
+        let body_rows: Vec<&[f64; 6]> = rows.iter().skip(b).step_by(2).map(|r| &r.2).collect();
+        for i in 2..body_rows.len() - 2 {
+            let speed = (body_rows[i][3].powi(2) + body_rows[i][4].powi(2) + body_rows[i][5].powi(2)).sqrt();
+            for c in 0..3 {
+                let d = (-body_rows[i + 2][c] + 8.0 * body_rows[i + 1][c] - 8.0 * body_rows[i - 1][c] + body_rows[i - 2][c]) / (12.0 * step * SECONDS_PER_DAY);
+                worst = worst.max((d - body_rows[i][3 + c]).abs() / speed);
+            }
+        }
+    }
+    eprintln!("CSV export: velocity vs differentiated positions, max relative difference {worst:.2e} (bound {bound:.2e})");
+    assert!(worst < bound, "{worst}");
+
+    // --initial-state: the JSON state turns back into the fitted elements with the JSON's GM values.
+    let out = run_ephemeris_binary(dir.path(), &["--initial-state"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["epoch_jd_tdb"], 2_451_545.0);
+    assert_eq!(json["time_scale"], "TDB");
+    let gm_saturn = json["saturn_gm_km3_s2"].as_f64().unwrap();
+    assert!(json["j2"].as_f64().unwrap() > 0.0 && json["frame"].as_str().unwrap().contains("equator"));
+    for (b, body) in json["bodies"].as_array().unwrap().iter().enumerate() {
+        let vec3 = |k: &str| -> [f64; 3] {
+            let a = body[k].as_array().unwrap();
+            [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
+        };
+        let st = CartesianState { position_km: vec3("position_km"), velocity_km_s: vec3("velocity_km_s") };
+        let el = cartesian_to_elements(&st, gm_saturn + body["gm_km3_s2"].as_f64().unwrap()).unwrap();
+        let fitted: Vec<f64> = body["fitted_elements"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert!((el.semi_major_axis_km - fitted[0]).abs() < 1e-8, "{b}: a");
+        assert!(janus_epimetheus::elements::angle_difference_rad(el.mean_longitude_rad, fitted[1]).abs() < 1e-12);
+        for (got, want) in [el.k, el.h, el.q, el.p].iter().zip(&fitted[2..]) {
+            assert!((got - want).abs() < 1e-12);
+        }
+        assert_eq!(st.position_km, [state[6 * b], state[6 * b + 1], state[6 * b + 2]]);
+    }
+}
+
+#[test]
+fn binary_rejects_bad_flags_naming_them_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("never.csv");
+    let path = csv.to_str().unwrap();
+    for (args, flag) in [
+        (vec!["--export", path, "--step", "0h"], "--step `0h`"),
+        (vec!["--export", path, "--step", "1 fortnight"], "--step `1 fortnight`"),
+        (vec!["--export", path, "--from", "19x0"], "--from `19x0`"),
+        (vec!["--export", path, "--from", "2001", "--to", "2000"], "--to"),
+        (vec!["--export", path, "--from", "2000.001", "--to", "2000.002", "--step", "1d"], "--step"),
+    ] {
+        let out = run_ephemeris_binary(dir.path(), &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(flag), "{args:?}: {err}");
+    }
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "a file was left behind");
+    let out = run_ephemeris_binary(dir.path(), &[]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn hourly_ephemeris_disk_cache_reuses_detects_corruption_and_keys_on_the_parameters() {
+    use janus_epimetheus::cache::{Cache, CacheOutcome};
+    use janus_epimetheus::report::stages::cached_builtin_ephemeris;
+    let dir = tempfile::tempdir().unwrap();
+    let cache = Cache::in_directory(dir.path(), false);
+    let params = Parameters::paper_default().unwrap();
+    let config = EphemerisConfig { start_days: -30.0, end_days: 30.0, ..EphemerisConfig::default() };
+    let same = |a: &SampledEphemeris, b: &SampledEphemeris| {
+        a.len() == b.len()
+            && a.grid() == b.grid()
+            && a.states().iter().zip(b.states()).all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()))
+    };
+    let (first, outcome) = cached_builtin_ephemeris(&cache, &params, &config).unwrap();
+    assert_eq!(outcome, CacheOutcome::Computed);
+    assert_eq!(first.len(), 60 * 24 + 1);
+    let (second, outcome) = cached_builtin_ephemeris(&cache, &params, &config).unwrap();
+    assert_eq!(outcome, CacheOutcome::Hit);
+    assert!(same(&first, &second), "the cached ephemeris must be bit-identical");
+    // Flip one bit in the middle of the stored states: detected, recomputed, rewritten.
+    let entry: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "f64")).collect();
+    assert_eq!(entry.len(), 1);
+    let mut bytes = std::fs::read(&entry[0]).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0x01;
+    std::fs::write(&entry[0], &bytes).unwrap();
+    let (third, outcome) = cached_builtin_ephemeris(&cache, &params, &config).unwrap();
+    assert!(matches!(outcome, CacheOutcome::RecomputedCorrupt(ref r) if r.contains("checksum")), "{outcome:?}");
+    assert!(same(&first, &third));
+    assert_eq!(cached_builtin_ephemeris(&cache, &params, &config).unwrap().1, CacheOutcome::Hit);
+    // Another J2 is another key: computed afresh, and different.
+    let mut other = params.clone();
+    other.saturn.j2 *= 1.0 + 1e-6;
+    let (changed, outcome) = cached_builtin_ephemeris(&cache, &other, &config).unwrap();
+    assert_eq!(outcome, CacheOutcome::Computed);
+    assert!(!same(&first, &changed));
+}
+
+#[test]
+fn flat_layout_round_trips_and_rejects_inconsistent_arrays() {
+    let eph = century().subsample(0, 10_000).unwrap();
+    let flat = eph.to_flat_f64();
+    let back = SampledEphemeris::from_flat_f64(&flat).unwrap();
+    assert_eq!(back.states(), eph.states());
+    assert_eq!(back.grid(), eph.grid());
+    assert!(SampledEphemeris::from_flat_f64(&flat[..flat.len() - 1]).is_err());
+    assert!(SampledEphemeris::from_flat_f64(&flat[..2]).is_err());
+    let mut bad_count = flat.clone();
+    bad_count[2] = 1.5;
+    assert!(SampledEphemeris::from_flat_f64(&bad_count).unwrap_err().to_string().contains("epoch count"));
+}
+
+/// The committed fit and the published representation it was fitted to.
+fn committed_fit_and_representation() -> (
+    janus_epimetheus::ephemeris::fit::FitResult,
+    janus_epimetheus::ephemeris::representation::OrbitalRepresentation,
+) {
+    use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
+    use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
+    use janus_epimetheus::paper::published::load_published_dir;
+    let fit = parse_fit(EMBEDDED_FIT_TOML, "data/ephemeris-fit.toml").unwrap();
+    let published = load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap();
+    (fit, published_orbital_representation(&published).unwrap())
+}
+
+/// Asserts that `rerun` lies within the committed 1σ of `committed` in every parameter.
+fn assert_within_committed_sigma(
+    committed: &janus_epimetheus::ephemeris::fit::FitResult,
+    rerun: &janus_epimetheus::ephemeris::fit::InitialElements,
+) {
+    let flat = |e: &janus_epimetheus::ephemeris::fit::InitialElements| [e.janus, e.epimetheus].concat();
+    for (j, ((a, b), s)) in flat(rerun).iter().zip(flat(&committed.fitted)).zip(committed.sigma).enumerate() {
+        eprintln!("parameter {j}: moved by {:.3e} ({:.3} σ)", a - b, (a - b) / s);
+        assert!((a - b).abs() <= s, "parameter {j} moved by {} > σ = {s}", a - b);
+    }
+}
+
+#[test]
+fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncertainty() {
+    // Cheap form of the rerun check: the committed state is a minimum of the final stage's cost
+    // (±50 y, every 2.5 d, swaps excluded), so one more iteration on that stage must neither
+    // move it beyond its 1σ nor lower the cost by more than the stage's stopping threshold.
+    use janus_epimetheus::ephemeris::fit::{fit_to_representation, FitOptions};
+    let (committed, rep) = committed_fit_and_representation();
+    let last = committed.stages.last().unwrap();
+    let options = FitOptions { stage_half_spans_years: vec![last.half_span_years], max_iterations_per_stage: 1, ..FitOptions::default() };
+    let clock = std::time::Instant::now();
+    let rerun = fit_to_representation(&model(), &rep, committed.fitted, &options, |_, _, _| {}).unwrap();
+    let stage = &rerun.stages[0];
+    eprintln!(
+        "one LM iteration on ±{} y: rms {:.4} → {:.4} km (committed {:.4} km), {:.0} s",
+        last.half_span_years,
+        stage.rms_start_km,
+        stage.rms_end_km,
+        last.rms_end_km,
+        clock.elapsed().as_secs_f64()
+    );
+    assert_eq!(stage.compared_epochs, last.compared_epochs);
+    // The cost at the committed state is the committed final cost (same objective, same state).
+    assert!((stage.rms_start_km / last.rms_end_km - 1.0).abs() < 1e-6);
+    assert!((stage.rms_start_km - stage.rms_end_km) / stage.rms_start_km < options.relative_improvement_stop);
+    assert_within_committed_sigma(&committed, &rerun.fitted);
+}
+
+#[test]
+#[ignore = "the full fit takes about 20 minutes: cargo test --release --test ephemeris -- --ignored"]
+fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
+    use janus_epimetheus::ephemeris::fit::{fit_to_representation, FitOptions};
+    let (committed, rep) = committed_fit_and_representation();
+    let rerun = fit_to_representation(&model(), &rep, committed.initial_guess, &FitOptions::default(), |stage, it, rms| {
+        eprintln!("stage {stage} iteration {it}: rms {rms:.3} km");
+    })
+    .unwrap();
+    assert_within_committed_sigma(&committed, &rerun.fitted);
+    let (a, b) = (rerun.stages.last().unwrap().rms_end_km, committed.stages.last().unwrap().rms_end_km);
+    assert!((a / b - 1.0).abs() < 1e-3, "final rms {a} vs committed {b}");
+}
+
+#[cfg(not(feature = "spk"))]
+#[test]
+fn spk_source_without_the_feature_is_an_error_saying_how_to_enable_it() {
+    let err = janus_epimetheus::report::stages::spk_ephemeris(std::path::Path::new("/data/sat441.bsp")).unwrap_err().to_string();
+    assert!(err.contains("spk:/data/sat441.bsp") && err.contains("--features spk"), "{err}");
+}
