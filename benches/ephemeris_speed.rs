@@ -78,18 +78,28 @@ fn time_century(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant) -> (
 fn accuracy(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant, eph: &SampledEphemeris) {
     let e0 = model.barycentric_energy(initial);
     let drift = eph.states().iter().map(|s| ((model.barycentric_energy(s) - e0) / e0).abs()).fold(0.0, f64::max);
-    let run = |steps_per_hour: u32| {
+    let run = |steps_per_hour: u32, sweeps: SweepPolicy| {
         let config = EphemerisConfig { start_days: 0.0, end_days: 50.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 0.5, steps_per_output: 12 * steps_per_hour };
-        integrate_ephemeris_with(model, initial, 0.0, &config, v.sweeps).expect("half-step run").0
+        integrate_ephemeris_with(model, initial, 0.0, &config, sweeps).expect("50-year run").0
     };
-    let (coarse, fine) = (run(v.steps_per_hour), run(2 * v.steps_per_hour));
-    let mut worst: f64 = 0.0;
-    for (a, b) in coarse.states().iter().zip(fine.states()) {
-        for o in [0, 6] {
-            worst = worst.max(((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2)).sqrt());
+    let largest_difference_km = |a: &SampledEphemeris, b: &SampledEphemeris| {
+        let mut worst: f64 = 0.0;
+        for (a, b) in a.states().iter().zip(b.states()) {
+            for o in [0, 6] {
+                worst = worst.max(((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2)).sqrt());
+            }
         }
-    }
-    println!("    max |ΔE/E| over 100 y: {drift:.2e}; half-step position difference over 50 y: {:.2} m", worst * 1e3);
+        worst
+    };
+    let coarse = run(v.steps_per_hour, v.sweeps);
+    let half_step = largest_difference_km(&coarse, &run(2 * v.steps_per_hour, v.sweeps));
+    // An independent reference: a 7.5-min step with sweeps to round-off convergence.
+    let reference = largest_difference_km(&coarse, &run(8, SweepPolicy::UntilConverged));
+    println!(
+        "    max |ΔE/E| over 100 y: {drift:.2e}; position difference over 50 y: {:.2} m against half the step, {:.2} m against a 7.5-min converged run",
+        half_step * 1e3,
+        reference * 1e3
+    );
 }
 
 fn main() {

@@ -62,12 +62,23 @@ pub struct EphemerisConfig {
 }
 
 impl Default for EphemerisConfig {
-    /// 1950.0–2050.0 at 1 h, 4 integration steps per hour (15 min step).
+    /// 1950.0–2050.0 at 1 h, 2 integration steps per hour (30-min step), with the sweeps of
+    /// [`DEFAULT_SWEEP_POLICY`].
     ///
-    /// Measured on the synthetic horseshoe state (tests/ephemeris.rs): halving a 30 min step
-    /// moves the positions by 11 m after 50 y, halving 15 min by less than 10 m; and at
-    /// 15 min the fixed-point iteration converges in 2 sweeps instead of 3, so the 15 min
-    /// step costs only ≈ 1.4× the 30 min one.
+    /// Measured (issue 3 bars: relative energy drift ≤ 1e-11 over 100 y, half-step position
+    /// difference ≤ 10 m after 50 y), on the synthetic horseshoe state of tests/ephemeris.rs
+    /// and on the committed fitted state (`ACCURACY=1 cargo bench --bench ephemeris_speed`):
+    ///
+    /// | step, sweeps                  | max ΔE/E, 100 y | half-step Δr, 50 y | CPU, 100 y |
+    /// |-------------------------------|-----------------|--------------------|------------|
+    /// | 15 min, until converged (old) | 6.0e-13         | 5.6–5.8 m          | 6.1 s      |
+    /// | 15 min, tolerance 1e-9 (1)    | 8.1e-13         | 11.0 m             | 3.8 s      |
+    /// | 20 min, 1 sweep               | 8.8e-12         | 160 m              | 2.8 s      |
+    /// | 30 min, tolerance 1e-9 (2)    | 1.2e-12         | 4.5–5.8 m          | 2.7–2.9 s  |
+    ///
+    /// (CPU times with the two-lane field, on the shared 2-core machine under a load of ≈ 5;
+    /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
+    /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
     fn default() -> Self {
         EphemerisConfig {
             start_days: -50.0 * DAYS_PER_JULIAN_YEAR,

@@ -42,17 +42,24 @@
 //! Gauss–Radau nodes of [0, 1] (0 included), integrated twice exactly. All coefficients are
 //! computed at construction from the nodes (roots of P₇ + P₈) by Gauss–Legendre quadrature
 //! of the Lagrange basis, in double-double arithmetic. The implicit node equations are
-//! solved by Gauss–Seidel fixed-point sweeps started from the previous step's polynomial
-//! (2 sweeps per step at a 15 min step for Janus/Epimetheus); state updates use compensated
+//! solved by Gauss–Seidel fixed-point sweeps started from the previous step's polynomial,
+//! either until round-off convergence or, with [`Propagator::with_sweep_tolerance`], until a
+//! sweep changes the node accelerations by less than a given fraction (the ephemeris default,
+//! 1e-9: 2 sweeps per step at the 30-min step, 1 at 15 min); state updates use compensated
 //! (Kahan) summation to keep round-off growth low over millions of steps.
+//!
+//! Cost: the force ([`SaturnSystemModel::accelerations`]) is about half of the run time; the
+//! zonal fields of both satellites are evaluated in one lane-wise pass
+//! ([`ZonalGravity::acceleration_pair_km_s2`]) that the compiler maps onto two-lane SIMD.
 //!
 //! Round-off behaviour (measured, see `tests/ephemeris.rs`): the energy error is not a pure
 //! random walk but a slow linear drift whose rate is proportional to the step, about
 //! 2e-17 (n h)² per step (n the mean motion), of either sign depending on the node family.
 //! Forming τⱼh and h² exactly removed about a third of it; double-double weights, more
 //! sweeps, Jacobi instead of Gauss–Seidel sweeps, a double-double force or compensated
-//! stage positions did not change it. Its origin is not identified. At the default 15 min
-//! step it amounts to a relative energy drift of ≈ 6e-13 per century.
+//! stage positions did not change it. Its origin is not identified. It amounts to a relative
+//! energy drift of ≈ 6e-13 per century at a 15-min step and ≈ 1.2e-12 at the default 30-min
+//! step.
 
 // Index loops over small fixed-size state arrays read closer to the formulas.
 #![allow(clippy::needless_range_loop)]

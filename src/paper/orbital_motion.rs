@@ -596,25 +596,21 @@ pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) ->
         y_label: "a (km)".into(),
         series: vec![band("a_E (min/max per bin)", &t_e, &epimetheus.semi_major_axis_km)],
     };
-    // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000).
+    // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000); without a
+    // swap in the span, around its middle, so that the figure keeps its four panels.
     let zoom_swap = swaps_years.iter().copied().find(|&t| t > 0.0).or_else(|| swaps_years.iter().copied().min_by(|a, b| a.abs().total_cmp(&b.abs())));
-    let panel_b = match zoom_swap {
-        Some(t0) => {
-            let idx: Vec<usize> = (0..epimetheus.len()).filter(|&i| (epimetheus.time_years(i) - t0).abs() <= 0.6).collect();
-            let x: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
-            let y: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
-            Panel {
-                title: format!("(b) zoom on the swap of {:.2}", 2000.0 + t0),
-                x_label: "year (TDB)".into(),
-                y_label: "a (km)".into(),
-                series: vec![band("a_E", &x, &y)],
-            }
-        }
+    let (zoom_centre, zoom_title) = match zoom_swap {
+        Some(t0) => (t0, format!("(b) zoom on the swap of {:.2}", 2000.0 + t0)),
         None => {
             art.owe("text:swap/transition/", "no swap inside the ephemeris span");
-            Panel { title: "(b) no swap in the span".into(), x_label: "year (TDB)".into(), y_label: "a (km)".into(), series: vec![] }
+            let middle = 0.5 * (epimetheus.time_years(0) + epimetheus.time_years(epimetheus.len() - 1));
+            (middle, "(b) no swap in the span: ±0.6 y around its middle".to_string())
         }
     };
+    let idx: Vec<usize> = (0..epimetheus.len()).filter(|&i| (epimetheus.time_years(i) - zoom_centre).abs() <= 0.6).collect();
+    let zoom_t: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
+    let zoom_a: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
+    let panel_b = Panel { title: zoom_title, x_label: "year (TDB)".into(), y_label: "a (km)".into(), series: vec![band("a_E", &zoom_t, &zoom_a)] };
     let panel_c = Panel {
         title: "(c) semi-major axis of Janus".into(),
         x_label: "year (TDB)".into(),
@@ -639,6 +635,9 @@ pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) ->
         let mean_months = durations.iter().sum::<f64>() / durations.len() as f64 * 12.0;
         art.push(RegeneratedValue::new("text:swap/transition/duration_months", mean_months, "month"));
         rows.push(vec!["swap duration of a_E, 10–90 % of the jump (months)".into(), format!("{mean_months:.2} (mean of {} swaps)", durations.len())]);
+    }
+    if durations.is_empty() && !swaps_years.is_empty() {
+        art.owe("text:swap/transition/", "no swap has both of its 1-year plateaus inside the ephemeris span");
     }
     art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
     art.note("Panels (a), (c), (d): every sample kept as the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width.");
@@ -825,6 +824,31 @@ mod tests {
             let bin = &y[k * run..((k + 1) * run).min(n)];
             assert!(bin.iter().all(|s| s <= v));
         }
+    }
+
+    #[test]
+    fn swap_figure_without_a_swap_keeps_four_drawable_panels_and_owes_the_duration() {
+        // Two years of a quiet coorbital pair: no swap, yet every panel has data.
+        let step = 1.0 / 365.25;
+        let n = 730;
+        let series = |body, a0: f64, lambda0: f64| ElementSeries {
+            body,
+            start_years: -1.0,
+            step_years: step,
+            semi_major_axis_km: (0..n).map(|i| a0 + (40.0 * i as f64).sin()).collect(),
+            mean_longitude_rad: (0..n).map(|i| lambda0 + 3304.0 * (-1.0 + i as f64 * step)).collect(),
+            eccentricity_vector: vec![Complex64::new(0.0, 0.0); n],
+            inclination_vector: vec![Complex64::new(0.0, 0.0); n],
+        };
+        let pair = [series(Body::Janus, 151_460.0, 0.0), series(Body::Epimetheus, 151_410.0, PI)];
+        let art = swap_figure_artifact(&pair, &[]).unwrap();
+        let figure = art.figure.as_ref().unwrap();
+        assert_eq!(figure.panels.len(), 4);
+        assert!(figure.panels.iter().all(|p| p.series.iter().any(|s| !s.x.is_empty() && s.x.len() == s.y.len())));
+        assert!(art.missing.iter().any(|m| m.key_prefix == "text:swap/transition/"));
+        // The fitted slope of a pure line is its rate.
+        let slope = art.values.iter().find(|v| v.key.ends_with("lambda_slope_removed_rad_per_year")).unwrap().value;
+        assert!((slope - 3304.0).abs() < 1e-9);
     }
 
     #[test]
