@@ -102,6 +102,27 @@ fn accuracy(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant, eph: &Sa
     );
 }
 
+/// Times a store and a load of the century run as a binary cache entry (what the report does
+/// on its second run), in a temporary directory.
+fn time_disk_cache(eph: &SampledEphemeris) {
+    use janus_epimetheus::cache::{Cache, Lookup};
+    let dir = std::env::temp_dir().join(format!("ephemeris-speed-cache-{}", std::process::id()));
+    let cache = Cache::in_directory(&dir, false);
+    let key = Cache::key("bench-ephemeris", &0u8, &()).expect("key");
+    let start = Instant::now();
+    cache.store_f64s(&key, &eph.to_flat_f64()).expect("store");
+    let store_s = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let loaded = match cache.load_f64s(&key) {
+        Lookup::Hit(values) => SampledEphemeris::from_flat_f64(&values).expect("layout"),
+        other => panic!("cache entry not read back: {other:?}"),
+    };
+    let load_s = start.elapsed().as_secs_f64();
+    let bytes = std::fs::metadata(cache.binary_entry_path(&key).expect("path")).map(|m| m.len()).unwrap_or(0);
+    println!("binary cache entry ({:.1} MB): store {store_s:.2} s, load and check {load_s:.2} s wall ({} epochs)", bytes as f64 / 1e6, loaded.len());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 fn main() {
     let params = Parameters::paper_default().expect("built-in parameters");
     let model = SaturnSystemModel::from_parameters(&params).expect("model");
@@ -123,6 +144,7 @@ fn main() {
     if with_accuracy {
         accuracy(&model, &initial, default, &eph);
     }
+    time_disk_cache(&eph);
     drop(eph);
     let (t_baseline, _) = time_century(&model, &initial, baseline);
     println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);

@@ -79,6 +79,13 @@ impl Default for EphemerisConfig {
     /// (CPU times with the two-lane field, on the shared 2-core machine under a load of ≈ 5;
     /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
     /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
+    ///
+    /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
+    /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by
+    /// 5.8 m; a 30-min run with converged sweeps by 17.9 m). The error left is the round-off
+    /// drift described in [`nbody`], which grows in proportion to the step, so the half-step
+    /// difference understates the error of the coarser run; the half-step bar holds, the
+    /// error itself is ≈ 16 m, negligible beside the 9 km of the 1-h spline interpolation.
     fn default() -> Self {
         EphemerisConfig {
             start_days: -50.0 * DAYS_PER_JULIAN_YEAR,
