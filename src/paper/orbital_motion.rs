@@ -586,9 +586,11 @@ pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) ->
     let mut art = Artifact::new("fig:swap", "The orbital swap", Section::OrbitalMotion);
     let years = |s: &ElementSeries| (0..s.len()).map(|i| 2000.0 + s.time_years(i)).collect::<Vec<f64>>();
     let (t_e, t_j) = (years(epimetheus), years(janus));
+    // The envelopes are drawn as points: as a line, the alternating minima and maxima would
+    // zigzag and the stroke joins would spike out of the panel.
     let band = |name: &str, t: &[f64], y: &[f64]| {
         let (x, y) = min_max_envelope(t, y, FIGURE_BINS);
-        Series { name: name.into(), x, y, points: false }
+        Series { name: name.into(), x, y, points: true }
     };
     let panel_a = Panel {
         title: "(a) semi-major axis of Epimetheus".into(),
@@ -625,7 +627,7 @@ pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) ->
         title: format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
         x_label: "year (TDB)".into(),
         y_label: "λ_E − fitted line (rad)".into(),
-        series: vec![band("λ_E detrended", &t_e, &detrended)],
+        series: vec![Series { points: false, ..band("λ_E detrended", &t_e, &detrended) }],
     };
     art.figure = Some(Figure { panels: vec![panel_a, panel_b, panel_c, panel_d], columns: 2 });
     art.push(RegeneratedValue::new("text:swap/Epimetheus/lambda_slope_removed_rad_per_year", slope, "rad/y"));
@@ -640,7 +642,7 @@ pub fn swap_figure_artifact(series: &[ElementSeries; 2], swaps_years: &[f64]) ->
         art.owe("text:swap/transition/", "no swap has both of its 1-year plateaus inside the ephemeris span");
     }
     art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
-    art.note("Panels (a), (c), (d): every sample kept as the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width.");
+    art.note("All panels: the analysed samples reduced to the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width; (a)–(c) as points.");
     art.note("The slope removed in (d) is the least-squares line through the unwrapped mean longitude of Epimetheus over the whole span (1σ from the scatter about it). The swap duration is the time the 10-day running mean of a_E takes from 10 % to 90 % of its jump between the 1-year plateau means either side of each swap.");
     Ok(art)
 }
@@ -722,7 +724,7 @@ pub fn distance_figure_artifact(distances: &RepresentationDistances, swaps_years
             title: body.name().into(),
             x_label: "year (TDB)".into(),
             y_label: "distance (km)".into(),
-            series: vec![Series { name: "max per bin".into(), x, y, points: false }],
+            series: vec![Series { name: "max per bin".into(), x, y, points: true }],
         });
         let worst = d.iter().copied().fold(0.0, f64::max);
         let far = distances
@@ -744,7 +746,7 @@ pub fn distance_figure_artifact(distances: &RepresentationDistances, swaps_years
         header: vec!["body".into(), "largest distance (km)".into(), format!("largest distance farther than {swap_margin_years} y from a swap (km)")],
         rows,
     });
-    art.note("Positions rebuilt from the regenerated series of a, λ, z, ζ (every term the analysis kept; elements with μ = G(M♄ + m)) against the ephemeris positions at the analysis epochs; the curves keep the largest distance of each of 1,800 time bins.");
+    art.note("Positions rebuilt from the regenerated series of a, λ, z, ζ (every term the analysis kept; elements with μ = G(M♄ + m)) against the ephemeris positions at the analysis epochs; the points are the largest distance of each of 1,800 time bins.");
     art
 }
 

@@ -16,7 +16,7 @@ pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
 
 /// Revision of this stage's output (part of its cache key): bump it when the artifacts change
 /// shape, so that entries written by older code are not reused.
-pub const ORBITAL_MOTION_STAGE_REVISION: &str = "section-2 with fig:swap and fig:distance, v1";
+pub const ORBITAL_MOTION_STAGE_REVISION: &str = "section-2 with fig:swap and fig:distance, v2";
 
 /// Artifacts and summary of section 2, from the cache or computed.
 pub fn section_two(ctx: &Context) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
