@@ -73,7 +73,8 @@ impl ExportSpan {
     /// its step is at most `max_integration_step_days`) and the index range of its epochs to
     /// write.
     pub fn integration(&self, max_integration_step_days: f64) -> Result<(EphemerisConfig, std::ops::RangeInclusive<usize>), ExportError> {
-        if !(self.to_days >= self.from_days) {
+        // Also rejects a NaN bound.
+        if self.to_days.partial_cmp(&self.from_days).is_none_or(|order| order.is_lt()) {
             return Err(ExportError::BadValue {
                 flag: "--to",
                 value: format!("{}", 2000.0 + self.to_days / DAYS_PER_JULIAN_YEAR),
