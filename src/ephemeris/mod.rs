@@ -12,6 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod builtin;
+pub mod export;
 pub mod fit;
 pub mod nbody;
 pub mod representation;
@@ -39,6 +40,9 @@ pub enum EphemerisError {
     /// Interpolation failed (e.g. a time outside the ephemeris).
     #[error("ephemeris interpolation: {0}")]
     Spline(#[from] SplineError),
+    /// A flat array (see [`SampledEphemeris::to_flat_f64`]) does not describe an ephemeris.
+    #[error("flat ephemeris array: {reason}")]
+    BadFlatLayout { reason: String },
     /// A sampled state has no elliptic elements.
     #[error("osculating elements of {body} at epoch {index} ({time_days} d): {source}")]
     Elements { body: &'static str, index: usize, time_days: f64, source: ElementsError },
@@ -58,18 +62,36 @@ pub struct EphemerisConfig {
 }
 
 impl Default for EphemerisConfig {
-    /// 1950.0–2050.0 at 1 h, 4 integration steps per hour (15 min step).
+    /// 1950.0–2050.0 at 1 h, 2 integration steps per hour (30-min step), with the sweeps of
+    /// [`DEFAULT_SWEEP_POLICY`].
     ///
-    /// Measured on the synthetic horseshoe state (tests/ephemeris.rs): halving a 30 min step
-    /// moves the positions by 11 m after 50 y, halving 15 min by less than 10 m; and at
-    /// 15 min the fixed-point iteration converges in 2 sweeps instead of 3, so the 15 min
-    /// step costs only ≈ 1.4× the 30 min one.
+    /// Measured (issue 3 bars: relative energy drift ≤ 1e-11 over 100 y, half-step position
+    /// difference ≤ 10 m after 50 y), on the synthetic horseshoe state of tests/ephemeris.rs
+    /// and on the committed fitted state (`ACCURACY=1 cargo bench --bench ephemeris_speed`):
+    ///
+    /// | step, sweeps                  | max ΔE/E, 100 y | half-step Δr, 50 y | CPU, 100 y |
+    /// |-------------------------------|-----------------|--------------------|------------|
+    /// | 15 min, until converged (old) | 6.0e-13         | 5.6–5.8 m          | 6.1 s      |
+    /// | 15 min, tolerance 1e-9 (1)    | 8.1e-13         | 11.0 m             | 3.8 s      |
+    /// | 20 min, 1 sweep               | 8.8e-12         | 160 m              | 2.8 s      |
+    /// | 30 min, tolerance 1e-9 (2)    | 1.2e-12         | 4.5–5.8 m          | 2.7–2.9 s  |
+    ///
+    /// (CPU times with the two-lane field, on the shared 2-core machine under a load of ≈ 5;
+    /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
+    /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
+    ///
+    /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
+    /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by
+    /// 5.8 m; a 30-min run with converged sweeps by 17.9 m). The error left is the round-off
+    /// drift described in [`nbody`], which grows in proportion to the step, so the half-step
+    /// difference understates the error of the coarser run; the half-step bar holds, the
+    /// error itself is ≈ 16 m, negligible beside the 9 km of the 1-h spline interpolation.
     fn default() -> Self {
         EphemerisConfig {
             start_days: -50.0 * DAYS_PER_JULIAN_YEAR,
             end_days: 50.0 * DAYS_PER_JULIAN_YEAR,
             output_step_days: 1.0 / 24.0,
-            steps_per_output: 4,
+            steps_per_output: 2,
         }
     }
 }
@@ -168,6 +190,48 @@ impl SampledEphemeris {
             .collect()
     }
 
+    /// Number of leading values of [`SampledEphemeris::to_flat_f64`]: start (days from
+    /// J2000), step (days), number of epochs.
+    pub const FLAT_HEADER_VALUES: usize = 3;
+
+    /// The ephemeris as one flat array, for binary storage (the disk cache): start day,
+    /// step (days), number of epochs, then the [`STATE_COMPONENTS`] values of each epoch.
+    pub fn to_flat_f64(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(Self::FLAT_HEADER_VALUES + STATE_COMPONENTS * self.len());
+        out.extend([self.grid.start_days(), self.grid.step_days(), self.len() as f64]);
+        for s in &self.states {
+            out.extend_from_slice(s);
+        }
+        out
+    }
+
+    /// Rebuilds an ephemeris from [`SampledEphemeris::to_flat_f64`], checking the layout.
+    pub fn from_flat_f64(values: &[f64]) -> Result<Self, EphemerisError> {
+        let bad = |reason: String| Err(EphemerisError::BadFlatLayout { reason });
+        let [start, step, count] = match values.get(..Self::FLAT_HEADER_VALUES) {
+            Some(&[a, b, c]) => [a, b, c],
+            _ => return bad(format!("{} values, fewer than the {}-value header", values.len(), Self::FLAT_HEADER_VALUES)),
+        };
+        if !(count >= 1.0 && count.fract() == 0.0 && count <= usize::MAX as f64) {
+            return bad(format!("epoch count {count} is not a positive integer"));
+        }
+        let epochs = count as usize;
+        let body = &values[Self::FLAT_HEADER_VALUES..];
+        if body.len() != epochs * STATE_COMPONENTS {
+            return bad(format!("{} state values for {epochs} epochs of {STATE_COMPONENTS}", body.len()));
+        }
+        let grid = UniformGrid::new(start, step, epochs)?;
+        let states = body
+            .chunks_exact(STATE_COMPONENTS)
+            .map(|c| {
+                let mut row = [0.0; STATE_COMPONENTS];
+                row.copy_from_slice(c);
+                row
+            })
+            .collect();
+        Ok(SampledEphemeris { grid, states })
+    }
+
     /// The sub-ephemeris of every `stride`-th epoch starting at `offset`.
     pub fn subsample(&self, offset: usize, stride: usize) -> Result<SampledEphemeris, EphemerisError> {
         if stride == 0 || offset >= self.len() {
@@ -209,6 +273,21 @@ impl SampledEphemeris {
     }
 }
 
+/// How the implicit stage equations of each Gauss–Radau step are solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SweepPolicy {
+    /// Gauss–Seidel sweeps until the node accelerations stop changing (round-off level).
+    UntilConverged,
+    /// Sweeps until one changes the node accelerations by at most this much, relative (see
+    /// [`Propagator::with_sweep_tolerance`]).
+    Tolerance(f64),
+}
+
+/// The policy of [`integrate_ephemeris`]: stop sweeping once a sweep changes the node
+/// accelerations by ≤ 1e-9 relative. With the default 30-min step that takes 2 sweeps per
+/// step (1 at 15 min); measured accuracy in [`EphemerisConfig::default`].
+pub const DEFAULT_SWEEP_POLICY: SweepPolicy = SweepPolicy::Tolerance(1e-9);
+
 /// Work and timing summary of a built-in ephemeris run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegrationSummary {
@@ -227,6 +306,17 @@ pub fn integrate_ephemeris(
     initial_epoch_days: f64,
     config: &EphemerisConfig,
 ) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
+    integrate_ephemeris_with(model, initial_state, initial_epoch_days, config, DEFAULT_SWEEP_POLICY)
+}
+
+/// [`integrate_ephemeris`] with an explicit [`SweepPolicy`] (for measurements).
+pub fn integrate_ephemeris_with(
+    model: &SaturnSystemModel,
+    initial_state: &[f64; STATE_COMPONENTS],
+    initial_epoch_days: f64,
+    config: &EphemerisConfig,
+    sweeps: SweepPolicy,
+) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
     if let Some(value) = initial_state.iter().find(|v| !v.is_finite()) {
         return Err(EphemerisError::InvalidConfig { parameter: "initial_state", value: *value, reason: "all components must be finite" });
     }
@@ -241,6 +331,9 @@ pub fn integrate_ephemeris(
     let start_s = initial_epoch_days * SECONDS_PER_DAY;
     for direction in [-1.0, 1.0] {
         let mut propagator = Propagator::new(model, &scheme, start_s, position, velocity, direction * step_s)?;
+        if let SweepPolicy::Tolerance(relative_change) = sweeps {
+            propagator = propagator.with_sweep_tolerance(relative_change);
+        }
         let indices: Box<dyn Iterator<Item = usize>> = if direction < 0.0 {
             Box::new((0..initial_index).rev())
         } else {
