@@ -25,7 +25,7 @@ use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum};
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
-use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
+use crate::paper::orbital_motion::{min_max_envelope, OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::term_tables::{as_modulus_and_phase, name_terms, NamedTerm};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumError, EquilibriumTarget};
@@ -416,6 +416,9 @@ fn body_term_tables(body: Body, spectra: &OutputSpectra, summary: &OrbitalSummar
             "NAFF of the final 100-year run sampled every 3 h ({TERMS_PER_SIGNAL} terms); each term named by the combination of the regenerated proper modes within {NAMING_TOLERANCE_RESOLUTIONS} resolution units of its frequency; the amplitude signed so that the phase lies within 90° of the combination's phase at J2000."
         ));
     }
+    for a in arts.iter_mut().take(2) {
+        a.note("Phases: where a printed phase differs from ours by 180° while the printed sign equals ours, the paper has written a negative amplitude without adding half a turn to its phase (it does so in some rows and not in others); the polar-motion tables, printed as moduli with their phases, show no such ambiguity.");
+    }
     Ok(arts)
 }
 
@@ -507,34 +510,8 @@ fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> Ar
     art
 }
 
-/// Down-samples (x, y) to at most `bins` bins, keeping each bin's minimum and maximum so that
-/// the envelope of a fast oscillation survives in a plot.
-pub fn envelope(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
-    if x.len() <= 2 * bins || bins == 0 {
-        return (x.to_vec(), y.to_vec());
-    }
-    let per = x.len().div_ceil(bins);
-    let (mut xs, mut ys) = (vec![], vec![]);
-    for chunk in (0..x.len()).collect::<Vec<_>>().chunks(per) {
-        let (mut lo, mut hi) = (chunk[0], chunk[0]);
-        for &i in chunk {
-            if y[i] < y[lo] {
-                lo = i;
-            }
-            if y[i] > y[hi] {
-                hi = i;
-            }
-        }
-        for i in if lo <= hi { [lo, hi] } else { [hi, lo] } {
-            xs.push(x[i]);
-            ys.push(y[i]);
-        }
-    }
-    (xs, ys)
-}
-
-/// Points per plotted series (envelope bins × 2).
-const PLOT_BINS: usize = 1500;
+/// Bins of the plotted envelopes (each keeps its minimum and maximum sample).
+const PLOT_BINS: usize = crate::paper::orbital_motion::FIGURE_BINS;
 
 fn decimal_years(outputs: &[OutputSample]) -> Vec<f64> {
     outputs.iter().map(|s| 2000.0 + s.time_days / DAYS_PER_JULIAN_YEAR).collect()
@@ -550,12 +527,12 @@ fn tidal_figure(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> (
         let x = decimal_years(&run.outputs);
         let psi: Vec<f64> = run.outputs.iter().map(|s| s.tidal_libration_rad * DEG_PER_RAD).collect();
         let residual = tidal_residual_deg(&run.outputs, &spec.tidal_libration_deg);
-        let (px, py) = envelope(&x, &psi, PLOT_BINS);
+        let (px, py) = min_max_envelope(&x, &psi, PLOT_BINS);
         let residual_arcmin: Vec<f64> = residual.iter().map(|r| r * 60.0).collect();
-        let (rx, ry) = envelope(&x, &residual_arcmin, PLOT_BINS);
+        let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
         let name = run.body.name();
-        panels.push(Panel { title: format!("ψ of {name}"), x_label: "year".into(), y_label: "ψ (deg)".into(), series: vec![Series { name: "ψ".into(), x: px, y: py, points: false }] });
-        panels.push(Panel { title: format!("ψ − quasi-periodic series, {name}"), x_label: "year".into(), y_label: "residual (arcmin)".into(), series: vec![Series { name: "residual".into(), x: rx, y: ry, points: false }] });
+        panels.push(Panel { title: format!("ψ of {name}"), x_label: "year".into(), y_label: "ψ (deg)".into(), series: vec![Series { name: "ψ".into(), x: px, y: py, points: true }] });
+        panels.push(Panel { title: format!("ψ − quasi-periodic series, {name}"), x_label: "year".into(), y_label: "residual (arcmin)".into(), series: vec![Series { name: "residual".into(), x: rx, y: ry, points: true }] });
         if run.body == Body::Janus {
             residual_janus = x.into_iter().zip(residual_arcmin).collect::<Vec<_>>();
         }
@@ -670,7 +647,10 @@ fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Art
                 title: format!("γ of {name}, [{}:{}], mean spin {:.6} rad/y removed", span.0, span.1, l.mean_spin_rad_per_year),
                 x_label: "year".into(),
                 y_label: "γ (deg)".into(),
-                series: vec![Series { name: "γ".into(), x: envelope(&l.times_years, &l.libration_deg, PLOT_BINS).0, y: envelope(&l.times_years, &l.libration_deg, PLOT_BINS).1, points: false }],
+                series: {
+                    let (x, y) = min_max_envelope(&l.times_years, &l.libration_deg, PLOT_BINS);
+                    vec![Series { name: "γ".into(), x, y, points: true }]
+                },
             });
         }
         rows.push(row);
@@ -791,21 +771,4 @@ pub fn rotation_artifacts(
         ));
     }
     Ok((arts, RotationSummary { bodies }))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn envelope_keeps_the_extremes_of_each_bin() {
-        let x: Vec<f64> = (0..10_000).map(|i| i as f64).collect();
-        let y: Vec<f64> = x.iter().map(|t| (t * 2.1).sin() * (1.0 + t / 10_000.0)).collect();
-        let (ex, ey) = envelope(&x, &y, 100);
-        assert!(ex.len() <= 200 && ex.windows(2).all(|w| w[0] <= w[1]));
-        let max = y.iter().cloned().fold(f64::MIN, f64::max);
-        let min = y.iter().cloned().fold(f64::MAX, f64::min);
-        assert_eq!(ey.iter().cloned().fold(f64::MIN, f64::max), max);
-        assert_eq!(ey.iter().cloned().fold(f64::MAX, f64::min), min);
-    }
 }
