@@ -443,6 +443,25 @@ pub fn orbital_summary(series: &[ElementSeries; 2], spectra: &OrbitalSpectra, mo
     summary
 }
 
+/// `text:horseshoe` (the period 2π/φ of the horseshoe libration, two swaps) and
+/// `text:introduction` (the mass ratio of the pair, from the GM of `tab:param`).
+pub fn horseshoe_artifact(modes: &ProperModes, model: &SaturnSystemModel) -> Artifact {
+    let mut art = Artifact::new("text:horseshoe", "Period of the horseshoe libration and mass ratio", Section::OrbitalMotion);
+    let [gm_janus, gm_epimetheus] = model.satellite_gm_km3_s2;
+    let ratio = gm_janus / gm_epimetheus;
+    art.push(RegeneratedValue::new("text:introduction/Janus_over_Epimetheus/mass_ratio", ratio, "1"));
+    let mut rows = vec![vec!["m_Janus / m_Epimetheus (tab:param GM)".into(), format!("{ratio:.4}")]];
+    if let Some(phi) = mode(modes, "phi") {
+        let period_years = 2.0 * PI / phi.frequency;
+        art.push(RegeneratedValue::new("text:horseshoe/phi/period_years", period_years, "y"));
+        rows.push(vec!["2π/φ, period of the horseshoe libration (y)".into(), format!("{period_years:.4}")]);
+    } else {
+        art.owe("text:horseshoe/", "the proper mode φ was not found");
+    }
+    art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
+    art
+}
+
 /// All section-2 artifacts from an ephemeris (sampled every `stride` epochs for the analysis),
 /// and the summary the later sections use.
 pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemModel, stride: usize, terms: &TermBudget) -> Result<(Vec<Artifact>, OrbitalSummary), OrbitalAnalysisError> {
@@ -460,6 +479,7 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     out.push(term_table("tab:zetaepim", "ζ of Epimetheus", &spectra.inclination_vector[1], &modes, &["phi", "Omega_E", "omega"], vec![ae(3), ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(drift_artifact(&series));
     out.push(swap_artifact(&series));
+    out.push(horseshoe_artifact(&modes, model));
     let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
     out.push(swap_figure_artifact(&series, &swaps)?);
     let representation = regenerated_representation(&spectra, &modes, "NAFF of the ephemeris's osculating elements")?;
