@@ -531,8 +531,8 @@ fn tidal_figure(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> (
         let residual_arcmin: Vec<f64> = residual.iter().map(|r| r * 60.0).collect();
         let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
         let name = run.body.name();
-        panels.push(Panel { title: format!("ψ of {name}"), x_label: "year".into(), y_label: "ψ (deg)".into(), series: vec![Series { name: "ψ".into(), x: px, y: py, points: true }] });
-        panels.push(Panel { title: format!("ψ − quasi-periodic series, {name}"), x_label: "year".into(), y_label: "residual (arcmin)".into(), series: vec![Series { name: "residual".into(), x: rx, y: ry, points: true }] });
+        panels.push(Panel { title: format!("ψ of {name} (min–max envelope per bin)"), x_label: "year".into(), y_label: "ψ (deg)".into(), series: vec![Series { name: "ψ".into(), x: px, y: py, points: true }] });
+        panels.push(Panel { title: format!("ψ − quasi-periodic series, {name} (envelope)"), x_label: "year".into(), y_label: "residual (arcmin)".into(), series: vec![Series { name: "residual".into(), x: rx, y: ry, points: true }] });
         if run.body == Body::Janus {
             residual_janus = x.into_iter().zip(residual_arcmin).collect::<Vec<_>>();
         }

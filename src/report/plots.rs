@@ -168,7 +168,9 @@ fn draw_series<DB: DrawingBackend>(
     let s = |v: f64| v * scale;
     let points = series.x.iter().copied().zip(series.y.iter().copied());
     if series.points {
-        let radius = s(4.5) as i32;
+        // Dense point series (min-max envelopes of long runs) get small markers, so that the
+        // band they outline stays readable; isolated points stay large.
+        let radius = if series.x.len() > 200 { s(1.2).max(1.0) } else { s(4.5) } as i32;
         let font = (FONT_FAMILY, s(13.0)).into_font();
         let annotate = series.x.len() == 1;
         let name = series.name.clone();
