@@ -46,7 +46,10 @@ const COLOURS: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
 ];
 
-fn register_font(label: &str) -> Result<(), PlotError> {
+/// Registers the shipped font (assets/DejaVuSans.ttf) as plotters' "sans-serif", once per
+/// process; `label` names the figure in the error. Notebooks that draw with plotters directly
+/// call it first: the crate's plotters has no system-font backend.
+pub fn register_font(label: &str) -> Result<(), PlotError> {
     let mut ok = true;
     REGISTER_FONT.call_once(|| {
         ok = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok();
