@@ -10,11 +10,6 @@ use crate::params::Parameters;
 /// The committed fit, embedded at build time.
 pub const EMBEDDED_FIT_TOML: &str = include_str!("../../data/ephemeris-fit.toml");
 
-/// Revision of the code that turns the committed fit into the sampled ephemeris (force model,
-/// integrator, default step). Part of the disk-cache key of the built-in ephemeris: bump it
-/// whenever a change alters the integrated states, so that stale entries are never read.
-pub const BUILTIN_EPHEMERIS_CODE_REVISION: &str = "nbody-J2J4J6-radau15-v1";
-
 /// Errors of the built-in ephemeris.
 #[derive(Debug, thiserror::Error)]
 pub enum BuiltinError {

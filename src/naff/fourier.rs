@@ -73,6 +73,21 @@ fn taus_of(grid: CentredGrid, j0: usize) -> Lanes {
     out
 }
 
+/// cos and sin of ω·dt·l for the lanes l = 0 .. LANES, and of one step ω·dt·LANES:
+/// (lane cos, lane sin, step cos, step sin).
+#[inline(always)]
+fn lane_phases(omega: f64, dt: f64) -> (Lanes, Lanes, f64, f64) {
+    let (step_sin, step_cos) = (omega * dt * LANES as f64).sin_cos();
+    let mut lane_cos = [0.0; LANES];
+    let mut lane_sin = [0.0; LANES];
+    for l in 0..LANES {
+        let (s, c) = (omega * dt * l as f64).sin_cos();
+        lane_sin[l] = s;
+        lane_cos[l] = c;
+    }
+    (lane_cos, lane_sin, step_cos, step_sin)
+}
+
 /// Runs `$body` for every full step of the grid, with `$j0` = 0, LANES, 2·LANES, … bound to
 /// the first sample of the step and `$cs`, `$sn` to the lanes of cos ωτ and sin ωτ of the
 /// samples j0 .. j0 + LANES; the samples from [`tail_start`] on are left to the caller. A macro rather than a function taking a closure, so that the body is
@@ -81,14 +96,7 @@ macro_rules! sweep {
     ($grid:expr, $omega:expr, |$j0:ident, $cs:ident, $sn:ident| $body:block) => {{
         let grid: CentredGrid = $grid;
         let omega: f64 = $omega;
-        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
-        let mut lane_cos = [0.0; LANES];
-        let mut lane_sin = [0.0; LANES];
-        for l in 0..LANES {
-            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
-            lane_sin[l] = s;
-            lane_cos[l] = c;
-        }
+        let (lane_cos, lane_sin, step_cos, step_sin) = lane_phases(omega, grid.dt);
         let full = tail_start(grid);
         let mut base = 0;
         while base < full {
@@ -345,31 +353,37 @@ mod avx2 {
         }
     }
 
+    /// The lane phases of [`super::lane_phases`] as vectors: (lane cos, lane sin, step cos,
+    /// step sin).
+    #[target_feature(enable = "avx2")]
+    fn lane_phase_vectors(omega: f64, dt: f64) -> ([__m256d; HALVES], [__m256d; HALVES], __m256d, __m256d) {
+        let (lane_cos, lane_sin, step_cos, step_sin) = lane_phases(omega, dt);
+        (load(&lane_cos), load(&lane_sin), _mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin))
+    }
+
+    /// cos and sin of ω(τ + l·dt) for the lanes, from cos, sin ωτ (the anchor of a block).
+    #[target_feature(enable = "avx2")]
+    fn anchored(omega_tau: f64, lc: &[__m256d; HALVES], ls: &[__m256d; HALVES]) -> ([__m256d; HALVES], [__m256d; HALVES]) {
+        let (s0, c0) = omega_tau.sin_cos();
+        let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
+        let mut cs = [_mm256_setzero_pd(); HALVES];
+        let mut sn = [_mm256_setzero_pd(); HALVES];
+        for h in 0..HALVES {
+            cs[h] = _mm256_sub_pd(_mm256_mul_pd(vc0, lc[h]), _mm256_mul_pd(vs0, ls[h]));
+            sn[h] = _mm256_add_pd(_mm256_mul_pd(vs0, lc[h]), _mm256_mul_pd(vc0, ls[h]));
+        }
+        (cs, sn)
+    }
+
     /// [`super::add_real_term`] with AVX2 vectors.
     #[target_feature(enable = "avx2")]
     pub(super) fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
         let full = tail_start(grid);
-        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
-        let mut lane_cos = [0.0; LANES];
-        let mut lane_sin = [0.0; LANES];
-        for l in 0..LANES {
-            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
-            lane_sin[l] = s;
-            lane_cos[l] = c;
-        }
-        let (lc, ls) = (load(&lane_cos), load(&lane_sin));
-        let (vsc, vss) = (_mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin));
+        let (lc, ls, vsc, vss) = lane_phase_vectors(omega, grid.dt);
         let (vc, vs) = (_mm256_set1_pd(c), _mm256_set1_pd(s));
         let mut base = 0;
         while base < full {
-            let (s0, c0) = (omega * grid.tau(base)).sin_cos();
-            let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
-            let mut cs = [_mm256_setzero_pd(); HALVES];
-            let mut sn = [_mm256_setzero_pd(); HALVES];
-            for h in 0..HALVES {
-                cs[h] = _mm256_sub_pd(_mm256_mul_pd(vc0, lc[h]), _mm256_mul_pd(vs0, ls[h]));
-                sn[h] = _mm256_add_pd(_mm256_mul_pd(vs0, lc[h]), _mm256_mul_pd(vc0, ls[h]));
-            }
+            let (mut cs, mut sn) = anchored(omega * grid.tau(base), &lc, &ls);
             let steps = ((full - base) / LANES).min(STEPS_PER_ANCHOR);
             for i in 0..steps {
                 let j0 = base + i * LANES;
@@ -393,29 +407,13 @@ mod avx2 {
         let grid = window.grid();
         let w = window.weights();
         let full = tail_start(grid);
-        let (step_sin, step_cos) = (omega * grid.dt * LANES as f64).sin_cos();
-        let mut lane_cos = [0.0; LANES];
-        let mut lane_sin = [0.0; LANES];
-        let mut lane_offset = [0.0; LANES];
-        for l in 0..LANES {
-            let (s, c) = (omega * grid.dt * l as f64).sin_cos();
-            lane_sin[l] = s;
-            lane_cos[l] = c;
-            lane_offset[l] = l as f64 * grid.dt;
-        }
-        let (lc, ls, offsets) = (load(&lane_cos), load(&lane_sin), load(&lane_offset));
-        let (vsc, vss) = (_mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin));
+        let (lc, ls, vsc, vss) = lane_phase_vectors(omega, grid.dt);
+        let lane_offset: Lanes = std::array::from_fn(|l| l as f64 * grid.dt);
+        let offsets = load(&lane_offset);
         let mut acc = [[_mm256_setzero_pd(); HALVES]; 6];
         let mut base = 0;
         while base < full {
-            let (s0, c0) = (omega * grid.tau(base)).sin_cos();
-            let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
-            let mut cs = [_mm256_setzero_pd(); HALVES];
-            let mut sn = [_mm256_setzero_pd(); HALVES];
-            for h in 0..HALVES {
-                cs[h] = _mm256_sub_pd(_mm256_mul_pd(vc0, lc[h]), _mm256_mul_pd(vs0, ls[h]));
-                sn[h] = _mm256_add_pd(_mm256_mul_pd(vs0, lc[h]), _mm256_mul_pd(vc0, ls[h]));
-            }
+            let (mut cs, mut sn) = anchored(omega * grid.tau(base), &lc, &ls);
             let steps = ((full - base) / LANES).min(STEPS_PER_ANCHOR);
             for i in 0..steps {
                 let j0 = base + i * LANES;

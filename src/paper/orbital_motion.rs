@@ -16,7 +16,8 @@ use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::series::QuasiPeriodicSeries;
-use crate::naff::combination::{fold_to_convention, CombinationSpace, Fundamental, SeriesConvention};
+use crate::naff::combination::{Fundamental, SeriesConvention};
+use crate::paper::term_tables::name_terms;
 use crate::naff::{analyse, NaffOptions, Signal, Spectrum};
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
 use crate::paper::orbital_representation::PAPER_SINE_SIGN;
@@ -218,37 +219,20 @@ fn term_table(
         art.owe(format!("{label}/"), "a proper mode of this table was not found in the regenerated analysis");
         return art;
     }
-    let space = CombinationSpace::new(fundamentals, bounds);
-    let tolerance = 0.25 * spec.resolution;
     let mut rows = vec![];
     let mut seen = std::collections::BTreeSet::new();
-    for (n, t) in spec.by_amplitude().iter().enumerate() {
-        let (key_row, predicted_phase) = if t.frequency == 0.0 {
-            (vec![0; names.len()], 0.0)
-        } else {
-            match space.identify(t.frequency, Some(t.phase_rad()), tolerance) {
-                Some(id) => (id.coefficients.clone(), id.predicted_phase_rad),
-                None => {
-                    rows.push(vec![(n + 1).to_string(), "unidentified".into(), format!("{:.6}", t.frequency), format!("{:.6e}", t.modulus()), String::new()]);
-                    continue;
-                }
-            }
+    for t in name_terms(spec, &fundamentals, bounds, convention, amplitude_sign * amplitude_scale, 0.25) {
+        let Some(combo) = t.combination_key() else {
+            rows.push(vec![t.rank.to_string(), "unidentified".into(), format!("{:.6}", t.frequency_rad_per_year), format!("{:.6e}", t.modulus), String::new()]);
+            continue;
         };
-        let combo = key_row.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(",");
-        let signed = if t.frequency == 0.0 {
-            t.amplitude.re.signum() * t.modulus()
-        } else {
-            fold_to_convention(t.modulus(), t.phase_rad(), convention, predicted_phase).amplitude
-        };
-        let amplitude = amplitude_sign * signed * amplitude_scale;
-        let period_days = if t.frequency == 0.0 { f64::INFINITY } else { 2.0 * PI / t.frequency * DAYS_PER_JULIAN_YEAR };
-        rows.push(vec![(n + 1).to_string(), combo.clone(), format!("{:.7}", t.frequency), format!("{amplitude:.6}"), format!("{period_days:.5}")]);
+        rows.push(vec![t.rank.to_string(), combo.clone(), format!("{:.7}", t.frequency_rad_per_year), format!("{:.6}", t.amplitude), format!("{:.5}", t.period_days)]);
         if !seen.insert(combo.clone()) {
             continue; // a second term on the same combination is shown in the table only
         }
-        art.push(RegeneratedValue::new(format!("{label}/{combo}/amplitude"), amplitude, amplitude_unit));
-        if period_days.is_finite() {
-            art.push(RegeneratedValue::new(format!("{label}/{combo}/period"), period_days, "d"));
+        art.push(RegeneratedValue::new(format!("{label}/{combo}/amplitude"), t.amplitude, amplitude_unit));
+        if t.period_days.is_finite() {
+            art.push(RegeneratedValue::new(format!("{label}/{combo}/period"), t.period_days, "d"));
         }
     }
     art.table = Some(TableRows {

@@ -280,6 +280,8 @@ pub struct OutputSpectra {
     pub obliquity_slope_arcsec_per_year: f64,
     /// Q1 + i Q2 in metres.
     pub polar_motion_m: Spectrum,
+    /// ψ − (its quasi-periodic series), deg, at every sample (`tab:err`, `fig:tidlongi`).
+    pub tidal_residual_deg: Vec<f64>,
 }
 
 /// Terms kept per signal: more than the paper prints, so that its rows are all reached.
@@ -296,8 +298,11 @@ pub fn output_spectra(body: Body, outputs: &[OutputSample]) -> Result<OutputSpec
     let epsilon_flat: Vec<f64> = t.iter().zip(&epsilon).map(|(ti, e)| e - slope * ti).collect();
     let q: Vec<Complex64> = outputs.iter().map(|s| Complex64::new(s.polar_motion_q1_m, s.polar_motion_q2_m)).collect();
     let q_signal = Signal::complex_at(&t, q).map_err(|source| RotationSectionError::Naff { body: body.name(), signal: "Q1 + iQ2", source })?;
+    let tidal_libration_deg = naff_of(body, "psi", real_signal(body, "psi", &t, psi.clone())?, TERMS_PER_SIGNAL)?;
+    let tidal_residual_deg = residuals(&t, &psi, &tidal_libration_deg, 0.0);
     Ok(OutputSpectra {
-        tidal_libration_deg: naff_of(body, "psi", real_signal(body, "psi", &t, psi)?, TERMS_PER_SIGNAL)?,
+        tidal_libration_deg,
+        tidal_residual_deg,
         latitudinal_libration_arcsec: naff_of(body, "eta", real_signal(body, "eta", &t, eta)?, TERMS_PER_SIGNAL)?,
         obliquity_arcsec: naff_of(body, "epsilon", real_signal(body, "epsilon", &t, epsilon_flat)?, TERMS_PER_SIGNAL)?,
         obliquity_slope_arcsec_per_year: slope,
@@ -471,19 +476,13 @@ fn obliquity_slope_artifact(spectra: &[OutputSpectra; 2]) -> Artifact {
 }
 
 /// Largest |x| and largest |x − QP(x)| of a real signal and its spectrum.
-fn amplitude_and_error(times_years: &[f64], values: &[f64], spectrum: &Spectrum, slope_per_year: f64) -> (f64, f64) {
-    let mut amplitude: f64 = 0.0;
-    let mut error: f64 = 0.0;
-    for (t, v) in times_years.iter().zip(values) {
-        amplitude = amplitude.max(v.abs());
-        error = error.max((v - slope_per_year * t - spectrum.evaluate(*t).re).abs());
-    }
-    (amplitude, error)
+/// x − slope·t − QP(x) of a real signal at its sample times (years).
+fn residuals(times_years: &[f64], values: &[f64], spectrum: &Spectrum, slope_per_year: f64) -> Vec<f64> {
+    times_years.iter().zip(values).map(|(t, v)| v - slope_per_year * t - spectrum.evaluate(*t).re).collect()
 }
 
-/// The residual ψ − QP(ψ) (deg) of a run.
-fn tidal_residual_deg(outputs: &[OutputSample], spectrum: &Spectrum) -> Vec<f64> {
-    outputs.iter().map(|s| s.tidal_libration_rad * DEG_PER_RAD - spectrum.evaluate(s.time_days / DAYS_PER_JULIAN_YEAR).re).collect()
+fn largest_magnitude(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
 /// `tab:err`: maximum amplitude and maximum error of the quasi-periodic representations.
@@ -493,13 +492,18 @@ fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> Ar
     for (run, spec) in runs.iter().zip(spectra) {
         let t = times_years(&run.outputs);
         let name = run.body.name();
-        let signals: [(&str, &str, Vec<f64>, &Spectrum, f64); 3] = [
-            ("psi", "deg", run.outputs.iter().map(|s| s.tidal_libration_rad * DEG_PER_RAD).collect(), &spec.tidal_libration_deg, 0.0),
-            ("eta", "arcsec", run.outputs.iter().map(|s| s.latitudinal_libration_rad * ARCSEC_PER_RAD).collect(), &spec.latitudinal_libration_arcsec, 0.0),
-            ("epsilon", "arcsec", run.outputs.iter().map(|s| s.obliquity_rad * ARCSEC_PER_RAD).collect(), &spec.obliquity_arcsec, spec.obliquity_slope_arcsec_per_year),
+        let psi: Vec<f64> = run.outputs.iter().map(|s| s.tidal_libration_rad * DEG_PER_RAD).collect();
+        let eta: Vec<f64> = run.outputs.iter().map(|s| s.latitudinal_libration_rad * ARCSEC_PER_RAD).collect();
+        let epsilon: Vec<f64> = run.outputs.iter().map(|s| s.obliquity_rad * ARCSEC_PER_RAD).collect();
+        let eta_residual = residuals(&t, &eta, &spec.latitudinal_libration_arcsec, 0.0);
+        let epsilon_residual = residuals(&t, &epsilon, &spec.obliquity_arcsec, spec.obliquity_slope_arcsec_per_year);
+        let signals: [(&str, &str, &[f64], &[f64]); 3] = [
+            ("psi", "deg", &psi, &spec.tidal_residual_deg),
+            ("eta", "arcsec", &eta, &eta_residual),
+            ("epsilon", "arcsec", &epsilon, &epsilon_residual),
         ];
-        for (variable, unit, values, spectrum, slope) in signals {
-            let (amplitude, error) = amplitude_and_error(&t, &values, spectrum, slope);
+        for (variable, unit, values, residual) in signals {
+            let (amplitude, error) = (largest_magnitude(values), largest_magnitude(residual));
             art.push(RegeneratedValue::new(format!("tab:err/{name}:{variable}/amplitude"), amplitude, unit));
             art.push(RegeneratedValue::new(format!("tab:err/{name}:{variable}/error"), error, unit));
             rows.push(vec![format!("{name} {variable}"), format!("{amplitude:.4} {unit}"), format!("{error:.4} {unit}")]);
@@ -526,9 +530,8 @@ fn tidal_figure(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> (
     for (run, spec) in runs.iter().zip(spectra) {
         let x = decimal_years(&run.outputs);
         let psi: Vec<f64> = run.outputs.iter().map(|s| s.tidal_libration_rad * DEG_PER_RAD).collect();
-        let residual = tidal_residual_deg(&run.outputs, &spec.tidal_libration_deg);
         let (px, py) = min_max_envelope(&x, &psi, PLOT_BINS);
-        let residual_arcmin: Vec<f64> = residual.iter().map(|r| r * 60.0).collect();
+        let residual_arcmin: Vec<f64> = spec.tidal_residual_deg.iter().map(|r| r * 60.0).collect();
         let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
         let name = run.body.name();
         panels.push(Panel { title: format!("ψ of {name} (min–max envelope per bin)"), x_label: "year".into(), y_label: "ψ (deg)".into(), series: vec![Series { name: "ψ".into(), x: px, y: py, points: true }] });
@@ -744,19 +747,18 @@ pub fn rotation_artifacts(
     arts.push(tidal_text);
     let (physical, gamma_amplitudes) = physical_libration_artifacts(runs)?;
     arts.extend(physical);
-    let mut bodies = vec![];
-    for (b, (run, spec)) in runs.iter().zip(&spectra).enumerate() {
+    let bodies = [0, 1].map(|b| {
+        let (run, spec) = (&runs[b], &spectra[b]);
         let mean_obliquity = spec.obliquity_arcsec.terms.iter().find(|t| t.frequency == 0.0).map(|t| t.amplitude.re);
         let mean_obliquity = mean_obliquity.unwrap_or_else(|| run.outputs.iter().map(|s| s.obliquity_rad * ARCSEC_PER_RAD).sum::<f64>() / run.outputs.len().max(1) as f64);
-        bodies.push(BodyRotationSummary {
+        BodyRotationSummary {
             free_periods_days: run.free.modes.map(|m| m.period_days),
             mean_obliquity_arcsec: mean_obliquity,
             physical_libration_amplitude_deg: gamma_amplitudes[b],
             tidal_libration_max_deg: run.outputs.iter().map(|s| s.tidal_libration_rad.abs()).fold(0.0, f64::max) * DEG_PER_RAD,
             mean_motion_rad_per_year: mean_motions[b],
-        });
-    }
-    let bodies: [BodyRotationSummary; 2] = [bodies[0].clone(), bodies[1].clone()];
+        }
+    });
     for run in runs {
         let (start, end) = (run.outputs[0].time_days, run.outputs[run.outputs.len() - 1].time_days);
         arts[1].note(format!(

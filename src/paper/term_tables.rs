@@ -23,6 +23,8 @@ pub struct NamedTerm {
     pub combination: Option<Vec<i32>>,
     /// Observed frequency (rad/y).
     pub frequency_rad_per_year: f64,
+    /// Modulus of the term in the spectrum's unit (before `scale`).
+    pub modulus: f64,
     /// Amplitude signed in the convention, times the table's scale (table unit).
     pub amplitude: f64,
     /// Phase at the spectrum's epoch in the convention (deg), folded with the sign.
@@ -52,8 +54,8 @@ pub fn as_modulus_and_phase(term: &NamedTerm) -> NamedTerm {
 
 /// Names the terms of `spectrum` (frequencies in rad/y) by combinations of `fundamentals` within
 /// `bounds`, matching within `tolerance_resolutions` × the spectrum's resolution. Amplitudes are
-/// multiplied by `scale` (e.g. a unit conversion). The constant term (ω = 0) gets the all-zero
-/// combination and keeps the sign of its value.
+/// multiplied by `scale` (a unit conversion, or −1 for a table printed with the opposite sign).
+/// The constant term (ω = 0) gets the all-zero combination and keeps the sign of its value.
 pub fn name_terms(
     spectrum: &Spectrum,
     fundamentals: &[Fundamental],
@@ -75,7 +77,8 @@ pub fn name_terms(
                     rank,
                     combination: Some(vec![0; fundamentals.len()]),
                     frequency_rad_per_year: 0.0,
-                    amplitude: scale * term.amplitude.re,
+                    modulus: term.modulus(),
+                    amplitude: scale * term.amplitude.re.signum() * term.modulus(),
                     phase_deg: 0.0,
                     period_days: f64::INFINITY,
                 };
@@ -87,6 +90,7 @@ pub fn name_terms(
                 rank,
                 combination: identification.map(|id| id.coefficients),
                 frequency_rad_per_year: term.frequency,
+                modulus: term.modulus(),
                 amplitude: scale * folded.amplitude,
                 phase_deg: folded.phase_rad * DEG_PER_RAD,
                 period_days: 2.0 * PI / term.frequency * DAYS_PER_JULIAN_YEAR,

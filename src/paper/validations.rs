@@ -89,22 +89,14 @@ impl OrbitInputs {
         let n = summary.frequency_rad_per_year("lambda")?;
         let nodes = [summary.frequency_rad_per_year("Omega_J")?, summary.frequency_rad_per_year("Omega_E")?];
         let pericentres = [summary.frequency_rad_per_year("varpi_J")?, summary.frequency_rad_per_year("varpi_E")?];
-        let mut bodies = [BodyOrbitInputs {
+        let bodies = [0, 1].map(|b| BodyOrbitInputs {
             mean_motion_rad_per_year: n,
-            node_rate_rad_per_year: nodes[0],
-            pericentre_rate_rad_per_year: pericentres[0],
-            inclination_rad: summary.inclination_at_j2000_rad[0],
-            eccentricity: summary.eccentricity_at_j2000[0],
-            semi_major_axis_km: summary.mean_semi_major_axis_km[0],
-        }; 2];
-        bodies[1] = BodyOrbitInputs {
-            mean_motion_rad_per_year: n,
-            node_rate_rad_per_year: nodes[1],
-            pericentre_rate_rad_per_year: pericentres[1],
-            inclination_rad: summary.inclination_at_j2000_rad[1],
-            eccentricity: summary.eccentricity_at_j2000[1],
-            semi_major_axis_km: summary.mean_semi_major_axis_km[1],
-        };
+            node_rate_rad_per_year: nodes[b],
+            pericentre_rate_rad_per_year: pericentres[b],
+            inclination_rad: summary.inclination_at_j2000_rad[b],
+            eccentricity: summary.eccentricity_at_j2000[b],
+            semi_major_axis_km: summary.mean_semi_major_axis_km[b],
+        });
         let inputs = OrbitInputs { bodies };
         inputs.validate()?;
         Ok(inputs)

@@ -280,19 +280,14 @@ fn drive<S: OdeSystem<Error = RotationError>>(
         Ok(())
     };
     check(t_from, &initial_state)?;
-    // The integrator runs on τ = t − t_from: its starting phase needs node times accurate to
-    // far below its sub-steps (~1e-6 d), which |t| ~ 18,000 d (1950 or 2050) would round to
-    // 4e-12 d, spoiling the extrapolation (observed: error estimates stuck at 1.7e-7).
-    let mut system = TimeShifted { inner: system, origin_days: t_from };
-    let system = &mut system;
-    let mut integration = integrator.begin(system, 0.0, &initial_state, step)?;
+    let mut integration = integrator.begin(system, t_from, &initial_state, step)?;
     times_days.push(t_from);
     states.push(initial_state);
     let report_every = (samples / 100).max(1);
     for k in 1..samples {
         integration.advance(system, every, every, |_, _, _| {})?;
         let y = integration.state();
-        let t = t_from + integration.time();
+        let t = integration.time();
         check(t, y)?;
         times_days.push(t);
         states.push([y[0], y[1], y[2], y[3], y[4], y[5]]);
@@ -306,22 +301,6 @@ fn drive<S: OdeSystem<Error = RotationError>>(
         evaluations: integration.diagnostics().derivative_evaluations,
         elapsed_seconds: timer.elapsed().as_secs_f64(),
     })
-}
-
-/// A system seen in the shifted time τ = t − origin.
-struct TimeShifted<'a, S> {
-    inner: &'a mut S,
-    origin_days: f64,
-}
-
-impl<S: OdeSystem> OdeSystem for TimeShifted<'_, S> {
-    type Error = S::Error;
-    fn dimension(&self) -> usize {
-        self.inner.dimension()
-    }
-    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Self::Error> {
-        self.inner.derivative(self.origin_days + time, state, derivative)
-    }
 }
 
 /// The orbital frequencies the forced terms are combinations of (rad/day).
@@ -358,8 +337,7 @@ impl OrbitalFrequencies {
 }
 
 /// The signals of the three free modes: ψ for u (longitude), R for v (obliquity), ξ_q for w (wobble).
-fn mode_signals(times_days: &[f64], states: &[[f64; 6]], tidal_libration_rad: &[f64]) -> [(&'static str, Vec<f64>); 3] {
-    let _ = times_days;
+fn mode_signals(states: &[[f64; 6]], tidal_libration_rad: &[f64]) -> [(&'static str, Vec<f64>); 3] {
     [
         ("psi", tidal_libration_rad.to_vec()),
         ("R", states.iter().map(|y| y[3]).collect()),
@@ -396,23 +374,7 @@ pub fn free_librations(
     orbital: &OrbitalFrequencies,
     max_terms: usize,
 ) -> Result<FreeLibrations, RunError> {
-    let signals = mode_signals(times_days, states, tidal_libration_rad);
-    let mut modes = [FreeTerm { frequency_rad_per_day: 0.0, period_days: 0.0, amplitude: 0.0 }; 3];
-    let mut found: Vec<f64> = Vec::with_capacity(3);
-    for (slot, (name, values)) in modes.iter_mut().zip(signals) {
-        let signal = Signal::real_at(times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
-        let options = NaffOptions { max_terms, epoch: times_days[0], ..NaffOptions::default() };
-        let spectrum = analyse(&signal, &options).map_err(|source| RunError::Naff { signal: name, source })?;
-        let free = spectrum
-            .by_amplitude()
-            .into_iter()
-            .find(|term| term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found))
-            .ok_or(RunError::NoFreeTerm { signal: name })?;
-        let w = free.frequency.abs();
-        found.push(w);
-        *slot = FreeTerm { frequency_rad_per_day: w, period_days: 2.0 * PI / w, amplitude: free.modulus() };
-    }
-    Ok(FreeLibrations { modes })
+    strongest_free_lines(times_days, states, tidal_libration_rad, orbital, max_terms, |_, _, _| true)
 }
 
 /// Free terms by contrast with a run without free librations: NAFF of ψ, R and ξ_q of a run
@@ -438,23 +400,38 @@ pub fn free_librations_by_contrast(
     max_terms: usize,
 ) -> Result<FreeLibrations, RunError> {
     let count = excited.times_days.len().min(reference.times_days.len());
-    let signals = mode_signals(&excited.times_days, &excited.states, excited_psi);
-    let reference_signals = mode_signals(&reference.times_days[..count], &reference.states[..count], &reference_psi[..count]);
+    let reference_signals = mode_signals(&reference.states[..count], &reference_psi[..count]);
+    let reference_times = &reference.times_days[..count];
+    strongest_free_lines(&excited.times_days, &excited.states, excited_psi, orbital, max_terms, |mode, term, found| {
+        let w = term.frequency.abs();
+        found.iter().all(|f| (w - f).abs() > sideband_half_width_rad_per_day)
+            && amplitude_at_frequency(reference_times, &reference_signals[mode].1, w) < contrast * term.modulus()
+    })
+}
+
+/// In each mode signal (ψ, R, ξ_q in turn), the strongest NAFF line that is not the constant,
+/// not a combination of the orbital frequencies with the free frequencies found so far, and that
+/// `accept(mode, line, found)` keeps.
+fn strongest_free_lines(
+    times_days: &[f64],
+    states: &[[f64; 6]],
+    tidal_libration_rad: &[f64],
+    orbital: &OrbitalFrequencies,
+    max_terms: usize,
+    accept: impl Fn(usize, &crate::naff::Term, &[f64]) -> bool,
+) -> Result<FreeLibrations, RunError> {
+    let signals = mode_signals(states, tidal_libration_rad);
     let mut modes = [FreeTerm { frequency_rad_per_day: 0.0, period_days: 0.0, amplitude: 0.0 }; 3];
     let mut found: Vec<f64> = Vec::with_capacity(3);
-    for ((slot, (name, values)), (_, reference_values)) in modes.iter_mut().zip(signals).zip(reference_signals) {
-        let signal = Signal::real_at(&excited.times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
-        let options = NaffOptions { max_terms, epoch: excited.times_days[0], ..NaffOptions::default() };
+    for (mode, (slot, (name, values))) in modes.iter_mut().zip(signals).enumerate() {
+        let signal = Signal::real_at(times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
+        let options = NaffOptions { max_terms, epoch: times_days[0], ..NaffOptions::default() };
         let spectrum = analyse(&signal, &options).map_err(|source| RunError::Naff { signal: name, source })?;
         let free = spectrum
             .by_amplitude()
             .into_iter()
             .filter(|term| term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found))
-            .filter(|term| found.iter().all(|f| (term.frequency.abs() - f).abs() > sideband_half_width_rad_per_day))
-            .find(|term| {
-                let in_reference = amplitude_at_frequency(&reference.times_days[..count], &reference_values, term.frequency.abs());
-                in_reference < contrast * term.modulus()
-            })
+            .find(|term| accept(mode, term, &found))
             .ok_or(RunError::NoFreeTerm { signal: name })?;
         let w = free.frequency.abs();
         found.push(w);
@@ -493,7 +470,7 @@ pub fn free_term_amplitudes(
     tidal_libration_rad: &[f64],
     frequencies_rad_per_day: [f64; 3],
 ) -> [f64; 3] {
-    let signals = mode_signals(times_days, states, tidal_libration_rad);
+    let signals = mode_signals(states, tidal_libration_rad);
     let mut out = [0.0; 3];
     for ((slot, (_, values)), w) in out.iter_mut().zip(signals).zip(frequencies_rad_per_day) {
         *slot = amplitude_at_frequency(times_days, &values, w);

@@ -18,7 +18,7 @@ pub mod validations;
 
 use super::{Context, EphemerisChoice, SectionError};
 use crate::cache::{Cache, CacheOutcome};
-use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements, BUILTIN_EPHEMERIS_CODE_REVISION, EMBEDDED_FIT_TOML};
+use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use crate::ephemeris::{EphemerisConfig, SampledEphemeris};
 use crate::params::Parameters;
 use crate::paper::orbital_motion::OrbitalSummary;
@@ -53,7 +53,7 @@ static EPHEMERIS_MEMO: Mutex<Option<(String, Arc<SampledEphemeris>)>> = Mutex::n
 /// is detected by its checksum and recomputed. Returns how the value was obtained.
 pub fn cached_builtin_ephemeris(cache: &Cache, params: &Parameters, config: &EphemerisConfig) -> Result<(SampledEphemeris, CacheOutcome), SectionError> {
     let sampling = (config.start_days, config.end_days, config.output_step_days, config.steps_per_output);
-    let key = Cache::key("builtin-ephemeris", &("builtin", EMBEDDED_FIT_TOML, BUILTIN_EPHEMERIS_CODE_REVISION, sampling), params)?;
+    let key = Cache::key("builtin-ephemeris", &("builtin", sampling), params)?;
     let (flat, outcome) = cache
         .get_or_compute_f64s(&key, || -> Result<Vec<f64>, SectionError> {
             let init = committed_initial_elements()?;

@@ -3,7 +3,7 @@
 //! the [`OrbitalSummary`] that later stages read.
 
 use super::{hourly_ephemeris, EPHEMERIS_STEP_DAYS};
-use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements, EMBEDDED_FIT_TOML};
+use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::EphemerisConfig;
 use crate::paper::artifact::Artifact;
@@ -14,14 +14,10 @@ use crate::report::{Context, EphemerisChoice, SectionError};
 /// grows with the number of samples).
 pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
 
-/// Revision of this stage's output (part of its cache key): bump it when the artifacts change
-/// shape, so that entries written by older code are not reused.
-pub const ORBITAL_MOTION_STAGE_REVISION: &str = "section-2 with fig:swap and fig:distance, v2";
-
 /// Artifacts and summary of section 2, from the cache or computed.
 pub fn section_two(ctx: &Context) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("orbital-motion", &(source.as_str(), EMBEDDED_FIT_TOML, ORBITAL_MOTION_STAGE_REVISION), &ctx.params)?;
+    let key = crate::cache::Cache::key("orbital-motion", &source.as_str(), &ctx.params)?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_two(ctx, &source))

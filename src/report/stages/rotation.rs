@@ -3,7 +3,6 @@
 //! ([`crate::paper::rotation`]); cached on disk with the [`RotationSummary`] later stages read.
 
 use super::{hourly_ephemeris, orbital_summary};
-use crate::ephemeris::builtin::EMBEDDED_FIT_TOML;
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::paper::artifact::Artifact;
 use crate::paper::rotation::{rotation_artifacts, run_body, BodyRotationRuns, RotationSetup, RotationSummary};
@@ -14,7 +13,7 @@ use crate::report::{Context, SectionError};
 pub fn section_three(ctx: &Context) -> Result<(Vec<Artifact>, RotationSummary), SectionError> {
     let setup = RotationSetup::default();
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("rotation", &(source.as_str(), EMBEDDED_FIT_TOML, &setup), &ctx.params)?;
+    let key = crate::cache::Cache::key("rotation", &(source.as_str(), &setup), &ctx.params)?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_three(ctx, &setup, &source))
