@@ -122,6 +122,18 @@ macro_rules! sweep {
     }};
 }
 
+/// Adds (a, b, τa, τb, τ(τa), τ(τb)) to lane `l` of the six moment accumulators.
+#[inline(always)]
+fn add_moments(acc: &mut [Lanes; 6], l: usize, tau: f64, a: f64, b: f64) {
+    let (ta, tb) = (tau * a, tau * b);
+    acc[0][l] += a;
+    acc[1][l] += b;
+    acc[2][l] += ta;
+    acc[3][l] += tb;
+    acc[4][l] += tau * ta;
+    acc[5][l] += tau * tb;
+}
+
 /// Sums `N` per-lane accumulators into `N` totals.
 #[inline(always)]
 fn totals<const N: usize>(acc: &[Lanes; N]) -> [f64; N] {
@@ -177,13 +189,7 @@ fn complex_moments(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f
             // d · (cos − i sin)
             let re = dr * cs[l] + di * sn[l];
             let im = di * cs[l] - dr * sn[l];
-            let (tre, tim) = (tau[l] * re, tau[l] * im);
-            acc[0][l] += re;
-            acc[1][l] += im;
-            acc[2][l] += tre;
-            acc[3][l] += tim;
-            acc[4][l] += tau[l] * tre;
-            acc[5][l] += tau[l] * tim;
+            add_moments(&mut acc, l, tau[l], re, im);
         }
     });
     let mut t = totals(&acc);
@@ -457,14 +463,7 @@ fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 6] {
         let tau = taus_of(grid, j0);
         for l in 0..LANES {
             let wd = wl[l] * dl[l];
-            let (wdc, wds) = (wd * cs[l], wd * sn[l]);
-            let (twdc, twds) = (tau[l] * wdc, tau[l] * wds);
-            acc[0][l] += wdc;
-            acc[1][l] += wds;
-            acc[2][l] += twdc;
-            acc[3][l] += twds;
-            acc[4][l] += tau[l] * twdc;
-            acc[5][l] += tau[l] * twds;
+            add_moments(&mut acc, l, tau[l], wd * cs[l], wd * sn[l]);
         }
     });
     real_moments_tail(window, data, omega, totals(&acc))
