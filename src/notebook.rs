@@ -228,11 +228,11 @@ pub fn rows_of_labels<S: AsRef<str>>(rows: &[ComparisonRow], labels: &[S]) -> Ve
 }
 
 /// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
-/// deviates, missing, reported (statuses without rows are left out).
+/// deviates, reported, missing, quoted (statuses without rows are left out).
 pub fn status_counts_text(rows: &[ComparisonRow]) -> String {
     let counts = crate::report::compare::status_counts(rows);
     let mut out = format!("{} published values compared\n", rows.len());
-    for status in [Status::Reproduced, Status::Deviates, Status::Missing, Status::Reported] {
+    for status in Status::ALL {
         if let Some(count) = counts.get(&status) {
             let _ = writeln!(out, "  {:<10} {count}", status.as_str());
         }

@@ -43,6 +43,23 @@ fn section_two_from_the_built_in_ephemeris() {
     assert!(rel("tab:smaepim/0,1,0/amplitude", "km") <= 0.03);
     let mass_ratio = params.janus.gm_km3_s2 / params.epimetheus.gm_km3_s2;
     assert!(((-a_e / a_j) / mass_ratio - 1.0).abs() <= 0.03, "amplitude ratio {} vs mass ratio {mass_ratio}", -a_e / a_j);
+    // text:swap: the swap amplitude is the φ term of a, and half the plateau jump is π/4 of it,
+    // as for a square wave (within the rounding of its corners by the finite swap duration).
+    assert_eq!(value(&arts, "text:swap/Janus/amplitude_km"), a_j.abs());
+    let swap_text = arts.iter().find(|a| a.label == "text:swap").unwrap().table.as_ref().unwrap();
+    let half_jump: Vec<f64> = swap_text.rows[1][1].split(" / ").map(|v| v.parse().unwrap()).collect();
+    for (jump, phi_term) in half_jump.iter().zip([a_j.abs(), a_e.abs()]) {
+        println!("half plateau jump {jump:.3} km, φ term {phi_term:.3} km, ratio {:.4} (π/4 = 0.7854)", jump / phi_term);
+        assert!((jump / phi_term / (std::f64::consts::PI / 4.0) - 1.0).abs() < 0.05);
+    }
+    // The built-in model has no slow mode ω: the ζ and λ tables are still named with the other
+    // modes (a 0 in ω's place), and only the rows that need ω are owed.
+    assert!(value(&arts, "tab:zetajan/1,0/amplitude") > 0.0);
+    assert!(value(&arts, "tab:zetaepim/0,1,0/amplitude") > 0.0);
+    assert!(value(&arts, "tab:lambjan/1,0/amplitude").abs() > 0.1);
+    let zetajan = arts.iter().find(|a| a.label == "tab:zetajan").unwrap();
+    assert!(zetajan.values.iter().all(|v| !v.key.contains("/0,1/")), "an ω row regenerated without ω");
+    assert!(zetajan.missing.iter().any(|m| m.reason.contains("slow mode ω")));
     // The constant terms: about 5 km above the printed ones under our force model (see the issue).
     for (key, unit) in [("tab:smajan/0,0,0/amplitude", "km"), ("tab:smaepim/0,0,0/amplitude", "km")] {
         let d = value(&arts, key) - published(&set, key, unit);
@@ -107,16 +124,29 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     println!("swap duration (10-90 %): {months:.2} months");
     assert!(months > 1.0 && months < 12.0);
     // fig:distance: the representation errors come from the truncated series of the horseshoe
-    // libration, whose amplitudes in a and λ scale like the other body's mass: Epimetheus is
-    // worse represented than Janus by about the mass ratio m_J/m_E.
+    // libration, whose amplitudes in a and λ scale like the other body's mass: with the same
+    // number of λ terms for both bodies, Epimetheus is worse represented than Janus by about
+    // the mass ratio m_J/m_E, and the error falls as λ terms are added.
     let dist = arts.iter().find(|a| a.label == "fig:distance").unwrap();
     let (d_j, d_e) = (value(arts, "text:distance/Janus/max_qp_error_km"), value(arts, "text:distance/Epimetheus/max_qp_error_km"));
     let table = dist.table.as_ref().unwrap();
-    let far: Vec<f64> = table.rows.iter().map(|r| r[2].parse().unwrap()).collect();
-    println!("fig:distance: max Janus {d_j:.0} km, Epimetheus {d_e:.0} km; away from swaps {:.0}, {:.0} km", far[0], far[1]);
+    let far: Vec<f64> = table.rows[..2].iter().map(|r| r[2].parse().unwrap()).collect();
+    println!("fig:distance (paper's table lengths): max Janus {d_j:.0} km, Epimetheus {d_e:.0} km; away from swaps {:.0}, {:.0} km", far[0], far[1]);
+    assert!(far.iter().zip([d_j, d_e]).all(|(f, d)| *f <= d.round()), "the table rounds to the km");
     let mass_ratio = Parameters::paper_default().map(|p| p.janus.gm_km3_s2 / p.epimetheus.gm_km3_s2).unwrap();
-    assert!(((d_e / d_j) / mass_ratio - 1.0).abs() < 0.1, "error ratio {} vs mass ratio {mass_ratio}", d_e / d_j);
-    assert!(far.iter().zip([d_j, d_e]).all(|(f, d)| *f <= d));
+    let study: Vec<(f64, f64)> = table.rows[2..]
+        .iter()
+        .map(|r| {
+            let (j, e) = r[1].split_once(" / ").unwrap();
+            (j.parse().unwrap(), e.parse().unwrap())
+        })
+        .collect();
+    println!("fig:distance, λ truncation study (Janus / Epimetheus km): {study:?}");
+    assert!(study.len() >= 4);
+    for (j, e) in &study {
+        assert!(((e / j) / mass_ratio - 1.0).abs() < 0.1, "error ratio {} vs mass ratio {mass_ratio}", e / j);
+    }
+    assert!(study.windows(2).all(|w| w[1].0 < w[0].0 && w[1].1 < w[0].1), "the error must fall as λ terms are added");
     assert!((1_000.0..=30_000.0).contains(&d_e), "Epimetheus QP error {d_e} km not of the paper's order");
     let least = value(arts, "text:distance/Janus-Epimetheus/least_distance_km");
     println!("least Janus-Epimetheus distance: {least:.0} km");

@@ -312,3 +312,21 @@ fn paper_tex_compiles_when_latex_is_installed() {
     let pdf = std::fs::read(out.join("paper.pdf")).unwrap();
     assert!(pdf.starts_with(b"%PDF"));
 }
+
+#[test]
+fn a_quoted_value_is_counted_apart_from_the_missing_ones() {
+    use janus_epimetheus::report::compare::compare;
+    let published = published();
+    let key = "tab:compobserv/Janus:gamma/ttb2009";
+    let mut art = Artifact::new("tab:compobserv", "test", Section::Discussion);
+    art.owe("tab:compobserv/", "owed for the test");
+    art.quote(key, "an observation (test)");
+    let rows = compare(&published, &[art]).unwrap();
+    let row = rows.iter().find(|r| r.key == key).unwrap();
+    assert_eq!((row.status, row.reason.as_deref()), (Status::Quoted, Some("an observation (test)")));
+    assert!(row.value.is_none());
+    let other = rows.iter().find(|r| r.key.starts_with("tab:compobserv/") && r.key != key).unwrap();
+    assert_eq!(other.status, Status::Missing);
+    // A quoted value is never a failure of --check.
+    assert_eq!(check_rows(&rows).exit_code(), 0);
+}

@@ -308,12 +308,15 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
     let summary = synthetic_summary(&params, &orbits);
     let mut arts = validation_artifacts(&params, &orbits, Ok(&summary)).unwrap();
     arts.extend(discussion_artifacts(&params, &orbits, Ok(&summary)).unwrap());
-    // Only the observations of Tiscareno et al. remain owed.
+    // Nothing is owed; the observations of Tiscareno et al. are quoted, not regenerated.
     for a in &arts {
         for m in &a.missing {
-            assert!(m.key_prefix.ends_with("/ttb2009"), "{} still owed: {}", m.key_prefix, m.reason);
+            panic!("{} still owed: {}", m.key_prefix, m.reason);
         }
     }
+    let quoted: Vec<&str> = arts.iter().flat_map(|a| a.quoted.iter()).map(|m| m.key_prefix.as_str()).collect();
+    assert_eq!(quoted.len(), 6, "{quoted:?}");
+    assert!(quoted.iter().all(|k| k.ends_with("/ttb2009")), "{quoted:?}");
     for (b, body) in ["Janus", "Epimetheus"].into_iter().zip(Body::BOTH) {
         let s = &summary.bodies[if body == Body::Janus { 0 } else { 1 }];
         let orbit = orbits.body(body);

@@ -58,7 +58,36 @@ pub struct OrbitalRepresentation {
     pub origin: String,
 }
 
+/// Number of terms kept in each series of a body's representation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SeriesLengths {
+    /// a (the constant term counts as one).
+    pub semi_major_axis: usize,
+    /// λ after its linear part.
+    pub mean_longitude: usize,
+    pub eccentricity_vector: usize,
+    pub inclination_vector: usize,
+}
+
+impl BodyRepresentation {
+    /// The representation with each series cut to its `lengths` strongest terms.
+    pub fn truncated(&self, lengths: &SeriesLengths) -> Self {
+        BodyRepresentation {
+            body: self.body,
+            semi_major_axis_km: self.semi_major_axis_km.truncated(lengths.semi_major_axis),
+            mean_longitude_rad: self.mean_longitude_rad.truncated(lengths.mean_longitude),
+            eccentricity_vector: self.eccentricity_vector.truncated(lengths.eccentricity_vector),
+            inclination_vector: self.inclination_vector.truncated(lengths.inclination_vector),
+        }
+    }
+}
+
 impl OrbitalRepresentation {
+    /// The representation with the series of each body cut to `lengths` ([Janus, Epimetheus]).
+    pub fn truncated(&self, lengths: &[SeriesLengths; 2], origin: impl Into<String>) -> Self {
+        OrbitalRepresentation { janus: self.janus.truncated(&lengths[0]), epimetheus: self.epimetheus.truncated(&lengths[1]), origin: origin.into() }
+    }
+
     pub fn body(&self, body: Body) -> &BodyRepresentation {
         match body {
             Body::Janus => &self.janus,

@@ -69,6 +69,16 @@ impl QuasiPeriodicSeries {
         z
     }
 
+    /// The same series keeping only its `count` terms of largest amplitude (in their order);
+    /// the linear part is kept.
+    pub fn truncated(&self, count: usize) -> Self {
+        let mut ranked: Vec<usize> = (0..self.terms.len()).collect();
+        ranked.sort_by(|&a, &b| self.terms[b].amplitude.abs().total_cmp(&self.terms[a].amplitude.abs()));
+        ranked.truncate(count);
+        ranked.sort_unstable();
+        QuasiPeriodicSeries { terms: ranked.into_iter().map(|i| self.terms[i]).collect(), ..self.clone() }
+    }
+
     /// The series of a NAFF spectrum (real spectra as cosines with positive amplitudes).
     pub fn from_spectrum(spectrum: &Spectrum) -> Self {
         let convention = match spectrum.kind {
@@ -108,5 +118,22 @@ mod tests {
         let h = 1e-6;
         let fd = (e.evaluate(0.4 + h) - e.evaluate(0.4 - h)) / (2.0 * h);
         assert!((fd - e.derivative(0.4)).norm() < 1e-9);
+    }
+
+    #[test]
+    fn truncation_keeps_the_strongest_terms_in_order_and_the_linear_part() {
+        let mut e = QuasiPeriodicSeries::new(SeriesConvention::Sine, 0.0);
+        for (frequency, amplitude) in [(1.0, 0.5), (3.0, -0.06), (5.0, 0.02), (7.0, -0.3)] {
+            e.terms.push(SeriesTerm { frequency, amplitude, phase_rad: 0.1 });
+        }
+        e.linear_rate = 2.0;
+        let cut = e.truncated(2);
+        assert_eq!(cut.terms.iter().map(|t| t.frequency).collect::<Vec<_>>(), vec![1.0, 7.0]);
+        assert_eq!(cut.linear_rate, 2.0);
+        // What the cut leaves out is exactly the sum of the dropped terms.
+        let t = 0.37;
+        let dropped = -0.06 * (3.0 * t + 0.1_f64).sin() + 0.02 * (5.0 * t + 0.1_f64).sin();
+        assert!((e.evaluate_real(t) - cut.evaluate_real(t) - dropped).abs() < 1e-15);
+        assert_eq!(e.truncated(10), e);
     }
 }

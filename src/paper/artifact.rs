@@ -128,6 +128,11 @@ pub struct Artifact {
     pub values: Vec<RegeneratedValue>,
     #[serde(default)]
     pub missing: Vec<MissingValue>,
+    /// Printed values that the paper quotes from other works (observations, literature fits)
+    /// rather than computes: shown beside our results, never regenerated. The reason names the
+    /// source.
+    #[serde(default)]
+    pub quoted: Vec<MissingValue>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<TableRows>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -145,6 +150,7 @@ impl Artifact {
             section,
             values: vec![],
             missing: vec![],
+            quoted: vec![],
             table: None,
             figure: None,
             notes: vec![],
@@ -158,6 +164,12 @@ impl Artifact {
     /// Declares values not produced yet.
     pub fn owe(&mut self, key_prefix: impl Into<String>, reason: impl Into<String>) -> &mut Self {
         self.missing.push(MissingValue { key_prefix: key_prefix.into(), reason: reason.into() });
+        self
+    }
+    /// Declares printed values quoted by the paper from another work (`source` names it):
+    /// they are compared with nothing and counted apart (status `quoted`).
+    pub fn quote(&mut self, key_prefix: impl Into<String>, source: impl Into<String>) -> &mut Self {
+        self.quoted.push(MissingValue { key_prefix: key_prefix.into(), reason: source.into() });
         self
     }
     /// Adds a note.

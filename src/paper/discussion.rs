@@ -172,7 +172,7 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
         let key = |row: &str, column: &str| format!("tab:compobserv/{name}:{row}/{column}");
         let s = &study[b];
         for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
-            art.owe(key(row, "ttb2009"), "observations of Tiscareno et al. (2009), quoted by the paper: not computed, and not inputs of this crate (data/parameters.toml holds tab:observ only)");
+            art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
         }
         let e_reason = format!("γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).", orbits.body(body).eccentricity);
         let mean_reason = match body {

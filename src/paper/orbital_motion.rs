@@ -13,7 +13,7 @@
 
 use crate::elements::{ElementsError, OsculatingElements};
 use crate::ephemeris::nbody::SaturnSystemModel;
-use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation};
+use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation, SeriesLengths};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::series::QuasiPeriodicSeries;
 use crate::naff::combination::{Fundamental, SeriesConvention};
@@ -132,7 +132,7 @@ pub struct TermBudget {
 
 impl Default for TermBudget {
     fn default() -> Self {
-        TermBudget { semi_major_axis: 24, mean_longitude: 7, eccentricity_vector: 12, inclination_vector: 12 }
+        TermBudget { semi_major_axis: 24, mean_longitude: 9, eccentricity_vector: 12, inclination_vector: 12 }
     }
 }
 
@@ -168,7 +168,7 @@ pub fn analyse_orbits(series: &[ElementSeries; 2], terms: &TermBudget) -> Result
     let omega_j = fundamental("Omega_J", strongest_where(&zeta_j, slow).ok_or(OrbitalAnalysisError::ModeNotFound("Omega_J"))?);
     let omega_e = fundamental("Omega_E", strongest_where(&zeta_e, slow).ok_or(OrbitalAnalysisError::ModeNotFound("Omega_E"))?);
     // ω: the long-period term of ζ_J (slower than the resolution of φ's harmonics).
-    let omega = strongest_where(&zeta_j, |w| w.abs() < 0.5).map(|t| fundamental("omega", t));
+    let omega = strongest_where(&zeta_j, |w| w.abs() < SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR).map(|t| fundamental("omega", t));
     let mut modes = vec![lambda.clone(), phi.clone(), varpi_j, varpi_e, omega_j, omega_e];
     if let Some(o) = omega {
         modes.push(o);
@@ -200,6 +200,11 @@ fn mode<'a>(modes: &'a ProperModes, name: &str) -> Option<&'a Fundamental> {
 }
 
 /// A term table: terms of `spec` named by combinations of `names` within `bounds`.
+///
+/// A mode of `names` that the analysis did not find (the slow mode ω, absent from the built-in
+/// ephemeris) is left out of the naming: the terms are named with the other modes and their keys
+/// carry a 0 in its place, and the rows the table prints with that mode are declared owed with
+/// `absent_mode_reason`.
 fn term_table(
     label: &str,
     title: &str,
@@ -214,18 +219,30 @@ fn term_table(
 ) -> Artifact {
     let section = if label == "tab:smajan" || label == "tab:smaepim" { Section::OrbitalMotion } else { Section::Supplemental };
     let mut art = Artifact::new(label, title, section);
-    let fundamentals: Vec<Fundamental> = names.iter().filter_map(|n| mode(modes, n).cloned()).collect();
-    if fundamentals.len() != names.len() {
-        art.owe(format!("{label}/"), "a proper mode of this table was not found in the regenerated analysis");
+    let found: Vec<Option<Fundamental>> = names.iter().map(|n| mode(modes, n).cloned()).collect();
+    let absent: Vec<&str> = names.iter().zip(&found).filter(|(_, f)| f.is_none()).map(|(n, _)| *n).collect();
+    let fundamentals: Vec<Fundamental> = found.iter().flatten().cloned().collect();
+    let present_bounds: Vec<(i32, i32)> = bounds.iter().zip(&found).filter(|(_, f)| f.is_some()).map(|(b, _)| *b).collect();
+    if fundamentals.is_empty() {
+        art.owe(format!("{label}/"), "no proper mode of this table was found in the regenerated analysis");
         return art;
     }
+    for name in &absent {
+        art.owe(format!("{label}/"), absent_mode_reason(name));
+    }
+    // Writes a combination of the present modes in the order of `names`, 0 for an absent mode.
+    let full_combination = |present: &[i32]| -> String {
+        let mut it = present.iter();
+        found.iter().map(|f| if f.is_some() { it.next().copied().unwrap_or(0) } else { 0 }).map(|c| c.to_string()).collect::<Vec<_>>().join(",")
+    };
     let mut rows = vec![];
     let mut seen = std::collections::BTreeSet::new();
-    for t in name_terms(spec, &fundamentals, bounds, convention, amplitude_sign * amplitude_scale, 0.25) {
-        let Some(combo) = t.combination_key() else {
+    for t in name_terms(spec, &fundamentals, present_bounds, convention, amplitude_sign * amplitude_scale, 0.25) {
+        let Some(present) = t.combination.as_deref() else {
             rows.push(vec![t.rank.to_string(), "unidentified".into(), format!("{:.6}", t.frequency_rad_per_year), format!("{:.6e}", t.modulus), String::new()]);
             continue;
         };
+        let combo = full_combination(present);
         rows.push(vec![t.rank.to_string(), combo.clone(), format!("{:.7}", t.frequency_rad_per_year), format!("{:.6}", t.amplitude), format!("{:.5}", t.period_days)]);
         if !seen.insert(combo.clone()) {
             continue; // a second term on the same combination is shown in the table only
@@ -239,7 +256,29 @@ fn term_table(
         header: vec!["N".into(), format!("combination ({})", names.join(", ")), "frequency (rad/y)".into(), format!("amplitude ({amplitude_unit})"), "period (d)".into()],
         rows,
     });
+    if !absent.is_empty() {
+        art.note(format!("Not found by the analysis, left out of the naming (0 in its place): {}. {}", absent.join(", "), absent_mode_reason(absent[0])));
+    }
     art
+}
+
+/// Highest frequency (rad/y) of a term counted as the slow mode ω: slower than the beat of φ's
+/// harmonics and than every precession, and of the order of the resolution 2π/(100 y).
+pub const SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR: f64 = 0.5;
+
+/// Why a proper mode is absent from the regenerated analysis.
+pub fn absent_mode_reason(name: &str) -> String {
+    if name == "omega" {
+        "the slow mode ω is not in this ephemeris: no term of ζ_J slower than 0.5 rad/y among the terms the analysis kept. \
+         The paper finds ω with the same amplitude in ζ_J and ζ_E and a period longer than its 100-y span, so it is a slow \
+         displacement of both orbit planes together with respect to the reference plane, not a mode of the pair. \
+         The built-in model integrates Janus and Epimetheus about Saturn's equator with no Sun and no outer satellites, \
+         so that plane is their Laplace plane and does not move: the forced term is zero by construction. \
+         HORIZONS or SPK input (`--ephemeris`), whose orbits feel the Sun and Titan in a frame tied to an adopted pole, can show it."
+            .into()
+    } else {
+        format!("the proper mode {name} was not found in the regenerated analysis")
+    }
 }
 
 /// `tab:propmod`: the proper modes with their frequency, phase at J2000 and period.
@@ -254,10 +293,10 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
         rows.push(vec![m.name.clone(), format!("{:.7}", m.frequency), format!("{:.3}", m.phase_rad * DEG_PER_RAD), format!("{period_days:.5}")]);
     }
     if mode(modes, "omega").is_none() {
-        art.owe("tab:propmod/omega/", "the long-period mode ω was not found in ζ_J");
+        art.owe("tab:propmod/omega/", absent_mode_reason("omega"));
     }
     for row in ["lambda_J", "lambda_E", "varpi_J", "varpi_E", "Omega_J", "Omega_E"] {
-        art.owe(
+        art.quote(
             format!("tab:propmod/{row}/JSP2008"),
             "a literature value (Jacobson et al. 2008, fitted on 2003–2005) that the paper quotes for comparison, not one it computes",
         );
@@ -333,8 +372,11 @@ pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Ve
     swaps
 }
 
-/// Swaps: epochs, amplitudes (half the jump between smoothed plateau levels) and ratio.
-pub fn swap_artifact(series: &[ElementSeries; 2]) -> Artifact {
+/// Swaps: epochs, amplitudes and their ratio. The amplitude of the swap of each body is the
+/// modulus of the φ term of its semi-major axis (`semi_major_axis[b]`, the fundamental of the
+/// square wave the swaps draw in a); the table also gives half the jump between the 1-year
+/// plateau means either side of each swap, which for a square wave is π/4 of it.
+pub fn swap_artifact(series: &[ElementSeries; 2], semi_major_axis: &[Spectrum; 2], phi: &Fundamental) -> Artifact {
     let mut art = Artifact::new("text:swap", "The orbital swaps", Section::OrbitalMotion);
     let swaps = swap_epochs_years(series, SWAP_SMOOTHING_DAYS);
     let mut rows = vec![];
@@ -353,16 +395,29 @@ pub fn swap_artifact(series: &[ElementSeries; 2]) -> Artifact {
         }
     }
     let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let (aj, ae) = (mean(&amplitudes[0]), mean(&amplitudes[1]));
-    art.push(RegeneratedValue::new("text:swap/Janus/amplitude_km", aj, "km"));
-    art.push(RegeneratedValue::new("text:swap/Epimetheus/amplitude_km", ae, "km"));
-    art.push(RegeneratedValue::new("text:swap/Epimetheus_over_Janus/amplitude_ratio", ae / aj, "1"));
-    for t in &swaps {
-        rows.push(vec![format!("{:.3}", 2000.0 + t)]);
+    let (half_jump_j, half_jump_e) = (mean(&amplitudes[0]), mean(&amplitudes[1]));
+    let phi_amplitude = |spec: &Spectrum| {
+        spec.terms.iter().filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution).map(|t| t.modulus()).fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+    };
+    match (phi_amplitude(&semi_major_axis[0]), phi_amplitude(&semi_major_axis[1])) {
+        (Some(aj), Some(ae)) => {
+            art.push(RegeneratedValue::new("text:swap/Janus/amplitude_km", aj, "km"));
+            art.push(RegeneratedValue::new("text:swap/Epimetheus/amplitude_km", ae, "km"));
+            art.push(RegeneratedValue::new("text:swap/Epimetheus_over_Janus/amplitude_ratio", ae / aj, "1"));
+            rows.push(vec!["φ term of a (km), Janus / Epimetheus".into(), format!("{aj:.3} / {ae:.3}")]);
+        }
+        _ => {
+            art.owe("text:swap/Janus/amplitude_km", "no φ term in the semi-major axis spectrum");
+            art.owe("text:swap/Epimetheus", "no φ term in the semi-major axis spectrum");
+        }
     }
-    art.table = Some(TableRows { header: vec!["swap epoch (decimal year, smoothed a_J = a_E)".into()], rows });
+    rows.push(vec!["half jump of the 1-year plateau means (km), Janus / Epimetheus".into(), format!("{half_jump_j:.3} / {half_jump_e:.3}")]);
+    for t in &swaps {
+        rows.push(vec!["swap epoch (decimal year, smoothed a_J = a_E)".into(), format!("{:.3}", 2000.0 + t)]);
+    }
+    art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
     art.note(format!(
-        "{} swaps found; the swap amplitude is half the jump of the 1-year plateau means on either side of each swap (mean over the swaps): Janus {aj:.2} km, Epimetheus {ae:.2} km.",
+        "{} swaps found. The swap amplitude is the modulus of the φ term of a (the fundamental of the square wave of the swaps; the paper's values and their ratio match its tab:smajan and tab:smaepim φ terms). Half the jump of the plateau means, mean over the swaps: Janus {half_jump_j:.2} km, Epimetheus {half_jump_e:.2} km, about π/4 of the φ term as for a square wave.",
         swaps.len()
     ));
     art
@@ -462,13 +517,16 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     out.push(term_table("tab:zetajan", "ζ of Janus", &spectra.inclination_vector[0], &modes, &["Omega_J", "omega"], vec![ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(term_table("tab:zetaepim", "ζ of Epimetheus", &spectra.inclination_vector[1], &modes, &["phi", "Omega_E", "omega"], vec![ae(3), ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(drift_artifact(&series));
-    out.push(swap_artifact(&series));
+    out.push(swap_artifact(&series, &spectra.semi_major_axis, mode(&modes, "phi").ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?));
     out.push(horseshoe_artifact(&modes, model));
     let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
     out.push(swap_figure_artifact(&series, &swaps)?);
     let representation = regenerated_representation(&spectra, &modes, "NAFF of the ephemeris's osculating elements")?;
-    let distances = representation_distances(eph, model, &representation, stride)?;
-    out.push(distance_figure_artifact(&distances, &swaps, least_separation_km(eph), 0.5));
+    let paper_cut = representation.truncated(&PAPER_SERIES_LENGTHS, "NAFF of the ephemeris's osculating elements, cut to the paper's table lengths");
+    let paper_length = representation_distances(eph, model, &paper_cut, stride)?;
+    let full = representation_distances(eph, model, &representation, stride)?;
+    let by_terms = distance_by_longitude_terms(eph, model, &representation, &PAPER_SERIES_LENGTHS, &LONGITUDE_TRUNCATION_STUDY, stride)?;
+    out.push(distance_figure_artifact(&paper_length, &full, &by_terms, &swaps, least_separation_km(eph), 0.5));
     Ok((out, orbital_summary(&series, &spectra, &modes)))
 }
 
@@ -710,36 +768,93 @@ pub fn least_separation_km(eph: &SampledEphemeris) -> Option<(f64, f64)> {
         .map(|(i, d)| (eph.time_days(i) / DAYS_PER_JULIAN_YEAR, d))
 }
 
+/// Lengths of the paper's printed series, per body [Janus, Epimetheus]: the number of rows of
+/// tab:smajan / tab:smaepim (a, with its constant), tab:lambjan / tab:lambepim (λ after its
+/// proper mode), tab:zjan / tab:zepim (z) and tab:zetajan / tab:zetaepim (ζ). These are the
+/// truncation of the representation whose error the paper draws in fig:distance.
+pub const PAPER_SERIES_LENGTHS: [SeriesLengths; 2] = [
+    SeriesLengths { semi_major_axis: 21, mean_longitude: 4, eccentricity_vector: 7, inclination_vector: 2 },
+    SeriesLengths { semi_major_axis: 18, mean_longitude: 5, eccentricity_vector: 9, inclination_vector: 4 },
+];
+
+/// Numbers of λ terms of the truncation study of fig:distance.
+pub const LONGITUDE_TRUNCATION_STUDY: [usize; 5] = [2, 3, 5, 7, 9];
+
+/// Largest distance of each body [Janus, Epimetheus] (km).
+pub fn largest_distances_km(distances: &RepresentationDistances) -> [f64; 2] {
+    [0, 1].map(|b| distances.distance_km[b].iter().copied().fold(0.0, f64::max))
+}
+
+/// The largest distances [Janus, Epimetheus] (km) when the λ series of both bodies keep
+/// `count` terms (the other series as in `lengths`), for each count of `counts`: the Gibbs
+/// (truncation) error at the swaps shrinks as terms are added.
+pub fn distance_by_longitude_terms(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+    rep: &OrbitalRepresentation,
+    lengths: &[SeriesLengths; 2],
+    counts: &[usize],
+    stride: usize,
+) -> Result<Vec<(usize, [f64; 2])>, OrbitalAnalysisError> {
+    counts
+        .iter()
+        .map(|&count| {
+            let cut = lengths.map(|l| SeriesLengths { mean_longitude: count, ..l });
+            let d = representation_distances(eph, model, &rep.truncated(&cut, "λ truncation study"), stride)?;
+            Ok((count, largest_distances_km(&d)))
+        })
+        .collect()
+}
+
 /// `fig:distance`: the distance between the ephemeris and the regenerated quasi-periodic
 /// representation, Janus (left) and Epimetheus (right), drawn as the largest value of each of
-/// [`FIGURE_BINS`] time bins. Values: the largest distance of each body
-/// (`text:distance/<body>/max_qp_error_km`), the largest one farther than `swap_margin_years`
-/// from every swap (shown in the table), and the least Janus–Epimetheus distance of the
-/// ephemeris (`text:distance/Janus-Epimetheus/least_distance_km`).
-pub fn distance_figure_artifact(distances: &RepresentationDistances, swaps_years: &[f64], least_separation: Option<(f64, f64)>, swap_margin_years: f64) -> Artifact {
+/// [`FIGURE_BINS`] time bins, for the series cut to the paper's table lengths
+/// (`paper_length`, whose largest distance is `text:distance/<body>/max_qp_error_km`) and for
+/// every term the analysis kept (`full`). Also: the largest distance farther than
+/// `swap_margin_years` from every swap, the study of the λ truncation
+/// (`by_longitude_terms`), and the least Janus–Epimetheus distance of the ephemeris
+/// (`text:distance/Janus-Epimetheus/least_distance_km`).
+pub fn distance_figure_artifact(
+    paper_length: &RepresentationDistances,
+    full: &RepresentationDistances,
+    by_longitude_terms: &[(usize, [f64; 2])],
+    swaps_years: &[f64],
+    least_separation: Option<(f64, f64)>,
+    swap_margin_years: f64,
+) -> Artifact {
     let mut art = Artifact::new("fig:distance", "Distance between the ephemeris and the periodic representation", Section::OrbitalMotion);
-    let years: Vec<f64> = distances.times_years.iter().map(|t| 2000.0 + t).collect();
     let mut panels = vec![];
     let mut rows = vec![];
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let d = &distances.distance_km[b];
-        let (x, y) = max_per_bin(&years, d, FIGURE_BINS);
-        panels.push(Panel {
-            title: body.name().into(),
-            x_label: "year (TDB)".into(),
-            y_label: "distance (km)".into(),
-            series: vec![Series { name: "max per bin".into(), x, y, points: true }],
-        });
-        let worst = d.iter().copied().fold(0.0, f64::max);
-        let far = distances
-            .times_years
+    let far_from_swaps = |d: &RepresentationDistances, b: usize| {
+        d.times_years
             .iter()
-            .zip(d)
+            .zip(&d.distance_km[b])
             .filter(|(t, _)| swaps_years.iter().all(|s| (*t - s).abs() > swap_margin_years))
             .map(|(_, v)| *v)
-            .fold(0.0, f64::max);
-        art.push(RegeneratedValue::new(format!("text:distance/{}/max_qp_error_km", body.name()), worst, "km"));
-        rows.push(vec![body.name().into(), format!("{worst:.0}"), format!("{far:.0}")]);
+            .fold(0.0, f64::max)
+    };
+    let (worst_paper, worst_full) = (largest_distances_km(paper_length), largest_distances_km(full));
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let series = [(paper_length, "series cut as the paper's tables"), (full, "every term kept")]
+            .into_iter()
+            .map(|(d, name)| {
+                let years: Vec<f64> = d.times_years.iter().map(|t| 2000.0 + t).collect();
+                let (x, y) = max_per_bin(&years, &d.distance_km[b], FIGURE_BINS);
+                Series { name: name.into(), x, y, points: true }
+            })
+            .collect();
+        panels.push(Panel { title: body.name().into(), x_label: "year (TDB)".into(), y_label: "distance (km)".into(), series });
+        art.push(RegeneratedValue::new(format!("text:distance/{}/max_qp_error_km", body.name()), worst_paper[b], "km"));
+        rows.push(vec![
+            body.name().into(),
+            format!("{:.0}", worst_paper[b]),
+            format!("{:.0}", far_from_swaps(paper_length, b)),
+            format!("{:.0}", worst_full[b]),
+            format!("{:.0}", far_from_swaps(full, b)),
+        ]);
+    }
+    for (count, worst) in by_longitude_terms {
+        rows.push(vec![format!("λ series of {count} terms (others as the paper's)"), format!("{:.0} / {:.0}", worst[0], worst[1]), String::new(), String::new(), String::new()]);
     }
     art.figure = Some(Figure { panels, columns: 2 });
     if let Some((t, d)) = least_separation {
@@ -747,10 +862,16 @@ pub fn distance_figure_artifact(distances: &RepresentationDistances, swaps_years
         art.note(format!("Least Janus–Epimetheus distance of the ephemeris: {d:.0} km, at {:.3}.", 2000.0 + t));
     }
     art.table = Some(TableRows {
-        header: vec!["body".into(), "largest distance (km)".into(), format!("largest distance farther than {swap_margin_years} y from a swap (km)")],
+        header: vec![
+            "body".into(),
+            "largest distance, paper's lengths (km)".into(),
+            format!("same, farther than {swap_margin_years} y from a swap (km)"),
+            "largest distance, every term (km)".into(),
+            format!("same, farther than {swap_margin_years} y from a swap (km)"),
+        ],
         rows,
     });
-    art.note("Positions rebuilt from the regenerated series of a, λ, z, ζ (every term the analysis kept; elements with μ = G(M♄ + m)) against the ephemeris positions at the analysis epochs; the points are the largest distance of each of 1,800 time bins.");
+    art.note("Positions rebuilt from the regenerated series of a, λ, z, ζ (elements with μ = G(M♄ + m)) against the ephemeris positions at the analysis epochs; the points are the largest distance of each of 1,800 time bins. The regenerated value is for our series cut to the number of terms the paper prints in its tables (tab:smajan … tab:zetaepim), the representation whose error the paper draws; the rows on the λ series show that the error at the swaps is the truncation (Gibbs) error of the mean longitude, whose coefficients fall off only as the square of the harmonic order of φ.");
     art
 }
 

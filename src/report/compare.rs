@@ -1,9 +1,11 @@
 //! Comparison of regenerated values with the published ones (`data/published/`): the only
 //! place where published numbers are read next to computed ones. Each published value gets
 //! a status: `reproduced` (inside its tolerance), `deviates` (outside, with the written
-//! reason), `missing` (not regenerated, with the reason), or `reported` (regenerated and
+//! reason), `missing` (not regenerated, with the reason), `reported` (regenerated and
 //! shown beside the printed number, but the paper's number carries no tolerance to judge
-//! against, e.g. a value printed with ≈ or an unreviewed table cell).
+//! against, e.g. a value printed with ≈ or an unreviewed table cell), or `quoted` (a number
+//! the paper quotes from another work, an observation or a literature fit, that nothing here
+//! computes; the reason names the source).
 
 use crate::paper::artifact::{Artifact, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue, ToleranceClass};
@@ -18,6 +20,12 @@ pub enum Status {
     Deviates,
     Missing,
     Reported,
+    Quoted,
+}
+
+impl Status {
+    /// Every status, in the order of the scoreboards.
+    pub const ALL: [Status; 5] = [Status::Reproduced, Status::Deviates, Status::Reported, Status::Missing, Status::Quoted];
 }
 
 impl Status {
@@ -27,6 +35,7 @@ impl Status {
             Status::Deviates => "deviates",
             Status::Missing => "missing",
             Status::Reported => "reported",
+            Status::Quoted => "quoted",
         }
     }
 }
@@ -95,6 +104,14 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
             }
         }
     }
+    let quoted_source = |key: &str| -> Option<String> {
+        artifacts
+            .iter()
+            .flat_map(|a| a.quoted.iter())
+            .filter(|m| key.starts_with(&m.key_prefix))
+            .max_by_key(|m| m.key_prefix.len())
+            .map(|m| m.reason.clone())
+    };
     let missing_reason = |key: &str| -> String {
         artifacts
             .iter()
@@ -109,18 +126,24 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
         let class = p.tolerance_class();
         let tolerance = describe_tolerance(p);
         let row = match regenerated.get(p.key.as_str()) {
-            None => ComparisonRow {
-                key: p.key.clone(),
-                value: None,
-                unit: p.unit.clone(),
-                published: p.value,
-                abs_dev: None,
-                rel_dev: None,
-                tolerance,
-                class: class.to_string(),
-                status: Status::Missing,
-                reason: Some(missing_reason(&p.key)),
-            },
+            None => {
+                let (status, reason) = match quoted_source(&p.key) {
+                    Some(source) => (Status::Quoted, source),
+                    None => (Status::Missing, missing_reason(&p.key)),
+                };
+                ComparisonRow {
+                    key: p.key.clone(),
+                    value: None,
+                    unit: p.unit.clone(),
+                    published: p.value,
+                    abs_dev: None,
+                    rel_dev: None,
+                    tolerance,
+                    class: class.to_string(),
+                    status,
+                    reason: Some(reason),
+                }
+            }
             Some((v, _)) => {
                 let value = convert(v.value, &v.unit, &p.unit)
                     .ok_or_else(|| CompareError::Unit { key: p.key.clone(), from: v.unit.clone(), to: p.unit.clone() })?;

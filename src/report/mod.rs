@@ -623,7 +623,7 @@ pub fn rejudge_rows(rows: &[ComparisonRow], published: &PublishedSet) -> Vec<Com
 pub fn summary(rows: &[ComparisonRow], worst: usize) -> String {
     let counts = status_counts(rows);
     let mut out = String::from("status counts:");
-    for status in [Status::Reproduced, Status::Deviates, Status::Reported, Status::Missing] {
+    for status in Status::ALL {
         out.push_str(&format!(" {} {}", status.as_str(), counts.get(&status).copied().unwrap_or(0)));
     }
     out.push('\n');

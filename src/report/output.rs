@@ -150,7 +150,7 @@ pub struct ResultRow {
 }
 
 fn parse_status(text: &str) -> Option<Status> {
-    [Status::Reproduced, Status::Deviates, Status::Missing, Status::Reported].into_iter().find(|s| s.as_str() == text)
+    Status::ALL.into_iter().find(|s| s.as_str() == text)
 }
 
 impl ResultRow {

@@ -186,6 +186,7 @@ pub struct SectionCounts {
     pub deviates: usize,
     pub reported: usize,
     pub missing: usize,
+    pub quoted: usize,
     pub total: usize,
 }
 
@@ -299,7 +300,7 @@ pub fn build_view(
         let first_reason = label_rows.first().and_then(|r| r.reason.clone());
         let all_missing_reason = label_rows
             .iter()
-            .all(|r| r.status == Status::Missing && r.reason == first_reason)
+            .all(|r| matches!(r.status, Status::Missing | Status::Quoted) && r.reason == first_reason)
             .then(|| first_reason.clone())
             .flatten();
         let counts = status_counts(&label_rows.iter().map(|r| (*r).clone()).collect::<Vec<_>>())
@@ -360,7 +361,7 @@ pub fn build_view(
     }
 
     let totals_map = status_counts(rows);
-    let totals = [Status::Reproduced, Status::Deviates, Status::Reported, Status::Missing]
+    let totals = Status::ALL
         .iter()
         .map(|s| (s.as_str().to_string(), totals_map.get(s).copied().unwrap_or(0)))
         .collect();
@@ -380,6 +381,7 @@ pub fn build_view(
                 deviates: count(Status::Deviates),
                 reported: count(Status::Reported),
                 missing: count(Status::Missing),
+                quoted: count(Status::Quoted),
                 total: of_section.len(),
             }
         })
