@@ -4,7 +4,7 @@
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
 use janus_epimetheus::paper::artifact::Artifact;
-use janus_epimetheus::paper::orbital_motion::{interpolation_artifact, orbital_motion_artifacts, swap_epochs_years, element_series};
+use janus_epimetheus::paper::orbital_motion::{circular_orbit_osculating_a_km, element_series, interpolation_artifact, orbital_motion_artifacts, swap_epochs_years};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::units::convert;
@@ -60,6 +60,14 @@ fn section_two_from_the_built_in_ephemeris() {
     let zetajan = arts.iter().find(|a| a.label == "tab:zetajan").unwrap();
     assert!(zetajan.values.iter().all(|v| !v.key.contains("/0,1/")), "an ω row regenerated without ω");
     assert!(zetajan.missing.iter().any(|m| m.reason.contains("slow mode ω")));
+    // The constant terms are the osculating a of the circular orbit of the λ frequency under
+    // the same field (closed form), to within the second-order effects of e and the swaps.
+    let lambda = value(&arts, "tab:propmod/lambda/frequency");
+    for (key, body) in [("tab:smajan/0,0,0/amplitude", Body::Janus), ("tab:smaepim/0,0,0/amplitude", Body::Epimetheus)] {
+        let closed = circular_orbit_osculating_a_km(&model, body, lambda).unwrap();
+        println!("{key}: {:.3} km, closed form {closed:.3} km", value(&arts, key));
+        assert!((value(&arts, key) - closed).abs() < 1.0);
+    }
     // The constant terms: about 5 km above the printed ones under our force model (see the issue).
     for (key, unit) in [("tab:smajan/0,0,0/amplitude", "km"), ("tab:smaepim/0,0,0/amplitude", "km")] {
         let d = value(&arts, key) - published(&set, key, unit);

@@ -229,6 +229,7 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
             free_periods_days: [printed(&format!("tab:freqlib/T_u/{b}"), "d"), 2.0, 2.0],
             mean_obliquity_arcsec: 6.0,
             physical_libration_amplitude_deg: [0.3, 0.3],
+            physical_libration_cycle_range_deg: (0.29, 0.31),
             tidal_libration_max_deg: 1.0,
             mean_motion_rad_per_year: [3304.0, 3304.0],
         };
@@ -294,6 +295,7 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
             free_periods_days: [p.t_u_equ_omegu_days, p.linear_floquet_days[1], p.linear_floquet_days[2]],
             mean_obliquity_arcsec: eps * ARCSEC_PER_RAD,
             physical_libration_amplitude_deg: [u.gamma_rad.value.abs() * DEG_PER_RAD * 0.99, u.gamma_rad.value.abs() * DEG_PER_RAD * 1.01],
+            physical_libration_cycle_range_deg: (u.gamma_rad.value.abs() * DEG_PER_RAD * 0.9, u.gamma_rad.value.abs() * DEG_PER_RAD * 1.1),
             tidal_libration_max_deg: u.psi_rad.value.abs() * DEG_PER_RAD,
             mean_motion_rad_per_year: [orbits.body(body).mean_motion_rad_per_year; 2],
         }

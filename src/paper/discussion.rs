@@ -204,7 +204,7 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
             }
         }
         let sims_gamma = r.map_or("owed".to_string(), |r| {
-            let spread = 0.5 * (r.physical_libration_amplitude_deg[0].abs() - r.physical_libration_amplitude_deg[1].abs()).abs();
+            let spread = 0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0);
             format!("{:.3} ± {:.3}", numerical_gamma_rad(r) * DEG_PER_RAD, spread)
         });
         rows.push(vec![format!("{name} γ (deg)"), "see published".into(), sims_gamma, interval_cell(&s.gamma_rad, DEG_PER_RAD, 2)]);
@@ -218,7 +218,7 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
     }
     art.table = Some(TableRows { header: ["", "ttb2009", "Our simulations", "Mean values"].map(String::from).to_vec(), rows });
     art.note(
-        "Our simulations: γ is minus the mean of the two spans' amplitudes (± half their difference), ε the mean obliquity \
+        "Our simulations: γ is minus the mean of the two spans' amplitudes (± half the range of the amplitude over the orbital cycles of both spans, as read on fig:forlongi), ε the mean obliquity \
          of the runs (section 3). Mean values: the uncertainty study (tab:uncert). The offsets of the sub-Saturn point are 0 \
          in the model, whose principal axes of inertia are aligned with the figure axes by construction.",
     );

@@ -281,6 +281,56 @@ pub fn absent_mode_reason(name: &str) -> String {
     }
 }
 
+/// Osculating semi-major axis (km; μ = G(M♄ + m)) of the circular orbit in Saturn's equator
+/// whose angular rate is `mean_motion_rad_per_year` under the zonal field of `model`: the
+/// radius r balances the equatorial radial gravity, n² r = G(M♄ + m)/r² · (1 + 3/2 J2 (R/r)²
+/// − 15/8 J4 (R/r)⁴ + 35/16 J6 (R/r)⁶), and a = 1/(2/r − (n r)²/μ). `None` if no radius
+/// within a factor 2 of Kepler's balances it.
+pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mean_motion_rad_per_year: f64) -> Option<f64> {
+    let n = mean_motion_rad_per_year / (DAYS_PER_JULIAN_YEAR * 86_400.0);
+    let mu = model.two_body_mu_km3_s2(body);
+    let [j2, j4, j6] = model.saturn.j2_j4_j6;
+    let radius = model.saturn.reference_radius_km;
+    let excess = |r: f64| {
+        let q = (radius / r).powi(2);
+        n * n * r - mu / (r * r) * (1.0 + 1.5 * j2 * q - 15.0 / 8.0 * j4 * q * q + 35.0 / 16.0 * j6 * q * q * q)
+    };
+    let kepler = (mu / (n * n)).cbrt();
+    let (mut lo, mut hi) = (0.5 * kepler, 2.0 * kepler);
+    if !(n > 0.0 && excess(lo) < 0.0 && excess(hi) > 0.0) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let r = 0.5 * (lo + hi);
+    let v = n * r;
+    Some(1.0 / (2.0 / r - v * v / mu))
+}
+
+/// Writes beside the constant term of a term table of a the closed-form value of
+/// [`circular_orbit_osculating_a_km`] at the regenerated λ frequency.
+fn explain_constant_term(art: &mut Artifact, model: &SaturnSystemModel, body: Body, lambda_rad_per_year: Option<f64>) {
+    let Some(closed_form) = lambda_rad_per_year.and_then(|n| circular_orbit_osculating_a_km(model, body, n)) else { return };
+    let key = format!("{}/0,0,0/amplitude", art.label);
+    let Some(constant) = art.values.iter_mut().find(|v| v.key == key) else { return };
+    let reason = format!(
+        "The constant term is the mean osculating a (μ = G(M♄ + m)). Under our J2, J4, J6 the circular orbit of our λ frequency has a = {closed_form:.2} km \
+         (closed form), {:+.2} km from our constant: the force model fixes a once the frequency is matched, so a printed constant below that value \
+         with the same frequency comes from another force model or element convention. Not found among those tried: with the states fixed, \
+         leaving m out of μ moves a by 5e-4 km and converting with the GM of Saturn and all its major satellites (tab:lapla) by −38 km; \
+         reading the frequency per tropical year of 365.2422 d moves the matched a by −2 km.",
+        constant.value - closed_form
+    );
+    constant.deviation_reason = Some(reason.clone());
+    art.note(reason);
+}
+
 /// `tab:propmod`: the proper modes with their frequency, phase at J2000 and period.
 pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
     let mut art = Artifact::new("tab:propmod", "Proper modes of the orbital motions", Section::OrbitalMotion);
@@ -508,8 +558,13 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     let (spectra, modes) = analyse_orbits(&series, terms)?;
     let mut out = vec![proper_modes_artifact(&modes)];
     let ae = |w: i32| (-w, w);
-    out.push(term_table("tab:smajan", "Semi-major axis of Janus", &spectra.semi_major_axis[0], &modes, &["lambda", "phi", "varpi_J"], vec![ae(1), ae(30), ae(1)], SeriesConvention::Cosine, 1.0, "km", 1.0));
-    out.push(term_table("tab:smaepim", "Semi-major axis of Epimetheus", &spectra.semi_major_axis[1], &modes, &["lambda", "phi", "varpi_E"], vec![ae(1), ae(30), ae(1)], SeriesConvention::Cosine, 1.0, "km", 1.0));
+    let mut sma_j = term_table("tab:smajan", "Semi-major axis of Janus", &spectra.semi_major_axis[0], &modes, &["lambda", "phi", "varpi_J"], vec![ae(1), ae(30), ae(1)], SeriesConvention::Cosine, 1.0, "km", 1.0);
+    let mut sma_e = term_table("tab:smaepim", "Semi-major axis of Epimetheus", &spectra.semi_major_axis[1], &modes, &["lambda", "phi", "varpi_E"], vec![ae(1), ae(30), ae(1)], SeriesConvention::Cosine, 1.0, "km", 1.0);
+    for (art, body) in [(&mut sma_j, Body::Janus), (&mut sma_e, Body::Epimetheus)] {
+        explain_constant_term(art, model, body, mode(&modes, "lambda").map(|m| m.frequency));
+    }
+    out.push(sma_j);
+    out.push(sma_e);
     out.push(term_table("tab:lambjan", "Mean longitude of Janus after removal of λ", &spectra.mean_longitude_residual[0], &modes, &["phi", "omega"], vec![ae(30), ae(3)], SeriesConvention::Sine, PAPER_SINE_SIGN, "rad", 1.0));
     out.push(term_table("tab:lambepim", "Mean longitude of Epimetheus after removal of λ − π", &spectra.mean_longitude_residual[1], &modes, &["phi"], vec![ae(30)], SeriesConvention::Sine, PAPER_SINE_SIGN, "rad", 1.0));
     out.push(term_table("tab:zjan", "z of Janus", &spectra.eccentricity_vector[0], &modes, &["lambda", "phi", "varpi_J"], vec![ae(1), ae(6), ae(1)], SeriesConvention::Exponential, 1.0, "1", 1.0));

@@ -601,8 +601,30 @@ struct SpanLibration {
     mean_spin_rad_per_year: f64,
     frequency_rad_per_year: f64,
     amplitude_deg: f64,
+    /// Smallest and largest half peak-to-peak of γ over the whole cycles of the main term.
+    cycle_amplitude_range_deg: (f64, f64),
     times_years: Vec<f64>,
     libration_deg: Vec<f64>,
+}
+
+/// Half the peak-to-peak of `values` over each whole cycle of length `period` (same unit as
+/// `times`, which must increase), from the first sample on: the amplitude envelope of an
+/// oscillation as one reads it on a plot. Cycles with fewer than 4 samples are skipped.
+pub fn cycle_amplitudes(times: &[f64], values: &[f64], period: f64) -> Vec<f64> {
+    let mut out = vec![];
+    let (Some(&t0), true) = (times.first(), period > 0.0) else { return out };
+    let mut start = 0;
+    while start < times.len() {
+        let cycle_end = t0 + period * ((times[start] - t0) / period + 1.0).floor();
+        let end = start + times[start..].iter().take_while(|&&t| t < cycle_end).count();
+        let whole = end < times.len() || times[times.len() - 1] >= cycle_end;
+        if whole && end - start >= 4 {
+            let (lo, hi) = values[start..end].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            out.push(0.5 * (hi - lo));
+        }
+        start = end.max(start + 1);
+    }
+    out
 }
 
 fn span_libration(body: Body, outputs: &[OutputSample], span_years: (f64, f64)) -> Result<SpanLibration, RotationSectionError> {
@@ -616,23 +638,27 @@ fn span_libration(body: Body, outputs: &[OutputSample], span_years: (f64, f64)) 
         signal: "gamma",
         source: NaffError::BadOption { name: "terms", reason: "no short-period term found in γ".into() },
     })?;
+    let cycles = cycle_amplitudes(&t, &deg, 2.0 * std::f64::consts::PI / main.frequency);
+    let cycle_amplitude_range_deg = cycles.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
     Ok(SpanLibration {
         mean_spin_rad_per_year: gamma.mean_spin.slope_rad_per_day * DAYS_PER_JULIAN_YEAR,
         frequency_rad_per_year: main.frequency,
         amplitude_deg: main.modulus(),
+        cycle_amplitude_range_deg,
         times_years: gamma.times_days.iter().map(|d| 2000.0 + d / DAYS_PER_JULIAN_YEAR).collect(),
         libration_deg: deg,
     })
 }
 
 /// `tab:forlongi`, `fig:forlongi` and `text:forlongi` (mean spins) for both bodies and spans.
-fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Artifact>, [[f64; 2]; 2]), RotationSectionError> {
+fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Artifact>, [[f64; 2]; 2], [(f64, f64); 2]), RotationSectionError> {
     let mut table = Artifact::new("tab:forlongi", "Longitudinal physical librations γ", Section::Rotation);
     let mut spins = Artifact::new("text:forlongi", "Mean spins removed from the long-axis longitude", Section::Rotation);
     let mut figure = Artifact::new("fig:forlongi", "Physical longitudinal librations γ", Section::Rotation);
     let mut panels = vec![];
     let mut rows = vec![];
     let mut amplitudes = [[0.0; 2]; 2];
+    let mut cycle_ranges = [(f64::INFINITY, f64::NEG_INFINITY); 2];
     for (b, run) in runs.iter().enumerate() {
         let name = run.body.name();
         let mut row = vec![name.to_string()];
@@ -640,11 +666,12 @@ fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Art
             let l = span_libration(run.body, &run.outputs, span)?;
             let label = span_label(span);
             amplitudes[b][s] = l.amplitude_deg;
+            cycle_ranges[b] = (cycle_ranges[b].0.min(l.cycle_amplitude_range_deg.0), cycle_ranges[b].1.max(l.cycle_amplitude_range_deg.1));
             table.push(RegeneratedValue::new(format!("tab:forlongi/{name}/frequency_{label}"), l.frequency_rad_per_year, "rad/y"));
             table.push(RegeneratedValue::new(format!("tab:forlongi/{name}/amplitude_{label}"), l.amplitude_deg, "deg"));
             spins.push(RegeneratedValue::new(format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"), l.mean_spin_rad_per_year, "rad/y"));
             row.push(format!("{:.4}", l.frequency_rad_per_year));
-            row.push(format!("{:.4}", l.amplitude_deg));
+            row.push(format!("{:.4} (cycles {:.4}–{:.4})", l.amplitude_deg, l.cycle_amplitude_range_deg.0, l.cycle_amplitude_range_deg.1));
             row.push(format!("{:.6}", l.mean_spin_rad_per_year));
             panels.push(Panel {
                 title: format!("γ of {name}, [{}:{}], mean spin {:.6} rad/y removed", span.0, span.1, l.mean_spin_rad_per_year),
@@ -672,7 +699,8 @@ fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Art
     });
     table.note("γ is the inertial longitude of the long axis minus a straight line fitted on the span (the mean spin); the frequency and amplitude are those of the strongest short-period term of its frequency analysis on the span (3.2 years cannot split λ ± φ − ϖ from λ − ϖ, as the paper says).");
     figure.figure = Some(Figure { panels, columns: 2 });
-    Ok((vec![table, spins, figure], amplitudes))
+    table.note("The amplitude column also gives, in brackets, the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
+    Ok((vec![table, spins, figure], amplitudes, cycle_ranges))
 }
 
 /// `tab:freqlib`, with the damping check in the notes.
@@ -714,6 +742,9 @@ pub struct BodyRotationSummary {
     /// Amplitude of the physical libration γ (deg) on the two spans between swaps
     /// [1998.5, 2001.7] and [2002.5, 2005.7] (`tab:forlongi`).
     pub physical_libration_amplitude_deg: [f64; 2],
+    /// Smallest and largest half peak-to-peak of γ (deg) over the orbital cycles of both spans:
+    /// the spread of the amplitude on `fig:forlongi`.
+    pub physical_libration_cycle_range_deg: (f64, f64),
     /// Largest |ψ| over the final run (deg) (`tab:err`).
     pub tidal_libration_max_deg: f64,
     /// Mean motions (rad/y) fitted on the two spans (`tab:meanmotion`).
@@ -745,7 +776,7 @@ pub fn rotation_artifacts(
     let (tidal_fig, tidal_text) = tidal_figure(runs, &spectra);
     arts.push(tidal_fig);
     arts.push(tidal_text);
-    let (physical, gamma_amplitudes) = physical_libration_artifacts(runs)?;
+    let (physical, gamma_amplitudes, gamma_cycle_ranges) = physical_libration_artifacts(runs)?;
     arts.extend(physical);
     let bodies = [0, 1].map(|b| {
         let (run, spec) = (&runs[b], &spectra[b]);
@@ -755,6 +786,7 @@ pub fn rotation_artifacts(
             free_periods_days: run.free.modes.map(|m| m.period_days),
             mean_obliquity_arcsec: mean_obliquity,
             physical_libration_amplitude_deg: gamma_amplitudes[b],
+            physical_libration_cycle_range_deg: gamma_cycle_ranges[b],
             tidal_libration_max_deg: run.outputs.iter().map(|s| s.tidal_libration_rad.abs()).fold(0.0, f64::max) * DEG_PER_RAD,
             mean_motion_rad_per_year: mean_motions[b],
         }
@@ -773,4 +805,27 @@ pub fn rotation_artifacts(
         ));
     }
     Ok((arts, RotationSummary { bodies }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cycle_amplitudes;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn cycle_amplitudes_follow_an_amplitude_modulation() {
+        // A(t) = 2 (1 + 0.1 cos(2π t / 40)) sin(2π t): 200 whole cycles sampled 50 times each;
+        // the per-cycle half peak-to-peak follows A within the change of A over one cycle.
+        let times: Vec<f64> = (0..10_000).map(|i| i as f64 / 50.0).collect();
+        let envelope = |t: f64| 2.0 * (1.0 + 0.1 * (2.0 * PI * t / 40.0).cos());
+        let values: Vec<f64> = times.iter().map(|&t| envelope(t) * (2.0 * PI * t).sin()).collect();
+        let cycles = cycle_amplitudes(&times, &values, 1.0);
+        assert_eq!(cycles.len(), 199, "the last cycle is cut by the end of the samples");
+        for (k, a) in cycles.iter().enumerate() {
+            let expected = envelope(k as f64 + 0.5);
+            assert!((a - expected).abs() < 0.02, "cycle {k}: {a} vs {expected}");
+        }
+        let (lo, hi) = cycles.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+        assert!((lo - 1.8).abs() < 0.01 && (hi - 2.2).abs() < 0.01, "{lo} {hi}");
+    }
 }

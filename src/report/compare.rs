@@ -151,7 +151,9 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
                 let rel_dev = if p.value != 0.0 { Some(abs_dev / p.value.abs()) } else { None };
                 let judged = p.tolerance.as_ref().filter(|t| t.rel.is_some() || t.abs.is_some());
                 let (status, reason) = match judged {
-                    None => (Status::Reported, None),
+                    // A section's written note on a value the paper prints without a tolerance
+                    // (e.g. why it differs) is kept with it.
+                    None => (Status::Reported, v.deviation_reason.clone()),
                     Some(t) if t.accepts(p.value, value) => (Status::Reproduced, None),
                     Some(_) => (
                         Status::Deviates,

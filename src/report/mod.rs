@@ -604,6 +604,7 @@ pub fn rejudge_rows(rows: &[ComparisonRow], published: &PublishedSet) -> Vec<Com
             };
             let reason = match status {
                 Status::Deviates => row.reason.clone().or_else(|| Some(compare::UNEXPLAINED_DEVIATION.into())),
+                Status::Reported => row.reason.clone().filter(|r| r != compare::UNEXPLAINED_DEVIATION),
                 _ => None,
             };
             ComparisonRow {
