@@ -649,12 +649,20 @@ fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncer
 }
 
 #[test]
-#[ignore = "the full fit takes about 20 minutes: cargo test --release --test ephemeris -- --ignored"]
+#[ignore = "the full fit and its refinement take about 10-15 minutes: cargo test --release --test ephemeris -- --ignored"]
 fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
-    use janus_epimetheus::ephemeris::fit::{fit_to_representation, FitOptions};
+    // The committed state was made as the binary makes it: `ephemeris --fit` (the staged fit)
+    // then `ephemeris --refine` (the last stage iterated until its steps are below 0.1σ). The
+    // staged fit alone stops after two iterations per stage, on a flat valley of the cost, so
+    // it is the refinement that must land on the committed minimum.
+    use janus_epimetheus::ephemeris::fit::{fit_to_representation, refine_fit, FitOptions};
     let (committed, rep) = committed_fit_and_representation();
-    let rerun = fit_to_representation(&model(), &rep, committed.initial_guess, &FitOptions::default(), |stage, it, rms| {
+    let staged = fit_to_representation(&model(), &rep, committed.initial_guess, &FitOptions::default(), |stage, it, rms| {
         eprintln!("stage {stage} iteration {it}: rms {rms:.3} km");
+    })
+    .unwrap();
+    let rerun = refine_fit(&model(), &rep, &staged, &FitOptions::default(), |_, it, rms| {
+        eprintln!("refinement iteration {it}: rms {rms:.4} km");
     })
     .unwrap();
     assert_within_committed_sigma(&committed, &rerun.fitted);
