@@ -649,7 +649,9 @@ fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncer
 }
 
 #[test]
-#[ignore = "the full fit and its refinement take about 10-15 minutes: cargo test --release --test ephemeris -- --ignored"]
+#[ignore = "the full fit and its refinement take about 9-15 minutes: cargo test --release --test ephemeris -- --ignored. \
+            Known to fail (issue 3, open): the rerun reaches a lower cost (rms 502.92 km, committed 502.99) 3.6σ away in λ0 of Janus, \
+            and 5.9σ in its ζ, because the inclinations are weakly determined by the 50-year stage"]
 fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
     // The committed state was made as the binary makes it: `ephemeris --fit` (the staged fit)
     // then `ephemeris --refine` (the last stage iterated until its steps are below 0.1σ). The
