@@ -153,18 +153,7 @@ fn a_run_failing_while_rendering_leaves_the_previous_report_intact() {
 fn rows_with_one_value(published: &PublishedSet, key: &str, value: f64) -> Vec<ComparisonRow> {
     let mut rows: Vec<ComparisonRow> = published
         .iter()
-        .map(|p| ComparisonRow {
-            key: p.key.clone(),
-            value: None,
-            unit: p.unit.clone(),
-            published: p.value,
-            abs_dev: None,
-            rel_dev: None,
-            tolerance: "-".into(),
-            class: p.tolerance_class().to_string(),
-            status: Status::Missing,
-            reason: Some("test".into()),
-        })
+        .map(|p| ComparisonRow::not_regenerated(p, "-".into(), Status::Missing, "test"))
         .collect();
     let row = rows.iter_mut().find(|r| r.key == key).unwrap();
     // Written as "reproduced": the check must re-judge the value, not trust the stored status.

@@ -58,6 +58,24 @@ pub struct ComparisonRow {
     pub reason: Option<String>,
 }
 
+impl ComparisonRow {
+    /// The row of a published value with no regenerated counterpart (`missing` or `quoted`).
+    pub fn not_regenerated(published: &PublishedValue, tolerance: String, status: Status, reason: impl Into<String>) -> Self {
+        ComparisonRow {
+            key: published.key.clone(),
+            value: None,
+            unit: published.unit.clone(),
+            published: published.value,
+            abs_dev: None,
+            rel_dev: None,
+            tolerance,
+            class: published.tolerance_class().to_string(),
+            status,
+            reason: Some(reason.into()),
+        }
+    }
+}
+
 /// Errors of the comparison.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CompareError {
@@ -123,18 +141,7 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
                     Some(source) => (Status::Quoted, source),
                     None => (Status::Missing, missing_reason(&p.key)),
                 };
-                ComparisonRow {
-                    key: p.key.clone(),
-                    value: None,
-                    unit: p.unit.clone(),
-                    published: p.value,
-                    abs_dev: None,
-                    rel_dev: None,
-                    tolerance,
-                    class: class.to_string(),
-                    status,
-                    reason: Some(reason),
-                }
+                ComparisonRow::not_regenerated(p, tolerance, status, reason)
             }
             Some((v, _)) => {
                 let value = convert(v.value, &v.unit, &p.unit)
