@@ -283,18 +283,15 @@ pub fn absent_mode_reason(name: &str) -> String {
 
 /// Osculating semi-major axis (km; μ = G(M♄ + m)) of the circular orbit in Saturn's equator
 /// whose angular rate is `mean_motion_rad_per_year` under the zonal field of `model`: the
-/// radius r balances the equatorial radial gravity, n² r = G(M♄ + m)/r² · (1 + 3/2 J2 (R/r)²
-/// − 15/8 J4 (R/r)⁴ + 35/16 J6 (R/r)⁶), and a = 1/(2/r − (n r)²/μ). `None` if no radius
-/// within a factor 2 of Kepler's balances it.
+/// radius r where n² r balances the model's own equatorial gravity (J2, J4, J6), and
+/// a = 1/(2/r − (n r)²/μ). `None` if no radius within a factor 2 of Kepler's balances it.
 pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mean_motion_rad_per_year: f64) -> Option<f64> {
     let n = mean_motion_rad_per_year / (DAYS_PER_JULIAN_YEAR * 86_400.0);
     let mu = model.two_body_mu_km3_s2(body);
-    let [j2, j4, j6] = model.saturn.j2_j4_j6;
-    let radius = model.saturn.reference_radius_km;
-    let excess = |r: f64| {
-        let q = (radius / r).powi(2);
-        n * n * r - mu / (r * r) * (1.0 + 1.5 * j2 * q - 15.0 / 8.0 * j4 * q * q + 35.0 / 16.0 * j6 * q * q * q)
-    };
+    // The relative acceleration of the satellite is Saturn's field scaled by (M♄ + m)/M♄ (see
+    // `SaturnSystemModel::accelerations`); in the equator it is radial.
+    let field_scale = mu / model.saturn.gm_km3_s2;
+    let excess = |r: f64| n * n * r + field_scale * model.saturn.acceleration_km_s2(&[r, 0.0, 0.0])[0];
     let kepler = (mu / (n * n)).cbrt();
     let (mut lo, mut hi) = (0.5 * kepler, 2.0 * kepler);
     if !(n > 0.0 && excess(lo) < 0.0 && excess(hi) > 0.0) {
@@ -327,8 +324,8 @@ fn explain_constant_term(art: &mut Artifact, model: &SaturnSystemModel, body: Bo
          reading the frequency per tropical year of 365.2422 d moves the matched a by −2 km.",
         constant.value - closed_form
     );
-    constant.deviation_reason = Some(reason.clone());
-    art.note(reason);
+    constant.deviation_reason = Some(reason);
+    art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
 }
 
 /// `tab:propmod`: the proper modes with their frequency, phase at J2000 and period.
@@ -426,9 +423,8 @@ pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Ve
 /// modulus of the φ term of its semi-major axis (`semi_major_axis[b]`, the fundamental of the
 /// square wave the swaps draw in a); the table also gives half the jump between the 1-year
 /// plateau means either side of each swap, which for a square wave is π/4 of it.
-pub fn swap_artifact(series: &[ElementSeries; 2], semi_major_axis: &[Spectrum; 2], phi: &Fundamental) -> Artifact {
+pub fn swap_artifact(series: &[ElementSeries; 2], swaps: &[f64], semi_major_axis: &[Spectrum; 2], phi: &Fundamental) -> Artifact {
     let mut art = Artifact::new("text:swap", "The orbital swaps", Section::OrbitalMotion);
-    let swaps = swap_epochs_years(series, SWAP_SMOOTHING_DAYS);
     let mut rows = vec![];
     let mut amplitudes = [vec![], vec![]];
     for (b, s) in series.iter().enumerate() {
@@ -436,7 +432,7 @@ pub fn swap_artifact(series: &[ElementSeries; 2], semi_major_axis: &[Spectrum; 2
             let vals: Vec<f64> = (0..s.len()).filter(|&i| s.time_years(i) >= t0 && s.time_years(i) <= t1).map(|i| s.semi_major_axis_km[i]).collect();
             vals.iter().sum::<f64>() / vals.len().max(1) as f64
         };
-        for &t in &swaps {
+        for &t in swaps {
             let before = mean_around(t - 1.5, t - 0.5);
             let after = mean_around(t + 0.5, t + 1.5);
             if t - 1.5 > s.time_years(0) && t + 1.5 < s.time_years(s.len() - 1) {
@@ -447,7 +443,7 @@ pub fn swap_artifact(series: &[ElementSeries; 2], semi_major_axis: &[Spectrum; 2
     let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let (half_jump_j, half_jump_e) = (mean(&amplitudes[0]), mean(&amplitudes[1]));
     let phi_amplitude = |spec: &Spectrum| {
-        spec.terms.iter().filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution).map(|t| t.modulus()).fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+        spec.terms.iter().filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution).map(|t| t.modulus()).reduce(f64::max)
     };
     match (phi_amplitude(&semi_major_axis[0]), phi_amplitude(&semi_major_axis[1])) {
         (Some(aj), Some(ae)) => {
@@ -462,7 +458,7 @@ pub fn swap_artifact(series: &[ElementSeries; 2], semi_major_axis: &[Spectrum; 2
         }
     }
     rows.push(vec!["half jump of the 1-year plateau means (km), Janus / Epimetheus".into(), format!("{half_jump_j:.3} / {half_jump_e:.3}")]);
-    for t in &swaps {
+    for t in swaps {
         rows.push(vec!["swap epoch (decimal year, smoothed a_J = a_E)".into(), format!("{:.3}", 2000.0 + t)]);
     }
     art.table = Some(TableRows { header: vec!["quantity".into(), "value".into()], rows });
@@ -572,9 +568,9 @@ pub fn orbital_motion_artifacts(eph: &SampledEphemeris, model: &SaturnSystemMode
     out.push(term_table("tab:zetajan", "ζ of Janus", &spectra.inclination_vector[0], &modes, &["Omega_J", "omega"], vec![ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(term_table("tab:zetaepim", "ζ of Epimetheus", &spectra.inclination_vector[1], &modes, &["phi", "Omega_E", "omega"], vec![ae(3), ae(1), ae(2)], SeriesConvention::Exponential, 1.0, "1", 1.0));
     out.push(drift_artifact(&series));
-    out.push(swap_artifact(&series, &spectra.semi_major_axis, mode(&modes, "phi").ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?));
-    out.push(horseshoe_artifact(&modes, model));
     let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
+    out.push(swap_artifact(&series, &swaps, &spectra.semi_major_axis, mode(&modes, "phi").ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?));
+    out.push(horseshoe_artifact(&modes, model));
     out.push(swap_figure_artifact(&series, &swaps)?);
     let representation = regenerated_representation(&spectra, &modes, "NAFF of the ephemeris's osculating elements")?;
     let paper_cut = representation.truncated(&PAPER_SERIES_LENGTHS, "NAFF of the ephemeris's osculating elements, cut to the paper's table lengths");
@@ -889,13 +885,14 @@ pub fn distance_figure_artifact(
             .fold(0.0, f64::max)
     };
     let (worst_paper, worst_full) = (largest_distances_km(paper_length), largest_distances_km(full));
+    let drawn = [(paper_length, "series cut as the paper's tables"), (full, "every term kept")]
+        .map(|(d, name)| (d, name, d.times_years.iter().map(|t| 2000.0 + t).collect::<Vec<f64>>()));
     for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let series = [(paper_length, "series cut as the paper's tables"), (full, "every term kept")]
-            .into_iter()
-            .map(|(d, name)| {
-                let years: Vec<f64> = d.times_years.iter().map(|t| 2000.0 + t).collect();
-                let (x, y) = max_per_bin(&years, &d.distance_km[b], FIGURE_BINS);
-                Series { name: name.into(), x, y, points: true }
+        let series = drawn
+            .iter()
+            .map(|(d, name, years)| {
+                let (x, y) = max_per_bin(years, &d.distance_km[b], FIGURE_BINS);
+                Series { name: (*name).into(), x, y, points: true }
             })
             .collect();
         panels.push(Panel { title: body.name().into(), x_label: "year (TDB)".into(), y_label: "distance (km)".into(), series });

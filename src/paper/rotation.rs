@@ -607,6 +607,11 @@ struct SpanLibration {
     libration_deg: Vec<f64>,
 }
 
+/// Smallest and largest of `values` (∞, −∞ for none).
+fn value_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values.into_iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+}
+
 /// Half the peak-to-peak of `values` over each whole cycle of length `period` (same unit as
 /// `times`, which must increase), from the first sample on: the amplitude envelope of an
 /// oscillation as one reads it on a plot. Cycles with fewer than 4 samples are skipped.
@@ -619,7 +624,7 @@ pub fn cycle_amplitudes(times: &[f64], values: &[f64], period: f64) -> Vec<f64> 
         let end = start + times[start..].iter().take_while(|&&t| t < cycle_end).count();
         let whole = end < times.len() || times[times.len() - 1] >= cycle_end;
         if whole && end - start >= 4 {
-            let (lo, hi) = values[start..end].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            let (lo, hi) = value_range(values[start..end].iter().copied());
             out.push(0.5 * (hi - lo));
         }
         start = end.max(start + 1);
@@ -639,7 +644,7 @@ fn span_libration(body: Body, outputs: &[OutputSample], span_years: (f64, f64)) 
         source: NaffError::BadOption { name: "terms", reason: "no short-period term found in γ".into() },
     })?;
     let cycles = cycle_amplitudes(&t, &deg, 2.0 * std::f64::consts::PI / main.frequency);
-    let cycle_amplitude_range_deg = cycles.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+    let cycle_amplitude_range_deg = value_range(cycles);
     Ok(SpanLibration {
         mean_spin_rad_per_year: gamma.mean_spin.slope_rad_per_day * DAYS_PER_JULIAN_YEAR,
         frequency_rad_per_year: main.frequency,
@@ -666,7 +671,8 @@ fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Art
             let l = span_libration(run.body, &run.outputs, span)?;
             let label = span_label(span);
             amplitudes[b][s] = l.amplitude_deg;
-            cycle_ranges[b] = (cycle_ranges[b].0.min(l.cycle_amplitude_range_deg.0), cycle_ranges[b].1.max(l.cycle_amplitude_range_deg.1));
+            let (lo, hi) = l.cycle_amplitude_range_deg;
+            cycle_ranges[b] = value_range([cycle_ranges[b].0, cycle_ranges[b].1, lo, hi]);
             table.push(RegeneratedValue::new(format!("tab:forlongi/{name}/frequency_{label}"), l.frequency_rad_per_year, "rad/y"));
             table.push(RegeneratedValue::new(format!("tab:forlongi/{name}/amplitude_{label}"), l.amplitude_deg, "deg"));
             spins.push(RegeneratedValue::new(format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"), l.mean_spin_rad_per_year, "rad/y"));
@@ -825,7 +831,7 @@ mod tests {
             let expected = envelope(k as f64 + 0.5);
             assert!((a - expected).abs() < 0.02, "cycle {k}: {a} vs {expected}");
         }
-        let (lo, hi) = cycles.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+        let (lo, hi) = super::value_range(cycles.iter().copied());
         assert!((lo - 1.8).abs() < 0.01 && (hi - 2.2).abs() < 0.01, "{lo} {hi}");
     }
 }
