@@ -656,7 +656,16 @@ fn span_libration(body: Body, outputs: &[OutputSample], span_years: (f64, f64)) 
 }
 
 /// `tab:forlongi`, `fig:forlongi` and `text:forlongi` (mean spins) for both bodies and spans.
-fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Artifact>, [[f64; 2]; 2], [(f64, f64); 2]), RotationSectionError> {
+/// The artifacts of the physical librations and what the summary keeps of them, per body.
+struct PhysicalLibrations {
+    artifacts: Vec<Artifact>,
+    /// Amplitude of the main term on each span (deg).
+    amplitudes_deg: [[f64; 2]; 2],
+    /// Smallest and largest per-cycle amplitude over both spans (deg).
+    cycle_ranges_deg: [(f64, f64); 2],
+}
+
+fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<PhysicalLibrations, RotationSectionError> {
     let mut table = Artifact::new("tab:forlongi", "Longitudinal physical librations γ", Section::Rotation);
     let mut spins = Artifact::new("text:forlongi", "Mean spins removed from the long-axis longitude", Section::Rotation);
     let mut figure = Artifact::new("fig:forlongi", "Physical longitudinal librations γ", Section::Rotation);
@@ -706,7 +715,7 @@ fn physical_libration_artifacts(runs: &[BodyRotationRuns; 2]) -> Result<(Vec<Art
     table.note("γ is the inertial longitude of the long axis minus a straight line fitted on the span (the mean spin); the frequency and amplitude are those of the strongest short-period term of its frequency analysis on the span (3.2 years cannot split λ ± φ − ϖ from λ − ϖ, as the paper says).");
     figure.figure = Some(Figure { panels, columns: 2 });
     table.note("The amplitude column also gives, in brackets, the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
-    Ok((vec![table, spins, figure], amplitudes, cycle_ranges))
+    Ok(PhysicalLibrations { artifacts: vec![table, spins, figure], amplitudes_deg: amplitudes, cycle_ranges_deg: cycle_ranges })
 }
 
 /// `tab:freqlib`, with the damping check in the notes.
@@ -782,8 +791,8 @@ pub fn rotation_artifacts(
     let (tidal_fig, tidal_text) = tidal_figure(runs, &spectra);
     arts.push(tidal_fig);
     arts.push(tidal_text);
-    let (physical, gamma_amplitudes, gamma_cycle_ranges) = physical_libration_artifacts(runs)?;
-    arts.extend(physical);
+    let physical = physical_libration_artifacts(runs)?;
+    arts.extend(physical.artifacts);
     let bodies = [0, 1].map(|b| {
         let (run, spec) = (&runs[b], &spectra[b]);
         let mean_obliquity = spec.obliquity_arcsec.terms.iter().find(|t| t.frequency == 0.0).map(|t| t.amplitude.re);
@@ -791,8 +800,8 @@ pub fn rotation_artifacts(
         BodyRotationSummary {
             free_periods_days: run.free.modes.map(|m| m.period_days),
             mean_obliquity_arcsec: mean_obliquity,
-            physical_libration_amplitude_deg: gamma_amplitudes[b],
-            physical_libration_cycle_range_deg: gamma_cycle_ranges[b],
+            physical_libration_amplitude_deg: physical.amplitudes_deg[b],
+            physical_libration_cycle_range_deg: physical.cycle_ranges_deg[b],
             tidal_libration_max_deg: run.outputs.iter().map(|s| s.tidal_libration_rad.abs()).fold(0.0, f64::max) * DEG_PER_RAD,
             mean_motion_rad_per_year: mean_motions[b],
         }
