@@ -1,4 +1,4 @@
-//! Time of the built-in ephemeris: Saturn (J2, J4, J6) + Janus + Epimetheus, 1950–2050 at
+//! Time of the built-in ephemeris: Saturn (J2, J4, J6, perturber rings) + Janus + Epimetheus, 1950–2050 at
 //! 1 h output, from the committed fitted state at J2000 (issue 3 target: ≤ 3 s on one core;
 //! REBOUND WHFast + REBOUNDx at a 10-min step takes about 13 s for the same sampling here).
 //!
@@ -148,4 +148,11 @@ fn main() {
     drop(eph);
     let (t_baseline, _) = time_century(&model, &initial, baseline);
     println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);
+    // The cost of the perturber rings: the default configuration without them.
+    if model.rings.is_some() {
+        let bare = SaturnSystemModel { rings: None, ..model.clone() };
+        print!("without the perturber rings: ");
+        let (t_bare, _) = time_century(&bare, &initial, default);
+        println!("default with / without rings time ratio: {:.3}", t_default / t_bare);
+    }
 }

@@ -171,6 +171,25 @@ pub struct Parameters {
     pub epimetheus: Satellite,
     pub observations: Observations,
     pub laplace: LaplaceInputs,
+    /// Force-model switches of the built-in ephemeris (absent: the defaults).
+    #[serde(default)]
+    pub ephemeris_model: EphemerisModelOptions,
+}
+
+/// Force-model switches of the built-in ephemeris (`[ephemeris_model]` in the parameter file).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EphemerisModelOptions {
+    /// Adds the secular field of the `[[laplace.perturber]]` bodies, each averaged into a ring
+    /// on its orbit (`ephemeris::rings`). On by default: it brings the regenerated node and
+    /// apse rates to the published ones and lowers the fit residuals of the inclination vectors.
+    pub perturber_rings: bool,
+}
+
+impl Default for EphemerisModelOptions {
+    fn default() -> Self {
+        EphemerisModelOptions { perturber_rings: true }
+    }
 }
 
 impl Parameters {

@@ -678,3 +678,47 @@ fn spk_source_without_the_feature_is_an_error_saying_how_to_enable_it() {
     let err = janus_epimetheus::report::stages::spk_ephemeris(std::path::Path::new("/data/sat441.bsp")).unwrap_err().to_string();
     assert!(err.contains("spk:/data/sat441.bsp") && err.contains("--features spk"), "{err}");
 }
+
+#[test]
+fn perturber_rings_change_the_node_rate_as_the_laplace_plane_formula_says() {
+    // The ring field changes the node rate of a circular orbit by (A″ + 2A′/ρ)/(2n); to first
+    // order in the masses this is the classical secular rate −(1/4) n (mᵢ/M♄) α² b_{3/2}^{(1)}(α)
+    // of equ:omegi, computed independently in analytic::laplace (Laplace coefficient by
+    // quadrature). That formula assumes Kepler's n² ρ³ = GM♄, so both use Kepler's n here.
+    use janus_epimetheus::analytic::laplace::perturber_node_rate;
+    use janus_epimetheus::ephemeris::rings::RingField;
+    let params = Parameters::paper_default().unwrap();
+    let rings = RingField::from_perturbers(&params.laplace.perturber).unwrap();
+    for rho_km in [149_500.0, 151_460.0, 154_000.0] {
+        let n_rad_s = (params.saturn.gm_km3_s2 / (rho_km * rho_km * rho_km)).sqrt();
+        let n_rad_y = n_rad_s * DAYS_PER_JULIAN_YEAR * SECONDS_PER_DAY;
+        let ring_rate = rings.node_rate_change_rad_s(rho_km, n_rad_s) * DAYS_PER_JULIAN_YEAR * SECONDS_PER_DAY;
+        let formula: f64 = params
+            .laplace
+            .perturber
+            .iter()
+            .map(|p| perturber_node_rate(n_rad_y, p.gm_km3_s2, params.saturn.gm_km3_s2, rho_km, p.semi_major_axis_km).unwrap())
+            .sum();
+        eprintln!("ρ = {rho_km} km: ring field {ring_rate:.9e} rad/y, equ:omegi {formula:.9e} rad/y");
+        // Agreement to the truncation of the tabulated field (1e-7 of its largest coefficient).
+        assert!(ring_rate < 0.0 && (ring_rate / formula - 1.0).abs() < 1e-6, "{ring_rate} vs {formula}");
+    }
+}
+
+#[test]
+fn the_default_model_has_the_perturber_rings_and_they_conserve_the_invariants() {
+    // The rings are on in data/parameters.toml; the century tests above (energy, L_z to 1e-11)
+    // therefore run with them. Without them the model is the bare Saturn + co-orbitals one.
+    let with = model();
+    assert!(with.rings.is_some());
+    let mut params = Parameters::paper_default().unwrap();
+    params.ephemeris_model.perturber_rings = false;
+    let without = SaturnSystemModel::from_parameters(&params).unwrap();
+    assert!(without.rings.is_none());
+    // The rings' field is a small, outward, static perturbation at the co-orbitals' distance.
+    let r = [151_460.0, 0.0, 0.0];
+    let (a, b) = (with.central_field_km_s2(&r)[0], without.central_field_km_s2(&r)[0]);
+    let relative = (a - b) / b;
+    eprintln!("radial field change by the rings at 151,460 km: {relative:.3e}");
+    assert!(relative < 0.0 && relative > -1e-5, "{relative}");
+}

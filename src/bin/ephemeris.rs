@@ -1,7 +1,7 @@
 //! `ephemeris`: the built-in ephemeris of Janus and Epimetheus (issue 3).
 //!
 //! * `--fit`: fit the initial elements at J2000 to the paper's published orbital
-//!   representation and write `data/ephemeris-fit.toml` (about 20 minutes);
+//!   representation and write `data/ephemeris-fit.toml` (about 7 minutes on a quiet machine);
 //! * `--refine`: continue the fit in `--fit-file` (or the committed one) with its last stage,
 //!   until the steps fall below 0.1σ, and write it back (minutes);
 //! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states, columns

@@ -168,7 +168,7 @@ pub struct InitialStateReport {
     pub j2: f64,
     pub j4: f64,
     pub j6: f64,
-    pub forces: &'static str,
+    pub forces: String,
     pub bodies: Vec<InitialBodyState>,
 }
 
@@ -199,10 +199,22 @@ impl InitialStateReport {
             j2,
             j4,
             j6,
-            forces: "Saturn monopole + zonal J2, J4, J6 (spin axis fixed along z), Janus–Epimetheus mutual attraction, indirect terms of the Saturn-centred frame",
+            forces: forces_description(model),
             bodies: vec![body(0, "Janus", initial.janus), body(1, "Epimetheus", initial.epimetheus)],
         })
     }
+}
+
+/// The force model in words, with the perturber rings (name, GM in km³/s², radius in km) when on.
+fn forces_description(model: &SaturnSystemModel) -> String {
+    let mut text = "Saturn monopole + zonal J2, J4, J6 (spin axis fixed along z), Janus–Epimetheus mutual attraction, \
+                    indirect terms of the Saturn-centred frame"
+        .to_string();
+    if let Some(rings) = &model.rings {
+        let list: Vec<String> = rings.rings.iter().map(|r| format!("{} (GM {}, a {} km)", r.name, r.gm_km3_s2, r.radius_km)).collect();
+        text.push_str(&format!("; secular field of perturbers averaged into rings in Saturn's equator: {}", list.join(", ")));
+    }
+    text
 }
 
 #[cfg(test)]

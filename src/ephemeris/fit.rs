@@ -284,7 +284,15 @@ pub fn refine_fit(
 }
 
 /// Finite-difference steps of the parameters (a in km, the rest dimensionless).
-const FD_STEPS: [f64; 6] = [1e-4, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8];
+///
+/// The integration is not a perfectly smooth function of its initial state at the mm level
+/// (the number of implicit sweeps per step changes with the state), so the steps must move the
+/// residuals far above that. Measured on the committed state over ±50 y: Jacobian columns of λ,
+/// q of Janus and p of Epimetheus taken with steps 1e-9, 1e-8, 1e-7 differ from those with 1e-6
+/// by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature). With 1e-8
+/// the fit stalled on a noisy cost valley and two runs of nearly the same model ended up to
+/// 3.8σ apart in ζ.
+const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
 
 /// Fits the initial elements; `progress(stage, iteration, rms_km)` is called after each
 /// iteration.

@@ -16,6 +16,7 @@ pub mod export;
 pub mod fit;
 pub mod nbody;
 pub mod representation;
+pub mod rings;
 pub mod spline;
 
 
@@ -79,6 +80,11 @@ impl Default for EphemerisConfig {
     /// (CPU times with the two-lane field, on the shared 2-core machine under a load of ≈ 5;
     /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
     /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
+    ///
+    /// With the perturber rings (on by default since they were added), same machine, quiet:
+    /// 30 min, tolerance 1e-9: max ΔE/E 6.4e-13 over 100 y, half-step Δr 6.1 m after 50 y,
+    /// 2.72 s CPU against 2.43 s for the same run without the rings (ratio 1.12, `cargo bench
+    /// --bench ephemeris_speed` prints it).
     ///
     /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
     /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by

@@ -30,10 +30,11 @@
 //! z-component of the total angular momentum
 //! ([`SaturnSystemModel::barycentric_angular_momentum_z`]) are exact invariants.
 //!
-//! Extension point: distant perturbers (Titan, the Sun, … of `tab:lapla`) would enter as
-//! extra time-dependent terms in [`SaturnSystemModel::accelerations`] through the `time_s`
-//! argument of [`AccelerationModel::acceleration`], each with its own direct and indirect
-//! part; they are not modelled yet.
+//! Distant perturbers (Mimas … Iapetus and the Sun of `tab:lapla`) enter, when switched on
+//! (`[ephemeris_model] perturber_rings`), as their secular field: each is averaged into a ring
+//! on its orbit ([`super::rings`]). The ring field is added to Saturn's g(r) above (the rings
+//! are centred on Saturn), so the same indirect terms and the same invariants hold, with the
+//! rings' potential in the energy.
 //!
 //! # Integrator
 //!
@@ -50,7 +51,9 @@
 //!
 //! Cost: the force ([`SaturnSystemModel::accelerations`]) is about half of the run time; the
 //! zonal fields of both satellites are evaluated in one lane-wise pass
-//! ([`ZonalGravity::acceleration_pair_km_s2`]) that the compiler maps onto two-lane SIMD.
+//! ([`ZonalGravity::acceleration_pair_km_s2`]) that the compiler maps onto two-lane SIMD. The
+//! perturber rings add a polynomial of six terms per point, also for both points in one pass
+//! and inlined into the force (not inlined, the call cost 50 % of the run time; inlined, 12 %).
 //!
 //! Round-off behaviour (measured, see `tests/ephemeris.rs`): the energy error is not a pure
 //! random walk but a slow linear drift whose rate is proportional to the step, about
@@ -64,6 +67,7 @@
 // Index loops over small fixed-size state arrays read closer to the formulas.
 #![allow(clippy::needless_range_loop)]
 
+use super::rings::{RingError, RingField};
 use crate::elements::{elements_to_cartesian, CartesianState, ElementsError, OsculatingElements};
 use crate::params::{Body, Parameters};
 
@@ -79,7 +83,7 @@ pub enum NbodyError {
     #[error("invalid N-body parameter `{parameter}` = {value}: {reason}")]
     InvalidParameter { parameter: &'static str, value: f64, reason: &'static str },
     /// The state became non-finite (collision or blow-up).
-    #[error("integration produced a non-finite state at t = {time_s} s from the start epoch")]
+    #[error("integration produced a non-finite state at t = {time_s} s from the start epoch (a close encounter, or a body outside the interval {lo}-{hi} km from Saturn on which the perturber rings are tabulated)", lo = super::rings::RING_DOMAIN_KM.0, hi = super::rings::RING_DOMAIN_KM.1)]
     NonFiniteState { time_s: f64 },
     /// The implicit step equations did not converge.
     #[error("Gauss-Radau iteration did not converge at t = {time_s} s (relative change {relative_change:e}); reduce the step")]
@@ -87,6 +91,9 @@ pub enum NbodyError {
     /// Building a state from elements failed.
     #[error("initial elements of {body}: {source}")]
     Elements { body: &'static str, source: ElementsError },
+    /// The perturber rings could not be built.
+    #[error("perturber rings: {0}")]
+    Rings(#[from] RingError),
 }
 
 /// A conservative second-order system ẍ = f(t, x) of dimension `D`.
@@ -245,20 +252,50 @@ pub struct SaturnSystemModel {
     pub saturn: ZonalGravity,
     /// G m of Janus and Epimetheus (km³/s²), in [`Body::BOTH`] order.
     pub satellite_gm_km3_s2: [f64; 2],
+    /// Secular field of the distant perturbers, if switched on.
+    pub rings: Option<RingField>,
 }
 
 impl SaturnSystemModel {
-    /// The model with the paper's inputs (`tab:param`: Saturn GM, R_eq, J2; J4, J6; satellite GMs).
+    /// The model with the paper's inputs (`tab:param`: Saturn GM, R_eq, J2; J4, J6; satellite
+    /// GMs), and the perturber rings of `tab:lapla` when `[ephemeris_model] perturber_rings`.
     pub fn from_parameters(params: &Parameters) -> Result<Self, NbodyError> {
         let s = &params.saturn;
-        Self::new(
+        let model = Self::new(
             ZonalGravity {
                 gm_km3_s2: s.gm_km3_s2,
                 reference_radius_km: s.radius_equatorial_km,
                 j2_j4_j6: [s.j2, s.j4, s.j6],
             },
             [params.janus.gm_km3_s2, params.epimetheus.gm_km3_s2],
-        )
+        )?;
+        Ok(if params.ephemeris_model.perturber_rings {
+            model.with_rings(RingField::from_perturbers(&params.laplace.perturber)?)
+        } else {
+            model
+        })
+    }
+
+    /// The same model with the secular field of perturber rings added.
+    pub fn with_rings(self, rings: RingField) -> Self {
+        SaturnSystemModel { rings: Some(rings), ..self }
+    }
+
+    /// The field of Saturn (and of the rings, when present) at a Saturn-centred point (km/s²).
+    pub fn central_field_km_s2(&self, r_km: &[f64; 3]) -> [f64; 3] {
+        let mut g = self.saturn.acceleration_km_s2(r_km);
+        if let Some(rings) = &self.rings {
+            let extra = rings.acceleration_km_s2(r_km);
+            for c in 0..3 {
+                g[c] += extra[c];
+            }
+        }
+        g
+    }
+
+    /// Potential (positive convention, km²/s²) of Saturn and of the rings at a point.
+    fn central_potential_km2_s2(&self, r_km: &[f64; 3]) -> f64 {
+        self.saturn.potential_km2_s2(r_km) - self.rings.as_ref().map_or(0.0, |rings| rings.potential_km2_s2(r_km))
     }
 
     /// A model from explicit values, validated.
@@ -278,7 +315,7 @@ impl SaturnSystemModel {
         for (name, value) in ["janus.gm_km3_s2", "epimetheus.gm_km3_s2"].into_iter().zip(satellite_gm_km3_s2) {
             check(name, value, value >= 0.0, "must be non-negative")?;
         }
-        Ok(SaturnSystemModel { saturn, satellite_gm_km3_s2 })
+        Ok(SaturnSystemModel { saturn, satellite_gm_km3_s2, rings: None })
     }
 
     /// μ = G(M♄ + m) of the two-body problem of one satellite, for osculating elements.
@@ -290,7 +327,14 @@ impl SaturnSystemModel {
     pub fn accelerations(&self, positions_km: &[f64; 6]) -> [f64; 6] {
         let r1 = [positions_km[0], positions_km[1], positions_km[2]];
         let r2 = [positions_km[3], positions_km[4], positions_km[5]];
-        let [g1, g2] = self.saturn.acceleration_pair_km_s2(&[r1, r2]);
+        let [mut g1, mut g2] = self.saturn.acceleration_pair_km_s2(&[r1, r2]);
+        if let Some(rings) = &self.rings {
+            let [e1, e2] = rings.acceleration_pair_km_s2(&[r1, r2]);
+            for c in 0..3 {
+                g1[c] += e1[c];
+                g2[c] += e2[c];
+            }
+        }
         let [gm1, gm2] = self.satellite_gm_km3_s2;
         let ratio1 = gm1 / self.saturn.gm_km3_s2;
         let ratio2 = gm2 / self.saturn.gm_km3_s2;
@@ -335,8 +379,8 @@ impl SaturnSystemModel {
         let r1 = [state[0], state[1], state[2]];
         let r2 = [state[6], state[7], state[8]];
         let d = ((r2[0] - r1[0]).powi(2) + (r2[1] - r1[1]).powi(2) + (r2[2] - r1[2]).powi(2)).sqrt();
-        let potential = -gms[1] * self.saturn.potential_km2_s2(&r1)
-            - gms[2] * self.saturn.potential_km2_s2(&r2)
+        let potential = -gms[1] * self.central_potential_km2_s2(&r1)
+            - gms[2] * self.central_potential_km2_s2(&r2)
             - gms[1] * gms[2] / d;
         kinetic + potential
     }

@@ -272,8 +272,9 @@ pub fn absent_mode_reason(name: &str) -> String {
         "the slow mode ω is not in this ephemeris: no term of ζ_J slower than 0.5 rad/y among the terms the analysis kept. \
          The paper finds ω with the same amplitude in ζ_J and ζ_E and a period longer than its 100-y span, so it is a slow \
          displacement of both orbit planes together with respect to the reference plane, not a mode of the pair. \
-         The built-in model integrates Janus and Epimetheus about Saturn's equator with no Sun and no outer satellites, \
-         so that plane is their Laplace plane and does not move: the forced term is zero by construction. \
+         The built-in model integrates Janus and Epimetheus about Saturn's equator, with the Sun and the major satellites \
+         only as rings in that equator (their inclinations left out), so that plane is their Laplace plane and does not \
+         move: the forced term is zero by construction. \
          HORIZONS or SPK input (`--ephemeris`), whose orbits feel the Sun and Titan in a frame tied to an adopted pole, can show it."
             .into()
     } else {
@@ -282,8 +283,9 @@ pub fn absent_mode_reason(name: &str) -> String {
 }
 
 /// Osculating semi-major axis (km; μ = G(M♄ + m)) of the circular orbit in Saturn's equator
-/// whose angular rate is `mean_motion_rad_per_year` under the zonal field of `model`: the
-/// radius r where n² r balances the model's own equatorial gravity (J2, J4, J6), and
+/// whose angular rate is `mean_motion_rad_per_year` under the central field of `model`: the
+/// radius r where n² r balances the model's own equatorial gravity (J2, J4, J6, and the
+/// perturber rings when the model has them), and
 /// a = 1/(2/r − (n r)²/μ). `None` if no radius within a factor 2 of Kepler's balances it.
 pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mean_motion_rad_per_year: f64) -> Option<f64> {
     let n = mean_motion_rad_per_year / (DAYS_PER_JULIAN_YEAR * 86_400.0);
@@ -291,7 +293,7 @@ pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mea
     // The relative acceleration of the satellite is Saturn's field scaled by (M♄ + m)/M♄ (see
     // `SaturnSystemModel::accelerations`); in the equator it is radial.
     let field_scale = mu / model.saturn.gm_km3_s2;
-    let excess = |r: f64| n * n * r + field_scale * model.saturn.acceleration_km_s2(&[r, 0.0, 0.0])[0];
+    let excess = |r: f64| n * n * r + field_scale * model.central_field_km_s2(&[r, 0.0, 0.0])[0];
     let kepler = (mu / (n * n)).cbrt();
     let (mut lo, mut hi) = (0.5 * kepler, 2.0 * kepler);
     if !(n > 0.0 && excess(lo) < 0.0 && excess(hi) > 0.0) {
@@ -376,6 +378,13 @@ pub fn drift_fits(s: &ElementSeries) -> ((f64, f64, f64, f64), (f64, f64, f64, f
     (linear_fit(&t, &e), linear_fit(&t, &inc_arcmin))
 }
 
+/// Why e at J2000 of the built-in ephemeris can stand off the paper's (shown only when it does).
+pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from the initial elements that minimise \
+     the position-like residuals (km) of a, λ, z and ζ together against the published series (ephemeris::fit), and that cost fixes e \
+     only loosely, trading the z residuals against the λ residuals of the truncated series near the swaps. Measured (issue 3): the same \
+     fit with the four residual families weighted alike puts e of Janus 9 % and of Epimetheus 7 % below the paper, whereas the formal \
+     1σ of the fit on e is 0.4 %. With a real HORIZONS table (--ephemeris horizons:DIR) e is read, not fitted.";
+
 /// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
 pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
     let mut art = Artifact::new("text:drift", "Linear drifts of e and I", Section::OrbitalMotion);
@@ -384,7 +393,7 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
         let name = s.body.name();
         let ((es, ess, ev, evs), (is, iss, iv, ivs)) = drift_fits(s);
         art.push(RegeneratedValue::new(format!("text:drift/{name}:e/slope_per_year"), es, "y^-1"));
-        art.push(RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1"));
+        art.push(RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1").because(ECCENTRICITY_FIT_REASON));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:I/slope_per_year"), is, "arcmin/y"));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:I/value_at_J2000"), iv, "arcmin"));
         rows.push(vec![name.into(), format!("({es:.5e} ± {ess:.3e}) t + {ev:.5e} ± {evs:.3e}"), format!("({is:.5e} ± {iss:.3e}) t + {iv:.5} ± {ivs:.3e} arcmin")]);

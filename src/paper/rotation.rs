@@ -411,8 +411,15 @@ fn body_term_tables(body: Body, spectra: &OutputSpectra, summary: &OrbitalSummar
         .iter()
         .map(as_modulus_and_phase)
         .collect();
+    let mut longi_table = term_table_artifact(longi, &format!("Tidal longitudinal librations ψ of {name}"), Section::Rotation, &longi_names, &psi_terms, "deg");
+    let e_at_j2000 = summary.eccentricity_at_j2000[crate::ephemeris::nbody::body_index(body)];
+    for v in longi_table.values.iter_mut().filter(|v| v.key.ends_with("/amplitude") && v.deviation_reason.is_none()) {
+        v.deviation_reason = Some(format!(
+            "ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."
+        ));
+    }
     let mut arts = vec![
-        term_table_artifact(longi, &format!("Tidal longitudinal librations ψ of {name}"), Section::Rotation, &longi_names, &psi_terms, "deg"),
+        longi_table,
         term_table_artifact(lati, &format!("Latitudinal librations η of {name}"), Section::Rotation, &lati_names, &eta_terms, "arcsec"),
         term_table_artifact(wobble, &format!("Motion of the north pole of {name}'s rotation axis (Q1 + iQ2)"), Section::Supplemental, &wobble_names, &q_terms, "m"),
     ];
