@@ -148,11 +148,15 @@ fn main() {
     drop(eph);
     let (t_baseline, _) = time_century(&model, &initial, baseline);
     println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);
-    // The cost of the perturber rings: the default configuration without them.
-    if model.rings.is_some() {
-        let bare = SaturnSystemModel { rings: None, ..model.clone() };
-        print!("without the perturber rings: ");
-        let (t_bare, _) = time_century(&bare, &initial, default);
-        println!("default with / without rings time ratio: {:.3}", t_default / t_bare);
-    }
+    // The cost of the perturber rings (`[ephemeris_model] perturber_rings`): the default
+    // configuration with them, against the same without.
+    let mut with_rings_params = params.clone();
+    with_rings_params.ephemeris_model.perturber_rings = true;
+    let with_rings = SaturnSystemModel::from_parameters(&with_rings_params).expect("model with rings");
+    let bare = SaturnSystemModel { rings: None, ..with_rings.clone() };
+    print!("with the perturber rings: ");
+    let (t_rings, _) = time_century(&with_rings, &initial, default);
+    print!("without them: ");
+    let (t_bare, _) = time_century(&bare, &initial, default);
+    println!("with / without rings time ratio: {:.3}", t_rings / t_bare);
 }

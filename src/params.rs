@@ -181,14 +181,16 @@ pub struct Parameters {
 #[serde(deny_unknown_fields)]
 pub struct EphemerisModelOptions {
     /// Adds the secular field of the `[[laplace.perturber]]` bodies, each averaged into a ring
-    /// on its orbit (`ephemeris::rings`). On by default: it brings the regenerated node and
-    /// apse rates to the published ones and lowers the fit residuals of the inclination vectors.
+    /// on its orbit (`ephemeris::rings`). Off by default for now: it brings the regenerated node
+    /// and apse rates to the published ones (2.4e-4 → 5e-5 relative) and lowers the fit's ζ
+    /// residuals (47.7 → 16.4 km rms), but the refit with it moves e of Janus 5.7 % off the
+    /// paper (issue 3), so the committed fit is still the one without it.
     pub perturber_rings: bool,
 }
 
 impl Default for EphemerisModelOptions {
     fn default() -> Self {
-        EphemerisModelOptions { perturber_rings: true }
+        EphemerisModelOptions { perturber_rings: false }
     }
 }
 

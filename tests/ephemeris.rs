@@ -651,7 +651,7 @@ fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncer
 #[test]
 #[ignore = "the full fit and its refinement take about 9-15 minutes: cargo test --release --test ephemeris -- --ignored. \
             Known to fail (issue 3, open): the rerun reaches a lower cost (rms 502.92 km, committed 502.99) 3.6σ away in λ0 of Janus, \
-            and 5.9σ in its ζ, because the inclinations are weakly determined by the 50-year stage"]
+            and 5.9σ in its ζ: at the fit's 1e-8 finite-difference steps the Jacobian is dominated by integration noise (measured, see FD_STEPS)"]
 fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
     // The committed state was made as the binary makes it: `ephemeris --fit` (the staged fit)
     // then `ephemeris --refine` (the last stage iterated until its steps are below 0.1σ). The
@@ -706,19 +706,26 @@ fn perturber_rings_change_the_node_rate_as_the_laplace_plane_formula_says() {
 }
 
 #[test]
-fn the_default_model_has_the_perturber_rings_and_they_conserve_the_invariants() {
-    // The rings are on in data/parameters.toml; the century tests above (energy, L_z to 1e-11)
-    // therefore run with them. Without them the model is the bare Saturn + co-orbitals one.
-    let with = model();
-    assert!(with.rings.is_some());
-    let mut params = Parameters::paper_default().unwrap();
-    params.ephemeris_model.perturber_rings = false;
-    let without = SaturnSystemModel::from_parameters(&params).unwrap();
+fn perturber_rings_are_a_switch_and_conserve_the_invariants() {
+    // Off in data/parameters.toml (the committed fit is made without them); on, the model gets
+    // the ring field, a small static outward pull, and keeps the energy and L_z invariants.
+    let without = model();
     assert!(without.rings.is_none());
-    // The rings' field is a small, outward, static perturbation at the co-orbitals' distance.
+    let mut params = Parameters::paper_default().unwrap();
+    params.ephemeris_model.perturber_rings = true;
+    let with = SaturnSystemModel::from_parameters(&params).unwrap();
+    assert!(with.rings.is_some());
     let r = [151_460.0, 0.0, 0.0];
     let (a, b) = (with.central_field_km_s2(&r)[0], without.central_field_km_s2(&r)[0]);
     let relative = (a - b) / b;
     eprintln!("radial field change by the rings at 151,460 km: {relative:.3e}");
     assert!(relative < 0.0 && relative > -1e-5, "{relative}");
+    let start = initial_state(&with);
+    let config = EphemerisConfig { start_days: 0.0, end_days: 10.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 1.0, steps_per_output: 48 };
+    let (eph, _) = integrate_ephemeris(&with, &start, 0.0, &config).unwrap();
+    let (e0, l0) = (with.barycentric_energy(&start), with.barycentric_angular_momentum_z(&start));
+    let worst_e = eph.states().iter().map(|s| ((with.barycentric_energy(s) - e0) / e0).abs()).fold(0.0f64, f64::max);
+    let worst_l = eph.states().iter().map(|s| ((with.barycentric_angular_momentum_z(s) - l0) / l0).abs()).fold(0.0f64, f64::max);
+    eprintln!("with rings, 10 y: max relative energy deviation {worst_e:.2e}, L_z {worst_l:.2e}");
+    assert!(worst_e <= 1e-12 && worst_l <= 1e-12, "{worst_e:e} {worst_l:e}");
 }

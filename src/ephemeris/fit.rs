@@ -292,7 +292,10 @@ pub fn refine_fit(
 /// by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature). With 1e-8
 /// the fit stalled on a noisy cost valley and two runs of nearly the same model ended up to
 /// 3.8σ apart in ζ.
-const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
+/// The committed fit was made with 1e-8, and stays so until the refit that 1e-6 calls for
+/// (issue 3: at the true minimum of this cost e of Janus moves 5.7 % off the paper); a rerun
+/// with 1e-6 does not land on the committed state.
+const FD_STEPS: [f64; 6] = [1e-4, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8];
 
 /// Fits the initial elements; `progress(stage, iteration, rms_km)` is called after each
 /// iteration.

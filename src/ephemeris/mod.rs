@@ -81,7 +81,7 @@ impl Default for EphemerisConfig {
     /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
     /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
     ///
-    /// With the perturber rings (on by default since they were added), same machine, quiet:
+    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, off by default), quiet:
     /// 30 min, tolerance 1e-9: max ΔE/E 6.4e-13 over 100 y, half-step Δr 6.1 m after 50 y,
     /// 2.72 s CPU against 2.43 s for the same run without the rings (ratio 1.12, `cargo bench
     /// --bench ephemeris_speed` prints it).

@@ -272,9 +272,9 @@ pub fn absent_mode_reason(name: &str) -> String {
         "the slow mode ω is not in this ephemeris: no term of ζ_J slower than 0.5 rad/y among the terms the analysis kept. \
          The paper finds ω with the same amplitude in ζ_J and ζ_E and a period longer than its 100-y span, so it is a slow \
          displacement of both orbit planes together with respect to the reference plane, not a mode of the pair. \
-         The built-in model integrates Janus and Epimetheus about Saturn's equator, with the Sun and the major satellites \
-         only as rings in that equator (their inclinations left out), so that plane is their Laplace plane and does not \
-         move: the forced term is zero by construction. \
+         The built-in model integrates Janus and Epimetheus about Saturn's equator, with no Sun and no outer satellites \
+         (or, with `perturber_rings`, only as rings in that equator, their inclinations left out), so that plane is their \
+         Laplace plane and does not move: the forced term is zero by construction. \
          HORIZONS or SPK input (`--ephemeris`), whose orbits feel the Sun and Titan in a frame tied to an adopted pole, can show it."
             .into()
     } else {
@@ -286,7 +286,8 @@ pub fn absent_mode_reason(name: &str) -> String {
 /// whose angular rate is `mean_motion_rad_per_year` under the central field of `model`: the
 /// radius r where n² r balances the model's own equatorial gravity (J2, J4, J6, and the
 /// perturber rings when the model has them), and
-/// a = 1/(2/r − (n r)²/μ). `None` if no radius within a factor 2 of Kepler's balances it.
+/// a = 1/(2/r − (n r)²/μ). `None` if no radius within 3 % of Kepler's balances it (the
+/// oblateness moves it by ≈ 0.4 %; the perturber rings are tabulated only over 144,000–159,000 km).
 pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mean_motion_rad_per_year: f64) -> Option<f64> {
     let n = mean_motion_rad_per_year / (DAYS_PER_JULIAN_YEAR * 86_400.0);
     let mu = model.two_body_mu_km3_s2(body);
@@ -295,7 +296,7 @@ pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mea
     let field_scale = mu / model.saturn.gm_km3_s2;
     let excess = |r: f64| n * n * r + field_scale * model.central_field_km_s2(&[r, 0.0, 0.0])[0];
     let kepler = (mu / (n * n)).cbrt();
-    let (mut lo, mut hi) = (0.5 * kepler, 2.0 * kepler);
+    let (mut lo, mut hi) = (0.97 * kepler, 1.03 * kepler);
     if !(n > 0.0 && excess(lo) < 0.0 && excess(hi) > 0.0) {
         return None;
     }
@@ -381,9 +382,10 @@ pub fn drift_fits(s: &ElementSeries) -> ((f64, f64, f64, f64), (f64, f64, f64, f
 /// Why e at J2000 of the built-in ephemeris can stand off the paper's (shown only when it does).
 pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from the initial elements that minimise \
      the position-like residuals (km) of a, λ, z and ζ together against the published series (ephemeris::fit), and that cost fixes e \
-     only loosely, trading the z residuals against the λ residuals of the truncated series near the swaps. Measured (issue 3): the same \
-     fit with the four residual families weighted alike puts e of Janus 9 % and of Epimetheus 7 % below the paper, whereas the formal \
-     1σ of the fit on e is 0.4 %. With a real HORIZONS table (--ephemeris horizons:DIR) e is read, not fitted.";
+     only loosely, trading the z residuals against the λ residuals of the truncated series near the swaps. Measured (issue 3, with the \
+     perturber rings and a Jacobian free of integration noise): the true minimum of this cost puts e of Janus 5.7 % above the paper, and \
+     the same fit with the four residual families weighted alike 9 % below, whereas the formal 1σ of the fit on e is 0.4 %. With a real \
+     HORIZONS table (--ephemeris horizons:DIR) e is read, not fitted.";
 
 /// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
 pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
