@@ -721,7 +721,7 @@ fn perturber_rings_are_a_switch_and_conserve_the_invariants() {
     eprintln!("radial field change by the rings at 151,460 km: {relative:.3e}");
     assert!(relative < 0.0 && relative > -1e-5, "{relative}");
     let start = initial_state(&with);
-    let config = EphemerisConfig { start_days: 0.0, end_days: 10.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 1.0, steps_per_output: 48 };
+    let config = EphemerisConfig { start_days: 0.0, end_days: 10.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 0.5, steps_per_output: 24 };
     let (eph, _) = integrate_ephemeris(&with, &start, 0.0, &config).unwrap();
     let (e0, l0) = (with.barycentric_energy(&start), with.barycentric_angular_momentum_z(&start));
     let worst_e = eph.states().iter().map(|s| ((with.barycentric_energy(s) - e0) / e0).abs()).fold(0.0f64, f64::max);
