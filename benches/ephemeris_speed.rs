@@ -148,15 +148,13 @@ fn main() {
     drop(eph);
     let (t_baseline, _) = time_century(&model, &initial, baseline);
     println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);
-    // The cost of the perturber rings (`[ephemeris_model] perturber_rings`): the default
-    // configuration with them, against the same without.
-    let mut with_rings_params = params.clone();
-    with_rings_params.ephemeris_model.perturber_rings = true;
-    let with_rings = SaturnSystemModel::from_parameters(&with_rings_params).expect("model with rings");
-    let bare = SaturnSystemModel { rings: None, ..with_rings.clone() };
-    print!("with the perturber rings: ");
-    let (t_rings, _) = time_century(&with_rings, &initial, default);
-    print!("without them: ");
-    let (t_bare, _) = time_century(&bare, &initial, default);
+    // The cost of the perturber rings (`[ephemeris_model] perturber_rings`): the default run
+    // above against the same configuration with the switch flipped.
+    let mut flipped = params.clone();
+    flipped.ephemeris_model.perturber_rings = model.rings.is_none();
+    let other = SaturnSystemModel::from_parameters(&flipped).expect("model with the rings switch flipped");
+    print!("{} the perturber rings: ", if other.rings.is_some() { "with" } else { "without" });
+    let (t_other, _) = time_century(&other, &initial, default);
+    let (t_rings, t_bare) = if other.rings.is_some() { (t_other, t_default) } else { (t_default, t_other) };
     println!("with / without rings time ratio: {:.3}", t_rings / t_bare);
 }

@@ -177,7 +177,7 @@ pub struct Parameters {
 }
 
 /// Force-model switches of the built-in ephemeris (`[ephemeris_model]` in the parameter file).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EphemerisModelOptions {
     /// Adds the secular field of the `[[laplace.perturber]]` bodies, each averaged into a ring
@@ -186,12 +186,6 @@ pub struct EphemerisModelOptions {
     /// residuals (47.7 → 16.4 km rms), but the refit with it moves e of Janus 5.7 % off the
     /// paper (issue 3), so the committed fit is still the one without it.
     pub perturber_rings: bool,
-}
-
-impl Default for EphemerisModelOptions {
-    fn default() -> Self {
-        EphemerisModelOptions { perturber_rings: false }
-    }
 }
 
 impl Parameters {

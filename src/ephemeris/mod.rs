@@ -82,9 +82,10 @@ impl Default for EphemerisConfig {
     /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
     ///
     /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, off by default), quiet:
-    /// 30 min, tolerance 1e-9: max ΔE/E 6.4e-13 over 100 y, half-step Δr 6.1 m after 50 y,
-    /// 2.72 s CPU against 2.43 s for the same run without the rings (ratio 1.12, `cargo bench
-    /// --bench ephemeris_speed` prints it).
+    /// 30 min, tolerance 1e-9: 2.83 s CPU against 2.28 s for the same run without the rings
+    /// (ratio 1.24, `cargo bench --bench ephemeris_speed` prints it); max ΔE/E 6.4e-13 over
+    /// 100 y and half-step Δr 6.1 m after 50 y (measured with a six-term ring table on a
+    /// narrower interval; the ten-term one conserves energy to 1.4e-13 over 10 y, tests).
     ///
     /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
     /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by

@@ -52,8 +52,9 @@
 //! Cost: the force ([`SaturnSystemModel::accelerations`]) is about half of the run time; the
 //! zonal fields of both satellites are evaluated in one lane-wise pass
 //! ([`ZonalGravity::acceleration_pair_km_s2`]) that the compiler maps onto two-lane SIMD. The
-//! perturber rings add a polynomial of six terms per point, also for both points in one pass
-//! and inlined into the force (not inlined, the call cost 50 % of the run time; inlined, 12 %).
+//! perturber rings add a polynomial of ten terms per point, also for both points in one pass
+//! and inlined into the force (not inlined, the call cost 50 % of the run time; inlined, the
+//! rings add 24 %).
 //!
 //! Round-off behaviour (measured, see `tests/ephemeris.rs`): the energy error is not a pure
 //! random walk but a slow linear drift whose rate is proportional to the step, about

@@ -319,19 +319,11 @@ impl RingField {
         out
     }
 
-    /// In-plane potential A(ρ) and its slope A′(ρ) and the vertical curvature B(ρ) = ∂²Φ/∂z²
-    /// at z = 0 (km²/s², km/s², 1/s²), for the closed-form circular-orbit checks.
-    pub fn plane_profile(&self, rho_km: f64) -> (f64, f64, f64) {
-        let u = rho_km * rho_km;
-        let [slope_over_rho, curvature, _] = self.field.evaluate_pair([u; 2])[0];
-        (self.potential.evaluate(u), slope_over_rho * rho_km, curvature)
-    }
-
     /// Node-rate change (rad/s) of a circular equatorial orbit of radius ρ and mean motion n
     /// (rad/s), to first order in the ring field: (A″ + 2A′/ρ)/(2n) = (A′/ρ − B)/(2n).
     pub fn node_rate_change_rad_s(&self, rho_km: f64, mean_motion_rad_s: f64) -> f64 {
-        let (_, slope, curvature) = self.plane_profile(rho_km);
-        (slope / rho_km - curvature) / (2.0 * mean_motion_rad_s)
+        let [slope_over_rho, curvature, _] = self.field.evaluate_pair([rho_km * rho_km; 2])[0];
+        (slope_over_rho - curvature) / (2.0 * mean_motion_rad_s)
     }
 }
 
