@@ -177,15 +177,26 @@ pub struct Parameters {
 }
 
 /// Force-model switches of the built-in ephemeris (`[ephemeris_model]` in the parameter file).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EphemerisModelOptions {
     /// Adds the secular field of the `[[laplace.perturber]]` bodies, each averaged into a ring
-    /// on its orbit (`ephemeris::rings`). Off by default for now: it brings the regenerated node
-    /// and apse rates to the published ones (2.4e-4 → 5e-5 relative) and lowers the fit's ζ
-    /// residuals (47.7 → 16.4 km rms), but the refit with it moves e of Janus 5.7 % off the
-    /// paper (issue 3), so the committed fit is still the one without it.
+    /// on its orbit (`ephemeris::rings`). On by default (also when the parameter file has no
+    /// `[ephemeris_model]`): measured with the committed fit, which was made with it, it
+    /// brings the regenerated node and apse rates to the published ones (2.4e-4 → 3–4e-5
+    /// relative) and the fit's ζ residuals from 47.7 to 10.7 km rms (issue 3).
+    #[serde(default = "default_perturber_rings")]
     pub perturber_rings: bool,
+}
+
+fn default_perturber_rings() -> bool {
+    true
+}
+
+impl Default for EphemerisModelOptions {
+    fn default() -> Self {
+        EphemerisModelOptions { perturber_rings: default_perturber_rings() }
+    }
 }
 
 impl Parameters {
@@ -358,6 +369,17 @@ mod tests {
     fn built_in_parameters_are_valid() {
         let p = Parameters::paper_default().expect("built-in parameters must validate");
         assert_eq!(p.laplace.perturber.len(), 9);
+    }
+
+    #[test]
+    fn perturber_rings_are_on_unless_the_file_switches_them_off() {
+        let shipped = DEFAULT_PARAMETERS_TOML;
+        let without_section = shipped.split("[ephemeris_model]").next().unwrap();
+        assert!(Parameters::from_toml_str(without_section, "no section").unwrap().ephemeris_model.perturber_rings);
+        let empty_section = format!("{without_section}[ephemeris_model]\n");
+        assert!(Parameters::from_toml_str(&empty_section, "empty section").unwrap().ephemeris_model.perturber_rings);
+        let off = format!("{without_section}[ephemeris_model]\nperturber_rings = false\n");
+        assert!(!Parameters::from_toml_str(&off, "off").unwrap().ephemeris_model.perturber_rings);
     }
 
     #[test]

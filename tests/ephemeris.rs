@@ -622,19 +622,28 @@ fn assert_within_committed_sigma(
 }
 
 #[test]
-fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncertainty() {
-    // Cheap form of the rerun check: the committed state is a minimum of the final stage's cost
-    // (±50 y, every 2.5 d, swaps excluded), so one more iteration on that stage must neither
-    // move it beyond its 1σ nor lower the cost by more than the stage's stopping threshold.
+fn the_committed_fit_was_made_with_the_shipped_force_model() {
+    // The fitted state only reproduces the published representation under the force model it
+    // was fitted with; the parameter file and the fit file must agree on the perturber rings.
+    let (committed, _) = committed_fit_and_representation();
+    let shipped = Parameters::paper_default().unwrap().ephemeris_model.perturber_rings;
+    assert_eq!(committed.perturber_rings, shipped, "data/ephemeris-fit.toml vs [ephemeris_model] in data/parameters.toml");
+}
+
+#[test]
+fn an_iteration_from_the_committed_fit_stays_within_its_uncertainty() {
+    // Cheap form of the rerun check: the committed state solves the element-wise equations of
+    // the final stage (±50 y, every 2.5 d, swaps excluded), so one more iteration there must not
+    // move it beyond its 1σ, and the residuals there are the committed ones.
     use janus_epimetheus::ephemeris::fit::{fit_to_representation, FitOptions};
     let (committed, rep) = committed_fit_and_representation();
     let last = committed.stages.last().unwrap();
     let options = FitOptions { stage_half_spans_years: vec![last.half_span_years], max_iterations_per_stage: 1, ..FitOptions::default() };
     let clock = std::time::Instant::now();
-    let rerun = fit_to_representation(&model(), &rep, committed.fitted, &options, |_, _, _| {}).unwrap();
+    let rerun = fit_to_representation(&model(), &rep, committed.fitted, &options, |p| eprintln!("{p}")).unwrap();
     let stage = &rerun.stages[0];
     eprintln!(
-        "one LM iteration on ±{} y: rms {:.4} → {:.4} km (committed {:.4} km), {:.0} s",
+        "one iteration on ±{} y: rms {:.4} → {:.4} km (committed {:.4} km), {:.0} s",
         last.half_span_years,
         stage.rms_start_km,
         stage.rms_end_km,
@@ -644,28 +653,21 @@ fn a_levenberg_marquardt_iteration_from_the_committed_fit_stays_within_its_uncer
     assert_eq!(stage.compared_epochs, last.compared_epochs);
     // The cost at the committed state is the committed final cost (same objective, same state).
     assert!((stage.rms_start_km / last.rms_end_km - 1.0).abs() < 1e-6);
-    assert!((stage.rms_start_km - stage.rms_end_km) / stage.rms_start_km < options.relative_improvement_stop);
+    assert!((stage.rms_end_km / stage.rms_start_km - 1.0).abs() < 1e-3);
     assert_within_committed_sigma(&committed, &rerun.fitted);
 }
 
 #[test]
-#[ignore = "the full fit and its refinement take about 9-15 minutes: cargo test --release --test ephemeris -- --ignored. \
-            Known to fail (issue 3, open): the rerun reaches a lower cost (rms 502.92 km, committed 502.99) 3.6σ away in λ0 of Janus, \
-            and 5.9σ in its ζ: at the fit's 1e-8 finite-difference steps the Jacobian is dominated by integration noise (measured, see FD_STEPS)"]
 fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
     // The committed state was made as the binary makes it: `ephemeris --fit` (the staged fit)
-    // then `ephemeris --refine` (the last stage iterated until its steps are below 0.1σ). The
-    // staged fit alone stops after two iterations per stage, on a flat valley of the cost, so
-    // it is the refinement that must land on the committed minimum.
+    // then `ephemeris --refine` (the last stage iterated again until its steps are below
+    // 0.3σ). The whole fit takes about 6 minutes on two cores (the Jacobian columns run in
+    // parallel).
     use janus_epimetheus::ephemeris::fit::{fit_to_representation, refine_fit, FitOptions};
     let (committed, rep) = committed_fit_and_representation();
-    let staged = fit_to_representation(&model(), &rep, committed.initial_guess, &FitOptions::default(), |stage, it, rms| {
-        eprintln!("stage {stage} iteration {it}: rms {rms:.3} km");
-    })
+    let staged = fit_to_representation(&model(), &rep, committed.initial_guess, &FitOptions::default(), |p| eprintln!("{p}"))
     .unwrap();
-    let rerun = refine_fit(&model(), &rep, &staged, &FitOptions::default(), |_, it, rms| {
-        eprintln!("refinement iteration {it}: rms {rms:.4} km");
-    })
+    let rerun = refine_fit(&model(), &rep, &staged, &FitOptions::default(), |p| eprintln!("refinement {p}"))
     .unwrap();
     assert_within_committed_sigma(&committed, &rerun.fitted);
     let (a, b) = (rerun.stages.last().unwrap().rms_end_km, committed.stages.last().unwrap().rms_end_km);
@@ -707,14 +709,14 @@ fn perturber_rings_change_the_node_rate_as_the_laplace_plane_formula_says() {
 
 #[test]
 fn perturber_rings_are_a_switch_and_conserve_the_invariants() {
-    // Off in data/parameters.toml (the committed fit is made without them); on, the model gets
-    // the ring field, a small static outward pull, and keeps the energy and L_z invariants.
-    let without = model();
-    assert!(without.rings.is_none());
-    let mut params = Parameters::paper_default().unwrap();
-    params.ephemeris_model.perturber_rings = true;
-    let with = SaturnSystemModel::from_parameters(&params).unwrap();
+    // On in data/parameters.toml (the committed fit is made with them); the switch off drops the
+    // ring field, a small static outward pull; on, the model keeps the energy and L_z invariants.
+    let with = model();
     assert!(with.rings.is_some());
+    let mut params = Parameters::paper_default().unwrap();
+    params.ephemeris_model.perturber_rings = false;
+    let without = SaturnSystemModel::from_parameters(&params).unwrap();
+    assert!(without.rings.is_none());
     let r = [151_460.0, 0.0, 0.0];
     let (a, b) = (with.central_field_km_s2(&r)[0], without.central_field_km_s2(&r)[0]);
     let relative = (a - b) / b;

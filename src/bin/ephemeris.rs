@@ -1,9 +1,9 @@
 //! `ephemeris`: the built-in ephemeris of Janus and Epimetheus (issue 3).
 //!
 //! * `--fit`: fit the initial elements at J2000 to the paper's published orbital
-//!   representation and write `data/ephemeris-fit.toml` (about 7 minutes on a quiet machine);
+//!   representation and write `data/ephemeris-fit.toml` (about 5 minutes on 2 cores);
 //! * `--refine`: continue the fit in `--fit-file` (or the committed one) with its last stage,
-//!   until the steps fall below 0.1σ, and write it back (minutes);
+//!   until the steps fall below 0.3σ, and write it back (minutes);
 //! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states, columns
 //!   t_tdb_days_from_j2000, body, x, y, z (km), vx, vy, vz (km/s), Saturn-centred in Saturn's
 //!   equatorial frame (see `janus_epimetheus::ephemeris::export`);
@@ -31,7 +31,7 @@ struct Args {
     /// Fit the initial state to the published representation and write the fit file.
     #[arg(long)]
     fit: bool,
-    /// Continue the existing fit's last stage until its steps are below 0.1σ; rewrite the fit file.
+    /// Continue the existing fit's last stage until its steps are below 0.3σ; rewrite the fit file.
     #[arg(long, conflicts_with = "fit")]
     refine: bool,
     /// Where the fit is written (--fit) or read (otherwise; the built-in fit if absent).
@@ -94,9 +94,7 @@ fn run(args: &Args) -> Result<(), String> {
                 s.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| format!("--stages: `{x}` is not a number"))).collect::<Result<_, _>>()?;
         }
         let start = InitialElements::read_off(&rep);
-        let result = fit_to_representation(&model, &rep, start, &options, |stage, it, rms| {
-            eprintln!("stage {stage} iteration {it}: rms {rms:.3} km");
-        })
+        let result = fit_to_representation(&model, &rep, start, &options, |p| eprintln!("{p}"))
         .map_err(|e| e.to_string())?;
         write_fit(&result, &args.fit_file)?;
     }
@@ -104,9 +102,7 @@ fn run(args: &Args) -> Result<(), String> {
         let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
         let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
         let fit = load_fit(args)?;
-        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |_, it, rms| {
-            eprintln!("refinement iteration {it}: rms {rms:.4} km");
-        })
+        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |p| eprintln!("refinement {p}"))
         .map_err(|e| e.to_string())?;
         write_fit(&result, &args.fit_file)?;
     }

@@ -1,11 +1,15 @@
 //! Fitting the built-in ephemeris to an orbital representation (issue 3 §1): the initial
-//! osculating elements at J2000 of Janus and Epimetheus are adjusted by Levenberg–Marquardt
-//! least squares so that the integrated osculating elements (a, λ, z, ζ of section 2 of the
-//! paper) follow the given quasi-periodic representation, away from the orbital swaps
-//! (±`swap_exclusion_years` around each, where truncated series suffer from Gibbs
-//! oscillations). The span is widened step by step (continuation), each stage starting from
-//! the previous solution, because the horseshoe period depends strongly on the initial
-//! semi-major axes and a century-long comparison is far from linear in them.
+//! osculating elements at J2000 of Janus and Epimetheus are adjusted so that the integrated
+//! osculating elements (a, λ, z, ζ of section 2 of the paper) follow the given quasi-periodic
+//! representation, away from the orbital swaps (±`swap_exclusion_years` around each, where
+//! truncated series suffer from Gibbs oscillations). The span is widened step by step
+//! (continuation), each stage starting from the previous solution, because the horseshoe
+//! period depends strongly on the initial semi-major axes and a century-long comparison is far
+//! from linear in them.
+//!
+//! The fit is element-wise least squares (see `fit_to_representation`): the initial z of both
+//! bodies is fitted to the z series, ζ to the ζ series, and a, λ to the a and λ series, the
+//! three sets of normal equations being solved together by a damped Newton iteration.
 //!
 //! Residuals are in km: a, a₀·Δλ, a₀·Δz, 2a₀·Δζ (position-like scales).
 
@@ -33,20 +37,19 @@ pub struct FitOptions {
     /// Integration steps per sample interval (integration step = sample step / this; the
     /// default 30 min step moves positions by about 11 m in 50 y, far below the residuals).
     pub steps_per_sample: u32,
-    /// Levenberg–Marquardt iterations per stage at most.
+    /// Iterations per stage at most.
     pub max_iterations_per_stage: usize,
-    /// A stage ends when the rms improves by less than this fraction.
-    pub relative_improvement_stop: f64,
-    /// The last stage also goes on (up to `max_iterations_per_stage`) until an iteration moves
-    /// every parameter by less than this many of its 1σ, so that the committed state sits on
-    /// the minimum to well within its stated uncertainty (the rms criterion alone stops up to
-    /// several σ away along weakly constrained directions such as λ of Epimetheus).
-    #[serde(default = "default_final_step_sigma_stop")]
+    /// A stage before the last ends when an iteration moves every parameter by less than this
+    /// many of its 1σ (the next stage starts from there anyway).
+    pub stage_step_sigma_stop: f64,
+    /// The last stage ends when an iteration moves every parameter by less than this many of
+    /// its 1σ, so that the committed state sits on the solution to well within its stated
+    /// uncertainty. It must stay above the noise floor of the iteration: the integration is not
+    /// a smooth function of the initial state at the level of its own error (≈16 m after 50 y,
+    /// see `EphemerisConfig`; the number of implicit sweeps per step changes with the state),
+    /// and measured on the ±50 y stage the steps stall at 0.14–0.16σ (mostly in a and λ; the formal 1σ of q and p
+    /// is ≈100 m of position).
     pub final_step_sigma_stop: f64,
-}
-
-fn default_final_step_sigma_stop() -> f64 {
-    0.1
 }
 
 impl Default for FitOptions {
@@ -57,8 +60,8 @@ impl Default for FitOptions {
             swap_exclusion_years: 0.5,
             steps_per_sample: 120,
             max_iterations_per_stage: 12,
-            relative_improvement_stop: 1e-3,
-            final_step_sigma_stop: default_final_step_sigma_stop(),
+            stage_step_sigma_stop: 1.0,
+            final_step_sigma_stop: 0.3,
         }
     }
 }
@@ -128,6 +131,25 @@ struct Target {
     elements: [[f64; 6]; 2],
 }
 
+/// What `fit_to_representation` reports after each iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterationProgress {
+    /// Index of the stage in `FitOptions::stage_half_spans_years`.
+    pub stage: usize,
+    pub iteration: usize,
+    /// rms of all residuals after the iteration (km).
+    pub rms_km: f64,
+    /// Largest |step| of the iteration in units of its parameter's 1σ (infinite when no
+    /// step was accepted).
+    pub largest_step_sigma: f64,
+}
+
+impl std::fmt::Display for IterationProgress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "stage {} iteration {}: rms {:.4} km, largest step {:.3}σ", self.stage, self.iteration, self.rms_km, self.largest_step_sigma)
+    }
+}
+
 /// Summary of one stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StageSummary {
@@ -143,12 +165,19 @@ pub struct StageSummary {
 pub struct FitResult {
     pub initial_guess: InitialElements,
     pub fitted: InitialElements,
-    /// 1σ of each fitted parameter from the final normal matrix, scaled by the rms.
+    /// Formal 1σ of each fitted parameter: from its own block's normal matrix at the last
+    /// iteration, scaled by the variance of that block's residuals, the other blocks held fixed
+    /// (white-noise statistics: the residuals are mostly the truncation error of the published
+    /// series, so the true uncertainty is larger).
     pub sigma: [f64; FIT_PARAMETERS],
     pub stages: Vec<StageSummary>,
     /// rms of each residual family at the end (km): a, a₀Δλ, a₀Δz, 2a₀Δζ.
     pub final_rms_by_family_km: [f64; 4],
     pub elapsed_s: f64,
+    /// Whether the model fitted had the perturber rings (`[ephemeris_model] perturber_rings`);
+    /// fits written before the switch existed had not.
+    #[serde(default)]
+    pub perturber_rings: bool,
 }
 
 /// Swap epochs of a representation: sign changes of a_J − a_E, keeping only the slow
@@ -250,22 +279,8 @@ fn rms(r: &[f64]) -> f64 {
     (r.iter().map(|x| x * x).sum::<f64>() / r.len() as f64).sqrt()
 }
 
-/// 1σ of each parameter from a normal matrix JᵀJ and the residuals at the same point: the
-/// diagonal of (JᵀJ)⁻¹ scaled by the residual variance (NaN if JᵀJ is singular).
-fn parameter_sigma(normal: &DMatrix<f64>, residuals: &[f64]) -> [f64; FIT_PARAMETERS] {
-    let dof = (residuals.len() as f64 - FIT_PARAMETERS as f64).max(1.0);
-    let variance = residuals.iter().map(|v| v * v).sum::<f64>() / dof;
-    let mut sigma = [f64::NAN; FIT_PARAMETERS];
-    if let Some(inv) = normal.clone().try_inverse() {
-        for (j, s) in sigma.iter_mut().enumerate() {
-            *s = (inv[(j, j)] * variance).sqrt();
-        }
-    }
-    sigma
-}
-
-/// Continues a fit: runs its last stage again from its fitted state (until the rms stops
-/// improving and the steps fall below `options.final_step_sigma_stop` σ) and returns the
+/// Continues a fit: runs its last stage again from its fitted state (until the steps fall
+/// below `options.final_step_sigma_stop` σ) and returns the
 /// fit with that stage appended; the starting guess and the earlier stages are kept, so a
 /// rerun from the starting guess can still be compared with it.
 pub fn refine_fit(
@@ -273,7 +288,7 @@ pub fn refine_fit(
     rep: &OrbitalRepresentation,
     fit: &FitResult,
     options: &FitOptions,
-    progress: impl FnMut(usize, usize, f64),
+    progress: impl FnMut(&IterationProgress),
 ) -> Result<FitResult, FitError> {
     let last = fit.stages.last().ok_or(FitError::BadOption { name: "stages", reason: "the fit to refine has no stage".into() })?;
     let stage_options = FitOptions { stage_half_spans_years: vec![last.half_span_years], ..options.clone() };
@@ -287,24 +302,255 @@ pub fn refine_fit(
 ///
 /// The integration is not a perfectly smooth function of its initial state at the mm level
 /// (the number of implicit sweeps per step changes with the state), so the steps must move the
-/// residuals far above that. Measured on the committed state over ±50 y: Jacobian columns of λ,
+/// residuals far above that. Measured on an earlier fitted state over ±50 y: Jacobian columns of λ,
 /// q of Janus and p of Epimetheus taken with steps 1e-9, 1e-8, 1e-7 differ from those with 1e-6
 /// by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature). With 1e-8
-/// the fit stalled on a noisy cost valley and two runs of nearly the same model ended up to
-/// 3.8σ apart in ζ.
-/// The committed fit was made with 1e-8, and stays so until the refit that 1e-6 calls for
-/// (issue 3: at the true minimum of this cost e of Janus moves 5.7 % off the paper); a rerun
-/// with 1e-6 does not land on the committed state.
-const FD_STEPS: [f64; 6] = [1e-4, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8];
+/// an earlier fit stalled on a noisy cost valley, and two runs of nearly the same model ended
+/// up to 3.8σ apart in ζ.
+const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
 
-/// Fits the initial elements; `progress(stage, iteration, rms_km)` is called after each
-/// iteration.
+/// The three blocks of the element-wise fit: which residual families (0 a, 1 λ, 2 z, 3 ζ)
+/// fix which parameters (indices into the 12-vector (a, λ, k, h, q, p) of Janus then
+/// Epimetheus).
+const ELEMENT_BLOCKS: [ElementBlock; 3] = [
+    ElementBlock { families: &[2], parameters: [2, 3, 8, 9] },
+    ElementBlock { families: &[3], parameters: [4, 5, 10, 11] },
+    ElementBlock { families: &[0, 1], parameters: [0, 1, 6, 7] },
+];
+
+/// One block of the element-wise fit.
+struct ElementBlock {
+    families: &'static [usize],
+    parameters: [usize; 4],
+}
+
+/// Residual family of residual row `i` (rows are [a, λ, k, h, q, p] per body per epoch):
+/// 0 a, 1 λ, 2 z, 3 ζ.
+fn residual_family(i: usize) -> usize {
+    match i % 6 {
+        0 => 0,
+        1 => 1,
+        2 | 3 => 2,
+        _ => 3,
+    }
+}
+
+impl ElementBlock {
+    fn rows(&self, residual_count: usize) -> Vec<usize> {
+        (0..residual_count).filter(|&i| self.families.contains(&residual_family(i))).collect()
+    }
+}
+
+/// Jacobian columns `columns` of the residuals by forward differences at `FD_STEPS` (the steps
+/// keep the truncation error far below the residuals; each column costs one integration),
+/// as an m × columns.len() matrix. The columns are computed in parallel on the available
+/// cores; each is independent, so the result does not depend on the number of threads.
+fn jacobian_columns(
+    model: &SaturnSystemModel,
+    x: &[f64],
+    r: &[f64],
+    stage: &Stage,
+    scale_km: f64,
+    columns: &[usize],
+) -> Result<DMatrix<f64>, FitError> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(columns.len()).max(1);
+    let column = |j: usize| -> Result<Vec<f64>, FitError> {
+        let h = FD_STEPS[j % 6];
+        let mut xp = x.to_vec();
+        xp[j] += h;
+        let rp = residuals(model, &xp, stage, scale_km)?;
+        Ok(rp.iter().zip(r).map(|(p, q)| (p - q) / h).collect())
+    };
+    let computed: Vec<Result<Vec<f64>, FitError>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|w| {
+                let column = &column;
+                scope.spawn(move || (w..columns.len()).step_by(threads).map(|k| (k, column(columns[k]))).collect::<Vec<_>>())
+            })
+            .collect();
+        let mut out: Vec<Option<Result<Vec<f64>, FitError>>> = (0..columns.len()).map(|_| None).collect();
+        for worker in workers {
+            for (k, c) in worker.join().expect("a Jacobian worker panicked") {
+                out[k] = Some(c);
+            }
+        }
+        out.into_iter().map(|c| c.expect("every column is computed")).collect()
+    });
+    let mut jac = DMatrix::<f64>::zeros(r.len(), columns.len());
+    for (k, c) in computed.into_iter().enumerate() {
+        for (i, v) in c?.into_iter().enumerate() {
+            jac[(i, k)] = v;
+        }
+    }
+    Ok(jac)
+}
+
+/// The element-wise normal equations at one state: for each block g, its rows' Jacobian
+/// columns A_g (own parameters) and the full Jacobian J, so that the equations
+/// A_gᵀ r_g(x) = 0 of all blocks, linearised, read M d = −b with M_g = A_gᵀ J_g and
+/// b_g = A_gᵀ r_g.
+struct ElementWiseSystem {
+    /// Rows of each block.
+    rows: [Vec<usize>; 3],
+    /// Jacobian (all rows, all 12 parameters) at the state.
+    jacobian: DMatrix<f64>,
+    /// (A_gᵀA_g)⁻¹ of each block (None if singular).
+    inverse_normal: [Option<DMatrix<f64>>; 3],
+    /// 1σ of each parameter: block diagonal of (A_gᵀA_g)⁻¹ scaled by the block's residual
+    /// variance.
+    sigma: [f64; FIT_PARAMETERS],
+}
+
+impl ElementWiseSystem {
+    fn new(jacobian: DMatrix<f64>, r: &[f64]) -> Self {
+        let rows = ELEMENT_BLOCKS.map(|b| b.rows(r.len()));
+        let mut sigma = [f64::NAN; FIT_PARAMETERS];
+        let mut inverse_normal = [None, None, None];
+        for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
+            let a = Self::own_columns(&jacobian, &rows[g], block);
+            let inverse = (a.transpose() * &a).try_inverse();
+            let block_r: Vec<f64> = rows[g].iter().map(|&i| r[i]).collect();
+            let dof = (block_r.len() as f64 - 4.0).max(1.0);
+            let variance = block_r.iter().map(|v| v * v).sum::<f64>() / dof;
+            if let Some(inv) = &inverse {
+                for (k, &j) in block.parameters.iter().enumerate() {
+                    sigma[j] = (inv[(k, k)] * variance).sqrt();
+                }
+            }
+            inverse_normal[g] = inverse;
+        }
+        ElementWiseSystem { rows, jacobian, inverse_normal, sigma }
+    }
+
+    fn own_columns(jacobian: &DMatrix<f64>, rows: &[usize], block: &ElementBlock) -> DMatrix<f64> {
+        DMatrix::from_fn(rows.len(), 4, |i, k| jacobian[(rows[i], block.parameters[k])])
+    }
+
+    /// b_g = A_gᵀ r_g of every block, as a 12-vector in parameter order.
+    fn projected_residuals(&self, r: &[f64]) -> DVector<f64> {
+        let mut b = DVector::<f64>::zeros(FIT_PARAMETERS);
+        for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
+            for &j in &block.parameters {
+                b[j] = self.rows[g].iter().map(|&i| self.jacobian[(i, j)] * r[i]).sum();
+            }
+        }
+        b
+    }
+
+    /// Merit of residuals `r`: the squared length, in units of each parameter's 1σ, of the
+    /// step each block alone would still take, −(A_gᵀA_g)⁻¹A_gᵀ r_g (with this system's
+    /// Jacobian). Zero at the fixed point.
+    fn merit(&self, r: &[f64]) -> f64 {
+        let b = self.projected_residuals(r);
+        let mut total = 0.0;
+        for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
+            let Some(inv) = &self.inverse_normal[g] else { return f64::INFINITY };
+            let bg = DVector::from_fn(4, |k, _| b[block.parameters[k]]);
+            let step = inv * bg;
+            total += block.parameters.iter().enumerate().map(|(k, &j)| (step[k] / self.sigma[j]).powi(2)).sum::<f64>();
+        }
+        total
+    }
+
+    /// M = [A_gᵀ J_g] stacked in parameter order.
+    fn coupled_matrix(&self) -> DMatrix<f64> {
+        let mut m = DMatrix::<f64>::zeros(FIT_PARAMETERS, FIT_PARAMETERS);
+        for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
+            for &j in &block.parameters {
+                for l in 0..FIT_PARAMETERS {
+                    m[(j, l)] = self.rows[g].iter().map(|&i| self.jacobian[(i, j)] * self.jacobian[(i, l)]).sum();
+                }
+            }
+        }
+        m
+    }
+}
+
+/// Outcome of one iteration of the element-wise fit.
+struct Iteration {
+    accepted: bool,
+    /// Largest |step| in units of the parameter's 1σ (infinite when no step was accepted).
+    step_in_sigma: f64,
+    sigma: [f64; FIT_PARAMETERS],
+}
+
+/// One damped Newton iteration on the element-wise equations: (M + μ diag M) d = −b, the
+/// trial accepted when it lowers the merit (`ElementWiseSystem::merit`). Updates `x`, `r`
+/// and the damping `mu` in place.
+fn element_wise_iteration(
+    model: &SaturnSystemModel,
+    x: &mut Vec<f64>,
+    r: &mut Vec<f64>,
+    mu: &mut f64,
+    stage: &Stage,
+    scale_km: f64,
+) -> Result<Iteration, FitError> {
+    let all: Vec<usize> = (0..FIT_PARAMETERS).collect();
+    let system = ElementWiseSystem::new(jacobian_columns(model, x, r, stage, scale_km, &all)?, r);
+    let m = system.coupled_matrix();
+    let b = system.projected_residuals(r);
+    let current = system.merit(r);
+    for _ in 0..10 {
+        let mut a = m.clone();
+        for d in 0..FIT_PARAMETERS {
+            a[(d, d)] *= 1.0 + *mu;
+        }
+        let Some(step) = a.lu().solve(&(-&b)) else {
+            *mu *= 10.0;
+            continue;
+        };
+        let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(p, d)| p + d).collect();
+        match residuals(model, &trial, stage, scale_km) {
+            Ok(rt) if system.merit(&rt) < current => {
+                let step_in_sigma = step.iter().zip(&system.sigma).map(|(d, sg)| (d / sg).abs()).fold(0.0, f64::max);
+                *x = trial;
+                *r = rt;
+                *mu = (*mu / 3.0).max(1e-9);
+                return Ok(Iteration { accepted: true, step_in_sigma, sigma: system.sigma });
+            }
+            _ => *mu *= 10.0,
+        }
+    }
+    Ok(Iteration { accepted: false, step_in_sigma: f64::INFINITY, sigma: system.sigma })
+}
+
+/// rms of each residual family (km): a, a₀Δλ, a₀Δz, 2a₀Δζ.
+fn family_rms(r: &[f64]) -> [f64; 4] {
+    let mut family = [0.0f64; 4];
+    let mut counts = [0usize; 4];
+    for (i, v) in r.iter().enumerate() {
+        family[residual_family(i)] += v * v;
+        counts[residual_family(i)] += 1;
+    }
+    for f in 0..4 {
+        family[f] = (family[f] / counts[f].max(1) as f64).sqrt();
+    }
+    family
+}
+
+/// Fits the initial elements, element by element: the initial z of both bodies to the z
+/// series, the initial ζ to the ζ series, and the initial a and λ to the a and λ series. The
+/// solution is where each block's residuals are orthogonal to its own Jacobian columns,
+/// A_gᵀ r_g = 0; the three sets of equations are coupled (the mean motion, hence λ, depends on
+/// e and I; the apse and node rates on a) and are solved together by a damped Newton
+/// iteration (`element_wise_iteration`). A plain Gauss–Seidel sweep over the blocks converges
+/// to the same point but slowly: measured, its steps shrank by only ≈0.8 per sweep.
+///
+/// Why not one least-squares cost over all residuals: the λ residuals (≈1,100 km rms) are
+/// dominated by the truncation of the published λ series near the swaps, and through the weak
+/// dependence of the mean motion on e and I they pull those elements. Measured at the
+/// committed state, one joint Gauss–Newton step would lower the λ rms by 5 km (of 1,100) while
+/// moving e of Janus by +6.6 % and of Epimetheus by +2.9 %, and I by −1.9 % / +2.0 %; weighting
+/// each family by its own rms instead moves e by −9.4 % / −7.5 %. The element-wise equations
+/// hold there exactly (their step is zero to 1e-5).
+///
+/// `progress` is called after each iteration.
 pub fn fit_to_representation(
     model: &SaturnSystemModel,
     rep: &OrbitalRepresentation,
     start: InitialElements,
     options: &FitOptions,
-    mut progress: impl FnMut(usize, usize, f64),
+    mut progress: impl FnMut(&IterationProgress),
 ) -> Result<FitResult, FitError> {
     if options.stage_half_spans_years.is_empty() {
         return Err(FitError::BadOption { name: "stage_half_spans_years", reason: "needs at least one stage".into() });
@@ -313,96 +559,35 @@ pub fn fit_to_representation(
     let scale_km = 0.5 * (start.janus[0] + start.epimetheus[0]);
     let mut x = start.to_vector().to_vec();
     let mut stages = vec![];
-    let mut last_normal = DMatrix::<f64>::identity(FIT_PARAMETERS, FIT_PARAMETERS);
-    let mut last_rms = f64::NAN;
-    let mut last_r = vec![];
+    let mut sigma = [f64::NAN; FIT_PARAMETERS];
+    let mut r = vec![];
     for (si, &half) in options.stage_half_spans_years.iter().enumerate() {
         let stage = build_stage(rep, half, options)?;
-        let mut r = residuals(model, &x, &stage, scale_km)?;
+        r = residuals(model, &x, &stage, scale_km)?;
         let rms_start = rms(&r);
         let mut current = rms_start;
         let mut mu = 1e-3;
         let mut iterations = 0;
+        let step_stop = if si + 1 == options.stage_half_spans_years.len() { options.final_step_sigma_stop } else { options.stage_step_sigma_stop };
         for it in 0..options.max_iterations_per_stage {
             iterations = it + 1;
-            // Jacobian by forward differences (the steps keep the truncation error far
-            // below the residuals, and each column costs one century integration).
-            let m = r.len();
-            let mut jac = DMatrix::<f64>::zeros(m, FIT_PARAMETERS);
-            for j in 0..FIT_PARAMETERS {
-                let h = FD_STEPS[j % 6];
-                let mut xp = x.clone();
-                xp[j] += h;
-                let rp = residuals(model, &xp, &stage, scale_km)?;
-                for i in 0..m {
-                    jac[(i, j)] = (rp[i] - r[i]) / h;
-                }
-            }
-            let jt = jac.transpose();
-            let normal = &jt * &jac;
-            let gradient = &jt * DVector::from_vec(r.clone());
-            // Levenberg–Marquardt with Marquardt's diagonal scaling.
-            let mut accepted = false;
-            let mut step_in_sigma = f64::INFINITY;
-            let sigma_now = parameter_sigma(&normal, &r);
-            for _ in 0..10 {
-                let mut a = normal.clone();
-                for d in 0..FIT_PARAMETERS {
-                    a[(d, d)] *= 1.0 + mu;
-                }
-                let step = a.lu().solve(&(-&gradient)).ok_or(FitError::Singular { stage: si, iteration: it })?;
-                let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
-                match residuals(model, &trial, &stage, scale_km) {
-                    Ok(rt) if rms(&rt) < current => {
-                        step_in_sigma = step.iter().zip(&sigma_now).map(|(d, sg)| (d / sg).abs()).fold(0.0, f64::max);
-                        x = trial;
-                        r = rt;
-                        mu = (mu / 3.0).max(1e-9);
-                        accepted = true;
-                        break;
-                    }
-                    _ => mu *= 10.0,
-                }
-            }
-            last_normal = normal;
-            let new = rms(&r);
-            progress(si, it, new);
-            let improvement = (current - new) / current;
-            current = new;
-            let last_stage = si + 1 == options.stage_half_spans_years.len();
-            let settled = !last_stage || step_in_sigma < options.final_step_sigma_stop;
-            if !accepted || (improvement < options.relative_improvement_stop && settled) {
+            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km)?;
+            sigma = iteration.sigma;
+            current = rms(&r);
+            progress(&IterationProgress { stage: si, iteration: it, rms_km: current, largest_step_sigma: iteration.step_in_sigma });
+            if !iteration.accepted || iteration.step_in_sigma < step_stop {
                 break;
             }
         }
         stages.push(StageSummary { half_span_years: half, compared_epochs: stage.targets.len(), iterations, rms_start_km: rms_start, rms_end_km: current });
-        last_rms = current;
-        last_r = r;
-    }
-    // Parameter uncertainties from the last normal matrix, scaled by the residual variance.
-    debug_assert!((rms(&last_r) - last_rms).abs() <= 1e-9 * last_rms.max(1.0));
-    let sigma = parameter_sigma(&last_normal, &last_r);
-    let mut family = [0.0f64; 4];
-    let mut counts = [0usize; 4];
-    for (i, v) in last_r.iter().enumerate() {
-        let f = match i % 6 {
-            0 => 0,
-            1 => 1,
-            2 | 3 => 2,
-            _ => 3,
-        };
-        family[f] += v * v;
-        counts[f] += 1;
-    }
-    for f in 0..4 {
-        family[f] = (family[f] / counts[f].max(1) as f64).sqrt();
     }
     Ok(FitResult {
         initial_guess: start,
         fitted: InitialElements::from_vector(&x),
         sigma,
         stages,
-        final_rms_by_family_km: family,
+        final_rms_by_family_km: family_rms(&r),
         elapsed_s: clock.elapsed().as_secs_f64(),
+        perturber_rings: model.rings.is_some(),
     })
 }

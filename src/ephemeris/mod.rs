@@ -81,7 +81,7 @@ impl Default for EphemerisConfig {
     /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
     /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
     ///
-    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, off by default), quiet:
+    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, on by default), quiet:
     /// 30 min, tolerance 1e-9: 2.83 s CPU against 2.28 s for the same run without the rings
     /// (ratio 1.24, `cargo bench --bench ephemeris_speed` prints it); max ΔE/E 6.4e-13 over
     /// 100 y and half-step Δr 6.1 m after 50 y (measured with a six-term ring table on a

@@ -31,7 +31,7 @@
 //! ([`SaturnSystemModel::barycentric_angular_momentum_z`]) are exact invariants.
 //!
 //! Distant perturbers (Mimas … Iapetus and the Sun of `tab:lapla`) enter, when switched on
-//! (`[ephemeris_model] perturber_rings`), as their secular field: each is averaged into a ring
+//! (`[ephemeris_model] perturber_rings`, the default), as their secular field: each is averaged into a ring
 //! on its orbit ([`super::rings`]). The ring field is added to Saturn's g(r) above (the rings
 //! are centred on Saturn), so the same indirect terms and the same invariants hold, with the
 //! rings' potential in the energy.

@@ -380,12 +380,12 @@ pub fn drift_fits(s: &ElementSeries) -> ((f64, f64, f64, f64), (f64, f64, f64, f
 }
 
 /// Why e at J2000 of the built-in ephemeris can stand off the paper's (shown only when it does).
-pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from the initial elements that minimise \
-     the position-like residuals (km) of a, λ, z and ζ together against the published series (ephemeris::fit), and that cost fixes e \
-     only loosely, trading the z residuals against the λ residuals of the truncated series near the swaps. Measured (issue 3, with the \
-     perturber rings and a Jacobian free of integration noise): the true minimum of this cost puts e of Janus 5.7 % above the paper, and \
-     the same fit with the four residual families weighted alike 9 % below, whereas the formal 1σ of the fit on e is 0.4 %. With a real \
-     HORIZONS table (--ephemeris horizons:DIR) e is read, not fitted.";
+pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from initial elements fitted element by \
+     element (ephemeris::fit), the initial z of each body to the published z series, so e at J2000 of the drift fit carries the \
+     truncation error of that series and the forced short-period terms of our force model (J2, J4, J6, the mutual attraction and the \
+     perturber rings), which differ from those of the paper's HORIZONS orbits. Fitting a, λ, z and ζ with one cost instead lets the λ \
+     residuals of the truncated series near the swaps pull e (measured, issue 3: +6.6 % for Janus). With a real HORIZONS table \
+     (--ephemeris horizons:DIR) e is read, not fitted.";
 
 /// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
 pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {

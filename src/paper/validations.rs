@@ -506,7 +506,10 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
         );
         match (l.gamma_numerical_t_u_rad, l.psi_numerical_t_u_rad, l.gamma_numerical_rad, l.psi_numerical_rad) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
-                let reason = format!("{e_reason} Analytical 1 uses our numerical T_u. {sensitivity}");
+                let t_u_days = numerical_of(numerical, body).map_or(f64::NAN, |r| r.free_periods_days[0]);
+                let reason = format!(
+                    "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
+                );
                 art.push(RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg").because(reason.clone()));
                 art.push(RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg").because(reason));
                 art.push(RegeneratedValue::new(key("gamma", "Numerical"), gn * DEG_PER_RAD, "deg"));
