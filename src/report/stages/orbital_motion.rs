@@ -46,7 +46,17 @@ fn compute_section_two(ctx: &Context, source: &str) -> Result<(Vec<Artifact>, Or
     for a in artifacts.iter_mut() {
         a.note(format!("Ephemeris: {source}."));
         if source == "builtin" {
-            a.note("The built-in ephemeris is an N-body integration fitted to the paper's own orbital representation (data/ephemeris-fit.toml), standing in for the HORIZONS data the paper used: its agreement with the orbital tables is partly by construction.");
+            let perturbers = if ctx.params.ephemeris_model.perturber_rings {
+                ", and the secular field of the tab:lapla perturbers as rings in Saturn's equator"
+            } else {
+                "; the tab:lapla perturbers are switched off ([ephemeris_model] perturber_rings)"
+            };
+            a.note(format!(
+                "The built-in ephemeris is an N-body integration (Saturn's J2, J4, J6, the mutual attraction of the pair{perturbers}) \
+                 started from initial elements fitted element by element to the paper's own orbital representation \
+                 (data/ephemeris-fit.toml: the initial z to the published z series, ζ to the ζ series, a and λ to theirs), standing in \
+                 for the HORIZONS data the paper used: its agreement with the orbital tables is partly by construction."
+            ));
         }
     }
     Ok((artifacts, summary))
