@@ -476,7 +476,8 @@ struct Iteration {
 
 /// One damped Newton iteration on the element-wise equations: (M + μ diag M) d = −b, the
 /// trial accepted when it lowers the merit (`ElementWiseSystem::merit`). Updates `x`, `r`
-/// and the damping `mu` in place.
+/// and the damping `mu` in place; a block whose own normal matrix is singular (its residuals
+/// do not depend on its parameters) is the error `singular()`.
 fn element_wise_iteration(
     model: &SaturnSystemModel,
     x: &mut Vec<f64>,
@@ -484,9 +485,13 @@ fn element_wise_iteration(
     mu: &mut f64,
     stage: &Stage,
     scale_km: f64,
+    singular: impl Fn() -> FitError,
 ) -> Result<Iteration, FitError> {
     let all: Vec<usize> = (0..FIT_PARAMETERS).collect();
     let system = ElementWiseSystem::new(jacobian_columns(model, x, r, stage, scale_km, &all)?, r);
+    if system.inverse_normal.iter().any(Option::is_none) {
+        return Err(singular());
+    }
     let m = system.coupled_matrix();
     let b = system.projected_residuals(r);
     let current = system.merit(r);
@@ -571,7 +576,7 @@ pub fn fit_to_representation(
         let step_stop = if si + 1 == options.stage_half_spans_years.len() { options.final_step_sigma_stop } else { options.stage_step_sigma_stop };
         for it in 0..options.max_iterations_per_stage {
             iterations = it + 1;
-            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km)?;
+            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km, || FitError::Singular { stage: si, iteration: it })?;
             sigma = iteration.sigma;
             current = rms(&r);
             progress(&IterationProgress { stage: si, iteration: it, rms_km: current, largest_step_sigma: iteration.step_in_sigma });
