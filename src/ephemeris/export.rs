@@ -206,7 +206,7 @@ impl InitialStateReport {
 }
 
 /// The force model in words, with the perturber rings (name, GM in km³/s², radius in km) when on.
-fn forces_description(model: &SaturnSystemModel) -> String {
+pub fn forces_description(model: &SaturnSystemModel) -> String {
     let mut text = "Saturn monopole + zonal J2, J4, J6 (spin axis fixed along z), Janus–Epimetheus mutual attraction, \
                     indirect terms of the Saturn-centred frame"
         .to_string();

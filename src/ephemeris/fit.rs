@@ -47,8 +47,8 @@ pub struct FitOptions {
     /// uncertainty. It must stay above the noise floor of the iteration: the integration is not
     /// a smooth function of the initial state at the level of its own error (≈16 m after 50 y,
     /// see `EphemerisConfig`; the number of implicit sweeps per step changes with the state),
-    /// and measured on the ±50 y stage the steps stall at 0.14–0.16σ (mostly in a and λ; the formal 1σ of q and p
-    /// is ≈100 m of position).
+    /// and measured on the ±50 y stage the steps stall at 0.14–0.16σ (mostly in a and λ; the
+    /// formal 1σ of q and p is ≈100 m of position).
     pub final_step_sigma_stop: f64,
 }
 
@@ -280,9 +280,9 @@ fn rms(r: &[f64]) -> f64 {
 }
 
 /// Continues a fit: runs its last stage again from its fitted state (until the steps fall
-/// below `options.final_step_sigma_stop` σ) and returns the
-/// fit with that stage appended; the starting guess and the earlier stages are kept, so a
-/// rerun from the starting guess can still be compared with it.
+/// below `options.final_step_sigma_stop` σ) and returns the fit with that stage appended; the
+/// starting guess and the earlier stages are kept, so a rerun from the starting guess can
+/// still be compared with it.
 pub fn refine_fit(
     model: &SaturnSystemModel,
     rep: &OrbitalRepresentation,
@@ -302,11 +302,11 @@ pub fn refine_fit(
 ///
 /// The integration is not a perfectly smooth function of its initial state at the mm level
 /// (the number of implicit sweeps per step changes with the state), so the steps must move the
-/// residuals far above that. Measured on an earlier fitted state over ±50 y: Jacobian columns of λ,
-/// q of Janus and p of Epimetheus taken with steps 1e-9, 1e-8, 1e-7 differ from those with 1e-6
-/// by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature). With 1e-8
-/// an earlier fit stalled on a noisy cost valley, and two runs of nearly the same model ended
-/// up to 3.8σ apart in ζ.
+/// residuals far above that. Measured on an earlier fitted state over ±50 y: Jacobian columns
+/// of λ, q of Janus and p of Epimetheus taken with steps 1e-9, 1e-8, 1e-7 differ from those
+/// with 1e-6 by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature).
+/// With 1e-8 an earlier fit stalled on a noisy cost valley, and two runs of nearly the same
+/// model ended up to 3.8σ apart in ζ.
 const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
 
 /// The three blocks of the element-wise fit: which residual families (0 a, 1 λ, 2 z, 3 ζ)
@@ -341,19 +341,12 @@ impl ElementBlock {
     }
 }
 
-/// Jacobian columns `columns` of the residuals by forward differences at `FD_STEPS` (the steps
-/// keep the truncation error far below the residuals; each column costs one integration),
-/// as an m × columns.len() matrix. The columns are computed in parallel on the available
-/// cores; each is independent, so the result does not depend on the number of threads.
-fn jacobian_columns(
-    model: &SaturnSystemModel,
-    x: &[f64],
-    r: &[f64],
-    stage: &Stage,
-    scale_km: f64,
-    columns: &[usize],
-) -> Result<DMatrix<f64>, FitError> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(columns.len()).max(1);
+/// Jacobian of the residuals (m × 12) by forward differences at `FD_STEPS` (the steps keep the
+/// truncation error far below the residuals; each column costs one integration). The columns
+/// are computed in parallel on the available cores; each is independent, so the result does
+/// not depend on the number of threads.
+fn jacobian(model: &SaturnSystemModel, x: &[f64], r: &[f64], stage: &Stage, scale_km: f64) -> Result<DMatrix<f64>, FitError> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(FIT_PARAMETERS);
     let column = |j: usize| -> Result<Vec<f64>, FitError> {
         let h = FD_STEPS[j % 6];
         let mut xp = x.to_vec();
@@ -361,25 +354,19 @@ fn jacobian_columns(
         let rp = residuals(model, &xp, stage, scale_km)?;
         Ok(rp.iter().zip(r).map(|(p, q)| (p - q) / h).collect())
     };
-    let computed: Vec<Result<Vec<f64>, FitError>> = std::thread::scope(|scope| {
+    let mut jac = DMatrix::<f64>::zeros(r.len(), FIT_PARAMETERS);
+    let columns: Vec<(usize, Result<Vec<f64>, FitError>)> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|w| {
                 let column = &column;
-                scope.spawn(move || (w..columns.len()).step_by(threads).map(|k| (k, column(columns[k]))).collect::<Vec<_>>())
+                scope.spawn(move || (w..FIT_PARAMETERS).step_by(threads).map(|j| (j, column(j))).collect::<Vec<_>>())
             })
             .collect();
-        let mut out: Vec<Option<Result<Vec<f64>, FitError>>> = (0..columns.len()).map(|_| None).collect();
-        for worker in workers {
-            for (k, c) in worker.join().expect("a Jacobian worker panicked") {
-                out[k] = Some(c);
-            }
-        }
-        out.into_iter().map(|c| c.expect("every column is computed")).collect()
+        workers.into_iter().flat_map(|worker| worker.join().expect("a Jacobian worker panicked")).collect()
     });
-    let mut jac = DMatrix::<f64>::zeros(r.len(), columns.len());
-    for (k, c) in computed.into_iter().enumerate() {
+    for (j, c) in columns {
         for (i, v) in c?.into_iter().enumerate() {
-            jac[(i, k)] = v;
+            jac[(i, j)] = v;
         }
     }
     Ok(jac)
@@ -394,32 +381,32 @@ struct ElementWiseSystem {
     rows: [Vec<usize>; 3],
     /// Jacobian (all rows, all 12 parameters) at the state.
     jacobian: DMatrix<f64>,
-    /// (A_gᵀA_g)⁻¹ of each block (None if singular).
-    inverse_normal: [Option<DMatrix<f64>>; 3],
+    /// (A_gᵀA_g)⁻¹ of each block.
+    inverse_normal: [DMatrix<f64>; 3],
     /// 1σ of each parameter: block diagonal of (A_gᵀA_g)⁻¹ scaled by the block's residual
     /// variance.
     sigma: [f64; FIT_PARAMETERS],
 }
 
 impl ElementWiseSystem {
-    fn new(jacobian: DMatrix<f64>, r: &[f64]) -> Self {
+    /// The system at residuals `r`; `None` if a block's own normal matrix is singular (its
+    /// residuals do not depend on its parameters).
+    fn new(jacobian: DMatrix<f64>, r: &[f64]) -> Option<Self> {
         let rows = ELEMENT_BLOCKS.map(|b| b.rows(r.len()));
         let mut sigma = [f64::NAN; FIT_PARAMETERS];
-        let mut inverse_normal = [None, None, None];
+        let mut inverse_normal = Vec::with_capacity(3);
         for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
             let a = Self::own_columns(&jacobian, &rows[g], block);
-            let inverse = (a.transpose() * &a).try_inverse();
-            let block_r: Vec<f64> = rows[g].iter().map(|&i| r[i]).collect();
-            let dof = (block_r.len() as f64 - 4.0).max(1.0);
-            let variance = block_r.iter().map(|v| v * v).sum::<f64>() / dof;
-            if let Some(inv) = &inverse {
-                for (k, &j) in block.parameters.iter().enumerate() {
-                    sigma[j] = (inv[(k, k)] * variance).sqrt();
-                }
+            let inverse = (a.transpose() * &a).try_inverse()?;
+            let dof = (rows[g].len() as f64 - 4.0).max(1.0);
+            let variance = rows[g].iter().map(|&i| r[i] * r[i]).sum::<f64>() / dof;
+            for (k, &j) in block.parameters.iter().enumerate() {
+                sigma[j] = (inverse[(k, k)] * variance).sqrt();
             }
-            inverse_normal[g] = inverse;
+            inverse_normal.push(inverse);
         }
-        ElementWiseSystem { rows, jacobian, inverse_normal, sigma }
+        let inverse_normal = inverse_normal.try_into().expect("one inverse per block");
+        Some(ElementWiseSystem { rows, jacobian, inverse_normal, sigma })
     }
 
     fn own_columns(jacobian: &DMatrix<f64>, rows: &[usize], block: &ElementBlock) -> DMatrix<f64> {
@@ -444,9 +431,8 @@ impl ElementWiseSystem {
         let b = self.projected_residuals(r);
         let mut total = 0.0;
         for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
-            let Some(inv) = &self.inverse_normal[g] else { return f64::INFINITY };
             let bg = DVector::from_fn(4, |k, _| b[block.parameters[k]]);
-            let step = inv * bg;
+            let step = &self.inverse_normal[g] * bg;
             total += block.parameters.iter().enumerate().map(|(k, &j)| (step[k] / self.sigma[j]).powi(2)).sum::<f64>();
         }
         total
@@ -476,8 +462,8 @@ struct Iteration {
 
 /// One damped Newton iteration on the element-wise equations: (M + μ diag M) d = −b, the
 /// trial accepted when it lowers the merit (`ElementWiseSystem::merit`). Updates `x`, `r`
-/// and the damping `mu` in place; a block whose own normal matrix is singular (its residuals
-/// do not depend on its parameters) is the error `singular()`.
+/// and the damping `mu` in place; a block whose own normal matrix is singular is the error
+/// `FitError::Singular` at (`stage_index`, `iteration_index`).
 fn element_wise_iteration(
     model: &SaturnSystemModel,
     x: &mut Vec<f64>,
@@ -485,13 +471,10 @@ fn element_wise_iteration(
     mu: &mut f64,
     stage: &Stage,
     scale_km: f64,
-    singular: impl Fn() -> FitError,
+    (stage_index, iteration_index): (usize, usize),
 ) -> Result<Iteration, FitError> {
-    let all: Vec<usize> = (0..FIT_PARAMETERS).collect();
-    let system = ElementWiseSystem::new(jacobian_columns(model, x, r, stage, scale_km, &all)?, r);
-    if system.inverse_normal.iter().any(Option::is_none) {
-        return Err(singular());
-    }
+    let system = ElementWiseSystem::new(jacobian(model, x, r, stage, scale_km)?, r)
+        .ok_or(FitError::Singular { stage: stage_index, iteration: iteration_index })?;
     let m = system.coupled_matrix();
     let b = system.projected_residuals(r);
     let current = system.merit(r);
@@ -576,7 +559,7 @@ pub fn fit_to_representation(
         let step_stop = if si + 1 == options.stage_half_spans_years.len() { options.final_step_sigma_stop } else { options.stage_step_sigma_stop };
         for it in 0..options.max_iterations_per_stage {
             iterations = it + 1;
-            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km, || FitError::Singular { stage: si, iteration: it })?;
+            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km, (si, it))?;
             sigma = iteration.sigma;
             current = rms(&r);
             progress(&IterationProgress { stage: si, iteration: it, rms_km: current, largest_step_sigma: iteration.step_in_sigma });

@@ -272,9 +272,9 @@ pub fn absent_mode_reason(name: &str) -> String {
         "the slow mode ω is not in this ephemeris: no term of ζ_J slower than 0.5 rad/y among the terms the analysis kept. \
          The paper finds ω with the same amplitude in ζ_J and ζ_E and a period longer than its 100-y span, so it is a slow \
          displacement of both orbit planes together with respect to the reference plane, not a mode of the pair. \
-         The built-in model integrates Janus and Epimetheus about Saturn's equator, with no Sun and no outer satellites \
-         (or, with `perturber_rings`, only as rings in that equator, their inclinations left out), so that plane is their \
-         Laplace plane and does not move: the forced term is zero by construction. \
+         The built-in model integrates Janus and Epimetheus about Saturn's equator, with the Sun and the outer satellites \
+         only as rings in that equator, their inclinations left out (or not at all, with `perturber_rings = false`), so that \
+         plane is their Laplace plane and does not move: the forced term is zero by construction. \
          HORIZONS or SPK input (`--ephemeris`), whose orbits feel the Sun and Titan in a frame tied to an adopted pole, can show it."
             .into()
     } else {

@@ -484,7 +484,8 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
     for body in Body::BOTH {
         let name = body.name();
         let orbit = orbits.body(body);
-        let l = libration_amplitudes_of(params, body, orbit, numerical_of(numerical, body))?;
+        let numerical_body = numerical_of(numerical, body);
+        let l = libration_amplitudes_of(params, body, orbit, numerical_body)?;
         let key = |row: &str, column: &str| format!("tab:compamplibra/{name}:{row}/{column}");
         let mut e_reason = format!(
             "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
@@ -506,7 +507,7 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
         );
         match (l.gamma_numerical_t_u_rad, l.psi_numerical_t_u_rad, l.gamma_numerical_rad, l.psi_numerical_rad) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
-                let t_u_days = numerical_of(numerical, body).map_or(f64::NAN, |r| r.free_periods_days[0]);
+                let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
                 let reason = format!(
                     "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
                 );

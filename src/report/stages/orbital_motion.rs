@@ -4,6 +4,7 @@
 
 use super::{hourly_ephemeris, EPHEMERIS_STEP_DAYS};
 use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
+use crate::ephemeris::export::forces_description;
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::EphemerisConfig;
 use crate::paper::artifact::Artifact;
@@ -43,20 +44,17 @@ fn compute_section_two(ctx: &Context, source: &str) -> Result<(Vec<Artifact>, Or
     }
     bar.inc(1);
     bar.finish_and_clear();
+    let builtin_note = format!(
+        "The built-in ephemeris is an N-body integration (forces: {}) started from initial elements fitted element by element to \
+         the paper's own orbital representation (data/ephemeris-fit.toml: the initial z to the published z series, ζ to the ζ \
+         series, a and λ to theirs), standing in for the HORIZONS data the paper used: its agreement with the orbital tables is \
+         partly by construction.",
+        forces_description(&model)
+    );
     for a in artifacts.iter_mut() {
         a.note(format!("Ephemeris: {source}."));
         if source == "builtin" {
-            let perturbers = if ctx.params.ephemeris_model.perturber_rings {
-                ", and the secular field of the tab:lapla perturbers as rings in Saturn's equator"
-            } else {
-                "; the tab:lapla perturbers are switched off ([ephemeris_model] perturber_rings)"
-            };
-            a.note(format!(
-                "The built-in ephemeris is an N-body integration (Saturn's J2, J4, J6, the mutual attraction of the pair{perturbers}) \
-                 started from initial elements fitted element by element to the paper's own orbital representation \
-                 (data/ephemeris-fit.toml: the initial z to the published z series, ζ to the ζ series, a and λ to theirs), standing in \
-                 for the HORIZONS data the paper used: its agreement with the orbital tables is partly by construction."
-            ));
+            a.note(builtin_note.clone());
         }
     }
     Ok((artifacts, summary))
