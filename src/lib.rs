@@ -11,6 +11,7 @@
 
 pub mod analytic;
 pub mod cache;
+pub mod comparison;
 pub mod elements;
 pub mod ephemeris;
 pub mod ephemeris_io;

@@ -224,7 +224,7 @@ pub fn format_significant(value: f64, significant: usize) -> String {
 
 /// The comparison rows whose key belongs to one of `labels` (`<label>/...`), in their order.
 pub fn rows_of_labels<S: AsRef<str>>(rows: &[ComparisonRow], labels: &[S]) -> Vec<ComparisonRow> {
-    rows.iter().filter(|r| labels.iter().any(|l| r.key.starts_with(&format!("{}/", l.as_ref())))).cloned().collect()
+    rows.iter().filter(|r| labels.iter().any(|l| r.key.label == l.as_ref())).cloned().collect()
 }
 
 /// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
@@ -246,7 +246,7 @@ pub fn comparison_table(title: impl Into<String>, rows: &[ComparisonRow], publis
     let header = ["key", "regenerated", "paper", "unit", "rel. dev.", "tolerance", "status", "reason"];
     let mut table = DisplayTable::new(title, header.iter().map(|h| h.to_string()).collect());
     for r in rows {
-        let printed = published.get(&r.key);
+        let printed = published.get(&r.key.to_string());
         let regenerated = match (r.value, printed) {
             (Some(v), Some(p)) => format_like_printed(v, p),
             (Some(v), None) => format_significant(v, 7),
@@ -255,22 +255,17 @@ pub fn comparison_table(title: impl Into<String>, rows: &[ComparisonRow], publis
         let paper = printed.map_or_else(|| format_significant(r.published, 7), printed_text);
         let rel = r.rel_dev.map_or_else(|| "—".into(), |d| format!("{d:+.2e}"));
         table.rows.push(vec![
-            r.key.clone(),
+            r.key.to_string(),
             regenerated,
             paper,
             r.unit.clone(),
             rel,
             r.tolerance.clone(),
             r.status.as_str().into(),
-            r.reason.clone().unwrap_or_default(),
+            crate::report::render::reason_text(r),
         ]);
     }
     table
-}
-
-/// Splits `<label>/<row>/<column>` into (row, column).
-fn row_and_column<'a>(key: &'a str, label: &str) -> Option<(&'a str, &'a str)> {
-    key.strip_prefix(label)?.strip_prefix('/')?.rsplit_once('/')
 }
 
 /// One published table laid out as in the paper, each regenerated cell beside the printed one.
@@ -281,7 +276,7 @@ fn row_and_column<'a>(key: &'a str, label: &str) -> Option<(&'a str, &'a str)> {
 /// the integer combination (named in the header).
 pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSet) -> Result<DisplayTable, DisplayError> {
     let table = published.table(label).ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
-    let by_key: BTreeMap<&str, &ComparisonRow> = rows.iter().map(|r| (r.key.as_str(), r)).collect();
+    let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
     let mut row_names: Vec<&str> = Vec::new();
     let mut columns: Vec<&str> = Vec::new();
     for v in &table.values {
@@ -340,7 +335,7 @@ pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
 /// Keys (`<label>/<row>/<column>`) of the comparison rows that fall under `label`, with their
 /// (row, column) split; used to check that a table shows every compared cell.
 pub fn compared_cells<'a>(label: &str, rows: &'a [ComparisonRow]) -> Vec<(&'a str, &'a str)> {
-    rows.iter().filter_map(|r| row_and_column(&r.key, label)).collect()
+    rows.iter().filter(|r| r.key.label == label).map(|r| (r.key.row.as_str(), r.key.column.as_str())).collect()
 }
 
 #[cfg(test)]
@@ -367,7 +362,6 @@ value = 13.25
 unit = "km"
 printed = "13.25"
 n = 2
-tolerance = { rel = 0.01, class = "must" }
 
 [[value]]
 key = "tab:synthetic/0,1/period"
@@ -387,22 +381,41 @@ unit = "km"
 printed = "4.5"
 exponent = -3
 n = 3
-tolerance = { rel = 0.01, class = "must" }
 "#;
         let table = parse_published_table(text, Path::new("synthetic.toml")).expect("valid synthetic table");
         let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("synthetic.toml"), text).unwrap();
-        let set = crate::paper::published::load_published_dir(dir.path()).expect("loads");
+        let published = dir.path().join("published");
+        std::fs::create_dir_all(&published).unwrap();
+        std::fs::write(published.join("synthetic.toml"), text).unwrap();
+        let policy = r#"
+[phase_reach_deg]
+[[rule]]
+id = "amplitudes"
+columns = ["amplitude"]
+class = "must"
+rel = 0.01
+reason = "a synthetic amplitude tolerance of one percent"
+[[rule]]
+id = "periods"
+columns = ["period"]
+class = "should"
+rel = 1e-3
+reason = "a synthetic period tolerance of 1e-3"
+"#;
+        std::fs::write(dir.path().join("tolerances.toml"), policy).unwrap();
+        let set = crate::paper::published::load_published_dir(&published).expect("loads");
+        // The comparison reads the policy beside the published folder when it runs.
+        std::mem::forget(dir);
         assert_eq!(set.table("tab:synthetic").map(|t| t.values.len()), Some(table.values.len()));
         set
     }
 
     fn synthetic_rows(set: &PublishedSet) -> Vec<ComparisonRow> {
         let mut art = Artifact::new("tab:synthetic", "A synthetic series", Section::OrbitalMotion);
-        // One cell inside its tolerance, one outside, one without tolerance, none missing.
+        // Two cells inside their tolerance, one outside with a cause that covers it, none missing.
         art.push(RegeneratedValue::new("tab:synthetic/0,1/amplitude", 13.2, "km"));
         art.push(RegeneratedValue::new("tab:synthetic/0,1/period", 2901.0, "d"));
-        art.push(RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m").because("synthetic deviation"));
+        art.push(RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m").because(0.2, "synthetic deviation"));
         compare(set, &[art]).expect("comparable")
     }
 
@@ -415,9 +428,9 @@ tolerance = { rel = 0.01, class = "must" }
         assert_eq!(table.header.len(), 2 + 3 * 2);
         assert_eq!(table.header[1], "combination (lambda, phi)");
         assert_eq!(table.rows.len(), 2, "one line per printed row");
-        // Row 0,1: amplitude 13.2 vs 13.25 (rel 3.8e-3 < 1e-2), period reported (no tolerance).
+        // Row 0,1: amplitude 13.2 vs 13.25 (rel 3.8e-3 < 1e-2), period 2901 vs 2900.5 (1.7e-4 < 1e-3).
         assert_eq!(table.rows[0][..5], ["2", "0,1", "13.200", "13.25", "reproduced"].map(String::from));
-        assert_eq!(table.rows[0][5..], ["2901.00", "2900.5", "reported"].map(String::from));
+        assert_eq!(table.rows[0][5..], ["2901.00", "2900.5", "reproduced"].map(String::from));
         // Row 1,0: 5 m = 5.0e-3 km, printed 4.5×10^-3 (rel 0.11): deviates; no period printed.
         assert_eq!(table.rows[1][2..5], ["5.00×10^-3", "4.5×10^-3", "deviates"].map(String::from));
         assert_eq!(table.rows[1][5..], ["", "", ""].map(String::from));
@@ -433,14 +446,13 @@ tolerance = { rel = 0.01, class = "must" }
         let table = comparison_table("synthetic", &rows, &set);
         assert_eq!(table.rows.len(), rows.len());
         let statuses: Vec<&str> = table.rows.iter().map(|r| r[6].as_str()).collect();
-        assert_eq!(statuses.iter().filter(|s| **s == "reproduced").count(), 1);
+        assert_eq!(statuses.iter().filter(|s| **s == "reproduced").count(), 2);
         assert_eq!(statuses.iter().filter(|s| **s == "deviates").count(), 1);
-        assert_eq!(statuses.iter().filter(|s| **s == "reported").count(), 1);
         let deviating = table.rows.iter().find(|r| r[6] == "deviates").unwrap();
         assert_eq!(deviating[7], "synthetic deviation");
         let counts = status_counts_text(&rows);
         assert!(counts.starts_with("3 published values compared"));
-        assert!(counts.contains("reproduced 1") && counts.contains("deviates   1") && counts.contains("reported   1"));
+        assert!(counts.contains("reproduced 2") && counts.contains("deviates   1"), "{counts}");
         assert!(!counts.contains("missing"));
         assert_eq!(rows_of_labels(&rows, &["tab:synthetic"]).len(), 3);
         assert!(rows_of_labels(&rows, &["tab:synth"]).is_empty(), "a label prefix is not a label");

@@ -2,12 +2,12 @@
 //! (warm runs read it, corrupt entries are recomputed), atomic output (a failing run leaves the
 //! previous report intact), `--check` (exit code and diff line), and errors naming the file.
 
-use janus_epimetheus::paper::artifact::{Artifact, Figure, Panel, Section, Series};
+use janus_epimetheus::comparison::{compare, rejudge, Comparison, ComparisonRow, Reason, Reference, Status};
+use janus_epimetheus::paper::artifact::{Artifact, Explanation, Figure, Panel, RegeneratedValue, Section, Series};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet, ToleranceClass};
-use janus_epimetheus::report::compare::{ComparisonRow, Status};
 use janus_epimetheus::report::output::{read_results_file, results_json};
 use janus_epimetheus::report::{
-    check_rows, display_label, EphemerisChoice, owed_by, rejudge_rows, run, Context, Registry, RunOptions, SectionError, StageOutcome, PAPER_FIGURES,
+    check, display_label, EphemerisChoice, owed_by, run, Context, Registry, RunOptions, SectionError, StageOutcome, PAPER_FIGURES,
 };
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -25,6 +25,7 @@ fn options(out: &Path, cache: Option<&Path>) -> RunOptions {
     RunOptions {
         out_dir: out.to_path_buf(),
         published_dir: crate_root().join("data/published"),
+        policy_file: crate_root().join("data/tolerances.toml"),
         params_file: None,
         cache_dir: cache.map(Path::to_path_buf),
         fresh: false,
@@ -62,17 +63,17 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
     assert_eq!(tables, files_under(&out2, "tables"));
     assert_eq!(files_under(&out1, "figures"), files_under(&out2, "figures"));
 
-    // Every published value is a row; with no orbital or rotation section yet, each is missing
-    // and names the issue that owes it.
+    // Every published value is a row; the values of the sections without a stage in this
+    // registry are missing, and say which section computes them.
     let published = published();
-    let (_, rows) = read_results_file(&out1.join("results.json")).unwrap();
+    let rows = read_results_file(&out1.join("results.json")).unwrap().results;
     assert_eq!(rows.len(), published.len());
-    for row in &rows {
-        let owed = owed_by(display_label(&row.key)).unwrap();
+    for row in rows.iter().filter(|r| owed_by(&r.key.label).is_some_and(|o| o.section != Section::Appendix)) {
+        let owed = owed_by(&row.key.label).unwrap();
         assert_eq!(row.status, Status::Missing, "{}", row.key);
-        let reason = row.reason.as_deref().unwrap_or("");
-        assert!(reason.contains(&format!("owed by issue {}", owed.issue)), "{}: {reason}", row.key);
-        assert_eq!(row.published, published.get(&row.key).unwrap().value);
+        let Some(Reason::NotRegenerated { text }) = &row.reason else { panic!("{}: {:?}", row.key, row.reason) };
+        assert!(text.contains(owed.section.slug()), "{}: {text}", row.key);
+        assert_eq!(row.published, published.get(&row.key.to_string()).unwrap().value);
     }
     // One comparison CSV per published label, with one line per published cell.
     let mut per_label: BTreeMap<String, usize> = BTreeMap::new();
@@ -93,7 +94,7 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
     }
     let tex = std::fs::read_to_string(out1.join("paper.tex")).unwrap();
     assert!(tex.contains("\\includegraphics[width=\\textwidth]{figures/fig_cs.png}"));
-    assert!(tex.contains("owed by issue 3"));
+    assert!(tex.contains("has no stage in this run"));
 }
 
 #[test]
@@ -149,51 +150,108 @@ fn a_run_failing_while_rendering_leaves_the_previous_report_intact() {
     assert!(leftovers.is_empty(), "staging left behind: {leftovers:?}");
 }
 
-/// Rows of a results file where only `key` is regenerated, at `value`.
-fn rows_with_one_value(published: &PublishedSet, key: &str, value: f64) -> Vec<ComparisonRow> {
-    let mut rows: Vec<ComparisonRow> = published
-        .iter()
-        .map(|p| ComparisonRow::not_regenerated(p, "-".into(), Status::Missing, "test"))
-        .collect();
-    let row = rows.iter_mut().find(|r| r.key == key).unwrap();
-    // Written as "reproduced": the check must re-judge the value, not trust the stored status.
-    row.value = Some(value);
+/// The rows of a comparison where only `key` is regenerated, at `value` (with `explanation`),
+/// then stored as "reproduced" with no reason: a check must re-judge the value, not trust the
+/// stored verdict.
+fn rows_with_one_value(published: &PublishedSet, key: &str, value: f64, explanation: Option<Explanation>) -> Vec<ComparisonRow> {
+    let unit = published.get(key).unwrap().unit.clone();
+    let mut art = Artifact::new("tab:test", "one value", Section::Appendix);
+    let mut v = RegeneratedValue::new(key, value, unit);
+    v.explanation = explanation;
+    art.push(v);
+    let mut rows = compare(published, &[art]).unwrap();
+    let row = rows.iter_mut().find(|r| r.key.to_string() == key).unwrap();
     row.status = Status::Reproduced;
     row.reason = None;
     rows
 }
 
-/// A published value of class `must` with a relative tolerance, and that tolerance.
+/// A published value of class `must` with a relative tolerance above its printed precision,
+/// and that tolerance.
 fn a_must_value(published: &PublishedSet) -> (String, f64, f64) {
+    let reference = Reference::beside(published).unwrap();
     let p = published
         .iter()
-        .find(|p| p.tolerance_class() == ToleranceClass::Must && p.tolerance.and_then(|t| t.rel).is_some() && p.value != 0.0)
+        .find(|p| {
+            let t = reference.cell(p).tolerance;
+            t.class == ToleranceClass::Must && t.abs.is_none() && t.error_bar.is_none() && t.rel.is_some_and(|r| r * p.value.abs() > 10.0 * t.printed_half_unit) && p.value != 0.0
+        })
         .unwrap();
-    (p.key.clone(), p.value, p.tolerance.unwrap().rel.unwrap())
+    (p.key.clone(), p.value, reference.cell(p).tolerance.rel.unwrap())
+}
+
+fn judged(published: &PublishedSet, rows: &[ComparisonRow]) -> Vec<ComparisonRow> {
+    rejudge(&Reference::beside(published).unwrap(), rows)
 }
 
 #[test]
-fn check_fails_exactly_when_a_must_value_leaves_its_tolerance() {
+fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
     let published = published();
     let (key, value, rel) = a_must_value(&published);
-    let outside = rejudge_rows(&rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel)), &published);
-    let verdict = check_rows(&outside);
+    let outside = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), None));
+    let verdict = check(&outside, None, None);
     assert_eq!(verdict.exit_code(), 1);
-    assert_eq!(verdict.failures.len(), 1);
-    let failure = &verdict.failures[0];
-    assert_eq!(failure.key, key);
+    let failure = verdict.failures.iter().find(|f| f.key == key).expect("the deviating value fails");
     assert!((failure.deviation.unwrap() - 1.5 * rel * value).abs() <= 1e-12 * value.abs());
-    assert!(verdict.diff_table().lines().any(|l| l.starts_with(&key)), "{}", verdict.diff_table());
-    // The same deviation with a reason written by its section is listed, not failed.
-    let mut explained_rows = rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel));
-    explained_rows.iter_mut().find(|r| r.key == key).unwrap().reason = Some("an input differs by 2 %".into());
-    let explained = check_rows(&rejudge_rows(&explained_rows, &published));
-    assert_eq!(explained.exit_code(), 0);
-    assert_eq!(explained.explained.len(), 1);
-    assert!(explained.explained_table().contains("because: an input differs by 2 %"));
-    let inside = rejudge_rows(&rows_with_one_value(&published, &key, value * (1.0 + 0.5 * rel)), &published);
-    assert_eq!(check_rows(&inside).exit_code(), 0);
-    assert_eq!(inside.iter().find(|r| r.key == key).unwrap().status, Status::Reproduced);
+    assert!(janus_epimetheus::report::CheckReport::table(&verdict.failures).lines().any(|l| l.starts_with(&key)));
+    // The same deviation with a written cause that covers it is listed, not failed...
+    let covering = Explanation { text: "an input differs by 2 %".into(), covers_rel: 2.0 * rel };
+    let explained = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(covering)));
+    let verdict = check(&explained, None, None);
+    assert!(verdict.explained.iter().any(|f| f.key == key && f.reason == "an input differs by 2 %"), "{:?}", verdict.explained);
+    assert!(!verdict.failures.iter().any(|f| f.key == key));
+    // ...but a cause that accounts for less than the deviation explains nothing (issue: a reason
+    // of any size excused a deviation of any size).
+    let short = Explanation { text: "an input differs by 0.1 %".into(), covers_rel: 0.5 * rel };
+    let uncovered = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(short)));
+    let verdict = check(&uncovered, None, None);
+    let failure = verdict.failures.iter().find(|f| f.key == key).expect("an uncovered deviation fails");
+    assert!(failure.reason.contains("accounts for up to"), "{}", failure.reason);
+    let inside = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 0.5 * rel), None));
+    assert_eq!(inside.iter().find(|r| r.key.to_string() == key).unwrap().status, Status::Reproduced);
+}
+
+#[test]
+fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
+    let published = published();
+    let (key, value, _) = a_must_value(&published);
+    let base = rows_with_one_value(&published, &key, value, None);
+    let fails_on_key = |rows: Vec<ComparisonRow>| check(&judged(&published, &rows), None, None).failures.iter().any(|f| f.key == key);
+    assert!(!fails_on_key(base.clone()), "the value itself passes");
+    let deleted: Vec<ComparisonRow> = base.iter().filter(|r| r.key.to_string() != key).cloned().collect();
+    assert!(fails_on_key(deleted), "a deleted row passed");
+    let mut null = base.clone();
+    null.iter_mut().find(|r| r.key.to_string() == key).unwrap().value = None;
+    assert!(fails_on_key(null), "a null value passed");
+    let mut nan = base.clone();
+    nan.iter_mut().find(|r| r.key.to_string() == key).unwrap().value = Some(f64::NAN);
+    assert!(fails_on_key(nan), "a NaN passed");
+    // An empty file fails on every must value.
+    let empty = check(&judged(&published, &[]), None, None);
+    let musts = published.iter().filter(|p| Reference::beside(&published).unwrap().cell(p).tolerance.class == ToleranceClass::Must).count();
+    assert_eq!(empty.failures.len(), musts);
+}
+
+#[test]
+fn the_golden_snapshot_names_a_moved_value() {
+    use janus_epimetheus::comparison::golden::{diff, ResultsFile};
+    let file = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
+    assert!(diff(&file, &file).is_empty());
+    let mut moved = file.clone();
+    let row = moved.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    let key = row.key.to_string();
+    row.value = row.value.map(|v| v * (1.0 + 1e-6));
+    let changes = diff(&file, &moved);
+    assert_eq!(changes.iter().map(|c| c.key.as_str()).collect::<Vec<_>>(), vec![key.as_str()]);
+    // Below the snapshot tolerance nothing moves.
+    let mut nudged: ResultsFile = file.clone();
+    let row = nudged.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    row.value = row.value.map(|v| v * (1.0 + 1e-12));
+    assert!(diff(&file, &nudged).is_empty());
+    // A value beyond the paper moves too.
+    let mut beyond = file.clone();
+    beyond.beyond_paper[0].value += 1.0;
+    assert_eq!(diff(&file, &beyond).len(), 1);
 }
 
 fn report_binary() -> Command {
@@ -208,14 +266,33 @@ fn binary_check_on_a_results_file_exits_1_with_the_diff_line() {
     let (key, value, rel) = a_must_value(&published);
     let temp = tempfile::tempdir().unwrap();
     let file = temp.path().join("results.json");
-    let write = |v: f64| std::fs::write(&file, results_json("builtin", "test", &rows_with_one_value(&published, &key, v)).unwrap()).unwrap();
+    let write = |v: f64| {
+        let comparison = Comparison { rows: rows_with_one_value(&published, &key, v, None), beyond_paper: vec![] };
+        std::fs::write(&file, results_json("builtin", "test", &comparison).unwrap()).unwrap()
+    };
     write(value * (1.0 + 2.0 * rel));
-    let output = report_binary().args(["--check", "--results"]).arg(&file).output().unwrap();
+    let output = report_binary().args(["--check", "--no-golden", "--results"]).arg(&file).output().unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert_eq!(output.status.code(), Some(1), "{stdout}");
     let line = stdout.lines().find(|l| l.starts_with(&key)).unwrap_or_else(|| panic!("no diff line for {key}:\n{stdout}"));
     assert!(line.contains(&format!("{:.8e}", value)), "published value absent from `{line}`");
     write(value * (1.0 + 0.5 * rel));
+    let output = report_binary().args(["--check", "--no-golden", "--results"]).arg(&file).output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    // Every other published value is missing from this file: the check fails on those, never on `key`.
+    assert!(!stdout.lines().any(|l| l.starts_with(&key)), "{stdout}");
+    // Against the golden snapshot, a copy of it with one value perturbed fails and names the key.
+    let golden = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
+    let mut moved = golden.clone();
+    let row = moved.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    row.value = row.value.map(|v| v * (1.0 + 1e-6));
+    let moved_key = row.key.to_string();
+    std::fs::write(&file, serde_json::to_string_pretty(&moved).unwrap()).unwrap();
+    let output = report_binary().args(["--check", "--results"]).arg(&file).output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("differ from the golden snapshot") && stdout.contains(&moved_key), "{stdout}");
+    std::fs::write(&file, serde_json::to_string_pretty(&golden).unwrap()).unwrap();
     let output = report_binary().args(["--check", "--results"]).arg(&file).output().unwrap();
     assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stdout));
 }
@@ -225,7 +302,7 @@ fn binary_full_run_with_check_succeeds_and_writes_the_report() {
     let temp = tempfile::tempdir().unwrap();
     let out = temp.path().join("out");
     let output = report_binary()
-        .args(["--check", "--no-cache", "--no-pdf", "--timings", "--only", "appendix", "--ephemeris", "horizons:/nonexistent/vectors.txt", "--out"])
+        .args(["--check", "--no-golden", "--no-cache", "--no-pdf", "--timings", "--only", "appendix", "--ephemeris", "horizons:/nonexistent/vectors.txt", "--out"])
         .arg(&out)
         .output()
         .unwrap();
@@ -273,8 +350,8 @@ fn only_another_section_skips_uncached_stages_and_says_so() {
     let stage = outcome.timings.iter().find(|t| t.name == "appendix-cassini-states").unwrap();
     assert_eq!(stage.outcome, Some(StageOutcome::Skipped));
     assert!(!out.join("figures/fig_cs.svg").exists());
-    let lapla = outcome.rows.iter().find(|r| r.key.starts_with("tab:lapla/")).unwrap();
-    assert!(lapla.reason.as_deref().unwrap().contains("--only rotation"), "{:?}", lapla.reason);
+    let lapla = outcome.rows.iter().find(|r| r.key.label == "tab:lapla").unwrap();
+    assert!(lapla.reason.as_ref().unwrap().text().contains("--only rotation"), "{:?}", lapla.reason);
     // Once the appendix ran, `--only rotation` takes it from the cache.
     opts.only = None;
     run(&opts, &appendix_only()).unwrap();
@@ -304,18 +381,17 @@ fn paper_tex_compiles_when_latex_is_installed() {
 
 #[test]
 fn a_quoted_value_is_counted_apart_from_the_missing_ones() {
-    use janus_epimetheus::report::compare::compare;
     let published = published();
     let key = "tab:compobserv/Janus:gamma/ttb2009";
     let mut art = Artifact::new("tab:compobserv", "test", Section::Discussion);
     art.owe("tab:compobserv/", "owed for the test");
     art.quote(key, "an observation (test)");
     let rows = compare(&published, &[art]).unwrap();
-    let row = rows.iter().find(|r| r.key == key).unwrap();
-    assert_eq!((row.status, row.reason.as_deref()), (Status::Quoted, Some("an observation (test)")));
+    let row = rows.iter().find(|r| r.key.to_string() == key).unwrap();
+    assert_eq!((row.status, row.reason.as_ref().map(|r| r.text())), (Status::Quoted, Some("an observation (test)")));
     assert!(row.value.is_none());
-    let other = rows.iter().find(|r| r.key.starts_with("tab:compobserv/") && r.key != key).unwrap();
+    let other = rows.iter().find(|r| r.key.label == "tab:compobserv" && r.key.to_string() != key).unwrap();
     assert_eq!(other.status, Status::Missing);
     // A quoted value is never a failure of --check.
-    assert_eq!(check_rows(&rows).exit_code(), 0);
+    assert!(!check(&rows, None, None).failures.iter().any(|f| f.key == key));
 }

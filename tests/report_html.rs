@@ -17,6 +17,7 @@ fn render_report(out: &Path) {
     let options = RunOptions {
         out_dir: out.to_path_buf(),
         published_dir: root.join("data/published"),
+        policy_file: root.join("data/tolerances.toml"),
         params_file: None,
         cache_dir: None,
         fresh: false,

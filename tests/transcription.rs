@@ -1244,7 +1244,6 @@ fn table_reader_keys_rows_and_detects_a_wrong_digit() {
         approx: false,
         bound: None,
         context: None,
-        tolerance: None,
     };
     // The demo label has no stated unit: a unitless cell is reported, as is a wrong digit.
     assert_eq!(

@@ -194,7 +194,7 @@ fn laplace_plane_targets_reached_with_the_regenerated_orbit() {
     let keyed = value(&arts, "text:laplace/i0/upper_bound_rad", "rad");
     assert_eq!(keyed, budgets.consistent.inclination_bound_rad);
     println!("i0 bound: consistent {keyed:.4e} rad, as printed {:.4e} rad", budgets.as_printed.inclination_bound_rad);
-    let reason = arts[1].values[0].deviation_reason.as_deref().unwrap();
+    let reason = arts[1].values[0].explanation.as_ref().map(|e| e.text.as_str()).unwrap();
     assert!(reason.contains(&format!("{keyed:.3e}")) && reason.contains(&format!("{:.3e}", budgets.as_printed.inclination_bound_rad)));
     // Janus' inclination dominates the consistent bound (Saturn's equator is a fair reference).
     assert!(orbits.body(Body::Janus).inclination_rad > 100.0 * keyed);

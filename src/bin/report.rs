@@ -8,9 +8,11 @@
 use clap::Parser;
 use janus_epimetheus::paper::artifact::Section;
 use janus_epimetheus::paper::published::load_published_dir;
-use janus_epimetheus::report::output::read_results_file;
+use janus_epimetheus::comparison::golden::{self, ResultsFile};
+use janus_epimetheus::comparison::{rejudge, Reference};
+use janus_epimetheus::report::output::{read_results_file, results_json};
 use janus_epimetheus::report::render::PdfOutcome;
-use janus_epimetheus::report::{check_rows, rejudge_rows, run, summary, EphemerisChoice, Registry, RunOptions};
+use janus_epimetheus::report::{check, run, summary, CheckReport, EphemerisChoice, Registry, RunOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -35,12 +37,29 @@ struct Options {
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "report")]
     out: PathBuf,
-    /// Exit 1 when a value of class `must` is outside its tolerance, printing the differences.
+    /// Exit 1 when a value of class `must` is outside its tolerance without a cause that
+    /// covers the deviation, or when a regenerated value moved against the golden snapshot.
     #[arg(long)]
     check: bool,
-    /// With --check: judge this results.json instead of running the report.
+    /// With --check: judge this results.json instead of running the report (status and
+    /// reasons are recomputed from its values; its own verdicts are ignored).
     #[arg(long, value_name = "FILE", requires = "check")]
     results: Option<PathBuf>,
+    /// The golden snapshot that --check diffs every regenerated value against.
+    #[arg(long, value_name = "FILE", default_value = "tests/golden/results.json")]
+    golden: PathBuf,
+    /// With --check: do not diff against the golden snapshot (e.g. a partial run).
+    #[arg(long, conflicts_with = "update_golden")]
+    no_golden: bool,
+    /// Rewrite the golden snapshot from this run's results.json.
+    #[arg(long, conflicts_with = "results")]
+    update_golden: bool,
+    /// Show what moved between two results.json files (a table per paper label), then exit.
+    #[arg(long, num_args = 2, value_names = ["OLD", "NEW"])]
+    diff: Option<Vec<PathBuf>>,
+    /// The tolerance policy.
+    #[arg(long, value_name = "FILE", default_value = "data/tolerances.toml")]
+    tolerances: PathBuf,
     /// Recompute every stage, ignoring the cache.
     #[arg(long)]
     fresh: bool,
@@ -64,37 +83,77 @@ struct Options {
     no_pdf: bool,
 }
 
+fn read_golden(options: &Options) -> Result<Option<ResultsFile>, String> {
+    if options.no_golden {
+        return Ok(None);
+    }
+    read_results_file(&options.golden)
+        .map(Some)
+        .map_err(|e| format!("golden snapshot: {e} (write one with --update-golden, or pass --no-golden)"))
+}
+
 fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode, String> {
-    let (_, rows) = read_results_file(results).map_err(|e| e.to_string())?;
+    let file = read_results_file(results).map_err(|e| e.to_string())?;
     let published = load_published_dir(&options.published).map_err(|e| format!("published tables: {e}"))?;
-    let rows = rejudge_rows(&rows, &published);
-    let verdict = check_rows(&rows);
+    let reference = Reference::new(&published, &options.tolerances).map_err(|e| e.to_string())?;
+    let rows = rejudge(&reference, &file.results);
+    let rejudged = ResultsFile { results: rows.clone(), ..file };
+    let verdict = check(&rows, Some(&rejudged), read_golden(options)?.as_ref());
     print!("{}", summary(&rows, 5));
     print_verdict(&verdict);
     Ok(ExitCode::from(verdict.exit_code() as u8))
 }
 
 /// Prints the explained deviations, then the failures or the pass line.
-fn print_verdict(verdict: &janus_epimetheus::report::CheckReport) {
+fn print_verdict(verdict: &CheckReport) {
     if !verdict.explained.is_empty() {
-        println!("{} value(s) of class `must` deviate with a written explanation (shown in the report; not failing):", verdict.explained.len());
-        print!("{}", verdict.explained_table());
+        println!("{} value(s) deviate with a cause that covers the deviation (shown in the report; not failing):", verdict.explained.len());
+        print!("{}", CheckReport::table(&verdict.explained));
     }
-    if verdict.exit_code() != 0 {
-        println!("check failed: {} value(s) of class `must` outside their tolerance without an explanation", verdict.failures.len());
-        print!("{}", verdict.diff_table());
-    } else {
-        println!("check passed: no value of class `must` outside its tolerance without an explanation");
+    if !verdict.unexplained_should.is_empty() {
+        println!("{} value(s) of class `should` deviate without a cause (not failing):", verdict.unexplained_should.len());
+        print!("{}", CheckReport::table(&verdict.unexplained_should));
+    }
+    if !verdict.failures.is_empty() {
+        println!("check failed: {} value(s) of class `must` outside their tolerance or missing without a cause", verdict.failures.len());
+        print!("{}", CheckReport::table(&verdict.failures));
+    }
+    if !verdict.golden_changes.is_empty() {
+        println!(
+            "check failed: {} regenerated value(s) differ from the golden snapshot (rel > {:e}); review with --diff and rewrite it with --update-golden:",
+            verdict.golden_changes.len(),
+            golden::GOLDEN_REL
+        );
+        print!("{}", golden::diff_table(&verdict.golden_changes));
+    }
+    if verdict.exit_code() == 0 {
+        println!("check passed: every value of class `must` within its tolerance or explained, and the golden snapshot unchanged");
     }
 }
 
+fn diff_files(old: &Path, new: &Path) -> Result<ExitCode, String> {
+    let (a, b) = (read_results_file(old).map_err(|e| e.to_string())?, read_results_file(new).map_err(|e| e.to_string())?);
+    let changes = golden::diff(&a, &b);
+    if changes.is_empty() {
+        println!("no regenerated value moved between {} and {}", old.display(), new.display());
+    } else {
+        println!("{} value(s) moved between {} and {}:", changes.len(), old.display(), new.display());
+        print!("{}", golden::diff_table(&changes));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn main_with_result(options: Options) -> Result<ExitCode, String> {
+    if let Some(files) = &options.diff {
+        return diff_files(&files[0], &files[1]);
+    }
     if let Some(results) = &options.results {
         return check_existing_results(&options, results);
     }
     let run_options = RunOptions {
         out_dir: options.out.clone(),
         published_dir: options.published.clone(),
+        policy_file: options.tolerances.clone(),
         params_file: options.params.clone(),
         cache_dir: if options.no_cache {
             None
@@ -127,12 +186,34 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         }
         println!("  {:<32} {:>9.3} s", "total", outcome.timings.iter().map(|t| t.seconds).sum::<f64>());
     }
+    let results = ResultsFile {
+        ephemeris: options.ephemeris.to_string(),
+        code_version: String::new(),
+        results: outcome.comparison.rows.clone(),
+        beyond_paper: outcome.comparison.beyond_paper.clone(),
+    };
+    if options.update_golden {
+        let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison).map_err(|e| e.to_string())?;
+        write_atomically(&options.golden, &text)?;
+        println!("golden snapshot written to {}", options.golden.display());
+    }
     if options.check {
-        let verdict = check_rows(&outcome.rows);
+        let verdict = check(&outcome.rows, Some(&results), read_golden(&options)?.as_ref());
         print_verdict(&verdict);
         return Ok(ExitCode::from(verdict.exit_code() as u8));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder and a rename.
+fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    let error = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(error)?;
+    }
+    let temporary = path.with_extension(format!("tmp-{}", std::process::id()));
+    std::fs::write(&temporary, text).map_err(error)?;
+    std::fs::rename(&temporary, path).map_err(error)
 }
 
 fn main() -> ExitCode {

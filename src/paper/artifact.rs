@@ -59,18 +59,30 @@ pub struct RegeneratedValue {
     /// Unit of `value` (same vocabulary as `data/published/`: km, deg, arcmin, arcsec,
     /// rad, rad/y, y^-1, d, y, m, 1, 1e-3, month, ...).
     pub unit: String,
-    /// Written explanation to show if the value is outside its tolerance (why it deviates).
+    /// Written explanation of a deviation from the printed value, with the largest deviation
+    /// it accounts for: a deviation beyond that range is unexplained.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub deviation_reason: Option<String>,
+    pub explanation: Option<Explanation>,
+}
+
+/// Why a regenerated value may differ from the printed one, and by how much at most.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Explanation {
+    /// The cause, in words (with the numbers it rests on).
+    pub text: String,
+    /// The largest relative deviation |x − p| / |p| this cause accounts for.
+    pub covers_rel: f64,
 }
 
 impl RegeneratedValue {
     pub fn new(key: impl Into<String>, value: f64, unit: impl Into<String>) -> Self {
-        RegeneratedValue { key: key.into(), value, unit: unit.into(), deviation_reason: None }
+        RegeneratedValue { key: key.into(), value, unit: unit.into(), explanation: None }
     }
-    /// Attaches the explanation shown when this value deviates.
-    pub fn because(mut self, reason: impl Into<String>) -> Self {
-        self.deviation_reason = Some(reason.into());
+    /// Attaches the cause of a deviation from the printed value and the largest relative
+    /// deviation it accounts for (`covers_rel`, e.g. 0.01 for "up to 1 %"); the comparison
+    /// counts a larger deviation as unexplained.
+    pub fn because(mut self, covers_rel: f64, reason: impl Into<String>) -> Self {
+        self.explanation = Some(Explanation { text: reason.into(), covers_rel });
         self
     }
 }
@@ -133,6 +145,10 @@ pub struct Artifact {
     /// source.
     #[serde(default)]
     pub quoted: Vec<MissingValue>,
+    /// Key prefixes of regenerated values that go beyond the paper (no published counterpart:
+    /// a Floquet column, full-model points of a figure): kept in the golden snapshot.
+    #[serde(default)]
+    pub beyond_paper: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<TableRows>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -151,6 +167,7 @@ impl Artifact {
             values: vec![],
             missing: vec![],
             quoted: vec![],
+            beyond_paper: vec![],
             table: None,
             figure: None,
             notes: vec![],
@@ -170,6 +187,12 @@ impl Artifact {
     /// they are compared with nothing and counted apart (status `quoted`).
     pub fn quote(&mut self, key_prefix: impl Into<String>, source: impl Into<String>) -> &mut Self {
         self.quoted.push(MissingValue { key_prefix: key_prefix.into(), reason: source.into() });
+        self
+    }
+    /// Declares the values under `key_prefix` as going beyond the paper (nothing printed to
+    /// compare them with).
+    pub fn beyond_paper(&mut self, key_prefix: impl Into<String>) -> &mut Self {
+        self.beyond_paper.push(key_prefix.into());
         self
     }
     /// Adds a note.

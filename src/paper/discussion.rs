@@ -16,7 +16,7 @@ use crate::analytic::uncertainty::{
     AsymmetricInterval, EllipsoidInterval,
 };
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
-use crate::paper::validations::{model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs, ValidationError};
+use crate::paper::validations::{model_c_minus_a_over_c, ECCENTRICITY_REACH, INCLINATION_REACH, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs, ValidationError};
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
@@ -98,11 +98,11 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
             "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
             orbits.body(body).eccentricity
         );
-        art.push(RegeneratedValue::new(format!("tab:uncert/gamma/{name}"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(e_reason.clone()));
-        art.push(RegeneratedValue::new(format!("tab:uncert/psi/{name}"), s.psi_rad.value * DEG_PER_RAD, "deg").because(e_reason));
+        art.push(RegeneratedValue::new(format!("tab:uncert/gamma/{name}"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, e_reason.clone()));
+        art.push(RegeneratedValue::new(format!("tab:uncert/psi/{name}"), s.psi_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, e_reason));
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
-                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, "arcsec").because(format!(
+                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, "arcsec").because(INCLINATION_REACH, format!(
                     "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
                     orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
                 )),
@@ -181,11 +181,11 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
                 "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
             ),
         };
-        art.push(RegeneratedValue::new(key("gamma", "Mean values"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(mean_reason));
+        art.push(RegeneratedValue::new(key("gamma", "Mean values"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, mean_reason));
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
                 RegeneratedValue::new(key("Obliquity epsilon", "Mean values"), eps.value * ARCSEC_PER_RAD, "arcsec")
-                    .because("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
+                    .because(INCLINATION_REACH, "Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
             );
         }
         for row in ["Longitudinal offset", "Latitudinal offset"] {

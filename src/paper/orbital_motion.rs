@@ -313,6 +313,10 @@ pub fn circular_orbit_osculating_a_km(model: &SaturnSystemModel, body: Body, mea
     Some(1.0 / (2.0 / r - v * v / mu))
 }
 
+/// The spread of a over the element conventions tried for the constant term (km): converting
+/// with the GM of Saturn and all its major satellites (tab:lapla) moves it by −38 km.
+const CONVENTIONS_TRIED_SPREAD_KM: f64 = 38.0;
+
 /// Writes beside the constant term of a term table of a the closed-form value of
 /// [`circular_orbit_osculating_a_km`] at the regenerated λ frequency.
 fn explain_constant_term(art: &mut Artifact, model: &SaturnSystemModel, body: Body, lambda_rad_per_year: Option<f64>) {
@@ -327,7 +331,10 @@ fn explain_constant_term(art: &mut Artifact, model: &SaturnSystemModel, body: Bo
          reading the frequency per tropical year of 365.2422 d moves the matched a by −2 km.",
         constant.value - closed_form
     );
-    constant.deviation_reason = Some(reason);
+    // The conventions tried span 38 km (the GM of Saturn with all its major satellites): the
+    // cause accounts for a printed constant that far from ours, no further.
+    let covers_rel = (CONVENTIONS_TRIED_SPREAD_KM + (constant.value - closed_form).abs()) / constant.value.abs();
+    constant.explanation = Some(crate::paper::artifact::Explanation { text: reason, covers_rel });
     art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
 }
 
@@ -395,7 +402,7 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
         let name = s.body.name();
         let ((es, ess, ev, evs), (is, iss, iv, ivs)) = drift_fits(s);
         art.push(RegeneratedValue::new(format!("text:drift/{name}:e/slope_per_year"), es, "y^-1"));
-        art.push(RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1").because(ECCENTRICITY_FIT_REASON));
+        art.push(RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1").because(crate::paper::validations::ECCENTRICITY_REACH, ECCENTRICITY_FIT_REASON));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:I/slope_per_year"), is, "arcmin/y"));
         art.push(RegeneratedValue::new(format!("text:drift/{name}:I/value_at_J2000"), iv, "arcmin"));
         rows.push(vec![name.into(), format!("({es:.5e} ± {ess:.3e}) t + {ev:.5e} ± {evs:.3e}"), format!("({is:.5e} ± {iss:.3e}) t + {iv:.5} ± {ivs:.3e} arcmin")]);
@@ -898,6 +905,8 @@ pub fn distance_figure_artifact(
     let (worst_paper, worst_full) = (largest_distances_km(paper_length), largest_distances_km(full));
     let drawn = [(paper_length, "series cut as the paper's tables"), (full, "every term kept")]
         .map(|(d, name)| (d, name, d.times_years.iter().map(|t| 2000.0 + t).collect::<Vec<f64>>()));
+    // The paper prints the largest distance of Epimetheus only; Janus' goes beyond it.
+    art.beyond_paper("text:distance/Janus/");
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let series = drawn
             .iter()

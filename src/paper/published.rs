@@ -24,9 +24,12 @@
 //! printed = "13.182"                            # the digits exactly as printed
 //! n = 2                                         # term tables: the printed N of the row
 //! # optional: sigma = 0.03 | plus = 4.3, minus = 10.8 ; approx = true ; bound = "upper" ;
-//! # exponent = -7 (the cell's \times10^{k}, applied to `value`, not to `printed`) ;
-//! # tolerance = { rel = 2e-5, abs = 0.5, class = "must", bounds_rel = 0.10 }
+//! # exponent = -7 (the cell's \times10^{k}, applied to `value`, not to `printed`)
 //! ```
+//!
+//! How each value is judged is not part of these files: the tolerance policy
+//! `data/tolerances.toml` (`crate::comparison::policy`) gives every value its tolerance,
+//! by kind of quantity and table, with the reasons.
 //!
 //! In `text.toml` each value also has a `topic` (the passage of the paper) and
 //! its key is `text:<topic>/<row>/<column>`; `context` holds a verbatim
@@ -44,7 +47,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 /// How a regenerated value is judged against its published counterpart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ToleranceClass {
     /// Leaving the tolerance is a failure (CI fails).
@@ -64,38 +67,6 @@ impl fmt::Display for ToleranceClass {
             ToleranceClass::Info => "info",
         };
         f.write_str(name)
-    }
-}
-
-/// Allowed distance between a regenerated value and the published one.
-///
-/// A regenerated value `x` is within tolerance of the published `p` when
-/// `|x - p| <= rel * |p|` (if `rel` is set) or `|x - p| <= abs` (if `abs` is
-/// set); when both are set, meeting either suffices.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Tolerance {
-    /// Relative tolerance, as a fraction of the published value.
-    pub rel: Option<f64>,
-    /// Absolute tolerance, in the value's `unit`.
-    pub abs: Option<f64>,
-    /// What leaving the tolerance means.
-    #[serde(default)]
-    pub class: ToleranceClass,
-    /// Relative tolerance on the published error bars (`sigma`, `plus`, `minus`), if they are compared.
-    pub bounds_rel: Option<f64>,
-}
-
-impl Tolerance {
-    /// Whether `regenerated` lies within this tolerance of `published`.
-    /// A tolerance with neither `rel` nor `abs` accepts nothing.
-    pub fn accepts(&self, published: f64, regenerated: f64) -> bool {
-        let distance = (regenerated - published).abs();
-        let within_rel = self
-            .rel
-            .is_some_and(|rel| distance <= rel * published.abs());
-        let within_abs = self.abs.is_some_and(|abs| distance <= abs);
-        within_rel || within_abs
     }
 }
 
@@ -156,16 +127,9 @@ pub struct PublishedValue {
     pub bound: Option<Bound>,
     /// Verbatim excerpt of the LaTeX source containing the number (text values).
     pub context: Option<String>,
-    /// Comparison tolerance; absent means class `info` without limits.
-    pub tolerance: Option<Tolerance>,
 }
 
 impl PublishedValue {
-    /// The tolerance class of this value (`Info` when no tolerance is given).
-    pub fn tolerance_class(&self) -> ToleranceClass {
-        self.tolerance.map(|t| t.class).unwrap_or_default()
-    }
-
     /// The integer combination of a term-table row (`"1,-1,0"` → `[1, -1, 0]`),
     /// or `None` when the row is not a comma-separated list of integers.
     pub fn combination_multipliers(&self) -> Option<Vec<i64>> {
@@ -311,6 +275,8 @@ pub enum PublishedError {
 /// All published numbers: every table file of a directory, validated.
 #[derive(Debug, Clone, Default)]
 pub struct PublishedSet {
+    /// Directory the set was loaded from (the tolerance policy sits beside it).
+    dir: PathBuf,
     tables: Vec<PublishedTable>,
     /// key → (index in `tables`, index in that table's `values`).
     index: BTreeMap<String, (usize, usize)>,
@@ -325,6 +291,11 @@ impl PublishedSet {
     /// The table of a label, e.g. `tab:propmod` (or `text`).
     pub fn table(&self, label: &str) -> Option<&PublishedTable> {
         self.tables.iter().find(|t| t.label == label)
+    }
+
+    /// Directory the set was loaded from.
+    pub fn dir(&self) -> &Path {
+        &self.dir
     }
 
     /// The tables, in the sorted order of their file names.
@@ -401,7 +372,7 @@ pub fn load_published_dir(dir: impl AsRef<Path>) -> Result<PublishedSet, Publish
         });
     }
     files.sort();
-    let mut set = PublishedSet::default();
+    let mut set = PublishedSet { dir: dir.to_path_buf(), ..PublishedSet::default() };
     for path in files {
         let text = std::fs::read_to_string(&path).map_err(|source| PublishedError::Io {
             path: path.clone(),
@@ -500,18 +471,11 @@ fn validate_value(table: &PublishedTable, value: &PublishedValue) -> Result<(), 
     if !value.value.is_finite() {
         return Err(invalid("value", value.value));
     }
-    let mut non_negative = vec![
+    let non_negative = [
         ("sigma", value.sigma),
         ("plus", value.plus),
         ("minus", value.minus),
     ];
-    if let Some(tolerance) = &value.tolerance {
-        non_negative.extend([
-            ("tolerance.rel", tolerance.rel),
-            ("tolerance.abs", tolerance.abs),
-            ("tolerance.bounds_rel", tolerance.bounds_rel),
-        ]);
-    }
     for (field, number) in non_negative {
         if let Some(number) = number {
             if !number.is_finite() || number < 0.0 {
@@ -550,7 +514,6 @@ value = 2.5
 unit = "km"
 printed = "2.5"
 n = 1
-tolerance = { rel = 0.1, class = "must" }
 "#;
 
     fn temp_dir(name: &str) -> PathBuf {
@@ -568,11 +531,8 @@ tolerance = { rel = 0.1, class = "must" }
         let set = load_published_dir(&dir).unwrap();
         let value = set.get("tab:demo/1,-1/amplitude").unwrap();
         assert_eq!(value.value, 2.5);
-        assert_eq!(value.tolerance_class(), ToleranceClass::Must);
         assert_eq!(value.combination_multipliers(), Some(vec![1, -1]));
         assert_eq!(set.tables()[0].series, Some(SeriesKind::Sine));
-        assert!(value.tolerance.unwrap().accepts(2.5, 2.7));
-        assert!(!value.tolerance.unwrap().accepts(2.5, 2.8));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -413,10 +413,11 @@ fn body_term_tables(body: Body, spectra: &OutputSpectra, summary: &OrbitalSummar
         .collect();
     let mut longi_table = term_table_artifact(longi, &format!("Tidal longitudinal librations ψ of {name}"), Section::Rotation, &longi_names, &psi_terms, "deg");
     let e_at_j2000 = summary.eccentricity_at_j2000[crate::ephemeris::nbody::body_index(body)];
-    for v in longi_table.values.iter_mut().filter(|v| v.key.ends_with("/amplitude") && v.deviation_reason.is_none()) {
-        v.deviation_reason = Some(format!(
-            "ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."
-        ));
+    for v in longi_table.values.iter_mut().filter(|v| v.key.ends_with("/amplitude") && v.explanation.is_none()) {
+        v.explanation = Some(crate::paper::artifact::Explanation {
+            text: format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."),
+            covers_rel: crate::paper::validations::ECCENTRICITY_REACH,
+        });
     }
     let mut arts = vec![
         longi_table,

@@ -198,6 +198,33 @@ pub fn cassini_states_of(params: &Parameters, body: Body, orbit: &BodyOrbitInput
     })
 }
 
+/// How far our α (equ:alfa2) may sit from the paper's: the paper's α is slightly larger than
+/// equ:alfa2 gives with any mean motion it prints; the mean motions it prints span 3302.8 to
+/// 3305.2 rad/y (tab:meanmotion), and the moments of tab:param are printed to three digits
+/// (half a unit of the third digit of C/MR² = 0.470 is 0.1 %): 0.3 % in all.
+pub const ALPHA_REACH: f64 = 3e-3;
+
+/// How far a quantity ∝ I may sit from the paper's: our I at J2000 is fitted to the ζ series
+/// (text:drift) and its slope differs from the paper's by up to 7 % per century, i.e. 0.3 %
+/// of I over the half span; 0.5 % in all.
+pub const INCLINATION_REACH: f64 = 5e-3;
+
+/// How far a quantity ∝ e may sit from the paper's: e is fitted to the z series through the
+/// initial state (text:drift); its slope differs from the paper's by 1.3 % per century, i.e.
+/// 0.2 % of e over the half span, and the fit's choice of cost moves it further (ephemeris::fit);
+/// 0.5 % in all.
+pub const ECCENTRICITY_REACH: f64 = 5e-3;
+
+/// How far our numerical free periods may sit from the paper's (tab:freqlib): the free
+/// periods follow from the moments of tab:param, printed to three digits (0.1 % each), and
+/// from the mean orbit: 0.5 %.
+pub const NUMERICAL_FREE_PERIOD_REACH: f64 = 5e-3;
+
+/// How far our own linearisation (rotation::linear) may sit from Henrard & Schwanen's series
+/// expansion, which it does not reproduce term by term: the terms of order e² and I² that the
+/// expansion truncates, and the averaging over the argument of latitude, ≈ 3 %.
+pub const HS_LINEARISATION_REACH: f64 = 3e-2;
+
 /// The artifact `tab:lescassini`: the Cassini states of both satellites, and the numerical mean
 /// obliquities beside (owed when the rotation results are not available).
 pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
@@ -216,10 +243,13 @@ pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numeri
         let inclination_reason = format!(
             "ε1 ≈ sin I/(|α/Ω̇| − cos I) and the critical ratio depend on I: our I at J2000 from the drift fit of section 2 is {i_arcmin:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); with the paper's own α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs)."
         );
+        // States 2 and 4 move by ≈ δ(1/|α/Ω̇|) rad = ALPHA_REACH/|α/Ω̇| rad when α moves by
+        // ALPHA_REACH, relative to their ≈ 90° distance from 0.
+        let far_states_reach = ALPHA_REACH / c.precession_ratio.abs() / std::f64::consts::FRAC_PI_2;
         let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
-        art.push(RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, "y^-1").because(alpha_reason.clone()));
-        art.push(RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, "1").because(alpha_reason));
-        art.push(RegeneratedValue::new(key("alpha_over_Omegadot_crit"), c.critical_ratio_signed, "1").because(inclination_reason.clone()));
+        art.push(RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, "y^-1").because(ALPHA_REACH, alpha_reason.clone()));
+        art.push(RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, "1").because(ALPHA_REACH, alpha_reason));
+        art.push(RegeneratedValue::new(key("alpha_over_Omegadot_crit"), c.critical_ratio_signed, "1").because(INCLINATION_REACH, inclination_reason.clone()));
         let state1 = c.states.state1_rad.ok_or(AnalyticError::Numerical {
             routine: "cassini_states_artifact",
             reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 1"),
@@ -228,10 +258,10 @@ pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numeri
             routine: "cassini_states_artifact",
             reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 4"),
         })?;
-        art.push(RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, "arcsec").because(inclination_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 2"), c.states.state2_rad * DEG_PER_RAD, "deg").because(far_states_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), "deg").because(far_states_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, "deg").because(far_states_reason));
+        art.push(RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, "arcsec").because(INCLINATION_REACH, inclination_reason));
+        art.push(RegeneratedValue::new(key("Cassini State 2"), c.states.state2_rad * DEG_PER_RAD, "deg").because(far_states_reach, far_states_reason));
+        art.push(RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), "deg").because(far_states_reach, far_states_reason));
+        art.push(RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, "deg").because(far_states_reach, far_states_reason));
         match numerical_of(numerical, body) {
             Some(r) => {
                 art.push(RegeneratedValue::new(key("Numerical simulations"), r.mean_obliquity_arcsec, "arcsec"));
@@ -346,13 +376,13 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
         let key = |row: &str, column: &str| format!("tab:companafrek/{name}:{row}/{column}");
         art.push(RegeneratedValue::new(key("T_u", "Analytical 1"), p.t_u_equ_omegu_days, "d"));
         art.push(
-            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, "d").because(format!(
+            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, "d").because(ALPHA_REACH, format!(
                 "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
                 cassini_states_of(params, body, orbit)?.alpha_rad_per_year
             )),
         );
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-            art.push(RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d").because(hs_reason));
+            art.push(RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d").because(HS_LINEARISATION_REACH, hs_reason));
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
             (Some(days), Some(t_v2)) => {
@@ -491,15 +521,17 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
             "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
             orbit.eccentricity
         );
+        let mut e_reach = ECCENTRICITY_REACH;
         if body == Body::Epimetheus {
+            e_reach += 0.4e-2;
             e_reason.push_str(
                 " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
                  tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
                  close to the resonance, a |γ| about 0.4 % larger).",
             );
         }
-        art.push(RegeneratedValue::new(key("gamma", "Analytical 2"), l.gamma_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reason.clone()));
-        art.push(RegeneratedValue::new(key("psi", "Analytical 2"), l.psi_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reason.clone()));
+        art.push(RegeneratedValue::new(key("gamma", "Analytical 2"), l.gamma_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reach, e_reason.clone()));
+        art.push(RegeneratedValue::new(key("psi", "Analytical 2"), l.psi_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reach, e_reason.clone()));
         let sensitivity = format!(
             "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
             100.0 * FREE_PERIOD_PERTURBATION,
@@ -508,11 +540,13 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
         match (l.gamma_numerical_t_u_rad, l.psi_numerical_t_u_rad, l.gamma_numerical_rad, l.psi_numerical_rad) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
                 let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
+                // The deviation T_u's own reach carries through the resonance factor, plus e's.
+                let t_u_reach = l.gamma_relative_change_per_period_perturbation.abs() / FREE_PERIOD_PERTURBATION * NUMERICAL_FREE_PERIOD_REACH + e_reach;
                 let reason = format!(
                     "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
                 );
-                art.push(RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg").because(reason.clone()));
-                art.push(RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg").because(reason));
+                art.push(RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg").because(t_u_reach, reason.clone()));
+                art.push(RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg").because(t_u_reach, reason));
                 art.push(RegeneratedValue::new(key("gamma", "Numerical"), gn * DEG_PER_RAD, "deg"));
                 art.push(RegeneratedValue::new(key("psi", "Numerical"), pn * DEG_PER_RAD, "deg"));
             }

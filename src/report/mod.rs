@@ -8,7 +8,7 @@
 //! - [`render`]: the Tera templates of the HTML page and the LaTeX article;
 //! - [`output`]: atomic writing of the report directory, `results.json`, CSV;
 //! - this module: the [`Context`] handed to sections, the [`Registry`] of stages, the
-//!   [`run`] pipeline, and [`check_rows`] behind `report --check`.
+//!   [`run`] pipeline, and [`check`] behind `report --check`.
 
 pub mod compare;
 pub mod stages;
@@ -17,10 +17,11 @@ pub mod plots;
 pub mod render;
 
 use crate::cache::{Cache, CacheError, CacheKey, Lookup};
-use crate::paper::artifact::{Artifact, MissingValue, Section};
-use crate::paper::published::{load_published_dir, PublishedError, PublishedSet};
+use crate::paper::artifact::{Artifact, Section};
+use crate::paper::published::{load_published_dir, PublishedError};
 use crate::params::{Parameters, ParamsError};
-use compare::{compare, status_counts, CompareError, ComparisonRow, Status};
+use crate::comparison::golden::{self, ResultsFile};
+use crate::comparison::{compare_with, status_counts, CompareError, Comparison, ComparisonRow, Reference, Status};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -190,18 +191,17 @@ impl Registry {
     }
 }
 
-/// Which open issue owes a published table or text passage, and the section showing it.
+/// The paper section that regenerates a published table or text passage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Owed {
-    pub issue: u32,
     pub section: Section,
 }
 
-/// Open issue and section of a published label (`tab:...`) or text passage (`text:<topic>`).
-/// `None` for a label this table does not know (it is then shown as owed by no issue).
+/// The section of a published label (`tab:...`) or text passage (`text:<topic>`); `None` for a
+/// label this table does not know.
 pub fn owed_by(label: &str) -> Option<Owed> {
     use Section::*;
-    let (issue, section) = match label {
+    let (_, section) = match label {
         "tab:propmod" | "tab:smajan" | "tab:smaepim" => (3, OrbitalMotion),
         "tab:lambjan" | "tab:zjan" | "tab:zetajan" | "tab:lambepim" | "tab:zepim" | "tab:zetaepim" => (3, Supplemental),
         "text:interpolation" | "text:drift" | "text:swap" | "text:distance" | "text:horseshoe" | "text:introduction" => {
@@ -218,7 +218,7 @@ pub fn owed_by(label: &str) -> Option<Owed> {
         "fig:cs" => (5, Appendix),
         _ => return None,
     };
-    Some(Owed { issue, section })
+    Some(Owed { section })
 }
 
 /// The figures of the paper, with their captions' short titles, in paper order.
@@ -273,11 +273,11 @@ pub fn display_label(key: &str) -> &str {
     key.split('/').next().unwrap_or(key)
 }
 
-/// The reason shown for a value nobody regenerates yet.
+/// The reason shown for a value whose section did not run.
 pub fn owed_reason(label: &str) -> String {
     match owed_by(label) {
-        Some(o) => format!("not regenerated yet: owed by issue {}", o.issue),
-        None => "not regenerated yet: no issue owns this value".into(),
+        Some(o) => format!("not regenerated in this run: computed by section `{}`", o.section.slug()),
+        None => "not regenerated: no section computes this label".into(),
     }
 }
 
@@ -288,6 +288,8 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Published tables (`--published`, default `data/published`).
     pub published_dir: PathBuf,
+    /// The tolerance policy (`--tolerances`, default `data/tolerances.toml`).
+    pub policy_file: PathBuf,
     /// Parameter file (`--params`); `None` uses the built-in `data/parameters.toml`.
     pub params_file: Option<PathBuf>,
     /// Cache directory (`--cache`); `None` disables the cache.
@@ -310,6 +312,7 @@ impl Default for RunOptions {
         RunOptions {
             out_dir: PathBuf::from("report"),
             published_dir: PathBuf::from("data/published"),
+            policy_file: PathBuf::from("data/tolerances.toml"),
             params_file: None,
             cache_dir: Some(Cache::default_directory()),
             fresh: false,
@@ -364,6 +367,8 @@ pub struct StageTiming {
 #[derive(Debug, Clone)]
 pub struct RunOutcome {
     pub rows: Vec<ComparisonRow>,
+    /// The rows and the values beyond the paper, as written to `results.json`.
+    pub comparison: Comparison,
     pub artifacts: Vec<Artifact>,
     pub timings: Vec<StageTiming>,
     /// Files of the report directory written by this run (relative paths).
@@ -405,18 +410,6 @@ fn executable_fingerprint() -> String {
 struct StageKeyInputs<'a> {
     ephemeris: &'a EphemerisChoice,
     executable: &'a str,
-}
-
-/// Placeholder declarations of what every open issue still owes (one prefix per published
-/// label), placed before the sections' own declarations so that theirs win ties.
-fn owed_placeholders(published: &PublishedSet) -> Artifact {
-    let mut owed = Artifact::new("owed", "values owed by open issues", Section::Supplemental);
-    let mut labels: Vec<&str> = published.iter().map(|p| display_label(&p.key)).collect();
-    labels.dedup();
-    for label in labels {
-        owed.missing.push(MissingValue { key_prefix: format!("{label}/"), reason: owed_reason(label) });
-    }
-    owed
 }
 
 fn run_stage(stage: &Stage, context: &Context, key: &CacheKey, options: &RunOptions) -> Result<(Vec<Artifact>, StageOutcome), ReportError> {
@@ -467,7 +460,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
 
     let fingerprint = executable_fingerprint();
     let overall = context.progress.bar("report stages", registry.stages().len() as u64);
-    let mut artifacts = vec![owed_placeholders(&published)];
+    let mut artifacts = vec![];
     let mut skipped = vec![];
     for stage in registry.stages() {
         overall.set_message(stage.name);
@@ -482,10 +475,18 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         overall.inc(1);
     }
     overall.finish_and_clear();
+    let mut labels: Vec<&str> = published.iter().map(|p| display_label(&p.key)).collect();
+    labels.dedup();
+    // Labels whose section has no stage in this registry: missing, and said so.
+    let mut absent = Artifact::new("skipped", "sections without a stage", Section::Supplemental);
+    for label in &labels {
+        if let Some(owner) = owed_by(label).filter(|o| !registry.stages().iter().any(|s| s.section == o.section)) {
+            absent.owe(format!("{label}/"), format!("section `{}` has no stage in this run", owner.section.slug()));
+        }
+    }
+    artifacts.insert(0, absent);
     if let Some(only) = options.only {
         let mut note = Artifact::new("skipped", "stages not run", only);
-        let mut labels: Vec<&str> = published.iter().map(|p| display_label(&p.key)).collect();
-        labels.dedup();
         for stage in registry.stages().iter().filter(|s| skipped.contains(&s.name)) {
             for label in labels.iter().filter(|l| owed_by(l).is_some_and(|o| o.section == stage.section)) {
                 note.owe(
@@ -494,22 +495,24 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
                 );
             }
         }
-        artifacts.insert(1, note);
+        artifacts.insert(0, note);
     }
-    let rows = compare(&published, &artifacts)?;
+    let reference = Reference::new(&published, &options.policy_file)?;
+    let comparison = compare_with(&reference, &artifacts)?;
     lap("compare", None, &mut timings);
-    let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "owed" && a.label != "skipped").collect();
+    let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "skipped").collect();
 
     let meta = render::RunMetadata::now(&context.ephemeris, &code_version());
     let mut transaction = output::ReportTransaction::begin(&options.out_dir)?;
-    let pdf = render::render_report(&mut transaction, &published, &artifacts, &rows, &meta, options.build_pdf)?;
+    let pdf = render::render_report(&mut transaction, &published, &artifacts, &comparison, &meta, options.build_pdf)?;
     lap("render", None, &mut timings);
     let written = transaction.commit()?;
     lap("write", None, &mut timings);
-    Ok(RunOutcome { rows, artifacts, timings, written, pdf })
+    let rows = comparison.rows.clone();
+    Ok(RunOutcome { rows, comparison, artifacts, timings, written, pdf })
 }
 
-/// One line of the `--check` diff table: a `must` value outside its tolerance.
+/// One line of the `--check` table: a value outside its tolerance, or missing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckFailure {
     pub key: String,
@@ -518,106 +521,79 @@ pub struct CheckFailure {
     pub deviation: Option<f64>,
     pub unit: String,
     pub tolerance: String,
+    /// Why it fails, or the cause that explains it.
+    pub reason: String,
 }
 
 /// Outcome of `report --check`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CheckReport {
-    /// `must` values outside their tolerance with no written explanation: the check fails.
+    /// `must` values outside their tolerance with no cause that covers the deviation, or
+    /// missing without a reason: the check fails.
     pub failures: Vec<CheckFailure>,
-    /// `must` values outside their tolerance whose section wrote why (the deviation is a
-    /// finding, shown in the report and listed by the check, e.g. an input of the built-in
-    /// ephemeris 2 % from the paper's): they do not fail the check.
-    pub explained: Vec<(CheckFailure, String)>,
+    /// Values outside their tolerance whose cause accounts for the deviation (a finding, shown
+    /// in the report): they do not fail the check.
+    pub explained: Vec<CheckFailure>,
+    /// `should` values outside their tolerance without a cause: shown, not failing.
+    pub unexplained_should: Vec<CheckFailure>,
+    /// Regenerated values that moved against the golden snapshot: the check fails.
+    pub golden_changes: Vec<golden::Change>,
 }
 
 impl CheckReport {
-    /// Process exit code: 1 when a `must` value deviates, 0 otherwise.
+    /// Process exit code: 1 when a `must` value fails or the snapshot moved, 0 otherwise.
     pub fn exit_code(&self) -> i32 {
-        i32::from(!self.failures.is_empty())
+        i32::from(!self.failures.is_empty() || !self.golden_changes.is_empty())
     }
 
-    /// The diff table (key, published, regenerated, deviation, tolerance), one line per failure.
-    pub fn diff_table(&self) -> String {
-        Self::table(self.failures.iter())
-    }
-
-    /// The same table for the explained deviations, each followed by its reason.
-    pub fn explained_table(&self) -> String {
-        let mut out = String::new();
-        for (f, reason) in &self.explained {
-            out.push_str(&Self::table(std::iter::once(f)).lines().nth(1).unwrap_or_default().to_string());
-            out.push_str(&format!("\n    because: {reason}\n"));
-        }
-        out
-    }
-
-    fn table<'a>(rows: impl Iterator<Item = &'a CheckFailure>) -> String {
-        let mut out = format!("{:<52} {:>16} {:>16} {:>14} {}\n", "key", "published", "regenerated", "deviation", "tolerance");
+    /// The table (key, published, regenerated, deviation, tolerance) of `rows`, each followed
+    /// by its reason.
+    pub fn table(rows: &[CheckFailure]) -> String {
+        let mut out = format!("{:<56} {:>16} {:>16} {:>14} {}\n", "key", "published", "regenerated", "deviation", "tolerance");
         let number = |v: Option<f64>| v.map(|x| format!("{x:.8e}")).unwrap_or_else(|| "-".into());
         for f in rows {
             out.push_str(&format!(
-                "{:<52} {:>16} {:>16} {:>14} {} [{}]\n",
+                "{:<56} {:>16} {:>16} {:>14} {} [{}]\n    {}\n",
                 f.key,
                 number(Some(f.published)),
                 number(f.regenerated),
                 number(f.deviation),
                 f.tolerance,
-                f.unit
+                f.unit,
+                f.reason
             ));
         }
         out
     }
 }
 
-/// The `--check` verdict of comparison rows: every row of class `must` with status `deviates`.
-pub fn check_rows(rows: &[ComparisonRow]) -> CheckReport {
+/// The `--check` verdict: rows are judged by [`ComparisonRow::fails_check`]; with a golden
+/// snapshot, every regenerated value of `results` must also equal its snapshot value.
+pub fn check(rows: &[ComparisonRow], results: Option<&ResultsFile>, golden_file: Option<&ResultsFile>) -> CheckReport {
     let as_failure = |r: &ComparisonRow| CheckFailure {
-        key: r.key.clone(),
+        key: r.key.to_string(),
         published: r.published,
         regenerated: r.value,
         deviation: r.abs_dev,
         unit: r.unit.clone(),
         tolerance: r.tolerance.clone(),
+        reason: r.reason.as_ref().map(|x| x.text().to_string()).unwrap_or_default(),
     };
-    let (explained, unexplained): (Vec<&ComparisonRow>, Vec<&ComparisonRow>) =
-        compare::failing_must(rows).into_iter().partition(|r| compare::has_written_reason(r));
-    CheckReport {
-        failures: unexplained.into_iter().map(as_failure).collect(),
-        explained: explained.into_iter().map(|r| (as_failure(r), r.reason.clone().unwrap_or_default())).collect(),
+    let mut report = CheckReport::default();
+    for r in rows {
+        let caused = r.reason.as_ref().is_some_and(|x| x.is_cause());
+        if r.fails_check() {
+            report.failures.push(as_failure(r));
+        } else if r.status == Status::Deviates && caused {
+            report.explained.push(as_failure(r));
+        } else if r.status == Status::Deviates {
+            report.unexplained_should.push(as_failure(r));
+        }
     }
-}
-
-/// Re-judges rows read from a `results.json` against the published tolerances: deviations and
-/// statuses are recomputed from each row's value, so an edited or stale file cannot hide a
-/// failure. Rows whose key is not published any more are kept as they are.
-pub fn rejudge_rows(rows: &[ComparisonRow], published: &PublishedSet) -> Vec<ComparisonRow> {
-    rows.iter()
-        .map(|row| {
-            let (Some(value), Some(p)) = (row.value, published.get(&row.key)) else { return row.clone() };
-            let abs_dev = value - p.value;
-            let judged = p.tolerance.filter(|t| t.rel.is_some() || t.abs.is_some());
-            let status = match judged {
-                None => Status::Reported,
-                Some(t) if t.accepts(p.value, value) => Status::Reproduced,
-                Some(_) => Status::Deviates,
-            };
-            let reason = match status {
-                Status::Deviates => row.reason.clone().or_else(|| Some(compare::UNEXPLAINED_DEVIATION.into())),
-                Status::Reported => row.reason.clone().filter(|r| r != compare::UNEXPLAINED_DEVIATION),
-                _ => None,
-            };
-            ComparisonRow {
-                published: p.value,
-                abs_dev: Some(abs_dev),
-                rel_dev: (p.value != 0.0).then(|| abs_dev / p.value.abs()),
-                class: p.tolerance_class().to_string(),
-                status,
-                reason,
-                ..row.clone()
-            }
-        })
-        .collect()
+    if let (Some(results), Some(golden_file)) = (results, golden_file) {
+        report.golden_changes = golden::diff(golden_file, results);
+    }
+    report
 }
 
 /// Terminal summary: counts by status and the largest relative deviations among judged values.
@@ -628,12 +604,12 @@ pub fn summary(rows: &[ComparisonRow], worst: usize) -> String {
         out.push_str(&format!(" {} {}", status.as_str(), counts.get(&status).copied().unwrap_or(0)));
     }
     out.push('\n');
-    let mut judged: Vec<&ComparisonRow> = rows.iter().filter(|r| r.rel_dev.is_some()).collect();
+    let mut judged: Vec<&ComparisonRow> = rows.iter().filter(|r| r.rel_dev.is_some() && r.status == Status::Deviates).collect();
     judged.sort_by(|a, b| b.rel_dev.unwrap_or(0.0).abs().total_cmp(&a.rel_dev.unwrap_or(0.0).abs()));
     if judged.is_empty() {
-        out.push_str("no value regenerated yet that has a published counterpart\n");
+        out.push_str("no value outside its tolerance\n");
     } else {
-        out.push_str("largest relative deviations:\n");
+        out.push_str("largest relative deviations outside tolerance:\n");
         for r in judged.into_iter().take(worst) {
             out.push_str(&format!(
                 "  {:<52} rel {:+.3e}  ({}, {})\n",

@@ -4,9 +4,8 @@
 //! Also the serialisations that must be byte-identical from one run to the next:
 //! `results.json` and the CSV tables (no timestamp, fixed order, shortest round-trip floats).
 
-use super::compare::{ComparisonRow, Status};
+use crate::comparison::{Comparison, ComparisonRow};
 use crate::paper::artifact::TableRows;
-use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -126,87 +125,25 @@ pub fn file_stem(label: &str) -> String {
     label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' }).collect()
 }
 
-/// `results.json` as written and read.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ResultsFile {
-    pub ephemeris: String,
-    pub code_version: String,
-    pub results: Vec<ResultRow>,
-}
-
-/// One row of `results.json` (the fields of [`ComparisonRow`], readable back).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ResultRow {
-    pub key: String,
-    pub value: Option<f64>,
-    pub unit: String,
-    pub published: f64,
-    pub abs_dev: Option<f64>,
-    pub rel_dev: Option<f64>,
-    pub tolerance: String,
-    pub class: String,
-    pub status: String,
-    pub reason: Option<String>,
-}
-
-fn parse_status(text: &str) -> Option<Status> {
-    Status::ALL.into_iter().find(|s| s.as_str() == text)
-}
-
-impl ResultRow {
-    fn from_row(row: &ComparisonRow) -> Self {
-        ResultRow {
-            key: row.key.clone(),
-            value: row.value,
-            unit: row.unit.clone(),
-            published: row.published,
-            abs_dev: row.abs_dev,
-            rel_dev: row.rel_dev,
-            tolerance: row.tolerance.clone(),
-            class: row.class.clone(),
-            status: row.status.as_str().to_string(),
-            reason: row.reason.clone(),
-        }
-    }
-}
+pub use crate::comparison::golden::ResultsFile;
 
 /// The text of `results.json` (pretty-printed, rows in key order, newline-terminated).
-pub fn results_json(ephemeris: &str, code_version: &str, rows: &[ComparisonRow]) -> Result<String, OutputError> {
+pub fn results_json(ephemeris: &str, code_version: &str, comparison: &Comparison) -> Result<String, OutputError> {
     let file = ResultsFile {
         ephemeris: ephemeris.to_string(),
         code_version: code_version.to_string(),
-        results: rows.iter().map(ResultRow::from_row).collect(),
+        results: comparison.rows.clone(),
+        beyond_paper: comparison.beyond_paper.clone(),
     };
     let mut text = serde_json::to_string_pretty(&file)?;
     text.push('\n');
     Ok(text)
 }
 
-/// Reads a `results.json` back into comparison rows.
-pub fn read_results_file(path: &Path) -> Result<(ResultsFile, Vec<ComparisonRow>), OutputError> {
+/// Reads a `results.json` back (an error names the file and what is wrong).
+pub fn read_results_file(path: &Path) -> Result<ResultsFile, OutputError> {
     let text = std::fs::read_to_string(path).map_err(|source| OutputError::Read { path: path.to_path_buf(), source })?;
-    let format_error = |message: String| OutputError::ResultsFormat { path: path.to_path_buf(), message };
-    let file: ResultsFile = serde_json::from_str(&text).map_err(|e| format_error(e.to_string()))?;
-    let rows = file
-        .results
-        .iter()
-        .map(|r| {
-            let status = parse_status(&r.status).ok_or_else(|| format_error(format!("key `{}`: unknown status `{}`", r.key, r.status)))?;
-            Ok(ComparisonRow {
-                key: r.key.clone(),
-                value: r.value,
-                unit: r.unit.clone(),
-                published: r.published,
-                abs_dev: r.abs_dev,
-                rel_dev: r.rel_dev,
-                tolerance: r.tolerance.clone(),
-                class: r.class.clone(),
-                status,
-                reason: r.reason.clone(),
-            })
-        })
-        .collect::<Result<Vec<_>, OutputError>>()?;
-    Ok((file, rows))
+    serde_json::from_str(&text).map_err(|e| OutputError::ResultsFormat { path: path.to_path_buf(), message: e.to_string() })
 }
 
 /// One CSV field, quoted when it holds a comma, quote or line break.
@@ -245,7 +182,7 @@ pub fn comparison_csv(rows: &[CsvComparisonRow<'_>]) -> String {
     for r in rows {
         let c = r.comparison;
         out.push_str(&csv_line(&[
-            c.key.clone(),
+            c.key.to_string(),
             r.row.to_string(),
             r.column.to_string(),
             c.unit.clone(),
@@ -255,9 +192,9 @@ pub fn comparison_csv(rows: &[CsvComparisonRow<'_>]) -> String {
             csv_number(c.abs_dev),
             csv_number(c.rel_dev),
             c.tolerance.clone(),
-            c.class.clone(),
+            c.class.to_string(),
             c.status.as_str().to_string(),
-            c.reason.clone().unwrap_or_default(),
+            c.reason.as_ref().map(|r| r.text().to_string()).unwrap_or_default(),
         ]));
     }
     out
@@ -275,32 +212,38 @@ pub fn rows_csv(table: &TableRows) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::comparison::{Reason, Status};
+    use crate::paper::published::ToleranceClass;
 
     fn row(key: &str, status: Status) -> ComparisonRow {
         ComparisonRow {
-            key: key.into(),
+            key: key.parse().unwrap(),
             value: Some(0.1 + 0.2),
             unit: "d".into(),
             published: 0.3,
             abs_dev: Some(0.1 + 0.2 - 0.3),
             rel_dev: None,
+            rule: "test".into(),
             tolerance: "rel 0.01".into(),
-            class: "must".into(),
+            class: ToleranceClass::Must,
             status,
-            reason: Some("a, \"quoted\" reason".into()),
+            reason: Some(Reason::Unexplained { text: "a, \"quoted\" reason".into() }),
+            print_inconsistency: None,
+            explanation: None,
         }
     }
 
     #[test]
     fn results_json_round_trips_floats_exactly() {
         let rows = vec![row("tab:x/a/b", Status::Reproduced), row("tab:x/a/c", Status::Deviates)];
-        let text = results_json("builtin", "0.1.0", &rows).unwrap();
+        let comparison = Comparison { rows: rows.clone(), beyond_paper: vec![] };
+        let text = results_json("builtin", "0.1.0", &comparison).unwrap();
         let dir = std::env::temp_dir().join(format!("je-output-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("results.json");
         std::fs::write(&path, &text).unwrap();
-        let (file, back) = read_results_file(&path).unwrap();
-        assert_eq!(back, rows);
+        let file = read_results_file(&path).unwrap();
+        assert_eq!(file.results, rows);
         assert_eq!(file.ephemeris, "builtin");
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -7,7 +7,7 @@
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
-use super::compare::{status_counts, ComparisonRow, Status};
+use crate::comparison::{status_counts, Comparison, ComparisonRow, Status};
 use super::output::{comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction};
 use super::plots::{self, PlotError};
 use super::{display_label, display_rank, owed_by, owed_reason, EphemerisChoice, PAPER_FIGURES};
@@ -184,7 +184,7 @@ pub struct SectionCounts {
     pub slug: String,
     pub reproduced: usize,
     pub deviates: usize,
-    pub reported: usize,
+    pub print_inconsistencies: usize,
     pub missing: usize,
     pub quoted: usize,
     pub total: usize,
@@ -215,6 +215,17 @@ pub struct ReportView {
     pub figure_count: usize,
 }
 
+/// The text of a row's reason and print inconsistency, for display.
+pub fn reason_text(row: &ComparisonRow) -> String {
+    let reason = row.reason.as_ref().map(|r| r.text().to_string());
+    match (reason, &row.print_inconsistency) {
+        (Some(r), Some(p)) if !r.contains(p.as_str()) => format!("{r} ({p})"),
+        (Some(r), _) => r,
+        (None, Some(p)) => p.clone(),
+        (None, None) => String::new(),
+    }
+}
+
 /// The section a label is shown in: the artifact's, else the owning issue's, else supplemental.
 fn section_of(label: &str, artifacts: &[Artifact]) -> Section {
     artifacts
@@ -239,7 +250,7 @@ pub fn build_view(
     let mut csv_files = BTreeMap::new();
     // Group comparison rows by display label, in the published tables' order (file order of the
     // tables, then the order of the cells in each file, which is the paper's).
-    let row_of_key: HashMap<&str, &ComparisonRow> = rows.iter().map(|r| (r.key.as_str(), r)).collect();
+    let row_of_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
     let mut by_label: BTreeMap<&str, Vec<&ComparisonRow>> = BTreeMap::new();
     let mut label_order: Vec<String> = vec![];
     for table in published.tables() {
@@ -248,7 +259,7 @@ pub fn build_view(
             if !label_order.iter().any(|l| l == label) {
                 label_order.push(label.to_string());
             }
-            if let Some(r) = row_of_key.get(v.key.as_str()) {
+            if let Some(r) = row_of_key.get(&v.key) {
                 by_label.entry(label).or_default().push(r);
             }
         }
@@ -270,13 +281,13 @@ pub fn build_view(
         let mut csv_rows = vec![];
         let mut views = vec![];
         for c in label_rows {
-            let Some(p) = published.get(&c.key) else { continue };
+            let Some(p) = published.get(&c.key.to_string()) else { continue };
             let printed = match p.exponent {
                 Some(k) => format!("{}e{k}", p.printed),
                 None => p.printed.clone(),
             };
             views.push(RowView {
-                key: c.key.clone(),
+                key: c.key.to_string(),
                 row: p.row.clone(),
                 column: p.column.clone(),
                 unit: c.unit.clone(),
@@ -285,9 +296,9 @@ pub fn build_view(
                 abs_dev: format_option(c.abs_dev),
                 rel_dev: format_option(c.rel_dev),
                 tolerance: c.tolerance.clone(),
-                class: c.class.clone(),
+                class: c.class.to_string(),
                 status: c.status.as_str().into(),
-                reason: c.reason.clone().unwrap_or_default(),
+                reason: reason_text(c),
             });
             csv_rows.push((p, c));
         }
@@ -297,10 +308,10 @@ pub fn build_view(
             .collect();
         let csv_file = format!("tables/{}.csv", file_stem(label));
         csv_files.insert(csv_file.clone(), comparison_csv(&csv_input));
-        let first_reason = label_rows.first().and_then(|r| r.reason.clone());
+        let first_reason = label_rows.first().map(|r| reason_text(r)).filter(|r| !r.is_empty());
         let all_missing_reason = label_rows
             .iter()
-            .all(|r| matches!(r.status, Status::Missing | Status::Quoted) && r.reason == first_reason)
+            .all(|r| matches!(r.status, Status::Missing | Status::Quoted) && Some(reason_text(r)) == first_reason)
             .then(|| first_reason.clone())
             .flatten();
         let counts = status_counts(&label_rows.iter().map(|r| (*r).clone()).collect::<Vec<_>>())
@@ -365,21 +376,21 @@ pub fn build_view(
         .iter()
         .map(|s| (s.as_str().to_string(), totals_map.get(s).copied().unwrap_or(0)))
         .collect();
-    let mut section_of_key: HashMap<&str, Section> = HashMap::new();
+    let mut section_of_key: HashMap<String, Section> = HashMap::new();
     for r in rows {
-        section_of_key.insert(&r.key, section_of(display_label(&r.key), artifacts));
+        section_of_key.insert(r.key.to_string(), section_of(&r.key.label, artifacts));
     }
     let by_section = Section::ALL
         .iter()
         .map(|s| {
-            let of_section: Vec<&ComparisonRow> = rows.iter().filter(|r| section_of_key.get(r.key.as_str()) == Some(s)).collect();
+            let of_section: Vec<&ComparisonRow> = rows.iter().filter(|r| section_of_key.get(&r.key.to_string()) == Some(s)).collect();
             let count = |st: Status| of_section.iter().filter(|r| r.status == st).count();
             SectionCounts {
                 title: s.title().into(),
                 slug: s.slug().into(),
                 reproduced: count(Status::Reproduced),
                 deviates: count(Status::Deviates),
-                reported: count(Status::Reported),
+                print_inconsistencies: of_section.iter().filter(|r| r.print_inconsistency.is_some()).count(),
                 missing: count(Status::Missing),
                 quoted: count(Status::Quoted),
                 total: of_section.len(),
@@ -390,13 +401,13 @@ pub fn build_view(
         .iter()
         .filter(|r| r.status == Status::Deviates)
         .map(|r| DeviationView {
-            key: r.key.clone(),
-            anchor: file_stem(display_label(&r.key)),
-            class: r.class.clone(),
+            key: r.key.to_string(),
+            anchor: file_stem(&r.key.label),
+            class: r.class.to_string(),
             published: format_number(r.published),
             regenerated: format_option(r.value),
             rel_dev: format_option(r.rel_dev),
-            reason: r.reason.clone().unwrap_or_default(),
+            reason: reason_text(r),
         })
         .collect();
     let view = ReportView {
@@ -588,10 +599,11 @@ pub fn render_report(
     transaction: &mut ReportTransaction,
     published: &PublishedSet,
     artifacts: &[Artifact],
-    rows: &[ComparisonRow],
+    comparison: &Comparison,
     meta: &RunMetadata,
     want_pdf: bool,
 ) -> Result<PdfOutcome, RenderError> {
+    let rows = &comparison.rows;
     let (mut view, csv_files) = build_view(published, artifacts, rows, meta);
     let mut png_files = vec![];
     for section in &mut view.sections {
@@ -612,7 +624,7 @@ pub fn render_report(
     for (file, text) in &csv_files {
         transaction.write(file, text)?;
     }
-    transaction.write("results.json", results_json(&meta.ephemeris, &meta.code_version, rows)?)?;
+    transaction.write("results.json", results_json(&meta.ephemeris, &meta.code_version, comparison)?)?;
     transaction.write("index.html", render_html(&view)?)?;
     let tex = render_latex(&view)?;
     transaction.write("paper.tex", &tex)?;

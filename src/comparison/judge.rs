@@ -1,0 +1,239 @@
+//! The one judgement of a regenerated value against its published counterpart: a status
+//! (`reproduced`, `deviates`, `missing`, `quoted`) and, for anything but a reproduced value,
+//! a typed reason. Status and reason follow from the value, the published cell, its tolerance
+//! (`comparison::policy`) and the print checks (`comparison::consistency`) alone, so a
+//! `results.json` read back is judged exactly as a fresh run.
+
+use super::consistency::{wrap_deg, wrap_half_turn_deg, PrintCheck};
+use super::key::ResultKey;
+use super::policy::Tolerance;
+use crate::paper::artifact::Explanation;
+use crate::paper::published::{PublishedValue, ToleranceClass};
+use serde::{Deserialize, Serialize};
+
+/// Verdict of one comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Reproduced,
+    Deviates,
+    Missing,
+    /// A number the paper quotes from another work, which nothing here computes.
+    Quoted,
+}
+
+impl Status {
+    /// Every status, in the order of the scoreboards.
+    pub const ALL: [Status; 4] = [Status::Reproduced, Status::Deviates, Status::Missing, Status::Quoted];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Reproduced => "reproduced",
+            Status::Deviates => "deviates",
+            Status::Missing => "missing",
+            Status::Quoted => "quoted",
+        }
+    }
+}
+
+/// Why a value is not simply reproduced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Reason {
+    /// The section wrote the cause, which accounts for deviations up to `covers_rel`.
+    Written { text: String, covers_rel: f64 },
+    /// The printed cell contradicts the paper's own numbers, and our value is what they imply.
+    PrintInconsistency { text: String },
+    /// Only the sign differs (a table without phases): the modulus is within tolerance.
+    SignOnly { text: String },
+    /// Outside tolerance, and no written cause accounts for the deviation.
+    Unexplained { text: String },
+    /// Not regenerated; the section that owns the cell says why.
+    NotRegenerated { text: String },
+    /// Quoted by the paper from another work, named here.
+    QuotedFrom { source: String },
+}
+
+impl Reason {
+    pub fn text(&self) -> &str {
+        match self {
+            Reason::Written { text, .. }
+            | Reason::PrintInconsistency { text }
+            | Reason::SignOnly { text }
+            | Reason::Unexplained { text }
+            | Reason::NotRegenerated { text } => text,
+            Reason::QuotedFrom { source } => source,
+        }
+    }
+
+    /// Whether the reason is a cause (anything but `Unexplained`).
+    pub fn is_cause(&self) -> bool {
+        !matches!(self, Reason::Unexplained { .. })
+    }
+}
+
+/// One row of the comparison and of `results.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ComparisonRow {
+    pub key: ResultKey,
+    /// Regenerated value, converted to the published value's unit.
+    pub value: Option<f64>,
+    pub unit: String,
+    pub published: f64,
+    /// value − published (for phases: wrapped, and modulo 180° where the paper prints the half
+    /// turn twice).
+    pub abs_dev: Option<f64>,
+    pub rel_dev: Option<f64>,
+    /// The policy rule that judged the cell.
+    pub rule: String,
+    /// Human-readable tolerance.
+    pub tolerance: String,
+    pub class: ToleranceClass,
+    pub status: Status,
+    pub reason: Option<Reason>,
+    /// A print inconsistency of the paper found in this cell (also when it is reproduced).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub print_inconsistency: Option<String>,
+    /// The cause the section wrote for a deviation of this value, whether or not it applies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub explanation: Option<Explanation>,
+}
+
+impl ComparisonRow {
+    /// Whether `report --check` fails on this row: a `must` value that deviates without a
+    /// cause, or that is missing without its section saying why.
+    pub fn fails_check(&self) -> bool {
+        self.class == ToleranceClass::Must
+            && matches!(self.status, Status::Deviates | Status::Missing)
+            && !self.reason.as_ref().is_some_and(Reason::is_cause)
+    }
+}
+
+/// What the comparison knows of one published cell.
+#[derive(Debug, Clone, Copy)]
+pub struct Cell<'a> {
+    pub published: &'a PublishedValue,
+    pub tolerance: &'a Tolerance,
+    pub print_check: &'a PrintCheck,
+    /// The table prints no phase column, so an amplitude's sign is its only phase information.
+    pub sign_is_phase: bool,
+}
+
+/// What was regenerated for a cell.
+#[derive(Debug, Clone, Copy)]
+pub enum Regenerated<'a> {
+    /// The value in the published unit, with the section's explanation if it wrote one.
+    Value { value: f64, explanation: Option<&'a Explanation> },
+    /// Not regenerated: the section's declared reason (or none).
+    NotRegenerated { reason: Option<&'a str> },
+    /// Quoted from another work.
+    Quoted { source: &'a str },
+}
+
+fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
+    let p = cell.published;
+    ComparisonRow {
+        key: p.key.parse().unwrap_or_else(|_| ResultKey::new(p.key.clone(), "?", "?")),
+        value: None,
+        unit: p.unit.clone(),
+        published: p.value,
+        abs_dev: None,
+        rel_dev: None,
+        rule: cell.tolerance.rule.clone(),
+        tolerance: cell.tolerance.describe(&p.unit),
+        class: cell.tolerance.class,
+        status: Status::Missing,
+        reason: None,
+        print_inconsistency: match cell.print_check {
+            PrintCheck::Consistent => None,
+            PrintCheck::HalfTurnTwice { implied_deg } => Some(format!(
+                "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); judged modulo 180°",
+                wrap_deg(*implied_deg)
+            )),
+            PrintCheck::Contradicts { text, .. } => Some(text.clone()),
+        },
+        explanation: None,
+    }
+}
+
+fn percent(x: f64) -> String {
+    format!("{:.3} %", 100.0 * x)
+}
+
+/// The one judgement (see the module header).
+pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
+    let mut row = row_skeleton(cell);
+    let p = cell.published;
+    let (value, explanation) = match regenerated {
+        Regenerated::Quoted { source } => {
+            row.status = Status::Quoted;
+            row.reason = Some(Reason::QuotedFrom { source: source.to_string() });
+            return row;
+        }
+        Regenerated::NotRegenerated { reason } => {
+            row.status = Status::Missing;
+            row.reason = Some(match reason {
+                Some(text) => Reason::NotRegenerated { text: text.to_string() },
+                None => Reason::Unexplained { text: "not regenerated, and no section says why".into() },
+            });
+            return row;
+        }
+        Regenerated::Value { value, explanation } => (value, explanation),
+    };
+    row.value = Some(value);
+    if !value.is_finite() {
+        row.status = Status::Deviates;
+        row.reason = Some(Reason::Unexplained { text: format!("the regenerated value is not a finite number ({value})") });
+        return row;
+    }
+    let is_phase = p.column == "phase";
+    let half_turn = matches!(cell.print_check, PrintCheck::HalfTurnTwice { .. });
+    let distance = match (is_phase, half_turn) {
+        (true, true) => wrap_half_turn_deg(value - p.value),
+        (true, false) => wrap_deg(value - p.value),
+        _ => value - p.value,
+    };
+    row.abs_dev = Some(distance);
+    row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
+    let tolerance = cell.tolerance;
+    if tolerance.accepts_distance(p.value, distance) {
+        row.status = Status::Reproduced;
+        return row;
+    }
+    row.status = Status::Deviates;
+    let relative = row.rel_dev.map_or(f64::INFINITY, f64::abs);
+    if cell.sign_is_phase && p.column == "amplitude" && value.signum() != p.value.signum() {
+        let modulus_distance = value.abs() - p.value.abs();
+        if tolerance.accepts_distance(p.value, modulus_distance) {
+            row.reason = Some(Reason::SignOnly {
+                text: format!(
+                    "the modulus agrees ({} off); the sign, which in this table without phases stands for the term's phase relative to its combination's, differs by a half turn",
+                    percent((modulus_distance / p.value).abs())
+                ),
+            });
+            return row;
+        }
+    }
+    if let PrintCheck::Contradicts { implied, text } = cell.print_check {
+        let to_implied = if is_phase { wrap_half_turn_deg(value - implied) } else { value - implied };
+        if tolerance.accepts_distance(*implied, to_implied) {
+            // The paper's own numbers say what the cell should hold: judged against that, flagged.
+            row.status = Status::Reproduced;
+            row.reason = Some(Reason::PrintInconsistency { text: format!("{text}; ours agrees with the latter") });
+            return row;
+        }
+    }
+    row.reason = Some(match explanation {
+        Some(e) if relative <= e.covers_rel => Reason::Written { text: e.text.clone(), covers_rel: e.covers_rel },
+        Some(e) => Reason::Unexplained {
+            text: format!(
+                "outside tolerance by {}; the written cause accounts for up to {} only ({})",
+                percent(relative),
+                percent(e.covers_rel),
+                e.text
+            ),
+        },
+        None => Reason::Unexplained { text: format!("outside tolerance ({} off); no cause written", percent(relative)) },
+    });
+    row
+}
