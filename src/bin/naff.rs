@@ -49,9 +49,9 @@ struct Args {
     #[arg(long, default_value_t = 1, value_parser = parse_window, allow_negative_numbers = true)]
     window: u32,
     /// Epoch (in the time column's unit) of the printed phases; finite, within 100 span
-    /// lengths of the centre of the sampled span.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_epoch, allow_negative_numbers = true)]
-    epoch: f64,
+    /// lengths of the centre of the sampled span [default: 0]
+    #[arg(long, value_parser = parse_epoch, allow_hyphen_values = true)]
+    epoch: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -122,11 +122,12 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let options = NaffOptions { max_terms: args.terms, window_order: args.window, epoch: args.epoch, ..Default::default() };
+    let options = NaffOptions { max_terms: args.terms, window_order: args.window, epoch: args.epoch.unwrap_or(0.0), ..Default::default() };
     let spectrum = match signal.analyse(&options) {
         Ok(s) => s,
         Err(NaffError::BadOption { name, reason }) => {
-            eprintln!("naff: invalid value for {}: {reason}", flag_of(name));
+            let hint = if name == "epoch" && args.epoch.is_none() { " (the default epoch; give one with --epoch)" } else { "" };
+            eprintln!("naff: invalid value for {}: {reason}{hint}", flag_of(name));
             return ExitCode::from(2);
         }
         Err(e) => {

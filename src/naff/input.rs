@@ -34,14 +34,24 @@ pub enum SignalFileError {
     NotNumeric { path: PathBuf, line: usize, column: String, cell: String },
     #[error("{path}:{line}: column `{column}`: value is not finite ({cell})")]
     NotFinite { path: PathBuf, line: usize, column: String, cell: String },
-    #[error("{path}:{line}: column `{column}`: time {time} does not increase from the previous sample's {previous}")]
+    #[error("{path}:{line}: column `{column}`: time {} does not increase from the previous sample's {}", readable(*.time), readable(*.previous))]
     NotIncreasing { path: PathBuf, line: usize, column: String, previous: f64, time: f64 },
-    #[error("{path}:{line}: column `{column}`: irregular time step {found} (expected {expected}, the median step); a missing or extra row?")]
+    #[error("{path}:{line}: column `{column}`: irregular time step {} (expected {}, the median step); a missing or extra row?", readable(*.found), readable(*.expected))]
     IrregularStep { path: PathBuf, line: usize, column: String, expected: f64, found: f64 },
     #[error("{path}:{line}: {source}")]
     Signal { path: PathBuf, line: usize, source: NaffError },
     #[error("{path}: {source}")]
     Whole { path: PathBuf, source: NaffError },
+}
+
+/// A number in plain decimal notation when that is short (1e-4 ≤ |x| < 1e15), in
+/// exponent notation otherwise; both round-trip.
+pub fn readable(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// Which columns make the signal.
@@ -284,9 +294,9 @@ impl CsvSignal {
         if !(epoch.is_finite() && (epoch - centre).abs() <= EPOCH_REACH_SPANS * span) {
             let reason = format!(
                 "{} is more than {EPOCH_REACH_SPANS} span lengths ({}) from the centre of the sampled span ({})",
-                options.epoch,
-                times_power_of_two(span, k),
-                times_power_of_two(centre, k)
+                readable(options.epoch),
+                readable(times_power_of_two(span, k)),
+                readable(times_power_of_two(centre, k))
             );
             return Err(NaffError::BadOption { name: "epoch", reason });
         }
@@ -331,7 +341,8 @@ fn check_representable(s: &Spectrum) -> Result<(), NaffError> {
         if !t.frequency.is_finite() {
             return bad("frequency of a term", t.frequency);
         }
-        if !(t.amplitude.re.is_finite() && t.amplitude.im.is_finite()) {
+        // The modulus too: |A| = hypot(re, im) may overflow when re and im do not.
+        if !(t.amplitude.re.is_finite() && t.amplitude.im.is_finite() && t.modulus().is_finite()) {
             return bad("amplitude of a term", t.amplitude.norm());
         }
     }
