@@ -14,7 +14,9 @@ use proptest::prelude::*;
 use std::path::Path;
 
 /// Cases of the main property.
-const CASES: u32 = 3000;
+const CASES: u32 = 30000;
+/// Cases of the random-text property (cheaper: few texts parse).
+const RANDOM_CASES: u32 = 5000;
 
 /// A well-formed signal file: header `t,x,y` and `n` rows of a two-line signal with the
 /// given decimal exponents of amplitude and time step.
@@ -192,7 +194,10 @@ proptest! {
         }
         check(&text, complex, terms, window);
     }
+}
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: RANDOM_CASES, failure_persistence: None, ..ProptestConfig::default() })]
     #[test]
     fn random_text_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400), complex in any::<bool>()) {
         let text = String::from_utf8_lossy(&bytes);

@@ -115,7 +115,8 @@ fn huge_and_tiny_time_axes_are_analysed_with_frequencies_scaled_back() {
 
 #[test]
 fn unrepresentable_results_are_refused_not_infinite() {
-    // Samples near the largest double: an amplitude estimate a little above it overflows.
+    // ±f64::MAX alternating: the first term's cos and sin coefficients are finite (≈ MAX and
+    // ≈ 9e302), but its modulus hypot(re, im) exceeds MAX. It used to be printed as `null`.
     let dir = tempfile::tempdir().unwrap();
     let mut text = String::from("t,x\n");
     for j in 0..64 {
@@ -123,11 +124,8 @@ fn unrepresentable_results_are_refused_not_infinite() {
     }
     let file = write(dir.path(), "max.csv", &text);
     let run = naff(&[&file, "--time", "t", "--re", "x", "--json"]);
-    if run.code == 0 {
-        json_terms(&run);
-    } else {
-        assert_refused(&run, &["max.csv", "not representable"]);
-    }
+    assert_refused(&run, &["max.csv: the amplitude of a term is not representable"]);
+    assert!(run.stdout.is_empty(), "{}", run.stdout);
 }
 
 #[test]
