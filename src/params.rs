@@ -245,119 +245,317 @@ impl Parameters {
         }
     }
 
-    /// Checks physical consistency; the error names the offending parameter.
+    /// Checks every field against ranges with physical reasons (see the constants of this
+    /// module); the error names the offending parameter by its TOML path and the file.
     pub fn validate(&self, origin: &str) -> Result<(), ParamsError> {
-        let invalid = |parameter: String, reason: String| ParamsError::Invalid {
-            origin: origin.to_string(),
-            parameter,
-            reason,
-        };
-        let positive = |name: &str, v: f64| -> Result<(), ParamsError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(name.to_string(), format!("must be a positive finite number, got {v}")))
-            }
-        };
-        let s = &self.saturn;
-        positive("saturn.gm_km3_s2", s.gm_km3_s2)?;
-        positive("saturn.radius_equatorial_km", s.radius_equatorial_km)?;
-        positive("saturn.radius_mean_km", s.radius_mean_km)?;
-        positive("saturn.j2", s.j2)?;
-        for (name, v) in [("saturn.j4", s.j4), ("saturn.j6", s.j6)] {
-            if !v.is_finite() {
-                return Err(invalid(name.into(), format!("must be finite, got {v}")));
-            }
+        Validator { origin }.parameters(self)
+    }
+}
+
+/// Newton's constant in km³ kg⁻¹ s⁻² (CODATA 2018), to turn GM into a mass for the density check.
+pub const GRAVITATIONAL_CONSTANT_KM3_KG_S2: f64 = 6.674_30e-20;
+
+/// Bulk densities (kg/m³) a satellite may have. Small icy moons measured by spacecraft lie
+/// between about 300 (porous rubble piles) and 2000; 100 is below any measured body and 8000
+/// (iron) above any rock, so a density outside means a GM or a radius in the wrong unit.
+pub const SATELLITE_DENSITY_RANGE_KG_M3: (f64, f64) = (100.0, 8000.0);
+
+/// Largest principal moment over M R² (R the mean radius): 2/3 is the thin spherical shell, all
+/// the mass on the mean surface. A homogeneous ellipsoid with the axes of `tab:observ` gives
+/// 0.33–0.48, and a density that does not increase outward gives less.
+pub const MAX_MOMENT_OVER_MR2: f64 = 2.0 / 3.0;
+
+/// Largest J2 of Saturn. For a rotating fluid planet J2 ≈ k2 q/3 with the fluid Love number
+/// k2 ≤ 3/2 (homogeneous body) and the rotation parameter q = ω²R³/GM below 0.3 (0.155 for
+/// Saturn; a faster spin sheds mass at the equator): J2 < 0.15.
+pub const MAX_SATURN_J2: f64 = 0.15;
+
+/// Smallest ratio of Saturn's mean to equatorial radius: an oblate planet of flattening f has a
+/// mean radius R_eq (1 − f)^{1/3}; rotating fluid bodies stay below f ≈ 0.42 (the Maclaurin
+/// spheroids' loss of stability), which gives 0.83. Saturn, the flattest planet, has f ≈ 0.1.
+pub const MIN_SATURN_MEAN_OVER_EQUATORIAL_RADIUS: f64 = 0.8;
+
+/// Largest relative difference between the two GM of Saturn, `saturn.gm_km3_s2` (`tab:param`)
+/// and `laplace.saturn_gm_km3_s2` (`tab:lapla`): two determinations of one quantity, printed
+/// 1.7e-6 apart; 1e-4 still catches a wrong digit among the first four.
+pub const SATURN_GM_AGREEMENT: f64 = 1e-4;
+
+/// Agreement, in 1σ bars of `tab:observ`, required between a quantity of `tab:param` and its
+/// observed counterpart: the mean radius against (a b c)^{1/3}, the polar radius against c,
+/// (B − A)/C from the moments against the observed one. 3σ accepts any value the
+/// observations allow and refuses a value in another unit or a mistyped digit.
+pub const OBSERVATION_AGREEMENT_SIGMAS: f64 = 3.0;
+
+/// A printed unit must leave at least this many units in the value (three significant digits,
+/// as `tab:param` prints J2 and C22): the consistency check then tolerates at most 0.5 % of the
+/// value, and a unit of 1e3 cannot switch it off.
+pub const MIN_UNITS_IN_PRINTED_VALUE: f64 = 100.0;
+
+/// The checks of [`Parameters::validate`], each naming its parameter.
+struct Validator<'a> {
+    origin: &'a str,
+}
+
+impl Validator<'_> {
+    fn invalid(&self, parameter: impl Into<String>, reason: impl Into<String>) -> ParamsError {
+        ParamsError::Invalid { origin: self.origin.to_string(), parameter: parameter.into(), reason: reason.into() }
+    }
+
+    fn require(&self, ok: bool, parameter: &str, reason: impl FnOnce() -> String) -> Result<(), ParamsError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.invalid(parameter, reason()))
         }
-        if s.radius_mean_km > s.radius_equatorial_km {
-            return Err(invalid(
-                "saturn.radius_mean_km".into(),
-                format!(
-                    "mean radius {} km exceeds the equatorial radius {} km",
-                    s.radius_mean_km, s.radius_equatorial_km
-                ),
-            ));
-        }
+    }
+
+    fn positive(&self, parameter: &str, v: f64) -> Result<(), ParamsError> {
+        self.require(v.is_finite() && v > 0.0, parameter, || format!("must be a positive finite number, got {v}"))
+    }
+
+    fn finite(&self, parameter: &str, v: f64) -> Result<(), ParamsError> {
+        self.require(v.is_finite(), parameter, || format!("must be finite, got {v}"))
+    }
+
+    fn source(&self, parameter: &str, text: &str) -> Result<(), ParamsError> {
+        self.require(!text.trim().is_empty(), parameter, || "must name where the values come from".to_string())
+    }
+
+    fn parameters(&self, p: &Parameters) -> Result<(), ParamsError> {
+        self.saturn(&p.saturn)?;
         for body in Body::BOTH {
-            let sat = self.satellite(body);
-            let k = body.key();
-            positive(&format!("{k}.gm_km3_s2"), sat.gm_km3_s2)?;
-            positive(&format!("{k}.mean_radius_km"), sat.mean_radius_km)?;
-            positive(&format!("{k}.polar_radius_km"), sat.polar_radius_km)?;
-            positive(&format!("{k}.a_over_mr2"), sat.a_over_mr2)?;
-            positive(&format!("{k}.b_over_mr2"), sat.b_over_mr2)?;
-            positive(&format!("{k}.c_over_mr2"), sat.c_over_mr2)?;
-            positive(&format!("{k}.j2_printed_unit"), sat.j2_printed_unit)?;
-            positive(&format!("{k}.c22_printed_unit"), sat.c22_printed_unit)?;
-            if sat.a_over_mr2 > sat.b_over_mr2 {
-                return Err(invalid(
-                    format!("{k}.a_over_mr2"),
-                    format!("A ≤ B required (equ:inertie), got A/MR² = {} > B/MR² = {}", sat.a_over_mr2, sat.b_over_mr2),
-                ));
-            }
-            if sat.b_over_mr2 > sat.c_over_mr2 {
-                return Err(invalid(
-                    format!("{k}.b_over_mr2"),
-                    format!("B ≤ C required (equ:inertie), got B/MR² = {} > C/MR² = {}", sat.b_over_mr2, sat.c_over_mr2),
-                ));
-            }
-            if sat.a_over_mr2 + sat.b_over_mr2 < sat.c_over_mr2 {
-                return Err(invalid(
-                    format!("{k}.c_over_mr2"),
-                    format!(
-                        "the moments violate the triangle inequality A + B ≥ C ({} + {} < {})",
-                        sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2
-                    ),
-                ));
-            }
-            // J2 and C22 as printed must agree with the moments to half a unit of their last digit.
-            let j2_moments = sat.j2_from_moments();
-            if (j2_moments - sat.j2).abs() > 0.5 * sat.j2_printed_unit * (1.0 + 1e-9) {
-                return Err(invalid(
-                    format!("{k}.j2"),
-                    format!(
-                        "J2 = {} is inconsistent with the moments (equ:gama1 gives {j2_moments:.6e}) beyond half a printed unit ({})",
-                        sat.j2, sat.j2_printed_unit
-                    ),
-                ));
-            }
-            let c22_moments = sat.c22_from_moments();
-            if (c22_moments - sat.c22).abs() > 0.5 * sat.c22_printed_unit * (1.0 + 1e-9) {
-                return Err(invalid(
-                    format!("{k}.c22"),
-                    format!(
-                        "C22 = {} is inconsistent with the moments (equ:gama2 gives {c22_moments:.6e}) beyond half a printed unit ({})",
-                        sat.c22, sat.c22_printed_unit
-                    ),
-                ));
-            }
-            let obs = self.observed(body);
-            for (name, u) in [
-                ("b_minus_a_over_c", obs.b_minus_a_over_c),
-                ("a_km", obs.a_km),
-                ("b_km", obs.b_km),
-                ("c_km", obs.c_km),
-            ] {
-                let path = format!("observations.{k}.{name}");
-                positive(&format!("{path}.value"), u.value)?;
-                if !(u.plus.is_finite() && u.plus >= 0.0 && u.minus.is_finite() && u.minus >= 0.0) {
-                    return Err(invalid(path, format!("error bars must be non-negative, got +{} -{}", u.plus, u.minus)));
-                }
+            self.observed(body.key(), p.observed(body))?;
+            self.satellite(body.key(), p.satellite(body), p.observed(body))?;
+        }
+        self.laplace(&p.laplace, &p.saturn)
+    }
+
+    /// Saturn: positive GM and radii, a mean radius of an oblate planet, zonal coefficients of a
+    /// rotating fluid planet (J2 > 0 below [`MAX_SATURN_J2`]; J4 ≤ 0, J6 ≥ 0, each smaller in
+    /// magnitude than the one before: the hydrostatic series goes as (−1)^{n+1} q^n; zero is
+    /// allowed, for a model without the term).
+    fn saturn(&self, s: &Saturn) -> Result<(), ParamsError> {
+        self.positive("saturn.gm_km3_s2", s.gm_km3_s2)?;
+        self.positive("saturn.radius_equatorial_km", s.radius_equatorial_km)?;
+        self.positive("saturn.radius_mean_km", s.radius_mean_km)?;
+        let ratio = s.radius_mean_km / s.radius_equatorial_km;
+        self.require(ratio <= 1.0, "saturn.radius_mean_km", || {
+            format!("mean radius {} km exceeds the equatorial radius {} km", s.radius_mean_km, s.radius_equatorial_km)
+        })?;
+        self.require(ratio >= MIN_SATURN_MEAN_OVER_EQUATORIAL_RADIUS, "saturn.radius_mean_km", || {
+            format!(
+                "mean radius {} km is {ratio:.3} of the equatorial radius {} km, below {MIN_SATURN_MEAN_OVER_EQUATORIAL_RADIUS} (flattening beyond any rotating fluid planet)",
+                s.radius_mean_km, s.radius_equatorial_km
+            )
+        })?;
+        self.positive("saturn.j2", s.j2)?;
+        self.require(s.j2 < MAX_SATURN_J2, "saturn.j2", || {
+            format!("J2 = {} exceeds {MAX_SATURN_J2}, beyond a rotating fluid planet (k2 q/3)", s.j2)
+        })?;
+        self.finite("saturn.j4", s.j4)?;
+        self.require(s.j4 <= 0.0 && s.j4.abs() < s.j2, "saturn.j4", || {
+            format!("J4 = {} must be negative (or zero) and smaller in magnitude than J2 = {} (hydrostatic zonal series)", s.j4, s.j2)
+        })?;
+        self.finite("saturn.j6", s.j6)?;
+        let j6_bound = if s.j4 != 0.0 { s.j4.abs() } else { s.j2 };
+        self.require(s.j6 >= 0.0 && s.j6 < j6_bound, "saturn.j6", || {
+            format!("J6 = {} must be positive (or zero) and smaller in magnitude than |J4| = {} (hydrostatic zonal series)", s.j6, s.j4.abs())
+        })?;
+        self.source("saturn.source", &s.source)
+    }
+
+    /// `tab:observ` of one body: positive values, 1σ bars non-negative and below the value,
+    /// axes ordered a ≥ b ≥ c, (B − A)/C within (0, 1) (B ≤ C).
+    fn observed(&self, k: &str, obs: &ObservedBody) -> Result<(), ParamsError> {
+        for (name, u) in [
+            ("b_minus_a_over_c", obs.b_minus_a_over_c),
+            ("a_km", obs.a_km),
+            ("b_km", obs.b_km),
+            ("c_km", obs.c_km),
+        ] {
+            let path = format!("observations.{k}.{name}");
+            self.positive(&format!("{path}.value"), u.value)?;
+            for (bar, v) in [("plus", u.plus), ("minus", u.minus)] {
+                self.require(v.is_finite() && v >= 0.0 && v < u.value, &format!("{path}.{bar}"), || {
+                    format!("a 1σ bar must be non-negative and below the value {}, got {v}", u.value)
+                })?;
             }
         }
-        positive("laplace.saturn_gm_km3_s2", self.laplace.saturn_gm_km3_s2)?;
-        for (i, p) in self.laplace.perturber.iter().enumerate() {
-            let path = format!("laplace.perturber[{i}] ({})", p.name);
-            positive(&format!("{path}.gm_km3_s2"), p.gm_km3_s2)?;
-            positive(&format!("{path}.semi_major_axis_km"), p.semi_major_axis_km)?;
-            if !(0.0..=1.0).contains(&p.sin_inclination) {
-                return Err(invalid(
-                    format!("{path}.sin_inclination"),
-                    format!("must lie in [0, 1], got {}", p.sin_inclination),
-                ));
-            }
+        self.require(obs.b_minus_a_over_c.value < 1.0, &format!("observations.{k}.b_minus_a_over_c.value"), || {
+            format!("(B − A)/C must be below 1 (B ≤ C), got {}", obs.b_minus_a_over_c.value)
+        })?;
+        self.require(obs.a_km.value >= obs.b_km.value, &format!("observations.{k}.b_km.value"), || {
+            format!("semi-axes must be ordered a ≥ b ≥ c, got a = {} < b = {}", obs.a_km.value, obs.b_km.value)
+        })?;
+        self.require(obs.b_km.value >= obs.c_km.value, &format!("observations.{k}.c_km.value"), || {
+            format!("semi-axes must be ordered a ≥ b ≥ c, got b = {} < c = {}", obs.b_km.value, obs.c_km.value)
+        })?;
+        self.source(&format!("observations.{k}.source"), &obs.source)
+    }
+
+    /// One satellite (`tab:param`) against physics and against its `tab:observ` entry.
+    fn satellite(&self, k: &str, sat: &Satellite, obs: &ObservedBody) -> Result<(), ParamsError> {
+        let path = |name: &str| format!("{k}.{name}");
+        self.positive(&path("gm_km3_s2"), sat.gm_km3_s2)?;
+        self.positive(&path("mean_radius_km"), sat.mean_radius_km)?;
+        self.positive(&path("polar_radius_km"), sat.polar_radius_km)?;
+        // Bulk density from GM and the mean radius.
+        let volume_m3 = 4.0 / 3.0 * std::f64::consts::PI * (sat.mean_radius_km * 1e3).powi(3);
+        let density = sat.gm_km3_s2 / GRAVITATIONAL_CONSTANT_KM3_KG_S2 / volume_m3;
+        let (low, high) = SATELLITE_DENSITY_RANGE_KG_M3;
+        self.require((low..=high).contains(&density), &path("gm_km3_s2"), || {
+            format!(
+                "GM {} km³/s² with the mean radius {} km gives a density of {density:.0} kg/m³, outside [{low}, {high}]",
+                sat.gm_km3_s2, sat.mean_radius_km
+            )
+        })?;
+        // Radii: c ≤ (abc)^{1/3} ≤ a for an ellipsoid, and agreement with tab:observ.
+        self.require(sat.polar_radius_km <= sat.mean_radius_km, &path("polar_radius_km"), || {
+            format!("the polar radius {} km exceeds the mean radius {} km", sat.polar_radius_km, sat.mean_radius_km)
+        })?;
+        self.require(sat.mean_radius_km <= obs.a_km.value, &path("mean_radius_km"), || {
+            format!("the mean radius {} km exceeds the largest semi-axis a = {} km (tab:observ)", sat.mean_radius_km, obs.a_km.value)
+        })?;
+        let bar = |u: &Uncertain| u.plus.max(u.minus);
+        let observed_mean = (obs.a_km.value * obs.b_km.value * obs.c_km.value).cbrt();
+        let relative_sigma = ((bar(&obs.a_km) / obs.a_km.value).powi(2)
+            + (bar(&obs.b_km) / obs.b_km.value).powi(2)
+            + (bar(&obs.c_km) / obs.c_km.value).powi(2))
+        .sqrt()
+            / 3.0;
+        self.require(
+            (sat.mean_radius_km / observed_mean - 1.0).abs() <= OBSERVATION_AGREEMENT_SIGMAS * relative_sigma,
+            &path("mean_radius_km"),
+            || {
+                format!(
+                    "the mean radius {} km differs from (a b c)^(1/3) = {observed_mean:.2} km of tab:observ by more than {OBSERVATION_AGREEMENT_SIGMAS}σ ({:.2} km)",
+                    sat.mean_radius_km,
+                    OBSERVATION_AGREEMENT_SIGMAS * relative_sigma * observed_mean
+                )
+            },
+        )?;
+        self.require(
+            (sat.polar_radius_km - obs.c_km.value).abs() <= OBSERVATION_AGREEMENT_SIGMAS * bar(&obs.c_km),
+            &path("polar_radius_km"),
+            || {
+                format!(
+                    "the polar radius {} km differs from c = {} ± {} km of tab:observ by more than {OBSERVATION_AGREEMENT_SIGMAS}σ",
+                    sat.polar_radius_km,
+                    obs.c_km.value,
+                    bar(&obs.c_km)
+                )
+            },
+        )?;
+        // Moments: positive, at most a thin shell's, strictly ordered A < B < C (a triaxial body:
+        // γ2 = (B − A)/2C > 0 gives the libration its restoring torque, γ1 > 0 the obliquity
+        // its own; equ:gama1, equ:gama2), triangle inequality A + B ≥ C.
+        for (name, v) in [("a_over_mr2", sat.a_over_mr2), ("b_over_mr2", sat.b_over_mr2), ("c_over_mr2", sat.c_over_mr2)] {
+            self.positive(&path(name), v)?;
+            self.require(v <= MAX_MOMENT_OVER_MR2, &path(name), || {
+                format!("{v} exceeds 2/3, the moment of a thin spherical shell of the mean radius")
+            })?;
         }
-        Ok(())
+        self.require(sat.a_over_mr2 < sat.b_over_mr2, &path("a_over_mr2"), || {
+            format!(
+                "A < B required for a triaxial body (B − A > 0, equ:gama2), got A/MR² = {} ≥ B/MR² = {}",
+                sat.a_over_mr2, sat.b_over_mr2
+            )
+        })?;
+        self.require(sat.b_over_mr2 < sat.c_over_mr2, &path("b_over_mr2"), || {
+            format!(
+                "B < C required for a triaxial body (C − A > C − B > 0, equ:gama1), got B/MR² = {} ≥ C/MR² = {}",
+                sat.b_over_mr2, sat.c_over_mr2
+            )
+        })?;
+        self.require(sat.a_over_mr2 + sat.b_over_mr2 >= sat.c_over_mr2, &path("c_over_mr2"), || {
+            format!(
+                "the moments violate the triangle inequality A + B ≥ C ({} + {} < {})",
+                sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2
+            )
+        })?;
+        let u = obs.b_minus_a_over_c;
+        let from_moments = sat.b_minus_a_over_c();
+        let sigma = if from_moments > u.value { u.plus } else { u.minus };
+        self.require(
+            (from_moments - u.value).abs() <= OBSERVATION_AGREEMENT_SIGMAS * sigma,
+            &path("b_over_mr2"),
+            || {
+                format!(
+                    "(B − A)/C = {from_moments:.4} from the moments differs from tab:observ's {} (+{} −{}) by more than {OBSERVATION_AGREEMENT_SIGMAS}σ",
+                    u.value, u.plus, u.minus
+                )
+            },
+        )?;
+        // Printed units: powers of ten leaving at least three significant digits.
+        for (name, unit, value) in [("j2", sat.j2_printed_unit, sat.j2), ("c22", sat.c22_printed_unit, sat.c22)] {
+            let unit_path = path(&format!("{name}_printed_unit"));
+            self.positive(&unit_path, unit)?;
+            self.finite(&path(name), value)?;
+            let exponent = unit.log10();
+            self.require((exponent - exponent.round()).abs() < 1e-9, &unit_path, || {
+                format!("a printed unit is a power of ten (one unit of the last printed digit), got {unit}")
+            })?;
+            self.require(unit * MIN_UNITS_IN_PRINTED_VALUE <= value.abs(), &unit_path, || {
+                format!(
+                    "a unit of {unit} leaves fewer than {MIN_UNITS_IN_PRINTED_VALUE} units in {name} = {value} (tab:param prints three or four digits)"
+                )
+            })?;
+        }
+        // J2 and C22 as printed must agree with the moments to half a unit of their last digit.
+        let j2_moments = sat.j2_from_moments();
+        self.require((j2_moments - sat.j2).abs() <= 0.5 * sat.j2_printed_unit * (1.0 + 1e-9), &path("j2"), || {
+            format!(
+                "J2 = {} is inconsistent with the moments (equ:gama1 gives {j2_moments:.6e}) beyond half a printed unit ({})",
+                sat.j2, sat.j2_printed_unit
+            )
+        })?;
+        let c22_moments = sat.c22_from_moments();
+        self.require((c22_moments - sat.c22).abs() <= 0.5 * sat.c22_printed_unit * (1.0 + 1e-9), &path("c22"), || {
+            format!(
+                "C22 = {} is inconsistent with the moments (equ:gama2 gives {c22_moments:.6e}) beyond half a printed unit ({})",
+                sat.c22, sat.c22_printed_unit
+            )
+        })?;
+        self.source(&path("source"), &sat.source)
+    }
+
+    /// `tab:lapla`: Saturn's GM agreeing with `tab:param`'s ([`SATURN_GM_AGREEMENT`]), at least
+    /// one perturber, each named once, with a positive GM, an orbit outside Saturn and a sine of
+    /// inclination in [0, 1].
+    fn laplace(&self, l: &LaplaceInputs, saturn: &Saturn) -> Result<(), ParamsError> {
+        self.positive("laplace.saturn_gm_km3_s2", l.saturn_gm_km3_s2)?;
+        self.require(
+            (l.saturn_gm_km3_s2 / saturn.gm_km3_s2 - 1.0).abs() <= SATURN_GM_AGREEMENT,
+            "laplace.saturn_gm_km3_s2",
+            || {
+                format!(
+                    "Saturn's GM {} km³/s² differs from saturn.gm_km3_s2 = {} by more than {SATURN_GM_AGREEMENT} (relative)",
+                    l.saturn_gm_km3_s2, saturn.gm_km3_s2
+                )
+            },
+        )?;
+        self.require(!l.perturber.is_empty(), "laplace.perturber", || {
+            "at least one perturber is needed: the Laplace plane (tab:lapla) is set by them".to_string()
+        })?;
+        for (i, p) in l.perturber.iter().enumerate() {
+            let path = |name: &str| format!("laplace.perturber[{i}].{name}");
+            self.require(!p.name.trim().is_empty(), &path("name"), || "must not be empty".to_string())?;
+            self.require(!l.perturber[..i].iter().any(|q| q.name == p.name), &path("name"), || {
+                format!("`{}` is listed twice (its field would count twice)", p.name)
+            })?;
+            self.positive(&path("gm_km3_s2"), p.gm_km3_s2)?;
+            self.positive(&path("semi_major_axis_km"), p.semi_major_axis_km)?;
+            self.require(p.semi_major_axis_km > saturn.radius_equatorial_km, &path("semi_major_axis_km"), || {
+                format!(
+                    "{}: a = {} km lies inside Saturn (equatorial radius {} km)",
+                    p.name, p.semi_major_axis_km, saturn.radius_equatorial_km
+                )
+            })?;
+            self.require((0.0..=1.0).contains(&p.sin_inclination), &path("sin_inclination"), || {
+                format!("{}: must lie in [0, 1], got {}", p.name, p.sin_inclination)
+            })?;
+        }
+        self.source("laplace.source", &l.source)
     }
 }
 

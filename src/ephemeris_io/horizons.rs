@@ -22,6 +22,11 @@
 //! Janus by about 2 mrad.
 //!
 //! Every problem is reported with the file and 1-based line; a table is returned whole or not at all.
+//! Beyond the format, a table must hold the states of a satellite of Saturn sampled finely enough
+//! for the cubic splines downstream ([`super::check_states`]): every CSV row has as many fields as
+//! the column names; no record's radius or speed jumps from its neighbours by more than
+//! [`super::MAX_NEIGHBOUR_RELATIVE_JUMP`]; every state converts to elliptic elements about Saturn;
+//! the step gives at least [`super::MIN_SAMPLES_PER_ORBIT`] samples per orbit.
 //! JD values are parsed digit by digit (integer and fractional parts apart), so a time keeps the full
 //! precision HORIZONS prints (1e-9 day) instead of losing about 5e-10 day to the size of a JD.
 
@@ -33,9 +38,11 @@ use crate::frames::FrameId;
 use crate::units::{J2000_JD, SECONDS_PER_DAY};
 
 use super::{
-    check_uniform_grid, first_misaligned_epoch, GridDefect, JanusEpimetheusTables, StateTable,
-    EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID, SATURN_BARYCENTRE_NAIF_ID, SATURN_NAIF_ID,
+    check_states, check_uniform_grid, first_misaligned_epoch, GridDefect, JanusEpimetheusTables,
+    StateDefect, StateTable, EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID, MAX_NEIGHBOUR_RELATIVE_JUMP,
+    MIN_SAMPLES_PER_ORBIT, SATURN_BARYCENTRE_NAIF_ID, SATURN_GM_FOR_CHECKS_KM3_S2, SATURN_NAIF_ID,
 };
+use crate::elements::ElementsError;
 
 /// The astronomical unit in km (IAU 2012 Resolution B2), as HORIZONS uses it for AU-D output.
 pub const ASTRONOMICAL_UNIT_KM: f64 = 149_597_870.7;
@@ -216,6 +223,76 @@ pub enum HorizonsError {
         step_days: f64,
         /// The first step, days.
         first_step_days: f64,
+    },
+    /// A CSV row has more (or fewer) fields than the column names.
+    #[error("{}:{line}: {found} fields where the column names (line {names_line}) give {expected}", file.display())]
+    FieldCount {
+        /// The file.
+        file: PathBuf,
+        /// The row's line.
+        line: usize,
+        /// Line of the column names (0 when the header has none and HORIZONS' default is assumed).
+        names_line: usize,
+        /// Number of columns named.
+        expected: usize,
+        /// Number of fields in the row.
+        found: usize,
+    },
+    /// The radius or speed of a record jumps from its neighbours (a corrupt record).
+    #[error(
+        "{}:{line}: record at JD {jd_tdb}: {quantity} {value} differs by {:.3} % from {} record's {neighbour_value} (more than {:.0} %: a corrupt record)",
+        file.display(), 100.0 * relative_jump, if *isolated { "each neighbouring" } else { "the previous" }, 100.0 * MAX_NEIGHBOUR_RELATIVE_JUMP
+    )]
+    Outlier {
+        /// The file.
+        file: PathBuf,
+        /// Line of the record.
+        line: usize,
+        /// Its epoch, JD TDB.
+        jd_tdb: f64,
+        /// `radius` (km) or `speed` (km/s).
+        quantity: &'static str,
+        /// Its value at the record.
+        value: f64,
+        /// Its value at the neighbour compared with.
+        neighbour_value: f64,
+        /// |value/neighbour − 1|.
+        relative_jump: f64,
+        /// True when the record jumps from both neighbours.
+        isolated: bool,
+    },
+    /// A state does not convert to elliptic elements about Saturn.
+    #[error("{}:{line}: record at JD {jd_tdb} has no elliptic elements about Saturn: {source}", file.display())]
+    Elements {
+        /// The file.
+        file: PathBuf,
+        /// Line of the record.
+        line: usize,
+        /// Its epoch, JD TDB.
+        jd_tdb: f64,
+        /// Why the conversion failed.
+        source: ElementsError,
+    },
+    /// The table is sampled too coarsely for the splines.
+    #[error(
+        "{}:{line}: step {:.4} h is too coarse: the orbital period at the first state's radius {first_radius_km:.0} km (GM of Saturn {gm_km3_s2} km³/s²) is {:.3} h, so the step must not exceed period/{min_samples_per_orbit} = {:.4} h (the splines need many samples per orbit)",
+        file.display(), step_days * 24.0, period_days * 24.0, period_days * 24.0 / min_samples_per_orbit
+    )]
+    CoarseSampling {
+        /// The file.
+        file: PathBuf,
+        /// Line of the second record (the end of the first step).
+        line: usize,
+        /// The step, days.
+        step_days: f64,
+        /// Kepler period at the first state's radius, days.
+        period_days: f64,
+        /// Radius of the first state, km.
+        first_radius_km: f64,
+        /// The GM of the period.
+        gm_km3_s2: f64,
+        /// [`MIN_SAMPLES_PER_ORBIT`].
+        min_samples_per_orbit: f64,
     },
     /// Two tables that should share a time grid do not.
     #[error(
@@ -449,12 +526,54 @@ pub fn parse_horizons_vectors(text: &str, file: &Path) -> Result<HorizonsTable, 
             .map(|r| r.velocity.map(|c| c * velocity_factor))
             .collect(),
     };
+    check_physical_states(&ctx, &states, &raw)?;
     Ok(HorizonsTable {
         header,
         states,
         record_lines: raw.iter().map(|r| r.line).collect(),
         end_marker_line,
     })
+}
+
+/// [`check_states`] on the converted states, naming the file and line of the defect.
+fn check_physical_states(
+    ctx: &Context,
+    states: &StateTable,
+    raw: &[RawRecord],
+) -> Result<(), HorizonsError> {
+    let jd = |index: usize| states.times_tdb_days_from_j2000[index] + J2000_JD;
+    match check_states(states, SATURN_GM_FOR_CHECKS_KM3_S2) {
+        Ok(()) => Ok(()),
+        Err(StateDefect::Jump { index, quantity, value, neighbour_value, relative_jump, isolated }) => {
+            Err(HorizonsError::Outlier {
+                file: ctx.path(),
+                line: raw[index].line,
+                jd_tdb: jd(index),
+                quantity,
+                value,
+                neighbour_value,
+                relative_jump,
+                isolated,
+            })
+        }
+        Err(StateDefect::Elements { index, source }) => Err(HorizonsError::Elements {
+            file: ctx.path(),
+            line: raw[index].line,
+            jd_tdb: jd(index),
+            source,
+        }),
+        Err(StateDefect::CoarseSampling { step_days, period_days, first_radius_km }) => {
+            Err(HorizonsError::CoarseSampling {
+                file: ctx.path(),
+                line: raw[1].line,
+                step_days,
+                period_days,
+                first_radius_km,
+                gm_km3_s2: SATURN_GM_FOR_CHECKS_KM3_S2,
+                min_samples_per_orbit: MIN_SAMPLES_PER_ORBIT,
+            })
+        }
+    }
 }
 
 /// File name carried through the parser for error messages.
@@ -865,6 +984,9 @@ fn parse_plain_records(
 /// Positions in a CSV row of the columns the reader needs.
 struct CsvColumns {
     count: usize,
+    names_line: usize,
+    /// Without column names in the header: the row may also carry HORIZONS' `LT, RG, RR`.
+    default_names: bool,
     names: Vec<String>,
     time: usize,
     position: [usize; 3],
@@ -910,6 +1032,8 @@ fn csv_columns(
         .collect();
     Ok(CsvColumns {
         count: names.len(),
+        names_line,
+        default_names: column_names.is_none(),
         names,
         time,
         position,
@@ -934,6 +1058,17 @@ fn parse_csv_records(
         if fields.len() < columns.count {
             return Err(ctx.truncated(line, &columns.names[fields.len()]));
         }
+        // HORIZONS' layout with light time adds three numeric columns to the default eight.
+        let default_with_light_time = columns.default_names && fields.len() == columns.count + 3;
+        if fields.len() > columns.count && !default_with_light_time {
+            return Err(HorizonsError::FieldCount {
+                file: ctx.path(),
+                line,
+                names_line: columns.names_line,
+                expected: columns.count,
+                found: fields.len(),
+            });
+        }
         let number = |index: usize| {
             parse_number(fields[index])
                 .ok_or_else(|| ctx.non_numeric(line, &columns.names[index], fields[index]))
@@ -952,6 +1087,11 @@ fn parse_csv_records(
         ];
         for &index in &columns.extra_numeric {
             number(index)?;
+        }
+        if default_with_light_time {
+            for (name, text) in ["LT", "RG", "RR"].iter().zip(&fields[columns.count..]) {
+                parse_number(text).ok_or_else(|| ctx.non_numeric(line, name, text))?;
+            }
         }
         records.push(RawRecord {
             line,

@@ -5,6 +5,15 @@
 //! the neutral output of the readers, [`StateTable`], and the checks shared by them:
 //! * [`horizons`]: HORIZONS vector tables (plain and CSV layouts);
 //! * `spk` (cargo feature `spk`): SPK kernels read with the `anise` crate.
+//!
+//! Integrity of the input data, checked here so that every reader refuses the same things:
+//! * [`check_states`]: the states look like a satellite of Saturn sampled finely enough for the
+//!   cubic splines of `crate::ephemeris` (no record whose radius or speed jumps from its
+//!   neighbours, bound Keplerian states, at least [`MIN_SAMPLES_PER_ORBIT`] samples per orbit);
+//! * [`check_span`]: the span covered against what the requested stages need
+//!   ([`SpanRequirement`], [`SpanError`]);
+//! * [`file_sha256`]: the SHA-256 of an input file, for cache keys that follow the contents of
+//!   the files rather than their names.
 
 pub mod horizons;
 #[cfg(feature = "spk")]
@@ -12,7 +21,14 @@ pub mod spk;
 
 use serde::{Deserialize, Serialize};
 
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::SystemTime;
+
+use crate::elements::{cartesian_to_elements, CartesianState, ElementsError};
 use crate::frames::{rotate_vector, rotation_between, FrameId};
+use crate::units::{DAYS_PER_JULIAN_YEAR, SECONDS_PER_DAY};
 
 /// NAIF id of Janus.
 pub const JANUS_NAIF_ID: i32 = 610;
@@ -26,6 +42,237 @@ pub const SATURN_BARYCENTRE_NAIF_ID: i32 = 6;
 /// Largest relative difference between any time step and the first one for a grid to count as
 /// uniform.
 pub const UNIFORM_STEP_RELATIVE_TOLERANCE: f64 = 1e-6;
+
+/// GM of Saturn (km³/s², `tab:param`) used by the plausibility checks of read states
+/// ([`check_states`]): the orbital period of the sampling check and the bound-orbit test. The
+/// checks need only its order of magnitude; the computations take GM from the parameters.
+pub const SATURN_GM_FOR_CHECKS_KM3_S2: f64 = 3.7931272e7;
+
+/// Fewest samples per orbital period a table must have. Every consumer interpolates the states
+/// with natural cubic splines (`crate::ephemeris::SampledEphemeris::to_spline`, the rotation's
+/// orbit input), whose error on a circular motion of period T sampled every h is of order
+/// (2π h/T)⁴/384 of the radius: about 8 km on Janus' 151,000 km at the paper's hourly step
+/// (16.7 samples per orbit), 30 km at 12 samples, and ruinous below (a daily table has fewer
+/// than one sample per orbit, under the Nyquist limit of two). The period is Kepler's,
+/// 2π √(r³/GM), from the radius r of the first state.
+pub const MIN_SAMPLES_PER_ORBIT: f64 = 12.0;
+
+/// Largest relative change of the radius or of the speed between consecutive records. On a
+/// Keplerian orbit of eccentricity e both change by at most about 2π e h/T between samples h
+/// apart (T the period), so at most 0.52 e at the coarsest accepted step T/12: below 5e-3 for
+/// Janus and Epimetheus (e < 0.01). 5 % is ten times that, and still catches a record set to
+/// 0 km, to 1000 km, or with a wrong leading digit.
+pub const MAX_NEIGHBOUR_RELATIVE_JUMP: f64 = 0.05;
+
+/// What is wrong with the states of a table ([`check_states`]); indices are 0-based.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateDefect {
+    /// The radius or the speed of record `index` differs from that of its neighbour(s) by more
+    /// than [`MAX_NEIGHBOUR_RELATIVE_JUMP`] (relative).
+    Jump {
+        /// The offending record.
+        index: usize,
+        /// `"radius"` (km) or `"speed"` (km/s).
+        quantity: &'static str,
+        /// Its value at the record.
+        value: f64,
+        /// Its value at the neighbour it was compared with.
+        neighbour_value: f64,
+        /// |value/neighbour − 1|.
+        relative_jump: f64,
+        /// True when the record jumps from both its neighbours (an isolated outlier); false when
+        /// the table changes level there (the record jumps from the previous one only).
+        isolated: bool,
+    },
+    /// The state of record `index` has no elliptic elements about Saturn.
+    Elements {
+        /// The offending record.
+        index: usize,
+        /// Why the conversion failed.
+        source: ElementsError,
+    },
+    /// The step exceeds the orbital period divided by [`MIN_SAMPLES_PER_ORBIT`].
+    CoarseSampling {
+        /// The table's step, days.
+        step_days: f64,
+        /// Kepler period at the first state's radius, days.
+        period_days: f64,
+        /// Radius of the first state, km.
+        first_radius_km: f64,
+    },
+}
+
+/// Euclidean norm.
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// Checks that a table's states are those of a satellite of Saturn (GM `gm_km3_s2`) sampled
+/// finely enough: no radius or speed jump between records ([`MAX_NEIGHBOUR_RELATIVE_JUMP`]),
+/// every state bound and convertible to elements ([`crate::elements::cartesian_to_elements`]),
+/// at least [`MIN_SAMPLES_PER_ORBIT`] samples per orbit. Returns the first defect found, in that
+/// order (so that an outlier is reported as one rather than as the unbound state it may give).
+pub fn check_states(table: &StateTable, gm_km3_s2: f64) -> Result<(), StateDefect> {
+    let radii: Vec<f64> = table.positions_km.iter().map(|&r| norm(r)).collect();
+    let speeds: Vec<f64> = table.velocities_km_s.iter().map(|&v| norm(v)).collect();
+    for (quantity, values) in [("radius", &radii), ("speed", &speeds)] {
+        if let Some(defect) = first_jump(quantity, values) {
+            return Err(defect);
+        }
+    }
+    for (index, (&position_km, &velocity_km_s)) in
+        table.positions_km.iter().zip(&table.velocities_km_s).enumerate()
+    {
+        cartesian_to_elements(&CartesianState { position_km, velocity_km_s }, gm_km3_s2)
+            .map_err(|source| StateDefect::Elements { index, source })?;
+    }
+    if let (Some(&first_radius_km), Some(step_days)) = (
+        radii.first(),
+        table.times_tdb_days_from_j2000.get(1).map(|t1| t1 - table.times_tdb_days_from_j2000[0]),
+    ) {
+        let period_days =
+            2.0 * std::f64::consts::PI * (first_radius_km.powi(3) / gm_km3_s2).sqrt() / SECONDS_PER_DAY;
+        if !(step_days <= period_days / MIN_SAMPLES_PER_ORBIT) {
+            return Err(StateDefect::CoarseSampling { step_days, period_days, first_radius_km });
+        }
+    }
+    Ok(())
+}
+
+/// The first record whose value jumps from its neighbour(s), see [`StateDefect::Jump`].
+fn first_jump(quantity: &'static str, values: &[f64]) -> Option<StateDefect> {
+    let relative = |a: f64, b: f64| if b == 0.0 { f64::INFINITY } else { (a / b - 1.0).abs() };
+    let jumps = |a: f64, b: f64| !(relative(a, b) <= MAX_NEIGHBOUR_RELATIVE_JUMP);
+    let k = (1..values.len()).find(|&k| jumps(values[k], values[k - 1]))?;
+    // Record k differs from record k−1: k is the outlier when it also differs from k+1, record 0
+    // is when it is the first pair and k agrees with k+1; otherwise the level changes at k.
+    let next_jumps = values.get(k + 1).map(|&next| jumps(values[k], next));
+    let (index, neighbour, isolated) = match next_jumps {
+        Some(true) => (k, k - 1, true),
+        Some(false) if k == 1 => (0, 1, true),
+        _ => (k, k - 1, false),
+    };
+    Some(StateDefect::Jump {
+        index,
+        quantity,
+        value: values[index],
+        neighbour_value: values[neighbour],
+        relative_jump: relative(values[index], values[neighbour]),
+        isolated,
+    })
+}
+
+/// A span of the ephemeris that a stage needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpanRequirement {
+    /// The stage (as named in the report, e.g. `orbital-motion`).
+    pub stage: &'static str,
+    /// Why it needs the span.
+    pub purpose: String,
+    /// Earliest epoch the ephemeris must cover, days from J2000.
+    pub start_days: f64,
+    /// Latest epoch the ephemeris must cover, days from J2000.
+    pub end_days: f64,
+    /// Least length of the covered span, days (runs that start at the ephemeris' start).
+    pub min_length_days: f64,
+}
+
+/// Decimal year of a time in days from J2000 (2000.0 taken as J2000, as the paper's plots).
+fn decimal_year(days: f64) -> f64 {
+    2000.0 + days / DAYS_PER_JULIAN_YEAR
+}
+
+impl SpanRequirement {
+    /// True when `[start, end]` (days) covers the requirement, within `tolerance_days`.
+    pub fn is_met_by(&self, (start, end): (f64, f64), tolerance_days: f64) -> bool {
+        start <= self.start_days + tolerance_days
+            && end >= self.end_days - tolerance_days
+            && end - start >= self.min_length_days - tolerance_days
+    }
+}
+
+impl std::fmt::Display for SpanRequirement {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "stage `{}` needs {:.2}–{:.2} ({} to {} d from J2000)",
+            self.stage,
+            decimal_year(self.start_days),
+            decimal_year(self.end_days),
+            self.start_days,
+            self.end_days
+        )?;
+        if self.min_length_days > self.end_days - self.start_days {
+            write!(f, " and a span of at least {} d", self.min_length_days)?;
+        }
+        write!(f, " ({})", self.purpose)
+    }
+}
+
+/// The ephemeris does not cover what the requested stages need.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{origin} covers {:.4}–{:.4} ({} to {} d from J2000), too short: {}",
+    decimal_year(covered_days.0), decimal_year(covered_days.1), covered_days.0, covered_days.1,
+    unmet.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("; ")
+)]
+pub struct SpanError {
+    /// The ephemeris (e.g. `horizons:DIR`).
+    pub origin: String,
+    /// Its first and last epochs, days from J2000.
+    pub covered_days: (f64, f64),
+    /// The requirements it does not meet (at least one).
+    pub unmet: Vec<SpanRequirement>,
+}
+
+/// Checks a covered span against requirements: an error listing every unmet one. A span
+/// shorter by at most `tolerance_days` at either end counts as covering.
+pub fn check_span(
+    origin: &str,
+    covered_days: (f64, f64),
+    requirements: &[SpanRequirement],
+    tolerance_days: f64,
+) -> Result<(), SpanError> {
+    let unmet: Vec<SpanRequirement> = requirements
+        .iter()
+        .filter(|r| !r.is_met_by(covered_days, tolerance_days))
+        .cloned()
+        .collect();
+    if unmet.is_empty() {
+        Ok(())
+    } else {
+        Err(SpanError { origin: origin.to_string(), covered_days, unmet })
+    }
+}
+
+/// Size, modification time and SHA-256 of the files hashed so far in this process.
+static FILE_DIGESTS: Mutex<Option<HashMap<PathBuf, (u64, SystemTime, String)>>> = Mutex::new(None);
+
+/// Hex SHA-256 of a file's bytes (`crate::cache::sha256_hex`), for cache keys that change when
+/// the contents change. Within one process a file whose size and modification time are those
+/// of its last hashing is not read again (a fast path for the several keys of one run); across
+/// processes every call hashes. A missing or unreadable file is the I/O error.
+pub fn file_sha256(path: &Path) -> std::io::Result<String> {
+    let metadata = std::fs::metadata(path)?;
+    let stamp = (metadata.len(), metadata.modified()?);
+    if let Ok(memo) = FILE_DIGESTS.lock() {
+        if let Some((len, modified, digest)) = memo.as_ref().and_then(|m| m.get(path)) {
+            if (*len, *modified) == stamp {
+                return Ok(digest.clone());
+            }
+        }
+    }
+    let bytes = std::fs::read(path)?;
+    let digest = crate::cache::sha256_hex(&bytes);
+    // The stamp of the bytes read: taken again, so a write between metadata and read is not memoised.
+    let metadata = std::fs::metadata(path)?;
+    if (metadata.len(), metadata.modified()?) == stamp && metadata.len() == bytes.len() as u64 {
+        if let Ok(mut memo) = FILE_DIGESTS.lock() {
+            memo.get_or_insert_with(HashMap::new).insert(path.to_path_buf(), (stamp.0, stamp.1, digest.clone()));
+        }
+    }
+    Ok(digest)
+}
 
 /// Sampled cartesian states of one body relative to a centre, in one frame.
 ///
@@ -58,6 +305,11 @@ impl StateTable {
         self.times_tdb_days_from_j2000.is_empty()
     }
 
+    /// First and last epochs, days from J2000 (`None` for an empty table).
+    pub fn span_days(&self) -> Option<(f64, f64)> {
+        Some((*self.times_tdb_days_from_j2000.first()?, *self.times_tdb_days_from_j2000.last()?))
+    }
+
     /// The same states with their components in `target` (a constant rotation: positions and
     /// velocities turn alike).
     pub fn rotated_to(&self, target: FrameId) -> StateTable {
@@ -88,6 +340,14 @@ pub struct JanusEpimetheusTables {
     pub janus: StateTable,
     /// States of Epimetheus, at the same times as `janus`.
     pub epimetheus: StateTable,
+}
+
+impl JanusEpimetheusTables {
+    /// The span both tables cover, days from J2000 (`None` when either is empty).
+    pub fn span_days(&self) -> Option<(f64, f64)> {
+        let (j, e) = (self.janus.span_days()?, self.epimetheus.span_days()?);
+        Some((j.0.max(e.0), j.1.min(e.1)))
+    }
 }
 
 /// What is wrong with a time column, at which index (0-based) of the column.

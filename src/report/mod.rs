@@ -404,6 +404,9 @@ fn executable_fingerprint() -> String {
 #[derive(Serialize)]
 struct StageKeyInputs<'a> {
     ephemeris: &'a EphemerisChoice,
+    /// The digests of the ephemeris' input files ([`stages::ephemeris_cache_identity`]), or why
+    /// they cannot be read (then a stage that needs them fails naming the file).
+    ephemeris_contents: &'a str,
     executable: &'a str,
 }
 
@@ -466,12 +469,14 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     lap("load inputs", None, &mut timings);
 
     let fingerprint = executable_fingerprint();
+    let ephemeris_contents =
+        stages::ephemeris_cache_identity(&context.ephemeris).unwrap_or_else(|e| format!("unreadable: {e}"));
     let overall = context.progress.bar("report stages", registry.stages().len() as u64);
     let mut artifacts = vec![owed_placeholders(&published)];
     let mut skipped = vec![];
     for stage in registry.stages() {
         overall.set_message(stage.name);
-        let inputs = StageKeyInputs { ephemeris: &context.ephemeris, executable: &fingerprint };
+        let inputs = StageKeyInputs { ephemeris: &context.ephemeris, ephemeris_contents: &ephemeris_contents, executable: &fingerprint };
         let key = Cache::key(stage.name, &inputs, &context.params)?;
         let (stage_artifacts, outcome) = run_stage(stage, &context, &key, options)?;
         if outcome == StageOutcome::Skipped {

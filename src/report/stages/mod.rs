@@ -6,6 +6,11 @@
 //!   HORIZONS tables or an SPK kernel), states every hour over 1950–2050, computed once per
 //!   process; the built-in one is also kept in the disk cache as a binary entry
 //!   ([`cached_builtin_ephemeris`]), for later report runs and the notebooks;
+//! * [`ephemeris_cache_identity`]: what the stage caches key an ephemeris by: the SHA-256 of
+//!   the bytes of its input files (HORIZONS tables, SPK kernel), so that an edited table is
+//!   never served from a stale entry and a deleted one is an error naming it;
+//! * [`ephemeris_span_requirements`]: the span each stage needs, checked against every
+//!   external ephemeris before use ([`crate::ephemeris_io::check_span`]);
 //! * [`orbital_summary`]: the regenerated orbital quantities of section 2 (proper modes,
 //!   e and I at J2000, mean semi-major axes) that the later sections use as inputs, read from
 //!   the cache of the orbital-motion stage (or computed by it).
@@ -22,16 +27,94 @@ use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use crate::ephemeris::{EphemerisConfig, SampledEphemeris};
 use crate::params::Parameters;
 use crate::paper::orbital_motion::OrbitalSummary;
+use crate::ephemeris_io::horizons::{HorizonsError, PAIR_TIME_TOLERANCE_DAYS};
+use crate::ephemeris_io::{check_span, file_sha256, SpanError, SpanRequirement};
+use crate::paper::rotation::{RotationSetup, SPANS_BETWEEN_SWAPS_YEARS};
+use crate::units::DAYS_PER_JULIAN_YEAR;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Sampling step of the ephemeris handed to the sections: 1 hour, as the paper's spline input
 /// (section "Using the ephemerides in the numerical computations").
 pub const EPHEMERIS_STEP_DAYS: f64 = 1.0 / 24.0;
 
+/// The two files of a HORIZONS ephemeris directory: `janus.txt` and `epimetheus.txt`.
+pub fn horizons_files(dir: &Path) -> [PathBuf; 2] {
+    [dir.join("janus.txt"), dir.join("epimetheus.txt")]
+}
+
+/// What the stage caches key an ephemeris by: `builtin` for the built-in one (its own entry is
+/// keyed by the parameters and the code), else the source followed by the SHA-256 of each input
+/// file's bytes ([`crate::ephemeris_io::file_sha256`]). A file that cannot be read is an error
+/// naming it (for HORIZONS, [`HorizonsError::Io`]).
+pub fn ephemeris_cache_identity(choice: &EphemerisChoice) -> Result<String, SectionError> {
+    let digest = |file: &Path| -> Result<String, SectionError> {
+        let hex = file_sha256(file).map_err(|source| HorizonsError::Io { file: file.to_path_buf(), source })?;
+        Ok(format!("{} sha256 {hex}", file.display()))
+    };
+    Ok(match choice {
+        EphemerisChoice::Builtin => "builtin".to_string(),
+        EphemerisChoice::Horizons(dir) => {
+            let [j, e] = horizons_files(dir);
+            format!("{choice}|{}|{}", digest(&j)?, digest(&e)?)
+        }
+        EphemerisChoice::Spk(path) => {
+            let hex = file_sha256(path).map_err(|e| -> SectionError { format!("--ephemeris spk:{}: cannot read the kernel: {e}", path.display()).into() })?;
+            format!("{choice}|{} sha256 {hex}", path.display())
+        }
+    })
+}
+
+/// [`ephemeris_cache_identity`] of the context's ephemeris.
+pub fn context_ephemeris_identity(ctx: &Context) -> Result<String, SectionError> {
+    ephemeris_cache_identity(&ctx.ephemeris)
+}
+
+/// The spans of the ephemeris the stages need (days from J2000):
+/// * `orbital-motion` (section 2), and so every stage that reads its summary: the whole
+///   1950–2050 of the paper's element analysis (the span of [`EphemerisConfig::default`]), which
+///   resolves the slow proper frequencies;
+/// * `rotation` (section 3): the spans between swaps whose librations it analyses
+///   ([`SPANS_BETWEEN_SWAPS_YEARS`]) and, from the ephemeris' start, the longest of its runs
+///   (damped pass, free runs of [`RotationSetup::default`]).
+pub fn ephemeris_span_requirements() -> Vec<SpanRequirement> {
+    let paper = EphemerisConfig::default();
+    let setup = RotationSetup::default();
+    let to_days = |year: f64| (year - 2000.0) * DAYS_PER_JULIAN_YEAR;
+    let first = SPANS_BETWEEN_SWAPS_YEARS.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
+    let last = SPANS_BETWEEN_SWAPS_YEARS.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max);
+    vec![
+        SpanRequirement {
+            stage: "orbital-motion",
+            purpose: "section 2 analyses the elements over the paper's 100 years".to_string(),
+            start_days: paper.start_days,
+            end_days: paper.end_days,
+            min_length_days: paper.end_days - paper.start_days,
+        },
+        SpanRequirement {
+            stage: "rotation",
+            purpose: format!(
+                "the librations between swaps, and runs of {} d (damped) and {} d (free) from the start",
+                setup.damping_span_days, setup.free_run_days
+            ),
+            start_days: to_days(first),
+            end_days: to_days(last),
+            min_length_days: setup.damping_span_days.max(setup.free_run_days),
+        },
+    ]
+}
+
+/// Checks an external ephemeris against [`ephemeris_span_requirements`]; `origin` names it.
+pub fn check_ephemeris_span(origin: &str, eph: &SampledEphemeris) -> Result<(), SpanError> {
+    let n = eph.len();
+    let covered = if n == 0 { (f64::NAN, f64::NAN) } else { (eph.time_days(0), eph.time_days(n - 1)) };
+    check_span(origin, covered, &ephemeris_span_requirements(), PAIR_TIME_TOLERANCE_DAYS)
+}
+
 /// Reads `janus.txt` and `epimetheus.txt` (HORIZONS vector tables) from a directory, rotated
 /// to Saturn's equator of J2000.
 pub fn horizons_ephemeris(dir: &std::path::Path) -> Result<SampledEphemeris, SectionError> {
-    let (j, e) = (dir.join("janus.txt"), dir.join("epimetheus.txt"));
+    let [j, e] = horizons_files(dir);
     let tables = crate::ephemeris_io::horizons::read_janus_epimetheus(&j, &e)?;
     let to_saturn = crate::ephemeris_io::JanusEpimetheusTables {
         janus: tables.janus.rotated_to(crate::frames::FrameId::SaturnEquatorJ2000),
@@ -40,9 +123,10 @@ pub fn horizons_ephemeris(dir: &std::path::Path) -> Result<SampledEphemeris, Sec
     Ok(crate::ephemeris_io::to_sampled_ephemeris(&to_saturn)?)
 }
 
-/// Identity of an ephemeris: its source and the parameters it was integrated with.
+/// Identity of an ephemeris: its source (with the digests of its files) and the parameters it
+/// was integrated with.
 fn ephemeris_identity(ctx: &Context) -> Result<String, SectionError> {
-    Ok(format!("{}|{}", ctx.ephemeris, serde_json::to_string(&ctx.params)?))
+    Ok(format!("{}|{}", context_ephemeris_identity(ctx)?, serde_json::to_string(&ctx.params)?))
 }
 
 static EPHEMERIS_MEMO: Mutex<Option<(String, Arc<SampledEphemeris>)>> = Mutex::new(None);
@@ -83,7 +167,7 @@ pub fn spk_ephemeris(path: &std::path::Path) -> Result<SampledEphemeris, Section
 }
 
 /// The hourly ephemeris of the context's source over its whole span (the built-in one:
-/// 1950–2050). Computed once per process and shared by the stages; the built-in one is read
+/// 1950–2050; an external one must cover [`ephemeris_span_requirements`]). Computed once per process and shared by the stages; the built-in one is read
 /// from the disk cache when a valid entry exists (a binary read of ≈ 84 MB, well under the
 /// integration time).
 pub fn hourly_ephemeris(ctx: &Context) -> Result<Arc<SampledEphemeris>, SectionError> {
@@ -102,6 +186,9 @@ pub fn hourly_ephemeris(ctx: &Context) -> Result<Arc<SampledEphemeris>, SectionE
         EphemerisChoice::Horizons(dir) => horizons_ephemeris(dir)?,
         EphemerisChoice::Spk(path) => spk_ephemeris(path)?,
     };
+    if ctx.ephemeris != EphemerisChoice::Builtin {
+        check_ephemeris_span(&ctx.ephemeris.to_string(), &eph)?;
+    }
     let eph = Arc::new(eph);
     *memo = Some((identity, Arc::clone(&eph)));
     Ok(eph)

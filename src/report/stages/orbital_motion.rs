@@ -18,7 +18,7 @@ pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
 /// Artifacts and summary of section 2, from the cache or computed.
 pub fn section_two(ctx: &Context) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("orbital-motion", &source.as_str(), &ctx.params)?;
+    let key = crate::cache::Cache::key("orbital-motion", &super::context_ephemeris_identity(ctx)?.as_str(), &ctx.params)?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_two(ctx, &source))

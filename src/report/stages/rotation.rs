@@ -13,7 +13,7 @@ use crate::report::{Context, SectionError};
 pub fn section_three(ctx: &Context) -> Result<(Vec<Artifact>, RotationSummary), SectionError> {
     let setup = RotationSetup::default();
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("rotation", &(source.as_str(), &setup), &ctx.params)?;
+    let key = crate::cache::Cache::key("rotation", &(super::context_ephemeris_identity(ctx)?.as_str(), &setup), &ctx.params)?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_three(ctx, &setup, &source))
