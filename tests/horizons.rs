@@ -981,3 +981,257 @@ fn unreadable_file_names_its_path() {
         other => panic!("expected Io, got {other:?}"),
     }
 }
+
+/// The CSV text with the numeric fields of every data row mapped by `f(column index, value)`
+/// (columns counted from 0: JDTDB, calendar date, X, Y, Z, VX, VY, VZ, ...).
+fn map_csv_numbers(text: &str, f: impl Fn(usize, f64) -> f64) -> String {
+    let (start, end) = (
+        line_number_of(text, |l| l.trim() == "$$SOE", 0),
+        line_number_of(text, |l| l.trim() == "$$EOE", 0),
+    );
+    let mut out = String::new();
+    for (i, l) in text.lines().enumerate() {
+        let number = i + 1;
+        if number > start && number < end {
+            let fields: Vec<String> = l
+                .split(',')
+                .enumerate()
+                .map(|(c, field)| match field.trim().parse::<f64>() {
+                    Ok(v) if c >= 2 => format!("{:>22}", horizons_number(f(c, v))),
+                    _ => field.to_string(),
+                })
+                .collect();
+            out.push_str(&fields.join(","));
+        } else {
+            out.push_str(l);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn csv_row_with_a_stray_comma_is_refused_naming_both_counts() {
+    let fixture = Fixture::janus(TableLayout::Csv);
+    let text = fixture.text();
+    let names_line = line_after_marker(&text, 0) - 2;
+    let row = line_after_marker(&text, 12);
+    // A comma typed inside X: `-1.234E+05` becomes `-1.2,34E+05`, shifting every later column.
+    let shifted = edit_line(&text, row, |l| {
+        let fields: Vec<&str> = l.split(',').collect();
+        let x = fields[2].trim();
+        let broken_x = format!("{},{}", &x[..4], &x[4..]);
+        let mut out: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
+        out[2] = broken_x;
+        Some(out.join(","))
+    });
+    match parse(&shifted) {
+        Err(HorizonsError::FieldCount {
+            file,
+            line,
+            names_line: n,
+            expected,
+            found,
+        }) => {
+            assert_eq!(file, Path::new("fixture.txt"));
+            assert_eq!((line, n, expected, found), (row, names_line, 11, 12));
+        }
+        other => panic!("expected FieldCount, got {other:?}"),
+    }
+}
+
+#[test]
+fn daily_sampling_is_refused_naming_step_and_period() {
+    // The orbital period is 16.7 h: a daily table has fewer than two samples per orbit.
+    let daily = Fixture {
+        step_days: 1.0,
+        epochs: 40,
+        ..Fixture::janus(TableLayout::Csv)
+    };
+    let text = daily.text();
+    match parse(&text) {
+        Err(
+            ref error @ HorizonsError::CoarseSampling {
+                line,
+                step_days,
+                period_days,
+                first_radius_km,
+                min_samples_per_orbit,
+                ..
+            },
+        ) => {
+            assert_eq!(line, line_after_marker(&text, 2));
+            assert_eq!(step_days, 1.0);
+            let hours = period_days * 24.0;
+            assert!((16.0..17.5).contains(&hours), "period {hours} h");
+            assert!((first_radius_km / 151_460.0 - 1.0).abs() < 0.01);
+            assert_eq!(min_samples_per_orbit, janus_epimetheus::ephemeris_io::MIN_SAMPLES_PER_ORBIT);
+            let message = error.to_string();
+            assert!(message.contains("24.0000 h") && message.contains("km³/s²"), "{message}");
+        }
+        other => panic!("expected CoarseSampling, got {other:?}"),
+    }
+    // The paper's hourly step and a 30-min step pass; 2 h (8.3 samples per orbit) does not.
+    for (step_hours, accepted) in [(0.5, true), (1.0, true), (2.0, false)] {
+        let fixture = Fixture {
+            step_days: step_hours / 24.0,
+            epochs: 60,
+            ..Fixture::janus(TableLayout::Plain)
+        };
+        let result = parse(&fixture.text());
+        assert_eq!(result.is_ok(), accepted, "{step_hours} h: {result:?}");
+    }
+}
+
+#[test]
+fn one_record_at_zero_or_thousand_km_is_refused_at_its_line_and_epoch() {
+    let fixture = Fixture::janus(TableLayout::Plain);
+    let text = fixture.text();
+    for (k, radius_km) in [(30, 0.0), (30, 1000.0), (0, 1000.0), (fixture.epochs - 1, 0.0)] {
+        let record_line = plain_record_line(&text, k);
+        let edited = edit_line(&text, record_line + 1, |_| {
+            let x = horizons_number(radius_km);
+            let zero = horizons_number(0.0);
+            Some(format!(" X ={x:>22} Y ={zero:>22} Z ={zero:>22}"))
+        });
+        match parse(&edited) {
+            Err(HorizonsError::Outlier {
+                line,
+                jd_tdb,
+                quantity,
+                value,
+                isolated,
+                ..
+            }) => {
+                assert_eq!(line, record_line, "record {k}");
+                assert!((jd_tdb - (J2000_JD + fixture.times_days()[k])).abs() < 1e-6);
+                assert_eq!((quantity, value), ("radius", radius_km));
+                assert_eq!(isolated, k != fixture.epochs - 1, "record {k}");
+            }
+            other => panic!("record {k} at {radius_km} km: expected Outlier, got {other:?}"),
+        }
+    }
+    // A speed outlier in the CSV layout: record 17's velocity doubled.
+    let csv = Fixture::janus(TableLayout::Csv).text();
+    let row = line_after_marker(&csv, 18);
+    let fast = edit_line(&csv, row, |l| {
+        let mut fields: Vec<String> = l.split(',').map(|f| f.to_string()).collect();
+        for field in &mut fields[5..8] {
+            *field = horizons_number(2.0 * field.trim().parse::<f64>().unwrap());
+        }
+        Some(fields.join(","))
+    });
+    match parse(&fast) {
+        Err(HorizonsError::Outlier { line, quantity, .. }) => assert_eq!((line, quantity), (row, "speed")),
+        other => panic!("expected a speed Outlier, got {other:?}"),
+    }
+}
+
+#[test]
+fn unbound_states_name_file_line_and_epoch() {
+    // Every velocity × 1.5: v² = 2.25 GM/a > 2 GM/r, no jump between records, no elliptic
+    // elements from the first record on.
+    let text = map_csv_numbers(&Fixture::janus(TableLayout::Csv).text(), |c, v| {
+        if (5..8).contains(&c) {
+            1.5 * v
+        } else {
+            v
+        }
+    });
+    match parse_horizons_vectors(&text, Path::new("dir/janus.txt")) {
+        Err(
+            ref error @ HorizonsError::Elements {
+                ref file,
+                line,
+                jd_tdb,
+                ref source,
+            },
+        ) => {
+            assert_eq!(file, Path::new("dir/janus.txt"));
+            assert_eq!(line, line_after_marker(&text, 1));
+            assert!((jd_tdb - (J2000_JD - 3.0)).abs() < 1e-6);
+            assert!(matches!(source, janus_epimetheus::elements::ElementsError::NotElliptic { .. }));
+            let message = error.to_string();
+            assert!(message.starts_with(&format!("dir/janus.txt:{line}:")), "{message}");
+        }
+        other => panic!("expected Elements, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_short_table_says_which_stage_needs_how_much() {
+    use janus_epimetheus::ephemeris_io::to_sampled_ephemeris;
+    use janus_epimetheus::report::stages::{check_ephemeris_span, ephemeris_span_requirements};
+    let dir = scratch_dir("short_span");
+    let janus = Fixture::janus(TableLayout::Csv);
+    let epimetheus = Fixture {
+        orbit: Orbit::epimetheus_like(),
+        target: "Epimetheus (611)",
+        ..Fixture::janus(TableLayout::Csv)
+    };
+    let j = write(&dir, "janus.txt", &janus.text());
+    let e = write(&dir, "epimetheus.txt", &epimetheus.text());
+    let tables = read_janus_epimetheus(&j, &e).unwrap();
+    let (start, end) = tables.span_days().unwrap();
+    assert_eq!(start, janus.times_days()[0]);
+    assert!((end - janus.times_days()[janus.epochs - 1]).abs() < 1e-9);
+    let eph = to_sampled_ephemeris(&tables).unwrap();
+    let error = check_ephemeris_span("horizons:short", &eph).unwrap_err();
+    let stages: Vec<&str> = error.unmet.iter().map(|r| r.stage).collect();
+    assert_eq!(stages, ["orbital-motion", "rotation"]);
+    assert_eq!(error.unmet, ephemeris_span_requirements());
+    let message = error.to_string();
+    assert!(
+        message.starts_with("horizons:short covers")
+            && message.contains("stage `orbital-motion` needs 1950.00–2050.00")
+            && message.contains("stage `rotation` needs 1998.50–2005.70"),
+        "{message}"
+    );
+    // A span covering the requirements passes.
+    let requirements = ephemeris_span_requirements();
+    let paper = (requirements[0].start_days, requirements[0].end_days);
+    assert!(janus_epimetheus::ephemeris_io::check_span("x", paper, &requirements, 1e-8).is_ok());
+    let short_by_a_day = (paper.0 + 1.0, paper.1);
+    let error = janus_epimetheus::ephemeris_io::check_span("x", short_by_a_day, &requirements, 1e-8).unwrap_err();
+    assert_eq!(error.unmet.len(), 1);
+    assert_eq!(error.unmet[0].stage, "orbital-motion");
+}
+
+#[test]
+fn cache_identity_follows_the_files_contents_and_names_a_deleted_file() {
+    use janus_epimetheus::report::stages::ephemeris_cache_identity;
+    use janus_epimetheus::report::EphemerisChoice;
+    let dir = scratch_dir("cache_identity");
+    let janus = Fixture::janus(TableLayout::Csv);
+    let epimetheus = Fixture {
+        orbit: Orbit::epimetheus_like(),
+        target: "Epimetheus (611)",
+        ..Fixture::janus(TableLayout::Csv)
+    };
+    let j = write(&dir, "janus.txt", &janus.text());
+    let e = write(&dir, "epimetheus.txt", &epimetheus.text());
+    let choice = EphemerisChoice::Horizons(dir.clone());
+    let original = ephemeris_cache_identity(&choice).unwrap();
+    assert_eq!(ephemeris_cache_identity(&choice).unwrap(), original);
+    // Same size, one digit changed (the fast path on size and time must not hide it).
+    let text = janus.text();
+    let edited = text.replacen("E+05", "E+04", 1);
+    assert_eq!(edited.len(), text.len());
+    std::fs::write(&j, &edited).unwrap();
+    let after_edit = ephemeris_cache_identity(&choice).unwrap();
+    assert_ne!(after_edit, original);
+    std::fs::write(&j, "garbage\n").unwrap();
+    let after_garbage = ephemeris_cache_identity(&choice).unwrap();
+    assert_ne!(after_garbage, original);
+    assert_ne!(after_garbage, after_edit);
+    std::fs::write(&j, &text).unwrap();
+    assert_eq!(ephemeris_cache_identity(&choice).unwrap(), original);
+    // Deleted: an error naming the file.
+    std::fs::remove_file(&e).unwrap();
+    let error = ephemeris_cache_identity(&choice).unwrap_err();
+    match error.downcast_ref::<HorizonsError>() {
+        Some(HorizonsError::Io { file, .. }) => assert_eq!(file, &e),
+        _ => panic!("expected HorizonsError::Io, got {error}"),
+    }
+    assert!(error.to_string().contains(&e.display().to_string()), "{error}");
+}

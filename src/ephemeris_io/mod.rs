@@ -248,10 +248,16 @@ pub fn check_span(
 /// Size, modification time and SHA-256 of the files hashed so far in this process.
 static FILE_DIGESTS: Mutex<Option<HashMap<PathBuf, (u64, SystemTime, String)>>> = Mutex::new(None);
 
+/// A file modified less than this long before it is hashed is not memoised by [`file_sha256`]:
+/// file times tick in steps of a few milliseconds, so a second write of the same size inside
+/// one tick would keep the time (git's "racy clean" rule, with a wide margin).
+pub const DIGEST_MEMO_MIN_AGE: std::time::Duration = std::time::Duration::from_secs(2);
+
 /// Hex SHA-256 of a file's bytes (`crate::cache::sha256_hex`), for cache keys that change when
 /// the contents change. Within one process a file whose size and modification time are those
-/// of its last hashing is not read again (a fast path for the several keys of one run); across
-/// processes every call hashes. A missing or unreadable file is the I/O error.
+/// of its last hashing is not read again (a fast path for the several keys of one run), unless
+/// it was then younger than [`DIGEST_MEMO_MIN_AGE`]; across processes every call hashes. A
+/// missing or unreadable file is the I/O error.
 pub fn file_sha256(path: &Path) -> std::io::Result<String> {
     let metadata = std::fs::metadata(path)?;
     let stamp = (metadata.len(), metadata.modified()?);
@@ -266,7 +272,8 @@ pub fn file_sha256(path: &Path) -> std::io::Result<String> {
     let digest = crate::cache::sha256_hex(&bytes);
     // The stamp of the bytes read: taken again, so a write between metadata and read is not memoised.
     let metadata = std::fs::metadata(path)?;
-    if (metadata.len(), metadata.modified()?) == stamp && metadata.len() == bytes.len() as u64 {
+    let old_enough = SystemTime::now().duration_since(stamp.1).is_ok_and(|age| age >= DIGEST_MEMO_MIN_AGE);
+    if old_enough && (metadata.len(), metadata.modified()?) == stamp && metadata.len() == bytes.len() as u64 {
         if let Ok(mut memo) = FILE_DIGESTS.lock() {
             memo.get_or_insert_with(HashMap::new).insert(path.to_path_buf(), (stamp.0, stamp.1, digest.clone()));
         }
