@@ -240,8 +240,9 @@ pub enum HorizonsError {
     },
     /// The radius or speed of a record jumps from its neighbours (a corrupt record).
     #[error(
-        "{}:{line}: record at JD {jd_tdb}: {quantity} {value} differs by {:.3} % from {} record's {neighbour_value} (more than {:.0} %: a corrupt record)",
-        file.display(), 100.0 * relative_jump, if *isolated { "each neighbouring" } else { "the previous" }, 100.0 * MAX_NEIGHBOUR_RELATIVE_JUMP
+        "{}:{line}: record at JD {jd_tdb}: {quantity} {value} {unit} differs by {:.3} % from {} record's {neighbour_value} {unit} (more than {:.0} %: a corrupt record)",
+        file.display(), 100.0 * relative_jump, if *isolated { "each neighbouring" } else { "the previous" }, 100.0 * MAX_NEIGHBOUR_RELATIVE_JUMP,
+        unit = if *quantity == "radius" { "km" } else { "km/s" }
     )]
     Outlier {
         /// The file.

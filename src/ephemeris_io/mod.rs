@@ -195,7 +195,7 @@ impl std::fmt::Display for SpanRequirement {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "stage `{}` needs {:.2}–{:.2} ({} to {} d from J2000)",
+            "stage `{}` needs {:.2}–{:.2} ({:.1} to {:.1} d from J2000)",
             self.stage,
             decimal_year(self.start_days),
             decimal_year(self.end_days),
@@ -212,7 +212,7 @@ impl std::fmt::Display for SpanRequirement {
 /// The ephemeris does not cover what the requested stages need.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "{origin} covers {:.4}–{:.4} ({} to {} d from J2000), too short: {}",
+    "{origin} covers {:.4}–{:.4} ({:.4} to {:.4} d from J2000), too short: {}",
     decimal_year(covered_days.0), decimal_year(covered_days.1), covered_days.0, covered_days.1,
     unmet.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("; ")
 )]
