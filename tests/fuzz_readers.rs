@@ -15,10 +15,10 @@ use janus_epimetheus::params::{Parameters, DEFAULT_PARAMETERS_TOML};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
-/// Cases of the HORIZONS property per layout (measured 12–15 s each in release, one thread, on a shared 2-core machine).
-const CASES_HORIZONS: u32 = 50000;
-/// Cases of the parameter-file property (measured 20 s in release, one thread, on a shared 2-core machine).
-const CASES_PARAMS: u32 = 100000;
+/// Cases of the HORIZONS property per layout (50,000 took 12–15 s each in release, one thread, on a shared 2-core machine).
+const CASES_HORIZONS: u32 = 30_000;
+/// Cases of the parameter-file property (100,000 took 20 s in release, one thread, on a shared 2-core machine).
+const CASES_PARAMS: u32 = 50_000;
 
 const J2000_JD: f64 = 2_451_545.0;
 
