@@ -10,12 +10,23 @@
 //!   reported as [`Lookup::Corrupt`] and recomputed, never trusted.
 //! - Entries are written atomically (temporary file in the same directory, then rename), so a
 //!   run killed mid-write leaves either the old entry or none.
+//! - A cache that cannot be read or written (the directory is a file, an entry path is a
+//!   directory, no permission, disk full) never fails a run: the lookup misses, the store is
+//!   skipped, and one warning line for the whole cache goes to stderr.
+//! - In fresh mode (`--fresh`) entries that existed before are ignored, but an entry this cache
+//!   stored itself (in this run) is served, so a stage another stage depends on computes once.
+//! - The default directory is found at run time from the current directory (see
+//!   [`Cache::default_directory`]); no path of the build machine is compiled in.
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
+use std::collections::HashSet;
+use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// First line of every cache entry file (bump the version when the format changes).
 const ENTRY_MAGIC: &str = "janus-epimetheus cache entry v1";
@@ -25,14 +36,16 @@ const ENTRY_MAGIC: &str = "janus-epimetheus cache entry v1";
 /// would make ten times larger and far slower to read). Same header, checks and atomic write.
 const BINARY_ENTRY_MAGIC: &str = "janus-epimetheus binary f64le cache entry v1";
 
-/// Errors of the cache. Corrupt entries are not errors (they are recomputed); these are
-/// failures to serialise a value or to write the cache directory.
+/// Errors of the cache. Corrupt entries are not errors (they are recomputed), nor is a cache
+/// that cannot be read or written (it degrades to computing, see [`Cache::store`]); what is
+/// left is a value that cannot be serialised, a bug of the stage.
 #[derive(Debug, thiserror::Error)]
 pub enum CacheError {
     /// A stage's inputs or outputs could not be serialised to JSON.
     #[error("cache: cannot serialise {what} of stage `{stage}`: {source}")]
     Serialise { stage: String, what: &'static str, source: serde_json::Error },
-    /// The cache directory or an entry could not be written.
+    /// The cache directory or an entry could not be written (no longer returned by
+    /// [`Cache::store`], which warns and continues; kept for callers that match on it).
     #[error("cache: cannot write {path}: {source}")]
     Write { path: PathBuf, source: std::io::Error },
 }
@@ -77,11 +90,22 @@ pub enum CacheOutcome {
     RecomputedCorrupt(String),
 }
 
-/// The stage cache: a directory of entry files, or disabled.
+/// The stage cache: a directory of entry files, or disabled. Clones share their run state
+/// (entries stored in this run, the degradation warning).
 #[derive(Debug, Clone)]
 pub struct Cache {
     directory: Option<PathBuf>,
     ignore_existing_entries: bool,
+    run: Arc<RunState>,
+}
+
+/// What a cache remembers of the current run.
+#[derive(Debug, Default)]
+struct RunState {
+    /// Entry files written by this cache (served even in fresh mode).
+    stored: Mutex<HashSet<PathBuf>>,
+    /// Read or write failures so far (the warning is printed on the first only).
+    failures: AtomicUsize,
 }
 
 /// Lower-case hex of bytes.
@@ -106,27 +130,103 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     static WRITES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let number = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let temp = dir.join(format!(".{file_name}.tmp-{}-{number}", std::process::id()));
-    std::fs::write(&temp, bytes)?;
-    std::fs::rename(&temp, path).inspect_err(|_| {
+    std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path)).inspect_err(|_| {
         let _ = std::fs::remove_file(&temp);
     })
 }
 
+/// The project root above `start`: the nearest ancestor (or `start` itself) holding a
+/// `Cargo.toml` whose package is this crate.
+pub fn project_root_from(start: &Path) -> Option<PathBuf> {
+    start.ancestors().find(|dir| {
+        std::fs::read_to_string(dir.join("Cargo.toml"))
+            .ok()
+            .and_then(|text| text.parse::<toml::Table>().ok())
+            .and_then(|manifest| manifest.get("package")?.get("name")?.as_str().map(|n| n == env!("CARGO_PKG_NAME")))
+            .unwrap_or(false)
+    }).map(Path::to_path_buf)
+}
+
+/// [`Cache::default_directory`] from explicit inputs: `.cache/` in the project root above
+/// `current_dir`, else `$XDG_CACHE_HOME/janus-epimetheus` (an absolute `xdg_cache_home`), else
+/// `$HOME/.cache/janus-epimetheus`, else `.cache/` in `current_dir`.
+pub fn default_directory_from(current_dir: &Path, xdg_cache_home: Option<OsString>, home: Option<OsString>) -> PathBuf {
+    if let Some(root) = project_root_from(current_dir) {
+        return root.join(".cache");
+    }
+    let absolute = |v: Option<OsString>| v.map(PathBuf::from).filter(|p| p.is_absolute());
+    if let Some(xdg) = absolute(xdg_cache_home) {
+        return xdg.join(env!("CARGO_PKG_NAME"));
+    }
+    if let Some(home) = absolute(home) {
+        return home.join(".cache").join(env!("CARGO_PKG_NAME"));
+    }
+    current_dir.join(".cache")
+}
+
 impl Cache {
-    /// The default location: `.cache/` under the crate root.
+    /// The default location, found at run time: `.cache/` in the project root (the nearest
+    /// ancestor of the current directory holding this crate's `Cargo.toml`), else the user's
+    /// cache directory (`$XDG_CACHE_HOME/janus-epimetheus` or `~/.cache/janus-epimetheus`).
     pub fn default_directory() -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join(".cache")
+        let current_dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+        default_directory_from(&current_dir, std::env::var_os("XDG_CACHE_HOME"), std::env::var_os("HOME"))
     }
 
     /// A cache in `directory`. With `ignore_existing_entries` (the report's `--fresh`) every
-    /// lookup misses, so everything is recomputed and the entries rewritten.
+    /// entry present before misses, so everything is recomputed and the entries rewritten;
+    /// entries this cache (or a clone) stored since are served.
     pub fn in_directory(directory: impl Into<PathBuf>, ignore_existing_entries: bool) -> Self {
-        Cache { directory: Some(directory.into()), ignore_existing_entries }
+        Cache { directory: Some(directory.into()), ignore_existing_entries, run: Arc::default() }
     }
 
     /// A cache that stores nothing and always misses.
     pub fn disabled() -> Self {
-        Cache { directory: None, ignore_existing_entries: true }
+        Cache { directory: None, ignore_existing_entries: true, run: Arc::default() }
+    }
+
+    /// Number of reads and writes that failed so far (each made the cache skip, not fail; only
+    /// the first printed a warning).
+    pub fn failures(&self) -> usize {
+        self.run.failures.load(Ordering::Relaxed)
+    }
+
+    /// Records a failed read or write and prints the one warning of this cache on the first.
+    fn degrade(&self, action: &str, path: &Path, error: &std::io::Error) {
+        if self.run.failures.fetch_add(1, Ordering::Relaxed) == 0 {
+            let dir = self.directory.as_deref().unwrap_or(Path::new("")).display();
+            eprintln!("warning: cache {dir} unusable (cannot {action} {}: {error}); continuing without it", path.display());
+        }
+    }
+
+    /// Whether a lookup of `path` may read the file: always, except in fresh mode for entries
+    /// not stored in this run.
+    fn may_read(&self, path: &Path) -> bool {
+        !self.ignore_existing_entries || self.run.stored.lock().map(|s| s.contains(path)).unwrap_or(false)
+    }
+
+    /// Reads an entry file: `None` when it does not exist or cannot be read (the latter warns).
+    fn read_entry(&self, path: &Path) -> Option<Vec<u8>> {
+        match std::fs::read(path) {
+            Ok(b) => Some(b),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => {
+                self.degrade("read", path, &e);
+                None
+            }
+        }
+    }
+
+    /// Writes an entry file atomically and remembers it; a failure warns (once) and is skipped.
+    fn write_entry(&self, path: PathBuf, bytes: &[u8]) {
+        match write_atomically(&path, bytes) {
+            Ok(()) => {
+                if let Ok(mut stored) = self.run.stored.lock() {
+                    stored.insert(path);
+                }
+            }
+            Err(e) => self.degrade("write", &path, &e),
+        }
     }
 
     /// The entry directory, if the cache is enabled.
@@ -164,16 +264,14 @@ impl Cache {
     }
 
     /// Looks an entry up and checks it (header, key, length, checksum, JSON shape).
+    /// An entry that cannot be read at all (not a file, no permission) is a [`Lookup::Miss`]
+    /// and warns once; in fresh mode only entries stored in this run are read.
     pub fn load<T: DeserializeOwned>(&self, key: &CacheKey) -> Lookup<T> {
-        if self.ignore_existing_entries {
+        let Some(path) = self.entry_path(key) else { return Lookup::Miss };
+        if !self.may_read(&path) {
             return Lookup::Miss;
         }
-        let Some(path) = self.entry_path(key) else { return Lookup::Miss };
-        let bytes = match std::fs::read(&path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
-            Err(e) => return Lookup::Corrupt(format!("{}: unreadable: {e}", path.display())),
-        };
+        let Some(bytes) = self.read_entry(&path) else { return Lookup::Miss };
         match decode_entry(&bytes, key) {
             Ok(payload) => match serde_json::from_slice(payload) {
                 Ok(value) => Lookup::Hit(value),
@@ -183,7 +281,8 @@ impl Cache {
         }
     }
 
-    /// Stores `value` under `key` (no-op when the cache is disabled).
+    /// Stores `value` under `key` (no-op when the cache is disabled). A cache that cannot be
+    /// written is not an error: the entry is skipped and the first failure warns on stderr.
     pub fn store<T: Serialize + ?Sized>(&self, key: &CacheKey, value: &T) -> Result<(), CacheError> {
         let Some(path) = self.entry_path(key) else { return Ok(()) };
         let payload = serde_json::to_vec(value)
@@ -196,21 +295,18 @@ impl Cache {
         );
         let mut bytes = header.into_bytes();
         bytes.extend_from_slice(&payload);
-        write_atomically(&path, &bytes).map_err(|source| CacheError::Write { path, source })
+        self.write_entry(path, &bytes);
+        Ok(())
     }
 
     /// Looks a binary entry up (see [`Cache::store_f64s`]) and checks it like a JSON entry
     /// (header, key, length, checksum), plus a payload length that is a whole number of f64.
     pub fn load_f64s(&self, key: &CacheKey) -> Lookup<Vec<f64>> {
-        if self.ignore_existing_entries {
+        let Some(path) = self.binary_entry_path(key) else { return Lookup::Miss };
+        if !self.may_read(&path) {
             return Lookup::Miss;
         }
-        let Some(path) = self.binary_entry_path(key) else { return Lookup::Miss };
-        let bytes = match std::fs::read(&path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
-            Err(e) => return Lookup::Corrupt(format!("{}: unreadable: {e}", path.display())),
-        };
+        let Some(bytes) = self.read_entry(&path) else { return Lookup::Miss };
         match decode_entry_of_kind(&bytes, key, BINARY_ENTRY_MAGIC) {
             Ok(payload) if payload.len() % 8 == 0 => Lookup::Hit(
                 payload.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect(),
@@ -221,7 +317,8 @@ impl Cache {
     }
 
     /// Stores `values` under `key` as a binary entry (raw little-endian f64 after the usual
-    /// header), atomically; no-op when the cache is disabled.
+    /// header), atomically; no-op when the cache is disabled, skipped with one warning when it
+    /// cannot be written.
     pub fn store_f64s(&self, key: &CacheKey, values: &[f64]) -> Result<(), CacheError> {
         let Some(path) = self.binary_entry_path(key) else { return Ok(()) };
         let mut payload = Vec::with_capacity(8 * values.len());
@@ -231,7 +328,8 @@ impl Cache {
         let header = format!("{BINARY_ENTRY_MAGIC}\nkey {}\nlength {}\nsha256 {}\n", key.digest_hex, payload.len(), sha256_hex(&payload));
         let mut bytes = header.into_bytes();
         bytes.extend_from_slice(&payload);
-        write_atomically(&path, &bytes).map_err(|source| CacheError::Write { path, source })
+        self.write_entry(path, &bytes);
+        Ok(())
     }
 
     /// File holding the binary entry of `key` (same name as a JSON entry, `.f64` extension).

@@ -53,7 +53,8 @@ struct Options {
     /// Parameter file (default: the built-in data/parameters.toml).
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Cache directory (default: .cache/ under the crate root).
+    /// Cache directory (default: .cache/ in the project root above the current directory, else
+    /// $XDG_CACHE_HOME/janus-epimetheus or ~/.cache/janus-epimetheus).
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
     /// Do not read or write the stage cache.
@@ -107,9 +108,6 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         progress: true,
         build_pdf: !options.no_pdf,
     };
-    if options.ephemeris != EphemerisChoice::Builtin {
-        eprintln!("note: ephemeris `{}` is recorded; no section reads it yet", options.ephemeris);
-    }
     let outcome = run(&run_options, &Registry::paper()).map_err(|e| e.to_string())?;
     println!("report written to {} ({} files)", options.out.display(), outcome.written.len());
     match &outcome.pdf {

@@ -6,7 +6,7 @@
 //! - [`compare`]: regenerated value vs published value, status per key;
 //! - [`plots`]: figures as SVG and PNG;
 //! - [`render`]: the Tera templates of the HTML page and the LaTeX article;
-//! - [`output`]: atomic writing of the report directory, `results.json`, CSV;
+//! - [`output`]: `results.json`, CSV, and [`transaction`]: the atomic, locked swap of the report directory;
 //! - this module: the [`Context`] handed to sections, the [`Registry`] of stages, the
 //!   [`run`] pipeline, and [`check_rows`] behind `report --check`.
 
@@ -15,6 +15,7 @@ pub mod stages;
 pub mod output;
 pub mod plots;
 pub mod render;
+pub mod transaction;
 
 use crate::cache::{Cache, CacheError, CacheKey, Lookup};
 use crate::paper::artifact::{Artifact, MissingValue, Section};
@@ -372,21 +373,15 @@ pub struct RunOutcome {
     pub pdf: render::PdfOutcome,
 }
 
-/// The code version recorded in `results.json`: crate version and, when the crate is a git
-/// checkout, its commit (with `+dirty` for uncommitted changes).
+/// The code version recorded in `results.json`: crate version and, when the crate was built
+/// from a git checkout, its `git describe` (with `+dirty` for uncommitted changes), both fixed
+/// at build time by `build.rs` (a run never calls git).
 pub fn code_version() -> String {
     let version = env!("CARGO_PKG_VERSION");
-    let git = std::process::Command::new("git")
-        .args(["-C", env!("CARGO_MANIFEST_DIR"), "describe", "--always", "--dirty=+dirty", "--abbrev=12"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty());
-    match git {
-        Some(commit) => format!("{version} ({commit})"),
-        None => version.to_string(),
+    match env!("JE_GIT_DESCRIBE") {
+        "" => version.to_string(),
+        describe if describe == version => version.to_string(),
+        describe => format!("{version} ({describe})"),
     }
 }
 
@@ -451,6 +446,8 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         None => Parameters::paper_default()?,
     };
     let published = load_published_dir(&options.published_dir)?;
+    // Lock the report directory before any work, so a second run into it is refused at once.
+    let mut transaction = output::ReportTransaction::begin(&options.out_dir)?;
     let cache = match &options.cache_dir {
         Some(dir) => Cache::in_directory(dir, options.fresh),
         None => Cache::disabled(),
@@ -501,7 +498,6 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "owed" && a.label != "skipped").collect();
 
     let meta = render::RunMetadata::now(&context.ephemeris, &code_version());
-    let mut transaction = output::ReportTransaction::begin(&options.out_dir)?;
     let pdf = render::render_report(&mut transaction, &published, &artifacts, &rows, &meta, options.build_pdf)?;
     lap("render", None, &mut timings);
     let written = transaction.commit()?;
@@ -647,7 +643,8 @@ pub fn summary(rows: &[ComparisonRow], worst: usize) -> String {
     out
 }
 
-/// The default cache directory (`.cache/` under the crate root), for the binary.
+/// The default cache directory, for the binary: `.cache/` in the project root above the current
+/// directory, else the user's cache directory (see [`Cache::default_directory`]).
 pub fn default_cache_dir() -> PathBuf {
     Cache::default_directory()
 }
