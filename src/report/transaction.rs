@@ -3,7 +3,8 @@
 //! 1. locks the report: the lock file `.<name>.lock` beside the report directory `<name>` is
 //!    held (`flock`, released by the kernel when the process ends, even by SIGKILL) from
 //!    [`begin`](ReportTransaction::begin) to commit or drop; a second run into the same
-//!    directory is refused with an error naming the holder's PID;
+//!    directory is refused with an error naming the holder's PID (a second transaction of the
+//!    same process too; only a lock a child being spawned inherited for an instant is waited for);
 //! 2. removes what runs killed earlier left: staging folders `.<name>.staging-<pid>-<n>` (and
 //!    the old layout `<name>/.staging-<pid>-<n>`) whose process is no longer alive;
 //! 3. stages every file of the new report in a sibling folder `.<name>.staging-<pid>-<n>` (same
@@ -62,7 +63,15 @@ pub struct ReportTransaction {
     committed: bool,
     /// Holds the lock until the transaction ends (dropped after [`Drop::drop`] cleaned up).
     _lock: File,
+    /// The lock file's canonical path (its entry in [`HELD_HERE`]).
+    lock_key: PathBuf,
 }
+
+/// Lock files held by transactions of this process. A lock the kernel reports busy while no
+/// transaction here holds it, with this process's PID in it, is a descriptor a child being
+/// spawned by another thread inherited for the instant before its `exec` closes it: then
+/// [`ReportTransaction::begin`] waits for it instead of refusing.
+static HELD_HERE: std::sync::Mutex<BTreeSet<PathBuf>> = std::sync::Mutex::new(BTreeSet::new());
 
 /// The sibling paths of a report directory: its parent and `.<name>` prefix.
 fn sibling_prefix(target: &Path) -> (PathBuf, String) {
@@ -165,7 +174,7 @@ impl ReportTransaction {
         let (parent, prefix) = sibling_prefix(&target);
         std::fs::create_dir_all(&parent).map_err(write_error(&parent))?;
         let lock_path = parent.join(format!("{prefix}.lock"));
-        let lock = Self::lock(out_dir, &lock_path)?;
+        let (lock, lock_key) = Self::lock(out_dir, &lock_path)?;
         Self::remove_leftovers(&target, &parent, &prefix);
 
         static TRANSACTIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
@@ -173,26 +182,38 @@ impl ReportTransaction {
         let staging_dir = parent.join(format!("{prefix}.staging-{}-{number}", std::process::id()));
         let _ = std::fs::remove_dir_all(&staging_dir);
         std::fs::create_dir_all(&staging_dir).map_err(write_error(&staging_dir))?;
-        Ok(ReportTransaction { final_dir: out_dir.to_path_buf(), target, staging_dir, staged: BTreeSet::new(), committed: false, _lock: lock })
+        Ok(ReportTransaction { final_dir: out_dir.to_path_buf(), target, staging_dir, staged: BTreeSet::new(), committed: false, _lock: lock, lock_key })
     }
 
-    /// Opens and locks `lock_path`, writing this process's PID into it.
-    fn lock(out_dir: &Path, lock_path: &Path) -> Result<File, TransactionError> {
+    /// Opens and locks `lock_path`, writing this process's PID into it; returns the file and
+    /// its canonical path, recorded in [`HELD_HERE`] until the transaction ends.
+    fn lock(out_dir: &Path, lock_path: &Path) -> Result<(File, PathBuf), TransactionError> {
         let lock_error = |source| TransactionError::Lock { path: lock_path.to_path_buf(), source };
+        let locked = |holder: String| TransactionError::Locked { out: out_dir.to_path_buf(), lock: lock_path.to_path_buf(), holder };
         let mut file =
             std::fs::OpenOptions::new().read(true).write(true).create(true).truncate(false).open(lock_path).map_err(lock_error)?;
+        let key = std::fs::canonicalize(lock_path).unwrap_or_else(|_| lock_path.to_path_buf());
+        let mut held_here = HELD_HERE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let own_pid = std::process::id().to_string();
+        if held_here.contains(&key) {
+            return Err(locked(own_pid));
+        }
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 let mut holder = String::new();
                 let _ = file.read_to_string(&mut holder);
                 let holder = holder.trim().parse::<u32>().map(|pid| pid.to_string()).unwrap_or_else(|_| "unknown".into());
-                return Err(TransactionError::Locked { out: out_dir.to_path_buf(), lock: lock_path.to_path_buf(), holder });
+                if holder != own_pid {
+                    return Err(locked(holder));
+                }
+                file.lock().map_err(lock_error)?;
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(lock_error(e)),
         }
-        file.set_len(0).and_then(|()| file.rewind()).and_then(|()| writeln!(file, "{}", std::process::id())).map_err(lock_error)?;
-        Ok(file)
+        file.set_len(0).and_then(|()| file.rewind()).and_then(|()| writeln!(file, "{own_pid}")).map_err(lock_error)?;
+        held_here.insert(key.clone());
+        Ok((file, key))
     }
 
     /// Removes the staging folders of dead runs (new layout beside the report, old layout
@@ -289,6 +310,7 @@ impl Drop for ReportTransaction {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging_dir);
         }
+        HELD_HERE.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).remove(&self.lock_key);
     }
 }
 
