@@ -201,9 +201,18 @@ impl ReportTransaction {
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
-                let mut holder = String::new();
-                let _ = file.read_to_string(&mut holder);
-                let holder = holder.trim().parse::<u32>().map(|pid| pid.to_string()).unwrap_or_else(|_| "unknown".into());
+                // A holder that has just taken a new lock file writes its PID an instant later.
+                let mut holder = None;
+                for _ in 0..50 {
+                    let mut text = String::new();
+                    let _ = file.rewind().and_then(|()| file.read_to_string(&mut text));
+                    holder = text.trim().parse::<u32>().ok();
+                    if holder.is_some() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                let holder = holder.map(|pid| pid.to_string()).unwrap_or_else(|| "unknown".into());
                 if holder != own_pid {
                     return Err(locked(holder));
                 }
@@ -211,7 +220,9 @@ impl ReportTransaction {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(lock_error(e)),
         }
-        file.set_len(0).and_then(|()| file.rewind()).and_then(|()| writeln!(file, "{own_pid}")).map_err(lock_error)?;
+        // One fixed-width write over the previous holder's PID: a reader never sees it empty.
+        let line = format!("{own_pid:>10}\n");
+        file.rewind().and_then(|()| file.write_all(line.as_bytes())).and_then(|()| file.set_len(line.len() as u64)).map_err(lock_error)?;
         held_here.insert(key.clone());
         Ok((file, key))
     }
