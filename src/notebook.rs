@@ -14,7 +14,7 @@
 //! `text/plain` and a `text/html` one.
 
 use crate::paper::artifact::{Artifact, Figure};
-use crate::paper::published::{PublishedSet, PublishedValue};
+use crate::paper::published::PublishedSet;
 use crate::report::compare::{ComparisonRow, Status};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -180,30 +180,7 @@ fn looks_numeric(cell: &str) -> bool {
         && t.chars().all(|c| c.is_ascii_digit() || "+-−.eE×^ ±%".contains(c))
 }
 
-/// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
-pub fn printed_decimals(printed: &str) -> usize {
-    let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
-    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
-}
-
-/// The published number as the paper prints it (`×10^k` appended when the cell has one).
-pub fn printed_text(published: &PublishedValue) -> String {
-    match published.exponent {
-        Some(k) => format!("{}×10^{k}", published.printed),
-        None => published.printed.clone(),
-    }
-}
-
-/// A regenerated number (already in the published unit) rounded like the printed one: same
-/// power of ten and, on the mantissa, one decimal more than printed (so that a rounding
-/// difference of the last printed digit stays visible).
-pub fn format_like_printed(value: f64, published: &PublishedValue) -> String {
-    let decimals = printed_decimals(&published.printed) + 1;
-    match published.exponent {
-        Some(k) => format!("{:.decimals$}×10^{k}", value / 10f64.powi(k)),
-        None => format!("{value:.decimals$}"),
-    }
-}
+pub use crate::report::paper_tables::{format_like_printed, printed_decimals, printed_text};
 
 /// A number with `significant` significant digits, in scientific notation when very small
 /// or very large.

@@ -1,8 +1,9 @@
-//! The HTML page as a browser sees it: when `/usr/bin/chromium` exists, the report is rendered
-//! into a temporary folder, opened headless, and its DOM is checked (every table and figure of
-//! the paper present by label, every inline SVG with a non-zero size, no script errors), and a
-//! screenshot is taken. Without Chromium the browser part says it skipped; the static checks
-//! of the page run either way.
+//! The rebuilt paper as its readers see it. The report is rendered into a temporary folder; the
+//! HTML page is checked (every table and figure of the paper present by label, every image it
+//! shows a file of the report, at most 3 MB, nothing fetched), then, when `/usr/bin/chromium`
+//! exists, opened headless (DOM checked, no script errors, a screenshot); and, when `pdflatex`
+//! exists, `paper.tex` is compiled and its log must hold no error and no overfull box wider
+//! than 5 pt. Without Chromium or LaTeX those parts say they skipped.
 
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::report::{display_label, run, EphemerisChoice, Registry, RunOptions, PAPER_FIGURES};
@@ -36,32 +37,29 @@ fn paper_labels() -> BTreeSet<String> {
     labels
 }
 
-/// `width` and `height` attributes of every `<svg` tag of a document.
-fn svg_sizes(document: &str) -> Vec<(f64, f64)> {
-    let attribute = |tag: &str, name: &str| -> f64 {
-        let needle = format!(" {name}=\"");
-        tag.find(&needle)
-            .and_then(|i| tag[i + needle.len()..].split('"').next())
-            .and_then(|v| v.trim_end_matches("px").parse().ok())
-            .unwrap_or(0.0)
-    };
+/// The `src` of every `<img` tag of a document.
+fn image_sources(document: &str) -> Vec<String> {
     document
-        .match_indices("<svg")
-        .map(|(i, _)| {
+        .match_indices("<img")
+        .filter_map(|(i, _)| {
             let tag = &document[i..i + document[i..].find('>').unwrap_or(0)];
-            (attribute(tag, "width"), attribute(tag, "height"))
+            tag.split("src=\"").nth(1).and_then(|rest| rest.split('"').next()).map(str::to_string)
         })
         .collect()
 }
 
-fn check_document(document: &str, what: &str) {
+/// The largest page the report may write (issue: 11 MB with inline figures).
+const MAX_INDEX_BYTES: usize = 3 * 1024 * 1024;
+
+fn check_document(document: &str, what: &str, out: &Path) {
     for label in paper_labels() {
         assert!(document.contains(&format!("data-label=\"{label}\"")), "{what}: {label} absent");
     }
-    let sizes = svg_sizes(document);
-    assert!(!sizes.is_empty(), "{what}: no inline SVG");
-    for (w, h) in sizes {
-        assert!(w > 0.0 && h > 0.0, "{what}: an SVG has size {w}×{h}");
+    let images = image_sources(document);
+    assert!(images.len() >= 6, "{what}: {} images", images.len());
+    for src in images {
+        let file = out.join(&src);
+        assert!(std::fs::metadata(&file).is_ok_and(|m| m.len() > 1000), "{what}: image {src} is not a file of the report");
     }
     // Self-contained: nothing is fetched (no external script, style sheet or image).
     for fetch in ["src=\"http", "<link", "url(http", "@import"] {
@@ -69,13 +67,59 @@ fn check_document(document: &str, what: &str) {
     }
 }
 
+/// Overfull boxes wider than `limit_pt` and errors of a LaTeX log.
+fn latex_log_problems(log: &str, limit_pt: f64) -> Vec<String> {
+    log.lines()
+        .filter(|l| {
+            l.starts_with('!')
+                || l.strip_prefix("Overfull \\hbox (")
+                    .and_then(|r| r.split("pt").next())
+                    .and_then(|w| w.parse::<f64>().ok())
+                    .is_some_and(|w| w > limit_pt)
+        })
+        .map(str::to_string)
+        .collect()
+}
+
 #[test]
-fn page_shows_every_table_and_figure_with_sized_svgs() {
+fn the_latex_log_parser_finds_errors_and_wide_boxes() {
+    let log = "Overfull \\hbox (2.5pt too wide) in paragraph\nOverfull \\hbox (47.4pt too wide) in alignment\n! Undefined control sequence.\nOverfull \\vbox (9pt too high)";
+    assert_eq!(latex_log_problems(log, 5.0).len(), 2);
+}
+
+fn check_latex(out: &Path, temp: &Path) {
+    let has = |p: &str| std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(p).is_file()));
+    if !has("pdflatex") {
+        println!("skipped the LaTeX part: pdflatex is not installed");
+        return;
+    }
+    let dir = temp.join("latex");
+    std::fs::create_dir_all(dir.join("figures")).unwrap();
+    std::fs::copy(out.join("paper.tex"), dir.join("paper.tex")).unwrap();
+    for entry in std::fs::read_dir(out.join("figures")).unwrap() {
+        let entry = entry.unwrap();
+        std::fs::copy(entry.path(), dir.join("figures").join(entry.file_name())).unwrap();
+    }
+    for _ in 0..2 {
+        let run = Command::new("pdflatex").args(["-interaction=nonstopmode", "paper.tex"]).current_dir(&dir).output().unwrap();
+        assert!(run.status.success(), "pdflatex failed:\n{}", String::from_utf8_lossy(&run.stdout));
+    }
+    let log = std::fs::read_to_string(dir.join("paper.log")).unwrap();
+    let problems = latex_log_problems(&log, 5.0);
+    assert!(problems.is_empty(), "paper.tex: {problems:#?}");
+    assert!(std::fs::read(dir.join("paper.pdf")).unwrap().starts_with(b"%PDF"));
+}
+
+#[test]
+fn page_and_pdf_show_every_table_and_figure() {
     let temp = tempfile::tempdir().unwrap();
     let out = temp.path().join("report");
     render_report(&out);
     let index = out.join("index.html");
-    check_document(&std::fs::read_to_string(&index).unwrap(), "index.html");
+    let page = std::fs::read_to_string(&index).unwrap();
+    assert!(page.len() <= MAX_INDEX_BYTES, "index.html is {} bytes", page.len());
+    check_document(&page, "index.html", &out);
+    check_latex(&out, temp.path());
 
     if !Path::new(CHROMIUM).exists() {
         println!("skipped the headless-browser part: {CHROMIUM} is not installed");
@@ -93,7 +137,7 @@ fn page_shows_every_table_and_figure_with_sized_svgs() {
         .unwrap();
     assert!(dom.status.success(), "chromium --dump-dom failed: {}", String::from_utf8_lossy(&dom.stderr));
     let document = String::from_utf8_lossy(&dom.stdout);
-    check_document(&document, "chromium DOM");
+    check_document(&document, "chromium DOM", &out);
     let console = String::from_utf8_lossy(&dom.stderr);
     assert!(!console.contains("Uncaught") && !console.contains("CONSOLE("), "console errors:\n{console}");
 

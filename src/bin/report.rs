@@ -57,9 +57,9 @@ struct Options {
     /// Show what moved between two results.json files (a table per paper label), then exit.
     #[arg(long, num_args = 2, value_names = ["OLD", "NEW"])]
     diff: Option<Vec<PathBuf>>,
-    /// The tolerance policy.
-    #[arg(long, value_name = "FILE", default_value = "data/tolerances.toml")]
-    tolerances: PathBuf,
+    /// The tolerance policy (default: tolerances.toml beside the published directory).
+    #[arg(long, value_name = "FILE")]
+    tolerances: Option<PathBuf>,
     /// Recompute every stage, ignoring the cache.
     #[arg(long)]
     fresh: bool,
@@ -84,6 +84,10 @@ struct Options {
     no_pdf: bool,
 }
 
+fn policy_path(options: &Options) -> PathBuf {
+    options.tolerances.clone().unwrap_or_else(|| janus_epimetheus::comparison::default_policy_path(&options.published))
+}
+
 fn read_golden(options: &Options) -> Result<Option<ResultsFile>, String> {
     if options.no_golden {
         return Ok(None);
@@ -96,7 +100,7 @@ fn read_golden(options: &Options) -> Result<Option<ResultsFile>, String> {
 fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode, String> {
     let file = read_results_file(results).map_err(|e| e.to_string())?;
     let published = load_published_dir(&options.published).map_err(|e| format!("published tables: {e}"))?;
-    let reference = Reference::new(&published, &options.tolerances).map_err(|e| e.to_string())?;
+    let reference = Reference::new(&published, &policy_path(options)).map_err(|e| e.to_string())?;
     let rows = rejudge(&reference, &file.results);
     let rejudged = ResultsFile { results: rows.clone(), ..file };
     let verdict = check(&rows, Some(&rejudged), read_golden(options)?.as_ref());
@@ -154,7 +158,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     let run_options = RunOptions {
         out_dir: options.out.clone(),
         published_dir: options.published.clone(),
-        policy_file: options.tolerances.clone(),
+        policy_file: policy_path(&options),
         params_file: options.params.clone(),
         cache_dir: if options.no_cache {
             None

@@ -122,7 +122,10 @@ fn check_period(modes: &PrintedModes, table: &PublishedTable, value: &PublishedV
     let Some(printed_days) = convert(value.value, &value.unit, "d") else { return PrintCheck::Consistent };
     let printed_frequency = 2.0 * PI / printed_days * DAYS_PER_JULIAN_YEAR;
     let resolution = 2.0 * PI / PAPER_SPAN_YEARS;
-    if (printed_frequency - frequency).abs() <= FREQUENCY_MATCH_RESOLUTIONS * resolution {
+    // The printed digits bound the frequency too: half a unit of the last digit of the period.
+    let half_unit_days = convert(super::policy::printed_half_unit(value), &value.unit, "d").unwrap_or(0.0);
+    let printed_precision = printed_frequency.abs() * half_unit_days / printed_days.abs();
+    if (printed_frequency - frequency).abs() <= FREQUENCY_MATCH_RESOLUTIONS * resolution + printed_precision {
         return PrintCheck::Consistent;
     }
     let implied_days = 2.0 * PI / frequency * DAYS_PER_JULIAN_YEAR;
@@ -149,6 +152,12 @@ fn check_phase(modes: &PrintedModes, table: &PublishedTable, value: &PublishedVa
     let signed_series = matches!(table.series, Some(SeriesKind::Sine | SeriesKind::Cosine));
     let negative = row_amplitude(table, value).is_some_and(|a| a.value < 0.0);
     if wrap_deg(value.value - implied).abs() <= PHASE_MATCH_DEG {
+        return PrintCheck::Consistent;
+    }
+    // A complex variable built from real ones (Q1 + iQ2 of equ:Q1, equ:Q2) may carry a quarter
+    // turn of its own definition: its lines are consistent modulo 90°.
+    let quarter = |x: f64| (x + 45.0).rem_euclid(90.0) - 45.0;
+    if table.series == Some(SeriesKind::Complex) && quarter(value.value - implied).abs() <= PHASE_MATCH_DEG {
         return PrintCheck::Consistent;
     }
     if wrap_deg(value.value - implied - 180.0).abs() <= PHASE_MATCH_DEG {

@@ -6,6 +6,7 @@
 
 pub mod appendix;
 pub mod artifact;
+pub mod catalog;
 pub mod discussion;
 pub mod laplace_plane;
 pub mod orbital_motion;

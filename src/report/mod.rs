@@ -13,6 +13,7 @@
 pub mod compare;
 pub mod stages;
 pub mod output;
+pub mod paper_tables;
 pub mod plots;
 pub mod render;
 pub mod transaction;

@@ -7,10 +7,12 @@
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
-use crate::comparison::{status_counts, Comparison, ComparisonRow, Status};
+use super::paper_tables::{paper_table_view, printed_text, PaperTableView, TableCounts};
+use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
+use crate::paper::catalog;
 use super::output::{comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction};
 use super::plots::{self, PlotError};
-use super::{display_label, display_rank, owed_by, owed_reason, EphemerisChoice, PAPER_FIGURES};
+use super::{display_label, owed_by, owed_reason, EphemerisChoice, PAPER_FIGURES};
 use crate::paper::artifact::{Artifact, Section, TableRows};
 use crate::paper::published::PublishedSet;
 use serde::Serialize;
@@ -19,6 +21,7 @@ use std::path::PathBuf;
 
 const INDEX_TEMPLATE: &str = include_str!("../../templates/index.html.tera");
 const PAPER_TEMPLATE: &str = include_str!("../../templates/paper.tex.tera");
+const SECTIONS_TEXT: &str = include_str!("../../templates/sections.toml");
 
 /// Errors of rendering; each names the template or figure.
 #[derive(Debug, thiserror::Error)]
@@ -113,7 +116,7 @@ fn format_option(value: Option<f64>) -> String {
     value.map(format_number).unwrap_or_else(|| "—".into())
 }
 
-/// One published cell and its comparison, as shown.
+/// One published cell and its comparison, as listed in the ledger (appendix of the report).
 #[derive(Debug, Clone, Serialize)]
 pub struct RowView {
     pub key: String,
@@ -122,7 +125,6 @@ pub struct RowView {
     pub unit: String,
     pub published: String,
     pub regenerated: String,
-    pub abs_dev: String,
     pub rel_dev: String,
     pub tolerance: String,
     pub class: String,
@@ -138,34 +140,38 @@ pub struct RowsView {
     pub csv_file: String,
 }
 
-/// One published table (or text passage) with its comparison.
+/// The ledger of one label: every published cell, key by key.
 #[derive(Debug, Clone, Serialize)]
-pub struct TableView {
+pub struct LedgerView {
     pub label: String,
     pub anchor: String,
-    pub title: String,
-    pub csv_file: String,
-    /// Set when every cell is missing for the same reason.
-    pub all_missing_reason: Option<String>,
-    pub counts: String,
     pub rows: Vec<RowView>,
-    pub regenerated: Option<RowsView>,
-    pub notes: Vec<String>,
 }
 
-/// One figure of the paper, regenerated or owed.
+/// One figure of the paper, regenerated or not.
 #[derive(Debug, Clone, Serialize)]
 pub struct FigureView {
     pub label: String,
     pub anchor: String,
     pub title: String,
-    /// Inline SVG document (HTML only).
-    pub svg: Option<String>,
+    pub caption: String,
+    /// The image the HTML page shows: the SVG where it is light, the PNG for dense point clouds.
+    pub image_file: Option<String>,
     pub svg_file: Option<String>,
     pub png_file: Option<String>,
     pub missing_reason: Option<String>,
+    /// The artifact's own table beside the figure (values beyond the paper are marked so).
     pub regenerated: Option<RowsView>,
     pub notes: Vec<String>,
+}
+
+/// A table or a figure, in the paper's order.
+#[derive(Debug, Clone, Serialize)]
+pub struct ItemView {
+    /// `table` or `figure`.
+    pub kind: &'static str,
+    pub table: Option<PaperTableView>,
+    pub figure: Option<FigureView>,
 }
 
 /// A section of the paper in the report.
@@ -173,21 +179,17 @@ pub struct FigureView {
 pub struct SectionView {
     pub slug: String,
     pub title: String,
-    pub tables: Vec<TableView>,
-    pub figures: Vec<FigureView>,
+    /// What the section computes and how, in our words (`templates/sections.toml`).
+    pub summary: String,
+    pub items: Vec<ItemView>,
 }
 
-/// Counts by status of one section.
+/// Counts by status of one section or table.
 #[derive(Debug, Clone, Serialize)]
-pub struct SectionCounts {
+pub struct ScoreLine {
     pub title: String,
-    pub slug: String,
-    pub reproduced: usize,
-    pub deviates: usize,
-    pub print_inconsistencies: usize,
-    pub missing: usize,
-    pub quoted: usize,
-    pub total: usize,
+    pub anchor: String,
+    pub counts: TableCounts,
 }
 
 /// A deviating value and why.
@@ -199,6 +201,7 @@ pub struct DeviationView {
     pub published: String,
     pub regenerated: String,
     pub rel_dev: String,
+    pub kind: String,
     pub reason: String,
 }
 
@@ -206,11 +209,15 @@ pub struct DeviationView {
 #[derive(Debug, Clone, Serialize)]
 pub struct ReportView {
     pub meta: RunMetadata,
-    pub totals: Vec<(String, usize)>,
+    pub totals: TableCounts,
     pub total_values: usize,
-    pub by_section: Vec<SectionCounts>,
+    /// judged reproduced / judged, in percent.
+    pub reproduced_percent: String,
+    pub by_section: Vec<ScoreLine>,
+    pub by_table: Vec<ScoreLine>,
     pub deviations: Vec<DeviationView>,
     pub sections: Vec<SectionView>,
+    pub ledger: Vec<LedgerView>,
     pub table_count: usize,
     pub figure_count: usize,
 }
@@ -226,175 +233,158 @@ pub fn reason_text(row: &ComparisonRow) -> String {
     }
 }
 
-/// The section a label is shown in: the artifact's, else the owning issue's, else supplemental.
+/// The section a label is shown in: the artifact's, else the catalog's, else supplemental.
 fn section_of(label: &str, artifacts: &[Artifact]) -> Section {
     artifacts
         .iter()
         .find(|a| a.label == label)
         .map(|a| a.section)
+        .or_else(|| catalog::entry_of(label).map(|e| e.section))
         .or_else(|| owed_by(label).map(|o| o.section))
         .unwrap_or(Section::Supplemental)
+}
+
+/// The summaries of the sections, by slug (`templates/sections.toml`).
+fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
+    #[derive(serde::Deserialize)]
+    struct Summary {
+        summary: String,
+    }
+    let parsed: BTreeMap<String, Summary> = toml::from_str(SECTIONS_TEXT)
+        .map_err(|e| RenderError::Template { template: "sections.toml", message: e.to_string() })?;
+    Ok(parsed.into_iter().map(|(k, v)| (k, v.summary)).collect())
 }
 
 fn rows_view(label: &str, table: &TableRows) -> RowsView {
     RowsView { header: table.header.clone(), rows: table.rows.clone(), csv_file: format!("tables/{}.rows.csv", file_stem(label)) }
 }
 
-/// Builds the whole view, and the CSV text of every table (file name → text).
+/// The largest SVG the HTML page shows; a denser figure is shown as its PNG.
+const LIGHT_SVG_BYTES: usize = 400_000;
+
+/// Builds the whole view, and the CSV text of every table (file name → text). `svg_sizes`
+/// gives the size of each rendered figure's SVG, by label.
 pub fn build_view(
     published: &PublishedSet,
     artifacts: &[Artifact],
     rows: &[ComparisonRow],
     meta: &RunMetadata,
-) -> (ReportView, BTreeMap<String, String>) {
+    svg_sizes: &HashMap<String, usize>,
+) -> Result<(ReportView, BTreeMap<String, String>), RenderError> {
+    let summaries = section_summaries()?;
     let mut csv_files = BTreeMap::new();
-    // Group comparison rows by display label, in the published tables' order (file order of the
-    // tables, then the order of the cells in each file, which is the paper's).
-    let row_of_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let mut by_label: BTreeMap<&str, Vec<&ComparisonRow>> = BTreeMap::new();
-    let mut label_order: Vec<String> = vec![];
+    let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
+    let artifact_of = |label: &str| artifacts.iter().find(|a| a.label == label);
+    // Published values grouped by label (a text passage is its own label), in file order.
+    let mut values_of: BTreeMap<String, (&crate::paper::published::PublishedTable, Vec<&crate::paper::published::PublishedValue>)> = BTreeMap::new();
     for table in published.tables() {
         for v in &table.values {
-            let label = display_label(&v.key);
-            if !label_order.iter().any(|l| l == label) {
-                label_order.push(label.to_string());
-            }
-            if let Some(r) = row_of_key.get(&v.key) {
-                by_label.entry(label).or_default().push(r);
-            }
+            values_of.entry(display_label(&v.key).to_string()).or_insert((table, vec![])).1.push(v);
         }
     }
-    label_order.sort_by_key(|l| display_rank(l));
+    let mut labels: Vec<String> = values_of.keys().cloned().collect();
+    for (label, _) in PAPER_FIGURES {
+        if !labels.iter().any(|l| l == label) {
+            labels.push(label.to_string());
+        }
+    }
+    for a in artifacts {
+        if !labels.contains(&a.label) && (a.figure.is_some() || a.table.is_some()) {
+            labels.push(a.label.clone());
+        }
+    }
+    labels.sort_by_key(|l| (catalog::rank(l), l.clone()));
     let mut sections: Vec<SectionView> = Section::ALL
         .iter()
-        .map(|s| SectionView { slug: s.slug().into(), title: s.title().into(), tables: vec![], figures: vec![] })
+        .map(|s| SectionView { slug: s.slug().into(), title: s.title().into(), summary: summaries.get(s.slug()).cloned().unwrap_or_default(), items: vec![] })
         .collect();
     let section_index = |s: Section| Section::ALL.iter().position(|x| *x == s).unwrap_or(Section::ALL.len() - 1);
-    let mut table_count = 0;
-    for label in &label_order {
-        let Some(label_rows) = by_label.get(label.as_str()) else { continue };
-        let artifact = artifacts.iter().find(|a| &a.label == label);
-        let title = match label.strip_prefix("text:") {
-            Some(topic) => format!("Numbers of the running text: {topic}"),
-            None => published.table(label).map(|t| t.title.clone()).unwrap_or_else(|| label.clone()),
-        };
-        let mut csv_rows = vec![];
-        let mut views = vec![];
-        for c in label_rows {
-            let Some(p) = published.get(&c.key.to_string()) else { continue };
-            let printed = match p.exponent {
-                Some(k) => format!("{}e{k}", p.printed),
-                None => p.printed.clone(),
-            };
-            views.push(RowView {
-                key: c.key.to_string(),
-                row: p.row.clone(),
-                column: p.column.clone(),
-                unit: c.unit.clone(),
-                published: printed,
-                regenerated: format_option(c.value),
-                abs_dev: format_option(c.abs_dev),
-                rel_dev: format_option(c.rel_dev),
-                tolerance: c.tolerance.clone(),
-                class: c.class.to_string(),
-                status: c.status.as_str().into(),
-                reason: reason_text(c),
-            });
-            csv_rows.push((p, c));
-        }
-        let csv_input: Vec<CsvComparisonRow<'_>> = csv_rows
-            .iter()
-            .map(|(p, c)| CsvComparisonRow { row: &p.row, column: &p.column, printed: &p.printed, comparison: c })
-            .collect();
-        let csv_file = format!("tables/{}.csv", file_stem(label));
-        csv_files.insert(csv_file.clone(), comparison_csv(&csv_input));
-        let first_reason = label_rows.first().map(|r| reason_text(r)).filter(|r| !r.is_empty());
-        let all_missing_reason = label_rows
-            .iter()
-            .all(|r| matches!(r.status, Status::Missing | Status::Quoted) && Some(reason_text(r)) == first_reason)
-            .then(|| first_reason.clone())
-            .flatten();
-        let counts = status_counts(&label_rows.iter().map(|r| (*r).clone()).collect::<Vec<_>>())
-            .into_iter()
-            .map(|(s, n)| format!("{n} {}", s.as_str()))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let regenerated = artifact.and_then(|a| a.table.as_ref()).map(|t| rows_view(label, t));
-        if let (Some(view), Some(a)) = (&regenerated, artifact) {
-            csv_files.insert(view.csv_file.clone(), rows_csv(a.table.as_ref().unwrap_or(&TableRows { header: vec![], rows: vec![] })));
-        }
+    let (mut table_count, mut figure_count) = (0, 0);
+    let mut by_table = vec![];
+    let mut ledger = vec![];
+    for label in &labels {
+        let artifact = artifact_of(label);
+        let caption = catalog::entry_of(label).map(|e| e.caption).unwrap_or("Beyond the paper.");
         let section = section_of(label, artifacts);
-        sections[section_index(section)].tables.push(TableView {
-            label: label.clone(),
-            anchor: file_stem(label),
-            title,
-            csv_file,
-            all_missing_reason,
-            counts,
-            rows: views,
-            regenerated,
-            notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-        });
-        table_count += 1;
-    }
-    // Figures: the paper's, regenerated or owed, then any other artifact with a figure or a table.
-    let mut figure_labels: Vec<(String, String)> = PAPER_FIGURES.iter().map(|(l, t)| (l.to_string(), t.to_string())).collect();
-    for a in artifacts {
-        let known = label_order.contains(&a.label) || figure_labels.iter().any(|(l, _)| *l == a.label);
-        if !known && (a.figure.is_some() || a.table.is_some()) {
-            figure_labels.push((a.label.clone(), a.title.clone()));
+        if let Some((table, values)) = values_of.get(label) {
+            let title = match label.strip_prefix("text:") {
+                Some(topic) => format!("Numbers of the text: {topic}"),
+                None => table.title.clone(),
+            };
+            let view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
+            let of_label: Vec<&ComparisonRow> = values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()).collect();
+            let csv_input: Vec<CsvComparisonRow<'_>> = values
+                .iter()
+                .filter_map(|p| rows_by_key.get(&p.key).map(|c| CsvComparisonRow { row: &p.row, column: &p.column, printed: &p.printed, comparison: c }))
+                .collect();
+            csv_files.insert(view.csv_file.clone(), comparison_csv(&csv_input));
+            by_table.push(ScoreLine { title: label.clone(), anchor: view.anchor.clone(), counts: TableCounts::of(of_label.iter().copied()) });
+            ledger.push(LedgerView {
+                label: label.clone(),
+                anchor: view.anchor.clone(),
+                rows: of_label
+                    .iter()
+                    .map(|c| {
+                        let p = published.get(&c.key.to_string());
+                        RowView {
+                            key: c.key.to_string(),
+                            row: c.key.row.replace('_', " "),
+                            column: c.key.column.replace('_', " "),
+                            unit: c.unit.clone(),
+                            published: p.map(printed_text).unwrap_or_default(),
+                            regenerated: format_option(c.value),
+                            rel_dev: format_option(c.rel_dev),
+                            tolerance: c.tolerance.clone(),
+                            class: c.class.to_string(),
+                            status: c.status.as_str().into(),
+                            reason: reason_text(c),
+                        }
+                    })
+                    .collect(),
+            });
+            if let Some(t) = artifact.and_then(|a| a.table.as_ref()) {
+                let rows = rows_view(label, t);
+                csv_files.insert(rows.csv_file.clone(), rows_csv(t));
+            }
+            sections[section_index(section)].items.push(ItemView { kind: "table", table: Some(view), figure: None });
+            table_count += 1;
+        }
+        let is_figure = label.starts_with("fig:") || (!values_of.contains_key(label) && artifact.is_some());
+        if is_figure {
+            let regenerated = artifact.and_then(|a| a.table.as_ref()).map(|t| rows_view(label, t));
+            if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
+                csv_files.insert(view.csv_file.clone(), rows_csv(t));
+            }
+            let has_figure = artifact.is_some_and(|a| a.figure.is_some());
+            let stem = file_stem(label);
+            let (svg_file, png_file) = (format!("figures/{stem}.svg"), format!("figures/{stem}.png"));
+            let light = svg_sizes.get(label.as_str()).is_some_and(|n| *n <= LIGHT_SVG_BYTES);
+            let default_title = PAPER_FIGURES.iter().find(|(l, _)| l == label).map(|(_, t)| t.to_string());
+            let view = FigureView {
+                label: label.clone(),
+                anchor: stem.clone(),
+                title: artifact.map(|a| a.title.clone()).or(default_title).unwrap_or_else(|| label.clone()),
+                caption: caption.into(),
+                image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
+                svg_file: has_figure.then_some(svg_file),
+                png_file: has_figure.then_some(png_file),
+                missing_reason: (!has_figure && label.starts_with("fig:")).then(|| owed_reason(label)),
+                regenerated,
+                notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+            };
+            if label.starts_with("fig:") {
+                figure_count += 1;
+            }
+            sections[section_index(section)].items.push(ItemView { kind: "figure", table: None, figure: Some(view) });
         }
     }
-    let mut figure_count = 0;
-    for (label, default_title) in figure_labels {
-        let artifact = artifacts.iter().find(|a| a.label == label);
-        let regenerated = artifact.and_then(|a| a.table.as_ref()).map(|t| rows_view(&label, t));
-        if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
-            csv_files.insert(view.csv_file.clone(), rows_csv(t));
-        }
-        let has_figure = artifact.is_some_and(|a| a.figure.is_some());
-        let stem = file_stem(&label);
-        let view = FigureView {
-            label: label.clone(),
-            anchor: stem.clone(),
-            title: artifact.map(|a| a.title.clone()).unwrap_or(default_title),
-            svg: None,
-            svg_file: has_figure.then(|| format!("figures/{stem}.svg")),
-            png_file: has_figure.then(|| format!("figures/{stem}.png")),
-            missing_reason: (!has_figure && label.starts_with("fig:")).then(|| owed_reason(&label)),
-            regenerated,
-            notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-        };
-        if label.starts_with("fig:") {
-            figure_count += 1;
-        }
-        sections[section_index(section_of(&label, artifacts))].figures.push(view);
-    }
-
-    let totals_map = status_counts(rows);
-    let totals = Status::ALL
-        .iter()
-        .map(|s| (s.as_str().to_string(), totals_map.get(s).copied().unwrap_or(0)))
-        .collect();
-    let mut section_of_key: HashMap<String, Section> = HashMap::new();
-    for r in rows {
-        section_of_key.insert(r.key.to_string(), section_of(&r.key.label, artifacts));
-    }
+    let totals = TableCounts::of(rows.iter());
     let by_section = Section::ALL
         .iter()
-        .map(|s| {
-            let of_section: Vec<&ComparisonRow> = rows.iter().filter(|r| section_of_key.get(&r.key.to_string()) == Some(s)).collect();
-            let count = |st: Status| of_section.iter().filter(|r| r.status == st).count();
-            SectionCounts {
-                title: s.title().into(),
-                slug: s.slug().into(),
-                reproduced: count(Status::Reproduced),
-                deviates: count(Status::Deviates),
-                print_inconsistencies: of_section.iter().filter(|r| r.print_inconsistency.is_some()).count(),
-                missing: count(Status::Missing),
-                quoted: count(Status::Quoted),
-                total: of_section.len(),
-            }
+        .map(|s| ScoreLine {
+            title: s.title().into(),
+            anchor: format!("section-{}", s.slug()),
+            counts: TableCounts::of(rows.iter().filter(|r| section_of(&r.key.label, artifacts) == *s)),
         })
         .collect();
     let deviations = rows
@@ -406,21 +396,32 @@ pub fn build_view(
             class: r.class.to_string(),
             published: format_number(r.published),
             regenerated: format_option(r.value),
-            rel_dev: format_option(r.rel_dev),
+            rel_dev: r.rel_dev.map(|d| format!("{:+.3} %", 100.0 * d)).unwrap_or_else(|| "—".into()),
+            kind: match &r.reason {
+                Some(Reason::Written { .. }) => "written cause",
+                Some(Reason::SignOnly { .. }) => "sign only",
+                Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
+                _ => "unexplained",
+            }
+            .into(),
             reason: reason_text(r),
         })
         .collect();
+    let reproduced_percent = if totals.judged == 0 { "—".into() } else { format!("{:.1}", 100.0 * totals.reproduced as f64 / totals.judged as f64) };
     let view = ReportView {
         meta: meta.clone(),
         totals,
         total_values: rows.len(),
+        reproduced_percent,
         by_section,
+        by_table,
         deviations,
         sections,
+        ledger,
         table_count,
         figure_count,
     };
-    (view, csv_files)
+    Ok((view, csv_files))
 }
 
 /// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
@@ -435,6 +436,20 @@ pub fn latex_escape(text: &str) -> String {
             let inner = latex_escape(&c.to_string());
             let inner = inner.trim_start_matches('$').trim_end_matches('$');
             out.push_str(&format!("$\\dot{{{inner}}}$"));
+            continue;
+        }
+        // A power written `^-6` or `^11` (a printed ×10^k, a unit km^3) is a superscript.
+        if c == '^' && chars.peek().is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−') {
+            let mut exponent = String::new();
+            while let Some(&d) = chars.peek() {
+                if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
+                    exponent.push(if d == '−' { '-' } else { d });
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            out.push_str(&format!("\\textsuperscript{{{exponent}}}"));
             continue;
         }
         let replacement: &str = match c {
@@ -603,24 +618,20 @@ pub fn render_report(
     meta: &RunMetadata,
     want_pdf: bool,
 ) -> Result<PdfOutcome, RenderError> {
-    let rows = &comparison.rows;
-    let (mut view, csv_files) = build_view(published, artifacts, rows, meta);
     let mut png_files = vec![];
-    for section in &mut view.sections {
-        for figure in &mut section.figures {
-            let Some(data) = artifacts.iter().find(|a| a.label == figure.label).and_then(|a| a.figure.as_ref()) else { continue };
-            let svg = plots::render_svg(&figure.label, data)?;
-            if let Some(svg_file) = &figure.svg_file {
-                transaction.write(svg_file, &svg)?;
-            }
-            if let Some(png_file) = &figure.png_file {
-                let staged = transaction.staged_path(png_file)?;
-                plots::render_png(&figure.label, data, &staged)?;
-                png_files.push((png_file.clone(), staged));
-            }
-            figure.svg = Some(svg);
-        }
+    let mut svg_sizes = HashMap::new();
+    for artifact in artifacts {
+        let Some(data) = artifact.figure.as_ref() else { continue };
+        let stem = file_stem(&artifact.label);
+        let svg = plots::render_svg(&artifact.label, data)?;
+        transaction.write(format!("figures/{stem}.svg"), &svg)?;
+        svg_sizes.insert(artifact.label.clone(), svg.len());
+        let png_file = format!("figures/{stem}.png");
+        let staged = transaction.staged_path(&png_file)?;
+        plots::render_png(&artifact.label, data, &staged)?;
+        png_files.push((png_file, staged));
     }
+    let (view, csv_files) = build_view(published, artifacts, &comparison.rows, meta, &svg_sizes)?;
     for (file, text) in &csv_files {
         transaction.write(file, text)?;
     }
@@ -648,7 +659,8 @@ mod tests {
     fn latex_escape_handles_specials_and_symbols() {
         assert_eq!(latex_escape("a_b & 50% #1 {x} $"), "a\\_b \\& 50\\% \\#1 \\{x\\} \\$");
         assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
-        assert_eq!(latex_escape("x^2 ~ y\\z < 1"), "x\\^{}2 \\~{} y\\textbackslash{}z $<$ 1");
+        assert_eq!(latex_escape("x^2 ~ y\\z < 1"), "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1");
+        assert_eq!(latex_escape("1.3×10^-6 km^3 a^b"), "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b");
         assert_eq!(latex_escape("Noyellés 日"), "Noyellés ?");
     }
 

@@ -1,0 +1,100 @@
+//! The catalog of what the paper prints: every table, figure and passage of numbers of the
+//! text, in the paper's order, with the section that regenerates it and a caption saying what
+//! it is regenerated from. The report lays the paper out in this order.
+
+use crate::paper::artifact::Section;
+
+/// One printed artifact of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Entry {
+    /// LaTeX label (`tab:smajan`, `fig:swap`) or `text:<topic>`.
+    pub label: &'static str,
+    pub section: Section,
+    /// What is regenerated, and from what.
+    pub caption: &'static str,
+}
+
+const fn entry(label: &'static str, section: Section, caption: &'static str) -> Entry {
+    Entry { label, section, caption }
+}
+
+use Section::*;
+
+/// Everything the paper prints, in its order.
+pub const PAPER_ORDER: &[Entry] = &[
+    entry("text:introduction", OrbitalMotion, "The mass ratio of Janus to Epimetheus, from the GM of tab:param."),
+    entry("tab:propmod", OrbitalMotion, "Frequency analysis (NAFF, equ:naff) of the osculating elements of the built-in N-body ephemeris over 1950–2050 sampled every 3 h: the proper modes, named by the element they dominate."),
+    entry("tab:smajan", OrbitalMotion, "NAFF of the semi-major axis of Janus; each line named by its integer combination of the proper modes."),
+    entry("tab:smaepim", OrbitalMotion, "NAFF of the semi-major axis of Epimetheus."),
+    entry("text:drift", OrbitalMotion, "Linear least-squares fits of e and I over the century."),
+    entry("text:horseshoe", OrbitalMotion, "The period of the resonant argument φ, from tab:propmod."),
+    entry("fig:swap", OrbitalMotion, "The semi-major axes and the mean longitude of Epimetheus through the swaps, from the built-in ephemeris."),
+    entry("text:swap", OrbitalMotion, "Amplitudes and duration of the swaps, and the slope removed from λ, from the same elements."),
+    entry("fig:distance", OrbitalMotion, "Distance between the ephemeris positions and those rebuilt from the quasi-periodic series of the elements."),
+    entry("text:distance", OrbitalMotion, "The largest of those distances, and the least distance between the two satellites."),
+    entry("text:interpolation", OrbitalMotion, "The largest cubic-spline error of the positions at 3 h and 1 h sampling, at dates between the nodes."),
+    entry("tab:meanmotion", Rotation, "Slopes of the mean longitudes between swaps, over the two plateaus."),
+    entry("tab:freqlib", Rotation, "The free periods, found by NAFF in the undamped runs of the 3-degree-of-freedom rotation (equ:Htotal, ABM10) along the spline of the ephemeris."),
+    entry("tab:longijan", Rotation, "NAFF of the tidal librations ψ of Janus (equ:psicross) over the century run from damped initial conditions."),
+    entry("tab:latijan", Rotation, "NAFF of the latitudinal librations η of Janus (equ:etacross)."),
+    entry("tab:longiepi", Rotation, "NAFF of ψ of Epimetheus."),
+    entry("tab:latiepi", Rotation, "NAFF of η of Epimetheus."),
+    entry("tab:obli2", Rotation, "NAFF of the orbital obliquity ε of both bodies, after the removal of a fitted slope."),
+    entry("text:obliquity", Rotation, "The slope removed from ε before its analysis."),
+    entry("tab:err", Rotation, "Largest amplitudes of the output variables and largest residuals of their quasi-periodic series."),
+    entry("fig:tidlongi", Rotation, "ψ of both bodies and its residual against the quasi-periodic series."),
+    entry("text:tidlongi", Rotation, "The residual of ψ of Janus at the centre and at the edges of the span."),
+    entry("fig:forlongi", Rotation, "The physical librations γ over the two plateaus, the fitted mean spin removed."),
+    entry("text:forlongi", Rotation, "The mean spin removed from the orientation of the long axis over each plateau."),
+    entry("tab:forlongi", Rotation, "NAFF of γ over each plateau: the averaged short-period line and its amplitude range."),
+    entry("tab:lescassini", Validations, "Cassini states from equ:csavant with α of equ:alfa2 and our n, Ω̇ and I; the mean obliquities of the runs beside."),
+    entry("tab:companafrek", Validations, "The free periods: numerical, from our linearisation of equ:Htotal (standing for HS 2004), equ:omegu, equ:tv and equ:tv2."),
+    entry("tab:compamplibra", Validations, "γ and ψ from equ:libfor and equ:libtid with the numerical (1) and analytical (2) T_u, beside the runs' amplitudes."),
+    entry("tab:observ", Discussion, "The observed shape parameters (inputs, printed back)."),
+    entry("tab:uncert", Discussion, "γ, ψ and the mean obliquity across the tab:observ error bars, by the closed formulas (equ:libfor, equ:libtid, equ:cma)."),
+    entry("fig:errepime", Discussion, "γ of Epimetheus against (B − A)/C: equ:libfor, our models, and full-model runs."),
+    entry("tab:compobserv", Discussion, "Our numerical and central values beside the observations of Tiscareno et al. (2009)."),
+    entry("tab:lapla", Appendix, "Node rates of equ:omegi, equ:omegsun and equ:omegsat from the perturbers' inputs."),
+    entry("text:laplace", Appendix, "The bound of equ:izero on the inclination of the Laplace plane."),
+    entry("fig:cs", Appendix, "The function of equ:csavant whose roots are the Cassini states, for α/Ω̇ = −100 and −1.3."),
+    entry("tab:lambjan", Supplemental, "NAFF of the mean longitude of Janus after removal of λ."),
+    entry("tab:zjan", Supplemental, "NAFF of z = e exp(iϖ) of Janus."),
+    entry("tab:zetajan", Supplemental, "NAFF of ζ = sin(I/2) exp(iΩ) of Janus."),
+    entry("tab:lambepim", Supplemental, "NAFF of the mean longitude of Epimetheus after removal of λ − π."),
+    entry("tab:zepim", Supplemental, "NAFF of z of Epimetheus."),
+    entry("tab:zetaepim", Supplemental, "NAFF of ζ of Epimetheus."),
+    entry("tab:wobijan", Supplemental, "NAFF of the polar motion Q1 + iQ2 of Janus (equ:Q1, equ:Q2), in metres."),
+    entry("tab:wobiepi", Supplemental, "NAFF of the polar motion of Epimetheus."),
+];
+
+/// The catalog entry of a label.
+pub fn entry_of(label: &str) -> Option<&'static Entry> {
+    PAPER_ORDER.iter().find(|e| e.label == label)
+}
+
+/// Rank of a label in the paper's order (unknown labels last).
+pub fn rank(label: &str) -> usize {
+    PAPER_ORDER.iter().position(|e| e.label == label).unwrap_or(PAPER_ORDER.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_published_label_and_paper_figure_is_catalogued_once() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published");
+        let published = crate::paper::published::load_published_dir(dir).unwrap();
+        for p in published.iter() {
+            let label = p.key.split('/').next().unwrap();
+            assert!(entry_of(label).is_some(), "{label} is not in the catalog");
+        }
+        let mut labels: Vec<&str> = PAPER_ORDER.iter().map(|e| e.label).collect();
+        labels.sort();
+        labels.dedup();
+        assert_eq!(labels.len(), PAPER_ORDER.len(), "a label is catalogued twice");
+        for (label, _) in crate::report::PAPER_FIGURES {
+            assert!(entry_of(label).is_some(), "{label}");
+        }
+    }
+}

@@ -1,0 +1,289 @@
+//! The paper's tables in their printed shape, for the templates: the rows and columns as
+//! printed (term tables keep their N and the integer columns of their combination), each
+//! numeric cell holding the regenerated value rounded like the printed one, the printed value,
+//! the cell's status and a tooltip (key, deviation, tolerance, reason). Typed view data only:
+//! the layout lives in `templates/`.
+
+use super::output::file_stem;
+use crate::comparison::{ComparisonRow, Status};
+use crate::paper::artifact::Artifact;
+use crate::paper::published::{PublishedTable, PublishedValue};
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
+pub fn printed_decimals(printed: &str) -> usize {
+    let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
+    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
+}
+
+/// The published number as the paper prints it (`×10^k` appended when the cell has one).
+pub fn printed_text(published: &PublishedValue) -> String {
+    match published.exponent {
+        Some(k) => format!("{}×10^{k}", published.printed),
+        None => published.printed.clone(),
+    }
+}
+
+/// A regenerated number (already in the published unit) rounded like the printed one: same
+/// power of ten and, on the mantissa, one decimal more than printed (so that a rounding
+/// difference of the last printed digit stays visible).
+pub fn format_like_printed(value: f64, published: &PublishedValue) -> String {
+    let decimals = printed_decimals(&published.printed) + 1;
+    match published.exponent {
+        Some(k) => format!("{:.decimals$}×10^{k}", value / 10f64.powi(k)),
+        None => format!("{value:.decimals$}"),
+    }
+}
+
+/// A mode of a combination column: its symbol and subscript (`ϖ`, `J`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeColumn {
+    pub symbol: String,
+    pub subscript: String,
+}
+
+/// The Greek symbol and subscript of a proper mode named as in the published files.
+pub fn mode_column(name: &str) -> ModeColumn {
+    let (base, subscript) = name.split_once('_').unwrap_or((name, ""));
+    let symbol = match base {
+        "lambda" => "λ",
+        "phi" => "φ",
+        "varpi" => "ϖ",
+        "Omega" => "Ω",
+        "omega" => "ω",
+        other => other,
+    };
+    ModeColumn { symbol: symbol.into(), subscript: subscript.into() }
+}
+
+/// One value column as printed: its name and the unit of its cells (when they share one).
+#[derive(Debug, Clone, Serialize)]
+pub struct ValueColumn {
+    pub name: String,
+    pub unit: String,
+}
+
+/// One printed cell.
+#[derive(Debug, Clone, Serialize)]
+pub struct CellView {
+    /// Regenerated value rounded like the printed one ("—" when not regenerated).
+    pub regenerated: String,
+    /// The printed value (with its unit when the column has none).
+    pub published: String,
+    /// reproduced | deviates | missing | quoted.
+    pub status: String,
+    /// The paper's own numbers contradict this printed cell (counted in the scoreboard).
+    pub flagged: bool,
+    /// Key, deviation, tolerance and reason, one per line.
+    pub tooltip: String,
+}
+
+/// One printed row.
+#[derive(Debug, Clone, Serialize)]
+pub struct PaperRowView {
+    /// The body of a table grouped by body (`Janus:T_u` → group `Janus`), shown as a heading
+    /// row when it changes.
+    pub group: Option<String>,
+    /// The row name (non-term tables).
+    pub name: String,
+    /// The printed N (term tables).
+    pub n: String,
+    /// The integer combination, "-" for 0 as printed (term tables).
+    pub combination: Vec<String>,
+    /// One cell per value column; `None` where the paper prints nothing.
+    pub cells: Vec<Option<CellView>>,
+}
+
+/// Counts of one table.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct TableCounts {
+    pub judged: usize,
+    pub reproduced: usize,
+    pub deviates: usize,
+    pub missing: usize,
+    pub quoted: usize,
+    pub print_inconsistencies: usize,
+}
+
+impl TableCounts {
+    pub fn of<'a>(rows: impl IntoIterator<Item = &'a ComparisonRow>) -> Self {
+        let mut c = TableCounts::default();
+        for r in rows {
+            match r.status {
+                Status::Reproduced => c.reproduced += 1,
+                Status::Deviates => c.deviates += 1,
+                Status::Missing => c.missing += 1,
+                Status::Quoted => c.quoted += 1,
+            }
+            if matches!(r.status, Status::Reproduced | Status::Deviates) {
+                c.judged += 1;
+            }
+            if r.print_inconsistency.is_some() {
+                c.print_inconsistencies += 1;
+            }
+        }
+        c
+    }
+}
+
+/// A printed table (or the numbers of one passage of the text), in its printed shape.
+#[derive(Debug, Clone, Serialize)]
+pub struct PaperTableView {
+    pub label: String,
+    pub anchor: String,
+    pub title: String,
+    /// What was regenerated, from what (the catalog's words).
+    pub caption: String,
+    pub is_term_table: bool,
+    pub series: String,
+    pub modes: Vec<ModeColumn>,
+    pub columns: Vec<ValueColumn>,
+    pub rows: Vec<PaperRowView>,
+    pub counts: TableCounts,
+    pub notes: Vec<String>,
+    pub csv_file: String,
+    /// More than seven columns in all: the PDF sets it in smaller type.
+    pub wide: bool,
+}
+
+fn display_column(name: &str) -> String {
+    match name.split_once('_') {
+        Some((head, span)) if span.contains('-') => format!("{head} [{}]", span.replace('-', ":")),
+        _ => name.replace('_', " "),
+    }
+}
+
+fn tooltip(row: &ComparisonRow, printed: &str) -> String {
+    let mut lines = vec![row.key.to_string(), format!("printed {printed} {}", row.unit)];
+    if let Some(v) = row.value {
+        lines.push(format!("regenerated {v:.10e} {}", row.unit));
+    }
+    if let (Some(a), Some(r)) = (row.abs_dev, row.rel_dev) {
+        lines.push(format!("deviation {a:+.3e} ({:+.3} %)", 100.0 * r));
+    }
+    lines.push(format!("tolerance {} [{} · {}]", row.tolerance, row.rule, row.class));
+    lines.push(format!("status {}", row.status.as_str()));
+    let reason = super::render::reason_text(row);
+    if !reason.is_empty() {
+        lines.push(reason);
+    }
+    lines.join("\n")
+}
+
+fn cell_view(value: &PublishedValue, row: Option<&ComparisonRow>, column_has_unit: bool) -> CellView {
+    let printed = printed_text(value);
+    let published = if column_has_unit || value.unit == "unprinted" { printed.clone() } else { format!("{printed} {}", value.unit) };
+    let Some(row) = row else {
+        return CellView { regenerated: "—".into(), published, status: "missing".into(), flagged: false, tooltip: value.key.clone() };
+    };
+    let regenerated = match (row.status, row.value) {
+        (Status::Quoted, _) => "quoted".into(),
+        (_, Some(v)) if v.is_finite() => format_like_printed(v, value),
+        (_, Some(v)) => v.to_string(),
+        (_, None) => "—".into(),
+    };
+    CellView {
+        regenerated,
+        published,
+        status: row.status.as_str().into(),
+        flagged: row.print_inconsistency.is_some(),
+        tooltip: tooltip(row, &printed),
+    }
+}
+
+/// The printed shape of `values` (one table, or one passage of the text) with each cell's
+/// comparison.
+pub fn paper_table_view(
+    label: &str,
+    title: &str,
+    caption: &str,
+    table: &PublishedTable,
+    values: &[&PublishedValue],
+    rows_by_key: &HashMap<String, &ComparisonRow>,
+    artifact: Option<&Artifact>,
+) -> PaperTableView {
+    let mut columns: Vec<String> = vec![];
+    let mut row_names: Vec<String> = vec![];
+    for v in values {
+        if !columns.contains(&v.column) {
+            columns.push(v.column.clone());
+        }
+        if !row_names.contains(&v.row) {
+            row_names.push(v.row.clone());
+        }
+    }
+    let unit_of = |column: &str| {
+        let mut units = values.iter().filter(|v| v.column == column).map(|v| v.unit.as_str());
+        let first = units.next().unwrap_or("");
+        if units.all(|u| u == first) {
+            first.to_string()
+        } else {
+            String::new()
+        }
+    };
+    let value_columns: Vec<ValueColumn> = columns
+        .iter()
+        .map(|c| ValueColumn { name: display_column(c), unit: unit_of(c).replace("unprinted", "") })
+        .collect();
+    let is_term = table.is_term_table() && !label.starts_with("text:");
+    let rows = row_names
+        .iter()
+        .map(|name| {
+            let of_row: Vec<&&PublishedValue> = values.iter().filter(|v| &v.row == name).collect();
+            let cells = columns
+                .iter()
+                .zip(&value_columns)
+                .map(|(c, vc)| of_row.iter().find(|v| &v.column == c).map(|v| cell_view(v, rows_by_key.get(&v.key).copied(), !vc.unit.is_empty())))
+                .collect();
+            let (group, short) = match name.split_once(':') {
+                Some((g, r)) if !is_term => (Some(g.to_string()), r.to_string()),
+                _ => (None, name.clone()),
+            };
+            PaperRowView {
+                group,
+                name: short.replace('_', " "),
+                n: of_row.iter().find_map(|v| v.n).map(|n| n.to_string()).unwrap_or_default(),
+                combination: if is_term {
+                    name.split(',').map(|k| if k.trim() == "0" { "-".to_string() } else { k.trim().to_string() }).collect()
+                } else {
+                    vec![]
+                },
+                cells,
+            }
+        })
+        .collect();
+    let counts = TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()));
+    let modes: Vec<ModeColumn> = if is_term { table.combination.iter().flatten().map(|m| mode_column(m)).collect() } else { vec![] };
+    let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
+    PaperTableView {
+        label: label.into(),
+        anchor: file_stem(label),
+        title: title.into(),
+        caption: caption.into(),
+        is_term_table: is_term,
+        series: table.series.map(|s| format!("{s:?}").to_lowercase()).unwrap_or_default(),
+        modes,
+        columns: value_columns,
+        rows,
+        counts,
+        notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+        csv_file: format!("tables/{}.csv", file_stem(label)),
+        wide,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_and_columns_read_as_printed() {
+        let m = mode_column("varpi_J");
+        assert_eq!((m.symbol.as_str(), m.subscript.as_str()), ("ϖ", "J"));
+        assert_eq!(mode_column("lambda").symbol, "λ");
+        assert_eq!(display_column("amplitude_1998.5-2001.7"), "amplitude [1998.5:2001.7]");
+        assert_eq!(display_column("Analytical 1"), "Analytical 1");
+        assert_eq!(printed_decimals("13.182"), 3);
+    }
+}
