@@ -104,6 +104,25 @@ pub fn convert(value: f64, from: &str, to: &str) -> Option<f64> {
 }
 
 
+/// A number for display: up to 7 significant digits, scientific outside [1e-3, 1e6).
+pub fn format_number(value: f64) -> String {
+    if value == 0.0 {
+        return "0".into();
+    }
+    let magnitude = value.abs();
+    if (1e-3..1e6).contains(&magnitude) {
+        let decimals = (6 - magnitude.log10().floor() as i32).max(0) as usize;
+        let text = format!("{value:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        format!("{value:.6e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

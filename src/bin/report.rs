@@ -26,7 +26,11 @@ fn parse_section(text: &str) -> Result<Section, String> {
 /// Regenerates the paper "Theory of the rotation of Janus and Epimetheus" and diffs it against
 /// the published numbers.
 #[derive(Debug, Parser)]
-#[command(name = "report", version)]
+#[command(
+    name = "report",
+    version,
+    after_help = "Examples:\n  report                                   rebuild the paper into report/ (index.html, paper.pdf, results.json)\n  report --check                           the same, and exit 1 on a must value out of tolerance or a moved value\n  report --diff tests/golden/results.json report/results.json\n  report --ephemeris horizons:data/jpl     with real HORIZONS tables (janus.txt, epimetheus.txt)"
+)]
 struct Options {
     /// Run only the stages of this section (others are read from the cache when present).
     #[arg(long, value_name = "SECTION", value_parser = parse_section)]
@@ -171,11 +175,21 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         progress: true,
         build_pdf: !options.no_pdf,
     };
+    eprintln!(
+        "report: regenerating the paper into {} with the {} ephemeris: section 2 (orbits, NAFF of the elements), section 3 \
+         (century rotation runs, ABM10), the analytic checks and the appendices; about 40 s on 2 cores from an empty cache, \
+         about 1 s from a warm one ({}).",
+        options.out.display(),
+        options.ephemeris,
+        run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
+    );
     let outcome = run(&run_options, &Registry::paper()).map_err(|e| e.to_string())?;
     println!("report written to {} ({} files)", options.out.display(), outcome.written.len());
     match &outcome.pdf {
         PdfOutcome::Built(program) => println!("paper.pdf built with {program}"),
-        PdfOutcome::NoLatex => println!("paper.pdf not built: neither latexmk nor pdflatex is installed"),
+        PdfOutcome::NoLatex => println!(
+            "paper.pdf not built: neither latexmk nor pdflatex is installed (Debian: apt-get install texlive-latex-base texlive-latex-recommended)"
+        ),
         PdfOutcome::Disabled => {}
         PdfOutcome::Failed { program, log_tail } => eprintln!("warning: {program} failed on paper.tex:\n{log_tail}"),
     }

@@ -137,7 +137,7 @@ fn check_period(modes: &PrintedModes, table: &PublishedTable, value: &PublishedV
             value.printed,
             value.unit,
             value.row,
-            crate::report::render::format_number(implied),
+            crate::units::format_number(implied),
             value.unit
         ),
     }

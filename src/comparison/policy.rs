@@ -156,20 +156,19 @@ impl Tolerance {
             parts.push(format!("rel {r}"));
         }
         if let Some(a) = self.abs {
-            parts.push(format!("abs {} {unit}", crate::report::render::format_number(a)));
+            parts.push(format!("abs {} {unit}", crate::units::format_number(a)));
         }
         if self.error_bar.is_some() {
             parts.push("error bar".to_string());
         }
-        parts.push(format!("printed ±{}", crate::report::render::format_number(self.printed_half_unit)));
+        parts.push(format!("printed ±{}", crate::units::format_number(self.printed_half_unit)));
         parts.join(" or ")
     }
 }
 
 /// Half a unit of the last printed digit of `printed` (times 10^exponent), in the value's unit.
 pub fn printed_half_unit(value: &PublishedValue) -> f64 {
-    let mantissa = value.printed.trim().trim_start_matches(['-', '+']);
-    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.chars().take_while(|c| c.is_ascii_digit()).count());
+    let decimals = value.printed_decimals();
     let scale = 10f64.powi(value.exponent.unwrap_or(0));
     0.5 * 10f64.powi(-(decimals as i32)) * scale
 }

@@ -130,6 +130,11 @@ pub struct PublishedValue {
 }
 
 impl PublishedValue {
+    /// Number of decimals of the printed mantissa (`"13.182"` → 3, `"-47"` → 0).
+    pub fn printed_decimals(&self) -> usize {
+        printed_decimals(&self.printed)
+    }
+
     /// The integer combination of a term-table row (`"1,-1,0"` → `[1, -1, 0]`),
     /// or `None` when the row is not a comma-separated list of integers.
     pub fn combination_multipliers(&self) -> Option<Vec<i64>> {
@@ -138,6 +143,12 @@ impl PublishedValue {
             .map(|part| part.trim().parse::<i64>().ok())
             .collect()
     }
+}
+
+/// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
+pub fn printed_decimals(printed: &str) -> usize {
+    let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
+    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
 }
 
 /// One file of `data/published/`: a table of the paper, or the text numbers.

@@ -11,11 +11,7 @@ use crate::paper::published::{PublishedTable, PublishedValue};
 use serde::Serialize;
 use std::collections::HashMap;
 
-/// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
-pub fn printed_decimals(printed: &str) -> usize {
-    let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
-    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
-}
+pub use crate::paper::published::printed_decimals;
 
 /// The published number as the paper prints it (`×10^k` appended when the cell has one).
 pub fn printed_text(published: &PublishedValue) -> String {
@@ -29,7 +25,7 @@ pub fn printed_text(published: &PublishedValue) -> String {
 /// power of ten and, on the mantissa, one decimal more than printed (so that a rounding
 /// difference of the last printed digit stays visible).
 pub fn format_like_printed(value: f64, published: &PublishedValue) -> String {
-    let decimals = printed_decimals(&published.printed) + 1;
+    let decimals = published.printed_decimals() + 1;
     match published.exponent {
         Some(k) => format!("{:.decimals$}×10^{k}", value / 10f64.powi(k)),
         None => format!("{value:.decimals$}"),
@@ -203,6 +199,9 @@ pub fn paper_table_view(
     rows_by_key: &HashMap<String, &ComparisonRow>,
     artifact: Option<&Artifact>,
 ) -> PaperTableView {
+    if label.starts_with("text:") {
+        return text_passage_view(label, title, caption, values, rows_by_key, artifact);
+    }
     let mut columns: Vec<String> = vec![];
     let mut row_names: Vec<String> = vec![];
     for v in values {
@@ -270,6 +269,42 @@ pub fn paper_table_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide,
+    }
+}
+
+/// The numbers of one passage of the text: one line per number (what it is, ours, the print).
+fn text_passage_view(
+    label: &str,
+    title: &str,
+    caption: &str,
+    values: &[&PublishedValue],
+    rows_by_key: &HashMap<String, &ComparisonRow>,
+    artifact: Option<&Artifact>,
+) -> PaperTableView {
+    let rows = values
+        .iter()
+        .map(|v| PaperRowView {
+            group: None,
+            name: format!("{} {}", v.row.replace(['_', ':'], " "), v.column.replace('_', " ")),
+            n: String::new(),
+            combination: vec![],
+            cells: vec![Some(cell_view(v, rows_by_key.get(&v.key).copied(), false))],
+        })
+        .collect();
+    PaperTableView {
+        label: label.into(),
+        anchor: file_stem(label),
+        title: title.into(),
+        caption: caption.into(),
+        is_term_table: false,
+        series: String::new(),
+        modes: vec![],
+        columns: vec![ValueColumn { name: "value".into(), unit: String::new() }],
+        rows,
+        counts: TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied())),
+        notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+        csv_file: format!("tables/{}.csv", file_stem(label)),
+        wide: false,
     }
 }
 

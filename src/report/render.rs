@@ -93,24 +93,7 @@ impl RunMetadata {
     }
 }
 
-/// A number for display: up to 7 significant digits, scientific outside [1e-3, 1e6).
-pub fn format_number(value: f64) -> String {
-    if value == 0.0 {
-        return "0".into();
-    }
-    let magnitude = value.abs();
-    if (1e-3..1e6).contains(&magnitude) {
-        let decimals = (6 - magnitude.log10().floor() as i32).max(0) as usize;
-        let text = format!("{value:.decimals$}");
-        if text.contains('.') {
-            text.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            text
-        }
-    } else {
-        format!("{value:.6e}")
-    }
-}
+pub use crate::units::format_number;
 
 fn format_option(value: Option<f64>) -> String {
     value.map(format_number).unwrap_or_else(|| "—".into())
@@ -294,6 +277,12 @@ pub fn build_view(
         }
     }
     labels.sort_by_key(|l| (catalog::rank(l), l.clone()));
+    // A note shared by several artifacts of a section (the ephemeris used) is shown once, at its
+    // first artifact.
+    let mut shown_notes: std::collections::HashSet<(Section, String)> = std::collections::HashSet::new();
+    let mut fresh_notes = |section: Section, notes: Vec<String>| -> Vec<String> {
+        notes.into_iter().filter(|n| shown_notes.insert((section, n.clone()))).collect()
+    };
     let mut sections: Vec<SectionView> = Section::ALL
         .iter()
         .map(|s| SectionView { slug: s.slug().into(), title: s.title().into(), summary: summaries.get(s.slug()).cloned().unwrap_or_default(), items: vec![] })
@@ -311,7 +300,8 @@ pub fn build_view(
                 Some(topic) => format!("Numbers of the text: {topic}"),
                 None => table.title.clone(),
             };
-            let view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
+            let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
+            view.notes = fresh_notes(section, view.notes);
             let of_label: Vec<&ComparisonRow> = values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()).collect();
             let csv_input: Vec<CsvComparisonRow<'_>> = values
                 .iter()
@@ -370,7 +360,7 @@ pub fn build_view(
                 png_file: has_figure.then_some(png_file),
                 missing_reason: (!has_figure && label.starts_with("fig:")).then(|| owed_reason(label)),
                 regenerated,
-                notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+                notes: fresh_notes(section, artifact.map(|a| a.notes.clone()).unwrap_or_default()),
             };
             if label.starts_with("fig:") {
                 figure_count += 1;
