@@ -43,7 +43,8 @@ fn image_sources(document: &str) -> Vec<String> {
         .match_indices("<img")
         .filter_map(|(i, _)| {
             let tag = &document[i..i + document[i..].find('>').unwrap_or(0)];
-            tag.split("src=\"").nth(1).and_then(|rest| rest.split('"').next()).map(str::to_string)
+            // Tera's HTML escaping writes `/` as `&#x2F;`, which the browser reads back.
+            tag.split("src=\"").nth(1).and_then(|rest| rest.split('"').next()).map(|src| src.replace("&#x2F;", "/"))
         })
         .collect()
 }

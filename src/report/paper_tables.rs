@@ -137,6 +137,8 @@ pub struct PaperTableView {
     pub columns: Vec<ValueColumn>,
     pub rows: Vec<PaperRowView>,
     pub counts: TableCounts,
+    /// The reason, when no cell is regenerated and all share one.
+    pub all_missing_reason: Option<String>,
     pub notes: Vec<String>,
     pub csv_file: String,
     /// More than seven columns in all: the PDF sets it in smaller type.
@@ -253,6 +255,7 @@ pub fn paper_table_view(
         })
         .collect();
     let counts = TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()));
+    let all_missing_reason = common_missing_reason(values, rows_by_key);
     let modes: Vec<ModeColumn> = if is_term { table.combination.iter().flatten().map(|m| mode_column(m)).collect() } else { vec![] };
     let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
     PaperTableView {
@@ -266,10 +269,18 @@ pub fn paper_table_view(
         columns: value_columns,
         rows,
         counts,
+        all_missing_reason,
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide,
     }
+}
+
+/// The reason shared by every cell when none is regenerated.
+fn common_missing_reason(values: &[&PublishedValue], rows_by_key: &HashMap<String, &ComparisonRow>) -> Option<String> {
+    let mut reasons = values.iter().map(|v| rows_by_key.get(&v.key).filter(|r| r.status == Status::Missing).map(|r| super::render::reason_text(r)));
+    let first = reasons.next()??;
+    reasons.all(|r| r.as_deref() == Some(first.as_str())).then_some(first)
 }
 
 /// The numbers of one passage of the text: one line per number (what it is, ours, the print).
@@ -302,6 +313,7 @@ fn text_passage_view(
         columns: vec![ValueColumn { name: "value".into(), unit: String::new() }],
         rows,
         counts: TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied())),
+        all_missing_reason: common_missing_reason(values, rows_by_key),
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide: false,
