@@ -324,7 +324,9 @@ mod tests {
     use std::path::Path;
 
     /// A synthetic published term table of two rows and two columns, one with an exponent.
-    fn synthetic_set() -> PublishedSet {
+    /// The set and the folder holding it (the comparison reads the policy beside the published
+    /// folder, so the folder must outlive the comparisons).
+    fn synthetic_set() -> (tempfile::TempDir, PublishedSet) {
         let text = r#"
 label = "tab:synthetic"
 title = "A synthetic series"
@@ -381,10 +383,8 @@ reason = "a synthetic period tolerance of 1e-3"
 "#;
         std::fs::write(dir.path().join("tolerances.toml"), policy).unwrap();
         let set = crate::paper::published::load_published_dir(&published).expect("loads");
-        // The comparison reads the policy beside the published folder when it runs.
-        std::mem::forget(dir);
         assert_eq!(set.table("tab:synthetic").map(|t| t.values.len()), Some(table.values.len()));
-        set
+        (dir, set)
     }
 
     fn synthetic_rows(set: &PublishedSet) -> Vec<ComparisonRow> {
@@ -398,7 +398,7 @@ reason = "a synthetic period tolerance of 1e-3"
 
     #[test]
     fn side_by_side_puts_each_regenerated_cell_beside_its_printed_value() {
-        let set = synthetic_set();
+        let (_dir, set) = synthetic_set();
         let rows = synthetic_rows(&set);
         let table = side_by_side("tab:synthetic", &rows, &set).unwrap();
         // N, combination, then (regenerated, paper, status) per printed column.
@@ -418,7 +418,7 @@ reason = "a synthetic period tolerance of 1e-3"
 
     #[test]
     fn comparison_table_and_counts_agree_with_the_statuses() {
-        let set = synthetic_set();
+        let (_dir, set) = synthetic_set();
         let rows = synthetic_rows(&set);
         let table = comparison_table("synthetic", &rows, &set);
         assert_eq!(table.rows.len(), rows.len());

@@ -155,4 +155,17 @@ fn page_and_pdf_show_every_table_and_figure() {
     let png = std::fs::read(&screenshot).unwrap();
     assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "screenshot of {} bytes", png.len());
     println!("screenshot: {} ({} bytes)", screenshot.display(), png.len());
+    // And at a phone's width: the page must lay out there too (tables scroll inside their frame).
+    let phone = temp.path().join("index-phone.png");
+    let shot = Command::new(CHROMIUM)
+        .args(common)
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--screenshot={}", phone.display()))
+        .arg("--window-size=390,1600")
+        .arg(&url)
+        .output()
+        .unwrap();
+    assert!(shot.status.success(), "chromium --screenshot (phone) failed: {}", String::from_utf8_lossy(&shot.stderr));
+    let png = std::fs::read(&phone).unwrap();
+    assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "phone screenshot of {} bytes", png.len());
 }
