@@ -228,7 +228,8 @@ fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     assert!(fails_on_key(nan), "a NaN passed");
     // An empty file fails on every must value.
     let empty = check(&judged(&published, &[]), None, None);
-    let musts = published.iter().filter(|p| Reference::beside(&published).unwrap().cell(p).tolerance.class == ToleranceClass::Must).count();
+    let reference = Reference::beside(&published).unwrap();
+    let musts = published.iter().filter(|p| reference.cell(p).tolerance.class == ToleranceClass::Must).count();
     assert_eq!(empty.failures.len(), musts);
 }
 

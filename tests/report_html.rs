@@ -142,30 +142,22 @@ fn page_and_pdf_show_every_table_and_figure() {
     let console = String::from_utf8_lossy(&dom.stderr);
     assert!(!console.contains("Uncaught") && !console.contains("CONSOLE("), "console errors:\n{console}");
 
-    let screenshot = temp.path().join("index.png");
-    let shot = Command::new(CHROMIUM)
-        .args(common)
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--screenshot={}", screenshot.display()))
-        .arg("--window-size=1280,2400")
-        .arg(&url)
-        .output()
-        .unwrap();
-    assert!(shot.status.success(), "chromium --screenshot failed: {}", String::from_utf8_lossy(&shot.stderr));
-    let png = std::fs::read(&screenshot).unwrap();
-    assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "screenshot of {} bytes", png.len());
-    println!("screenshot: {} ({} bytes)", screenshot.display(), png.len());
+    let screenshot = |file: &str, window: &str| {
+        let path = temp.path().join(file);
+        let shot = Command::new(CHROMIUM)
+            .args(common)
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg(format!("--screenshot={}", path.display()))
+            .arg(format!("--window-size={window}"))
+            .arg(&url)
+            .output()
+            .unwrap();
+        assert!(shot.status.success(), "chromium --screenshot at {window} failed: {}", String::from_utf8_lossy(&shot.stderr));
+        let png = std::fs::read(&path).unwrap();
+        assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "screenshot at {window} of {} bytes", png.len());
+        println!("screenshot: {} ({} bytes)", path.display(), png.len());
+    };
+    screenshot("index.png", "1280,2400");
     // And at a phone's width: the page must lay out there too (tables scroll inside their frame).
-    let phone = temp.path().join("index-phone.png");
-    let shot = Command::new(CHROMIUM)
-        .args(common)
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--screenshot={}", phone.display()))
-        .arg("--window-size=390,1600")
-        .arg(&url)
-        .output()
-        .unwrap();
-    assert!(shot.status.success(), "chromium --screenshot (phone) failed: {}", String::from_utf8_lossy(&shot.stderr));
-    let png = std::fs::read(&phone).unwrap();
-    assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "phone screenshot of {} bytes", png.len());
+    screenshot("index-phone.png", "390,1600");
 }
