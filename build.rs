@@ -14,7 +14,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() {
@@ -27,7 +29,13 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// Output of `git -C root ARGS`, trimmed, when git runs and succeeds with a non-empty answer.
 fn git(root: &Path, args: &[&str]) -> Option<String> {
-    let output = Command::new("git").arg("-C").arg(root).args(args).output().ok().filter(|o| o.status.success())?;
+    let output = Command::new("git")
+        .arg("-C")
+        .arg(root)
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())?;
     let text = String::from_utf8(output.stdout).ok()?.trim().to_string();
     (!text.is_empty()).then_some(text)
 }
@@ -41,7 +49,10 @@ fn code_describe(root: &Path) -> String {
     let mut watched = vec!["HEAD".to_string(), "index".to_string(), "packed-refs".to_string()];
     watched.extend(git(root, &["symbolic-ref", "-q", "HEAD"]));
     for file in watched {
-        if let Some(path) = git(root, &["rev-parse", "--path-format=absolute", "--git-path", &file]) {
+        if let Some(path) = git(
+            root,
+            &["rev-parse", "--path-format=absolute", "--git-path", &file],
+        ) {
             println!("cargo:rerun-if-changed={path}");
         }
     }
@@ -60,7 +71,11 @@ fn main() {
     files.sort();
     let mut hasher = Sha256::new();
     for file in files {
-        let relative = file.strip_prefix(&root).unwrap_or(&file).to_string_lossy().into_owned();
+        let relative = file
+            .strip_prefix(&root)
+            .unwrap_or(&file)
+            .to_string_lossy()
+            .into_owned();
         let bytes = std::fs::read(&file).unwrap_or_default();
         hasher.update((relative.len() as u64).to_le_bytes());
         hasher.update(relative.as_bytes());

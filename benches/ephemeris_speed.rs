@@ -12,7 +12,9 @@
 
 use janus_epimetheus::ephemeris::builtin::committed_initial_elements;
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
-use janus_epimetheus::ephemeris::{integrate_ephemeris_with, EphemerisConfig, SampledEphemeris, SweepPolicy, DEFAULT_SWEEP_POLICY};
+use janus_epimetheus::ephemeris::{
+    integrate_ephemeris_with, EphemerisConfig, SampledEphemeris, SweepPolicy, DEFAULT_SWEEP_POLICY,
+};
 use janus_epimetheus::params::Parameters;
 use janus_epimetheus::units::DAYS_PER_JULIAN_YEAR;
 use std::time::Instant;
@@ -38,8 +40,15 @@ struct Variant {
 impl Variant {
     fn parse(text: &str) -> Option<Variant> {
         let (steps, sweeps) = text.split_once(':')?;
-        let sweeps = if sweeps == "converge" { SweepPolicy::UntilConverged } else { SweepPolicy::Tolerance(sweeps.parse().ok()?) };
-        Some(Variant { steps_per_hour: steps.parse().ok()?, sweeps })
+        let sweeps = if sweeps == "converge" {
+            SweepPolicy::UntilConverged
+        } else {
+            SweepPolicy::Tolerance(sweeps.parse().ok()?)
+        };
+        Some(Variant {
+            steps_per_hour: steps.parse().ok()?,
+            sweeps,
+        })
     }
     fn label(&self) -> String {
         let sweeps = match self.sweeps {
@@ -52,13 +61,17 @@ impl Variant {
 
 /// Times the century run; returns (CPU s or wall s when CPU time is unavailable, the run).
 fn time_century(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant) -> (f64, SampledEphemeris) {
-    let config = EphemerisConfig { steps_per_output: v.steps_per_hour, ..EphemerisConfig::default() };
+    let config = EphemerisConfig {
+        steps_per_output: v.steps_per_hour,
+        ..EphemerisConfig::default()
+    };
     let wall = Instant::now();
     let cpu = process_cpu_seconds();
-    let (eph, summary) = integrate_ephemeris_with(model, initial, 0.0, &config, v.sweeps).unwrap_or_else(|e| {
-        eprintln!("integration failed: {e}");
-        std::process::exit(1)
-    });
+    let (eph, summary) =
+        integrate_ephemeris_with(model, initial, 0.0, &config, v.sweeps).unwrap_or_else(|e| {
+            eprintln!("integration failed: {e}");
+            std::process::exit(1)
+        });
     let wall_s = wall.elapsed().as_secs_f64();
     let cpu_s = cpu.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     println!(
@@ -77,16 +90,30 @@ fn time_century(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant) -> (
 /// position difference after 50 y against the same policy at half the step).
 fn accuracy(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant, eph: &SampledEphemeris) {
     let e0 = model.barycentric_energy(initial);
-    let drift = eph.states().iter().map(|s| ((model.barycentric_energy(s) - e0) / e0).abs()).fold(0.0, f64::max);
+    let drift = eph
+        .states()
+        .iter()
+        .map(|s| ((model.barycentric_energy(s) - e0) / e0).abs())
+        .fold(0.0, f64::max);
     let run = |steps_per_hour: u32, sweeps: SweepPolicy| {
-        let config = EphemerisConfig { start_days: 0.0, end_days: 50.0 * DAYS_PER_JULIAN_YEAR, output_step_days: 0.5, steps_per_output: 12 * steps_per_hour };
-        integrate_ephemeris_with(model, initial, 0.0, &config, sweeps).expect("50-year run").0
+        let config = EphemerisConfig {
+            start_days: 0.0,
+            end_days: 50.0 * DAYS_PER_JULIAN_YEAR,
+            output_step_days: 0.5,
+            steps_per_output: 12 * steps_per_hour,
+        };
+        integrate_ephemeris_with(model, initial, 0.0, &config, sweeps)
+            .expect("50-year run")
+            .0
     };
     let largest_difference_km = |a: &SampledEphemeris, b: &SampledEphemeris| {
         let mut worst: f64 = 0.0;
         for (a, b) in a.states().iter().zip(b.states()) {
             for o in [0, 6] {
-                worst = worst.max(((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2)).sqrt());
+                worst = worst.max(
+                    ((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2))
+                        .sqrt(),
+                );
             }
         }
         worst
@@ -118,17 +145,29 @@ fn time_disk_cache(eph: &SampledEphemeris) {
         other => panic!("cache entry not read back: {other:?}"),
     };
     let load_s = start.elapsed().as_secs_f64();
-    let bytes = std::fs::metadata(cache.binary_entry_path(&key).expect("path")).map(|m| m.len()).unwrap_or(0);
-    println!("binary cache entry ({:.1} MB): store {store_s:.2} s, load and check {load_s:.2} s wall ({} epochs)", bytes as f64 / 1e6, loaded.len());
+    let bytes = std::fs::metadata(cache.binary_entry_path(&key).expect("path"))
+        .map(|m| m.len())
+        .unwrap_or(0);
+    println!(
+        "binary cache entry ({:.1} MB): store {store_s:.2} s, load and check {load_s:.2} s wall ({} epochs)",
+        bytes as f64 / 1e6,
+        loaded.len()
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
 fn main() {
     let params = Parameters::paper_default().expect("built-in parameters");
     let model = SaturnSystemModel::from_parameters(&params).expect("model");
-    let initial = committed_initial_elements().expect("committed fit").state(&model).expect("initial state");
+    let initial = committed_initial_elements()
+        .expect("committed fit")
+        .state(&model)
+        .expect("initial state");
     let with_accuracy = std::env::var("ACCURACY").is_ok();
-    let variants: Vec<Variant> = std::env::args().skip(1).filter_map(|a| Variant::parse(&a)).collect();
+    let variants: Vec<Variant> = std::env::args()
+        .skip(1)
+        .filter_map(|a| Variant::parse(&a))
+        .collect();
     if !variants.is_empty() {
         for v in variants {
             let (_, eph) = time_century(&model, &initial, v);
@@ -138,8 +177,14 @@ fn main() {
         }
         return;
     }
-    let default = Variant { steps_per_hour: EphemerisConfig::default().steps_per_output, sweeps: DEFAULT_SWEEP_POLICY };
-    let baseline = Variant { steps_per_hour: 4, sweeps: SweepPolicy::UntilConverged };
+    let default = Variant {
+        steps_per_hour: EphemerisConfig::default().steps_per_output,
+        sweeps: DEFAULT_SWEEP_POLICY,
+    };
+    let baseline = Variant {
+        steps_per_hour: 4,
+        sweeps: SweepPolicy::UntilConverged,
+    };
     let (t_default, eph) = time_century(&model, &initial, default);
     if with_accuracy {
         accuracy(&model, &initial, default, &eph);
@@ -147,14 +192,24 @@ fn main() {
     time_disk_cache(&eph);
     drop(eph);
     let (t_baseline, _) = time_century(&model, &initial, baseline);
-    println!("default / baseline time ratio: {:.3} (target: default ≤ 3 s)", t_default / t_baseline);
+    println!(
+        "default / baseline time ratio: {:.3} (target: default ≤ 3 s)",
+        t_default / t_baseline
+    );
     // The cost of the perturber rings (`[ephemeris_model] perturber_rings`): the default run
     // above against the same configuration with the switch flipped.
     let mut flipped = params.clone();
     flipped.ephemeris_model.perturber_rings = model.rings.is_none();
     let other = SaturnSystemModel::from_parameters(&flipped).expect("model with the rings switch flipped");
-    print!("{} the perturber rings: ", if other.rings.is_some() { "with" } else { "without" });
+    print!(
+        "{} the perturber rings: ",
+        if other.rings.is_some() { "with" } else { "without" }
+    );
     let (t_other, _) = time_century(&other, &initial, default);
-    let (t_rings, t_bare) = if other.rings.is_some() { (t_other, t_default) } else { (t_default, t_other) };
+    let (t_rings, t_bare) = if other.rings.is_some() {
+        (t_other, t_default)
+    } else {
+        (t_default, t_other)
+    };
     println!("with / without rings time ratio: {:.3}", t_rings / t_bare);
 }

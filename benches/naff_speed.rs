@@ -24,7 +24,8 @@ fn semi_major_axis_like(times: &[f64]) -> Vec<f64> {
                 a += 13.0 / k * (k * phi * t + 0.3 * k).cos();
             }
             for s in -3..=3 {
-                a += 7.0 / (1.0 + (s * s) as f64) * ((lam + s as f64 * phi - varpi) * t + 0.1 * s as f64).cos();
+                a += 7.0 / (1.0 + (s * s) as f64)
+                    * ((lam + s as f64 * phi - varpi) * t + 0.1 * s as f64).cos();
             }
             a
         })
@@ -57,7 +58,10 @@ fn run(label: &str, step_years: f64, max_terms: usize, reps: usize) {
     let times: Vec<f64> = (0..n).map(|j| -50.0 + j as f64 * step_years).collect();
     let values = semi_major_axis_like(&times);
     let signal = Signal::real_at(&times, values.clone()).unwrap();
-    let options = NaffOptions { max_terms, ..Default::default() };
+    let options = NaffOptions {
+        max_terms,
+        ..Default::default()
+    };
 
     let win = window::HanningWindow::new(window::CentredGrid { n, dt: step_years }, 1);
     let mut sink = 0.0;
@@ -68,7 +72,11 @@ fn run(label: &str, step_years: f64, max_terms: usize, reps: usize) {
         let r = time_of(|| {
             for k in 0..PASSES_PER_TIMING {
                 let omega = 123.4 + k as f64;
-                sink += times.iter().zip(&values).map(|(t, d)| d * (omega * t).cos()).sum::<f64>();
+                sink += times
+                    .iter()
+                    .zip(&values)
+                    .map(|(t, d)| d * (omega * t).cos())
+                    .sum::<f64>();
             }
         });
         reference = reference.min(r / PASSES_PER_TIMING as f64);
@@ -78,7 +86,9 @@ fn run(label: &str, step_years: f64, max_terms: usize, reps: usize) {
             }
         });
         projection = projection.min(p / PASSES_PER_TIMING as f64);
-        analysis = analysis.min(time_of(|| terms = analyse(&signal, &options).unwrap().terms.len()));
+        analysis = analysis.min(time_of(|| {
+            terms = analyse(&signal, &options).unwrap().terms.len()
+        }));
     }
     std::hint::black_box(sink);
     println!(

@@ -22,7 +22,12 @@ fn section() {
     use janus_epimetheus::paper::rotation::{rotation_artifacts, run_body, RotationSetup};
     let params = Parameters::paper_default().expect("built-in parameters");
     let clock = std::time::Instant::now();
-    let (eph, _, model) = builtin_ephemeris(&params, &committed_initial_elements().expect("fit"), &EphemerisConfig::default()).expect("ephemeris");
+    let (eph, _, model) = builtin_ephemeris(
+        &params,
+        &committed_initial_elements().expect("fit"),
+        &EphemerisConfig::default(),
+    )
+    .expect("ephemeris");
     let (_, summary) = orbital_motion_artifacts(&eph, &model, 3, &TermBudget::default()).expect("section 2");
     let inputs = clock.elapsed().as_secs_f64();
     let setup = RotationSetup::default();
@@ -39,10 +44,17 @@ fn section() {
     let analyses = t.elapsed().as_secs_f64();
     println!("section 3 inputs (ephemeris + section 2): {inputs:.1} s");
     for (run, seconds) in runs.iter().zip(&run_seconds) {
-        println!("{}: all passes {seconds:.1} s (final 100-year pass {:.1} s)", run.body.name(), run.final_pass_seconds);
+        println!(
+            "{}: all passes {seconds:.1} s (final 100-year pass {:.1} s)",
+            run.body.name(),
+            run.final_pass_seconds
+        );
     }
     println!("analyses ({} artifacts): {analyses:.1} s", artifacts.len());
-    println!("section 3 on one core: {:.1} s (target ≤ 60 s; the report runs the two bodies on two threads)", run_seconds.iter().sum::<f64>() + analyses);
+    println!(
+        "section 3 on one core: {:.1} s (target ≤ 60 s; the report runs the two bodies on two threads)",
+        run_seconds.iter().sum::<f64>() + analyses
+    );
 }
 
 fn main() {
@@ -50,14 +62,23 @@ fn main() {
         section();
         return;
     }
-    let years: f64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(100.0);
+    let years: f64 = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(100.0);
     let body = Body::Epimetheus;
     let n = 3304.0143 / 365.25;
     let node_rate = -13.04 / 365.25;
     let inclination = 6e-3;
     let params = Parameters::paper_default().expect("built-in parameters");
     let model = RotationModel::from_parameters(&params, body, n).expect("model");
-    let circular = CircularPrecessingOrbit::from_mean_motion(n, node_rate, inclination, &model.saturn.expect("Saturn field")).expect("orbit");
+    let circular = CircularPrecessingOrbit::from_mean_motion(
+        n,
+        node_rate,
+        inclination,
+        &model.saturn.expect("Saturn field"),
+    )
+    .expect("orbit");
     let span_days = (years * 365.25 / DEFAULT_STEP_DAYS / 24.0).round() * 24.0 * DEFAULT_STEP_DAYS;
     let orbit = KeplerianPrecessingOrbit {
         semi_major_axis_km: circular.radius_km,

@@ -43,7 +43,11 @@ const BINARY_ENTRY_MAGIC: &str = "janus-epimetheus binary f64le cache entry v1";
 pub enum CacheError {
     /// A stage's inputs or outputs could not be serialised to JSON.
     #[error("cache: cannot serialise {what} of stage `{stage}`: {source}")]
-    Serialise { stage: String, what: &'static str, source: serde_json::Error },
+    Serialise {
+        stage: String,
+        what: &'static str,
+        source: serde_json::Error,
+    },
     /// The cache directory or an entry could not be written (no longer returned by
     /// [`Cache::store`], which warns and continues; kept for callers that match on it).
     #[error("cache: cannot write {path}: {source}")]
@@ -126,31 +130,49 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     static WRITES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let number = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let temp = dir.join(format!(".{file_name}.tmp-{}-{number}", std::process::id()));
-    std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path)).inspect_err(|_| {
-        let _ = std::fs::remove_file(&temp);
-    })
+    std::fs::write(&temp, bytes)
+        .and_then(|()| std::fs::rename(&temp, path))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&temp);
+        })
 }
 
 /// The project root above `start`: the nearest ancestor (or `start` itself) holding a
 /// `Cargo.toml` whose package is this crate.
 pub fn project_root_from(start: &Path) -> Option<PathBuf> {
-    start.ancestors().find(|dir| {
-        std::fs::read_to_string(dir.join("Cargo.toml"))
-            .ok()
-            .and_then(|text| text.parse::<toml::Table>().ok())
-            .and_then(|manifest| manifest.get("package")?.get("name")?.as_str().map(|n| n == env!("CARGO_PKG_NAME")))
-            .unwrap_or(false)
-    }).map(Path::to_path_buf)
+    start
+        .ancestors()
+        .find(|dir| {
+            std::fs::read_to_string(dir.join("Cargo.toml"))
+                .ok()
+                .and_then(|text| text.parse::<toml::Table>().ok())
+                .and_then(|manifest| {
+                    manifest
+                        .get("package")?
+                        .get("name")?
+                        .as_str()
+                        .map(|n| n == env!("CARGO_PKG_NAME"))
+                })
+                .unwrap_or(false)
+        })
+        .map(Path::to_path_buf)
 }
 
 /// [`Cache::default_directory`] from explicit inputs: `.cache/` in the project root above
 /// `current_dir`, else `$XDG_CACHE_HOME/janus-epimetheus` (an absolute `xdg_cache_home`), else
 /// `$HOME/.cache/janus-epimetheus`, else `.cache/` in `current_dir`.
-pub fn default_directory_from(current_dir: &Path, xdg_cache_home: Option<OsString>, home: Option<OsString>) -> PathBuf {
+pub fn default_directory_from(
+    current_dir: &Path,
+    xdg_cache_home: Option<OsString>,
+    home: Option<OsString>,
+) -> PathBuf {
     if let Some(root) = project_root_from(current_dir) {
         return root.join(".cache");
     }
@@ -170,19 +192,31 @@ impl Cache {
     /// cache directory (`$XDG_CACHE_HOME/janus-epimetheus` or `~/.cache/janus-epimetheus`).
     pub fn default_directory() -> PathBuf {
         let current_dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-        default_directory_from(&current_dir, std::env::var_os("XDG_CACHE_HOME"), std::env::var_os("HOME"))
+        default_directory_from(
+            &current_dir,
+            std::env::var_os("XDG_CACHE_HOME"),
+            std::env::var_os("HOME"),
+        )
     }
 
     /// A cache in `directory`. With `ignore_existing_entries` (the report's `--fresh`) every
     /// entry present before misses, so everything is recomputed and the entries rewritten;
     /// entries this cache (or a clone) stored since are served.
     pub fn in_directory(directory: impl Into<PathBuf>, ignore_existing_entries: bool) -> Self {
-        Cache { directory: Some(directory.into()), ignore_existing_entries, run: Arc::default() }
+        Cache {
+            directory: Some(directory.into()),
+            ignore_existing_entries,
+            run: Arc::default(),
+        }
     }
 
     /// A cache that stores nothing and always misses.
     pub fn disabled() -> Self {
-        Cache { directory: None, ignore_existing_entries: true, run: Arc::default() }
+        Cache {
+            directory: None,
+            ignore_existing_entries: true,
+            run: Arc::default(),
+        }
     }
 
     /// Number of reads and writes that failed so far (each made the cache skip, not fail; only
@@ -195,7 +229,10 @@ impl Cache {
     fn degrade(&self, action: &str, path: &Path, error: &std::io::Error) {
         if self.run.failures.fetch_add(1, Ordering::Relaxed) == 0 {
             let dir = self.directory.as_deref().unwrap_or(Path::new("")).display();
-            eprintln!("warning: cache {dir} unusable (cannot {action} {}: {error}); continuing without it", path.display());
+            eprintln!(
+                "warning: cache {dir} unusable (cannot {action} {}: {error}); continuing without it",
+                path.display()
+            );
         }
     }
 
@@ -241,7 +278,11 @@ impl Cache {
         parameters: &P,
     ) -> Result<CacheKey, CacheError> {
         let serialise = |what, value: Result<Vec<u8>, serde_json::Error>| {
-            value.map_err(|source| CacheError::Serialise { stage: stage.to_string(), what, source })
+            value.map_err(|source| CacheError::Serialise {
+                stage: stage.to_string(),
+                what,
+                source,
+            })
         };
         let inputs = serialise("inputs", serde_json::to_vec(inputs))?;
         let parameters = serialise("parameters", serde_json::to_vec(parameters))?;
@@ -249,29 +290,52 @@ impl Cache {
         // Length-prefix each part so that no two different tuples hash the same byte stream.
         // The source fingerprint (build.rs) stands for the code version: any change of code or
         // data gives new keys, while every binary built from the same sources shares entries.
-        for part in [stage.as_bytes(), &inputs, &parameters, env!("JE_SOURCE_FINGERPRINT").as_bytes()] {
+        for part in [
+            stage.as_bytes(),
+            &inputs,
+            &parameters,
+            env!("JE_SOURCE_FINGERPRINT").as_bytes(),
+        ] {
             hasher.update((part.len() as u64).to_le_bytes());
             hasher.update(part);
         }
-        Ok(CacheKey { stage: stage.to_string(), digest_hex: to_hex(&hasher.finalize()) })
+        Ok(CacheKey {
+            stage: stage.to_string(),
+            digest_hex: to_hex(&hasher.finalize()),
+        })
     }
 
     /// File holding the entry of `key` (stage names are reduced to a safe file-name prefix).
     pub fn entry_path(&self, key: &CacheKey) -> Option<PathBuf> {
-        let safe_stage: String =
-            key.stage.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-        self.directory.as_ref().map(|d| d.join(format!("{safe_stage}-{}.entry", &key.digest_hex[..32])))
+        let safe_stage: String = key
+            .stage
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        self.directory
+            .as_ref()
+            .map(|d| d.join(format!("{safe_stage}-{}.entry", &key.digest_hex[..32])))
     }
 
     /// Looks an entry up and checks it (header, key, length, checksum, JSON shape).
     /// An entry that cannot be read at all (not a file, no permission) is a [`Lookup::Miss`]
     /// and warns once; in fresh mode only entries stored in this run are read.
     pub fn load<T: DeserializeOwned>(&self, key: &CacheKey) -> Lookup<T> {
-        let Some(path) = self.entry_path(key) else { return Lookup::Miss };
+        let Some(path) = self.entry_path(key) else {
+            return Lookup::Miss;
+        };
         if !self.may_read(&path) {
             return Lookup::Miss;
         }
-        let Some(bytes) = self.read_entry(&path) else { return Lookup::Miss };
+        let Some(bytes) = self.read_entry(&path) else {
+            return Lookup::Miss;
+        };
         match decode_entry(&bytes, key) {
             Ok(payload) => match serde_json::from_slice(payload) {
                 Ok(value) => Lookup::Hit(value),
@@ -284,9 +348,14 @@ impl Cache {
     /// Stores `value` under `key` (no-op when the cache is disabled). A cache that cannot be
     /// written is not an error: the entry is skipped and the first failure warns on stderr.
     pub fn store<T: Serialize + ?Sized>(&self, key: &CacheKey, value: &T) -> Result<(), CacheError> {
-        let Some(path) = self.entry_path(key) else { return Ok(()) };
-        let payload = serde_json::to_vec(value)
-            .map_err(|source| CacheError::Serialise { stage: key.stage.clone(), what: "output", source })?;
+        let Some(path) = self.entry_path(key) else {
+            return Ok(());
+        };
+        let payload = serde_json::to_vec(value).map_err(|source| CacheError::Serialise {
+            stage: key.stage.clone(),
+            what: "output",
+            source,
+        })?;
         let header = format!(
             "{ENTRY_MAGIC}\nkey {}\nlength {}\nsha256 {}\n",
             key.digest_hex,
@@ -302,16 +371,27 @@ impl Cache {
     /// Looks a binary entry up (see [`Cache::store_f64s`]) and checks it like a JSON entry
     /// (header, key, length, checksum), plus a payload length that is a whole number of f64.
     pub fn load_f64s(&self, key: &CacheKey) -> Lookup<Vec<f64>> {
-        let Some(path) = self.binary_entry_path(key) else { return Lookup::Miss };
+        let Some(path) = self.binary_entry_path(key) else {
+            return Lookup::Miss;
+        };
         if !self.may_read(&path) {
             return Lookup::Miss;
         }
-        let Some(bytes) = self.read_entry(&path) else { return Lookup::Miss };
+        let Some(bytes) = self.read_entry(&path) else {
+            return Lookup::Miss;
+        };
         match decode_entry_of_kind(&bytes, key, BINARY_ENTRY_MAGIC) {
             Ok(payload) if payload.len() % 8 == 0 => Lookup::Hit(
-                payload.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect(),
+                payload
+                    .chunks_exact(8)
+                    .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+                    .collect(),
             ),
-            Ok(payload) => Lookup::Corrupt(format!("{}: payload of {} bytes is not a whole number of f64", path.display(), payload.len())),
+            Ok(payload) => Lookup::Corrupt(format!(
+                "{}: payload of {} bytes is not a whole number of f64",
+                path.display(),
+                payload.len()
+            )),
             Err(reason) => Lookup::Corrupt(format!("{}: {reason}", path.display())),
         }
     }
@@ -320,12 +400,19 @@ impl Cache {
     /// header), atomically; no-op when the cache is disabled, skipped with one warning when it
     /// cannot be written.
     pub fn store_f64s(&self, key: &CacheKey, values: &[f64]) -> Result<(), CacheError> {
-        let Some(path) = self.binary_entry_path(key) else { return Ok(()) };
+        let Some(path) = self.binary_entry_path(key) else {
+            return Ok(());
+        };
         let mut payload = Vec::with_capacity(8 * values.len());
         for v in values {
             payload.extend_from_slice(&v.to_le_bytes());
         }
-        let header = format!("{BINARY_ENTRY_MAGIC}\nkey {}\nlength {}\nsha256 {}\n", key.digest_hex, payload.len(), sha256_hex(&payload));
+        let header = format!(
+            "{BINARY_ENTRY_MAGIC}\nkey {}\nlength {}\nsha256 {}\n",
+            key.digest_hex,
+            payload.len(),
+            sha256_hex(&payload)
+        );
         let mut bytes = header.into_bytes();
         bytes.extend_from_slice(&payload);
         self.write_entry(path, &bytes);
@@ -339,7 +426,11 @@ impl Cache {
 
     /// The binary counterpart of [`Cache::get_or_compute`]: cached f64 values of `key`, or
     /// `compute`d, stored and returned (a corrupt entry is recomputed and overwritten).
-    pub fn get_or_compute_f64s<E, F>(&self, key: &CacheKey, compute: F) -> Result<(Vec<f64>, CacheOutcome), CachedComputeError<E>>
+    pub fn get_or_compute_f64s<E, F>(
+        &self,
+        key: &CacheKey,
+        compute: F,
+    ) -> Result<(Vec<f64>, CacheOutcome), CachedComputeError<E>>
     where
         F: FnOnce() -> Result<Vec<f64>, E>,
     {
@@ -354,7 +445,11 @@ impl Cache {
     }
 
     /// Returns the cached value of `key`, or computes it with `compute`, stores it and returns it.
-    pub fn get_or_compute<T, E, F>(&self, key: &CacheKey, compute: F) -> Result<(T, CacheOutcome), CachedComputeError<E>>
+    pub fn get_or_compute<T, E, F>(
+        &self,
+        key: &CacheKey,
+        compute: F,
+    ) -> Result<(T, CacheOutcome), CachedComputeError<E>>
     where
         T: Serialize + DeserializeOwned,
         F: FnOnce() -> Result<T, E>,
@@ -380,8 +475,13 @@ fn decode_entry<'a>(bytes: &'a [u8], key: &CacheKey) -> Result<&'a [u8], String>
 fn decode_entry_of_kind<'a>(bytes: &'a [u8], key: &CacheKey, magic: &str) -> Result<&'a [u8], String> {
     let mut rest = bytes;
     let mut header_line = |name: &str| -> Result<String, String> {
-        let end = rest.iter().position(|&b| b == b'\n').ok_or_else(|| format!("truncated header (no {name} line)"))?;
-        let line = std::str::from_utf8(&rest[..end]).map_err(|_| format!("{name} line is not UTF-8"))?.to_string();
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n')
+            .ok_or_else(|| format!("truncated header (no {name} line)"))?;
+        let line = std::str::from_utf8(&rest[..end])
+            .map_err(|_| format!("{name} line is not UTF-8"))?
+            .to_string();
         rest = &rest[end + 1..];
         Ok(line)
     };
@@ -389,16 +489,23 @@ fn decode_entry_of_kind<'a>(bytes: &'a [u8], key: &CacheKey, magic: &str) -> Res
         return Err("not a cache entry of this format".into());
     }
     let field = |line: String, name: &str| -> Result<String, String> {
-        line.strip_prefix(&format!("{name} ")).map(str::to_string).ok_or_else(|| format!("missing `{name}` header"))
+        line.strip_prefix(&format!("{name} "))
+            .map(str::to_string)
+            .ok_or_else(|| format!("missing `{name}` header"))
     };
     let stored_key = field(header_line("key")?, "key")?;
     if stored_key != key.digest_hex {
         return Err("entry belongs to another key".into());
     }
-    let length: usize = field(header_line("length")?, "length")?.parse().map_err(|_| "bad length header".to_string())?;
+    let length: usize = field(header_line("length")?, "length")?
+        .parse()
+        .map_err(|_| "bad length header".to_string())?;
     let checksum = field(header_line("sha256")?, "sha256")?;
     if rest.len() != length {
-        return Err(format!("payload is {} bytes, header says {length} (truncated or extended)", rest.len()));
+        return Err(format!(
+            "payload is {} bytes, header says {length} (truncated or extended)",
+            rest.len()
+        ));
     }
     if sha256_hex(rest) != checksum {
         return Err("payload checksum mismatch".into());
@@ -465,7 +572,9 @@ mod tests {
         assert_eq!((value, calls), (vec![1.0, 2.0, 3.0], 1));
         assert!(matches!(outcome, CacheOutcome::RecomputedCorrupt(_)));
         // The rewritten entry is valid again and is used without computing.
-        let (_, outcome) = cache.get_or_compute(&key, || Err::<Vec<f64>, _>("must not run")).unwrap();
+        let (_, outcome) = cache
+            .get_or_compute(&key, || Err::<Vec<f64>, _>("must not run"))
+            .unwrap();
         assert_eq!(outcome, CacheOutcome::Hit);
         let _ = std::fs::remove_dir_all(dir);
     }
@@ -477,8 +586,12 @@ mod tests {
         let values = vec![0.1_f64, -0.0, 1.0 / 3.0, f64::MIN_POSITIVE, -1.5e300, 152_043.049];
         assert_eq!(cache.load_f64s(&key), Lookup::Miss);
         cache.store_f64s(&key, &values).unwrap();
-        let Lookup::Hit(back) = cache.load_f64s(&key) else { panic!("stored entry not found") };
-        assert!(back.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits()) && back.len() == values.len());
+        let Lookup::Hit(back) = cache.load_f64s(&key) else {
+            panic!("stored entry not found")
+        };
+        assert!(
+            back.iter().zip(&values).all(|(a, b)| a.to_bits() == b.to_bits()) && back.len() == values.len()
+        );
         // A JSON lookup of the same key does not read the binary file (different kind).
         assert_eq!(cache.load::<Vec<f64>>(&key), Lookup::Miss);
         let path = cache.binary_entry_path(&key).unwrap();
@@ -497,10 +610,14 @@ mod tests {
         let _ = wrong_kind.splice(0..BINARY_ENTRY_MAGIC.len(), ENTRY_MAGIC.bytes());
         std::fs::write(&path, &wrong_kind).unwrap();
         assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("not a cache entry")));
-        let (again, outcome) = cache.get_or_compute_f64s(&key, || Ok::<_, std::convert::Infallible>(values.clone())).unwrap();
+        let (again, outcome) = cache
+            .get_or_compute_f64s(&key, || Ok::<_, std::convert::Infallible>(values.clone()))
+            .unwrap();
         assert!(matches!(outcome, CacheOutcome::RecomputedCorrupt(_)));
         assert_eq!(again.len(), values.len());
-        let (_, outcome) = cache.get_or_compute_f64s(&key, || Err::<Vec<f64>, _>("must not run")).unwrap();
+        let (_, outcome) = cache
+            .get_or_compute_f64s(&key, || Err::<Vec<f64>, _>("must not run"))
+            .unwrap();
         assert_eq!(outcome, CacheOutcome::Hit);
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -43,10 +43,17 @@ pub enum ElementsError {
     RetrogradeEquatorial,
     /// An element is out of its domain (e ≥ 1, a ≤ 0, |ζ| ≥ 1, NaN...).
     #[error("element `{element}` = {value} is out of its domain ({reason})")]
-    InvalidElement { element: &'static str, value: f64, reason: &'static str },
+    InvalidElement {
+        element: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// Kepler's equation did not converge (only for pathological inputs).
     #[error("Kepler's equation did not converge for lambda = {mean_longitude_rad} rad, e = {eccentricity}")]
-    KeplerNoConvergence { mean_longitude_rad: f64, eccentricity: f64 },
+    KeplerNoConvergence {
+        mean_longitude_rad: f64,
+        eccentricity: f64,
+    },
 }
 
 /// A Saturn-centred cartesian state (km, km/s) in the Saturn-equator frame.
@@ -146,9 +153,19 @@ impl OsculatingElements {
     }
 
     fn validate(&self) -> Result<(), ElementsError> {
-        let invalid = |element, value, reason| Err(ElementsError::InvalidElement { element, value, reason });
+        let invalid = |element, value, reason| {
+            Err(ElementsError::InvalidElement {
+                element,
+                value,
+                reason,
+            })
+        };
         if !(self.semi_major_axis_km.is_finite() && self.semi_major_axis_km > 0.0) {
-            return invalid("semi_major_axis_km", self.semi_major_axis_km, "must be positive and finite");
+            return invalid(
+                "semi_major_axis_km",
+                self.semi_major_axis_km,
+                "must be positive and finite",
+            );
         }
         if !self.mean_longitude_rad.is_finite() {
             return invalid("mean_longitude_rad", self.mean_longitude_rad, "must be finite");
@@ -159,7 +176,11 @@ impl OsculatingElements {
         }
         let s = self.q.hypot(self.p);
         if !(s < 1.0) {
-            return invalid("|q + i p| = sin(I/2)", s, "must be < 1 (I = pi is not representable)");
+            return invalid(
+                "|q + i p| = sin(I/2)",
+                s,
+                "must be < 1 (I = pi is not representable)",
+            );
         }
         Ok(())
     }
@@ -194,7 +215,11 @@ fn mat_t_vec(m: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
 }
 
 fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn check_mu(mu_km3_s2: f64) -> Result<(), ElementsError> {
@@ -214,12 +239,23 @@ fn ellipse_coefficients(z: Complex64) -> (f64, Complex64) {
 }
 
 /// Osculating elements of a state, with μ = G(M♄ + m) in km³/s².
-pub fn cartesian_to_elements(state: &CartesianState, mu_km3_s2: f64) -> Result<OsculatingElements, ElementsError> {
+pub fn cartesian_to_elements(
+    state: &CartesianState,
+    mu_km3_s2: f64,
+) -> Result<OsculatingElements, ElementsError> {
     check_mu(mu_km3_s2)?;
     const NAMES: [&str; 6] = ["x", "y", "z", "vx", "vy", "vz"];
-    for (i, value) in state.position_km.iter().chain(state.velocity_km_s.iter()).enumerate() {
+    for (i, value) in state
+        .position_km
+        .iter()
+        .chain(state.velocity_km_s.iter())
+        .enumerate()
+    {
         if !value.is_finite() {
-            return Err(ElementsError::NonFiniteState { component: NAMES[i], value: *value });
+            return Err(ElementsError::NonFiniteState {
+                component: NAMES[i],
+                value: *value,
+            });
         }
     }
     let r = &state.position_km;
@@ -228,7 +264,9 @@ pub fn cartesian_to_elements(state: &CartesianState, mu_km3_s2: f64) -> Result<O
     let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     let inverse_a = 2.0 / r_norm - v2 / mu_km3_s2;
     if !(inverse_a > 0.0) || r_norm == 0.0 {
-        return Err(ElementsError::NotElliptic { inverse_semi_major_axis_per_km: inverse_a });
+        return Err(ElementsError::NotElliptic {
+            inverse_semi_major_axis_per_km: inverse_a,
+        });
     }
     let a = 1.0 / inverse_a;
 
@@ -259,7 +297,9 @@ pub fn cartesian_to_elements(state: &CartesianState, mu_km3_s2: f64) -> Result<O
     let h = (c1 * rp[1] - rv * vp[1]) / mu_km3_s2;
     let z = Complex64::new(k, h);
     if !(z.norm() < 1.0) {
-        return Err(ElementsError::NotElliptic { inverse_semi_major_axis_per_km: inverse_a });
+        return Err(ElementsError::NotElliptic {
+            inverse_semi_major_axis_per_km: inverse_a,
+        });
     }
 
     // Eccentric longitude: w = (X+iY)/a + z = A u + B ū with u = e^{iF}; solve the 2×2 system.
@@ -300,11 +340,17 @@ pub fn eccentric_longitude_rad(mean_longitude_rad: f64, k: f64, h: f64) -> Resul
     if (f - k * s + h * c - lambda).abs() < 1e-13 {
         return Ok(f);
     }
-    Err(ElementsError::KeplerNoConvergence { mean_longitude_rad, eccentricity: k.hypot(h) })
+    Err(ElementsError::KeplerNoConvergence {
+        mean_longitude_rad,
+        eccentricity: k.hypot(h),
+    })
 }
 
 /// Cartesian state of osculating elements, with μ = G(M♄ + m) in km³/s².
-pub fn elements_to_cartesian(elements: &OsculatingElements, mu_km3_s2: f64) -> Result<CartesianState, ElementsError> {
+pub fn elements_to_cartesian(
+    elements: &OsculatingElements,
+    mu_km3_s2: f64,
+) -> Result<CartesianState, ElementsError> {
     check_mu(mu_km3_s2)?;
     elements.validate()?;
     let a = elements.semi_major_axis_km;
@@ -327,9 +373,8 @@ pub fn elements_to_cartesian(elements: &OsculatingElements, mu_km3_s2: f64) -> R
 /// Mean longitude advanced along the unperturbed Kepler orbit by `dt_s` seconds.
 pub fn kepler_advance(elements: &OsculatingElements, mu_km3_s2: f64, dt_s: f64) -> OsculatingElements {
     let mut out = *elements;
-    out.mean_longitude_rad = crate::units::wrap_pi(
-        elements.mean_longitude_rad + elements.mean_motion_rad_per_s(mu_km3_s2) * dt_s,
-    );
+    out.mean_longitude_rad =
+        crate::units::wrap_pi(elements.mean_longitude_rad + elements.mean_motion_rad_per_s(mu_km3_s2) * dt_s);
     out
 }
 
@@ -349,7 +394,10 @@ mod tests {
     fn circular_equatorial_orbit_has_zero_z_and_zeta() {
         let r = 150_000.0;
         let v = (MU / r).sqrt();
-        let state = CartesianState { position_km: [0.0, r, 0.0], velocity_km_s: [-v, 0.0, 0.0] };
+        let state = CartesianState {
+            position_km: [0.0, r, 0.0],
+            velocity_km_s: [-v, 0.0, 0.0],
+        };
         let el = cartesian_to_elements(&state, MU).unwrap();
         assert!((el.semi_major_axis_km - r).abs() < 1e-9 * r);
         assert!(el.eccentricity() < 1e-14 && el.q.hypot(el.p) < 1e-15);
@@ -367,7 +415,9 @@ mod tests {
             mean_longitude_rad: 0.3,
         };
         let el = OsculatingElements::from_classical(&c);
-        let back = cartesian_to_elements(&elements_to_cartesian(&el, MU).unwrap(), MU).unwrap().to_classical();
+        let back = cartesian_to_elements(&elements_to_cartesian(&el, MU).unwrap(), MU)
+            .unwrap()
+            .to_classical();
         assert!((back.eccentricity - 0.2).abs() < 1e-13);
         assert!((back.inclination_rad - 0.4).abs() < 1e-13);
         assert!(angle_difference_rad(back.longitude_of_pericentre_rad, 1.1).abs() < 1e-12);
@@ -386,14 +436,45 @@ mod tests {
 
     #[test]
     fn hyperbolic_and_bad_inputs_are_errors() {
-        let state = CartesianState { position_km: [1e5, 0.0, 0.0], velocity_km_s: [0.0, 100.0, 0.0] };
-        assert!(matches!(cartesian_to_elements(&state, MU), Err(ElementsError::NotElliptic { .. })));
-        let radial = CartesianState { position_km: [1e5, 0.0, 0.0], velocity_km_s: [1.0, 0.0, 0.0] };
-        assert_eq!(cartesian_to_elements(&radial, MU), Err(ElementsError::ZeroAngularMomentum));
-        let nan = CartesianState { position_km: [f64::NAN, 0.0, 0.0], velocity_km_s: [0.0, 1.0, 0.0] };
-        assert!(matches!(cartesian_to_elements(&nan, MU), Err(ElementsError::NonFiniteState { component: "x", .. })));
-        let bad = OsculatingElements { semi_major_axis_km: 1e5, mean_longitude_rad: 0.0, k: 0.8, h: 0.8, q: 0.0, p: 0.0 };
-        assert!(matches!(elements_to_cartesian(&bad, MU), Err(ElementsError::InvalidElement { .. })));
-        assert!(matches!(cartesian_to_elements(&radial, -1.0), Err(ElementsError::InvalidMu { .. })));
+        let state = CartesianState {
+            position_km: [1e5, 0.0, 0.0],
+            velocity_km_s: [0.0, 100.0, 0.0],
+        };
+        assert!(matches!(
+            cartesian_to_elements(&state, MU),
+            Err(ElementsError::NotElliptic { .. })
+        ));
+        let radial = CartesianState {
+            position_km: [1e5, 0.0, 0.0],
+            velocity_km_s: [1.0, 0.0, 0.0],
+        };
+        assert_eq!(
+            cartesian_to_elements(&radial, MU),
+            Err(ElementsError::ZeroAngularMomentum)
+        );
+        let nan = CartesianState {
+            position_km: [f64::NAN, 0.0, 0.0],
+            velocity_km_s: [0.0, 1.0, 0.0],
+        };
+        assert!(matches!(
+            cartesian_to_elements(&nan, MU),
+            Err(ElementsError::NonFiniteState { component: "x", .. })
+        ));
+        let bad = OsculatingElements {
+            semi_major_axis_km: 1e5,
+            mean_longitude_rad: 0.0,
+            k: 0.8,
+            h: 0.8,
+            q: 0.0,
+            p: 0.0,
+        };
+        assert!(matches!(
+            elements_to_cartesian(&bad, MU),
+            Err(ElementsError::InvalidElement { .. })
+        ));
+        assert!(matches!(
+            cartesian_to_elements(&radial, -1.0),
+            Err(ElementsError::InvalidMu { .. })
+        ));
     }
 }

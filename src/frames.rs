@@ -120,11 +120,7 @@ impl PolePosition {
     pub fn unit_vector_icrf(&self) -> Vector3<f64> {
         let alpha = self.right_ascension_deg / DEG_PER_RAD;
         let delta = self.declination_deg / DEG_PER_RAD;
-        Vector3::new(
-            delta.cos() * alpha.cos(),
-            delta.cos() * alpha.sin(),
-            delta.sin(),
-        )
+        Vector3::new(delta.cos() * alpha.cos(), delta.cos() * alpha.sin(), delta.sin())
     }
 }
 
@@ -241,11 +237,7 @@ mod tests {
         assert_orthonormal(&m);
         // Independent construction: rows of the matrix are the new axes in ICRF components.
         let z_axis = pole.unit_vector_icrf();
-        let ecliptic_pole_icrf = Vector3::new(
-            0.0,
-            -obliquity_j2000_rad().sin(),
-            obliquity_j2000_rad().cos(),
-        );
+        let ecliptic_pole_icrf = Vector3::new(0.0, -obliquity_j2000_rad().sin(), obliquity_j2000_rad().cos());
         let x_axis = ecliptic_pole_icrf.cross(&z_axis).normalize();
         let y_axis = z_axis.cross(&x_axis);
         assert!((m * z_axis - Vector3::z()).norm() < 1e-15);
@@ -259,11 +251,7 @@ mod tests {
 
     #[test]
     fn rotations_between_all_frames_are_consistent() {
-        let frames = [
-            FrameId::Icrf,
-            FrameId::EclipticJ2000,
-            FrameId::SaturnEquatorJ2000,
-        ];
+        let frames = [FrameId::Icrf, FrameId::EclipticJ2000, FrameId::SaturnEquatorJ2000];
         let v = [123_456.789, -98_765.432, 1_234.5];
         for &a in &frames {
             for &b in &frames {
@@ -340,13 +328,11 @@ mod tests {
         let p0 = PolePosition::saturn_iau_at(0.0);
         let p1 = PolePosition::saturn_iau_at(1.0);
         assert!(
-            (p1.right_ascension_deg - p0.right_ascension_deg - SATURN_POLE_RA_RATE_DEG_PER_CENTURY)
-                .abs()
+            (p1.right_ascension_deg - p0.right_ascension_deg - SATURN_POLE_RA_RATE_DEG_PER_CENTURY).abs()
                 < 1e-12
         );
         assert!(
-            (p1.declination_deg - p0.declination_deg - SATURN_POLE_DEC_RATE_DEG_PER_CENTURY).abs()
-                < 1e-12
+            (p1.declination_deg - p0.declination_deg - SATURN_POLE_DEC_RATE_DEG_PER_CENTURY).abs() < 1e-12
         );
         assert!((p0.unit_vector_icrf().norm() - 1.0).abs() < 1e-15);
     }

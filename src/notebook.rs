@@ -24,7 +24,12 @@ use std::fmt::Write as _;
 pub enum DisplayError {
     /// A row does not have one cell per header column.
     #[error("table `{title}`: row {row} has {cells} cells, the header has {columns} columns")]
-    RowWidth { title: String, row: usize, cells: usize, columns: usize },
+    RowWidth {
+        title: String,
+        row: usize,
+        cells: usize,
+        columns: usize,
+    },
     /// No published table carries this label.
     #[error("no published table has the label `{label}` (is `data/published/` loaded?)")]
     UnknownLabel { label: String },
@@ -44,7 +49,11 @@ pub struct DisplayTable {
 impl DisplayTable {
     /// An empty table with these column names.
     pub fn new(title: impl Into<String>, header: Vec<String>) -> Self {
-        DisplayTable { title: title.into(), header, rows: Vec::new() }
+        DisplayTable {
+            title: title.into(),
+            header,
+            rows: Vec::new(),
+        }
     }
 
     /// Appends a row; it must have one cell per column.
@@ -67,7 +76,13 @@ impl DisplayTable {
             .iter()
             .enumerate()
             .map(|(c, name)| {
-                self.rows.iter().filter_map(|r| r.get(c)).map(|s| s.chars().count()).chain([name.chars().count()]).max().unwrap_or(0)
+                self.rows
+                    .iter()
+                    .filter_map(|r| r.get(c))
+                    .map(|s| s.chars().count())
+                    .chain([name.chars().count()])
+                    .max()
+                    .unwrap_or(0)
             })
             .collect()
     }
@@ -85,13 +100,25 @@ impl DisplayTable {
             let padded: Vec<String> = cells
                 .iter()
                 .zip(&widths)
-                .map(|(cell, &w)| if looks_numeric(cell) { format!("{cell:>w$}") } else { format!("{cell:<w$}") })
+                .map(|(cell, &w)| {
+                    if looks_numeric(cell) {
+                        format!("{cell:>w$}")
+                    } else {
+                        format!("{cell:<w$}")
+                    }
+                })
                 .collect();
             padded.join("  ")
         };
         out.push_str(&line(&self.header));
         out.push('\n');
-        out.push_str(&widths.iter().map(|w| "-".repeat(*w)).collect::<Vec<_>>().join("  "));
+        out.push_str(
+            &widths
+                .iter()
+                .map(|w| "-".repeat(*w))
+                .collect::<Vec<_>>()
+                .join("  "),
+        );
         out.push('\n');
         for row in &self.rows {
             out.push_str(&line(row));
@@ -104,18 +131,30 @@ impl DisplayTable {
     pub fn to_html(&self) -> String {
         let mut out = String::from("<table style=\"border-collapse:collapse;font-size:90%\">");
         if !self.title.is_empty() {
-            let _ = write!(out, "<caption style=\"text-align:left;font-weight:bold\">{}</caption>", escape_html(&self.title));
+            let _ = write!(
+                out,
+                "<caption style=\"text-align:left;font-weight:bold\">{}</caption>",
+                escape_html(&self.title)
+            );
         }
         out.push_str("<thead><tr>");
         for name in &self.header {
-            let _ = write!(out, "<th style=\"padding:2px 8px;border-bottom:1px solid #888\">{}</th>", escape_html(name));
+            let _ = write!(
+                out,
+                "<th style=\"padding:2px 8px;border-bottom:1px solid #888\">{}</th>",
+                escape_html(name)
+            );
         }
         out.push_str("</tr></thead><tbody>");
         for row in &self.rows {
             out.push_str("<tr>");
             for cell in row {
                 let align = if looks_numeric(cell) { "right" } else { "left" };
-                let _ = write!(out, "<td style=\"padding:2px 8px;text-align:{align}\">{}</td>", escape_html(cell));
+                let _ = write!(
+                    out,
+                    "<td style=\"padding:2px 8px;text-align:{align}\">{}</td>",
+                    escape_html(cell)
+                );
             }
             out.push_str("</tr>");
         }
@@ -125,8 +164,14 @@ impl DisplayTable {
 
     /// The evcxr display protocol: plain text and HTML representations on standard output.
     pub fn evcxr_display(&self) {
-        println!("EVCXR_BEGIN_CONTENT text/plain\n{}EVCXR_END_CONTENT", self.to_text());
-        println!("EVCXR_BEGIN_CONTENT text/html\n{}\nEVCXR_END_CONTENT", self.to_html());
+        println!(
+            "EVCXR_BEGIN_CONTENT text/plain\n{}EVCXR_END_CONTENT",
+            self.to_text()
+        );
+        println!(
+            "EVCXR_BEGIN_CONTENT text/html\n{}\nEVCXR_END_CONTENT",
+            self.to_html()
+        );
     }
 }
 
@@ -146,14 +191,19 @@ pub struct SvgImage {
 impl SvgImage {
     /// The evcxr display protocol: the SVG document on standard output.
     pub fn evcxr_display(&self) {
-        println!("EVCXR_BEGIN_CONTENT image/svg+xml\n{}\nEVCXR_END_CONTENT", self.svg);
+        println!(
+            "EVCXR_BEGIN_CONTENT image/svg+xml\n{}\nEVCXR_END_CONTENT",
+            self.svg
+        );
     }
 }
 
 /// Figure data drawn by the report's own renderer (`report::plots::render_svg`, with the font
 /// shipped in `assets/`), so that a notebook's figure looks like the report's.
 pub fn figure_svg(label: &str, figure: &Figure) -> Result<SvgImage, crate::report::plots::PlotError> {
-    Ok(SvgImage { svg: crate::report::plots::render_svg(label, figure)? })
+    Ok(SvgImage {
+        svg: crate::report::plots::render_svg(label, figure)?,
+    })
 }
 
 /// Escapes the five characters HTML gives a meaning to.
@@ -201,7 +251,10 @@ pub fn format_significant(value: f64, significant: usize) -> String {
 
 /// The comparison rows whose key belongs to one of `labels` (`<label>/...`), in their order.
 pub fn rows_of_labels<S: AsRef<str>>(rows: &[ComparisonRow], labels: &[S]) -> Vec<ComparisonRow> {
-    rows.iter().filter(|r| labels.iter().any(|l| r.key.label == l.as_ref())).cloned().collect()
+    rows.iter()
+        .filter(|r| labels.iter().any(|l| r.key.label == l.as_ref()))
+        .cloned()
+        .collect()
 }
 
 /// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
@@ -219,8 +272,21 @@ pub fn status_counts_text(rows: &[ComparisonRow]) -> String {
 
 /// The comparison rows as a table: key, regenerated, printed, unit, relative deviation,
 /// tolerance, status and the written reason (of a deviation or of a missing value).
-pub fn comparison_table(title: impl Into<String>, rows: &[ComparisonRow], published: &PublishedSet) -> DisplayTable {
-    let header = ["key", "regenerated", "paper", "unit", "rel. dev.", "tolerance", "status", "reason"];
+pub fn comparison_table(
+    title: impl Into<String>,
+    rows: &[ComparisonRow],
+    published: &PublishedSet,
+) -> DisplayTable {
+    let header = [
+        "key",
+        "regenerated",
+        "paper",
+        "unit",
+        "rel. dev.",
+        "tolerance",
+        "status",
+        "reason",
+    ];
     let mut table = DisplayTable::new(title, header.iter().map(|h| h.to_string()).collect());
     for r in rows {
         let printed = published.get(&r.key.to_string());
@@ -251,8 +317,14 @@ pub fn comparison_table(title: impl Into<String>, rows: &[ComparisonRow], publis
 /// regenerated value (rounded like the printed one, see [`format_like_printed`]), the printed
 /// value, and the comparison's status of that cell. Term tables start with the printed `N` and
 /// the integer combination (named in the header).
-pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSet) -> Result<DisplayTable, DisplayError> {
-    let table = published.table(label).ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
+pub fn side_by_side(
+    label: &str,
+    rows: &[ComparisonRow],
+    published: &PublishedSet,
+) -> Result<DisplayTable, DisplayError> {
+    let table = published
+        .table(label)
+        .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
     let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
     let mut row_names: Vec<&str> = Vec::new();
     let mut columns: Vec<&str> = Vec::new();
@@ -273,7 +345,12 @@ pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSe
         None => "row".to_string(),
     });
     for c in &columns {
-        let unit = table.values.iter().find(|v| v.column == *c).map(|v| v.unit.as_str()).unwrap_or("");
+        let unit = table
+            .values
+            .iter()
+            .find(|v| v.column == *c)
+            .map(|v| v.unit.as_str())
+            .unwrap_or("");
         header.push(format!("{c} ({unit})"));
         header.push(format!("{c}, paper"));
         header.push(format!("{c}, status"));
@@ -292,7 +369,9 @@ pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSe
                 None => cells.extend(["".to_string(), "".to_string(), "".to_string()]),
                 Some(p) => {
                     let comparison = by_key.get(p.key.as_str());
-                    let regenerated = comparison.and_then(|r| r.value).map_or_else(|| "—".into(), |v| format_like_printed(v, p));
+                    let regenerated = comparison
+                        .and_then(|r| r.value)
+                        .map_or_else(|| "—".into(), |v| format_like_printed(v, p));
                     let status = comparison.map_or("not compared", |r| r.status.as_str());
                     cells.extend([regenerated, printed_text(p), status.to_string()]);
                 }
@@ -306,13 +385,20 @@ pub fn side_by_side(label: &str, rows: &[ComparisonRow], published: &PublishedSe
 /// The rows of an artifact's own table (for CSV export and display), when it has one.
 pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
     let rows = artifact.table.as_ref()?;
-    Some(DisplayTable { title: format!("{}: {}", artifact.label, artifact.title), header: rows.header.clone(), rows: rows.rows.clone() })
+    Some(DisplayTable {
+        title: format!("{}: {}", artifact.label, artifact.title),
+        header: rows.header.clone(),
+        rows: rows.rows.clone(),
+    })
 }
 
 /// Keys (`<label>/<row>/<column>`) of the comparison rows that fall under `label`, with their
 /// (row, column) split; used to check that a table shows every compared cell.
 pub fn compared_cells<'a>(label: &str, rows: &'a [ComparisonRow]) -> Vec<(&'a str, &'a str)> {
-    rows.iter().filter(|r| r.key.label == label).map(|r| (r.key.row.as_str(), r.key.column.as_str())).collect()
+    rows.iter()
+        .filter(|r| r.key.label == label)
+        .map(|r| (r.key.row.as_str(), r.key.column.as_str()))
+        .collect()
 }
 
 #[cfg(test)]
@@ -383,7 +469,10 @@ reason = "a synthetic period tolerance of 1e-3"
 "#;
         std::fs::write(dir.path().join("tolerances.toml"), policy).unwrap();
         let set = crate::paper::published::load_published_dir(&published).expect("loads");
-        assert_eq!(set.table("tab:synthetic").map(|t| t.values.len()), Some(table.values.len()));
+        assert_eq!(
+            set.table("tab:synthetic").map(|t| t.values.len()),
+            Some(table.values.len())
+        );
         (dir, set)
     }
 
@@ -392,7 +481,10 @@ reason = "a synthetic period tolerance of 1e-3"
         // Two cells inside their tolerance, one outside with a cause that covers it, none missing.
         art.push(RegeneratedValue::new("tab:synthetic/0,1/amplitude", 13.2, "km"));
         art.push(RegeneratedValue::new("tab:synthetic/0,1/period", 2901.0, "d"));
-        art.push(RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m").because(0.2, "synthetic deviation"));
+        art.push(
+            RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m")
+                .because(0.2, "synthetic deviation"),
+        );
         compare(set, &[art]).expect("comparable")
     }
 
@@ -406,14 +498,26 @@ reason = "a synthetic period tolerance of 1e-3"
         assert_eq!(table.header[1], "combination (lambda, phi)");
         assert_eq!(table.rows.len(), 2, "one line per printed row");
         // Row 0,1: amplitude 13.2 vs 13.25 (rel 3.8e-3 < 1e-2), period 2901 vs 2900.5 (1.7e-4 < 1e-3).
-        assert_eq!(table.rows[0][..5], ["2", "0,1", "13.200", "13.25", "reproduced"].map(String::from));
-        assert_eq!(table.rows[0][5..], ["2901.00", "2900.5", "reproduced"].map(String::from));
+        assert_eq!(
+            table.rows[0][..5],
+            ["2", "0,1", "13.200", "13.25", "reproduced"].map(String::from)
+        );
+        assert_eq!(
+            table.rows[0][5..],
+            ["2901.00", "2900.5", "reproduced"].map(String::from)
+        );
         // Row 1,0: 5 m = 5.0e-3 km, printed 4.5×10^-3 (rel 0.11): deviates; no period printed.
-        assert_eq!(table.rows[1][2..5], ["5.00×10^-3", "4.5×10^-3", "deviates"].map(String::from));
+        assert_eq!(
+            table.rows[1][2..5],
+            ["5.00×10^-3", "4.5×10^-3", "deviates"].map(String::from)
+        );
         assert_eq!(table.rows[1][5..], ["", "", ""].map(String::from));
         // Every compared cell of the label appears in the table.
         assert_eq!(compared_cells("tab:synthetic", &rows).len(), 3);
-        assert!(matches!(side_by_side("tab:absent", &rows, &set), Err(DisplayError::UnknownLabel { .. })));
+        assert!(matches!(
+            side_by_side("tab:absent", &rows, &set),
+            Err(DisplayError::UnknownLabel { .. })
+        ));
     }
 
     #[test]
@@ -429,10 +533,16 @@ reason = "a synthetic period tolerance of 1e-3"
         assert_eq!(deviating[7], "synthetic deviation");
         let counts = status_counts_text(&rows);
         assert!(counts.starts_with("3 published values compared"));
-        assert!(counts.contains("reproduced 2") && counts.contains("deviates   1"), "{counts}");
+        assert!(
+            counts.contains("reproduced 2") && counts.contains("deviates   1"),
+            "{counts}"
+        );
         assert!(!counts.contains("missing"));
         assert_eq!(rows_of_labels(&rows, &["tab:synthetic"]).len(), 3);
-        assert!(rows_of_labels(&rows, &["tab:synth"]).is_empty(), "a label prefix is not a label");
+        assert!(
+            rows_of_labels(&rows, &["tab:synth"]).is_empty(),
+            "a label prefix is not a label"
+        );
     }
 
     #[test]
@@ -441,13 +551,24 @@ reason = "a synthetic period tolerance of 1e-3"
         t.push_row(vec!["a&b".into(), "1.5".into()]).unwrap();
         t.push_row(vec!["longer name".into(), "-12.25e3".into()]).unwrap();
         let err = t.push_row(vec!["only one".into()]).unwrap_err();
-        assert_eq!(err, DisplayError::RowWidth { title: "T <1>".into(), row: 2, cells: 1, columns: 2 });
+        assert_eq!(
+            err,
+            DisplayError::RowWidth {
+                title: "T <1>".into(),
+                row: 2,
+                cells: 1,
+                columns: 2
+            }
+        );
         let text = t.to_text();
         let lines: Vec<&str> = text.lines().skip(1).collect();
         let width = lines[0].chars().count();
         assert!(lines.iter().all(|l| l.chars().count() == width), "{text}");
         // Numbers right-aligned: both values end in the last column.
-        assert!(lines[2].ends_with(" 1.5") && lines[3].ends_with("-12.25e3"), "{text}");
+        assert!(
+            lines[2].ends_with(" 1.5") && lines[3].ends_with("-12.25e3"),
+            "{text}"
+        );
         let html = t.to_html();
         assert!(html.contains("T &lt;1&gt;") && html.contains("a&amp;b") && !html.contains("a&b"));
         assert_eq!(html.matches("<tr>").count(), 3);
@@ -456,16 +577,48 @@ reason = "a synthetic period tolerance of 1e-3"
     #[test]
     fn figures_are_drawn_by_the_report_renderer() {
         use crate::paper::artifact::{Panel, Series};
-        let line = Series { name: "a line".into(), x: vec![0.0, 1.0, 2.0], y: vec![1.0, 3.0, 2.0], points: false };
-        let marker = Series { name: "marker".into(), x: vec![1.5], y: vec![2.5], points: true };
-        let panel = Panel { title: "synthetic panel".into(), x_label: "x".into(), y_label: "y".into(), series: vec![line, marker] };
-        let figure = Figure { panels: vec![panel.clone(), panel], columns: 2 };
+        let line = Series {
+            name: "a line".into(),
+            x: vec![0.0, 1.0, 2.0],
+            y: vec![1.0, 3.0, 2.0],
+            points: false,
+        };
+        let marker = Series {
+            name: "marker".into(),
+            x: vec![1.5],
+            y: vec![2.5],
+            points: true,
+        };
+        let panel = Panel {
+            title: "synthetic panel".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series: vec![line, marker],
+        };
+        let figure = Figure {
+            panels: vec![panel.clone(), panel],
+            columns: 2,
+        };
         let image = figure_svg("fig:synthetic", &figure).expect("drawable");
         let (w, h) = crate::report::plots::svg_size_px(&figure);
-        assert!(image.svg.starts_with("<svg") && image.svg.contains(&format!("width=\"{w}\"")) && image.svg.contains(&format!("height=\"{h}\"")));
-        assert_eq!(image.svg.matches("synthetic panel").count(), 2, "one caption per panel");
-        let empty = Figure { panels: vec![], columns: 1 };
-        assert!(figure_svg("fig:empty", &empty).is_err(), "a figure without panels is refused, not drawn blank");
+        assert!(
+            image.svg.starts_with("<svg")
+                && image.svg.contains(&format!("width=\"{w}\""))
+                && image.svg.contains(&format!("height=\"{h}\""))
+        );
+        assert_eq!(
+            image.svg.matches("synthetic panel").count(),
+            2,
+            "one caption per panel"
+        );
+        let empty = Figure {
+            panels: vec![],
+            columns: 1,
+        };
+        assert!(
+            figure_svg("fig:empty", &empty).is_err(),
+            "a figure without panels is refused, not drawn blank"
+        );
     }
 
     #[test]
@@ -476,6 +629,11 @@ reason = "a synthetic period tolerance of 1e-3"
         assert_eq!(format_significant(3304.01449932, 7), "3304.014");
         assert_eq!(format_significant(1.234567e-5, 3), "1.23e-5");
         assert_eq!(format_significant(0.0, 3), "0");
-        assert!(looks_numeric("-1.5×10^-3") && looks_numeric("+2.00e-4") && !looks_numeric("0,1,0") && !looks_numeric("—"));
+        assert!(
+            looks_numeric("-1.5×10^-3")
+                && looks_numeric("+2.00e-4")
+                && !looks_numeric("0,1,0")
+                && !looks_numeric("—")
+        );
     }
 }

@@ -20,7 +20,11 @@ pub enum ParamsError {
     #[error("parameter file {origin}: {message}")]
     Parse { origin: String, message: String },
     #[error("parameter file {origin}: invalid parameter `{parameter}`: {reason}")]
-    Invalid { origin: String, parameter: String, reason: String },
+    Invalid {
+        origin: String,
+        parameter: String,
+        reason: String,
+    },
 }
 
 /// Saturn's constants (`tab:param`; J4, J6 from the same source).
@@ -195,7 +199,9 @@ fn default_perturber_rings() -> bool {
 
 impl Default for EphemerisModelOptions {
     fn default() -> Self {
-        EphemerisModelOptions { perturber_rings: default_perturber_rings() }
+        EphemerisModelOptions {
+            perturber_rings: default_perturber_rings(),
+        }
     }
 }
 
@@ -208,15 +214,19 @@ impl Parameters {
     /// Reads and validates a parameter file.
     pub fn from_toml_file(path: impl AsRef<Path>) -> Result<Self, ParamsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| ParamsError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
     /// Parses and validates parameters; `origin` names the text in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, ParamsError> {
-        let params: Parameters = toml::from_str(text)
-            .map_err(|e| ParamsError::Parse { origin: origin.to_string(), message: e.to_string() })?;
+        let params: Parameters = toml::from_str(text).map_err(|e| ParamsError::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
         params.validate(origin)?;
         Ok(params)
     }
@@ -298,7 +308,11 @@ struct Validator<'a> {
 
 impl Validator<'_> {
     fn invalid(&self, parameter: impl Into<String>, reason: impl Into<String>) -> ParamsError {
-        ParamsError::Invalid { origin: self.origin.to_string(), parameter: parameter.into(), reason: reason.into() }
+        ParamsError::Invalid {
+            origin: self.origin.to_string(),
+            parameter: parameter.into(),
+            reason: reason.into(),
+        }
     }
 
     fn require(&self, ok: bool, parameter: &str, reason: impl FnOnce() -> String) -> Result<(), ParamsError> {
@@ -310,7 +324,9 @@ impl Validator<'_> {
     }
 
     fn positive(&self, parameter: &str, v: f64) -> Result<(), ParamsError> {
-        self.require(v.is_finite() && v > 0.0, parameter, || format!("must be a positive finite number, got {v}"))
+        self.require(v.is_finite() && v > 0.0, parameter, || {
+            format!("must be a positive finite number, got {v}")
+        })
     }
 
     fn finite(&self, parameter: &str, v: f64) -> Result<(), ParamsError> {
@@ -318,7 +334,9 @@ impl Validator<'_> {
     }
 
     fn source(&self, parameter: &str, text: &str) -> Result<(), ParamsError> {
-        self.require(!text.trim().is_empty(), parameter, || "must name where the values come from".to_string())
+        self.require(!text.trim().is_empty(), parameter, || {
+            "must name where the values come from".to_string()
+        })
     }
 
     fn parameters(&self, p: &Parameters) -> Result<(), ParamsError> {
@@ -340,7 +358,10 @@ impl Validator<'_> {
         self.positive("saturn.radius_mean_km", s.radius_mean_km)?;
         let ratio = s.radius_mean_km / s.radius_equatorial_km;
         self.require(ratio <= 1.0, "saturn.radius_mean_km", || {
-            format!("mean radius {} km exceeds the equatorial radius {} km", s.radius_mean_km, s.radius_equatorial_km)
+            format!(
+                "mean radius {} km exceeds the equatorial radius {} km",
+                s.radius_mean_km, s.radius_equatorial_km
+            )
         })?;
         self.require(ratio >= MIN_SATURN_MEAN_OVER_EQUATORIAL_RADIUS, "saturn.radius_mean_km", || {
             format!(
@@ -350,7 +371,10 @@ impl Validator<'_> {
         })?;
         self.positive("saturn.j2", s.j2)?;
         self.require(s.j2 < MAX_SATURN_J2, "saturn.j2", || {
-            format!("J2 = {} exceeds {MAX_SATURN_J2}, beyond a rotating fluid planet (k2 q/3)", s.j2)
+            format!(
+                "J2 = {} exceeds {MAX_SATURN_J2}, beyond a rotating fluid planet (k2 q/3)",
+                s.j2
+            )
         })?;
         self.finite("saturn.j4", s.j4)?;
         self.require(s.j4 <= 0.0 && s.j4.abs() < s.j2, "saturn.j4", || {
@@ -376,20 +400,48 @@ impl Validator<'_> {
             let path = format!("observations.{k}.{name}");
             self.positive(&format!("{path}.value"), u.value)?;
             for (bar, v) in [("plus", u.plus), ("minus", u.minus)] {
-                self.require(v.is_finite() && v >= 0.0 && v < u.value, &format!("{path}.{bar}"), || {
-                    format!("a 1σ bar must be non-negative and below the value {}, got {v}", u.value)
-                })?;
+                self.require(
+                    v.is_finite() && v >= 0.0 && v < u.value,
+                    &format!("{path}.{bar}"),
+                    || {
+                        format!(
+                            "a 1σ bar must be non-negative and below the value {}, got {v}",
+                            u.value
+                        )
+                    },
+                )?;
             }
         }
-        self.require(obs.b_minus_a_over_c.value < 1.0, &format!("observations.{k}.b_minus_a_over_c.value"), || {
-            format!("(B − A)/C must be below 1 (B ≤ C), got {}", obs.b_minus_a_over_c.value)
-        })?;
-        self.require(obs.a_km.value >= obs.b_km.value, &format!("observations.{k}.b_km.value"), || {
-            format!("semi-axes must be ordered a ≥ b ≥ c, got a = {} < b = {}", obs.a_km.value, obs.b_km.value)
-        })?;
-        self.require(obs.b_km.value >= obs.c_km.value, &format!("observations.{k}.c_km.value"), || {
-            format!("semi-axes must be ordered a ≥ b ≥ c, got b = {} < c = {}", obs.b_km.value, obs.c_km.value)
-        })?;
+        self.require(
+            obs.b_minus_a_over_c.value < 1.0,
+            &format!("observations.{k}.b_minus_a_over_c.value"),
+            || {
+                format!(
+                    "(B − A)/C must be below 1 (B ≤ C), got {}",
+                    obs.b_minus_a_over_c.value
+                )
+            },
+        )?;
+        self.require(
+            obs.a_km.value >= obs.b_km.value,
+            &format!("observations.{k}.b_km.value"),
+            || {
+                format!(
+                    "semi-axes must be ordered a ≥ b ≥ c, got a = {} < b = {}",
+                    obs.a_km.value, obs.b_km.value
+                )
+            },
+        )?;
+        self.require(
+            obs.b_km.value >= obs.c_km.value,
+            &format!("observations.{k}.c_km.value"),
+            || {
+                format!(
+                    "semi-axes must be ordered a ≥ b ≥ c, got b = {} < c = {}",
+                    obs.b_km.value, obs.c_km.value
+                )
+            },
+        )?;
         self.source(&format!("observations.{k}.source"), &obs.source)
     }
 
@@ -410,12 +462,26 @@ impl Validator<'_> {
             )
         })?;
         // Radii: c ≤ (abc)^{1/3} ≤ a for an ellipsoid, and agreement with tab:observ.
-        self.require(sat.polar_radius_km <= sat.mean_radius_km, &path("polar_radius_km"), || {
-            format!("the polar radius {} km exceeds the mean radius {} km", sat.polar_radius_km, sat.mean_radius_km)
-        })?;
-        self.require(sat.mean_radius_km <= obs.a_km.value, &path("mean_radius_km"), || {
-            format!("the mean radius {} km exceeds the largest semi-axis a = {} km (tab:observ)", sat.mean_radius_km, obs.a_km.value)
-        })?;
+        self.require(
+            sat.polar_radius_km <= sat.mean_radius_km,
+            &path("polar_radius_km"),
+            || {
+                format!(
+                    "the polar radius {} km exceeds the mean radius {} km",
+                    sat.polar_radius_km, sat.mean_radius_km
+                )
+            },
+        )?;
+        self.require(
+            sat.mean_radius_km <= obs.a_km.value,
+            &path("mean_radius_km"),
+            || {
+                format!(
+                    "the mean radius {} km exceeds the largest semi-axis a = {} km (tab:observ)",
+                    sat.mean_radius_km, obs.a_km.value
+                )
+            },
+        )?;
         let bar = |u: &Uncertain| u.plus.max(u.minus);
         let observed_mean = (obs.a_km.value * obs.b_km.value * obs.c_km.value).cbrt();
         let relative_sigma = ((bar(&obs.a_km) / obs.a_km.value).powi(2)
@@ -449,7 +515,11 @@ impl Validator<'_> {
         // Moments: positive, at most a thin shell's, strictly ordered A < B < C (a triaxial body:
         // γ2 = (B − A)/2C > 0 gives the libration its restoring torque, γ1 > 0 the obliquity
         // its own; equ:gama1, equ:gama2), triangle inequality A + B ≥ C.
-        for (name, v) in [("a_over_mr2", sat.a_over_mr2), ("b_over_mr2", sat.b_over_mr2), ("c_over_mr2", sat.c_over_mr2)] {
+        for (name, v) in [
+            ("a_over_mr2", sat.a_over_mr2),
+            ("b_over_mr2", sat.b_over_mr2),
+            ("c_over_mr2", sat.c_over_mr2),
+        ] {
             self.positive(&path(name), v)?;
             self.require(v <= MAX_MOMENT_OVER_MR2, &path(name), || {
                 format!("{v} exceeds 2/3, the moment of a thin spherical shell of the mean radius")
@@ -467,12 +537,16 @@ impl Validator<'_> {
                 sat.b_over_mr2, sat.c_over_mr2
             )
         })?;
-        self.require(sat.a_over_mr2 + sat.b_over_mr2 >= sat.c_over_mr2, &path("c_over_mr2"), || {
-            format!(
-                "the moments violate the triangle inequality A + B ≥ C ({} + {} < {})",
-                sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2
-            )
-        })?;
+        self.require(
+            sat.a_over_mr2 + sat.b_over_mr2 >= sat.c_over_mr2,
+            &path("c_over_mr2"),
+            || {
+                format!(
+                    "the moments violate the triangle inequality A + B ≥ C ({} + {} < {})",
+                    sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2
+                )
+            },
+        )?;
         let u = obs.b_minus_a_over_c;
         let from_moments = sat.b_minus_a_over_c();
         let sigma = if from_moments > u.value { u.plus } else { u.minus };
@@ -487,7 +561,10 @@ impl Validator<'_> {
             },
         )?;
         // Printed units: powers of ten leaving at least three significant digits.
-        for (name, unit, value) in [("j2", sat.j2_printed_unit, sat.j2), ("c22", sat.c22_printed_unit, sat.c22)] {
+        for (name, unit, value) in [
+            ("j2", sat.j2_printed_unit, sat.j2),
+            ("c22", sat.c22_printed_unit, sat.c22),
+        ] {
             let unit_path = path(&format!("{name}_printed_unit"));
             self.positive(&unit_path, unit)?;
             self.finite(&path(name), value)?;
@@ -539,21 +616,31 @@ impl Validator<'_> {
         })?;
         for (i, p) in l.perturber.iter().enumerate() {
             let path = |name: &str| format!("laplace.perturber[{i}].{name}");
-            self.require(!p.name.trim().is_empty(), &path("name"), || "must not be empty".to_string())?;
-            self.require(!l.perturber[..i].iter().any(|q| q.name == p.name), &path("name"), || {
-                format!("`{}` is listed twice (its field would count twice)", p.name)
+            self.require(!p.name.trim().is_empty(), &path("name"), || {
+                "must not be empty".to_string()
             })?;
+            self.require(
+                !l.perturber[..i].iter().any(|q| q.name == p.name),
+                &path("name"),
+                || format!("`{}` is listed twice (its field would count twice)", p.name),
+            )?;
             self.positive(&path("gm_km3_s2"), p.gm_km3_s2)?;
             self.positive(&path("semi_major_axis_km"), p.semi_major_axis_km)?;
-            self.require(p.semi_major_axis_km > saturn.radius_equatorial_km, &path("semi_major_axis_km"), || {
-                format!(
-                    "{}: a = {} km lies inside Saturn (equatorial radius {} km)",
-                    p.name, p.semi_major_axis_km, saturn.radius_equatorial_km
-                )
-            })?;
-            self.require((0.0..=1.0).contains(&p.sin_inclination), &path("sin_inclination"), || {
-                format!("{}: must lie in [0, 1], got {}", p.name, p.sin_inclination)
-            })?;
+            self.require(
+                p.semi_major_axis_km > saturn.radius_equatorial_km,
+                &path("semi_major_axis_km"),
+                || {
+                    format!(
+                        "{}: a = {} km lies inside Saturn (equatorial radius {} km)",
+                        p.name, p.semi_major_axis_km, saturn.radius_equatorial_km
+                    )
+                },
+            )?;
+            self.require(
+                (0.0..=1.0).contains(&p.sin_inclination),
+                &path("sin_inclination"),
+                || format!("{}: must lie in [0, 1], got {}", p.name, p.sin_inclination),
+            )?;
         }
         self.source("laplace.source", &l.source)
     }
@@ -573,11 +660,26 @@ mod tests {
     fn perturber_rings_are_on_unless_the_file_switches_them_off() {
         let shipped = DEFAULT_PARAMETERS_TOML;
         let without_section = shipped.split("[ephemeris_model]").next().unwrap();
-        assert!(Parameters::from_toml_str(without_section, "no section").unwrap().ephemeris_model.perturber_rings);
+        assert!(
+            Parameters::from_toml_str(without_section, "no section")
+                .unwrap()
+                .ephemeris_model
+                .perturber_rings
+        );
         let empty_section = format!("{without_section}[ephemeris_model]\n");
-        assert!(Parameters::from_toml_str(&empty_section, "empty section").unwrap().ephemeris_model.perturber_rings);
+        assert!(
+            Parameters::from_toml_str(&empty_section, "empty section")
+                .unwrap()
+                .ephemeris_model
+                .perturber_rings
+        );
         let off = format!("{without_section}[ephemeris_model]\nperturber_rings = false\n");
-        assert!(!Parameters::from_toml_str(&off, "off").unwrap().ephemeris_model.perturber_rings);
+        assert!(
+            !Parameters::from_toml_str(&off, "off")
+                .unwrap()
+                .ephemeris_model
+                .perturber_rings
+        );
     }
 
     #[test]
@@ -600,8 +702,13 @@ mod tests {
 
     #[test]
     fn a_greater_than_b_is_rejected_naming_the_parameter() {
-        let err = with_edit("a_over_mr2 = 0.360", "a_over_mr2 = 0.410").unwrap_err().to_string();
-        assert!(err.contains("janus.a_over_mr2") && err.contains("edited.toml"), "{err}");
+        let err = with_edit("a_over_mr2 = 0.360", "a_over_mr2 = 0.410")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("janus.a_over_mr2") && err.contains("edited.toml"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -612,20 +719,26 @@ mod tests {
 
     #[test]
     fn negative_mass_is_rejected() {
-        let err = with_edit("gm_km3_s2 = 0.03513", "gm_km3_s2 = -0.03513").unwrap_err().to_string();
+        let err = with_edit("gm_km3_s2 = 0.03513", "gm_km3_s2 = -0.03513")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("epimetheus.gm_km3_s2"), "{err}");
     }
 
     #[test]
     fn unknown_field_is_a_parse_error_naming_the_file() {
         let text = DEFAULT_PARAMETERS_TOML.replacen("[janus]", "[janus]\nmass_typo = 1.0", 1);
-        let err = Parameters::from_toml_str(&text, "typo.toml").unwrap_err().to_string();
+        let err = Parameters::from_toml_str(&text, "typo.toml")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("typo.toml") && err.contains("mass_typo"), "{err}");
     }
 
     #[test]
     fn missing_file_names_the_path() {
-        let err = Parameters::from_toml_file("/nonexistent/params.toml").unwrap_err().to_string();
+        let err = Parameters::from_toml_file("/nonexistent/params.toml")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("/nonexistent/params.toml"), "{err}");
     }
 }

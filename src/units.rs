@@ -103,7 +103,6 @@ pub fn convert(value: f64, from: &str, to: &str) -> Option<f64> {
     (df == dt).then(|| value * sf / st)
 }
 
-
 /// A number for display: up to 7 significant digits, scientific outside [1e-3, 1e6).
 pub fn format_number(value: f64) -> String {
     if value == 0.0 {

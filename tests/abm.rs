@@ -14,8 +14,8 @@ use std::time::Instant;
 use num_complex::Complex64;
 
 use janus_epimetheus::rotation::abm::{
-    adams_bashforth_weights, adams_moulton_weights, AbmConfig, AbmError, AbmIntegrator,
-    CorrectorOrder, FnSystem, OdeSystem,
+    adams_bashforth_weights, adams_moulton_weights, AbmConfig, AbmError, AbmIntegrator, CorrectorOrder,
+    FnSystem, OdeSystem,
 };
 
 // ---------------------------------------------------------------------------------------
@@ -69,12 +69,7 @@ impl OdeSystem for KeplerProblem {
         4
     }
 
-    fn derivative(
-        &mut self,
-        _time: f64,
-        state: &[f64],
-        derivative: &mut [f64],
-    ) -> Result<(), Infallible> {
+    fn derivative(&mut self, _time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Infallible> {
         let radius_squared = state[0] * state[0] + state[1] * state[1];
         let inverse_radius_cubed = 1.0 / (radius_squared * radius_squared.sqrt());
         derivative[0] = state[2];
@@ -90,9 +85,8 @@ fn kepler_exact_state(time: f64, eccentricity: f64) -> [f64; 4] {
     let mean_anomaly = time;
     let mut eccentric_anomaly = mean_anomaly + eccentricity * mean_anomaly.sin();
     for _ in 0..50 {
-        let correction =
-            (eccentric_anomaly - eccentricity * eccentric_anomaly.sin() - mean_anomaly)
-                / (1.0 - eccentricity * eccentric_anomaly.cos());
+        let correction = (eccentric_anomaly - eccentricity * eccentric_anomaly.sin() - mean_anomaly)
+            / (1.0 - eccentricity * eccentric_anomaly.cos());
         eccentric_anomaly -= correction;
         if correction.abs() < 1e-17 * (1.0 + eccentric_anomaly.abs()) {
             break;
@@ -110,10 +104,7 @@ fn kepler_exact_state(time: f64, eccentricity: f64) -> [f64; 4] {
 }
 
 fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
 const KEPLER_ECCENTRICITY: f64 = 0.1;
@@ -130,11 +121,7 @@ fn kepler_global_error(
     let step = period / steps_per_period as f64;
     let n_steps = steps_per_period * periods;
     let end_time = periods as f64 * period;
-    let (start_time, signed_step) = if backward {
-        (end_time, -step)
-    } else {
-        (0.0, step)
-    };
+    let (start_time, signed_step) = if backward { (end_time, -step) } else { (0.0, step) };
     let start_state = kepler_exact_state(start_time, KEPLER_ECCENTRICITY);
     let run = integrator
         .integrate(
@@ -147,10 +134,7 @@ fn kepler_global_error(
             |_, _, _: &[f64]| {},
         )
         .expect("Kepler run");
-    max_abs_difference(
-        run.state(),
-        &kepler_exact_state(run.time(), KEPLER_ECCENTRICITY),
-    )
+    max_abs_difference(run.state(), &kepler_exact_state(run.time(), KEPLER_ECCENTRICITY))
 }
 
 /// Pairs (error with h, error with h/2) for each entry of `steps_per_period`.
@@ -196,12 +180,7 @@ impl OdeSystem for ForcedLinearProblem {
         2
     }
 
-    fn derivative(
-        &mut self,
-        time: f64,
-        state: &[f64],
-        derivative: &mut [f64],
-    ) -> Result<(), Infallible> {
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Infallible> {
         let (sin, cos) = (self.forcing_frequency * time).sin_cos();
         let w = self.forcing_frequency;
         derivative[0] = self.coupling_rate * (state[0] - cos) - w * sin;
@@ -382,8 +361,7 @@ fn start_phase_is_accurate_to_round_off() {
                 9,
                 1,
                 |_, time: f64, state: &[f64]| {
-                    let error =
-                        max_abs_difference(state, &kepler_exact_state(time, KEPLER_ECCENTRICITY));
+                    let error = max_abs_difference(state, &kepler_exact_state(time, KEPLER_ECCENTRICITY));
                     worst_start_error = worst_start_error.max(error);
                 },
             )
@@ -399,8 +377,7 @@ fn start_phase_is_accurate_to_round_off() {
         );
         assert_eq!(diagnostics.starter_steps, 9);
         assert!(
-            diagnostics.starter_max_relative_error_estimate
-                <= integrator.config().starter.relative_tolerance
+            diagnostics.starter_max_relative_error_estimate <= integrator.config().starter.relative_tolerance
         );
         // The state is O(1): the start meets its relative tolerance in absolute terms too,
         // and is far below the error the Adams steps make, so it cannot limit the order.
@@ -463,12 +440,7 @@ impl OdeSystem for TorqueFreeRigidBody {
         6
     }
 
-    fn derivative(
-        &mut self,
-        _time: f64,
-        state: &[f64],
-        derivative: &mut [f64],
-    ) -> Result<(), Infallible> {
+    fn derivative(&mut self, _time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Infallible> {
         let (momentum, xi, eta) = (state[1], state[4], state[5]);
         let n = self.mean_motion;
         let shape = self.xi_coefficient * xi * xi + self.eta_coefficient * eta * eta;
@@ -514,10 +486,8 @@ fn torque_free_rigid_body_conserves_energy_and_momenta() {
                 observed += 1;
                 let relative = (observer_body.kinetic_energy(state) / initial_energy - 1.0).abs();
                 worst_relative_energy_error = worst_relative_energy_error.max(relative);
-                let relative =
-                    (observer_body.wobble_energy(state) / initial_wobble_energy - 1.0).abs();
-                worst_relative_wobble_energy_error =
-                    worst_relative_wobble_energy_error.max(relative);
+                let relative = (observer_body.wobble_energy(state) / initial_wobble_energy - 1.0).abs();
+                worst_relative_wobble_energy_error = worst_relative_wobble_energy_error.max(relative);
                 for component in [1, 2, 3] {
                     momenta_bit_identical &=
                         state[component].to_bits() == RIGID_BODY_START[component].to_bits();
@@ -621,12 +591,7 @@ impl OdeSystem for DecayPoisonedAfter {
         1
     }
 
-    fn derivative(
-        &mut self,
-        time: f64,
-        state: &[f64],
-        derivative: &mut [f64],
-    ) -> Result<(), Infallible> {
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Infallible> {
         derivative[0] = if time >= self.poison_time {
             f64::NAN
         } else {
@@ -663,11 +628,7 @@ fn non_finite_derivative_is_reported_with_its_step() {
         }
         other => panic!("unexpected error {other}"),
     }
-    assert_eq!(
-        run.step_index(),
-        50,
-        "the run stays at the last completed node"
-    );
+    assert_eq!(run.step_index(), 50, "the run stays at the last completed node");
     assert!((run.state()[0] - (-5.0_f64).exp()).abs() < 1e-12);
     // The message names the step.
     let mut system = decay_with_nan_after(5.05);
@@ -703,27 +664,16 @@ struct OutsideSpan {
 fn right_hand_side_failure_is_reported_with_its_step() {
     let integrator = AbmIntegrator::tenth_order().unwrap();
     let (start, end) = (-5.0, 10.0);
-    let mut system = FnSystem::new(
-        1,
-        move |time: f64, state: &[f64], derivative: &mut [f64]| {
-            if time < start || time > end {
-                return Err(OutsideSpan { time, start, end });
-            }
-            derivative[0] = -state[0];
-            Ok(())
-        },
-    );
+    let mut system = FnSystem::new(1, move |time: f64, state: &[f64], derivative: &mut [f64]| {
+        if time < start || time > end {
+            return Err(OutsideSpan { time, start, end });
+        }
+        derivative[0] = -state[0];
+        Ok(())
+    });
     for (step_size, expected_step) in [(0.3, 34_u64), (-0.3, 17)] {
         let error = integrator
-            .integrate(
-                &mut system,
-                0.0,
-                &[1.0],
-                step_size,
-                1000,
-                1,
-                |_, _, _: &[f64]| {},
-            )
+            .integrate(&mut system, 0.0, &[1.0], step_size, 1000, 1, |_, _, _: &[f64]| {})
             .unwrap_err();
         match error {
             AbmError::RightHandSide { step, time, source } => {
@@ -735,15 +685,7 @@ fn right_hand_side_failure_is_reported_with_its_step() {
         }
     }
     // Bad inputs name the parameter.
-    let bad = integrator.integrate(
-        &mut system,
-        0.0,
-        &[1.0, 2.0],
-        0.1,
-        10,
-        1,
-        |_, _, _: &[f64]| {},
-    );
+    let bad = integrator.integrate(&mut system, 0.0, &[1.0, 2.0], 0.1, 10, 1, |_, _, _: &[f64]| {});
     assert!(matches!(
         bad,
         Err(AbmError::DimensionMismatch {
@@ -754,28 +696,12 @@ fn right_hand_side_failure_is_reported_with_its_step() {
     ));
     let bad = integrator.integrate(&mut system, 0.0, &[1.0], 0.0, 10, 1, |_, _, _: &[f64]| {});
     assert!(matches!(bad, Err(AbmError::InvalidStepSize { .. })));
-    let bad = integrator.integrate(
-        &mut system,
-        0.0,
-        &[f64::NAN],
-        0.1,
-        10,
-        1,
-        |_, _, _: &[f64]| {},
-    );
+    let bad = integrator.integrate(&mut system, 0.0, &[f64::NAN], 0.1, 10, 1, |_, _, _: &[f64]| {});
     assert!(matches!(
         bad,
         Err(AbmError::NonFiniteInitialState { component: 0, .. })
     ));
-    let bad = integrator.integrate(
-        &mut system,
-        1e20,
-        &[1.0],
-        1e-10,
-        10,
-        1,
-        |_, _, _: &[f64]| {},
-    );
+    let bad = integrator.integrate(&mut system, 1e20, &[1.0], 1e-10, 10, 1, |_, _, _: &[f64]| {});
     assert!(matches!(bad, Err(AbmError::StepBelowTimeResolution { .. })));
     let bad = integrator.integrate(&mut system, 0.0, &[1.0], 0.1, 10, 0, |_, _, _: &[f64]| {});
     assert!(matches!(bad, Err(AbmError::ZeroOutputInterval)));
@@ -792,9 +718,7 @@ fn overflowing_state_is_reported_with_its_step_and_time() {
         Ok::<(), Infallible>(())
     });
     let integrator = AbmIntegrator::tenth_order().unwrap();
-    let mut run = integrator
-        .begin(&mut oscillator, 0.0, &[1.0, 0.0], step)
-        .unwrap();
+    let mut run = integrator.begin(&mut oscillator, 0.0, &[1.0, 0.0], step).unwrap();
     let error = run
         .advance(&mut oscillator, 100_000, 1, |_, _, _| {})
         .unwrap_err();
@@ -835,9 +759,7 @@ fn continued_run_is_bit_identical_to_a_single_run() {
             |_, _, _: &[f64]| {},
         )
         .unwrap();
-    let mut pieces = integrator
-        .begin(&mut body, 0.0, &RIGID_BODY_START, 0.05)
-        .unwrap();
+    let mut pieces = integrator.begin(&mut body, 0.0, &RIGID_BODY_START, 0.05).unwrap();
     let mut observed_steps = Vec::new();
     for n in [5_u64, 995, 2000] {
         pieces
@@ -858,16 +780,12 @@ fn continued_run_is_bit_identical_to_a_single_run() {
 fn stepping_allocates_nothing() {
     let integrator = AbmIntegrator::tenth_order().unwrap();
     let mut body = TorqueFreeRigidBody::janus_like();
-    let mut run = integrator
-        .begin(&mut body, 0.0, &RIGID_BODY_START, 0.05)
-        .unwrap();
+    let mut run = integrator.begin(&mut body, 0.0, &RIGID_BODY_START, 0.05).unwrap();
     let mut sum = 0.0;
     let before = allocations_on_this_thread();
     // Includes the 9 starting steps and 10^4 Adams steps.
-    run.advance(&mut body, 10_000, 100, |_, _, state: &[f64]| {
-        sum += state[4]
-    })
-    .unwrap();
+    run.advance(&mut body, 10_000, 100, |_, _, state: &[f64]| sum += state[4])
+        .unwrap();
     let after = allocations_on_this_thread();
     assert_eq!(after - before, 0, "allocations during advance");
     assert!(sum.is_finite());
@@ -944,9 +862,7 @@ fn pece_characteristic_roots(z: Complex64, order: usize) -> Vec<Complex64> {
         for k in 0..order {
             let denominator = (0..order)
                 .filter(|&m| m != k)
-                .fold(Complex64::new(1.0, 0.0), |acc, m| {
-                    acc * (roots[k] - roots[m])
-                });
+                .fold(Complex64::new(1.0, 0.0), |acc, m| acc * (roots[k] - roots[m]));
             let correction = evaluate(roots[k]) / denominator;
             roots[k] -= correction;
         }
@@ -980,9 +896,7 @@ fn oscillator_amplitude_after(step: f64, n_steps: u64) -> f64 {
         |_, _, _: &[f64]| {},
     ) {
         Ok(run) => run.state()[0].hypot(run.state()[1]),
-        Err(AbmError::NonFiniteState { .. }) | Err(AbmError::NonFiniteDerivative { .. }) => {
-            f64::INFINITY
-        }
+        Err(AbmError::NonFiniteState { .. }) | Err(AbmError::NonFiniteDerivative { .. }) => f64::INFINITY,
         Err(other) => panic!("unexpected error {other}"),
     }
 }

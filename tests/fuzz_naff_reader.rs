@@ -35,8 +35,35 @@ fn base_text(n: usize, amplitude_exp: i32, step_exp: i32, offset: f64) -> String
 
 /// Replacement cells: numbers the reader must refuse or carry without overflow.
 const ODD_CELLS: &[&str] = &[
-    "NaN", "nan", "inf", "-inf", "infinity", "1e309", "-1e309", "1e308", "-1.7976931348623157e308", "1e-320", "5e-324", "-0",
-    "0", "1e200", "1e-200", "", " ", "x", "1,2", "\u{feff}1", "0x10", "1_0", "١", "+1", ".", "-", "e5", "1e", "\"1\"",
+    "NaN",
+    "nan",
+    "inf",
+    "-inf",
+    "infinity",
+    "1e309",
+    "-1e309",
+    "1e308",
+    "-1.7976931348623157e308",
+    "1e-320",
+    "5e-324",
+    "-0",
+    "0",
+    "1e200",
+    "1e-200",
+    "",
+    " ",
+    "x",
+    "1,2",
+    "\u{feff}1",
+    "0x10",
+    "1_0",
+    "١",
+    "+1",
+    ".",
+    "-",
+    "e5",
+    "1e",
+    "\"1\"",
 ];
 
 #[derive(Debug, Clone)]
@@ -68,7 +95,8 @@ enum Mutation {
 fn mutation() -> impl Strategy<Value = Mutation> {
     let frac = 0.0..1.0f64;
     prop_oneof![
-        (frac.clone(), proptest::collection::vec(any::<u8>(), 1..6)).prop_map(|(f, b)| Mutation::InsertBytes(f, b)),
+        (frac.clone(), proptest::collection::vec(any::<u8>(), 1..6))
+            .prop_map(|(f, b)| Mutation::InsertBytes(f, b)),
         frac.clone().prop_map(Mutation::Truncate),
         (frac.clone(), 0..4usize, 0..ODD_CELLS.len()).prop_map(|(f, c, k)| Mutation::ReplaceCell(f, c, k)),
         frac.clone().prop_map(Mutation::ExtraField),
@@ -140,7 +168,14 @@ fn apply(text: String, m: &Mutation) -> String {
         Mutation::Crlf => return text.replace('\n', "\r\n"),
         Mutation::CommentLine(f) => {
             let i = row(*f, &rows);
-            rows.insert(i, if i % 2 == 0 { "# comment".into() } else { "   ".into() });
+            rows.insert(
+                i,
+                if i % 2 == 0 {
+                    "# comment".into()
+                } else {
+                    "   ".into()
+                },
+            );
         }
     }
     rows.join("\n")
@@ -148,8 +183,14 @@ fn apply(text: String, m: &Mutation) -> String {
 
 /// Parses `text` and, when it parses, analyses it; panics on any non-finite value of an Ok result.
 fn check(text: &str, complex: bool, terms: usize, window: u32) {
-    let columns = SignalColumns { time: "t".into(), real: "x".into(), imaginary: complex.then(|| "y".into()) };
-    let Ok(signal) = parse_csv_signal(text, Path::new("fuzz.csv"), &columns, 1.0) else { return };
+    let columns = SignalColumns {
+        time: "t".into(),
+        real: "x".into(),
+        imaginary: complex.then(|| "y".into()),
+    };
+    let Ok(signal) = parse_csv_signal(text, Path::new("fuzz.csv"), &columns, 1.0) else {
+        return;
+    };
     assert!(signal.times().iter().all(|t| t.is_finite()));
     match signal.values() {
         SampleValues::Real(v) => assert!(v.iter().all(|x| x.is_finite())),
@@ -158,16 +199,32 @@ fn check(text: &str, complex: bool, terms: usize, window: u32) {
     let (start, step) = signal.grid();
     assert!(start.is_finite() && step.is_finite() && step > 0.0);
     assert_eq!(signal.lines().len(), signal.len());
-    let options = NaffOptions { max_terms: terms, window_order: window, ..Default::default() };
+    let options = NaffOptions {
+        max_terms: terms,
+        window_order: window,
+        ..Default::default()
+    };
     let Ok(s) = signal.analyse(&options) else { return };
     for t in &s.terms {
-        assert!(t.frequency.is_finite() && t.amplitude.re.is_finite() && t.amplitude.im.is_finite() && t.modulus().is_finite(), "{t:?}");
+        assert!(
+            t.frequency.is_finite()
+                && t.amplitude.re.is_finite()
+                && t.amplitude.im.is_finite()
+                && t.modulus().is_finite(),
+            "{t:?}"
+        );
     }
     assert!(s.resolution.is_finite() && s.resolution > 0.0 && s.span.0.is_finite() && s.span.1.is_finite());
     assert!(s.relative_residual.is_finite(), "{}", s.relative_residual);
     match s.stop {
-        StopReason::AmplitudeFloor { frequency, modulus } => assert!(frequency.is_finite() && modulus.is_finite()),
-        StopReason::CloseFrequencies { candidate, existing, separation_resolutions } => {
+        StopReason::AmplitudeFloor { frequency, modulus } => {
+            assert!(frequency.is_finite() && modulus.is_finite())
+        }
+        StopReason::CloseFrequencies {
+            candidate,
+            existing,
+            separation_resolutions,
+        } => {
             assert!(candidate.is_finite() && existing.is_finite() && separation_resolutions.is_finite())
         }
         _ => {}

@@ -84,17 +84,40 @@ fn seed_table(csv: bool, epochs: usize) -> String {
 /// One edit of a text. Indices are reduced modulo the size of what they index.
 #[derive(Debug, Clone)]
 enum Mutation {
-    SetByte { at: usize, byte: u8 },
-    DeleteByte { at: usize },
-    InsertText { at: usize, text: &'static str },
-    DeleteLine { line: usize },
-    DuplicateLine { line: usize },
-    SwapLines { a: usize, b: usize },
-    SetNumber { nth: usize, value: f64 },
-    ScaleNumber { nth: usize, factor: f64 },
+    SetByte {
+        at: usize,
+        byte: u8,
+    },
+    DeleteByte {
+        at: usize,
+    },
+    InsertText {
+        at: usize,
+        text: &'static str,
+    },
+    DeleteLine {
+        line: usize,
+    },
+    DuplicateLine {
+        line: usize,
+    },
+    SwapLines {
+        a: usize,
+        b: usize,
+    },
+    SetNumber {
+        nth: usize,
+        value: f64,
+    },
+    ScaleNumber {
+        nth: usize,
+        factor: f64,
+    },
     /// Duplicates the block that starts at the `nth` line beginning with `[` up to the next such
     /// line (a TOML table; in a HORIZONS table a no-op unless a line starts with `[`).
-    DuplicateBlock { nth: usize },
+    DuplicateBlock {
+        nth: usize,
+    },
 }
 
 fn number_value() -> impl Strategy<Value = f64> {
@@ -113,13 +136,29 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         (any::<usize>(), any::<u8>()).prop_map(|(at, byte)| Mutation::SetByte { at, byte }),
         any::<usize>().prop_map(|at| Mutation::DeleteByte { at }),
-        (any::<usize>(), prop::sample::select(vec![",", "=", " ", "\n", "$$EOE\n", "-", ".", "E+99", "[janus]\n"]))
+        (
+            any::<usize>(),
+            prop::sample::select(vec![
+                ",",
+                "=",
+                " ",
+                "\n",
+                "$$EOE\n",
+                "-",
+                ".",
+                "E+99",
+                "[janus]\n"
+            ])
+        )
             .prop_map(|(at, text)| Mutation::InsertText { at, text }),
         any::<usize>().prop_map(|line| Mutation::DeleteLine { line }),
         any::<usize>().prop_map(|line| Mutation::DuplicateLine { line }),
         (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::SwapLines { a, b }),
         (any::<usize>(), number_value()).prop_map(|(nth, value)| Mutation::SetNumber { nth, value }),
-        (any::<usize>(), prop::sample::select(vec![-1.0, 0.5, 0.99, 1.01, 1.06, 2.0, 10.0, 1e3]))
+        (
+            any::<usize>(),
+            prop::sample::select(vec![-1.0, 0.5, 0.99, 1.01, 1.06, 2.0, 10.0, 1e3])
+        )
             .prop_map(|(nth, factor)| Mutation::ScaleNumber { nth, factor }),
         any::<usize>().prop_map(|nth| Mutation::DuplicateBlock { nth }),
     ]
@@ -153,7 +192,11 @@ fn format_number(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else if v.is_infinite() {
-        if v > 0.0 { "inf".into() } else { "-inf".into() }
+        if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else {
         format!("{v:E}")
     }
@@ -181,7 +224,12 @@ fn apply(text: &str, m: &Mutation) -> String {
         }
         Mutation::DeleteLine { line } if !lines.is_empty() => {
             let k = line % lines.len();
-            lines.iter().enumerate().filter(|(i, _)| *i != k).map(|(_, l)| *l).collect()
+            lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, l)| *l)
+                .collect()
         }
         Mutation::DuplicateLine { line } if !lines.is_empty() => {
             let k = line % lines.len();
@@ -201,7 +249,12 @@ fn apply(text: &str, m: &Mutation) -> String {
             Err(_) => old.to_string(),
         }),
         Mutation::DuplicateBlock { nth } => {
-            let starts: Vec<usize> = lines.iter().enumerate().filter(|(_, l)| l.starts_with('[')).map(|(i, _)| i).collect();
+            let starts: Vec<usize> = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.starts_with('['))
+                .map(|(i, _)| i)
+                .collect();
             if starts.is_empty() {
                 return text.to_string();
             }
@@ -233,9 +286,18 @@ fn check_accepted_table(table: &HorizonsTable) -> Result<(), TestCaseError> {
     prop_assert_eq!(s.velocities_km_s.len(), s.len());
     prop_assert_eq!(table.record_lines.len(), s.len());
     prop_assert!(s.times_tdb_days_from_j2000.iter().all(|t| t.is_finite()));
-    prop_assert!(s.positions_km.iter().chain(&s.velocities_km_s).flatten().all(|c| c.is_finite()));
+    prop_assert!(s
+        .positions_km
+        .iter()
+        .chain(&s.velocities_km_s)
+        .flatten()
+        .all(|c| c.is_finite()));
     prop_assert!(check_uniform_grid(&s.times_tdb_days_from_j2000).is_ok());
-    prop_assert!(check_states(s, SATURN_GM_FOR_CHECKS_KM3_S2).is_ok(), "{:?}", check_states(s, SATURN_GM_FOR_CHECKS_KM3_S2));
+    prop_assert!(
+        check_states(s, SATURN_GM_FOR_CHECKS_KM3_S2).is_ok(),
+        "{:?}",
+        check_states(s, SATURN_GM_FOR_CHECKS_KM3_S2)
+    );
     Ok(())
 }
 
@@ -251,7 +313,11 @@ fn all_numbers_finite(v: &serde_json::Value) -> bool {
 }
 
 fn config(cases: u32) -> Config {
-    Config { cases, failure_persistence: None, ..Config::default() }
+    Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    }
 }
 
 proptest! {

@@ -59,8 +59,8 @@ impl Orbit {
         let mean_anomaly = self.mean_anomaly_at_j2000_rad + n * t_days * 86_400.0;
         let mut ecc_anomaly = mean_anomaly;
         for _ in 0..30 {
-            ecc_anomaly -= (ecc_anomaly - e * ecc_anomaly.sin() - mean_anomaly)
-                / (1.0 - e * ecc_anomaly.cos());
+            ecc_anomaly -=
+                (ecc_anomaly - e * ecc_anomaly.sin() - mean_anomaly) / (1.0 - e * ecc_anomaly.cos());
         }
         let (sin_e, cos_e) = ecc_anomaly.sin_cos();
         let b = a * (1.0 - e * e).sqrt();
@@ -104,11 +104,7 @@ fn distance(a: V3, b: V3) -> f64 {
 /// δ0 = 83.537°) and the J2000 ecliptic pole (obliquity 84381.448″).
 fn saturn_axes_in_icrf() -> [V3; 3] {
     let (alpha, delta) = (40.589_f64.to_radians(), 83.537_f64.to_radians());
-    let z = [
-        delta.cos() * alpha.cos(),
-        delta.cos() * alpha.sin(),
-        delta.sin(),
-    ];
+    let z = [delta.cos() * alpha.cos(), delta.cos() * alpha.sin(), delta.sin()];
     let eps = (84_381.448 / 3600.0_f64).to_radians();
     let ecliptic_pole = [0.0, -eps.sin(), eps.cos()];
     let x = normalise(cross(ecliptic_pole, z));
@@ -242,10 +238,7 @@ impl Fixture {
 
     /// Saturn-frame states the file encodes.
     fn saturn_frame_states(&self) -> Vec<(V3, V3)> {
-        self.times_days()
-            .iter()
-            .map(|&t| self.orbit.state(t))
-            .collect()
+        self.times_days().iter().map(|&t| self.orbit.state(t)).collect()
     }
 
     /// The file text.
@@ -301,10 +294,7 @@ impl Fixture {
             (self.step_days * 1440.0).round()
         ));
         push(stars.clone());
-        push(
-            "Center geodetic : 0.0,0.0,0.0                     {E-lon(deg),Lat(deg),Alt(km)}"
-                .into(),
-        );
+        push("Center geodetic : 0.0,0.0,0.0                     {E-lon(deg),Lat(deg),Alt(km)}".into());
         push("Center radii    : 60268.0, 60268.0, 54364.0 km    {Equator_a, b, pole_c}".into());
         push(format!("Output units    : {units_name}"));
         push("Calendar mode   : Mixed Julian/Gregorian".into());
@@ -327,23 +317,9 @@ impl Fixture {
                 }
             }
             TableLayout::Csv => {
-                let mut names = vec![
-                    "JDTDB",
-                    "Calendar Date (TDB)",
-                    "X",
-                    "Y",
-                    "Z",
-                    "VX",
-                    "VY",
-                    "VZ",
-                ];
+                let mut names = vec!["JDTDB", "Calendar Date (TDB)", "X", "Y", "Z", "VX", "VY", "VZ"];
                 names.extend_from_slice(extra_names);
-                push(
-                    names
-                        .iter()
-                        .map(|n| format!("{n:>22},"))
-                        .collect::<String>(),
-                );
+                push(names.iter().map(|n| format!("{n:>22},")).collect::<String>());
             }
         }
         push(stars.clone());
@@ -385,12 +361,7 @@ impl Fixture {
                     if self.with_light_time {
                         fields.extend([n(light_time), n(range), n(range_rate)]);
                     }
-                    push(
-                        fields
-                            .iter()
-                            .map(|f| format!("{f:>22},"))
-                            .collect::<String>(),
-                    );
+                    push(fields.iter().map(|f| format!("{f:>22},")).collect::<String>());
                 }
             }
         }
@@ -419,10 +390,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 /// Largest position (km) and velocity (km/s) differences between a read table and the states a
 /// fixture encodes.
-fn max_errors(
-    read: &janus_epimetheus::ephemeris_io::StateTable,
-    fixture: &Fixture,
-) -> (f64, f64, f64) {
+fn max_errors(read: &janus_epimetheus::ephemeris_io::StateTable, fixture: &Fixture) -> (f64, f64, f64) {
     let expected = fixture.saturn_frame_states();
     assert_eq!(read.len(), expected.len());
     assert_eq!(read.frame, FrameId::SaturnEquatorJ2000);
@@ -462,10 +430,7 @@ fn plain_icrf_table_reads_back_into_saturn_frame_to_a_millimetre() {
         elapsed.as_secs_f64() * 1e3
     );
     assert!(dr <= MILLIMETRE_KM, "max position error {dr} km");
-    assert!(
-        dv <= MICROMETRE_PER_SECOND_KM_S,
-        "max velocity error {dv} km/s"
-    );
+    assert!(dv <= MICROMETRE_PER_SECOND_KM_S, "max velocity error {dv} km/s");
     assert!(dt <= JD_PRINT_RESOLUTION_DAYS, "max time error {dt} d");
     assert_eq!(read.body, "Janus (610)");
     assert_eq!(read.centre, "Saturn (699)");
@@ -489,10 +454,7 @@ fn csv_icrf_table_reads_back_into_saturn_frame_to_a_millimetre() {
         elapsed.as_secs_f64() * 1e3
     );
     assert!(dr <= MILLIMETRE_KM, "max position error {dr} km");
-    assert!(
-        dv <= MICROMETRE_PER_SECOND_KM_S,
-        "max velocity error {dv} km/s"
-    );
+    assert!(dv <= MICROMETRE_PER_SECOND_KM_S, "max velocity error {dv} km/s");
     assert!(dt <= JD_PRINT_RESOLUTION_DAYS, "max time error {dt} d");
 }
 
@@ -506,24 +468,9 @@ fn ecliptic_frame_au_units_and_layouts_without_light_time_agree() {
             FixtureUnits::AuD,
             false,
         ),
-        (
-            TableLayout::Csv,
-            FixtureFrame::Ecliptic,
-            FixtureUnits::KmS,
-            false,
-        ),
-        (
-            TableLayout::Csv,
-            FixtureFrame::Icrf,
-            FixtureUnits::AuD,
-            true,
-        ),
-        (
-            TableLayout::Plain,
-            FixtureFrame::Icrf,
-            FixtureUnits::KmS,
-            false,
-        ),
+        (TableLayout::Csv, FixtureFrame::Ecliptic, FixtureUnits::KmS, false),
+        (TableLayout::Csv, FixtureFrame::Icrf, FixtureUnits::AuD, true),
+        (TableLayout::Plain, FixtureFrame::Icrf, FixtureUnits::KmS, false),
     ];
     for (k, (layout, frame, units, with_light_time)) in cases.into_iter().enumerate() {
         let fixture = Fixture {
@@ -594,11 +541,7 @@ fn equatorial_orbit_stays_in_saturn_equator_and_keeps_its_energy() {
     let e0 = energy(read.positions_km[0], read.velocities_km_s[0]);
     for (r, v) in read.positions_km.iter().zip(&read.velocities_km_s) {
         assert!(r[2].abs() <= MILLIMETRE_KM, "z = {} km", r[2]);
-        assert!(
-            v[2].abs() <= MICROMETRE_PER_SECOND_KM_S,
-            "vz = {} km/s",
-            v[2]
-        );
+        assert!(v[2].abs() <= MICROMETRE_PER_SECOND_KM_S, "vz = {} km/s", v[2]);
         assert!(((energy(*r, *v) - e0) / e0).abs() < 1e-13);
     }
 }
@@ -625,10 +568,7 @@ fn janus_and_epimetheus_files_pair_on_one_grid() {
     // Swapped files: the Janus slot holds Epimetheus. The error names the target line (line 4).
     match read_janus_epimetheus(&epimetheus_path, &janus_path) {
         Err(HorizonsError::WrongTarget {
-            file,
-            line,
-            expected,
-            ..
+            file, line, expected, ..
         }) => {
             assert_eq!(file, epimetheus_path);
             assert_eq!(line, 4);
@@ -705,11 +645,7 @@ fn plain_record_line(text: &str, k: usize) -> usize {
 fn edit_line(text: &str, line: usize, f: impl Fn(&str) -> Option<String>) -> String {
     let mut out = String::new();
     for (i, l) in text.lines().enumerate() {
-        let new = if i + 1 == line {
-            f(l)
-        } else {
-            Some(l.to_string())
-        };
+        let new = if i + 1 == line { f(l) } else { Some(l.to_string()) };
         if let Some(new) = new {
             out.push_str(&new);
             out.push('\n');
@@ -902,18 +838,14 @@ fn header_problems_name_their_line() {
         }
     }
     // Saturn without its id is accepted.
-    let plain_name = edit_line(&text, centre_line, |_| {
-        Some("Center body name: Saturn".into())
-    });
+    let plain_name = edit_line(&text, centre_line, |_| Some("Center body name: Saturn".into()));
     assert!(parse(&plain_name).is_ok());
 
     let site_line = line_number_of(&text, |l| l.starts_with("Center-site name"), 0);
     let topocentric = edit_line(&text, site_line, |_| {
         Some("Center-site name: (user defined site below)".into())
     });
-    assert!(
-        matches!(parse(&topocentric), Err(HorizonsError::WrongCentre { line, .. }) if line == site_line)
-    );
+    assert!(matches!(parse(&topocentric), Err(HorizonsError::WrongCentre { line, .. }) if line == site_line));
 
     let frame_line = line_number_of(&text, |l| l.starts_with("Reference frame"), 0);
     let broken = edit_line(&text, frame_line, |_| {
@@ -928,10 +860,7 @@ fn header_problems_name_their_line() {
     // Old-style header: ICRF/J2000.0 plus a coordinate-system line (ecliptic accepted, body
     // equator of date refused).
     let old_style = edit_line(&text, frame_line, |_| {
-        Some(
-            "Reference frame : ICRF/J2000.0\nCoordinate systm: Body mean equator and node of date"
-                .into(),
-        )
+        Some("Reference frame : ICRF/J2000.0\nCoordinate systm: Body mean equator and node of date".into())
     });
     match parse(&old_style) {
         Err(HorizonsError::UnknownFrame { line, .. }) => assert_eq!(line, frame_line + 1),
@@ -1065,9 +994,15 @@ fn daily_sampling_is_refused_naming_step_and_period() {
             let hours = period_days * 24.0;
             assert!((16.0..17.5).contains(&hours), "period {hours} h");
             assert!((first_radius_km / 151_460.0 - 1.0).abs() < 0.01);
-            assert_eq!(min_samples_per_orbit, janus_epimetheus::ephemeris_io::MIN_SAMPLES_PER_ORBIT);
+            assert_eq!(
+                min_samples_per_orbit,
+                janus_epimetheus::ephemeris_io::MIN_SAMPLES_PER_ORBIT
+            );
             let message = error.to_string();
-            assert!(message.contains("24.0000 h") && message.contains("km³/s²"), "{message}");
+            assert!(
+                message.contains("24.0000 h") && message.contains("km³/s²"),
+                "{message}"
+            );
         }
         other => panic!("expected CoarseSampling, got {other:?}"),
     }
@@ -1150,9 +1085,15 @@ fn unbound_states_name_file_line_and_epoch() {
             assert_eq!(file, Path::new("dir/janus.txt"));
             assert_eq!(line, line_after_marker(&text, 1));
             assert!((jd_tdb - (J2000_JD - 3.0)).abs() < 1e-6);
-            assert!(matches!(source, janus_epimetheus::elements::ElementsError::NotElliptic { .. }));
+            assert!(matches!(
+                source,
+                janus_epimetheus::elements::ElementsError::NotElliptic { .. }
+            ));
             let message = error.to_string();
-            assert!(message.starts_with(&format!("dir/janus.txt:{line}:")), "{message}");
+            assert!(
+                message.starts_with(&format!("dir/janus.txt:{line}:")),
+                "{message}"
+            );
         }
         other => panic!("expected Elements, got {other:?}"),
     }
@@ -1192,7 +1133,8 @@ fn a_short_table_says_which_stage_needs_how_much() {
     let paper = (requirements[0].start_days, requirements[0].end_days);
     assert!(janus_epimetheus::ephemeris_io::check_span("x", paper, &requirements, 1e-8).is_ok());
     let short_by_a_day = (paper.0 + 1.0, paper.1);
-    let error = janus_epimetheus::ephemeris_io::check_span("x", short_by_a_day, &requirements, 1e-8).unwrap_err();
+    let error =
+        janus_epimetheus::ephemeris_io::check_span("x", short_by_a_day, &requirements, 1e-8).unwrap_err();
     assert_eq!(error.unmet.len(), 1);
     assert_eq!(error.unmet[0].stage, "orbital-motion");
 }

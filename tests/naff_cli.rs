@@ -23,7 +23,12 @@ fn line_csv(amplitude: f64, time_scale: f64) -> String {
     for j in 0..SAMPLES {
         let t = j as f64 * STEP;
         let (sin, cos) = (OMEGA * t + PHASE).sin_cos();
-        s += &format!("{:e},{:e},{:e}\n", t * time_scale, amplitude * cos, amplitude * sin);
+        s += &format!(
+            "{:e},{:e},{:e}\n",
+            t * time_scale,
+            amplitude * cos,
+            amplitude * sin
+        );
     }
     s
 }
@@ -35,11 +40,16 @@ struct Run {
 }
 
 fn binary() -> PathBuf {
-    std::env::var_os("NAFF_CLI_BINARY").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_naff")))
+    std::env::var_os("NAFF_CLI_BINARY")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_naff")))
 }
 
 fn naff(args: &[&str]) -> Run {
-    let out = Command::new(binary()).args(args).output().expect("the naff binary runs");
+    let out = Command::new(binary())
+        .args(args)
+        .output()
+        .expect("the naff binary runs");
     Run {
         code: out.status.code().expect("naff exits normally"),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -59,14 +69,21 @@ fn json_terms(run: &Run) -> Vec<(f64, f64, f64)> {
     let rows: Vec<serde_json::Value> = serde_json::from_str(&run.stdout).expect("JSON output");
     rows.iter()
         .map(|r| {
-            let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("field {k} is not a number in {r}"));
+            let f = |k: &str| {
+                r[k].as_f64()
+                    .unwrap_or_else(|| panic!("field {k} is not a number in {r}"))
+            };
             (f("frequency"), f("amplitude"), f("phase_deg"))
         })
         .collect()
 }
 
 fn assert_refused(run: &Run, needles: &[&str]) {
-    assert_eq!(run.code, 2, "expected exit 2; stdout: {} stderr: {}", run.stdout, run.stderr);
+    assert_eq!(
+        run.code, 2,
+        "expected exit 2; stdout: {} stderr: {}",
+        run.stdout, run.stderr
+    );
     for n in needles {
         assert!(run.stderr.contains(n), "stderr lacks `{n}`: {}", run.stderr);
     }
@@ -79,8 +96,14 @@ const TOLERANCE: f64 = 1e-10;
 fn assert_line(terms: &[(f64, f64, f64)], frequency: f64, amplitude: f64) {
     assert!(!terms.is_empty(), "no term found");
     let (w, a, phase) = terms[0];
-    assert!((w - frequency).abs() <= TOLERANCE * frequency, "frequency {w:e}, expected {frequency:e}");
-    assert!((a - amplitude).abs() <= TOLERANCE * amplitude, "amplitude {a:e}, expected {amplitude:e}");
+    assert!(
+        (w - frequency).abs() <= TOLERANCE * frequency,
+        "frequency {w:e}, expected {frequency:e}"
+    );
+    assert!(
+        (a - amplitude).abs() <= TOLERANCE * amplitude,
+        "amplitude {a:e}, expected {amplitude:e}"
+    );
     assert!((phase - PHASE.to_degrees()).abs() <= 1e-6, "phase {phase} deg");
 }
 
@@ -103,12 +126,18 @@ fn huge_and_tiny_time_axes_are_analysed_with_frequencies_scaled_back() {
     let dir = tempfile::tempdir().unwrap();
     for scale in [1e200, 1e-200, 1e300] {
         let file = write(dir.path(), "s.csv", &line_csv(1.0, scale));
-        let terms = json_terms(&naff(&[&file, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json"]));
+        let terms = json_terms(&naff(&[
+            &file, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json",
+        ]));
         assert_line(&terms, OMEGA / scale, 1.0);
         // The table shows the scaled frequency's digits, not 0.000000000000.
         let table = naff(&[&file, "--time", "t", "--re", "x", "--im", "y", "--terms", "2"]);
         assert_eq!(table.code, 0);
-        assert!(table.stdout.contains(&format!("{:.12e}", OMEGA / scale)), "{}", table.stdout);
+        assert!(
+            table.stdout.contains(&format!("{:.12e}", OMEGA / scale)),
+            "{}",
+            table.stdout
+        );
         assert!(!table.stdout.contains("NaN"), "{}", table.stdout);
     }
 }
@@ -133,19 +162,36 @@ fn non_finite_epochs_are_refused_naming_the_option() {
     let dir = tempfile::tempdir().unwrap();
     let file = write(dir.path(), "s.csv", &line_csv(1.0, 1.0));
     for epoch in ["nan", "inf", "-inf", "NaN"] {
-        assert_refused(&naff(&[&file, "--time", "t", "--re", "x", "--epoch", epoch]), &["--epoch", "finite"]);
+        assert_refused(
+            &naff(&[&file, "--time", "t", "--re", "x", "--epoch", epoch]),
+            &["--epoch", "finite"],
+        );
     }
     // Further than 100 span lengths (the span is 39.9) from the centre.
     for epoch in ["1e6", "-4100", "1e300"] {
-        assert_refused(&naff(&[&file, "--time", "t", "--re", "x", "--epoch", epoch]), &["--epoch", "100 span lengths"]);
+        assert_refused(
+            &naff(&[&file, "--time", "t", "--re", "x", "--epoch", epoch]),
+            &["--epoch", "100 span lengths"],
+        );
     }
     // Times far from 0 (a Julian-date axis): the default epoch 0 is refused with a hint.
     let jd: String = std::iter::once("t,x\n".to_string())
-        .chain((0..SAMPLES).map(|j| format!("{},{:e}\n", 2451545.0 + j as f64 * 0.125, (OMEGA * j as f64 * 0.125).cos())))
+        .chain((0..SAMPLES).map(|j| {
+            format!(
+                "{},{:e}\n",
+                2451545.0 + j as f64 * 0.125,
+                (OMEGA * j as f64 * 0.125).cos()
+            )
+        }))
         .collect();
     let far = write(dir.path(), "jd.csv", &jd);
-    assert_refused(&naff(&[&far, "--time", "t", "--re", "x"]), &["--epoch", "the default epoch; give one with --epoch"]);
-    let terms = json_terms(&naff(&[&file, "--time", "t", "--re", "x", "--terms", "1", "--json", "--epoch", "3000"]));
+    assert_refused(
+        &naff(&[&far, "--time", "t", "--re", "x"]),
+        &["--epoch", "the default epoch; give one with --epoch"],
+    );
+    let terms = json_terms(&naff(&[
+        &file, "--time", "t", "--re", "x", "--terms", "1", "--json", "--epoch", "3000",
+    ]));
     assert!((terms[0].0 - OMEGA).abs() < 1e-12);
 }
 
@@ -154,11 +200,19 @@ fn window_orders_beyond_the_bound_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = write(dir.path(), "s.csv", &line_csv(1.0, 1.0));
     for window in ["0", "21", "1000", "5000", "4294967295", "-1", "two"] {
-        assert_refused(&naff(&[&file, "--time", "t", "--re", "x", "--window", window]), &["--window"]);
+        assert_refused(
+            &naff(&[&file, "--time", "t", "--re", "x", "--window", window]),
+            &["--window"],
+        );
     }
-    assert_refused(&naff(&[&file, "--time", "t", "--re", "x", "--window", "1000"]), &["between 1 and 20"]);
+    assert_refused(
+        &naff(&[&file, "--time", "t", "--re", "x", "--window", "1000"]),
+        &["between 1 and 20"],
+    );
     for window in ["1", "2", "20"] {
-        let terms = json_terms(&naff(&[&file, "--time", "t", "--re", "x", "--im", "y", "--terms", "1", "--json", "--window", window]));
+        let terms = json_terms(&naff(&[
+            &file, "--time", "t", "--re", "x", "--im", "y", "--terms", "1", "--json", "--window", window,
+        ]));
         assert_line(&terms, OMEGA, 1.0);
     }
 }
@@ -168,20 +222,41 @@ fn term_counts_beyond_the_bound_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = write(dir.path(), "s.csv", &line_csv(1.0, 1.0));
     for terms in ["0", "1001", "-3", "99999999999999999999"] {
-        assert_refused(&naff(&[&file, "--time", "t", "--re", "x", "--terms", terms]), &["--terms"]);
+        assert_refused(
+            &naff(&[&file, "--time", "t", "--re", "x", "--terms", terms]),
+            &["--terms"],
+        );
     }
-    assert_eq!(naff(&[&file, "--time", "t", "--re", "x", "--terms", "1000"]).code, 0);
+    assert_eq!(
+        naff(&[&file, "--time", "t", "--re", "x", "--terms", "1000"]).code,
+        0
+    );
 }
 
 #[test]
 fn negative_option_values_are_accepted_with_or_without_equals() {
     let dir = tempfile::tempdir().unwrap();
     let file = write(dir.path(), "s.csv", &line_csv(1.0, 1.0));
-    let spaced = json_terms(&naff(&[&file, "--time", "t", "--re", "x", "--terms", "1", "--json", "--epoch", "-1"]));
-    let joined = json_terms(&naff(&[&file, "--time", "t", "--re", "x", "--terms", "1", "--json", "--epoch=-1"]));
+    let spaced = json_terms(&naff(&[
+        &file, "--time", "t", "--re", "x", "--terms", "1", "--json", "--epoch", "-1",
+    ]));
+    let joined = json_terms(&naff(&[
+        &file,
+        "--time",
+        "t",
+        "--re",
+        "x",
+        "--terms",
+        "1",
+        "--json",
+        "--epoch=-1",
+    ]));
     assert_eq!(spaced, joined);
     // Phase at t = −1 is φ − ω.
-    assert!((spaced[0].2 - (PHASE - OMEGA).to_degrees()).abs() < 1e-6, "{spaced:?}");
+    assert!(
+        (spaced[0].2 - (PHASE - OMEGA).to_degrees()).abs() < 1e-6,
+        "{spaced:?}"
+    );
 }
 
 #[test]
@@ -194,13 +269,29 @@ fn a_missing_row_is_reported_at_the_gap() {
     let text = lines.join("\n") + "\n";
     let file = write(dir.path(), "gap.csv", &text);
     let run = naff(&[&file, "--time", "t", "--re", "x"]);
-    assert_refused(&run, &["gap.csv:202: column `t`: irregular time step", "expected 0.1"]);
+    assert_refused(
+        &run,
+        &["gap.csv:202: column `t`: irregular time step", "expected 0.1"],
+    );
 
-    let columns = SignalColumns { time: "t".into(), real: "x".into(), imaginary: None };
+    let columns = SignalColumns {
+        time: "t".into(),
+        real: "x".into(),
+        imaginary: None,
+    };
     match parse_csv_signal(&text, Path::new("gap.csv"), &columns, 1.0) {
-        Err(SignalFileError::IrregularStep { line, column, expected, found, .. }) => {
+        Err(SignalFileError::IrregularStep {
+            line,
+            column,
+            expected,
+            found,
+            ..
+        }) => {
             assert_eq!((line, column.as_str()), (202, "t"));
-            assert!((expected - STEP).abs() < 1e-12 && (found - 2.0 * STEP).abs() < 1e-12, "{expected} {found}");
+            assert!(
+                (expected - STEP).abs() < 1e-12 && (found - 2.0 * STEP).abs() < 1e-12,
+                "{expected} {found}"
+            );
         }
         other => panic!("expected an irregular step at line 202, got {other:?}"),
     }
@@ -222,9 +313,20 @@ fn a_byte_order_mark_and_crlf_line_ends_are_accepted() {
     let marked = format!("\u{feff}{}", plain.replace('\n', "\r\n"));
     let a = write(dir.path(), "plain.csv", &plain);
     let b = write(dir.path(), "bom.csv", &marked);
-    let args = |f: &str| naff(&[f, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json"]).stdout;
+    let args = |f: &str| {
+        naff(&[
+            f, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json",
+        ])
+        .stdout
+    };
     assert_eq!(args(&a), args(&b));
-    assert_line(&json_terms(&naff(&[&b, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json"])), OMEGA, 1.0);
+    assert_line(
+        &json_terms(&naff(&[
+            &b, "--time", "t", "--re", "x", "--im", "y", "--terms", "2", "--json",
+        ])),
+        OMEGA,
+        1.0,
+    );
 }
 
 #[test]
@@ -232,28 +334,49 @@ fn file_errors_name_file_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let text = line_csv(1.0, 1.0).replacen("\n1e-1,", "\n1e-1x,", 1);
     let file = write(dir.path(), "cell.csv", &text);
-    assert_refused(&naff(&[&file, "--time", "t", "--re", "x"]), &["cell.csv:3: column `t`: `1e-1x` is not a number"]);
+    assert_refused(
+        &naff(&[&file, "--time", "t", "--re", "x"]),
+        &["cell.csv:3: column `t`: `1e-1x` is not a number"],
+    );
     let text = line_csv(1.0, 1.0).replacen("\n2e-1,", "\n2e-1,inf,", 1);
     let file = write(dir.path(), "fields.csv", &text);
-    assert_refused(&naff(&[&file, "--time", "t", "--re", "x"]), &["fields.csv:4: expected 3 fields, found 4"]);
+    assert_refused(
+        &naff(&[&file, "--time", "t", "--re", "x"]),
+        &["fields.csv:4: expected 3 fields, found 4"],
+    );
     let mut lines: Vec<String> = line_csv(1.0, 1.0).lines().map(String::from).collect();
     lines[3] = "2e-1,1e999,0".into();
     let file = write(dir.path(), "inf.csv", &lines.join("\n"));
-    assert_refused(&naff(&[&file, "--time", "t", "--re", "x"]), &["inf.csv:4: column `x`: value is not finite (1e999)"]);
+    assert_refused(
+        &naff(&[&file, "--time", "t", "--re", "x"]),
+        &["inf.csv:4: column `x`: value is not finite (1e999)"],
+    );
 }
 
 #[test]
 fn a_time_scale_that_overflows_is_refused_at_its_line() {
-    let columns = SignalColumns { time: "t".into(), real: "x".into(), imaginary: None };
+    let columns = SignalColumns {
+        time: "t".into(),
+        real: "x".into(),
+        imaginary: None,
+    };
     let text = line_csv(1.0, 1e300);
     match parse_csv_signal(&text, Path::new("s.csv"), &columns, 1e10) {
         Err(SignalFileError::NotFinite { line, column, .. }) => assert_eq!((line, column.as_str()), (3, "t")),
         other => panic!("expected a non-finite scaled time, got {other:?}"),
     }
-    assert!(matches!(parse_csv_signal(&text, Path::new("s.csv"), &columns, f64::NAN), Err(SignalFileError::Whole { .. })));
+    assert!(matches!(
+        parse_csv_signal(&text, Path::new("s.csv"), &columns, f64::NAN),
+        Err(SignalFileError::Whole { .. })
+    ));
     // Scaled within range, the analysis sees frequencies in the scaled unit.
     let signal = parse_csv_signal(&line_csv(1.0, 1.0), Path::new("s.csv"), &columns, 1e-250).unwrap();
-    let spectrum = signal.analyse(&NaffOptions { max_terms: 1, ..Default::default() }).unwrap();
+    let spectrum = signal
+        .analyse(&NaffOptions {
+            max_terms: 1,
+            ..Default::default()
+        })
+        .unwrap();
     assert!((spectrum.terms[0].frequency - OMEGA * 1e250).abs() <= TOLERANCE * OMEGA * 1e250);
 }
 
@@ -261,6 +384,13 @@ fn a_time_scale_that_overflows_is_refused_at_its_line() {
 fn help_shows_an_example() {
     let run = naff(&["--help"]);
     assert_eq!(run.code, 0);
-    let example = run.stdout.split("Example:").nth(1).unwrap_or_else(|| panic!("no example in {}", run.stdout));
-    assert!(example.trim_start().starts_with("naff ") && example.contains("--epoch -"), "{example}");
+    let example = run
+        .stdout
+        .split("Example:")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no example in {}", run.stdout));
+    assert!(
+        example.trim_start().starts_with("naff ") && example.contains("--epoch -"),
+        "{example}"
+    );
 }

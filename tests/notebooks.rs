@@ -56,7 +56,11 @@ fn cell_source(cell: &Value) -> Result<String, String> {
         Some(Value::String(s)) => Ok(s.clone()),
         Some(Value::Array(parts)) => parts
             .iter()
-            .map(|p| p.as_str().map(str::to_owned).ok_or_else(|| "a source line is not a string".to_owned()))
+            .map(|p| {
+                p.as_str()
+                    .map(str::to_owned)
+                    .ok_or_else(|| "a source line is not a string".to_owned())
+            })
             .collect(),
         _ => Err("cell without a source".to_owned()),
     }
@@ -69,8 +73,14 @@ fn cited_labels(text: &str) -> BTreeSet<String> {
         let mut rest = text;
         while let Some(at) = rest.find(prefix) {
             let tail = &rest[at + prefix.len()..];
-            let name: String = tail.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
-            let preceded_by_word = rest[..at].chars().next_back().is_some_and(|c| c.is_ascii_alphanumeric());
+            let name: String = tail
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            let preceded_by_word = rest[..at]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_ascii_alphanumeric());
             if !name.is_empty() && !preceded_by_word {
                 labels.insert(format!("{prefix}{name}"));
             }
@@ -90,9 +100,13 @@ fn check_notebook(text: &str) -> Result<NotebookSummary, Vec<String>> {
     if notebook.get("nbformat_minor").and_then(Value::as_u64).is_none() {
         problems.push("nbformat_minor missing".to_owned());
     }
-    let kernel = notebook.pointer("/metadata/kernelspec/name").and_then(Value::as_str);
+    let kernel = notebook
+        .pointer("/metadata/kernelspec/name")
+        .and_then(Value::as_str);
     if kernel != Some("rust") {
-        problems.push(format!("kernelspec name is {kernel:?}, expected \"rust\" (evcxr)"));
+        problems.push(format!(
+            "kernelspec name is {kernel:?}, expected \"rust\" (evcxr)"
+        ));
     }
     let Some(cells) = notebook.get("cells").and_then(Value::as_array) else {
         problems.push("no cells array".to_owned());
@@ -110,7 +124,9 @@ fn check_notebook(text: &str) -> Result<NotebookSummary, Vec<String>> {
         };
         summary.cited_labels.extend(cited_labels(&source));
         if cell.pointer("/metadata/execution").is_some() {
-            problems.push(format!("cell {index}: carries execution metadata (an executed copy was committed)"));
+            problems.push(format!(
+                "cell {index}: carries execution metadata (an executed copy was committed)"
+            ));
         }
         match cell.get("cell_type").and_then(Value::as_str) {
             Some("markdown") | Some("raw") => summary.markdown_cells += 1,
@@ -118,12 +134,16 @@ fn check_notebook(text: &str) -> Result<NotebookSummary, Vec<String>> {
                 summary.code_cells += 1;
                 match cell.get("outputs") {
                     Some(Value::Array(outputs)) if outputs.is_empty() => {}
-                    Some(Value::Array(outputs)) => problems.push(format!("cell {index}: {} stored output(s)", outputs.len())),
+                    Some(Value::Array(outputs)) => {
+                        problems.push(format!("cell {index}: {} stored output(s)", outputs.len()))
+                    }
                     _ => problems.push(format!("cell {index}: code cell without an outputs array")),
                 }
                 match cell.get("execution_count") {
                     Some(Value::Null) => {}
-                    other => problems.push(format!("cell {index}: execution_count is {other:?}, expected null")),
+                    other => problems.push(format!(
+                        "cell {index}: execution_count is {other:?}, expected null"
+                    )),
                 }
                 if !first_code_seen {
                     first_code_seen = true;
@@ -131,7 +151,9 @@ fn check_notebook(text: &str) -> Result<NotebookSummary, Vec<String>> {
                         problems.push(format!("first code cell (cell {index}) does not load the library with `{LIBRARY_DEP_LINE}`"));
                     }
                     if !source.lines().any(|line| line.trim_start().starts_with("let ")) {
-                        problems.push(format!("first code cell (cell {index}) binds no parameter (`let ...`)"));
+                        problems.push(format!(
+                            "first code cell (cell {index}) binds no parameter (`let ...`)"
+                        ));
                     }
                 }
             }
@@ -185,7 +207,10 @@ fn every_notebook_of_issue_7_is_committed() {
         .filter(|n| n.ends_with(".ipynb"))
         .collect();
     for name in EXPECTED_NOTEBOOKS {
-        assert!(present.contains(name), "notebooks/{name} is missing (present: {present:?})");
+        assert!(
+            present.contains(name),
+            "notebooks/{name} is missing (present: {present:?})"
+        );
     }
 }
 
@@ -199,9 +224,19 @@ fn committed_notebooks_are_valid_stripped_and_start_with_parameters() {
             continue;
         }
         let text = std::fs::read_to_string(&path).expect("readable notebook");
-        let summary = check_notebook(&text).unwrap_or_else(|problems| panic!("{}: {problems:#?}", path.display()));
-        assert!(summary.code_cells >= 2, "{}: only {} code cell(s)", path.display(), summary.code_cells);
-        assert!(!summary.cited_labels.is_empty(), "{}: cites no equation, table or figure label", path.display());
+        let summary =
+            check_notebook(&text).unwrap_or_else(|problems| panic!("{}: {problems:#?}", path.display()));
+        assert!(
+            summary.code_cells >= 2,
+            "{}: only {} code cell(s)",
+            path.display(),
+            summary.code_cells
+        );
+        assert!(
+            !summary.cited_labels.is_empty(),
+            "{}: cites no equation, table or figure label",
+            path.display()
+        );
         if let Some(paper) = &paper {
             for label in &summary.cited_labels {
                 assert!(
@@ -213,42 +248,68 @@ fn committed_notebooks_are_valid_stripped_and_start_with_parameters() {
         }
         checked += 1;
     }
-    assert!(checked >= EXPECTED_NOTEBOOKS.len(), "checked only {checked} notebooks");
+    assert!(
+        checked >= EXPECTED_NOTEBOOKS.len(),
+        "checked only {checked} notebooks"
+    );
 }
 
 #[test]
 fn dep_line_names_this_crate_and_its_library() {
     // The package named by the :dep line must be this crate, and the key its library name, or cargo
     // (driven by evcxr) cannot resolve the path dependency.
-    assert!(LIBRARY_DEP_LINE.contains(&format!("package = \"{}\"", env!("CARGO_PKG_NAME"))), "{LIBRARY_DEP_LINE}");
+    assert!(
+        LIBRARY_DEP_LINE.contains(&format!("package = \"{}\"", env!("CARGO_PKG_NAME"))),
+        "{LIBRARY_DEP_LINE}"
+    );
     let library_name = env!("CARGO_PKG_NAME").replace('-', "_");
-    assert!(LIBRARY_DEP_LINE.starts_with(&format!(":dep {library_name} = {{ path = \"..\"")), "{LIBRARY_DEP_LINE}");
+    assert!(
+        LIBRARY_DEP_LINE.starts_with(&format!(":dep {library_name} = {{ path = \"..\"")),
+        "{LIBRARY_DEP_LINE}"
+    );
 }
 
 #[test]
 fn checker_accepts_a_minimal_good_notebook() {
-    let nb = synthetic_notebook(&[("markdown", "# Title, see `equ:csavant`"), ("code", &good_parameter_cell()), ("code", "1 + 1")]);
+    let nb = synthetic_notebook(&[
+        ("markdown", "# Title, see `equ:csavant`"),
+        ("code", &good_parameter_cell()),
+        ("code", "1 + 1"),
+    ]);
     let summary = check_notebook(&nb.to_string()).expect("valid");
     assert_eq!((summary.code_cells, summary.markdown_cells), (2, 1));
-    assert_eq!(summary.cited_labels.into_iter().collect::<Vec<_>>(), vec!["equ:csavant".to_owned()]);
+    assert_eq!(
+        summary.cited_labels.into_iter().collect::<Vec<_>>(),
+        vec!["equ:csavant".to_owned()]
+    );
 }
 
 #[test]
 fn checker_rejects_stored_outputs_and_execution_counts() {
     let mut nb = synthetic_notebook(&[("markdown", "text"), ("code", &good_parameter_cell())]);
-    nb["cells"][1]["outputs"] = serde_json::json!([{ "output_type": "stream", "name": "stdout", "text": "42" }]);
+    nb["cells"][1]["outputs"] =
+        serde_json::json!([{ "output_type": "stream", "name": "stdout", "text": "42" }]);
     let problems = check_notebook(&nb.to_string()).expect_err("outputs must be rejected");
-    assert!(problems.iter().any(|p| p.contains("stored output")), "{problems:?}");
+    assert!(
+        problems.iter().any(|p| p.contains("stored output")),
+        "{problems:?}"
+    );
 
     let mut nb = synthetic_notebook(&[("markdown", "text"), ("code", &good_parameter_cell())]);
     nb["cells"][1]["execution_count"] = serde_json::json!(3);
     let problems = check_notebook(&nb.to_string()).expect_err("execution counts must be rejected");
-    assert!(problems.iter().any(|p| p.contains("execution_count")), "{problems:?}");
+    assert!(
+        problems.iter().any(|p| p.contains("execution_count")),
+        "{problems:?}"
+    );
 
     let mut nb = synthetic_notebook(&[("markdown", "text"), ("code", &good_parameter_cell())]);
     nb["cells"][1]["metadata"] = serde_json::json!({ "execution": { "iopub.status.idle": "2026-01-01" } });
     let problems = check_notebook(&nb.to_string()).expect_err("execution metadata must be rejected");
-    assert!(problems.iter().any(|p| p.contains("execution metadata")), "{problems:?}");
+    assert!(
+        problems.iter().any(|p| p.contains("execution metadata")),
+        "{problems:?}"
+    );
 }
 
 #[test]
@@ -266,13 +327,23 @@ fn checker_rejects_invalid_json_and_other_formats() {
 
 #[test]
 fn checker_requires_a_parameter_cell_that_loads_the_library() {
-    let nb = synthetic_notebook(&[("markdown", "text"), ("code", "let x = 1;"), ("code", LIBRARY_DEP_LINE)]);
+    let nb = synthetic_notebook(&[
+        ("markdown", "text"),
+        ("code", "let x = 1;"),
+        ("code", LIBRARY_DEP_LINE),
+    ]);
     let problems = check_notebook(&nb.to_string()).expect_err("dep line not in the first code cell");
-    assert!(problems.iter().any(|p| p.contains("does not load the library")), "{problems:?}");
+    assert!(
+        problems.iter().any(|p| p.contains("does not load the library")),
+        "{problems:?}"
+    );
 
     let nb = synthetic_notebook(&[("markdown", "text"), ("code", LIBRARY_DEP_LINE)]);
     let problems = check_notebook(&nb.to_string()).expect_err("no parameter");
-    assert!(problems.iter().any(|p| p.contains("binds no parameter")), "{problems:?}");
+    assert!(
+        problems.iter().any(|p| p.contains("binds no parameter")),
+        "{problems:?}"
+    );
 }
 
 #[test]

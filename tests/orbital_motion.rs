@@ -4,13 +4,20 @@
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
 use janus_epimetheus::paper::artifact::Artifact;
-use janus_epimetheus::paper::orbital_motion::{circular_orbit_osculating_a_km, element_series, interpolation_artifact, orbital_motion_artifacts, swap_epochs_years};
+use janus_epimetheus::paper::orbital_motion::{
+    circular_orbit_osculating_a_km, element_series, interpolation_artifact, orbital_motion_artifacts,
+    swap_epochs_years,
+};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::units::convert;
 
 fn value(arts: &[Artifact], key: &str) -> f64 {
-    arts.iter().flat_map(|a| a.values.iter()).find(|v| v.key == key).unwrap_or_else(|| panic!("{key} not regenerated")).value
+    arts.iter()
+        .flat_map(|a| a.values.iter())
+        .find(|v| v.key == key)
+        .unwrap_or_else(|| panic!("{key} not regenerated"))
+        .value
 }
 
 fn published(set: &PublishedSet, key: &str, unit: &str) -> f64 {
@@ -22,13 +29,20 @@ fn published(set: &PublishedSet, key: &str, unit: &str) -> f64 {
 fn section_two_from_the_built_in_ephemeris() {
     let params = Parameters::paper_default().unwrap();
     let init = committed_initial_elements().unwrap();
-    let config = EphemerisConfig { output_step_days: 3.0 / 24.0, steps_per_output: 12, ..Default::default() };
+    let config = EphemerisConfig {
+        output_step_days: 3.0 / 24.0,
+        steps_per_output: 12,
+        ..Default::default()
+    };
     let (eph, _, model) = builtin_ephemeris(&params, &init, &config).unwrap();
     let (arts, _) = orbital_motion_artifacts(&eph, &model, 1, &Default::default()).unwrap();
     let set = load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap();
     let rel = |key: &str, unit: &str| {
         let (ours, theirs) = (value(&arts, key), published(&set, key, unit));
-        println!("{key}: {ours:.7} vs {theirs:.7} (rel {:.2e})", (ours - theirs) / theirs);
+        println!(
+            "{key}: {ours:.7} vs {theirs:.7} (rel {:.2e})",
+            (ours - theirs) / theirs
+        );
         ((ours - theirs) / theirs).abs()
     };
     assert!(rel("tab:propmod/lambda/frequency", "rad/y") <= 2e-5);
@@ -38,18 +52,37 @@ fn section_two_from_the_built_in_ephemeris() {
     for m in ["varpi_J", "varpi_E", "Omega_J", "Omega_E"] {
         assert!(rel(&format!("tab:propmod/{m}/frequency"), "rad/y") <= 3e-3, "{m}");
     }
-    let (a_j, a_e) = (value(&arts, "tab:smajan/0,1,0/amplitude"), value(&arts, "tab:smaepim/0,1,0/amplitude"));
+    let (a_j, a_e) = (
+        value(&arts, "tab:smajan/0,1,0/amplitude"),
+        value(&arts, "tab:smaepim/0,1,0/amplitude"),
+    );
     assert!(rel("tab:smajan/0,1,0/amplitude", "km") <= 0.03);
     assert!(rel("tab:smaepim/0,1,0/amplitude", "km") <= 0.03);
     let mass_ratio = params.janus.gm_km3_s2 / params.epimetheus.gm_km3_s2;
-    assert!(((-a_e / a_j) / mass_ratio - 1.0).abs() <= 0.03, "amplitude ratio {} vs mass ratio {mass_ratio}", -a_e / a_j);
+    assert!(
+        ((-a_e / a_j) / mass_ratio - 1.0).abs() <= 0.03,
+        "amplitude ratio {} vs mass ratio {mass_ratio}",
+        -a_e / a_j
+    );
     // text:swap: the swap amplitude is the φ term of a, and half the plateau jump is π/4 of it,
     // as for a square wave (within the rounding of its corners by the finite swap duration).
     assert_eq!(value(&arts, "text:swap/Janus/amplitude_km"), a_j.abs());
-    let swap_text = arts.iter().find(|a| a.label == "text:swap").unwrap().table.as_ref().unwrap();
-    let half_jump: Vec<f64> = swap_text.rows[1][1].split(" / ").map(|v| v.parse().unwrap()).collect();
+    let swap_text = arts
+        .iter()
+        .find(|a| a.label == "text:swap")
+        .unwrap()
+        .table
+        .as_ref()
+        .unwrap();
+    let half_jump: Vec<f64> = swap_text.rows[1][1]
+        .split(" / ")
+        .map(|v| v.parse().unwrap())
+        .collect();
     for (jump, phi_term) in half_jump.iter().zip([a_j.abs(), a_e.abs()]) {
-        println!("half plateau jump {jump:.3} km, φ term {phi_term:.3} km, ratio {:.4} (π/4 = 0.7854)", jump / phi_term);
+        println!(
+            "half plateau jump {jump:.3} km, φ term {phi_term:.3} km, ratio {:.4} (π/4 = 0.7854)",
+            jump / phi_term
+        );
         assert!((jump / phi_term / (std::f64::consts::PI / 4.0) - 1.0).abs() < 0.05);
     }
     // The built-in model has no slow mode ω: the ζ and λ tables are still named with the other
@@ -58,52 +91,103 @@ fn section_two_from_the_built_in_ephemeris() {
     assert!(value(&arts, "tab:zetaepim/0,1,0/amplitude") > 0.0);
     assert!(value(&arts, "tab:lambjan/1,0/amplitude").abs() > 0.1);
     let zetajan = arts.iter().find(|a| a.label == "tab:zetajan").unwrap();
-    assert!(zetajan.values.iter().all(|v| !v.key.contains("/0,1/")), "an ω row regenerated without ω");
+    assert!(
+        zetajan.values.iter().all(|v| !v.key.contains("/0,1/")),
+        "an ω row regenerated without ω"
+    );
     assert!(zetajan.missing.iter().any(|m| m.reason.contains("slow mode ω")));
     // The constant terms are the osculating a of the circular orbit of the λ frequency under
     // the same field (closed form), to within the second-order effects of e and the swaps.
     let lambda = value(&arts, "tab:propmod/lambda/frequency");
-    for (key, body) in [("tab:smajan/0,0,0/amplitude", Body::Janus), ("tab:smaepim/0,0,0/amplitude", Body::Epimetheus)] {
+    for (key, body) in [
+        ("tab:smajan/0,0,0/amplitude", Body::Janus),
+        ("tab:smaepim/0,0,0/amplitude", Body::Epimetheus),
+    ] {
         let closed = circular_orbit_osculating_a_km(&model, body, lambda).unwrap();
         println!("{key}: {:.3} km, closed form {closed:.3} km", value(&arts, key));
         assert!((value(&arts, key) - closed).abs() < 1.0);
     }
     // The constant terms: about 5 km above the printed ones under our force model (see the issue).
-    for (key, unit) in [("tab:smajan/0,0,0/amplitude", "km"), ("tab:smaepim/0,0,0/amplitude", "km")] {
+    for (key, unit) in [
+        ("tab:smajan/0,0,0/amplitude", "km"),
+        ("tab:smaepim/0,0,0/amplitude", "km"),
+    ] {
         let d = value(&arts, key) - published(&set, key, unit);
         println!("{key}: offset {d:.2} km");
         assert!(d.abs() <= 7.0);
     }
     for b in ["Janus", "Epimetheus"] {
-        assert!(rel(&format!("text:drift/{b}:e/value_at_J2000"), "1") <= 0.03, "{b} e");
-        assert!(rel(&format!("text:drift/{b}:I/value_at_J2000"), "arcmin") <= 0.03, "{b} I");
+        assert!(
+            rel(&format!("text:drift/{b}:e/value_at_J2000"), "1") <= 0.03,
+            "{b} e"
+        );
+        assert!(
+            rel(&format!("text:drift/{b}:I/value_at_J2000"), "arcmin") <= 0.03,
+            "{b} I"
+        );
     }
     // Swaps in January 2002, 2006, 2010 (± 1 month), as observed.
-    let series = [element_series(&eph, &model, Body::Janus, 8).unwrap(), element_series(&eph, &model, Body::Epimetheus, 8).unwrap()];
+    let series = [
+        element_series(&eph, &model, Body::Janus, 8).unwrap(),
+        element_series(&eph, &model, Body::Epimetheus, 8).unwrap(),
+    ];
     let swaps = swap_epochs_years(&series, 30.0);
     for year in [2002.0, 2006.0, 2010.0] {
-        let nearest = swaps.iter().map(|s| 2000.0 + s).min_by(|a, b| (a - year - 1.0 / 24.0).abs().total_cmp(&(b - year - 1.0 / 24.0).abs())).unwrap();
+        let nearest = swaps
+            .iter()
+            .map(|s| 2000.0 + s)
+            .min_by(|a, b| {
+                (a - year - 1.0 / 24.0)
+                    .abs()
+                    .total_cmp(&(b - year - 1.0 / 24.0).abs())
+            })
+            .unwrap();
         println!("swap near {year}: {nearest:.3}");
-        assert!(nearest >= year && nearest <= year + 1.0 / 12.0, "swap at {nearest}, expected January {year}");
+        assert!(
+            nearest >= year && nearest <= year + 1.0 / 12.0,
+            "swap at {nearest}, expected January {year}"
+        );
     }
     figures_of_section_two(&arts, &swaps);
     // Held-out interpolation errors (paper: 850 km at 3 h, 9 km at 1 h).
-    let fine = EphemerisConfig { start_days: -365.25, end_days: 365.25, output_step_days: 1.0 / 48.0, steps_per_output: 2 };
+    let fine = EphemerisConfig {
+        start_days: -365.25,
+        end_days: 365.25,
+        output_step_days: 1.0 / 48.0,
+        steps_per_output: 2,
+    };
     let (fine_eph, _, _) = builtin_ephemeris(&params, &init, &fine).unwrap();
     let interp = [interpolation_artifact(&fine_eph).unwrap()];
-    let (e3, e1) = (value(&interp, "text:interpolation/3h/max_error_km"), value(&interp, "text:interpolation/1h/max_error_km"));
+    let (e3, e1) = (
+        value(&interp, "text:interpolation/3h/max_error_km"),
+        value(&interp, "text:interpolation/1h/max_error_km"),
+    );
     println!("interpolation: {e3:.1} km at 3 h, {e1:.2} km at 1 h");
     assert!((600.0..=1100.0).contains(&e3) && (6.0..=12.0).contains(&e1));
 }
 
 /// fig:swap and fig:distance (issue 3 §4), from the artifacts of the century run.
 fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
-    let figure = |label: &str| arts.iter().find(|a| a.label == label).and_then(|a| a.figure.clone()).unwrap_or_else(|| panic!("{label} has no figure"));
+    let figure = |label: &str| {
+        arts.iter()
+            .find(|a| a.label == label)
+            .and_then(|a| a.figure.clone())
+            .unwrap_or_else(|| panic!("{label} has no figure"))
+    };
     for label in ["fig:swap", "fig:distance"] {
         for panel in figure(label).panels {
             for s in &panel.series {
-                assert!(s.x.len() == s.y.len() && !s.x.is_empty() && s.x.len() <= 4000, "{label} {}: {} points", panel.title, s.x.len());
-                assert!(s.x.windows(2).all(|w| w[0] < w[1]), "{label} {}: time not increasing", panel.title);
+                assert!(
+                    s.x.len() == s.y.len() && !s.x.is_empty() && s.x.len() <= 4000,
+                    "{label} {}: {} points",
+                    panel.title,
+                    s.x.len()
+                );
+                assert!(
+                    s.x.windows(2).all(|w| w[0] < w[1]),
+                    "{label} {}: time not increasing",
+                    panel.title
+                );
             }
         }
     }
@@ -115,7 +199,11 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
         let y = &swap.panels[p].series[0].y;
         y.iter().copied().fold(f64::MIN, f64::max) - y.iter().copied().fold(f64::MAX, f64::min)
     };
-    println!("fig:swap spreads: a_E {:.1} km, a_J {:.1} km", spread(0), spread(2));
+    println!(
+        "fig:swap spreads: a_E {:.1} km, a_J {:.1} km",
+        spread(0),
+        spread(2)
+    );
     assert!(spread(0) > 2.5 * spread(2), "a_E must swing more than a_J");
     // (b) is the zoom: it spans 1.2 y and contains the swap.
     let zoom = &swap.panels[1].series[0];
@@ -136,12 +224,20 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     // number of λ terms for both bodies, Epimetheus is worse represented than Janus by about
     // the mass ratio m_J/m_E, and the error falls as λ terms are added.
     let dist = arts.iter().find(|a| a.label == "fig:distance").unwrap();
-    let (d_j, d_e) = (value(arts, "text:distance/Janus/max_qp_error_km"), value(arts, "text:distance/Epimetheus/max_qp_error_km"));
+    let (d_j, d_e) = (
+        value(arts, "text:distance/Janus/max_qp_error_km"),
+        value(arts, "text:distance/Epimetheus/max_qp_error_km"),
+    );
     let table = dist.table.as_ref().unwrap();
     let far: Vec<f64> = table.rows[..2].iter().map(|r| r[2].parse().unwrap()).collect();
     println!("fig:distance (paper's table lengths): max Janus {d_j:.0} km, Epimetheus {d_e:.0} km; away from swaps {:.0}, {:.0} km", far[0], far[1]);
-    assert!(far.iter().zip([d_j, d_e]).all(|(f, d)| *f <= d.round()), "the table rounds to the km");
-    let mass_ratio = Parameters::paper_default().map(|p| p.janus.gm_km3_s2 / p.epimetheus.gm_km3_s2).unwrap();
+    assert!(
+        far.iter().zip([d_j, d_e]).all(|(f, d)| *f <= d.round()),
+        "the table rounds to the km"
+    );
+    let mass_ratio = Parameters::paper_default()
+        .map(|p| p.janus.gm_km3_s2 / p.epimetheus.gm_km3_s2)
+        .unwrap();
     let study: Vec<(f64, f64)> = table.rows[2..]
         .iter()
         .map(|r| {
@@ -152,10 +248,20 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     println!("fig:distance, λ truncation study (Janus / Epimetheus km): {study:?}");
     assert!(study.len() >= 4);
     for (j, e) in &study {
-        assert!(((e / j) / mass_ratio - 1.0).abs() < 0.1, "error ratio {} vs mass ratio {mass_ratio}", e / j);
+        assert!(
+            ((e / j) / mass_ratio - 1.0).abs() < 0.1,
+            "error ratio {} vs mass ratio {mass_ratio}",
+            e / j
+        );
     }
-    assert!(study.windows(2).all(|w| w[1].0 < w[0].0 && w[1].1 < w[0].1), "the error must fall as λ terms are added");
-    assert!((1_000.0..=30_000.0).contains(&d_e), "Epimetheus QP error {d_e} km not of the paper's order");
+    assert!(
+        study.windows(2).all(|w| w[1].0 < w[0].0 && w[1].1 < w[0].1),
+        "the error must fall as λ terms are added"
+    );
+    assert!(
+        (1_000.0..=30_000.0).contains(&d_e),
+        "Epimetheus QP error {d_e} km not of the paper's order"
+    );
     let least = value(arts, "text:distance/Janus-Epimetheus/least_distance_km");
     println!("least Janus-Epimetheus distance: {least:.0} km");
     assert!(least > 1_000.0 && least < 30_000.0);

@@ -20,10 +20,19 @@ fn edited(edits: &[(&str, &str)]) -> String {
 /// The parameter an edited file is refused for; panics when it loads or fails otherwise.
 fn refused_parameter(text: &str) -> (String, String) {
     match Parameters::from_toml_str(text, ORIGIN) {
-        Err(ref error @ ParamsError::Invalid { ref origin, ref parameter, .. }) => {
+        Err(
+            ref error @ ParamsError::Invalid {
+                ref origin,
+                ref parameter,
+                ..
+            },
+        ) => {
             assert_eq!(origin, ORIGIN);
             let message = error.to_string();
-            assert!(message.contains(ORIGIN) && message.contains(parameter.as_str()), "{message}");
+            assert!(
+                message.contains(ORIGIN) && message.contains(parameter.as_str()),
+                "{message}"
+            );
             (parameter.clone(), message)
         }
         Ok(_) => panic!("the edited file was accepted"),
@@ -35,13 +44,17 @@ fn refused_parameter(text: &str) -> (String, String) {
 fn shipped_parameters_load() {
     let p = Parameters::from_toml_str(DEFAULT_PARAMETERS_TOML, "data/parameters.toml").unwrap();
     assert_eq!(p, Parameters::paper_default().unwrap());
-    let from_file = Parameters::from_toml_file(concat!(env!("CARGO_MANIFEST_DIR"), "/data/parameters.toml")).unwrap();
+    let from_file =
+        Parameters::from_toml_file(concat!(env!("CARGO_MANIFEST_DIR"), "/data/parameters.toml")).unwrap();
     assert_eq!(from_file, p);
 }
 
 #[test]
 fn a_printed_unit_of_1e3_no_longer_switches_the_j2_check_off() {
-    let text = edited(&[("j2 = 8.65e-2", "j2 = 5.0"), ("j2_printed_unit = 1e-4", "j2_printed_unit = 1e3")]);
+    let text = edited(&[
+        ("j2 = 8.65e-2", "j2 = 5.0"),
+        ("j2_printed_unit = 1e-4", "j2_printed_unit = 1e3"),
+    ]);
     let (parameter, message) = refused_parameter(&text);
     assert_eq!(parameter, "janus.j2_printed_unit");
     assert!(message.contains("fewer than 100 units"), "{message}");
@@ -67,7 +80,9 @@ fn an_empty_perturber_list_is_refused() {
 
 #[test]
 fn a_perturber_listed_twice_is_refused() {
-    let block_start = DEFAULT_PARAMETERS_TOML.find("[[laplace.perturber]]\nname = \"Titan\"").unwrap();
+    let block_start = DEFAULT_PARAMETERS_TOML
+        .find("[[laplace.perturber]]\nname = \"Titan\"")
+        .unwrap();
     let block_end = block_start + DEFAULT_PARAMETERS_TOML[block_start..].find("\n\n").unwrap() + 2;
     let titan = &DEFAULT_PARAMETERS_TOML[block_start..block_end];
     let text = DEFAULT_PARAMETERS_TOML.replacen(titan, &format!("{titan}{titan}"), 1);
@@ -78,11 +93,13 @@ fn a_perturber_listed_twice_is_refused() {
 
 #[test]
 fn a_polar_radius_above_the_mean_radius_is_refused() {
-    let (parameter, message) = refused_parameter(&edited(&[("polar_radius_km = 76.3", "polar_radius_km = 200")]));
+    let (parameter, message) =
+        refused_parameter(&edited(&[("polar_radius_km = 76.3", "polar_radius_km = 200")]));
     assert_eq!(parameter, "janus.polar_radius_km");
     assert!(message.contains("exceeds the mean radius 89.5 km"), "{message}");
     // Below the mean radius but away from c of tab:observ (76.3 ± 1.2 km) by more than 3σ.
-    let (parameter, message) = refused_parameter(&edited(&[("polar_radius_km = 76.3", "polar_radius_km = 70.0")]));
+    let (parameter, message) =
+        refused_parameter(&edited(&[("polar_radius_km = 76.3", "polar_radius_km = 70.0")]));
     assert_eq!(parameter, "janus.polar_radius_km");
     assert!(message.contains("tab:observ"), "{message}");
     // The mean radius against the axes: above the largest semi-axis, and off (a b c)^(1/3).
@@ -94,7 +111,11 @@ fn a_polar_radius_above_the_mean_radius_is_refused() {
 
 #[test]
 fn equal_moments_are_refused_before_they_reach_the_rotation() {
-    let spherical = [("a_over_mr2 = 0.360", "a_over_mr2 = 0.4"), ("b_over_mr2 = 0.407", "b_over_mr2 = 0.4"), ("c_over_mr2 = 0.470", "c_over_mr2 = 0.4")];
+    let spherical = [
+        ("a_over_mr2 = 0.360", "a_over_mr2 = 0.4"),
+        ("b_over_mr2 = 0.407", "b_over_mr2 = 0.4"),
+        ("c_over_mr2 = 0.470", "c_over_mr2 = 0.4"),
+    ];
     let (parameter, message) = refused_parameter(&edited(&spherical));
     assert_eq!(parameter, "janus.a_over_mr2");
     assert!(message.contains("triaxial"), "{message}");
@@ -118,7 +139,10 @@ fn saturn_zonal_coefficients_keep_physical_magnitudes() {
         (("j6 = 1.03e-4", "j6 = 1e-2"), "saturn.j6"),
         (("j6 = 1.03e-4", "j6 = -1.03e-4"), "saturn.j6"),
         (("j2 = 1.6298e-2", "j2 = 0.5"), "saturn.j2"),
-        (("radius_mean_km = 58232.0", "radius_mean_km = 30000.0"), "saturn.radius_mean_km"),
+        (
+            ("radius_mean_km = 58232.0", "radius_mean_km = 30000.0"),
+            "saturn.radius_mean_km",
+        ),
     ] {
         let (found, _) = refused_parameter(&edited(&[edit]));
         assert_eq!(found, parameter, "{edit:?}");
@@ -133,11 +157,29 @@ fn masses_gms_and_observations_are_checked_against_each_other() {
     for (edit, parameter) in [
         // Janus' GM in m³/s² units by mistake: a density of 6e11 kg/m³.
         (("gm_km3_s2 = 0.12660", "gm_km3_s2 = 1.2660e8"), "janus.gm_km3_s2"),
-        (("saturn_gm_km3_s2 = 3.7931208e7", "saturn_gm_km3_s2 = 3.8931208e7"), "laplace.saturn_gm_km3_s2"),
-        (("b_km = { value = 92.5", "b_km = { value = 102.5"), "observations.janus.b_km.value"),
-        (("c_km = { value = 76.3, plus = 1.2", "c_km = { value = 76.3, plus = 80.0"), "observations.janus.c_km.plus"),
-        (("semi_major_axis_km = 185539.0", "semi_major_axis_km = 18553.9"), "laplace.perturber[0].semi_major_axis_km"),
-        (("sin_inclination = 0.26", "sin_inclination = 1.26"), "laplace.perturber[7].sin_inclination"),
+        (
+            ("saturn_gm_km3_s2 = 3.7931208e7", "saturn_gm_km3_s2 = 3.8931208e7"),
+            "laplace.saturn_gm_km3_s2",
+        ),
+        (
+            ("b_km = { value = 92.5", "b_km = { value = 102.5"),
+            "observations.janus.b_km.value",
+        ),
+        (
+            (
+                "c_km = { value = 76.3, plus = 1.2",
+                "c_km = { value = 76.3, plus = 80.0",
+            ),
+            "observations.janus.c_km.plus",
+        ),
+        (
+            ("semi_major_axis_km = 185539.0", "semi_major_axis_km = 18553.9"),
+            "laplace.perturber[0].semi_major_axis_km",
+        ),
+        (
+            ("sin_inclination = 0.26", "sin_inclination = 1.26"),
+            "laplace.perturber[7].sin_inclination",
+        ),
         (("name = \"Mimas\"", "name = \"\""), "laplace.perturber[0].name"),
     ] {
         let (found, _) = refused_parameter(&edited(&[edit]));

@@ -3,11 +3,14 @@
 //! previous report intact), `--check` (exit code and diff line), and errors naming the file.
 
 use janus_epimetheus::comparison::{compare, rejudge, Comparison, ComparisonRow, Reason, Reference, Status};
-use janus_epimetheus::paper::artifact::{Artifact, Explanation, Figure, Panel, RegeneratedValue, Section, Series};
+use janus_epimetheus::paper::artifact::{
+    Artifact, Explanation, Figure, Panel, RegeneratedValue, Section, Series,
+};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet, ToleranceClass};
 use janus_epimetheus::report::output::{read_results_file, results_json};
 use janus_epimetheus::report::{
-    check, display_label, EphemerisChoice, owed_by, run, Context, Registry, RunOptions, SectionError, StageOutcome, PAPER_FIGURES,
+    check, display_label, owed_by, run, Context, EphemerisChoice, Registry, RunOptions, SectionError,
+    StageOutcome, PAPER_FIGURES,
 };
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -41,7 +44,10 @@ fn files_under(dir: &Path, sub: &str) -> BTreeMap<String, Vec<u8>> {
     let mut out = BTreeMap::new();
     for entry in std::fs::read_dir(dir.join(sub)).unwrap() {
         let entry = entry.unwrap();
-        out.insert(entry.file_name().to_string_lossy().into_owned(), std::fs::read(entry.path()).unwrap());
+        out.insert(
+            entry.file_name().to_string_lossy().into_owned(),
+            std::fs::read(entry.path()).unwrap(),
+        );
     }
     out
 }
@@ -49,16 +55,26 @@ fn files_under(dir: &Path, sub: &str) -> BTreeMap<String, Vec<u8>> {
 #[test]
 fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_value() {
     let temp = tempfile::tempdir().unwrap();
-    let (out1, out2, cache) = (temp.path().join("a"), temp.path().join("b"), temp.path().join("cache"));
+    let (out1, out2, cache) = (
+        temp.path().join("a"),
+        temp.path().join("b"),
+        temp.path().join("cache"),
+    );
     let first = run(&options(&out1, Some(&cache)), &appendix_only()).unwrap();
     let second = run(&options(&out2, Some(&cache)), &appendix_only()).unwrap();
     // The second run reads the appendix stage from the cache and must not differ in any byte.
     let stage = |o: &janus_epimetheus::report::RunOutcome| {
-        o.timings.iter().find(|t| t.name == "appendix-cassini-states").and_then(|t| t.outcome.clone())
+        o.timings
+            .iter()
+            .find(|t| t.name == "appendix-cassini-states")
+            .and_then(|t| t.outcome.clone())
     };
     assert_eq!(stage(&first), Some(StageOutcome::Computed));
     assert_eq!(stage(&second), Some(StageOutcome::FromCache));
-    assert_eq!(std::fs::read(out1.join("results.json")).unwrap(), std::fs::read(out2.join("results.json")).unwrap());
+    assert_eq!(
+        std::fs::read(out1.join("results.json")).unwrap(),
+        std::fs::read(out2.join("results.json")).unwrap()
+    );
     let tables = files_under(&out1, "tables");
     assert_eq!(tables, files_under(&out2, "tables"));
     assert_eq!(files_under(&out1, "figures"), files_under(&out2, "figures"));
@@ -68,20 +84,29 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
     let published = published();
     let rows = read_results_file(&out1.join("results.json")).unwrap().results;
     assert_eq!(rows.len(), published.len());
-    for row in rows.iter().filter(|r| owed_by(&r.key.label).is_some_and(|o| o.section != Section::Appendix)) {
+    for row in rows
+        .iter()
+        .filter(|r| owed_by(&r.key.label).is_some_and(|o| o.section != Section::Appendix))
+    {
         let owed = owed_by(&row.key.label).unwrap();
         assert_eq!(row.status, Status::Missing, "{}", row.key);
-        let Some(Reason::NotRegenerated { text }) = &row.reason else { panic!("{}: {:?}", row.key, row.reason) };
+        let Some(Reason::NotRegenerated { text }) = &row.reason else {
+            panic!("{}: {:?}", row.key, row.reason)
+        };
         assert!(text.contains(owed.section.slug()), "{}: {text}", row.key);
         assert_eq!(row.published, published.get(&row.key.to_string()).unwrap().value);
     }
     // One comparison CSV per published label, with one line per published cell.
     let mut per_label: BTreeMap<String, usize> = BTreeMap::new();
     for p in published.iter() {
-        *per_label.entry(display_label(&p.key).replace(':', "_")).or_default() += 1;
+        *per_label
+            .entry(display_label(&p.key).replace(':', "_"))
+            .or_default() += 1;
     }
     for (stem, count) in per_label {
-        let csv = tables.get(&format!("{stem}.csv")).unwrap_or_else(|| panic!("no tables/{stem}.csv"));
+        let csv = tables
+            .get(&format!("{stem}.csv"))
+            .unwrap_or_else(|| panic!("no tables/{stem}.csv"));
         assert_eq!(String::from_utf8_lossy(csv).lines().count(), count + 1, "{stem}");
     }
     // The figure the appendix regenerates is there as SVG and PNG; the other paper figures are owed.
@@ -90,7 +115,10 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
     assert_eq!(&figures["fig_cs.png"][1..4], b"PNG");
     let html = std::fs::read_to_string(out1.join("index.html")).unwrap();
     for (label, _) in PAPER_FIGURES {
-        assert!(html.contains(&format!("data-label=\"{label}\"")), "{label} absent from index.html");
+        assert!(
+            html.contains(&format!("data-label=\"{label}\"")),
+            "{label} absent from index.html"
+        );
     }
     let tex = std::fs::read_to_string(out1.join("paper.tex")).unwrap();
     assert!(tex.contains("\\includegraphics[width=\\textwidth]{figures/fig_cs.png}"));
@@ -104,20 +132,38 @@ fn corrupt_cache_entry_is_recomputed_and_the_report_is_unchanged() {
     let registry = appendix_only();
     run(&options(&out, Some(&cache)), &registry).unwrap();
     let reference = std::fs::read(out.join("tables/fig_cs.rows.csv")).unwrap();
-    let entries: Vec<PathBuf> = std::fs::read_dir(&cache).unwrap().map(|e| e.unwrap().path()).collect();
+    let entries: Vec<PathBuf> = std::fs::read_dir(&cache)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     assert_eq!(entries.len(), 1);
     let bytes = std::fs::read(&entries[0]).unwrap();
     std::fs::write(&entries[0], &bytes[..bytes.len() / 2]).unwrap();
     let again = run(&options(&out, Some(&cache)), &registry).unwrap();
-    let outcome = again.timings.iter().find(|t| t.name == "appendix-cassini-states").and_then(|t| t.outcome.clone());
+    let outcome = again
+        .timings
+        .iter()
+        .find(|t| t.name == "appendix-cassini-states")
+        .and_then(|t| t.outcome.clone());
     assert_eq!(outcome, Some(StageOutcome::RecomputedCorrupt));
-    assert_eq!(std::fs::read(out.join("tables/fig_cs.rows.csv")).unwrap(), reference);
-    assert_eq!(std::fs::read(&entries[0]).unwrap(), bytes, "the rewritten entry is the original one");
+    assert_eq!(
+        std::fs::read(out.join("tables/fig_cs.rows.csv")).unwrap(),
+        reference
+    );
+    assert_eq!(
+        std::fs::read(&entries[0]).unwrap(),
+        bytes,
+        "the rewritten entry is the original one"
+    );
 }
 
 /// Only the (fast, orbit-free) appendix stage, for tests of the pipeline's mechanics.
 fn appendix_only() -> Registry {
-    Registry::empty().with("appendix-cassini-states", Section::Appendix, janus_epimetheus::report::stages::appendix::appendix_stage)
+    Registry::empty().with(
+        "appendix-cassini-states",
+        Section::Appendix,
+        janus_epimetheus::report::stages::appendix::appendix_stage,
+    )
 }
 
 fn stage_with_bad_figure(_: &Context) -> Result<Vec<Artifact>, SectionError> {
@@ -127,7 +173,12 @@ fn stage_with_bad_figure(_: &Context) -> Result<Vec<Artifact>, SectionError> {
             title: "broken".into(),
             x_label: "x".into(),
             y_label: "y".into(),
-            series: vec![Series { name: "nan".into(), x: vec![0.0, 1.0], y: vec![0.0, f64::NAN], points: false }],
+            series: vec![Series {
+                name: "nan".into(),
+                x: vec![0.0, 1.0],
+                y: vec![0.0, f64::NAN],
+                points: false,
+            }],
         }],
         columns: 1,
     });
@@ -139,21 +190,37 @@ fn a_run_failing_while_rendering_leaves_the_previous_report_intact() {
     let temp = tempfile::tempdir().unwrap();
     let out = temp.path().join("out");
     run(&options(&out, None), &appendix_only()).unwrap();
-    let before = (files_under(&out, "tables"), std::fs::read(out.join("results.json")).unwrap(), std::fs::read(out.join("index.html")).unwrap());
+    let before = (
+        files_under(&out, "tables"),
+        std::fs::read(out.join("results.json")).unwrap(),
+        std::fs::read(out.join("index.html")).unwrap(),
+    );
     let failing = appendix_only().with("broken", Section::Appendix, stage_with_bad_figure);
     let err = run(&options(&out, None), &failing).unwrap_err();
     assert!(err.to_string().contains("fig:broken"), "{err}");
-    let after = (files_under(&out, "tables"), std::fs::read(out.join("results.json")).unwrap(), std::fs::read(out.join("index.html")).unwrap());
+    let after = (
+        files_under(&out, "tables"),
+        std::fs::read(out.join("results.json")).unwrap(),
+        std::fs::read(out.join("index.html")).unwrap(),
+    );
     assert!(before == after, "the failing run changed the previous report");
-    let leftovers: Vec<String> =
-        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with('.')).collect();
+    let leftovers: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
     assert!(leftovers.is_empty(), "staging left behind: {leftovers:?}");
 }
 
 /// The rows of a comparison where only `key` is regenerated, at `value` (with `explanation`),
 /// then stored as "reproduced" with no reason: a check must re-judge the value, not trust the
 /// stored verdict.
-fn rows_with_one_value(published: &PublishedSet, key: &str, value: f64, explanation: Option<Explanation>) -> Vec<ComparisonRow> {
+fn rows_with_one_value(
+    published: &PublishedSet,
+    key: &str,
+    value: f64,
+    explanation: Option<Explanation>,
+) -> Vec<ComparisonRow> {
     let unit = published.get(key).unwrap().unit.clone();
     let mut art = Artifact::new("tab:test", "one value", Section::Appendix);
     let mut v = RegeneratedValue::new(key, value, unit);
@@ -174,7 +241,12 @@ fn a_must_value(published: &PublishedSet) -> (String, f64, f64) {
         .iter()
         .find(|p| {
             let t = reference.cell(p).tolerance;
-            t.class == ToleranceClass::Must && t.abs.is_none() && t.error_bar.is_none() && t.rel.is_some_and(|r| r * p.value.abs() > 10.0 * t.printed_half_unit) && p.value != 0.0
+            t.class == ToleranceClass::Must
+                && t.abs.is_none()
+                && t.error_bar.is_none()
+                && t.rel
+                    .is_some_and(|r| r * p.value.abs() > 10.0 * t.printed_half_unit)
+                && p.value != 0.0
         })
         .unwrap();
     (p.key.clone(), p.value, reference.cell(p).tolerance.rel.unwrap())
@@ -188,27 +260,69 @@ fn judged(published: &PublishedSet, rows: &[ComparisonRow]) -> Vec<ComparisonRow
 fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
     let published = published();
     let (key, value, rel) = a_must_value(&published);
-    let outside = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), None));
+    let outside = judged(
+        &published,
+        &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), None),
+    );
     let verdict = check(&outside, None, None);
     assert_eq!(verdict.exit_code(), 1);
-    let failure = verdict.failures.iter().find(|f| f.key == key).expect("the deviating value fails");
+    let failure = verdict
+        .failures
+        .iter()
+        .find(|f| f.key == key)
+        .expect("the deviating value fails");
     assert!((failure.deviation.unwrap() - 1.5 * rel * value).abs() <= 1e-12 * value.abs());
-    assert!(janus_epimetheus::report::CheckReport::table(&verdict.failures).lines().any(|l| l.starts_with(&key)));
+    assert!(janus_epimetheus::report::CheckReport::table(&verdict.failures)
+        .lines()
+        .any(|l| l.starts_with(&key)));
     // The same deviation with a written cause that covers it is listed, not failed...
-    let covering = Explanation { text: "an input differs by 2 %".into(), covers_rel: 2.0 * rel };
-    let explained = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(covering)));
+    let covering = Explanation {
+        text: "an input differs by 2 %".into(),
+        covers_rel: 2.0 * rel,
+    };
+    let explained = judged(
+        &published,
+        &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(covering)),
+    );
     let verdict = check(&explained, None, None);
-    assert!(verdict.explained.iter().any(|f| f.key == key && f.reason == "an input differs by 2 %"), "{:?}", verdict.explained);
+    assert!(
+        verdict
+            .explained
+            .iter()
+            .any(|f| f.key == key && f.reason == "an input differs by 2 %"),
+        "{:?}",
+        verdict.explained
+    );
     assert!(!verdict.failures.iter().any(|f| f.key == key));
     // ...but a cause that accounts for less than the deviation explains nothing (issue: a reason
     // of any size excused a deviation of any size).
-    let short = Explanation { text: "an input differs by 0.1 %".into(), covers_rel: 0.5 * rel };
-    let uncovered = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(short)));
+    let short = Explanation {
+        text: "an input differs by 0.1 %".into(),
+        covers_rel: 0.5 * rel,
+    };
+    let uncovered = judged(
+        &published,
+        &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(short)),
+    );
     let verdict = check(&uncovered, None, None);
-    let failure = verdict.failures.iter().find(|f| f.key == key).expect("an uncovered deviation fails");
-    assert!(failure.reason.contains("accounts for up to"), "{}", failure.reason);
-    let inside = judged(&published, &rows_with_one_value(&published, &key, value * (1.0 + 0.5 * rel), None));
-    assert_eq!(inside.iter().find(|r| r.key.to_string() == key).unwrap().status, Status::Reproduced);
+    let failure = verdict
+        .failures
+        .iter()
+        .find(|f| f.key == key)
+        .expect("an uncovered deviation fails");
+    assert!(
+        failure.reason.contains("accounts for up to"),
+        "{}",
+        failure.reason
+    );
+    let inside = judged(
+        &published,
+        &rows_with_one_value(&published, &key, value * (1.0 + 0.5 * rel), None),
+    );
+    assert_eq!(
+        inside.iter().find(|r| r.key.to_string() == key).unwrap().status,
+        Status::Reproduced
+    );
 }
 
 #[test]
@@ -216,9 +330,18 @@ fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     let published = published();
     let (key, value, _) = a_must_value(&published);
     let base = rows_with_one_value(&published, &key, value, None);
-    let fails_on_key = |rows: Vec<ComparisonRow>| check(&judged(&published, &rows), None, None).failures.iter().any(|f| f.key == key);
+    let fails_on_key = |rows: Vec<ComparisonRow>| {
+        check(&judged(&published, &rows), None, None)
+            .failures
+            .iter()
+            .any(|f| f.key == key)
+    };
     assert!(!fails_on_key(base.clone()), "the value itself passes");
-    let deleted: Vec<ComparisonRow> = base.iter().filter(|r| r.key.to_string() != key).cloned().collect();
+    let deleted: Vec<ComparisonRow> = base
+        .iter()
+        .filter(|r| r.key.to_string() != key)
+        .cloned()
+        .collect();
     assert!(fails_on_key(deleted), "a deleted row passed");
     let mut null = base.clone();
     null.iter_mut().find(|r| r.key.to_string() == key).unwrap().value = None;
@@ -229,7 +352,10 @@ fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     // An empty file fails on every must value.
     let empty = check(&judged(&published, &[]), None, None);
     let reference = Reference::beside(&published).unwrap();
-    let musts = published.iter().filter(|p| reference.cell(p).tolerance.class == ToleranceClass::Must).count();
+    let musts = published
+        .iter()
+        .filter(|p| reference.cell(p).tolerance.class == ToleranceClass::Must)
+        .count();
     assert_eq!(empty.failures.len(), musts);
 }
 
@@ -239,14 +365,25 @@ fn the_golden_snapshot_names_a_moved_value() {
     let file = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
     assert!(diff(&file, &file).is_empty());
     let mut moved = file.clone();
-    let row = moved.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    let row = moved
+        .results
+        .iter_mut()
+        .find(|r| r.value.is_some_and(|v| v != 0.0))
+        .unwrap();
     let key = row.key.to_string();
     row.value = row.value.map(|v| v * (1.0 + 1e-6));
     let changes = diff(&file, &moved);
-    assert_eq!(changes.iter().map(|c| c.key.as_str()).collect::<Vec<_>>(), vec![key.as_str()]);
+    assert_eq!(
+        changes.iter().map(|c| c.key.as_str()).collect::<Vec<_>>(),
+        vec![key.as_str()]
+    );
     // Below the snapshot tolerance nothing moves.
     let mut nudged: ResultsFile = file.clone();
-    let row = nudged.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    let row = nudged
+        .results
+        .iter_mut()
+        .find(|r| r.value.is_some_and(|v| v != 0.0))
+        .unwrap();
     row.value = row.value.map(|v| v * (1.0 + 1e-12));
     assert!(diff(&file, &nudged).is_empty());
     // A value beyond the paper moves too.
@@ -268,34 +405,71 @@ fn binary_check_on_a_results_file_exits_1_with_the_diff_line() {
     let temp = tempfile::tempdir().unwrap();
     let file = temp.path().join("results.json");
     let write = |v: f64| {
-        let comparison = Comparison { rows: rows_with_one_value(&published, &key, v, None), beyond_paper: vec![] };
+        let comparison = Comparison {
+            rows: rows_with_one_value(&published, &key, v, None),
+            beyond_paper: vec![],
+        };
         std::fs::write(&file, results_json("builtin", "test", &comparison).unwrap()).unwrap()
     };
     write(value * (1.0 + 2.0 * rel));
-    let output = report_binary().args(["--check", "--no-golden", "--results"]).arg(&file).output().unwrap();
+    let output = report_binary()
+        .args(["--check", "--no-golden", "--results"])
+        .arg(&file)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert_eq!(output.status.code(), Some(1), "{stdout}");
-    let line = stdout.lines().find(|l| l.starts_with(&key)).unwrap_or_else(|| panic!("no diff line for {key}:\n{stdout}"));
-    assert!(line.contains(&format!("{:.8e}", value)), "published value absent from `{line}`");
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with(&key))
+        .unwrap_or_else(|| panic!("no diff line for {key}:\n{stdout}"));
+    assert!(
+        line.contains(&format!("{:.8e}", value)),
+        "published value absent from `{line}`"
+    );
     write(value * (1.0 + 0.5 * rel));
-    let output = report_binary().args(["--check", "--no-golden", "--results"]).arg(&file).output().unwrap();
+    let output = report_binary()
+        .args(["--check", "--no-golden", "--results"])
+        .arg(&file)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
     // Every other published value is missing from this file: the check fails on those, never on `key`.
     assert!(!stdout.lines().any(|l| l.starts_with(&key)), "{stdout}");
     // Against the golden snapshot, a copy of it with one value perturbed fails and names the key.
     let golden = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
     let mut moved = golden.clone();
-    let row = moved.results.iter_mut().find(|r| r.value.is_some_and(|v| v != 0.0)).unwrap();
+    let row = moved
+        .results
+        .iter_mut()
+        .find(|r| r.value.is_some_and(|v| v != 0.0))
+        .unwrap();
     row.value = row.value.map(|v| v * (1.0 + 1e-6));
     let moved_key = row.key.to_string();
     std::fs::write(&file, serde_json::to_string_pretty(&moved).unwrap()).unwrap();
-    let output = report_binary().args(["--check", "--results"]).arg(&file).output().unwrap();
+    let output = report_binary()
+        .args(["--check", "--results"])
+        .arg(&file)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert_eq!(output.status.code(), Some(1), "{stdout}");
-    assert!(stdout.contains("differ from the golden snapshot") && stdout.contains(&moved_key), "{stdout}");
+    assert!(
+        stdout.contains("differ from the golden snapshot") && stdout.contains(&moved_key),
+        "{stdout}"
+    );
     std::fs::write(&file, serde_json::to_string_pretty(&golden).unwrap()).unwrap();
-    let output = report_binary().args(["--check", "--results"]).arg(&file).output().unwrap();
-    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stdout));
+    let output = report_binary()
+        .args(["--check", "--results"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
 }
 
 #[test]
@@ -303,21 +477,62 @@ fn binary_full_run_with_check_succeeds_and_writes_the_report() {
     let temp = tempfile::tempdir().unwrap();
     let out = temp.path().join("out");
     let output = report_binary()
-        .args(["--check", "--no-golden", "--no-cache", "--no-pdf", "--timings", "--only", "appendix", "--ephemeris", "horizons:/nonexistent/vectors.txt", "--out"])
+        .args([
+            "--check",
+            "--no-golden",
+            "--no-cache",
+            "--no-pdf",
+            "--timings",
+            "--only",
+            "appendix",
+            "--ephemeris",
+            "horizons:/nonexistent/vectors.txt",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&output.stdout);
-    assert_eq!(output.status.code(), Some(0), "{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
-    assert!(stdout.contains("check passed") && stdout.contains("appendix-cassini-states"), "{stdout}");
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        stdout.contains("check passed") && stdout.contains("appendix-cassini-states"),
+        "{stdout}"
+    );
     let text = std::fs::read_to_string(out.join("results.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(json["ephemeris"], "horizons:/nonexistent/vectors.txt");
-    assert!(json["code_version"].as_str().unwrap().starts_with(env!("CARGO_PKG_VERSION")));
-    for field in ["key", "value", "unit", "published", "abs_dev", "rel_dev", "tolerance", "status", "reason"] {
-        assert!(json["results"][0].get(field).is_some(), "results rows lack `{field}`");
+    assert!(json["code_version"]
+        .as_str()
+        .unwrap()
+        .starts_with(env!("CARGO_PKG_VERSION")));
+    for field in [
+        "key",
+        "value",
+        "unit",
+        "published",
+        "abs_dev",
+        "rel_dev",
+        "tolerance",
+        "status",
+        "reason",
+    ] {
+        assert!(
+            json["results"][0].get(field).is_some(),
+            "results rows lack `{field}`"
+        );
     }
-    for file in ["index.html", "paper.tex", "figures/fig_cs.svg", "figures/fig_cs.png", "tables/tab_freqlib.csv"] {
+    for file in [
+        "index.html",
+        "paper.tex",
+        "figures/fig_cs.svg",
+        "figures/fig_cs.png",
+        "tables/tab_freqlib.csv",
+    ] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
 }
@@ -326,17 +541,33 @@ fn binary_full_run_with_check_succeeds_and_writes_the_report() {
 fn bad_params_file_exits_2_naming_the_file() {
     let temp = tempfile::tempdir().unwrap();
     let params = temp.path().join("broken-parameters.toml");
-    let text = janus_epimetheus::params::DEFAULT_PARAMETERS_TOML.replace("c_over_mr2 = 0.470", "c_over_mr2 = -0.470");
+    let text = janus_epimetheus::params::DEFAULT_PARAMETERS_TOML
+        .replace("c_over_mr2 = 0.470", "c_over_mr2 = -0.470");
     assert_ne!(text, janus_epimetheus::params::DEFAULT_PARAMETERS_TOML);
     std::fs::write(&params, text).unwrap();
     let out = temp.path().join("out");
-    let output = report_binary().args(["--no-cache", "--no-pdf", "--params"]).arg(&params).arg("--out").arg(&out).output().unwrap();
+    let output = report_binary()
+        .args(["--no-cache", "--no-pdf", "--params"])
+        .arg(&params)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("broken-parameters.toml") && stderr.contains("c_over_mr2"), "{stderr}");
+    assert!(
+        stderr.contains("broken-parameters.toml") && stderr.contains("c_over_mr2"),
+        "{stderr}"
+    );
     assert!(!out.join("results.json").exists(), "a failed run wrote a report");
     let missing = temp.path().join("no-such-file.toml");
-    let output = report_binary().args(["--no-cache", "--no-pdf", "--params"]).arg(&missing).arg("--out").arg(&out).output().unwrap();
+    let output = report_binary()
+        .args(["--no-cache", "--no-pdf", "--params"])
+        .arg(&missing)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("no-such-file.toml"));
 }
@@ -348,24 +579,38 @@ fn only_another_section_skips_uncached_stages_and_says_so() {
     let mut opts = options(&out, Some(&temp.path().join("cache")));
     opts.only = Some(Section::Rotation);
     let outcome = run(&opts, &appendix_only()).unwrap();
-    let stage = outcome.timings.iter().find(|t| t.name == "appendix-cassini-states").unwrap();
+    let stage = outcome
+        .timings
+        .iter()
+        .find(|t| t.name == "appendix-cassini-states")
+        .unwrap();
     assert_eq!(stage.outcome, Some(StageOutcome::Skipped));
     assert!(!out.join("figures/fig_cs.svg").exists());
     let lapla = outcome.rows.iter().find(|r| r.key.label == "tab:lapla").unwrap();
-    assert!(lapla.reason.as_ref().unwrap().text().contains("--only rotation"), "{:?}", lapla.reason);
+    assert!(
+        lapla.reason.as_ref().unwrap().text().contains("--only rotation"),
+        "{:?}",
+        lapla.reason
+    );
     // Once the appendix ran, `--only rotation` takes it from the cache.
     opts.only = None;
     run(&opts, &appendix_only()).unwrap();
     opts.only = Some(Section::Rotation);
     let outcome = run(&opts, &appendix_only()).unwrap();
-    let stage = outcome.timings.iter().find(|t| t.name == "appendix-cassini-states").unwrap();
+    let stage = outcome
+        .timings
+        .iter()
+        .find(|t| t.name == "appendix-cassini-states")
+        .unwrap();
     assert_eq!(stage.outcome, Some(StageOutcome::FromCache));
     assert!(out.join("figures/fig_cs.svg").exists());
 }
 
 #[test]
 fn paper_tex_compiles_when_latex_is_installed() {
-    let has = |p: &str| std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(p).is_file()));
+    let has = |p: &str| {
+        std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(p).is_file()))
+    };
     if !has("pdflatex") && !has("latexmk") {
         println!("skipped: neither pdflatex nor latexmk is installed");
         return;
@@ -375,7 +620,14 @@ fn paper_tex_compiles_when_latex_is_installed() {
     let mut opts = options(&out, None);
     opts.build_pdf = true;
     let outcome = run(&opts, &appendix_only()).unwrap();
-    assert!(matches!(outcome.pdf, janus_epimetheus::report::render::PdfOutcome::Built(_)), "{:?}", outcome.pdf);
+    assert!(
+        matches!(
+            outcome.pdf,
+            janus_epimetheus::report::render::PdfOutcome::Built(_)
+        ),
+        "{:?}",
+        outcome.pdf
+    );
     let pdf = std::fs::read(out.join("paper.pdf")).unwrap();
     assert!(pdf.starts_with(b"%PDF"));
 }
@@ -389,9 +641,15 @@ fn a_quoted_value_is_counted_apart_from_the_missing_ones() {
     art.quote(key, "an observation (test)");
     let rows = compare(&published, &[art]).unwrap();
     let row = rows.iter().find(|r| r.key.to_string() == key).unwrap();
-    assert_eq!((row.status, row.reason.as_ref().map(|r| r.text())), (Status::Quoted, Some("an observation (test)")));
+    assert_eq!(
+        (row.status, row.reason.as_ref().map(|r| r.text())),
+        (Status::Quoted, Some("an observation (test)"))
+    );
     assert!(row.value.is_none());
-    let other = rows.iter().find(|r| r.key.label == "tab:compobserv" && r.key.to_string() != key).unwrap();
+    let other = rows
+        .iter()
+        .find(|r| r.key.label == "tab:compobserv" && r.key.to_string() != key)
+        .unwrap();
     assert_eq!(other.status, Status::Missing);
     // A quoted value is never a failure of --check.
     assert!(!check(&rows, None, None).failures.iter().any(|f| f.key == key));

@@ -32,7 +32,10 @@ fn render_report(out: &Path) {
 
 fn paper_labels() -> BTreeSet<String> {
     let published = load_published_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published")).unwrap();
-    let mut labels: BTreeSet<String> = published.iter().map(|p| display_label(&p.key).to_string()).collect();
+    let mut labels: BTreeSet<String> = published
+        .iter()
+        .map(|p| display_label(&p.key).to_string())
+        .collect();
     labels.extend(PAPER_FIGURES.iter().map(|(l, _)| l.to_string()));
     labels
 }
@@ -44,7 +47,10 @@ fn image_sources(document: &str) -> Vec<String> {
         .filter_map(|(i, _)| {
             let tag = &document[i..i + document[i..].find('>').unwrap_or(0)];
             // Tera's HTML escaping writes `/` as `&#x2F;`, which the browser reads back.
-            tag.split("src=\"").nth(1).and_then(|rest| rest.split('"').next()).map(|src| src.replace("&#x2F;", "/"))
+            tag.split("src=\"")
+                .nth(1)
+                .and_then(|rest| rest.split('"').next())
+                .map(|src| src.replace("&#x2F;", "/"))
         })
         .collect()
 }
@@ -54,17 +60,26 @@ const MAX_INDEX_BYTES: usize = 3 * 1024 * 1024;
 
 fn check_document(document: &str, what: &str, out: &Path) {
     for label in paper_labels() {
-        assert!(document.contains(&format!("data-label=\"{label}\"")), "{what}: {label} absent");
+        assert!(
+            document.contains(&format!("data-label=\"{label}\"")),
+            "{what}: {label} absent"
+        );
     }
     let images = image_sources(document);
     assert!(images.len() >= 6, "{what}: {} images", images.len());
     for src in images {
         let file = out.join(&src);
-        assert!(std::fs::metadata(&file).is_ok_and(|m| m.len() > 1000), "{what}: image {src} is not a file of the report");
+        assert!(
+            std::fs::metadata(&file).is_ok_and(|m| m.len() > 1000),
+            "{what}: image {src} is not a file of the report"
+        );
     }
     // Self-contained: nothing is fetched (no external script, style sheet or image).
     for fetch in ["src=\"http", "<link", "url(http", "@import"] {
-        assert!(!document.contains(fetch), "{what}: the page fetches a resource (`{fetch}`)");
+        assert!(
+            !document.contains(fetch),
+            "{what}: the page fetches a resource (`{fetch}`)"
+        );
     }
 }
 
@@ -89,7 +104,9 @@ fn the_latex_log_parser_finds_errors_and_wide_boxes() {
 }
 
 fn check_latex(out: &Path, temp: &Path) {
-    let has = |p: &str| std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(p).is_file()));
+    let has = |p: &str| {
+        std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(p).is_file()))
+    };
     if !has("pdflatex") {
         println!("skipped the LaTeX part: pdflatex is not installed");
         return;
@@ -102,8 +119,16 @@ fn check_latex(out: &Path, temp: &Path) {
         std::fs::copy(entry.path(), dir.join("figures").join(entry.file_name())).unwrap();
     }
     for _ in 0..2 {
-        let run = Command::new("pdflatex").args(["-interaction=nonstopmode", "paper.tex"]).current_dir(&dir).output().unwrap();
-        assert!(run.status.success(), "pdflatex failed:\n{}", String::from_utf8_lossy(&run.stdout));
+        let run = Command::new("pdflatex")
+            .args(["-interaction=nonstopmode", "paper.tex"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "pdflatex failed:\n{}",
+            String::from_utf8_lossy(&run.stdout)
+        );
     }
     let log = std::fs::read_to_string(dir.join("paper.log")).unwrap();
     let problems = latex_log_problems(&log, 5.0);
@@ -118,7 +143,11 @@ fn page_and_pdf_show_every_table_and_figure() {
     render_report(&out);
     let index = out.join("index.html");
     let page = std::fs::read_to_string(&index).unwrap();
-    assert!(page.len() <= MAX_INDEX_BYTES, "index.html is {} bytes", page.len());
+    assert!(
+        page.len() <= MAX_INDEX_BYTES,
+        "index.html is {} bytes",
+        page.len()
+    );
     check_document(&page, "index.html", &out);
     check_latex(&out, temp.path());
 
@@ -127,7 +156,14 @@ fn page_and_pdf_show_every_table_and_figure() {
         return;
     }
     let url = format!("file://{}", index.display());
-    let common = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--enable-logging=stderr", "--v=0"];
+    let common = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--enable-logging=stderr",
+        "--v=0",
+    ];
     let profile = temp.path().join("chromium-profile");
     let dom = Command::new(CHROMIUM)
         .args(common)
@@ -136,11 +172,18 @@ fn page_and_pdf_show_every_table_and_figure() {
         .arg(&url)
         .output()
         .unwrap();
-    assert!(dom.status.success(), "chromium --dump-dom failed: {}", String::from_utf8_lossy(&dom.stderr));
+    assert!(
+        dom.status.success(),
+        "chromium --dump-dom failed: {}",
+        String::from_utf8_lossy(&dom.stderr)
+    );
     let document = String::from_utf8_lossy(&dom.stdout);
     check_document(&document, "chromium DOM", &out);
     let console = String::from_utf8_lossy(&dom.stderr);
-    assert!(!console.contains("Uncaught") && !console.contains("CONSOLE("), "console errors:\n{console}");
+    assert!(
+        !console.contains("Uncaught") && !console.contains("CONSOLE("),
+        "console errors:\n{console}"
+    );
 
     let screenshot = |file: &str, window: &str| {
         let path = temp.path().join(file);
@@ -152,9 +195,17 @@ fn page_and_pdf_show_every_table_and_figure() {
             .arg(&url)
             .output()
             .unwrap();
-        assert!(shot.status.success(), "chromium --screenshot at {window} failed: {}", String::from_utf8_lossy(&shot.stderr));
+        assert!(
+            shot.status.success(),
+            "chromium --screenshot at {window} failed: {}",
+            String::from_utf8_lossy(&shot.stderr)
+        );
         let png = std::fs::read(&path).unwrap();
-        assert!(png.len() > 10_000 && &png[1..4] == b"PNG", "screenshot at {window} of {} bytes", png.len());
+        assert!(
+            png.len() > 10_000 && &png[1..4] == b"PNG",
+            "screenshot at {window} of {} bytes",
+            png.len()
+        );
         println!("screenshot: {} ({} bytes)", path.display(), png.len());
     };
     screenshot("index.png", "1280,2400");

@@ -23,7 +23,10 @@ fn tree(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             if path.is_dir() {
                 walk(root, &path, out);
             } else {
-                out.insert(path.strip_prefix(root).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
+                out.insert(
+                    path.strip_prefix(root).unwrap().to_path_buf(),
+                    std::fs::read(&path).unwrap(),
+                );
             }
         }
     }
@@ -34,7 +37,10 @@ fn tree(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 
 /// Names in `dir`, sorted.
 fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     names.sort();
     names
 }
@@ -47,10 +53,17 @@ fn write_report(out: &Path, generation: &str) {
 }
 
 fn stage_report(t: &mut ReportTransaction, generation: &str) {
-    for file in ["index.html", "paper.tex", "results.json", "tables/tab_a.csv", "figures/fig_a.svg"] {
+    for file in [
+        "index.html",
+        "paper.tex",
+        "results.json",
+        "tables/tab_a.csv",
+        "figures/fig_a.svg",
+    ] {
         t.write(file, format!("{file} of {generation}")).unwrap();
     }
-    t.write(format!("tables/only_in_{generation}.csv"), generation).unwrap();
+    t.write(format!("tables/only_in_{generation}.csv"), generation)
+        .unwrap();
 }
 
 /// A PID that belonged to a process that has ended (and been reaped).
@@ -63,7 +76,9 @@ fn dead_pid() -> u32 {
 
 #[test]
 fn child_process_stages_a_report_and_waits_to_be_killed() {
-    let Some(out) = std::env::var_os(CHILD_ENV) else { return };
+    let Some(out) = std::env::var_os(CHILD_ENV) else {
+        return;
+    };
     let mut t = ReportTransaction::begin(Path::new(&out)).unwrap();
     stage_report(&mut t, "new");
     let mut stdout = std::io::stdout();
@@ -83,7 +98,12 @@ fn a_run_killed_between_staging_and_swap_leaves_the_old_report_whole_and_the_nex
     let before = tree(&out);
 
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "child_process_stages_a_report_and_waits_to_be_killed", "--nocapture", "--test-threads=1"])
+        .args([
+            "--exact",
+            "child_process_stages_a_report_and_waits_to_be_killed",
+            "--nocapture",
+            "--test-threads=1",
+        ])
         .env(CHILD_ENV, &out)
         .stdout(Stdio::piped())
         .spawn()
@@ -100,12 +120,18 @@ fn a_run_killed_between_staging_and_swap_leaves_the_old_report_whole_and_the_nex
 
     // While the child holds the report, another transaction is refused and names it.
     let refused = ReportTransaction::begin(&out).unwrap_err().to_string();
-    assert!(refused.contains(&format!("process {}", child.id())) && refused.contains("being written"), "{refused}");
+    assert!(
+        refused.contains(&format!("process {}", child.id())) && refused.contains("being written"),
+        "{refused}"
+    );
 
     child.kill().unwrap(); // SIGKILL: no destructor runs
     child.wait().unwrap();
     assert_eq!(tree(&out), before, "the old report changed");
-    assert!(staging.exists(), "the killed run's staging folder is the leftover under test");
+    assert!(
+        staging.exists(),
+        "the killed run's staging folder is the leftover under test"
+    );
 
     // The kernel released the lock; the next run removes the dead run's staging folder.
     let next = ReportTransaction::begin(&out).unwrap();
@@ -113,8 +139,14 @@ fn a_run_killed_between_staging_and_swap_leaves_the_old_report_whole_and_the_nex
     drop(next);
     write_report(&out, "newer");
     let after = tree(&out);
-    assert_eq!(after.get(Path::new("index.html")).map(Vec::as_slice), Some(&b"index.html of newer"[..]));
-    assert!(!after.contains_key(Path::new("tables/only_in_old.csv")), "table of the previous generation kept");
+    assert_eq!(
+        after.get(Path::new("index.html")).map(Vec::as_slice),
+        Some(&b"index.html of newer"[..])
+    );
+    assert!(
+        !after.contains_key(Path::new("tables/only_in_old.csv")),
+        "table of the previous generation kept"
+    );
     assert_eq!(names(temp.path()), [".report.lock", "report"]);
 }
 
@@ -134,7 +166,10 @@ fn staging_folders_of_dead_processes_are_removed_and_those_of_live_ones_kept() {
     }
     let t = ReportTransaction::begin(&out).unwrap();
     assert!(!beside.exists() && !inside.exists(), "dead staging kept");
-    assert!(live.exists() && unrelated.exists(), "staging of a live process or of another report removed");
+    assert!(
+        live.exists() && unrelated.exists(),
+        "staging of a live process or of another report removed"
+    );
     drop(t);
     assert!(!out.join("figures/big.png").exists());
 }
@@ -158,14 +193,23 @@ fn a_second_transaction_on_the_same_directory_is_refused_until_the_first_ends() 
     let mut first = ReportTransaction::begin(&out).unwrap();
     first.write("results.json", "first").unwrap();
     let message = ReportTransaction::begin(&out).unwrap_err().to_string();
-    assert!(message.contains(&format!("process {}", std::process::id())), "{message}");
-    assert!(message.contains(".report.lock") && message.contains(&out.display().to_string()), "{message}");
+    assert!(
+        message.contains(&format!("process {}", std::process::id())),
+        "{message}"
+    );
+    assert!(
+        message.contains(".report.lock") && message.contains(&out.display().to_string()),
+        "{message}"
+    );
     // Another directory is independent.
     drop(ReportTransaction::begin(&temp.path().join("other")).unwrap());
     first.commit().unwrap();
     let second = ReportTransaction::begin(&out).unwrap();
     second.commit().unwrap();
-    assert!(!out.join("results.json").exists(), "an empty commit is an empty report");
+    assert!(
+        !out.join("results.json").exists(),
+        "an empty commit is an empty report"
+    );
 }
 
 #[cfg(unix)]
@@ -181,7 +225,10 @@ fn a_symlinked_report_directory_stays_a_symlink_and_user_files_are_kept() {
     write_report(&link, "one");
     write_report(&link, "two");
     assert!(link.symlink_metadata().unwrap().file_type().is_symlink());
-    assert_eq!(std::fs::read_to_string(link.join("index.html")).unwrap(), "index.html of two");
+    assert_eq!(
+        std::fs::read_to_string(link.join("index.html")).unwrap(),
+        "index.html of two"
+    );
     assert_eq!(std::fs::read_to_string(real.join("NOTES.md")).unwrap(), "mine");
     assert!(real.join("tables/.gitkeep").exists() && !real.join("tables/only_in_one.csv").exists());
 }

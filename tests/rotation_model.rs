@@ -28,7 +28,13 @@ where
 {
     let n = y0.len();
     let mut y = y0.to_vec();
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+    );
     let mut t = t0;
     observe(0, t, &y);
     for i in 0..steps {
@@ -55,7 +61,11 @@ where
 }
 
 fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn norm(a: &[f64; 3]) -> f64 {
@@ -73,9 +83,21 @@ fn quaternion_to_matrix(q: &[f64]) -> [[f64; 3]; 3] {
     let s = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
     let (w, x, y, z) = (q[0] / s, q[1] / s, q[2] / s, q[3] / s);
     [
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
     ]
 }
 
@@ -83,23 +105,45 @@ fn quaternion_to_matrix(q: &[f64]) -> [[f64; 3]; 3] {
 fn matrix_to_quaternion(m: &[[f64; 3]; 3]) -> [f64; 4] {
     let trace = m[0][0] + m[1][1] + m[2][2];
     let candidates = [trace, m[0][0], m[1][1], m[2][2]];
-    let largest = (0..4).max_by(|&i, &j| candidates[i].total_cmp(&candidates[j])).unwrap();
+    let largest = (0..4)
+        .max_by(|&i, &j| candidates[i].total_cmp(&candidates[j]))
+        .unwrap();
     match largest {
         0 => {
             let w = 0.5 * (1.0 + trace).sqrt();
-            [w, (m[2][1] - m[1][2]) / (4.0 * w), (m[0][2] - m[2][0]) / (4.0 * w), (m[1][0] - m[0][1]) / (4.0 * w)]
+            [
+                w,
+                (m[2][1] - m[1][2]) / (4.0 * w),
+                (m[0][2] - m[2][0]) / (4.0 * w),
+                (m[1][0] - m[0][1]) / (4.0 * w),
+            ]
         }
         1 => {
             let x = 0.5 * (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt();
-            [(m[2][1] - m[1][2]) / (4.0 * x), x, (m[0][1] + m[1][0]) / (4.0 * x), (m[0][2] + m[2][0]) / (4.0 * x)]
+            [
+                (m[2][1] - m[1][2]) / (4.0 * x),
+                x,
+                (m[0][1] + m[1][0]) / (4.0 * x),
+                (m[0][2] + m[2][0]) / (4.0 * x),
+            ]
         }
         2 => {
             let y = 0.5 * (1.0 - m[0][0] + m[1][1] - m[2][2]).sqrt();
-            [(m[0][2] - m[2][0]) / (4.0 * y), (m[0][1] + m[1][0]) / (4.0 * y), y, (m[1][2] + m[2][1]) / (4.0 * y)]
+            [
+                (m[0][2] - m[2][0]) / (4.0 * y),
+                (m[0][1] + m[1][0]) / (4.0 * y),
+                y,
+                (m[1][2] + m[2][1]) / (4.0 * y),
+            ]
         }
         _ => {
             let z = 0.5 * (1.0 - m[0][0] - m[1][1] + m[2][2]).sqrt();
-            [(m[1][0] - m[0][1]) / (4.0 * z), (m[0][2] + m[2][0]) / (4.0 * z), (m[1][2] + m[2][1]) / (4.0 * z), z]
+            [
+                (m[1][0] - m[0][1]) / (4.0 * z),
+                (m[0][2] + m[2][0]) / (4.0 * z),
+                (m[1][2] + m[2][1]) / (4.0 * z),
+                z,
+            ]
         }
     }
 }
@@ -130,7 +174,11 @@ impl<O: OrbitInput> EulerOracle<O> {
         dy[2] = 0.5 * (w * omega[1] + z * omega[0] - x * omega[2]);
         dy[3] = 0.5 * (w * omega[2] + x * omega[1] - yy * omega[0]);
         let moments = [self.inertia.a_over_c, self.inertia.b_over_c, 1.0];
-        let l = [moments[0] * omega[0], moments[1] * omega[1], moments[2] * omega[2]];
+        let l = [
+            moments[0] * omega[0],
+            moments[1] * omega[1],
+            moments[2] * omega[2],
+        ];
         let gyro = cross(&omega, &l);
         let mut torque = [0.0; 3];
         if let Some(field) = self.saturn {
@@ -172,7 +220,10 @@ fn initial_state(orbit: &KeplerianPrecessingOrbit) -> ModifiedAndoyer {
     let h = node + 0.2;
     let p = lambda + PI + 0.05;
     let g = p - l - h;
-    AndoyerVariables::from_angles(l, g, h, 1.01, 0.01, 0.02).unwrap().to_modified().unwrap()
+    AndoyerVariables::from_angles(l, g, h, 1.01, 0.01, 0.02)
+        .unwrap()
+        .to_modified()
+        .unwrap()
 }
 
 struct Comparison {
@@ -183,7 +234,13 @@ struct Comparison {
     final_model: Vec<f64>,
 }
 
-fn compare(model: RotationModel, orbit: KeplerianPrecessingOrbit, start: ModifiedAndoyer, step: f64, days: f64) -> Comparison {
+fn compare(
+    model: RotationModel,
+    orbit: KeplerianPrecessingOrbit,
+    start: ModifiedAndoyer,
+    step: f64,
+    days: f64,
+) -> Comparison {
     let steps = (days / step).round() as usize;
     let sample_every = (0.25 / step).round() as usize;
     // The model.
@@ -212,7 +269,11 @@ fn compare(model: RotationModel, orbit: KeplerianPrecessingOrbit, start: Modifie
     let q0 = matrix_to_quaternion(&transpose(&inertial_to_body));
     let n = model.normalising_mean_motion_rad_per_day;
     let omega0 = angular_velocity_body(&start, &model.inertia, n);
-    let oracle = EulerOracle { inertia: model.inertia, saturn: model.saturn, orbit };
+    let oracle = EulerOracle {
+        inertia: model.inertia,
+        saturn: model.saturn,
+        orbit,
+    };
     let y0 = [q0[0], q0[1], q0[2], q0[3], omega0[0], omega0[1], omega0[2]];
     let mut max_f1 = 0.0_f64;
     let mut max_momentum = 0.0_f64;
@@ -229,7 +290,11 @@ fn compare(model: RotationModel, orbit: KeplerianPrecessingOrbit, start: Modifie
                 let f1 = [m[0][0], m[1][0], m[2][0]];
                 max_f1 = max_f1.max(angle_between(&f1, &model_f1[sample]));
                 let moments = [model.inertia.a_over_c, model.inertia.b_over_c, 1.0];
-                let lb = [moments[0] * y[4] / n, moments[1] * y[5] / n, moments[2] * y[6] / n];
+                let lb = [
+                    moments[0] * y[4] / n,
+                    moments[1] * y[5] / n,
+                    moments[2] * y[6] / n,
+                ];
                 let li = [
                     m[0][0] * lb[0] + m[0][1] * lb[1] + m[0][2] * lb[2],
                     m[1][0] * lb[0] + m[1][1] * lb[1] + m[1][2] * lb[2],
@@ -240,7 +305,13 @@ fn compare(model: RotationModel, orbit: KeplerianPrecessingOrbit, start: Modifie
             }
         },
     );
-    Comparison { model_seconds, model_evaluations, max_f1_angle_rad: max_f1, max_momentum_direction_angle_rad: max_momentum, final_model }
+    Comparison {
+        model_seconds,
+        model_evaluations,
+        max_f1_angle_rad: max_f1,
+        max_momentum_direction_angle_rad: max_momentum,
+        final_model,
+    }
 }
 
 fn janus_model(with_saturn: bool) -> RotationModel {
@@ -258,7 +329,13 @@ fn printed_equ_f1_agrees_with_the_model_long_axis() {
     let orbit = janus_orbit();
     let state = initial_state(&orbit);
     let classical = state.to_classical().unwrap();
-    let printed = long_axis_equ_f1(state.p_rad, state.r_rad, classical.l_rad, state.wobble_j_rad(), state.obliquity_k_rad());
+    let printed = long_axis_equ_f1(
+        state.p_rad,
+        state.r_rad,
+        classical.l_rad,
+        state.wobble_j_rad(),
+        state.obliquity_k_rad(),
+    );
     let model = long_axis_inertial(&state);
     assert!(angle_between(&printed, &model) < 1e-14);
 }
@@ -269,14 +346,24 @@ fn torque_free_model_agrees_with_euler_and_conserves_energy_and_momentum() {
     let start = initial_state(&orbit);
     let model = janus_model(false);
     let c = compare(model, orbit, start, 2e-4, 10.0);
-    println!("torque-free: max f1 angle {:.3e} rad, max momentum-direction angle {:.3e} rad", c.max_f1_angle_rad, c.max_momentum_direction_angle_rad);
+    println!(
+        "torque-free: max f1 angle {:.3e} rad, max momentum-direction angle {:.3e} rad",
+        c.max_f1_angle_rad, c.max_momentum_direction_angle_rad
+    );
     assert!(c.max_f1_angle_rad < 1e-8);
     assert!(c.max_momentum_direction_angle_rad < 1e-12);
     // Energy (H = T/(nC)) and the angular momentum vector (P, R, r) are conserved by the model.
     let end: [f64; 6] = c.final_model.clone().try_into().unwrap();
     let h0 = model.kinetic(&start.to_array());
     let h1 = model.kinetic(&end);
-    println!("torque-free: relative energy drift {:.3e}; wobble moved from ({:.6e}, {:.6e}) to ({:.6e}, {:.6e})", (h1 - h0).abs() / h0, start.xi_q, start.eta_q, end[4], end[5]);
+    println!(
+        "torque-free: relative energy drift {:.3e}; wobble moved from ({:.6e}, {:.6e}) to ({:.6e}, {:.6e})",
+        (h1 - h0).abs() / h0,
+        start.xi_q,
+        start.eta_q,
+        end[4],
+        end[5]
+    );
     assert!((h1 - h0).abs() < 1e-12 * h0);
     let l0 = angular_momentum_inertial(&start);
     let l1 = angular_momentum_inertial(&ModifiedAndoyer::from_array(&end).unwrap());
@@ -309,27 +396,45 @@ fn forced_model_agrees_with_euler_oracle_over_30_days() {
         fine.model_seconds,
         1e6 * fine.model_seconds / fine.model_evaluations as f64
     );
-    assert!(integration_error < 1e-9, "the integrator itself must be well below the 1e-8 rad target");
+    assert!(
+        integration_error < 1e-9,
+        "the integrator itself must be well below the 1e-8 rad target"
+    );
     assert!(fine.max_f1_angle_rad < 1e-8);
     assert!(fine.max_momentum_direction_angle_rad < 1e-8);
     // The forcing did act: the angular momentum moved by far more than the agreement threshold.
     let end = ModifiedAndoyer::from_array(&fine.final_model.clone().try_into().unwrap()).unwrap();
-    assert!(angle_between(&angular_momentum_inertial(&start), &angular_momentum_inertial(&end)) > 1e-4);
+    assert!(
+        angle_between(
+            &angular_momentum_inertial(&start),
+            &angular_momentum_inertial(&end)
+        ) > 1e-4
+    );
 }
 
 /// Resonant variables (σ, Σ, ρ, Ρ, ξ_q, η_q) of a model state at time t on a circular orbit
 /// whose mean longitude and node are λ(t) and Ω(t): σ = p − λ + π, ρ = r + Ω.
 fn to_resonant(y: &[f64], lambda: f64, node: f64) -> [f64; 6] {
-    [janus_epimetheus::units::wrap_pi(y[0] - lambda + PI), y[1], janus_epimetheus::units::wrap_pi(y[2] + node), y[3], y[4], y[5]]
+    [
+        janus_epimetheus::units::wrap_pi(y[0] - lambda + PI),
+        y[1],
+        janus_epimetheus::units::wrap_pi(y[2] + node),
+        y[3],
+        y[4],
+        y[5],
+    ]
 }
 
 #[test]
 fn floquet_periodic_orbit_and_monodromy_hold_in_the_full_model() {
-    use janus_epimetheus::rotation::linear::{averaged_free_librations, floquet_free_librations, CircularPrecessingOrbit};
+    use janus_epimetheus::rotation::linear::{
+        averaged_free_librations, floquet_free_librations, CircularPrecessingOrbit,
+    };
     let n = 3304.0143 / DAYS_PER_YEAR;
     let model = janus_model(true);
     let circular =
-        CircularPrecessingOrbit::from_mean_motion(n, -13.04 / DAYS_PER_YEAR, 3e-3, &model.saturn.unwrap()).unwrap();
+        CircularPrecessingOrbit::from_mean_motion(n, -13.04 / DAYS_PER_YEAR, 3e-3, &model.saturn.unwrap())
+            .unwrap();
     let averaged = averaged_free_librations(&model, &circular).unwrap();
     let floquet = floquet_free_librations(&model, &circular, &averaged, 1000).unwrap();
     // The same orbit as a Keplerian input of the full model (e = 0), with u = λ − Ω = 0 at t = 0.
@@ -371,7 +476,10 @@ fn floquet_periodic_orbit_and_monodromy_hold_in_the_full_model() {
     let scales = [1.0, 1.0, 1.0, z0[3], 1.0, 1.0];
     for i in 0..6 {
         let miss = (back[i] - z0[i]).abs() / scales[i];
-        assert!(miss < 1e-9, "component {i}: relative miss {miss:e} after {periods} forcing periods");
+        assert!(
+            miss < 1e-9,
+            "component {i}: relative miss {miss:e} after {periods} forcing periods"
+        );
     }
     // 2. A small perturbation evolves as monodromy^periods · δ.
     let delta = [1e-7, 2e-8, 3e-5, 1e-9, 1e-7, -1e-7];
@@ -382,31 +490,44 @@ fn floquet_periodic_orbit_and_monodromy_hold_in_the_full_model() {
         predicted = floquet.monodromy * predicted;
     }
     let measured: [f64; 6] = std::array::from_fn(|i| after[i] - back[i]);
-    let size = (0..6).map(|i| (predicted[i] / scales[i]).abs()).fold(0.0, f64::max);
-    let worst = (0..6).map(|i| ((measured[i] - predicted[i]) / scales[i]).abs()).fold(0.0, f64::max);
+    let size = (0..6)
+        .map(|i| (predicted[i] / scales[i]).abs())
+        .fold(0.0, f64::max);
+    let worst = (0..6)
+        .map(|i| ((measured[i] - predicted[i]) / scales[i]).abs())
+        .fold(0.0, f64::max);
     println!(
         "Floquet check: periodic-orbit return {:.3e}; linear response error {:.3e} of {:.3e}",
-        (0..6).map(|i| ((back[i] - z0[i]) / scales[i]).abs()).fold(0.0, f64::max),
+        (0..6)
+            .map(|i| ((back[i] - z0[i]) / scales[i]).abs())
+            .fold(0.0, f64::max),
         worst,
         size
     );
     // The neglected nonlinear terms are smaller than the linear ones by a factor of order the
     // (scaled) size of δ itself, here δΡ/Ρ ≈ 2e-4.
     let delta_scaled = (0..6).map(|i| (delta[i] / scales[i]).abs()).fold(0.0, f64::max);
-    assert!(worst < delta_scaled * size, "{worst:e} vs {:e}", delta_scaled * size);
+    assert!(
+        worst < delta_scaled * size,
+        "{worst:e} vs {:e}",
+        delta_scaled * size
+    );
 }
 
 #[test]
 fn free_periods_of_janus_and_epimetheus() {
     use janus_epimetheus::rotation::linear::{
-        averaged_free_librations, floquet_free_librations, model_precession_constant_rad_per_day, CircularPrecessingOrbit,
+        averaged_free_librations, floquet_free_librations, model_precession_constant_rad_per_day,
+        CircularPrecessingOrbit,
     };
     let params = Parameters::paper_default().unwrap();
     let n = 3304.0143 / DAYS_PER_YEAR;
     let node_rate = -13.04 / DAYS_PER_YEAR;
     for (body, inclination) in [(Body::Janus, 3e-3), (Body::Epimetheus, 6e-3)] {
         let model = RotationModel::from_parameters(&params, body, n).unwrap();
-        let circular = CircularPrecessingOrbit::from_mean_motion(n, node_rate, inclination, &model.saturn.unwrap()).unwrap();
+        let circular =
+            CircularPrecessingOrbit::from_mean_motion(n, node_rate, inclination, &model.saturn.unwrap())
+                .unwrap();
         let averaged = averaged_free_librations(&model, &circular).unwrap();
         let floquet = floquet_free_librations(&model, &circular, &averaged, 1000).unwrap();
         let sat = params.satellite(body);
@@ -440,7 +561,11 @@ fn free_periods_of_janus_and_epimetheus() {
             "  Floquet dominant-harmonic power share {:?}; representative nearest to the averaged frequency: {:?} d",
             floquet.dominant_harmonic_share, floquet.nearest_to_averaged.periods_days
         );
-        println!("  analytic: T_u (equ:omegu) {:.5} d, T_v (equ:tv, equ:alfa2) {:.5} d", 2.0 * PI / omega_u, t_v_paper);
+        println!(
+            "  analytic: T_u (equ:omegu) {:.5} d, T_v (equ:tv, equ:alfa2) {:.5} d",
+            2.0 * PI / omega_u,
+            t_v_paper
+        );
         println!("  participation averaged {:?}", averaged.participation);
         println!("  participation Floquet {:?}", floquet.participation);
         // Physics checks: linearly stable, modes dominated by their own pair, and the averaged
@@ -451,7 +576,8 @@ fn free_periods_of_janus_and_epimetheus() {
             // The detected line of each Floquet mode carries most of its power.
             assert!(floquet.dominant_harmonic_share[m] > 0.9);
         }
-        let j2_term = model.saturn.unwrap().j2 * (model.saturn.unwrap().equatorial_radius_km / circular.radius_km).powi(2);
+        let j2_term = model.saturn.unwrap().j2
+            * (model.saturn.unwrap().equatorial_radius_km / circular.radius_km).powi(2);
         assert!((averaged.modes.periods_days[0] * omega_u / (2.0 * PI) - 1.0).abs() < j2_term);
     }
 }
@@ -494,10 +620,16 @@ fn free_frequencies_seen_in_the_full_model_match_floquet_not_averaging() {
     let params = Parameters::paper_default().unwrap();
     let n = 3304.0143 / DAYS_PER_YEAR;
     for (body, inclination) in [(Body::Janus, 3e-3), (Body::Epimetheus, 6e-3)] {
-        let (averaged, floquet) = free_librations_of(&params, body, 3304.0143, -13.04, inclination, 1000).unwrap();
+        let (averaged, floquet) =
+            free_librations_of(&params, body, 3304.0143, -13.04, inclination, 1000).unwrap();
         let model = RotationModel::from_parameters(&params, body, n).unwrap();
-        let circular =
-            CircularPrecessingOrbit::from_mean_motion(n, -13.04 / DAYS_PER_YEAR, inclination, &model.saturn.unwrap()).unwrap();
+        let circular = CircularPrecessingOrbit::from_mean_motion(
+            n,
+            -13.04 / DAYS_PER_YEAR,
+            inclination,
+            &model.saturn.unwrap(),
+        )
+        .unwrap();
         let node0 = 0.8;
         let orbit = KeplerianPrecessingOrbit {
             semi_major_axis_km: circular.radius_km,

@@ -6,17 +6,26 @@ use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris::{EphemerisConfig, SampledEphemeris};
 use janus_epimetheus::paper::artifact::Artifact;
 use janus_epimetheus::paper::orbital_motion::{orbital_motion_artifacts, OrbitalSummary, TermBudget};
-use janus_epimetheus::paper::rotation::{rotation_artifacts, run_body, BodyRotationRuns, RotationSectionError, RotationSetup, RotationSummary};
-use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
+use janus_epimetheus::paper::rotation::{
+    rotation_artifacts, run_body, BodyRotationRuns, RotationSectionError, RotationSetup, RotationSummary,
+};
+use janus_epimetheus::params::{Body, Parameters};
 use std::sync::OnceLock;
 
 /// The published value of `key` in the unit our artifacts use (comparison only).
 fn published(key: &str) -> f64 {
     static SET: OnceLock<PublishedSet> = OnceLock::new();
-    let set = SET.get_or_init(|| load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap());
+    let set = SET
+        .get_or_init(|| load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap());
     let p = set.get(key).unwrap_or_else(|| panic!("{key} not published"));
-    let unit = section().artifacts.iter().flat_map(|a| a.values.iter()).find(|v| v.key == key).map(|v| v.unit.clone()).unwrap();
+    let unit = section()
+        .artifacts
+        .iter()
+        .flat_map(|a| a.values.iter())
+        .find(|v| v.key == key)
+        .map(|v| v.unit.clone())
+        .unwrap();
     janus_epimetheus::units::convert(p.value, &p.unit, &unit).unwrap()
 }
 
@@ -37,10 +46,23 @@ fn section() -> &'static Section {
         let (_, summary) = orbital_motion_artifacts(&eph, &model, 3, &TermBudget::default()).unwrap();
         let setup = RotationSetup::default();
         let timer = std::time::Instant::now();
-        let runs = [Body::Janus, Body::Epimetheus].map(|b| run_body(&params, &eph, &summary, b, &setup, &mut |_, _| {}).unwrap());
+        let runs = [Body::Janus, Body::Epimetheus]
+            .map(|b| run_body(&params, &eph, &summary, b, &setup, &mut |_, _| {}).unwrap());
         println!("runs of both bodies: {:.1} s", timer.elapsed().as_secs_f64());
-        let (artifacts, rotation) = rotation_artifacts(&runs, &eph, &SaturnSystemModel::from_parameters(&params).unwrap(), &summary).unwrap();
-        Section { eph, summary, runs, artifacts, rotation }
+        let (artifacts, rotation) = rotation_artifacts(
+            &runs,
+            &eph,
+            &SaturnSystemModel::from_parameters(&params).unwrap(),
+            &summary,
+        )
+        .unwrap();
+        Section {
+            eph,
+            summary,
+            runs,
+            artifacts,
+            rotation,
+        }
     })
 }
 
@@ -57,8 +79,14 @@ fn value(key: &str) -> f64 {
 fn within(key: &str, relative: f64) {
     let v = value(key);
     let target = published(key);
-    println!("{key}: {v:.6} (target {target}, {:+.2} %)", 100.0 * (v / target - 1.0));
-    assert!((v / target - 1.0).abs() <= relative, "{key} = {v}, target {target} within {relative}");
+    println!(
+        "{key}: {v:.6} (target {target}, {:+.2} %)",
+        100.0 * (v / target - 1.0)
+    );
+    assert!(
+        (v / target - 1.0).abs() <= relative,
+        "{key} = {v}, target {target} within {relative}"
+    );
 }
 
 #[test]
@@ -78,13 +106,21 @@ fn free_periods_match_issue_targets() {
     within("tab:freqlib/T_u/Janus", 0.01);
     within("tab:freqlib/T_u/Epimetheus", 0.01);
     // The summary carries the same numbers.
-    assert_eq!(section().rotation.bodies[0].free_periods_days[0], value("tab:freqlib/T_u/Janus"));
+    assert_eq!(
+        section().rotation.bodies[0].free_periods_days[0],
+        value("tab:freqlib/T_u/Janus")
+    );
 }
 
 #[test]
 fn mean_motions_between_swaps() {
     // Issue 4: each within 0.03 rad/y.
-    for key in ["tab:meanmotion/Janus/1998.5-2001.7", "tab:meanmotion/Janus/2002.5-2005.7", "tab:meanmotion/Epimetheus/1998.5-2001.7", "tab:meanmotion/Epimetheus/2002.5-2005.7"] {
+    for key in [
+        "tab:meanmotion/Janus/1998.5-2001.7",
+        "tab:meanmotion/Janus/2002.5-2005.7",
+        "tab:meanmotion/Epimetheus/1998.5-2001.7",
+        "tab:meanmotion/Epimetheus/2002.5-2005.7",
+    ] {
         let (v, target) = (value(key), published(key));
         println!("{key}: {v:.5}");
         assert!((v - target).abs() <= 0.03, "{key} = {v}");
@@ -93,9 +129,16 @@ fn mean_motions_between_swaps() {
     // mass-weighted change nearly cancels (m_J Δn_J ≈ −m_E Δn_E).
     let p = Parameters::paper_default().unwrap();
     let dj = value("tab:meanmotion/Janus/2002.5-2005.7") - value("tab:meanmotion/Janus/1998.5-2001.7");
-    let de = value("tab:meanmotion/Epimetheus/2002.5-2005.7") - value("tab:meanmotion/Epimetheus/1998.5-2001.7");
-    let (mj, me) = (p.satellite(Body::Janus).gm_km3_s2, p.satellite(Body::Epimetheus).gm_km3_s2);
-    println!("Δn_J = {dj:.4}, Δn_E = {de:.4}, m_J Δn_J / (m_E Δn_E) = {:.4}", mj * dj / (me * de));
+    let de =
+        value("tab:meanmotion/Epimetheus/2002.5-2005.7") - value("tab:meanmotion/Epimetheus/1998.5-2001.7");
+    let (mj, me) = (
+        p.satellite(Body::Janus).gm_km3_s2,
+        p.satellite(Body::Epimetheus).gm_km3_s2,
+    );
+    println!(
+        "Δn_J = {dj:.4}, Δn_E = {de:.4}, m_J Δn_J / (m_E Δn_E) = {:.4}",
+        mj * dj / (me * de)
+    );
     assert!(dj * de < 0.0 && ((mj * dj) / (me * de) + 1.0).abs() < 0.05);
 }
 
@@ -134,21 +177,51 @@ fn obliquity_physical_librations_and_polar_motion() {
     let varpi = section().summary.frequency_rad_per_year("varpi_J").unwrap();
     let f = value("tab:forlongi/Janus/frequency_1998.5-2001.7");
     let n = value("tab:meanmotion/Janus/1998.5-2001.7");
-    assert!((f - (n - varpi)).abs() < std::f64::consts::PI / 3.2, "{f} vs {}", n - varpi);
+    assert!(
+        (f - (n - varpi)).abs() < std::f64::consts::PI / 3.2,
+        "{f} vs {}",
+        n - varpi
+    );
 }
 
 #[test]
 fn bad_settings_are_named_errors() {
     let s = section();
     let params = Parameters::paper_default().unwrap();
-    let outside = RotationSetup { final_span_days: Some((s.eph.time_days(0) - 10.0, 0.0)), ..RotationSetup::default() };
+    let outside = RotationSetup {
+        final_span_days: Some((s.eph.time_days(0) - 10.0, 0.0)),
+        ..RotationSetup::default()
+    };
     let err = run_body(&params, &s.eph, &s.summary, Body::Janus, &outside, &mut |_, _| {}).unwrap_err();
-    assert!(matches!(err, RotationSectionError::Setup { setting: "final_span_days", .. }) && err.to_string().contains("inside the ephemeris span"), "{err}");
-    let uneven = RotationSetup { step_days: 0.007, final_span_days: Some((0.0, 100.0)), free_run_days: 50.0, damping_span_days: 10.0, ..RotationSetup::default() };
+    assert!(
+        matches!(
+            err,
+            RotationSectionError::Setup {
+                setting: "final_span_days",
+                ..
+            }
+        ) && err.to_string().contains("inside the ephemeris span"),
+        "{err}"
+    );
+    let uneven = RotationSetup {
+        step_days: 0.007,
+        final_span_days: Some((0.0, 100.0)),
+        free_run_days: 50.0,
+        damping_span_days: 10.0,
+        ..RotationSetup::default()
+    };
     let err = run_body(&params, &s.eph, &s.summary, Body::Janus, &uneven, &mut |_, _| {}).unwrap_err();
     assert!(err.to_string().contains("does not divide"), "{err}");
     let mut bad = params.clone();
     bad.janus.a_over_mr2 = bad.janus.c_over_mr2 * 1.1;
-    let err = run_body(&bad, &s.eph, &s.summary, Body::Janus, &RotationSetup::default(), &mut |_, _| {}).unwrap_err();
+    let err = run_body(
+        &bad,
+        &s.eph,
+        &s.summary,
+        Body::Janus,
+        &RotationSetup::default(),
+        &mut |_, _| {},
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("Janus"), "{err}");
 }

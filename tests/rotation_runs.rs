@@ -10,7 +10,9 @@ use janus_epimetheus::rotation::equilibrium::{naive_start, Damping, EquilibriumT
 use janus_epimetheus::rotation::hamiltonian::RotationModel;
 use janus_epimetheus::rotation::linear::{free_librations_of, CircularPrecessingOrbit};
 use janus_epimetheus::rotation::orbit_input::KeplerianPrecessingOrbit;
-use janus_epimetheus::rotation::outputs::{output_series, physical_libration_on_span, OutputSample, PolarMotionScale};
+use janus_epimetheus::rotation::outputs::{
+    output_series, physical_libration_on_span, OutputSample, PolarMotionScale,
+};
 use janus_epimetheus::rotation::runs::{
     free_librations, free_term_amplitudes, OrbitalFrequencies, RotationRun, RunError, RunOutput, RunSettings,
 };
@@ -30,9 +32,20 @@ fn model(body: Body) -> RotationModel {
 }
 
 /// A Keplerian precessing orbit whose radius matches n about the oblate Saturn of the model.
-fn orbit(body: Body, eccentricity: f64, inclination_rad: f64, precessing_pericentre: bool) -> KeplerianPrecessingOrbit {
+fn orbit(
+    body: Body,
+    eccentricity: f64,
+    inclination_rad: f64,
+    precessing_pericentre: bool,
+) -> KeplerianPrecessingOrbit {
     let field = model(body).saturn.unwrap();
-    let circular = CircularPrecessingOrbit::from_mean_motion(n_per_day(), NODE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR, inclination_rad, &field).unwrap();
+    let circular = CircularPrecessingOrbit::from_mean_motion(
+        n_per_day(),
+        NODE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR,
+        inclination_rad,
+        &field,
+    )
+    .unwrap();
     KeplerianPrecessingOrbit {
         semi_major_axis_km: circular.radius_km,
         eccentricity,
@@ -42,14 +55,24 @@ fn orbit(body: Body, eccentricity: f64, inclination_rad: f64, precessing_pericen
         node_at_epoch_rad: 1.1,
         node_rate_rad_per_day: NODE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR,
         pericentre_at_epoch_rad: -0.7,
-        pericentre_rate_rad_per_day: if precessing_pericentre { PERICENTRE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR } else { 0.0 },
+        pericentre_rate_rad_per_day: if precessing_pericentre {
+            PERICENTRE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR
+        } else {
+            0.0
+        },
         epoch_days: 0.0,
         span_days: (-1.0, 3000.0),
     }
 }
 
 fn target(body: Body, inclination_rad: f64) -> EquilibriumTarget {
-    EquilibriumTarget::cassini_state_1(&model(body), n_per_day(), NODE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR, inclination_rad).unwrap()
+    EquilibriumTarget::cassini_state_1(
+        &model(body),
+        n_per_day(),
+        NODE_RATE_RAD_PER_YEAR / DAYS_PER_YEAR,
+        inclination_rad,
+    )
+    .unwrap()
 }
 
 fn orbital_frequencies(o: &KeplerianPrecessingOrbit) -> OrbitalFrequencies {
@@ -64,7 +87,8 @@ fn orbital_frequencies(o: &KeplerianPrecessingOrbit) -> OrbitalFrequencies {
 }
 
 fn outputs_of(run: &RunOutput, o: &KeplerianPrecessingOrbit, body: Body) -> Vec<OutputSample> {
-    let polar = PolarMotionScale::from_satellite(Parameters::paper_default().unwrap().satellite(body)).unwrap();
+    let polar =
+        PolarMotionScale::from_satellite(Parameters::paper_default().unwrap().satellite(body)).unwrap();
     output_series(&run.times_days, &run.states, o, &polar).unwrap()
 }
 
@@ -73,7 +97,11 @@ fn psi_of(samples: &[OutputSample]) -> Vec<f64> {
 }
 
 fn sci(values: &[f64]) -> String {
-    values.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>().join(", ")
+    values
+        .iter()
+        .map(|v| format!("{v:.3e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn quiet(_: janus_epimetheus::rotation::runs::Progress) {}
@@ -87,13 +115,22 @@ fn step_halving_shows_tenth_order_and_measures_the_default_step_error() {
     y0[0] += 0.05;
     y0[4] = 1e-3;
     let attempt = |step_days: f64| {
-        let settings = RunSettings { start_days: 0.0, end_days: 20.0, step_days, output_every_steps: 1, max_spin_deviation: 0.5 };
+        let settings = RunSettings {
+            start_days: 0.0,
+            end_days: 20.0,
+            step_days,
+            output_every_steps: 1,
+            max_spin_deviation: 0.5,
+        };
         let mut run = RotationRun::new(model(body), o, settings).unwrap();
         run.forward(y0, quiet).map(|out| out.final_state())
     };
     // Beyond the stability limit h ω_u < 0.144 (here h ω_u ≈ 0.175 at h = 1/48 d) the run blows up.
     let m = model(body);
-    let omega_u = (3.0 * (m.inertia.b_over_c - m.inertia.a_over_c) * m.saturn.unwrap().tidal_strength_per_day2(o.semi_major_axis_km)).sqrt();
+    let omega_u = (3.0
+        * (m.inertia.b_over_c - m.inertia.a_over_c)
+        * m.saturn.unwrap().tidal_strength_per_day2(o.semi_major_axis_km))
+    .sqrt();
     println!("h ω_u at h = 1/48 d: {:.3}", omega_u / 48.0);
     assert!(attempt(1.0 / 48.0).is_err());
     let steps = [1.0 / 96.0, 1.0 / 192.0, 1.0 / 384.0, 1.0 / 768.0];
@@ -102,17 +139,27 @@ fn step_halving_shows_tenth_order_and_measures_the_default_step_error() {
     let mut fractions = Vec::new();
     let mut run = RotationRun::new(model(body), o, RunSettings::new(0.0, 20.0)).unwrap();
     run.forward(y0, |p| fractions.push(p.fraction)).unwrap();
-    assert!(fractions.windows(2).all(|w| w[1] > w[0]) && *fractions.last().unwrap() == 1.0 && fractions.len() >= 50);
+    assert!(
+        fractions.windows(2).all(|w| w[1] > w[0])
+            && *fractions.last().unwrap() == 1.0
+            && fractions.len() >= 50
+    );
     let difference = |a: &[f64; 6], b: &[f64; 6]| {
         // Angles in rad, momenta relative to P (all of order 1 or below).
         (0..6).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
     };
     let d: Vec<f64> = (0..3).map(|k| difference(&states[k], &states[k + 1])).collect();
-    println!("step halving (Epimetheus, 20 d): |y(h) − y(h/2)| for h = 1/96, 1/192, 1/384 d: {:.3e} {:.3e} {:.3e}", d[0], d[1], d[2]);
+    println!(
+        "step halving (Epimetheus, 20 d): |y(h) − y(h/2)| for h = 1/96, 1/192, 1/384 d: {:.3e} {:.3e} {:.3e}",
+        d[0], d[1], d[2]
+    );
     // At least tenth order: halving h divides the error by 2^10 or more (the first two
     // differences are above round-off).
     let ratio = d[0] / d[1];
-    println!("error ratios: {ratio:.0} (1/96 → 1/192), {:.0} (1/192 → 1/384)", d[1] / d[2]);
+    println!(
+        "error ratios: {ratio:.0} (1/96 → 1/192), {:.0} (1/192 → 1/384)",
+        d[1] / d[2]
+    );
     assert!(ratio > 0.7 * 1024.0, "ratio {ratio}");
     // The default step (1/96 d): its error over 20 days, ≈ |y(1/96) − y(1/192)|.
     assert!(d[0] < 1e-7, "{}", d[0]);
@@ -136,7 +183,13 @@ fn damping_removes_the_free_librations_and_does_not_depend_on_alpha() {
     }
 }
 
-fn damping_case(body: Body, eccentricity: f64, inclination: f64, alphas: [f64; 2], naive_reference: [bool; 3]) {
+fn damping_case(
+    body: Body,
+    eccentricity: f64,
+    inclination: f64,
+    alphas: [f64; 2],
+    naive_reference: [bool; 3],
+) {
     let o = orbit(body, eccentricity, inclination, true);
     let eq = target(body, inclination);
     let naive = naive_start(&o, 0.0, &eq).unwrap();
@@ -151,30 +204,69 @@ fn damping_case(body: Body, eccentricity: f64, inclination: f64, alphas: [f64; 2
     excited[4] = 3e-4;
     let excited_run = run.forward(excited, quiet).unwrap();
     let excited_psi = psi_of(&outputs_of(&excited_run, &o, body));
-    let free = free_librations(&excited_run.times_days, &excited_run.states, &excited_psi, &orbital_frequencies(&o), 25).unwrap();
+    let free = free_librations(
+        &excited_run.times_days,
+        &excited_run.states,
+        &excited_psi,
+        &orbital_frequencies(&o),
+        25,
+    )
+    .unwrap();
     let frequencies = free.modes.map(|m| m.frequency_rad_per_day);
     let naive_run = run.forward(naive, quiet).unwrap();
     let naive_psi = psi_of(&outputs_of(&naive_run, &o, body));
-    let excited_amplitudes = free_term_amplitudes(&excited_run.times_days, &excited_run.states, &excited_psi, frequencies);
-    println!("{}: free amplitudes of the excited run {}", body.name(), sci(&excited_amplitudes));
-    let naive_amplitudes = free_term_amplitudes(&naive_run.times_days, &naive_run.states, &naive_psi, frequencies);
-    println!("{}: free periods (excited run): {:?} d; amplitudes (ψ rad, R, ξ_q) {}", body.name(), free.modes.map(|m| m.period_days), sci(&naive_amplitudes));
+    let excited_amplitudes = free_term_amplitudes(
+        &excited_run.times_days,
+        &excited_run.states,
+        &excited_psi,
+        frequencies,
+    );
+    println!(
+        "{}: free amplitudes of the excited run {}",
+        body.name(),
+        sci(&excited_amplitudes)
+    );
+    let naive_amplitudes =
+        free_term_amplitudes(&naive_run.times_days, &naive_run.states, &naive_psi, frequencies);
+    println!(
+        "{}: free periods (excited run): {:?} d; amplitudes (ψ rad, R, ξ_q) {}",
+        body.name(),
+        free.modes.map(|m| m.period_days),
+        sci(&naive_amplitudes)
+    );
     // The damped pass lasts 12/α days: the free amplitudes are multiplied by e^{−12}.
     let mut final_runs = Vec::new();
     let mut failures = Vec::new();
     for alpha in alphas {
         let damping_span = RunSettings::new(0.0, (12.0 / alpha).round());
         let mut damping_run = RotationRun::new(model(body), o, damping_span).unwrap();
-        let start = damping_run.damped_initial_conditions(naive, Damping::new(alpha, eq).unwrap(), quiet).unwrap();
+        let start = damping_run
+            .damped_initial_conditions(naive, Damping::new(alpha, eq).unwrap(), quiet)
+            .unwrap();
         let final_run = run.forward(start, quiet).unwrap();
         let psi = psi_of(&outputs_of(&final_run, &o, body));
         let amplitudes = free_term_amplitudes(&final_run.times_days, &final_run.states, &psi, frequencies);
-        let ratios: Vec<f64> =
-            (0..3).map(|m| amplitudes[m] / if naive_reference[m] { naive_amplitudes[m] } else { excited_amplitudes[m] }).collect();
-        println!("α = {alpha}/d: free amplitudes {}, ratio to the reference run {}; start {start:?}", sci(&amplitudes), sci(&ratios));
+        let ratios: Vec<f64> = (0..3)
+            .map(|m| {
+                amplitudes[m]
+                    / if naive_reference[m] {
+                        naive_amplitudes[m]
+                    } else {
+                        excited_amplitudes[m]
+                    }
+            })
+            .collect();
+        println!(
+            "α = {alpha}/d: free amplitudes {}, ratio to the reference run {}; start {start:?}",
+            sci(&amplitudes),
+            sci(&ratios)
+        );
         for (m, r) in ratios.iter().enumerate() {
             if *r > 0.01 {
-                failures.push(format!("{}: α = {alpha}: mode {m} reduced only to {r:.3e}", body.name()));
+                failures.push(format!(
+                    "{}: α = {alpha}: mode {m} reduced only to {r:.3e}",
+                    body.name()
+                ));
             }
         }
         final_runs.push((start, psi, final_run));
@@ -184,13 +276,30 @@ fn damping_case(body: Body, eccentricity: f64, inclination: f64, alphas: [f64; 2
     let (b, psi_b, _) = &final_runs[1];
     let forced = |psi: &[f64]| {
         let signal = Signal::real_at(&run_a.times_days, psi.to_vec()).unwrap();
-        let spectrum = analyse(&signal, &NaffOptions { max_terms: 3, ..NaffOptions::default() }).unwrap();
+        let spectrum = analyse(
+            &signal,
+            &NaffOptions {
+                max_terms: 3,
+                ..NaffOptions::default()
+            },
+        )
+        .unwrap();
         spectrum.by_amplitude()[0].modulus()
     };
     let (fa, fb) = (forced(psi_a), forced(psi_b));
-    println!("forced ψ amplitude: {fa:.6e} (α = {}), {fb:.6e} (α = {}); start difference σ {:.2e}, P {:.2e}", alphas[0], alphas[1], (a[0] - b[0]).abs(), (a[1] - b[1]).abs());
+    println!(
+        "forced ψ amplitude: {fa:.6e} (α = {}), {fb:.6e} (α = {}); start difference σ {:.2e}, P {:.2e}",
+        alphas[0],
+        alphas[1],
+        (a[0] - b[0]).abs(),
+        (a[1] - b[1]).abs()
+    );
     assert!((fa / fb - 1.0).abs() < 1e-3);
-    println!("{}: damping test took {:.1} s", body.name(), timer.elapsed().as_secs_f64());
+    println!(
+        "{}: damping test took {:.1} s",
+        body.name(),
+        timer.elapsed().as_secs_f64()
+    );
     assert!(failures.is_empty(), "{failures:?}");
 }
 
@@ -208,11 +317,24 @@ fn free_periods_agree_with_floquet_on_the_circular_precessing_orbit() {
         let out = run.forward(y0, quiet).unwrap();
         let psi = psi_of(&outputs_of(&out, &o, body));
         let free = free_librations(&out.times_days, &out.states, &psi, &orbital_frequencies(&o), 25).unwrap();
-        let (_, floquet) = free_librations_of(&params, body, MEAN_MOTION_RAD_PER_YEAR, NODE_RATE_RAD_PER_YEAR, inclination, 600).unwrap();
+        let (_, floquet) = free_librations_of(
+            &params,
+            body,
+            MEAN_MOTION_RAD_PER_YEAR,
+            NODE_RATE_RAD_PER_YEAR,
+            inclination,
+            600,
+        )
+        .unwrap();
         for m in 0..3 {
             let numerical = free.modes[m].period_days;
             let linear = floquet.modes.periods_days[m];
-            println!("{} T_{}: NAFF {numerical:.6} d, Floquet {linear:.6} d, relative {:.2e}", body.name(), ["u", "v", "w"][m], numerical / linear - 1.0);
+            println!(
+                "{} T_{}: NAFF {numerical:.6} d, Floquet {linear:.6} d, relative {:.2e}",
+                body.name(),
+                ["u", "v", "w"][m],
+                numerical / linear - 1.0
+            );
             assert!((numerical / linear - 1.0).abs() < 5e-3);
         }
     }
@@ -229,7 +351,9 @@ fn forced_librations_on_an_eccentric_orbit_follow_the_analytic_formulas() {
     let eq = target(body, inclination);
     let naive = naive_start(&o, 0.0, &eq).unwrap();
     let mut damping_run = RotationRun::new(model(body), o, RunSettings::new(0.0, 600.0)).unwrap();
-    let start = damping_run.damped_initial_conditions(naive, Damping::new(0.02, eq).unwrap(), quiet).unwrap();
+    let start = damping_run
+        .damped_initial_conditions(naive, Damping::new(0.02, eq).unwrap(), quiet)
+        .unwrap();
     let span = 365.0;
     let mut run = RotationRun::new(model(body), o, RunSettings::new(0.0, span)).unwrap();
     let out = run.forward(start, quiet).unwrap();
@@ -239,18 +363,32 @@ fn forced_librations_on_an_eccentric_orbit_follow_the_analytic_formulas() {
     let m = model(body);
     let strength = m.saturn.unwrap().tidal_strength_per_day2(o.semi_major_axis_km);
     let omega_u = (3.0 * (m.inertia.b_over_c - m.inertia.a_over_c) * strength).sqrt();
-    let expected_psi = tidal_libration_amplitude(eccentricity, forcing, omega_u).unwrap().abs();
-    let expected_gamma = physical_libration_amplitude(eccentricity, forcing, omega_u).unwrap().abs();
+    let expected_psi = tidal_libration_amplitude(eccentricity, forcing, omega_u)
+        .unwrap()
+        .abs();
+    let expected_gamma = physical_libration_amplitude(eccentricity, forcing, omega_u)
+        .unwrap()
+        .abs();
     let term_at = |values: Vec<f64>, times: &[f64]| {
         let signal = Signal::real_at(times, values).unwrap();
-        let spectrum = analyse(&signal, &NaffOptions { max_terms: 5, ..NaffOptions::default() }).unwrap();
+        let spectrum = analyse(
+            &signal,
+            &NaffOptions {
+                max_terms: 5,
+                ..NaffOptions::default()
+            },
+        )
+        .unwrap();
         let best = spectrum.by_amplitude()[0];
         (best.frequency, best.modulus())
     };
     let (w_psi, psi) = term_at(psi_of(&samples), &out.times_days);
     let gamma_series = physical_libration_on_span(&samples, 0.0, span).unwrap();
     let (w_gamma, gamma) = term_at(gamma_series.libration_rad.clone(), &gamma_series.times_days);
-    let eta_max = samples.iter().map(|s| s.latitudinal_libration_rad.abs()).fold(0.0, f64::max);
+    let eta_max = samples
+        .iter()
+        .map(|s| s.latitudinal_libration_rad.abs())
+        .fold(0.0, f64::max);
     println!(
         "e = {eccentricity}: ψ {psi:.6e} rad at {w_psi:.6} rad/d (analytic {expected_psi:.6e}, ratio {:.4}); γ {gamma:.6e} rad at {w_gamma:.6} (analytic {expected_gamma:.6e}, ratio {:.4}); mean spin {:.4} rad/y; max |η| {eta_max:.2e} rad",
         psi / expected_psi,
@@ -274,7 +412,9 @@ fn obliquity_follows_cassini_state_1_on_the_circular_precessing_orbit() {
         let eq = target(body, inclination);
         let naive = naive_start(&o, 0.0, &eq).unwrap();
         let mut damping_run = RotationRun::new(model(body), o, RunSettings::new(0.0, 400.0)).unwrap();
-        let start = damping_run.damped_initial_conditions(naive, Damping::new(0.03, eq).unwrap(), quiet).unwrap();
+        let start = damping_run
+            .damped_initial_conditions(naive, Damping::new(0.03, eq).unwrap(), quiet)
+            .unwrap();
         let mut run = RotationRun::new(model(body), o, RunSettings::new(0.0, 100.0)).unwrap();
         let out = run.forward(start, quiet).unwrap();
         let samples = outputs_of(&out, &o, body);
@@ -287,20 +427,44 @@ fn obliquity_follows_cassini_state_1_on_the_circular_precessing_orbit() {
             .zip(&out.states)
             .map(|(&t, y)| {
                 let (_, node, _) = o.angles_at(t);
-                let normal = [inclination.sin() * node.sin(), -inclination.sin() * node.cos(), inclination.cos()];
+                let normal = [
+                    inclination.sin() * node.sin(),
+                    -inclination.sin() * node.cos(),
+                    inclination.cos(),
+                ];
                 let l = angular_momentum_inertial(&ModifiedAndoyer::from_array(y).unwrap());
                 let dot = (0..3).map(|i| l[i] * normal[i]).sum::<f64>();
-                let cross = [l[1] * normal[2] - l[2] * normal[1], l[2] * normal[0] - l[0] * normal[2], l[0] * normal[1] - l[1] * normal[0]];
-                (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt().atan2(dot)
+                let cross = [
+                    l[1] * normal[2] - l[2] * normal[1],
+                    l[2] * normal[0] - l[0] * normal[2],
+                    l[0] * normal[1] - l[1] * normal[0],
+                ];
+                (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2])
+                    .sqrt()
+                    .atan2(dot)
             })
             .collect();
-        let minimum = mean_normal_obliquity.iter().copied().fold(f64::INFINITY, f64::min);
+        let minimum = mean_normal_obliquity
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         let maximum = mean_normal_obliquity.iter().copied().fold(0.0, f64::max);
-        let osculating_min = samples.iter().map(|s| s.obliquity_rad).fold(f64::INFINITY, f64::min);
+        let osculating_min = samples
+            .iter()
+            .map(|s| s.obliquity_rad)
+            .fold(f64::INFINITY, f64::min);
         let osculating_max = samples.iter().map(|s| s.obliquity_rad).fold(0.0, f64::max);
         // Cassini state 1 of the exact (u-periodic) circular-orbit problem: the forced periodic
         // orbit of the Floquet analysis, whose obliquity oscillates in a range at 2u.
-        let (_, floquet) = free_librations_of(&params, body, MEAN_MOTION_RAD_PER_YEAR, NODE_RATE_RAD_PER_YEAR, inclination, 600).unwrap();
+        let (_, floquet) = free_librations_of(
+            &params,
+            body,
+            MEAN_MOTION_RAD_PER_YEAR,
+            NODE_RATE_RAD_PER_YEAR,
+            inclination,
+            600,
+        )
+        .unwrap();
         let (low, high) = floquet.obliquity_range_rad;
         let arcsec = 180.0 * 3600.0 / PI;
         println!(
@@ -316,10 +480,16 @@ fn obliquity_follows_cassini_state_1_on_the_circular_precessing_orbit() {
         );
         let reference = 0.5 * (low.abs() + high.abs());
         let run_centre = 0.5 * (minimum + maximum);
-        assert!((run_centre / reference - 1.0).abs() < 0.01, "{run_centre} vs {reference}");
+        assert!(
+            (run_centre / reference - 1.0).abs() < 0.01,
+            "{run_centre} vs {reference}"
+        );
         // The periodic variation of the run has the size of the periodic orbit's (free terms small).
         let (range_run, range_floquet) = (maximum - minimum, (high.abs() - low.abs()).abs());
-        assert!((range_run - range_floquet).abs() < 0.1 * range_floquet.max(1e-3 * reference), "{range_run} vs {range_floquet}");
+        assert!(
+            (range_run - range_floquet).abs() < 0.1 * range_floquet.max(1e-3 * reference),
+            "{range_run} vs {range_floquet}"
+        );
     }
 }
 
@@ -330,18 +500,28 @@ fn bad_inputs_are_named_errors() {
     // A > B violates A ≤ B ≤ C.
     let mut params = Parameters::paper_default().unwrap();
     params.janus.a_over_mr2 = 0.45;
-    let err = RotationRun::from_parameters(&params, body, n_per_day(), o, RunSettings::new(0.0, 10.0)).unwrap_err();
+    let err =
+        RotationRun::from_parameters(&params, body, n_per_day(), o, RunSettings::new(0.0, 10.0)).unwrap_err();
     assert!(matches!(err, RunError::Model(_)), "{err}");
     assert!(err.to_string().contains("A ≤ B ≤ C"));
     // A time outside the orbit span.
     let err = RotationRun::new(model(body), o, RunSettings::new(0.0, 4000.0)).unwrap_err();
-    assert!(matches!(err, RunError::OutsideOrbitSpan { which: "end", .. }), "{err}");
+    assert!(
+        matches!(err, RunError::OutsideOrbitSpan { which: "end", .. }),
+        "{err}"
+    );
     // A step that does not divide the span.
-    let settings = RunSettings { step_days: 0.3, ..RunSettings::new(0.0, 10.0) };
+    let settings = RunSettings {
+        step_days: 0.3,
+        ..RunSettings::new(0.0, 10.0)
+    };
     let err = RotationRun::new(model(body), o, settings).unwrap_err();
     assert!(matches!(err, RunError::StepDoesNotDivideSpan { .. }), "{err}");
     // Divergence: a spin far from synchronous leaves |P − 1| ≤ 0.05.
-    let settings = RunSettings { max_spin_deviation: 0.05, ..RunSettings::new(0.0, 10.0) };
+    let settings = RunSettings {
+        max_spin_deviation: 0.05,
+        ..RunSettings::new(0.0, 10.0)
+    };
     let mut run = RotationRun::new(model(body), o, settings).unwrap();
     let mut y0 = naive_start(&o, 0.0, &target(body, 3e-3)).unwrap();
     y0[1] = 1.2;

@@ -98,9 +98,7 @@ fn take_number(s: &str) -> Option<(&str, &str)> {
         end += 1;
     }
     let digits_start = end;
-    while end < bytes.len()
-        && (bytes[end].is_ascii_digit() || bytes[end] == b'.' || bytes[end] == b',')
-    {
+    while end < bytes.len() && (bytes[end].is_ascii_digit() || bytes[end] == b'.' || bytes[end] == b',') {
         end += 1;
     }
     let body = &s[digits_start..end];
@@ -137,8 +135,7 @@ fn decimal(mantissa: &str, exponent: Option<i32>) -> f64 {
         Some(k) => format!("{digits}e{k}"),
         None => digits,
     };
-    text.parse()
-        .unwrap_or_else(|_| panic!("not a number: {text}"))
+    text.parse().unwrap_or_else(|_| panic!("not a number: {text}"))
 }
 
 /// Reads a number and an optional exponent; returns the number and the rest.
@@ -184,13 +181,11 @@ fn parse_cell(raw: &str) -> Result<Option<Cell>, String> {
     }
     let mut sigma = None;
     if let Some(start) = s.find("\\pm") {
-        let (bar, after) =
-            take_scaled(&s[start + 3..]).ok_or_else(|| format!("bad ± bar in `{raw}`"))?;
+        let (bar, after) = take_scaled(&s[start + 3..]).ok_or_else(|| format!("bad ± bar in `{raw}`"))?;
         sigma = Some(bar);
         s = format!("{} {}", &s[..start], after);
     }
-    let (mantissa, rest) =
-        take_number(s.trim_start()).ok_or_else(|| format!("no number in `{raw}`"))?;
+    let (mantissa, rest) = take_number(s.trim_start()).ok_or_else(|| format!("no number in `{raw}`"))?;
     let mantissa = mantissa.to_string();
     let (exponent, rest) = match take_exponent(rest) {
         Some((k, rest)) => (Some(k), rest.to_string()),
@@ -257,10 +252,7 @@ fn latex_tables(paper: &str) -> BTreeMap<String, LatexTable> {
     let mut search_from = 0;
     while let Some(start) = paper[search_from..].find("\\begin{table}") {
         let start = search_from + start;
-        let end = start
-            + paper[start..]
-                .find("\\end{table}")
-                .expect("unterminated table");
+        let end = start + paper[start..].find("\\end{table}").expect("unterminated table");
         search_from = end;
         let source = &paper[start..end];
         let Some(label_at) = source.find("\\label{") else {
@@ -272,9 +264,7 @@ fn latex_tables(paper: &str) -> BTreeMap<String, LatexTable> {
         let after_begin = &source[tab_start + "\\begin{tabular}".len()..];
         let spec_close = after_begin.find('}').unwrap();
         let content = &after_begin[spec_close + 1..after_begin.find("\\end{tabular}").unwrap()];
-        let mut segments = content
-            .split("\\tableline")
-            .filter(|seg| !seg.trim().is_empty());
+        let mut segments = content.split("\\tableline").filter(|seg| !seg.trim().is_empty());
         let rows_of = |seg: &str| -> Vec<Vec<String>> {
             seg.split("\\\\")
                 .filter(|row| !row.trim().is_empty())
@@ -403,11 +393,7 @@ fn term(
     }
 }
 
-fn named(
-    label: &'static str,
-    rows: Rows,
-    values: &[(&'static str, &'static [&'static str])],
-) -> Layout {
+fn named(label: &'static str, rows: Rows, values: &[(&'static str, &'static [&'static str])]) -> Layout {
     let mut columns = vec![Column::RowName];
     columns.extend(
         values
@@ -578,13 +564,7 @@ fn layouts() -> Vec<Layout> {
             &amp_period,
             Complex,
         ),
-        term(
-            "tab:zetajan",
-            true,
-            &["Omega_J", "omega"],
-            &amp_period,
-            Complex,
-        ),
+        term("tab:zetajan", true, &["Omega_J", "omega"], &amp_period, Complex),
         term("tab:lambepim", true, &["phi"], &amp_period, Sine),
         term(
             "tab:zepim",
@@ -688,9 +668,7 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
             .collect::<Vec<_>>()
             .join(" ");
         match column {
-            Column::N if header != "N" => {
-                return Err(format!("column {index}: header `{header}` is not N"))
-            }
+            Column::N if header != "N" => return Err(format!("column {index}: header `{header}` is not N")),
             Column::Integer(name) if argument_name(&header) != *name => {
                 return Err(format!(
                     "column {index}: header `{header}` is not the argument {name}"
@@ -706,9 +684,7 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
                 }
             }
             Column::Text(fragment) if !header.contains(fragment) => {
-                return Err(format!(
-                    "column {index}: header `{header}` lacks `{fragment}`"
-                ))
+                return Err(format!("column {index}: header `{header}` lacks `{fragment}`"))
             }
             _ => {}
         }
@@ -759,8 +735,7 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
                     let multiplier = if text == "-" {
                         0
                     } else {
-                        text.parse::<i64>()
-                            .map_err(|_| format!("bad integer `{cell}`"))?
+                        text.parse::<i64>().map_err(|_| format!("bad integer `{cell}`"))?
                     };
                     integers.push(multiplier.to_string());
                 }
@@ -779,16 +754,10 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
                 previous_row_name = name.clone();
                 name
             }
-            Rows::GroupedByBody => format!(
-                "{}:{}",
-                group.as_deref().ok_or("row before any group")?,
-                name
-            ),
-            Rows::GroupedByVariable => format!(
-                "{}:{}",
-                name,
-                group.as_deref().ok_or("row before any group")?
-            ),
+            Rows::GroupedByBody => format!("{}:{}", group.as_deref().ok_or("row before any group")?, name),
+            Rows::GroupedByVariable => {
+                format!("{}:{}", name, group.as_deref().ok_or("row before any group")?)
+            }
         };
         for (column, cell) in layout.columns.iter().zip(cells) {
             let Column::Value(column_name, _) = column else {
@@ -800,12 +769,11 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
                 continue;
             };
             // The two JSP2008 values of the lambda mode are keyed by their origin (lambda_J, lambda_E).
-            let row =
-                if layout.label == "tab:propmod" && *column_name == "JSP2008" && row == "lambda" {
-                    origin.clone()
-                } else {
-                    row.clone()
-                };
+            let row = if layout.label == "tab:propmod" && *column_name == "JSP2008" && row == "lambda" {
+                origin.clone()
+            } else {
+                row.clone()
+            };
             located.push(LocatedCell {
                 row,
                 column: column_name.to_string(),
@@ -818,12 +786,7 @@ fn read_table(layout: &Layout, table: &LatexTable) -> Result<Vec<LocatedCell>, S
 }
 
 /// Compares one TOML value with its LaTeX cell; returns the differences.
-fn compare(
-    label: &str,
-    value: &PublishedValue,
-    located: &LocatedCell,
-    n_column: bool,
-) -> Vec<String> {
+fn compare(label: &str, value: &PublishedValue, located: &LocatedCell, n_column: bool) -> Vec<String> {
     let cell = &located.cell;
     let mut problems = Vec::new();
     let mut check = |ok: bool, what: String| {
@@ -866,8 +829,7 @@ fn compare(
         format!("approx {} but the cell has {}", value.approx, cell.approx),
     );
     check(
-        (value.bound == Some(Bound::Upper)) == cell.upper_bound
-            && value.bound != Some(Bound::Lower),
+        (value.bound == Some(Bound::Upper)) == cell.upper_bound && value.bound != Some(Bound::Lower),
         format!(
             "bound {:?} but the cell upper bound is {}",
             value.bound, cell.upper_bound
@@ -993,8 +955,8 @@ fn contains_number(haystack: &str, needle: &str) -> bool {
         let after = haystack[at + needle.len()..].chars().next();
         let is_numeric = |c: Option<char>| c.is_some_and(|c| c.is_ascii_digit() || c == '.');
         // "13" inside "13,000" is the start of a longer number.
-        let thousands_follow = after == Some(',')
-            && haystack[at + needle.len() + 1..].starts_with(|c: char| c.is_ascii_digit());
+        let thousands_follow =
+            after == Some(',') && haystack[at + needle.len() + 1..].starts_with(|c: char| c.is_ascii_digit());
         !(is_numeric(before) || is_numeric(after) || thousands_follow)
     })
 }
@@ -1021,9 +983,7 @@ fn check_text(set: &PublishedSet, body: &str) -> Vec<String> {
         };
         let context = collapse_whitespace(context);
         if !body.contains(&context) {
-            problems.push(format!(
-                "{key}: context `{context}` does not occur in the paper"
-            ));
+            problems.push(format!("{key}: context `{context}` does not occur in the paper"));
             continue;
         }
         let needle = match value.exponent {
@@ -1031,9 +991,7 @@ fn check_text(set: &PublishedSet, body: &str) -> Vec<String> {
             None => value.printed.clone(),
         };
         if !contains_number(&context, &needle) {
-            problems.push(format!(
-                "{key}: `{needle}` not found in its context `{context}`"
-            ));
+            problems.push(format!("{key}: `{needle}` not found in its context `{context}`"));
         }
         if value.value != decimal(&value.printed, value.exponent) {
             problems.push(format!(
@@ -1079,9 +1037,7 @@ fn check_text(set: &PublishedSet, body: &str) -> Vec<String> {
 fn every_expected_label_has_a_file() {
     let set = load_published_dir(published_dir()).expect("data/published loads");
     for label in EXPECTED_LABELS.iter().chain(std::iter::once(&"text")) {
-        let table = set
-            .table(label)
-            .unwrap_or_else(|| panic!("no file for {label}"));
+        let table = set.table(label).unwrap_or_else(|| panic!("no file for {label}"));
         let expected_file = format!("{}.toml", label.replace(':', "_"));
         assert!(
             table.source_file.ends_with(&expected_file),
@@ -1114,10 +1070,7 @@ fn transcription_matches_the_latex_source() {
                 problems.extend(check_table(&layout, latex, &set));
                 checked_values += set.table(layout.label).map_or(0, |t| t.values.len());
             }
-            None => problems.push(format!(
-                "{}: no table with this label in the paper",
-                layout.label
-            )),
+            None => problems.push(format!("{}: no table with this label in the paper", layout.label)),
         }
     }
     let laid_out: BTreeSet<&str> = layouts().iter().map(|l| l.label).collect();
@@ -1136,11 +1089,7 @@ fn transcription_matches_the_latex_source() {
         problems.len(),
         problems.join("\n")
     );
-    assert_eq!(
-        checked_values,
-        set.len(),
-        "every published value is checked"
-    );
+    assert_eq!(checked_values, set.len(), "every published value is checked");
     println!(
         "transcription: {checked_values} values checked against {}",
         path.display()
@@ -1158,20 +1107,14 @@ fn cell_parser_reads_the_paper_notations() {
         (cell.printed.as_str(), cell.value, cell.sigma),
         ("3304.35631", 3304.35631, Some(5.658e-5))
     );
-    let cell = parse_cell("$-9.9^{+4.9}_{-13.4}$ $^{\\circ}$")
-        .unwrap()
-        .unwrap();
+    let cell = parse_cell("$-9.9^{+4.9}_{-13.4}$ $^{\\circ}$").unwrap().unwrap();
     assert_eq!(
         (cell.value, cell.plus, cell.minus, cell.unit.as_deref()),
         (-9.9, Some(4.9), Some(13.4), Some("deg"))
     );
-    let cell = parse_cell("$\\approx-0.34\\pm0.03^{\\circ}$")
-        .unwrap()
-        .unwrap();
+    let cell = parse_cell("$\\approx-0.34\\pm0.03^{\\circ}$").unwrap().unwrap();
     assert!(cell.approx && cell.sigma == Some(0.03) && cell.unit.as_deref() == Some("deg"));
-    let cell = parse_cell("$1.32712442076\\times10^{11}$")
-        .unwrap()
-        .unwrap();
+    let cell = parse_cell("$1.32712442076\\times10^{11}$").unwrap().unwrap();
     assert_eq!(
         (cell.printed.as_str(), cell.exponent, cell.value),
         ("1.32712442076", Some(11), 1.32712442076e11)
@@ -1216,10 +1159,7 @@ fn table_reader_keys_rows_and_detects_a_wrong_digit() {
         SeriesKind::Sine,
     );
     let cells = read_table(&layout, &tables["tab:demo"]).unwrap();
-    let keys: Vec<String> = cells
-        .iter()
-        .map(|c| format!("{}/{}", c.row, c.column))
-        .collect();
+    let keys: Vec<String> = cells.iter().map(|c| format!("{}/{}", c.row, c.column)).collect();
     assert_eq!(keys, ["1,0/amplitude", "1,0/period", "1,-1/amplitude"]);
     assert_eq!(cells[0].cell.printed, "2.50");
     assert_eq!(cells[2].n, Some(2));

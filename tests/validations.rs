@@ -11,11 +11,15 @@
 //!   numerical columns filled from a hand-built rotation summary.
 
 use janus_epimetheus::analytic::cassini::{cassini_states, critical_precession_ratio};
-use janus_epimetheus::analytic::librations::{frequency_rad_per_year, physical_libration_amplitude, tidal_libration_amplitude};
+use janus_epimetheus::analytic::librations::{
+    frequency_rad_per_year, physical_libration_amplitude, tidal_libration_amplitude,
+};
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
 use janus_epimetheus::paper::artifact::Artifact;
-use janus_epimetheus::paper::discussion::{discussion_artifacts, model_physical_libration_rad, uncertainty_of, uncertainty_study};
+use janus_epimetheus::paper::discussion::{
+    discussion_artifacts, model_physical_libration_rad, uncertainty_of, uncertainty_study,
+};
 use janus_epimetheus::paper::laplace_plane::{laplace_plane_artifacts, laplace_plane_budgets};
 use janus_epimetheus::paper::orbital_motion::orbital_motion_artifacts;
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
@@ -36,7 +40,11 @@ fn regenerated_orbits() -> &'static OrbitInputs {
     ORBITS.get_or_init(|| {
         let params = Parameters::paper_default().unwrap();
         let init = committed_initial_elements().unwrap();
-        let config = EphemerisConfig { output_step_days: 3.0 / 24.0, steps_per_output: 12, ..Default::default() };
+        let config = EphemerisConfig {
+            output_step_days: 3.0 / 24.0,
+            steps_per_output: 12,
+            ..Default::default()
+        };
         let (eph, _, model) = builtin_ephemeris(&params, &init, &config).unwrap();
         let (_, summary) = orbital_motion_artifacts(&eph, &model, 1, &Default::default()).unwrap();
         let orbits = OrbitInputs::from_orbital_summary(&summary).unwrap();
@@ -52,18 +60,26 @@ fn published_set() -> &'static PublishedSet {
 
 /// A published value in `unit`.
 fn printed(key: &str, unit: &str) -> f64 {
-    let p = published_set().get(key).unwrap_or_else(|| panic!("{key} not published"));
+    let p = published_set()
+        .get(key)
+        .unwrap_or_else(|| panic!("{key} not published"));
     convert(p.value, &p.unit, unit).unwrap()
 }
 
 /// A regenerated value of an artifact, in `unit`.
 fn value(arts: &[Artifact], key: &str, unit: &str) -> f64 {
-    let v = arts.iter().flat_map(|a| a.values.iter()).find(|v| v.key == key).unwrap_or_else(|| panic!("{key} not regenerated"));
+    let v = arts
+        .iter()
+        .flat_map(|a| a.values.iter())
+        .find(|v| v.key == key)
+        .unwrap_or_else(|| panic!("{key} not regenerated"));
     convert(v.value, &v.unit, unit).unwrap()
 }
 
 fn is_owed(arts: &[Artifact], key: &str) -> bool {
-    arts.iter().flat_map(|a| a.missing.iter()).any(|m| key.starts_with(&m.key_prefix))
+    arts.iter()
+        .flat_map(|a| a.missing.iter())
+        .any(|m| key.starts_with(&m.key_prefix))
 }
 
 /// |ours/theirs − 1|, printed.
@@ -98,8 +114,20 @@ fn analytic_targets_reached_with_the_regenerated_orbit() {
     let arts = validation_artifacts(&params, orbits, Err(NOT_AVAILABLE)).unwrap();
     for b in ["Janus", "Epimetheus"] {
         let k = |row: &str| format!("tab:lescassini/{row}/{b}");
-        assert!(rel(&k("alpha"), value(&arts, &k("alpha"), "y^-1"), printed(&k("alpha"), "y^-1")) < 3e-3);
-        assert!(rel(&k("alpha_over_Omegadot"), value(&arts, &k("alpha_over_Omegadot"), "1"), printed(&k("alpha_over_Omegadot"), "1")) < 3e-3);
+        assert!(
+            rel(
+                &k("alpha"),
+                value(&arts, &k("alpha"), "y^-1"),
+                printed(&k("alpha"), "y^-1")
+            ) < 3e-3
+        );
+        assert!(
+            rel(
+                &k("alpha_over_Omegadot"),
+                value(&arts, &k("alpha_over_Omegadot"), "1"),
+                printed(&k("alpha_over_Omegadot"), "1")
+            ) < 3e-3
+        );
         let state3 = value(&arts, &k("Cassini State 3"), "deg") - printed(&k("Cassini State 3"), "deg");
         assert!(state3.abs() < 5e-4, "{b} state 3 off by {state3}°");
         let k = |row: &str, column: &str| format!("tab:companafrek/{b}:{row}/{column}");
@@ -121,17 +149,37 @@ fn analytic_targets_reached_with_the_regenerated_orbit() {
         let key = format!("tab:lescassini/Cassini State 1/{b}");
         let eps1 = value(&arts, &key, "arcsec");
         rel(&format!("{key} (regenerated I)"), eps1, printed(&key, "arcsec"));
-        assert!(rel(&format!("{key} × I_paper/I_ours"), eps1 * theirs.inclination_rad / ours.inclination_rad, printed(&key, "arcsec")) < 5e-3);
+        assert!(
+            rel(
+                &format!("{key} × I_paper/I_ours"),
+                eps1 * theirs.inclination_rad / ours.inclination_rad,
+                printed(&key, "arcsec")
+            ) < 5e-3
+        );
     }
     let key = "tab:compamplibra/Epimetheus:gamma/Analytical 2";
     let e_ratio = papers_orbit(Body::Epimetheus).eccentricity / orbits.body(Body::Epimetheus).eccentricity;
     rel(key, value(&arts, key, "deg"), printed(key, "deg"));
-    assert!(rel(&format!("{key} × e_paper/e_ours"), value(&arts, key, "deg") * e_ratio, printed(key, "deg")) < 5e-3);
+    assert!(
+        rel(
+            &format!("{key} × e_paper/e_ours"),
+            value(&arts, key, "deg") * e_ratio,
+            printed(key, "deg")
+        ) < 5e-3
+    );
     // Numerical cells are owed, analytical ones are all there.
-    for key in ["tab:lescassini/Numerical simulations/Janus", "tab:companafrek/Epimetheus:T_w/Numerical", "tab:compamplibra/Janus:gamma/Analytical 1"] {
+    for key in [
+        "tab:lescassini/Numerical simulations/Janus",
+        "tab:companafrek/Epimetheus:T_w/Numerical",
+        "tab:compamplibra/Janus:gamma/Analytical 1",
+    ] {
         assert!(is_owed(&arts, key), "{key} should be owed");
     }
-    let reasons: Vec<&str> = arts.iter().flat_map(|a| a.missing.iter()).map(|m| m.reason.as_str()).collect();
+    let reasons: Vec<&str> = arts
+        .iter()
+        .flat_map(|a| a.missing.iter())
+        .map(|m| m.reason.as_str())
+        .collect();
     assert!(reasons.iter().all(|r| r.contains(NOT_AVAILABLE)));
 }
 
@@ -144,9 +192,10 @@ fn uncertainty_targets_reached_with_the_regenerated_orbit() {
         let p = published_set().get(key).unwrap();
         (p.sigma.or(p.plus).unwrap(), p.sigma.or(p.minus).unwrap())
     };
-    for (label, interval, scale, unit) in
-        [("gamma", janus.gamma_rad, DEG_PER_RAD, "deg"), ("psi", janus.psi_rad, DEG_PER_RAD, "deg")]
-    {
+    for (label, interval, scale, unit) in [
+        ("gamma", janus.gamma_rad, DEG_PER_RAD, "deg"),
+        ("psi", janus.psi_rad, DEG_PER_RAD, "deg"),
+    ] {
         let key = format!("tab:uncert/{label}/Janus");
         assert!(rel(&key, interval.value * scale, printed(&key, unit)) < 0.02);
         let (plus, minus) = bars(&key);
@@ -163,14 +212,33 @@ fn uncertainty_targets_reached_with_the_regenerated_orbit() {
     }
     // (C − A)/C of equ:cma for Janus: 0.234 printed in the text (not a keyed value).
     let ellipsoid = janus.c_minus_a_over_c_ellipsoid.interval;
-    println!("(C−A)/C: ellipsoid {:.5} [{:.5}, {:.5}], model {:.5}", ellipsoid.value, ellipsoid.lower, ellipsoid.upper, janus.c_minus_a_over_c_model);
+    println!(
+        "(C−A)/C: ellipsoid {:.5} [{:.5}, {:.5}], model {:.5}",
+        ellipsoid.value, ellipsoid.lower, ellipsoid.upper, janus.c_minus_a_over_c_model
+    );
     assert!((ellipsoid.value / 0.234 - 1.0).abs() < 0.02);
     // The printed bars +0.032 −0.025 are the box extremes about the moments' value.
-    assert!(rel("(C−A)/C +bar about the model", ellipsoid.upper - janus.c_minus_a_over_c_model, 0.032) < 0.10);
-    assert!(rel("(C−A)/C −bar about the model", janus.c_minus_a_over_c_model - ellipsoid.lower, 0.025) < 0.10);
+    assert!(
+        rel(
+            "(C−A)/C +bar about the model",
+            ellipsoid.upper - janus.c_minus_a_over_c_model,
+            0.032
+        ) < 0.10
+    );
+    assert!(
+        rel(
+            "(C−A)/C −bar about the model",
+            janus.c_minus_a_over_c_model - ellipsoid.lower,
+            0.025
+        ) < 0.10
+    );
     let eps = janus.mean_obliquity_rad.unwrap();
     let (plus, minus) = bars("tab:uncert/Mean obliquity/Janus");
-    rel("tab:uncert/Mean obliquity/Janus", eps.value * ARCSEC_PER_RAD, printed("tab:uncert/Mean obliquity/Janus", "arcsec"));
+    rel(
+        "tab:uncert/Mean obliquity/Janus",
+        eps.value * ARCSEC_PER_RAD,
+        printed("tab:uncert/Mean obliquity/Janus", "arcsec"),
+    );
     assert!(rel("mean obliquity +bar", eps.plus() * ARCSEC_PER_RAD, plus) < 0.10);
     assert!(rel("mean obliquity −bar", eps.minus() * ARCSEC_PER_RAD, minus) < 0.10);
     assert!(epimetheus.mean_obliquity_rad.is_none());
@@ -189,13 +257,29 @@ fn laplace_plane_targets_reached_with_the_regenerated_orbit() {
     }
     let budgets = laplace_plane_budgets(&params, orbits.body(Body::Janus)).unwrap();
     let i0 = printed("text:laplace/i0/upper_bound_rad", "rad");
-    assert!(rel("i0 bound, as-printed convention", budgets.as_printed.inclination_bound_rad, i0) < 0.05);
+    assert!(
+        rel(
+            "i0 bound, as-printed convention",
+            budgets.as_printed.inclination_bound_rad,
+            i0
+        ) < 0.05
+    );
     // The keyed bound is the consistent one, and the report says both.
     let keyed = value(&arts, "text:laplace/i0/upper_bound_rad", "rad");
     assert_eq!(keyed, budgets.consistent.inclination_bound_rad);
-    println!("i0 bound: consistent {keyed:.4e} rad, as printed {:.4e} rad", budgets.as_printed.inclination_bound_rad);
-    let reason = arts[1].values[0].explanation.as_ref().map(|e| e.text.as_str()).unwrap();
-    assert!(reason.contains(&format!("{keyed:.3e}")) && reason.contains(&format!("{:.3e}", budgets.as_printed.inclination_bound_rad)));
+    println!(
+        "i0 bound: consistent {keyed:.4e} rad, as printed {:.4e} rad",
+        budgets.as_printed.inclination_bound_rad
+    );
+    let reason = arts[1].values[0]
+        .explanation
+        .as_ref()
+        .map(|e| e.text.as_str())
+        .unwrap();
+    assert!(
+        reason.contains(&format!("{keyed:.3e}"))
+            && reason.contains(&format!("{:.3e}", budgets.as_printed.inclination_bound_rad))
+    );
     // Janus' inclination dominates the consistent bound (Saturn's equator is a fair reference).
     assert!(orbits.body(Body::Janus).inclination_rad > 100.0 * keyed);
 }
@@ -212,10 +296,25 @@ fn cassini_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
         let crit = -critical_precession_ratio(inclination).unwrap();
         println!("{b}: crit {crit:.5}, states {:?}", states.labelled());
         assert_eq!(round(crit, 3), printed(&k("alpha_over_Omegadot_crit"), "1"));
-        assert_eq!(round(states.state2_rad * DEG_PER_RAD, 3), printed(&k("Cassini State 2"), "deg"));
-        assert_eq!(round(states.state3_rad.rem_euclid(2.0 * PI) * DEG_PER_RAD, 3), printed(&k("Cassini State 3"), "deg"));
-        assert_eq!(round(states.state4_rad.unwrap() * DEG_PER_RAD, 3), printed(&k("Cassini State 4"), "deg"));
-        assert!(rel(&k("Cassini State 1"), states.state1_rad.unwrap() * ARCSEC_PER_RAD, printed(&k("Cassini State 1"), "arcsec")) < 5e-4);
+        assert_eq!(
+            round(states.state2_rad * DEG_PER_RAD, 3),
+            printed(&k("Cassini State 2"), "deg")
+        );
+        assert_eq!(
+            round(states.state3_rad.rem_euclid(2.0 * PI) * DEG_PER_RAD, 3),
+            printed(&k("Cassini State 3"), "deg")
+        );
+        assert_eq!(
+            round(states.state4_rad.unwrap() * DEG_PER_RAD, 3),
+            printed(&k("Cassini State 4"), "deg")
+        );
+        assert!(
+            rel(
+                &k("Cassini State 1"),
+                states.state1_rad.unwrap() * ARCSEC_PER_RAD,
+                printed(&k("Cassini State 1"), "arcsec")
+            ) < 5e-4
+        );
     }
 }
 
@@ -235,28 +334,73 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
         };
         let l = libration_amplitudes_of(&params, body, &orbit, Some(&numerical)).unwrap();
         let k = |row: &str, column: &str| format!("tab:compamplibra/{b}:{row}/{column}");
-        assert!(rel(&k("gamma", "Analytical 1"), l.gamma_numerical_t_u_rad.unwrap() * DEG_PER_RAD, printed(&k("gamma", "Analytical 1"), "deg")) < 1e-4);
-        assert!(rel(&k("psi", "Analytical 1"), l.psi_numerical_t_u_rad.unwrap() * DEG_PER_RAD, printed(&k("psi", "Analytical 1"), "deg")) < 1e-4);
+        assert!(
+            rel(
+                &k("gamma", "Analytical 1"),
+                l.gamma_numerical_t_u_rad.unwrap() * DEG_PER_RAD,
+                printed(&k("gamma", "Analytical 1"), "deg")
+            ) < 1e-4
+        );
+        assert!(
+            rel(
+                &k("psi", "Analytical 1"),
+                l.psi_numerical_t_u_rad.unwrap() * DEG_PER_RAD,
+                printed(&k("psi", "Analytical 1"), "deg")
+            ) < 1e-4
+        );
         // The hypersensitivity near the secondary resonance: +0.03 % in T_u.
-        println!("{b}: γ changes by {:+.3} % for +0.03 % in T_u", 100.0 * l.gamma_relative_change_per_period_perturbation);
+        println!(
+            "{b}: γ changes by {:+.3} % for +0.03 % in T_u",
+            100.0 * l.gamma_relative_change_per_period_perturbation
+        );
         match body {
             Body::Janus => {
                 // Analytical 2: equ:omegu with the tab:param moments, exact to the printed digits.
-                assert!(rel(&k("gamma", "Analytical 2"), l.gamma_equ_omegu_rad * DEG_PER_RAD, printed(&k("gamma", "Analytical 2"), "deg")) < 1e-5);
-                assert!(rel(&k("psi", "Analytical 2"), l.psi_equ_omegu_rad * DEG_PER_RAD, printed(&k("psi", "Analytical 2"), "deg")) < 1e-5);
+                assert!(
+                    rel(
+                        &k("gamma", "Analytical 2"),
+                        l.gamma_equ_omegu_rad * DEG_PER_RAD,
+                        printed(&k("gamma", "Analytical 2"), "deg")
+                    ) < 1e-5
+                );
+                assert!(
+                    rel(
+                        &k("psi", "Analytical 2"),
+                        l.psi_equ_omegu_rad * DEG_PER_RAD,
+                        printed(&k("psi", "Analytical 2"), "deg")
+                    ) < 1e-5
+                );
                 assert!(l.gamma_relative_change_per_period_perturbation.abs() < 1e-3);
             }
             Body::Epimetheus => {
                 // The printed Analytical 2 comes from ω_u = 2π/T_u with the printed Analytical 1 T_u.
-                let omega_u = frequency_rad_per_year(printed("tab:companafrek/Epimetheus:T_u/Analytical 1", "d")).unwrap();
+                let omega_u =
+                    frequency_rad_per_year(printed("tab:companafrek/Epimetheus:T_u/Analytical 1", "d"))
+                        .unwrap();
                 let (e, n) = (orbit.eccentricity, orbit.mean_motion_rad_per_year);
                 let gamma = physical_libration_amplitude(e, n, omega_u).unwrap() * DEG_PER_RAD;
                 let psi = tidal_libration_amplitude(e, n, omega_u).unwrap() * DEG_PER_RAD;
-                assert!(rel("Epimetheus γ, Analytical 2 via the printed T_u", gamma, printed(&k("gamma", "Analytical 2"), "deg")) < 1e-4);
-                assert!(rel("Epimetheus ψ, Analytical 2 via the printed T_u", psi, printed(&k("psi", "Analytical 2"), "deg")) < 1e-4);
+                assert!(
+                    rel(
+                        "Epimetheus γ, Analytical 2 via the printed T_u",
+                        gamma,
+                        printed(&k("gamma", "Analytical 2"), "deg")
+                    ) < 1e-4
+                );
+                assert!(
+                    rel(
+                        "Epimetheus ψ, Analytical 2 via the printed T_u",
+                        psi,
+                        printed(&k("psi", "Analytical 2"), "deg")
+                    ) < 1e-4
+                );
                 // equ:omegu with the moments: 0.4 % away, within the target but not to the digits.
                 let via_moments = l.gamma_equ_omegu_rad * DEG_PER_RAD;
-                let r = rel("Epimetheus γ, Analytical 2 via equ:omegu", via_moments, printed(&k("gamma", "Analytical 2"), "deg"));
+                let r = rel(
+                    "Epimetheus γ, Analytical 2 via equ:omegu",
+                    via_moments,
+                    printed(&k("gamma", "Analytical 2"), "deg"),
+                );
                 assert!(r > 1e-3 && r < 5e-3);
                 // 0.03 % in T_u moves γ by about 0.5 % (the statement).
                 let s = l.gamma_relative_change_per_period_perturbation.abs();
@@ -269,19 +413,51 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
 #[test]
 fn uncertainty_arithmetic_reproduces_the_printed_table_with_the_papers_inputs() {
     let params = Parameters::paper_default().unwrap();
-    let orbits = OrbitInputs { bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)] };
+    let orbits = OrbitInputs {
+        bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)],
+    };
     let [janus, epimetheus] = uncertainty_study(&params, &orbits).unwrap();
-    let check = |key: &str, interval: janus_epimetheus::analytic::uncertainty::AsymmetricInterval, scale: f64, unit: &str| {
+    let check = |key: &str,
+                 interval: janus_epimetheus::analytic::uncertainty::AsymmetricInterval,
+                 scale: f64,
+                 unit: &str| {
         let p = published_set().get(key).unwrap();
         assert!(rel(key, interval.value * scale, printed(key, unit)) < 0.02);
-        assert!(rel(&format!("{key} +bar"), interval.plus() * scale, p.sigma.or(p.plus).unwrap()) < 0.10);
-        assert!(rel(&format!("{key} −bar"), interval.minus() * scale, p.sigma.or(p.minus).unwrap()) < 0.10);
+        assert!(
+            rel(
+                &format!("{key} +bar"),
+                interval.plus() * scale,
+                p.sigma.or(p.plus).unwrap()
+            ) < 0.10
+        );
+        assert!(
+            rel(
+                &format!("{key} −bar"),
+                interval.minus() * scale,
+                p.sigma.or(p.minus).unwrap()
+            ) < 0.10
+        );
     };
     check("tab:uncert/gamma/Janus", janus.gamma_rad, DEG_PER_RAD, "deg");
     check("tab:uncert/psi/Janus", janus.psi_rad, DEG_PER_RAD, "deg");
-    check("tab:uncert/gamma/Epimetheus", epimetheus.gamma_rad, DEG_PER_RAD, "deg");
-    check("tab:uncert/psi/Epimetheus", epimetheus.psi_rad, DEG_PER_RAD, "deg");
-    check("tab:uncert/Mean obliquity/Janus", janus.mean_obliquity_rad.unwrap(), ARCSEC_PER_RAD, "arcsec");
+    check(
+        "tab:uncert/gamma/Epimetheus",
+        epimetheus.gamma_rad,
+        DEG_PER_RAD,
+        "deg",
+    );
+    check(
+        "tab:uncert/psi/Epimetheus",
+        epimetheus.psi_rad,
+        DEG_PER_RAD,
+        "deg",
+    );
+    check(
+        "tab:uncert/Mean obliquity/Janus",
+        janus.mean_obliquity_rad.unwrap(),
+        ARCSEC_PER_RAD,
+        "arcsec",
+    );
 }
 
 fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSummary {
@@ -290,23 +466,41 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
     let body_summary = |body: Body| {
         let p = free_periods_of(params, body, orbits.body(body), None).unwrap();
         let u = uncertainty_of(params, body, orbits.body(body)).unwrap();
-        let eps = janus_epimetheus::paper::validations::cassini_states_of(params, body, orbits.body(body)).unwrap().states.state1_rad.unwrap();
+        let eps = janus_epimetheus::paper::validations::cassini_states_of(params, body, orbits.body(body))
+            .unwrap()
+            .states
+            .state1_rad
+            .unwrap();
         BodyRotationSummary {
-            free_periods_days: [p.t_u_equ_omegu_days, p.linear_floquet_days[1], p.linear_floquet_days[2]],
+            free_periods_days: [
+                p.t_u_equ_omegu_days,
+                p.linear_floquet_days[1],
+                p.linear_floquet_days[2],
+            ],
             mean_obliquity_arcsec: eps * ARCSEC_PER_RAD,
-            physical_libration_amplitude_deg: [u.gamma_rad.value.abs() * DEG_PER_RAD * 0.99, u.gamma_rad.value.abs() * DEG_PER_RAD * 1.01],
-            physical_libration_cycle_range_deg: (u.gamma_rad.value.abs() * DEG_PER_RAD * 0.9, u.gamma_rad.value.abs() * DEG_PER_RAD * 1.1),
+            physical_libration_amplitude_deg: [
+                u.gamma_rad.value.abs() * DEG_PER_RAD * 0.99,
+                u.gamma_rad.value.abs() * DEG_PER_RAD * 1.01,
+            ],
+            physical_libration_cycle_range_deg: (
+                u.gamma_rad.value.abs() * DEG_PER_RAD * 0.9,
+                u.gamma_rad.value.abs() * DEG_PER_RAD * 1.1,
+            ),
             tidal_libration_max_deg: u.psi_rad.value.abs() * DEG_PER_RAD,
             mean_motion_rad_per_year: [orbits.body(body).mean_motion_rad_per_year; 2],
         }
     };
-    RotationSummary { bodies: [body_summary(Body::Janus), body_summary(Body::Epimetheus)] }
+    RotationSummary {
+        bodies: [body_summary(Body::Janus), body_summary(Body::Epimetheus)],
+    }
 }
 
 #[test]
 fn numerical_columns_are_filled_from_a_rotation_summary() {
     let params = Parameters::paper_default().unwrap();
-    let orbits = OrbitInputs { bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)] };
+    let orbits = OrbitInputs {
+        bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)],
+    };
     let summary = synthetic_summary(&params, &orbits);
     let mut arts = validation_artifacts(&params, &orbits, Ok(&summary)).unwrap();
     arts.extend(discussion_artifacts(&params, &orbits, Ok(&summary)).unwrap());
@@ -316,16 +510,30 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
             panic!("{} still owed: {}", m.key_prefix, m.reason);
         }
     }
-    let quoted: Vec<&str> = arts.iter().flat_map(|a| a.quoted.iter()).map(|m| m.key_prefix.as_str()).collect();
+    let quoted: Vec<&str> = arts
+        .iter()
+        .flat_map(|a| a.quoted.iter())
+        .map(|m| m.key_prefix.as_str())
+        .collect();
     assert_eq!(quoted.len(), 6, "{quoted:?}");
     assert!(quoted.iter().all(|k| k.ends_with("/ttb2009")), "{quoted:?}");
     for (b, body) in ["Janus", "Epimetheus"].into_iter().zip(Body::BOTH) {
         let s = &summary.bodies[if body == Body::Janus { 0 } else { 1 }];
         let orbit = orbits.body(body);
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-            assert_eq!(value(&arts, &format!("tab:companafrek/{b}:{row}/Numerical"), "d"), s.free_periods_days[m]);
+            assert_eq!(
+                value(&arts, &format!("tab:companafrek/{b}:{row}/Numerical"), "d"),
+                s.free_periods_days[m]
+            );
         }
-        assert_eq!(value(&arts, &format!("tab:lescassini/Numerical simulations/{b}"), "arcsec"), s.mean_obliquity_arcsec);
+        assert_eq!(
+            value(
+                &arts,
+                &format!("tab:lescassini/Numerical simulations/{b}"),
+                "arcsec"
+            ),
+            s.mean_obliquity_arcsec
+        );
         // With T_u = 2π/ω_u of equ:omegu the two analytical columns coincide.
         for row in ["gamma", "psi"] {
             let a1 = value(&arts, &format!("tab:compamplibra/{b}:{row}/Analytical 1"), "deg");
@@ -336,13 +544,29 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
         let tv2 = value(&arts, &format!("tab:companafrek/{b}:T_v/Analytical 2"), "d");
         let tv = value(&arts, &format!("tab:companafrek/{b}:T_v/Analytical 1"), "d");
         let eps = s.mean_obliquity_arcsec / ARCSEC_PER_RAD;
-        assert!((tv2 / tv - 1.0).abs() < 2.0 * (orbit.inclination_rad + eps).powi(2), "{b}: {tv2} vs {tv}");
+        assert!(
+            (tv2 / tv - 1.0).abs() < 2.0 * (orbit.inclination_rad + eps).powi(2),
+            "{b}: {tv2} vs {tv}"
+        );
         // Numerical γ: minus the mean of the spans; compobserv repeats it, and the study's γ.
         let gamma = value(&arts, &format!("tab:compamplibra/{b}:gamma/Numerical"), "deg");
-        assert!((gamma + 0.5 * (s.physical_libration_amplitude_deg[0] + s.physical_libration_amplitude_deg[1])).abs() < 1e-14);
-        assert_eq!(value(&arts, &format!("tab:compobserv/{b}:gamma/Our simulations"), "deg"), gamma);
-        assert_eq!(value(&arts, &format!("tab:compobserv/{b}:gamma/Mean values"), "deg"), value(&arts, &format!("tab:uncert/gamma/{b}"), "deg"));
-        assert_eq!(value(&arts, &format!("tab:compamplibra/{b}:psi/Numerical"), "deg"), -s.tidal_libration_max_deg);
+        assert!(
+            (gamma + 0.5 * (s.physical_libration_amplitude_deg[0] + s.physical_libration_amplitude_deg[1]))
+                .abs()
+                < 1e-14
+        );
+        assert_eq!(
+            value(&arts, &format!("tab:compobserv/{b}:gamma/Our simulations"), "deg"),
+            gamma
+        );
+        assert_eq!(
+            value(&arts, &format!("tab:compobserv/{b}:gamma/Mean values"), "deg"),
+            value(&arts, &format!("tab:uncert/gamma/{b}"), "deg")
+        );
+        assert_eq!(
+            value(&arts, &format!("tab:compamplibra/{b}:psi/Numerical"), "deg"),
+            -s.tidal_libration_max_deg
+        );
     }
 }
 
@@ -362,7 +586,11 @@ fn optical_libration_identity_holds_in_every_analytical_cell() {
             assert!((g - p - two_e).abs() < 1e-14, "{b} {column}");
         }
         let s = &study[k];
-        for (g, p) in [(s.gamma_rad.value, s.psi_rad.value), (s.gamma_rad.lower, s.psi_rad.lower), (s.gamma_rad.upper, s.psi_rad.upper)] {
+        for (g, p) in [
+            (s.gamma_rad.value, s.psi_rad.value),
+            (s.gamma_rad.lower, s.psi_rad.lower),
+            (s.gamma_rad.upper, s.psi_rad.upper),
+        ] {
             assert!((g - p - two_e).abs() < 1e-14);
         }
     }
@@ -373,9 +601,18 @@ fn errepime_curve_grows_towards_the_secondary_resonance() {
     let params = Parameters::paper_default().unwrap();
     let orbits = regenerated_orbits();
     let arts = discussion_artifacts(&params, orbits, Err(NOT_AVAILABLE)).unwrap();
-    let fig = arts.iter().find(|a| a.label == "fig:errepime").unwrap().figure.as_ref().unwrap();
+    let fig = arts
+        .iter()
+        .find(|a| a.label == "fig:errepime")
+        .unwrap()
+        .figure
+        .as_ref()
+        .unwrap();
     let gamma = &fig.panels[0].series[0];
-    assert!(gamma.y.windows(2).all(|w| w[1] > w[0]), "|γ| must increase towards (B − A)/C = 1/3");
+    assert!(
+        gamma.y.windows(2).all(|w| w[1] > w[0]),
+        "|γ| must increase towards (B − A)/C = 1/3"
+    );
     // Near the pole, |γ| = (2e/3)(1 − 3d)/d with d = 1/3 − x (a simple pole of residue 2e/3).
     let e = orbits.body(Body::Epimetheus).eccentricity;
     let (x, y) = (*gamma.x.last().unwrap(), *gamma.y.last().unwrap());
@@ -385,7 +622,14 @@ fn errepime_curve_grows_towards_the_secondary_resonance() {
     // The marked points are the tab:uncert interval of Epimetheus.
     let u = uncertainty_study(&params, orbits).unwrap()[1];
     let marks = &fig.panels[0].series[2];
-    assert_eq!(marks.x, vec![u.b_minus_a_over_c.lower, u.b_minus_a_over_c.value, u.b_minus_a_over_c.upper]);
+    assert_eq!(
+        marks.x,
+        vec![
+            u.b_minus_a_over_c.lower,
+            u.b_minus_a_over_c.value,
+            u.b_minus_a_over_c.upper
+        ]
+    );
     assert!((marks.y[1] - u.gamma_rad.value.abs() * DEG_PER_RAD).abs() < 1e-12);
     assert!((marks.y[0] - u.gamma_rad.upper.abs() * DEG_PER_RAD).abs() < 1e-12);
     assert!((marks.y[2] - u.gamma_rad.lower.abs() * DEG_PER_RAD).abs() < 1e-12);
@@ -394,16 +638,27 @@ fn errepime_curve_grows_towards_the_secondary_resonance() {
     // Beyond the paper: runs of the full model across the bar. They follow the harmonic balance
     // of the pendulum with the model's own frequencies, and fall well below the linear formula
     // near the resonance (the libration's frequency drops with its amplitude).
-    let runs = fig.panels[0].series.iter().find(|s| s.name.contains("full-model runs")).unwrap();
+    let runs = fig.panels[0]
+        .series
+        .iter()
+        .find(|s| s.name.contains("full-model runs"))
+        .unwrap();
     assert_eq!(runs.x.len(), 5);
     for (&x, &y) in runs.x.iter().zip(&runs.y) {
-        let (linear, balance) = model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x).unwrap();
+        let (linear, balance) =
+            model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x)
+                .unwrap();
         let (linear, balance) = (linear * DEG_PER_RAD, balance * DEG_PER_RAD);
         println!("(B−A)/C = {x:.4}: run {y:.4}°, harmonic balance {balance:.4}°, linear {linear:.4}°");
-        assert!((y / balance - 1.0).abs() < 5e-3, "x = {x}: run {y} vs balance {balance}");
+        assert!(
+            (y / balance - 1.0).abs() < 5e-3,
+            "x = {x}: run {y} vs balance {balance}"
+        );
     }
     let (x_top, y_top) = (runs.x[4], runs.y[4]);
-    let (linear_top, _) = model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x_top).unwrap();
+    let (linear_top, _) =
+        model_physical_libration_rad(&params, Body::Epimetheus, orbits.body(Body::Epimetheus), x_top)
+            .unwrap();
     assert!(y_top < 0.7 * linear_top * DEG_PER_RAD);
 }
 
@@ -413,15 +668,28 @@ fn the_two_laplace_conventions_differ_by_n_over_four() {
     let orbits = regenerated_orbits();
     let janus = orbits.body(Body::Janus);
     let budgets = laplace_plane_budgets(&params, janus).unwrap();
-    for (consistent, printed) in budgets.consistent.perturbers.iter().zip(&budgets.as_printed.perturbers) {
+    for (consistent, printed) in budgets
+        .consistent
+        .perturbers
+        .iter()
+        .zip(&budgets.as_printed.perturbers)
+    {
         let ratio = consistent.node_rate / printed.node_rate;
-        assert!((ratio / (janus.mean_motion_rad_per_year / 4.0) - 1.0).abs() < 1e-14, "{}", consistent.name);
+        assert!(
+            (ratio / (janus.mean_motion_rad_per_year / 4.0) - 1.0).abs() < 1e-14,
+            "{}",
+            consistent.name
+        );
     }
     // Saturn's row is the same rate in both, and equ:izero is the weighted mean of sin i_k.
-    assert_eq!(budgets.consistent.saturn_node_rate_rad_per_year, budgets.as_printed.saturn_node_rate_rad_per_year);
-    let (num, den) = budgets.consistent.perturbers.iter().fold((0.0, budgets.consistent.saturn_node_rate_rad_per_year), |(n, d), t| {
-        (n + t.sin_inclination * t.node_rate, d + t.node_rate)
-    });
+    assert_eq!(
+        budgets.consistent.saturn_node_rate_rad_per_year,
+        budgets.as_printed.saturn_node_rate_rad_per_year
+    );
+    let (num, den) = budgets.consistent.perturbers.iter().fold(
+        (0.0, budgets.consistent.saturn_node_rate_rad_per_year),
+        |(n, d), t| (n + t.sin_inclination * t.node_rate, d + t.node_rate),
+    );
     assert!(((num / den).asin() / budgets.consistent.inclination_bound_rad - 1.0).abs() < 1e-12);
     // Mixing units shrinks the weights of the perturbers by n/4 ≈ 826: so does the bound.
     let shrink = budgets.consistent.inclination_bound_rad / budgets.as_printed.inclination_bound_rad;
@@ -442,33 +710,70 @@ fn linearised_t_u_is_equ_omegu_shortened_by_saturns_oblateness() {
         let n_per_day = orbit.mean_motion_rad_per_year / DAYS_PER_JULIAN_YEAR;
         let model = RotationModel::from_parameters(&params, body, n_per_day).unwrap();
         let field = model.saturn.unwrap();
-        let circular = CircularPrecessingOrbit::from_mean_motion(n_per_day, orbit.node_rate_rad_per_year / DAYS_PER_JULIAN_YEAR, orbit.inclination_rad, &field).unwrap();
+        let circular = CircularPrecessingOrbit::from_mean_motion(
+            n_per_day,
+            orbit.node_rate_rad_per_year / DAYS_PER_JULIAN_YEAR,
+            orbit.inclination_rad,
+            &field,
+        )
+        .unwrap();
         let x = field.j2 * (field.equatorial_radius_km / circular.radius_km).powi(2);
         let expected = p.t_u_equ_omegu_days * ((1.0 + 1.5 * x) / (1.0 + 2.5 * x)).sqrt();
         let deviation = (p.linear_averaged_days[0] / expected - 1.0).abs();
         println!("{body:?}: averaged T_u {:.6} d, expected {expected:.6} d (x = {x:.4e}), deviation {deviation:.2e}", p.linear_averaged_days[0]);
-        assert!(deviation < orbit.inclination_rad.powi(2), "{body:?}: {deviation:e}");
+        assert!(
+            deviation < orbit.inclination_rad.powi(2),
+            "{body:?}: {deviation:e}"
+        );
         // The Floquet T_u equals the averaged one (σ is not modulated at first order).
         assert!((p.linear_floquet_days[0] / p.linear_averaged_days[0] - 1.0).abs() < 1e-6);
-        println!("{body:?}: averaged T_v {:.5}, T_w {:.5}; Floquet T_v {:.5}, T_w {:.5}", p.linear_averaged_days[1], p.linear_averaged_days[2], p.linear_floquet_days[1], p.linear_floquet_days[2]);
+        println!(
+            "{body:?}: averaged T_v {:.5}, T_w {:.5}; Floquet T_v {:.5}, T_w {:.5}",
+            p.linear_averaged_days[1],
+            p.linear_averaged_days[2],
+            p.linear_floquet_days[1],
+            p.linear_floquet_days[2]
+        );
     }
 }
 
 #[test]
 fn bad_orbital_inputs_are_errors_naming_the_parameter() {
     use janus_epimetheus::paper::validations::ValidationError;
-    let mut orbits = OrbitInputs { bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)] };
+    let mut orbits = OrbitInputs {
+        bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)],
+    };
     assert!(orbits.validate().is_ok());
     orbits.bodies[1].node_rate_rad_per_year = 13.0;
     match orbits.validate() {
-        Err(ValidationError::InvalidOrbit { body: "Epimetheus", parameter: "node_rate_rad_per_year", .. }) => {}
+        Err(ValidationError::InvalidOrbit {
+            body: "Epimetheus",
+            parameter: "node_rate_rad_per_year",
+            ..
+        }) => {}
         other => panic!("expected an InvalidOrbit error naming the node rate, got {other:?}"),
     }
     orbits.bodies[1] = papers_orbit(Body::Epimetheus);
     orbits.bodies[0].eccentricity = f64::NAN;
-    assert!(matches!(orbits.validate(), Err(ValidationError::InvalidOrbit { body: "Janus", parameter: "eccentricity", .. })));
+    assert!(matches!(
+        orbits.validate(),
+        Err(ValidationError::InvalidOrbit {
+            body: "Janus",
+            parameter: "eccentricity",
+            ..
+        })
+    ));
     // A (B − A)/C that puts A above B cannot be run: the error names the value.
     let params = Parameters::paper_default().unwrap();
-    let err = janus_epimetheus::paper::discussion::numerical_physical_libration_rad(&params, Body::Epimetheus, &papers_orbit(Body::Epimetheus), -0.1).unwrap_err();
-    assert!(matches!(err, ValidationError::RotationRun { b_minus_a_over_c, .. } if b_minus_a_over_c == -0.1), "{err}");
+    let err = janus_epimetheus::paper::discussion::numerical_physical_libration_rad(
+        &params,
+        Body::Epimetheus,
+        &papers_orbit(Body::Epimetheus),
+        -0.1,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, ValidationError::RotationRun { b_minus_a_over_c, .. } if b_minus_a_over_c == -0.1),
+        "{err}"
+    );
 }

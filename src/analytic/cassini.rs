@@ -37,7 +37,11 @@ pub fn precession_constant_synchronous(
     mean_motion_rad_per_year: f64,
     c_minus_a_over_c: f64,
 ) -> Result<f64, AnalyticError> {
-    precession_constant(mean_motion_rad_per_year, mean_motion_rad_per_year, c_minus_a_over_c)
+    precession_constant(
+        mean_motion_rad_per_year,
+        mean_motion_rad_per_year,
+        c_minus_a_over_c,
+    )
 }
 
 /// (C − A)/C = (J2 + 2 C22)/(C/MR²), the second form of `equ:alfa` (J2, C22 normalised by the
@@ -136,7 +140,10 @@ fn wrap_minus_pi_to_pi(angle: f64) -> f64 {
 /// root exactly when it changes sign there, which bisection then locates to adjacent doubles.
 /// This resolves the two close roots just above the critical ratio, which a plain scan of the
 /// function would miss.
-pub fn cassini_equation_roots(precession_ratio: f64, inclination_rad: f64) -> Result<Vec<f64>, AnalyticError> {
+pub fn cassini_equation_roots(
+    precession_ratio: f64,
+    inclination_rad: f64,
+) -> Result<Vec<f64>, AnalyticError> {
     let r = require_finite("precession_ratio", precession_ratio)?;
     let inc = require_finite("inclination_rad", inclination_rad)?;
     let f = |e: f64| cassini_equation(e, r, inc);
@@ -152,7 +159,12 @@ pub fn cassini_equation_roots(precession_ratio: f64, inclination_rad: f64) -> Re
         if d0 == 0.0 {
             extrema.push(x0);
         } else if d0.signum() != d1.signum() && d1 != 0.0 {
-            extrema.push(bisect_to_full_precision(df, x0, x1, "cassini_equation_roots (extrema)")?);
+            extrema.push(bisect_to_full_precision(
+                df,
+                x0,
+                x1,
+                "cassini_equation_roots (extrema)",
+            )?);
         }
         x0 = x1;
         d0 = d1;
@@ -160,14 +172,21 @@ pub fn cassini_equation_roots(precession_ratio: f64, inclination_rad: f64) -> Re
     if extrema.len() < 2 {
         return Err(AnalyticError::Numerical {
             routine: "cassini_equation_roots",
-            reason: format!("found {} extrema of equ:csavant on one period, expected at least 2", extrema.len()),
+            reason: format!(
+                "found {} extrema of equ:csavant on one period, expected at least 2",
+                extrema.len()
+            ),
         });
     }
     let mut roots = Vec::new();
     let m = extrema.len();
     for i in 0..m {
         let lo = extrema[i];
-        let hi = if i + 1 < m { extrema[i + 1] } else { extrema[0] + 2.0 * PI };
+        let hi = if i + 1 < m {
+            extrema[i + 1]
+        } else {
+            extrema[0] + 2.0 * PI
+        };
         let (f_lo, f_hi) = (f(lo), f(hi));
         if f_lo == 0.0 {
             roots.push(wrap_minus_pi_to_pi(lo));
@@ -216,12 +235,25 @@ pub fn cassini_states(precession_ratio: f64, inclination_rad: f64) -> Result<Cas
     }
     let i3 = (0..roots.len())
         .min_by(|&a, &b| angular_distance(roots[a], PI).total_cmp(&angular_distance(roots[b], PI)))
-        .ok_or_else(|| AnalyticError::Numerical { routine: "cassini_states", reason: "no root".into() })?;
+        .ok_or_else(|| AnalyticError::Numerical {
+            routine: "cassini_states",
+            reason: "no root".into(),
+        })?;
     let next = |k: usize| roots[(i3 + k) % roots.len()];
     Ok(if roots.len() == 4 {
-        CassiniStates { state1_rad: Some(next(2)), state2_rad: next(1), state3_rad: next(0), state4_rad: Some(next(3)) }
+        CassiniStates {
+            state1_rad: Some(next(2)),
+            state2_rad: next(1),
+            state3_rad: next(0),
+            state4_rad: Some(next(3)),
+        }
     } else {
-        CassiniStates { state1_rad: None, state2_rad: next(1), state3_rad: next(0), state4_rad: None }
+        CassiniStates {
+            state1_rad: None,
+            state2_rad: next(1),
+            state3_rad: next(0),
+            state4_rad: None,
+        }
     })
 }
 
@@ -229,11 +261,19 @@ pub fn cassini_states(precession_ratio: f64, inclination_rad: f64) -> Result<Cas
 /// the order [state 1, state 2, state 3, state 4], in rad:
 /// ε1 ≈ −sin I/(r + cos I), ε2 ≈ −π/2 + cos I/(sin I − r), ε3 ≈ π + sin I/(r − cos I),
 /// ε4 ≈ π/2 + cos I/(sin I + r), with r = α/Ω̇.
-pub fn cassini_states_small_angle(precession_ratio: f64, inclination_rad: f64) -> Result<[f64; 4], AnalyticError> {
+pub fn cassini_states_small_angle(
+    precession_ratio: f64,
+    inclination_rad: f64,
+) -> Result<[f64; 4], AnalyticError> {
     let r = require_finite("precession_ratio", precession_ratio)?;
     let inc = require_finite("inclination_rad", inclination_rad)?;
     let (s, c) = inc.sin_cos();
-    Ok([-s / (r + c), -PI / 2.0 + c / (s - r), PI + s / (r - c), PI / 2.0 + c / (s + r)])
+    Ok([
+        -s / (r + c),
+        -PI / 2.0 + c / (s - r),
+        PI + s / (r - c),
+        PI / 2.0 + c / (s + r),
+    ])
 }
 
 /// Cassini-state-1 obliquity of Henrard & Schwanen (2004), Eq. `equ:oblikhs`:
@@ -264,11 +304,13 @@ pub fn cassini_state1_obliquity(
 ) -> Result<f64, AnalyticError> {
     let alpha = precession_constant_synchronous(mean_motion_rad_per_year, c_minus_a_over_c)?;
     let ratio = precession_ratio(alpha, node_rate_rad_per_year)?;
-    cassini_states(ratio, inclination_rad)?.state1_rad.ok_or(AnalyticError::InvalidArgument {
-        parameter: "c_minus_a_over_c",
-        value: c_minus_a_over_c,
-        reason: "|α/Ω̇| is below the critical ratio: Cassini state 1 does not exist",
-    })
+    cassini_states(ratio, inclination_rad)?
+        .state1_rad
+        .ok_or(AnalyticError::InvalidArgument {
+            parameter: "c_minus_a_over_c",
+            value: c_minus_a_over_c,
+            reason: "|α/Ω̇| is below the critical ratio: Cassini state 1 does not exist",
+        })
 }
 
 /// One panel of `fig:cs`: the left side of `equ:csavant` sampled on a grid, with its roots.
@@ -304,16 +346,26 @@ pub fn cassini_curve(
     let states = cassini_states(precession_ratio, inclination_rad)?;
     let lo = require_finite("window_start_rad", window_start_rad)?;
     let hi = lo + 2.0 * PI;
-    let obliquity_rad: Vec<f64> =
-        (0..samples).map(|k| lo + (hi - lo) * k as f64 / (samples - 1) as f64).collect();
-    let value = obliquity_rad.iter().map(|&e| cassini_equation(e, precession_ratio, inclination_rad)).collect();
+    let obliquity_rad: Vec<f64> = (0..samples)
+        .map(|k| lo + (hi - lo) * k as f64 / (samples - 1) as f64)
+        .collect();
+    let value = obliquity_rad
+        .iter()
+        .map(|&e| cassini_equation(e, precession_ratio, inclination_rad))
+        .collect();
     let mut labelled: Vec<(u8, f64)> = states
         .labelled()
         .into_iter()
         .map(|(label, e)| (label, lo + (e - lo).rem_euclid(2.0 * PI)))
         .collect();
     labelled.sort_by(|a, b| a.1.total_cmp(&b.1));
-    Ok(CassiniCurve { precession_ratio, inclination_rad, obliquity_rad, value, states: labelled })
+    Ok(CassiniCurve {
+        precession_ratio,
+        inclination_rad,
+        obliquity_rad,
+        value,
+        states: labelled,
+    })
 }
 
 /// Start of the ε window of [`figure_cassini_states`]: −π/8 lies between states 2 and 1 for both
@@ -345,7 +397,10 @@ mod tests {
                     // The equation is checked normalised by its scale 1 + |r|: at the best double ε
                     // the residual is |f'| ulp(ε) ≈ |r| · 4e-16, so an absolute 1e-14 is out of reach
                     // for |r| ≫ 10 (measured: ≤ 3.6e-14 absolute for |r| ≤ 118, ≤ 6.2e-16 normalised).
-                    assert!(residual.abs() / (1.0 + r.abs()) < 1e-14, "r={r} I={inc} state {label}: {residual:e}");
+                    assert!(
+                        residual.abs() / (1.0 + r.abs()) < 1e-14,
+                        "r={r} I={inc} state {label}: {residual:e}"
+                    );
                 }
             }
         }
@@ -395,7 +450,12 @@ mod tests {
         for state in 0..4 {
             let err_at = |r: f64| {
                 let exact = cassini_states(r, inc).unwrap();
-                let exact = [exact.state1_rad.unwrap(), exact.state2_rad, exact.state3_rad, exact.state4_rad.unwrap()];
+                let exact = [
+                    exact.state1_rad.unwrap(),
+                    exact.state2_rad,
+                    exact.state3_rad,
+                    exact.state4_rad.unwrap(),
+                ];
                 let approx = cassini_states_small_angle(r, inc).unwrap();
                 wrap_minus_pi_to_pi(exact[state] - approx[state]).abs()
             };
@@ -414,7 +474,10 @@ mod tests {
             let exact = cassini_states(r, inc).unwrap().state1_rad.unwrap();
             let asym = -inc.sin() / (r + inc.cos());
             // The next term is O(ε³ r) ≈ O(I³/r²) relative to ε ≈ I/r, i.e. relative error O(I²).
-            assert!(((exact - asym) / asym).abs() < 2.0 * inc * inc, "r={r}: {exact:e} vs {asym:e}");
+            assert!(
+                ((exact - asym) / asym).abs() < 2.0 * inc * inc,
+                "r={r}: {exact:e} vs {asym:e}"
+            );
         }
     }
 
@@ -429,7 +492,10 @@ mod tests {
         let alpha = precession_constant_synchronous(n, k).unwrap();
         let r = alpha / node;
         // Relative difference of the two forms: (1 − cos I)/(r + 1) plus O(I²) from sin I → I.
-        assert!(((hs - exact) / exact).abs() < 2.0 * inc * inc + (1.0 - inc.cos()) / (r + 1.0).abs(), "{hs:e} vs {exact:e}");
+        assert!(
+            ((hs - exact) / exact).abs() < 2.0 * inc * inc + (1.0 - inc.cos()) / (r + 1.0).abs(),
+            "{hs:e} vs {exact:e}"
+        );
     }
 
     #[test]
@@ -438,13 +504,23 @@ mod tests {
             let labels: Vec<u8> = panel.states.iter().map(|s| s.0).collect();
             assert_eq!(labels, vec![1, 4, 3, 2], "ratio {}", panel.precession_ratio);
             // The curve changes sign once near each root.
-            let sign_changes = panel.value.windows(2).filter(|w| w[0].signum() != w[1].signum()).count();
+            let sign_changes = panel
+                .value
+                .windows(2)
+                .filter(|w| w[0].signum() != w[1].signum())
+                .count();
             assert_eq!(sign_changes, 4);
         }
     }
 
     #[test]
     fn positive_ratio_is_rejected() {
-        assert!(matches!(cassini_states(5.0, 0.01), Err(AnalyticError::InvalidArgument { parameter: "precession_ratio", .. })));
+        assert!(matches!(
+            cassini_states(5.0, 0.01),
+            Err(AnalyticError::InvalidArgument {
+                parameter: "precession_ratio",
+                ..
+            })
+        ));
     }
 }

@@ -41,20 +41,34 @@ fn trapezoid_sum_and_scale(x: f64, nodes: usize) -> (f64, f64) {
         let c = (2.0 * PI * k as f64 / nodes as f64).cos();
         let term = c / (one_plus_x2 - 2.0 * x * c).powf(1.5);
         let t = sum + term;
-        compensation += if sum.abs() >= term.abs() { (sum - t) + term } else { (term - t) + sum };
+        compensation += if sum.abs() >= term.abs() {
+            (sum - t) + term
+        } else {
+            (term - t) + sum
+        };
         sum = t;
         abs_sum += term.abs();
     }
-    (2.0 * (sum + compensation) / nodes as f64, 2.0 * abs_sum / nodes as f64)
+    (
+        2.0 * (sum + compensation) / nodes as f64,
+        2.0 * abs_sum / nodes as f64,
+    )
 }
 
 /// b_{3/2}^{(1)}(x) by the `nodes`-point trapezoidal rule on the full period of `equ:laplacoeff`:
 /// (2/π)∫_0^π cos θ (1 − 2x cos θ + x²)^{−3/2} dθ = (2/N) Σ_k cos θ_k (1 − 2x cos θ_k + x²)^{−3/2},
 /// θ_k = 2πk/N. The integrand is analytic and 2π-periodic, so the error falls like x^N.
-pub fn laplace_coefficient_b32_1_trapezoid(semi_major_axis_ratio: f64, nodes: usize) -> Result<f64, AnalyticError> {
+pub fn laplace_coefficient_b32_1_trapezoid(
+    semi_major_axis_ratio: f64,
+    nodes: usize,
+) -> Result<f64, AnalyticError> {
     let x = require_ratio_below_one(semi_major_axis_ratio)?;
     if nodes < 1 {
-        return Err(AnalyticError::InvalidArgument { parameter: "nodes", value: 0.0, reason: "need at least one node" });
+        return Err(AnalyticError::InvalidArgument {
+            parameter: "nodes",
+            value: 0.0,
+            reason: "need at least one node",
+        });
     }
     Ok(trapezoid_sum_and_scale(x, nodes).0)
 }
@@ -100,7 +114,10 @@ pub fn laplace_coefficient_b32_1_series(semi_major_axis_ratio: f64) -> Result<f6
             return Ok(3.0 * x * sum);
         }
     }
-    Err(AnalyticError::Numerical { routine: "laplace_coefficient_b32_1_series", reason: format!("not converged at x = {x}") })
+    Err(AnalyticError::Numerical {
+        routine: "laplace_coefficient_b32_1_series",
+        reason: format!("not converged at x = {x}"),
+    })
 }
 
 /// Node rate due to Saturn's oblateness, ω_♄ = −(3/2) J2 n (R_♄/a)², Eq. `equ:omegsat`, in the unit
@@ -130,7 +147,14 @@ pub fn perturber_node_rate(
     perturber_semi_major_axis_km: f64,
 ) -> Result<f64, AnalyticError> {
     let n = require_positive("mean_motion_rad_per_year", mean_motion_rad_per_year)?;
-    Ok(0.25 * n * omega_as_printed_convention(perturber_gm_km3_s2, saturn_gm_km3_s2, semi_major_axis_km, perturber_semi_major_axis_km)?)
+    Ok(0.25
+        * n
+        * omega_as_printed_convention(
+            perturber_gm_km3_s2,
+            saturn_gm_km3_s2,
+            semi_major_axis_km,
+            perturber_semi_major_axis_km,
+        )?)
 }
 
 /// The quantity printed in the ω column of `tab:lapla` for a perturber:
@@ -170,11 +194,18 @@ pub fn laplace_plane_inclination_bound(terms: &[(f64, f64)]) -> Result<f64, Anal
         denominator += omega;
     }
     if denominator == 0.0 {
-        return Err(AnalyticError::InvalidArgument { parameter: "node_rate", value: 0.0, reason: "the rates sum to zero" });
+        return Err(AnalyticError::InvalidArgument {
+            parameter: "node_rate",
+            value: 0.0,
+            reason: "the rates sum to zero",
+        });
     }
     let sin_i0 = (numerator / denominator).abs();
     if sin_i0 > 1.0 {
-        return Err(AnalyticError::Numerical { routine: "laplace_plane_inclination_bound", reason: format!("sin i0 = {sin_i0} > 1") });
+        return Err(AnalyticError::Numerical {
+            routine: "laplace_plane_inclination_bound",
+            reason: format!("sin i0 = {sin_i0} > 1"),
+        });
     }
     Ok(sin_i0.asin())
 }
@@ -204,12 +235,23 @@ pub struct LaplacePlaneBudget {
     pub inclination_bound_rad: f64,
 }
 
-fn budget_from_terms(perturbers: Vec<NodeRateTerm>, saturn_node_rate_rad_per_year: f64) -> Result<LaplacePlaneBudget, AnalyticError> {
-    let mut terms: Vec<(f64, f64)> = perturbers.iter().map(|t| (t.sin_inclination, t.node_rate)).collect();
+fn budget_from_terms(
+    perturbers: Vec<NodeRateTerm>,
+    saturn_node_rate_rad_per_year: f64,
+) -> Result<LaplacePlaneBudget, AnalyticError> {
+    let mut terms: Vec<(f64, f64)> = perturbers
+        .iter()
+        .map(|t| (t.sin_inclination, t.node_rate))
+        .collect();
     terms.push((0.0, saturn_node_rate_rad_per_year));
     let total_node_rate = terms.iter().map(|t| t.1).sum();
     let inclination_bound_rad = laplace_plane_inclination_bound(&terms)?;
-    Ok(LaplacePlaneBudget { perturbers, saturn_node_rate_rad_per_year, total_node_rate, inclination_bound_rad })
+    Ok(LaplacePlaneBudget {
+        perturbers,
+        saturn_node_rate_rad_per_year,
+        total_node_rate,
+        inclination_bound_rad,
+    })
 }
 
 /// The budget of `tab:lapla` in one consistent unit (rad/y): ω_♄ from `equ:omegsat`, each
@@ -223,9 +265,20 @@ pub fn laplace_plane_budget(
     saturn_j2: f64,
     saturn_equatorial_radius_km: f64,
 ) -> Result<LaplacePlaneBudget, AnalyticError> {
-    let saturn = saturn_oblateness_node_rate(saturn_j2, mean_motion_rad_per_year, saturn_equatorial_radius_km, semi_major_axis_km)?;
+    let saturn = saturn_oblateness_node_rate(
+        saturn_j2,
+        mean_motion_rad_per_year,
+        saturn_equatorial_radius_km,
+        semi_major_axis_km,
+    )?;
     let perturbers = perturber_terms(inputs, |gm, a_i| {
-        perturber_node_rate(mean_motion_rad_per_year, gm, inputs.saturn_gm_km3_s2, semi_major_axis_km, a_i)
+        perturber_node_rate(
+            mean_motion_rad_per_year,
+            gm,
+            inputs.saturn_gm_km3_s2,
+            semi_major_axis_km,
+            a_i,
+        )
     })?;
     budget_from_terms(perturbers, saturn)
 }
@@ -238,7 +291,13 @@ fn perturber_terms(
     inputs
         .perturber
         .iter()
-        .map(|p| Ok(NodeRateTerm { name: p.name.clone(), node_rate: rate(p.gm_km3_s2, p.semi_major_axis_km)?, sin_inclination: p.sin_inclination }))
+        .map(|p| {
+            Ok(NodeRateTerm {
+                name: p.name.clone(),
+                node_rate: rate(p.gm_km3_s2, p.semi_major_axis_km)?,
+                sin_inclination: p.sin_inclination,
+            })
+        })
         .collect()
 }
 
@@ -254,7 +313,12 @@ pub fn laplace_plane_budget_as_printed(
     saturn_j2: f64,
     saturn_equatorial_radius_km: f64,
 ) -> Result<LaplacePlaneBudget, AnalyticError> {
-    let saturn = saturn_oblateness_node_rate(saturn_j2, mean_motion_rad_per_year, saturn_equatorial_radius_km, semi_major_axis_km)?;
+    let saturn = saturn_oblateness_node_rate(
+        saturn_j2,
+        mean_motion_rad_per_year,
+        saturn_equatorial_radius_km,
+        semi_major_axis_km,
+    )?;
     let perturbers = perturber_terms(inputs, |gm, a_i| {
         omega_as_printed_convention(gm, inputs.saturn_gm_km3_s2, semi_major_axis_km, a_i)
     })?;
@@ -271,7 +335,10 @@ mod tests {
         for &x in &[1e-4, 0.1, 0.3, 0.5, 0.6433, 0.8195, 0.9, 0.95] {
             let quad = laplace_coefficient_b32_1(x).unwrap();
             let series = laplace_coefficient_b32_1_series(x).unwrap();
-            assert!((quad - series).abs() <= 1e-12 * series.abs(), "x={x}: {quad} vs {series}");
+            assert!(
+                (quad - series).abs() <= 1e-12 * series.abs(),
+                "x={x}: {quad} vs {series}"
+            );
         }
         // At x = 0 the coefficient vanishes; the quadrature leaves only the rounding of Σ cos θ_k.
         assert_eq!(laplace_coefficient_b32_1_series(0.0).unwrap(), 0.0);
@@ -295,14 +362,23 @@ mod tests {
         let e16 = (laplace_coefficient_b32_1_trapezoid(x, 16).unwrap() - exact).abs();
         let e32 = (laplace_coefficient_b32_1_trapezoid(x, 32).unwrap() - exact).abs();
         let rate_per_node = (e16 / e32).ln() / 16.0;
-        assert!((rate_per_node - (1.0 / x).ln()).abs() < 0.1 * (1.0 / x).ln(), "rate {rate_per_node}");
+        assert!(
+            (rate_per_node - (1.0 / x).ln()).abs() < 0.1 * (1.0 / x).ln(),
+            "rate {rate_per_node}"
+        );
         // Algebraic rules would gain a fixed factor per doubling; here the doubling gains ~2^16.
         assert!(e16 / e32 > 1e4);
     }
 
     #[test]
     fn out_of_domain_ratio_is_rejected() {
-        assert!(matches!(laplace_coefficient_b32_1(1.0), Err(AnalyticError::InvalidArgument { parameter: "semi_major_axis_ratio", .. })));
+        assert!(matches!(
+            laplace_coefficient_b32_1(1.0),
+            Err(AnalyticError::InvalidArgument {
+                parameter: "semi_major_axis_ratio",
+                ..
+            })
+        ));
         assert!(laplace_coefficient_b32_1_series(-0.1).is_err());
     }
 
@@ -321,9 +397,21 @@ mod tests {
         // With all rates of one sign, sin i0 is a weighted mean of the sin i_k, so it lies within
         // their range (Saturn's zero included).
         let p = Parameters::paper_default().unwrap();
-        let b = laplace_plane_budget(&p.laplace, 3304.0, 151_460.0, p.saturn.j2, p.saturn.radius_equatorial_km).unwrap();
+        let b = laplace_plane_budget(
+            &p.laplace,
+            3304.0,
+            151_460.0,
+            p.saturn.j2,
+            p.saturn.radius_equatorial_km,
+        )
+        .unwrap();
         assert!(b.perturbers.iter().all(|t| t.node_rate < 0.0) && b.saturn_node_rate_rad_per_year < 0.0);
-        let max_sin = p.laplace.perturber.iter().map(|q| q.sin_inclination).fold(0.0, f64::max);
+        let max_sin = p
+            .laplace
+            .perturber
+            .iter()
+            .map(|q| q.sin_inclination)
+            .fold(0.0, f64::max);
         assert!(b.inclination_bound_rad > 0.0 && b.inclination_bound_rad.sin() < max_sin);
         // Saturn dominates the node rate by orders of magnitude, so the plane is near the equator.
         let others: f64 = b.perturbers.iter().map(|t| t.node_rate).sum();

@@ -17,7 +17,10 @@ use crate::units::DAYS_PER_JULIAN_YEAR;
 use std::f64::consts::PI;
 
 /// Free longitudinal frequency ω_u = n √(3 (B − A)/C), Eq. `equ:omegu`, in the unit of n.
-pub fn free_longitudinal_frequency(mean_motion_rad_per_year: f64, b_minus_a_over_c: f64) -> Result<f64, AnalyticError> {
+pub fn free_longitudinal_frequency(
+    mean_motion_rad_per_year: f64,
+    b_minus_a_over_c: f64,
+) -> Result<f64, AnalyticError> {
     let n = require_positive("mean_motion_rad_per_year", mean_motion_rad_per_year)?;
     let x = require_non_negative("b_minus_a_over_c", b_minus_a_over_c)?;
     Ok(n * (3.0 * x).sqrt())
@@ -25,7 +28,11 @@ pub fn free_longitudinal_frequency(mean_motion_rad_per_year: f64, b_minus_a_over
 
 /// Free longitudinal frequency from the gravity field, ω_u = 2n √(3 C22/(C/MR²)), the second form
 /// of `equ:omegu`.
-pub fn free_longitudinal_frequency_from_c22(mean_motion_rad_per_year: f64, c22: f64, c_over_mr2: f64) -> Result<f64, AnalyticError> {
+pub fn free_longitudinal_frequency_from_c22(
+    mean_motion_rad_per_year: f64,
+    c22: f64,
+    c_over_mr2: f64,
+) -> Result<f64, AnalyticError> {
     let c22 = require_non_negative("c22", c22)?;
     let c = require_positive("c_over_mr2", c_over_mr2)?;
     free_longitudinal_frequency(mean_motion_rad_per_year, 4.0 * c22 / c)
@@ -59,15 +66,31 @@ fn check_libration_inputs(e: f64, n: f64, omega_u: f64) -> Result<(), AnalyticEr
 
 /// Signed amplitude of the physical libration γ = 2e/(1 − (n/ω_u)²), Eq. `equ:libfor`, in rad
 /// (coefficient of sin(nt + φ)). Negative below the resonance (ω_u < n), as for both satellites.
-pub fn physical_libration_amplitude(eccentricity: f64, mean_motion_rad_per_year: f64, free_frequency_rad_per_year: f64) -> Result<f64, AnalyticError> {
-    check_libration_inputs(eccentricity, mean_motion_rad_per_year, free_frequency_rad_per_year)?;
+pub fn physical_libration_amplitude(
+    eccentricity: f64,
+    mean_motion_rad_per_year: f64,
+    free_frequency_rad_per_year: f64,
+) -> Result<f64, AnalyticError> {
+    check_libration_inputs(
+        eccentricity,
+        mean_motion_rad_per_year,
+        free_frequency_rad_per_year,
+    )?;
     let q = mean_motion_rad_per_year / free_frequency_rad_per_year;
     Ok(2.0 * eccentricity / (1.0 - q * q))
 }
 
 /// Signed amplitude of the tidal libration ψ = −2e/(1 − (ω_u/n)²), Eq. `equ:libtid`, in rad.
-pub fn tidal_libration_amplitude(eccentricity: f64, mean_motion_rad_per_year: f64, free_frequency_rad_per_year: f64) -> Result<f64, AnalyticError> {
-    check_libration_inputs(eccentricity, mean_motion_rad_per_year, free_frequency_rad_per_year)?;
+pub fn tidal_libration_amplitude(
+    eccentricity: f64,
+    mean_motion_rad_per_year: f64,
+    free_frequency_rad_per_year: f64,
+) -> Result<f64, AnalyticError> {
+    check_libration_inputs(
+        eccentricity,
+        mean_motion_rad_per_year,
+        free_frequency_rad_per_year,
+    )?;
     let q = free_frequency_rad_per_year / mean_motion_rad_per_year;
     Ok(-2.0 * eccentricity / (1.0 - q * q))
 }
@@ -90,12 +113,19 @@ pub fn physical_libration_sensitivity_to_free_period(
 /// dγ/d((B − A)/C) in rad per unit of (B − A)/C: with ω_u from `equ:omegu`, `equ:libfor` reads
 /// γ = 2e · 3x/(3x − 1) with x = (B − A)/C, independent of n, so dγ/dx = −6e/(3x − 1)². It grows
 /// without bound at the secondary resonance x = 1/3 (`fig:errepime`).
-pub fn physical_libration_sensitivity_to_b_minus_a_over_c(eccentricity: f64, b_minus_a_over_c: f64) -> Result<f64, AnalyticError> {
+pub fn physical_libration_sensitivity_to_b_minus_a_over_c(
+    eccentricity: f64,
+    b_minus_a_over_c: f64,
+) -> Result<f64, AnalyticError> {
     let e = require_non_negative("eccentricity", eccentricity)?;
     let x = require_positive("b_minus_a_over_c", b_minus_a_over_c)?;
     let d = 3.0 * x - 1.0;
     if d == 0.0 {
-        return Err(AnalyticError::Resonance { parameter: "b_minus_a_over_c", value: x, what: "dγ/d((B − A)/C) (ω_u = n)" });
+        return Err(AnalyticError::Resonance {
+            parameter: "b_minus_a_over_c",
+            value: x,
+            what: "dγ/d((B − A)/C) (ω_u = n)",
+        });
     }
     Ok(-6.0 * e / (d * d))
 }
@@ -105,7 +135,11 @@ pub fn physical_libration_sensitivity_to_b_minus_a_over_c(eccentricity: f64, b_m
 pub fn bessel_j1(x: f64) -> Result<f64, AnalyticError> {
     let x = require_finite("x", x)?;
     if x.abs() > 4.0 {
-        return Err(AnalyticError::InvalidArgument { parameter: "x", value: x, reason: "the power series is used for |x| ≤ 4 only" });
+        return Err(AnalyticError::InvalidArgument {
+            parameter: "x",
+            value: x,
+            reason: "the power series is used for |x| ≤ 4 only",
+        });
     }
     let q = -0.25 * x * x;
     let (mut term, mut sum) = (0.5 * x, 0.0);
@@ -140,11 +174,16 @@ pub fn physical_libration_amplitude_harmonic_balance(
             reason: "the harmonic balance is solved below the resonance only (ω_u < forcing frequency)",
         });
     }
-    let (e, f2, w2) = (eccentricity, forcing_frequency * forcing_frequency, free_frequency * free_frequency);
+    let (e, f2, w2) = (
+        eccentricity,
+        forcing_frequency * forcing_frequency,
+        free_frequency * free_frequency,
+    );
     if e == 0.0 {
         return Ok(0.0);
     }
-    let balance = |g: f64| -> Result<f64, AnalyticError> { Ok(f2 * g - w2 * bessel_j1(2.0 * (g - 2.0 * e))?) };
+    let balance =
+        |g: f64| -> Result<f64, AnalyticError> { Ok(f2 * g - w2 * bessel_j1(2.0 * (g - 2.0 * e))?) };
     // Bracket: at the linear solution f² G_lin = ω_u² Ψ_lin with Ψ_lin < 0, and J1(2Ψ) > Ψ for
     // Ψ < 0, so balance(G_lin) < 0; balance(0) = ω_u² J1(4e) > 0. The lower end is capped where
     // |2Ψ| reaches the range of the J1 series.
@@ -173,7 +212,11 @@ pub fn physical_libration_amplitude_harmonic_balance(
 }
 
 /// Free obliquity frequency ω_v = α + Ω̇ cos I, Eq. `equ:tv` (rad/y).
-pub fn free_obliquity_frequency(alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> Result<f64, AnalyticError> {
+pub fn free_obliquity_frequency(
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> Result<f64, AnalyticError> {
     let alpha = require_finite("alpha_rad_per_year", alpha_rad_per_year)?;
     let node = require_finite("node_rate_rad_per_year", node_rate_rad_per_year)?;
     let inc = require_finite("inclination_rad", inclination_rad)?;
@@ -181,8 +224,16 @@ pub fn free_obliquity_frequency(alpha_rad_per_year: f64, node_rate_rad_per_year:
 }
 
 /// Free obliquity period T_v = 2π/(α + Ω̇ cos I), Eq. `equ:tv`, in days.
-pub fn free_obliquity_period_days(alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> Result<f64, AnalyticError> {
-    period_days(free_obliquity_frequency(alpha_rad_per_year, node_rate_rad_per_year, inclination_rad)?)
+pub fn free_obliquity_period_days(
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> Result<f64, AnalyticError> {
+    period_days(free_obliquity_frequency(
+        alpha_rad_per_year,
+        node_rate_rad_per_year,
+        inclination_rad,
+    )?)
 }
 
 /// Free obliquity period from the equilibrium obliquity ε0, T_v = −2π ε0/(Ω̇ sin I), Eq. `equ:tv2`,
@@ -235,14 +286,18 @@ mod tests {
         let p = tidal_libration_amplitude(e, n, 1e-9 * n).unwrap();
         assert!((p + 2.0 * e).abs() < 1e-15);
         // Resonance is rejected.
-        assert!(matches!(physical_libration_amplitude(e, n, n), Err(AnalyticError::Resonance { .. })));
+        assert!(matches!(
+            physical_libration_amplitude(e, n, n),
+            Err(AnalyticError::Resonance { .. })
+        ));
     }
 
     #[test]
     fn sensitivity_matches_a_central_difference() {
         let (e, n) = (0.0101621, 3304.0143);
         let t = period_days(free_longitudinal_frequency(n, 0.296).unwrap()).unwrap();
-        let gamma_at = |tu: f64| physical_libration_amplitude(e, n, frequency_rad_per_year(tu).unwrap()).unwrap();
+        let gamma_at =
+            |tu: f64| physical_libration_amplitude(e, n, frequency_rad_per_year(tu).unwrap()).unwrap();
         let h = 1e-6 * t;
         let fd = (gamma_at(t + h) - gamma_at(t - h)) / (2.0 * h);
         let analytic = physical_libration_sensitivity_to_free_period(e, n, t).unwrap();
@@ -253,12 +308,16 @@ mod tests {
     #[test]
     fn moment_sensitivity_matches_a_central_difference() {
         let (e, n) = (0.0101621, 3304.0143);
-        let gamma_at = |x: f64| physical_libration_amplitude(e, n, free_longitudinal_frequency(n, x).unwrap()).unwrap();
+        let gamma_at =
+            |x: f64| physical_libration_amplitude(e, n, free_longitudinal_frequency(n, x).unwrap()).unwrap();
         for &x in &[0.1, 0.296, 0.33] {
             let h = 1e-7;
             let fd = (gamma_at(x + h) - gamma_at(x - h)) / (2.0 * h);
             let analytic = physical_libration_sensitivity_to_b_minus_a_over_c(e, x).unwrap();
-            assert!(((fd - analytic) / analytic).abs() < 1e-6, "x={x}: {fd} vs {analytic}");
+            assert!(
+                ((fd - analytic) / analytic).abs() < 1e-6,
+                "x={x}: {fd} vs {analytic}"
+            );
         }
     }
 
@@ -291,7 +350,11 @@ mod tests {
             let nonlinear = physical_libration_amplitude_harmonic_balance(e, n, wu).unwrap();
             let r = (nonlinear / linear - 1.0).abs();
             if previous.is_finite() {
-                assert!((previous / r - 4.0).abs() < 0.05, "e = {e}: ratio {}", previous / r);
+                assert!(
+                    (previous / r - 4.0).abs() < 0.05,
+                    "e = {e}: ratio {}",
+                    previous / r
+                );
             }
             previous = r;
         }

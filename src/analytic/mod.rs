@@ -60,7 +60,11 @@ pub(crate) fn require_finite(parameter: &'static str, value: f64) -> Result<f64,
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(AnalyticError::InvalidArgument { parameter, value, reason: "must be a finite number" })
+        Err(AnalyticError::InvalidArgument {
+            parameter,
+            value,
+            reason: "must be a finite number",
+        })
     }
 }
 
@@ -69,7 +73,11 @@ pub(crate) fn require_positive(parameter: &'static str, value: f64) -> Result<f6
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(AnalyticError::InvalidArgument { parameter, value, reason: "must be a positive finite number" })
+        Err(AnalyticError::InvalidArgument {
+            parameter,
+            value,
+            reason: "must be a positive finite number",
+        })
     }
 }
 
@@ -78,7 +86,11 @@ pub(crate) fn require_non_negative(parameter: &'static str, value: f64) -> Resul
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(AnalyticError::InvalidArgument { parameter, value, reason: "must be a non-negative finite number" })
+        Err(AnalyticError::InvalidArgument {
+            parameter,
+            value,
+            reason: "must be a non-negative finite number",
+        })
     }
 }
 
@@ -87,7 +99,11 @@ pub(crate) fn require_non_zero(parameter: &'static str, value: f64) -> Result<f6
     if value.is_finite() && value != 0.0 {
         Ok(value)
     } else {
-        Err(AnalyticError::InvalidArgument { parameter, value, reason: "must be a non-zero finite number" })
+        Err(AnalyticError::InvalidArgument {
+            parameter,
+            value,
+            reason: "must be a non-zero finite number",
+        })
     }
 }
 

@@ -29,7 +29,11 @@ fn dot(a: Vector3, b: Vector3) -> f64 {
 }
 
 fn cross(a: Vector3, b: Vector3) -> Vector3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn axpy(a: f64, x: Vector3, y: Vector3) -> Vector3 {
@@ -53,7 +57,12 @@ pub fn spin_axis_from_obliquity(obliquity_rad: f64, inclination_rad: f64) -> Vec
 }
 
 /// Right-hand side of `equ:ward`, ds/dt = α (s·n)(s×n) + Ω̇ (s×k), in the unit of α and Ω̇.
-pub fn spin_axis_rate(spin_axis: Vector3, alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> Vector3 {
+pub fn spin_axis_rate(
+    spin_axis: Vector3,
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> Vector3 {
     let n = orbit_normal(inclination_rad);
     let a = alpha_rad_per_year * dot(spin_axis, n);
     let term_n = cross(spin_axis, n);
@@ -66,14 +75,25 @@ pub fn spin_axis_rate(spin_axis: Vector3, alpha_rad_per_year: f64, node_rate_rad
 }
 
 /// The obliquity Hamiltonian `equ:hamilk`, H = −(α/2)(s·n)² − Ω̇ (s·k).
-pub fn obliquity_hamiltonian(spin_axis: Vector3, alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> f64 {
+pub fn obliquity_hamiltonian(
+    spin_axis: Vector3,
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> f64 {
     let sn = dot(spin_axis, orbit_normal(inclination_rad));
     -0.5 * alpha_rad_per_year * sn * sn - node_rate_rad_per_year * spin_axis[2]
 }
 
 /// `equ:hamilk2`: H on the Cassini plane, −(α/2) cos²ε − Ω̇ cos(I + ε).
-pub fn obliquity_hamiltonian_coplanar(obliquity_rad: f64, alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> f64 {
-    -0.5 * alpha_rad_per_year * obliquity_rad.cos().powi(2) - node_rate_rad_per_year * (inclination_rad + obliquity_rad).cos()
+pub fn obliquity_hamiltonian_coplanar(
+    obliquity_rad: f64,
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> f64 {
+    -0.5 * alpha_rad_per_year * obliquity_rad.cos().powi(2)
+        - node_rate_rad_per_year * (inclination_rad + obliquity_rad).cos()
 }
 
 /// Canonical coordinates (φ, X) of a unit spin axis: φ its azimuth about k (coordinate), X = s·k
@@ -89,15 +109,34 @@ pub fn spin_axis_from_canonical(azimuth_rad: f64, momentum: f64) -> Vector3 {
 }
 
 /// `equ:hamilk` in the canonical pair (φ, X): H = −(α/2)(√(1 − X²) cos φ sin I + X cos I)² − Ω̇ X.
-pub fn canonical_hamiltonian(azimuth_rad: f64, momentum: f64, alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> f64 {
-    obliquity_hamiltonian(spin_axis_from_canonical(azimuth_rad, momentum), alpha_rad_per_year, node_rate_rad_per_year, inclination_rad)
+pub fn canonical_hamiltonian(
+    azimuth_rad: f64,
+    momentum: f64,
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> f64 {
+    obliquity_hamiltonian(
+        spin_axis_from_canonical(azimuth_rad, momentum),
+        alpha_rad_per_year,
+        node_rate_rad_per_year,
+        inclination_rad,
+    )
 }
 
 /// Frequency of the linearised motion of `equ:ward` about an equilibrium ε0 on the Cassini plane:
 /// ω_lin = √((α cos 2ε0 + Ω̇ cos(I + ε0))(α cos²ε0 + Ω̇ cos(I + ε0))) (rad/y). At ε0 = 0 it is
 /// α + Ω̇ cos I, `equ:tv`. Errors if the equilibrium is not elliptic (the product is negative).
-pub fn linearised_frequency(alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64, equilibrium_obliquity_rad: f64) -> Result<f64, AnalyticError> {
-    let (alpha, node) = (require_finite("alpha_rad_per_year", alpha_rad_per_year)?, require_finite("node_rate_rad_per_year", node_rate_rad_per_year)?);
+pub fn linearised_frequency(
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+    equilibrium_obliquity_rad: f64,
+) -> Result<f64, AnalyticError> {
+    let (alpha, node) = (
+        require_finite("alpha_rad_per_year", alpha_rad_per_year)?,
+        require_finite("node_rate_rad_per_year", node_rate_rad_per_year)?,
+    );
     let eps0 = require_finite("equilibrium_obliquity_rad", equilibrium_obliquity_rad)?;
     let k_term = node * (inclination_rad + eps0).cos();
     let in_plane = alpha * (2.0 * eps0).cos() + k_term;
@@ -114,7 +153,13 @@ pub fn linearised_frequency(alpha_rad_per_year: f64, node_rate_rad_per_year: f64
 }
 
 /// One classical Runge–Kutta step of `equ:ward`.
-pub fn rk4_step(spin_axis: Vector3, step_years: f64, alpha_rad_per_year: f64, node_rate_rad_per_year: f64, inclination_rad: f64) -> Vector3 {
+pub fn rk4_step(
+    spin_axis: Vector3,
+    step_years: f64,
+    alpha_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> Vector3 {
     let f = |s: Vector3| spin_axis_rate(s, alpha_rad_per_year, node_rate_rad_per_year, inclination_rad);
     let k1 = f(spin_axis);
     let k2 = f(axpy(0.5 * step_years, k1, spin_axis));
@@ -152,7 +197,10 @@ fn hermite_zero(y0: f64, y1: f64, d0: f64, d1: f64, h: f64) -> Result<f64, Analy
     let p = |t: f64| {
         let u = t / h;
         let (u2, u3) = (u * u, u * u * u);
-        (2.0 * u3 - 3.0 * u2 + 1.0) * y0 + (u3 - 2.0 * u2 + u) * h * d0 + (-2.0 * u3 + 3.0 * u2) * y1 + (u3 - u2) * h * d1
+        (2.0 * u3 - 3.0 * u2 + 1.0) * y0
+            + (u3 - 2.0 * u2 + u) * h * d0
+            + (-2.0 * u3 + 3.0 * u2) * y1
+            + (u3 - u2) * h * d1
     };
     super::bisect_to_full_precision(p, 0.0, h, "measure_free_obliquity_frequency (crossing)")
 }
@@ -180,11 +228,13 @@ pub fn measure_free_obliquity_frequency(
             reason: "need at least 8 steps per period and 2 periods",
         });
     }
-    let eps0 = cassini_states(precession_ratio(alpha, node)?, inc)?.state1_rad.ok_or(AnalyticError::InvalidArgument {
-        parameter: "alpha_rad_per_year",
-        value: alpha,
-        reason: "Cassini state 1 does not exist for this α/Ω̇",
-    })?;
+    let eps0 = cassini_states(precession_ratio(alpha, node)?, inc)?
+        .state1_rad
+        .ok_or(AnalyticError::InvalidArgument {
+            parameter: "alpha_rad_per_year",
+            value: alpha,
+            reason: "Cassini state 1 does not exist for this α/Ω̇",
+        })?;
     let omega_lin = linearised_frequency(alpha, node, inc, eps0)?;
     let omega_v = alpha + node * inc.cos();
     let h = 2.0 * PI / omega_lin / steps_per_period as f64;
@@ -206,7 +256,8 @@ pub fn measure_free_obliquity_frequency(
         s = next;
         rate = next_rate;
         max_norm_error = max_norm_error.max((dot(s, s).sqrt() - 1.0).abs());
-        max_energy_error = max_energy_error.max((obliquity_hamiltonian(s, alpha, node, inc) - h0).abs() / energy_scale);
+        max_energy_error =
+            max_energy_error.max((obliquity_hamiltonian(s, alpha, node, inc) - h0).abs() / energy_scale);
     }
     if crossings.len() < 2 {
         return Err(AnalyticError::Numerical {
@@ -245,10 +296,21 @@ mod tests {
             let phi_dot = (s[0] * v[1] - s[1] * v[0]) / rho2;
             let x_dot = v[2];
             let d = 1e-6;
-            let dh_dx = (canonical_hamiltonian(phi, x + d, alpha, node, inc) - canonical_hamiltonian(phi, x - d, alpha, node, inc)) / (2.0 * d);
-            let dh_dphi = (canonical_hamiltonian(phi + d, x, alpha, node, inc) - canonical_hamiltonian(phi - d, x, alpha, node, inc)) / (2.0 * d);
-            assert!((phi_dot - dh_dx).abs() < 1e-7 * (1.0 + dh_dx.abs()), "φ̇ {phi_dot} vs ∂H/∂X {dh_dx}");
-            assert!((x_dot + dh_dphi).abs() < 1e-7 * (1.0 + dh_dphi.abs()), "Ẋ {x_dot} vs −∂H/∂φ {}", -dh_dphi);
+            let dh_dx = (canonical_hamiltonian(phi, x + d, alpha, node, inc)
+                - canonical_hamiltonian(phi, x - d, alpha, node, inc))
+                / (2.0 * d);
+            let dh_dphi = (canonical_hamiltonian(phi + d, x, alpha, node, inc)
+                - canonical_hamiltonian(phi - d, x, alpha, node, inc))
+                / (2.0 * d);
+            assert!(
+                (phi_dot - dh_dx).abs() < 1e-7 * (1.0 + dh_dx.abs()),
+                "φ̇ {phi_dot} vs ∂H/∂X {dh_dx}"
+            );
+            assert!(
+                (x_dot + dh_dphi).abs() < 1e-7 * (1.0 + dh_dphi.abs()),
+                "Ẋ {x_dot} vs −∂H/∂φ {}",
+                -dh_dphi
+            );
         }
     }
 
@@ -277,9 +339,13 @@ mod tests {
         // between the exact linearisation and equ:tv is ~5e-10 relative here.
         let (alpha, node, inc) = JANUS_LIKE;
         let m = measure_free_obliquity_frequency(alpha, node, inc, 1e-4, 2000, 100).unwrap();
-        let rel = (m.measured_frequency_rad_per_year - m.equ_tv_frequency_rad_per_year).abs() / m.equ_tv_frequency_rad_per_year;
+        let rel = (m.measured_frequency_rad_per_year - m.equ_tv_frequency_rad_per_year).abs()
+            / m.equ_tv_frequency_rad_per_year;
         assert!(rel < 1e-6, "relative difference to α + Ω̇ cos I: {rel:e}");
-        assert!(m.max_norm_error < 1e-12 && m.max_relative_energy_error < 1e-12, "{m:?}");
+        assert!(
+            m.max_norm_error < 1e-12 && m.max_relative_energy_error < 1e-12,
+            "{m:?}"
+        );
     }
 
     #[test]
@@ -291,7 +357,10 @@ mod tests {
         let to_lin = (m.measured_frequency_rad_per_year / m.linearised_frequency_rad_per_year - 1.0).abs();
         let lin_vs_tv = (m.linearised_frequency_rad_per_year / m.equ_tv_frequency_rad_per_year - 1.0).abs();
         assert!(to_lin < 1e-8, "measured vs linearised: {to_lin:e}");
-        assert!(lin_vs_tv > 1e-3, "the two expressions should differ here: {lin_vs_tv:e}");
+        assert!(
+            lin_vs_tv > 1e-3,
+            "the two expressions should differ here: {lin_vs_tv:e}"
+        );
     }
 
     #[test]
@@ -304,7 +373,10 @@ mod tests {
         let (s1, s2, s3) = (shift(0.008), shift(0.004), shift(0.002));
         for (big, small) in [(s1, s2), (s2, s3)] {
             let ratio = big / small;
-            assert!((ratio - 4.0).abs() < 0.1, "halving the amplitude divides the shift by {ratio} (expected 4)");
+            assert!(
+                (ratio - 4.0).abs() < 0.1,
+                "halving the amplitude divides the shift by {ratio} (expected 4)"
+            );
         }
     }
 }

@@ -12,7 +12,9 @@
 //! returned), so the image of an interval is the interval between the images of its ends.
 
 use super::cassini::cassini_state1_obliquity;
-use super::librations::{free_longitudinal_frequency, physical_libration_amplitude, tidal_libration_amplitude};
+use super::librations::{
+    free_longitudinal_frequency, physical_libration_amplitude, tidal_libration_amplitude,
+};
 use super::{require_positive, AnalyticError};
 use crate::params::Uncertain;
 
@@ -42,12 +44,20 @@ impl AsymmetricInterval {
     }
     /// The interval of an [`Uncertain`] input: [value − minus, value + plus].
     pub fn from_uncertain(u: Uncertain) -> Self {
-        Self { value: u.value, lower: u.lower(), upper: u.upper() }
+        Self {
+            value: u.value,
+            lower: u.lower(),
+            upper: u.upper(),
+        }
     }
     /// Image under a monotone map `f` (either direction): value ↦ f(value), bounds sorted.
     fn map_monotone(self, f: impl Fn(f64) -> Result<f64, AnalyticError>) -> Result<Self, AnalyticError> {
         let (v, a, b) = (f(self.value)?, f(self.lower)?, f(self.upper)?);
-        Ok(Self { value: v, lower: a.min(b), upper: a.max(b) })
+        Ok(Self {
+            value: v,
+            lower: a.min(b),
+            upper: a.max(b),
+        })
     }
 }
 
@@ -85,14 +95,26 @@ pub struct EllipsoidInterval {
 /// Extremes of `equ:cma` over the box [a ± da] × [b ± db] × [c ± dc]. The map increases with a and
 /// decreases with b and c (∂/∂a = 2a(b² + c²)/(a² + b²)², ∂/∂b < 0, ∂/∂c < 0), so the extremes sit
 /// on corners; all 8 are evaluated and the extreme ones reported.
-pub fn c_minus_a_over_c_ellipsoid_interval(a_km: Uncertain, b_km: Uncertain, c_km: Uncertain) -> Result<EllipsoidInterval, AnalyticError> {
+pub fn c_minus_a_over_c_ellipsoid_interval(
+    a_km: Uncertain,
+    b_km: Uncertain,
+    c_km: Uncertain,
+) -> Result<EllipsoidInterval, AnalyticError> {
     let value = c_minus_a_over_c_ellipsoid(a_km.value, b_km.value, c_km.value)?;
     let pick = |u: Uncertain, upper: bool| if upper { u.upper() } else { u.lower() };
     let mut lowest: Option<(f64, BoxCorner)> = None;
     let mut highest: Option<(f64, BoxCorner)> = None;
     for bits in 0..8u8 {
-        let corner = BoxCorner { a_upper: bits & 1 != 0, b_upper: bits & 2 != 0, c_upper: bits & 4 != 0 };
-        let v = c_minus_a_over_c_ellipsoid(pick(a_km, corner.a_upper), pick(b_km, corner.b_upper), pick(c_km, corner.c_upper))?;
+        let corner = BoxCorner {
+            a_upper: bits & 1 != 0,
+            b_upper: bits & 2 != 0,
+            c_upper: bits & 4 != 0,
+        };
+        let v = c_minus_a_over_c_ellipsoid(
+            pick(a_km, corner.a_upper),
+            pick(b_km, corner.b_upper),
+            pick(c_km, corner.c_upper),
+        )?;
         if lowest.is_none_or(|(l, _)| v < l) {
             lowest = Some((v, corner));
         }
@@ -100,8 +122,13 @@ pub fn c_minus_a_over_c_ellipsoid_interval(a_km: Uncertain, b_km: Uncertain, c_k
             highest = Some((v, corner));
         }
     }
-    let ((lower, lower_corner), (upper, upper_corner)) = (lowest.expect("8 corners"), highest.expect("8 corners"));
-    Ok(EllipsoidInterval { interval: AsymmetricInterval { value, lower, upper }, lower_corner, upper_corner })
+    let ((lower, lower_corner), (upper, upper_corner)) =
+        (lowest.expect("8 corners"), highest.expect("8 corners"));
+    Ok(EllipsoidInterval {
+        interval: AsymmetricInterval { value, lower, upper },
+        lower_corner,
+        upper_corner,
+    })
 }
 
 /// Checks that an interval of (B − A)/C does not contain the resonance 1/3 (ω_u = n), where γ and
@@ -156,7 +183,14 @@ pub fn cassini_state1_obliquity_interval(
     inclination_rad: f64,
     c_minus_a_over_c: AsymmetricInterval,
 ) -> Result<AsymmetricInterval, AnalyticError> {
-    c_minus_a_over_c.map_monotone(|k| cassini_state1_obliquity(mean_motion_rad_per_year, node_rate_rad_per_year, inclination_rad, k))
+    c_minus_a_over_c.map_monotone(|k| {
+        cassini_state1_obliquity(
+            mean_motion_rad_per_year,
+            node_rate_rad_per_year,
+            inclination_rad,
+            k,
+        )
+    })
 }
 
 #[cfg(test)]
@@ -186,8 +220,22 @@ mod tests {
             let r = c_minus_a_over_c_ellipsoid_interval(o.a_km, o.b_km, o.c_km).unwrap();
             assert!(r.interval.brackets_value() && r.interval.plus() > 0.0 && r.interval.minus() > 0.0);
             // Monotonicity: the maximum has a large, b and c small; the minimum the opposite.
-            assert_eq!(r.upper_corner, BoxCorner { a_upper: true, b_upper: false, c_upper: false });
-            assert_eq!(r.lower_corner, BoxCorner { a_upper: false, b_upper: true, c_upper: true });
+            assert_eq!(
+                r.upper_corner,
+                BoxCorner {
+                    a_upper: true,
+                    b_upper: false,
+                    c_upper: false
+                }
+            );
+            assert_eq!(
+                r.lower_corner,
+                BoxCorner {
+                    a_upper: false,
+                    b_upper: true,
+                    c_upper: true
+                }
+            );
         }
     }
 
@@ -199,15 +247,25 @@ mod tests {
         assert!(g.brackets_value() && p.brackets_value());
         // Below the resonance γ < 0 and |γ| grows as (B − A)/C approaches 1/3.
         assert!(g.upper < 0.0);
-        let gamma = |v: f64| physical_libration_interval(N, E_JANUS, interval(v, v, v)).unwrap().value;
+        let gamma = |v: f64| {
+            physical_libration_interval(N, E_JANUS, interval(v, v, v))
+                .unwrap()
+                .value
+        };
         let mut previous = gamma(0.01);
         for k in 2..33 {
             let current = gamma(0.01 * k as f64);
-            assert!(current < previous, "γ must decrease (grow in magnitude) towards 1/3");
+            assert!(
+                current < previous,
+                "γ must decrease (grow in magnitude) towards 1/3"
+            );
             previous = current;
         }
         // γ − ψ = 2e holds at every point, so the intervals are translates of each other.
-        assert!((g.lower - p.lower - 2.0 * E_JANUS).abs() < 1e-14 && (g.upper - p.upper - 2.0 * E_JANUS).abs() < 1e-14);
+        assert!(
+            (g.lower - p.lower - 2.0 * E_JANUS).abs() < 1e-14
+                && (g.upper - p.upper - 2.0 * E_JANUS).abs() < 1e-14
+        );
     }
 
     #[test]
@@ -217,12 +275,17 @@ mod tests {
         let e = 0.0101621;
         for &d in &[1e-3, 1e-5, 1e-7] {
             let x = 1.0 / 3.0 - d;
-            let g = physical_libration_interval(N, e, interval(x, x, x)).unwrap().value;
+            let g = physical_libration_interval(N, e, interval(x, x, x))
+                .unwrap()
+                .value;
             let limit = -(2.0 * e / 3.0) / d;
             assert!(((g - limit) / limit).abs() < 4.0 * d, "d={d}: {g} vs {limit}");
         }
         let across = interval(0.296, 0.269, 0.34);
-        assert!(matches!(physical_libration_interval(N, e, across), Err(AnalyticError::Resonance { .. })));
+        assert!(matches!(
+            physical_libration_interval(N, e, across),
+            Err(AnalyticError::Resonance { .. })
+        ));
     }
 
     #[test]
@@ -231,7 +294,11 @@ mod tests {
         let k = interval(0.234, 0.209, 0.266);
         let eps = cassini_state1_obliquity_interval(N, node, inc, k).unwrap();
         assert!(eps.brackets_value() && eps.lower > 0.0);
-        let at = |v: f64| cassini_state1_obliquity_interval(N, node, inc, interval(v, v, v)).unwrap().value;
+        let at = |v: f64| {
+            cassini_state1_obliquity_interval(N, node, inc, interval(v, v, v))
+                .unwrap()
+                .value
+        };
         assert!(at(0.209) > at(0.234) && at(0.234) > at(0.266));
         // ε ∝ 1/α to first order: the relative bars follow those of (C − A)/C.
         assert!(((at(0.209) / at(0.266)) / (0.266 / 0.209) - 1.0).abs() < 0.02);

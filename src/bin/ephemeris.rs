@@ -14,8 +14,12 @@
 
 use clap::Parser;
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
-use janus_epimetheus::ephemeris::export::{parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport};
-use janus_epimetheus::ephemeris::fit::{fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements};
+use janus_epimetheus::ephemeris::export::{
+    parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport,
+};
+use janus_epimetheus::ephemeris::fit::{
+    fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements,
+};
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
@@ -26,7 +30,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Debug, Parser)]
-#[command(name = "ephemeris", version, about = "Built-in ephemeris of Janus and Epimetheus: fit, export, initial state")]
+#[command(
+    name = "ephemeris",
+    version,
+    about = "Built-in ephemeris of Janus and Epimetheus: fit, export, initial state"
+)]
 struct Args {
     /// Fit the initial state to the published representation and write the fit file.
     #[arg(long)]
@@ -64,7 +72,9 @@ struct Args {
 fn load_fit(args: &Args) -> Result<FitResult, String> {
     match std::fs::read_to_string(&args.fit_file) {
         Ok(text) => parse_fit(&text, &args.fit_file.display().to_string()).map_err(|e| e.to_string()),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => parse_fit(EMBEDDED_FIT_TOML, "data/ephemeris-fit.toml (built in)").map_err(|e| e.to_string()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            parse_fit(EMBEDDED_FIT_TOML, "data/ephemeris-fit.toml (built in)").map_err(|e| e.to_string())
+        }
         Err(e) => Err(format!("--fit-file {}: {e}", args.fit_file.display())),
     }
 }
@@ -75,13 +85,19 @@ fn write_fit(result: &FitResult, path: &std::path::Path) -> Result<(), String> {
     let tmp = path.with_extension("toml.tmp");
     std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
-    eprintln!("fit written to {} ({:.0} s of fitting in all)", path.display(), result.elapsed_s);
+    eprintln!(
+        "fit written to {} ({:.0} s of fitting in all)",
+        path.display(),
+        result.elapsed_s
+    );
     Ok(())
 }
 
 fn run(args: &Args) -> Result<(), String> {
     if !(args.fit || args.refine || args.export.is_some() || args.initial_state) {
-        return Err("nothing to do: give --fit, --refine, --export FILE.csv or --initial-state (see --help)".into());
+        return Err(
+            "nothing to do: give --fit, --refine, --export FILE.csv or --initial-state (see --help)".into(),
+        );
     }
     let params = Parameters::paper_default().map_err(|e| e.to_string())?;
     let model = SaturnSystemModel::from_parameters(&params).map_err(|e| e.to_string())?;
@@ -90,19 +106,27 @@ fn run(args: &Args) -> Result<(), String> {
         let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
         let mut options = FitOptions::default();
         if let Some(s) = &args.stages {
-            options.stage_half_spans_years =
-                s.split(',').map(|x| x.trim().parse::<f64>().map_err(|_| format!("--stages: `{x}` is not a number"))).collect::<Result<_, _>>()?;
+            options.stage_half_spans_years = s
+                .split(',')
+                .map(|x| {
+                    x.trim()
+                        .parse::<f64>()
+                        .map_err(|_| format!("--stages: `{x}` is not a number"))
+                })
+                .collect::<Result<_, _>>()?;
         }
         let start = InitialElements::read_off(&rep);
         let result = fit_to_representation(&model, &rep, start, &options, |p| eprintln!("{p}"))
-        .map_err(|e| e.to_string())?;
+            .map_err(|e| e.to_string())?;
         write_fit(&result, &args.fit_file)?;
     }
     if args.refine {
         let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
         let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
         let fit = load_fit(args)?;
-        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |p| eprintln!("refinement {p}"))
+        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |p| {
+            eprintln!("refinement {p}")
+        })
         .map_err(|e| e.to_string())?;
         write_fit(&result, &args.fit_file)?;
     }
@@ -112,7 +136,10 @@ fn run(args: &Args) -> Result<(), String> {
     let fit = load_fit(args)?;
     if args.initial_state {
         let report = InitialStateReport::new(&model, &fit.fitted, &fit.sigma).map_err(|e| e.to_string())?;
-        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
+        );
     }
     if let Some(path) = &args.export {
         let span = ExportSpan {

@@ -114,7 +114,11 @@ struct JsonTerm {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let columns = SignalColumns { time: args.time.clone(), real: args.real.clone(), imaginary: args.imaginary.clone() };
+    let columns = SignalColumns {
+        time: args.time.clone(),
+        real: args.real.clone(),
+        imaginary: args.imaginary.clone(),
+    };
     let signal = match read_csv_signal(&args.file, &columns, 1.0) {
         Ok(s) => s,
         Err(e) => {
@@ -122,11 +126,20 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let options = NaffOptions { max_terms: args.terms, window_order: args.window, epoch: args.epoch.unwrap_or(0.0), ..Default::default() };
+    let options = NaffOptions {
+        max_terms: args.terms,
+        window_order: args.window,
+        epoch: args.epoch.unwrap_or(0.0),
+        ..Default::default()
+    };
     let spectrum = match signal.analyse(&options) {
         Ok(s) => s,
         Err(NaffError::BadOption { name, reason }) => {
-            let hint = if name == "epoch" && args.epoch.is_none() { " (the default epoch; give one with --epoch)" } else { "" };
+            let hint = if name == "epoch" && args.epoch.is_none() {
+                " (the default epoch; give one with --epoch)"
+            } else {
+                ""
+            };
             eprintln!("naff: invalid value for {}: {reason}{hint}", flag_of(name));
             return ExitCode::from(2);
         }
@@ -151,7 +164,10 @@ fn main() -> ExitCode {
                 im: t.amplitude.im,
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&rows).expect("terms serialise"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("terms serialise")
+        );
     } else {
         let kind = match spectrum.kind {
             SignalKind::Real => "real signal: terms |A| cos(ω(t − epoch) + φ)",
@@ -159,9 +175,20 @@ fn main() -> ExitCode {
         };
         println!("# {} — {kind}", args.file.display());
         println!("# resolution 2π/span = {:.6e} rad/{unit}", spectrum.resolution);
-        println!("{:>4} {:>22} {:>16} {:>12} {:>18}", "N", format!("frequency (rad/{unit})"), "amplitude", "phase (deg)", format!("period ({unit})"));
+        println!(
+            "{:>4} {:>22} {:>16} {:>12} {:>18}",
+            "N",
+            format!("frequency (rad/{unit})"),
+            "amplitude",
+            "phase (deg)",
+            format!("period ({unit})")
+        );
         for (i, t) in spectrum.terms.iter().enumerate() {
-            let period = if t.frequency == 0.0 { f64::INFINITY } else { t.period() };
+            let period = if t.frequency == 0.0 {
+                f64::INFINITY
+            } else {
+                t.period()
+            };
             println!(
                 "{:>4} {:>22} {:>16.9e} {:>12.6} {:>18}",
                 i + 1,
@@ -179,7 +206,10 @@ fn main() -> ExitCode {
             ),
             StopReason::Exhausted => "nothing measurable left".to_string(),
         };
-        println!("# stopped: {why}; relative residual {:.3e}", spectrum.relative_residual);
+        println!(
+            "# stopped: {why}; relative residual {:.3e}",
+            spectrum.relative_residual
+        );
     }
     ExitCode::SUCCESS
 }

@@ -6,10 +6,10 @@
 //! and the cause). The work is done by `janus_epimetheus::report::run`.
 
 use clap::Parser;
-use janus_epimetheus::paper::artifact::Section;
-use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::comparison::golden::{self, ResultsFile};
 use janus_epimetheus::comparison::{rejudge, Reference};
+use janus_epimetheus::paper::artifact::Section;
+use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::report::output::{read_results_file, results_json};
 use janus_epimetheus::report::render::PdfOutcome;
 use janus_epimetheus::report::{check, run, summary, CheckReport, EphemerisChoice, Registry, RunOptions};
@@ -89,7 +89,10 @@ struct Options {
 }
 
 fn policy_path(options: &Options) -> PathBuf {
-    options.tolerances.clone().unwrap_or_else(|| janus_epimetheus::comparison::default_policy_path(&options.published))
+    options
+        .tolerances
+        .clone()
+        .unwrap_or_else(|| janus_epimetheus::comparison::default_policy_path(&options.published))
 }
 
 fn read_golden(options: &Options) -> Result<Option<ResultsFile>, String> {
@@ -106,7 +109,10 @@ fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode,
     let published = load_published_dir(&options.published).map_err(|e| format!("published tables: {e}"))?;
     let reference = Reference::new(&published, &policy_path(options)).map_err(|e| e.to_string())?;
     let rows = rejudge(&reference, &file.results);
-    let rejudged = ResultsFile { results: rows.clone(), ..file };
+    let rejudged = ResultsFile {
+        results: rows.clone(),
+        ..file
+    };
     let verdict = check(&rows, Some(&rejudged), read_golden(options)?.as_ref());
     print!("{}", summary(&rows, 5));
     print_verdict(&verdict);
@@ -116,15 +122,24 @@ fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode,
 /// Prints the explained deviations, then the failures or the pass line.
 fn print_verdict(verdict: &CheckReport) {
     if !verdict.explained.is_empty() {
-        println!("{} value(s) deviate with a cause that covers the deviation (shown in the report; not failing):", verdict.explained.len());
+        println!(
+            "{} value(s) deviate with a cause that covers the deviation (shown in the report; not failing):",
+            verdict.explained.len()
+        );
         print!("{}", CheckReport::table(&verdict.explained));
     }
     if !verdict.unexplained_should.is_empty() {
-        println!("{} value(s) of class `should` deviate without a cause (not failing):", verdict.unexplained_should.len());
+        println!(
+            "{} value(s) of class `should` deviate without a cause (not failing):",
+            verdict.unexplained_should.len()
+        );
         print!("{}", CheckReport::table(&verdict.unexplained_should));
     }
     if !verdict.failures.is_empty() {
-        println!("check failed: {} value(s) of class `must` outside their tolerance or missing without a cause", verdict.failures.len());
+        println!(
+            "check failed: {} value(s) of class `must` outside their tolerance or missing without a cause",
+            verdict.failures.len()
+        );
         print!("{}", CheckReport::table(&verdict.failures));
     }
     if !verdict.golden_changes.is_empty() {
@@ -141,12 +156,24 @@ fn print_verdict(verdict: &CheckReport) {
 }
 
 fn diff_files(old: &Path, new: &Path) -> Result<ExitCode, String> {
-    let (a, b) = (read_results_file(old).map_err(|e| e.to_string())?, read_results_file(new).map_err(|e| e.to_string())?);
+    let (a, b) = (
+        read_results_file(old).map_err(|e| e.to_string())?,
+        read_results_file(new).map_err(|e| e.to_string())?,
+    );
     let changes = golden::diff(&a, &b);
     if changes.is_empty() {
-        println!("no regenerated value moved between {} and {}", old.display(), new.display());
+        println!(
+            "no regenerated value moved between {} and {}",
+            old.display(),
+            new.display()
+        );
     } else {
-        println!("{} value(s) moved between {} and {}:", changes.len(), old.display(), new.display());
+        println!(
+            "{} value(s) moved between {} and {}:",
+            changes.len(),
+            old.display(),
+            new.display()
+        );
         print!("{}", golden::diff_table(&changes));
     }
     Ok(ExitCode::SUCCESS)
@@ -167,7 +194,12 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         cache_dir: if options.no_cache {
             None
         } else {
-            Some(options.cache.clone().unwrap_or_else(janus_epimetheus::report::default_cache_dir))
+            Some(
+                options
+                    .cache
+                    .clone()
+                    .unwrap_or_else(janus_epimetheus::report::default_cache_dir),
+            )
         },
         fresh: options.fresh,
         only: options.only,
@@ -184,7 +216,11 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
     );
     let outcome = run(&run_options, &Registry::paper()).map_err(|e| e.to_string())?;
-    println!("report written to {} ({} files)", options.out.display(), outcome.written.len());
+    println!(
+        "report written to {} ({} files)",
+        options.out.display(),
+        outcome.written.len()
+    );
     match &outcome.pdf {
         PdfOutcome::Built(program) => println!("paper.pdf built with {program}"),
         PdfOutcome::NoLatex => println!(
@@ -197,10 +233,18 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     if options.timings {
         println!("timings:");
         for t in &outcome.timings {
-            let how = t.outcome.as_ref().map(|o| format!(" ({o:?})")).unwrap_or_default();
+            let how = t
+                .outcome
+                .as_ref()
+                .map(|o| format!(" ({o:?})"))
+                .unwrap_or_default();
             println!("  {:<32} {:>9.3} s{how}", t.name, t.seconds);
         }
-        println!("  {:<32} {:>9.3} s", "total", outcome.timings.iter().map(|t| t.seconds).sum::<f64>());
+        println!(
+            "  {:<32} {:>9.3} s",
+            "total",
+            outcome.timings.iter().map(|t| t.seconds).sum::<f64>()
+        );
     }
     let results = ResultsFile {
         ephemeris: options.ephemeris.to_string(),
@@ -209,7 +253,8 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         beyond_paper: outcome.comparison.beyond_paper.clone(),
     };
     if options.update_golden {
-        let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison).map_err(|e| e.to_string())?;
+        let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison)
+            .map_err(|e| e.to_string())?;
         write_atomically(&options.golden, &text)?;
         println!("golden snapshot written to {}", options.golden.display());
     }

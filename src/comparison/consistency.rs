@@ -71,17 +71,30 @@ impl PrintedModes {
     }
 
     fn combine(map: &BTreeMap<String, f64>, names: &[String], k: &[i64]) -> Option<f64> {
-        names.iter().zip(k).filter(|(_, &ki)| ki != 0).map(|(name, &ki)| map.get(name).map(|x| ki as f64 * x)).sum()
+        names
+            .iter()
+            .zip(k)
+            .filter(|(_, &ki)| ki != 0)
+            .map(|(name, &ki)| map.get(name).map(|x| ki as f64 * x))
+            .sum()
     }
 
     /// Σ kᵢ ωᵢ (rad/y) of a row, when every mode of it is printed.
     pub fn implied_frequency(&self, table: &PublishedTable, value: &PublishedValue) -> Option<f64> {
-        Self::combine(&self.frequency, table.combination.as_ref()?, &value.combination_multipliers()?)
+        Self::combine(
+            &self.frequency,
+            table.combination.as_ref()?,
+            &value.combination_multipliers()?,
+        )
     }
 
     /// Σ kᵢ φᵢ (deg) of a row, when every mode of it is printed.
     pub fn implied_phase_deg(&self, table: &PublishedTable, value: &PublishedValue) -> Option<f64> {
-        Self::combine(&self.phase_deg, table.combination.as_ref()?, &value.combination_multipliers()?)
+        Self::combine(
+            &self.phase_deg,
+            table.combination.as_ref()?,
+            &value.combination_multipliers()?,
+        )
     }
 }
 
@@ -118,8 +131,12 @@ pub fn check(modes: &PrintedModes, table: &PublishedTable, value: &PublishedValu
 }
 
 fn check_period(modes: &PrintedModes, table: &PublishedTable, value: &PublishedValue) -> PrintCheck {
-    let Some(frequency) = modes.implied_frequency(table, value).filter(|f| *f != 0.0) else { return PrintCheck::Consistent };
-    let Some(printed_days) = convert(value.value, &value.unit, "d") else { return PrintCheck::Consistent };
+    let Some(frequency) = modes.implied_frequency(table, value).filter(|f| *f != 0.0) else {
+        return PrintCheck::Consistent;
+    };
+    let Some(printed_days) = convert(value.value, &value.unit, "d") else {
+        return PrintCheck::Consistent;
+    };
     let printed_frequency = 2.0 * PI / printed_days * DAYS_PER_JULIAN_YEAR;
     let resolution = 2.0 * PI / PAPER_SPAN_YEARS;
     // The printed digits bound the frequency too: half a unit of the last digit of the period.
@@ -144,11 +161,16 @@ fn check_period(modes: &PrintedModes, table: &PublishedTable, value: &PublishedV
 }
 
 fn row_amplitude<'a>(table: &'a PublishedTable, value: &PublishedValue) -> Option<&'a PublishedValue> {
-    table.values.iter().find(|v| v.row == value.row && v.column == "amplitude")
+    table
+        .values
+        .iter()
+        .find(|v| v.row == value.row && v.column == "amplitude")
 }
 
 fn check_phase(modes: &PrintedModes, table: &PublishedTable, value: &PublishedValue) -> PrintCheck {
-    let Some(implied) = modes.implied_phase_deg(table, value) else { return PrintCheck::Consistent };
+    let Some(implied) = modes.implied_phase_deg(table, value) else {
+        return PrintCheck::Consistent;
+    };
     let signed_series = matches!(table.series, Some(SeriesKind::Sine | SeriesKind::Cosine));
     let negative = row_amplitude(table, value).is_some_and(|a| a.value < 0.0);
     if wrap_deg(value.value - implied).abs() <= PHASE_MATCH_DEG {
@@ -162,7 +184,11 @@ fn check_phase(modes: &PrintedModes, table: &PublishedTable, value: &PublishedVa
     }
     if wrap_deg(value.value - implied - 180.0).abs() <= PHASE_MATCH_DEG {
         // A positive modulus may carry the half turn in its phase; a negative amplitude may not.
-        return if signed_series && negative { PrintCheck::HalfTurnTwice { implied_deg: implied } } else { PrintCheck::Consistent };
+        return if signed_series && negative {
+            PrintCheck::HalfTurnTwice { implied_deg: implied }
+        } else {
+            PrintCheck::Consistent
+        };
     }
     PrintCheck::Contradicts {
         implied: wrap_deg(implied),

@@ -53,7 +53,15 @@ impl ResultsFile {
             );
         }
         for b in &self.beyond_paper {
-            out.insert(b.key.to_string(), SnapshotEntry { value: Some(b.value), unit: b.unit.clone(), status: None, covers_rel: None });
+            out.insert(
+                b.key.to_string(),
+                SnapshotEntry {
+                    value: Some(b.value),
+                    unit: b.unit.clone(),
+                    status: None,
+                    covers_rel: None,
+                },
+            );
         }
         out
     }
@@ -74,7 +82,10 @@ impl Change {
 
     /// new − old, when both are numbers.
     pub fn change(&self) -> Option<f64> {
-        match (self.old.as_ref().and_then(|e| e.value), self.new.as_ref().and_then(|e| e.value)) {
+        match (
+            self.old.as_ref().and_then(|e| e.value),
+            self.new.as_ref().and_then(|e| e.value),
+        ) {
             (Some(a), Some(b)) => Some(b - a),
             _ => None,
         }
@@ -85,7 +96,9 @@ fn same_number(a: Option<f64>, b: Option<f64>) -> bool {
     match (a, b) {
         (None, None) => true,
         (Some(a), Some(b)) => {
-            a.to_bits() == b.to_bits() || (a - b).abs() <= GOLDEN_REL * a.abs().max(b.abs()) || (a - b).abs() <= GOLDEN_ABS_FLOOR
+            a.to_bits() == b.to_bits()
+                || (a - b).abs() <= GOLDEN_REL * a.abs().max(b.abs())
+                || (a - b).abs() <= GOLDEN_ABS_FLOOR
         }
         _ => false,
     }
@@ -103,11 +116,18 @@ pub fn diff(old: &ResultsFile, new: &ResultsFile) -> Vec<Change> {
             let (o, n) = (a.get(key), b.get(key));
             let same = match (o, n) {
                 (Some(o), Some(n)) => {
-                    same_number(o.value, n.value) && o.unit == n.unit && o.status == n.status && same_number(o.covers_rel, n.covers_rel)
+                    same_number(o.value, n.value)
+                        && o.unit == n.unit
+                        && o.status == n.status
+                        && same_number(o.covers_rel, n.covers_rel)
                 }
                 _ => false,
             };
-            (!same).then(|| Change { key: key.clone(), old: o.cloned(), new: n.cloned() })
+            (!same).then(|| Change {
+                key: key.clone(),
+                old: o.cloned(),
+                new: n.cloned(),
+            })
         })
         .collect()
 }
@@ -117,23 +137,34 @@ pub fn diff_table(changes: &[Change]) -> String {
     let number = |v: Option<f64>| v.map(|x| format!("{x:.10e}")).unwrap_or_else(|| "—".into());
     let status = |e: &Option<SnapshotEntry>| match e {
         None => "absent".to_string(),
-        Some(e) => e.status.map_or("beyond paper".to_string(), |s| s.as_str().to_string()),
+        Some(e) => e
+            .status
+            .map_or("beyond paper".to_string(), |s| s.as_str().to_string()),
     };
     let mut out = String::new();
     let mut current = "";
     for c in changes {
         if c.label() != current {
             current = c.label();
-            out.push_str(&format!("\n{current}\n  {:<52} {:>18} {:>18} {:>14}  status\n", "key", "old", "new", "change"));
+            out.push_str(&format!(
+                "\n{current}\n  {:<52} {:>18} {:>18} {:>14}  status\n",
+                "key", "old", "new", "change"
+            ));
         }
         let (old_status, new_status) = (status(&c.old), status(&c.new));
-        let status_text = if old_status == new_status { old_status } else { format!("{old_status} → {new_status}") };
+        let status_text = if old_status == new_status {
+            old_status
+        } else {
+            format!("{old_status} → {new_status}")
+        };
         out.push_str(&format!(
             "  {:<52} {:>18} {:>18} {:>14}  {status_text}\n",
             c.key,
             number(c.old.as_ref().and_then(|e| e.value)),
             number(c.new.as_ref().and_then(|e| e.value)),
-            c.change().map(|d| format!("{d:+.3e}")).unwrap_or_else(|| "—".into()),
+            c.change()
+                .map(|d| format!("{d:+.3e}"))
+                .unwrap_or_else(|| "—".into()),
         ));
     }
     out

@@ -24,7 +24,12 @@ pub enum Status {
 
 impl Status {
     /// Every status, in the order of the scoreboards.
-    pub const ALL: [Status; 4] = [Status::Reproduced, Status::Deviates, Status::Missing, Status::Quoted];
+    pub const ALL: [Status; 4] = [
+        Status::Reproduced,
+        Status::Deviates,
+        Status::Missing,
+        Status::Quoted,
+    ];
 
     pub fn as_str(self) -> &'static str {
         match self {
@@ -123,7 +128,10 @@ pub struct Cell<'a> {
 #[derive(Debug, Clone, Copy)]
 pub enum Regenerated<'a> {
     /// The value in the published unit, with the section's explanation if it wrote one.
-    Value { value: f64, explanation: Option<&'a Explanation> },
+    Value {
+        value: f64,
+        explanation: Option<&'a Explanation>,
+    },
     /// Not regenerated: the section's declared reason (or none).
     NotRegenerated { reason: Option<&'a str> },
     /// Quoted from another work.
@@ -167,14 +175,20 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     let (value, explanation) = match regenerated {
         Regenerated::Quoted { source } => {
             row.status = Status::Quoted;
-            row.reason = Some(Reason::QuotedFrom { source: source.to_string() });
+            row.reason = Some(Reason::QuotedFrom {
+                source: source.to_string(),
+            });
             return row;
         }
         Regenerated::NotRegenerated { reason } => {
             row.status = Status::Missing;
             row.reason = Some(match reason {
-                Some(text) => Reason::NotRegenerated { text: text.to_string() },
-                None => Reason::Unexplained { text: "not regenerated, and no section says why".into() },
+                Some(text) => Reason::NotRegenerated {
+                    text: text.to_string(),
+                },
+                None => Reason::Unexplained {
+                    text: "not regenerated, and no section says why".into(),
+                },
             });
             return row;
         }
@@ -183,7 +197,9 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     row.value = Some(value);
     if !value.is_finite() {
         row.status = Status::Deviates;
-        row.reason = Some(Reason::Unexplained { text: format!("the regenerated value is not a finite number ({value})") });
+        row.reason = Some(Reason::Unexplained {
+            text: format!("the regenerated value is not a finite number ({value})"),
+        });
         return row;
     }
     let is_phase = p.column == "phase";
@@ -215,16 +231,25 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         }
     }
     if let PrintCheck::Contradicts { implied, text } = cell.print_check {
-        let to_implied = if is_phase { wrap_half_turn_deg(value - implied) } else { value - implied };
+        let to_implied = if is_phase {
+            wrap_half_turn_deg(value - implied)
+        } else {
+            value - implied
+        };
         if tolerance.accepts_distance(*implied, to_implied) {
             // The paper's own numbers say what the cell should hold: judged against that, flagged.
             row.status = Status::Reproduced;
-            row.reason = Some(Reason::PrintInconsistency { text: format!("{text}; ours agrees with the latter") });
+            row.reason = Some(Reason::PrintInconsistency {
+                text: format!("{text}; ours agrees with the latter"),
+            });
             return row;
         }
     }
     row.reason = Some(match explanation {
-        Some(e) if relative <= e.covers_rel => Reason::Written { text: e.text.clone(), covers_rel: e.covers_rel },
+        Some(e) if relative <= e.covers_rel => Reason::Written {
+            text: e.text.clone(),
+            covers_rel: e.covers_rel,
+        },
         Some(e) => Reason::Unexplained {
             text: format!(
                 "outside tolerance by {}; the written cause accounts for up to {} only ({})",
@@ -233,7 +258,9 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
                 e.text
             ),
         },
-        None => Reason::Unexplained { text: format!("outside tolerance ({} off); no cause written", percent(relative)) },
+        None => Reason::Unexplained {
+            text: format!("outside tolerance ({} off); no cause written", percent(relative)),
+        },
     });
     row
 }

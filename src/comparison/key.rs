@@ -26,16 +26,24 @@ pub struct KeyError {
 
 impl ResultKey {
     pub fn new(label: impl Into<String>, row: impl Into<String>, column: impl Into<String>) -> Self {
-        ResultKey { label: label.into(), row: row.into(), column: column.into() }
+        ResultKey {
+            label: label.into(),
+            row: row.into(),
+            column: column.into(),
+        }
     }
 }
 
 impl FromStr for ResultKey {
     type Err = KeyError;
     fn from_str(text: &str) -> Result<Self, KeyError> {
-        let error = || KeyError { given: text.to_string() };
+        let error = || KeyError {
+            given: text.to_string(),
+        };
         let mut parts = text.splitn(3, '/');
-        let (Some(label), Some(row), Some(column)) = (parts.next(), parts.next(), parts.next()) else { return Err(error()) };
+        let (Some(label), Some(row), Some(column)) = (parts.next(), parts.next(), parts.next()) else {
+            return Err(error());
+        };
         if label.is_empty() || row.is_empty() || column.is_empty() || column.contains('/') {
             return Err(error());
         }
@@ -68,12 +76,19 @@ mod tests {
 
     #[test]
     fn keys_parse_and_print_back() {
-        for text in ["tab:propmod/phi/frequency", "tab:smajan/1,-1,-1/amplitude", "text:drift/Janus:e/value_at_J2000"] {
+        for text in [
+            "tab:propmod/phi/frequency",
+            "tab:smajan/1,-1,-1/amplitude",
+            "text:drift/Janus:e/value_at_J2000",
+        ] {
             let key: ResultKey = text.parse().unwrap();
             assert_eq!(key.to_string(), text);
         }
         let key: ResultKey = "tab:compamplibra/Epimetheus:gamma/Analytical 1".parse().unwrap();
-        assert_eq!((key.label.as_str(), key.row.as_str(), key.column.as_str()), ("tab:compamplibra", "Epimetheus:gamma", "Analytical 1"));
+        assert_eq!(
+            (key.label.as_str(), key.row.as_str(), key.column.as_str()),
+            ("tab:compamplibra", "Epimetheus:gamma", "Analytical 1")
+        );
         for bad in ["", "tab:x", "tab:x/row", "tab:x//col", "/r/c", "tab:x/r/c/d"] {
             assert!(bad.parse::<ResultKey>().is_err(), "{bad}");
         }

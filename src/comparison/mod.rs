@@ -34,7 +34,11 @@ pub enum CompareError {
     #[error("value `{key}`: cannot convert unit `{from}` to the published unit `{to}`")]
     Unit { key: String, from: String, to: String },
     #[error("value `{key}` is regenerated twice (artifacts `{first}` and `{second}`)")]
-    Duplicate { key: String, first: String, second: String },
+    Duplicate {
+        key: String,
+        first: String,
+        second: String,
+    },
     #[error("regenerated values that are not published and not declared beyond the paper (artifact: key): {}", .0.join(", "))]
     Undeclared(Vec<String>),
     #[error("artifact `{artifact}`: {source}")]
@@ -45,7 +49,10 @@ pub enum CompareError {
 
 /// The default place of the policy: `tolerances.toml` beside the published directory.
 pub fn default_policy_path(published_dir: &Path) -> PathBuf {
-    published_dir.parent().unwrap_or(Path::new(".")).join("tolerances.toml")
+    published_dir
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("tolerances.toml")
 }
 
 /// What every published value is judged with: its tolerance and its print check.
@@ -86,18 +93,32 @@ impl<'a> Reference<'a> {
         }
         for pair in &policy.same_quantities {
             let [a, b] = &pair.keys;
-            let (Some(pa), Some(pb)) = (published.get(a), published.get(b)) else { continue };
+            let (Some(pa), Some(pb)) = (published.get(a), published.get(b)) else {
+                continue;
+            };
             if (pa.value - pb.value).abs() > policy::printed_half_unit(pa) + policy::printed_half_unit(pb) {
                 for (this, other) in [(pa, pb), (pb, pa)] {
                     let text = format!(
                         "print inconsistency: the paper prints the same quantity as {} {} in {} ({})",
                         other.printed, other.unit, other.key, pair.reason
                     );
-                    checks.insert(this.key.clone(), PrintCheck::Contradicts { implied: other.value, text });
+                    checks.insert(
+                        this.key.clone(),
+                        PrintCheck::Contradicts {
+                            implied: other.value,
+                            text,
+                        },
+                    );
                 }
             }
         }
-        Ok(Reference { published, policy, tolerances, checks, phaseless_tables })
+        Ok(Reference {
+            published,
+            policy,
+            tolerances,
+            checks,
+            phaseless_tables,
+        })
     }
 
     /// The judging context of one published value.
@@ -132,7 +153,10 @@ pub struct Comparison {
 
 /// The reason of the declaration with the longest key prefix matching `key`, if any.
 fn longest_prefix<'a>(declared: impl Iterator<Item = &'a MissingValue>, key: &str) -> Option<&'a str> {
-    declared.filter(|m| key.starts_with(&m.key_prefix)).max_by_key(|m| m.key_prefix.len()).map(|m| m.reason.as_str())
+    declared
+        .filter(|m| key.starts_with(&m.key_prefix))
+        .max_by_key(|m| m.key_prefix.len())
+        .map(|m| m.reason.as_str())
 }
 
 /// Judges every published value of `reference` against the artifacts.
@@ -143,10 +167,17 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
     for a in artifacts {
         for v in &a.values {
             if let Some((_, first)) = regenerated.insert(v.key.as_str(), (v, a.label.as_str())) {
-                return Err(CompareError::Duplicate { key: v.key.clone(), first: first.into(), second: a.label.clone() });
+                return Err(CompareError::Duplicate {
+                    key: v.key.clone(),
+                    first: first.into(),
+                    second: a.label.clone(),
+                });
             }
             if reference.published.get(&v.key).is_none() {
-                let key: ResultKey = v.key.parse().map_err(|source| CompareError::Key { artifact: a.label.clone(), source })?;
+                let key: ResultKey = v.key.parse().map_err(|source| CompareError::Key {
+                    artifact: a.label.clone(),
+                    source,
+                })?;
                 // A further line of a printed term table (the frequency analysis finds more lines
                 // than the paper prints) goes beyond the paper by nature; anything else must be
                 // declared by its artifact.
@@ -154,11 +185,20 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
                     .published
                     .table(&key.label)
                     .is_some_and(|t| t.is_term_table() && t.values.iter().any(|p| p.column == key.column));
-                if !further_line && !a.beyond_paper.iter().any(|prefix| v.key.starts_with(prefix.as_str())) {
+                if !further_line
+                    && !a
+                        .beyond_paper
+                        .iter()
+                        .any(|prefix| v.key.starts_with(prefix.as_str()))
+                {
                     undeclared.push(format!("{}: {}", a.label, v.key));
                     continue;
                 }
-                beyond_paper.push(BeyondPaperValue { key, value: v.value, unit: v.unit.clone() });
+                beyond_paper.push(BeyondPaperValue {
+                    key,
+                    value: v.value,
+                    unit: v.unit.clone(),
+                });
             }
         }
     }
@@ -172,9 +212,19 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
         let quoted = longest_prefix(artifacts.iter().flat_map(|a| a.quoted.iter()), &p.key);
         let outcome = match (regenerated.get(p.key.as_str()), quoted) {
             (Some((v, _)), _) => {
-                let value = crate::units::convert(v.value, &v.unit, &p.unit)
-                    .ok_or_else(|| CompareError::Unit { key: p.key.clone(), from: v.unit.clone(), to: p.unit.clone() })?;
-                let mut row = judge(&cell, Regenerated::Value { value, explanation: v.explanation.as_ref() });
+                let value =
+                    crate::units::convert(v.value, &v.unit, &p.unit).ok_or_else(|| CompareError::Unit {
+                        key: p.key.clone(),
+                        from: v.unit.clone(),
+                        to: p.unit.clone(),
+                    })?;
+                let mut row = judge(
+                    &cell,
+                    Regenerated::Value {
+                        value,
+                        explanation: v.explanation.as_ref(),
+                    },
+                );
                 row.explanation = v.explanation.clone();
                 row
             }
@@ -210,9 +260,17 @@ pub fn rejudge(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<Compari
                 return judge(&cell, Regenerated::NotRegenerated { reason: None });
             };
             let mut judged = match (row.value, &row.reason) {
-                (Some(value), _) => judge(&cell, Regenerated::Value { value, explanation: row.explanation.as_ref() }),
+                (Some(value), _) => judge(
+                    &cell,
+                    Regenerated::Value {
+                        value,
+                        explanation: row.explanation.as_ref(),
+                    },
+                ),
                 (None, Some(Reason::QuotedFrom { source })) => judge(&cell, Regenerated::Quoted { source }),
-                (None, Some(Reason::NotRegenerated { text })) => judge(&cell, Regenerated::NotRegenerated { reason: Some(text) }),
+                (None, Some(Reason::NotRegenerated { text })) => {
+                    judge(&cell, Regenerated::NotRegenerated { reason: Some(text) })
+                }
                 (None, _) => judge(&cell, Regenerated::NotRegenerated { reason: None }),
             };
             judged.explanation = row.explanation.clone();

@@ -21,13 +21,25 @@ pub enum PolicyError {
     #[error("cannot read tolerance policy {path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error("tolerance policy {path}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
-    Parse { path: PathBuf, line: Option<usize>, message: String },
+    Parse {
+        path: PathBuf,
+        line: Option<usize>,
+        message: String,
+    },
     #[error("tolerance policy {path}: rule `{rule}`: {message}")]
-    Rule { path: PathBuf, rule: String, message: String },
+    Rule {
+        path: PathBuf,
+        rule: String,
+        message: String,
+    },
     #[error("tolerance policy {path}: no rule judges the published value `{key}` (every value needs one)")]
     Unjudged { path: PathBuf, key: String },
     #[error("tolerance policy {path}: rule `{rule}` names key `{key}`, which is not published")]
-    UnknownKey { path: PathBuf, rule: String, key: String },
+    UnknownKey {
+        path: PathBuf,
+        rule: String,
+        key: String,
+    },
 }
 
 /// Which term of a table the floor is a fraction of.
@@ -144,7 +156,8 @@ impl Tolerance {
         let within_abs = self.abs.is_some_and(|abs| distance <= abs);
         let within_printed = distance <= self.printed_half_unit * (1.0 + 1e-9);
         let within_bar = self.error_bar.is_some_and(|(below, above)| {
-            (signed_distance >= 0.0 && signed_distance <= above) || (signed_distance < 0.0 && -signed_distance <= below)
+            (signed_distance >= 0.0 && signed_distance <= above)
+                || (signed_distance < 0.0 && -signed_distance <= below)
         });
         within_rel || within_abs || within_printed || within_bar
     }
@@ -161,7 +174,10 @@ impl Tolerance {
         if self.error_bar.is_some() {
             parts.push("error bar".to_string());
         }
-        parts.push(format!("printed ±{}", crate::units::format_number(self.printed_half_unit)));
+        parts.push(format!(
+            "printed ±{}",
+            crate::units::format_number(self.printed_half_unit)
+        ));
         parts.join(" or ")
     }
 }
@@ -181,7 +197,10 @@ impl Policy {
     /// Reads and checks the policy file (every rule has a reason and a tolerance; per-key
     /// overrides name published keys only when checked against a set, see [`Policy::resolve_all`]).
     pub fn load(path: &Path) -> Result<Policy, PolicyError> {
-        let text = std::fs::read_to_string(path).map_err(|source| PolicyError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| PolicyError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Self::parse(&text, path)
     }
 
@@ -192,7 +211,11 @@ impl Policy {
             line: e.span().map(|s| line_of(text, s.start)),
             message: e.message().to_string(),
         })?;
-        let rule_error = |rule: &Rule, message: &str| PolicyError::Rule { path: path.to_path_buf(), rule: rule.id.clone(), message: message.into() };
+        let rule_error = |rule: &Rule, message: &str| PolicyError::Rule {
+            path: path.to_path_buf(),
+            rule: rule.id.clone(),
+            message: message.into(),
+        };
         let mut seen = std::collections::BTreeSet::new();
         for rule in &file.rules {
             if !seen.insert(rule.id.clone()) {
@@ -204,13 +227,23 @@ impl Policy {
             if rule.class == ToleranceClass::Info && rule.labels.is_none() && rule.keys.is_none() {
                 return Err(rule_error(rule, "class `info` is only for named values the paper quotes from other works (give labels or keys)"));
             }
-            for (name, x) in [("rel", rule.rel), ("abs", rule.abs), ("floor_fraction", rule.floor_fraction), ("floor_abs", rule.floor_abs)] {
+            for (name, x) in [
+                ("rel", rule.rel),
+                ("abs", rule.abs),
+                ("floor_fraction", rule.floor_fraction),
+                ("floor_abs", rule.floor_abs),
+            ] {
                 if x.is_some_and(|x| !x.is_finite() || x < 0.0) {
                     return Err(rule_error(rule, &format!("`{name}` must be finite and ≥ 0")));
                 }
             }
         }
-        Ok(Policy { path: path.to_path_buf(), phase_reach_deg: file.phase_reach_deg, rules: file.rules, same_quantities: file.same_quantities })
+        Ok(Policy {
+            path: path.to_path_buf(),
+            phase_reach_deg: file.phase_reach_deg,
+            rules: file.rules,
+            same_quantities: file.same_quantities,
+        })
     }
 
     fn matches(rule: &Rule, table: &PublishedTable, value: &PublishedValue) -> bool {
@@ -237,12 +270,20 @@ impl Policy {
     }
 
     /// The largest printed |amplitude| of the value's table and body column.
-    fn leading_amplitude(table: &PublishedTable, value: &PublishedValue, reference: FloorReference) -> Option<f64> {
+    fn leading_amplitude(
+        table: &PublishedTable,
+        value: &PublishedValue,
+        reference: FloorReference,
+    ) -> Option<f64> {
         table
             .values
             .iter()
             .filter(|v| v.column == value.column)
-            .filter(|v| reference == FloorReference::Leading || v.combination_multipliers().is_none_or(|k| k.iter().any(|&x| x != 0)))
+            .filter(|v| {
+                reference == FloorReference::Leading
+                    || v.combination_multipliers()
+                        .is_none_or(|k| k.iter().any(|&x| x != 0))
+            })
             .map(|v| v.value.abs())
             .reduce(f64::max)
     }
@@ -266,7 +307,10 @@ impl Policy {
 
     /// The tolerance of one published value.
     pub fn resolve(&self, table: &PublishedTable, value: &PublishedValue) -> Result<Tolerance, PolicyError> {
-        let rule = self.rule_for(table, value).ok_or_else(|| PolicyError::Unjudged { path: self.path.clone(), key: value.key.clone() })?;
+        let rule = self.rule_for(table, value).ok_or_else(|| PolicyError::Unjudged {
+            path: self.path.clone(),
+            key: value.key.clone(),
+        })?;
         let mut abs: Option<f64> = rule.abs;
         let mut raise = |x: f64| abs = Some(abs.map_or(x, |a| a.max(x)));
         if let Some(f) = rule.floor_fraction {
@@ -285,11 +329,13 @@ impl Policy {
             })?;
             raise(rule.abs.unwrap_or(0.0) + reach);
         }
-        let error_bar = rule.within_error_bar.then(|| match (value.sigma, value.minus, value.plus) {
-            (Some(s), _, _) => Some((s, s)),
-            (None, Some(m), Some(p)) => Some((m, p)),
-            _ => None,
-        });
+        let error_bar = rule
+            .within_error_bar
+            .then(|| match (value.sigma, value.minus, value.plus) {
+                (Some(s), _, _) => Some((s, s)),
+                (None, Some(m), Some(p)) => Some((m, p)),
+                _ => None,
+            });
         Ok(Tolerance {
             rule: rule.id.clone(),
             class: rule.class,
@@ -303,11 +349,23 @@ impl Policy {
     /// The tolerance of every published value; an error for a value no rule judges, and for a
     /// per-key rule naming a key that is not published.
     pub fn resolve_all(&self, published: &PublishedSet) -> Result<BTreeMap<String, Tolerance>, PolicyError> {
-        let same = self.same_quantities.iter().map(|q| ("same_quantity", &q.keys[..]));
-        for (rule, keys) in self.rules.iter().filter_map(|r| r.keys.as_ref().map(|k| (r.id.as_str(), &k[..]))).chain(same) {
+        let same = self
+            .same_quantities
+            .iter()
+            .map(|q| ("same_quantity", &q.keys[..]));
+        for (rule, keys) in self
+            .rules
+            .iter()
+            .filter_map(|r| r.keys.as_ref().map(|k| (r.id.as_str(), &k[..])))
+            .chain(same)
+        {
             for key in keys {
                 if published.get(key).is_none() {
-                    return Err(PolicyError::UnknownKey { path: self.path.clone(), rule: rule.to_string(), key: key.clone() });
+                    return Err(PolicyError::UnknownKey {
+                        path: self.path.clone(),
+                        rule: rule.to_string(),
+                        key: key.clone(),
+                    });
                 }
             }
         }

@@ -23,7 +23,10 @@ pub enum BuiltinError {
 
 /// Parses a fit file.
 pub fn parse_fit(text: &str, origin: &str) -> Result<FitResult, BuiltinError> {
-    toml::from_str(text).map_err(|e| BuiltinError::Fit { origin: origin.into(), message: e.to_string() })
+    toml::from_str(text).map_err(|e| BuiltinError::Fit {
+        origin: origin.into(),
+        message: e.to_string(),
+    })
 }
 
 /// The committed fitted initial elements.
@@ -38,7 +41,9 @@ pub fn builtin_ephemeris(
     config: &EphemerisConfig,
 ) -> Result<(SampledEphemeris, IntegrationSummary, SaturnSystemModel), BuiltinError> {
     let model = SaturnSystemModel::from_parameters(params).map_err(|e| BuiltinError::Model(e.to_string()))?;
-    let state = initial.state(&model).map_err(|e| BuiltinError::Model(e.to_string()))?;
+    let state = initial
+        .state(&model)
+        .map_err(|e| BuiltinError::Model(e.to_string()))?;
     let (eph, summary) = integrate_ephemeris(&model, &state, 0.0, config)?;
     Ok((eph, summary, model))
 }

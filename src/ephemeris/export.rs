@@ -20,7 +20,11 @@ use std::path::{Path, PathBuf};
 pub enum ExportError {
     /// A command-line value is unusable.
     #[error("{flag} `{value}`: {reason}")]
-    BadValue { flag: &'static str, value: String, reason: String },
+    BadValue {
+        flag: &'static str,
+        value: String,
+        reason: String,
+    },
     /// The output file could not be written.
     #[error("cannot write {path}: {source}")]
     Write { path: PathBuf, source: std::io::Error },
@@ -29,11 +33,18 @@ pub enum ExportError {
 /// Parses a duration such as `1h`, `30min`, `15m`, `90s`, `0.5d` into days (a bare number is
 /// read as hours). `flag` names the option in errors.
 pub fn parse_duration_days(text: &str, flag: &'static str) -> Result<f64, ExportError> {
-    let bad = |reason: &str| ExportError::BadValue { flag, value: text.to_string(), reason: reason.to_string() };
+    let bad = |reason: &str| ExportError::BadValue {
+        flag,
+        value: text.to_string(),
+        reason: reason.to_string(),
+    };
     let t = text.trim();
     let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
     let (number, unit) = t.split_at(split);
-    let value: f64 = number.trim().parse().map_err(|_| bad("expected a number followed by s, min (or m), h or d, e.g. 1h"))?;
+    let value: f64 = number
+        .trim()
+        .parse()
+        .map_err(|_| bad("expected a number followed by s, min (or m), h or d, e.g. 1h"))?;
     let units_per_day = match unit.trim() {
         "s" => SECONDS_PER_DAY,
         "min" | "m" => 1440.0,
@@ -50,12 +61,17 @@ pub fn parse_duration_days(text: &str, flag: &'static str) -> Result<f64, Export
 
 /// Parses a decimal year (e.g. `1950`, `2004.5`) into TDB days from J2000.
 pub fn parse_year_days(text: &str, flag: &'static str) -> Result<f64, ExportError> {
-    let year: f64 = text
-        .trim()
-        .parse()
-        .map_err(|_| ExportError::BadValue { flag, value: text.to_string(), reason: "expected a decimal year such as 1950 or 2004.5".into() })?;
+    let year: f64 = text.trim().parse().map_err(|_| ExportError::BadValue {
+        flag,
+        value: text.to_string(),
+        reason: "expected a decimal year such as 1950 or 2004.5".into(),
+    })?;
     if !year.is_finite() {
-        return Err(ExportError::BadValue { flag, value: text.to_string(), reason: "must be finite".into() });
+        return Err(ExportError::BadValue {
+            flag,
+            value: text.to_string(),
+            reason: "must be finite".into(),
+        });
     }
     Ok((year - 2000.0) * DAYS_PER_JULIAN_YEAR)
 }
@@ -72,9 +88,16 @@ impl ExportSpan {
     /// The integration to run (it always contains J2000, where the fitted state is given, and
     /// its step is at most `max_integration_step_days`) and the index range of its epochs to
     /// write.
-    pub fn integration(&self, max_integration_step_days: f64) -> Result<(EphemerisConfig, std::ops::RangeInclusive<usize>), ExportError> {
+    pub fn integration(
+        &self,
+        max_integration_step_days: f64,
+    ) -> Result<(EphemerisConfig, std::ops::RangeInclusive<usize>), ExportError> {
         // Also rejects a NaN bound.
-        if self.to_days.partial_cmp(&self.from_days).is_none_or(|order| order.is_lt()) {
+        if self
+            .to_days
+            .partial_cmp(&self.from_days)
+            .is_none_or(|order| order.is_lt())
+        {
             return Err(ExportError::BadValue {
                 flag: "--to",
                 value: format!("{}", 2000.0 + self.to_days / DAYS_PER_JULIAN_YEAR),
@@ -93,9 +116,15 @@ impl ExportSpan {
         let (start_k, end_k) = (first_k.min(0.0), last_k.max(0.0));
         let epochs = end_k - start_k + 1.0;
         if epochs > 5.0e7 {
-            return Err(ExportError::BadValue { flag: "--step", value: format!("{} d", self.step_days), reason: format!("{epochs:.0} epochs is too many") });
+            return Err(ExportError::BadValue {
+                flag: "--step",
+                value: format!("{} d", self.step_days),
+                reason: format!("{epochs:.0} epochs is too many"),
+            });
         }
-        let steps_per_output = (self.step_days / max_integration_step_days - 1e-9).ceil().max(1.0) as u32;
+        let steps_per_output = (self.step_days / max_integration_step_days - 1e-9)
+            .ceil()
+            .max(1.0) as u32;
         let config = EphemerisConfig {
             start_days: start_k * self.step_days,
             end_days: end_k * self.step_days,
@@ -113,9 +142,19 @@ pub const CSV_HEADER: &str = "t_tdb_days_from_j2000,body,x,y,z,vx,vy,vz";
 
 /// Writes the epochs `rows` of `eph` as CSV (one line per epoch and body, Janus first),
 /// atomically: a temporary file next to `path`, renamed when complete.
-pub fn write_states_csv(eph: &SampledEphemeris, rows: std::ops::RangeInclusive<usize>, path: &Path) -> Result<usize, ExportError> {
-    let write_error = |source| ExportError::Write { path: path.to_path_buf(), source };
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "export".into());
+pub fn write_states_csv(
+    eph: &SampledEphemeris,
+    rows: std::ops::RangeInclusive<usize>,
+    path: &Path,
+) -> Result<usize, ExportError> {
+    let write_error = |source| ExportError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "export".into());
     let temp = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
     let result = (|| -> std::io::Result<usize> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(&temp)?);
@@ -126,7 +165,16 @@ pub fn write_states_csv(eph: &SampledEphemeris, rows: std::ops::RangeInclusive<u
             let t = eph.time_days(i);
             for (b, name) in ["Janus", "Epimetheus"].into_iter().enumerate() {
                 let o = 6 * b;
-                writeln!(out, "{t},{name},{:.6},{:.6},{:.6},{:.9},{:.9},{:.9}", s[o], s[o + 1], s[o + 2], s[o + 3], s[o + 4], s[o + 5])?;
+                writeln!(
+                    out,
+                    "{t},{name},{:.6},{:.6},{:.6},{:.9},{:.9},{:.9}",
+                    s[o],
+                    s[o + 1],
+                    s[o + 2],
+                    s[o + 3],
+                    s[o + 4],
+                    s[o + 5]
+                )?;
                 lines += 1;
             }
         }
@@ -174,7 +222,11 @@ pub struct InitialStateReport {
 
 impl InitialStateReport {
     /// The report of the fitted `initial` elements (with their 1σ `sigma`) under `model`.
-    pub fn new(model: &SaturnSystemModel, initial: &InitialElements, sigma: &[f64; 12]) -> Result<Self, super::fit::FitError> {
+    pub fn new(
+        model: &SaturnSystemModel,
+        initial: &InitialElements,
+        sigma: &[f64; 12],
+    ) -> Result<Self, super::fit::FitError> {
         let state = initial.state(model)?;
         let body = |b: usize, name: &'static str, elements: [f64; 6]| {
             let mut s = [0.0; 6];
@@ -207,12 +259,20 @@ impl InitialStateReport {
 
 /// The force model in words, with the perturber rings (name, GM in km³/s², radius in km) when on.
 pub fn forces_description(model: &SaturnSystemModel) -> String {
-    let mut text = "Saturn monopole + zonal J2, J4, J6 (spin axis fixed along z), Janus–Epimetheus mutual attraction, \
+    let mut text =
+        "Saturn monopole + zonal J2, J4, J6 (spin axis fixed along z), Janus–Epimetheus mutual attraction, \
                     indirect terms of the Saturn-centred frame"
-        .to_string();
+            .to_string();
     if let Some(rings) = &model.rings {
-        let list: Vec<String> = rings.rings.iter().map(|r| format!("{} (GM {}, a {} km)", r.name, r.gm_km3_s2, r.radius_km)).collect();
-        text.push_str(&format!("; secular field of perturbers averaged into rings in Saturn's equator: {}", list.join(", ")));
+        let list: Vec<String> = rings
+            .rings
+            .iter()
+            .map(|r| format!("{} (GM {}, a {} km)", r.name, r.gm_km3_s2, r.radius_km))
+            .collect();
+        text.push_str(&format!(
+            "; secular field of perturbers averaged into rings in Saturn's equator: {}",
+            list.join(", ")
+        ));
     }
     text
 }
@@ -232,7 +292,10 @@ mod tests {
             assert!(e.contains("--step") && e.contains(bad), "{e}");
         }
         assert_eq!(parse_year_days("1950", "--from").unwrap(), -50.0 * 365.25);
-        assert!(parse_year_days("19x0", "--from").unwrap_err().to_string().contains("--from `19x0`"));
+        assert!(parse_year_days("19x0", "--from")
+            .unwrap_err()
+            .to_string()
+            .contains("--from `19x0`"));
     }
 
     #[test]
@@ -240,7 +303,11 @@ mod tests {
         // 2010–2011 at 7 h: the integration starts at J2000 (k = 0) and the rows are the
         // epochs J2000 + k·7 h inside the span.
         let step = 7.0 / 24.0;
-        let span = ExportSpan { from_days: 10.0 * 365.25, to_days: 11.0 * 365.25, step_days: step };
+        let span = ExportSpan {
+            from_days: 10.0 * 365.25,
+            to_days: 11.0 * 365.25,
+            step_days: step,
+        };
         let (config, rows) = span.integration(0.25 / 24.0).unwrap();
         assert_eq!(config.start_days, 0.0);
         assert_eq!(config.steps_per_output, 28);
@@ -248,7 +315,15 @@ mod tests {
         let last = config.start_days + *rows.end() as f64 * step;
         assert!(first >= span.from_days && first - step < span.from_days);
         assert!(last <= span.to_days && last + step > span.to_days);
-        let reversed = ExportSpan { from_days: 1.0, to_days: 0.0, step_days: step };
-        assert!(reversed.integration(0.01).unwrap_err().to_string().contains("--to"));
+        let reversed = ExportSpan {
+            from_days: 1.0,
+            to_days: 0.0,
+            step_days: step,
+        };
+        assert!(reversed
+            .integration(0.01)
+            .unwrap_err()
+            .to_string()
+            .contains("--to"));
     }
 }

@@ -103,7 +103,14 @@ impl InitialElements {
         InitialElements { janus, epimetheus }
     }
     fn elements(e: &[f64; 6]) -> OsculatingElements {
-        OsculatingElements { semi_major_axis_km: e[0], mean_longitude_rad: wrap_pi(e[1]), k: e[2], h: e[3], q: e[4], p: e[5] }
+        OsculatingElements {
+            semi_major_axis_km: e[0],
+            mean_longitude_rad: wrap_pi(e[1]),
+            k: e[2],
+            h: e[3],
+            q: e[4],
+            p: e[5],
+        }
     }
     /// Saturn-centred cartesian state (12 components) for the model's μ of each body.
     pub fn state(&self, model: &SaturnSystemModel) -> Result<[f64; STATE_COMPONENTS], FitError> {
@@ -116,9 +123,19 @@ impl InitialElements {
         let at = |b: &BodyRepresentation| {
             let z = b.eccentricity_vector.evaluate(0.0);
             let zeta = b.inclination_vector.evaluate(0.0);
-            [b.semi_major_axis_km.evaluate_real(0.0), wrap_pi(b.mean_longitude_rad.evaluate_real(0.0)), z.re, z.im, zeta.re, zeta.im]
+            [
+                b.semi_major_axis_km.evaluate_real(0.0),
+                wrap_pi(b.mean_longitude_rad.evaluate_real(0.0)),
+                z.re,
+                z.im,
+                zeta.re,
+                zeta.im,
+            ]
         };
-        InitialElements { janus: at(&rep.janus), epimetheus: at(&rep.epimetheus) }
+        InitialElements {
+            janus: at(&rep.janus),
+            epimetheus: at(&rep.epimetheus),
+        }
     }
 }
 
@@ -146,7 +163,11 @@ pub struct IterationProgress {
 
 impl std::fmt::Display for IterationProgress {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "stage {} iteration {}: rms {:.4} km, largest step {:.3}σ", self.stage, self.iteration, self.rms_km, self.largest_step_sigma)
+        write!(
+            f,
+            "stage {} iteration {}: rms {:.4} km, largest step {:.3}σ",
+            self.stage, self.iteration, self.rms_km, self.largest_step_sigma
+        )
     }
 }
 
@@ -220,7 +241,14 @@ pub fn representation_swaps_years(rep: &OrbitalRepresentation, half_span_years: 
 fn rep_elements(b: &BodyRepresentation, t_years: f64) -> [f64; 6] {
     let z = b.eccentricity_vector.evaluate(t_years);
     let zeta = b.inclination_vector.evaluate(t_years);
-    [b.semi_major_axis_km.evaluate_real(t_years), b.mean_longitude_rad.evaluate_real(t_years), z.re, z.im, zeta.re, zeta.im]
+    [
+        b.semi_major_axis_km.evaluate_real(t_years),
+        b.mean_longitude_rad.evaluate_real(t_years),
+        z.re,
+        z.im,
+        zeta.re,
+        zeta.im,
+    ]
 }
 
 struct Stage {
@@ -228,7 +256,11 @@ struct Stage {
     targets: Vec<Target>,
 }
 
-fn build_stage(rep: &OrbitalRepresentation, half_span_years: f64, options: &FitOptions) -> Result<Stage, FitError> {
+fn build_stage(
+    rep: &OrbitalRepresentation,
+    half_span_years: f64,
+    options: &FitOptions,
+) -> Result<Stage, FitError> {
     let n_half = (half_span_years * DAYS_PER_JULIAN_YEAR / options.sample_step_days).round() as i64;
     let start_days = -(n_half as f64) * options.sample_step_days;
     let config = EphemerisConfig {
@@ -242,10 +274,19 @@ fn build_stage(rep: &OrbitalRepresentation, half_span_years: f64, options: &FitO
     for i in 0..=(2 * n_half) as usize {
         let t_days = start_days + i as f64 * options.sample_step_days;
         let t_years = t_days / DAYS_PER_JULIAN_YEAR;
-        if swaps.iter().any(|s| (s - t_years).abs() < options.swap_exclusion_years) {
+        if swaps
+            .iter()
+            .any(|s| (s - t_years).abs() < options.swap_exclusion_years)
+        {
             continue;
         }
-        targets.push(Target { index: i, elements: [rep_elements(&rep.janus, t_years), rep_elements(&rep.epimetheus, t_years)] });
+        targets.push(Target {
+            index: i,
+            elements: [
+                rep_elements(&rep.janus, t_years),
+                rep_elements(&rep.epimetheus, t_years),
+            ],
+        });
     }
     if targets.is_empty() {
         return Err(FitError::NoSamples { half_span_years });
@@ -254,13 +295,20 @@ fn build_stage(rep: &OrbitalRepresentation, half_span_years: f64, options: &FitO
 }
 
 /// Residuals (km) of the integration from `x` against the stage's targets.
-fn residuals(model: &SaturnSystemModel, x: &[f64], stage: &Stage, scale_km: f64) -> Result<Vec<f64>, FitError> {
+fn residuals(
+    model: &SaturnSystemModel,
+    x: &[f64],
+    stage: &Stage,
+    scale_km: f64,
+) -> Result<Vec<f64>, FitError> {
     let state = InitialElements::from_vector(x).state(model)?;
     let (ephemeris, _) = integrate_ephemeris(model, &state, 0.0, &stage.config)?;
     let mut out = Vec::with_capacity(stage.targets.len() * 12);
     for target in &stage.targets {
         for (bi, body) in Body::BOTH.into_iter().enumerate() {
-            let s = ephemeris.state(target.index).expect("target indices are on the grid");
+            let s = ephemeris
+                .state(target.index)
+                .expect("target indices are on the grid");
             let el = cartesian_to_elements(&body_state(s, body), model.two_body_mu_km3_s2(body))
                 .map_err(|e| FitError::Elements(e.to_string()))?;
             let t = &target.elements[bi];
@@ -290,12 +338,23 @@ pub fn refine_fit(
     options: &FitOptions,
     progress: impl FnMut(&IterationProgress),
 ) -> Result<FitResult, FitError> {
-    let last = fit.stages.last().ok_or(FitError::BadOption { name: "stages", reason: "the fit to refine has no stage".into() })?;
-    let stage_options = FitOptions { stage_half_spans_years: vec![last.half_span_years], ..options.clone() };
+    let last = fit.stages.last().ok_or(FitError::BadOption {
+        name: "stages",
+        reason: "the fit to refine has no stage".into(),
+    })?;
+    let stage_options = FitOptions {
+        stage_half_spans_years: vec![last.half_span_years],
+        ..options.clone()
+    };
     let refined = fit_to_representation(model, rep, fit.fitted, &stage_options, progress)?;
     let mut stages = fit.stages.clone();
     stages.extend(refined.stages);
-    Ok(FitResult { initial_guess: fit.initial_guess, stages, elapsed_s: fit.elapsed_s + refined.elapsed_s, ..refined })
+    Ok(FitResult {
+        initial_guess: fit.initial_guess,
+        stages,
+        elapsed_s: fit.elapsed_s + refined.elapsed_s,
+        ..refined
+    })
 }
 
 /// Finite-difference steps of the parameters (a in km, the rest dimensionless).
@@ -313,9 +372,18 @@ const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
 /// fix which parameters (indices into the 12-vector (a, λ, k, h, q, p) of Janus then
 /// Epimetheus).
 const ELEMENT_BLOCKS: [ElementBlock; 3] = [
-    ElementBlock { families: &[2], parameters: [2, 3, 8, 9] },
-    ElementBlock { families: &[3], parameters: [4, 5, 10, 11] },
-    ElementBlock { families: &[0, 1], parameters: [0, 1, 6, 7] },
+    ElementBlock {
+        families: &[2],
+        parameters: [2, 3, 8, 9],
+    },
+    ElementBlock {
+        families: &[3],
+        parameters: [4, 5, 10, 11],
+    },
+    ElementBlock {
+        families: &[0, 1],
+        parameters: [0, 1, 6, 7],
+    },
 ];
 
 /// One block of the element-wise fit.
@@ -337,7 +405,9 @@ fn residual_family(i: usize) -> usize {
 
 impl ElementBlock {
     fn rows(&self, residual_count: usize) -> Vec<usize> {
-        (0..residual_count).filter(|&i| self.families.contains(&residual_family(i))).collect()
+        (0..residual_count)
+            .filter(|&i| self.families.contains(&residual_family(i)))
+            .collect()
     }
 }
 
@@ -345,8 +415,16 @@ impl ElementBlock {
 /// truncation error far below the residuals; each column costs one integration). The columns
 /// are computed in parallel on the available cores; each is independent, so the result does
 /// not depend on the number of threads.
-fn jacobian(model: &SaturnSystemModel, x: &[f64], r: &[f64], stage: &Stage, scale_km: f64) -> Result<DMatrix<f64>, FitError> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(FIT_PARAMETERS);
+fn jacobian(
+    model: &SaturnSystemModel,
+    x: &[f64],
+    r: &[f64],
+    stage: &Stage,
+    scale_km: f64,
+) -> Result<DMatrix<f64>, FitError> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(FIT_PARAMETERS);
     let column = |j: usize| -> Result<Vec<f64>, FitError> {
         let h = FD_STEPS[j % 6];
         let mut xp = x.to_vec();
@@ -359,10 +437,18 @@ fn jacobian(model: &SaturnSystemModel, x: &[f64], r: &[f64], stage: &Stage, scal
         let workers: Vec<_> = (0..threads)
             .map(|w| {
                 let column = &column;
-                scope.spawn(move || (w..FIT_PARAMETERS).step_by(threads).map(|j| (j, column(j))).collect::<Vec<_>>())
+                scope.spawn(move || {
+                    (w..FIT_PARAMETERS)
+                        .step_by(threads)
+                        .map(|j| (j, column(j)))
+                        .collect::<Vec<_>>()
+                })
             })
             .collect();
-        workers.into_iter().flat_map(|worker| worker.join().expect("a Jacobian worker panicked")).collect()
+        workers
+            .into_iter()
+            .flat_map(|worker| worker.join().expect("a Jacobian worker panicked"))
+            .collect()
     });
     for (j, c) in columns {
         for (i, v) in c?.into_iter().enumerate() {
@@ -406,7 +492,12 @@ impl ElementWiseSystem {
             inverse_normal.push(inverse);
         }
         let inverse_normal = inverse_normal.try_into().expect("one inverse per block");
-        Some(ElementWiseSystem { rows, jacobian, inverse_normal, sigma })
+        Some(ElementWiseSystem {
+            rows,
+            jacobian,
+            inverse_normal,
+            sigma,
+        })
     }
 
     fn own_columns(jacobian: &DMatrix<f64>, rows: &[usize], block: &ElementBlock) -> DMatrix<f64> {
@@ -433,7 +524,12 @@ impl ElementWiseSystem {
         for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
             let bg = DVector::from_fn(4, |k, _| b[block.parameters[k]]);
             let step = &self.inverse_normal[g] * bg;
-            total += block.parameters.iter().enumerate().map(|(k, &j)| (step[k] / self.sigma[j]).powi(2)).sum::<f64>();
+            total += block
+                .parameters
+                .iter()
+                .enumerate()
+                .map(|(k, &j)| (step[k] / self.sigma[j]).powi(2))
+                .sum::<f64>();
         }
         total
     }
@@ -444,7 +540,10 @@ impl ElementWiseSystem {
         for (g, block) in ELEMENT_BLOCKS.iter().enumerate() {
             for &j in &block.parameters {
                 for l in 0..FIT_PARAMETERS {
-                    m[(j, l)] = self.rows[g].iter().map(|&i| self.jacobian[(i, j)] * self.jacobian[(i, l)]).sum();
+                    m[(j, l)] = self.rows[g]
+                        .iter()
+                        .map(|&i| self.jacobian[(i, j)] * self.jacobian[(i, l)])
+                        .sum();
                 }
             }
         }
@@ -473,8 +572,11 @@ fn element_wise_iteration(
     scale_km: f64,
     (stage_index, iteration_index): (usize, usize),
 ) -> Result<Iteration, FitError> {
-    let system = ElementWiseSystem::new(jacobian(model, x, r, stage, scale_km)?, r)
-        .ok_or(FitError::Singular { stage: stage_index, iteration: iteration_index })?;
+    let system =
+        ElementWiseSystem::new(jacobian(model, x, r, stage, scale_km)?, r).ok_or(FitError::Singular {
+            stage: stage_index,
+            iteration: iteration_index,
+        })?;
     let m = system.coupled_matrix();
     let b = system.projected_residuals(r);
     let current = system.merit(r);
@@ -490,16 +592,28 @@ fn element_wise_iteration(
         let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(p, d)| p + d).collect();
         match residuals(model, &trial, stage, scale_km) {
             Ok(rt) if system.merit(&rt) < current => {
-                let step_in_sigma = step.iter().zip(&system.sigma).map(|(d, sg)| (d / sg).abs()).fold(0.0, f64::max);
+                let step_in_sigma = step
+                    .iter()
+                    .zip(&system.sigma)
+                    .map(|(d, sg)| (d / sg).abs())
+                    .fold(0.0, f64::max);
                 *x = trial;
                 *r = rt;
                 *mu = (*mu / 3.0).max(1e-9);
-                return Ok(Iteration { accepted: true, step_in_sigma, sigma: system.sigma });
+                return Ok(Iteration {
+                    accepted: true,
+                    step_in_sigma,
+                    sigma: system.sigma,
+                });
             }
             _ => *mu *= 10.0,
         }
     }
-    Ok(Iteration { accepted: false, step_in_sigma: f64::INFINITY, sigma: system.sigma })
+    Ok(Iteration {
+        accepted: false,
+        step_in_sigma: f64::INFINITY,
+        sigma: system.sigma,
+    })
 }
 
 /// rms of each residual family (km): a, a₀Δλ, a₀Δz, 2a₀Δζ.
@@ -541,7 +655,10 @@ pub fn fit_to_representation(
     mut progress: impl FnMut(&IterationProgress),
 ) -> Result<FitResult, FitError> {
     if options.stage_half_spans_years.is_empty() {
-        return Err(FitError::BadOption { name: "stage_half_spans_years", reason: "needs at least one stage".into() });
+        return Err(FitError::BadOption {
+            name: "stage_half_spans_years",
+            reason: "needs at least one stage".into(),
+        });
     }
     let clock = std::time::Instant::now();
     let scale_km = 0.5 * (start.janus[0] + start.epimetheus[0]);
@@ -556,18 +673,34 @@ pub fn fit_to_representation(
         let mut current = rms_start;
         let mut mu = 1e-3;
         let mut iterations = 0;
-        let step_stop = if si + 1 == options.stage_half_spans_years.len() { options.final_step_sigma_stop } else { options.stage_step_sigma_stop };
+        let step_stop = if si + 1 == options.stage_half_spans_years.len() {
+            options.final_step_sigma_stop
+        } else {
+            options.stage_step_sigma_stop
+        };
         for it in 0..options.max_iterations_per_stage {
             iterations = it + 1;
-            let iteration = element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km, (si, it))?;
+            let iteration =
+                element_wise_iteration(model, &mut x, &mut r, &mut mu, &stage, scale_km, (si, it))?;
             sigma = iteration.sigma;
             current = rms(&r);
-            progress(&IterationProgress { stage: si, iteration: it, rms_km: current, largest_step_sigma: iteration.step_in_sigma });
+            progress(&IterationProgress {
+                stage: si,
+                iteration: it,
+                rms_km: current,
+                largest_step_sigma: iteration.step_in_sigma,
+            });
             if !iteration.accepted || iteration.step_in_sigma < step_stop {
                 break;
             }
         }
-        stages.push(StageSummary { half_span_years: half, compared_epochs: stage.targets.len(), iterations, rms_start_km: rms_start, rms_end_km: current });
+        stages.push(StageSummary {
+            half_span_years: half,
+            compared_epochs: stage.targets.len(),
+            iterations,
+            rms_start_km: rms_start,
+            rms_end_km: current,
+        });
     }
     Ok(FitResult {
         initial_guess: start,

@@ -19,7 +19,6 @@ pub mod representation;
 pub mod rings;
 pub mod spline;
 
-
 use crate::elements::{cartesian_to_elements, CartesianState, ElementsError, OsculatingElements};
 use crate::params::Body;
 use crate::units::{DAYS_PER_JULIAN_YEAR, SECONDS_PER_DAY};
@@ -34,7 +33,11 @@ pub const STATE_COMPONENTS: usize = 12;
 pub enum EphemerisError {
     /// A configuration value is unusable.
     #[error("invalid ephemeris setting `{parameter}` = {value}: {reason}")]
-    InvalidConfig { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidConfig {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// The integrator failed.
     #[error("N-body integration: {0}")]
     Integration(#[from] NbodyError),
@@ -46,7 +49,12 @@ pub enum EphemerisError {
     BadFlatLayout { reason: String },
     /// A sampled state has no elliptic elements.
     #[error("osculating elements of {body} at epoch {index} ({time_days} d): {source}")]
-    Elements { body: &'static str, index: usize, time_days: f64, source: ElementsError },
+    Elements {
+        body: &'static str,
+        index: usize,
+        time_days: f64,
+        source: ElementsError,
+    },
 }
 
 /// Time span, output sampling and integration step of the built-in ephemeris.
@@ -106,19 +114,40 @@ impl Default for EphemerisConfig {
 impl EphemerisConfig {
     /// The output grid, checking that `start`, `end` and the initial epoch lie on it.
     /// Returns the grid and the index of the initial epoch.
-    pub fn grid_with_initial_epoch(&self, initial_epoch_days: f64) -> Result<(UniformGrid, usize), EphemerisError> {
-        let bad = |parameter, value, reason| Err(EphemerisError::InvalidConfig { parameter, value, reason });
+    pub fn grid_with_initial_epoch(
+        &self,
+        initial_epoch_days: f64,
+    ) -> Result<(UniformGrid, usize), EphemerisError> {
+        let bad = |parameter, value, reason| {
+            Err(EphemerisError::InvalidConfig {
+                parameter,
+                value,
+                reason,
+            })
+        };
         if !(self.output_step_days.is_finite() && self.output_step_days > 0.0) {
-            return bad("output_step_days", self.output_step_days, "must be positive and finite");
+            return bad(
+                "output_step_days",
+                self.output_step_days,
+                "must be positive and finite",
+            );
         }
         if !(self.start_days.is_finite() && self.end_days.is_finite() && self.end_days >= self.start_days) {
-            return bad("end_days", self.end_days, "must be finite and not before start_days");
+            return bad(
+                "end_days",
+                self.end_days,
+                "must be finite and not before start_days",
+            );
         }
         if self.steps_per_output == 0 {
             return bad("steps_per_output", 0.0, "must be at least 1");
         }
         if !(initial_epoch_days >= self.start_days && initial_epoch_days <= self.end_days) {
-            return bad("initial_epoch_days", initial_epoch_days, "must lie inside [start_days, end_days]");
+            return bad(
+                "initial_epoch_days",
+                initial_epoch_days,
+                "must lie inside [start_days, end_days]",
+            );
         }
         let on_grid = |t: f64| {
             let x = (t - self.start_days) / self.output_step_days;
@@ -126,11 +155,23 @@ impl EphemerisConfig {
         };
         let last = match on_grid(self.end_days) {
             Some(i) => i,
-            None => return bad("end_days", self.end_days, "end_days - start_days must be a multiple of output_step_days"),
+            None => {
+                return bad(
+                    "end_days",
+                    self.end_days,
+                    "end_days - start_days must be a multiple of output_step_days",
+                )
+            }
         };
         let initial = match on_grid(initial_epoch_days) {
             Some(i) => i,
-            None => return bad("initial_epoch_days", initial_epoch_days, "the initial epoch must be an epoch of the output grid"),
+            None => {
+                return bad(
+                    "initial_epoch_days",
+                    initial_epoch_days,
+                    "the initial epoch must be an epoch of the output grid",
+                )
+            }
         };
         let grid = UniformGrid::new(self.start_days, self.output_step_days, last + 1)?;
         Ok((grid, initial))
@@ -148,7 +189,11 @@ impl SampledEphemeris {
     /// Wraps states sampled on `grid` (one row per epoch, [`STATE_COMPONENTS`] components).
     pub fn new(grid: UniformGrid, states: Vec<[f64; STATE_COMPONENTS]>) -> Result<Self, EphemerisError> {
         if states.len() != grid.len() {
-            return Err(SplineError::LengthMismatch { grid_len: grid.len(), values_len: states.len() }.into());
+            return Err(SplineError::LengthMismatch {
+                grid_len: grid.len(),
+                values_len: states.len(),
+            }
+            .into());
         }
         Ok(SampledEphemeris { grid, states })
     }
@@ -182,16 +227,22 @@ impl SampledEphemeris {
     }
     /// Osculating elements (paper §2.1: a, λ, z, ζ) of one body at every epoch, with
     /// μ = G(M♄ + m) of that body (e.g. [`SaturnSystemModel::two_body_mu_km3_s2`]).
-    pub fn osculating_elements(&self, body: Body, mu_km3_s2: f64) -> Result<Vec<OsculatingElements>, EphemerisError> {
+    pub fn osculating_elements(
+        &self,
+        body: Body,
+        mu_km3_s2: f64,
+    ) -> Result<Vec<OsculatingElements>, EphemerisError> {
         self.states
             .iter()
             .enumerate()
             .map(|(index, s)| {
-                cartesian_to_elements(&body_state(s, body), mu_km3_s2).map_err(|source| EphemerisError::Elements {
-                    body: body.name(),
-                    index,
-                    time_days: self.grid.time_days(index),
-                    source,
+                cartesian_to_elements(&body_state(s, body), mu_km3_s2).map_err(|source| {
+                    EphemerisError::Elements {
+                        body: body.name(),
+                        index,
+                        time_days: self.grid.time_days(index),
+                        source,
+                    }
                 })
             })
             .collect()
@@ -217,7 +268,13 @@ impl SampledEphemeris {
         let bad = |reason: String| Err(EphemerisError::BadFlatLayout { reason });
         let [start, step, count] = match values.get(..Self::FLAT_HEADER_VALUES) {
             Some(&[a, b, c]) => [a, b, c],
-            _ => return bad(format!("{} values, fewer than the {}-value header", values.len(), Self::FLAT_HEADER_VALUES)),
+            _ => {
+                return bad(format!(
+                    "{} values, fewer than the {}-value header",
+                    values.len(),
+                    Self::FLAT_HEADER_VALUES
+                ))
+            }
         };
         if !(count >= 1.0 && count.fract() == 0.0 && count <= usize::MAX as f64) {
             return bad(format!("epoch count {count} is not a positive integer"));
@@ -225,7 +282,10 @@ impl SampledEphemeris {
         let epochs = count as usize;
         let body = &values[Self::FLAT_HEADER_VALUES..];
         if body.len() != epochs * STATE_COMPONENTS {
-            return bad(format!("{} state values for {epochs} epochs of {STATE_COMPONENTS}", body.len()));
+            return bad(format!(
+                "{} state values for {epochs} epochs of {STATE_COMPONENTS}",
+                body.len()
+            ));
         }
         let grid = UniformGrid::new(start, step, epochs)?;
         let states = body
@@ -242,10 +302,18 @@ impl SampledEphemeris {
     /// The sub-ephemeris of every `stride`-th epoch starting at `offset`.
     pub fn subsample(&self, offset: usize, stride: usize) -> Result<SampledEphemeris, EphemerisError> {
         if stride == 0 || offset >= self.len() {
-            return Err(EphemerisError::InvalidConfig { parameter: "stride/offset", value: stride as f64, reason: "stride must be ≥ 1 and offset inside the ephemeris" });
+            return Err(EphemerisError::InvalidConfig {
+                parameter: "stride/offset",
+                value: stride as f64,
+                reason: "stride must be ≥ 1 and offset inside the ephemeris",
+            });
         }
         let states: Vec<_> = self.states.iter().skip(offset).step_by(stride).copied().collect();
-        let grid = UniformGrid::new(self.grid.time_days(offset), self.grid.step_days() * stride as f64, states.len())?;
+        let grid = UniformGrid::new(
+            self.grid.time_days(offset),
+            self.grid.step_days() * stride as f64,
+            states.len(),
+        )?;
         Ok(SampledEphemeris { grid, states })
     }
     /// Natural cubic spline of all 12 components (derivatives per day).
@@ -313,7 +381,13 @@ pub fn integrate_ephemeris(
     initial_epoch_days: f64,
     config: &EphemerisConfig,
 ) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
-    integrate_ephemeris_with(model, initial_state, initial_epoch_days, config, DEFAULT_SWEEP_POLICY)
+    integrate_ephemeris_with(
+        model,
+        initial_state,
+        initial_epoch_days,
+        config,
+        DEFAULT_SWEEP_POLICY,
+    )
 }
 
 /// [`integrate_ephemeris`] with an explicit [`SweepPolicy`] (for measurements).
@@ -325,19 +399,38 @@ pub fn integrate_ephemeris_with(
     sweeps: SweepPolicy,
 ) -> Result<(SampledEphemeris, IntegrationSummary), EphemerisError> {
     if let Some(value) = initial_state.iter().find(|v| !v.is_finite()) {
-        return Err(EphemerisError::InvalidConfig { parameter: "initial_state", value: *value, reason: "all components must be finite" });
+        return Err(EphemerisError::InvalidConfig {
+            parameter: "initial_state",
+            value: *value,
+            reason: "all components must be finite",
+        });
     }
     let (grid, initial_index) = config.grid_with_initial_epoch(initial_epoch_days)?;
     let step_s = config.output_step_days * SECONDS_PER_DAY / config.steps_per_output as f64;
     let scheme = GaussRadau15::new();
     let mut states = vec![[0.0; STATE_COMPONENTS]; grid.len()];
     states[initial_index] = *initial_state;
-    let position = [initial_state[0], initial_state[1], initial_state[2], initial_state[6], initial_state[7], initial_state[8]];
-    let velocity = [initial_state[3], initial_state[4], initial_state[5], initial_state[9], initial_state[10], initial_state[11]];
+    let position = [
+        initial_state[0],
+        initial_state[1],
+        initial_state[2],
+        initial_state[6],
+        initial_state[7],
+        initial_state[8],
+    ];
+    let velocity = [
+        initial_state[3],
+        initial_state[4],
+        initial_state[5],
+        initial_state[9],
+        initial_state[10],
+        initial_state[11],
+    ];
     let mut stats = PropagationStats::default();
     let start_s = initial_epoch_days * SECONDS_PER_DAY;
     for direction in [-1.0, 1.0] {
-        let mut propagator = Propagator::new(model, &scheme, start_s, position, velocity, direction * step_s)?;
+        let mut propagator =
+            Propagator::new(model, &scheme, start_s, position, velocity, direction * step_s)?;
         if let SweepPolicy::Tolerance(relative_change) = sweeps {
             propagator = propagator.with_sweep_tolerance(relative_change);
         }
@@ -351,12 +444,17 @@ pub fn integrate_ephemeris_with(
                 propagator.step()?;
             }
             let (x, v) = (propagator.position(), propagator.velocity());
-            states[index] = [x[0], x[1], x[2], v[0], v[1], v[2], x[3], x[4], x[5], v[3], v[4], v[5]];
+            states[index] = [
+                x[0], x[1], x[2], v[0], v[1], v[2], x[3], x[4], x[5], v[3], v[4], v[5],
+            ];
         }
         let s = propagator.stats();
         stats.steps += s.steps;
         stats.force_evaluations += s.force_evaluations;
         stats.iterations += s.iterations;
     }
-    Ok((SampledEphemeris { grid, states }, IntegrationSummary { step_s, stats }))
+    Ok((
+        SampledEphemeris { grid, states },
+        IntegrationSummary { step_s, stats },
+    ))
 }

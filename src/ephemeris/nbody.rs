@@ -82,7 +82,11 @@ const MAX_ITERATIONS: usize = 30;
 pub enum NbodyError {
     /// A model parameter is unusable.
     #[error("invalid N-body parameter `{parameter}` = {value}: {reason}")]
-    InvalidParameter { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidParameter {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// The state became non-finite (collision or blow-up).
     #[error("integration produced a non-finite state at t = {time_s} s from the start epoch (a close encounter, or a body outside the interval {lo}-{hi} km from Saturn on which the perturber rings are tabulated)", lo = super::rings::RING_DOMAIN_KM.0, hi = super::rings::RING_DOMAIN_KM.1)]
     NonFiniteState { time_s: f64 },
@@ -91,7 +95,10 @@ pub enum NbodyError {
     NoConvergence { time_s: f64, relative_change: f64 },
     /// Building a state from elements failed.
     #[error("initial elements of {body}: {source}")]
-    Elements { body: &'static str, source: ElementsError },
+    Elements {
+        body: &'static str,
+        source: ElementsError,
+    },
     /// The perturber rings could not be built.
     #[error("perturber rings: {0}")]
     Rings(#[from] RingError),
@@ -168,7 +175,8 @@ impl ZonalGravity {
     /// can evaluate both points in two-lane SIMD registers (one division and one square root
     /// for both).
     pub fn acceleration_pair_km_s2(&self, r_km: &[[f64; 3]; 2]) -> [[f64; 3]; 2] {
-        let (mut inv_r2, mut inv_r, mut s, mut s2, mut rho2) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        let (mut inv_r2, mut inv_r, mut s, mut s2, mut rho2) =
+            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
         let radius2 = self.reference_radius_km * self.reference_radius_km;
         for k in 0..2 {
             let r2 = r_km[k][0] * r_km[k][0] + r_km[k][1] * r_km[k][1] + r_km[k][2] * r_km[k][2];
@@ -197,7 +205,11 @@ impl ZonalGravity {
             let along_z = -s[k] * (c2 * 3.0 + c4 * dp_4 + c6 * dp_6);
             let scale = self.gm_km3_s2 * inv_r2[k];
             let radial_over_r = scale * radial * inv_r[k];
-            out[k] = [radial_over_r * r_km[k][0], radial_over_r * r_km[k][1], radial_over_r * r_km[k][2] + scale * along_z];
+            out[k] = [
+                radial_over_r * r_km[k][0],
+                radial_over_r * r_km[k][1],
+                radial_over_r * r_km[k][2] + scale * along_z,
+            ];
         }
         out
     }
@@ -279,7 +291,10 @@ impl SaturnSystemModel {
 
     /// The same model with the secular field of perturber rings added.
     pub fn with_rings(self, rings: RingField) -> Self {
-        SaturnSystemModel { rings: Some(rings), ..self }
+        SaturnSystemModel {
+            rings: Some(rings),
+            ..self
+        }
     }
 
     /// The field of Saturn (and of the rings, when present) at a Saturn-centred point (km/s²).
@@ -296,7 +311,11 @@ impl SaturnSystemModel {
 
     /// Potential (positive convention, km²/s²) of Saturn and of the rings at a point.
     fn central_potential_km2_s2(&self, r_km: &[f64; 3]) -> f64 {
-        self.saturn.potential_km2_s2(r_km) - self.rings.as_ref().map_or(0.0, |rings| rings.potential_km2_s2(r_km))
+        self.saturn.potential_km2_s2(r_km)
+            - self
+                .rings
+                .as_ref()
+                .map_or(0.0, |rings| rings.potential_km2_s2(r_km))
     }
 
     /// A model from explicit values, validated.
@@ -305,18 +324,42 @@ impl SaturnSystemModel {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(NbodyError::InvalidParameter { parameter, value, reason })
+                Err(NbodyError::InvalidParameter {
+                    parameter,
+                    value,
+                    reason,
+                })
             }
         };
-        check("saturn.gm_km3_s2", saturn.gm_km3_s2, saturn.gm_km3_s2 > 0.0, "must be positive")?;
-        check("saturn.radius_equatorial_km", saturn.reference_radius_km, saturn.reference_radius_km > 0.0, "must be positive")?;
-        for (name, value) in ["saturn.j2", "saturn.j4", "saturn.j6"].into_iter().zip(saturn.j2_j4_j6) {
+        check(
+            "saturn.gm_km3_s2",
+            saturn.gm_km3_s2,
+            saturn.gm_km3_s2 > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "saturn.radius_equatorial_km",
+            saturn.reference_radius_km,
+            saturn.reference_radius_km > 0.0,
+            "must be positive",
+        )?;
+        for (name, value) in ["saturn.j2", "saturn.j4", "saturn.j6"]
+            .into_iter()
+            .zip(saturn.j2_j4_j6)
+        {
             check(name, value, true, "must be finite")?;
         }
-        for (name, value) in ["janus.gm_km3_s2", "epimetheus.gm_km3_s2"].into_iter().zip(satellite_gm_km3_s2) {
+        for (name, value) in ["janus.gm_km3_s2", "epimetheus.gm_km3_s2"]
+            .into_iter()
+            .zip(satellite_gm_km3_s2)
+        {
             check(name, value, value >= 0.0, "must be non-negative")?;
         }
-        Ok(SaturnSystemModel { saturn, satellite_gm_km3_s2, rings: None })
+        Ok(SaturnSystemModel {
+            saturn,
+            satellite_gm_km3_s2,
+            rings: None,
+        })
     }
 
     /// μ = G(M♄ + m) of the two-body problem of one satellite, for osculating elements.
@@ -372,7 +415,11 @@ impl SaturnSystemModel {
     /// Saturn-centred state (Janus r, v; Epimetheus r, v).
     pub fn barycentric_energy(&self, state: &[f64; 12]) -> f64 {
         let bary = self.barycentric(state);
-        let gms = [self.saturn.gm_km3_s2, self.satellite_gm_km3_s2[0], self.satellite_gm_km3_s2[1]];
+        let gms = [
+            self.saturn.gm_km3_s2,
+            self.satellite_gm_km3_s2[0],
+            self.satellite_gm_km3_s2[1],
+        ];
         let mut kinetic = 0.0;
         for (body, gm) in bary.iter().zip(gms) {
             kinetic += 0.5 * gm * (body[3] * body[3] + body[4] * body[4] + body[5] * body[5]);
@@ -389,17 +436,32 @@ impl SaturnSystemModel {
     /// G × z-component of the total barycentric angular momentum (km⁵/s³).
     pub fn barycentric_angular_momentum_z(&self, state: &[f64; 12]) -> f64 {
         let bary = self.barycentric(state);
-        let gms = [self.saturn.gm_km3_s2, self.satellite_gm_km3_s2[0], self.satellite_gm_km3_s2[1]];
-        bary.iter().zip(gms).map(|(b, gm)| gm * (b[0] * b[4] - b[1] * b[3])).sum()
+        let gms = [
+            self.saturn.gm_km3_s2,
+            self.satellite_gm_km3_s2[0],
+            self.satellite_gm_km3_s2[1],
+        ];
+        bary.iter()
+            .zip(gms)
+            .map(|(b, gm)| gm * (b[0] * b[4] - b[1] * b[3]))
+            .sum()
     }
 
     /// The 12-component Saturn-centred state of two bodies given by osculating elements
     /// (each with its own μ = G(M♄ + m)).
-    pub fn state_from_elements(&self, janus: &OsculatingElements, epimetheus: &OsculatingElements) -> Result<[f64; 12], NbodyError> {
+    pub fn state_from_elements(
+        &self,
+        janus: &OsculatingElements,
+        epimetheus: &OsculatingElements,
+    ) -> Result<[f64; 12], NbodyError> {
         let mut out = [0.0; 12];
         for (i, (body, el)) in Body::BOTH.into_iter().zip([janus, epimetheus]).enumerate() {
-            let s = elements_to_cartesian(el, self.two_body_mu_km3_s2(body))
-                .map_err(|source| NbodyError::Elements { body: body.name(), source })?;
+            let s = elements_to_cartesian(el, self.two_body_mu_km3_s2(body)).map_err(|source| {
+                NbodyError::Elements {
+                    body: body.name(),
+                    source,
+                }
+            })?;
             out[6 * i..6 * i + 3].copy_from_slice(&s.position_km);
             out[6 * i + 3..6 * i + 6].copy_from_slice(&s.velocity_km_s);
         }
@@ -452,7 +514,10 @@ pub fn synthetic_horseshoe_elements() -> [OsculatingElements; 2] {
         ascending_node_rad: 2.9,
         mean_longitude_rad: -2.0 + std::f64::consts::PI,
     };
-    [OsculatingElements::from_classical(&janus), OsculatingElements::from_classical(&epimetheus)]
+    [
+        OsculatingElements::from_classical(&janus),
+        OsculatingElements::from_classical(&epimetheus),
+    ]
 }
 
 /// Coefficients of the 8-node Gauss–Radau collocation scheme on [0, 1] (order 15).
@@ -500,7 +565,10 @@ mod double_double {
 
     fn quick_two_sum(a: f64, b: f64) -> Dd {
         let s = a + b;
-        Dd { hi: s, lo: b - (s - a) }
+        Dd {
+            hi: s,
+            lo: b - (s - a),
+        }
     }
 
     impl Dd {
@@ -524,7 +592,10 @@ mod double_double {
     impl Neg for Dd {
         type Output = Dd;
         fn neg(self) -> Dd {
-            Dd { hi: -self.hi, lo: -self.lo }
+            Dd {
+                hi: -self.hi,
+                lo: -self.lo,
+            }
         }
     }
     impl Sub for Dd {
@@ -763,7 +834,11 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
         step_s: f64,
     ) -> Result<Self, NbodyError> {
         if !(step_s.is_finite() && step_s != 0.0) {
-            return Err(NbodyError::InvalidParameter { parameter: "step_s", value: step_s, reason: "must be finite and non-zero" });
+            return Err(NbodyError::InvalidParameter {
+                parameter: "step_s",
+                value: step_s,
+                reason: "must be finite and non-zero",
+            });
         }
         let a0 = model.acceleration(start_time_s, &position);
         Ok(Propagator {
@@ -779,7 +854,10 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             start_acceleration: a0,
             previous_nodes: [a0; RADAU_NODES],
             has_history: false,
-            stats: PropagationStats { force_evaluations: 1, ..Default::default() },
+            stats: PropagationStats {
+                force_evaluations: 1,
+                ..Default::default()
+            },
             sweep_tolerance: None,
         })
     }
@@ -872,7 +950,8 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
                     for l in 0..RADAU_NODES {
                         sum += row[l] * acc[l][c];
                     }
-                    x[c] = self.position[c] + (drift_high[j][c] + (drift_low[j][c] + (h2 * sum + h2_low * sum)));
+                    x[c] =
+                        self.position[c] + (drift_high[j][c] + (drift_low[j][c] + (h2 * sum + h2_low * sum)));
                 }
                 let a_new = self.model.acceleration(t0 + sc.nodes[j] * h, &x);
                 for c in 0..D {
@@ -893,14 +972,20 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
                 break;
             }
             // The requested tolerance is reached.
-            if self.sweep_tolerance.is_some_and(|tolerance| last_relative <= tolerance) {
+            if self
+                .sweep_tolerance
+                .is_some_and(|tolerance| last_relative <= tolerance)
+            {
                 converged = true;
                 break;
             }
             previous_change = change;
         }
         if !converged && last_relative > 1e-13 {
-            return Err(NbodyError::NoConvergence { time_s: t0, relative_change: last_relative });
+            return Err(NbodyError::NoConvergence {
+                time_s: t0,
+                relative_change: last_relative,
+            });
         }
         for c in 0..D {
             let (mut dx_acc, mut dx_low) = (0.0, 0.0);
@@ -977,7 +1062,10 @@ mod tests {
             prop.step().unwrap();
         }
         let exact = elements_to_cartesian(&kepler_advance(&el, mu, prop.time_s()), mu).unwrap();
-        (0..3).map(|c| (prop.position()[c] - exact.position_km[c]).powi(2)).sum::<f64>().sqrt()
+        (0..3)
+            .map(|c| (prop.position()[c] - exact.position_km[c]).powi(2))
+            .sum::<f64>()
+            .sqrt()
     }
 
     #[test]
@@ -987,7 +1075,10 @@ mod tests {
         let coarse = kepler_error(16, 10, 0.5);
         let fine = kepler_error(32, 10, 0.5);
         let order = (coarse / fine).log2();
-        assert!(order > 13.0 && order < 17.0, "observed order {order} ({coarse:e} -> {fine:e})");
+        assert!(
+            order > 13.0 && order < 17.0,
+            "observed order {order} ({coarse:e} -> {fine:e})"
+        );
         // With a small step the error reaches the round-off floor of 10 orbits.
         assert!(kepler_error(64, 10, 0.01) < 1e-13);
     }
@@ -997,18 +1088,24 @@ mod tests {
         let sc = GaussRadau15::new();
         assert_eq!(sc.nodes[0], 0.0);
         for m in 0..=14 {
-            let q: f64 = (0..8).map(|l| (sc.velocity_weights[l] + sc.velocity_weights_low[l]) * sc.nodes[l].powi(m)).sum();
+            let q: f64 = (0..8)
+                .map(|l| (sc.velocity_weights[l] + sc.velocity_weights_low[l]) * sc.nodes[l].powi(m))
+                .sum();
             assert!((q - 1.0 / (m as f64 + 1.0)).abs() < 2e-16, "degree {m}: {q}");
         }
         for j in 1..8 {
             let t = sc.nodes[j];
             for m in 0..=7 {
-                let q: f64 = (0..8).map(|l| sc.node_position_matrix[j][l] * sc.nodes[l].powi(m)).sum();
+                let q: f64 = (0..8)
+                    .map(|l| sc.node_position_matrix[j][l] * sc.nodes[l].powi(m))
+                    .sum();
                 let exact = t.powi(m + 2) / ((m as f64 + 1.0) * (m as f64 + 2.0));
                 assert!((q - exact).abs() < 1e-15, "node {j}, degree {m}: {q} vs {exact}");
             }
             // The predictor reproduces polynomials of degree 7 at 1 + τⱼ.
-            let p: f64 = (0..8).map(|l| sc.predictor_matrix[j][l] * sc.nodes[l].powi(7)).sum();
+            let p: f64 = (0..8)
+                .map(|l| sc.predictor_matrix[j][l] * sc.nodes[l].powi(7))
+                .sum();
             assert!((p - (1.0 + t).powi(7)).abs() < 1e-11 * (1.0 + t).powi(7));
         }
     }
@@ -1027,13 +1124,21 @@ mod field_tests {
     use super::*;
 
     fn saturn_like() -> ZonalGravity {
-        ZonalGravity { gm_km3_s2: 3.79e7, reference_radius_km: 60_330.0, j2_j4_j6: [1.63e-2, -9.2e-4, 1.0e-4] }
+        ZonalGravity {
+            gm_km3_s2: 3.79e7,
+            reference_radius_km: 60_330.0,
+            j2_j4_j6: [1.63e-2, -9.2e-4, 1.0e-4],
+        }
     }
 
     #[test]
     fn closed_form_field_matches_legendre_recurrence() {
         let g = saturn_like();
-        for r in [[151_000.0, 2_000.0, 400.0], [70_000.0, -30_000.0, 40_000.0], [1e3, 2e3, 8e4]] {
+        for r in [
+            [151_000.0, 2_000.0, 400.0],
+            [70_000.0, -30_000.0, 40_000.0],
+            [1e3, 2e3, 8e4],
+        ] {
             let a = g.acceleration_km_s2(&r);
             let b = g.acceleration_by_recurrence_km_s2(&r);
             let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
@@ -1046,12 +1151,22 @@ mod field_tests {
     #[test]
     fn paired_field_is_bit_identical_to_the_single_point_field() {
         let g = saturn_like();
-        let points = [[151_000.0, 2_000.0, 400.0], [70_000.0, -30_000.0, 40_000.0], [-1e5, 3e4, -2e3], [1.2e5, -9e4, 1.0]];
+        let points = [
+            [151_000.0, 2_000.0, 400.0],
+            [70_000.0, -30_000.0, 40_000.0],
+            [-1e5, 3e4, -2e3],
+            [1.2e5, -9e4, 1.0],
+        ];
         for pair in points.windows(2) {
             let both = g.acceleration_pair_km_s2(&[pair[0], pair[1]]);
             for k in 0..2 {
                 let single = g.acceleration_km_s2(&pair[k]);
-                assert_eq!(both[k].map(f64::to_bits), single.map(f64::to_bits), "{:?}", pair[k]);
+                assert_eq!(
+                    both[k].map(f64::to_bits),
+                    single.map(f64::to_bits),
+                    "{:?}",
+                    pair[k]
+                );
             }
         }
     }
@@ -1069,8 +1184,13 @@ mod field_tests {
                 x[c] += k * d;
                 g.potential_km2_s2(&x)
             };
-            let grad = (-shifted(2.0) + 8.0 * shifted(1.0) - 8.0 * shifted(-1.0) + shifted(-2.0)) / (12.0 * d);
-            assert!((grad - a[c]).abs() < 1e-9 * a[c].abs().max(1e-6), "component {c}: {grad} vs {}", a[c]);
+            let grad =
+                (-shifted(2.0) + 8.0 * shifted(1.0) - 8.0 * shifted(-1.0) + shifted(-2.0)) / (12.0 * d);
+            assert!(
+                (grad - a[c]).abs() < 1e-9 * a[c].abs().max(1e-6),
+                "component {c}: {grad} vs {}",
+                a[c]
+            );
         }
     }
 }

@@ -85,7 +85,11 @@ impl BodyRepresentation {
 impl OrbitalRepresentation {
     /// The representation with the series of each body cut to `lengths` ([Janus, Epimetheus]).
     pub fn truncated(&self, lengths: &[SeriesLengths; 2], origin: impl Into<String>) -> Self {
-        OrbitalRepresentation { janus: self.janus.truncated(&lengths[0]), epimetheus: self.epimetheus.truncated(&lengths[1]), origin: origin.into() }
+        OrbitalRepresentation {
+            janus: self.janus.truncated(&lengths[0]),
+            epimetheus: self.epimetheus.truncated(&lengths[1]),
+            origin: origin.into(),
+        }
     }
 
     pub fn body(&self, body: Body) -> &BodyRepresentation {

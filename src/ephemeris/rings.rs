@@ -67,7 +67,12 @@ const QUADRATURE_POINTS: usize = 2048;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RingError {
     #[error("perturber `{name}`: {parameter} = {value} {reason}")]
-    BadPerturber { name: String, parameter: &'static str, value: f64, reason: String },
+    BadPerturber {
+        name: String,
+        parameter: &'static str,
+        value: f64,
+        reason: String,
+    },
 }
 
 /// One perturber as a ring.
@@ -104,7 +109,12 @@ fn ring_plane_potential_derivatives(ring: &PerturberRing, rho_km: f64) -> [f64; 
     let a = ring.radius_km;
     let b = laplace_b12_0_with_derivatives(rho_km / a);
     let scale = -ring.gm_km3_s2 / (2.0 * a);
-    [scale * b[0], scale * b[1] / a, scale * b[2] / (a * a), scale * b[3] / (a * a * a)]
+    [
+        scale * b[0],
+        scale * b[1] / a,
+        scale * b[2] / (a * a),
+        scale * b[3] / (a * a * a),
+    ]
 }
 
 /// A Chebyshev interpolant on an interval.
@@ -131,7 +141,11 @@ impl Chebyshev {
             })
             .collect();
         let largest = coefficients.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-        while coefficients.len() > 1 && coefficients.last().is_some_and(|c| c.abs() < truncation * largest) {
+        while coefficients.len() > 1
+            && coefficients
+                .last()
+                .is_some_and(|c| c.abs() < truncation * largest)
+        {
             coefficients.pop();
         }
         Chebyshev { lo, hi, coefficients }
@@ -203,7 +217,12 @@ fn chebyshev_to_monomial(c: &[f64]) -> Vec<f64> {
 
 impl FieldSeries {
     fn new(series: [&Chebyshev; 3]) -> Self {
-        let terms = series.iter().map(|c| c.coefficients.len()).max().unwrap_or(1).min(MAX_FIELD_TERMS);
+        let terms = series
+            .iter()
+            .map(|c| c.coefficients.len())
+            .max()
+            .unwrap_or(1)
+            .min(MAX_FIELD_TERMS);
         let monomials = series.map(|c| {
             let mut padded = c.coefficients.clone();
             padded.resize(terms, 0.0);
@@ -213,7 +232,12 @@ impl FieldSeries {
         for (k, c) in coefficients.iter_mut().enumerate().take(terms) {
             *c = [monomials[0][k], monomials[1][k], monomials[2][k], 0.0];
         }
-        FieldSeries { lo: series[0].lo, hi: series[0].hi, coefficients, terms }
+        FieldSeries {
+            lo: series[0].lo,
+            hi: series[0].hi,
+            coefficients,
+            terms,
+        }
     }
 
     /// (A′/ρ, B, dB/du) at two values of u = ρ² at once, by Horner's rule on both points in one
@@ -230,7 +254,13 @@ impl FieldSeries {
                 p1[i] = p1[i] * x1 + c[i];
             }
         }
-        let pick = |p: [f64; 4], x: f64| if x.abs() <= 1.0 { [p[0], p[1], p[2]] } else { [f64::NAN; 3] };
+        let pick = |p: [f64; 4], x: f64| {
+            if x.abs() <= 1.0 {
+                [p[0], p[1], p[2]]
+            } else {
+                [f64::NAN; 3]
+            }
+        };
         [pick(p0, x0), pick(p1, x1)]
     }
 }
@@ -249,7 +279,11 @@ impl RingField {
     pub fn from_perturbers(perturbers: &[Perturber]) -> Result<Self, RingError> {
         let rings = perturbers
             .iter()
-            .map(|p| PerturberRing { name: p.name.clone(), gm_km3_s2: p.gm_km3_s2, radius_km: p.semi_major_axis_km })
+            .map(|p| PerturberRing {
+                name: p.name.clone(),
+                gm_km3_s2: p.gm_km3_s2,
+                radius_km: p.semi_major_axis_km,
+            })
             .collect();
         Self::new(rings)
     }
@@ -258,12 +292,25 @@ impl RingField {
     pub fn new(rings: Vec<PerturberRing>) -> Result<Self, RingError> {
         let (lo, hi) = RING_DOMAIN_KM;
         for ring in &rings {
-            let bad = |parameter, value, reason: &str| RingError::BadPerturber { name: ring.name.clone(), parameter, value, reason: reason.into() };
+            let bad = |parameter, value, reason: &str| RingError::BadPerturber {
+                name: ring.name.clone(),
+                parameter,
+                value,
+                reason: reason.into(),
+            };
             if !(ring.gm_km3_s2.is_finite() && ring.gm_km3_s2 >= 0.0) {
-                return Err(bad("gm_km3_s2", ring.gm_km3_s2, "must be finite and non-negative"));
+                return Err(bad(
+                    "gm_km3_s2",
+                    ring.gm_km3_s2,
+                    "must be finite and non-negative",
+                ));
             }
             if !(ring.radius_km.is_finite() && ring.radius_km > 1.05 * hi) {
-                return Err(bad("semi_major_axis_km", ring.radius_km, &format!("must lie beyond the ring domain's outer edge {hi} km by 5 %")));
+                return Err(bad(
+                    "semi_major_axis_km",
+                    ring.radius_km,
+                    &format!("must lie beyond the ring domain's outer edge {hi} km by 5 %"),
+                ));
             }
         }
         let n = CHEBYSHEV_NODES;
@@ -287,11 +334,17 @@ impl RingField {
             columns[3][j] = curvature_slope / (2.0 * rho);
         }
         // The potential (energy checks only) is kept to round-off, the force to CHEBYSHEV_TRUNCATION.
-        let [potential, vertical_curvature_exact] = [&columns[0], &columns[2]].map(|values| Chebyshev::from_values(u_lo, u_hi, values, 1e-16));
-        let [slope_over_rho, vertical_curvature, curvature_per_u] =
-            [&columns[1], &columns[2], &columns[3]].map(|values| Chebyshev::from_values(u_lo, u_hi, values, CHEBYSHEV_TRUNCATION));
+        let [potential, vertical_curvature_exact] =
+            [&columns[0], &columns[2]].map(|values| Chebyshev::from_values(u_lo, u_hi, values, 1e-16));
+        let [slope_over_rho, vertical_curvature, curvature_per_u] = [&columns[1], &columns[2], &columns[3]]
+            .map(|values| Chebyshev::from_values(u_lo, u_hi, values, CHEBYSHEV_TRUNCATION));
         let field = FieldSeries::new([&slope_over_rho, &vertical_curvature, &curvature_per_u]);
-        Ok(RingField { rings, potential, vertical_curvature: vertical_curvature_exact, field })
+        Ok(RingField {
+            rings,
+            potential,
+            vertical_curvature: vertical_curvature_exact,
+            field,
+        })
     }
 
     /// Potential Φ (km²/s², negative convention: the field is −∇Φ) at a Saturn-centred point.
@@ -314,7 +367,11 @@ impl RingField {
         for k in 0..2 {
             let [slope_over_rho, curvature, curvature_per_u] = series[k];
             let radial_over_rho = -(slope_over_rho + curvature_per_u * r_km[k][2] * r_km[k][2]);
-            out[k] = [radial_over_rho * r_km[k][0], radial_over_rho * r_km[k][1], -curvature * r_km[k][2]];
+            out[k] = [
+                radial_over_rho * r_km[k][0],
+                radial_over_rho * r_km[k][1],
+                -curvature * r_km[k][2],
+            ];
         }
         out
     }
@@ -332,7 +389,11 @@ mod tests {
     use super::*;
 
     fn mimas() -> PerturberRing {
-        PerturberRing { name: "Mimas".into(), gm_km3_s2: 2.5026, radius_km: 185_539.0 }
+        PerturberRing {
+            name: "Mimas".into(),
+            gm_km3_s2: 2.5026,
+            radius_km: 185_539.0,
+        }
     }
 
     #[test]
@@ -352,7 +413,10 @@ mod tests {
             let plus = laplace_b12_0_with_derivatives(0.82 + h)[order - 1];
             let minus = laplace_b12_0_with_derivatives(0.82 - h)[order - 1];
             let centre = laplace_b12_0_with_derivatives(0.82)[order];
-            assert!(((plus - minus) / (2.0 * h) / centre - 1.0).abs() < 1e-6, "order {order}");
+            assert!(
+                ((plus - minus) / (2.0 * h) / centre - 1.0).abs() < 1e-6,
+                "order {order}"
+            );
         }
     }
 
@@ -369,7 +433,11 @@ mod tests {
             let numeric = -(field.potential_km2_s2(&p) - field.potential_km2_s2(&m)) / (2.0 * h);
             // Central differences of the round-off-accurate potential against the force
             // truncated at 1e-7 of its largest coefficient.
-            assert!((numeric - g[c]).abs() < 1e-6 * g.iter().fold(0.0f64, |a, v| a.max(v.abs())), "component {c}: {numeric} vs {}", g[c]);
+            assert!(
+                (numeric - g[c]).abs() < 1e-6 * g.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+                "component {c}: {numeric} vs {}",
+                g[c]
+            );
         }
         assert!(field.acceleration_km_s2(&[160_000.0, 0.0, 0.0])[0].is_nan());
         assert!(field.acceleration_km_s2(&[0.0, 143_000.0, 0.0])[1].is_nan());
@@ -378,7 +446,11 @@ mod tests {
     #[test]
     fn monomial_form_equals_the_chebyshev_series() {
         let c = [0.7, -0.2, 0.05, 0.01, -0.003];
-        let series = Chebyshev { lo: -1.0, hi: 1.0, coefficients: c.to_vec() };
+        let series = Chebyshev {
+            lo: -1.0,
+            hi: 1.0,
+            coefficients: c.to_vec(),
+        };
         let m = chebyshev_to_monomial(&c);
         for x in [-1.0, -0.3, 0.0, 0.45, 1.0] {
             let horner = m.iter().rev().fold(0.0, |acc, v| acc * x + v);
@@ -390,13 +462,24 @@ mod tests {
     fn the_pair_evaluation_is_two_single_evaluations() {
         let field = RingField::new(vec![mimas()]).unwrap();
         let (a, b) = ([150_000.0, 2_000.0, -300.0], [-100_000.0, 114_000.0, 800.0]);
-        assert_eq!(field.acceleration_pair_km_s2(&[a, b]), [field.acceleration_km_s2(&a), field.acceleration_km_s2(&b)]);
+        assert_eq!(
+            field.acceleration_pair_km_s2(&[a, b]),
+            [field.acceleration_km_s2(&a), field.acceleration_km_s2(&b)]
+        );
         eprintln!("polynomial terms: {}", field.field.terms);
     }
 
     #[test]
     fn a_ring_inside_the_domain_is_refused_with_its_name() {
-        let err = RingField::new(vec![PerturberRing { name: "Pandora".into(), gm_km3_s2: 1e-3, radius_km: 141_700.0 }]).unwrap_err();
-        assert!(err.to_string().contains("Pandora") && err.to_string().contains("semi_major_axis_km"), "{err}");
+        let err = RingField::new(vec![PerturberRing {
+            name: "Pandora".into(),
+            gm_km3_s2: 1e-3,
+            radius_km: 141_700.0,
+        }])
+        .unwrap_err();
+        assert!(
+            err.to_string().contains("Pandora") && err.to_string().contains("semi_major_axis_km"),
+            "{err}"
+        );
     }
 }

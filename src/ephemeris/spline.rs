@@ -25,10 +25,18 @@
 pub enum SplineError {
     /// The requested time lies outside the sampled span.
     #[error("time {time_days} d is outside the grid [{start_days}, {end_days}] d")]
-    OutsideGrid { time_days: f64, start_days: f64, end_days: f64 },
+    OutsideGrid {
+        time_days: f64,
+        start_days: f64,
+        end_days: f64,
+    },
     /// The grid definition is unusable.
     #[error("invalid grid parameter `{parameter}` = {value}: {reason}")]
-    InvalidGrid { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidGrid {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// Fewer than two samples.
     #[error("a spline needs at least 2 samples, got {samples}")]
     TooFewSamples { samples: usize },
@@ -37,7 +45,11 @@ pub enum SplineError {
     LengthMismatch { grid_len: usize, values_len: usize },
     /// A sample is NaN or infinite.
     #[error("sample {index}, component {component} is not finite ({value})")]
-    NonFiniteSample { index: usize, component: usize, value: f64 },
+    NonFiniteSample {
+        index: usize,
+        component: usize,
+        value: f64,
+    },
 }
 
 /// A uniform time grid tᵢ = start + i·step, i = 0..len, in days from J2000 (TDB).
@@ -52,15 +64,31 @@ impl UniformGrid {
     /// A grid of `len` epochs from `start_days` with spacing `step_days` (> 0).
     pub fn new(start_days: f64, step_days: f64, len: usize) -> Result<Self, SplineError> {
         if !start_days.is_finite() {
-            return Err(SplineError::InvalidGrid { parameter: "start_days", value: start_days, reason: "must be finite" });
+            return Err(SplineError::InvalidGrid {
+                parameter: "start_days",
+                value: start_days,
+                reason: "must be finite",
+            });
         }
         if !(step_days.is_finite() && step_days > 0.0) {
-            return Err(SplineError::InvalidGrid { parameter: "step_days", value: step_days, reason: "must be positive and finite" });
+            return Err(SplineError::InvalidGrid {
+                parameter: "step_days",
+                value: step_days,
+                reason: "must be positive and finite",
+            });
         }
         if len == 0 {
-            return Err(SplineError::InvalidGrid { parameter: "len", value: 0.0, reason: "must be at least 1" });
+            return Err(SplineError::InvalidGrid {
+                parameter: "len",
+                value: 0.0,
+                reason: "must be at least 1",
+            });
         }
-        Ok(UniformGrid { start_days, step_days, len })
+        Ok(UniformGrid {
+            start_days,
+            step_days,
+            len,
+        })
     }
     /// First epoch (days from J2000).
     pub fn start_days(&self) -> f64 {
@@ -89,7 +117,11 @@ impl UniformGrid {
     /// The cell [tᵢ, tᵢ₊₁] holding `time_days` and the fraction u ∈ [0, 1] inside it
     /// (the last cell is closed on the right). Needs at least two epochs.
     pub fn locate(&self, time_days: f64) -> Result<(usize, f64), SplineError> {
-        let outside = || SplineError::OutsideGrid { time_days, start_days: self.start_days, end_days: self.end_days() };
+        let outside = || SplineError::OutsideGrid {
+            time_days,
+            start_days: self.start_days,
+            end_days: self.end_days(),
+        };
         if self.len < 2 || !time_days.is_finite() {
             return Err(outside());
         }
@@ -118,14 +150,23 @@ impl<const N: usize> NaturalCubicSpline<N> {
     /// Builds the spline through `values[i]` at `grid.time_days(i)`.
     pub fn new(grid: UniformGrid, values: Vec<[f64; N]>) -> Result<Self, SplineError> {
         if values.len() != grid.len() {
-            return Err(SplineError::LengthMismatch { grid_len: grid.len(), values_len: values.len() });
+            return Err(SplineError::LengthMismatch {
+                grid_len: grid.len(),
+                values_len: values.len(),
+            });
         }
         if values.len() < 2 {
-            return Err(SplineError::TooFewSamples { samples: values.len() });
+            return Err(SplineError::TooFewSamples {
+                samples: values.len(),
+            });
         }
         for (index, row) in values.iter().enumerate() {
             if let Some(component) = row.iter().position(|v| !v.is_finite()) {
-                return Err(SplineError::NonFiniteSample { index, component, value: row[component] });
+                return Err(SplineError::NonFiniteSample {
+                    index,
+                    component,
+                    value: row[component],
+                });
             }
         }
         let n = values.len();
@@ -158,7 +199,11 @@ impl<const N: usize> NaturalCubicSpline<N> {
             }
             second[0] = [0.0; N];
         }
-        Ok(NaturalCubicSpline { grid, values, second_derivatives: second })
+        Ok(NaturalCubicSpline {
+            grid,
+            values,
+            second_derivatives: second,
+        })
     }
 
     /// The sampling grid.
@@ -271,14 +316,26 @@ mod tests {
             let t = s.grid().time_days(i);
             let (_, left) = s.evaluate_with_derivative(t - 1e-12).unwrap();
             let (_, right) = s.evaluate_with_derivative(t).unwrap();
-            assert!((left[0] - right[0]).abs() < 1e-9, "node {i}: {} vs {}", left[0], right[0]);
+            assert!(
+                (left[0] - right[0]).abs() < 1e-9,
+                "node {i}: {} vs {}",
+                left[0],
+                right[0]
+            );
         }
         // Second derivative continuous: one-sided second differences on each side of a node agree.
         let t = s.grid().time_days(10);
         let e = 1e-4;
-        let left = (s.evaluate(t).unwrap()[0] - 2.0 * s.evaluate(t - e).unwrap()[0] + s.evaluate(t - 2.0 * e).unwrap()[0]) / (e * e);
-        let right = (s.evaluate(t + 2.0 * e).unwrap()[0] - 2.0 * s.evaluate(t + e).unwrap()[0] + s.evaluate(t).unwrap()[0]) / (e * e);
-        assert!((left - s.second_derivatives[10][0]).abs() < 1e-2 && (right - s.second_derivatives[10][0]).abs() < 1e-2);
+        let left = (s.evaluate(t).unwrap()[0] - 2.0 * s.evaluate(t - e).unwrap()[0]
+            + s.evaluate(t - 2.0 * e).unwrap()[0])
+            / (e * e);
+        let right = (s.evaluate(t + 2.0 * e).unwrap()[0] - 2.0 * s.evaluate(t + e).unwrap()[0]
+            + s.evaluate(t).unwrap()[0])
+            / (e * e);
+        assert!(
+            (left - s.second_derivatives[10][0]).abs() < 1e-2
+                && (right - s.second_derivatives[10][0]).abs() < 1e-2
+        );
     }
 
     #[test]
@@ -299,14 +356,24 @@ mod tests {
         let s = sampled(1.0, 5, |t| t);
         assert!(matches!(s.evaluate(-0.5), Err(SplineError::OutsideGrid { .. })));
         assert!(matches!(s.evaluate(4.5), Err(SplineError::OutsideGrid { .. })));
-        assert!(matches!(s.evaluate(f64::NAN), Err(SplineError::OutsideGrid { .. })));
+        assert!(matches!(
+            s.evaluate(f64::NAN),
+            Err(SplineError::OutsideGrid { .. })
+        ));
         assert!(s.evaluate(4.0).is_ok() && s.evaluate(0.0).is_ok());
         let grid = UniformGrid::new(0.0, 1.0, 3).unwrap();
         assert!(matches!(
             NaturalCubicSpline::new(grid, vec![[0.0], [f64::NAN], [1.0]]),
-            Err(SplineError::NonFiniteSample { index: 1, component: 0, .. })
+            Err(SplineError::NonFiniteSample {
+                index: 1,
+                component: 0,
+                ..
+            })
         ));
-        assert!(matches!(NaturalCubicSpline::new(grid, vec![[0.0]]), Err(SplineError::LengthMismatch { .. })));
+        assert!(matches!(
+            NaturalCubicSpline::new(grid, vec![[0.0]]),
+            Err(SplineError::LengthMismatch { .. })
+        ));
         assert!(UniformGrid::new(0.0, -1.0, 3).is_err());
     }
 }

@@ -38,9 +38,9 @@ use crate::frames::FrameId;
 use crate::units::{J2000_JD, SECONDS_PER_DAY};
 
 use super::{
-    check_states, check_uniform_grid, first_misaligned_epoch, GridDefect, JanusEpimetheusTables,
-    StateDefect, StateTable, EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID, MAX_NEIGHBOUR_RELATIVE_JUMP,
-    MIN_SAMPLES_PER_ORBIT, SATURN_BARYCENTRE_NAIF_ID, SATURN_GM_FOR_CHECKS_KM3_S2, SATURN_NAIF_ID,
+    check_states, check_uniform_grid, first_misaligned_epoch, GridDefect, JanusEpimetheusTables, StateDefect,
+    StateTable, EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID, MAX_NEIGHBOUR_RELATIVE_JUMP, MIN_SAMPLES_PER_ORBIT,
+    SATURN_BARYCENTRE_NAIF_ID, SATURN_GM_FOR_CHECKS_KM3_S2, SATURN_NAIF_ID,
 };
 use crate::elements::ElementsError;
 
@@ -398,9 +398,7 @@ pub fn read_horizons_file(path: impl AsRef<Path>) -> Result<HorizonsTable, Horiz
 
 /// Reads a HORIZONS vector table and rotates its states into Saturn's equatorial frame of J2000
 /// (the paper's frame, [`FrameId::SaturnEquatorJ2000`]).
-pub fn read_horizons_saturn_equatorial(
-    path: impl AsRef<Path>,
-) -> Result<StateTable, HorizonsError> {
+pub fn read_horizons_saturn_equatorial(path: impl AsRef<Path>) -> Result<StateTable, HorizonsError> {
     let table = read_horizons_file(path)?;
     Ok(table.states.rotated_to(FrameId::SaturnEquatorJ2000))
 }
@@ -496,9 +494,7 @@ pub fn parse_horizons_vectors(text: &str, file: &Path) -> Result<HorizonsTable, 
     };
     let raw = match layout {
         TableLayout::Plain => parse_plain_records(&ctx, &data_lines, end_marker_line)?,
-        TableLayout::Csv => {
-            parse_csv_records(&ctx, &data_lines, header_entries.column_names.as_ref())?
-        }
+        TableLayout::Csv => parse_csv_records(&ctx, &data_lines, header_entries.column_names.as_ref())?,
     };
     check_time_column(&ctx, &raw)?;
 
@@ -537,43 +533,46 @@ pub fn parse_horizons_vectors(text: &str, file: &Path) -> Result<HorizonsTable, 
 }
 
 /// [`check_states`] on the converted states, naming the file and line of the defect.
-fn check_physical_states(
-    ctx: &Context,
-    states: &StateTable,
-    raw: &[RawRecord],
-) -> Result<(), HorizonsError> {
+fn check_physical_states(ctx: &Context, states: &StateTable, raw: &[RawRecord]) -> Result<(), HorizonsError> {
     let jd = |index: usize| states.times_tdb_days_from_j2000[index] + J2000_JD;
     match check_states(states, SATURN_GM_FOR_CHECKS_KM3_S2) {
         Ok(()) => Ok(()),
-        Err(StateDefect::Jump { index, quantity, value, neighbour_value, relative_jump, isolated }) => {
-            Err(HorizonsError::Outlier {
-                file: ctx.path(),
-                line: raw[index].line,
-                jd_tdb: jd(index),
-                quantity,
-                value,
-                neighbour_value,
-                relative_jump,
-                isolated,
-            })
-        }
+        Err(StateDefect::Jump {
+            index,
+            quantity,
+            value,
+            neighbour_value,
+            relative_jump,
+            isolated,
+        }) => Err(HorizonsError::Outlier {
+            file: ctx.path(),
+            line: raw[index].line,
+            jd_tdb: jd(index),
+            quantity,
+            value,
+            neighbour_value,
+            relative_jump,
+            isolated,
+        }),
         Err(StateDefect::Elements { index, source }) => Err(HorizonsError::Elements {
             file: ctx.path(),
             line: raw[index].line,
             jd_tdb: jd(index),
             source,
         }),
-        Err(StateDefect::CoarseSampling { step_days, period_days, first_radius_km }) => {
-            Err(HorizonsError::CoarseSampling {
-                file: ctx.path(),
-                line: raw[1].line,
-                step_days,
-                period_days,
-                first_radius_km,
-                gm_km3_s2: SATURN_GM_FOR_CHECKS_KM3_S2,
-                min_samples_per_orbit: MIN_SAMPLES_PER_ORBIT,
-            })
-        }
+        Err(StateDefect::CoarseSampling {
+            step_days,
+            period_days,
+            first_radius_km,
+        }) => Err(HorizonsError::CoarseSampling {
+            file: ctx.path(),
+            line: raw[1].line,
+            step_days,
+            period_days,
+            first_radius_km,
+            gm_km3_s2: SATURN_GM_FOR_CHECKS_KM3_S2,
+            min_samples_per_orbit: MIN_SAMPLES_PER_ORBIT,
+        }),
     }
 }
 
@@ -648,8 +647,7 @@ fn parse_header(
 
     let (target_body_line, target_body) =
         entry("Target body name").ok_or_else(|| missing("Target body name"))?;
-    let (centre_line, centre_body) =
-        entry("Center body name").ok_or_else(|| missing("Center body name"))?;
+    let (centre_line, centre_body) = entry("Center body name").ok_or_else(|| missing("Center body name"))?;
     check_centre(ctx, centre_line, &centre_body)?;
     if let Some((site_line, site)) = entry("Center-site name") {
         if !site.eq_ignore_ascii_case("BODY CENTER") {
@@ -716,9 +714,13 @@ fn check_centre(ctx: &Context, line: usize, centre: &str) -> Result<(), Horizons
         Some(SATURN_BARYCENTRE_NAIF_ID) => Err(refuse(
             "the Saturn system barycentre (6) is ~290 km from Saturn's centre; request centre 699 (@699)",
         )),
-        Some(_) => Err(refuse("states must be relative to Saturn's body centre, NAIF 699 (@699)")),
+        Some(_) => Err(refuse(
+            "states must be relative to Saturn's body centre, NAIF 699 (@699)",
+        )),
         None if name.eq_ignore_ascii_case("Saturn") => Ok(()),
-        None => Err(refuse("states must be relative to Saturn's body centre, NAIF 699 (@699)")),
+        None => Err(refuse(
+            "states must be relative to Saturn's body centre, NAIF 699 (@699)",
+        )),
     }
 }
 
@@ -863,8 +865,7 @@ fn key_value_pairs(line: &str) -> Vec<(&str, Option<&str>)> {
 
 /// True when a plain-layout line starts with a field name (`X`, `VX`, `LT`) rather than a JD.
 fn is_field_line(line: &str) -> bool {
-    line.trim_start()
-        .starts_with(|c: char| c.is_ascii_alphabetic())
+    line.trim_start().starts_with(|c: char| c.is_ascii_alphabetic())
 }
 
 /// Reads the three numbers named `keys` from a plain-layout line.
@@ -888,9 +889,7 @@ fn parse_labelled_triple(
                 found: found_key.to_string(),
             });
         }
-        let text = value
-            .as_deref()
-            .ok_or_else(|| ctx.truncated(line_number, key))?;
+        let text = value.as_deref().ok_or_else(|| ctx.truncated(line_number, key))?;
         values[k] = parse_number(text).ok_or_else(|| ctx.non_numeric(line_number, key, text))?;
     }
     if let Some((extra, _)) = pairs.get(3) {
@@ -908,19 +907,17 @@ fn parse_labelled_triple(
 fn parse_epoch_line(ctx: &Context, line_number: usize, line: &str) -> Result<f64, HorizonsError> {
     let (jd_text, calendar) = line.split_once('=').unwrap_or((line, ""));
     let jd_text = jd_text.trim();
-    let days = parse_jd_as_days_from_j2000(jd_text)
-        .ok_or_else(|| ctx.non_numeric(line_number, "JDTDB", jd_text))?;
+    let days =
+        parse_jd_as_days_from_j2000(jd_text).ok_or_else(|| ctx.non_numeric(line_number, "JDTDB", jd_text))?;
     let scale = calendar.split_whitespace().last();
     match scale {
         None => Err(ctx.truncated(line_number, "calendar date and time scale")),
         Some("TDB") => Ok(days),
-        Some(s) if s.chars().all(|c| c.is_ascii_alphabetic()) => {
-            Err(HorizonsError::UnsupportedTimeScale {
-                file: ctx.path(),
-                line: line_number,
-                found: s.to_string(),
-            })
-        }
+        Some(s) if s.chars().all(|c| c.is_ascii_alphabetic()) => Err(HorizonsError::UnsupportedTimeScale {
+            file: ctx.path(),
+            line: line_number,
+            found: s.to_string(),
+        }),
         Some(_) => Err(ctx.truncated(line_number, "time scale after the calendar date")),
     }
 }
@@ -963,8 +960,7 @@ fn parse_plain_records(
         let (position_line, position_text) = next_field_line(1, "X")?;
         let position = parse_labelled_triple(ctx, position_line, position_text, ["X", "Y", "Z"])?;
         let (velocity_line, velocity_text) = next_field_line(2, "VX")?;
-        let velocity =
-            parse_labelled_triple(ctx, velocity_line, velocity_text, ["VX", "VY", "VZ"])?;
+        let velocity = parse_labelled_triple(ctx, velocity_line, velocity_text, ["VX", "VY", "VZ"])?;
         i += 3;
         if let Some(&(extra_line, extra_text)) = data_lines.get(i) {
             if is_field_line(extra_text) {
@@ -1000,16 +996,7 @@ fn csv_columns(
     ctx: &Context,
     column_names: Option<&(usize, Vec<String>)>,
 ) -> Result<CsvColumns, HorizonsError> {
-    let default_names = [
-        "JDTDB",
-        "Calendar Date (TDB)",
-        "X",
-        "Y",
-        "Z",
-        "VX",
-        "VY",
-        "VZ",
-    ];
+    let default_names = ["JDTDB", "Calendar Date (TDB)", "X", "Y", "Z", "VX", "VY", "VZ"];
     let (names_line, names): (usize, Vec<String>) = match column_names {
         Some((line, names)) => (*line, names.clone()),
         None => (0, default_names.iter().map(|s| s.to_string()).collect()),
@@ -1140,10 +1127,7 @@ mod tests {
     fn jd_parse_keeps_fraction_digits() {
         let d = parse_jd_as_days_from_j2000("2451545.041666667").unwrap();
         assert!((d - 0.041666667).abs() < 1e-17);
-        assert_eq!(
-            parse_jd_as_days_from_j2000("2433282.500000000"),
-            Some(-18262.5)
-        );
+        assert_eq!(parse_jd_as_days_from_j2000("2433282.500000000"), Some(-18262.5));
         assert_eq!(parse_jd_as_days_from_j2000("2451545"), Some(0.0));
         assert_eq!(parse_jd_as_days_from_j2000("24515x5.0"), None);
         assert_eq!(parse_jd_as_days_from_j2000("-1.5"), None);

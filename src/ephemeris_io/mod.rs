@@ -123,17 +123,30 @@ pub fn check_states(table: &StateTable, gm_km3_s2: f64) -> Result<(), StateDefec
     for (index, (&position_km, &velocity_km_s)) in
         table.positions_km.iter().zip(&table.velocities_km_s).enumerate()
     {
-        cartesian_to_elements(&CartesianState { position_km, velocity_km_s }, gm_km3_s2)
-            .map_err(|source| StateDefect::Elements { index, source })?;
+        cartesian_to_elements(
+            &CartesianState {
+                position_km,
+                velocity_km_s,
+            },
+            gm_km3_s2,
+        )
+        .map_err(|source| StateDefect::Elements { index, source })?;
     }
     if let (Some(&first_radius_km), Some(step_days)) = (
         radii.first(),
-        table.times_tdb_days_from_j2000.get(1).map(|t1| t1 - table.times_tdb_days_from_j2000[0]),
+        table
+            .times_tdb_days_from_j2000
+            .get(1)
+            .map(|t1| t1 - table.times_tdb_days_from_j2000[0]),
     ) {
         let period_days =
             2.0 * std::f64::consts::PI * (first_radius_km.powi(3) / gm_km3_s2).sqrt() / SECONDS_PER_DAY;
         if !(step_days <= period_days / MIN_SAMPLES_PER_ORBIT) {
-            return Err(StateDefect::CoarseSampling { step_days, period_days, first_radius_km });
+            return Err(StateDefect::CoarseSampling {
+                step_days,
+                period_days,
+                first_radius_km,
+            });
         }
     }
     Ok(())
@@ -141,7 +154,13 @@ pub fn check_states(table: &StateTable, gm_km3_s2: f64) -> Result<(), StateDefec
 
 /// The first record whose value jumps from its neighbour(s), see [`StateDefect::Jump`].
 fn first_jump(quantity: &'static str, values: &[f64]) -> Option<StateDefect> {
-    let relative = |a: f64, b: f64| if b == 0.0 { f64::INFINITY } else { (a / b - 1.0).abs() };
+    let relative = |a: f64, b: f64| {
+        if b == 0.0 {
+            f64::INFINITY
+        } else {
+            (a / b - 1.0).abs()
+        }
+    };
     let jumps = |a: f64, b: f64| !(relative(a, b) <= MAX_NEIGHBOUR_RELATIVE_JUMP);
     let k = (1..values.len()).find(|&k| jumps(values[k], values[k - 1]))?;
     // Record k differs from record k−1: k is the outlier when it also differs from k+1, record 0
@@ -241,7 +260,11 @@ pub fn check_span(
     if unmet.is_empty() {
         Ok(())
     } else {
-        Err(SpanError { origin: origin.to_string(), covered_days, unmet })
+        Err(SpanError {
+            origin: origin.to_string(),
+            covered_days,
+            unmet,
+        })
     }
 }
 
@@ -272,10 +295,13 @@ pub fn file_sha256(path: &Path) -> std::io::Result<String> {
     let digest = crate::cache::sha256_hex(&bytes);
     // The stamp of the bytes read: taken again, so a write between metadata and read is not memoised.
     let metadata = std::fs::metadata(path)?;
-    let old_enough = SystemTime::now().duration_since(stamp.1).is_ok_and(|age| age >= DIGEST_MEMO_MIN_AGE);
+    let old_enough = SystemTime::now()
+        .duration_since(stamp.1)
+        .is_ok_and(|age| age >= DIGEST_MEMO_MIN_AGE);
     if old_enough && (metadata.len(), metadata.modified()?) == stamp && metadata.len() == bytes.len() as u64 {
         if let Ok(mut memo) = FILE_DIGESTS.lock() {
-            memo.get_or_insert_with(HashMap::new).insert(path.to_path_buf(), (stamp.0, stamp.1, digest.clone()));
+            memo.get_or_insert_with(HashMap::new)
+                .insert(path.to_path_buf(), (stamp.0, stamp.1, digest.clone()));
         }
     }
     Ok(digest)
@@ -314,7 +340,10 @@ impl StateTable {
 
     /// First and last epochs, days from J2000 (`None` for an empty table).
     pub fn span_days(&self) -> Option<(f64, f64)> {
-        Some((*self.times_tdb_days_from_j2000.first()?, *self.times_tdb_days_from_j2000.last()?))
+        Some((
+            *self.times_tdb_days_from_j2000.first()?,
+            *self.times_tdb_days_from_j2000.last()?,
+        ))
     }
 
     /// The same states with their components in `target` (a constant rotation: positions and
@@ -409,11 +438,7 @@ pub fn check_uniform_grid(times_days: &[f64]) -> Result<(), GridDefect> {
 
 /// First index where two time columns differ by more than `tolerance_days`, or where one ends
 /// before the other (then the index is the shorter length).
-pub fn first_misaligned_epoch(
-    a_days: &[f64],
-    b_days: &[f64],
-    tolerance_days: f64,
-) -> Option<usize> {
+pub fn first_misaligned_epoch(a_days: &[f64], b_days: &[f64], tolerance_days: f64) -> Option<usize> {
     let common = a_days.len().min(b_days.len());
     (0..common)
         .find(|&i| (a_days[i] - b_days[i]).abs() > tolerance_days)
@@ -465,10 +490,7 @@ mod tests {
     fn misalignment_is_found_at_first_differing_or_missing_epoch() {
         let a = [0.0, 1.0, 2.0, 3.0];
         assert_eq!(first_misaligned_epoch(&a, &a, 1e-9), None);
-        assert_eq!(
-            first_misaligned_epoch(&a, &[0.0, 1.0, 2.5, 3.0], 1e-9),
-            Some(2)
-        );
+        assert_eq!(first_misaligned_epoch(&a, &[0.0, 1.0, 2.5, 3.0], 1e-9), Some(2));
         assert_eq!(first_misaligned_epoch(&a, &a[..3], 1e-9), Some(3));
     }
 }
@@ -488,24 +510,43 @@ pub enum ConversionError {
 
 /// The aligned Janus and Epimetheus tables (in Saturn's equatorial frame) as the
 /// [`crate::ephemeris::SampledEphemeris`] every downstream computation uses.
-pub fn to_sampled_ephemeris(tables: &JanusEpimetheusTables) -> Result<crate::ephemeris::SampledEphemeris, ConversionError> {
+pub fn to_sampled_ephemeris(
+    tables: &JanusEpimetheusTables,
+) -> Result<crate::ephemeris::SampledEphemeris, ConversionError> {
     for t in [&tables.janus, &tables.epimetheus] {
         if t.frame != FrameId::SaturnEquatorJ2000 {
-            return Err(ConversionError::WrongFrame { body: t.body.clone(), frame: t.frame.name() });
+            return Err(ConversionError::WrongFrame {
+                body: t.body.clone(),
+                frame: t.frame.name(),
+            });
         }
     }
     let (j, e) = (&tables.janus, &tables.epimetheus);
     if j.len() != e.len() {
-        return Err(ConversionError::Lengths { janus: j.len(), epimetheus: e.len() });
+        return Err(ConversionError::Lengths {
+            janus: j.len(),
+            epimetheus: e.len(),
+        });
     }
     let n = j.len();
     let times = &j.times_tdb_days_from_j2000;
-    let step = if n > 1 { (times[n - 1] - times[0]) / (n as f64 - 1.0) } else { 1.0 };
+    let step = if n > 1 {
+        (times[n - 1] - times[0]) / (n as f64 - 1.0)
+    } else {
+        1.0
+    };
     let grid = crate::ephemeris::UniformGrid::new(times[0], step, n)?;
     let states = (0..n)
         .map(|i| {
-            let (rj, vj, re, ve) = (j.positions_km[i], j.velocities_km_s[i], e.positions_km[i], e.velocities_km_s[i]);
-            [rj[0], rj[1], rj[2], vj[0], vj[1], vj[2], re[0], re[1], re[2], ve[0], ve[1], ve[2]]
+            let (rj, vj, re, ve) = (
+                j.positions_km[i],
+                j.velocities_km_s[i],
+                e.positions_km[i],
+                e.velocities_km_s[i],
+            );
+            [
+                rj[0], rj[1], rj[2], vj[0], vj[1], vj[2], re[0], re[1], re[2], ve[0], ve[1], ve[2],
+            ]
         })
         .collect();
     Ok(crate::ephemeris::SampledEphemeris::new(grid, states)?)

@@ -172,12 +172,7 @@ pub fn read_spk_janus_epimetheus(
     let almanac = load_checked(kernel_paths, &ids, sampling)?;
     Ok(JanusEpimetheusTables {
         janus: sample_relative_to_saturn(&almanac, kernel_paths, JANUS_NAIF_ID, sampling)?,
-        epimetheus: sample_relative_to_saturn(
-            &almanac,
-            kernel_paths,
-            EPIMETHEUS_NAIF_ID,
-            sampling,
-        )?,
+        epimetheus: sample_relative_to_saturn(&almanac, kernel_paths, EPIMETHEUS_NAIF_ID, sampling)?,
     })
 }
 
@@ -510,13 +505,7 @@ mod tests {
 
     /// Circular motion of radius `radius_km` and angular rate `rate_rad_s` in a plane tilted by
     /// `tilt_rad` about x, as a 6-vector (km, km/s) at TDB second `t_s`.
-    fn circular_state(
-        radius_km: f64,
-        rate_rad_s: f64,
-        tilt_rad: f64,
-        phase_rad: f64,
-        t_s: f64,
-    ) -> [f64; 6] {
+    fn circular_state(radius_km: f64, rate_rad_s: f64, tilt_rad: f64, phase_rad: f64, t_s: f64) -> [f64; 6] {
         let (s, c) = (rate_rad_s * t_s + phase_rad).sin_cos();
         let (st, ct) = tilt_rad.sin_cos();
         let (x, y) = (radius_km * c, radius_km * s);
@@ -584,8 +573,7 @@ mod tests {
         let started = std::time::Instant::now();
         let pair = read_spk_janus_epimetheus(std::slice::from_ref(&path), &sampling).unwrap();
         let elapsed = started.elapsed();
-        let to_saturn_frame =
-            crate::frames::rotation_between(FrameId::Icrf, FrameId::SaturnEquatorJ2000);
+        let to_saturn_frame = crate::frames::rotation_between(FrameId::Icrf, FrameId::SaturnEquatorJ2000);
         let mut worst_km = 0.0_f64;
         let mut worst_km_s = 0.0_f64;
         for (table, body) in [
@@ -602,8 +590,7 @@ mod tests {
                 let expected_v = crate::frames::rotate_vector(&to_saturn_frame, relative_v);
                 for k in 0..3 {
                     worst_km = worst_km.max((table.positions_km[i][k] - expected_r[k]).abs());
-                    worst_km_s =
-                        worst_km_s.max((table.velocities_km_s[i][k] - expected_v[k]).abs());
+                    worst_km_s = worst_km_s.max((table.velocities_km_s[i][k] - expected_v[k]).abs());
                 }
             }
         }
@@ -679,11 +666,7 @@ mod tests {
     fn grid_epochs_reach_anise_as_exact_et_seconds() {
         // anise evaluates kernels at `to_et_seconds()`; it must give back t · 86400 exactly.
         for t in [-18_262.5, -1.0 + 1.0 / 1440.0, 0.0, 0.5, 1.0, 18_262.5] {
-            assert_eq!(
-                epoch_of(t).to_et_seconds(),
-                t * SECONDS_PER_DAY,
-                "t = {t} d"
-            );
+            assert_eq!(epoch_of(t).to_et_seconds(), t * SECONDS_PER_DAY, "t = {t} d");
         }
         let grid = hourly_day();
         assert!((grid.end_tdb_days_from_j2000() - 1.0).abs() < 1e-15);

@@ -44,13 +44,19 @@ pub const MIN_SAMPLES: usize = 16;
 
 fn check_grid(start: f64, step: f64, n: usize) -> Result<(), NaffError> {
     if n < MIN_SAMPLES {
-        return Err(NaffError::TooFewSamples { found: n, needed: MIN_SAMPLES });
+        return Err(NaffError::TooFewSamples {
+            found: n,
+            needed: MIN_SAMPLES,
+        });
     }
     if !(step.is_finite() && step > 0.0) {
         return Err(NaffError::BadStep { step });
     }
     if !start.is_finite() {
-        return Err(NaffError::NonFinite { index: 0, what: "time" });
+        return Err(NaffError::NonFinite {
+            index: 0,
+            what: "time",
+        });
     }
     Ok(())
 }
@@ -58,20 +64,34 @@ fn check_grid(start: f64, step: f64, n: usize) -> Result<(), NaffError> {
 /// Checks that `times` is strictly increasing and uniform; returns (start, step).
 pub fn uniform_grid_of(times: &[f64]) -> Result<(f64, f64), NaffError> {
     if times.len() < MIN_SAMPLES {
-        return Err(NaffError::TooFewSamples { found: times.len(), needed: MIN_SAMPLES });
+        return Err(NaffError::TooFewSamples {
+            found: times.len(),
+            needed: MIN_SAMPLES,
+        });
     }
     if let Some(i) = times.iter().position(|t| !t.is_finite()) {
-        return Err(NaffError::NonFinite { index: i, what: "time" });
+        return Err(NaffError::NonFinite {
+            index: i,
+            what: "time",
+        });
     }
     let n = times.len();
     let step = (times[n - 1] - times[0]) / (n as f64 - 1.0);
     for i in 1..n {
         let dt = times[i] - times[i - 1];
         if dt <= 0.0 {
-            return Err(NaffError::NotIncreasing { index: i, previous: times[i - 1], time: times[i] });
+            return Err(NaffError::NotIncreasing {
+                index: i,
+                previous: times[i - 1],
+                time: times[i],
+            });
         }
         if (dt - step).abs() > 1e-6 * step {
-            return Err(NaffError::NotUniform { index: i, step: dt, expected: step });
+            return Err(NaffError::NotUniform {
+                index: i,
+                step: dt,
+                expected: step,
+            });
         }
     }
     Ok((times[0], step))
@@ -82,22 +102,42 @@ impl Signal {
     pub fn real(start: f64, step: f64, values: Vec<f64>) -> Result<Self, NaffError> {
         check_grid(start, step, values.len())?;
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err(NaffError::NonFinite { index: i, what: "value" });
+            return Err(NaffError::NonFinite {
+                index: i,
+                what: "value",
+            });
         }
-        Ok(Signal { start, step, values: SignalValues::Real(values) })
+        Ok(Signal {
+            start,
+            step,
+            values: SignalValues::Real(values),
+        })
     }
     /// A complex signal sampled at `start + j·step`.
     pub fn complex(start: f64, step: f64, values: Vec<Complex64>) -> Result<Self, NaffError> {
         check_grid(start, step, values.len())?;
-        if let Some(i) = values.iter().position(|v| !(v.re.is_finite() && v.im.is_finite())) {
-            return Err(NaffError::NonFinite { index: i, what: "value" });
+        if let Some(i) = values
+            .iter()
+            .position(|v| !(v.re.is_finite() && v.im.is_finite()))
+        {
+            return Err(NaffError::NonFinite {
+                index: i,
+                what: "value",
+            });
         }
-        Ok(Signal { start, step, values: SignalValues::Complex(values) })
+        Ok(Signal {
+            start,
+            step,
+            values: SignalValues::Complex(values),
+        })
     }
     /// A real signal at explicit times, which must be uniform and increasing.
     pub fn real_at(times: &[f64], values: Vec<f64>) -> Result<Self, NaffError> {
         if times.len() != values.len() {
-            return Err(NaffError::LengthMismatch { times: times.len(), values: values.len() });
+            return Err(NaffError::LengthMismatch {
+                times: times.len(),
+                values: values.len(),
+            });
         }
         let (start, step) = uniform_grid_of(times)?;
         Self::real(start, step, values)
@@ -105,7 +145,10 @@ impl Signal {
     /// A complex signal at explicit times, which must be uniform and increasing.
     pub fn complex_at(times: &[f64], values: Vec<Complex64>) -> Result<Self, NaffError> {
         if times.len() != values.len() {
-            return Err(NaffError::LengthMismatch { times: times.len(), values: values.len() });
+            return Err(NaffError::LengthMismatch {
+                times: times.len(),
+                values: values.len(),
+            });
         }
         let (start, step) = uniform_grid_of(times)?;
         Self::complex(start, step, values)
@@ -209,7 +252,11 @@ pub enum StopReason {
     AmplitudeFloor { frequency: f64, modulus: f64 },
     /// The next frequency fell within the resolution limit of a kept one (it is not kept):
     /// the two cannot be separated on this span.
-    CloseFrequencies { candidate: f64, existing: f64, separation_resolutions: f64 },
+    CloseFrequencies {
+        candidate: f64,
+        existing: f64,
+        separation_resolutions: f64,
+    },
     /// Nothing measurable is left in the remainder.
     Exhausted,
 }
@@ -245,7 +292,11 @@ impl Spectrum {
     /// Terms sorted by decreasing modulus (ties broken by frequency, for determinism).
     pub fn by_amplitude(&self) -> Vec<Term> {
         let mut t = self.terms.clone();
-        t.sort_by(|a, b| b.modulus().total_cmp(&a.modulus()).then(a.frequency.total_cmp(&b.frequency)));
+        t.sort_by(|a, b| {
+            b.modulus()
+                .total_cmp(&a.modulus())
+                .then(a.frequency.total_cmp(&b.frequency))
+        });
         t
     }
 }
@@ -253,15 +304,27 @@ impl Spectrum {
 /// Runs NAFF on a signal.
 pub fn analyse(signal: &Signal, options: &NaffOptions) -> Result<Spectrum, NaffError> {
     if options.window_order == 0 {
-        return Err(NaffError::BadOption { name: "window_order", reason: "must be at least 1".into() });
+        return Err(NaffError::BadOption {
+            name: "window_order",
+            reason: "must be at least 1".into(),
+        });
     }
     if options.max_terms == 0 {
-        return Err(NaffError::BadOption { name: "max_terms", reason: "must be at least 1".into() });
+        return Err(NaffError::BadOption {
+            name: "max_terms",
+            reason: "must be at least 1".into(),
+        });
     }
     if !(options.min_separation_resolutions >= 0.0) {
-        return Err(NaffError::BadOption { name: "min_separation_resolutions", reason: "must be ≥ 0".into() });
+        return Err(NaffError::BadOption {
+            name: "min_separation_resolutions",
+            reason: "must be ≥ 0".into(),
+        });
     }
-    let grid = CentredGrid { n: signal.len(), dt: signal.step };
+    let grid = CentredGrid {
+        n: signal.len(),
+        dt: signal.step,
+    };
     let window = HanningWindow::new(grid, options.window_order);
     let centre = signal.centre();
     let span = (signal.start, signal.start + grid.span());
@@ -273,9 +336,20 @@ pub fn analyse(signal: &Signal, options: &NaffOptions) -> Result<Spectrum, NaffE
     let shift = options.epoch - centre;
     let terms = terms
         .into_iter()
-        .map(|(w, a)| Term { frequency: w, amplitude: a * Complex64::from_polar(1.0, w * shift) })
+        .map(|(w, a)| Term {
+            frequency: w,
+            amplitude: a * Complex64::from_polar(1.0, w * shift),
+        })
         .collect();
-    Ok(Spectrum { kind: signal.kind(), terms, stop, epoch: options.epoch, resolution: grid.frequency_resolution(), span, relative_residual })
+    Ok(Spectrum {
+        kind: signal.kind(),
+        terms,
+        stop,
+        epoch: options.epoch,
+        resolution: grid.frequency_resolution(),
+        span,
+        relative_residual,
+    })
 }
 
 /// Solves the symmetric positive system G x = b (Cholesky, LU as fallback).
@@ -316,13 +390,29 @@ fn newton_maximise<P>(
         } else {
             hi = w;
         }
-        let newton = if curvature < 0.0 { w - slope / curvature } else { f64::NAN };
+        let newton = if curvature < 0.0 {
+            w - slope / curvature
+        } else {
+            f64::NAN
+        };
         if newton.is_finite() && (newton - w).abs() <= tolerance * scale {
-            return NewtonResult { frequency: newton.clamp(lo.min(w), hi.max(w)), evaluated_at: w, evaluation };
+            return NewtonResult {
+                frequency: newton.clamp(lo.min(w), hi.max(w)),
+                evaluated_at: w,
+                evaluation,
+            };
         }
-        let next = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        let next = if newton.is_finite() && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         if hi - lo <= 1e-12 * scale || evaluations >= MAX_NEWTON_EVALUATIONS {
-            return NewtonResult { frequency: next, evaluated_at: w, evaluation };
+            return NewtonResult {
+                frequency: next,
+                evaluated_at: w,
+                evaluation,
+            };
         }
         w = next;
         evaluations += 1;
@@ -367,7 +457,9 @@ mod real {
         let k = m.freqs.len();
         let wt = |x: f64| window.transform(x);
         // Even block: cosines (a constant is the cosine at ω = 0).
-        let g_even = DMatrix::from_fn(k, k, |i, j| 0.5 * (wt(m.freqs[i] - m.freqs[j]) + wt(m.freqs[i] + m.freqs[j])));
+        let g_even = DMatrix::from_fn(k, k, |i, j| {
+            0.5 * (wt(m.freqs[i] - m.freqs[j]) + wt(m.freqs[i] + m.freqs[j]))
+        });
         let b_even = DVector::from_fn(k, |i, _| m.rhs[i].0);
         let c = solve_symmetric(g_even, b_even)?;
         // Odd block: sines, for ω > 0 only.
@@ -378,7 +470,11 @@ mod real {
             0.5 * (wt(m.freqs[i] - m.freqs[j]) - wt(m.freqs[i] + m.freqs[j]))
         });
         let b_odd = DVector::from_fn(ko, |a, _| m.rhs[odd[a]].1);
-        let s = if ko > 0 { solve_symmetric(g_odd, b_odd)? } else { DVector::zeros(0) };
+        let s = if ko > 0 {
+            solve_symmetric(g_odd, b_odd)?
+        } else {
+            DVector::zeros(0)
+        };
         m.cos_coef = c.iter().copied().collect();
         m.sin_coef = vec![0.0; k];
         for (a, &i) in odd.iter().enumerate() {
@@ -423,7 +519,10 @@ mod real {
     fn model_sums(window: &HanningWindow, m: &Model, skip: Option<usize>, omega: f64) -> (f64, f64) {
         let (mut c, mut s) = (0.0, 0.0);
         for j in (0..m.freqs.len()).filter(|&j| Some(j) != skip) {
-            let (minus, plus) = (window.transform(omega - m.freqs[j]), window.transform(omega + m.freqs[j]));
+            let (minus, plus) = (
+                window.transform(omega - m.freqs[j]),
+                window.transform(omega + m.freqs[j]),
+            );
             c += m.cos_coef[j] * 0.5 * (minus + plus);
             s += m.sin_coef[j] * 0.5 * (minus - plus);
         }
@@ -457,7 +556,13 @@ mod real {
 
     /// Re-locates each frequency on the signal with every other term removed, then
     /// re-projects; repeats until no frequency moves (at most `sweeps` times).
-    fn refine_all(window: &HanningWindow, signal: &[f64], m: &mut Model, r: &mut Vec<f64>, sweeps: usize) -> Result<(), NaffError> {
+    fn refine_all(
+        window: &HanningWindow,
+        signal: &[f64],
+        m: &mut Model,
+        r: &mut Vec<f64>,
+        sweeps: usize,
+    ) -> Result<(), NaffError> {
         let resolution = window.grid().frequency_resolution();
         residual(window, signal, m, r);
         for _ in 0..sweeps {
@@ -470,7 +575,14 @@ mod real {
                 }
                 // The remainder with term i put back (in closed form).
                 let term = (m.freqs[i], m.cos_coef[i], m.sin_coef[i]);
-                let found = refine(window, r, Some(term), m.freqs[i], 0.5 * resolution, FINE_TOLERANCE);
+                let found = refine(
+                    window,
+                    r,
+                    Some(term),
+                    m.freqs[i],
+                    0.5 * resolution,
+                    FINE_TOLERANCE,
+                );
                 largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
                 new_freqs[i] = found.frequency;
                 new_rhs[i] = signal_sums(window, signal, m, Some(i), &found);
@@ -494,10 +606,19 @@ mod real {
         let grid = window.grid();
         let resolution = grid.frequency_resolution();
         let mut seeder = SpectrumSeeder::new(grid.n);
-        let mut m = Model { freqs: vec![], cos_coef: vec![], sin_coef: vec![], rhs: vec![] };
+        let mut m = Model {
+            freqs: vec![],
+            cos_coef: vec![],
+            sin_coef: vec![],
+            rhs: vec![],
+        };
         let mut r = signal.to_vec();
         let signal_power = weighted_power(window, signal);
-        let search_tolerance = if options.refinement_sweeps > 0 { SEARCH_TOLERANCE } else { FINE_TOLERANCE };
+        let search_tolerance = if options.refinement_sweeps > 0 {
+            SEARCH_TOLERANCE
+        } else {
+            FINE_TOLERANCE
+        };
         let stop;
         let mut retried = false;
         loop {
@@ -517,7 +638,11 @@ mod real {
                 let found = refine(window, &r, None, seed, 2.0 * bin, search_tolerance);
                 (found.frequency, signal_sums(window, signal, &m, None, &found))
             };
-            if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {
+            if let Some(&near) = m
+                .freqs
+                .iter()
+                .min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs()))
+            {
                 let sep = (near - w).abs() / resolution;
                 if sep < options.min_separation_resolutions {
                     // Perhaps only the leftover of a term located with the coarse search
@@ -527,7 +652,11 @@ mod real {
                         refine_all(window, signal, &mut m, &mut r, options.refinement_sweeps)?;
                         continue;
                     }
-                    stop = StopReason::CloseFrequencies { candidate: w, existing: near, separation_resolutions: sep };
+                    stop = StopReason::CloseFrequencies {
+                        candidate: w,
+                        existing: near,
+                        separation_resolutions: sep,
+                    };
                     break;
                 }
             }
@@ -541,7 +670,10 @@ mod real {
                 m.freqs.pop();
                 m.rhs.pop();
                 solve(window, &mut m)?;
-                stop = StopReason::AmplitudeFloor { frequency: w, modulus };
+                stop = StopReason::AmplitudeFloor {
+                    frequency: w,
+                    modulus,
+                };
                 break;
             }
             residual(window, signal, &m, &mut r);
@@ -594,13 +726,20 @@ mod complex {
         tolerance: f64,
     ) -> NewtonResult<fourier::ComplexProjection> {
         let resolution = window.grid().frequency_resolution();
-        newton_maximise(seed - half_width, seed + half_width, seed, resolution, tolerance, |w| {
-            let mut p = fourier::complex_projection(window, data, w);
-            if let Some((frequency, a)) = added {
-                p = p.plus_term(window, w, frequency, a);
-            }
-            (p.slope(), p.curvature(), p)
-        })
+        newton_maximise(
+            seed - half_width,
+            seed + half_width,
+            seed,
+            resolution,
+            tolerance,
+            |w| {
+                let mut p = fourier::complex_projection(window, data, w);
+                if let Some((frequency, a)) = added {
+                    p = p.plus_term(window, w, frequency, a);
+                }
+                (p.slope(), p.curvature(), p)
+            },
+        )
     }
 
     /// <signal, e^{iωτ}> at the frequency `found` located on data = signal − (model terms
@@ -627,12 +766,23 @@ mod complex {
     }
 
     fn weighted_power(window: &HanningWindow, data: &[Complex64]) -> f64 {
-        window.weights().iter().zip(data).map(|(w, d)| w * d.norm_sqr()).sum()
+        window
+            .weights()
+            .iter()
+            .zip(data)
+            .map(|(w, d)| w * d.norm_sqr())
+            .sum()
     }
 
     /// Re-locates each frequency on the signal with every other term removed, then
     /// re-projects; repeats until no frequency moves (at most `sweeps` times).
-    fn refine_all(window: &HanningWindow, signal: &[Complex64], m: &mut Model, r: &mut Vec<Complex64>, sweeps: usize) -> Result<(), NaffError> {
+    fn refine_all(
+        window: &HanningWindow,
+        signal: &[Complex64],
+        m: &mut Model,
+        r: &mut Vec<Complex64>,
+        sweeps: usize,
+    ) -> Result<(), NaffError> {
         let resolution = window.grid().frequency_resolution();
         residual(window, signal, m, r);
         for _ in 0..sweeps {
@@ -641,7 +791,14 @@ mod complex {
             let mut new_rhs = m.rhs.clone();
             for i in 0..m.freqs.len() {
                 // The remainder with term i put back (in closed form).
-                let found = refine(window, r, Some((m.freqs[i], m.amps[i])), m.freqs[i], 0.5 * resolution, FINE_TOLERANCE);
+                let found = refine(
+                    window,
+                    r,
+                    Some((m.freqs[i], m.amps[i])),
+                    m.freqs[i],
+                    0.5 * resolution,
+                    FINE_TOLERANCE,
+                );
                 largest_change = largest_change.max((found.frequency - m.freqs[i]).abs() / resolution);
                 new_freqs[i] = found.frequency;
                 new_rhs[i] = signal_sum(window, signal, m, Some(i), &found);
@@ -665,10 +822,18 @@ mod complex {
         let grid = window.grid();
         let resolution = grid.frequency_resolution();
         let mut seeder = SpectrumSeeder::new(grid.n);
-        let mut m = Model { freqs: vec![], amps: vec![], rhs: vec![] };
+        let mut m = Model {
+            freqs: vec![],
+            amps: vec![],
+            rhs: vec![],
+        };
         let mut r = signal.to_vec();
         let signal_power = weighted_power(window, signal);
-        let search_tolerance = if options.refinement_sweeps > 0 { SEARCH_TOLERANCE } else { FINE_TOLERANCE };
+        let search_tolerance = if options.refinement_sweeps > 0 {
+            SEARCH_TOLERANCE
+        } else {
+            FINE_TOLERANCE
+        };
         let stop;
         let mut retried = false;
         loop {
@@ -684,7 +849,11 @@ mod complex {
             let found = refine(window, &r, None, seed, 2.0 * bin, search_tolerance);
             let w = found.frequency;
             let rhs = signal_sum(window, signal, &m, None, &found);
-            if let Some(&near) = m.freqs.iter().min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs())) {
+            if let Some(&near) = m
+                .freqs
+                .iter()
+                .min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs()))
+            {
                 let sep = (near - w).abs() / resolution;
                 if sep < options.min_separation_resolutions {
                     // Perhaps only the leftover of a term located with the coarse search
@@ -694,7 +863,11 @@ mod complex {
                         refine_all(window, signal, &mut m, &mut r, options.refinement_sweeps)?;
                         continue;
                     }
-                    stop = StopReason::CloseFrequencies { candidate: w, existing: near, separation_resolutions: sep };
+                    stop = StopReason::CloseFrequencies {
+                        candidate: w,
+                        existing: near,
+                        separation_resolutions: sep,
+                    };
                     break;
                 }
             }
@@ -707,7 +880,10 @@ mod complex {
                 m.freqs.pop();
                 m.rhs.pop();
                 solve(window, &mut m)?;
-                stop = StopReason::AmplitudeFloor { frequency: w, modulus };
+                stop = StopReason::AmplitudeFloor {
+                    frequency: w,
+                    modulus,
+                };
                 break;
             }
             residual(window, signal, &m, &mut r);
@@ -717,6 +893,10 @@ mod complex {
         }
         refine_all(window, signal, &mut m, &mut r, options.refinement_sweeps)?;
         let rel = (weighted_power(window, &r) / signal_power).sqrt();
-        Ok((m.freqs.iter().copied().zip(m.amps.iter().copied()).collect(), stop, rel))
+        Ok((
+            m.freqs.iter().copied().zip(m.amps.iter().copied()).collect(),
+            stop,
+            rel,
+        ))
     }
 }

@@ -47,7 +47,11 @@ pub struct Identification {
 impl Identification {
     /// The combination as a key fragment, e.g. `1,0,-1`.
     pub fn key(&self) -> String {
-        self.coefficients.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(",")
+        self.coefficients
+            .iter()
+            .map(|k| k.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
     }
     /// Sum of |k_i|.
     pub fn order(&self) -> i32 {
@@ -61,7 +65,11 @@ pub const PHASE_TOLERANCE_RAD: f64 = 20.0 * PI / 180.0;
 impl CombinationSpace {
     /// A search space; `bounds` must have one range per fundamental.
     pub fn new(fundamentals: Vec<Fundamental>, bounds: Vec<(i32, i32)>) -> Self {
-        assert_eq!(fundamentals.len(), bounds.len(), "one integer range per fundamental");
+        assert_eq!(
+            fundamentals.len(),
+            bounds.len(),
+            "one integer range per fundamental"
+        );
         CombinationSpace { fundamentals, bounds }
     }
 
@@ -97,9 +105,17 @@ impl CombinationSpace {
     pub fn identify(&self, frequency: f64, phase_rad: Option<f64>, tolerance: f64) -> Option<Identification> {
         let mut found: Vec<(Vec<i32>, f64, f64)> = vec![];
         self.for_each_combination(|k| {
-            let f: f64 = k.iter().zip(&self.fundamentals).map(|(&ki, m)| ki as f64 * m.frequency).sum();
+            let f: f64 = k
+                .iter()
+                .zip(&self.fundamentals)
+                .map(|(&ki, m)| ki as f64 * m.frequency)
+                .sum();
             if (frequency - f).abs() <= tolerance {
-                let ph: f64 = k.iter().zip(&self.fundamentals).map(|(&ki, m)| ki as f64 * m.phase_rad).sum();
+                let ph: f64 = k
+                    .iter()
+                    .zip(&self.fundamentals)
+                    .map(|(&ki, m)| ki as f64 * m.phase_rad)
+                    .sum();
                 found.push((k.to_vec(), f, wrap_pi(ph)));
             }
         });
@@ -120,7 +136,13 @@ impl CombinationSpace {
                 .then(a.0.cmp(&b.0))
         });
         let (k, f, ph) = found.swap_remove(0);
-        Some(Identification { coefficients: k, predicted_frequency: f, residual: frequency - f, predicted_phase_rad: ph, candidates })
+        Some(Identification {
+            coefficients: k,
+            predicted_frequency: f,
+            residual: frequency - f,
+            predicted_phase_rad: ph,
+            candidates,
+        })
     }
 }
 
@@ -152,16 +174,27 @@ pub struct SignedTerm {
 
 /// Folds a term (modulus, phase of the cosine or exponential form, rad) into the signed
 /// convention of a table, relative to a reference phase (that of its combination).
-pub fn fold_to_convention(modulus: f64, phase_rad: f64, convention: SeriesConvention, reference_phase_rad: f64) -> SignedTerm {
+pub fn fold_to_convention(
+    modulus: f64,
+    phase_rad: f64,
+    convention: SeriesConvention,
+    reference_phase_rad: f64,
+) -> SignedTerm {
     // |A| cos(x + θ) = |A| sin(x + θ + π/2).
     let theta = match convention {
         SeriesConvention::Sine => phase_rad + FRAC_PI_2,
         SeriesConvention::Cosine | SeriesConvention::Exponential => phase_rad,
     };
     if wrap_pi(theta - reference_phase_rad).abs() <= FRAC_PI_2 {
-        SignedTerm { amplitude: modulus, phase_rad: wrap_pi(theta) }
+        SignedTerm {
+            amplitude: modulus,
+            phase_rad: wrap_pi(theta),
+        }
     } else {
-        SignedTerm { amplitude: -modulus, phase_rad: wrap_pi(theta + PI) }
+        SignedTerm {
+            amplitude: -modulus,
+            phase_rad: wrap_pi(theta + PI),
+        }
     }
 }
 
@@ -172,10 +205,26 @@ mod tests {
     fn space() -> CombinationSpace {
         CombinationSpace::new(
             vec![
-                Fundamental { name: "lambda".into(), frequency: 3304.0, phase_rad: -2.0 },
-                Fundamental { name: "phi".into(), frequency: 0.78, phase_rad: 3.1 },
-                Fundamental { name: "varpi_J".into(), frequency: 13.0909, phase_rad: 2.25 },
-                Fundamental { name: "varpi_E".into(), frequency: 13.0929, phase_rad: -2.12 },
+                Fundamental {
+                    name: "lambda".into(),
+                    frequency: 3304.0,
+                    phase_rad: -2.0,
+                },
+                Fundamental {
+                    name: "phi".into(),
+                    frequency: 0.78,
+                    phase_rad: 3.1,
+                },
+                Fundamental {
+                    name: "varpi_J".into(),
+                    frequency: 13.0909,
+                    phase_rad: 2.25,
+                },
+                Fundamental {
+                    name: "varpi_E".into(),
+                    frequency: 13.0929,
+                    phase_rad: -2.12,
+                },
             ],
             vec![(-1, 1), (-25, 25), (-1, 1), (-1, 1)],
         )
@@ -198,7 +247,9 @@ mod tests {
         assert_eq!(id.coefficients, vec![1, 0, 0, -1]);
         assert!(id.candidates >= 2);
         // Half a turn away (a negative amplitude) is the same identification.
-        let id2 = s.identify(3304.0 - 13.0929, Some(wrap_pi(phase + PI)), 0.01).unwrap();
+        let id2 = s
+            .identify(3304.0 - 13.0929, Some(wrap_pi(phase + PI)), 0.01)
+            .unwrap();
         assert_eq!(id2.coefficients, vec![1, 0, 0, -1]);
     }
 

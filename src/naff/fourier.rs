@@ -167,9 +167,17 @@ impl ComplexProjection {
 pub fn complex_projection(window: &HanningWindow, data: &[Complex64], omega: f64) -> ComplexProjection {
     debug_assert_eq!(data.len(), window.grid().n);
     let t = complex_moments_dispatched(window, data, omega);
-    let (s0, s1, s2) = (Complex64::new(t[0], t[1]), Complex64::new(t[2], t[3]), Complex64::new(t[4], t[5]));
+    let (s0, s1, s2) = (
+        Complex64::new(t[0], t[1]),
+        Complex64::new(t[2], t[3]),
+        Complex64::new(t[4], t[5]),
+    );
     let minus_i = Complex64::new(0.0, -1.0);
-    ComplexProjection { value: s0, d1: minus_i * s1, d2: -s2 }
+    ComplexProjection {
+        value: s0,
+        d1: minus_i * s1,
+        d2: -s2,
+    }
 }
 
 dispatched!(fn complex_moments_dispatched(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f64; 6] = complex_moments);
@@ -196,7 +204,14 @@ fn complex_moments(window: &HanningWindow, data: &[Complex64], omega: f64) -> [f
     for j in tail_start(grid)..grid.n {
         let tau = grid.tau(j);
         let z = data[j] * w[j] * Complex64::from_polar(1.0, -omega * tau);
-        let moments = [z.re, z.im, tau * z.re, tau * z.im, tau * tau * z.re, tau * tau * z.im];
+        let moments = [
+            z.re,
+            z.im,
+            tau * z.re,
+            tau * z.im,
+            tau * tau * z.re,
+            tau * tau * z.im,
+        ];
         for (total, m) in t.iter_mut().zip(moments) {
             *total += m;
         }
@@ -227,7 +242,10 @@ impl CosSinSums {
     /// Sums of the sum of the two signals.
     pub fn plus(&self, other: &CosSinSums) -> CosSinSums {
         let add = |a: [f64; 3], b: [f64; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-        CosSinSums { cos: add(self.cos, other.cos), sin: add(self.sin, other.sin) }
+        CosSinSums {
+            cos: add(self.cos, other.cos),
+            sin: add(self.sin, other.sin),
+        }
     }
 }
 
@@ -236,7 +254,10 @@ pub fn real_sums_with_derivatives(window: &HanningWindow, data: &[f64], omega: f
     debug_assert_eq!(data.len(), window.grid().n);
     let [c0, s0, c1, s1, c2, s2] = real_moments_dispatched(window, data, omega);
     // C' = −Σ w d τ sin, C'' = −Σ w d τ² cos; S' = Σ w d τ cos, S'' = −Σ w d τ² sin.
-    CosSinSums { cos: [c0, -s1, -c2], sin: [s0, c1, -s2] }
+    CosSinSums {
+        cos: [c0, -s1, -c2],
+        sin: [s0, c1, -s2],
+    }
 }
 
 /// Projection of real data on the pair (cos ωτ, sin ωτ), with derivatives, for the
@@ -266,13 +287,19 @@ impl RealProjection {
         let part = |x: f64, xp: f64, xpp: f64, g: f64, gp: f64, gpp: f64| -> (f64, f64, f64) {
             let e = x * x / g;
             let e1 = 2.0 * x * xp / g - x * x * gp / (g * g);
-            let e2 = 2.0 * xp * xp / g + 2.0 * x * xpp / g - 4.0 * x * xp * gp / (g * g) - x * x * gpp / (g * g)
-                + 2.0 * x * x * gp * gp / (g * g * g);
+            let e2 =
+                2.0 * xp * xp / g + 2.0 * x * xpp / g - 4.0 * x * xp * gp / (g * g) - x * x * gpp / (g * g)
+                    + 2.0 * x * x * gp * gp / (g * g * g);
             (e, e1, e2)
         };
         let (ec, ec1, ec2) = part(c, cp, cpp, gc, gcp, gcpp);
         let (es, es1, es2) = part(s, sp, spp, gs, gsp, gspp);
-        RealProjection { energy: ec + es, d1: ec1 + es1, d2: ec2 + es2, sums }
+        RealProjection {
+            energy: ec + es,
+            d1: ec1 + es1,
+            d2: ec2 + es2,
+            sums,
+        }
     }
 
     /// (C, S) at ω + δ, by their second-order Taylor expansion about the ω of the
@@ -292,7 +319,11 @@ impl ComplexProjection {
     /// a·W(ω − ω_t) (closed form, with its derivatives).
     pub fn plus_term(&self, window: &HanningWindow, omega: f64, term_frequency: f64, a: Complex64) -> Self {
         let (w0, w1, w2) = window.transform_with_derivatives(omega - term_frequency);
-        ComplexProjection { value: self.value + a * w0, d1: self.d1 + a * w1, d2: self.d2 + a * w2 }
+        ComplexProjection {
+            value: self.value + a * w0,
+            d1: self.d1 + a * w1,
+            d2: self.d2 + a * w2,
+        }
     }
 }
 
@@ -345,7 +376,12 @@ mod avx2 {
     fn load(values: &[f64]) -> [__m256d; HALVES] {
         let lanes = &values[..LANES];
         // SAFETY: each load reads 4 values inside `lanes`, which holds LANES = 8.
-        unsafe { [_mm256_loadu_pd(lanes.as_ptr()), _mm256_loadu_pd(lanes[4..].as_ptr())] }
+        unsafe {
+            [
+                _mm256_loadu_pd(lanes.as_ptr()),
+                _mm256_loadu_pd(lanes[4..].as_ptr()),
+            ]
+        }
     }
 
     /// Stores into the first LANES values of `values` (which must hold that many).
@@ -364,12 +400,21 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     fn lane_phase_vectors(omega: f64, dt: f64) -> ([__m256d; HALVES], [__m256d; HALVES], __m256d, __m256d) {
         let (lane_cos, lane_sin, step_cos, step_sin) = lane_phases(omega, dt);
-        (load(&lane_cos), load(&lane_sin), _mm256_set1_pd(step_cos), _mm256_set1_pd(step_sin))
+        (
+            load(&lane_cos),
+            load(&lane_sin),
+            _mm256_set1_pd(step_cos),
+            _mm256_set1_pd(step_sin),
+        )
     }
 
     /// cos and sin of ω(τ + l·dt) for the lanes, from cos, sin ωτ (the anchor of a block).
     #[target_feature(enable = "avx2")]
-    fn anchored(omega_tau: f64, lc: &[__m256d; HALVES], ls: &[__m256d; HALVES]) -> ([__m256d; HALVES], [__m256d; HALVES]) {
+    fn anchored(
+        omega_tau: f64,
+        lc: &[__m256d; HALVES],
+        ls: &[__m256d; HALVES],
+    ) -> ([__m256d; HALVES], [__m256d; HALVES]) {
         let (s0, c0) = omega_tau.sin_cos();
         let (vc0, vs0) = (_mm256_set1_pd(c0), _mm256_set1_pd(s0));
         let mut cs = [_mm256_setzero_pd(); HALVES];
@@ -395,7 +440,10 @@ mod avx2 {
                 let j0 = base + i * LANES;
                 let mut o = load(&out[j0..]);
                 for h in 0..HALVES {
-                    o[h] = _mm256_add_pd(o[h], _mm256_add_pd(_mm256_mul_pd(vc, cs[h]), _mm256_mul_pd(vs, sn[h])));
+                    o[h] = _mm256_add_pd(
+                        o[h],
+                        _mm256_add_pd(_mm256_mul_pd(vc, cs[h]), _mm256_mul_pd(vs, sn[h])),
+                    );
                     let next = _mm256_sub_pd(_mm256_mul_pd(cs[h], vsc), _mm256_mul_pd(sn[h], vss));
                     sn[h] = _mm256_add_pd(_mm256_mul_pd(sn[h], vsc), _mm256_mul_pd(cs[h], vss));
                     cs[h] = next;
@@ -502,7 +550,14 @@ fn real_sums(window: &HanningWindow, data: &[f64], omega: f64) -> [f64; 2] {
 }
 
 /// Adds `scale · Σ_k (c_k cos ω_k τ_j + s_k sin ω_k τ_j)` to `out[j]` for every sample.
-pub fn add_real_terms(window: &HanningWindow, out: &mut [f64], freqs: &[f64], cos_coef: &[f64], sin_coef: &[f64], scale: f64) {
+pub fn add_real_terms(
+    window: &HanningWindow,
+    out: &mut [f64],
+    freqs: &[f64],
+    cos_coef: &[f64],
+    sin_coef: &[f64],
+    scale: f64,
+) {
     debug_assert_eq!(out.len(), window.grid().n);
     for ((&omega, &c), &s) in freqs.iter().zip(cos_coef).zip(sin_coef) {
         add_real_term_dispatched(window.grid(), out, omega, scale * c, scale * s);
@@ -540,7 +595,13 @@ fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64)
 }
 
 /// Adds `scale · Σ_k a_k e^{iω_k τ_j}` to `out[j]` for every sample.
-pub fn add_complex_terms(window: &HanningWindow, out: &mut [Complex64], freqs: &[f64], amps: &[Complex64], scale: f64) {
+pub fn add_complex_terms(
+    window: &HanningWindow,
+    out: &mut [Complex64],
+    freqs: &[f64],
+    amps: &[Complex64],
+    scale: f64,
+) {
     debug_assert_eq!(out.len(), window.grid().n);
     for (&omega, &a) in freqs.iter().zip(amps) {
         add_complex_term_dispatched(window.grid(), out, omega, a * scale);
@@ -642,9 +703,17 @@ impl SpectrumSeeder {
                 spectrum[k.min(len - 1) as usize].norm()
             }
         };
-        let (pm, p0, pp) = (modulus(best as isize - 1), modulus(best as isize), modulus(best as isize + 1));
+        let (pm, p0, pp) = (
+            modulus(best as isize - 1),
+            modulus(best as isize),
+            modulus(best as isize + 1),
+        );
         let denom = pm - 2.0 * p0 + pp;
-        let shift = if denom < 0.0 { (0.5 * (pm - pp) / denom).clamp(-0.5, 0.5) } else { 0.0 };
+        let shift = if denom < 0.0 {
+            (0.5 * (pm - pp) / denom).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
         index_to_bin(best) + shift
     }
 
@@ -668,12 +737,22 @@ impl SpectrumSeeder {
         let w = window.weights();
         self.buffer.resize(self.size, Complex64::new(0.0, 0.0));
         for (j, b) in self.buffer.iter_mut().enumerate() {
-            *b = if j < data.len() { data[j] * w[j] } else { Complex64::new(0.0, 0.0) };
+            *b = if j < data.len() {
+                data[j] * w[j]
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
         }
         self.fft.process_with_scratch(&mut self.buffer, &mut self.scratch);
         let size = self.size;
         let bin = self.bin_width(window);
-        let k = Self::peak(&self.buffer, true, |k| if k > size / 2 { k as f64 - size as f64 } else { k as f64 });
+        let k = Self::peak(&self.buffer, true, |k| {
+            if k > size / 2 {
+                k as f64 - size as f64
+            } else {
+                k as f64
+            }
+        });
         (k * bin, bin)
     }
 }
@@ -696,7 +775,10 @@ mod tests {
         for n in [2usize, 3, 17, 1000, 292_200, 438_300] {
             let len = fast_fft_length(n);
             assert!(len >= n && len % 2 == 0 && smooth(len), "n = {n}: {len}");
-            assert!((n..len).all(|m| !(m % 2 == 0 && smooth(m))), "n = {n}: a smaller length exists below {len}");
+            assert!(
+                (n..len).all(|m| !(m % 2 == 0 && smooth(m))),
+                "n = {n}: a smaller length exists below {len}"
+            );
         }
     }
 
@@ -730,7 +812,11 @@ mod tests {
         let grid = CentredGrid { n: 5003, dt: 0.013 };
         let window = HanningWindow::new(grid, 2);
         let data: Vec<f64> = (0..grid.n).map(|j| (0.37 * j as f64).sin() + 0.5).collect();
-        let zdata: Vec<Complex64> = data.iter().enumerate().map(|(j, &d)| Complex64::new(d, (0.11 * j as f64).cos())).collect();
+        let zdata: Vec<Complex64> = data
+            .iter()
+            .enumerate()
+            .map(|(j, &d)| Complex64::new(d, (0.11 * j as f64).cos()))
+            .collect();
         let w = window.weights();
         for &omega in &[0.3, 17.0, 211.7] {
             let direct = |f: &dyn Fn(usize) -> f64| (0..grid.n).map(f).sum::<f64>();
@@ -741,12 +827,21 @@ mod tests {
             let p = complex_projection(&window, &zdata, omega);
             let tau2 = |j: usize| grid.tau(j) * grid.tau(j);
             let phi = |m: &dyn Fn(usize) -> f64| -> Complex64 {
-                (0..grid.n).map(|j| zdata[j] * w[j] * m(j) * Complex64::from_polar(1.0, -arg(j))).sum()
+                (0..grid.n)
+                    .map(|j| zdata[j] * w[j] * m(j) * Complex64::from_polar(1.0, -arg(j)))
+                    .sum()
             };
             assert!((p.value - phi(&|_| 1.0)).norm() < 1e-13);
             assert!((p.d2 + phi(&tau2)).norm() < 1e-13 * grid.half_span().powi(2));
             let mut out = vec![0.0; grid.n];
-            add_real_terms(&window, &mut out, &[omega, 2.0 * omega], &[1.5, -0.2], &[0.7, 0.1], -1.0);
+            add_real_terms(
+                &window,
+                &mut out,
+                &[omega, 2.0 * omega],
+                &[1.5, -0.2],
+                &[0.7, 0.1],
+                -1.0,
+            );
             let mut zout = vec![Complex64::new(0.0, 0.0); grid.n];
             let a = Complex64::new(0.3, -1.1);
             add_complex_terms(&window, &mut zout, &[omega], &[a], 2.0);
@@ -755,9 +850,17 @@ mod tests {
             for j in 0..grid.n {
                 let (x, x2) = (arg(j), 2.0 * omega * grid.tau(j));
                 let expected = -(1.5 * x.cos() + 0.7 * x.sin() - 0.2 * x2.cos() + 0.1 * x2.sin());
-                assert!((out[j] - expected).abs() < 1e-14 + 2.5 * phase_round_off, "sample {j}: {} vs {expected}", out[j]);
+                assert!(
+                    (out[j] - expected).abs() < 1e-14 + 2.5 * phase_round_off,
+                    "sample {j}: {} vs {expected}",
+                    out[j]
+                );
                 let expected = 2.0 * a * Complex64::from_polar(1.0, x);
-                assert!((zout[j] - expected).norm() < 1e-14 + 2.5 * phase_round_off, "sample {j}: {} vs {expected}", zout[j]);
+                assert!(
+                    (zout[j] - expected).norm() < 1e-14 + 2.5 * phase_round_off,
+                    "sample {j}: {} vs {expected}",
+                    zout[j]
+                );
             }
         }
     }

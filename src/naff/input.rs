@@ -15,7 +15,10 @@
 //! scaled back by 2^{-k}, amplitudes by 2^m. A result that is not representable after the
 //! scaling back is an error, never an infinity or a NaN.
 
-use super::{analyse, validate_options, NaffError, NaffOptions, Signal, SignalKind, Spectrum, StopReason, Term, EPOCH_REACH_SPANS};
+use super::{
+    analyse, validate_options, NaffError, NaffOptions, Signal, SignalKind, Spectrum, StopReason, Term,
+    EPOCH_REACH_SPANS,
+};
 use num_complex::Complex64;
 use std::path::{Path, PathBuf};
 
@@ -27,19 +30,54 @@ pub enum SignalFileError {
     #[error("{path}: the file is empty (a header line is required)")]
     Empty { path: PathBuf },
     #[error("{path}: no column named `{column}` in the header (columns: {available})")]
-    MissingColumn { path: PathBuf, column: String, available: String },
+    MissingColumn {
+        path: PathBuf,
+        column: String,
+        available: String,
+    },
     #[error("{path}:{line}: expected {expected} fields, found {found}")]
-    FieldCount { path: PathBuf, line: usize, expected: usize, found: usize },
+    FieldCount {
+        path: PathBuf,
+        line: usize,
+        expected: usize,
+        found: usize,
+    },
     #[error("{path}:{line}: column `{column}`: `{cell}` is not a number")]
-    NotNumeric { path: PathBuf, line: usize, column: String, cell: String },
+    NotNumeric {
+        path: PathBuf,
+        line: usize,
+        column: String,
+        cell: String,
+    },
     #[error("{path}:{line}: column `{column}`: value is not finite ({cell})")]
-    NotFinite { path: PathBuf, line: usize, column: String, cell: String },
+    NotFinite {
+        path: PathBuf,
+        line: usize,
+        column: String,
+        cell: String,
+    },
     #[error("{path}:{line}: column `{column}`: time {} does not increase from the previous sample's {}", readable(*.time), readable(*.previous))]
-    NotIncreasing { path: PathBuf, line: usize, column: String, previous: f64, time: f64 },
+    NotIncreasing {
+        path: PathBuf,
+        line: usize,
+        column: String,
+        previous: f64,
+        time: f64,
+    },
     #[error("{path}:{line}: column `{column}`: irregular time step {} (expected {}, the median step); a missing or extra row?", readable(*.found), readable(*.expected))]
-    IrregularStep { path: PathBuf, line: usize, column: String, expected: f64, found: f64 },
+    IrregularStep {
+        path: PathBuf,
+        line: usize,
+        column: String,
+        expected: f64,
+        found: f64,
+    },
     #[error("{path}:{line}: {source}")]
-    Signal { path: PathBuf, line: usize, source: NaffError },
+    Signal {
+        path: PathBuf,
+        line: usize,
+        source: NaffError,
+    },
     #[error("{path}: {source}")]
     Whole { path: PathBuf, source: NaffError },
 }
@@ -84,27 +122,53 @@ pub struct CsvSignal {
 const STEP_TOLERANCE: f64 = 1e-6;
 
 /// Reads a CSV signal; `time_scale` multiplies the time column (e.g. 1/365.25 for days → years).
-pub fn read_csv_signal(path: &Path, columns: &SignalColumns, time_scale: f64) -> Result<CsvSignal, SignalFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SignalFileError::Io { path: path.into(), source })?;
+pub fn read_csv_signal(
+    path: &Path,
+    columns: &SignalColumns,
+    time_scale: f64,
+) -> Result<CsvSignal, SignalFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SignalFileError::Io {
+        path: path.into(),
+        source,
+    })?;
     parse_csv_signal(&text, path, columns, time_scale)
 }
 
 /// Parses CSV text (see [`read_csv_signal`]); `path` is only used in messages.
-pub fn parse_csv_signal(text: &str, path: &Path, columns: &SignalColumns, time_scale: f64) -> Result<CsvSignal, SignalFileError> {
+pub fn parse_csv_signal(
+    text: &str,
+    path: &Path,
+    columns: &SignalColumns,
+    time_scale: f64,
+) -> Result<CsvSignal, SignalFileError> {
     if !(time_scale.is_finite() && time_scale > 0.0) {
         let reason = format!("{time_scale} is not finite and positive");
-        return Err(SignalFileError::Whole { path: path.into(), source: NaffError::BadOption { name: "time_scale", reason } });
+        return Err(SignalFileError::Whole {
+            path: path.into(),
+            source: NaffError::BadOption {
+                name: "time_scale",
+                reason,
+            },
+        });
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines.next().ok_or_else(|| SignalFileError::Empty { path: path.into() })?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| SignalFileError::Empty { path: path.into() })?;
     let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
     let find = |c: &str| {
-        names.iter().position(|n| *n == c).ok_or_else(|| SignalFileError::MissingColumn {
-            path: path.into(),
-            column: c.into(),
-            available: names.join(", "),
-        })
+        names
+            .iter()
+            .position(|n| *n == c)
+            .ok_or_else(|| SignalFileError::MissingColumn {
+                path: path.into(),
+                column: c.into(),
+                available: names.join(", "),
+            })
     };
     let it = find(&columns.time)?;
     let ir = find(&columns.real)?;
@@ -117,9 +181,19 @@ pub fn parse_csv_signal(text: &str, path: &Path, columns: &SignalColumns, time_s
         let line_no = idx + 1;
         let cells: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
         if cells.len() != names.len() {
-            return Err(SignalFileError::FieldCount { path: path.into(), line: line_no, expected: names.len(), found: cells.len() });
+            return Err(SignalFileError::FieldCount {
+                path: path.into(),
+                line: line_no,
+                expected: names.len(),
+                found: cells.len(),
+            });
         }
-        let not_finite = |i: usize, cell: String| SignalFileError::NotFinite { path: path.into(), line: line_no, column: names[i].into(), cell };
+        let not_finite = |i: usize, cell: String| SignalFileError::NotFinite {
+            path: path.into(),
+            line: line_no,
+            column: names[i].into(),
+            cell,
+        };
         let number = |i: usize| -> Result<f64, SignalFileError> {
             let cell = cells[i];
             let v: f64 = cell.parse().map_err(|_| SignalFileError::NotNumeric {
@@ -150,17 +224,35 @@ pub fn parse_csv_signal(text: &str, path: &Path, columns: &SignalColumns, time_s
     } else {
         SampleValues::Real(re)
     };
-    Ok(CsvSignal { path: path.into(), times, values, lines: line_numbers, start, step })
+    Ok(CsvSignal {
+        path: path.into(),
+        times,
+        values,
+        lines: line_numbers,
+        start,
+        step,
+    })
 }
 
 /// Checks that the times are strictly increasing with a uniform step, and returns the first
 /// time and the mean step. The expected step is the median step, so that one missing or
 /// extra row is reported at its own line rather than shifting the mean for every sample.
-fn check_time_grid(times: &[f64], lines: &[usize], path: &Path, column: &str) -> Result<(f64, f64), SignalFileError> {
+fn check_time_grid(
+    times: &[f64],
+    lines: &[usize],
+    path: &Path,
+    column: &str,
+) -> Result<(f64, f64), SignalFileError> {
     let n = times.len();
     if n < super::analysis::MIN_SAMPLES {
-        let source = NaffError::TooFewSamples { found: n, needed: super::analysis::MIN_SAMPLES };
-        return Err(SignalFileError::Whole { path: path.into(), source });
+        let source = NaffError::TooFewSamples {
+            found: n,
+            needed: super::analysis::MIN_SAMPLES,
+        };
+        return Err(SignalFileError::Whole {
+            path: path.into(),
+            source,
+        });
     }
     // Differences are taken on times scaled to |t| < 2, where they cannot overflow.
     let e = binary_exponent(times.iter().fold(0.0f64, |m, t| m.max(t.abs())));
@@ -172,11 +264,23 @@ fn check_time_grid(times: &[f64], lines: &[usize], path: &Path, column: &str) ->
     for (i, &dt) in steps.iter().enumerate() {
         let line = lines[i + 1];
         if dt <= 0.0 {
-            return Err(SignalFileError::NotIncreasing { path: path.into(), line, column: column.into(), previous: times[i], time: times[i + 1] });
+            return Err(SignalFileError::NotIncreasing {
+                path: path.into(),
+                line,
+                column: column.into(),
+                previous: times[i],
+                time: times[i + 1],
+            });
         }
         if (dt - median).abs() > STEP_TOLERANCE * median {
             let (expected, found) = (times_power_of_two(median, e), times_power_of_two(dt, e));
-            return Err(SignalFileError::IrregularStep { path: path.into(), line, column: column.into(), expected, found });
+            return Err(SignalFileError::IrregularStep {
+                path: path.into(),
+                line,
+                column: column.into(),
+                expected,
+                found,
+            });
         }
     }
     let step = times_power_of_two((scaled[n - 1] - scaled[0]) / (n as f64 - 1.0), e);
@@ -253,22 +357,42 @@ impl CsvSignal {
 
     fn at_line(&self, e: NaffError) -> SignalFileError {
         match e {
-            NaffError::NotIncreasing { index, .. } | NaffError::NotUniform { index, .. } | NaffError::NonFinite { index, .. } if index < self.lines.len() => {
-                SignalFileError::Signal { path: self.path.clone(), line: self.lines[index], source: e }
+            NaffError::NotIncreasing { index, .. }
+            | NaffError::NotUniform { index, .. }
+            | NaffError::NonFinite { index, .. }
+                if index < self.lines.len() =>
+            {
+                SignalFileError::Signal {
+                    path: self.path.clone(),
+                    line: self.lines[index],
+                    source: e,
+                }
             }
-            other => SignalFileError::Whole { path: self.path.clone(), source: other },
+            other => SignalFileError::Whole {
+                path: self.path.clone(),
+                source: other,
+            },
         }
     }
 
     /// The signal with time multiplied by 2^{-k} and values by 2^{-m}.
     fn scaled_signal(&self, k: i32, m: i32) -> Result<Signal, NaffError> {
-        let (start, step) = (times_power_of_two(self.start, -k), times_power_of_two(self.step, -k));
+        let (start, step) = (
+            times_power_of_two(self.start, -k),
+            times_power_of_two(self.step, -k),
+        );
         match &self.values {
-            SampleValues::Real(v) => Signal::real(start, step, v.iter().map(|&x| times_power_of_two(x, -m)).collect()),
+            SampleValues::Real(v) => Signal::real(
+                start,
+                step,
+                v.iter().map(|&x| times_power_of_two(x, -m)).collect(),
+            ),
             SampleValues::Complex(v) => Signal::complex(
                 start,
                 step,
-                v.iter().map(|z| Complex64::new(times_power_of_two(z.re, -m), times_power_of_two(z.im, -m))).collect(),
+                v.iter()
+                    .map(|z| Complex64::new(times_power_of_two(z.re, -m), times_power_of_two(z.im, -m)))
+                    .collect(),
             ),
         }
     }
@@ -298,9 +422,16 @@ impl CsvSignal {
                 readable(times_power_of_two(span, k)),
                 readable(times_power_of_two(centre, k))
             );
-            return Err(NaffError::BadOption { name: "epoch", reason });
+            return Err(NaffError::BadOption {
+                name: "epoch",
+                reason,
+            });
         }
-        let scaled_options = NaffOptions { epoch, amplitude_floor: times_power_of_two(options.amplitude_floor, -m), ..options.clone() };
+        let scaled_options = NaffOptions {
+            epoch,
+            amplitude_floor: times_power_of_two(options.amplitude_floor, -m),
+            ..options.clone()
+        };
         let s = analyse(&signal, &scaled_options)?;
         // Back to the file's units: ω = ω'·2^{-k}, amplitude = A'·2^m.
         let frequency = |w: f64| times_power_of_two(w, -k);
@@ -314,10 +445,22 @@ impl CsvSignal {
             })
             .collect();
         let stop = match s.stop {
-            StopReason::AmplitudeFloor { frequency: w, modulus } => StopReason::AmplitudeFloor { frequency: frequency(w), modulus: amplitude(modulus) },
-            StopReason::CloseFrequencies { candidate, existing, separation_resolutions } => {
-                StopReason::CloseFrequencies { candidate: frequency(candidate), existing: frequency(existing), separation_resolutions }
-            }
+            StopReason::AmplitudeFloor {
+                frequency: w,
+                modulus,
+            } => StopReason::AmplitudeFloor {
+                frequency: frequency(w),
+                modulus: amplitude(modulus),
+            },
+            StopReason::CloseFrequencies {
+                candidate,
+                existing,
+                separation_resolutions,
+            } => StopReason::CloseFrequencies {
+                candidate: frequency(candidate),
+                existing: frequency(existing),
+                separation_resolutions,
+            },
             other => other,
         };
         let spectrum = Spectrum {
@@ -336,7 +479,12 @@ impl CsvSignal {
 
 /// Refuses a spectrum with a non-finite number (an overflow when scaling back).
 fn check_representable(s: &Spectrum) -> Result<(), NaffError> {
-    let bad = |what: &'static str, value: f64| Err(NaffError::Unrepresentable { what, reason: format!("it evaluates to {value}") });
+    let bad = |what: &'static str, value: f64| {
+        Err(NaffError::Unrepresentable {
+            what,
+            reason: format!("it evaluates to {value}"),
+        })
+    };
     for t in &s.terms {
         if !t.frequency.is_finite() {
             return bad("frequency of a term", t.frequency);
@@ -356,10 +504,16 @@ fn check_representable(s: &Spectrum) -> Result<(), NaffError> {
         return bad("relative residual", s.relative_residual);
     }
     match s.stop {
-        StopReason::AmplitudeFloor { frequency, modulus } if !(frequency.is_finite() && modulus.is_finite()) => bad("stopping term", modulus),
-        StopReason::CloseFrequencies { candidate, existing, separation_resolutions }
-            if !(candidate.is_finite() && existing.is_finite() && separation_resolutions.is_finite()) =>
+        StopReason::AmplitudeFloor { frequency, modulus }
+            if !(frequency.is_finite() && modulus.is_finite()) =>
         {
+            bad("stopping term", modulus)
+        }
+        StopReason::CloseFrequencies {
+            candidate,
+            existing,
+            separation_resolutions,
+        } if !(candidate.is_finite() && existing.is_finite() && separation_resolutions.is_finite()) => {
             bad("stopping frequency", candidate)
         }
         _ => Ok(()),
@@ -372,12 +526,28 @@ mod tests {
 
     #[test]
     fn binary_exponent_and_exact_power_of_two_scaling() {
-        for &(x, e) in &[(1.0, 0), (1.5, 0), (0.75, -1), (1e200, 664), (1e-200, -665), (f64::MAX, 1023), (f64::MIN_POSITIVE, -1022), (5e-324, -1074), (-8.0, 3)] {
+        for &(x, e) in &[
+            (1.0, 0),
+            (1.5, 0),
+            (0.75, -1),
+            (1e200, 664),
+            (1e-200, -665),
+            (f64::MAX, 1023),
+            (f64::MIN_POSITIVE, -1022),
+            (5e-324, -1074),
+            (-8.0, 3),
+        ] {
             assert_eq!(binary_exponent(x), e, "{x}");
             let scaled = times_power_of_two(x, -e).abs();
             assert!((1.0..2.0).contains(&scaled), "{x} → {scaled}");
         }
-        assert_eq!(times_power_of_two(3e-320, 1100), 3e-320 * 2f64.powi(1000) * 2f64.powi(100));
-        assert_eq!(times_power_of_two(times_power_of_two(1.234e200, -700), 700), 1.234e200);
+        assert_eq!(
+            times_power_of_two(3e-320, 1100),
+            3e-320 * 2f64.powi(1000) * 2f64.powi(100)
+        );
+        assert_eq!(
+            times_power_of_two(times_power_of_two(1.234e200, -700), 700),
+            1.234e200
+        );
     }
 }

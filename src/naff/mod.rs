@@ -21,7 +21,9 @@ pub mod series;
 pub mod window;
 
 pub use analysis::{analyse, NaffOptions, Signal, SignalKind, Spectrum, StopReason, Term};
-pub use combination::{fold_to_convention, CombinationSpace, Fundamental, Identification, SeriesConvention, SignedTerm};
+pub use combination::{
+    fold_to_convention, CombinationSpace, Fundamental, Identification, SeriesConvention, SignedTerm,
+};
 
 /// Errors of the frequency analysis.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -76,19 +78,31 @@ pub const EPOCH_REACH_SPANS: f64 = 100.0;
 pub fn validate_options(options: &NaffOptions) -> Result<(), NaffError> {
     let bad = |name: &'static str, reason: String| Err(NaffError::BadOption { name, reason });
     if !(1..=MAX_WINDOW_ORDER).contains(&options.window_order) {
-        return bad("window_order", format!("{} is not in 1..={MAX_WINDOW_ORDER}", options.window_order));
+        return bad(
+            "window_order",
+            format!("{} is not in 1..={MAX_WINDOW_ORDER}", options.window_order),
+        );
     }
     if !(1..=MAX_TERMS).contains(&options.max_terms) {
-        return bad("max_terms", format!("{} is not in 1..={MAX_TERMS}", options.max_terms));
+        return bad(
+            "max_terms",
+            format!("{} is not in 1..={MAX_TERMS}", options.max_terms),
+        );
     }
     if !options.epoch.is_finite() {
         return bad("epoch", format!("{} is not finite", options.epoch));
     }
     if !(options.amplitude_floor.is_finite() && options.amplitude_floor >= 0.0) {
-        return bad("amplitude_floor", format!("{} is not finite and ≥ 0", options.amplitude_floor));
+        return bad(
+            "amplitude_floor",
+            format!("{} is not finite and ≥ 0", options.amplitude_floor),
+        );
     }
     if !(options.min_separation_resolutions.is_finite() && options.min_separation_resolutions >= 0.0) {
-        return bad("min_separation_resolutions", format!("{} is not finite and ≥ 0", options.min_separation_resolutions));
+        return bad(
+            "min_separation_resolutions",
+            format!("{} is not finite and ≥ 0", options.min_separation_resolutions),
+        );
     }
     Ok(())
 }

@@ -30,7 +30,13 @@ pub struct QuasiPeriodicSeries {
 impl QuasiPeriodicSeries {
     /// An empty series.
     pub fn new(convention: SeriesConvention, epoch: f64) -> Self {
-        QuasiPeriodicSeries { convention, epoch, terms: vec![], linear_rate: 0.0, linear_offset: 0.0 }
+        QuasiPeriodicSeries {
+            convention,
+            epoch,
+            terms: vec![],
+            linear_rate: 0.0,
+            linear_offset: 0.0,
+        }
     }
 
     /// Value at t: complex for an exponential series, real part only otherwise.
@@ -73,10 +79,18 @@ impl QuasiPeriodicSeries {
     /// the linear part is kept.
     pub fn truncated(&self, count: usize) -> Self {
         let mut ranked: Vec<usize> = (0..self.terms.len()).collect();
-        ranked.sort_by(|&a, &b| self.terms[b].amplitude.abs().total_cmp(&self.terms[a].amplitude.abs()));
+        ranked.sort_by(|&a, &b| {
+            self.terms[b]
+                .amplitude
+                .abs()
+                .total_cmp(&self.terms[a].amplitude.abs())
+        });
         ranked.truncate(count);
         ranked.sort_unstable();
-        QuasiPeriodicSeries { terms: ranked.into_iter().map(|i| self.terms[i]).collect(), ..self.clone() }
+        QuasiPeriodicSeries {
+            terms: ranked.into_iter().map(|i| self.terms[i]).collect(),
+            ..self.clone()
+        }
     }
 
     /// The series of a NAFF spectrum (real spectra as cosines with positive amplitudes).
@@ -88,9 +102,19 @@ impl QuasiPeriodicSeries {
         let terms = spectrum
             .terms
             .iter()
-            .map(|t| SeriesTerm { frequency: t.frequency, amplitude: t.modulus(), phase_rad: t.phase_rad() })
+            .map(|t| SeriesTerm {
+                frequency: t.frequency,
+                amplitude: t.modulus(),
+                phase_rad: t.phase_rad(),
+            })
             .collect();
-        QuasiPeriodicSeries { convention, epoch: spectrum.epoch, terms, linear_rate: 0.0, linear_offset: 0.0 }
+        QuasiPeriodicSeries {
+            convention,
+            epoch: spectrum.epoch,
+            terms,
+            linear_rate: 0.0,
+            linear_offset: 0.0,
+        }
     }
 }
 
@@ -101,9 +125,17 @@ mod tests {
     #[test]
     fn sine_and_cosine_conventions_agree_with_a_quarter_turn() {
         let mut c = QuasiPeriodicSeries::new(SeriesConvention::Cosine, 0.0);
-        c.terms.push(SeriesTerm { frequency: 2.0, amplitude: 1.5, phase_rad: 0.3 - std::f64::consts::FRAC_PI_2 });
+        c.terms.push(SeriesTerm {
+            frequency: 2.0,
+            amplitude: 1.5,
+            phase_rad: 0.3 - std::f64::consts::FRAC_PI_2,
+        });
         let mut s = QuasiPeriodicSeries::new(SeriesConvention::Sine, 0.0);
-        s.terms.push(SeriesTerm { frequency: 2.0, amplitude: 1.5, phase_rad: 0.3 });
+        s.terms.push(SeriesTerm {
+            frequency: 2.0,
+            amplitude: 1.5,
+            phase_rad: 0.3,
+        });
         for &t in &[0.0, 0.7, -3.2] {
             assert!((c.evaluate_real(t) - s.evaluate_real(t)).abs() < 1e-14);
         }
@@ -112,8 +144,16 @@ mod tests {
     #[test]
     fn derivative_matches_finite_difference() {
         let mut e = QuasiPeriodicSeries::new(SeriesConvention::Exponential, 1.0);
-        e.terms.push(SeriesTerm { frequency: -13.0, amplitude: 1e-3, phase_rad: 2.0 });
-        e.terms.push(SeriesTerm { frequency: 0.05, amplitude: 8e-6, phase_rad: -2.1 });
+        e.terms.push(SeriesTerm {
+            frequency: -13.0,
+            amplitude: 1e-3,
+            phase_rad: 2.0,
+        });
+        e.terms.push(SeriesTerm {
+            frequency: 0.05,
+            amplitude: 8e-6,
+            phase_rad: -2.1,
+        });
         e.linear_rate = 0.5;
         let h = 1e-6;
         let fd = (e.evaluate(0.4 + h) - e.evaluate(0.4 - h)) / (2.0 * h);
@@ -124,11 +164,18 @@ mod tests {
     fn truncation_keeps_the_strongest_terms_in_order_and_the_linear_part() {
         let mut e = QuasiPeriodicSeries::new(SeriesConvention::Sine, 0.0);
         for (frequency, amplitude) in [(1.0, 0.5), (3.0, -0.06), (5.0, 0.02), (7.0, -0.3)] {
-            e.terms.push(SeriesTerm { frequency, amplitude, phase_rad: 0.1 });
+            e.terms.push(SeriesTerm {
+                frequency,
+                amplitude,
+                phase_rad: 0.1,
+            });
         }
         e.linear_rate = 2.0;
         let cut = e.truncated(2);
-        assert_eq!(cut.terms.iter().map(|t| t.frequency).collect::<Vec<_>>(), vec![1.0, 7.0]);
+        assert_eq!(
+            cut.terms.iter().map(|t| t.frequency).collect::<Vec<_>>(),
+            vec![1.0, 7.0]
+        );
         assert_eq!(cut.linear_rate, 2.0);
         // What the cut leaves out is exactly the sum of the dropped terms.
         let t = 0.37;

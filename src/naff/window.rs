@@ -127,7 +127,14 @@ impl HanningWindow {
             .map(|m| scale * binomial(2 * order, (p + m) as u32))
             .collect();
         let window_moments = even_moments(grid.n, grid.dt / half, |j| weights[j]);
-        HanningWindow { grid, order, weights, harmonic_coefficients, window_moments, dirichlet_moments: std::sync::OnceLock::new() }
+        HanningWindow {
+            grid,
+            order,
+            weights,
+            harmonic_coefficients,
+            window_moments,
+            dirichlet_moments: std::sync::OnceLock::new(),
+        }
     }
 
     /// The grid the window lives on.
@@ -153,7 +160,11 @@ impl HanningWindow {
             let k = (half_phase / std::f64::consts::PI).round();
             let delta = half_phase - k * std::f64::consts::PI;
             // sin(n(kπ+δ))/sin(kπ+δ) = (−1)^{k(n−1)} sin(nδ)/sin(δ), with the ratio → n.
-            let sign = if ((k as i64) * (self.grid.n as i64 - 1)).rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+            let sign = if ((k as i64) * (self.grid.n as i64 - 1)).rem_euclid(2) == 0 {
+                1.0
+            } else {
+                -1.0
+            };
             let ratio = if delta == 0.0 {
                 n
             } else {
@@ -172,11 +183,17 @@ impl HanningWindow {
         let u = x * half_dt;
         let k = (u / std::f64::consts::PI).round();
         let delta = u - k * std::f64::consts::PI;
-        let sign = if ((k as i64) * (self.grid.n as i64 - 1)).rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+        let sign = if ((k as i64) * (self.grid.n as i64 - 1)).rem_euclid(2) == 0 {
+            1.0
+        } else {
+            -1.0
+        };
         let (f, f1, f2) = if (n * delta).abs() <= SERIES_REACH {
             // D = Σ_j cos(2δ s_j) = Σ_k (−1)^k y^{2k}/(2k)! ν_k with y = 2δh, h = (n−1)/2.
             let h = 0.5 * (n - 1.0);
-            let moments = self.dirichlet_moments.get_or_init(|| even_moments(self.grid.n, 1.0 / h, |_| 1.0));
+            let moments = self
+                .dirichlet_moments
+                .get_or_init(|| even_moments(self.grid.n, 1.0 / h, |_| 1.0));
             let (g, g1, g2) = even_series(moments, 2.0 * h * delta);
             (g, 2.0 * h * g1, 4.0 * h * h * g2)
         } else {
@@ -199,10 +216,12 @@ impl HanningWindow {
         }
         let p = self.order as i32;
         let step = std::f64::consts::PI / half;
-        (-p..=p).zip(self.harmonic_coefficients.iter()).fold((0.0, 0.0, 0.0), |(a, b, c), (m, h)| {
-            let (d, d1, d2) = self.dirichlet_with_derivatives(x + m as f64 * step);
-            (a + h * d, b + h * d1, c + h * d2)
-        })
+        (-p..=p)
+            .zip(self.harmonic_coefficients.iter())
+            .fold((0.0, 0.0, 0.0), |(a, b, c), (m, h)| {
+                let (d, d1, d2) = self.dirichlet_with_derivatives(x + m as f64 * step);
+                (a + h * d, b + h * d1, c + h * d2)
+            })
     }
 
     /// W(x) = Σ_j w_j e^{i x τ_j}, real by symmetry; W(0) = 1.
@@ -234,10 +253,22 @@ mod tests {
     fn closed_form_transform_matches_the_direct_sum() {
         for &(n, order) in &[(1001usize, 1u32), (1000, 2), (257, 3)] {
             let w = HanningWindow::new(CentredGrid { n, dt: 0.37 }, order);
-            for &x in &[0.0, 1e-9, 0.003, 0.05, 0.7, 3.1, 8.49, 2.0 * std::f64::consts::PI / 0.37] {
+            for &x in &[
+                0.0,
+                1e-9,
+                0.003,
+                0.05,
+                0.7,
+                3.1,
+                8.49,
+                2.0 * std::f64::consts::PI / 0.37,
+            ] {
                 let direct: f64 = (0..n).map(|j| w.weights()[j] * (x * w.grid().tau(j)).cos()).sum();
                 let closed = w.transform(x);
-                assert!((direct - closed).abs() < 1e-12, "n={n} p={order} x={x}: {direct} vs {closed}");
+                assert!(
+                    (direct - closed).abs() < 1e-12,
+                    "n={n} p={order} x={x}: {direct} vs {closed}"
+                );
             }
         }
     }
@@ -251,9 +282,22 @@ mod tests {
             let w = HanningWindow::new(CentredGrid { n, dt: 0.37 }, order);
             let half = w.grid().half_span();
             let alias = 2.0 * std::f64::consts::PI / 0.37;
-            for &xt in &[0.0, 1e-9, 0.3, 0.5, 0.51, 1.7, std::f64::consts::PI, std::f64::consts::PI + 1e-7, 9.4, 150.0] {
+            for &xt in &[
+                0.0,
+                1e-9,
+                0.3,
+                0.5,
+                0.51,
+                1.7,
+                std::f64::consts::PI,
+                std::f64::consts::PI + 1e-7,
+                9.4,
+                150.0,
+            ] {
                 for x in [xt / half, -xt / half, alias + xt / half] {
-                    let direct = |f: &dyn Fn(f64) -> f64| (0..n).map(|j| w.weights()[j] * f(w.grid().tau(j))).sum::<f64>();
+                    let direct = |f: &dyn Fn(f64) -> f64| {
+                        (0..n).map(|j| w.weights()[j] * f(w.grid().tau(j))).sum::<f64>()
+                    };
                     let expected = (
                         direct(&|t| (x * t).cos()),
                         -direct(&|t| t * (x * t).sin()),
@@ -261,9 +305,21 @@ mod tests {
                     );
                     let (v, d1, d2) = w.transform_with_derivatives(x);
                     // Errors relative to the natural scales 1, T, T² of W, W', W''.
-                    assert!((v - expected.0).abs() < 1e-13, "n={n} p={order} xT={xt}: W {v} vs {}", expected.0);
-                    assert!((d1 - expected.1).abs() < 1e-13 * half, "n={n} p={order} xT={xt}: W' {d1} vs {}", expected.1);
-                    assert!((d2 - expected.2).abs() < 1e-13 * half * half, "n={n} p={order} xT={xt}: W'' {d2} vs {}", expected.2);
+                    assert!(
+                        (v - expected.0).abs() < 1e-13,
+                        "n={n} p={order} xT={xt}: W {v} vs {}",
+                        expected.0
+                    );
+                    assert!(
+                        (d1 - expected.1).abs() < 1e-13 * half,
+                        "n={n} p={order} xT={xt}: W' {d1} vs {}",
+                        expected.1
+                    );
+                    assert!(
+                        (d2 - expected.2).abs() < 1e-13 * half * half,
+                        "n={n} p={order} xT={xt}: W'' {d2} vs {}",
+                        expected.2
+                    );
                 }
             }
         }

@@ -17,7 +17,10 @@ pub const CASSINI_FIGURE_SAMPLES: usize = 1201;
 
 /// Title of a panel: the ratio and inclination it is drawn for.
 fn panel_title(curve: &CassiniCurve) -> String {
-    format!("α/(dΩ/dt) = {}, I = {} rad", curve.precession_ratio, curve.inclination_rad)
+    format!(
+        "α/(dΩ/dt) = {}, I = {} rad",
+        curve.precession_ratio, curve.inclination_rad
+    )
 }
 
 /// One panel of `fig:cs`: the curve, then one marked point per Cassini state.
@@ -46,8 +49,15 @@ fn cassini_panel(curve: &CassiniCurve) -> Panel {
 /// roots (ε of each state, in the plotted window and in degrees).
 pub fn figure_cassini_states_artifact() -> Result<Artifact, AnalyticError> {
     let curves = figure_cassini_states(CASSINI_FIGURE_SAMPLES)?;
-    let mut artifact = Artifact::new("fig:cs", "Locations of the Cassini states (equ:csavant)", Section::Appendix);
-    artifact.figure = Some(Figure { panels: curves.iter().map(cassini_panel).collect(), columns: 2 });
+    let mut artifact = Artifact::new(
+        "fig:cs",
+        "Locations of the Cassini states (equ:csavant)",
+        Section::Appendix,
+    );
+    artifact.figure = Some(Figure {
+        panels: curves.iter().map(cassini_panel).collect(),
+        columns: 2,
+    });
     let rows = curves
         .iter()
         .flat_map(|curve| {
@@ -63,9 +73,15 @@ pub fn figure_cassini_states_artifact() -> Result<Artifact, AnalyticError> {
         })
         .collect();
     artifact.table = Some(TableRows {
-        header: ["alpha_over_node_rate", "inclination_rad", "state", "obliquity_rad", "obliquity_deg"]
-            .map(String::from)
-            .to_vec(),
+        header: [
+            "alpha_over_node_rate",
+            "inclination_rad",
+            "state",
+            "obliquity_rad",
+            "obliquity_deg",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows,
     });
     artifact.note(
@@ -92,7 +108,11 @@ mod tests {
             for s in marked {
                 // Each marked point is a root of equ:csavant (scaled by 1 + |r|, see analytic::cassini).
                 let residual = cassini_equation(s.x[0], ratio, 0.01);
-                assert!(residual.abs() / (1.0 + ratio.abs()) < 1e-14, "{} residual {residual:e}", s.name);
+                assert!(
+                    residual.abs() / (1.0 + ratio.abs()) < 1e-14,
+                    "{} residual {residual:e}",
+                    s.name
+                );
             }
             // The plotted curve is the left side of equ:csavant on its grid.
             let curve = &panel.series[0];

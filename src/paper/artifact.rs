@@ -20,8 +20,14 @@ pub enum Section {
 }
 
 impl Section {
-    pub const ALL: [Section; 6] =
-        [Section::OrbitalMotion, Section::Rotation, Section::Validations, Section::Discussion, Section::Appendix, Section::Supplemental];
+    pub const ALL: [Section; 6] = [
+        Section::OrbitalMotion,
+        Section::Rotation,
+        Section::Validations,
+        Section::Discussion,
+        Section::Appendix,
+        Section::Supplemental,
+    ];
     /// Name used on the command line and in file names.
     pub fn slug(self) -> &'static str {
         match self {
@@ -76,13 +82,21 @@ pub struct Explanation {
 
 impl RegeneratedValue {
     pub fn new(key: impl Into<String>, value: f64, unit: impl Into<String>) -> Self {
-        RegeneratedValue { key: key.into(), value, unit: unit.into(), explanation: None }
+        RegeneratedValue {
+            key: key.into(),
+            value,
+            unit: unit.into(),
+            explanation: None,
+        }
     }
     /// Attaches the cause of a deviation from the printed value and the largest relative
     /// deviation it accounts for (`covers_rel`, e.g. 0.01 for "up to 1 %"); the comparison
     /// counts a larger deviation as unexplained.
     pub fn because(mut self, covers_rel: f64, reason: impl Into<String>) -> Self {
-        self.explanation = Some(Explanation { text: reason.into(), covers_rel });
+        self.explanation = Some(Explanation {
+            text: reason.into(),
+            covers_rel,
+        });
         self
     }
 }
@@ -180,13 +194,19 @@ impl Artifact {
     }
     /// Declares values not produced yet.
     pub fn owe(&mut self, key_prefix: impl Into<String>, reason: impl Into<String>) -> &mut Self {
-        self.missing.push(MissingValue { key_prefix: key_prefix.into(), reason: reason.into() });
+        self.missing.push(MissingValue {
+            key_prefix: key_prefix.into(),
+            reason: reason.into(),
+        });
         self
     }
     /// Declares printed values quoted by the paper from another work (`source` names it):
     /// they are compared with nothing and counted apart (status `quoted`).
     pub fn quote(&mut self, key_prefix: impl Into<String>, source: impl Into<String>) -> &mut Self {
-        self.quoted.push(MissingValue { key_prefix: key_prefix.into(), reason: source.into() });
+        self.quoted.push(MissingValue {
+            key_prefix: key_prefix.into(),
+            reason: source.into(),
+        });
         self
     }
     /// Declares the values under `key_prefix` as going beyond the paper (nothing printed to

@@ -15,7 +15,11 @@ pub struct Entry {
 }
 
 const fn entry(label: &'static str, section: Section, caption: &'static str) -> Entry {
-    Entry { label, section, caption }
+    Entry {
+        label,
+        section,
+        caption,
+    }
 }
 
 use Section::*;
@@ -74,7 +78,10 @@ pub fn entry_of(label: &str) -> Option<&'static Entry> {
 
 /// Rank of a label in the paper's order (unknown labels last).
 pub fn rank(label: &str) -> usize {
-    PAPER_ORDER.iter().position(|e| e.label == label).unwrap_or(PAPER_ORDER.len())
+    PAPER_ORDER
+        .iter()
+        .position(|e| e.label == label)
+        .unwrap_or(PAPER_ORDER.len())
 }
 
 #[cfg(test)]

@@ -9,15 +9,19 @@
 //! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.
 
 use crate::analytic::librations::{
-    free_longitudinal_frequency, physical_libration_amplitude, physical_libration_amplitude_harmonic_balance, tidal_libration_amplitude,
+    free_longitudinal_frequency, physical_libration_amplitude, physical_libration_amplitude_harmonic_balance,
+    tidal_libration_amplitude,
 };
 use crate::analytic::uncertainty::{
-    c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval, tidal_libration_interval,
-    AsymmetricInterval, EllipsoidInterval,
+    c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval,
+    tidal_libration_interval, AsymmetricInterval, EllipsoidInterval,
 };
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
-use crate::paper::validations::{model_c_minus_a_over_c, ECCENTRICITY_REACH, INCLINATION_REACH, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs, ValidationError};
 use crate::paper::orbital_motion::OrbitalSummary;
+use crate::paper::validations::{
+    model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
+    ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
+};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
 use crate::rotation::hamiltonian::RotationModel;
@@ -49,7 +53,11 @@ pub struct UncertaintyOfBody {
 
 /// The uncertainty study of one body: the (B − A)/C bars into γ and ψ; for Janus, the box of the
 /// semi-axes into (C − A)/C by `equ:cma` and into the Cassini-state-1 obliquity.
-pub fn uncertainty_of(params: &Parameters, body: Body, orbit: &BodyOrbitInputs) -> Result<UncertaintyOfBody, ValidationError> {
+pub fn uncertainty_of(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+) -> Result<UncertaintyOfBody, ValidationError> {
     let observed = params.observed(body);
     let x = AsymmetricInterval::from_uncertain(observed.b_minus_a_over_c);
     let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
@@ -58,11 +66,18 @@ pub fn uncertainty_of(params: &Parameters, body: Body, orbit: &BodyOrbitInputs) 
     let ellipsoid = c_minus_a_over_c_ellipsoid_interval(observed.a_km, observed.b_km, observed.c_km)?;
     let model = model_c_minus_a_over_c(params, body)?;
     let obliquity_over = |value: f64| {
-        let k = AsymmetricInterval { value, lower: ellipsoid.interval.lower, upper: ellipsoid.interval.upper };
+        let k = AsymmetricInterval {
+            value,
+            lower: ellipsoid.interval.lower,
+            upper: ellipsoid.interval.upper,
+        };
         cassini_state1_obliquity_interval(n, orbit.node_rate_rad_per_year, orbit.inclination_rad, k)
     };
     let (mean_obliquity, centred) = match body {
-        Body::Janus => (Some(obliquity_over(model)?), Some(obliquity_over(ellipsoid.interval.value)?)),
+        Body::Janus => (
+            Some(obliquity_over(model)?),
+            Some(obliquity_over(ellipsoid.interval.value)?),
+        ),
         Body::Epimetheus => (None, None),
     };
     Ok(UncertaintyOfBody {
@@ -77,20 +92,36 @@ pub fn uncertainty_of(params: &Parameters, body: Body, orbit: &BodyOrbitInputs) 
 }
 
 /// The study for both bodies, [Janus, Epimetheus].
-pub fn uncertainty_study(params: &Parameters, orbits: &OrbitInputs) -> Result<[UncertaintyOfBody; 2], ValidationError> {
-    Ok([uncertainty_of(params, Body::Janus, orbits.body(Body::Janus))?, uncertainty_of(params, Body::Epimetheus, orbits.body(Body::Epimetheus))?])
+pub fn uncertainty_study(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<[UncertaintyOfBody; 2], ValidationError> {
+    Ok([
+        uncertainty_of(params, Body::Janus, orbits.body(Body::Janus))?,
+        uncertainty_of(params, Body::Epimetheus, orbits.body(Body::Epimetheus))?,
+    ])
 }
 
 /// "value +plus −minus" of an interval scaled by `scale`.
 fn interval_cell(i: &AsymmetricInterval, scale: f64, decimals: usize) -> String {
-    format!("{:.d$} +{:.d$} −{:.d$}", i.value * scale, i.plus() * scale, i.minus() * scale, d = decimals)
+    format!(
+        "{:.d$} +{:.d$} −{:.d$}",
+        i.value * scale,
+        i.plus() * scale,
+        i.minus() * scale,
+        d = decimals
+    )
 }
 
 /// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
 /// carries the central value only).
 pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
     let study = uncertainty_study(params, orbits)?;
-    let mut art = Artifact::new("tab:uncert", "Uncertainty of the librations and of the obliquity", Section::Discussion);
+    let mut art = Artifact::new(
+        "tab:uncert",
+        "Uncertainty of the librations and of the obliquity",
+        Section::Discussion,
+    );
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let name = body.name();
         let s = &study[b];
@@ -98,8 +129,22 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
             "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
             orbits.body(body).eccentricity
         );
-        art.push(RegeneratedValue::new(format!("tab:uncert/gamma/{name}"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, e_reason.clone()));
-        art.push(RegeneratedValue::new(format!("tab:uncert/psi/{name}"), s.psi_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, e_reason));
+        art.push(
+            RegeneratedValue::new(
+                format!("tab:uncert/gamma/{name}"),
+                s.gamma_rad.value * DEG_PER_RAD,
+                "deg",
+            )
+            .because(ECCENTRICITY_REACH, e_reason.clone()),
+        );
+        art.push(
+            RegeneratedValue::new(
+                format!("tab:uncert/psi/{name}"),
+                s.psi_rad.value * DEG_PER_RAD,
+                "deg",
+            )
+            .because(ECCENTRICITY_REACH, e_reason),
+        );
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
                 RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, "arcsec").because(INCLINATION_REACH, format!(
@@ -111,27 +156,51 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
     }
     let [j, e] = &study;
     let rows = vec![
-        vec!["(B − A)/C (tab:observ)".into(), interval_cell(&j.b_minus_a_over_c, 1.0, 3), interval_cell(&e.b_minus_a_over_c, 1.0, 3)],
-        vec!["γ (deg)".into(), interval_cell(&j.gamma_rad, DEG_PER_RAD, 3), interval_cell(&e.gamma_rad, DEG_PER_RAD, 2)],
-        vec!["ψ (deg)".into(), interval_cell(&j.psi_rad, DEG_PER_RAD, 3), interval_cell(&e.psi_rad, DEG_PER_RAD, 2)],
+        vec![
+            "(B − A)/C (tab:observ)".into(),
+            interval_cell(&j.b_minus_a_over_c, 1.0, 3),
+            interval_cell(&e.b_minus_a_over_c, 1.0, 3),
+        ],
+        vec![
+            "γ (deg)".into(),
+            interval_cell(&j.gamma_rad, DEG_PER_RAD, 3),
+            interval_cell(&e.gamma_rad, DEG_PER_RAD, 2),
+        ],
+        vec![
+            "ψ (deg)".into(),
+            interval_cell(&j.psi_rad, DEG_PER_RAD, 3),
+            interval_cell(&e.psi_rad, DEG_PER_RAD, 2),
+        ],
         vec![
             "(C − A)/C, equ:cma over the a, b, c box".into(),
             interval_cell(&j.c_minus_a_over_c_ellipsoid.interval, 1.0, 4),
-            format!("{} (not used)", interval_cell(&e.c_minus_a_over_c_ellipsoid.interval, 1.0, 4)),
+            format!(
+                "{} (not used)",
+                interval_cell(&e.c_minus_a_over_c_ellipsoid.interval, 1.0, 4)
+            ),
         ],
-        vec!["(C − A)/C of the model (tab:param moments)".into(), format!("{:.5}", j.c_minus_a_over_c_model), format!("{:.5}", e.c_minus_a_over_c_model)],
+        vec![
+            "(C − A)/C of the model (tab:param moments)".into(),
+            format!("{:.5}", j.c_minus_a_over_c_model),
+            format!("{:.5}", e.c_minus_a_over_c_model),
+        ],
         vec![
             "Mean obliquity (arcsec): model (C − A)/C, box extremes".into(),
-            j.mean_obliquity_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            j.mean_obliquity_rad
+                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
             "-".into(),
         ],
         vec![
             "Mean obliquity (arcsec): centred on equ:cma".into(),
-            j.mean_obliquity_ellipsoid_centred_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            j.mean_obliquity_ellipsoid_centred_rad
+                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
             "-".into(),
         ],
     ];
-    art.table = Some(TableRows { header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(), rows });
+    art.table = Some(TableRows {
+        header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(),
+        rows,
+    });
     art.note(
         "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
          the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
@@ -163,9 +232,17 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
 /// beside the observations of Tiscareno et al. 2009 (shown from the published table only; they
 /// are not inputs of any computation here). The model has no offset of the sub-Saturn point:
 /// its principal axes are the geometric ones, so both offsets are 0 by construction.
-pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
+pub fn comparison_with_observations_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
     let study = uncertainty_study(params, orbits)?;
-    let mut art = Artifact::new("tab:compobserv", "Comparison with the observations of Tiscareno et al. 2009", Section::Discussion);
+    let mut art = Artifact::new(
+        "tab:compobserv",
+        "Comparison with the observations of Tiscareno et al. 2009",
+        Section::Discussion,
+    );
     let mut rows = vec![];
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let name = body.name();
@@ -174,49 +251,96 @@ pub fn comparison_with_observations_artifact(params: &Parameters, orbits: &Orbit
         for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
             art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
         }
-        let e_reason = format!("γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).", orbits.body(body).eccentricity);
+        let e_reason = format!(
+            "γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+            orbits.body(body).eccentricity
+        );
         let mean_reason = match body {
             Body::Janus => e_reason,
             Body::Epimetheus => format!(
                 "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
             ),
         };
-        art.push(RegeneratedValue::new(key("gamma", "Mean values"), s.gamma_rad.value * DEG_PER_RAD, "deg").because(ECCENTRICITY_REACH, mean_reason));
+        art.push(
+            RegeneratedValue::new(
+                key("gamma", "Mean values"),
+                s.gamma_rad.value * DEG_PER_RAD,
+                "deg",
+            )
+            .because(ECCENTRICITY_REACH, mean_reason),
+        );
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
-                RegeneratedValue::new(key("Obliquity epsilon", "Mean values"), eps.value * ARCSEC_PER_RAD, "arcsec")
-                    .because(INCLINATION_REACH, "Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
+                RegeneratedValue::new(
+                    key("Obliquity epsilon", "Mean values"),
+                    eps.value * ARCSEC_PER_RAD,
+                    "arcsec",
+                )
+                .because(
+                    INCLINATION_REACH,
+                    "Cassini state 1 at our I; see tab:uncert and tab:lescassini.",
+                ),
             );
         }
         for row in ["Longitudinal offset", "Latitudinal offset"] {
             art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, "deg"));
         }
-        let r = numerical.ok().map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
+        let r = numerical
+            .ok()
+            .map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
         match r {
             Some(r) => {
-                art.push(RegeneratedValue::new(key("gamma", "Our simulations"), numerical_gamma_rad(r) * DEG_PER_RAD, "deg"));
-                art.push(RegeneratedValue::new(key("Obliquity epsilon", "Our simulations"), r.mean_obliquity_arcsec, "arcsec"));
+                art.push(RegeneratedValue::new(
+                    key("gamma", "Our simulations"),
+                    numerical_gamma_rad(r) * DEG_PER_RAD,
+                    "deg",
+                ));
+                art.push(RegeneratedValue::new(
+                    key("Obliquity epsilon", "Our simulations"),
+                    r.mean_obliquity_arcsec,
+                    "arcsec",
+                ));
             }
             None => {
-                let reason = format!("needs the numerical rotation results of section 3, not available: {}", numerical.err().unwrap_or_default());
+                let reason = format!(
+                    "needs the numerical rotation results of section 3, not available: {}",
+                    numerical.err().unwrap_or_default()
+                );
                 art.owe(key("gamma", "Our simulations"), reason.clone());
                 art.owe(key("Obliquity epsilon", "Our simulations"), reason);
             }
         }
         let sims_gamma = r.map_or("owed".to_string(), |r| {
-            let spread = 0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0);
+            let spread =
+                0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0);
             format!("{:.3} ± {:.3}", numerical_gamma_rad(r) * DEG_PER_RAD, spread)
         });
-        rows.push(vec![format!("{name} γ (deg)"), "see published".into(), sims_gamma, interval_cell(&s.gamma_rad, DEG_PER_RAD, 2)]);
+        rows.push(vec![
+            format!("{name} γ (deg)"),
+            "see published".into(),
+            sims_gamma,
+            interval_cell(&s.gamma_rad, DEG_PER_RAD, 2),
+        ]);
         rows.push(vec![
             format!("{name} obliquity ε (arcsec)"),
             "-".into(),
             r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
-            s.mean_obliquity_rad.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
+            s.mean_obliquity_rad
+                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
         ]);
-        rows.push(vec![format!("{name} longitudinal / latitudinal offset (deg)"), "see published".into(), "-".into(), "0 / 0 (model)".into()]);
+        rows.push(vec![
+            format!("{name} longitudinal / latitudinal offset (deg)"),
+            "see published".into(),
+            "-".into(),
+            "0 / 0 (model)".into(),
+        ]);
     }
-    art.table = Some(TableRows { header: ["", "ttb2009", "Our simulations", "Mean values"].map(String::from).to_vec(), rows });
+    art.table = Some(TableRows {
+        header: ["", "ttb2009", "Our simulations", "Mean values"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
     art.note(
         "Our simulations: γ is minus the mean of the two spans' amplitudes (± half the range of the amplitude over the orbital cycles of both spans, as read on fig:forlongi), ε the mean obliquity \
          of the runs (section 3). Mean values: the uncertainty study (tab:uncert). The offsets of the sub-Saturn point are 0 \
@@ -252,18 +376,33 @@ pub const ERREPIME_MEASURE_DAYS: f64 = 200.0;
 /// ϖ̇ (no co-orbital swap). Free librations are removed by the paper's damped/undamped passes;
 /// returns the amplitude (rad) of γ at the anomalistic frequency n − ϖ̇, measured by projection
 /// over [`ERREPIME_MEASURE_DAYS`].
-pub fn numerical_physical_libration_rad(params: &Parameters, body: Body, orbit: &BodyOrbitInputs, b_minus_a_over_c: f64) -> Result<f64, ValidationError> {
-    let fail = |reason: String| ValidationError::RotationRun { b_minus_a_over_c, reason };
+pub fn numerical_physical_libration_rad(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    b_minus_a_over_c: f64,
+) -> Result<f64, ValidationError> {
+    let fail = |reason: String| ValidationError::RotationRun {
+        b_minus_a_over_c,
+        reason,
+    };
     let mut varied = params.clone();
     let sat = varied.satellite_mut(body);
     sat.a_over_mr2 = sat.b_over_mr2 - b_minus_a_over_c * sat.c_over_mr2;
     sat.j2 = sat.j2_from_moments();
     sat.c22 = sat.c22_from_moments();
     let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
-    let (n, node, pericentre) = (per_day(orbit.mean_motion_rad_per_year), per_day(orbit.node_rate_rad_per_year), per_day(orbit.pericentre_rate_rad_per_year));
+    let (n, node, pericentre) = (
+        per_day(orbit.mean_motion_rad_per_year),
+        per_day(orbit.node_rate_rad_per_year),
+        per_day(orbit.pericentre_rate_rad_per_year),
+    );
     let model = RotationModel::from_parameters(&varied, body, n).map_err(|e| fail(e.to_string()))?;
-    let field = model.saturn.ok_or_else(|| fail("the model has no Saturn field".into()))?;
-    let circular = CircularPrecessingOrbit::from_mean_motion(n, node, orbit.inclination_rad, &field).map_err(|e| fail(e.to_string()))?;
+    let field = model
+        .saturn
+        .ok_or_else(|| fail("the model has no Saturn field".into()))?;
+    let circular = CircularPrecessingOrbit::from_mean_motion(n, node, orbit.inclination_rad, &field)
+        .map_err(|e| fail(e.to_string()))?;
     let kepler = KeplerianPrecessingOrbit {
         semi_major_axis_km: circular.radius_km,
         eccentricity: orbit.eccentricity,
@@ -277,17 +416,28 @@ pub fn numerical_physical_libration_rad(params: &Parameters, body: Body, orbit: 
         epoch_days: 0.0,
         span_days: (-1.0, ERREPIME_DAMPING_DAYS.max(ERREPIME_MEASURE_DAYS) + 1.0),
     };
-    let target = EquilibriumTarget::cassini_state_1(&model, n, node, orbit.inclination_rad).map_err(|e| fail(e.to_string()))?;
+    let target = EquilibriumTarget::cassini_state_1(&model, n, node, orbit.inclination_rad)
+        .map_err(|e| fail(e.to_string()))?;
     let naive = naive_start(&kepler, 0.0, &target).map_err(|e| fail(e.to_string()))?;
     let damping = Damping::new(ERREPIME_DAMPING_RATE_PER_DAY, target).map_err(|e| fail(e.to_string()))?;
-    let mut damping_run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_DAMPING_DAYS)).map_err(|e| fail(e.to_string()))?;
-    let start = damping_run.damped_initial_conditions(naive, damping, |_| {}).map_err(|e| fail(e.to_string()))?;
-    let mut run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_MEASURE_DAYS)).map_err(|e| fail(e.to_string()))?;
+    let mut damping_run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_DAMPING_DAYS))
+        .map_err(|e| fail(e.to_string()))?;
+    let start = damping_run
+        .damped_initial_conditions(naive, damping, |_| {})
+        .map_err(|e| fail(e.to_string()))?;
+    let mut run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_MEASURE_DAYS))
+        .map_err(|e| fail(e.to_string()))?;
     let out = run.forward(start, |_| {}).map_err(|e| fail(e.to_string()))?;
     let polar = PolarMotionScale::from_satellite(varied.satellite(body)).map_err(|e| fail(e.to_string()))?;
-    let samples = output_series(&out.times_days, &out.states, &kepler, &polar).map_err(|e| fail(e.to_string()))?;
-    let gamma = physical_libration_on_span(&samples, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.to_string()))?;
-    Ok(amplitude_at_frequency(&gamma.times_days, &gamma.libration_rad, n - pericentre))
+    let samples =
+        output_series(&out.times_days, &out.states, &kepler, &polar).map_err(|e| fail(e.to_string()))?;
+    let gamma =
+        physical_libration_on_span(&samples, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.to_string()))?;
+    Ok(amplitude_at_frequency(
+        &gamma.times_days,
+        &gamma.libration_rad,
+        n - pericentre,
+    ))
 }
 
 /// |γ| (rad) with the forcing and free frequency of the full model of
@@ -295,13 +445,29 @@ pub fn numerical_physical_libration_rad(params: &Parameters, body: Body, orbit: 
 /// J2 (R♄/a)²)/a³ for the orbit radius a of mean motion n about the oblate Saturn): `equ:libfor`
 /// (linear) and its first harmonic balance (the pendulum's amplitude-dependent frequency), as
 /// (linear, harmonic balance).
-pub fn model_physical_libration_rad(params: &Parameters, body: Body, orbit: &BodyOrbitInputs, b_minus_a_over_c: f64) -> Result<(f64, f64), ValidationError> {
-    let fail = |reason: String| ValidationError::RotationRun { b_minus_a_over_c, reason };
+pub fn model_physical_libration_rad(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    b_minus_a_over_c: f64,
+) -> Result<(f64, f64), ValidationError> {
+    let fail = |reason: String| ValidationError::RotationRun {
+        b_minus_a_over_c,
+        reason,
+    };
     let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
     let n = per_day(orbit.mean_motion_rad_per_year);
     let model = RotationModel::from_parameters(params, body, n).map_err(|e| fail(e.to_string()))?;
-    let field = model.saturn.ok_or_else(|| fail("the model has no Saturn field".into()))?;
-    let circular = CircularPrecessingOrbit::from_mean_motion(n, per_day(orbit.node_rate_rad_per_year), orbit.inclination_rad, &field).map_err(|e| fail(e.to_string()))?;
+    let field = model
+        .saturn
+        .ok_or_else(|| fail("the model has no Saturn field".into()))?;
+    let circular = CircularPrecessingOrbit::from_mean_motion(
+        n,
+        per_day(orbit.node_rate_rad_per_year),
+        orbit.inclination_rad,
+        &field,
+    )
+    .map_err(|e| fail(e.to_string()))?;
     let omega_u = (3.0 * b_minus_a_over_c * field.tidal_strength_per_day2(circular.radius_km)).sqrt();
     let forcing = n - per_day(orbit.pericentre_rate_rad_per_year);
     Ok((
@@ -313,7 +479,11 @@ pub fn model_physical_libration_rad(params: &Parameters, body: Body, orbit: &Bod
 /// The (B − A)/C of the beyond-paper points: the ends and centre of the `tab:observ` bar and the
 /// midpoints between them.
 pub fn errepime_numerical_abscissae(b_minus_a_over_c: &AsymmetricInterval) -> [f64; 5] {
-    let (lo, mid, hi) = (b_minus_a_over_c.lower, b_minus_a_over_c.value, b_minus_a_over_c.upper);
+    let (lo, mid, hi) = (
+        b_minus_a_over_c.lower,
+        b_minus_a_over_c.value,
+        b_minus_a_over_c.upper,
+    );
     [lo, 0.5 * (lo + mid), mid, 0.5 * (mid + hi), hi]
 }
 
@@ -321,13 +491,18 @@ pub fn errepime_numerical_abscissae(b_minus_a_over_c: &AsymmetricInterval) -> [f
 /// `equ:libtid` with `equ:omegu`, our e and n; the `tab:observ` interval marked, the resonance
 /// (B − A)/C = 1/3 as a vertical line; beyond the paper, |γ| of short runs of the full model
 /// across the bar with, for them, `equ:libfor` evaluated with the model's own frequencies.
-pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
+pub fn errepime_figure_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<Artifact, ValidationError> {
     let body = Body::Epimetheus;
     let orbit = orbits.body(body);
     let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
     let s = uncertainty_of(params, body, orbit)?;
     let (lo, hi) = errepime_window(&s.b_minus_a_over_c);
-    let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES).map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64).collect();
+    let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES)
+        .map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64)
+        .collect();
     let mut gamma = Vec::with_capacity(x.len());
     let mut psi = Vec::with_capacity(x.len());
     let mut gamma_model = Vec::with_capacity(x.len());
@@ -340,29 +515,91 @@ pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Re
         gamma_model.push(linear * DEG_PER_RAD);
         gamma_balance.push(balance * DEG_PER_RAD);
     }
-    let y_max = gamma.iter().chain(&psi).chain(&gamma_model).cloned().fold(0.0, f64::max);
-    let marks = [s.b_minus_a_over_c.lower, s.b_minus_a_over_c.value, s.b_minus_a_over_c.upper];
-    let gamma_at = |xi: f64| -> Result<f64, ValidationError> { Ok(physical_libration_amplitude(e, n, free_longitudinal_frequency(n, xi)?)?.abs() * DEG_PER_RAD) };
-    let marked_y = marks.iter().map(|&xi| gamma_at(xi)).collect::<Result<Vec<f64>, _>>()?;
+    let y_max = gamma
+        .iter()
+        .chain(&psi)
+        .chain(&gamma_model)
+        .cloned()
+        .fold(0.0, f64::max);
+    let marks = [
+        s.b_minus_a_over_c.lower,
+        s.b_minus_a_over_c.value,
+        s.b_minus_a_over_c.upper,
+    ];
+    let gamma_at = |xi: f64| -> Result<f64, ValidationError> {
+        Ok(physical_libration_amplitude(e, n, free_longitudinal_frequency(n, xi)?)?.abs() * DEG_PER_RAD)
+    };
+    let marked_y = marks
+        .iter()
+        .map(|&xi| gamma_at(xi))
+        .collect::<Result<Vec<f64>, _>>()?;
     let runs_x = errepime_numerical_abscissae(&s.b_minus_a_over_c);
-    let runs_y = runs_x.iter().map(|&xi| Ok(numerical_physical_libration_rad(params, body, orbit, xi)? * DEG_PER_RAD)).collect::<Result<Vec<f64>, ValidationError>>()?;
-    let runs_model = runs_x.iter().map(|&xi| model_physical_libration_rad(params, body, orbit, xi)).collect::<Result<Vec<(f64, f64)>, ValidationError>>()?;
+    let runs_y = runs_x
+        .iter()
+        .map(|&xi| Ok(numerical_physical_libration_rad(params, body, orbit, xi)? * DEG_PER_RAD))
+        .collect::<Result<Vec<f64>, ValidationError>>()?;
+    let runs_model = runs_x
+        .iter()
+        .map(|&xi| model_physical_libration_rad(params, body, orbit, xi))
+        .collect::<Result<Vec<(f64, f64)>, ValidationError>>()?;
     let panel = Panel {
         title: format!("Epimetheus, e = {e:.5}"),
         x_label: "(B − A)/C".into(),
         y_label: "amplitude (deg)".into(),
         series: vec![
-            Series { name: "|γ| (equ:libfor)".into(), x: x.clone(), y: gamma, points: false },
-            Series { name: "|ψ| (equ:libtid)".into(), x: x.clone(), y: psi, points: false },
-            Series { name: "tab:observ: lower, central, upper".into(), x: marks.to_vec(), y: marked_y.clone(), points: true },
-            Series { name: "resonance ω_u = n ((B − A)/C = 1/3)".into(), x: vec![1.0 / 3.0, 1.0 / 3.0], y: vec![0.0, y_max], points: false },
-            Series { name: "|γ|, equ:libfor at n − dϖ/dt with Saturn's J2 (beyond the paper)".into(), x: x.clone(), y: gamma_model, points: false },
-            Series { name: "|γ|, same, nonlinear (harmonic balance)".into(), x: x.clone(), y: gamma_balance, points: false },
-            Series { name: "|γ|, full-model runs (beyond the paper)".into(), x: runs_x.to_vec(), y: runs_y.clone(), points: true },
+            Series {
+                name: "|γ| (equ:libfor)".into(),
+                x: x.clone(),
+                y: gamma,
+                points: false,
+            },
+            Series {
+                name: "|ψ| (equ:libtid)".into(),
+                x: x.clone(),
+                y: psi,
+                points: false,
+            },
+            Series {
+                name: "tab:observ: lower, central, upper".into(),
+                x: marks.to_vec(),
+                y: marked_y.clone(),
+                points: true,
+            },
+            Series {
+                name: "resonance ω_u = n ((B − A)/C = 1/3)".into(),
+                x: vec![1.0 / 3.0, 1.0 / 3.0],
+                y: vec![0.0, y_max],
+                points: false,
+            },
+            Series {
+                name: "|γ|, equ:libfor at n − dϖ/dt with Saturn's J2 (beyond the paper)".into(),
+                x: x.clone(),
+                y: gamma_model,
+                points: false,
+            },
+            Series {
+                name: "|γ|, same, nonlinear (harmonic balance)".into(),
+                x: x.clone(),
+                y: gamma_balance,
+                points: false,
+            },
+            Series {
+                name: "|γ|, full-model runs (beyond the paper)".into(),
+                x: runs_x.to_vec(),
+                y: runs_y.clone(),
+                points: true,
+            },
         ],
     };
-    let mut art = Artifact::new("fig:errepime", "Sensitivity of the librations of Epimetheus to (B − A)/C", Section::Discussion);
-    art.figure = Some(Figure { panels: vec![panel], columns: 1 });
+    let mut art = Artifact::new(
+        "fig:errepime",
+        "Sensitivity of the librations of Epimetheus to (B − A)/C",
+        Section::Discussion,
+    );
+    art.figure = Some(Figure {
+        panels: vec![panel],
+        columns: 1,
+    });
     let mut rows = vec![];
     for (xi, (g, (linear, balance))) in runs_x.iter().zip(runs_y.iter().zip(&runs_model)) {
         rows.push(vec![
@@ -406,7 +643,11 @@ pub fn errepime_figure_artifact(params: &Parameters, orbits: &OrbitInputs) -> Re
 }
 
 /// All artifacts of section 4: `tab:observ` (inputs), `tab:uncert`, `tab:compobserv`, `fig:errepime`.
-pub fn discussion_artifacts(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Vec<Artifact>, ValidationError> {
+pub fn discussion_artifacts(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Vec<Artifact>, ValidationError> {
     Ok(vec![
         observations_artifact(params),
         uncertainty_artifact(params, orbits)?,
@@ -418,20 +659,38 @@ pub fn discussion_artifacts(params: &Parameters, orbits: &OrbitInputs, numerical
 /// The artifact `tab:observ`: the observed inputs of the uncertainty study as this crate reads
 /// them from `data/parameters.toml` (inputs, echoed so the report shows they match the print).
 pub fn observations_artifact(params: &Parameters) -> Artifact {
-    let mut art = Artifact::new("tab:observ", "Parameters derived from Cassini observations (inputs)", Section::Discussion);
+    let mut art = Artifact::new(
+        "tab:observ",
+        "Parameters derived from Cassini observations (inputs)",
+        Section::Discussion,
+    );
     let mut rows = vec![];
     for body in Body::BOTH {
         let o = params.observed(body);
         let name = body.name();
-        let cells = [("B_minus_A_over_C", o.b_minus_a_over_c, "1"), ("a", o.a_km, "km"), ("b", o.b_km, "km"), ("c", o.c_km, "km")];
+        let cells = [
+            ("B_minus_A_over_C", o.b_minus_a_over_c, "1"),
+            ("a", o.a_km, "km"),
+            ("b", o.b_km, "km"),
+            ("c", o.c_km, "km"),
+        ];
         let mut row = vec![name.to_string()];
         for (column, u, unit) in cells {
-            art.push(RegeneratedValue::new(format!("tab:observ/{name}/{column}"), u.value, unit));
+            art.push(RegeneratedValue::new(
+                format!("tab:observ/{name}/{column}"),
+                u.value,
+                unit,
+            ));
             row.push(format!("{} +{} −{}", u.value, u.plus, u.minus));
         }
         rows.push(row);
     }
-    art.table = Some(TableRows { header: ["", "(B − A)/C", "a (km)", "b (km)", "c (km)"].map(String::from).to_vec(), rows });
+    art.table = Some(TableRows {
+        header: ["", "(B − A)/C", "a (km)", "b (km)", "c (km)"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
     art.note("Inputs (data/parameters.toml, Tiscareno et al. 2009), not results: shown so the report can check the transcription.");
     art
 }
@@ -439,6 +698,12 @@ pub fn observations_artifact(params: &Parameters) -> Artifact {
 /// The labels and titles of the section-4 artifacts that need the orbit of section 2.
 pub const DISCUSSION_ORBIT_LABELS: [(&str, &str); 3] = [
     ("tab:uncert", "Uncertainty of the librations and of the obliquity"),
-    ("tab:compobserv", "Comparison with the observations of Tiscareno et al. 2009"),
-    ("fig:errepime", "Sensitivity of the librations of Epimetheus to (B − A)/C"),
+    (
+        "tab:compobserv",
+        "Comparison with the observations of Tiscareno et al. 2009",
+    ),
+    (
+        "fig:errepime",
+        "Sensitivity of the librations of Epimetheus to (B − A)/C",
+    ),
 ];

@@ -36,7 +36,10 @@ pub struct LaplacePlaneBudgets {
 pub const LAPLACE_PRINTED_DIGITS: f64 = 5e-3;
 
 /// The two budgets for a satellite of mean motion n and mean semi-major axis a.
-pub fn laplace_plane_budgets(params: &Parameters, orbit: &BodyOrbitInputs) -> Result<LaplacePlaneBudgets, ValidationError> {
+pub fn laplace_plane_budgets(
+    params: &Parameters,
+    orbit: &BodyOrbitInputs,
+) -> Result<LaplacePlaneBudgets, ValidationError> {
     let (n, a) = (orbit.mean_motion_rad_per_year, orbit.semi_major_axis_km);
     let (j2, r) = (params.saturn.j2, params.saturn.radius_equatorial_km);
     Ok(LaplacePlaneBudgets {
@@ -47,20 +50,48 @@ pub fn laplace_plane_budgets(params: &Parameters, orbit: &BodyOrbitInputs) -> Re
 
 /// The artifacts `tab:lapla` (ω column as printed, input columns echoed) and `text:laplace`
 /// (the bound i0), for Janus (the table's a is Janus' mean semi-major axis).
-pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Result<Vec<Artifact>, ValidationError> {
+pub fn laplace_plane_artifacts(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<Vec<Artifact>, ValidationError> {
     let orbit = orbits.body(Body::Janus);
     let budgets = laplace_plane_budgets(params, orbit)?;
     let epimetheus = laplace_plane_budgets(params, orbits.body(Body::Epimetheus))?;
-    let mut table = Artifact::new("tab:lapla", "Determination of the Laplace plane", Section::Appendix);
+    let mut table = Artifact::new(
+        "tab:lapla",
+        "Determination of the Laplace plane",
+        Section::Appendix,
+    );
     let mut rows = vec![];
     let printed_reason = "As-printed convention: −(M_i/M♄)(a/a_i)² b_{3/2}^{(1)}(a/a_i) with a our mean semi-major axis of Janus (equ:omegi without its 1/4 and without n); the consistent rate in rad/y is shown beside.";
-    for (k, (printed, consistent)) in budgets.as_printed.perturbers.iter().zip(&budgets.consistent.perturbers).enumerate() {
+    for (k, (printed, consistent)) in budgets
+        .as_printed
+        .perturbers
+        .iter()
+        .zip(&budgets.consistent.perturbers)
+        .enumerate()
+    {
         let input = &params.laplace.perturber[k];
         let name = &printed.name;
-        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/omega"), printed.node_rate, "unprinted").because(LAPLACE_PRINTED_DIGITS, printed_reason));
-        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/GM"), input.gm_km3_s2, "km^3/s^2"));
-        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/a"), input.semi_major_axis_km, "km"));
-        table.push(RegeneratedValue::new(format!("tab:lapla/{name}/sin_i"), input.sin_inclination, "1"));
+        table.push(
+            RegeneratedValue::new(format!("tab:lapla/{name}/omega"), printed.node_rate, "unprinted")
+                .because(LAPLACE_PRINTED_DIGITS, printed_reason),
+        );
+        table.push(RegeneratedValue::new(
+            format!("tab:lapla/{name}/GM"),
+            input.gm_km3_s2,
+            "km^3/s^2",
+        ));
+        table.push(RegeneratedValue::new(
+            format!("tab:lapla/{name}/a"),
+            input.semi_major_axis_km,
+            "km",
+        ));
+        table.push(RegeneratedValue::new(
+            format!("tab:lapla/{name}/sin_i"),
+            input.sin_inclination,
+            "1",
+        ));
         rows.push(vec![
             name.clone(),
             format!("{:.4e}", printed.node_rate),
@@ -73,10 +104,16 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
     // Saturn's row: equ:omegsat is a rate in rad/y in both conventions; the printed column has
     // no unit, so the value is keyed in that column's (absent) unit.
     table.push(
-        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, "unprinted")
-            .because(LAPLACE_PRINTED_DIGITS, "equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus."),
+        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, "unprinted").because(
+            LAPLACE_PRINTED_DIGITS,
+            "equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus.",
+        ),
     );
-    table.push(RegeneratedValue::new("tab:lapla/Saturn/GM", params.laplace.saturn_gm_km3_s2, "km^3/s^2"));
+    table.push(RegeneratedValue::new(
+        "tab:lapla/Saturn/GM",
+        params.laplace.saturn_gm_km3_s2,
+        "km^3/s^2",
+    ));
     table.push(RegeneratedValue::new("tab:lapla/Saturn/a", 0.0, "km"));
     table.push(RegeneratedValue::new("tab:lapla/Saturn/sin_i", 0.0, "1"));
     rows.push(vec![
@@ -101,7 +138,15 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
         "".into(),
     ]);
     table.table = Some(TableRows {
-        header: ["", "ω as printed (Janus)", "ω (rad/y), Janus", "ω (rad/y), Epimetheus", "sin i_k"].map(String::from).to_vec(),
+        header: [
+            "",
+            "ω as printed (Janus)",
+            "ω (rad/y), Janus",
+            "ω (rad/y), Epimetheus",
+            "sin i_k",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows,
     });
     table.note(format!(
@@ -124,8 +169,15 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
         budgets.consistent.total_node_rate,
         orbit.node_rate_rad_per_year
     ));
-    let mut text = Artifact::new("text:laplace", "Bound on the inclination of the Laplace plane (equ:izero)", Section::Appendix);
-    let (printed_bound, consistent_bound) = (budgets.as_printed.inclination_bound_rad, budgets.consistent.inclination_bound_rad);
+    let mut text = Artifact::new(
+        "text:laplace",
+        "Bound on the inclination of the Laplace plane (equ:izero)",
+        Section::Appendix,
+    );
+    let (printed_bound, consistent_bound) = (
+        budgets.as_printed.inclination_bound_rad,
+        budgets.consistent.inclination_bound_rad,
+    );
     text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, "rad").because(
         // If the as-printed mixture reproduces the print (within its three printed digits), the
         // consistent bound deviates from the print by its ratio to the as-printed one.
@@ -138,10 +190,20 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
         consistent_bound / printed_bound
     )));
     text.table = Some(TableRows {
-        header: ["convention", "sin i0 bound → i0 (rad)", "i0 (mas)"].map(String::from).to_vec(),
+        header: ["convention", "sin i0 bound → i0 (rad)", "i0 (mas)"]
+            .map(String::from)
+            .to_vec(),
         rows: vec![
-            vec!["consistent (rad/y)".into(), format!("{consistent_bound:.4e}"), format!("{:.3}", consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3)],
-            vec!["as printed (mixed)".into(), format!("{printed_bound:.4e}"), format!("{:.5}", printed_bound * crate::units::ARCSEC_PER_RAD * 1e3)],
+            vec![
+                "consistent (rad/y)".into(),
+                format!("{consistent_bound:.4e}"),
+                format!("{:.3}", consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3),
+            ],
+            vec![
+                "as printed (mixed)".into(),
+                format!("{printed_bound:.4e}"),
+                format!("{:.5}", printed_bound * crate::units::ARCSEC_PER_RAD * 1e3),
+            ],
         ],
     });
     text.note(format!(
@@ -158,5 +220,10 @@ pub fn laplace_plane_artifacts(params: &Parameters, orbits: &OrbitInputs) -> Res
 }
 
 /// The labels and titles of the Laplace-plane artifacts, as [`laplace_plane_artifacts`] produces them.
-pub const LAPLACE_PLANE_LABELS: [(&str, &str); 2] =
-    [("tab:lapla", "Determination of the Laplace plane"), ("text:laplace", "Bound on the inclination of the Laplace plane (equ:izero)")];
+pub const LAPLACE_PLANE_LABELS: [(&str, &str); 2] = [
+    ("tab:lapla", "Determination of the Laplace plane"),
+    (
+        "text:laplace",
+        "Bound on the inclination of the Laplace plane (equ:izero)",
+    ),
+];

@@ -39,15 +39,27 @@ pub enum RepresentationError {
 pub const PAPER_SINE_SIGN: f64 = -1.0;
 
 /// Proper modes of `tab:propmod`: name → (frequency rad/y, phase rad at J2000).
-pub fn published_proper_modes(published: &PublishedSet) -> Result<BTreeMap<String, (f64, f64)>, RepresentationError> {
+pub fn published_proper_modes(
+    published: &PublishedSet,
+) -> Result<BTreeMap<String, (f64, f64)>, RepresentationError> {
     let mut modes = BTreeMap::new();
-    for name in ["lambda", "phi", "varpi_J", "varpi_E", "Omega_J", "Omega_E", "omega"] {
+    for name in [
+        "lambda", "phi", "varpi_J", "varpi_E", "Omega_J", "Omega_E", "omega",
+    ] {
         let get = |col: &str, unit: &str| -> Result<f64, RepresentationError> {
             let key = format!("tab:propmod/{name}/{col}");
-            let v = published.get(&key).ok_or_else(|| RepresentationError::MissingValue(key.clone()))?;
-            convert(v.value, &v.unit, unit).ok_or(RepresentationError::Bad { key, reason: format!("unit {} is not {unit}", v.unit) })
+            let v = published
+                .get(&key)
+                .ok_or_else(|| RepresentationError::MissingValue(key.clone()))?;
+            convert(v.value, &v.unit, unit).ok_or(RepresentationError::Bad {
+                key,
+                reason: format!("unit {} is not {unit}", v.unit),
+            })
         };
-        modes.insert(name.to_string(), (get("frequency", "rad/y")?, get("phase", "rad")?));
+        modes.insert(
+            name.to_string(),
+            (get("frequency", "rad/y")?, get("phase", "rad")?),
+        );
     }
     Ok(modes)
 }
@@ -58,45 +70,73 @@ fn series_from_table(
     amplitude_unit: &str,
     modes: &BTreeMap<String, (f64, f64)>,
 ) -> Result<QuasiPeriodicSeries, RepresentationError> {
-    let table = published.table(label).ok_or_else(|| RepresentationError::MissingTable(label.into()))?;
-    let names = table.combination.clone().ok_or(RepresentationError::Bad { key: label.into(), reason: "not a term table".into() })?;
+    let table = published
+        .table(label)
+        .ok_or_else(|| RepresentationError::MissingTable(label.into()))?;
+    let names = table.combination.clone().ok_or(RepresentationError::Bad {
+        key: label.into(),
+        reason: "not a term table".into(),
+    })?;
     let convention = match table.series {
         Some(SeriesKind::Cosine) => SeriesConvention::Cosine,
         Some(SeriesKind::Sine) => SeriesConvention::Sine,
         Some(SeriesKind::Complex) => SeriesConvention::Exponential,
-        None => return Err(RepresentationError::Bad { key: label.into(), reason: "series kind not given".into() }),
+        None => {
+            return Err(RepresentationError::Bad {
+                key: label.into(),
+                reason: "series kind not given".into(),
+            })
+        }
     };
     let mut series = QuasiPeriodicSeries::new(convention, 0.0);
     for v in table.values.iter().filter(|v| v.column == "amplitude") {
-        let k = v
-            .combination_multipliers()
-            .ok_or(RepresentationError::Bad { key: v.key.clone(), reason: "row is not an integer combination".into() })?;
+        let k = v.combination_multipliers().ok_or(RepresentationError::Bad {
+            key: v.key.clone(),
+            reason: "row is not an integer combination".into(),
+        })?;
         let (mut frequency, mut phase_rad) = (0.0, 0.0);
         for (ki, name) in k.iter().zip(&names) {
-            let (w, th) = modes.get(name).ok_or(RepresentationError::Bad { key: v.key.clone(), reason: format!("unknown mode {name}") })?;
+            let (w, th) = modes.get(name).ok_or(RepresentationError::Bad {
+                key: v.key.clone(),
+                reason: format!("unknown mode {name}"),
+            })?;
             frequency += *ki as f64 * w;
             phase_rad += *ki as f64 * th;
         }
-        let printed = convert(v.value, &v.unit, amplitude_unit)
-            .ok_or(RepresentationError::Bad { key: v.key.clone(), reason: format!("unit {} is not {amplitude_unit}", v.unit) })?;
+        let printed = convert(v.value, &v.unit, amplitude_unit).ok_or(RepresentationError::Bad {
+            key: v.key.clone(),
+            reason: format!("unit {} is not {amplitude_unit}", v.unit),
+        })?;
         let amplitude = match convention {
             SeriesConvention::Sine => PAPER_SINE_SIGN * printed,
             _ => printed,
         };
-        series.terms.push(SeriesTerm { frequency, amplitude, phase_rad });
+        series.terms.push(SeriesTerm {
+            frequency,
+            amplitude,
+            phase_rad,
+        });
     }
     Ok(series)
 }
 
 /// The representation printed in the paper, for both bodies.
-pub fn published_orbital_representation(published: &PublishedSet) -> Result<OrbitalRepresentation, RepresentationError> {
+pub fn published_orbital_representation(
+    published: &PublishedSet,
+) -> Result<OrbitalRepresentation, RepresentationError> {
     let modes = published_proper_modes(published)?;
     let (lambda_rate, lambda_phase) = modes["lambda"];
     let body = |b: Body| -> Result<BodyRepresentation, RepresentationError> {
         let (sma, lam, z, zeta, longitude_offset) = match b {
             Body::Janus => ("tab:smajan", "tab:lambjan", "tab:zjan", "tab:zetajan", 0.0),
             // tab:lambepim is the mean longitude of Epimetheus after removal of λ − π.
-            Body::Epimetheus => ("tab:smaepim", "tab:lambepim", "tab:zepim", "tab:zetaepim", -std::f64::consts::PI),
+            Body::Epimetheus => (
+                "tab:smaepim",
+                "tab:lambepim",
+                "tab:zepim",
+                "tab:zetaepim",
+                -std::f64::consts::PI,
+            ),
         };
         let mut mean_longitude_rad = series_from_table(published, lam, "rad", &modes)?;
         mean_longitude_rad.linear_rate = lambda_rate;

@@ -47,7 +47,9 @@ use serde::Deserialize;
 use thiserror::Error;
 
 /// How a regenerated value is judged against its published counterpart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, Deserialize, Default,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum ToleranceClass {
     /// Leaving the tolerance is a failure (CI fails).
@@ -148,7 +150,9 @@ impl PublishedValue {
 /// Number of decimals written in a printed number (`"13.182"` → 3, `"-47"` → 0).
 pub fn printed_decimals(printed: &str) -> usize {
     let mantissa = printed.split(['e', 'E']).next().unwrap_or("");
-    mantissa.split_once('.').map_or(0, |(_, decimals)| decimals.chars().take_while(|c| c.is_ascii_digit()).count())
+    mantissa.split_once('.').map_or(0, |(_, decimals)| {
+        decimals.chars().take_while(|c| c.is_ascii_digit()).count()
+    })
 }
 
 /// One file of `data/published/`: a table of the paper, or the text numbers.
@@ -216,9 +220,7 @@ pub enum PublishedError {
         expected: String,
     },
     /// A row, column or topic name is empty or contains `/`.
-    #[error(
-        "{path}: value `{key}` has an invalid {field} name `{name}` (empty or containing '/')"
-    )]
+    #[error("{path}: value `{key}` has an invalid {field} name `{name}` (empty or containing '/')")]
     InvalidName {
         /// File holding the value.
         path: PathBuf,
@@ -383,7 +385,10 @@ pub fn load_published_dir(dir: impl AsRef<Path>) -> Result<PublishedSet, Publish
         });
     }
     files.sort();
-    let mut set = PublishedSet { dir: dir.to_path_buf(), ..PublishedSet::default() };
+    let mut set = PublishedSet {
+        dir: dir.to_path_buf(),
+        ..PublishedSet::default()
+    };
     for path in files {
         let text = std::fs::read_to_string(&path).map_err(|source| PublishedError::Io {
             path: path.clone(),
@@ -428,11 +433,7 @@ pub fn parse_published_table(text: &str, path: &Path) -> Result<PublishedTable, 
 /// 1-based line number of a byte offset in `text`.
 fn line_of_offset(text: &str, offset: usize) -> usize {
     let end = offset.min(text.len());
-    text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
 /// Checks one value against the rules of [`parse_published_table`].
@@ -528,8 +529,7 @@ n = 1
 "#;
 
     fn temp_dir(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("published-test-{}-{}", name, std::process::id()));
+        let dir = std::env::temp_dir().join(format!("published-test-{}-{}", name, std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         dir
@@ -588,10 +588,7 @@ n = 1
         match &err {
             PublishedError::DuplicateKey { key, first, second } => {
                 assert_eq!(key, "text:drift/J/x");
-                assert!(
-                    first.ends_with("a.toml") && second.ends_with("b.toml"),
-                    "{err}"
-                );
+                assert!(first.ends_with("a.toml") && second.ends_with("b.toml"), "{err}");
             }
             other => panic!("unexpected error {other}"),
         }
@@ -615,10 +612,7 @@ n = 1
         std::fs::write(dir2.join("tab_a.toml"), GOOD).unwrap();
         std::fs::write(dir2.join("tab_b.toml"), GOOD.replace("amplitude", "phase")).unwrap();
         let err = load_published_dir(&dir2).unwrap_err();
-        assert!(
-            matches!(err, PublishedError::DuplicateLabel { .. }),
-            "{err}"
-        );
+        assert!(matches!(err, PublishedError::DuplicateLabel { .. }), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
         std::fs::remove_dir_all(&dir2).unwrap();
     }
@@ -658,10 +652,7 @@ n = 1
         let slash = GOOD.replace("column = \"amplitude\"", "column = \"a/b\"");
         assert!(matches!(
             parse_published_table(&slash, Path::new("a.toml")),
-            Err(PublishedError::InvalidName {
-                field: "column",
-                ..
-            })
+            Err(PublishedError::InvalidName { field: "column", .. })
         ));
     }
 
@@ -692,9 +683,6 @@ exponent = -6
     #[test]
     fn missing_directory_is_an_io_error_naming_it() {
         let err = load_published_dir("/nonexistent/published-dir").unwrap_err();
-        assert!(
-            err.to_string().contains("/nonexistent/published-dir"),
-            "{err}"
-        );
+        assert!(err.to_string().contains("/nonexistent/published-dir"), "{err}");
     }
 }

@@ -36,7 +36,9 @@ pub struct NamedTerm {
 impl NamedTerm {
     /// The combination written as in the published keys, e.g. "1,-1,-1".
     pub fn combination_key(&self) -> Option<String> {
-        self.combination.as_ref().map(|k| k.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","))
+        self.combination
+            .as_ref()
+            .map(|k| k.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","))
     }
 }
 
@@ -84,7 +86,9 @@ pub fn name_terms(
                 };
             }
             let identification = space.identify(term.frequency, Some(term.phase_rad()), tolerance);
-            let reference = identification.as_ref().map_or(term.phase_rad(), |id| id.predicted_phase_rad);
+            let reference = identification
+                .as_ref()
+                .map_or(term.phase_rad(), |id| id.predicted_phase_rad);
             let folded = fold_to_convention(term.modulus(), term.phase_rad(), convention, reference);
             NamedTerm {
                 rank,
@@ -108,11 +112,27 @@ mod tests {
     fn a_synthetic_sine_series_is_named_and_signed_back() {
         // ψ-like signal in years: 1.0 sin(λ − ϖ) − 0.3 sin(λ + φ − ϖ) + 0.2 (constant).
         let fundamentals = vec![
-            Fundamental { name: "lambda".into(), frequency: 3304.0, phase_rad: 0.4 },
-            Fundamental { name: "phi".into(), frequency: 0.78, phase_rad: -1.0 },
-            Fundamental { name: "varpi".into(), frequency: 13.1, phase_rad: 2.0 },
+            Fundamental {
+                name: "lambda".into(),
+                frequency: 3304.0,
+                phase_rad: 0.4,
+            },
+            Fundamental {
+                name: "phi".into(),
+                frequency: 0.78,
+                phase_rad: -1.0,
+            },
+            Fundamental {
+                name: "varpi".into(),
+                frequency: 13.1,
+                phase_rad: 2.0,
+            },
         ];
-        let angle = |k: [f64; 3], t: f64| -> f64 { (0..3).map(|i| k[i] * (fundamentals[i].frequency * t + fundamentals[i].phase_rad)).sum() };
+        let angle = |k: [f64; 3], t: f64| -> f64 {
+            (0..3)
+                .map(|i| k[i] * (fundamentals[i].frequency * t + fundamentals[i].phase_rad))
+                .sum()
+        };
         let step = 1.0 / 2922.0;
         let values: Vec<f64> = (0..58_441)
             .map(|i| {
@@ -120,9 +140,28 @@ mod tests {
                 0.2 + (angle([1.0, 0.0, -1.0], t)).sin() - 0.3 * (angle([1.0, 1.0, -1.0], t)).sin()
             })
             .collect();
-        let spectrum = analyse(&Signal::real(-10.0, step, values).unwrap(), &NaffOptions { max_terms: 3, ..Default::default() }).unwrap();
-        let named = name_terms(&spectrum, &fundamentals, vec![(0, 2), (-3, 3), (-1, 1)], SeriesConvention::Sine, 1.0, 0.25);
-        let find = |key: &str| named.iter().find(|t| t.combination_key().as_deref() == Some(key)).unwrap();
+        let spectrum = analyse(
+            &Signal::real(-10.0, step, values).unwrap(),
+            &NaffOptions {
+                max_terms: 3,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let named = name_terms(
+            &spectrum,
+            &fundamentals,
+            vec![(0, 2), (-3, 3), (-1, 1)],
+            SeriesConvention::Sine,
+            1.0,
+            0.25,
+        );
+        let find = |key: &str| {
+            named
+                .iter()
+                .find(|t| t.combination_key().as_deref() == Some(key))
+                .unwrap()
+        };
         assert!((find("1,0,-1").amplitude - 1.0).abs() < 1e-8);
         assert!((find("1,1,-1").amplitude + 0.3).abs() < 1e-8);
         assert!((find("0,0,0").amplitude - 0.2).abs() < 1e-8);
@@ -131,7 +170,11 @@ mod tests {
         assert!((find("1,0,-1").phase_deg - expected).abs() < 1e-6);
         let unfolded = as_modulus_and_phase(find("1,1,-1"));
         assert!((unfolded.amplitude - 0.3).abs() < 1e-8);
-        assert!((crate::units::wrap_pi((unfolded.phase_deg - find("1,1,-1").phase_deg) / DEG_PER_RAD).abs() - PI).abs() < 1e-9);
+        assert!(
+            (crate::units::wrap_pi((unfolded.phase_deg - find("1,1,-1").phase_deg) / DEG_PER_RAD).abs() - PI)
+                .abs()
+                < 1e-9
+        );
         let period = 2.0 * PI / (3304.0 - 13.1) * DAYS_PER_JULIAN_YEAR;
         assert!((find("1,0,-1").period_days / period - 1.0).abs() < 1e-9);
     }

@@ -18,8 +18,9 @@ use crate::analytic::cassini::{
     critical_precession_ratio, precession_constant_synchronous, precession_ratio, CassiniStates,
 };
 use crate::analytic::librations::{
-    free_longitudinal_frequency, free_obliquity_period_days, free_obliquity_period_from_obliquity_days, frequency_rad_per_year,
-    period_days, physical_libration_amplitude, physical_libration_sensitivity_to_free_period, tidal_libration_amplitude,
+    free_longitudinal_frequency, free_obliquity_period_days, free_obliquity_period_from_obliquity_days,
+    frequency_rad_per_year, period_days, physical_libration_amplitude,
+    physical_libration_sensitivity_to_free_period, tidal_libration_amplitude,
 };
 use crate::analytic::AnalyticError;
 use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
@@ -48,7 +49,12 @@ pub enum ValidationError {
     RotationRun { b_minus_a_over_c: f64, reason: String },
     /// An orbital input is not a finite number of the expected sign.
     #[error("orbital input `{parameter}` of {body} = {value} is invalid: {reason}")]
-    InvalidOrbit { body: &'static str, parameter: &'static str, value: f64, reason: &'static str },
+    InvalidOrbit {
+        body: &'static str,
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
 }
 
 /// The orbital quantities of one satellite that the analytical formulas take (regenerated in
@@ -87,8 +93,14 @@ impl OrbitInputs {
     /// 0 ≤ e < 1 and a > 0.
     pub fn from_orbital_summary(summary: &OrbitalSummary) -> Result<Self, ValidationError> {
         let n = summary.frequency_rad_per_year("lambda")?;
-        let nodes = [summary.frequency_rad_per_year("Omega_J")?, summary.frequency_rad_per_year("Omega_E")?];
-        let pericentres = [summary.frequency_rad_per_year("varpi_J")?, summary.frequency_rad_per_year("varpi_E")?];
+        let nodes = [
+            summary.frequency_rad_per_year("Omega_J")?,
+            summary.frequency_rad_per_year("Omega_E")?,
+        ];
+        let pericentres = [
+            summary.frequency_rad_per_year("varpi_J")?,
+            summary.frequency_rad_per_year("varpi_E")?,
+        ];
         let bodies = [0, 1].map(|b| BodyOrbitInputs {
             mean_motion_rad_per_year: n,
             node_rate_rad_per_year: nodes[b],
@@ -107,16 +119,51 @@ impl OrbitInputs {
         for body in Body::BOTH {
             let o = self.body(body);
             let checks = [
-                ("mean_motion_rad_per_year", o.mean_motion_rad_per_year, o.mean_motion_rad_per_year > 0.0, "must be positive"),
-                ("node_rate_rad_per_year", o.node_rate_rad_per_year, o.node_rate_rad_per_year < 0.0, "must be negative (retrograde node)"),
-                ("pericentre_rate_rad_per_year", o.pericentre_rate_rad_per_year, o.pericentre_rate_rad_per_year.abs() < o.mean_motion_rad_per_year, "must be finite and slower than n"),
-                ("inclination_rad", o.inclination_rad, o.inclination_rad > 0.0 && o.inclination_rad < PI / 2.0, "must lie in (0, π/2)"),
-                ("eccentricity", o.eccentricity, (0.0..1.0).contains(&o.eccentricity), "must lie in [0, 1)"),
-                ("semi_major_axis_km", o.semi_major_axis_km, o.semi_major_axis_km > 0.0, "must be positive"),
+                (
+                    "mean_motion_rad_per_year",
+                    o.mean_motion_rad_per_year,
+                    o.mean_motion_rad_per_year > 0.0,
+                    "must be positive",
+                ),
+                (
+                    "node_rate_rad_per_year",
+                    o.node_rate_rad_per_year,
+                    o.node_rate_rad_per_year < 0.0,
+                    "must be negative (retrograde node)",
+                ),
+                (
+                    "pericentre_rate_rad_per_year",
+                    o.pericentre_rate_rad_per_year,
+                    o.pericentre_rate_rad_per_year.abs() < o.mean_motion_rad_per_year,
+                    "must be finite and slower than n",
+                ),
+                (
+                    "inclination_rad",
+                    o.inclination_rad,
+                    o.inclination_rad > 0.0 && o.inclination_rad < PI / 2.0,
+                    "must lie in (0, π/2)",
+                ),
+                (
+                    "eccentricity",
+                    o.eccentricity,
+                    (0.0..1.0).contains(&o.eccentricity),
+                    "must lie in [0, 1)",
+                ),
+                (
+                    "semi_major_axis_km",
+                    o.semi_major_axis_km,
+                    o.semi_major_axis_km > 0.0,
+                    "must be positive",
+                ),
             ];
             for (parameter, value, ok, reason) in checks {
                 if !(value.is_finite() && ok) {
-                    return Err(ValidationError::InvalidOrbit { body: body.name(), parameter, value, reason });
+                    return Err(ValidationError::InvalidOrbit {
+                        body: body.name(),
+                        parameter,
+                        value,
+                        reason,
+                    });
                 }
             }
         }
@@ -180,14 +227,25 @@ impl CassiniStatesOfBody {
 /// Cassini states of one body: α from `equ:alfa2` with the regenerated n and the (J2 + 2 C22)/(C/MR²)
 /// of `tab:param`, α/Ω̇ with the regenerated node rate, the roots of `equ:csavant` at the
 /// regenerated inclination, and `equ:oblikhs` beside.
-pub fn cassini_states_of(params: &Parameters, body: Body, orbit: &BodyOrbitInputs) -> Result<CassiniStatesOfBody, ValidationError> {
+pub fn cassini_states_of(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+) -> Result<CassiniStatesOfBody, ValidationError> {
     let sat = params.satellite(body);
     let k = model_c_minus_a_over_c(params, body)?;
     let alpha = precession_constant_synchronous(orbit.mean_motion_rad_per_year, k)?;
     let ratio = precession_ratio(alpha, orbit.node_rate_rad_per_year)?;
     let critical = critical_precession_ratio(orbit.inclination_rad)?;
     let states = cassini_states(ratio, orbit.inclination_rad)?;
-    let hs = cassini_state1_hs2004(orbit.mean_motion_rad_per_year, orbit.node_rate_rad_per_year, orbit.inclination_rad, sat.j2, sat.c22, sat.c_over_mr2)?;
+    let hs = cassini_state1_hs2004(
+        orbit.mean_motion_rad_per_year,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+        sat.j2,
+        sat.c22,
+        sat.c_over_mr2,
+    )?;
     Ok(CassiniStatesOfBody {
         alpha_rad_per_year: alpha,
         precession_ratio: ratio,
@@ -227,8 +285,16 @@ pub const HS_LINEARISATION_REACH: f64 = 3e-2;
 
 /// The artifact `tab:lescassini`: the Cassini states of both satellites, and the numerical mean
 /// obliquities beside (owed when the rotation results are not available).
-pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
-    let mut art = Artifact::new("tab:lescassini", "Theoretical Cassini states and numerical mean obliquities", Section::Validations);
+pub fn cassini_states_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
+    let mut art = Artifact::new(
+        "tab:lescassini",
+        "Theoretical Cassini states and numerical mean obliquities",
+        Section::Validations,
+    );
     let mut results = vec![];
     for body in Body::BOTH {
         let orbit = orbits.body(body);
@@ -247,9 +313,18 @@ pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numeri
         // ALPHA_REACH, relative to their ≈ 90° distance from 0.
         let far_states_reach = ALPHA_REACH / c.precession_ratio.abs() / std::f64::consts::FRAC_PI_2;
         let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
-        art.push(RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, "y^-1").because(ALPHA_REACH, alpha_reason.clone()));
-        art.push(RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, "1").because(ALPHA_REACH, alpha_reason));
-        art.push(RegeneratedValue::new(key("alpha_over_Omegadot_crit"), c.critical_ratio_signed, "1").because(INCLINATION_REACH, inclination_reason.clone()));
+        art.push(
+            RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, "y^-1")
+                .because(ALPHA_REACH, alpha_reason.clone()),
+        );
+        art.push(
+            RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, "1")
+                .because(ALPHA_REACH, alpha_reason),
+        );
+        art.push(
+            RegeneratedValue::new(key("alpha_over_Omegadot_crit"), c.critical_ratio_signed, "1")
+                .because(INCLINATION_REACH, inclination_reason.clone()),
+        );
         let state1 = c.states.state1_rad.ok_or(AnalyticError::Numerical {
             routine: "cassini_states_artifact",
             reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 1"),
@@ -258,37 +333,83 @@ pub fn cassini_states_artifact(params: &Parameters, orbits: &OrbitInputs, numeri
             routine: "cassini_states_artifact",
             reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 4"),
         })?;
-        art.push(RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, "arcsec").because(INCLINATION_REACH, inclination_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 2"), c.states.state2_rad * DEG_PER_RAD, "deg").because(far_states_reach, far_states_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), "deg").because(far_states_reach, far_states_reason));
-        art.push(RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, "deg").because(far_states_reach, far_states_reason));
+        art.push(
+            RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, "arcsec")
+                .because(INCLINATION_REACH, inclination_reason),
+        );
+        art.push(
+            RegeneratedValue::new(key("Cassini State 2"), c.states.state2_rad * DEG_PER_RAD, "deg")
+                .because(far_states_reach, far_states_reason),
+        );
+        art.push(
+            RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), "deg")
+                .because(far_states_reach, far_states_reason),
+        );
+        art.push(
+            RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, "deg")
+                .because(far_states_reach, far_states_reason),
+        );
         match numerical_of(numerical, body) {
             Some(r) => {
-                art.push(RegeneratedValue::new(key("Numerical simulations"), r.mean_obliquity_arcsec, "arcsec"));
+                art.push(RegeneratedValue::new(
+                    key("Numerical simulations"),
+                    r.mean_obliquity_arcsec,
+                    "arcsec",
+                ));
             }
             None => {
-                art.owe(key("Numerical simulations"), numerical_owed_reason(numerical.err().unwrap_or_default()));
+                art.owe(
+                    key("Numerical simulations"),
+                    numerical_owed_reason(numerical.err().unwrap_or_default()),
+                );
             }
         }
-        results.push((c, state1, state4, numerical_of(numerical, body).map(|r| r.mean_obliquity_arcsec)));
+        results.push((
+            c,
+            state1,
+            state4,
+            numerical_of(numerical, body).map(|r| r.mean_obliquity_arcsec),
+        ));
     }
-    let row = |label: &str, f: &dyn Fn(usize) -> String| -> Vec<String> { vec![label.to_string(), f(0), f(1)] };
+    let row =
+        |label: &str, f: &dyn Fn(usize) -> String| -> Vec<String> { vec![label.to_string(), f(0), f(1)] };
     let rows = vec![
-        row("α (rad/y), equ:alfa2", &|b| cell(results[b].0.alpha_rad_per_year, 2)),
+        row("α (rad/y), equ:alfa2", &|b| {
+            cell(results[b].0.alpha_rad_per_year, 2)
+        }),
         row("α/Ω̇", &|b| cell(results[b].0.precession_ratio, 3)),
         row("(α/Ω̇)_crit", &|b| cell(results[b].0.critical_ratio_signed, 4)),
-        row("Cassini State 1 (arcsec), root of equ:csavant", &|b| cell(results[b].1 * ARCSEC_PER_RAD, 4)),
-        row("Cassini State 1 (arcsec), equ:oblikhs (HS 2004)", &|b| cell(results[b].0.state1_hs2004_rad * ARCSEC_PER_RAD, 4)),
-        row("Cassini State 1 (arcsec), small-angle form", &|b| cell(results[b].0.small_angle_rad[0] * ARCSEC_PER_RAD, 4)),
-        row("Cassini State 2 (deg)", &|b| cell(results[b].0.states.state2_rad * DEG_PER_RAD, 4)),
+        row("Cassini State 1 (arcsec), root of equ:csavant", &|b| {
+            cell(results[b].1 * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 1 (arcsec), equ:oblikhs (HS 2004)", &|b| {
+            cell(results[b].0.state1_hs2004_rad * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 1 (arcsec), small-angle form", &|b| {
+            cell(results[b].0.small_angle_rad[0] * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 2 (deg)", &|b| {
+            cell(results[b].0.states.state2_rad * DEG_PER_RAD, 4)
+        }),
         row("Cassini State 3 (deg)", &|b| cell(results[b].0.state3_deg(), 4)),
         row("Cassini State 4 (deg)", &|b| cell(results[b].2 * DEG_PER_RAD, 4)),
-        row("Numerical simulations (arcsec)", &|b| results[b].3.map_or("owed".into(), |v| cell(v, 3))),
-        row("input: n (rad/y)", &|b| cell(orbits.bodies[b].mean_motion_rad_per_year, 4)),
-        row("input: Ω̇ (rad/y)", &|b| cell(orbits.bodies[b].node_rate_rad_per_year, 4)),
-        row("input: I at J2000 (arcmin)", &|b| cell(orbits.bodies[b].inclination_rad * ARCMIN_PER_RAD, 4)),
+        row("Numerical simulations (arcsec)", &|b| {
+            results[b].3.map_or("owed".into(), |v| cell(v, 3))
+        }),
+        row("input: n (rad/y)", &|b| {
+            cell(orbits.bodies[b].mean_motion_rad_per_year, 4)
+        }),
+        row("input: Ω̇ (rad/y)", &|b| {
+            cell(orbits.bodies[b].node_rate_rad_per_year, 4)
+        }),
+        row("input: I at J2000 (arcmin)", &|b| {
+            cell(orbits.bodies[b].inclination_rad * ARCMIN_PER_RAD, 4)
+        }),
     ];
-    art.table = Some(TableRows { header: vec!["quantity".into(), "Janus".into(), "Epimetheus".into()], rows });
+    art.table = Some(TableRows {
+        header: vec!["quantity".into(), "Janus".into(), "Epimetheus".into()],
+        rows,
+    });
     art.note(
         "Inputs: n is the frequency of the proper mode λ, Ω̇ the proper node rate of each body, I the inclination at J2000 \
          of the drift fit (all regenerated in section 2); (J2 + 2C22)/(C/MR²) from tab:param. The states are the roots of \
@@ -343,14 +464,38 @@ pub fn free_periods_of(
     let n = orbit.mean_motion_rad_per_year;
     let omega_u = free_longitudinal_frequency(n, sat.b_minus_a_over_c())?;
     let cassini = cassini_states_of(params, body, orbit)?;
-    let t_v = free_obliquity_period_days(cassini.alpha_rad_per_year, orbit.node_rate_rad_per_year, orbit.inclination_rad)?;
+    let t_v = free_obliquity_period_days(
+        cassini.alpha_rad_per_year,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+    )?;
     let state1 = cassini.states.state1_rad.unwrap_or(cassini.small_angle_rad[0]);
-    let t_v2_cassini = free_obliquity_period_from_obliquity_days(state1, orbit.node_rate_rad_per_year, orbit.inclination_rad)?;
+    let t_v2_cassini = free_obliquity_period_from_obliquity_days(
+        state1,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+    )?;
     let t_v2_numerical = numerical
-        .map(|r| free_obliquity_period_from_obliquity_days(r.mean_obliquity_arcsec / ARCSEC_PER_RAD, orbit.node_rate_rad_per_year, orbit.inclination_rad))
+        .map(|r| {
+            free_obliquity_period_from_obliquity_days(
+                r.mean_obliquity_arcsec / ARCSEC_PER_RAD,
+                orbit.node_rate_rad_per_year,
+                orbit.inclination_rad,
+            )
+        })
         .transpose()?;
-    let (averaged, floquet) = free_librations_of(params, body, n, orbit.node_rate_rad_per_year, orbit.inclination_rad, FLOQUET_STEPS_PER_PERIOD)
-        .map_err(|source| ValidationError::Linear { body: body.name(), source })?;
+    let (averaged, floquet) = free_librations_of(
+        params,
+        body,
+        n,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+        FLOQUET_STEPS_PER_PERIOD,
+    )
+    .map_err(|source| ValidationError::Linear {
+        body: body.name(),
+        source,
+    })?;
     Ok(FreePeriodsOfBody {
         t_u_equ_omegu_days: period_days(omega_u)?,
         t_v_equ_tv_days: t_v,
@@ -365,8 +510,16 @@ pub fn free_periods_of(
 /// The artifact `tab:companafrek`: Numerical (section 3), HS 2004 (linearised averaged model),
 /// Analytical 1 (`equ:omegu`, `equ:tv`) and Analytical 2 (`equ:tv2` with the numerical
 /// obliquity), for both bodies; the Floquet periods of the linearised model are shown beside.
-pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
-    let mut art = Artifact::new("tab:companafrek", "Free periods: numerical and analytical", Section::Validations);
+pub fn free_periods_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
+    let mut art = Artifact::new(
+        "tab:companafrek",
+        "Free periods: numerical and analytical",
+        Section::Validations,
+    );
     let mut rows = vec![];
     let hs_reason = "The HS 2004 column is regenerated from our own linearisation (rotation::linear): the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength; Henrard & Schwanen's series expansion is not reproduced term by term.";
     for body in Body::BOTH {
@@ -374,7 +527,11 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
         let orbit = orbits.body(body);
         let p = free_periods_of(params, body, orbit, numerical_of(numerical, body))?;
         let key = |row: &str, column: &str| format!("tab:companafrek/{name}:{row}/{column}");
-        art.push(RegeneratedValue::new(key("T_u", "Analytical 1"), p.t_u_equ_omegu_days, "d"));
+        art.push(RegeneratedValue::new(
+            key("T_u", "Analytical 1"),
+            p.t_u_equ_omegu_days,
+            "d",
+        ));
         art.push(
             RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, "d").because(ALPHA_REACH, format!(
                 "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
@@ -382,7 +539,10 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
             )),
         );
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-            art.push(RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d").because(HS_LINEARISATION_REACH, hs_reason));
+            art.push(
+                RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d")
+                    .because(HS_LINEARISATION_REACH, hs_reason),
+            );
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
             (Some(days), Some(t_v2)) => {
@@ -396,12 +556,22 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
                 for row in ["T_u", "T_v", "T_w"] {
                     art.owe(key(row, "Numerical"), reason.clone());
                 }
-                art.owe(key("T_v", "Analytical 2"), format!("equ:tv2 with the numerical mean obliquity: {reason}"));
+                art.owe(
+                    key("T_v", "Analytical 2"),
+                    format!("equ:tv2 with the numerical mean obliquity: {reason}"),
+                );
             }
         }
         let owed = || "owed".to_string();
         let num = |m: usize| p.numerical_days.map_or_else(owed, |d| cell(d[m], 5));
-        rows.push(vec![format!("{name} T_u"), num(0), cell(p.linear_averaged_days[0], 5), cell(p.t_u_equ_omegu_days, 5), "-".into(), cell(p.linear_floquet_days[0], 5)]);
+        rows.push(vec![
+            format!("{name} T_u"),
+            num(0),
+            cell(p.linear_averaged_days[0], 5),
+            cell(p.t_u_equ_omegu_days, 5),
+            "-".into(),
+            cell(p.linear_floquet_days[0], 5),
+        ]);
         rows.push(vec![
             format!("{name} T_v"),
             num(1),
@@ -410,13 +580,34 @@ pub fn free_periods_artifact(params: &Parameters, orbits: &OrbitInputs, numerica
             p.t_v_equ_tv2_numerical_days.map_or_else(owed, |t| cell(t, 5)),
             cell(p.linear_floquet_days[1], 5),
         ]);
-        rows.push(vec![format!("{name} T_w"), num(2), cell(p.linear_averaged_days[2], 5), "-".into(), "-".into(), cell(p.linear_floquet_days[2], 5)]);
-        rows.push(vec![format!("{name} T_v, equ:tv2 with the analytical Cassini state 1"), "-".into(), "-".into(), "-".into(), cell(p.t_v_equ_tv2_cassini_days, 5), "-".into()]);
+        rows.push(vec![
+            format!("{name} T_w"),
+            num(2),
+            cell(p.linear_averaged_days[2], 5),
+            "-".into(),
+            "-".into(),
+            cell(p.linear_floquet_days[2], 5),
+        ]);
+        rows.push(vec![
+            format!("{name} T_v, equ:tv2 with the analytical Cassini state 1"),
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            cell(p.t_v_equ_tv2_cassini_days, 5),
+            "-".into(),
+        ]);
     }
     art.table = Some(TableRows {
-        header: ["period (d)", "Numerical", "HS 2004 (linearised, averaged)", "Analytical 1", "Analytical 2", "Floquet (beyond the paper)"]
-            .map(String::from)
-            .to_vec(),
+        header: [
+            "period (d)",
+            "Numerical",
+            "HS 2004 (linearised, averaged)",
+            "Analytical 1",
+            "Analytical 2",
+            "Floquet (beyond the paper)",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows,
     });
     art.note(
@@ -468,9 +659,15 @@ pub struct LibrationAmplitudesOfBody {
 }
 
 /// γ and ψ of `equ:libfor`, `equ:libtid` for a given free frequency.
-fn librations_for(orbit: &BodyOrbitInputs, free_frequency_rad_per_year: f64) -> Result<(f64, f64), ValidationError> {
+fn librations_for(
+    orbit: &BodyOrbitInputs,
+    free_frequency_rad_per_year: f64,
+) -> Result<(f64, f64), ValidationError> {
     let (e, n) = (orbit.eccentricity, orbit.mean_motion_rad_per_year);
-    Ok((physical_libration_amplitude(e, n, free_frequency_rad_per_year)?, tidal_libration_amplitude(e, n, free_frequency_rad_per_year)?))
+    Ok((
+        physical_libration_amplitude(e, n, free_frequency_rad_per_year)?,
+        tidal_libration_amplitude(e, n, free_frequency_rad_per_year)?,
+    ))
 }
 
 /// The librations of one body from `equ:libfor`, `equ:libtid` with the regenerated e and n, with
@@ -484,7 +681,9 @@ pub fn libration_amplitudes_of(
     let n = orbit.mean_motion_rad_per_year;
     let omega_u = free_longitudinal_frequency(n, params.satellite(body).b_minus_a_over_c())?;
     let (gamma2, psi2) = librations_for(orbit, omega_u)?;
-    let analytical_1 = numerical.map(|r| librations_for(orbit, frequency_rad_per_year(r.free_periods_days[0])?)).transpose()?;
+    let analytical_1 = numerical
+        .map(|r| librations_for(orbit, frequency_rad_per_year(r.free_periods_days[0])?))
+        .transpose()?;
     let (t_u, gamma_ref) = match (numerical, analytical_1) {
         (Some(r), Some((g, _))) => (r.free_periods_days[0], g),
         _ => (period_days(omega_u)?, gamma2),
@@ -504,12 +703,21 @@ pub fn libration_amplitudes_of(
 /// The signed numerical γ: minus the mean of the two spans' amplitudes (both satellites librate
 /// below the secondary resonance, where `equ:libfor` is negative; the runs give magnitudes).
 pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> f64 {
-    -0.5 * (r.physical_libration_amplitude_deg[0].abs() + r.physical_libration_amplitude_deg[1].abs()) / DEG_PER_RAD
+    -0.5 * (r.physical_libration_amplitude_deg[0].abs() + r.physical_libration_amplitude_deg[1].abs())
+        / DEG_PER_RAD
 }
 
 /// The artifact `tab:compamplibra`.
-pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Artifact, ValidationError> {
-    let mut art = Artifact::new("tab:compamplibra", "Longitudinal librations: numerical and analytical", Section::Validations);
+pub fn libration_amplitudes_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
+    let mut art = Artifact::new(
+        "tab:compamplibra",
+        "Longitudinal librations: numerical and analytical",
+        Section::Validations,
+    );
     let mut rows = vec![];
     for body in Body::BOTH {
         let name = body.name();
@@ -530,46 +738,111 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
                  close to the resonance, a |γ| about 0.4 % larger).",
             );
         }
-        art.push(RegeneratedValue::new(key("gamma", "Analytical 2"), l.gamma_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reach, e_reason.clone()));
-        art.push(RegeneratedValue::new(key("psi", "Analytical 2"), l.psi_equ_omegu_rad * DEG_PER_RAD, "deg").because(e_reach, e_reason.clone()));
+        art.push(
+            RegeneratedValue::new(
+                key("gamma", "Analytical 2"),
+                l.gamma_equ_omegu_rad * DEG_PER_RAD,
+                "deg",
+            )
+            .because(e_reach, e_reason.clone()),
+        );
+        art.push(
+            RegeneratedValue::new(
+                key("psi", "Analytical 2"),
+                l.psi_equ_omegu_rad * DEG_PER_RAD,
+                "deg",
+            )
+            .because(e_reach, e_reason.clone()),
+        );
         let sensitivity = format!(
             "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
             100.0 * FREE_PERIOD_PERTURBATION,
             100.0 * l.gamma_relative_change_per_period_perturbation.abs()
         );
-        match (l.gamma_numerical_t_u_rad, l.psi_numerical_t_u_rad, l.gamma_numerical_rad, l.psi_numerical_rad) {
+        match (
+            l.gamma_numerical_t_u_rad,
+            l.psi_numerical_t_u_rad,
+            l.gamma_numerical_rad,
+            l.psi_numerical_rad,
+        ) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
                 let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
                 // The deviation T_u's own reach carries through the resonance factor, plus e's.
-                let t_u_reach = l.gamma_relative_change_per_period_perturbation.abs() / FREE_PERIOD_PERTURBATION * NUMERICAL_FREE_PERIOD_REACH + e_reach;
+                let t_u_reach = l.gamma_relative_change_per_period_perturbation.abs()
+                    / FREE_PERIOD_PERTURBATION
+                    * NUMERICAL_FREE_PERIOD_REACH
+                    + e_reach;
                 let reason = format!(
                     "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
                 );
-                art.push(RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg").because(t_u_reach, reason.clone()));
-                art.push(RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg").because(t_u_reach, reason));
-                art.push(RegeneratedValue::new(key("gamma", "Numerical"), gn * DEG_PER_RAD, "deg"));
-                art.push(RegeneratedValue::new(key("psi", "Numerical"), pn * DEG_PER_RAD, "deg"));
+                art.push(
+                    RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg")
+                        .because(t_u_reach, reason.clone()),
+                );
+                art.push(
+                    RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg")
+                        .because(t_u_reach, reason),
+                );
+                art.push(RegeneratedValue::new(
+                    key("gamma", "Numerical"),
+                    gn * DEG_PER_RAD,
+                    "deg",
+                ));
+                art.push(RegeneratedValue::new(
+                    key("psi", "Numerical"),
+                    pn * DEG_PER_RAD,
+                    "deg",
+                ));
             }
             _ => {
                 let reason = numerical_owed_reason(numerical.err().unwrap_or_default());
                 for row in ["gamma", "psi"] {
                     art.owe(key(row, "Numerical"), reason.clone());
-                    art.owe(key(row, "Analytical 1"), format!("equ:libfor / equ:libtid with the numerical T_u: {reason}"));
+                    art.owe(
+                        key(row, "Analytical 1"),
+                        format!("equ:libfor / equ:libtid with the numerical T_u: {reason}"),
+                    );
                 }
             }
         }
         let deg = |x: Option<f64>| x.map_or("owed".to_string(), |v| cell(v * DEG_PER_RAD, 5));
-        rows.push(vec![format!("{name} γ (deg)"), deg(l.gamma_numerical_rad), deg(l.gamma_numerical_t_u_rad), cell(l.gamma_equ_omegu_rad * DEG_PER_RAD, 5)]);
-        rows.push(vec![format!("{name} ψ (deg)"), deg(l.psi_numerical_rad), deg(l.psi_numerical_t_u_rad), cell(l.psi_equ_omegu_rad * DEG_PER_RAD, 5)]);
         rows.push(vec![
-            format!("{name}: relative change of γ for +{:.2} % in T_u", 100.0 * FREE_PERIOD_PERTURBATION),
-            "-".into(),
-            "-".into(),
-            format!("{:+.3} %", 100.0 * l.gamma_relative_change_per_period_perturbation),
+            format!("{name} γ (deg)"),
+            deg(l.gamma_numerical_rad),
+            deg(l.gamma_numerical_t_u_rad),
+            cell(l.gamma_equ_omegu_rad * DEG_PER_RAD, 5),
         ]);
-        rows.push(vec![format!("{name}: input e at J2000"), "-".into(), "-".into(), format!("{:.5e}", orbit.eccentricity)]);
+        rows.push(vec![
+            format!("{name} ψ (deg)"),
+            deg(l.psi_numerical_rad),
+            deg(l.psi_numerical_t_u_rad),
+            cell(l.psi_equ_omegu_rad * DEG_PER_RAD, 5),
+        ]);
+        rows.push(vec![
+            format!(
+                "{name}: relative change of γ for +{:.2} % in T_u",
+                100.0 * FREE_PERIOD_PERTURBATION
+            ),
+            "-".into(),
+            "-".into(),
+            format!(
+                "{:+.3} %",
+                100.0 * l.gamma_relative_change_per_period_perturbation
+            ),
+        ]);
+        rows.push(vec![
+            format!("{name}: input e at J2000"),
+            "-".into(),
+            "-".into(),
+            format!("{:.5e}", orbit.eccentricity),
+        ]);
     }
-    art.table = Some(TableRows { header: ["", "Numerical", "Analytical 1", "Analytical 2"].map(String::from).to_vec(), rows });
+    art.table = Some(TableRows {
+        header: ["", "Numerical", "Analytical 1", "Analytical 2"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
     art.note(
         "γ = 2e/(1 − (n/ω_u)²) (equ:libfor) and ψ = −2e/(1 − (ω_u/n)²) (equ:libtid), signed amplitudes of sin(nt + φ), with \
          our e at J2000 and n of section 2. Analytical 1: ω_u = 2π/T_u with our numerical T_u; Analytical 2: ω_u of equ:omegu \
@@ -586,7 +859,11 @@ pub fn libration_amplitudes_artifact(params: &Parameters, orbits: &OrbitInputs, 
 }
 
 /// All artifacts of section 3.5: `tab:lescassini`, `tab:companafrek`, `tab:compamplibra`.
-pub fn validation_artifacts(params: &Parameters, orbits: &OrbitInputs, numerical: NumericalRotation) -> Result<Vec<Artifact>, ValidationError> {
+pub fn validation_artifacts(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Vec<Artifact>, ValidationError> {
     Ok(vec![
         cassini_states_artifact(params, orbits, numerical)?,
         free_periods_artifact(params, orbits, numerical)?,
@@ -609,7 +886,13 @@ pub fn owed_artifacts(labels: &[(&str, &str)], section: Section, reason: &str) -
 
 /// The labels and titles of the section-3.5 artifacts, as [`validation_artifacts`] produces them.
 pub const VALIDATION_LABELS: [(&str, &str); 3] = [
-    ("tab:lescassini", "Theoretical Cassini states and numerical mean obliquities"),
+    (
+        "tab:lescassini",
+        "Theoretical Cassini states and numerical mean obliquities",
+    ),
     ("tab:companafrek", "Free periods: numerical and analytical"),
-    ("tab:compamplibra", "Longitudinal librations: numerical and analytical"),
+    (
+        "tab:compamplibra",
+        "Longitudinal librations: numerical and analytical",
+    ),
 ];

@@ -2,4 +2,6 @@
 //! [`crate::comparison`]; this module keeps the names the notebooks call
 //! (`report::compare::compare`, `status_counts`, `Status`).
 
-pub use crate::comparison::{compare, compare_with, status_counts, CompareError, ComparisonRow, Reason, Reference, Status};
+pub use crate::comparison::{
+    compare, compare_with, status_counts, CompareError, ComparisonRow, Reason, Reference, Status,
+};

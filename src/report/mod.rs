@@ -11,19 +11,21 @@
 //!   [`run`] pipeline, and [`check`] behind `report --check`.
 
 pub mod compare;
-pub mod stages;
 pub mod output;
 pub mod paper_tables;
 pub mod plots;
 pub mod render;
+pub mod stages;
 pub mod transaction;
 
 use crate::cache::{Cache, CacheError, CacheKey, Lookup};
+use crate::comparison::golden::{self, ResultsFile};
+use crate::comparison::{
+    compare_with, status_counts, CompareError, Comparison, ComparisonRow, Reference, Status,
+};
 use crate::paper::artifact::{Artifact, Section};
 use crate::paper::published::{load_published_dir, PublishedError};
 use crate::params::{Parameters, ParamsError};
-use crate::comparison::golden::{self, ResultsFile};
-use crate::comparison::{compare_with, status_counts, CompareError, Comparison, ComparisonRow, Reference, Status};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -53,7 +55,9 @@ pub struct EphemerisChoiceError {
 impl FromStr for EphemerisChoice {
     type Err = EphemerisChoiceError;
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let error = || EphemerisChoiceError { given: text.to_string() };
+        let error = || EphemerisChoiceError {
+            given: text.to_string(),
+        };
         if text == "builtin" {
             return Ok(EphemerisChoice::Builtin);
         }
@@ -93,7 +97,9 @@ impl Progress {
         if ci || !std::io::stderr().is_terminal() {
             Self::hidden()
         } else {
-            Progress { bars: Some(MultiProgress::with_draw_target(ProgressDrawTarget::stderr())) }
+            Progress {
+                bars: Some(MultiProgress::with_draw_target(ProgressDrawTarget::stderr())),
+            }
         }
     }
 
@@ -114,9 +120,10 @@ impl Progress {
             None => ProgressBar::hidden(),
             Some(multi) => {
                 let bar = multi.add(ProgressBar::new(total_steps));
-                let style = ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} {elapsed} {msg}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar())
-                    .progress_chars("=> ");
+                let style =
+                    ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} {elapsed} {msg}")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar())
+                        .progress_chars("=> ");
                 bar.set_style(style);
                 bar.set_prefix(stage.to_string());
                 bar
@@ -179,12 +186,32 @@ impl Registry {
     /// The stages of the paper that exist so far.
     pub fn paper() -> Self {
         Registry::empty()
-            .with("orbital-motion", Section::OrbitalMotion, stages::orbital_motion::orbital_motion_stage)
+            .with(
+                "orbital-motion",
+                Section::OrbitalMotion,
+                stages::orbital_motion::orbital_motion_stage,
+            )
             .with("rotation", Section::Rotation, stages::rotation::rotation_stage)
-            .with("validations", Section::Validations, stages::validations::validations_stage)
-            .with("discussion", Section::Discussion, stages::discussion::discussion_stage)
-            .with("appendix-cassini-states", Section::Appendix, stages::appendix::appendix_stage)
-            .with("appendix-laplace-plane", Section::Appendix, stages::appendix::laplace_plane_stage)
+            .with(
+                "validations",
+                Section::Validations,
+                stages::validations::validations_stage,
+            )
+            .with(
+                "discussion",
+                Section::Discussion,
+                stages::discussion::discussion_stage,
+            )
+            .with(
+                "appendix-cassini-states",
+                Section::Appendix,
+                stages::appendix::appendix_stage,
+            )
+            .with(
+                "appendix-laplace-plane",
+                Section::Appendix,
+                stages::appendix::laplace_plane_stage,
+            )
     }
 
     /// The stages, in run order.
@@ -205,13 +232,15 @@ pub fn owed_by(label: &str) -> Option<Owed> {
     use Section::*;
     let (_, section) = match label {
         "tab:propmod" | "tab:smajan" | "tab:smaepim" => (3, OrbitalMotion),
-        "tab:lambjan" | "tab:zjan" | "tab:zetajan" | "tab:lambepim" | "tab:zepim" | "tab:zetaepim" => (3, Supplemental),
-        "text:interpolation" | "text:drift" | "text:swap" | "text:distance" | "text:horseshoe" | "text:introduction" => {
-            (3, OrbitalMotion)
+        "tab:lambjan" | "tab:zjan" | "tab:zetajan" | "tab:lambepim" | "tab:zepim" | "tab:zetaepim" => {
+            (3, Supplemental)
         }
+        "text:interpolation" | "text:drift" | "text:swap" | "text:distance" | "text:horseshoe"
+        | "text:introduction" => (3, OrbitalMotion),
         "fig:swap" | "fig:distance" => (3, OrbitalMotion),
-        "tab:meanmotion" | "tab:freqlib" | "tab:longijan" | "tab:longiepi" | "tab:latijan" | "tab:latiepi" | "tab:obli2"
-        | "tab:err" | "tab:forlongi" | "text:forlongi" | "text:tidlongi" | "text:obliquity" => (4, Rotation),
+        "tab:meanmotion" | "tab:freqlib" | "tab:longijan" | "tab:longiepi" | "tab:latijan"
+        | "tab:latiepi" | "tab:obli2" | "tab:err" | "tab:forlongi" | "text:forlongi" | "text:tidlongi"
+        | "text:obliquity" => (4, Rotation),
         "fig:tidlongi" | "fig:forlongi" => (4, Rotation),
         "tab:wobijan" | "tab:wobiepi" => (4, Supplemental),
         "tab:lescassini" | "tab:companafrek" | "tab:compamplibra" => (5, Validations),
@@ -226,10 +255,16 @@ pub fn owed_by(label: &str) -> Option<Owed> {
 /// The figures of the paper, with their captions' short titles, in paper order.
 pub const PAPER_FIGURES: [(&str, &str); 6] = [
     ("fig:swap", "The orbital swap"),
-    ("fig:distance", "Distance between HORIZONS positions and the periodic representation"),
+    (
+        "fig:distance",
+        "Distance between HORIZONS positions and the periodic representation",
+    ),
     ("fig:tidlongi", "Tidal longitudinal librations ψ"),
     ("fig:forlongi", "Physical longitudinal librations γ"),
-    ("fig:errepime", "Sensitivity of the librations of Epimetheus to the moments of inertia"),
+    (
+        "fig:errepime",
+        "Sensitivity of the librations of Epimetheus to the moments of inertia",
+    ),
     ("fig:cs", "Locations of the Cassini states"),
 ];
 
@@ -267,7 +302,10 @@ pub const PAPER_TABLES: [&str; 27] = [
 /// Sort rank of a label for display: paper tables in paper order, then text passages, then
 /// anything else (alphabetically, by the caller's stable sort).
 pub fn display_rank(label: &str) -> usize {
-    PAPER_TABLES.iter().position(|l| *l == label).unwrap_or(if label.starts_with("text:") { 1000 } else { 2000 })
+    PAPER_TABLES
+        .iter()
+        .position(|l| *l == label)
+        .unwrap_or(if label.starts_with("text:") { 1000 } else { 2000 })
 }
 
 /// Display label of a published value's group: the table label, or `text:<topic>` for text values.
@@ -278,7 +316,10 @@ pub fn display_label(key: &str) -> &str {
 /// The reason shown for a value whose section did not run.
 pub fn owed_reason(label: &str) -> String {
     match owed_by(label) {
-        Some(o) => format!("not regenerated in this run: computed by section `{}`", o.section.slug()),
+        Some(o) => format!(
+            "not regenerated in this run: computed by section `{}`",
+            o.section.slug()
+        ),
         None => "not regenerated: no section computes this label".into(),
     }
 }
@@ -411,17 +452,28 @@ struct StageKeyInputs<'a> {
     executable: &'a str,
 }
 
-fn run_stage(stage: &Stage, context: &Context, key: &CacheKey, options: &RunOptions) -> Result<(Vec<Artifact>, StageOutcome), ReportError> {
+fn run_stage(
+    stage: &Stage,
+    context: &Context,
+    key: &CacheKey,
+    options: &RunOptions,
+) -> Result<(Vec<Artifact>, StageOutcome), ReportError> {
     let selected = options.only.is_none_or(|s| s == stage.section);
     let lookup = context.cache.load::<Vec<Artifact>>(key);
     match (lookup, selected) {
         (Lookup::Hit(artifacts), _) => Ok((artifacts, StageOutcome::FromCache)),
         (Lookup::Miss, false) | (Lookup::Corrupt(_), false) => Ok((vec![], StageOutcome::Skipped)),
         (lookup, true) => {
-            let artifacts =
-                (stage.run)(context).map_err(|source| ReportError::Stage { stage: stage.name.to_string(), source })?;
+            let artifacts = (stage.run)(context).map_err(|source| ReportError::Stage {
+                stage: stage.name.to_string(),
+                source,
+            })?;
             context.cache.store(key, &artifacts)?;
-            let outcome = if matches!(lookup, Lookup::Corrupt(_)) { StageOutcome::RecomputedCorrupt } else { StageOutcome::Computed };
+            let outcome = if matches!(lookup, Lookup::Corrupt(_)) {
+                StageOutcome::RecomputedCorrupt
+            } else {
+                StageOutcome::Computed
+            };
             Ok((artifacts, outcome))
         }
     }
@@ -435,7 +487,11 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let mut clock = Instant::now();
     let mut lap = |name: &str, outcome: Option<StageOutcome>, timings: &mut Vec<StageTiming>| {
         let elapsed: Duration = clock.elapsed();
-        timings.push(StageTiming { name: name.to_string(), seconds: elapsed.as_secs_f64(), outcome });
+        timings.push(StageTiming {
+            name: name.to_string(),
+            seconds: elapsed.as_secs_f64(),
+            outcome,
+        });
         clock = Instant::now();
     };
     let params = match &options.params_file {
@@ -449,7 +505,11 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         Some(dir) => Cache::in_directory(dir, options.fresh),
         None => Cache::disabled(),
     };
-    let progress = if options.progress { Progress::for_terminal() } else { Progress::hidden() };
+    let progress = if options.progress {
+        Progress::for_terminal()
+    } else {
+        Progress::hidden()
+    };
     let context = Context {
         params,
         published_dir: options.published_dir.clone(),
@@ -462,12 +522,18 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let fingerprint = executable_fingerprint();
     let ephemeris_contents =
         stages::ephemeris_cache_identity(&context.ephemeris).unwrap_or_else(|e| format!("unreadable: {e}"));
-    let overall = context.progress.bar("report stages", registry.stages().len() as u64);
+    let overall = context
+        .progress
+        .bar("report stages", registry.stages().len() as u64);
     let mut artifacts = vec![];
     let mut skipped = vec![];
     for stage in registry.stages() {
         overall.set_message(stage.name);
-        let inputs = StageKeyInputs { ephemeris: &context.ephemeris, ephemeris_contents: &ephemeris_contents, executable: &fingerprint };
+        let inputs = StageKeyInputs {
+            ephemeris: &context.ephemeris,
+            ephemeris_contents: &ephemeris_contents,
+            executable: &fingerprint,
+        };
         let key = Cache::key(stage.name, &inputs, &context.params)?;
         let (stage_artifacts, outcome) = run_stage(stage, &context, &key, options)?;
         if outcome == StageOutcome::Skipped {
@@ -483,18 +549,30 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     // Labels whose section has no stage in this registry: missing, and said so.
     let mut absent = Artifact::new("skipped", "sections without a stage", Section::Supplemental);
     for label in &labels {
-        if let Some(owner) = owed_by(label).filter(|o| !registry.stages().iter().any(|s| s.section == o.section)) {
-            absent.owe(format!("{label}/"), format!("section `{}` has no stage in this run", owner.section.slug()));
+        if let Some(owner) =
+            owed_by(label).filter(|o| !registry.stages().iter().any(|s| s.section == o.section))
+        {
+            absent.owe(
+                format!("{label}/"),
+                format!("section `{}` has no stage in this run", owner.section.slug()),
+            );
         }
     }
     artifacts.insert(0, absent);
     if let Some(only) = options.only {
         let mut note = Artifact::new("skipped", "stages not run", only);
         for stage in registry.stages().iter().filter(|s| skipped.contains(&s.name)) {
-            for label in labels.iter().filter(|l| owed_by(l).is_some_and(|o| o.section == stage.section)) {
+            for label in labels
+                .iter()
+                .filter(|l| owed_by(l).is_some_and(|o| o.section == stage.section))
+            {
                 note.owe(
                     format!("{label}/"),
-                    format!("stage `{}` not run (--only {}) and not in the cache", stage.name, only.slug()),
+                    format!(
+                        "stage `{}` not run (--only {}) and not in the cache",
+                        stage.name,
+                        only.slug()
+                    ),
                 );
             }
         }
@@ -506,12 +584,26 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "skipped").collect();
 
     let meta = render::RunMetadata::now(&context.ephemeris, &code_version());
-    let pdf = render::render_report(&mut transaction, &published, &artifacts, &comparison, &meta, options.build_pdf)?;
+    let pdf = render::render_report(
+        &mut transaction,
+        &published,
+        &artifacts,
+        &comparison,
+        &meta,
+        options.build_pdf,
+    )?;
     lap("render", None, &mut timings);
     let written = transaction.commit()?;
     lap("write", None, &mut timings);
     let rows = comparison.rows.clone();
-    Ok(RunOutcome { rows, comparison, artifacts, timings, written, pdf })
+    Ok(RunOutcome {
+        rows,
+        comparison,
+        artifacts,
+        timings,
+        written,
+        pdf,
+    })
 }
 
 /// One line of the `--check` table: a value outside its tolerance, or missing.
@@ -551,7 +643,10 @@ impl CheckReport {
     /// The table (key, published, regenerated, deviation, tolerance) of `rows`, each followed
     /// by its reason.
     pub fn table(rows: &[CheckFailure]) -> String {
-        let mut out = format!("{:<56} {:>16} {:>16} {:>14} {}\n", "key", "published", "regenerated", "deviation", "tolerance");
+        let mut out = format!(
+            "{:<56} {:>16} {:>16} {:>14} {}\n",
+            "key", "published", "regenerated", "deviation", "tolerance"
+        );
         let number = |v: Option<f64>| v.map(|x| format!("{x:.8e}")).unwrap_or_else(|| "-".into());
         for f in rows {
             out.push_str(&format!(
@@ -571,7 +666,11 @@ impl CheckReport {
 
 /// The `--check` verdict: rows are judged by [`ComparisonRow::fails_check`]; with a golden
 /// snapshot, every regenerated value of `results` must also equal its snapshot value.
-pub fn check(rows: &[ComparisonRow], results: Option<&ResultsFile>, golden_file: Option<&ResultsFile>) -> CheckReport {
+pub fn check(
+    rows: &[ComparisonRow],
+    results: Option<&ResultsFile>,
+    golden_file: Option<&ResultsFile>,
+) -> CheckReport {
     let as_failure = |r: &ComparisonRow| CheckFailure {
         key: r.key.to_string(),
         published: r.published,
@@ -579,7 +678,11 @@ pub fn check(rows: &[ComparisonRow], results: Option<&ResultsFile>, golden_file:
         deviation: r.abs_dev,
         unit: r.unit.clone(),
         tolerance: r.tolerance.clone(),
-        reason: r.reason.as_ref().map(|x| x.text().to_string()).unwrap_or_default(),
+        reason: r
+            .reason
+            .as_ref()
+            .map(|x| x.text().to_string())
+            .unwrap_or_default(),
     };
     let mut report = CheckReport::default();
     for r in rows {
@@ -603,11 +706,23 @@ pub fn summary(rows: &[ComparisonRow], worst: usize) -> String {
     let counts = status_counts(rows);
     let mut out = String::from("status counts:");
     for status in Status::ALL {
-        out.push_str(&format!(" {} {}", status.as_str(), counts.get(&status).copied().unwrap_or(0)));
+        out.push_str(&format!(
+            " {} {}",
+            status.as_str(),
+            counts.get(&status).copied().unwrap_or(0)
+        ));
     }
     out.push('\n');
-    let mut judged: Vec<&ComparisonRow> = rows.iter().filter(|r| r.rel_dev.is_some() && r.status == Status::Deviates).collect();
-    judged.sort_by(|a, b| b.rel_dev.unwrap_or(0.0).abs().total_cmp(&a.rel_dev.unwrap_or(0.0).abs()));
+    let mut judged: Vec<&ComparisonRow> = rows
+        .iter()
+        .filter(|r| r.rel_dev.is_some() && r.status == Status::Deviates)
+        .collect();
+    judged.sort_by(|a, b| {
+        b.rel_dev
+            .unwrap_or(0.0)
+            .abs()
+            .total_cmp(&a.rel_dev.unwrap_or(0.0).abs())
+    });
     if judged.is_empty() {
         out.push_str("no value outside its tolerance\n");
     } else {
@@ -640,7 +755,10 @@ mod tests {
         for text in ["builtin", "horizons:data/j.txt", "spk:/tmp/sat.bsp"] {
             assert_eq!(text.parse::<EphemerisChoice>().unwrap().to_string(), text);
         }
-        assert_eq!("spk:x".parse::<EphemerisChoice>().unwrap(), EphemerisChoice::Spk("x".into()));
+        assert_eq!(
+            "spk:x".parse::<EphemerisChoice>().unwrap(),
+            EphemerisChoice::Spk("x".into())
+        );
         for bad in ["", "horizons:", "jpl:x", "built-in"] {
             assert!(bad.parse::<EphemerisChoice>().is_err(), "{bad}");
         }
@@ -654,7 +772,10 @@ mod tests {
             let label = display_label(&p.key);
             assert!(owed_by(label).is_some(), "{label} has no owning issue");
             if label.starts_with("tab:") {
-                assert!(display_rank(label) < PAPER_TABLES.len(), "{label} missing from PAPER_TABLES");
+                assert!(
+                    display_rank(label) < PAPER_TABLES.len(),
+                    "{label} missing from PAPER_TABLES"
+                );
             }
         }
         for (label, _) in PAPER_FIGURES {

@@ -27,13 +27,26 @@ pub use super::transaction::{ReportTransaction, TransactionError};
 
 /// File name stem of a label: `tab:freqlib` → `tab_freqlib` (as in `data/published/`).
 pub fn file_stem(label: &str) -> String {
-    label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' }).collect()
+    label
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 pub use crate::comparison::golden::ResultsFile;
 
 /// The text of `results.json` (pretty-printed, rows in key order, newline-terminated).
-pub fn results_json(ephemeris: &str, code_version: &str, comparison: &Comparison) -> Result<String, OutputError> {
+pub fn results_json(
+    ephemeris: &str,
+    code_version: &str,
+    comparison: &Comparison,
+) -> Result<String, OutputError> {
     let file = ResultsFile {
         ephemeris: ephemeris.to_string(),
         code_version: code_version.to_string(),
@@ -47,8 +60,14 @@ pub fn results_json(ephemeris: &str, code_version: &str, comparison: &Comparison
 
 /// Reads a `results.json` back (an error names the file and what is wrong).
 pub fn read_results_file(path: &Path) -> Result<ResultsFile, OutputError> {
-    let text = std::fs::read_to_string(path).map_err(|source| OutputError::Read { path: path.to_path_buf(), source })?;
-    serde_json::from_str(&text).map_err(|e| OutputError::ResultsFormat { path: path.to_path_buf(), message: e.to_string() })
+    let text = std::fs::read_to_string(path).map_err(|source| OutputError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| OutputError::ResultsFormat {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
 }
 
 /// One CSV field, quoted when it holds a comma, quote or line break.
@@ -82,7 +101,21 @@ pub struct CsvComparisonRow<'a> {
 
 /// A table's comparison as CSV: one line per published cell, regenerated beside published.
 pub fn comparison_csv(rows: &[CsvComparisonRow<'_>]) -> String {
-    let header = ["key", "row", "column", "unit", "published_printed", "published", "regenerated", "abs_dev", "rel_dev", "tolerance", "class", "status", "reason"];
+    let header = [
+        "key",
+        "row",
+        "column",
+        "unit",
+        "published_printed",
+        "published",
+        "regenerated",
+        "abs_dev",
+        "rel_dev",
+        "tolerance",
+        "class",
+        "status",
+        "reason",
+    ];
     let mut out = csv_line(&header.map(String::from));
     for r in rows {
         let c = r.comparison;
@@ -99,7 +132,10 @@ pub fn comparison_csv(rows: &[CsvComparisonRow<'_>]) -> String {
             c.tolerance.clone(),
             c.class.to_string(),
             c.status.as_str().to_string(),
-            c.reason.as_ref().map(|r| r.text().to_string()).unwrap_or_default(),
+            c.reason
+                .as_ref()
+                .map(|r| r.text().to_string())
+                .unwrap_or_default(),
         ]));
     }
     out
@@ -132,7 +168,9 @@ mod tests {
             tolerance: "rel 0.01".into(),
             class: ToleranceClass::Must,
             status,
-            reason: Some(Reason::Unexplained { text: "a, \"quoted\" reason".into() }),
+            reason: Some(Reason::Unexplained {
+                text: "a, \"quoted\" reason".into(),
+            }),
             print_inconsistency: None,
             explanation: None,
         }
@@ -140,8 +178,14 @@ mod tests {
 
     #[test]
     fn results_json_round_trips_floats_exactly() {
-        let rows = vec![row("tab:x/a/b", Status::Reproduced), row("tab:x/a/c", Status::Deviates)];
-        let comparison = Comparison { rows: rows.clone(), beyond_paper: vec![] };
+        let rows = vec![
+            row("tab:x/a/b", Status::Reproduced),
+            row("tab:x/a/c", Status::Deviates),
+        ];
+        let comparison = Comparison {
+            rows: rows.clone(),
+            beyond_paper: vec![],
+        };
         let text = results_json("builtin", "0.1.0", &comparison).unwrap();
         let dir = std::env::temp_dir().join(format!("je-output-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -155,7 +199,10 @@ mod tests {
 
     #[test]
     fn csv_quotes_fields_that_need_it() {
-        let table = TableRows { header: vec!["a".into(), "b".into()], rows: vec![vec!["1,5".into(), "say \"x\"".into()]] };
+        let table = TableRows {
+            header: vec!["a".into(), "b".into()],
+            rows: vec![vec!["1,5".into(), "say \"x\"".into()]],
+        };
         assert_eq!(rows_csv(&table), "a,b\n\"1,5\",\"say \"\"x\"\"\"\n");
         assert_eq!(csv_number(Some(0.1 + 0.2)), "0.30000000000000004");
     }

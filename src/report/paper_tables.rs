@@ -50,7 +50,10 @@ pub fn mode_column(name: &str) -> ModeColumn {
         "omega" => "ω",
         other => other,
     };
-    ModeColumn { symbol: symbol.into(), subscript: subscript.into() }
+    ModeColumn {
+        symbol: symbol.into(),
+        subscript: subscript.into(),
+    }
 }
 
 /// One value column as printed: its name and the unit of its cells (when they share one).
@@ -160,7 +163,10 @@ fn tooltip(row: &ComparisonRow, printed: &str) -> String {
     if let (Some(a), Some(r)) = (row.abs_dev, row.rel_dev) {
         lines.push(format!("deviation {a:+.3e} ({:+.3} %)", 100.0 * r));
     }
-    lines.push(format!("tolerance {} [{} · {}]", row.tolerance, row.rule, row.class));
+    lines.push(format!(
+        "tolerance {} [{} · {}]",
+        row.tolerance, row.rule, row.class
+    ));
     lines.push(format!("status {}", row.status.as_str()));
     let reason = super::render::reason_text(row);
     if !reason.is_empty() {
@@ -171,9 +177,19 @@ fn tooltip(row: &ComparisonRow, printed: &str) -> String {
 
 fn cell_view(value: &PublishedValue, row: Option<&ComparisonRow>, column_has_unit: bool) -> CellView {
     let printed = printed_text(value);
-    let published = if column_has_unit || value.unit == "unprinted" { printed.clone() } else { format!("{printed} {}", value.unit) };
+    let published = if column_has_unit || value.unit == "unprinted" {
+        printed.clone()
+    } else {
+        format!("{printed} {}", value.unit)
+    };
     let Some(row) = row else {
-        return CellView { regenerated: "—".into(), published, status: "missing".into(), flagged: false, tooltip: value.key.clone() };
+        return CellView {
+            regenerated: "—".into(),
+            published,
+            status: "missing".into(),
+            flagged: false,
+            tooltip: value.key.clone(),
+        };
     };
     let regenerated = match (row.status, row.value) {
         (Status::Quoted, _) => "quoted".into(),
@@ -215,7 +231,10 @@ pub fn paper_table_view(
         }
     }
     let unit_of = |column: &str| {
-        let mut units = values.iter().filter(|v| v.column == column).map(|v| v.unit.as_str());
+        let mut units = values
+            .iter()
+            .filter(|v| v.column == column)
+            .map(|v| v.unit.as_str());
         let first = units.next().unwrap_or("");
         if units.all(|u| u == first) {
             first.to_string()
@@ -225,7 +244,10 @@ pub fn paper_table_view(
     };
     let value_columns: Vec<ValueColumn> = columns
         .iter()
-        .map(|c| ValueColumn { name: display_column(c), unit: unit_of(c).replace("unprinted", "") })
+        .map(|c| ValueColumn {
+            name: display_column(c),
+            unit: unit_of(c).replace("unprinted", ""),
+        })
         .collect();
     let is_term = table.is_term_table() && !label.starts_with("text:");
     let rows = row_names
@@ -235,7 +257,12 @@ pub fn paper_table_view(
             let cells = columns
                 .iter()
                 .zip(&value_columns)
-                .map(|(c, vc)| of_row.iter().find(|v| &v.column == c).map(|v| cell_view(v, rows_by_key.get(&v.key).copied(), !vc.unit.is_empty())))
+                .map(|(c, vc)| {
+                    of_row
+                        .iter()
+                        .find(|v| &v.column == c)
+                        .map(|v| cell_view(v, rows_by_key.get(&v.key).copied(), !vc.unit.is_empty()))
+                })
                 .collect();
             let (group, short) = match name.split_once(':') {
                 Some((g, r)) if !is_term => (Some(g.to_string()), r.to_string()),
@@ -244,9 +271,21 @@ pub fn paper_table_view(
             PaperRowView {
                 group,
                 name: short.replace('_', " "),
-                n: of_row.iter().find_map(|v| v.n).map(|n| n.to_string()).unwrap_or_default(),
+                n: of_row
+                    .iter()
+                    .find_map(|v| v.n)
+                    .map(|n| n.to_string())
+                    .unwrap_or_default(),
                 combination: if is_term {
-                    name.split(',').map(|k| if k.trim() == "0" { "-".to_string() } else { k.trim().to_string() }).collect()
+                    name.split(',')
+                        .map(|k| {
+                            if k.trim() == "0" {
+                                "-".to_string()
+                            } else {
+                                k.trim().to_string()
+                            }
+                        })
+                        .collect()
                 } else {
                     vec![]
                 },
@@ -256,7 +295,16 @@ pub fn paper_table_view(
         .collect();
     let counts = TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()));
     let all_missing_reason = common_missing_reason(values, rows_by_key);
-    let modes: Vec<ModeColumn> = if is_term { table.combination.iter().flatten().map(|m| mode_column(m)).collect() } else { vec![] };
+    let modes: Vec<ModeColumn> = if is_term {
+        table
+            .combination
+            .iter()
+            .flatten()
+            .map(|m| mode_column(m))
+            .collect()
+    } else {
+        vec![]
+    };
     let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
     PaperTableView {
         label: label.into(),
@@ -264,7 +312,10 @@ pub fn paper_table_view(
         title: title.into(),
         caption: caption.into(),
         is_term_table: is_term,
-        series: table.series.map(|s| format!("{s:?}").to_lowercase()).unwrap_or_default(),
+        series: table
+            .series
+            .map(|s| format!("{s:?}").to_lowercase())
+            .unwrap_or_default(),
         modes,
         columns: value_columns,
         rows,
@@ -277,10 +328,20 @@ pub fn paper_table_view(
 }
 
 /// The reason shared by every cell when none is regenerated.
-fn common_missing_reason(values: &[&PublishedValue], rows_by_key: &HashMap<String, &ComparisonRow>) -> Option<String> {
-    let mut reasons = values.iter().map(|v| rows_by_key.get(&v.key).filter(|r| r.status == Status::Missing).map(|r| super::render::reason_text(r)));
+fn common_missing_reason(
+    values: &[&PublishedValue],
+    rows_by_key: &HashMap<String, &ComparisonRow>,
+) -> Option<String> {
+    let mut reasons = values.iter().map(|v| {
+        rows_by_key
+            .get(&v.key)
+            .filter(|r| r.status == Status::Missing)
+            .map(|r| super::render::reason_text(r))
+    });
     let first = reasons.next()??;
-    reasons.all(|r| r.as_deref() == Some(first.as_str())).then_some(first)
+    reasons
+        .all(|r| r.as_deref() == Some(first.as_str()))
+        .then_some(first)
 }
 
 /// The numbers of one passage of the text: one line per number (what it is, ours, the print).
@@ -296,7 +357,11 @@ fn text_passage_view(
         .iter()
         .map(|v| PaperRowView {
             group: None,
-            name: format!("{} {}", v.row.replace(['_', ':'], " "), v.column.replace('_', " ")),
+            name: format!(
+                "{} {}",
+                v.row.replace(['_', ':'], " "),
+                v.column.replace('_', " ")
+            ),
             n: String::new(),
             combination: vec![],
             cells: vec![Some(cell_view(v, rows_by_key.get(&v.key).copied(), false))],
@@ -310,7 +375,10 @@ fn text_passage_view(
         is_term_table: false,
         series: String::new(),
         modes: vec![],
-        columns: vec![ValueColumn { name: "value".into(), unit: String::new() }],
+        columns: vec![ValueColumn {
+            name: "value".into(),
+            unit: String::new(),
+        }],
         rows,
         counts: TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied())),
         all_missing_reason: common_missing_reason(values, rows_by_key),
@@ -329,7 +397,10 @@ mod tests {
         let m = mode_column("varpi_J");
         assert_eq!((m.symbol.as_str(), m.subscript.as_str()), ("ϖ", "J"));
         assert_eq!(mode_column("lambda").symbol, "λ");
-        assert_eq!(display_column("amplitude_1998.5-2001.7"), "amplitude [1998.5:2001.7]");
+        assert_eq!(
+            display_column("amplitude_1998.5-2001.7"),
+            "amplitude [1998.5:2001.7]"
+        );
         assert_eq!(display_column("Analytical 1"), "Analytical 1");
         assert_eq!(printed_decimals("13.182"), 3);
     }

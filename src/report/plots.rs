@@ -57,7 +57,9 @@ pub fn register_font(label: &str) -> Result<(), PlotError> {
     if ok {
         Ok(())
     } else {
-        Err(PlotError::Font { label: label.to_string() })
+        Err(PlotError::Font {
+            label: label.to_string(),
+        })
     }
 }
 
@@ -75,7 +77,10 @@ pub fn svg_size_px(figure: &Figure) -> (u32, u32) {
 
 /// Checks that a figure can be drawn: at least one panel, matching x/y lengths, finite data.
 pub fn validate_figure(label: &str, figure: &Figure) -> Result<(), PlotError> {
-    let invalid = |reason: String| PlotError::InvalidData { label: label.to_string(), reason };
+    let invalid = |reason: String| PlotError::InvalidData {
+        label: label.to_string(),
+        reason,
+    };
     if figure.panels.is_empty() {
         return Err(invalid("no panel".into()));
     }
@@ -93,7 +98,10 @@ pub fn validate_figure(label: &str, figure: &Figure) -> Result<(), PlotError> {
                 )));
             }
             if s.x.iter().chain(&s.y).any(|v| !v.is_finite()) {
-                return Err(invalid(format!("panel {p}, series `{}` holds a non-finite value", s.name)));
+                return Err(invalid(format!(
+                    "panel {p}, series `{}` holds a non-finite value",
+                    s.name
+                )));
             }
         }
     }
@@ -102,7 +110,9 @@ pub fn validate_figure(label: &str, figure: &Figure) -> Result<(), PlotError> {
 
 /// Data range of a panel with a 5 % margin; a degenerate range is widened by ±1 (or ±5 % of |v|).
 fn padded_range(values: impl Iterator<Item = f64>, margin_fraction: f64) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
     if hi > lo {
         let pad = (hi - lo) * margin_fraction;
         (lo - pad, hi + pad)
@@ -112,7 +122,11 @@ fn padded_range(values: impl Iterator<Item = f64>, margin_fraction: f64) -> (f64
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, scale: f64) -> Result<(), String> {
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    scale: f64,
+) -> Result<(), String> {
     let s = |v: f64| v * scale;
     let (x0, x1) = padded_range(panel.series.iter().flat_map(|se| se.x.iter().copied()), 0.0);
     let (y0, y1) = padded_range(panel.series.iter().flat_map(|se| se.y.iter().copied()), 0.06);
@@ -135,13 +149,25 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, 
         .map_err(|e| e.to_string())?;
     if y0 < 0.0 && y1 > 0.0 {
         chart
-            .draw_series(std::iter::once(PathElement::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.stroke_width(s(1.0) as u32))))
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x0, 0.0), (x1, 0.0)],
+                BLACK.stroke_width(s(1.0) as u32),
+            )))
             .map_err(|e| e.to_string())?;
     }
     for (index, series) in panel.series.iter().enumerate() {
-        draw_series(&mut chart, series, COLOURS[index % COLOURS.len()], scale, (x0, x1))?;
+        draw_series(
+            &mut chart,
+            series,
+            COLOURS[index % COLOURS.len()],
+            scale,
+            (x0, x1),
+        )?;
     }
-    let has_legend = panel.series.iter().any(|series| !(series.points && series.x.len() == 1));
+    let has_legend = panel
+        .series
+        .iter()
+        .any(|series| !(series.points && series.x.len() == 1));
     if !has_legend {
         return Ok(());
     }
@@ -156,7 +182,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, 
     Ok(())
 }
 
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
 /// Draws one series. A points series of a single point is a marked location (an equilibrium,
 /// say): its name is written beside it instead of in the legend, on the side facing the centre
@@ -173,7 +203,11 @@ fn draw_series<DB: DrawingBackend>(
     if series.points {
         // Dense point series (min-max envelopes of long runs) get small markers, so that the
         // band they outline stays readable; isolated points stay large.
-        let radius = if series.x.len() > 200 { s(1.2).max(1.0) } else { s(4.5) } as i32;
+        let radius = if series.x.len() > 200 {
+            s(1.2).max(1.0)
+        } else {
+            s(4.5)
+        } as i32;
         let font = (FONT_FAMILY, s(13.0)).into_font();
         let annotate = series.x.len() == 1;
         let name = series.name.clone();
@@ -181,14 +215,20 @@ fn draw_series<DB: DrawingBackend>(
             .draw_series(points.map(|(x, y)| {
                 let text = if annotate { name.clone() } else { String::new() };
                 let right_part = (x - x_min) > 0.8 * (x_max - x_min);
-                let dx = if right_part { -s(8.0 * name.chars().count() as f64) } else { s(6.0) };
+                let dx = if right_part {
+                    -s(8.0 * name.chars().count() as f64)
+                } else {
+                    s(6.0)
+                };
                 EmptyElement::at((x, y))
                     + Circle::new((0, 0), radius, colour.filled())
                     + Text::new(text, (dx as i32, -s(18.0) as i32), font.clone())
             }))
             .map_err(|e| e.to_string())?;
         if !annotate {
-            drawn.label(series.name.as_str()).legend(move |(x, y)| Circle::new((x + radius, y), radius, colour.filled()));
+            drawn
+                .label(series.name.as_str())
+                .legend(move |(x, y)| Circle::new((x + radius, y), radius, colour.filled()));
         }
     } else {
         let width = s(2.0) as u32;
@@ -197,12 +237,18 @@ fn draw_series<DB: DrawingBackend>(
             .draw_series(LineSeries::new(points, colour.stroke_width(width)))
             .map_err(|e| e.to_string())?
             .label(series.name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + legend_length, y)], colour.stroke_width(width)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + legend_length, y)], colour.stroke_width(width))
+            });
     }
     Ok(())
 }
 
-fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure, scale: f64) -> Result<(), String> {
+fn draw_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    figure: &Figure,
+    scale: f64,
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly(grid(figure));
     for (area, panel) in areas.iter().zip(&figure.panels) {
@@ -218,7 +264,10 @@ pub fn render_svg(label: &str, figure: &Figure) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, svg_size_px(figure)).into_drawing_area();
-        draw_figure(root, figure, 1.0).map_err(|message| PlotError::Draw { label: label.to_string(), message })?;
+        draw_figure(root, figure, 1.0).map_err(|message| PlotError::Draw {
+            label: label.to_string(),
+            message,
+        })?;
     }
     Ok(svg)
 }
@@ -229,7 +278,10 @@ pub fn render_png(label: &str, figure: &Figure, path: &Path) -> Result<(), PlotE
     register_font(label)?;
     let (w, h) = svg_size_px(figure);
     let root = BitMapBackend::new(path, (w * PNG_SCALE, h * PNG_SCALE)).into_drawing_area();
-    draw_figure(root, figure, PNG_SCALE as f64).map_err(|message| PlotError::Draw { label: label.to_string(), message })
+    draw_figure(root, figure, PNG_SCALE as f64).map_err(|message| PlotError::Draw {
+        label: label.to_string(),
+        message,
+    })
 }
 
 #[cfg(test)]
@@ -245,8 +297,18 @@ mod tests {
                 x_label: "t (y)".into(),
                 y_label: "amplitude (km)".into(),
                 series: vec![
-                    Series { name: "sin t".into(), x, y, points: false },
-                    Series { name: "root".into(), x: vec![std::f64::consts::PI], y: vec![0.0], points: true },
+                    Series {
+                        name: "sin t".into(),
+                        x,
+                        y,
+                        points: false,
+                    },
+                    Series {
+                        name: "root".into(),
+                        x: vec![std::f64::consts::PI],
+                        y: vec![0.0],
+                        points: true,
+                    },
                 ],
             }],
             columns: 1,
@@ -257,7 +319,11 @@ mod tests {
     fn svg_has_the_announced_size_axis_labels_and_is_deterministic() {
         let figure = sine_figure();
         let svg = render_svg("fig:test", &figure).unwrap();
-        assert!(svg.contains(r#"width="560""#) && svg.contains(r#"height="420""#), "{}", &svg[..200]);
+        assert!(
+            svg.contains(r#"width="560""#) && svg.contains(r#"height="420""#),
+            "{}",
+            &svg[..200]
+        );
         for text in ["t (y)", "amplitude (km)", "sine", "root"] {
             assert!(svg.contains(text), "missing `{text}`");
         }
@@ -269,10 +335,16 @@ mod tests {
         let mut figure = sine_figure();
         figure.panels[0].series[0].y.pop();
         let err = render_svg("fig:bad", &figure).unwrap_err();
-        assert!(err.to_string().contains("fig:bad") && err.to_string().contains("sin t"), "{err}");
+        assert!(
+            err.to_string().contains("fig:bad") && err.to_string().contains("sin t"),
+            "{err}"
+        );
         let mut figure = sine_figure();
         figure.panels[0].series[0].y[3] = f64::NAN;
-        assert!(matches!(render_svg("fig:nan", &figure), Err(PlotError::InvalidData { .. })));
+        assert!(matches!(
+            render_svg("fig:nan", &figure),
+            Err(PlotError::InvalidData { .. })
+        ));
     }
 
     #[test]

@@ -7,13 +7,15 @@
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
+use super::output::{
+    comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
+};
 use super::paper_tables::{paper_table_view, printed_text, PaperTableView, TableCounts};
-use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
-use crate::paper::catalog;
-use super::output::{comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction};
 use super::plots::{self, PlotError};
 use super::{display_label, owed_by, owed_reason, EphemerisChoice, PAPER_FIGURES};
+use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
 use crate::paper::artifact::{Artifact, Section, TableRows};
+use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
@@ -87,7 +89,12 @@ impl RunMetadata {
         RunMetadata {
             ephemeris: ephemeris.to_string(),
             code_version: code_version.to_string(),
-            generated_at_utc: format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC", s / 3600, (s / 60) % 60, s % 60),
+            generated_at_utc: format!(
+                "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
+                s / 3600,
+                (s / 60) % 60,
+                s % 60
+            ),
             host,
         }
     }
@@ -233,13 +240,20 @@ fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
     struct Summary {
         summary: String,
     }
-    let parsed: BTreeMap<String, Summary> = toml::from_str(SECTIONS_TEXT)
-        .map_err(|e| RenderError::Template { template: "sections.toml", message: e.to_string() })?;
+    let parsed: BTreeMap<String, Summary> =
+        toml::from_str(SECTIONS_TEXT).map_err(|e| RenderError::Template {
+            template: "sections.toml",
+            message: e.to_string(),
+        })?;
     Ok(parsed.into_iter().map(|(k, v)| (k, v.summary)).collect())
 }
 
 fn rows_view(label: &str, table: &TableRows) -> RowsView {
-    RowsView { header: table.header.clone(), rows: table.rows.clone(), csv_file: format!("tables/{}.rows.csv", file_stem(label)) }
+    RowsView {
+        header: table.header.clone(),
+        rows: table.rows.clone(),
+        csv_file: format!("tables/{}.rows.csv", file_stem(label)),
+    }
 }
 
 /// The largest SVG the HTML page shows; a denser figure is shown as its PNG.
@@ -259,10 +273,20 @@ pub fn build_view(
     let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
     let artifact_of = |label: &str| artifacts.iter().find(|a| a.label == label);
     // Published values grouped by label (a text passage is its own label), in file order.
-    let mut values_of: BTreeMap<String, (&crate::paper::published::PublishedTable, Vec<&crate::paper::published::PublishedValue>)> = BTreeMap::new();
+    let mut values_of: BTreeMap<
+        String,
+        (
+            &crate::paper::published::PublishedTable,
+            Vec<&crate::paper::published::PublishedValue>,
+        ),
+    > = BTreeMap::new();
     for table in published.tables() {
         for v in &table.values {
-            values_of.entry(display_label(&v.key).to_string()).or_insert((table, vec![])).1.push(v);
+            values_of
+                .entry(display_label(&v.key).to_string())
+                .or_insert((table, vec![]))
+                .1
+                .push(v);
         }
     }
     let mut labels: Vec<String> = values_of.keys().cloned().collect();
@@ -281,19 +305,34 @@ pub fn build_view(
     // first artifact.
     let mut shown_notes: std::collections::HashSet<(Section, String)> = std::collections::HashSet::new();
     let mut fresh_notes = |section: Section, notes: Vec<String>| -> Vec<String> {
-        notes.into_iter().filter(|n| shown_notes.insert((section, n.clone()))).collect()
+        notes
+            .into_iter()
+            .filter(|n| shown_notes.insert((section, n.clone())))
+            .collect()
     };
     let mut sections: Vec<SectionView> = Section::ALL
         .iter()
-        .map(|s| SectionView { slug: s.slug().into(), title: s.title().into(), summary: summaries.get(s.slug()).cloned().unwrap_or_default(), items: vec![] })
+        .map(|s| SectionView {
+            slug: s.slug().into(),
+            title: s.title().into(),
+            summary: summaries.get(s.slug()).cloned().unwrap_or_default(),
+            items: vec![],
+        })
         .collect();
-    let section_index = |s: Section| Section::ALL.iter().position(|x| *x == s).unwrap_or(Section::ALL.len() - 1);
+    let section_index = |s: Section| {
+        Section::ALL
+            .iter()
+            .position(|x| *x == s)
+            .unwrap_or(Section::ALL.len() - 1)
+    };
     let (mut table_count, mut figure_count) = (0, 0);
     let mut by_table = vec![];
     let mut ledger = vec![];
     for label in &labels {
         let artifact = artifact_of(label);
-        let caption = catalog::entry_of(label).map(|e| e.caption).unwrap_or("Beyond the paper.");
+        let caption = catalog::entry_of(label)
+            .map(|e| e.caption)
+            .unwrap_or("Beyond the paper.");
         let section = section_of(label, artifacts);
         if let Some((table, values)) = values_of.get(label) {
             let title = match label.strip_prefix("text:") {
@@ -302,13 +341,27 @@ pub fn build_view(
             };
             let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
             view.notes = fresh_notes(section, view.notes);
-            let of_label: Vec<&ComparisonRow> = values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()).collect();
+            let of_label: Vec<&ComparisonRow> = values
+                .iter()
+                .filter_map(|v| rows_by_key.get(&v.key).copied())
+                .collect();
             let csv_input: Vec<CsvComparisonRow<'_>> = values
                 .iter()
-                .filter_map(|p| rows_by_key.get(&p.key).map(|c| CsvComparisonRow { row: &p.row, column: &p.column, printed: &p.printed, comparison: c }))
+                .filter_map(|p| {
+                    rows_by_key.get(&p.key).map(|c| CsvComparisonRow {
+                        row: &p.row,
+                        column: &p.column,
+                        printed: &p.printed,
+                        comparison: c,
+                    })
+                })
                 .collect();
             csv_files.insert(view.csv_file.clone(), comparison_csv(&csv_input));
-            by_table.push(ScoreLine { title: label.clone(), anchor: view.anchor.clone(), counts: TableCounts::of(of_label.iter().copied()) });
+            by_table.push(ScoreLine {
+                title: label.clone(),
+                anchor: view.anchor.clone(),
+                counts: TableCounts::of(of_label.iter().copied()),
+            });
             ledger.push(LedgerView {
                 label: label.clone(),
                 anchor: view.anchor.clone(),
@@ -336,24 +389,38 @@ pub fn build_view(
                 let rows = rows_view(label, t);
                 csv_files.insert(rows.csv_file.clone(), rows_csv(t));
             }
-            sections[section_index(section)].items.push(ItemView { kind: "table", table: Some(view), figure: None });
+            sections[section_index(section)].items.push(ItemView {
+                kind: "table",
+                table: Some(view),
+                figure: None,
+            });
             table_count += 1;
         }
         let is_figure = label.starts_with("fig:") || (!values_of.contains_key(label) && artifact.is_some());
         if is_figure {
-            let regenerated = artifact.and_then(|a| a.table.as_ref()).map(|t| rows_view(label, t));
+            let regenerated = artifact
+                .and_then(|a| a.table.as_ref())
+                .map(|t| rows_view(label, t));
             if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
                 csv_files.insert(view.csv_file.clone(), rows_csv(t));
             }
             let has_figure = artifact.is_some_and(|a| a.figure.is_some());
             let stem = file_stem(label);
             let (svg_file, png_file) = (format!("figures/{stem}.svg"), format!("figures/{stem}.png"));
-            let light = svg_sizes.get(label.as_str()).is_some_and(|n| *n <= LIGHT_SVG_BYTES);
-            let default_title = PAPER_FIGURES.iter().find(|(l, _)| l == label).map(|(_, t)| t.to_string());
+            let light = svg_sizes
+                .get(label.as_str())
+                .is_some_and(|n| *n <= LIGHT_SVG_BYTES);
+            let default_title = PAPER_FIGURES
+                .iter()
+                .find(|(l, _)| l == label)
+                .map(|(_, t)| t.to_string());
             let view = FigureView {
                 label: label.clone(),
                 anchor: stem.clone(),
-                title: artifact.map(|a| a.title.clone()).or(default_title).unwrap_or_else(|| label.clone()),
+                title: artifact
+                    .map(|a| a.title.clone())
+                    .or(default_title)
+                    .unwrap_or_else(|| label.clone()),
                 caption: caption.into(),
                 image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
                 svg_file: has_figure.then_some(svg_file),
@@ -365,7 +432,11 @@ pub fn build_view(
             if label.starts_with("fig:") {
                 figure_count += 1;
             }
-            sections[section_index(section)].items.push(ItemView { kind: "figure", table: None, figure: Some(view) });
+            sections[section_index(section)].items.push(ItemView {
+                kind: "figure",
+                table: None,
+                figure: Some(view),
+            });
         }
     }
     let totals = TableCounts::of(rows.iter());
@@ -386,7 +457,10 @@ pub fn build_view(
             class: r.class.to_string(),
             published: format_number(r.published),
             regenerated: format_option(r.value),
-            rel_dev: r.rel_dev.map(|d| format!("{:+.3} %", 100.0 * d)).unwrap_or_else(|| "—".into()),
+            rel_dev: r
+                .rel_dev
+                .map(|d| format!("{:+.3} %", 100.0 * d))
+                .unwrap_or_else(|| "—".into()),
             kind: match &r.reason {
                 Some(Reason::Written { .. }) => "written cause",
                 Some(Reason::SignOnly { .. }) => "sign only",
@@ -397,7 +471,11 @@ pub fn build_view(
             reason: reason_text(r),
         })
         .collect();
-    let reproduced_percent = if totals.judged == 0 { "—".into() } else { format!("{:.1}", 100.0 * totals.reproduced as f64 / totals.judged as f64) };
+    let reproduced_percent = if totals.judged == 0 {
+        "—".into()
+    } else {
+        format!("{:.1}", 100.0 * totals.reproduced as f64 / totals.judged as f64)
+    };
     let view = ReportView {
         meta: meta.clone(),
         totals,
@@ -429,7 +507,11 @@ pub fn latex_escape(text: &str) -> String {
             continue;
         }
         // A power written `^-6` or `^11` (a printed ×10^k, a unit km^3) is a superscript.
-        if c == '^' && chars.peek().is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−') {
+        if c == '^'
+            && chars
+                .peek()
+                .is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−')
+        {
             let mut exponent = String::new();
             while let Some(&d) = chars.peek() {
                 if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
@@ -506,9 +588,15 @@ fn latex_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::
 fn template_engine() -> Result<tera::Tera, RenderError> {
     let mut tera = tera::Tera::default();
     tera.add_raw_template("index.html", INDEX_TEMPLATE)
-        .map_err(|e| RenderError::Template { template: "templates/index.html.tera", message: error_chain(&e) })?;
+        .map_err(|e| RenderError::Template {
+            template: "templates/index.html.tera",
+            message: error_chain(&e),
+        })?;
     tera.add_raw_template("paper.tex", PAPER_TEMPLATE)
-        .map_err(|e| RenderError::Template { template: "templates/paper.tex.tera", message: error_chain(&e) })?;
+        .map_err(|e| RenderError::Template {
+            template: "templates/paper.tex.tera",
+            message: error_chain(&e),
+        })?;
     tera.register_filter("latex", latex_filter);
     Ok(tera)
 }
@@ -526,14 +614,30 @@ fn error_chain(error: &tera::Error) -> String {
 }
 
 /// Renders a template of [`template_engine`] with the view.
-fn render_template(tera: &tera::Tera, name: &'static str, file: &'static str, view: &ReportView) -> Result<String, RenderError> {
-    let context = tera::Context::from_serialize(view).map_err(|e| RenderError::Template { template: file, message: error_chain(&e) })?;
-    tera.render(name, &context).map_err(|e| RenderError::Template { template: file, message: error_chain(&e) })
+fn render_template(
+    tera: &tera::Tera,
+    name: &'static str,
+    file: &'static str,
+    view: &ReportView,
+) -> Result<String, RenderError> {
+    let context = tera::Context::from_serialize(view).map_err(|e| RenderError::Template {
+        template: file,
+        message: error_chain(&e),
+    })?;
+    tera.render(name, &context).map_err(|e| RenderError::Template {
+        template: file,
+        message: error_chain(&e),
+    })
 }
 
 /// The HTML page of a view.
 pub fn render_html(view: &ReportView) -> Result<String, RenderError> {
-    render_template(&template_engine()?, "index.html", "templates/index.html.tera", view)
+    render_template(
+        &template_engine()?,
+        "index.html",
+        "templates/index.html.tera",
+        view,
+    )
 }
 
 /// The LaTeX article of a view.
@@ -557,8 +661,13 @@ fn find_program(names: &[&str]) -> Option<(String, PathBuf)> {
 
 /// Compiles `tex` (with the PNG figures at `figures`) in a scratch directory; returns the PDF.
 fn build_pdf(tex: &str, figures: &[(String, PathBuf)]) -> Result<(Vec<u8>, String), PdfOutcome> {
-    let Some((program, executable)) = find_program(&["latexmk", "pdflatex"]) else { return Err(PdfOutcome::NoLatex) };
-    let failed = |log_tail: String| PdfOutcome::Failed { program: program.clone(), log_tail };
+    let Some((program, executable)) = find_program(&["latexmk", "pdflatex"]) else {
+        return Err(PdfOutcome::NoLatex);
+    };
+    let failed = |log_tail: String| PdfOutcome::Failed {
+        program: program.clone(),
+        log_tail,
+    };
     static BUILDS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let build = BUILDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let scratch = std::env::temp_dir().join(format!("janus-epimetheus-latex-{}-{build}", std::process::id()));
@@ -593,7 +702,8 @@ fn build_pdf(tex: &str, figures: &[(String, PathBuf)]) -> Result<(Vec<u8>, Strin
             return Err(failed(tail.into_iter().rev().collect::<Vec<_>>().join("\n")));
         }
     }
-    let pdf = std::fs::read(scratch.join("paper.pdf")).map_err(|e| failed(format!("no paper.pdf produced: {e}")));
+    let pdf =
+        std::fs::read(scratch.join("paper.pdf")).map_err(|e| failed(format!("no paper.pdf produced: {e}")));
     let _ = std::fs::remove_dir_all(&scratch);
     Ok((pdf?, program))
 }
@@ -611,7 +721,9 @@ pub fn render_report(
     let mut png_files = vec![];
     let mut svg_sizes = HashMap::new();
     for artifact in artifacts {
-        let Some(data) = artifact.figure.as_ref() else { continue };
+        let Some(data) = artifact.figure.as_ref() else {
+            continue;
+        };
         let stem = file_stem(&artifact.label);
         let svg = plots::render_svg(&artifact.label, data)?;
         transaction.write(format!("figures/{stem}.svg"), &svg)?;
@@ -625,7 +737,10 @@ pub fn render_report(
     for (file, text) in &csv_files {
         transaction.write(file, text)?;
     }
-    transaction.write("results.json", results_json(&meta.ephemeris, &meta.code_version, comparison)?)?;
+    transaction.write(
+        "results.json",
+        results_json(&meta.ephemeris, &meta.code_version, comparison)?,
+    )?;
     transaction.write("index.html", render_html(&view)?)?;
     let tex = render_latex(&view)?;
     transaction.write("paper.tex", &tex)?;
@@ -647,10 +762,19 @@ mod tests {
 
     #[test]
     fn latex_escape_handles_specials_and_symbols() {
-        assert_eq!(latex_escape("a_b & 50% #1 {x} $"), "a\\_b \\& 50\\% \\#1 \\{x\\} \\$");
+        assert_eq!(
+            latex_escape("a_b & 50% #1 {x} $"),
+            "a\\_b \\& 50\\% \\#1 \\{x\\} \\$"
+        );
         assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
-        assert_eq!(latex_escape("x^2 ~ y\\z < 1"), "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1");
-        assert_eq!(latex_escape("1.3×10^-6 km^3 a^b"), "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b");
+        assert_eq!(
+            latex_escape("x^2 ~ y\\z < 1"),
+            "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1"
+        );
+        assert_eq!(
+            latex_escape("1.3×10^-6 km^3 a^b"),
+            "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b"
+        );
         assert_eq!(latex_escape("Noyellés 日"), "Noyellés ?");
     }
 

@@ -31,7 +31,11 @@ use std::path::{Path, PathBuf};
 pub enum TransactionError {
     /// Another run holds the lock of this report directory.
     #[error("report directory {out} is being written by another run (process {holder}; lock file {lock}): wait for it to finish or choose another --out")]
-    Locked { out: PathBuf, lock: PathBuf, holder: String },
+    Locked {
+        out: PathBuf,
+        lock: PathBuf,
+        holder: String,
+    },
     /// The lock file could not be created or locked.
     #[error("cannot lock report directory with {path}: {source}")]
     Lock { path: PathBuf, source: std::io::Error },
@@ -40,15 +44,21 @@ pub enum TransactionError {
     NotADirectory { path: PathBuf },
     /// The staged report could not be moved into place (the previous report is unchanged).
     #[error("cannot move the new report {staging} into place at {out}: {source}")]
-    Swap { staging: PathBuf, out: PathBuf, source: std::io::Error },
+    Swap {
+        staging: PathBuf,
+        out: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 /// Files of the report directory managed by the report; anything else found in the previous
 /// report is carried into the new one.
 fn is_managed(relative: &Path) -> bool {
     let s = relative.to_string_lossy();
-    matches!(s.as_ref(), "index.html" | "paper.tex" | "paper.pdf" | "results.json")
-        || ((s.starts_with("figures/") || s.starts_with("tables/")) && !s.ends_with(".gitkeep"))
+    matches!(
+        s.as_ref(),
+        "index.html" | "paper.tex" | "paper.pdf" | "results.json"
+    ) || ((s.starts_with("figures/") || s.starts_with("tables/")) && !s.ends_with(".gitkeep"))
 }
 
 /// A report being written: files go to a staging folder until [`commit`](Self::commit).
@@ -79,7 +89,10 @@ fn sibling_prefix(target: &Path) -> (PathBuf, String) {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "report".into());
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "report".into());
     (parent, format!(".{name}"))
 }
 
@@ -94,7 +107,9 @@ fn leftover_pid(file_name: &str, prefix: &str) -> Option<u32> {
 /// Whether process `pid` exists (signal 0: no signal sent, only the check).
 #[cfg(unix)]
 pub fn process_is_alive(pid: u32) -> bool {
-    let Ok(pid) = libc::pid_t::try_from(pid) else { return false };
+    let Ok(pid) = libc::pid_t::try_from(pid) else {
+        return false;
+    };
     if pid <= 0 {
         return false;
     }
@@ -116,7 +131,15 @@ fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
     let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(std::io::Error::other);
     let (a, b) = (c(a)?, c(b)?);
     // SAFETY: both arguments are NUL-terminated paths that outlive the call.
-    let result = unsafe { libc::renameat2(libc::AT_FDCWD, a.as_ptr(), libc::AT_FDCWD, b.as_ptr(), libc::RENAME_EXCHANGE) };
+    let result = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
     if result == 0 {
         return Ok(true);
     }
@@ -134,7 +157,9 @@ fn exchange(_a: &Path, _b: &Path) -> std::io::Result<bool> {
 
 /// Copies the tree `from` into `to` (hard links where possible), skipping what `skip` says.
 fn carry_over(from: &Path, to: &Path, relative: &Path, skip: &dyn Fn(&Path) -> bool) -> std::io::Result<()> {
-    let Ok(entries) = std::fs::read_dir(from.join(relative)) else { return Ok(()) };
+    let Ok(entries) = std::fs::read_dir(from.join(relative)) else {
+        return Ok(());
+    };
     for entry in entries {
         let entry = entry?;
         let rel = relative.join(entry.file_name());
@@ -168,7 +193,12 @@ impl ReportTransaction {
         };
         let target = match std::fs::canonicalize(out_dir) {
             Ok(real) if real.is_dir() => real,
-            Ok(_) => return Err(TransactionError::NotADirectory { path: out_dir.to_path_buf() }.into()),
+            Ok(_) => {
+                return Err(TransactionError::NotADirectory {
+                    path: out_dir.to_path_buf(),
+                }
+                .into())
+            }
             Err(_) => out_dir.to_path_buf(),
         };
         let (parent, prefix) = sibling_prefix(&target);
@@ -182,16 +212,36 @@ impl ReportTransaction {
         let staging_dir = parent.join(format!("{prefix}.staging-{}-{number}", std::process::id()));
         let _ = std::fs::remove_dir_all(&staging_dir);
         std::fs::create_dir_all(&staging_dir).map_err(write_error(&staging_dir))?;
-        Ok(ReportTransaction { final_dir: out_dir.to_path_buf(), target, staging_dir, staged: BTreeSet::new(), committed: false, _lock: lock, lock_key })
+        Ok(ReportTransaction {
+            final_dir: out_dir.to_path_buf(),
+            target,
+            staging_dir,
+            staged: BTreeSet::new(),
+            committed: false,
+            _lock: lock,
+            lock_key,
+        })
     }
 
     /// Opens and locks `lock_path`, writing this process's PID into it; returns the file and
     /// its canonical path, recorded in [`HELD_HERE`] until the transaction ends.
     fn lock(out_dir: &Path, lock_path: &Path) -> Result<(File, PathBuf), TransactionError> {
-        let lock_error = |source| TransactionError::Lock { path: lock_path.to_path_buf(), source };
-        let locked = |holder: String| TransactionError::Locked { out: out_dir.to_path_buf(), lock: lock_path.to_path_buf(), holder };
-        let mut file =
-            std::fs::OpenOptions::new().read(true).write(true).create(true).truncate(false).open(lock_path).map_err(lock_error)?;
+        let lock_error = |source| TransactionError::Lock {
+            path: lock_path.to_path_buf(),
+            source,
+        };
+        let locked = |holder: String| TransactionError::Locked {
+            out: out_dir.to_path_buf(),
+            lock: lock_path.to_path_buf(),
+            holder,
+        };
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(lock_path)
+            .map_err(lock_error)?;
         let key = std::fs::canonicalize(lock_path).unwrap_or_else(|_| lock_path.to_path_buf());
         let mut held_here = HELD_HERE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let own_pid = std::process::id().to_string();
@@ -212,7 +262,9 @@ impl ReportTransaction {
                     }
                     std::thread::sleep(std::time::Duration::from_millis(10));
                 }
-                let holder = holder.map(|pid| pid.to_string()).unwrap_or_else(|| "unknown".into());
+                let holder = holder
+                    .map(|pid| pid.to_string())
+                    .unwrap_or_else(|| "unknown".into());
                 if holder != own_pid {
                     return Err(locked(holder));
                 }
@@ -222,7 +274,10 @@ impl ReportTransaction {
         }
         // One fixed-width write over the previous holder's PID: a reader never sees it empty.
         let line = format!("{own_pid:>10}\n");
-        file.rewind().and_then(|()| file.write_all(line.as_bytes())).and_then(|()| file.set_len(line.len() as u64)).map_err(lock_error)?;
+        file.rewind()
+            .and_then(|()| file.write_all(line.as_bytes()))
+            .and_then(|()| file.set_len(line.len() as u64))
+            .map_err(lock_error)?;
         held_here.insert(key.clone());
         Ok((file, key))
     }
@@ -233,7 +288,9 @@ impl ReportTransaction {
     fn remove_leftovers(target: &Path, parent: &Path, prefix: &str) {
         let staging = format!("{prefix}.staging");
         let old = format!("{prefix}.old");
-        let Ok(entries) = std::fs::read_dir(parent) else { return };
+        let Ok(entries) = std::fs::read_dir(parent) else {
+            return;
+        };
         for entry in entries.flatten() {
             let name = entry.file_name().to_string_lossy().into_owned();
             let path = entry.path();
@@ -246,7 +303,9 @@ impl ReportTransaction {
                 let _ = std::fs::remove_dir_all(&path);
             }
         }
-        let Ok(entries) = std::fs::read_dir(target) else { return };
+        let Ok(entries) = std::fs::read_dir(target) else {
+            return;
+        };
         for entry in entries.flatten() {
             let name = entry.file_name().to_string_lossy().into_owned();
             if leftover_pid(&name, ".staging").is_some_and(|pid| !process_is_alive(pid)) {
@@ -271,7 +330,10 @@ impl ReportTransaction {
         let relative = relative.as_ref().to_path_buf();
         let path = self.staging_dir.join(&relative);
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|source| OutputError::Write { path: parent.to_path_buf(), source })?;
+            std::fs::create_dir_all(parent).map_err(|source| OutputError::Write {
+                path: parent.to_path_buf(),
+                source,
+            })?;
         }
         self.staged.insert(relative);
         Ok(path)
@@ -289,12 +351,21 @@ impl ReportTransaction {
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let staged = &self.staged;
         let skip = |rel: &Path| {
-            let top_level_staging = rel.parent() == Some(Path::new("")) && leftover_pid(&rel.to_string_lossy(), ".staging").is_some();
+            let top_level_staging = rel.parent() == Some(Path::new(""))
+                && leftover_pid(&rel.to_string_lossy(), ".staging").is_some();
             top_level_staging || is_managed(rel) || staged.contains(rel)
         };
-        carry_over(&self.target, &self.staging_dir, Path::new(""), &skip)
-            .map_err(|source| OutputError::Write { path: self.staging_dir.clone(), source })?;
-        let swap_error = |source| TransactionError::Swap { staging: self.staging_dir.clone(), out: self.target.clone(), source };
+        carry_over(&self.target, &self.staging_dir, Path::new(""), &skip).map_err(|source| {
+            OutputError::Write {
+                path: self.staging_dir.clone(),
+                source,
+            }
+        })?;
+        let swap_error = |source| TransactionError::Swap {
+            staging: self.staging_dir.clone(),
+            out: self.target.clone(),
+            source,
+        };
         if !self.target.exists() {
             std::fs::rename(&self.staging_dir, &self.target).map_err(swap_error)?;
         } else if exchange(&self.staging_dir, &self.target).map_err(swap_error)? {
@@ -302,7 +373,11 @@ impl ReportTransaction {
             let _ = std::fs::remove_dir_all(&self.staging_dir);
         } else {
             let (parent, prefix) = sibling_prefix(&self.target);
-            let name = self.staging_dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = self
+                .staging_dir
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             let old = parent.join(name.replacen(&format!("{prefix}.staging"), &format!("{prefix}.old"), 1));
             std::fs::rename(&self.target, &old).map_err(swap_error)?;
             if let Err(e) = std::fs::rename(&self.staging_dir, &self.target) {
@@ -321,7 +396,10 @@ impl Drop for ReportTransaction {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging_dir);
         }
-        HELD_HERE.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).remove(&self.lock_key);
+        HELD_HERE
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .remove(&self.lock_key);
     }
 }
 
@@ -331,7 +409,10 @@ mod tests {
 
     #[test]
     fn leftover_names_parse_only_with_pid_and_number() {
-        assert_eq!(leftover_pid(".report.staging-123-4", ".report.staging"), Some(123));
+        assert_eq!(
+            leftover_pid(".report.staging-123-4", ".report.staging"),
+            Some(123)
+        );
         assert_eq!(leftover_pid(".report.staging-123", ".report.staging"), None);
         assert_eq!(leftover_pid(".report.staging-0-1", ".report.staging"), None);
         assert_eq!(leftover_pid(".other.staging-5-1", ".report.staging"), None);
@@ -360,9 +441,20 @@ mod tests {
         second.commit().unwrap();
         assert_eq!(std::fs::read_to_string(dir.join("results.json")).unwrap(), "new");
         assert!(!dir.join("tables/tab_a.csv").exists(), "stale table kept");
-        assert!(dir.join("tables/tab_b.csv").exists() && dir.join("notes.txt").exists() && dir.join("tables/.gitkeep").exists());
-        let mut siblings: Vec<String> = std::fs::read_dir(temp.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        assert!(
+            dir.join("tables/tab_b.csv").exists()
+                && dir.join("notes.txt").exists()
+                && dir.join("tables/.gitkeep").exists()
+        );
+        let mut siblings: Vec<String> = std::fs::read_dir(temp.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
         siblings.sort();
-        assert_eq!(siblings, [".report.lock", "report"], "staging or old generation left behind");
+        assert_eq!(
+            siblings,
+            [".report.lock", "report"],
+            "staging or old generation left behind"
+        );
     }
 }

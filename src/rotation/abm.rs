@@ -222,10 +222,7 @@ const ADAMS_BASHFORTH: &str = "Adams–Bashforth";
 const ADAMS_MOULTON: &str = "Adams–Moulton";
 
 /// Solves the triangular recurrence `Σ_{i=0}^{j} c_i / (j + 1 − i) = rhs(j)` for `c_0 … c_{terms−1}`.
-fn solve_log_series_recurrence(
-    terms: usize,
-    rhs: impl Fn(usize) -> Rational,
-) -> Option<Vec<Rational>> {
+fn solve_log_series_recurrence(terms: usize, rhs: impl Fn(usize) -> Rational) -> Option<Vec<Rational>> {
     let mut coefficients: Vec<Rational> = Vec::with_capacity(terms);
     for j in 0..terms {
         let mut value = rhs(j);
@@ -242,9 +239,7 @@ fn solve_log_series_recurrence(
 /// Backward-difference coefficients `γ_0 … γ_{terms−1}` of the Adams–Bashforth family
 /// (`y_{n+1} = y_n + h Σ_j γ_j ∇^j f_n`): Taylor coefficients of `−t/((1−t) ln(1−t))`.
 /// `γ_k` is also the local error constant of the `k`-step formula.
-pub fn adams_bashforth_difference_coefficients(
-    terms: usize,
-) -> Result<Vec<Rational>, CoefficientError> {
+pub fn adams_bashforth_difference_coefficients(terms: usize) -> Result<Vec<Rational>, CoefficientError> {
     if terms == 0 {
         return Err(CoefficientError::ZeroTerms {
             family: ADAMS_BASHFORTH,
@@ -259,25 +254,18 @@ pub fn adams_bashforth_difference_coefficients(
 /// Backward-difference coefficients `γ*_0 … γ*_{terms−1}` of the Adams–Moulton family
 /// (`y_{n+1} = y_n + h Σ_j γ*_j ∇^j f_{n+1}`): Taylor coefficients of `−t/ln(1−t)`.
 /// `γ*_k` is also the local error constant of the formula of order `k`.
-pub fn adams_moulton_difference_coefficients(
-    terms: usize,
-) -> Result<Vec<Rational>, CoefficientError> {
+pub fn adams_moulton_difference_coefficients(terms: usize) -> Result<Vec<Rational>, CoefficientError> {
     if terms == 0 {
         return Err(CoefficientError::ZeroTerms {
             family: ADAMS_MOULTON,
         });
     }
-    solve_log_series_recurrence(terms, |j| {
-        if j == 0 {
-            Rational::ONE
-        } else {
-            Rational::ZERO
-        }
-    })
-    .ok_or(CoefficientError::Overflow {
-        family: ADAMS_MOULTON,
-        terms,
-    })
+    solve_log_series_recurrence(terms, |j| if j == 0 { Rational::ONE } else { Rational::ZERO }).ok_or(
+        CoefficientError::Overflow {
+            family: ADAMS_MOULTON,
+            terms,
+        },
+    )
 }
 
 /// Rewrites `Σ_j d_j ∇^j g_0` as `Σ_i w_i g_{−i}`: `w_i = (−1)^i Σ_{j≥i} d_j C(j, i)`.
@@ -343,12 +331,7 @@ pub trait OdeSystem {
     fn dimension(&self) -> usize;
 
     /// Writes `f(time, state)` into `derivative` (both slices have [`Self::dimension`] entries).
-    fn derivative(
-        &mut self,
-        time: f64,
-        state: &[f64],
-        derivative: &mut [f64],
-    ) -> Result<(), Self::Error>;
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Self::Error>;
 }
 
 /// Adapts a closure `FnMut(t, y, dydt) -> Result<(), E>` to an [`OdeSystem`].
@@ -361,10 +344,7 @@ pub struct FnSystem<F> {
 impl<F> FnSystem<F> {
     /// A system of `dimension` components whose right-hand side is `function`.
     pub fn new(dimension: usize, function: F) -> Self {
-        FnSystem {
-            dimension,
-            function,
-        }
+        FnSystem { dimension, function }
     }
 }
 
@@ -542,9 +522,7 @@ pub enum AbmError<E: std::error::Error + 'static> {
         source: E,
     },
     /// The right-hand side returned a NaN or an infinity.
-    #[error(
-        "derivative component {component} is not finite ({value}) at step {step} (t = {time})"
-    )]
+    #[error("derivative component {component} is not finite ({value}) at step {step} (t = {time})")]
     NonFiniteDerivative {
         /// Node being computed.
         step: u64,
@@ -689,10 +667,7 @@ impl AbmIntegrator {
             config,
             predictor_weights,
             corrector_weight_of_prediction: corrector_weights[0].to_f64(),
-            corrector_weights_of_history: corrector_weights[1..]
-                .iter()
-                .map(|w| w.to_f64())
-                .collect(),
+            corrector_weights_of_history: corrector_weights[1..].iter().map(|w| w.to_f64()).collect(),
             local_error_factor,
         })
     }
@@ -939,8 +914,7 @@ impl ExtrapolationWorkspace {
                     evaluation_count,
                 )?;
                 for j in 0..dimension {
-                    let next =
-                        self.midpoint_previous[j] + 2.0 * small_step * self.midpoint_derivative[j];
+                    let next = self.midpoint_previous[j] + 2.0 * small_step * self.midpoint_derivative[j];
                     self.midpoint_previous[j] = self.midpoint_current[j];
                     self.midpoint_current[j] = next;
                 }
@@ -957,10 +931,7 @@ impl ExtrapolationWorkspace {
                         newer + (newer - older) * inverse_denominator;
                 }
             }
-            std::mem::swap(
-                &mut self.tableau_previous_row,
-                &mut self.tableau_current_row,
-            );
+            std::mem::swap(&mut self.tableau_previous_row, &mut self.tableau_current_row);
             // The row just built now sits in `tableau_previous_row`.
             last_level = level;
             if level >= 1 {
@@ -971,8 +942,8 @@ impl ExtrapolationWorkspace {
             }
         }
         for j in 0..dimension {
-            let increment = self.tableau_previous_row[last_level * dimension + j]
-                + self.substep_compensation[j];
+            let increment =
+                self.tableau_previous_row[last_level * dimension + j] + self.substep_compensation[j];
             let updated = self.substep_state[j] + increment;
             self.substep_compensation[j] = increment - (updated - self.substep_state[j]);
             self.substep_state[j] = updated;
@@ -1093,10 +1064,7 @@ impl AbmIntegration {
 
     /// Starts a new integration from the current node going the other way in time
     /// (step `−h`, fresh start; the history is not reused since it lies on the wrong side).
-    pub fn reversed<S: OdeSystem>(
-        &self,
-        system: &mut S,
-    ) -> Result<AbmIntegration, AbmError<S::Error>> {
+    pub fn reversed<S: OdeSystem>(&self, system: &mut S) -> Result<AbmIntegration, AbmError<S::Error>> {
         self.integrator
             .begin(system, self.time(), &self.state, -self.step_size)
     }
@@ -1233,8 +1201,7 @@ impl AbmIntegration {
         } else {
             self.newest_slot + 1
         };
-        self.history[oldest * dimension..(oldest + 1) * dimension]
-            .copy_from_slice(&self.final_derivative);
+        self.history[oldest * dimension..(oldest + 1) * dimension].copy_from_slice(&self.final_derivative);
         self.newest_slot = oldest;
         self.step_index = next;
         Ok(())
@@ -1323,16 +1290,13 @@ impl AbmIntegration {
         self.compensation
             .copy_from_slice(&self.starter.substep_compensation);
         let slot = (self.newest_slot + 1) % order;
-        self.history[slot * dimension..(slot + 1) * dimension]
-            .copy_from_slice(&self.final_derivative);
+        self.history[slot * dimension..(slot + 1) * dimension].copy_from_slice(&self.final_derivative);
         self.newest_slot = slot;
         self.stored_derivatives += 1;
         self.step_index = next;
         self.diagnostics.starter_steps += 1;
-        self.diagnostics.starter_max_relative_error_estimate = self
-            .diagnostics
-            .starter_max_relative_error_estimate
-            .max(estimate);
+        self.diagnostics.starter_max_relative_error_estimate =
+            self.diagnostics.starter_max_relative_error_estimate.max(estimate);
         self.diagnostics.starter_max_substeps = self.diagnostics.starter_max_substeps.max(substeps);
         Ok(())
     }
@@ -1355,46 +1319,24 @@ mod tests {
     }
 
     /// `Σ_i w_i x_i^p` for nodes `x_i` (exact).
-    fn weighted_power_sum(
-        weights: &[Rational],
-        nodes: impl Fn(usize) -> i128,
-        power: usize,
-    ) -> Rational {
-        weights
-            .iter()
-            .enumerate()
-            .fold(Rational::ZERO, |sum, (i, &w)| {
-                sum.checked_add(w.checked_mul(integer_power(nodes(i), power)).unwrap())
-                    .unwrap()
-            })
+    fn weighted_power_sum(weights: &[Rational], nodes: impl Fn(usize) -> i128, power: usize) -> Rational {
+        weights.iter().enumerate().fold(Rational::ZERO, |sum, (i, &w)| {
+            sum.checked_add(w.checked_mul(integer_power(nodes(i), power)).unwrap())
+                .unwrap()
+        })
     }
 
     #[test]
     fn rational_arithmetic_is_exact_and_reduced() {
-        assert_eq!(
-            fraction(1, 2).checked_add(fraction(1, 3)),
-            Some(fraction(5, 6))
-        );
+        assert_eq!(fraction(1, 2).checked_add(fraction(1, 3)), Some(fraction(5, 6)));
         assert_eq!(fraction(6, -8), fraction(-3, 4));
         assert_eq!(fraction(-3, 4).denominator(), 4);
-        assert_eq!(
-            fraction(2, 3).checked_mul(fraction(9, 4)),
-            Some(fraction(3, 2))
-        );
-        assert_eq!(
-            fraction(2, 3).checked_div(fraction(4, 9)),
-            Some(fraction(3, 2))
-        );
-        assert_eq!(
-            fraction(1, 3).checked_sub(fraction(1, 3)),
-            Some(Rational::ZERO)
-        );
+        assert_eq!(fraction(2, 3).checked_mul(fraction(9, 4)), Some(fraction(3, 2)));
+        assert_eq!(fraction(2, 3).checked_div(fraction(4, 9)), Some(fraction(3, 2)));
+        assert_eq!(fraction(1, 3).checked_sub(fraction(1, 3)), Some(Rational::ZERO));
         assert_eq!(Rational::new(1, 0), None);
         assert_eq!(fraction(1, 2).checked_div(Rational::ZERO), None);
-        assert_eq!(
-            Rational::integer(i128::MAX).checked_add(Rational::ONE),
-            None
-        );
+        assert_eq!(Rational::integer(i128::MAX).checked_add(Rational::ONE), None);
     }
 
     #[test]
@@ -1493,11 +1435,7 @@ mod tests {
                         Rational::ZERO,
                         "AB order {order}, power {power}"
                     );
-                    assert_eq!(
-                        moulton_defect,
-                        Rational::ZERO,
-                        "AM order {order}, power {power}"
-                    );
+                    assert_eq!(moulton_defect, Rational::ZERO, "AM order {order}, power {power}");
                 } else {
                     let scale = factorial(power);
                     assert_eq!(

@@ -39,7 +39,12 @@ pub enum AndoyerError {
     NonPositiveMomentum { variable: &'static str, value: f64 },
     /// A momentum lies outside the range allowed by the norm of the angular momentum.
     #[error("Andoyer variable `{variable}` = {value} is outside its allowed range [{lower}, {upper}]")]
-    OutOfRange { variable: &'static str, value: f64, lower: f64, upper: f64 },
+    OutOfRange {
+        variable: &'static str,
+        value: f64,
+        lower: f64,
+        upper: f64,
+    },
 }
 
 fn finite(variable: &'static str, value: f64) -> Result<f64, AndoyerError> {
@@ -98,11 +103,19 @@ impl AndoyerVariables {
         finite("H", self.h_momentum)?;
         let g = finite("G", self.g_momentum)?;
         if g <= 0.0 {
-            return Err(AndoyerError::NonPositiveMomentum { variable: "G", value: g });
+            return Err(AndoyerError::NonPositiveMomentum {
+                variable: "G",
+                value: g,
+            });
         }
         for (variable, value) in [("L", self.l_momentum), ("H", self.h_momentum)] {
             if value.abs() > g {
-                return Err(AndoyerError::OutOfRange { variable, value, lower: -g, upper: g });
+                return Err(AndoyerError::OutOfRange {
+                    variable,
+                    value,
+                    lower: -g,
+                    upper: g,
+                });
             }
         }
         Ok(())
@@ -159,14 +172,28 @@ pub struct ModifiedAndoyer {
 impl ModifiedAndoyer {
     /// From a state vector ordered (p, P, r, R, ξ_q, η_q); checks the ranges.
     pub fn from_array(y: &[f64; 6]) -> Result<Self, AndoyerError> {
-        let m = Self { p_rad: y[0], p_momentum: y[1], r_rad: y[2], r_momentum: y[3], xi_q: y[4], eta_q: y[5] };
+        let m = Self {
+            p_rad: y[0],
+            p_momentum: y[1],
+            r_rad: y[2],
+            r_momentum: y[3],
+            xi_q: y[4],
+            eta_q: y[5],
+        };
         m.validate()?;
         Ok(m)
     }
 
     /// The state vector (p, P, r, R, ξ_q, η_q).
     pub fn to_array(&self) -> [f64; 6] {
-        [self.p_rad, self.p_momentum, self.r_rad, self.r_momentum, self.xi_q, self.eta_q]
+        [
+            self.p_rad,
+            self.p_momentum,
+            self.r_rad,
+            self.r_momentum,
+            self.xi_q,
+            self.eta_q,
+        ]
     }
 
     /// Checks finiteness, P > 0, 0 ≤ R ≤ 2P and 0 ≤ (ξ_q² + η_q²)/2 ≤ 2P.
@@ -183,10 +210,18 @@ impl ModifiedAndoyer {
         }
         let p = self.p_momentum;
         if p <= 0.0 {
-            return Err(AndoyerError::NonPositiveMomentum { variable: "P", value: p });
+            return Err(AndoyerError::NonPositiveMomentum {
+                variable: "P",
+                value: p,
+            });
         }
         if !(0.0..=2.0 * p).contains(&self.r_momentum) {
-            return Err(AndoyerError::OutOfRange { variable: "R", value: self.r_momentum, lower: 0.0, upper: 2.0 * p });
+            return Err(AndoyerError::OutOfRange {
+                variable: "R",
+                value: self.r_momentum,
+                lower: 0.0,
+                upper: 2.0 * p,
+            });
         }
         let q_momentum = self.wobble_momentum();
         if q_momentum > 2.0 * p {
@@ -207,7 +242,9 @@ impl ModifiedAndoyer {
 
     /// The wobble angle J ∈ [0, π].
     pub fn wobble_j_rad(&self) -> f64 {
-        (1.0 - self.wobble_momentum() / self.p_momentum).clamp(-1.0, 1.0).acos()
+        (1.0 - self.wobble_momentum() / self.p_momentum)
+            .clamp(-1.0, 1.0)
+            .acos()
     }
 
     /// The angle K ∈ [0, π] between the angular momentum and e3.
@@ -218,7 +255,11 @@ impl ModifiedAndoyer {
     /// Back to the classical variables. At zero wobble, where l is undefined, l = 0 is returned.
     pub fn to_classical(&self) -> Result<AndoyerVariables, AndoyerError> {
         self.validate()?;
-        let q = if self.wobble_momentum() > 0.0 { self.xi_q.atan2(self.eta_q) } else { 0.0 };
+        let q = if self.wobble_momentum() > 0.0 {
+            self.xi_q.atan2(self.eta_q)
+        } else {
+            0.0
+        };
         let l = -q;
         let h = -self.r_rad;
         let g = self.p_rad - l - h;
@@ -287,7 +328,13 @@ pub fn to_matrix3(a: &Mat3<f64>) -> Matrix3<f64> {
 
 /// Inertial → body matrix written literally as in `equ:passage`:
 /// R3(−l) R1(−J) R3(−g) R1(−K) R3(−h).
-pub fn passage_matrix_classical(l_rad: f64, wobble_j_rad: f64, g_rad: f64, obliquity_k_rad: f64, h_rad: f64) -> Mat3<f64> {
+pub fn passage_matrix_classical(
+    l_rad: f64,
+    wobble_j_rad: f64,
+    g_rad: f64,
+    obliquity_k_rad: f64,
+    h_rad: f64,
+) -> Mat3<f64> {
     let m = mat_mul(&r3(-l_rad), &r1(-wobble_j_rad));
     let m = mat_mul(&m, &r3(-g_rad));
     let m = mat_mul(&m, &r1(-obliquity_k_rad));
@@ -327,15 +374,29 @@ fn node_rotation<T: AdScalar>(p_momentum: T, r: T, r_momentum: T) -> Mat3<T> {
     let sin_k = (one_minus_cos_k * (T::from(2.0) - one_minus_cos_k)).sqrt();
     let (sin_r, cos_r) = r.sin_cos();
     [
-        [cos_k + one_minus_cos_k * cos_r * cos_r, -one_minus_cos_k * cos_r * sin_r, sin_k * sin_r],
-        [-one_minus_cos_k * sin_r * cos_r, cos_k + one_minus_cos_k * sin_r * sin_r, sin_k * cos_r],
+        [
+            cos_k + one_minus_cos_k * cos_r * cos_r,
+            -one_minus_cos_k * cos_r * sin_r,
+            sin_k * sin_r,
+        ],
+        [
+            -one_minus_cos_k * sin_r * cos_r,
+            cos_k + one_minus_cos_k * sin_r * sin_r,
+            sin_k * cos_r,
+        ],
         [-sin_k * sin_r, -sin_k * cos_r, cos_k],
     ]
 }
 
 /// The long axis f1 in the inertial frame, transcribed from `equ:f1`
 /// (arguments: p, r, l, J, K in radians).
-pub fn long_axis_equ_f1(p_rad: f64, r_rad: f64, l_rad: f64, wobble_j_rad: f64, obliquity_k_rad: f64) -> [f64; 3] {
+pub fn long_axis_equ_f1(
+    p_rad: f64,
+    r_rad: f64,
+    l_rad: f64,
+    wobble_j_rad: f64,
+    obliquity_k_rad: f64,
+) -> [f64; 3] {
     let (sr, cr) = r_rad.sin_cos();
     let (sl, cl) = l_rad.sin_cos();
     let (sj, cj) = wobble_j_rad.sin_cos();
@@ -423,7 +484,11 @@ pub fn angular_momentum_inertial(state: &ModifiedAndoyer) -> [f64; 3] {
 
 /// Angular velocity in the body frame (rad per time unit of `normalising_mean_motion`):
 /// ω_i = G_i / I_i, i.e. n (P_1 C/A, P_2 C/B, P_3) with P_i the body components of G/(nC).
-pub fn angular_velocity_body(state: &ModifiedAndoyer, inertia: &InertiaRatios, normalising_mean_motion: f64) -> [f64; 3] {
+pub fn angular_velocity_body(
+    state: &ModifiedAndoyer,
+    inertia: &InertiaRatios,
+    normalising_mean_motion: f64,
+) -> [f64; 3] {
     let g = angular_momentum_body(state);
     [
         normalising_mean_motion * g[0] / inertia.a_over_c,
@@ -507,7 +572,12 @@ mod tests {
                 passage_matrix_classical(v.l_rad, v.wobble_j_rad(), v.g_rad, v.obliquity_k_rad(), v.h_rad);
             let column = transpose(&literal);
             for i in 0..3 {
-                assert!((printed[i] - column[i][0]).abs() < 1e-12, "component {i}: {} vs {}", printed[i], column[i][0]);
+                assert!(
+                    (printed[i] - column[i][0]).abs() < 1e-12,
+                    "component {i}: {} vs {}",
+                    printed[i],
+                    column[i][0]
+                );
             }
         }
     }
@@ -535,7 +605,10 @@ mod tests {
         let bad = ModifiedAndoyer::from_array(&[0.0, 1.0, 0.0, 2.5, 0.0, 0.0]).unwrap_err();
         assert!(matches!(bad, AndoyerError::OutOfRange { variable: "R", .. }));
         let bad = ModifiedAndoyer::from_array(&[0.0, -1.0, 0.0, 0.0, 0.0, 0.0]).unwrap_err();
-        assert!(matches!(bad, AndoyerError::NonPositiveMomentum { variable: "P", .. }));
+        assert!(matches!(
+            bad,
+            AndoyerError::NonPositiveMomentum { variable: "P", .. }
+        ));
         let bad = ModifiedAndoyer::from_array(&[f64::NAN, 1.0, 0.0, 0.0, 0.0, 0.0]).unwrap_err();
         assert!(matches!(bad, AndoyerError::NotFinite { variable: "p", .. }));
         assert!(InertiaRatios::new(0.9, 0.8).is_err());

@@ -42,7 +42,11 @@ pub enum EquilibriumError {
     DegenerateOrbit { time_days: f64 },
     /// A damping setting is invalid.
     #[error("damping parameter `{parameter}` = {value} is invalid: {reason}")]
-    InvalidDamping { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidDamping {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
 }
 
 /// The approximate equilibrium x* of the damping and of the naive start.
@@ -65,19 +69,34 @@ impl EquilibriumTarget {
         inclination_rad: f64,
     ) -> Result<Self, EquilibriumError> {
         let field = model.saturn.ok_or(LinearError::NoForcing)?;
-        let circular = CircularPrecessingOrbit::from_mean_motion(mean_motion_rad_per_day, node_rate_rad_per_day, inclination_rad, &field)?;
+        let circular = CircularPrecessingOrbit::from_mean_motion(
+            mean_motion_rad_per_day,
+            node_rate_rad_per_day,
+            inclination_rad,
+            &field,
+        )?;
         let equilibrium = find_equilibrium(model, &circular)?;
-        Ok(Self { p_momentum: equilibrium.state[1], obliquity_rad: equilibrium.obliquity_rad })
+        Ok(Self {
+            p_momentum: equilibrium.state[1],
+            obliquity_rad: equilibrium.obliquity_rad,
+        })
     }
 }
 
 /// Inclination I and node Ω of the osculating orbit plane at `t_days` (normal
 /// (sin I sin Ω, −sin I cos Ω, cos I)), and the unit vector from the body to Saturn.
-pub fn orbit_plane_and_saturn<O: OrbitInput>(orbit: &O, t_days: f64) -> Result<(f64, f64, [f64; 3]), EquilibriumError> {
+pub fn orbit_plane_and_saturn<O: OrbitInput>(
+    orbit: &O,
+    t_days: f64,
+) -> Result<(f64, f64, [f64; 3]), EquilibriumError> {
     let state = orbit.body_state(t_days)?;
     let x = state.position_km;
     let v = state.velocity_km_per_day;
-    let h = [x[1] * v[2] - x[2] * v[1], x[2] * v[0] - x[0] * v[2], x[0] * v[1] - x[1] * v[0]];
+    let h = [
+        x[1] * v[2] - x[2] * v[1],
+        x[2] * v[0] - x[0] * v[2],
+        x[0] * v[1] - x[1] * v[0],
+    ];
     let h_norm = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
     let d = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
     if !(h_norm > 0.0 && d > 0.0) {
@@ -100,15 +119,28 @@ pub fn spin_angle_facing(p_momentum: f64, r_rad: f64, r_momentum: f64, towards: 
 
 /// The node angle r* and momentum R* of the Cassini state for an orbit plane (I, Ω): the angular
 /// momentum lies in the plane of the orbit normal and e3, at K* = I + ε* from e3.
-fn node_target(target: &EquilibriumTarget, p_momentum: f64, inclination_rad: f64, node_rad: f64) -> (f64, f64) {
+fn node_target(
+    target: &EquilibriumTarget,
+    p_momentum: f64,
+    inclination_rad: f64,
+    node_rad: f64,
+) -> (f64, f64) {
     let k = inclination_rad + target.obliquity_rad;
     // h = Ω when K* > 0, h = Ω + π when the momentum sits on the other side of e3; r = −h.
-    let (k_abs, h) = if k >= 0.0 { (k, node_rad) } else { (-k, node_rad + PI) };
+    let (k_abs, h) = if k >= 0.0 {
+        (k, node_rad)
+    } else {
+        (-k, node_rad + PI)
+    };
     (wrap_pi(-h), p_momentum * (1.0 - k_abs.cos()))
 }
 
 /// The naive start near the equilibrium at `t_days`: state (p, P, r, R, ξ_q, η_q).
-pub fn naive_start<O: OrbitInput>(orbit: &O, t_days: f64, target: &EquilibriumTarget) -> Result<[f64; 6], EquilibriumError> {
+pub fn naive_start<O: OrbitInput>(
+    orbit: &O,
+    t_days: f64,
+    target: &EquilibriumTarget,
+) -> Result<[f64; 6], EquilibriumError> {
     let (inclination, node, towards) = orbit_plane_and_saturn(orbit, t_days)?;
     let big_p = target.p_momentum;
     let (r, big_r) = node_target(target, big_p, inclination, node);
@@ -129,13 +161,22 @@ impl Damping {
     /// Checks 0 < α < ∞.
     pub fn new(rate_per_day: f64, target: EquilibriumTarget) -> Result<Self, EquilibriumError> {
         if !(rate_per_day.is_finite() && rate_per_day > 0.0) {
-            return Err(EquilibriumError::InvalidDamping { parameter: "rate_per_day", value: rate_per_day, reason: "must be positive and finite" });
+            return Err(EquilibriumError::InvalidDamping {
+                parameter: "rate_per_day",
+                value: rate_per_day,
+                reason: "must be positive and finite",
+            });
         }
         Ok(Self { rate_per_day, target })
     }
 
     /// The differences x − x* at (t, y), with the angles wrapped: (σ, P − P*, ρ, R − R*, ξ_q, η_q).
-    pub fn deviation<O: OrbitInput>(&self, orbit: &O, t_days: f64, y: &[f64; 6]) -> Result<[f64; 6], EquilibriumError> {
+    pub fn deviation<O: OrbitInput>(
+        &self,
+        orbit: &O,
+        t_days: f64,
+        y: &[f64; 6],
+    ) -> Result<[f64; 6], EquilibriumError> {
         let (inclination, node, towards) = orbit_plane_and_saturn(orbit, t_days)?;
         let (r_target, big_r_target) = node_target(&self.target, y[1], inclination, node);
         let p_target = spin_angle_facing(y[1], y[2], y[3], &towards);
@@ -168,11 +209,21 @@ impl<O: OrbitInput> OdeSystem for DampedRotation<'_, O> {
 
     fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), RotationError> {
         crate::rotation::runs::rotation_derivative(self.equations, time, state, derivative)?;
-        let y: [f64; 6] = state.try_into().map_err(|_| RotationError::WrongLength { slice: "y", got: state.len() })?;
-        let deviation = self.damping.deviation(&self.equations.orbit, time, &y).map_err(|e| match e {
-            EquilibriumError::Orbit(o) => RotationError::Orbit(o),
-            _ => RotationError::InvalidParameter { parameter: "orbit", value: time, reason: "degenerate orbit plane in the damping target" },
+        let y: [f64; 6] = state.try_into().map_err(|_| RotationError::WrongLength {
+            slice: "y",
+            got: state.len(),
         })?;
+        let deviation = self
+            .damping
+            .deviation(&self.equations.orbit, time, &y)
+            .map_err(|e| match e {
+                EquilibriumError::Orbit(o) => RotationError::Orbit(o),
+                _ => RotationError::InvalidParameter {
+                    parameter: "orbit",
+                    value: time,
+                    reason: "degenerate orbit plane in the damping target",
+                },
+            })?;
         for (d, x) in derivative.iter_mut().zip(deviation) {
             *d -= self.damping.rate_per_day * x;
         }
@@ -208,7 +259,13 @@ mod tests {
         let params = Parameters::paper_default().unwrap();
         let o = orbit();
         let model = RotationModel::from_parameters(&params, Body::Janus, o.mean_motion_rad_per_day).unwrap();
-        let target = EquilibriumTarget::cassini_state_1(&model, o.mean_motion_rad_per_day, o.node_rate_rad_per_day, o.inclination_rad).unwrap();
+        let target = EquilibriumTarget::cassini_state_1(
+            &model,
+            o.mean_motion_rad_per_day,
+            o.node_rate_rad_per_day,
+            o.inclination_rad,
+        )
+        .unwrap();
         for t in [0.0, 3.3] {
             let y = naive_start(&o, t, &target).unwrap();
             let state = ModifiedAndoyer::from_array(&y).unwrap();
@@ -221,8 +278,13 @@ mod tests {
             let out_of_plane: f64 = (0..3).map(|i| towards[i] * l_unit[i]).sum();
             let projection: Vec<f64> = (0..3).map(|i| towards[i] - out_of_plane * l_unit[i]).collect();
             let projection_norm = projection.iter().map(|c| c * c).sum::<f64>().sqrt();
-            let miss = (0..3).map(|i| (f1[i] - projection[i] / projection_norm).abs()).fold(0.0, f64::max);
-            assert!(miss < 1e-14, "f1 misses the projected Saturn direction by {miss:e}");
+            let miss = (0..3)
+                .map(|i| (f1[i] - projection[i] / projection_norm).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                miss < 1e-14,
+                "f1 misses the projected Saturn direction by {miss:e}"
+            );
             assert!(out_of_plane.abs() < 2.0 * target.obliquity_rad.abs());
             // The momentum is in the plane (e3, orbit normal), at I + ε* from e3.
             let k = (l[2] / y[1]).acos();
@@ -234,6 +296,9 @@ mod tests {
             let deviation = damping.deviation(&o, t, &y).unwrap();
             assert!(deviation.iter().all(|d| d.abs() < 1e-12), "{deviation:?}");
         }
-        assert!(matches!(Damping::new(-1.0, target), Err(EquilibriumError::InvalidDamping { .. })));
+        assert!(matches!(
+            Damping::new(-1.0, target),
+            Err(EquilibriumError::InvalidDamping { .. })
+        ));
     }
 }

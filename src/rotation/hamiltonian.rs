@@ -16,7 +16,9 @@
 //! [`crate::rotation::andoyer::inertial_to_body_matrix`].
 
 use crate::params::{Body, Parameters, Saturn};
-use crate::rotation::andoyer::{inertial_to_body_matrix, mat_vec, AdScalar, AndoyerError, InertiaError, InertiaRatios};
+use crate::rotation::andoyer::{
+    inertial_to_body_matrix, mat_vec, AdScalar, AndoyerError, InertiaError, InertiaRatios,
+};
 use crate::rotation::orbit_input::{OrbitInput, OrbitInputError, SaturnGeometry};
 use crate::units::SECONDS_PER_DAY;
 use nalgebra::SVector;
@@ -39,7 +41,11 @@ pub enum RotationError {
     WrongLength { slice: &'static str, got: usize },
     /// A model constant is invalid.
     #[error("rotation model parameter `{parameter}` = {value} is invalid: {reason}")]
-    InvalidParameter { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidParameter {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
 }
 
 /// Saturn as an oblate perturber (`equ:Vpert1`, `equ:Vpert2`), in day-based units.
@@ -96,7 +102,11 @@ impl RotationModel {
                 reason: "must be positive and finite",
             });
         }
-        Ok(Self { inertia, normalising_mean_motion_rad_per_day: n, saturn })
+        Ok(Self {
+            inertia,
+            normalising_mean_motion_rad_per_day: n,
+            saturn,
+        })
     }
 
     /// The model of one satellite of the paper, forced by Saturn (`tab:param`).
@@ -106,7 +116,11 @@ impl RotationModel {
         normalising_mean_motion_rad_per_day: f64,
     ) -> Result<Self, RotationError> {
         let inertia = InertiaRatios::from_satellite(params.satellite(body))?;
-        Self::new(inertia, normalising_mean_motion_rad_per_day, Some(SaturnField::from_saturn(&params.saturn)))
+        Self::new(
+            inertia,
+            normalising_mean_motion_rad_per_day,
+            Some(SaturnField::from_saturn(&params.saturn)),
+        )
     }
 
     /// Kinetic energy divided by nC, Eq. `equ:kinrj` (rad/day). State order (p, P, r, R, ξ_q, η_q).
@@ -169,7 +183,14 @@ impl RotationModel {
 /// Maps ∂H/∂(p, P, r, R, ξ_q, η_q) to the time derivatives of `equ:equhamil`:
 /// (∂H/∂P, −∂H/∂p, ∂H/∂R, −∂H/∂r, ∂H/∂η_q, −∂H/∂ξ_q).
 pub fn canonical_flow(gradient: &[f64; 6]) -> [f64; 6] {
-    [gradient[1], -gradient[0], gradient[3], -gradient[2], gradient[5], -gradient[4]]
+    [
+        gradient[1],
+        -gradient[0],
+        gradient[3],
+        -gradient[2],
+        gradient[5],
+        -gradient[4],
+    ]
 }
 
 /// The right-hand side of the rotation equations along an orbit input, for an integrator.
@@ -189,7 +210,11 @@ pub struct RotationEquations<O: OrbitInput> {
 impl<O: OrbitInput> RotationEquations<O> {
     /// Couples a model and an orbit input.
     pub fn new(model: RotationModel, orbit: O) -> Self {
-        Self { model, orbit, evaluations: 0 }
+        Self {
+            model,
+            orbit,
+            evaluations: 0,
+        }
     }
 
     /// The dimension of the state, 6.
@@ -199,9 +224,15 @@ impl<O: OrbitInput> RotationEquations<O> {
 
     /// Writes dy/dt at (t_days, y) into `dydt`; fails outside the orbit span or on an invalid state.
     pub fn derivative(&mut self, t_days: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RotationError> {
-        let state: [f64; 6] = y.try_into().map_err(|_| RotationError::WrongLength { slice: "y", got: y.len() })?;
+        let state: [f64; 6] = y.try_into().map_err(|_| RotationError::WrongLength {
+            slice: "y",
+            got: y.len(),
+        })?;
         if dydt.len() != 6 {
-            return Err(RotationError::WrongLength { slice: "dydt", got: dydt.len() });
+            return Err(RotationError::WrongLength {
+                slice: "dydt",
+                got: dydt.len(),
+            });
         }
         crate::rotation::andoyer::ModifiedAndoyer::from_array(&state)?;
         let saturn = self.orbit.saturn_geometry(t_days)?;
@@ -301,7 +332,10 @@ mod tests {
             // T/(nC) = ½ ω·G / (nC), with G in units of nC already.
             let half_w_dot_g = 0.5 * (w[0] * g[0] + w[1] * g[1] + w[2] * g[2]);
             let t = model.kinetic(&y);
-            assert!((t - half_w_dot_g).abs() < 1e-12 * t.abs(), "{t} vs {half_w_dot_g}");
+            assert!(
+                (t - half_w_dot_g).abs() < 1e-12 * t.abs(),
+                "{t} vs {half_w_dot_g}"
+            );
         }
     }
 
@@ -315,7 +349,8 @@ mod tests {
             let m = inertial_to_body_matrix(y);
             let b = mat_vec(&m, &sat.direction_inertial);
             let strength = model.saturn.unwrap().tidal_strength_per_day2(sat.distance_km);
-            let quad = model.inertia.a_over_c * b[0] * b[0] + model.inertia.b_over_c * b[1] * b[1] + b[2] * b[2];
+            let quad =
+                model.inertia.a_over_c * b[0] * b[0] + model.inertia.b_over_c * b[1] * b[1] + b[2] * b[2];
             let expected = 1.5 * strength / n * (quad - 1.0);
             let v = model.potential(y, &sat);
             assert!((v - expected).abs() < 1e-12 * expected.abs().max(1e-12));
@@ -357,7 +392,12 @@ mod tests {
         let mut out = [0.0; 6];
         let err = eq.derivative(0.0, &[0.0; 5], &mut out).unwrap_err();
         assert!(matches!(err, RotationError::WrongLength { slice: "y", got: 5 }));
-        let err = eq.derivative(2.0, &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0], &mut out).unwrap_err();
-        assert!(matches!(err, RotationError::Orbit(OrbitInputError::OutsideSpan { .. })));
+        let err = eq
+            .derivative(2.0, &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0], &mut out)
+            .unwrap_err();
+        assert!(matches!(
+            err,
+            RotationError::Orbit(OrbitInputError::OutsideSpan { .. })
+        ));
     }
 }

@@ -39,13 +39,21 @@ pub const AVERAGING_NODES: usize = 16;
 pub enum LinearError {
     /// An orbital parameter is invalid.
     #[error("circular orbit parameter `{parameter}` = {value} is invalid: {reason}")]
-    InvalidOrbit { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidOrbit {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// The model has no Saturn field, so there is no equilibrium.
     #[error("the rotation model has no Saturn field: no synchronous equilibrium exists")]
     NoForcing,
     /// Newton's method did not converge.
     #[error("{what}: Newton's method did not converge in {iterations} iterations (last correction {last_step:.3e})")]
-    NoConvergence { what: &'static str, iterations: usize, last_step: f64 },
+    NoConvergence {
+        what: &'static str,
+        iterations: usize,
+        last_step: f64,
+    },
     /// The linear system of a Newton step is singular.
     #[error("{what}: singular Jacobian")]
     Singular { what: &'static str },
@@ -103,7 +111,12 @@ impl CircularPrecessingOrbit {
                 break;
             }
         }
-        let orbit = Self { mean_motion_rad_per_day, node_rate_rad_per_day, inclination_rad, radius_km: a };
+        let orbit = Self {
+            mean_motion_rad_per_day,
+            node_rate_rad_per_day,
+            inclination_rad,
+            radius_km: a,
+        };
         orbit.validate()?;
         Ok(orbit)
     }
@@ -111,19 +124,38 @@ impl CircularPrecessingOrbit {
     /// Checks n > 0, a > 0, 0 ≤ I < π/2 and finiteness.
     pub fn validate(&self) -> Result<(), LinearError> {
         let checks = [
-            ("mean_motion_rad_per_day", self.mean_motion_rad_per_day, self.mean_motion_rad_per_day > 0.0, "must be positive"),
-            ("node_rate_rad_per_day", self.node_rate_rad_per_day, true, "must be finite"),
+            (
+                "mean_motion_rad_per_day",
+                self.mean_motion_rad_per_day,
+                self.mean_motion_rad_per_day > 0.0,
+                "must be positive",
+            ),
+            (
+                "node_rate_rad_per_day",
+                self.node_rate_rad_per_day,
+                true,
+                "must be finite",
+            ),
             (
                 "inclination_rad",
                 self.inclination_rad,
                 (0.0..PI / 2.0).contains(&self.inclination_rad),
                 "must lie in [0, π/2)",
             ),
-            ("radius_km", self.radius_km, self.radius_km > 0.0, "must be positive"),
+            (
+                "radius_km",
+                self.radius_km,
+                self.radius_km > 0.0,
+                "must be positive",
+            ),
         ];
         for (parameter, value, ok, reason) in checks {
             if !(value.is_finite() && ok) {
-                return Err(LinearError::InvalidOrbit { parameter, value, reason });
+                return Err(LinearError::InvalidOrbit {
+                    parameter,
+                    value,
+                    reason,
+                });
             }
         }
         Ok(())
@@ -162,7 +194,11 @@ pub fn resonant_hamiltonian<T: AdScalar>(
 }
 
 /// The resonant Hamiltonian averaged over the argument of latitude u (autonomous).
-pub fn averaged_resonant_hamiltonian<T: AdScalar>(model: &RotationModel, orbit: &CircularPrecessingOrbit, z: &[T; 6]) -> T {
+pub fn averaged_resonant_hamiltonian<T: AdScalar>(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+    z: &[T; 6],
+) -> T {
     let mut sum = T::from(0.0);
     for k in 0..AVERAGING_NODES {
         let u = 2.0 * PI * k as f64 / AVERAGING_NODES as f64;
@@ -176,9 +212,16 @@ fn to_array<T: Copy>(v: &SVector<T, 6>) -> [T; 6] {
 }
 
 /// Value, gradient and Hessian of the averaged K.
-fn averaged_derivatives(model: &RotationModel, orbit: &CircularPrecessingOrbit, z: &[f64; 6]) -> (f64, Vector6<f64>, Matrix6<f64>) {
+fn averaged_derivatives(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+    z: &[f64; 6],
+) -> (f64, Vector6<f64>, Matrix6<f64>) {
     let x = Vector6::from(*z);
-    hessian(|v: SVector<Dual2SVec64<6>, 6>| averaged_resonant_hamiltonian(model, orbit, &to_array(&v)), &x)
+    hessian(
+        |v: SVector<Dual2SVec64<6>, 6>| averaged_resonant_hamiltonian(model, orbit, &to_array(&v)),
+        &x,
+    )
 }
 
 /// The symplectic matrix of `equ:equhamil` in the order (σ, Σ, ρ, Ρ, ξ_q, η_q): ż = J ∇K.
@@ -218,7 +261,11 @@ pub fn obliquity_of_state(orbit: &CircularPrecessingOrbit, z: &[f64; 6]) -> f64 
     let n = orbit.normal();
     // Axis e3 × n, normalised (orbit normal tilted towards −e2, so the axis is +e1 when I > 0).
     let axis = [1.0, 0.0, 0.0];
-    let n_cross_s = [n[1] * s[2] - n[2] * s[1], n[2] * s[0] - n[0] * s[2], n[0] * s[1] - n[1] * s[0]];
+    let n_cross_s = [
+        n[1] * s[2] - n[2] * s[1],
+        n[2] * s[0] - n[0] * s[2],
+        n[0] * s[1] - n[1] * s[0],
+    ];
     let sine = n_cross_s[0] * axis[0] + n_cross_s[1] * axis[1] + n_cross_s[2] * axis[2];
     let cosine = n[0] * s[0] + n[1] * s[1] + n[2] * s[2];
     sine.atan2(cosine)
@@ -226,7 +273,10 @@ pub fn obliquity_of_state(orbit: &CircularPrecessingOrbit, z: &[f64; 6]) -> f64 
 
 /// Newton's method on ∇K̄ = 0 from the synchronous, zero-wobble state with the angular
 /// momentum along the orbit normal (σ = 0, Σ = 1, ρ = 0, Ρ = 1 − cos I). Needs I > 0.
-pub fn find_equilibrium(model: &RotationModel, orbit: &CircularPrecessingOrbit) -> Result<ResonantEquilibrium, LinearError> {
+pub fn find_equilibrium(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+) -> Result<ResonantEquilibrium, LinearError> {
     orbit.validate()?;
     if model.saturn.is_none() {
         return Err(LinearError::NoForcing);
@@ -245,7 +295,10 @@ pub fn find_equilibrium(model: &RotationModel, orbit: &CircularPrecessingOrbit) 
     let mut converged_steps = 0;
     for iteration in 1..=max_iterations {
         let (_, g, h) = averaged_derivatives(model, orbit, &to_array(&z));
-        let step = h.lu().solve(&g).ok_or(LinearError::Singular { what: "equilibrium" })?;
+        let step = h
+            .lu()
+            .solve(&g)
+            .ok_or(LinearError::Singular { what: "equilibrium" })?;
         // Keep Ρ inside (0, 2Σ): damp a step that would cross Ρ = 0.
         let mut factor = 1.0;
         while z[3] - factor * step[3] <= 0.0 && factor > 1e-6 {
@@ -273,7 +326,11 @@ pub fn find_equilibrium(model: &RotationModel, orbit: &CircularPrecessingOrbit) 
             });
         }
     }
-    Err(LinearError::NoConvergence { what: "equilibrium", iterations: max_iterations, last_step })
+    Err(LinearError::NoConvergence {
+        what: "equilibrium",
+        iterations: max_iterations,
+        last_step,
+    })
 }
 
 /// Free frequencies and periods of the three modes, in the order (u, v, w).
@@ -287,7 +344,10 @@ pub struct FreeModes {
 
 impl FreeModes {
     fn from_frequencies(frequencies_rad_per_day: [f64; 3]) -> Self {
-        Self { frequencies_rad_per_day, periods_days: frequencies_rad_per_day.map(|w| 2.0 * PI / w) }
+        Self {
+            frequencies_rad_per_day,
+            periods_days: frequencies_rad_per_day.map(|w| 2.0 * PI / w),
+        }
     }
 }
 
@@ -322,7 +382,10 @@ pub fn averaged_free_librations(
         let modulus = lambda.norm();
         max_relative_real_part = max_relative_real_part.max(lambda.re.abs() / modulus);
         if lambda.re.abs() > 1e-6 * modulus {
-            return Err(LinearError::NotElliptic { re: lambda.re, im: lambda.im });
+            return Err(LinearError::NotElliptic {
+                re: lambda.re,
+                im: lambda.im,
+            });
         }
         if lambda.im > 0.0 {
             positive.push(*lambda);
@@ -338,7 +401,9 @@ pub fn averaged_free_librations(
         *value = det.max(0.0).sqrt();
     }
     let (owner, participation) =
-        modes_by_participation(&a, &positive).ok_or(LinearError::AmbiguousModes { what: "averaged model" })?;
+        modes_by_participation(&a, &positive).ok_or(LinearError::AmbiguousModes {
+            what: "averaged model",
+        })?;
     let frequencies = owner.map(|k| positive[k].im);
     Ok(AveragedFreeLibrations {
         equilibrium,
@@ -419,14 +484,20 @@ fn dominant_harmonic(
             power[slot] += 0.5 * coefficient.norm_sqr() / total;
         }
     }
-    let (slot, share) = power.iter().enumerate().fold((0, 0.0), |best, (i, &p)| if p > best.1 { (i, p) } else { best });
+    let (slot, share) = power
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |best, (i, &p)| if p > best.1 { (i, p) } else { best });
     let k = slot as i32 - max_k;
     (((theta + 2.0 * PI * k as f64) / period).abs(), share)
 }
 
 /// For three eigenvalues (one per conjugate pair), the mode (0 = u, 1 = v, 2 = w) each belongs
 /// to, by largest participation; `None` when that is not a one-to-one assignment.
-fn modes_by_participation(a: &Matrix6<f64>, eigenvalues: &[Complex<f64>]) -> Option<([usize; 3], [[f64; 3]; 3])> {
+fn modes_by_participation(
+    a: &Matrix6<f64>,
+    eigenvalues: &[Complex<f64>],
+) -> Option<([usize; 3], [[f64; 3]; 3])> {
     let mut owner = [usize::MAX; 3];
     let mut table = [[0.0; 3]; 3];
     for (k, lambda) in eigenvalues.iter().enumerate() {
@@ -484,7 +555,10 @@ fn monodromy(
     let h = period / steps_per_period as f64;
     let field = |t: f64, z: &Vector6<f64>, phi: &Matrix6<f64>| -> (Vector6<f64>, Matrix6<f64>) {
         let u = u_rate * t;
-        let (_, g, hess) = hessian(|v: SVector<Dual2SVec64<6>, 6>| resonant_hamiltonian(model, orbit, &to_array(&v), u), z);
+        let (_, g, hess) = hessian(
+            |v: SVector<Dual2SVec64<6>, 6>| resonant_hamiltonian(model, orbit, &to_array(&v), u),
+            z,
+        );
         (j * g, j * hess * phi)
     };
     let mut z = *z0;
@@ -519,7 +593,9 @@ pub fn floquet_free_librations(
         let (z1, phi) = monodromy(model, orbit, &z0, steps_per_period, |_, _| {});
         let residual = z1 - z0;
         let jac = phi - Matrix6::identity();
-        let step = jac.lu().solve(&residual).ok_or(LinearError::Singular { what: "periodic orbit" })?;
+        let step = jac.lu().solve(&residual).ok_or(LinearError::Singular {
+            what: "periodic orbit",
+        })?;
         z0 -= step;
         last_step = step.amax();
         if last_step < 1e-12 {
@@ -527,7 +603,11 @@ pub fn floquet_free_librations(
             break;
         }
     }
-    let iterations = result.ok_or(LinearError::NoConvergence { what: "periodic orbit", iterations: max_iterations, last_step })?;
+    let iterations = result.ok_or(LinearError::NoConvergence {
+        what: "periodic orbit",
+        iterations: max_iterations,
+        last_step,
+    })?;
     let mut obliquity_min = f64::INFINITY;
     let mut obliquity_max = f64::NEG_INFINITY;
     let mut flow_samples: Vec<Matrix6<f64>> = Vec::with_capacity(steps_per_period + 1);
@@ -539,14 +619,20 @@ pub fn floquet_free_librations(
     });
     let period = 2.0 * PI / orbit.argument_of_latitude_rate_rad_per_day();
     let multipliers = phi.complex_eigenvalues();
-    let max_defect = multipliers.iter().fold(0.0_f64, |m, mu| m.max((mu.norm() - 1.0).abs()));
+    let max_defect = multipliers
+        .iter()
+        .fold(0.0_f64, |m, mu| m.max((mu.norm() - 1.0).abs()));
     // One multiplier per conjugate pair (Im μ > 0), assigned to a mode by its eigenvector.
     let upper: Vec<Complex<f64>> = multipliers.iter().filter(|mu| mu.im > 0.0).copied().collect();
     if upper.len() != 3 {
-        return Err(LinearError::NotElliptic { re: max_defect, im: upper.len() as f64 });
+        return Err(LinearError::NotElliptic {
+            re: max_defect,
+            im: upper.len() as f64,
+        });
     }
-    let (owner, participation) =
-        modes_by_participation(&phi, &upper).ok_or(LinearError::AmbiguousModes { what: "Floquet multipliers" })?;
+    let (owner, participation) = modes_by_participation(&phi, &upper).ok_or(LinearError::AmbiguousModes {
+        what: "Floquet multipliers",
+    })?;
     // The samples must be one period long without repeating its end point.
     flow_samples.truncate(steps_per_period);
     let mut nearest = [0.0; 3];
@@ -557,7 +643,9 @@ pub fn floquet_free_librations(
         let mu = upper[owner[mode]];
         let theta = mu.im.atan2(mu.re);
         nearest[mode] = lift_floquet_angle(theta, averaged.modes.frequencies_rad_per_day[mode], period);
-        let x0 = eigenvector(&phi, mu).ok_or(LinearError::AmbiguousModes { what: "Floquet eigenvector" })?;
+        let x0 = eigenvector(&phi, mu).ok_or(LinearError::AmbiguousModes {
+            what: "Floquet eigenvector",
+        })?;
         let (frequency, share) = dominant_harmonic(&flow_samples, &x0, theta, mode, period);
         mode_vectors[mode] = [x0[0], x0[1], x0[2], x0[3], x0[4], x0[5]];
         dominant[mode] = frequency;
@@ -598,7 +686,11 @@ fn lift_floquet_angle(theta: f64, averaged_rad_per_day: f64, period: f64) -> f64
 
 /// Cassini state 1 from `equ:csavant`, (α/(2Ω̇)) sin 2ε + sin(I + ε) = 0, solved by Newton from
 /// the small-obliquity approximation; α and Ω̇ in the same unit.
-pub fn cassini_state_1_obliquity_rad(alpha: f64, node_rate: f64, inclination_rad: f64) -> Result<f64, LinearError> {
+pub fn cassini_state_1_obliquity_rad(
+    alpha: f64,
+    node_rate: f64,
+    inclination_rad: f64,
+) -> Result<f64, LinearError> {
     let ratio = alpha / node_rate;
     let mut e = -inclination_rad.sin() / (ratio + inclination_rad.cos());
     for _ in 0..50 {
@@ -610,13 +702,20 @@ pub fn cassini_state_1_obliquity_rad(alpha: f64, node_rate: f64, inclination_rad
             return Ok(e);
         }
     }
-    Err(LinearError::NoConvergence { what: "Cassini state 1", iterations: 50, last_step: f64::NAN })
+    Err(LinearError::NoConvergence {
+        what: "Cassini state 1",
+        iterations: 50,
+        last_step: f64::NAN,
+    })
 }
 
 /// The precession constant of the model for a synchronous body on a circular orbit of radius a:
 /// α = (3/2) ((C − A)/C) (G M♄/a³)(1 + (5/2) J2♄ (R♄/a)²)/n (`equ:alfa2` with the tidal factor of
 /// `equ:Htotal` in place of n²), in rad/day.
-pub fn model_precession_constant_rad_per_day(model: &RotationModel, orbit: &CircularPrecessingOrbit) -> Result<f64, LinearError> {
+pub fn model_precession_constant_rad_per_day(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+) -> Result<f64, LinearError> {
     let field = model.saturn.ok_or(LinearError::NoForcing)?;
     let strength = field.tidal_strength_per_day2(orbit.radius_km);
     Ok(1.5 * (1.0 - model.inertia.a_over_c) * strength / orbit.mean_motion_rad_per_day)
@@ -657,7 +756,13 @@ mod tests {
         if !saturn_j2 {
             model.saturn.as_mut().unwrap().j2 = 0.0;
         }
-        let orbit = CircularPrecessingOrbit::from_mean_motion(n, -13.04 / DAYS_PER_YEAR, inclination, &model.saturn.unwrap()).unwrap();
+        let orbit = CircularPrecessingOrbit::from_mean_motion(
+            n,
+            -13.04 / DAYS_PER_YEAR,
+            inclination,
+            &model.saturn.unwrap(),
+        )
+        .unwrap();
         (model, orbit)
     }
 
@@ -672,10 +777,19 @@ mod tests {
     fn zero_inclination_and_torque_free_models_are_errors() {
         let (model, orbit) = setup(Body::Janus, 0.0, true);
         let err = find_equilibrium(&model, &orbit).unwrap_err();
-        assert!(matches!(err, LinearError::InvalidOrbit { parameter: "inclination_rad", .. }));
+        assert!(matches!(
+            err,
+            LinearError::InvalidOrbit {
+                parameter: "inclination_rad",
+                ..
+            }
+        ));
         let (mut model, orbit) = setup(Body::Janus, 1e-3, true);
         model.saturn = None;
-        assert_eq!(find_equilibrium(&model, &orbit).unwrap_err(), LinearError::NoForcing);
+        assert_eq!(
+            find_equilibrium(&model, &orbit).unwrap_err(),
+            LinearError::NoForcing
+        );
     }
 
     #[test]
@@ -685,11 +799,15 @@ mod tests {
             let (model, orbit) = setup(Body::Janus, inclination, false);
             let lin = averaged_free_librations(&model, &orbit).unwrap();
             let n = orbit.mean_motion_rad_per_day;
-            let omegu_days = 2.0 * PI / (n * (3.0 * (model.inertia.b_over_c - model.inertia.a_over_c)).sqrt());
+            let omegu_days =
+                2.0 * PI / (n * (3.0 * (model.inertia.b_over_c - model.inertia.a_over_c)).sqrt());
             // With J2♄ = 0 the orbit radius obeys a³ = GM/n², so the tidal strength is n².
             assert!((analytic_t_u_days(&model, &orbit) / omegu_days - 1.0).abs() < 1e-14);
             let deviation = (lin.modes.periods_days[0] / omegu_days - 1.0).abs();
-            assert!(deviation < inclination * inclination, "I = {inclination}: deviation {deviation:e}");
+            assert!(
+                deviation < inclination * inclination,
+                "I = {inclination}: deviation {deviation:e}"
+            );
             if previous.is_finite() {
                 // The coupling to the tilt enters at order I²: halving I divides the deviation by 4.
                 let ratio = previous / deviation;
@@ -702,7 +820,10 @@ mod tests {
             let (model, orbit) = setup(Body::Epimetheus, inclination, true);
             let lin = averaged_free_librations(&model, &orbit).unwrap();
             let deviation = (lin.modes.periods_days[0] / analytic_t_u_days(&model, &orbit) - 1.0).abs();
-            assert!(deviation < inclination * inclination, "I = {inclination}: deviation {deviation:e}");
+            assert!(
+                deviation < inclination * inclination,
+                "I = {inclination}: deviation {deviation:e}"
+            );
         }
     }
 
@@ -718,14 +839,22 @@ mod tests {
                     assert!(eq.state[0].abs() < 1e-12 && eq.state[2].abs() < 1e-12 && eq.wobble_rad < 1e-12);
                     assert!(eq.gradient_norm < 1e-13);
                     let alpha = model_precession_constant_rad_per_day(&model, &orbit).unwrap();
-                    let cassini = cassini_state_1_obliquity_rad(alpha, orbit.node_rate_rad_per_day, inclination).unwrap();
+                    let cassini =
+                        cassini_state_1_obliquity_rad(alpha, orbit.node_rate_rad_per_day, inclination)
+                            .unwrap();
                     let relative = (eq.obliquity_rad / cassini - 1.0).abs();
                     // equ:csavant neglects terms of relative order K² ~ I².
-                    assert!(relative < inclination * inclination, "{body:?} I = {inclination}: {relative:e}");
+                    assert!(
+                        relative < inclination * inclination,
+                        "{body:?} I = {inclination}: {relative:e}"
+                    );
                     // equ:tv: ω_v = α + Ω̇ cos I.
                     let t_v = 2.0 * PI / (alpha + orbit.node_rate_rad_per_day * inclination.cos());
                     let relative_v = (lin.modes.periods_days[1] / t_v - 1.0).abs();
-                    assert!(relative_v < inclination * inclination, "{body:?} I = {inclination}: T_v {relative_v:e}");
+                    assert!(
+                        relative_v < inclination * inclination,
+                        "{body:?} I = {inclination}: T_v {relative_v:e}"
+                    );
                     assert!(lin.max_relative_real_part < 1e-9);
                 }
             }

@@ -19,13 +19,25 @@ use crate::rotation::andoyer::{mat_mul, mat_vec, r1, r3};
 pub enum OrbitInputError {
     /// The requested time lies outside the span covered by the input.
     #[error("time {t_days} d is outside the orbit input span [{start_days}, {end_days}] d")]
-    OutsideSpan { t_days: f64, start_days: f64, end_days: f64 },
+    OutsideSpan {
+        t_days: f64,
+        start_days: f64,
+        end_days: f64,
+    },
     /// An orbital element is invalid.
     #[error("orbital element `{element}` = {value} is invalid: {reason}")]
-    InvalidElement { element: &'static str, value: f64, reason: &'static str },
+    InvalidElement {
+        element: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// The solution of Kepler's equation did not converge.
     #[error("Kepler's equation did not converge at t = {t_days} d (mean anomaly {mean_anomaly_rad} rad, e = {eccentricity})")]
-    KeplerNoConvergence { t_days: f64, mean_anomaly_rad: f64, eccentricity: f64 },
+    KeplerNoConvergence {
+        t_days: f64,
+        mean_anomaly_rad: f64,
+        eccentricity: f64,
+    },
 }
 
 /// Position and velocity of the satellite relative to Saturn, inertial frame.
@@ -66,7 +78,11 @@ pub trait OrbitInput {
         if t_days.is_finite() && t_days >= start_days && t_days <= end_days {
             Ok(())
         } else {
-            Err(OrbitInputError::OutsideSpan { t_days, start_days, end_days })
+            Err(OrbitInputError::OutsideSpan {
+                t_days,
+                start_days,
+                end_days,
+            })
         }
     }
 }
@@ -85,7 +101,11 @@ fn norm(v: &[f64; 3]) -> f64 {
 }
 
 fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// A Keplerian ellipse with uniformly precessing node and pericentre.
@@ -140,7 +160,11 @@ impl KeplerianPrecessingOrbit {
         ];
         for (element, value) in elements {
             if !value.is_finite() {
-                return Err(OrbitInputError::InvalidElement { element, value, reason: "not finite" });
+                return Err(OrbitInputError::InvalidElement {
+                    element,
+                    value,
+                    reason: "not finite",
+                });
             }
         }
         if self.semi_major_axis_km <= 0.0 {
@@ -181,7 +205,11 @@ impl KeplerianPrecessingOrbit {
     fn eccentric_anomaly(&self, t_days: f64, mean_anomaly_rad: f64) -> Result<f64, OrbitInputError> {
         let e = self.eccentricity;
         let m = crate::units::wrap_pi(mean_anomaly_rad);
-        let mut big_e = if e < 0.8 { m } else { std::f64::consts::PI.copysign(m) };
+        let mut big_e = if e < 0.8 {
+            m
+        } else {
+            std::f64::consts::PI.copysign(m)
+        };
         for _ in 0..50 {
             let f = big_e - e * big_e.sin() - m;
             let step = f / (1.0 - e * big_e.cos());
@@ -190,7 +218,11 @@ impl KeplerianPrecessingOrbit {
                 return Ok(big_e + (mean_anomaly_rad - m));
             }
         }
-        Err(OrbitInputError::KeplerNoConvergence { t_days, mean_anomaly_rad, eccentricity: e })
+        Err(OrbitInputError::KeplerNoConvergence {
+            t_days,
+            mean_anomaly_rad,
+            eccentricity: e,
+        })
     }
 }
 
@@ -215,7 +247,10 @@ impl OrbitInput for KeplerianPrecessingOrbit {
         let in_plane_velocity = [-a * sin_e * e_rate, a * root * cos_e * e_rate, 0.0];
         let argument_of_pericentre = pericentre - node;
         let argument_rate = self.pericentre_rate_rad_per_day - self.node_rate_rad_per_day;
-        let orientation = mat_mul(&mat_mul(&r3(node), &r1(self.inclination_rad)), &r3(argument_of_pericentre));
+        let orientation = mat_mul(
+            &mat_mul(&r3(node), &r1(self.inclination_rad)),
+            &r3(argument_of_pericentre),
+        );
         let position_km = mat_vec(&orientation, &in_plane);
         // d/dt [R3(Ω) R1(I) R3(ω) x] = R (ẋ + ω̇ e3 × x) + Ω̇ e3 × (R x).
         let e3 = [0.0, 0.0, 1.0];
@@ -232,7 +267,10 @@ impl OrbitInput for KeplerianPrecessingOrbit {
             rotated[1] + self.node_rate_rad_per_day * node_term[1],
             rotated[2] + self.node_rate_rad_per_day * node_term[2],
         ];
-        Ok(BodyOrbitState { position_km, velocity_km_per_day })
+        Ok(BodyOrbitState {
+            position_km,
+            velocity_km_per_day,
+        })
     }
 }
 
@@ -272,7 +310,10 @@ mod tests {
                     // Richardson extrapolation: error O(h⁴ n⁴) ~ 1e-11 relative for h = 1e-3 d.
                     let h = 1e-3;
                     let fd = (4.0 * central(h / 2.0, i) - central(h, i)) / 3.0;
-                    assert!((fd - v[i]).abs() < 1e-9 * speed, "e = {e}, t = {t}, component {i}");
+                    assert!(
+                        (fd - v[i]).abs() < 1e-9 * speed,
+                        "e = {e}, t = {t}, component {i}"
+                    );
                 }
             }
         }
@@ -289,7 +330,11 @@ mod tests {
             // The orbit normal makes the angle I with e3 and its node is Ω(t).
             let h = cross(&s.position_km, &s.velocity_km_per_day);
             let (_, node, _) = o.angles_at(t);
-            let expected = [o.inclination_rad.sin() * node.sin(), -o.inclination_rad.sin() * node.cos(), o.inclination_rad.cos()];
+            let expected = [
+                o.inclination_rad.sin() * node.sin(),
+                -o.inclination_rad.sin() * node.cos(),
+                o.inclination_rad.cos(),
+            ];
             // With precession the osculating plane is not exactly the mean plane; the direction
             // of r × v differs from the mean normal by O(Ω̇/n) only in the node-rate term.
             let hn = norm(&h);
@@ -312,6 +357,12 @@ mod tests {
         assert!(err.to_string().contains("41"));
         let mut bad = orbit(0.0);
         bad.eccentricity = 1.2;
-        assert!(matches!(bad.body_state(0.0).unwrap_err(), OrbitInputError::InvalidElement { element: "eccentricity", .. }));
+        assert!(matches!(
+            bad.body_state(0.0).unwrap_err(),
+            OrbitInputError::InvalidElement {
+                element: "eccentricity",
+                ..
+            }
+        ));
     }
 }

@@ -20,7 +20,9 @@
 //!   (mean spin) fitted by least squares on a given span ([`physical_libration_on_span`]).
 
 use crate::params::Satellite;
-use crate::rotation::andoyer::{angular_momentum_inertial, long_axis_inertial, AndoyerError, ModifiedAndoyer};
+use crate::rotation::andoyer::{
+    angular_momentum_inertial, long_axis_inertial, AndoyerError, ModifiedAndoyer,
+};
 use crate::rotation::orbit_input::{BodyOrbitState, OrbitInput, OrbitInputError};
 
 /// Errors of the output computations.
@@ -37,13 +39,27 @@ pub enum OutputError {
     DegenerateOrbit { time_days: f64 },
     /// Two series that must match have different lengths.
     #[error("output variables: `{what}` has {found} entries, expected {expected}")]
-    LengthMismatch { what: &'static str, found: usize, expected: usize },
+    LengthMismatch {
+        what: &'static str,
+        found: usize,
+        expected: usize,
+    },
     /// A span contains too few samples for a fit.
-    #[error("output variables: span [{start_days}, {end_days}] d holds {found} samples, at least 2 are needed")]
-    SpanTooShort { start_days: f64, end_days: f64, found: usize },
+    #[error(
+        "output variables: span [{start_days}, {end_days}] d holds {found} samples, at least 2 are needed"
+    )]
+    SpanTooShort {
+        start_days: f64,
+        end_days: f64,
+        found: usize,
+    },
     /// A polar-motion parameter is invalid.
     #[error("output variables: parameter `{parameter}` = {value} is invalid: {reason}")]
-    InvalidParameter { parameter: &'static str, value: f64, reason: &'static str },
+    InvalidParameter {
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
 }
 
 /// The constants of `equ:Q1` and `equ:Q2` for one satellite.
@@ -62,11 +78,19 @@ impl PolarMotionScale {
     pub fn from_satellite(satellite: &Satellite) -> Result<Self, OutputError> {
         let c = satellite.c_over_mr2;
         if !(c.is_finite() && c > 0.0) {
-            return Err(OutputError::InvalidParameter { parameter: "c_over_mr2", value: c, reason: "must be positive" });
+            return Err(OutputError::InvalidParameter {
+                parameter: "c_over_mr2",
+                value: c,
+                reason: "must be positive",
+            });
         }
         let radius = satellite.polar_radius_km;
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(OutputError::InvalidParameter { parameter: "polar_radius_km", value: radius, reason: "must be positive" });
+            return Err(OutputError::InvalidParameter {
+                parameter: "polar_radius_km",
+                value: radius,
+                reason: "must be positive",
+            });
         }
         Ok(Self {
             factor_q1: 1.0 + (satellite.j2 + 2.0 * satellite.c22) / c,
@@ -106,7 +130,11 @@ fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 }
 
 fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn norm(a: &[f64; 3]) -> f64 {
@@ -141,7 +169,8 @@ pub fn output_sample(
     orbit: &BodyOrbitState,
     polar: &PolarMotionScale,
 ) -> Result<OutputSample, OutputError> {
-    let andoyer = ModifiedAndoyer::from_array(state).map_err(|source| OutputError::State { time_days, source })?;
+    let andoyer =
+        ModifiedAndoyer::from_array(state).map_err(|source| OutputError::State { time_days, source })?;
     let (normal, along_track) = orbit_frame(orbit, time_days)?;
     let distance = norm(&orbit.position_km);
     let towards_saturn = scaled(&orbit.position_km, -1.0 / distance);
@@ -154,7 +183,9 @@ pub fn output_sample(
     let out_of_plane = dot(&normal, &f1);
     let momentum = angular_momentum_inertial(&andoyer);
     let obliquity_rad = norm(&cross(&momentum, &normal)).atan2(dot(&momentum, &normal));
-    let classical = andoyer.to_classical().map_err(|source| OutputError::State { time_days, source })?;
+    let classical = andoyer
+        .to_classical()
+        .map_err(|source| OutputError::State { time_days, source })?;
     // sin J from 1 − cos J = Q/P without the cancellation of acos near J = 0.
     let one_minus_cos_j = andoyer.wobble_momentum() / andoyer.p_momentum;
     let sin_j = (one_minus_cos_j * (2.0 - one_minus_cos_j)).max(0.0).sqrt();
@@ -184,7 +215,11 @@ pub fn output_series<O: OrbitInput>(
     polar: &PolarMotionScale,
 ) -> Result<Vec<OutputSample>, OutputError> {
     if times_days.len() != states.len() {
-        return Err(OutputError::LengthMismatch { what: "states", found: states.len(), expected: times_days.len() });
+        return Err(OutputError::LengthMismatch {
+            what: "states",
+            found: states.len(),
+            expected: times_days.len(),
+        });
     }
     times_days
         .iter()
@@ -236,12 +271,20 @@ impl LinearFit {
 /// Least-squares straight line through (t_i, θ_i) (θ already unwrapped).
 pub fn fit_line(times_days: &[f64], values_rad: &[f64]) -> Result<LinearFit, OutputError> {
     if times_days.len() != values_rad.len() {
-        return Err(OutputError::LengthMismatch { what: "values_rad", found: values_rad.len(), expected: times_days.len() });
+        return Err(OutputError::LengthMismatch {
+            what: "values_rad",
+            found: values_rad.len(),
+            expected: times_days.len(),
+        });
     }
     let count = times_days.len();
     if count < 2 {
         let start = times_days.first().copied().unwrap_or(f64::NAN);
-        return Err(OutputError::SpanTooShort { start_days: start, end_days: start, found: count });
+        return Err(OutputError::SpanTooShort {
+            start_days: start,
+            end_days: start,
+            found: count,
+        });
     }
     let epoch = times_days.iter().sum::<f64>() / count as f64;
     let mean = values_rad.iter().sum::<f64>() / count as f64;
@@ -251,9 +294,17 @@ pub fn fit_line(times_days: &[f64], values_rad: &[f64]) -> Result<LinearFit, Out
         sty += (t - epoch) * (y - mean);
     }
     if stt <= 0.0 {
-        return Err(OutputError::SpanTooShort { start_days: times_days[0], end_days: times_days[count - 1], found: count });
+        return Err(OutputError::SpanTooShort {
+            start_days: times_days[0],
+            end_days: times_days[count - 1],
+            found: count,
+        });
     }
-    Ok(LinearFit { slope_rad_per_day: sty / stt, value_at_epoch_rad: mean, epoch_days: epoch })
+    Ok(LinearFit {
+        slope_rad_per_day: sty / stt,
+        value_at_epoch_rad: mean,
+        epoch_days: epoch,
+    })
 }
 
 /// Physical libration on a span: the samples of `series` with start ≤ t ≤ end, the line fitted
@@ -269,16 +320,40 @@ pub struct PhysicalLibration {
 }
 
 /// γ on [start_days, end_days] with the mean spin fitted on that span.
-pub fn physical_libration_on_span(series: &[OutputSample], start_days: f64, end_days: f64) -> Result<PhysicalLibration, OutputError> {
-    let inside: Vec<&OutputSample> = series.iter().filter(|s| s.time_days >= start_days && s.time_days <= end_days).collect();
+pub fn physical_libration_on_span(
+    series: &[OutputSample],
+    start_days: f64,
+    end_days: f64,
+) -> Result<PhysicalLibration, OutputError> {
+    let inside: Vec<&OutputSample> = series
+        .iter()
+        .filter(|s| s.time_days >= start_days && s.time_days <= end_days)
+        .collect();
     if inside.len() < 2 {
-        return Err(OutputError::SpanTooShort { start_days, end_days, found: inside.len() });
+        return Err(OutputError::SpanTooShort {
+            start_days,
+            end_days,
+            found: inside.len(),
+        });
     }
     let times: Vec<f64> = inside.iter().map(|s| s.time_days).collect();
-    let longitudes = unwrap_angles(&inside.iter().map(|s| s.long_axis_longitude_rad).collect::<Vec<_>>());
+    let longitudes = unwrap_angles(
+        &inside
+            .iter()
+            .map(|s| s.long_axis_longitude_rad)
+            .collect::<Vec<_>>(),
+    );
     let mean_spin = fit_line(&times, &longitudes)?;
-    let libration_rad = times.iter().zip(&longitudes).map(|(&t, &theta)| theta - mean_spin.at(t)).collect();
-    Ok(PhysicalLibration { times_days: times, libration_rad, mean_spin })
+    let libration_rad = times
+        .iter()
+        .zip(&longitudes)
+        .map(|(&t, &theta)| theta - mean_spin.at(t))
+        .collect();
+    Ok(PhysicalLibration {
+        times_days: times,
+        libration_rad,
+        mean_spin,
+    })
 }
 
 #[cfg(test)]
@@ -306,17 +381,33 @@ mod tests {
         // Saturn is at λ + π; f1 = −(x̂ cos δ + t sin δ) with δ = p − λ − π, hence ψ = −δ.
         let lambda = 0.7;
         for offset in [-0.2, 0.05, 0.3] {
-            let andoyer = AndoyerVariables::from_angles(0.0, lambda + std::f64::consts::PI + offset, 0.0, 1.0, 0.0, 1e-9).unwrap();
+            let andoyer = AndoyerVariables::from_angles(
+                0.0,
+                lambda + std::f64::consts::PI + offset,
+                0.0,
+                1.0,
+                0.0,
+                1e-9,
+            )
+            .unwrap();
             let y = andoyer.to_modified().unwrap().to_array();
             let s = output_sample(0.0, &y, &circular_orbit_state(lambda), &polar()).unwrap();
-            assert!((s.tidal_libration_rad + offset).abs() < 1e-8, "{} vs {offset}", s.tidal_libration_rad);
+            assert!(
+                (s.tidal_libration_rad + offset).abs() < 1e-8,
+                "{} vs {offset}",
+                s.tidal_libration_rad
+            );
             assert!((s.tidal_libration_dot + offset.sin()).abs() < 1e-8);
             assert!(s.latitudinal_libration_rad.abs() < 1e-8);
             assert!(s.obliquity_rad < 1e-8 && s.polar_motion_q1_m.abs() < 1e-9);
         }
         // An obliquity K with node h = 0 tilts the angular momentum towards −e2 by K.
         let k = 0.01;
-        let y = AndoyerVariables::from_angles(0.0, 0.0, 0.0, 1.0, 0.0, k).unwrap().to_modified().unwrap().to_array();
+        let y = AndoyerVariables::from_angles(0.0, 0.0, 0.0, 1.0, 0.0, k)
+            .unwrap()
+            .to_modified()
+            .unwrap()
+            .to_array();
         let s = output_sample(0.0, &y, &circular_orbit_state(0.0), &polar()).unwrap();
         assert!((s.obliquity_rad - k).abs() < 1e-14);
     }
@@ -326,26 +417,46 @@ mod tests {
         // J = 1e-3: the construction G(1 − cos J) keeps ~1e-10 relative accuracy on sin J.
         let j = 1e-3;
         let l = 0.4;
-        let y = AndoyerVariables::from_angles(l, 0.1, 0.0, 1.0, j, 0.01).unwrap().to_modified().unwrap().to_array();
+        let y = AndoyerVariables::from_angles(l, 0.1, 0.0, 1.0, j, 0.01)
+            .unwrap()
+            .to_modified()
+            .unwrap()
+            .to_array();
         let scale = polar();
         let s = output_sample(0.0, &y, &circular_orbit_state(0.0), &scale).unwrap();
         let metres = scale.polar_radius_km * 1000.0;
-        assert!((s.polar_motion_q1_m - j.sin() * l.sin() * scale.factor_q1 * metres).abs() < 1e-9 * metres * j);
-        assert!((s.polar_motion_q2_m - j.sin() * l.cos() * scale.factor_q2 * metres).abs() < 1e-9 * metres * j);
+        assert!(
+            (s.polar_motion_q1_m - j.sin() * l.sin() * scale.factor_q1 * metres).abs() < 1e-9 * metres * j
+        );
+        assert!(
+            (s.polar_motion_q2_m - j.sin() * l.cos() * scale.factor_q2 * metres).abs() < 1e-9 * metres * j
+        );
         // (J2 + 2 C22)/C = (C − A)/C when J2 and C22 follow from the moments.
-        let sat = Parameters::paper_default().unwrap().satellite(Body::Janus).clone();
+        let sat = Parameters::paper_default()
+            .unwrap()
+            .satellite(Body::Janus)
+            .clone();
         let c = sat.c_over_mr2;
-        assert!(((sat.j2_from_moments() + 2.0 * sat.c22_from_moments()) / c - sat.c_minus_a_over_c()).abs() < 1e-15);
+        assert!(
+            ((sat.j2_from_moments() + 2.0 * sat.c22_from_moments()) / c - sat.c_minus_a_over_c()).abs()
+                < 1e-15
+        );
     }
 
     #[test]
     fn unwrap_and_fit_recover_a_line() {
         let times: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
         let true_slope = 9.05;
-        let wrapped: Vec<f64> = times.iter().map(|t| crate::units::wrap_pi(0.3 + true_slope * t + 0.01 * (2.0 * t).sin())).collect();
+        let wrapped: Vec<f64> = times
+            .iter()
+            .map(|t| crate::units::wrap_pi(0.3 + true_slope * t + 0.01 * (2.0 * t).sin()))
+            .collect();
         let unwrapped = unwrap_angles(&wrapped);
         let fit = fit_line(&times, &unwrapped).unwrap();
         assert!((fit.slope_rad_per_day - true_slope).abs() < 1e-3);
-        assert!(matches!(fit_line(&times[..1], &unwrapped[..1]), Err(OutputError::SpanTooShort { .. })));
+        assert!(matches!(
+            fit_line(&times[..1], &unwrapped[..1]),
+            Err(OutputError::SpanTooShort { .. })
+        ));
     }
 }

@@ -43,28 +43,50 @@ pub enum RunError {
     Model(#[from] RotationError),
     /// A run setting is invalid.
     #[error("rotation run: setting `{setting}` = {value} is invalid: {reason}")]
-    InvalidSetting { setting: &'static str, value: f64, reason: &'static str },
+    InvalidSetting {
+        setting: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     /// A time of the run lies outside the orbit input.
     #[error("rotation run: time {time_days} d ({which}) lies outside the orbit span [{orbit_start_days}, {orbit_end_days}] d")]
-    OutsideOrbitSpan { which: &'static str, time_days: f64, orbit_start_days: f64, orbit_end_days: f64 },
+    OutsideOrbitSpan {
+        which: &'static str,
+        time_days: f64,
+        orbit_start_days: f64,
+        orbit_end_days: f64,
+    },
     /// The step does not divide the span into a whole number of steps.
     #[error("rotation run: step {step_days} d does not divide the span {span_days} d ({steps} steps)")]
-    StepDoesNotDivideSpan { step_days: f64, span_days: f64, steps: f64 },
+    StepDoesNotDivideSpan {
+        step_days: f64,
+        span_days: f64,
+        steps: f64,
+    },
     /// The output interval does not divide the number of steps.
-    #[error("rotation run: output every {output_every_steps} steps does not divide the {steps} steps of the run")]
+    #[error(
+        "rotation run: output every {output_every_steps} steps does not divide the {steps} steps of the run"
+    )]
     OutputDoesNotDivide { output_every_steps: u64, steps: u64 },
     /// The integrator failed (NaN, right-hand side error, ...).
     #[error("rotation run: integration: {0}")]
     Integration(#[from] AbmError<RotationError>),
     /// The run diverged: |P − 1| exceeded the bound.
     #[error("rotation run diverged at t = {time_days} d: P = {p_momentum}, |P − 1| > {bound}")]
-    Diverged { time_days: f64, p_momentum: f64, bound: f64 },
+    Diverged {
+        time_days: f64,
+        p_momentum: f64,
+        bound: f64,
+    },
     /// The damping set-up failed.
     #[error("rotation run: {0}")]
     Equilibrium(#[from] crate::rotation::equilibrium::EquilibriumError),
     /// The frequency analysis failed.
     #[error("rotation run: frequency analysis of `{signal}`: {source}")]
-    Naff { signal: &'static str, source: crate::naff::NaffError },
+    Naff {
+        signal: &'static str,
+        source: crate::naff::NaffError,
+    },
     /// No free term was found in a signal.
     #[error("rotation run: no term of `{signal}` is free of the orbital frequencies")]
     NoFreeTerm { signal: &'static str },
@@ -88,34 +110,67 @@ pub struct RunSettings {
 impl RunSettings {
     /// Settings with the default step, hourly output and |P − 1| ≤ 0.5.
     pub fn new(start_days: f64, end_days: f64) -> Self {
-        Self { start_days, end_days, step_days: DEFAULT_STEP_DAYS, output_every_steps: 4, max_spin_deviation: 0.5 }
+        Self {
+            start_days,
+            end_days,
+            step_days: DEFAULT_STEP_DAYS,
+            output_every_steps: 4,
+            max_spin_deviation: 0.5,
+        }
     }
 
     /// Number of steps of the span; checks the step divides it.
     pub fn steps(&self) -> Result<u64, RunError> {
-        for (setting, value) in [("start_days", self.start_days), ("end_days", self.end_days), ("step_days", self.step_days)] {
+        for (setting, value) in [
+            ("start_days", self.start_days),
+            ("end_days", self.end_days),
+            ("step_days", self.step_days),
+        ] {
             if !value.is_finite() {
-                return Err(RunError::InvalidSetting { setting, value, reason: "must be finite" });
+                return Err(RunError::InvalidSetting {
+                    setting,
+                    value,
+                    reason: "must be finite",
+                });
             }
         }
         if self.end_days <= self.start_days {
-            return Err(RunError::InvalidSetting { setting: "end_days", value: self.end_days, reason: "must exceed start_days" });
+            return Err(RunError::InvalidSetting {
+                setting: "end_days",
+                value: self.end_days,
+                reason: "must exceed start_days",
+            });
         }
         if self.step_days <= 0.0 {
-            return Err(RunError::InvalidSetting { setting: "step_days", value: self.step_days, reason: "must be positive" });
+            return Err(RunError::InvalidSetting {
+                setting: "step_days",
+                value: self.step_days,
+                reason: "must be positive",
+            });
         }
         if self.max_spin_deviation.is_nan() || self.max_spin_deviation <= 0.0 {
-            return Err(RunError::InvalidSetting { setting: "max_spin_deviation", value: self.max_spin_deviation, reason: "must be positive" });
+            return Err(RunError::InvalidSetting {
+                setting: "max_spin_deviation",
+                value: self.max_spin_deviation,
+                reason: "must be positive",
+            });
         }
         let span = self.end_days - self.start_days;
         let steps = span / self.step_days;
         let whole = steps.round();
         if whole < 1.0 || (steps - whole).abs() > 1e-9 * whole.max(1.0) {
-            return Err(RunError::StepDoesNotDivideSpan { step_days: self.step_days, span_days: span, steps });
+            return Err(RunError::StepDoesNotDivideSpan {
+                step_days: self.step_days,
+                span_days: span,
+                steps,
+            });
         }
         let whole = whole as u64;
         if self.output_every_steps == 0 || !whole.is_multiple_of(self.output_every_steps) {
-            return Err(RunError::OutputDoesNotDivide { output_every_steps: self.output_every_steps, steps: whole });
+            return Err(RunError::OutputDoesNotDivide {
+                output_every_steps: self.output_every_steps,
+                steps: whole,
+            });
         }
         Ok(whole)
     }
@@ -148,7 +203,10 @@ pub struct RunOutput {
 impl RunOutput {
     /// The last state.
     pub fn final_state(&self) -> [f64; 6] {
-        *self.states.last().expect("a pass has at least its initial sample")
+        *self
+            .states
+            .last()
+            .expect("a pass has at least its initial sample")
     }
 
     /// The samples in increasing time (a reverse pass is stored backwards).
@@ -196,11 +254,21 @@ impl<O: OrbitInput> RotationRun<O> {
         let (orbit_start_days, orbit_end_days) = orbit.span_days();
         for (which, time_days) in [("start", settings.start_days), ("end", settings.end_days)] {
             if !(time_days >= orbit_start_days && time_days <= orbit_end_days) {
-                return Err(RunError::OutsideOrbitSpan { which, time_days, orbit_start_days, orbit_end_days });
+                return Err(RunError::OutsideOrbitSpan {
+                    which,
+                    time_days,
+                    orbit_start_days,
+                    orbit_end_days,
+                });
             }
         }
-        let integrator = AbmIntegrator::new(run_integrator_config()).map_err(|e| RunError::Integration(AbmError::Config(e)))?;
-        Ok(Self { equations: RotationEquations::new(model, orbit), settings, integrator })
+        let integrator = AbmIntegrator::new(run_integrator_config())
+            .map_err(|e| RunError::Integration(AbmError::Config(e)))?;
+        Ok(Self {
+            equations: RotationEquations::new(model, orbit),
+            settings,
+            integrator,
+        })
     }
 
     /// A run of one satellite of the paper (`tab:param`); fails if its moments violate A ≤ B ≤ C.
@@ -216,25 +284,65 @@ impl<O: OrbitInput> RotationRun<O> {
     }
 
     /// Undamped pass from the start of the span to its end.
-    pub fn forward(&mut self, initial_state: [f64; 6], progress: impl FnMut(Progress)) -> Result<RunOutput, RunError> {
+    pub fn forward(
+        &mut self,
+        initial_state: [f64; 6],
+        progress: impl FnMut(Progress),
+    ) -> Result<RunOutput, RunError> {
         let settings = self.settings;
         let integrator = self.integrator.clone();
-        drive(&integrator, &mut FastRotationEquations(&mut self.equations), &settings, initial_state, true, "forward", progress)
+        drive(
+            &integrator,
+            &mut FastRotationEquations(&mut self.equations),
+            &settings,
+            initial_state,
+            true,
+            "forward",
+            progress,
+        )
     }
 
     /// Undamped pass from the end of the span back to its start.
-    pub fn reverse(&mut self, final_state: [f64; 6], progress: impl FnMut(Progress)) -> Result<RunOutput, RunError> {
+    pub fn reverse(
+        &mut self,
+        final_state: [f64; 6],
+        progress: impl FnMut(Progress),
+    ) -> Result<RunOutput, RunError> {
         let settings = self.settings;
         let integrator = self.integrator.clone();
-        drive(&integrator, &mut FastRotationEquations(&mut self.equations), &settings, final_state, false, "reverse", progress)
+        drive(
+            &integrator,
+            &mut FastRotationEquations(&mut self.equations),
+            &settings,
+            final_state,
+            false,
+            "reverse",
+            progress,
+        )
     }
 
     /// Damped pass (−α(x − x*) added) from the start of the span to its end.
-    pub fn forward_damped(&mut self, initial_state: [f64; 6], damping: Damping, progress: impl FnMut(Progress)) -> Result<RunOutput, RunError> {
+    pub fn forward_damped(
+        &mut self,
+        initial_state: [f64; 6],
+        damping: Damping,
+        progress: impl FnMut(Progress),
+    ) -> Result<RunOutput, RunError> {
         let settings = self.settings;
         let integrator = self.integrator.clone();
-        let mut system = DampedRotation { equations: &mut self.equations, damping };
-        drive(&integrator, &mut system, &settings, initial_state, true, "damped", progress)
+        let mut system = DampedRotation {
+            equations: &mut self.equations,
+            damping,
+        };
+        drive(
+            &integrator,
+            &mut system,
+            &settings,
+            initial_state,
+            true,
+            "damped",
+            progress,
+        )
     }
 
     /// The paper's initial conditions: a damped pass over the span from `naive_state`, then an
@@ -275,7 +383,11 @@ fn drive<S: OdeSystem<Error = RotationError>>(
     let mut states = Vec::with_capacity(samples);
     let check = |t: f64, y: &[f64]| -> Result<(), RunError> {
         if !(y[1] - 1.0).is_finite() || (y[1] - 1.0).abs() > settings.max_spin_deviation {
-            return Err(RunError::Diverged { time_days: t, p_momentum: y[1], bound: settings.max_spin_deviation });
+            return Err(RunError::Diverged {
+                time_days: t,
+                p_momentum: y[1],
+                bound: settings.max_spin_deviation,
+            });
         }
         Ok(())
     };
@@ -292,7 +404,11 @@ fn drive<S: OdeSystem<Error = RotationError>>(
         times_days.push(t);
         states.push([y[0], y[1], y[2], y[3], y[4], y[5]]);
         if k % report_every == 0 || k + 1 == samples {
-            progress(Progress { pass, time_days: t, fraction: k as f64 / (samples - 1) as f64 });
+            progress(Progress {
+                pass,
+                time_days: t,
+                fraction: k as f64 / (samples - 1) as f64,
+            });
         }
     }
     Ok(RunOutput {
@@ -319,15 +435,28 @@ impl OrbitalFrequencies {
     /// orbital frequencies and of the free frequencies `known_free` (each used at most once: the
     /// node and pericentre rates nearly cancel, so wide bounds would make the combinations dense).
     pub fn is_combination(&self, frequency: f64, known_free: &[f64]) -> bool {
-        let mut fundamentals: Vec<Fundamental> =
-            self.fundamentals.iter().map(|(name, w, _)| Fundamental { name: name.clone(), frequency: *w, phase_rad: 0.0 }).collect();
+        let mut fundamentals: Vec<Fundamental> = self
+            .fundamentals
+            .iter()
+            .map(|(name, w, _)| Fundamental {
+                name: name.clone(),
+                frequency: *w,
+                phase_rad: 0.0,
+            })
+            .collect();
         let mut bounds: Vec<(i32, i32)> = self.fundamentals.iter().map(|(_, _, k)| (-*k, *k)).collect();
         for (k, w) in known_free.iter().enumerate() {
-            fundamentals.push(Fundamental { name: format!("free{k}"), frequency: *w, phase_rad: 0.0 });
+            fundamentals.push(Fundamental {
+                name: format!("free{k}"),
+                frequency: *w,
+                phase_rad: 0.0,
+            });
             bounds.push((-1, 1));
         }
         let space = CombinationSpace::new(fundamentals, bounds);
-        space.identify(frequency.abs(), None, self.tolerance_rad_per_day).is_some()
+        space
+            .identify(frequency.abs(), None, self.tolerance_rad_per_day)
+            .is_some()
     }
 
     /// Whether `frequency` (sign ignored) is a combination of the orbital frequencies alone.
@@ -374,7 +503,14 @@ pub fn free_librations(
     orbital: &OrbitalFrequencies,
     max_terms: usize,
 ) -> Result<FreeLibrations, RunError> {
-    strongest_free_lines(times_days, states, tidal_libration_rad, orbital, max_terms, |_, _, _| true)
+    strongest_free_lines(
+        times_days,
+        states,
+        tidal_libration_rad,
+        orbital,
+        max_terms,
+        |_, _, _| true,
+    )
 }
 
 /// Free terms by contrast with a run without free librations: NAFF of ψ, R and ξ_q of a run
@@ -402,11 +538,21 @@ pub fn free_librations_by_contrast(
     let count = excited.times_days.len().min(reference.times_days.len());
     let reference_signals = mode_signals(&reference.states[..count], &reference_psi[..count]);
     let reference_times = &reference.times_days[..count];
-    strongest_free_lines(&excited.times_days, &excited.states, excited_psi, orbital, max_terms, |mode, term, found| {
-        let w = term.frequency.abs();
-        found.iter().all(|f| (w - f).abs() > sideband_half_width_rad_per_day)
-            && amplitude_at_frequency(reference_times, &reference_signals[mode].1, w) < contrast * term.modulus()
-    })
+    strongest_free_lines(
+        &excited.times_days,
+        &excited.states,
+        excited_psi,
+        orbital,
+        max_terms,
+        |mode, term, found| {
+            let w = term.frequency.abs();
+            found
+                .iter()
+                .all(|f| (w - f).abs() > sideband_half_width_rad_per_day)
+                && amplitude_at_frequency(reference_times, &reference_signals[mode].1, w)
+                    < contrast * term.modulus()
+        },
+    )
 }
 
 /// In each mode signal (ψ, R, ξ_q in turn), the strongest NAFF line that is not the constant,
@@ -421,21 +567,37 @@ fn strongest_free_lines(
     accept: impl Fn(usize, &crate::naff::Term, &[f64]) -> bool,
 ) -> Result<FreeLibrations, RunError> {
     let signals = mode_signals(states, tidal_libration_rad);
-    let mut modes = [FreeTerm { frequency_rad_per_day: 0.0, period_days: 0.0, amplitude: 0.0 }; 3];
+    let mut modes = [FreeTerm {
+        frequency_rad_per_day: 0.0,
+        period_days: 0.0,
+        amplitude: 0.0,
+    }; 3];
     let mut found: Vec<f64> = Vec::with_capacity(3);
     for (mode, (slot, (name, values))) in modes.iter_mut().zip(signals).enumerate() {
-        let signal = Signal::real_at(times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
-        let options = NaffOptions { max_terms, epoch: times_days[0], ..NaffOptions::default() };
-        let spectrum = analyse(&signal, &options).map_err(|source| RunError::Naff { signal: name, source })?;
+        let signal =
+            Signal::real_at(times_days, values).map_err(|source| RunError::Naff { signal: name, source })?;
+        let options = NaffOptions {
+            max_terms,
+            epoch: times_days[0],
+            ..NaffOptions::default()
+        };
+        let spectrum =
+            analyse(&signal, &options).map_err(|source| RunError::Naff { signal: name, source })?;
         let free = spectrum
             .by_amplitude()
             .into_iter()
-            .filter(|term| term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found))
+            .filter(|term| {
+                term.frequency.abs() > spectrum.resolution && !orbital.is_combination(term.frequency, &found)
+            })
             .find(|term| accept(mode, term, &found))
             .ok_or(RunError::NoFreeTerm { signal: name })?;
         let w = free.frequency.abs();
         found.push(w);
-        *slot = FreeTerm { frequency_rad_per_day: w, period_days: 2.0 * PI / w, amplitude: free.modulus() };
+        *slot = FreeTerm {
+            frequency_rad_per_day: w,
+            period_days: 2.0 * PI / w,
+            amplitude: free.modulus(),
+        };
     }
     Ok(FreeLibrations { modes })
 }
@@ -450,7 +612,10 @@ pub fn amplitude_at_frequency(times_days: &[f64], values: &[f64], frequency_rad_
     }
     let t0 = times_days[0];
     let span = times_days[count - 1] - t0;
-    let weights: Vec<f64> = times_days.iter().map(|t| 1.0 - (2.0 * PI * (t - t0) / span).cos()).collect();
+    let weights: Vec<f64> = times_days
+        .iter()
+        .map(|t| 1.0 - (2.0 * PI * (t - t0) / span).cos())
+        .collect();
     let total: f64 = weights.iter().sum();
     let mean = weights.iter().zip(values).map(|(w, v)| w * v).sum::<f64>() / total;
     let sum: Complex64 = times_days
@@ -501,7 +666,11 @@ fn times(m: &Matrix3x3, v: &[f64; 3]) -> [f64; 3] {
 /// and ∂b/∂q follows from the partial derivatives of the three factors. It gives the same values
 /// as the automatic differentiation of the model (checked to ~1e-13 in the tests) about five
 /// times faster, which the 100-year runs need.
-pub fn hamiltonian_gradient_by_hand(model: &RotationModel, y: &[f64; 6], saturn: &crate::rotation::orbit_input::SaturnGeometry) -> [f64; 6] {
+pub fn hamiltonian_gradient_by_hand(
+    model: &RotationModel,
+    y: &[f64; 6],
+    saturn: &crate::rotation::orbit_input::SaturnGeometry,
+) -> [f64; 6] {
     let n = model.normalising_mean_motion_rad_per_day;
     let g1 = model.inertia.gamma1();
     let g2 = model.inertia.gamma2();
@@ -529,7 +698,11 @@ pub fn hamiltonian_gradient_by_hand(model: &RotationModel, y: &[f64; 6], saturn:
     let ds_dp = (-1.0 / (big_p * big_p) - 2.0 * r2 * i * di_dp) / (2.0 * s);
     let ds_dxi = -xi * i * i / s;
     let ds_deta = -eta * i * i / s;
-    let w = [[1.0 - xi * xi * i, xi * eta * i, -xi * s], [xi * eta * i, 1.0 - eta * eta * i, eta * s], [xi * s, -eta * s, 1.0 - r2 * i]];
+    let w = [
+        [1.0 - xi * xi * i, xi * eta * i, -xi * s],
+        [xi * eta * i, 1.0 - eta * eta * i, eta * s],
+        [xi * s, -eta * s, 1.0 - r2 * i],
+    ];
     let dw_dp = [
         [-xi * xi * di_dp, xi * eta * di_dp, -xi * ds_dp],
         [xi * eta * di_dp, -eta * eta * di_dp, eta * ds_dp],
@@ -550,10 +723,22 @@ pub fn hamiltonian_gradient_by_hand(model: &RotationModel, y: &[f64; 6], saturn:
     let sk = (c * (2.0 - c)).sqrt();
     let dsk_dc = (1.0 - c) / sk;
     let (sr, cr) = r.sin_cos();
-    let v = [[1.0 - c * sr * sr, -c * sr * cr, sk * sr], [-c * sr * cr, 1.0 - c * cr * cr, sk * cr], [-sk * sr, -sk * cr, 1.0 - c]];
-    let dv_dc = [[-sr * sr, -sr * cr, dsk_dc * sr], [-sr * cr, -cr * cr, dsk_dc * cr], [-dsk_dc * sr, -dsk_dc * cr, -1.0]];
+    let v = [
+        [1.0 - c * sr * sr, -c * sr * cr, sk * sr],
+        [-c * sr * cr, 1.0 - c * cr * cr, sk * cr],
+        [-sk * sr, -sk * cr, 1.0 - c],
+    ];
+    let dv_dc = [
+        [-sr * sr, -sr * cr, dsk_dc * sr],
+        [-sr * cr, -cr * cr, dsk_dc * cr],
+        [-dsk_dc * sr, -dsk_dc * cr, -1.0],
+    ];
     let cos_2r = cr * cr - sr * sr;
-    let dv_dr = [[-2.0 * c * sr * cr, -c * cos_2r, sk * cr], [-c * cos_2r, 2.0 * c * cr * sr, -sk * sr], [-sk * cr, sk * sr, 0.0]];
+    let dv_dr = [
+        [-2.0 * c * sr * cr, -c * cos_2r, sk * cr],
+        [-c * cos_2r, 2.0 * c * cr * sr, -sk * sr],
+        [-sk * cr, sk * sr, 0.0],
+    ];
     let (sp, cp) = p.sin_cos();
     let spin = [[cp, sp, 0.0], [-sp, cp, 0.0], [0.0, 0.0, 1.0]];
     let dspin_dp = [[-sp, cp, 0.0], [-cp, -sp, 0.0], [0.0, 0.0, 0.0]];
@@ -586,10 +771,21 @@ pub fn hamiltonian_gradient_by_hand(model: &RotationModel, y: &[f64; 6], saturn:
 /// dy/dt of `equ:equhamil` at (t, y) along the orbit of `equations`, with the hand-written
 /// gradient ([`hamiltonian_gradient_by_hand`]); checks the state like
 /// [`RotationEquations::derivative`] and counts the evaluation.
-pub fn rotation_derivative<O: OrbitInput>(equations: &mut RotationEquations<O>, t_days: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RotationError> {
-    let state: [f64; 6] = y.try_into().map_err(|_| RotationError::WrongLength { slice: "y", got: y.len() })?;
+pub fn rotation_derivative<O: OrbitInput>(
+    equations: &mut RotationEquations<O>,
+    t_days: f64,
+    y: &[f64],
+    dydt: &mut [f64],
+) -> Result<(), RotationError> {
+    let state: [f64; 6] = y.try_into().map_err(|_| RotationError::WrongLength {
+        slice: "y",
+        got: y.len(),
+    })?;
     if dydt.len() != 6 {
-        return Err(RotationError::WrongLength { slice: "dydt", got: dydt.len() });
+        return Err(RotationError::WrongLength {
+            slice: "dydt",
+            got: dydt.len(),
+        });
     }
     crate::rotation::andoyer::ModifiedAndoyer::from_array(&state)?;
     let saturn = equations.orbit.saturn_geometry(t_days)?;
@@ -631,16 +827,31 @@ mod tests {
             let model = RotationModel::from_parameters(&params, body, 9.05).unwrap();
             for k in 0..40 {
                 let big_p = 0.9 + 0.2 * next();
-                let y = [6.0 * next() - 3.0, big_p, 6.0 * next() - 3.0, big_p * (1e-6 + 0.5 * next()), 0.6 * next() - 0.3, 0.6 * next() - 0.3];
+                let y = [
+                    6.0 * next() - 3.0,
+                    big_p,
+                    6.0 * next() - 3.0,
+                    big_p * (1e-6 + 0.5 * next()),
+                    0.6 * next() - 0.3,
+                    0.6 * next() - 0.3,
+                ];
                 let (a, b) = (0.7 * k as f64 + 0.2, 0.3 * k as f64 - 0.1);
-                let saturn = SaturnGeometry { direction_inertial: [a.cos() * b.cos(), a.sin() * b.cos(), b.sin()], distance_km: 151_000.0 + 300.0 * k as f64 };
+                let saturn = SaturnGeometry {
+                    direction_inertial: [a.cos() * b.cos(), a.sin() * b.cos(), b.sin()],
+                    distance_km: 151_000.0 + 300.0 * k as f64,
+                };
                 let (_, ad) = model.hamiltonian_and_gradient(&y, &saturn);
                 let hand = hamiltonian_gradient_by_hand(&model, &y, &saturn);
                 let scale = ad.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
                 for i in 0..6 {
                     let relative = (hand[i] - ad[i]).abs() / scale;
                     worst = worst.max(relative);
-                    assert!(relative < 1e-12, "{body:?} state {k} component {i}: hand {} vs AD {}", hand[i], ad[i]);
+                    assert!(
+                        relative < 1e-12,
+                        "{body:?} state {k} component {i}: hand {} vs AD {}",
+                        hand[i],
+                        ad[i]
+                    );
                 }
             }
         }

@@ -38,7 +38,10 @@ impl SplineOrbit {
                 row
             })
             .collect();
-        Ok(Self { body, spline: NaturalCubicSpline::new(*eph.grid(), rows)? })
+        Ok(Self {
+            body,
+            spline: NaturalCubicSpline::new(*eph.grid(), rows)?,
+        })
     }
 
     /// The body whose orbit this is.
@@ -48,7 +51,11 @@ impl SplineOrbit {
 
     fn outside(&self, t_days: f64) -> OrbitInputError {
         let (start_days, end_days) = self.span_days();
-        OrbitInputError::OutsideSpan { t_days, start_days, end_days }
+        OrbitInputError::OutsideSpan {
+            t_days,
+            start_days,
+            end_days,
+        }
     }
 }
 
@@ -59,12 +66,17 @@ impl OrbitInput for SplineOrbit {
 
     fn body_state(&self, t_days: f64) -> Result<BodyOrbitState, OrbitInputError> {
         let v = self.spline.evaluate(t_days).map_err(|_| self.outside(t_days))?;
-        Ok(BodyOrbitState { position_km: [v[0], v[1], v[2]], velocity_km_per_day: [v[3], v[4], v[5]] })
+        Ok(BodyOrbitState {
+            position_km: [v[0], v[1], v[2]],
+            velocity_km_per_day: [v[3], v[4], v[5]],
+        })
     }
 
     fn saturn_geometry(&self, t_days: f64) -> Result<SaturnGeometry, OrbitInputError> {
         let v = self.spline.evaluate(t_days).map_err(|_| self.outside(t_days))?;
-        Ok(crate::rotation::orbit_input::saturn_geometry_from_position(&[v[0], v[1], v[2]]))
+        Ok(crate::rotation::orbit_input::saturn_geometry_from_position(&[
+            v[0], v[1], v[2],
+        ]))
     }
 }
 
@@ -118,7 +130,10 @@ mod tests {
         (0..24_000)
             .map(|k| 5.0 + k as f64 * (10.0 / 24_000.0))
             .map(|t| {
-                let (a, b) = (spline.body_state(t).unwrap().position_km, o.body_state(t).unwrap().position_km);
+                let (a, b) = (
+                    spline.body_state(t).unwrap().position_km,
+                    o.body_state(t).unwrap().position_km,
+                );
                 ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
             })
             .fold(0.0, f64::max)
@@ -129,7 +144,10 @@ mod tests {
         let coarse = worst_position_error_km(1.0 / 24.0);
         let fine = worst_position_error_km(0.5 / 24.0);
         let ratio = coarse / fine;
-        assert!((ratio / 16.0 - 1.0).abs() < 0.15, "error ratio {ratio} for a halved step (coarse {coarse} km)");
+        assert!(
+            (ratio / 16.0 - 1.0).abs() < 0.15,
+            "error ratio {ratio} for a halved step (coarse {coarse} km)"
+        );
     }
 
     #[test]

@@ -24,7 +24,13 @@ pub fn appendix_stage(_context: &Context) -> Result<Vec<Artifact>, SectionError>
 pub fn laplace_plane_stage(context: &Context) -> Result<Vec<Artifact>, SectionError> {
     let summary = match orbital_summary(context) {
         Ok(summary) => summary,
-        Err(e) => return Ok(owed_artifacts(&LAPLACE_PLANE_LABELS, Section::Appendix, &format!("needs the orbital summary of section 2: {e}"))),
+        Err(e) => {
+            return Ok(owed_artifacts(
+                &LAPLACE_PLANE_LABELS,
+                Section::Appendix,
+                &format!("needs the orbital summary of section 2: {e}"),
+            ))
+        }
     };
     let orbits = OrbitInputs::from_orbital_summary(&summary)?;
     Ok(laplace_plane_artifacts(&context.params, &orbits)?)

@@ -16,7 +16,11 @@ pub fn discussion_stage(ctx: &Context) -> Result<Vec<Artifact>, SectionError> {
         Ok(summary) => summary,
         Err(e) => {
             let mut artifacts = vec![observations_artifact(&ctx.params)];
-            artifacts.extend(owed_artifacts(&DISCUSSION_ORBIT_LABELS, Section::Discussion, &format!("needs the orbital summary of section 2: {e}")));
+            artifacts.extend(owed_artifacts(
+                &DISCUSSION_ORBIT_LABELS,
+                Section::Discussion,
+                &format!("needs the orbital summary of section 2: {e}"),
+            ));
             return Ok(artifacts);
         }
     };

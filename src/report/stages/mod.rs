@@ -25,11 +25,11 @@ use super::{Context, EphemerisChoice, SectionError};
 use crate::cache::{Cache, CacheOutcome};
 use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use crate::ephemeris::{EphemerisConfig, SampledEphemeris};
-use crate::params::Parameters;
-use crate::paper::orbital_motion::OrbitalSummary;
 use crate::ephemeris_io::horizons::{HorizonsError, PAIR_TIME_TOLERANCE_DAYS};
 use crate::ephemeris_io::{check_span, file_sha256, SpanError, SpanRequirement};
+use crate::paper::orbital_motion::OrbitalSummary;
 use crate::paper::rotation::{RotationSetup, SPANS_BETWEEN_SWAPS_YEARS};
+use crate::params::Parameters;
 use crate::units::DAYS_PER_JULIAN_YEAR;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -49,7 +49,10 @@ pub fn horizons_files(dir: &Path) -> [PathBuf; 2] {
 /// naming it (for HORIZONS, [`HorizonsError::Io`]).
 pub fn ephemeris_cache_identity(choice: &EphemerisChoice) -> Result<String, SectionError> {
     let digest = |file: &Path| -> Result<String, SectionError> {
-        let hex = file_sha256(file).map_err(|source| HorizonsError::Io { file: file.to_path_buf(), source })?;
+        let hex = file_sha256(file).map_err(|source| HorizonsError::Io {
+            file: file.to_path_buf(),
+            source,
+        })?;
         Ok(format!("{} sha256 {hex}", file.display()))
     };
     Ok(match choice {
@@ -59,7 +62,9 @@ pub fn ephemeris_cache_identity(choice: &EphemerisChoice) -> Result<String, Sect
             format!("{choice}|{}|{}", digest(&j)?, digest(&e)?)
         }
         EphemerisChoice::Spk(path) => {
-            let hex = file_sha256(path).map_err(|e| -> SectionError { format!("--ephemeris spk:{}: cannot read the kernel: {e}", path.display()).into() })?;
+            let hex = file_sha256(path).map_err(|e| -> SectionError {
+                format!("--ephemeris spk:{}: cannot read the kernel: {e}", path.display()).into()
+            })?;
             format!("{choice}|{} sha256 {hex}", path.display())
         }
     })
@@ -81,8 +86,14 @@ pub fn ephemeris_span_requirements() -> Vec<SpanRequirement> {
     let paper = EphemerisConfig::default();
     let setup = RotationSetup::default();
     let to_days = |year: f64| (year - 2000.0) * DAYS_PER_JULIAN_YEAR;
-    let first = SPANS_BETWEEN_SWAPS_YEARS.iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
-    let last = SPANS_BETWEEN_SWAPS_YEARS.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max);
+    let first = SPANS_BETWEEN_SWAPS_YEARS
+        .iter()
+        .map(|s| s.0)
+        .fold(f64::INFINITY, f64::min);
+    let last = SPANS_BETWEEN_SWAPS_YEARS
+        .iter()
+        .map(|s| s.1)
+        .fold(f64::NEG_INFINITY, f64::max);
     vec![
         SpanRequirement {
             stage: "orbital-motion",
@@ -107,8 +118,17 @@ pub fn ephemeris_span_requirements() -> Vec<SpanRequirement> {
 /// Checks an external ephemeris against [`ephemeris_span_requirements`]; `origin` names it.
 pub fn check_ephemeris_span(origin: &str, eph: &SampledEphemeris) -> Result<(), SpanError> {
     let n = eph.len();
-    let covered = if n == 0 { (f64::NAN, f64::NAN) } else { (eph.time_days(0), eph.time_days(n - 1)) };
-    check_span(origin, covered, &ephemeris_span_requirements(), PAIR_TIME_TOLERANCE_DAYS)
+    let covered = if n == 0 {
+        (f64::NAN, f64::NAN)
+    } else {
+        (eph.time_days(0), eph.time_days(n - 1))
+    };
+    check_span(
+        origin,
+        covered,
+        &ephemeris_span_requirements(),
+        PAIR_TIME_TOLERANCE_DAYS,
+    )
 }
 
 /// Reads `janus.txt` and `epimetheus.txt` (HORIZONS vector tables) from a directory, rotated
@@ -117,8 +137,12 @@ pub fn horizons_ephemeris(dir: &std::path::Path) -> Result<SampledEphemeris, Sec
     let [j, e] = horizons_files(dir);
     let tables = crate::ephemeris_io::horizons::read_janus_epimetheus(&j, &e)?;
     let to_saturn = crate::ephemeris_io::JanusEpimetheusTables {
-        janus: tables.janus.rotated_to(crate::frames::FrameId::SaturnEquatorJ2000),
-        epimetheus: tables.epimetheus.rotated_to(crate::frames::FrameId::SaturnEquatorJ2000),
+        janus: tables
+            .janus
+            .rotated_to(crate::frames::FrameId::SaturnEquatorJ2000),
+        epimetheus: tables
+            .epimetheus
+            .rotated_to(crate::frames::FrameId::SaturnEquatorJ2000),
     };
     Ok(crate::ephemeris_io::to_sampled_ephemeris(&to_saturn)?)
 }
@@ -126,7 +150,11 @@ pub fn horizons_ephemeris(dir: &std::path::Path) -> Result<SampledEphemeris, Sec
 /// Identity of an ephemeris: its source (with the digests of its files) and the parameters it
 /// was integrated with.
 fn ephemeris_identity(ctx: &Context) -> Result<String, SectionError> {
-    Ok(format!("{}|{}", context_ephemeris_identity(ctx)?, serde_json::to_string(&ctx.params)?))
+    Ok(format!(
+        "{}|{}",
+        context_ephemeris_identity(ctx)?,
+        serde_json::to_string(&ctx.params)?
+    ))
 }
 
 static EPHEMERIS_MEMO: Mutex<Option<(String, Arc<SampledEphemeris>)>> = Mutex::new(None);
@@ -135,8 +163,17 @@ static EPHEMERIS_MEMO: Mutex<Option<(String, Arc<SampledEphemeris>)>> = Mutex::n
 /// [`Cache::store_f64s`]) under a key hashing the source (`builtin`), the parameters, the
 /// committed fit file, the code revision of the integration and the sampling. A corrupt entry
 /// is detected by its checksum and recomputed. Returns how the value was obtained.
-pub fn cached_builtin_ephemeris(cache: &Cache, params: &Parameters, config: &EphemerisConfig) -> Result<(SampledEphemeris, CacheOutcome), SectionError> {
-    let sampling = (config.start_days, config.end_days, config.output_step_days, config.steps_per_output);
+pub fn cached_builtin_ephemeris(
+    cache: &Cache,
+    params: &Parameters,
+    config: &EphemerisConfig,
+) -> Result<(SampledEphemeris, CacheOutcome), SectionError> {
+    let sampling = (
+        config.start_days,
+        config.end_days,
+        config.output_step_days,
+        config.steps_per_output,
+    );
     let key = Cache::key("builtin-ephemeris", &("builtin", sampling), params)?;
     let (flat, outcome) = cache
         .get_or_compute_f64s(&key, || -> Result<Vec<f64>, SectionError> {
@@ -172,7 +209,9 @@ pub fn spk_ephemeris(path: &std::path::Path) -> Result<SampledEphemeris, Section
 /// integration time).
 pub fn hourly_ephemeris(ctx: &Context) -> Result<Arc<SampledEphemeris>, SectionError> {
     let identity = ephemeris_identity(ctx)?;
-    let mut memo = EPHEMERIS_MEMO.lock().map_err(|_| "ephemeris memo poisoned by a panic in another stage")?;
+    let mut memo = EPHEMERIS_MEMO
+        .lock()
+        .map_err(|_| "ephemeris memo poisoned by a panic in another stage")?;
     if let Some((id, eph)) = memo.as_ref() {
         if *id == identity {
             return Ok(Arc::clone(eph));
@@ -180,7 +219,10 @@ pub fn hourly_ephemeris(ctx: &Context) -> Result<Arc<SampledEphemeris>, SectionE
     }
     let eph = match &ctx.ephemeris {
         EphemerisChoice::Builtin => {
-            let config = EphemerisConfig { output_step_days: EPHEMERIS_STEP_DAYS, ..Default::default() };
+            let config = EphemerisConfig {
+                output_step_days: EPHEMERIS_STEP_DAYS,
+                ..Default::default()
+            };
             cached_builtin_ephemeris(&ctx.cache, &ctx.params, &config)?.0
         }
         EphemerisChoice::Horizons(dir) => horizons_ephemeris(dir)?,

@@ -8,7 +8,9 @@ use crate::ephemeris::export::forces_description;
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::EphemerisConfig;
 use crate::paper::artifact::Artifact;
-use crate::paper::orbital_motion::{interpolation_artifact, orbital_motion_artifacts, OrbitalSummary, TermBudget};
+use crate::paper::orbital_motion::{
+    interpolation_artifact, orbital_motion_artifacts, OrbitalSummary, TermBudget,
+};
 use crate::report::{Context, EphemerisChoice, SectionError};
 
 /// Sampling of the element analysis: 3 hours (the orbital periods are 16.7 h; the NAFF cost
@@ -18,7 +20,11 @@ pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
 /// Artifacts and summary of section 2, from the cache or computed.
 pub fn section_two(ctx: &Context) -> Result<(Vec<Artifact>, OrbitalSummary), SectionError> {
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("orbital-motion", &super::context_ephemeris_identity(ctx)?.as_str(), &ctx.params)?;
+    let key = crate::cache::Cache::key(
+        "orbital-motion",
+        &super::context_ephemeris_identity(ctx)?.as_str(),
+        &ctx.params,
+    )?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_two(ctx, &source))
@@ -38,7 +44,12 @@ fn compute_section_two(ctx: &Context, source: &str) -> Result<(Vec<Artifact>, Or
         // The held-out spline check needs samples finer than the 1 h grid: one year each side
         // of J2000 every 30 min.
         let init = committed_initial_elements()?;
-        let fine = EphemerisConfig { start_days: -365.25, end_days: 365.25, output_step_days: EPHEMERIS_STEP_DAYS / 2.0, steps_per_output: 2 };
+        let fine = EphemerisConfig {
+            start_days: -365.25,
+            end_days: 365.25,
+            output_step_days: EPHEMERIS_STEP_DAYS / 2.0,
+            steps_per_output: 2,
+        };
         let (fine, _, _) = builtin_ephemeris(&ctx.params, &init, &fine)?;
         artifacts.push(interpolation_artifact(&fine)?);
     }

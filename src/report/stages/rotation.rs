@@ -5,7 +5,9 @@
 use super::{hourly_ephemeris, orbital_summary};
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::paper::artifact::Artifact;
-use crate::paper::rotation::{rotation_artifacts, run_body, BodyRotationRuns, RotationSetup, RotationSummary};
+use crate::paper::rotation::{
+    rotation_artifacts, run_body, BodyRotationRuns, RotationSetup, RotationSummary,
+};
 use crate::params::Body;
 use crate::report::{Context, SectionError};
 
@@ -13,7 +15,11 @@ use crate::report::{Context, SectionError};
 pub fn section_three(ctx: &Context) -> Result<(Vec<Artifact>, RotationSummary), SectionError> {
     let setup = RotationSetup::default();
     let source = ctx.ephemeris.to_string();
-    let key = crate::cache::Cache::key("rotation", &(super::context_ephemeris_identity(ctx)?.as_str(), &setup), &ctx.params)?;
+    let key = crate::cache::Cache::key(
+        "rotation",
+        &(super::context_ephemeris_identity(ctx)?.as_str(), &setup),
+        &ctx.params,
+    )?;
     let (value, _) = ctx
         .cache
         .get_or_compute(&key, || compute_section_three(ctx, &setup, &source))
@@ -21,7 +27,11 @@ pub fn section_three(ctx: &Context) -> Result<(Vec<Artifact>, RotationSummary), 
     Ok(value)
 }
 
-fn compute_section_three(ctx: &Context, setup: &RotationSetup, source: &str) -> Result<(Vec<Artifact>, RotationSummary), SectionError> {
+fn compute_section_three(
+    ctx: &Context,
+    setup: &RotationSetup,
+    source: &str,
+) -> Result<(Vec<Artifact>, RotationSummary), SectionError> {
     let summary = orbital_summary(ctx)?;
     let eph = hourly_ephemeris(ctx)?;
     let model = SaturnSystemModel::from_parameters(&ctx.params)?;
@@ -38,7 +48,12 @@ fn compute_section_three(ctx: &Context, setup: &RotationSetup, source: &str) -> 
     let (janus, epimetheus) = std::thread::scope(|scope| {
         let janus = scope.spawn(|| run_one(Body::Janus));
         let epimetheus = run_one(Body::Epimetheus);
-        (janus.join().unwrap_or_else(|_| Err("the Janus rotation thread panicked".into())), epimetheus)
+        (
+            janus
+                .join()
+                .unwrap_or_else(|_| Err("the Janus rotation thread panicked".into())),
+            epimetheus,
+        )
     });
     let runs = [janus?, epimetheus?];
     let (mut artifacts, rotation) = rotation_artifacts(&runs, &eph, &model, &summary)?;

@@ -14,7 +14,13 @@ use crate::report::{Context, SectionError};
 pub fn validations_stage(ctx: &Context) -> Result<Vec<Artifact>, SectionError> {
     let summary = match orbital_summary(ctx) {
         Ok(summary) => summary,
-        Err(e) => return Ok(owed_artifacts(&VALIDATION_LABELS, Section::Validations, &format!("needs the orbital summary of section 2: {e}"))),
+        Err(e) => {
+            return Ok(owed_artifacts(
+                &VALIDATION_LABELS,
+                Section::Validations,
+                &format!("needs the orbital summary of section 2: {e}"),
+            ))
+        }
     };
     let orbits = OrbitInputs::from_orbital_summary(&summary)?;
     let rotation = rotation_summary(ctx).map_err(|e| e.to_string());
