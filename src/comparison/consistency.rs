@@ -4,9 +4,12 @@
 //! frequencies, because they are contained in the proper modes"). A printed period or phase
 //! that contradicts its printed combination is a print inconsistency of the paper; a negative
 //! amplitude printed together with a phase that already holds the half turn ("a minus sign
-//! means a phase shift of 180°", applied twice) is one too. This module only reads published
-//! numbers: it is part of the comparison, never of a computation.
+//! means a phase shift of 180°", applied twice) is one too. So is a pair of sidebands c ± kφ
+//! (k odd) of a phase-modulated carrier printed with one sign in a table without phases
+//! ([`sideband_sign_checks`]). This module only reads published numbers: it is part of the
+//! comparison, never of a computation.
 
+use super::policy::PhaseModulated;
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, SeriesKind};
 use crate::units::{convert, DAYS_PER_JULIAN_YEAR};
 use std::collections::BTreeMap;
@@ -36,6 +39,9 @@ pub enum PrintCheck {
     /// The printed period or phase is not the one its combination implies; `implied` is in the
     /// cell's unit.
     Contradicts { implied: f64, text: String },
+    /// One of a pair of odd sidebands c ± kφ printed with the same sign where the paper's own
+    /// modulation series makes them opposite: the amplitude is judged on its modulus.
+    SidebandSigns { text: String },
 }
 
 impl PrintCheck {
@@ -202,6 +208,129 @@ fn check_phase(modes: &PrintedModes, table: &PublishedTable, value: &PublishedVa
     }
 }
 
+/// The multiplier of `phi` in a row, with whether every other multiplier is zero.
+fn phi_multiplier(combination: &[String], k: &[i64]) -> Option<(i64, bool)> {
+    let at = combination.iter().position(|name| name == "phi")?;
+    let others_zero = k.iter().enumerate().all(|(i, ki)| i == at || *ki == 0);
+    Some((*k.get(at)?, others_zero))
+}
+
+/// Whether a printed series in φ makes the modulation of an angle an odd function of φ with
+/// odd harmonics only, f(−φ) = −f(φ) and f(φ + π) = −f(φ): a sine series of the angle, or the
+/// cosine series of a rate (its integral is a sine series), whose lines in φ alone are all odd
+/// multiples of φ. Lines free of φ (a slower mode, `0,2` of tab:lambjan) multiply the carrier
+/// separately and do not break the symmetry; lines of other carriers (λ − ϖ + kφ in a) are
+/// not part of the modulation.
+fn is_odd_modulation(table: &PublishedTable) -> Result<(), String> {
+    let Some(combination) = table.combination.as_ref() else {
+        return Err("it is not a term table".into());
+    };
+    if !matches!(table.series, Some(SeriesKind::Sine | SeriesKind::Cosine)) {
+        return Err("it is not a real sine or cosine series".into());
+    }
+    let mut odd_lines = 0;
+    for value in table.values.iter().filter(|v| v.column == "amplitude") {
+        let k = value
+            .combination_multipliers()
+            .ok_or_else(|| format!("row `{}` is not an integer combination", value.row))?;
+        let Some((phi, others_zero)) = phi_multiplier(combination, &k) else {
+            return Err("it has no `phi` column".into());
+        };
+        if phi == 0 || !others_zero {
+            continue; // free of φ, or a line of another carrier
+        }
+        if phi % 2 == 0 {
+            return Err(format!("row `{}` is an even multiple of φ", value.row));
+        }
+        odd_lines += 1;
+    }
+    if odd_lines == 0 {
+        return Err("it prints no odd multiple of φ".into());
+    }
+    Ok(())
+}
+
+/// The pairs of amplitudes c + kφ, c − kφ (k odd, c ≠ 0) of a table without phases that are
+/// printed with the same sign, each pair once (k > 0 first).
+fn same_sign_odd_sideband_pairs(
+    table: &PublishedTable,
+) -> Result<Vec<(&PublishedValue, &PublishedValue)>, String> {
+    let label = &table.label;
+    let combination = table
+        .combination
+        .as_ref()
+        .ok_or_else(|| format!("table `{label}` is not a term table"))?;
+    if table.values.iter().any(|v| v.column == "phase") {
+        return Err(format!("table `{label}` prints phases: its signs are not phases"));
+    }
+    let at = combination
+        .iter()
+        .position(|name| name == "phi")
+        .ok_or_else(|| format!("table `{label}` has no `phi` column"))?;
+    let amplitudes: Vec<(&PublishedValue, Vec<i64>)> = table
+        .values
+        .iter()
+        .filter(|v| v.column == "amplitude")
+        .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
+        .collect();
+    let mut pairs = vec![];
+    for (value, k) in &amplitudes {
+        let phi = k[at];
+        let carrier_free = k.iter().enumerate().all(|(i, ki)| i == at || *ki == 0);
+        if carrier_free || phi <= 0 || phi % 2 == 0 {
+            continue;
+        }
+        let mut mirror = k.clone();
+        mirror[at] = -phi;
+        if let Some((partner, _)) = amplitudes.iter().find(|(_, m)| *m == mirror) {
+            if value.value.signum() == partner.value.signum() {
+                pairs.push((*value, *partner));
+            }
+        }
+    }
+    Ok(pairs)
+}
+
+/// The sideband sign check. When the angle of a carrier c is modulated by f(φ), odd in φ with
+/// odd harmonics only ([`is_odd_modulation`]), the line c + kφ of cos(c + f(φ)) (or of
+/// exp i(c + f(φ))) has the real coefficient E_k + O_k, where E_k, the cosine coefficient of
+/// cos f, is even in k and vanishes for odd k (cos f has period π), and O_k, the sine
+/// coefficient of sin f, is odd in k and vanishes for even k. So the sidebands c + kφ and
+/// c − kφ have opposite signs for odd k. In a table without phases, where the sign stands
+/// for the phase relative to the combination's, a pair printed with one sign contradicts the
+/// table's own modulation series: both of its amplitudes get [`PrintCheck::SidebandSigns`].
+/// Rows of tables kept out of the declaration are not checked.
+pub fn sideband_sign_checks(
+    published: &PublishedSet,
+    declared: &PhaseModulated,
+) -> Result<Vec<(String, PrintCheck)>, String> {
+    let modulation = published
+        .table(&declared.modulation)
+        .ok_or_else(|| format!("modulation table `{}` is not published", declared.modulation))?;
+    is_odd_modulation(modulation)
+        .map_err(|why| format!("modulation table `{}` cannot be used: {why}", declared.modulation))?;
+    let mut out = vec![];
+    for label in &declared.tables {
+        let table = published
+            .table(label)
+            .ok_or_else(|| format!("table `{label}` is not published"))?;
+        for (value, partner) in same_sign_odd_sideband_pairs(table)? {
+            for (this, other) in [(value, partner), (partner, value)] {
+                out.push((
+                    this.key.clone(),
+                    PrintCheck::SidebandSigns {
+                        text: format!(
+                            "print inconsistency: the sidebands {} and {} are printed with one sign ({} and {}), but with the odd modulation in φ of {} ({}) they have opposite signs; judged on the modulus",
+                            this.row, other.row, this.printed, other.printed, declared.modulation, declared.reason
+                        ),
+                    },
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,5 +342,131 @@ mod tests {
         assert!((wrap_deg(-406.39) - (-46.39)).abs() < 1e-9);
         assert!((wrap_half_turn_deg(179.5) - (-0.5)).abs() < 1e-12);
         assert_eq!(wrap_half_turn_deg(-90.0), 90.0);
+    }
+    fn amplitude(label: &str, row: &str, value: f64) -> PublishedValue {
+        PublishedValue {
+            key: format!("{label}/{row}/amplitude"),
+            topic: None,
+            row: row.into(),
+            column: "amplitude".into(),
+            value,
+            unit: "km".into(),
+            printed: format!("{value}"),
+            exponent: None,
+            n: None,
+            sigma: None,
+            plus: None,
+            minus: None,
+            approx: false,
+            bound: None,
+            context: None,
+        }
+    }
+
+    fn term_table(
+        label: &str,
+        series: SeriesKind,
+        combination: &[&str],
+        rows: &[(&str, f64)],
+    ) -> PublishedTable {
+        PublishedTable {
+            label: label.into(),
+            title: label.into(),
+            series: Some(series),
+            combination: Some(combination.iter().map(|c| c.to_string()).collect()),
+            values: rows.iter().map(|(r, v)| amplitude(label, r, *v)).collect(),
+            source_file: Default::default(),
+        }
+    }
+
+    /// The derivation behind the check: the Fourier lines in φ of exp i f(φ), for f odd with odd
+    /// harmonics only, are real, and c₋ₖ = −cₖ for odd k, c₋ₖ = cₖ for even k.
+    #[test]
+    fn odd_modulation_gives_antisymmetric_odd_sidebands() {
+        let f = |phi: f64| 0.55346 * phi.sin() - 0.06351 * (3.0 * phi).sin() + 0.02017 * (5.0 * phi).sin();
+        let n = 4096;
+        let line = |k: i64| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for j in 0..n {
+                let phi = 2.0 * PI * j as f64 / n as f64;
+                let arg = f(phi) - k as f64 * phi;
+                re += arg.cos() / n as f64;
+                im += arg.sin() / n as f64;
+            }
+            (re, im)
+        };
+        for k in 1..=5 {
+            let (plus, minus) = (line(k), line(-k));
+            assert!(plus.1.abs() < 1e-12 && minus.1.abs() < 1e-12, "lines are real");
+            let expected = if k % 2 == 1 { -plus.0 } else { plus.0 };
+            assert!((minus.0 - expected).abs() < 1e-12, "k = {k}: {plus:?} {minus:?}");
+        }
+        // The first pair has the Bessel size J1(β) for the leading term alone (β = 0.55346).
+        assert!((line(1).0 - 0.2616).abs() < 0.01, "{:?}", line(1));
+    }
+
+    #[test]
+    fn odd_modulation_tables_are_recognised() {
+        let lambda = term_table(
+            "tab:lamb",
+            SeriesKind::Sine,
+            &["phi", "omega"],
+            &[("1,0", 0.55), ("3,0", -0.06), ("0,2", 0.008)],
+        );
+        assert!(is_odd_modulation(&lambda).is_ok());
+        let even = term_table(
+            "tab:lamb",
+            SeriesKind::Sine,
+            &["phi", "omega"],
+            &[("1,0", 0.5), ("2,0", 0.1)],
+        );
+        assert!(is_odd_modulation(&even).unwrap_err().contains("even multiple"));
+        let rate = term_table(
+            "tab:sma",
+            SeriesKind::Cosine,
+            &["lambda", "phi", "varpi"],
+            &[("0,1,0", 13.0), ("0,3,0", -4.5), ("1,2,-1", 0.36)],
+        );
+        assert!(
+            is_odd_modulation(&rate).is_ok(),
+            "lines of another carrier are not the modulation"
+        );
+        let complex = PublishedTable {
+            series: Some(SeriesKind::Complex),
+            ..rate
+        };
+        assert!(is_odd_modulation(&complex).is_err());
+    }
+
+    #[test]
+    fn only_odd_pairs_printed_with_one_sign_are_flagged() {
+        let table = term_table(
+            "tab:sma",
+            SeriesKind::Cosine,
+            &["lambda", "phi", "varpi"],
+            &[
+                ("1,0,-1", 7.4),
+                ("1,1,-1", 2.1),
+                ("1,-1,-1", 2.1), // odd, one sign: flagged
+                ("1,3,-1", 0.2),
+                ("1,-3,-1", -0.2), // odd, opposite signs: consistent
+                ("1,2,-1", 0.36),
+                ("1,-2,-1", 0.36), // even: same signs expected
+                ("0,1,0", 13.0),   // the modulation itself, no carrier
+                ("1,5,-1", 0.05),  // no partner printed
+            ],
+        );
+        let pairs = same_sign_odd_sideband_pairs(&table).unwrap();
+        let rows: Vec<(&str, &str)> = pairs
+            .iter()
+            .map(|(a, b)| (a.row.as_str(), b.row.as_str()))
+            .collect();
+        assert_eq!(rows, vec![("1,1,-1", "1,-1,-1")]);
+        let mut with_phases = table.clone();
+        with_phases.values.push(PublishedValue {
+            column: "phase".into(),
+            ..amplitude("tab:sma", "1,0,-1", 10.0)
+        });
+        assert!(same_sign_odd_sideband_pairs(&with_phases).is_err());
     }
 }

@@ -158,7 +158,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
                 "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); judged modulo 180°",
                 wrap_deg(*implied_deg)
             )),
-            PrintCheck::Contradicts { text, .. } => Some(text.clone()),
+            PrintCheck::Contradicts { text, .. } | PrintCheck::SidebandSigns { text } => Some(text.clone()),
         },
         explanation: None,
     }
@@ -204,9 +204,13 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     }
     let is_phase = p.column == "phase";
     let half_turn = matches!(cell.print_check, PrintCheck::HalfTurnTwice { .. });
+    let sideband_modulus =
+        matches!(cell.print_check, PrintCheck::SidebandSigns { .. }) && p.column == "amplitude";
     let distance = match (is_phase, half_turn) {
         (true, true) => wrap_half_turn_deg(value - p.value),
         (true, false) => wrap_deg(value - p.value),
+        // The paper's sign contradicts its own modulation series: the modulus is judged.
+        _ if sideband_modulus => value.abs() - p.value.abs(),
         _ => value - p.value,
     };
     row.abs_dev = Some(distance);

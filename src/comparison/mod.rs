@@ -112,6 +112,20 @@ impl<'a> Reference<'a> {
                 }
             }
         }
+        for declared in &policy.phase_modulated {
+            let flagged = consistency::sideband_sign_checks(published, declared).map_err(|message| {
+                PolicyError::Rule {
+                    path: policy.path.clone(),
+                    rule: format!("phase_modulated {}", declared.tables.join(", ")),
+                    message,
+                }
+            })?;
+            for (key, check) in flagged {
+                if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
+                    checks.insert(key, check);
+                }
+            }
+        }
         Ok(Reference {
             published,
             policy,

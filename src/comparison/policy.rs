@@ -104,6 +104,20 @@ struct PolicyFile {
     rules: Vec<Rule>,
     #[serde(rename = "same_quantity", default)]
     same_quantities: Vec<SameQuantity>,
+    #[serde(rename = "phase_modulated", default)]
+    phase_modulated: Vec<PhaseModulated>,
+}
+
+/// Term tables whose lines are sidebands k·φ of carriers phase-modulated by the swaps: the
+/// modulation of the carrier's angle is read from `modulation`, a printed series in φ (a sine
+/// series of the angle itself, or the cosine series of a rate, whose integral it is). Used by
+/// the sideband sign check of [`super::consistency`].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseModulated {
+    pub tables: Vec<String>,
+    pub modulation: String,
+    pub reason: String,
 }
 
 /// Two printed cells that hold the same quantity (the paper prints it twice).
@@ -129,6 +143,7 @@ pub struct Policy {
     pub phase_reach_deg: BTreeMap<String, PhaseReach>,
     pub rules: Vec<Rule>,
     pub same_quantities: Vec<SameQuantity>,
+    pub phase_modulated: Vec<PhaseModulated>,
 }
 
 /// The tolerance a published value is judged with, resolved from its rule.
@@ -243,6 +258,7 @@ impl Policy {
             phase_reach_deg: file.phase_reach_deg,
             rules: file.rules,
             same_quantities: file.same_quantities,
+            phase_modulated: file.phase_modulated,
         })
     }
 
