@@ -1,4 +1,4 @@
-//! Display helpers for the notebooks (issue 7): tables of regenerated values shown beside the
+//! Display helpers for the notebooks: tables of regenerated values shown beside the
 //! published ones, as aligned plain text and as HTML for the evcxr kernel.
 //!
 //! Nothing here computes anything of the paper. The helpers only arrange what the report's

@@ -188,7 +188,7 @@ pub struct EphemerisModelOptions {
     /// on its orbit (`ephemeris::rings`). On by default (also when the parameter file has no
     /// `[ephemeris_model]`): measured with the committed fit, which was made with it, it
     /// brings the regenerated node and apse rates to the published ones (2.4e-4 → 3–4e-5
-    /// relative) and the fit's ζ residuals from 47.7 to 10.7 km rms (issue 3).
+    /// relative) and the fit's ζ residuals from 47.7 to 10.7 km rms.
     #[serde(default = "default_perturber_rings")]
     pub perturber_rings: bool,
 }

@@ -506,7 +506,7 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
     arts.extend(discussion_artifacts(&params, &orbits, Ok(&summary)).unwrap());
     // Nothing is owed; the observations of Tiscareno et al. are quoted, not regenerated.
     for a in &arts {
-        for m in &a.missing {
+        if let Some(m) = a.missing.first() {
             panic!("{} still owed: {}", m.key_prefix, m.reason);
         }
     }

@@ -96,12 +96,6 @@ pub fn obliquity_hamiltonian_coplanar(
         - node_rate_rad_per_year * (inclination_rad + obliquity_rad).cos()
 }
 
-/// Canonical coordinates (φ, X) of a unit spin axis: φ its azimuth about k (coordinate), X = s·k
-/// (conjugate momentum).
-pub fn canonical_from_spin_axis(spin_axis: Vector3) -> (f64, f64) {
-    (spin_axis[1].atan2(spin_axis[0]), spin_axis[2])
-}
-
 /// The unit spin axis of canonical coordinates (φ, X), |X| ≤ 1.
 pub fn spin_axis_from_canonical(azimuth_rad: f64, momentum: f64) -> Vector3 {
     let rho = (1.0 - momentum * momentum).max(0.0).sqrt();

@@ -1,4 +1,4 @@
-//! `ephemeris`: the built-in ephemeris of Janus and Epimetheus (issue 3).
+//! `ephemeris`: the built-in ephemeris of Janus and Epimetheus.
 //!
 //! * `--fit`: fit the initial elements at J2000 to the paper's published orbital
 //!   representation and write `data/ephemeris-fit.toml` (about 5 minutes on 2 cores);

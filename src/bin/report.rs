@@ -209,8 +209,8 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     };
     eprintln!(
         "report: regenerating the paper into {} with the {} ephemeris: section 2 (orbits, NAFF of the elements), section 3 \
-         (century rotation runs, ABM10), the analytic checks and the appendices; about 40 s on 2 cores from an empty cache, \
-         about 1 s from a warm one ({}).",
+         (century rotation runs, ABM10), the analytic checks and the appendices ({}; a warm cache \
+         skips the runs).",
         options.out.display(),
         options.ephemeris,
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))

@@ -331,7 +331,7 @@ impl Policy {
         }
         let error_bar = rule
             .within_error_bar
-            .then(|| match (value.sigma, value.minus, value.plus) {
+            .then_some(match (value.sigma, value.minus, value.plus) {
                 (Some(s), _, _) => Some((s, s)),
                 (None, Some(m), Some(p)) => Some((m, p)),
                 _ => None,

@@ -1,4 +1,4 @@
-//! Export of the built-in ephemeris for use outside this crate (issue 3 §1, the `ephemeris`
+//! Export of the built-in ephemeris for use outside this crate (the `ephemeris`
 //! binary): sampled states as CSV (`--export`), and the fitted initial state with the force
 //! model's constants as JSON (`--initial-state`).
 //!

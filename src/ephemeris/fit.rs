@@ -1,4 +1,4 @@
-//! Fitting the built-in ephemeris to an orbital representation (issue 3 §1): the initial
+//! Fitting the built-in ephemeris to an orbital representation: the initial
 //! osculating elements at J2000 of Janus and Epimetheus are adjusted so that the integrated
 //! osculating elements (a, λ, z, ζ of section 2 of the paper) follow the given quasi-periodic
 //! representation, away from the orbital swaps (±`swap_exclusion_years` around each, where

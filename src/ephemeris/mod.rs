@@ -74,26 +74,26 @@ impl Default for EphemerisConfig {
     /// 1950.0–2050.0 at 1 h, 2 integration steps per hour (30-min step), with the sweeps of
     /// [`DEFAULT_SWEEP_POLICY`].
     ///
-    /// Measured (issue 3 bars: relative energy drift ≤ 1e-11 over 100 y, half-step position
-    /// difference ≤ 10 m after 50 y), on the synthetic horseshoe state of tests/ephemeris.rs
-    /// and on the committed fitted state (`ACCURACY=1 cargo bench --bench ephemeris_speed`):
+    /// Accuracy bars: relative energy drift ≤ 1e-11 over 100 y, half-step position
+    /// difference ≤ 10 m after 50 y. On the synthetic horseshoe state of tests/ephemeris.rs and
+    /// on the committed fitted state (`ACCURACY=1 cargo bench --bench ephemeris_speed` prints
+    /// these, with the run times):
     ///
-    /// | step, sweeps                  | max ΔE/E, 100 y | half-step Δr, 50 y | CPU, 100 y |
-    /// |-------------------------------|-----------------|--------------------|------------|
-    /// | 15 min, until converged (old) | 6.0e-13         | 5.6–5.8 m          | 6.1 s      |
-    /// | 15 min, tolerance 1e-9 (1)    | 8.1e-13         | 11.0 m             | 3.8 s      |
-    /// | 20 min, 1 sweep               | 8.8e-12         | 160 m              | 2.8 s      |
-    /// | 30 min, tolerance 1e-9 (2)    | 1.2e-12         | 4.5–5.8 m          | 2.7–2.9 s  |
+    /// | step, sweeps                  | max ΔE/E, 100 y | half-step Δr, 50 y |
+    /// |-------------------------------|-----------------|--------------------|
+    /// | 15 min, until converged (old) | 6.0e-13         | 5.6–5.8 m          |
+    /// | 15 min, tolerance 1e-9 (1)    | 8.1e-13         | 11.0 m             |
+    /// | 20 min, 1 sweep               | 8.8e-12         | 160 m              |
+    /// | 30 min, tolerance 1e-9 (2)    | 1.2e-12         | 4.5–5.8 m          |
     ///
-    /// (CPU times with the two-lane field, on the shared 2-core machine under a load of ≈ 5;
-    /// the 15-min rows were timed before it, which saves ≈ 10 %.) A single sweep is not
-    /// enough at 20 min or more; at 30 min two are, and the tolerance picks them.
+    /// A single sweep is not enough at 20 min or more; at 30 min two are, and the tolerance
+    /// picks them.
     ///
-    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, on by default), quiet:
-    /// 30 min, tolerance 1e-9: 2.83 s CPU against 2.28 s for the same run without the rings
-    /// (ratio 1.24, `cargo bench --bench ephemeris_speed` prints it); max ΔE/E 6.4e-13 over
-    /// 100 y and half-step Δr 6.1 m after 50 y (measured with a six-term ring table on a
-    /// narrower interval; the ten-term one conserves energy to 1.4e-13 over 10 y, tests).
+    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, on by default),
+    /// 30 min, tolerance 1e-9: max ΔE/E 6.4e-13 over 100 y and half-step Δr 6.1 m after 50 y
+    /// (measured with a six-term ring table on a narrower interval; the ten-term one conserves
+    /// energy to 1.4e-13 over 10 y, tests). `cargo bench --bench ephemeris_speed` prints the
+    /// cost of the rings.
     ///
     /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
     /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by
@@ -319,10 +319,6 @@ impl SampledEphemeris {
     /// Natural cubic spline of all 12 components (derivatives per day).
     pub fn to_spline(&self) -> Result<NaturalCubicSpline<STATE_COMPONENTS>, EphemerisError> {
         Ok(NaturalCubicSpline::new(self.grid, self.states.clone())?)
-    }
-    /// Natural cubic spline of all 12 components, consuming the ephemeris (no copy).
-    pub fn into_spline(self) -> Result<NaturalCubicSpline<STATE_COMPONENTS>, EphemerisError> {
-        Ok(NaturalCubicSpline::new(self.grid, self.states)?)
     }
     /// Positions (km) of both bodies at `time_days` by cubic Hermite interpolation of the
     /// sampled positions and velocities.

@@ -2,7 +2,7 @@
 //! body, series for the semi-major axis a, the mean longitude λ, z = e e^{iϖ} and
 //! ζ = sin(I/2) e^{iΩ}, time in Julian years from J2000, frequencies in rad/y.
 //!
-//! This is what the built-in ephemeris is fitted to (issue 3). The ephemeris layer only
+//! This is what the built-in ephemeris is fitted to. The ephemeris layer only
 //! receives it as an argument; where it comes from (the paper's tables, or a NAFF of
 //! another ephemeris) is decided by the caller.
 

@@ -1,6 +1,6 @@
 //! Secular field of the distant perturbers of `tab:lapla` (the major satellites Mimas …
-//! Iapetus and the Sun) on Janus and Epimetheus, for the built-in ephemeris (issue 3 §1,
-//! "optional perturbers").
+//! Iapetus and the Sun) on Janus and Epimetheus, for the built-in ephemeris (its
+//! optional perturbers).
 //!
 //! Each perturber is replaced by its orbit-averaged mass: a circular ring of radius aᵢ (its
 //! semi-major axis about Saturn, input column of `tab:lapla`) in Saturn's equatorial plane,

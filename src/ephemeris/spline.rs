@@ -253,11 +253,6 @@ impl<const N: usize> NaturalCubicSpline<N> {
         }
         Ok((value, derivative))
     }
-
-    /// Gives back the sampled values (e.g. to rebuild on another grid).
-    pub fn into_values(self) -> Vec<[f64; N]> {
-        self.values
-    }
 }
 
 /// Cubic Hermite interpolation on one cell of length `step` from the values `y0`, `y1` and

@@ -269,7 +269,10 @@ pub fn check_span(
 }
 
 /// Size, modification time and SHA-256 of the files hashed so far in this process.
-static FILE_DIGESTS: Mutex<Option<HashMap<PathBuf, (u64, SystemTime, String)>>> = Mutex::new(None);
+/// A file's size, modification time and digest, as last read.
+type FileStamp = (u64, SystemTime, String);
+
+static FILE_DIGESTS: Mutex<Option<HashMap<PathBuf, FileStamp>>> = Mutex::new(None);
 
 /// A file modified less than this long before it is hashed is not memoised by [`file_sha256`]:
 /// file times tick in steps of a few milliseconds, so a second write of the same size inside

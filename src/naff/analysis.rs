@@ -301,6 +301,10 @@ impl Spectrum {
     }
 }
 
+/// What one extraction gives: the terms (ω, amplitude at the centre of the span), why the
+/// iteration stopped, and the relative residual left.
+type Extraction = (Vec<(f64, Complex64)>, StopReason, f64);
+
 /// Runs NAFF on a signal.
 pub fn analyse(signal: &Signal, options: &NaffOptions) -> Result<Spectrum, NaffError> {
     if options.window_order == 0 {
@@ -602,7 +606,7 @@ mod real {
         window: &HanningWindow,
         signal: &[f64],
         options: &NaffOptions,
-    ) -> Result<(Vec<(f64, Complex64)>, StopReason, f64), NaffError> {
+    ) -> Result<Extraction, NaffError> {
         let grid = window.grid();
         let resolution = grid.frequency_resolution();
         let mut seeder = SpectrumSeeder::new(grid.n);
@@ -818,7 +822,7 @@ mod complex {
         window: &HanningWindow,
         signal: &[Complex64],
         options: &NaffOptions,
-    ) -> Result<(Vec<(f64, Complex64)>, StopReason, f64), NaffError> {
+    ) -> Result<Extraction, NaffError> {
         let grid = window.grid();
         let resolution = grid.frequency_resolution();
         let mut seeder = SpectrumSeeder::new(grid.n);

@@ -766,7 +766,7 @@ mod tests {
     fn fast_fft_length_is_the_smallest_even_smooth_length() {
         let smooth = |mut m: usize| {
             for p in [2, 3] {
-                while m % p == 0 {
+                while m.is_multiple_of(p) {
                     m /= p;
                 }
             }
@@ -774,7 +774,7 @@ mod tests {
         };
         for n in [2usize, 3, 17, 1000, 292_200, 438_300] {
             let len = fast_fft_length(n);
-            assert!(len >= n && len % 2 == 0 && smooth(len), "n = {n}: {len}");
+            assert!(len >= n && len.is_multiple_of(2) && smooth(len), "n = {n}: {len}");
             assert!(
                 (n..len).all(|m| !(m % 2 == 0 && smooth(m))),
                 "n = {n}: a smaller length exists below {len}"

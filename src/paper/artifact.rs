@@ -101,7 +101,7 @@ impl RegeneratedValue {
     }
 }
 
-/// A value the artifact cannot give yet, with the reason (e.g. the open issue that owes it).
+/// A value the artifact cannot give yet, with the reason (e.g. the computation it waits for).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissingValue {
     /// A key, or a key prefix such as `tab:freqlib/` for a whole table.

@@ -71,6 +71,53 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("tab:wobiepi", Supplemental, "NAFF of the polar motion of Epimetheus."),
 ];
 
+/// The figures of the paper, with their captions' short titles, in paper order.
+pub const PAPER_FIGURES: [(&str, &str); 6] = [
+    ("fig:swap", "The orbital swap"),
+    (
+        "fig:distance",
+        "Distance between HORIZONS positions and the periodic representation",
+    ),
+    ("fig:tidlongi", "Tidal longitudinal librations ψ"),
+    ("fig:forlongi", "Physical longitudinal librations γ"),
+    (
+        "fig:errepime",
+        "Sensitivity of the librations of Epimetheus to the moments of inertia",
+    ),
+    ("fig:cs", "Locations of the Cassini states"),
+];
+
+/// The numeric tables of the paper, in the order they appear in it (the report shows them so).
+pub const PAPER_TABLES: [&str; 27] = [
+    "tab:propmod",
+    "tab:smajan",
+    "tab:smaepim",
+    "tab:meanmotion",
+    "tab:freqlib",
+    "tab:longijan",
+    "tab:latijan",
+    "tab:longiepi",
+    "tab:latiepi",
+    "tab:obli2",
+    "tab:err",
+    "tab:forlongi",
+    "tab:lescassini",
+    "tab:companafrek",
+    "tab:compamplibra",
+    "tab:observ",
+    "tab:uncert",
+    "tab:compobserv",
+    "tab:lapla",
+    "tab:lambjan",
+    "tab:zjan",
+    "tab:zetajan",
+    "tab:lambepim",
+    "tab:zepim",
+    "tab:zetaepim",
+    "tab:wobijan",
+    "tab:wobiepi",
+];
+
 /// The catalog entry of a label.
 pub fn entry_of(label: &str) -> Option<&'static Entry> {
     PAPER_ORDER.iter().find(|e| e.label == label)
@@ -100,7 +147,7 @@ mod tests {
         labels.sort();
         labels.dedup();
         assert_eq!(labels.len(), PAPER_ORDER.len(), "a label is catalogued twice");
-        for (label, _) in crate::report::PAPER_FIGURES {
+        for (label, _) in PAPER_FIGURES {
             assert!(entry_of(label).is_some(), "{label}");
         }
     }

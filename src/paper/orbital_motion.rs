@@ -298,6 +298,15 @@ fn mode<'a>(modes: &'a ProperModes, name: &str) -> Option<&'a Fundamental> {
     modes.iter().find(|m| m.name == name)
 }
 
+/// How a term table prints its amplitudes: the series form, the sign the paper gives the
+/// amplitude in that form, and the unit.
+#[derive(Debug, Clone, Copy)]
+struct TermForm {
+    convention: SeriesConvention,
+    amplitude_sign: f64,
+    amplitude_unit: &'static str,
+}
+
 /// A term table: terms of `spec` named by combinations of `names` within `bounds`.
 ///
 /// A mode of `names` that the analysis did not find (the slow mode ω, absent from the built-in
@@ -311,11 +320,13 @@ fn term_table(
     modes: &ProperModes,
     names: &[&str],
     bounds: Vec<(i32, i32)>,
-    convention: SeriesConvention,
-    amplitude_sign: f64,
-    amplitude_unit: &str,
-    amplitude_scale: f64,
+    form: TermForm,
 ) -> Artifact {
+    let TermForm {
+        convention,
+        amplitude_sign,
+        amplitude_unit,
+    } = form;
     let section = if label == "tab:smajan" || label == "tab:smaepim" {
         Section::OrbitalMotion
     } else {
@@ -369,7 +380,7 @@ fn term_table(
         &fundamentals,
         present_bounds,
         convention,
-        amplitude_sign * amplitude_scale,
+        amplitude_sign,
         0.25,
     ) {
         let Some(present) = t.combination.as_deref() else {
@@ -573,6 +584,9 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
     art
 }
 
+/// (slope, σ, value at t = 0, σ) of a straight-line fit.
+pub type LineFitTuple = (f64, f64, f64, f64);
+
 /// Linear least-squares fit y = slope·t + value with 1σ of both (from the residual scatter).
 pub fn linear_fit(t: &[f64], y: &[f64]) -> (f64, f64, f64, f64) {
     let n = t.len() as f64;
@@ -594,7 +608,7 @@ pub fn linear_fit(t: &[f64], y: &[f64]) -> (f64, f64, f64, f64) {
 }
 
 /// The linear drift fits of e and of I (arcmin) of one body: (slope, σ, value at J2000, σ) each.
-pub fn drift_fits(s: &ElementSeries) -> ((f64, f64, f64, f64), (f64, f64, f64, f64)) {
+pub fn drift_fits(s: &ElementSeries) -> (LineFitTuple, LineFitTuple) {
     let t: Vec<f64> = (0..s.len()).map(|i| s.time_years(i)).collect();
     let e: Vec<f64> = s.eccentricity_vector.iter().map(|z| z.norm()).collect();
     let inc_arcmin: Vec<f64> = s
@@ -905,10 +919,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["lambda", "phi", "varpi_J"],
         vec![ae(1), ae(30), ae(1)],
-        SeriesConvention::Cosine,
-        1.0,
-        "km",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Cosine,
+            amplitude_sign: 1.0,
+            amplitude_unit: "km",
+        },
     );
     let mut sma_e = term_table(
         "tab:smaepim",
@@ -917,10 +932,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["lambda", "phi", "varpi_E"],
         vec![ae(1), ae(30), ae(1)],
-        SeriesConvention::Cosine,
-        1.0,
-        "km",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Cosine,
+            amplitude_sign: 1.0,
+            amplitude_unit: "km",
+        },
     );
     for (art, body) in [(&mut sma_j, Body::Janus), (&mut sma_e, Body::Epimetheus)] {
         explain_constant_term(art, model, body, mode(&modes, "lambda").map(|m| m.frequency));
@@ -934,10 +950,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["phi", "omega"],
         vec![ae(30), ae(3)],
-        SeriesConvention::Sine,
-        PAPER_SINE_SIGN,
-        "rad",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Sine,
+            amplitude_sign: PAPER_SINE_SIGN,
+            amplitude_unit: "rad",
+        },
     ));
     out.push(term_table(
         "tab:lambepim",
@@ -946,10 +963,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["phi"],
         vec![ae(30)],
-        SeriesConvention::Sine,
-        PAPER_SINE_SIGN,
-        "rad",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Sine,
+            amplitude_sign: PAPER_SINE_SIGN,
+            amplitude_unit: "rad",
+        },
     ));
     out.push(term_table(
         "tab:zjan",
@@ -958,10 +976,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["lambda", "phi", "varpi_J"],
         vec![ae(1), ae(6), ae(1)],
-        SeriesConvention::Exponential,
-        1.0,
-        "1",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Exponential,
+            amplitude_sign: 1.0,
+            amplitude_unit: "1",
+        },
     ));
     out.push(term_table(
         "tab:zepim",
@@ -970,10 +989,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["lambda", "phi", "varpi_E"],
         vec![ae(1), ae(6), ae(1)],
-        SeriesConvention::Exponential,
-        1.0,
-        "1",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Exponential,
+            amplitude_sign: 1.0,
+            amplitude_unit: "1",
+        },
     ));
     out.push(term_table(
         "tab:zetajan",
@@ -982,10 +1002,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["Omega_J", "omega"],
         vec![ae(1), ae(2)],
-        SeriesConvention::Exponential,
-        1.0,
-        "1",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Exponential,
+            amplitude_sign: 1.0,
+            amplitude_unit: "1",
+        },
     ));
     out.push(term_table(
         "tab:zetaepim",
@@ -994,10 +1015,11 @@ pub fn orbital_motion_artifacts(
         &modes,
         &["phi", "Omega_E", "omega"],
         vec![ae(3), ae(1), ae(2)],
-        SeriesConvention::Exponential,
-        1.0,
-        "1",
-        1.0,
+        TermForm {
+            convention: SeriesConvention::Exponential,
+            amplitude_sign: 1.0,
+            amplitude_unit: "1",
+        },
     ));
     out.push(drift_artifact(&series));
     let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);

@@ -4,7 +4,7 @@
 //!
 //! This is the one place where published numbers are turned into an *input*: the built-in
 //! ephemeris stands in for the JPL HORIZONS data the paper used and is calibrated to this
-//! representation (issue 3). Results regenerated from the built-in ephemeris are therefore
+//! representation. Results regenerated from the built-in ephemeris are therefore
 //! not independent of these tables; with a real HORIZONS table or SPK kernel they are.
 
 use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation};

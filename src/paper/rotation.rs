@@ -277,7 +277,7 @@ pub fn run_body(
         };
     // Undamped run from the naive start: the reference amplitudes of the free terms.
     let mut free_run = RotationRun::new(
-        model.clone(),
+        model,
         orbit.clone(),
         run_settings(setup, start, start + setup.free_run_days),
     )
@@ -290,7 +290,7 @@ pub fn run_body(
     let damping = Damping::new(setup.damping_rate_per_day, target)
         .map_err(|source| RotationSectionError::Equilibrium { body: name, source })?;
     let mut damping_run = RotationRun::new(
-        model.clone(),
+        model,
         orbit.clone(),
         run_settings(setup, start, start + setup.damping_span_days),
     )

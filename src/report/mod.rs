@@ -108,11 +108,6 @@ impl Progress {
         Progress { bars: None }
     }
 
-    /// Whether bars are drawn.
-    pub fn is_visible(&self) -> bool {
-        self.bars.is_some()
-    }
-
     /// A bar of `total_steps` steps named `stage` (hidden when progress is hidden). Finish it
     /// with `finish_and_clear` or `finish_with_message`.
     pub fn bar(&self, stage: &str, total_steps: u64) -> ProgressBar {
@@ -137,9 +132,6 @@ impl Progress {
 pub struct Context {
     /// The paper's inputs (validated).
     pub params: Parameters,
-    /// Directory of the published tables (sections must not read it to compute; it is passed
-    /// for notes and for sections that export comparison tables).
-    pub published_dir: PathBuf,
     /// The stage cache (for long intermediate computations: ephemeris, rotation runs, NAFF).
     pub cache: Cache,
     /// The orbit source.
@@ -226,78 +218,13 @@ pub struct Owed {
     pub section: Section,
 }
 
-/// The section of a published label (`tab:...`) or text passage (`text:<topic>`); `None` for a
-/// label this table does not know.
+/// The section of a published label (`tab:...`) or text passage (`text:<topic>`), from the
+/// paper's catalog; `None` for a label the catalog does not know.
 pub fn owed_by(label: &str) -> Option<Owed> {
-    use Section::*;
-    let (_, section) = match label {
-        "tab:propmod" | "tab:smajan" | "tab:smaepim" => (3, OrbitalMotion),
-        "tab:lambjan" | "tab:zjan" | "tab:zetajan" | "tab:lambepim" | "tab:zepim" | "tab:zetaepim" => {
-            (3, Supplemental)
-        }
-        "text:interpolation" | "text:drift" | "text:swap" | "text:distance" | "text:horseshoe"
-        | "text:introduction" => (3, OrbitalMotion),
-        "fig:swap" | "fig:distance" => (3, OrbitalMotion),
-        "tab:meanmotion" | "tab:freqlib" | "tab:longijan" | "tab:longiepi" | "tab:latijan"
-        | "tab:latiepi" | "tab:obli2" | "tab:err" | "tab:forlongi" | "text:forlongi" | "text:tidlongi"
-        | "text:obliquity" => (4, Rotation),
-        "fig:tidlongi" | "fig:forlongi" => (4, Rotation),
-        "tab:wobijan" | "tab:wobiepi" => (4, Supplemental),
-        "tab:lescassini" | "tab:companafrek" | "tab:compamplibra" => (5, Validations),
-        "tab:uncert" | "tab:compobserv" | "tab:observ" | "fig:errepime" => (5, Discussion),
-        "tab:lapla" | "text:laplace" => (5, Appendix),
-        "fig:cs" => (5, Appendix),
-        _ => return None,
-    };
-    Some(Owed { section })
+    crate::paper::catalog::entry_of(label).map(|e| Owed { section: e.section })
 }
 
-/// The figures of the paper, with their captions' short titles, in paper order.
-pub const PAPER_FIGURES: [(&str, &str); 6] = [
-    ("fig:swap", "The orbital swap"),
-    (
-        "fig:distance",
-        "Distance between HORIZONS positions and the periodic representation",
-    ),
-    ("fig:tidlongi", "Tidal longitudinal librations ψ"),
-    ("fig:forlongi", "Physical longitudinal librations γ"),
-    (
-        "fig:errepime",
-        "Sensitivity of the librations of Epimetheus to the moments of inertia",
-    ),
-    ("fig:cs", "Locations of the Cassini states"),
-];
-
-/// The numeric tables of the paper, in the order they appear in it (the report shows them so).
-pub const PAPER_TABLES: [&str; 27] = [
-    "tab:propmod",
-    "tab:smajan",
-    "tab:smaepim",
-    "tab:meanmotion",
-    "tab:freqlib",
-    "tab:longijan",
-    "tab:latijan",
-    "tab:longiepi",
-    "tab:latiepi",
-    "tab:obli2",
-    "tab:err",
-    "tab:forlongi",
-    "tab:lescassini",
-    "tab:companafrek",
-    "tab:compamplibra",
-    "tab:observ",
-    "tab:uncert",
-    "tab:compobserv",
-    "tab:lapla",
-    "tab:lambjan",
-    "tab:zjan",
-    "tab:zetajan",
-    "tab:lambepim",
-    "tab:zepim",
-    "tab:zetaepim",
-    "tab:wobijan",
-    "tab:wobiepi",
-];
+pub use crate::paper::catalog::{PAPER_FIGURES, PAPER_TABLES};
 
 /// Sort rank of a label for display: paper tables in paper order, then text passages, then
 /// anything else (alphabetically, by the caller's stable sort).
@@ -512,7 +439,6 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     };
     let context = Context {
         params,
-        published_dir: options.published_dir.clone(),
         cache,
         ephemeris: options.ephemeris.clone(),
         progress,
@@ -765,12 +691,12 @@ mod tests {
     }
 
     #[test]
-    fn every_published_label_is_owed_by_an_issue() {
+    fn every_published_label_is_owed_by_a_section() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published");
         let published = load_published_dir(dir).unwrap();
         for p in published.iter() {
             let label = display_label(&p.key);
-            assert!(owed_by(label).is_some(), "{label} has no owning issue");
+            assert!(owed_by(label).is_some(), "{label} has no owning section");
             if label.starts_with("tab:") {
                 assert!(
                     display_rank(label) < PAPER_TABLES.len(),
