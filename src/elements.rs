@@ -20,6 +20,7 @@
 // `!(x < y)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use nalgebra::Vector3;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -214,14 +215,6 @@ fn mat_t_vec(m: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
     ]
 }
 
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 fn check_mu(mu_km3_s2: f64) -> Result<(), ElementsError> {
     if mu_km3_s2.is_finite() && mu_km3_s2 > 0.0 {
         Ok(())
@@ -271,8 +264,8 @@ pub fn cartesian_to_elements(
     let a = 1.0 / inverse_a;
 
     // Orbit normal → ζ.
-    let g = cross(r, v);
-    let g_norm = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let g = Vector3::from(*r).cross(&Vector3::from(*v));
+    let g_norm = g.norm();
     if g_norm == 0.0 {
         return Err(ElementsError::ZeroAngularMomentum);
     }

@@ -18,6 +18,7 @@ pub mod ephemeris_io;
 pub mod frames;
 pub mod naff;
 pub mod notebook;
+pub mod numerics;
 pub mod paper;
 pub mod params;
 pub mod report;

@@ -16,6 +16,7 @@
 //! [`laplace_plane_budget_as_printed`] (see their docs).
 
 use super::{require_finite, require_non_negative, require_positive, AnalyticError};
+use crate::numerics::sums::NeumaierSum;
 use crate::params::LaplaceInputs;
 use std::f64::consts::PI;
 
@@ -36,23 +37,14 @@ fn require_ratio_below_one(x: f64) -> Result<f64, AnalyticError> {
 /// of absolute values (the scale of its rounding error).
 fn trapezoid_sum_and_scale(x: f64, nodes: usize) -> (f64, f64) {
     let one_plus_x2 = 1.0 + x * x;
-    let (mut sum, mut compensation, mut abs_sum) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut sum, mut abs_sum) = (NeumaierSum::default(), 0.0_f64);
     for k in 0..nodes {
         let c = (2.0 * PI * k as f64 / nodes as f64).cos();
         let term = c / (one_plus_x2 - 2.0 * x * c).powf(1.5);
-        let t = sum + term;
-        compensation += if sum.abs() >= term.abs() {
-            (sum - t) + term
-        } else {
-            (term - t) + sum
-        };
-        sum = t;
+        sum.add(term);
         abs_sum += term.abs();
     }
-    (
-        2.0 * (sum + compensation) / nodes as f64,
-        2.0 * abs_sum / nodes as f64,
-    )
+    (2.0 * sum.total() / nodes as f64, 2.0 * abs_sum / nodes as f64)
 }
 
 /// b_{3/2}^{(1)}(x) by the `nodes`-point trapezoidal rule on the full period of `equ:laplacoeff`:

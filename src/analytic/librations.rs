@@ -13,6 +13,7 @@
 //! Frequencies in rad/y; periods returned in days (Julian years of 365.25 d, `crate::units`).
 
 use super::{require_finite, require_non_negative, require_non_zero, require_positive, AnalyticError};
+use crate::numerics::roots::{midpoint_by_sign, FULL_PRECISION_HALVINGS};
 use crate::units::DAYS_PER_JULIAN_YEAR;
 use std::f64::consts::PI;
 
@@ -189,7 +190,7 @@ pub fn physical_libration_amplitude_harmonic_balance(
     // |2Ψ| reaches the range of the J1 series.
     let linear = 2.0 * e / (1.0 - f2 / w2);
     let lower = linear.max(2.0 * e - 2.0);
-    let (mut lo, mut hi) = (lower, 0.0_f64);
+    let (lo, hi) = (lower, 0.0_f64);
     let (f_lo, f_hi) = (balance(lo)?, balance(hi)?);
     if f_lo.signum() == f_hi.signum() {
         return Err(AnalyticError::Numerical {
@@ -197,18 +198,7 @@ pub fn physical_libration_amplitude_harmonic_balance(
             reason: format!("no sign change on [{lo}, 0] (balance {f_lo:e}, {f_hi:e})"),
         });
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if balance(mid)?.signum() == f_lo.signum() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(0.5 * (lo + hi))
+    midpoint_by_sign(lo, hi, f_lo, FULL_PRECISION_HALVINGS, balance)
 }
 
 /// Free obliquity frequency ω_v = α + Ω̇ cos I, Eq. `equ:tv` (rad/y).

@@ -22,6 +22,8 @@ pub mod librations;
 pub mod obliquity_free;
 pub mod uncertainty;
 
+use crate::numerics::roots::{bisect_infallible, Bracket, FULL_PRECISION_HALVINGS};
+
 /// Errors of the analytical theory; each names the offending argument.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalyticError {
@@ -112,11 +114,11 @@ pub(crate) fn require_non_zero(parameter: &'static str, value: f64) -> Result<f6
 /// |f| of the final bracket.
 pub(crate) fn bisect_to_full_precision(
     f: impl Fn(f64) -> f64,
-    mut lo: f64,
-    mut hi: f64,
+    lo: f64,
+    hi: f64,
     routine: &'static str,
 ) -> Result<f64, AnalyticError> {
-    let mut f_lo = f(lo);
+    let f_lo = f(lo);
     let f_hi = f(hi);
     if f_lo == 0.0 {
         return Ok(lo);
@@ -130,24 +132,6 @@ pub(crate) fn bisect_to_full_precision(
             reason: format!("no sign change on [{lo}, {hi}] (f = {f_lo}, {f_hi})"),
         });
     }
-    let mut f_hi = f_hi;
-    // 200 halvings are more than enough to exhaust the 52-bit mantissa on any finite bracket.
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let f_mid = f(mid);
-        if f_mid == 0.0 {
-            return Ok(mid);
-        }
-        if f_mid.signum() == f_lo.signum() {
-            lo = mid;
-            f_lo = f_mid;
-        } else {
-            hi = mid;
-            f_hi = f_mid;
-        }
-    }
-    Ok(if f_lo.abs() <= f_hi.abs() { lo } else { hi })
+    let bracket = Bracket { lo, hi, f_lo, f_hi };
+    Ok(bisect_infallible(bracket, FULL_PRECISION_HALVINGS, f).end_with_smaller_residual())
 }

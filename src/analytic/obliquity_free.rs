@@ -22,38 +22,22 @@ use super::{require_finite, require_positive, AnalyticError};
 use std::f64::consts::PI;
 
 /// A 3-vector in the frame precessing with the orbit: z along k, the orbit normal in the x–z plane.
-pub type Vector3 = [f64; 3];
-
-fn dot(a: Vector3, b: Vector3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: Vector3, b: Vector3) -> Vector3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn axpy(a: f64, x: Vector3, y: Vector3) -> Vector3 {
-    [y[0] + a * x[0], y[1] + a * x[1], y[2] + a * x[2]]
-}
+pub type Vector3 = nalgebra::Vector3<f64>;
 
 /// The reference normal k (z axis).
-pub const REFERENCE_NORMAL: Vector3 = [0.0, 0.0, 1.0];
+pub const REFERENCE_NORMAL: Vector3 = Vector3::new(0.0, 0.0, 1.0);
 
 /// The orbit normal n at inclination I on the reference plane, (sin I, 0, cos I).
 pub fn orbit_normal(inclination_rad: f64) -> Vector3 {
     let (s, c) = inclination_rad.sin_cos();
-    [s, 0.0, c]
+    Vector3::new(s, 0.0, c)
 }
 
 /// The spin axis on the Cassini plane at obliquity ε (angle I + ε from k, the paper's convention):
 /// (sin(I + ε), 0, cos(I + ε)).
 pub fn spin_axis_from_obliquity(obliquity_rad: f64, inclination_rad: f64) -> Vector3 {
     let (s, c) = (inclination_rad + obliquity_rad).sin_cos();
-    [s, 0.0, c]
+    Vector3::new(s, 0.0, c)
 }
 
 /// Right-hand side of `equ:ward`, ds/dt = α (s·n)(s×n) + Ω̇ (s×k), in the unit of α and Ω̇.
@@ -64,14 +48,10 @@ pub fn spin_axis_rate(
     inclination_rad: f64,
 ) -> Vector3 {
     let n = orbit_normal(inclination_rad);
-    let a = alpha_rad_per_year * dot(spin_axis, n);
-    let term_n = cross(spin_axis, n);
-    let term_k = cross(spin_axis, REFERENCE_NORMAL);
-    [
-        a * term_n[0] + node_rate_rad_per_year * term_k[0],
-        a * term_n[1] + node_rate_rad_per_year * term_k[1],
-        a * term_n[2] + node_rate_rad_per_year * term_k[2],
-    ]
+    let a = alpha_rad_per_year * spin_axis.dot(&n);
+    let term_n = spin_axis.cross(&n);
+    let term_k = spin_axis.cross(&REFERENCE_NORMAL);
+    term_n * a + term_k * node_rate_rad_per_year
 }
 
 /// The obliquity Hamiltonian `equ:hamilk`, H = −(α/2)(s·n)² − Ω̇ (s·k).
@@ -81,7 +61,7 @@ pub fn obliquity_hamiltonian(
     node_rate_rad_per_year: f64,
     inclination_rad: f64,
 ) -> f64 {
-    let sn = dot(spin_axis, orbit_normal(inclination_rad));
+    let sn = spin_axis.dot(&orbit_normal(inclination_rad));
     -0.5 * alpha_rad_per_year * sn * sn - node_rate_rad_per_year * spin_axis[2]
 }
 
@@ -99,7 +79,7 @@ pub fn obliquity_hamiltonian_coplanar(
 /// The unit spin axis of canonical coordinates (φ, X), |X| ≤ 1.
 pub fn spin_axis_from_canonical(azimuth_rad: f64, momentum: f64) -> Vector3 {
     let rho = (1.0 - momentum * momentum).max(0.0).sqrt();
-    [rho * azimuth_rad.cos(), rho * azimuth_rad.sin(), momentum]
+    Vector3::new(rho * azimuth_rad.cos(), rho * azimuth_rad.sin(), momentum)
 }
 
 /// `equ:hamilk` in the canonical pair (φ, X): H = −(α/2)(√(1 − X²) cos φ sin I + X cos I)² − Ω̇ X.
@@ -156,9 +136,9 @@ pub fn rk4_step(
 ) -> Vector3 {
     let f = |s: Vector3| spin_axis_rate(s, alpha_rad_per_year, node_rate_rad_per_year, inclination_rad);
     let k1 = f(spin_axis);
-    let k2 = f(axpy(0.5 * step_years, k1, spin_axis));
-    let k3 = f(axpy(0.5 * step_years, k2, spin_axis));
-    let k4 = f(axpy(step_years, k3, spin_axis));
+    let k2 = f(spin_axis + k1 * (0.5 * step_years));
+    let k3 = f(spin_axis + k2 * (0.5 * step_years));
+    let k4 = f(spin_axis + k3 * step_years);
     let mut out = spin_axis;
     for i in 0..3 {
         out[i] += step_years / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -249,7 +229,7 @@ pub fn measure_free_obliquity_frequency(
         }
         s = next;
         rate = next_rate;
-        max_norm_error = max_norm_error.max((dot(s, s).sqrt() - 1.0).abs());
+        max_norm_error = max_norm_error.max((s.norm() - 1.0).abs());
         max_energy_error =
             max_energy_error.max((obliquity_hamiltonian(s, alpha, node, inc) - h0).abs() / energy_scale);
     }
@@ -323,7 +303,7 @@ mod tests {
         let (alpha, node, inc) = JANUS_LIKE;
         let eps0 = cassini_states(alpha / node, inc).unwrap().state1_rad.unwrap();
         let v = spin_axis_rate(spin_axis_from_obliquity(eps0, inc), alpha, node, inc);
-        assert!(dot(v, v).sqrt() < 1e-12 * alpha);
+        assert!(v.norm() < 1e-12 * alpha);
     }
 
     #[test]

@@ -17,6 +17,7 @@ use super::nbody::{body_state, SaturnSystemModel};
 use super::representation::{BodyRepresentation, OrbitalRepresentation};
 use super::{integrate_ephemeris, EphemerisConfig, EphemerisError, STATE_COMPONENTS};
 use crate::elements::{cartesian_to_elements, OsculatingElements};
+use crate::numerics::roots::sign_change_midpoint;
 use crate::params::Body;
 use crate::units::{wrap_pi, DAYS_PER_JULIAN_YEAR};
 use nalgebra::{DMatrix, DVector};
@@ -221,16 +222,7 @@ pub fn representation_swaps_years(rep: &OrbitalRepresentation, half_span_years: 
         let next_t = t + step;
         let next = diff(next_t);
         if prev.signum() != next.signum() {
-            let (mut lo, mut hi) = (t, next_t);
-            for _ in 0..40 {
-                let mid = 0.5 * (lo + hi);
-                if diff(mid).signum() == prev.signum() {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            swaps.push(0.5 * (lo + hi));
+            swaps.push(sign_change_midpoint(t, next_t, prev, 40, diff));
         }
         prev = next;
         t = next_t;

@@ -70,6 +70,8 @@
 
 use super::rings::{RingError, RingField};
 use crate::elements::{elements_to_cartesian, CartesianState, ElementsError, OsculatingElements};
+use crate::numerics::roots::{bisect_infallible, Bracket, FULL_PRECISION_HALVINGS};
+use crate::numerics::sums::kahan_add;
 use crate::params::{Body, Parameters};
 
 /// Number of Gauss–Radau nodes (including τ = 0).
@@ -663,23 +665,13 @@ fn bracketed_roots(f: impl Fn(f64) -> f64) -> Vec<f64> {
         let x1 = -1.0 + 2.0 * i as f64 / samples as f64 - if i == samples { 1e-9 } else { 0.0 };
         let f1 = f(x1);
         if f0 == 0.0 || f0 * f1 < 0.0 {
-            let (mut lo, mut hi, mut flo) = (x0, x1, f0);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                let fm = f(mid);
-                if fm == 0.0 || mid == lo || mid == hi {
-                    lo = mid;
-                    hi = mid;
-                    break;
-                }
-                if (fm < 0.0) == (flo < 0.0) {
-                    lo = mid;
-                    flo = fm;
-                } else {
-                    hi = mid;
-                }
-            }
-            roots.push(0.5 * (lo + hi));
+            let bracket = Bracket {
+                lo: x0,
+                hi: x1,
+                f_lo: f0,
+                f_hi: f1,
+            };
+            roots.push(bisect_infallible(bracket, FULL_PRECISION_HALVINGS, &f).midpoint());
         }
         x0 = x1;
         f0 = f1;
@@ -1016,14 +1008,6 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
         self.has_history = true;
         Ok(())
     }
-}
-
-/// Compensated addition `sum += increment` (Kahan).
-fn kahan_add(sum: &mut f64, compensation: &mut f64, increment: f64) {
-    let y = increment - *compensation;
-    let t = *sum + y;
-    *compensation = (t - *sum) - y;
-    *sum = t;
 }
 
 #[cfg(test)]

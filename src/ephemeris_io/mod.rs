@@ -19,6 +19,7 @@ pub mod horizons;
 #[cfg(feature = "spk")]
 pub mod spk;
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use std::collections::HashMap;
@@ -102,19 +103,22 @@ pub enum StateDefect {
     },
 }
 
-/// Euclidean norm.
-fn norm(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
 /// Checks that a table's states are those of a satellite of Saturn (GM `gm_km3_s2`) sampled
 /// finely enough: no radius or speed jump between records ([`MAX_NEIGHBOUR_RELATIVE_JUMP`]),
 /// every state bound and convertible to elements ([`crate::elements::cartesian_to_elements`]),
 /// at least [`MIN_SAMPLES_PER_ORBIT`] samples per orbit. Returns the first defect found, in that
 /// order (so that an outlier is reported as one rather than as the unbound state it may give).
 pub fn check_states(table: &StateTable, gm_km3_s2: f64) -> Result<(), StateDefect> {
-    let radii: Vec<f64> = table.positions_km.iter().map(|&r| norm(r)).collect();
-    let speeds: Vec<f64> = table.velocities_km_s.iter().map(|&v| norm(v)).collect();
+    let radii: Vec<f64> = table
+        .positions_km
+        .iter()
+        .map(|&r| Vector3::from(r).norm())
+        .collect();
+    let speeds: Vec<f64> = table
+        .velocities_km_s
+        .iter()
+        .map(|&v| Vector3::from(v).norm())
+        .collect();
     for (quantity, values) in [("radius", &radii), ("speed", &speeds)] {
         if let Some(defect) = first_jump(quantity, values) {
             return Err(defect);

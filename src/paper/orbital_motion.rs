@@ -18,12 +18,16 @@ use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::series::QuasiPeriodicSeries;
 use crate::naff::{analyse, NaffOptions, Signal, Spectrum};
+use crate::numerics::binning::{max_per_bin, min_max_envelope};
+use crate::numerics::fit::{fit_line, LineFit};
+use crate::numerics::roots::{bisect_by, bracket_of, Halving, FULL_PRECISION_HALVINGS};
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
 use crate::paper::orbital_representation::PAPER_SINE_SIGN;
 use crate::paper::term_tables::name_terms;
 use crate::params::Body;
 use crate::units::{DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use num_complex::Complex64;
+use std::convert::Infallible;
 use std::f64::consts::PI;
 
 /// Errors of the orbital analysis.
@@ -475,18 +479,23 @@ pub fn circular_orbit_osculating_a_km(
     let field_scale = mu / model.saturn.gm_km3_s2;
     let excess = |r: f64| n * n * r + field_scale * model.central_field_km_s2(&[r, 0.0, 0.0])[0];
     let kepler = (mu / (n * n)).cbrt();
-    let (mut lo, mut hi) = (0.97 * kepler, 1.03 * kepler);
-    if !(n > 0.0 && excess(lo) < 0.0 && excess(hi) > 0.0) {
+    let bracket = bracket_of(0.97 * kepler, 1.03 * kepler, excess);
+    if !(n > 0.0 && bracket.f_lo < 0.0 && bracket.f_hi > 0.0) {
         return None;
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if excess(mid) > 0.0 {
-            hi = mid;
+    // The radius grows while the excess is not positive (an exact zero counts below).
+    let place = |r: f64| -> Result<Halving, Infallible> {
+        Ok(if excess(r) > 0.0 {
+            Halving::Upper
         } else {
-            lo = mid;
-        }
-    }
+            Halving::Lower
+        })
+    };
+    let Ok(end) = bisect_by(bracket.lo, bracket.hi, FULL_PRECISION_HALVINGS, place);
+    let (lo, hi) = match end {
+        Ok(root) => (root, root),
+        Err(bracket) => bracket,
+    };
     let r = 0.5 * (lo + hi);
     let v = n * r;
     Some(1.0 / (2.0 / r - v * v / mu))
@@ -584,31 +593,8 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
     art
 }
 
-/// (slope, σ, value at t = 0, σ) of a straight-line fit.
-pub type LineFitTuple = (f64, f64, f64, f64);
-
-/// Linear least-squares fit y = slope·t + value with 1σ of both (from the residual scatter).
-pub fn linear_fit(t: &[f64], y: &[f64]) -> (f64, f64, f64, f64) {
-    let n = t.len() as f64;
-    let (st, sy) = (t.iter().sum::<f64>(), y.iter().sum::<f64>());
-    let (mt, my) = (st / n, sy / n);
-    let stt: f64 = t.iter().map(|x| (x - mt) * (x - mt)).sum();
-    let sty: f64 = t.iter().zip(y).map(|(x, v)| (x - mt) * (v - my)).sum();
-    let slope = sty / stt;
-    let value = my - slope * mt;
-    let rss: f64 = t
-        .iter()
-        .zip(y)
-        .map(|(x, v)| (v - value - slope * x).powi(2))
-        .sum();
-    let s2 = rss / (n - 2.0);
-    let slope_sigma = (s2 / stt).sqrt();
-    let value_sigma = (s2 * (1.0 / n + mt * mt / stt)).sqrt();
-    (slope, slope_sigma, value, value_sigma)
-}
-
 /// The linear drift fits of e and of I (arcmin) of one body: (slope, σ, value at J2000, σ) each.
-pub fn drift_fits(s: &ElementSeries) -> (LineFitTuple, LineFitTuple) {
+pub fn drift_fits(s: &ElementSeries) -> (LineFit, LineFit) {
     let t: Vec<f64> = (0..s.len()).map(|i| s.time_years(i)).collect();
     let e: Vec<f64> = s.eccentricity_vector.iter().map(|z| z.norm()).collect();
     let inc_arcmin: Vec<f64> = s
@@ -616,7 +602,7 @@ pub fn drift_fits(s: &ElementSeries) -> (LineFitTuple, LineFitTuple) {
         .iter()
         .map(|z| 2.0 * z.norm().min(1.0).asin() * DEG_PER_RAD * 60.0)
         .collect();
-    (linear_fit(&t, &e), linear_fit(&t, &inc_arcmin))
+    (fit_line(&t, &e), fit_line(&t, &inc_arcmin))
 }
 
 /// Why e at J2000 of the built-in ephemeris can stand off the paper's (shown only when it does).
@@ -633,7 +619,19 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
     let mut rows = vec![];
     for s in series {
         let name = s.body.name();
-        let ((es, ess, ev, evs), (is, iss, iv, ivs)) = drift_fits(s);
+        let (e_fit, i_fit) = drift_fits(s);
+        let (es, ess, ev, evs) = (
+            e_fit.slope,
+            e_fit.slope_sigma,
+            e_fit.intercept,
+            e_fit.intercept_sigma,
+        );
+        let (is, iss, iv, ivs) = (
+            i_fit.slope,
+            i_fit.slope_sigma,
+            i_fit.intercept,
+            i_fit.intercept_sigma,
+        );
         art.push(RegeneratedValue::new(
             format!("text:drift/{name}:e/slope_per_year"),
             es,
@@ -848,7 +846,8 @@ pub fn orbital_summary(
         mean_semi_major_axis_km: [0.0; 2],
     };
     for (b, s) in series.iter().enumerate() {
-        let ((_, _, e0, _), (_, _, i0_arcmin, _)) = drift_fits(s);
+        let (e_fit, i_fit) = drift_fits(s);
+        let (e0, i0_arcmin) = (e_fit.intercept, i_fit.intercept);
         summary.eccentricity_at_j2000[b] = e0;
         summary.inclination_at_j2000_rad[b] = i0_arcmin / 60.0 / DEG_PER_RAD;
         summary.mean_semi_major_axis_km[b] = constant_term(&spectra.semi_major_axis[b])
@@ -1062,57 +1061,6 @@ pub fn orbital_motion_artifacts(
 /// [`min_max_envelope`]) a series stays under 4,000 points.
 pub const FIGURE_BINS: usize = 1800;
 
-/// Downsamples (x, y) for plotting: the samples are cut into `bins` runs of equal length and
-/// each run keeps its smallest and its largest sample, in time order. A band (the thickness
-/// of a semi-major-axis plateau, drawn by the short-period terms) keeps its true width.
-pub fn min_max_envelope(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = x.len().min(y.len());
-    if n == 0 || bins == 0 {
-        return (vec![], vec![]);
-    }
-    let run = n.div_ceil(bins);
-    let (mut xs, mut ys) = (Vec::with_capacity(2 * bins), Vec::with_capacity(2 * bins));
-    for start in (0..n).step_by(run) {
-        let end = (start + run).min(n);
-        let (mut lo, mut hi) = (start, start);
-        for i in start..end {
-            if y[i] < y[lo] {
-                lo = i;
-            }
-            if y[i] > y[hi] {
-                hi = i;
-            }
-        }
-        for i in if lo <= hi { [lo, hi] } else { [hi, lo] } {
-            if xs.last() != Some(&x[i]) {
-                xs.push(x[i]);
-                ys.push(y[i]);
-            }
-        }
-    }
-    (xs, ys)
-}
-
-/// Downsamples (x, y) for plotting by keeping the largest sample of each of `bins` runs of
-/// equal length (so that the peaks of an error curve survive).
-pub fn max_per_bin(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = x.len().min(y.len());
-    if n == 0 || bins == 0 {
-        return (vec![], vec![]);
-    }
-    let run = n.div_ceil(bins);
-    (0..n)
-        .step_by(run)
-        .map(|start| {
-            let end = (start + run).min(n);
-            let best = (start..end)
-                .max_by(|&a, &b| y[a].total_cmp(&y[b]))
-                .unwrap_or(start);
-            (x[best], y[best])
-        })
-        .unzip()
-}
-
 /// Running mean of `values` over `window` samples, centred: entry i averages samples
 /// i − window/2 … i − window/2 + window − 1 (shorter windows at the ends).
 fn centred_running_mean(values: &[f64], window: usize) -> Vec<f64> {
@@ -1251,7 +1199,12 @@ pub fn swap_figure_artifact(
     };
     // (d): λ_E minus its least-squares line over the whole span (our own slope).
     let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
-    let (slope, slope_sigma, intercept, _) = linear_fit(&t_rel, &epimetheus.mean_longitude_rad);
+    let LineFit {
+        slope,
+        slope_sigma,
+        intercept,
+        ..
+    } = fit_line(&t_rel, &epimetheus.mean_longitude_rad);
     let detrended: Vec<f64> = t_rel
         .iter()
         .zip(&epimetheus.mean_longitude_rad)

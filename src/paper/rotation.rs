@@ -24,8 +24,10 @@ use crate::ephemeris::nbody::{body_state, SaturnSystemModel};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum};
+use crate::numerics::binning::min_max_envelope;
+use crate::numerics::fit::LineFit;
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
-use crate::paper::orbital_motion::{min_max_envelope, OrbitalAnalysisError, OrbitalSummary};
+use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::term_tables::{as_modulus_and_phase, name_terms, NamedTerm};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumError, EquilibriumTarget};
@@ -999,8 +1001,8 @@ pub fn mean_motion_on_span(
         });
     }
     let unwrapped = unwrap_angles(&longitudes);
-    let (slope, slope_sigma, _, _) = crate::paper::orbital_motion::linear_fit(&times, &unwrapped);
-    Ok((slope, slope_sigma))
+    let fit: LineFit = crate::numerics::fit::fit_line(&times, &unwrapped);
+    Ok((fit.slope, fit.slope_sigma))
 }
 
 /// `tab:meanmotion`: the mean motions of both bodies on the two spans between swaps.
