@@ -36,6 +36,7 @@ fn options(out: &Path, cache: Option<&Path>) -> RunOptions {
         ephemeris: EphemerisChoice::Builtin,
         progress: false,
         build_pdf: false,
+        mc_samples: 4,
     }
 }
 

@@ -26,6 +26,7 @@ fn render_report(out: &Path) {
         ephemeris: EphemerisChoice::Builtin,
         progress: false,
         build_pdf: false,
+        mc_samples: 4,
     };
     run(&options, &Registry::paper()).unwrap();
 }

@@ -86,6 +86,127 @@ struct Options {
     /// Do not try to build paper.pdf.
     #[arg(long)]
     no_pdf: bool,
+    /// Samples per body of the full-model uncertainty study (section "Uncertainties from the
+    /// full model"); more samples tighten the intervals of its quantiles.
+    #[arg(long, value_name = "N", default_value_t = janus_epimetheus::report::stages::uncertainty_mc::DEFAULT_MC_SAMPLES)]
+    mc_samples: u64,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// The full-model uncertainty study, sharded: `report sweep --body Epimetheus --samples 400
+    /// --shard 3/8 --out DIR` computes samples k ≡ 3 (mod 8) into DIR (resuming a killed shard);
+    /// `report sweep --merge DIR` checks and joins the shards and writes the statistics.
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct SweepArgs {
+    /// Join the shards in DIR (every index exactly once) and write <Body>-statistics.json.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["body", "samples", "shard", "out"])]
+    merge: Option<PathBuf>,
+    /// Janus or Epimetheus.
+    #[arg(long, required_unless_present = "merge")]
+    body: Option<String>,
+    /// Samples N of the whole sweep (all shards).
+    #[arg(long, required_unless_present = "merge")]
+    samples: Option<u64>,
+    /// This process's share, i/n: the samples k with k mod n = i.
+    #[arg(long, default_value = "0/1")]
+    shard: String,
+    /// Folder of the shard files.
+    #[arg(long, required_unless_present = "merge")]
+    out: Option<PathBuf>,
+    /// Master seed (sample k draws from SHA-256(seed, body, k)).
+    #[arg(long, default_value_t = janus_epimetheus::report::stages::uncertainty_mc::REPORT_MASTER_SEED)]
+    seed: u64,
+    /// split-normal (default: the bars as 1σ) or uniform (within the bars).
+    #[arg(long, default_value = "split-normal")]
+    sampling: String,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
+    use janus_epimetheus::report::sweep;
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    if let Some(dir) = &args.merge {
+        for (stats, _) in sweep::merge(dir).map_err(|e| e.to_string())? {
+            println!(
+                "{}: {} samples, {} failed; statistics in {}",
+                stats.body.name(),
+                stats.samples,
+                stats.failures.len(),
+                sweep::statistics_file(dir, stats.body).display()
+            );
+            for q in &stats.quantities {
+                let v: Vec<String> = q.quantiles.iter().map(|e| format!("{:.6}", e.value)).collect();
+                println!(
+                    "  {:<16} ({}) 2.5/16/50/84/97.5 %: {}",
+                    q.quantity,
+                    q.unit,
+                    v.join(" ")
+                );
+            }
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let body = match args.body.as_deref() {
+        Some("Janus") | Some("janus") => janus_epimetheus::params::Body::Janus,
+        Some("Epimetheus") | Some("epimetheus") => janus_epimetheus::params::Body::Epimetheus,
+        other => return Err(format!("--body {other:?}: expected Janus or Epimetheus")),
+    };
+    let shard: sweep::Shard = args.shard.parse().map_err(|e: sweep::SweepError| e.to_string())?;
+    let sampling = args.sampling.parse()?;
+    let out = args.out.clone().ok_or("--out DIR is required")?;
+    let cache_dir = if options.no_cache {
+        None
+    } else {
+        Some(
+            options
+                .cache
+                .clone()
+                .unwrap_or_else(janus_epimetheus::report::default_cache_dir),
+        )
+    };
+    let definition = sweep::SweepDefinition {
+        body,
+        samples: args.samples.ok_or("--samples N is required")?,
+        master_seed: args.seed,
+        sampling,
+        plan: janus_epimetheus::paper::uncertainty_study::StudyPlan::default(),
+    };
+    let (records, computed) = sweep::run_shard_with_context(
+        &out,
+        &definition,
+        shard,
+        options.params.as_deref(),
+        cache_dir.as_deref(),
+        options.ephemeris.clone(),
+        !args.quiet,
+    )
+    .map_err(|e| e.to_string())?;
+    println!(
+        "{} shard {}/{}: {} samples on disk ({} computed now) in {}",
+        body.name(),
+        shard.index,
+        shard.count,
+        records.len(),
+        computed,
+        sweep::shard_file(&out, body, shard).display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn policy_path(options: &Options) -> PathBuf {
@@ -180,6 +301,9 @@ fn diff_files(old: &Path, new: &Path) -> Result<ExitCode, String> {
 }
 
 fn main_with_result(options: Options) -> Result<ExitCode, String> {
+    if let Some(Command::Sweep(args)) = &options.command {
+        return run_sweep(&options, args);
+    }
     if let Some(files) = &options.diff {
         return diff_files(&files[0], &files[1]);
     }
@@ -206,6 +330,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         ephemeris: options.ephemeris.clone(),
         progress: true,
         build_pdf: !options.no_pdf,
+        mc_samples: options.mc_samples,
     };
     eprintln!(
         "report: regenerating the paper into {} with the {} ephemeris: section 2 (orbits, NAFF of the elements), section 3 \

@@ -18,17 +18,17 @@ use crate::analytic::uncertainty::{
 };
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
 use crate::paper::orbital_motion::OrbitalSummary;
+use crate::paper::uncertainty_study::{full_model_run, FullModelPlan};
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
     ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
 };
 use crate::params::{Body, Parameters};
-use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
 use crate::rotation::hamiltonian::RotationModel;
 use crate::rotation::linear::CircularPrecessingOrbit;
 use crate::rotation::orbit_input::KeplerianPrecessingOrbit;
-use crate::rotation::outputs::{output_series, physical_libration_on_span, PolarMotionScale};
-use crate::rotation::runs::{amplitude_at_frequency, RotationRun, RunSettings};
+use crate::rotation::outputs::physical_libration_on_span;
+use crate::rotation::runs::{amplitude_at_frequency, RunSettings};
 use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 
 /// The uncertainty study of one body (`tab:uncert`), angles in rad.
@@ -416,23 +416,16 @@ pub fn numerical_physical_libration_rad(
         epoch_days: 0.0,
         span_days: (-1.0, ERREPIME_DAMPING_DAYS.max(ERREPIME_MEASURE_DAYS) + 1.0),
     };
-    let target = EquilibriumTarget::cassini_state_1(&model, n, node, orbit.inclination_rad)
+    let plan = FullModelPlan {
+        start_days: 0.0,
+        damping_days: ERREPIME_DAMPING_DAYS,
+        damping_rate_per_day: ERREPIME_DAMPING_RATE_PER_DAY,
+        final_days: ERREPIME_MEASURE_DAYS,
+        output_every_steps: RunSettings::new(0.0, 1.0).output_every_steps,
+    };
+    let run = full_model_run(&varied, body, n, node, orbit.inclination_rad, kepler, &plan).map_err(fail)?;
+    let gamma = physical_libration_on_span(&run.outputs, 0.0, ERREPIME_MEASURE_DAYS)
         .map_err(|e| fail(e.to_string()))?;
-    let naive = naive_start(&kepler, 0.0, &target).map_err(|e| fail(e.to_string()))?;
-    let damping = Damping::new(ERREPIME_DAMPING_RATE_PER_DAY, target).map_err(|e| fail(e.to_string()))?;
-    let mut damping_run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_DAMPING_DAYS))
-        .map_err(|e| fail(e.to_string()))?;
-    let start = damping_run
-        .damped_initial_conditions(naive, damping, |_| {})
-        .map_err(|e| fail(e.to_string()))?;
-    let mut run = RotationRun::new(model, kepler, RunSettings::new(0.0, ERREPIME_MEASURE_DAYS))
-        .map_err(|e| fail(e.to_string()))?;
-    let out = run.forward(start, |_| {}).map_err(|e| fail(e.to_string()))?;
-    let polar = PolarMotionScale::from_satellite(varied.satellite(body)).map_err(|e| fail(e.to_string()))?;
-    let samples =
-        output_series(&out.times_days, &out.states, &kepler, &polar).map_err(|e| fail(e.to_string()))?;
-    let gamma =
-        physical_libration_on_span(&samples, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.to_string()))?;
     Ok(amplitude_at_frequency(
         &gamma.times_days,
         &gamma.libration_rad,

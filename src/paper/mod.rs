@@ -14,4 +14,5 @@ pub mod orbital_representation;
 pub mod published;
 pub mod rotation;
 pub mod term_tables;
+pub mod uncertainty_study;
 pub mod validations;

@@ -114,7 +114,7 @@ impl Default for RotationSetup {
 /// years, and as days from J2000 (decimal year 2000.0 taken as J2000).
 pub const SPANS_BETWEEN_SWAPS_YEARS: [(f64, f64); 2] = [(1998.5, 2001.7), (2002.5, 2005.7)];
 
-fn span_days(span_years: (f64, f64)) -> (f64, f64) {
+pub(crate) fn span_days(span_years: (f64, f64)) -> (f64, f64) {
     (
         (span_years.0 - 2000.0) * DAYS_PER_JULIAN_YEAR,
         (span_years.1 - 2000.0) * DAYS_PER_JULIAN_YEAR,
@@ -183,7 +183,7 @@ fn body_setting(
 /// The match tolerance is a quarter of the resolution π/T of the run of length T: over a few
 /// years the swap sidebands (±kφ) are barely resolved and pull the measured forced frequencies
 /// by up to ~1e-4 rad/d.
-fn orbital_frequencies(
+pub(crate) fn orbital_frequencies(
     summary: &OrbitalSummary,
     body: Body,
     run_days: f64,
@@ -1042,14 +1042,14 @@ fn mean_motion_table(
 }
 
 /// γ on one span: its fitted mean spin (rad/y), and the strongest term of its frequency analysis.
-struct SpanLibration {
-    mean_spin_rad_per_year: f64,
-    frequency_rad_per_year: f64,
-    amplitude_deg: f64,
+pub(crate) struct SpanLibration {
+    pub(crate) mean_spin_rad_per_year: f64,
+    pub(crate) frequency_rad_per_year: f64,
+    pub(crate) amplitude_deg: f64,
     /// Smallest and largest half peak-to-peak of γ over the whole cycles of the main term.
-    cycle_amplitude_range_deg: (f64, f64),
-    times_years: Vec<f64>,
-    libration_deg: Vec<f64>,
+    pub(crate) cycle_amplitude_range_deg: (f64, f64),
+    pub(crate) times_years: Vec<f64>,
+    pub(crate) libration_deg: Vec<f64>,
 }
 
 /// Smallest and largest of `values` (∞, −∞ for none).
@@ -1083,7 +1083,7 @@ pub fn cycle_amplitudes(times: &[f64], values: &[f64], period: f64) -> Vec<f64> 
     out
 }
 
-fn span_libration(
+pub(crate) fn span_libration(
     body: Body,
     outputs: &[OutputSample],
     span_years: (f64, f64),

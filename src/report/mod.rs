@@ -16,6 +16,7 @@ pub mod paper_tables;
 pub mod plots;
 pub mod render;
 pub mod stages;
+pub mod sweep;
 pub mod transaction;
 
 use crate::cache::{Cache, CacheError, CacheKey, Lookup};
@@ -146,6 +147,8 @@ pub struct Context {
     pub ephemeris: EphemerisChoice,
     /// Progress bars.
     pub progress: Progress,
+    /// Samples per body of the full-model uncertainty study (`--mc-samples`).
+    pub mc_samples: u64,
 }
 
 /// Error type of section functions: any error, so sections can use `?` on their own error types.
@@ -201,6 +204,11 @@ impl Registry {
                 "discussion",
                 Section::Discussion,
                 stages::discussion::discussion_stage,
+            )
+            .with(
+                "uncertainty-mc",
+                Section::Discussion,
+                stages::uncertainty_mc::uncertainty_mc_stage,
             )
             .with(
                 "appendix-cassini-states",
@@ -348,6 +356,9 @@ pub struct RunOptions {
     pub progress: bool,
     /// Try to compile `paper.tex` to `paper.pdf` when `pdflatex` is installed.
     pub build_pdf: bool,
+    /// Samples per body of the full-model uncertainty study (`--mc-samples`, default
+    /// [`stages::uncertainty_mc::DEFAULT_MC_SAMPLES`]).
+    pub mc_samples: u64,
 }
 
 impl Default for RunOptions {
@@ -363,6 +374,7 @@ impl Default for RunOptions {
             ephemeris: EphemerisChoice::Builtin,
             progress: true,
             build_pdf: true,
+            mc_samples: stages::uncertainty_mc::DEFAULT_MC_SAMPLES,
         }
     }
 }
@@ -450,6 +462,9 @@ struct StageKeyInputs<'a> {
     /// they cannot be read (then a stage that needs them fails naming the file).
     ephemeris_contents: &'a str,
     executable: &'a str,
+    /// The study's N, for the stage of the full-model uncertainty study only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mc_samples: Option<u64>,
 }
 
 fn run_stage(
@@ -516,6 +531,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         cache,
         ephemeris: options.ephemeris.clone(),
         progress,
+        mc_samples: options.mc_samples,
     };
     lap("load inputs", None, &mut timings);
 
@@ -533,6 +549,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
             ephemeris: &context.ephemeris,
             ephemeris_contents: &ephemeris_contents,
             executable: &fingerprint,
+            mc_samples: (stage.name == "uncertainty-mc").then_some(context.mc_samples),
         };
         let key = Cache::key(stage.name, &inputs, &context.params)?;
         let (stage_artifacts, outcome) = run_stage(stage, &context, &key, options)?;

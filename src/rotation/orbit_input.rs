@@ -87,6 +87,23 @@ pub trait OrbitInput {
     }
 }
 
+/// A borrowed orbit input is an orbit input: many runs (the samples of the uncertainty study)
+/// can share one large spline without copying it.
+impl<T: OrbitInput + ?Sized> OrbitInput for &T {
+    fn span_days(&self) -> (f64, f64) {
+        (**self).span_days()
+    }
+    fn body_state(&self, t_days: f64) -> Result<BodyOrbitState, OrbitInputError> {
+        (**self).body_state(t_days)
+    }
+    fn saturn_geometry(&self, t_days: f64) -> Result<SaturnGeometry, OrbitInputError> {
+        (**self).saturn_geometry(t_days)
+    }
+    fn check_time(&self, t_days: f64) -> Result<(), OrbitInputError> {
+        (**self).check_time(t_days)
+    }
+}
+
 /// Saturn's direction and distance from the body's position relative to Saturn.
 pub fn saturn_geometry_from_position(position_km: &[f64; 3]) -> SaturnGeometry {
     let d = norm(position_km);

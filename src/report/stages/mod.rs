@@ -19,6 +19,7 @@ pub mod appendix;
 pub mod discussion;
 pub mod orbital_motion;
 pub mod rotation;
+pub mod uncertainty_mc;
 pub mod validations;
 
 use super::{Context, EphemerisChoice, SectionError};
