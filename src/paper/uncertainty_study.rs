@@ -9,10 +9,11 @@
 //! of Tiscareno et al. 2009 are 1σ), truncated at 3σ, the bound [`crate::params`] accepts
 //! ([`crate::params::OBSERVATION_AGREEMENT_SIGMAS`]); the alternative is uniform within the bar.
 //! The split normal is the default because it reads the bars as what they are (1σ, with tails):
-//! a uniform draw would claim the value cannot lie outside 1σ. A useful property follows: for a
-//! monotone response, the 16 % and 84 % quantiles of the output are the images of the ends of
-//! the 1σ bar, i.e. they are directly comparable with the paper's interval of `tab:uncert`,
-//! which is the image of the bar's ends through the linear formula.
+//! a uniform draw would claim the value cannot lie outside 1σ. For a monotone response the
+//! images of the bar's ends (the paper's interval of `tab:uncert`, through the linear formula)
+//! are quantiles of the output: with σ− ≠ σ+ the lower end holds σ−/(σ− + σ+) × 31.5 % of the
+//! mass below it (18.5 % for Epimetheus' −0.027/+0.019), the upper end 13.1 % above it; the
+//! 16/84 % quantiles of the study are therefore a little wider than the images of the bar ends.
 //!
 //! **Moments.** C/MR² of `tab:param` is kept for both bodies. Janus: (C − A)/C follows the
 //! semi-axes a, b, c (each drawn like (B − A)/C, independently, redrawn until a ≥ b ≥ c) through
@@ -875,10 +876,17 @@ mod tests {
         assert!(draws
             .iter()
             .all(|&x| x >= u.value - 3.0 * u.minus && x <= u.value + 3.0 * u.plus));
-        // 1σ ends are (close to) the 16 % and 84 % quantiles of the truncated split normal.
-        let q = quantiles_with_errors(&draws);
-        assert!((q[1].value - u.lower()).abs() < 0.002, "q16 {}", q[1].value);
-        assert!((q[3].value - u.upper()).abs() < 0.002, "q84 {}", q[3].value);
+        // Below the lower 1σ end: the lower side's share times P(1 < |z| ≤ 3)/P(|z| ≤ 3) = 0.3155.
+        let tail = draws.iter().filter(|&&x| x < u.lower()).count() as f64 / draws.len() as f64;
+        assert!(
+            (tail - 0.027 / 0.046 * 0.315_45).abs() < 0.006,
+            "lower tail {tail}"
+        );
+        let tail = draws.iter().filter(|&&x| x > u.upper()).count() as f64 / draws.len() as f64;
+        assert!(
+            (tail - 0.019 / 0.046 * 0.315_45).abs() < 0.006,
+            "upper tail {tail}"
+        );
         let mut rng = ChaCha20Rng::from_seed([4; 32]);
         assert!((0..1000)
             .map(|_| draw(&u, Sampling::Uniform, &mut rng))
@@ -924,12 +932,12 @@ mod tests {
 
     #[test]
     fn an_invalid_sample_is_a_recorded_failure() {
-        // (B − A)/C of Janus drawn up to 0.4 > (C − A)/C ≈ 0.23 gives B > C: the validation of
+        // (B − A)/C of Janus drawn up to 0.35 > (C − A)/C ≈ 0.23 gives B > C: the validation of
         // the varied parameters refuses it, and the record keeps the reason and the inputs.
         let mut params = Parameters::paper_default().unwrap();
         params.observations.janus.b_minus_a_over_c = Uncertain {
             value: 0.2,
-            plus: 0.2,
+            plus: 0.15,
             minus: 0.1,
         };
         params.validate("test").unwrap();
