@@ -56,6 +56,8 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("tab:compamplibra", Validations, "γ and ψ from equ:libfor and equ:libtid with the numerical (1) and analytical (2) T_u, beside the runs' amplitudes."),
     entry("tab:observ", Discussion, "The observed shape parameters (inputs, printed back)."),
     entry("tab:uncert", Discussion, "γ, ψ and the mean obliquity across the tab:observ error bars, by the closed formulas (equ:libfor, equ:libtid, equ:cma)."),
+    entry("text:uncertainty_mc", Discussion, "Beyond the paper: the tab:observ bars through the full model, one damped start and 9-year run on the spline of the ephemeris per sample; quantiles with their order-statistic errors."),
+    entry("fig:uncertainty_mc", Discussion, "Beyond the paper: the distribution of |γ| of Epimetheus over the full-model samples, and |γ| against (B − A)/C over equ:libfor."),
     entry("fig:errepime", Discussion, "γ of Epimetheus against (B − A)/C: equ:libfor, our models, and full-model runs."),
     entry("tab:compobserv", Discussion, "Our numerical and central values beside the observations of Tiscareno et al. (2009)."),
     entry("tab:lapla", Appendix, "Node rates of equ:omegi, equ:omegsun and equ:omegsat from the perturbers' inputs."),

@@ -455,6 +455,10 @@ pub fn run_sample<O: OrbitInput + Clone>(ctx: &StudyContext<O>, index: u64) -> S
     }
 }
 
+/// Two plateaus' amplitudes of γ farther apart than this fraction of their mean mark an
+/// unsteady libration (reported in a note).
+pub const UNSTEADY_PLATEAU_FRACTION: f64 = 0.1;
+
 /// Largest |γ| (deg) still counted as a libration about synchronism.
 pub const MAX_LIBRATION_DEG: f64 = 90.0;
 
@@ -1184,6 +1188,37 @@ pub fn uncertainty_mc_artifacts(
                  synchronous libration): {}.",
                 stats.failures.len(),
                 stats.samples,
+                list.join("; ")
+            ));
+        }
+    }
+    // Samples whose two plateaus disagree: a libration that is not a steady forced response.
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let unsteady: Vec<(u64, f64, [f64; 2])> = records[b]
+            .iter()
+            .filter_map(|r| match &r.outcome {
+                SampleOutcome::Done(o)
+                    if (o.gamma_plateaus_deg[0] - o.gamma_plateaus_deg[1]).abs()
+                        > UNSTEADY_PLATEAU_FRACTION * o.abs_gamma_deg =>
+                {
+                    Some((r.index, r.inputs.b_minus_a_over_c, o.gamma_plateaus_deg))
+                }
+                _ => None,
+            })
+            .collect();
+        if !unsteady.is_empty() {
+            let list: Vec<String> = unsteady
+                .iter()
+                .take(8)
+                .map(|(k, x, g)| format!("#{k} at (B − A)/C = {x:.4}: {:.2}° and {:.2}°", g[0], g[1]))
+                .collect();
+            art.note(format!(
+                "{}: {} successful sample(s) whose |γ| differs by more than {:.0} % between the two plateaus (kept in the \
+                 quantiles): {}. For Janus these sit near (B − A)/C = 1/12, where ω_u = n/2 (T_u twice the orbital \
+                 period): a 2:1 secondary resonance of the model that the closed formulas do not have.",
+                body.name(),
+                unsteady.len(),
+                100.0 * UNSTEADY_PLATEAU_FRACTION,
                 list.join("; ")
             ));
         }

@@ -418,6 +418,39 @@ pub fn run_shard_with_context(
 ) -> Result<(Vec<SampleRecord>, usize), SweepError> {
     use crate::paper::uncertainty_study::{run_sample, StudyContext};
     let setup = |e: &dyn std::fmt::Display| SweepError::Setup(e.to_string());
+    let (params, summary, eph) = study_inputs(params_file, cache_dir, ephemeris, definition.samples)?;
+    let spline = crate::rotation::spline_orbit::SplineOrbit::from_ephemeris(&eph, definition.body)
+        .map_err(|e| setup(&e))?;
+    let study = StudyContext::new(
+        &params,
+        definition.body,
+        &spline,
+        &summary,
+        definition.master_seed,
+        definition.sampling,
+        definition.plan,
+    )
+    .map_err(|e| setup(&e))?;
+    run_shard(dir, definition, shard, &|k| run_sample(&study, k), show_progress)
+}
+
+/// The inputs every sample shares: the parameters (`params_file`, default the built-in
+/// `data/parameters.toml`), the orbital summary of section 2 and the hourly ephemeris, through
+/// the report's cache (`cache_dir`; computed when absent).
+pub fn study_inputs(
+    params_file: Option<&Path>,
+    cache_dir: Option<&Path>,
+    ephemeris: crate::report::EphemerisChoice,
+    samples: u64,
+) -> Result<
+    (
+        crate::params::Parameters,
+        crate::paper::orbital_motion::OrbitalSummary,
+        std::sync::Arc<crate::ephemeris::SampledEphemeris>,
+    ),
+    SweepError,
+> {
+    let setup = |e: &dyn std::fmt::Display| SweepError::Setup(e.to_string());
     let params = match params_file {
         Some(path) => crate::params::Parameters::from_toml_file(path).map_err(|e| setup(&e))?,
         None => crate::params::Parameters::paper_default().map_err(|e| setup(&e))?,
@@ -431,22 +464,9 @@ pub fn run_shard_with_context(
         },
         ephemeris,
         progress: crate::report::Progress::hidden(),
-        mc_samples: definition.samples,
+        mc_samples: samples,
     };
     let summary = crate::report::stages::orbital_summary(&ctx).map_err(|e| setup(&e))?;
     let eph = crate::report::stages::hourly_ephemeris(&ctx).map_err(|e| setup(&e))?;
-    let spline = crate::rotation::spline_orbit::SplineOrbit::from_ephemeris(&eph, definition.body)
-        .map_err(|e| setup(&e))?;
-    drop(eph);
-    let study = StudyContext::new(
-        &ctx.params,
-        definition.body,
-        &spline,
-        &summary,
-        definition.master_seed,
-        definition.sampling,
-        definition.plan,
-    )
-    .map_err(|e| setup(&e))?;
-    run_shard(dir, definition, shard, &|k| run_sample(&study, k), show_progress)
+    Ok((ctx.params, summary, eph))
 }

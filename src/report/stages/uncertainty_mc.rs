@@ -129,4 +129,4 @@ pub fn uncertainty_mc_stage(ctx: &Context) -> Result<Vec<Artifact>, SectionError
 
 /// Samples per body of the report's default sweep (see the note of `text:uncertainty_mc` for
 /// what this N bounds, and the README for the cost).
-pub const DEFAULT_MC_SAMPLES: u64 = 48;
+pub const DEFAULT_MC_SAMPLES: u64 = 128;
