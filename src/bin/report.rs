@@ -128,6 +128,10 @@ struct SweepArgs {
     /// Threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// End of the final run (decimal year; default 2006.5 from 1997.5): a longer run checks that
+    /// the statistics do not depend on its length.
+    #[arg(long, value_name = "YEAR")]
+    final_end_year: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -185,7 +189,13 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
         samples: args.samples.ok_or("--samples N is required")?,
         master_seed: args.seed,
         sampling,
-        plan: janus_epimetheus::paper::uncertainty_study::StudyPlan::default(),
+        plan: {
+            let mut plan = janus_epimetheus::paper::uncertainty_study::StudyPlan::default();
+            if let Some(end) = args.final_end_year {
+                plan.final_span_years.1 = end;
+            }
+            plan
+        },
     };
     let (records, computed) = sweep::run_shard_with_context(
         &out,
