@@ -1,5 +1,13 @@
-//! Display helpers for the notebooks (issue 7): tables of regenerated values shown beside the
-//! published ones, as aligned plain text and as HTML for the evcxr kernel.
+//! Display helpers for the notebooks (issues 7 and 17): tables of regenerated values shown beside
+//! the published ones, as aligned plain text and as HTML for the evcxr kernel.
+//!
+//! [`paper_table`] shows one printed table of the paper as the report's page does: its printed
+//! shape, each cell coloured by its status, the regenerated value above the printed one and the
+//! key, deviation, tolerance and reason on hover. Its HTML is the report's own: the view
+//! ([`crate::report::paper_tables::PaperTableView`]) rendered by the report's table macro
+//! (`templates/paper_table.html.tera`, [`crate::report::paper_tables::render_table_html`]); its
+//! plain-text form (for a front end without HTML) is [`side_by_side`] followed by the reason of
+//! every cell not reproduced.
 //!
 //! Nothing here computes anything of the paper. The helpers only arrange what the report's
 //! comparison (`crate::report::compare::compare`) already produced, and the rows of an
@@ -16,6 +24,7 @@
 use crate::paper::artifact::{Artifact, Figure};
 use crate::paper::published::PublishedSet;
 use crate::report::compare::{ComparisonRow, Status};
+use crate::report::paper_tables::{render_table_html, view_of_label, PaperTableView, TABLE_CSS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -44,6 +53,10 @@ pub struct DisplayTable {
     pub header: Vec<String>,
     /// Cells, one vector per row, as many cells as `header` has names.
     pub rows: Vec<Vec<String>>,
+    /// The comparison status of each row, when the rows are comparison rows (the HTML colours
+    /// them as the report does: class `status-<status>` of `templates/paper_table.css`); empty
+    /// otherwise.
+    pub row_statuses: Vec<Status>,
 }
 
 impl DisplayTable {
@@ -53,6 +66,7 @@ impl DisplayTable {
             title: title.into(),
             header,
             rows: Vec::new(),
+            row_statuses: Vec::new(),
         }
     }
 
@@ -127,9 +141,14 @@ impl DisplayTable {
         out
     }
 
-    /// An HTML table (title as caption), every cell escaped; numeric cells right-aligned.
+    /// An HTML table (title as caption), every cell escaped; numeric cells right-aligned; rows
+    /// with a status coloured by it (the report's style sheet is then included).
     pub fn to_html(&self) -> String {
-        let mut out = String::from("<table style=\"border-collapse:collapse;font-size:90%\">");
+        let mut out = String::new();
+        if !self.row_statuses.is_empty() {
+            let _ = write!(out, "<style>{TABLE_CSS}</style>");
+        }
+        out.push_str("<table style=\"border-collapse:collapse;font-size:90%\">");
         if !self.title.is_empty() {
             let _ = write!(
                 out,
@@ -146,8 +165,13 @@ impl DisplayTable {
             );
         }
         out.push_str("</tr></thead><tbody>");
-        for row in &self.rows {
-            out.push_str("<tr>");
+        for (index, row) in self.rows.iter().enumerate() {
+            match self.row_statuses.get(index) {
+                Some(status) => {
+                    let _ = write!(out, "<tr class=\"status-{}\">", status.as_str());
+                }
+                None => out.push_str("<tr>"),
+            }
             for cell in row {
                 let align = if looks_numeric(cell) { "right" } else { "left" };
                 let _ = write!(
@@ -181,16 +205,60 @@ impl std::fmt::Display for DisplayTable {
     }
 }
 
-/// An SVG picture, shown inline by evcxr (`image/svg+xml`).
+/// An SVG picture, shown inline by evcxr.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SvgImage {
-    /// The SVG document.
+    /// The SVG document, at the report's size (`width` and `height` in pixels, and a `viewBox`).
     pub svg: String,
+    /// The widest the notebook shows it, in CSS pixels ([`notebook_width_px`]).
+    pub max_width_px: u32,
 }
 
+/// The widest a figure `natural_width_px` wide (the report's size) is shown in a notebook: a
+/// figure of one panel column is drawn 560 px wide, with 10 px text, and is shown at up to
+/// [`NOTEBOOK_MIN_FIGURE_WIDTH_PX`] so that its text reads at a notebook's font size; a wider
+/// one at its own size. In a narrower column both shrink to the column's width (never wider).
+pub fn notebook_width_px(natural_width_px: u32) -> u32 {
+    natural_width_px.max(NOTEBOOK_MIN_FIGURE_WIDTH_PX)
+}
+
+/// The width up to which a one-column figure is enlarged in a notebook (about 1.3 × the report's
+/// 560 px panel: the panel's 10 px text then reads as 13 px).
+pub const NOTEBOOK_MIN_FIGURE_WIDTH_PX: u32 = 720;
+
 impl SvgImage {
-    /// The evcxr display protocol: the SVG document on standard output.
+    /// The picture scaled to the width of the output column (at most [`Self::max_width_px`]),
+    /// keeping its proportions: the SVG inline in an HTML block, its own `width` and `height`
+    /// replaced by the block's width (the `viewBox` keeps the drawing's coordinates).
+    pub fn to_html(&self) -> String {
+        let responsive = match self.svg.find('>') {
+            Some(end) if self.svg.starts_with("<svg") => {
+                let open_tag = &self.svg[..end];
+                let kept: Vec<&str> = split_attributes(open_tag)
+                    .into_iter()
+                    .filter(|a| !a.starts_with("width=") && !a.starts_with("height="))
+                    .collect();
+                format!(
+                    "{} width=\"100%\" style=\"height:auto;display:block\"{}",
+                    kept.join(" "),
+                    &self.svg[end..]
+                )
+            }
+            _ => self.svg.clone(),
+        };
+        format!(
+            "<div style=\"max-width:{}px;width:100%\">{responsive}</div>",
+            self.max_width_px
+        )
+    }
+
+    /// The evcxr display protocol: the scaled HTML block, and the SVG document at its own size
+    /// for a front end that shows pictures but not HTML.
     pub fn evcxr_display(&self) {
+        println!(
+            "EVCXR_BEGIN_CONTENT text/html\n{}\nEVCXR_END_CONTENT",
+            self.to_html()
+        );
         println!(
             "EVCXR_BEGIN_CONTENT image/svg+xml\n{}\nEVCXR_END_CONTENT",
             self.svg
@@ -198,11 +266,36 @@ impl SvgImage {
     }
 }
 
+/// The parts of an opening tag separated by spaces outside quotes (`<svg`, `width="1"`, ...).
+fn split_attributes(tag: &str) -> Vec<&str> {
+    let mut parts = Vec::new();
+    let (mut start, mut quoted) = (0, false);
+    for (i, c) in tag.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            ' ' if !quoted => {
+                if i > start {
+                    parts.push(&tag[start..i]);
+                }
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if start < tag.len() {
+        parts.push(&tag[start..]);
+    }
+    parts
+}
+
 /// Figure data drawn by the report's own renderer (`report::plots::render_svg`, with the font
-/// shipped in `assets/`), so that a notebook's figure looks like the report's.
+/// shipped in `assets/`), so that a notebook's figure looks like the report's; shown at the
+/// width of [`notebook_width_px`].
 pub fn figure_svg(label: &str, figure: &Figure) -> Result<SvgImage, crate::report::plots::PlotError> {
+    let (width, _) = crate::report::plots::svg_size_px(figure);
     Ok(SvgImage {
         svg: crate::report::plots::render_svg(label, figure)?,
+        max_width_px: notebook_width_px(width),
     })
 }
 
@@ -307,6 +400,7 @@ pub fn comparison_table(
             r.status.as_str().into(),
             crate::report::render::reason_text(r),
         ]);
+        table.row_statuses.push(r.status);
     }
     table
 }
@@ -382,6 +476,73 @@ pub fn side_by_side(
     Ok(out)
 }
 
+/// One printed table of the paper as the report shows it, for a notebook cell: evcxr shows its
+/// HTML (the report's markup and style) and keeps its plain text for front ends without HTML.
+#[derive(Debug, Clone)]
+pub struct PaperTable {
+    /// The report's view of the table (what the HTML shows).
+    pub view: PaperTableView,
+    /// The plain-text form: the cells side by side ([`side_by_side`]), then the reason of every
+    /// cell that is not reproduced.
+    pub text: String,
+}
+
+impl PaperTable {
+    /// The table as the report's page shows it, with its style, as one HTML fragment.
+    pub fn to_html(&self) -> Result<String, crate::report::paper_tables::TableTemplateError> {
+        render_table_html(&self.view)
+    }
+
+    /// The evcxr display protocol: plain text, then the HTML. A template error (a fault of the
+    /// crate, not of the notebook) goes to standard error, where the notebook runner sees it.
+    pub fn evcxr_display(&self) {
+        println!("EVCXR_BEGIN_CONTENT text/plain\n{}EVCXR_END_CONTENT", self.text);
+        match self.to_html() {
+            Ok(html) => println!("EVCXR_BEGIN_CONTENT text/html\n{html}\nEVCXR_END_CONTENT"),
+            Err(e) => eprintln!("{e}"),
+        }
+    }
+}
+
+impl std::fmt::Display for PaperTable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// The published table (or passage of the text, `text:<topic>`) `label` in its printed shape,
+/// with the comparison `rows` of its cells: the report's view of it ([`view_of_label`]) and its
+/// plain-text form.
+pub fn paper_table(
+    label: &str,
+    rows: &[ComparisonRow],
+    published: &PublishedSet,
+) -> Result<PaperTable, DisplayError> {
+    let view = view_of_label(label, published, rows, None)
+        .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
+    let of_label = rows_of_labels(rows, &[label]);
+    let mut text = match side_by_side(label, rows, published) {
+        Ok(table) => table.to_text(),
+        // The numbers of a passage of the text are not one published table: one line per number.
+        Err(DisplayError::UnknownLabel { .. }) => {
+            comparison_table(format!("{label}: {}", view.title), &of_label, published).to_text()
+        }
+        Err(e) => return Err(e),
+    };
+    let _ = writeln!(text, "{}", status_counts_text(&of_label).trim_end());
+    for r in of_label.iter().filter(|r| r.status != Status::Reproduced) {
+        let reason = crate::report::render::reason_text(r);
+        let _ = writeln!(
+            text,
+            "  {} ({}){}{reason}",
+            r.key,
+            r.status.as_str(),
+            if reason.is_empty() { "" } else { ": " }
+        );
+    }
+    Ok(PaperTable { view, text })
+}
+
 /// The rows of an artifact's own table (for CSV export and display), when it has one.
 pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
     let rows = artifact.table.as_ref()?;
@@ -389,6 +550,7 @@ pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
         title: format!("{}: {}", artifact.label, artifact.title),
         header: rows.header.clone(),
         rows: rows.rows.clone(),
+        row_statuses: Vec::new(),
     })
 }
 
@@ -521,6 +683,56 @@ reason = "a synthetic period tolerance of 1e-3"
     }
 
     #[test]
+    fn paper_table_shows_the_reports_cells_with_status_reason_and_printed_value() {
+        let (_dir, set) = synthetic_set();
+        let rows = synthetic_rows(&set);
+        let table = paper_table("tab:synthetic", &rows, &set).unwrap();
+        let html = table.to_html().unwrap();
+        // The report's markup and style: one coloured cell per printed value, in printed rows.
+        assert!(html.contains("<style>") && html.contains(".status-deviates {"));
+        assert!(html.contains("<table class=\"paper\">"));
+        assert_eq!(html.matches("<td class=\"cell status-reproduced").count(), 2);
+        assert_eq!(html.matches("<td class=\"cell status-deviates").count(), 1);
+        assert_eq!(html.matches("<tbody>").count(), 1);
+        assert_eq!(
+            html.split("<tbody>").nth(1).unwrap().matches("<tr>").count(),
+            2,
+            "two printed rows"
+        );
+        // The regenerated value above the printed one; the reason on hover (title attribute).
+        assert!(
+            html.contains("<span class=\"regen\">5.00×10^-3</span><span class=\"printed\">4.5×10^-3</span>")
+        );
+        let deviating = html.split("status-deviates\"").nth(1).unwrap();
+        // (Tera's HTML escaping writes `/` as `&#x2F;`, which the browser reads back.)
+        let title = deviating
+            .split("title=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .replace("&#x2F;", "/");
+        assert!(
+            title.contains("tab:synthetic/1,0/amplitude") && title.contains("synthetic deviation"),
+            "{title}"
+        );
+        // No CSV link outside the report's folder.
+        assert!(!html.contains(".csv"));
+        // Plain text: the cells side by side, then the reason of the cell not reproduced.
+        assert!(table
+            .text
+            .starts_with(&side_by_side("tab:synthetic", &rows, &set).unwrap().to_text()));
+        assert!(table
+            .text
+            .contains("tab:synthetic/1,0/amplitude (deviates): synthetic deviation"));
+        assert!(matches!(
+            paper_table("tab:absent", &rows, &set),
+            Err(DisplayError::UnknownLabel { .. })
+        ));
+    }
+
+    #[test]
     fn comparison_table_and_counts_agree_with_the_statuses() {
         let (_dir, set) = synthetic_set();
         let rows = synthetic_rows(&set);
@@ -531,6 +743,10 @@ reason = "a synthetic period tolerance of 1e-3"
         assert_eq!(statuses.iter().filter(|s| **s == "deviates").count(), 1);
         let deviating = table.rows.iter().find(|r| r[6] == "deviates").unwrap();
         assert_eq!(deviating[7], "synthetic deviation");
+        // Each row coloured by its status in HTML.
+        let html = table.to_html();
+        assert_eq!(html.matches("<tr class=\"status-reproduced\">").count(), 2);
+        assert_eq!(html.matches("<tr class=\"status-deviates\">").count(), 1);
         let counts = status_counts_text(&rows);
         assert!(counts.starts_with("3 published values compared"));
         assert!(
@@ -611,6 +827,23 @@ reason = "a synthetic period tolerance of 1e-3"
             2,
             "one caption per panel"
         );
+        // In a notebook: two panel columns (1120 px) at most at their own width, scaled down to
+        // a narrower column with their proportions (viewBox kept, fixed size dropped).
+        assert_eq!(image.max_width_px, w);
+        let html = image.to_html();
+        assert!(html.starts_with(&format!("<div style=\"max-width:{w}px;width:100%\"><svg")));
+        let open_tag =
+            &html[html.find("<svg").unwrap()..][..html[html.find("<svg").unwrap()..].find('>').unwrap()];
+        assert!(
+            open_tag.contains(&format!("viewBox=\"0 0 {w} {h}\""))
+                && open_tag.contains("width=\"100%\"")
+                && !open_tag.contains(&format!("width=\"{w}\""))
+                && !open_tag.contains("height=\""),
+            "{open_tag}"
+        );
+        // One panel column (560 px) is enlarged to read at a notebook's font size.
+        assert_eq!(notebook_width_px(560), NOTEBOOK_MIN_FIGURE_WIDTH_PX);
+        assert!(NOTEBOOK_MIN_FIGURE_WIDTH_PX > crate::report::plots::PANEL_WIDTH_PX);
         let empty = Figure {
             panels: vec![],
             columns: 1,

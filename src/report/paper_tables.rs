@@ -2,14 +2,109 @@
 //! printed (term tables keep their N and the integer columns of their combination), each
 //! numeric cell holding the regenerated value rounded like the printed one, the printed value,
 //! the cell's status and a tooltip (key, deviation, tolerance, reason). Typed view data only:
-//! the layout lives in `templates/`.
+//! the layout lives in `templates/`: `paper_table.html.tera` (one Tera macro per table, cell,
+//! counts) styled by `paper_table.css`, shared by the report's page and by the notebooks
+//! ([`render_table_html`], through `notebook_table.html.tera`).
 
 use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
 use crate::paper::artifact::Artifact;
-use crate::paper::published::{PublishedTable, PublishedValue};
+use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
 use serde::Serialize;
 use std::collections::HashMap;
+
+/// The shared table macros (`{% import "paper_table.html" as paper %}`).
+pub const TABLE_TEMPLATE: &str = include_str!("../../templates/paper_table.html.tera");
+/// The style of the shared tables (`{% include "paper_table.css" %}`).
+pub const TABLE_CSS: &str = include_str!("../../templates/paper_table.css");
+/// One table on its own with its style, as a notebook shows it.
+pub const NOTEBOOK_TABLE_TEMPLATE: &str = include_str!("../../templates/notebook_table.html.tera");
+
+/// A template of this module that Tera refused or failed to render (file and Tera's message
+/// with its causes).
+#[derive(Debug, thiserror::Error)]
+#[error("template {template}: {message}")]
+pub struct TableTemplateError {
+    pub template: &'static str,
+    pub message: String,
+}
+
+/// Tera's error with its causes (the cause says which variable or line failed).
+pub(crate) fn tera_error_chain(error: &tera::Error) -> String {
+    let mut message = error.to_string();
+    let mut source = std::error::Error::source(error);
+    while let Some(s) = source {
+        message.push_str(": ");
+        message.push_str(&s.to_string());
+        source = s.source();
+    }
+    message
+}
+
+/// Adds the shared table partials (`paper_table.html`, `paper_table.css`) to a Tera engine;
+/// a template that imports or includes them must be added after.
+pub fn add_table_partials(tera: &mut tera::Tera) -> Result<(), TableTemplateError> {
+    tera.add_raw_templates([
+        ("paper_table.html", TABLE_TEMPLATE),
+        ("paper_table.css", TABLE_CSS),
+    ])
+    .map_err(|e| TableTemplateError {
+        template: "templates/paper_table.html.tera",
+        message: tera_error_chain(&e),
+    })
+}
+
+/// One table as a self-contained HTML fragment (its style included): the report's own markup,
+/// for a notebook's output cell.
+pub fn render_table_html(view: &PaperTableView) -> Result<String, TableTemplateError> {
+    const FILE: &str = "templates/notebook_table.html.tera";
+    let fail = |e: tera::Error| TableTemplateError {
+        template: FILE,
+        message: tera_error_chain(&e),
+    };
+    let mut tera = tera::Tera::default();
+    add_table_partials(&mut tera)?;
+    tera.add_raw_template("notebook_table.html", NOTEBOOK_TABLE_TEMPLATE)
+        .map_err(fail)?;
+    let mut context = tera::Context::new();
+    context.insert("t", view);
+    tera.render("notebook_table.html", &context).map_err(fail)
+}
+
+/// The view of one label as the report builds it: the published values whose key falls under
+/// `label` (a table, or the numbers of one passage of the text, `text:<topic>`), the title and
+/// the catalog's caption, each cell's comparison and the artifact's notes. `None` when nothing
+/// published has this label. The CSV link is left out (`csv_file` empty): outside the report
+/// folder there is no file to point to.
+pub fn view_of_label(
+    label: &str,
+    published: &PublishedSet,
+    rows: &[ComparisonRow],
+    artifact: Option<&Artifact>,
+) -> Option<PaperTableView> {
+    let under_label = |v: &&PublishedValue| crate::report::display_label(&v.key) == label;
+    let table = published
+        .tables()
+        .iter()
+        .find(|t| t.values.iter().any(|v| under_label(&v)))?;
+    let values: Vec<&PublishedValue> = published
+        .tables()
+        .iter()
+        .flat_map(|t| t.values.iter())
+        .filter(under_label)
+        .collect();
+    let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
+    let title = match label.strip_prefix("text:") {
+        Some(topic) => format!("Numbers of the text: {topic}"),
+        None => table.title.clone(),
+    };
+    let caption = crate::paper::catalog::entry_of(label)
+        .map(|e| e.caption)
+        .unwrap_or("Beyond the paper.");
+    let mut view = paper_table_view(label, &title, caption, table, &values, &rows_by_key, artifact);
+    view.csv_file = String::new();
+    Some(view)
+}
 
 pub use crate::paper::published::printed_decimals;
 

@@ -587,6 +587,10 @@ fn latex_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::
 
 fn template_engine() -> Result<tera::Tera, RenderError> {
     let mut tera = tera::Tera::default();
+    super::paper_tables::add_table_partials(&mut tera).map_err(|e| RenderError::Template {
+        template: e.template,
+        message: e.message,
+    })?;
     tera.add_raw_template("index.html", INDEX_TEMPLATE)
         .map_err(|e| RenderError::Template {
             template: "templates/index.html.tera",
