@@ -7,7 +7,9 @@
 #     `evcxr_jupyter --install` (registers the `rust` kernel);
 #   - Jupyter and nbconvert from PyPI.
 #
-# Executed copies and per-notebook logs and timings go to target/notebooks-run/.
+# Executed copies and per-notebook logs and timings go to target/notebooks-run/. `R-results.ipynb` reads the
+# report's report/results.json (written by `report --check` before this step) and is the one notebook that
+# enables the library's `polars` feature; the shared evcxr build folder (target/evcxr) builds polars once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -26,4 +28,8 @@ if ! python3 -m jupyter kernelspec list 2>/dev/null | grep -qE '^\s*rust\s'; the
 fi
 echo "notebooks: set-up took $(( $(date +%s) - step_start )) s"
 
+if [ ! -s report/results.json ]; then
+    echo "notebooks: report/results.json is missing (R-results.ipynb reads it); run the report first" >&2
+    exit 1
+fi
 notebooks/run-all --out target/notebooks-run

@@ -20,6 +20,8 @@ pub mod naff;
 pub mod notebook;
 pub mod paper;
 pub mod params;
+#[cfg(feature = "polars")]
+pub mod polars_frames;
 pub mod report;
 pub mod rotation;
 pub mod units;

@@ -18,9 +18,12 @@ use std::path::{Path, PathBuf};
 
 /// The line that loads the library in every notebook's parameter cell.
 const LIBRARY_DEP_LINE: &str = r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }"#;
+/// The same with the library's `polars` feature (the results notebook, `R-results.ipynb`, only).
+const LIBRARY_POLARS_DEP_LINE: &str =
+    r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus", features = ["polars"] }"#;
 
 /// The notebooks issue 7 asks for, one per section of the paper.
-const EXPECTED_NOTEBOOKS: [&str; 9] = [
+const EXPECTED_NOTEBOOKS: [&str; 10] = [
     "02-orbital-motion.ipynb",
     "03-rotation-model.ipynb",
     "03-rotation-results.ipynb",
@@ -30,6 +33,7 @@ const EXPECTED_NOTEBOOKS: [&str; 9] = [
     "B-cassini-states.ipynb",
     "C-obliquity-free-librations.ipynb",
     "S-supplemental-tables.ipynb",
+    "R-results.ipynb",
 ];
 
 /// What the checker extracts from a valid notebook.
@@ -147,7 +151,10 @@ fn check_notebook(text: &str) -> Result<NotebookSummary, Vec<String>> {
                 }
                 if !first_code_seen {
                     first_code_seen = true;
-                    if !source.lines().any(|line| line.trim() == LIBRARY_DEP_LINE) {
+                    if !source
+                        .lines()
+                        .any(|line| line.trim() == LIBRARY_DEP_LINE || line.trim() == LIBRARY_POLARS_DEP_LINE)
+                    {
                         problems.push(format!("first code cell (cell {index}) does not load the library with `{LIBRARY_DEP_LINE}`"));
                     }
                     if !source.lines().any(|line| line.trim_start().starts_with("let ")) {

@@ -138,6 +138,10 @@ pub enum Regenerated<'a> {
     Quoted { source: &'a str },
 }
 
+/// How the print note of a phase judged modulo 180° ends (a negative amplitude printed with a
+/// phase that already holds the half turn); `results.json` readers select these rows by it.
+pub const MODULO_HALF_TURN_NOTE: &str = "judged modulo 180°";
+
 fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
     let p = cell.published;
     ComparisonRow {
@@ -155,7 +159,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
         print_inconsistency: match cell.print_check {
             PrintCheck::Consistent => None,
             PrintCheck::HalfTurnTwice { implied_deg } => Some(format!(
-                "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); judged modulo 180°",
+                "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); {MODULO_HALF_TURN_NOTE}",
                 wrap_deg(*implied_deg)
             )),
             PrintCheck::Contradicts { text, .. } => Some(text.clone()),

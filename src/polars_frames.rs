@@ -1,0 +1,375 @@
+//! polars DataFrames of the comparison (cargo feature `polars`, issue 17), for notebooks that
+//! question the results as a reviewer would.
+//!
+//! - [`results_frame`]: one row per published value of a `results.json`
+//!   ([`crate::comparison::golden::ResultsFile`]): label, row, column, unit, the published and the
+//!   regenerated value, the deviation (absolute and relative), the tolerance, its class, the
+//!   status, the reason, plus the body the cell belongs to and whether the paper's phase is judged
+//!   modulo 180° (a negative amplitude printed with a phase that already holds the half turn);
+//! - [`paper_table_frame`]: one printed table of the paper in its printed shape: one line per
+//!   printed row (term tables: N and the integer combination, one column per proper mode), and
+//!   for each printed column the regenerated value, the printed one and the status;
+//! - [`deviations_by_table`]: per label, how many cells are judged and deviate, and the largest
+//!   relative deviation, largest first;
+//! - [`frame_table`]: a DataFrame shown as the notebooks show tables (HTML with the report's
+//!   status colours when it has a `status` column, and aligned text).
+//!
+//! Nothing is computed here: the frames rearrange the comparison rows the report wrote. polars is
+//! built with `default-features = false` and only `fmt` (see Cargo.toml); the crate re-exports it
+//! ([`polars`]), so a notebook uses the same build.
+
+pub use polars;
+
+use crate::comparison::golden::ResultsFile;
+use crate::comparison::{judge::MODULO_HALF_TURN_NOTE, ComparisonRow, Status};
+use crate::notebook::DisplayTable;
+use crate::paper::published::{PublishedSet, PublishedValue};
+use crate::params::Body;
+use polars::prelude::*;
+use std::path::Path;
+
+/// Errors of reading a results file into a frame.
+#[derive(Debug, thiserror::Error)]
+pub enum FramesError {
+    #[error("{}: cannot read the results file: {source} (run `cargo run --release --bin report` first to write report/results.json)", path.display())]
+    Read {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: not a results file: {source}", path.display())]
+    Parse {
+        path: std::path::PathBuf,
+        source: serde_json::Error,
+    },
+    #[error("no published table has the label `{label}`")]
+    UnknownLabel { label: String },
+    #[error(transparent)]
+    Polars(#[from] PolarsError),
+}
+
+/// Reads a `results.json` (the report's, or the golden snapshot `tests/golden/results.json`).
+pub fn read_results(path: impl AsRef<Path>) -> Result<ResultsFile, FramesError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|source| FramesError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|source| FramesError::Parse {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The body a result belongs to: named at the head of its row (`Janus:T_u`), else by its table
+/// (the paper's labels end in `jan` for Janus, `epi`/`epim` for Epimetheus: `tab:longijan`,
+/// `tab:smaepim`); `None` for a value of the pair or of neither.
+pub fn body_of(label: &str, row: &str) -> Option<Body> {
+    if let Some((head, _)) = row.split_once(':') {
+        for body in [Body::Janus, Body::Epimetheus] {
+            if head.eq_ignore_ascii_case(body.name()) {
+                return Some(body);
+            }
+        }
+    }
+    let name = label.split_once(':').map_or(label, |(_, n)| n);
+    if name.ends_with("jan") {
+        Some(Body::Janus)
+    } else if name.ends_with("epi") || name.ends_with("epim") {
+        Some(Body::Epimetheus)
+    } else {
+        None
+    }
+}
+
+/// Whether the paper's phase of this row is judged modulo 180° (its print check found a negative
+/// amplitude printed with a phase that already holds the half turn).
+pub fn judged_modulo_half_turn(row: &ComparisonRow) -> bool {
+    row.key.column == "phase"
+        && row
+            .print_inconsistency
+            .as_deref()
+            .is_some_and(|p| p.ends_with(MODULO_HALF_TURN_NOTE))
+}
+
+/// One row per published value of `results`, in its order. Columns: `label`, `row`, `column`,
+/// `unit`, `published`, `regenerated` (null when not regenerated), `deviation` (regenerated −
+/// published, in `unit`; phases wrapped), `rel_deviation`, `abs_rel_deviation`, `tolerance`,
+/// `class` (must, should, info), `status` (reproduced, deviates, missing, quoted), `reason` (null
+/// when none), `print_inconsistency`, `body` (Janus, Epimetheus or null), `phase_modulo_180`.
+pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
+    let rows = &results.results;
+    let text = |f: &dyn Fn(&ComparisonRow) -> String| rows.iter().map(f).collect::<Vec<String>>();
+    let number = |f: &dyn Fn(&ComparisonRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<Option<f64>>>();
+    let optional_text = |f: &dyn Fn(&ComparisonRow) -> Option<String>| rows.iter().map(f).collect::<Vec<_>>();
+    DataFrame::new_infer_height(vec![
+        Column::new("label".into(), text(&|r| r.key.label.clone())),
+        Column::new("row".into(), text(&|r| r.key.row.clone())),
+        Column::new("column".into(), text(&|r| r.key.column.clone())),
+        Column::new("unit".into(), text(&|r| r.unit.clone())),
+        Column::new("published".into(), number(&|r| Some(r.published))),
+        Column::new("regenerated".into(), number(&|r| r.value)),
+        Column::new("deviation".into(), number(&|r| r.abs_dev)),
+        Column::new("rel_deviation".into(), number(&|r| r.rel_dev)),
+        Column::new("abs_rel_deviation".into(), number(&|r| r.rel_dev.map(f64::abs))),
+        Column::new("tolerance".into(), text(&|r| r.tolerance.clone())),
+        Column::new("class".into(), text(&|r| r.class.to_string())),
+        Column::new("status".into(), text(&|r| r.status.as_str().to_string())),
+        Column::new(
+            "reason".into(),
+            optional_text(&|r| Some(crate::report::render::reason_text(r)).filter(|t| !t.is_empty())),
+        ),
+        Column::new(
+            "print_inconsistency".into(),
+            optional_text(&|r| r.print_inconsistency.clone()),
+        ),
+        Column::new(
+            "body".into(),
+            optional_text(&|r| body_of(&r.key.label, &r.key.row).map(|b| b.name().to_string())),
+        ),
+        Column::new(
+            "phase_modulo_180".into(),
+            rows.iter().map(judged_modulo_half_turn).collect::<Vec<bool>>(),
+        ),
+    ])
+}
+
+/// Per label: `values` (published values), `judged` (reproduced or deviating), `deviates`, and
+/// `max_abs_rel_deviation` over the judged cells; sorted by `deviates`, then by the largest
+/// deviation, both descending. `frame` is a [`results_frame`].
+pub fn deviations_by_table(frame: &DataFrame) -> PolarsResult<DataFrame> {
+    let status = frame.column("status")?.str()?;
+    let deviates = status.equal("deviates");
+    let judged = &deviates | &status.equal("reproduced");
+    let count = |mask: &BooleanChunked| {
+        mask.iter()
+            .map(|m| u32::from(m == Some(true)))
+            .collect::<Vec<u32>>()
+    };
+    let judged_deviation: Vec<Option<f64>> = frame
+        .column("abs_rel_deviation")?
+        .f64()?
+        .iter()
+        .zip(judged.iter())
+        .map(|(d, j)| d.filter(|_| j == Some(true)))
+        .collect();
+    let work = DataFrame::new_infer_height(vec![
+        frame.column("label")?.clone(),
+        Column::new("values".into(), vec![1u32; frame.height()]),
+        Column::new("judged".into(), count(&judged)),
+        Column::new("deviates".into(), count(&deviates)),
+        Column::new("max_abs_rel_deviation".into(), judged_deviation),
+    ])?;
+    // The eager aggregations are deprecated in favour of the lazy API, which this build leaves out
+    // (its dozen further crates); for a few hundred rows they are what is needed.
+    #[allow(deprecated)]
+    let (sums, maxima) = (
+        work.group_by_stable(["label"])?
+            .select(["values", "judged", "deviates"])
+            .sum()?,
+        work.group_by_stable(["label"])?
+            .select(["max_abs_rel_deviation"])
+            .max()?,
+    );
+    let mut out = DataFrame::new_infer_height(vec![
+        sums.column("label")?.clone(),
+        sums.column("values_sum")?.clone().with_name("values".into()),
+        sums.column("judged_sum")?.clone().with_name("judged".into()),
+        sums.column("deviates_sum")?.clone().with_name("deviates".into()),
+        maxima
+            .column("max_abs_rel_deviation_max")?
+            .clone()
+            .with_name("max_abs_rel_deviation".into()),
+    ])?;
+    out.sort_in_place(
+        ["deviates", "max_abs_rel_deviation"],
+        SortMultipleOptions::default()
+            .with_order_descending(true)
+            .with_nulls_last(true),
+    )?;
+    Ok(out)
+}
+
+/// The rows of `frame` whose string column `name` equals `value`.
+pub fn rows_where(frame: &DataFrame, name: &str, value: &str) -> PolarsResult<DataFrame> {
+    let mask = frame.column(name)?.str()?.equal(value);
+    frame.filter(&mask)
+}
+
+/// The rows of `frame` whose boolean column `name` is true.
+pub fn rows_flagged(frame: &DataFrame, name: &str) -> PolarsResult<DataFrame> {
+    let mask = frame.column(name)?.bool()?.clone();
+    frame.filter(&mask)
+}
+
+/// One printed table in its printed shape. Lead columns: `N` and one integer column per proper
+/// mode of the combination (term tables), or `row`; then for each printed column `c`: `c` (the
+/// regenerated value in the printed unit, null when not regenerated), `c paper` (the printed
+/// value) and `c status`. `rows` are the comparison rows (e.g. `results.results`).
+pub fn paper_table_frame(
+    label: &str,
+    rows: &[ComparisonRow],
+    published: &PublishedSet,
+) -> Result<DataFrame, FramesError> {
+    let under_label = |v: &&PublishedValue| crate::report::display_label(&v.key) == label;
+    let table = published
+        .tables()
+        .iter()
+        .find(|t| t.values.iter().any(|v| under_label(&v)))
+        .ok_or_else(|| FramesError::UnknownLabel { label: label.into() })?;
+    let values: Vec<&PublishedValue> = published
+        .tables()
+        .iter()
+        .flat_map(|t| t.values.iter())
+        .filter(under_label)
+        .collect();
+    let (mut row_names, mut columns): (Vec<&str>, Vec<&str>) = (vec![], vec![]);
+    for v in &values {
+        if !row_names.contains(&v.row.as_str()) {
+            row_names.push(&v.row);
+        }
+        if !columns.contains(&v.column.as_str()) {
+            columns.push(&v.column);
+        }
+    }
+    let by_key: std::collections::HashMap<String, &ComparisonRow> =
+        rows.iter().map(|r| (r.key.to_string(), r)).collect();
+    let cell = |row: &str, column: &str| values.iter().find(|v| v.row == row && v.column == column);
+    let mut out: Vec<Column> = vec![];
+    let modes = table.combination.clone().unwrap_or_default();
+    if table.is_term_table() && !label.starts_with("text:") {
+        let n: Vec<Option<i64>> = row_names
+            .iter()
+            .map(|r| {
+                values
+                    .iter()
+                    .find(|v| v.row == *r)
+                    .and_then(|v| v.n)
+                    .map(|n| n as i64)
+            })
+            .collect();
+        out.push(Column::new("N".into(), n));
+        for (index, mode) in modes.iter().enumerate() {
+            let multipliers: Vec<Option<i64>> = row_names
+                .iter()
+                .map(|r| r.split(',').nth(index).and_then(|k| k.trim().parse().ok()))
+                .collect();
+            out.push(Column::new(mode.as_str().into(), multipliers));
+        }
+    } else {
+        out.push(Column::new(
+            "row".into(),
+            row_names.iter().map(|r| r.to_string()).collect::<Vec<_>>(),
+        ));
+    }
+    for column in &columns {
+        let unit = values
+            .iter()
+            .find(|v| v.column == *column)
+            .map_or("", |v| v.unit.as_str());
+        let (mut regenerated, mut paper, mut status) = (vec![], vec![], vec![]);
+        for row in &row_names {
+            let printed = cell(row, column);
+            let compared = printed.and_then(|p| by_key.get(p.key.as_str()));
+            regenerated.push(compared.and_then(|r| r.value));
+            paper.push(printed.map(|p| p.value));
+            status.push(printed.map(|_| {
+                compared
+                    .map_or(Status::Missing, |r| r.status)
+                    .as_str()
+                    .to_string()
+            }));
+        }
+        let name = if unit.is_empty() || unit == "unprinted" {
+            column.to_string()
+        } else {
+            format!("{column} ({unit})")
+        };
+        out.push(Column::new(name.as_str().into(), regenerated));
+        out.push(Column::new(format!("{column} paper").as_str().into(), paper));
+        out.push(Column::new(format!("{column} status").as_str().into(), status));
+    }
+    Ok(DataFrame::new_infer_height(out)?)
+}
+
+/// A frame as a notebook table (HTML and aligned text, every row, every column): cells as polars
+/// prints them (nulls as `—`), rows coloured by their status when the frame has a `status`
+/// column.
+pub fn frame_table(title: impl Into<String>, frame: &DataFrame) -> PolarsResult<DisplayTable> {
+    let header: Vec<String> = frame.get_column_names().iter().map(|n| n.to_string()).collect();
+    let mut table = DisplayTable::new(title, header);
+    for index in 0..frame.height() {
+        let mut cells = vec![];
+        for column in frame.columns() {
+            let value = column.get(index)?;
+            cells.push(match value {
+                AnyValue::Null => "—".to_string(),
+                AnyValue::String(s) => s.to_string(),
+                AnyValue::StringOwned(s) => s.to_string(),
+                AnyValue::Float64(x) => crate::notebook::format_significant(x, 7),
+                other => other.to_string(),
+            });
+        }
+        table.rows.push(cells);
+    }
+    if let Ok(status) = frame.column("status").and_then(|c| c.str().cloned()) {
+        table.row_statuses = status
+            .iter()
+            .map(|s| match s {
+                Some("reproduced") => Status::Reproduced,
+                Some("deviates") => Status::Deviates,
+                Some("quoted") => Status::Quoted,
+                _ => Status::Missing,
+            })
+            .collect();
+    }
+    Ok(table)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn golden() -> ResultsFile {
+        read_results(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/results.json")).unwrap()
+    }
+
+    #[test]
+    fn results_frame_has_one_row_per_published_value_with_its_judgement() {
+        let results = golden();
+        let frame = results_frame(&results).unwrap();
+        assert_eq!(frame.height(), results.results.len());
+        let deviating = rows_where(&frame, "status", "deviates").unwrap();
+        let expected = results
+            .results
+            .iter()
+            .filter(|r| r.status == Status::Deviates)
+            .count();
+        assert_eq!(deviating.height(), expected);
+        let halves = rows_flagged(&frame, "phase_modulo_180").unwrap();
+        assert!(halves.height() > 0);
+        assert!(halves
+            .column("column")
+            .unwrap()
+            .str()
+            .unwrap()
+            .iter()
+            .all(|c| c == Some("phase")));
+        assert_eq!(body_of("tab:longijan", "1,0,0"), Some(Body::Janus));
+        assert_eq!(body_of("tab:smaepim", "1,0,0"), Some(Body::Epimetheus));
+        assert_eq!(
+            body_of("tab:companafrek", "Epimetheus:T_u"),
+            Some(Body::Epimetheus)
+        );
+        assert_eq!(body_of("tab:propmod", "phi"), None);
+        let by_table = deviations_by_table(&frame).unwrap();
+        let total: u32 = by_table
+            .column("deviates")
+            .unwrap()
+            .u32()
+            .unwrap()
+            .iter()
+            .flatten()
+            .sum();
+        assert_eq!(total as usize, expected);
+    }
+}
