@@ -25,6 +25,7 @@ use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;
+use janus_epimetheus::report::Progress;
 use janus_epimetheus::units::SECONDS_PER_DAY;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -79,6 +80,33 @@ fn load_fit(args: &Args) -> Result<FitResult, String> {
     }
 }
 
+/// A progress bar over the fit's iterations (the report's bars: on a terminal only, not under
+/// `CI=true`), `stages × max_iterations_per_stage` long; a stage that converges early jumps to
+/// the next stage's start. Each iteration's line (rms, largest step) is printed above the bar, or
+/// on stderr as before when no bar is drawn.
+fn fit_progress(
+    what: &'static str,
+    options: &FitOptions,
+    stages: usize,
+) -> (
+    indicatif::ProgressBar,
+    impl FnMut(&janus_epimetheus::ephemeris::fit::IterationProgress),
+) {
+    let per_stage = options.max_iterations_per_stage as u64;
+    let bar = Progress::for_terminal().bar(what, per_stage * stages as u64);
+    let handle = bar.clone();
+    let report = move |p: &janus_epimetheus::ephemeris::fit::IterationProgress| {
+        handle.set_position(p.stage as u64 * per_stage + p.iteration as u64 + 1);
+        handle.set_message(format!("stage {} rms {:.3} km", p.stage, p.rms_km));
+        if handle.is_hidden() {
+            eprintln!("{what} {p}");
+        } else {
+            handle.println(format!("{what} {p}"));
+        }
+    };
+    (bar, report)
+}
+
 /// Writes a fit file atomically (temporary file, then rename).
 fn write_fit(result: &FitResult, path: &std::path::Path) -> Result<(), String> {
     let text = toml::to_string_pretty(result).map_err(|e| e.to_string())?;
@@ -116,18 +144,31 @@ fn run(args: &Args) -> Result<(), String> {
                 .collect::<Result<_, _>>()?;
         }
         let start = InitialElements::read_off(&rep);
-        let result = fit_to_representation(&model, &rep, start, &options, |p| eprintln!("{p}"))
-            .map_err(|e| e.to_string())?;
+        eprintln!(
+            "ephemeris --fit: {} stages (half-spans {:?} years), about 5 minutes on 2 cores; the fit goes to {}",
+            options.stage_half_spans_years.len(),
+            options.stage_half_spans_years,
+            args.fit_file.display()
+        );
+        let (bar, report) = fit_progress("fit", &options, options.stage_half_spans_years.len());
+        let result =
+            fit_to_representation(&model, &rep, start, &options, report).map_err(|e| e.to_string())?;
+        bar.finish_and_clear();
         write_fit(&result, &args.fit_file)?;
     }
     if args.refine {
         let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
         let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
         let fit = load_fit(args)?;
-        let result = refine_fit(&model, &rep, &fit, &FitOptions::default(), |p| {
-            eprintln!("refinement {p}")
-        })
-        .map_err(|e| e.to_string())?;
+        let options = FitOptions::default();
+        eprintln!(
+            "ephemeris --refine: the last stage of {} again (minutes on 2 cores); the fit goes to {}",
+            args.fit_file.display(),
+            args.fit_file.display()
+        );
+        let (bar, report) = fit_progress("refinement", &options, 1);
+        let result = refine_fit(&model, &rep, &fit, &options, report).map_err(|e| e.to_string())?;
+        bar.finish_and_clear();
         write_fit(&result, &args.fit_file)?;
     }
     if args.export.is_none() && !args.initial_state {
