@@ -21,6 +21,8 @@ pub mod notebook;
 pub mod numerics;
 pub mod paper;
 pub mod params;
+#[cfg(feature = "polars")]
+pub mod polars_frames;
 pub mod report;
 pub mod rotation;
 pub mod units;
