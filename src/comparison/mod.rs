@@ -5,7 +5,7 @@
 //! - [`policy`]: the tolerance policy `data/tolerances.toml` (every printed number judged, by
 //!   kind of quantity, each rule with its reason);
 //! - [`consistency`]: print checks of the term tables against the paper's own `tab:propmod`;
-//! - [`judge`]: the one judgement, status and typed reason per published value;
+//! - [`judge`](mod@judge): the one judgement, status and typed reason per published value;
 //! - [`golden`]: the snapshot of every regenerated value that CI diffs.
 //!
 //! [`compare`] judges every published value against the sections' artifacts; a regenerated

@@ -4,8 +4,8 @@
 //!
 //! Published values are references only: nothing here feeds a computation.
 
-pub mod appendix;
 pub mod artifact;
+pub mod cassini_states;
 pub mod catalog;
 pub mod discussion;
 pub mod laplace_plane;

@@ -1,5 +1,5 @@
 //! The appendix stages: `fig:cs` (appendix "The Cassini states"), a pure function of the numbers
-//! in its caption (see [`crate::paper::appendix`]), and `tab:lapla` with `text:laplace`
+//! in its caption (see [`crate::paper::cassini_states`]), and `tab:lapla` with `text:laplace`
 //! (appendix "Approximation of the mean Laplace Plane", see [`crate::paper::laplace_plane`]).
 //!
 //! They are two stages because the Laplace plane takes Janus' regenerated mean motion and
@@ -8,8 +8,8 @@
 //! unreadable ephemeris) the Laplace-plane values are owed with the error.
 
 use super::orbital_summary;
-use crate::paper::appendix::figure_cassini_states_artifact;
 use crate::paper::artifact::{Artifact, Section};
+use crate::paper::cassini_states::figure_cassini_states_artifact;
 use crate::paper::laplace_plane::{laplace_plane_artifacts, LAPLACE_PLANE_LABELS};
 use crate::paper::validations::{owed_artifacts, OrbitInputs};
 use crate::report::{Context, SectionError};

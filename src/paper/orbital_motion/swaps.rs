@@ -1,0 +1,441 @@
+//! Section 2.2 of the paper: the linear drifts of e and I (`text:drift`), the orbital swaps
+//! (epochs, amplitudes and durations, `text:swap`, `fig:swap`) and the horseshoe period
+//! (`text:horseshoe`, with the mass ratio of `text:introduction`).
+
+use super::*;
+
+/// The linear drift fits of e and of I (arcmin) of one body: (slope, σ, value at J2000, σ) each.
+pub fn drift_fits(s: &ElementSeries) -> (LineFit, LineFit) {
+    let t: Vec<f64> = (0..s.len()).map(|i| s.time_years(i)).collect();
+    let e: Vec<f64> = s.eccentricity_vector.iter().map(|z| z.norm()).collect();
+    let inc_arcmin: Vec<f64> = s
+        .inclination_vector
+        .iter()
+        .map(|z| 2.0 * z.norm().min(1.0).asin() * DEG_PER_RAD * 60.0)
+        .collect();
+    (fit_line(&t, &e), fit_line(&t, &inc_arcmin))
+}
+
+/// Why e at J2000 of the built-in ephemeris can stand off the paper's (shown only when it does).
+pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from initial elements fitted element by \
+     element (ephemeris::fit), the initial z of each body to the published z series, so e at J2000 of the drift fit carries the \
+     truncation error of that series and the forced short-period terms of our force model (J2, J4, J6, the mutual attraction and the \
+     perturber rings), which differ from those of the paper's HORIZONS orbits. Fitting a, λ, z and ζ with one cost instead lets the λ \
+     residuals of the truncated series near the swaps pull e (measured, issue 3: +6.6 % for Janus). With a real HORIZONS table \
+     (--ephemeris horizons:DIR) e is read, not fitted.";
+
+/// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
+pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
+    let mut art = Artifact::new("text:drift", "Linear drifts of e and I", Section::OrbitalMotion);
+    let mut rows = vec![];
+    for s in series {
+        let name = s.body.name();
+        let (e_fit, i_fit) = drift_fits(s);
+        let (es, ess, ev, evs) = (
+            e_fit.slope,
+            e_fit.slope_sigma,
+            e_fit.intercept,
+            e_fit.intercept_sigma,
+        );
+        let (is, iss, iv, ivs) = (
+            i_fit.slope,
+            i_fit.slope_sigma,
+            i_fit.intercept,
+            i_fit.intercept_sigma,
+        );
+        art.push(RegeneratedValue::new(
+            format!("text:drift/{name}:e/slope_per_year"),
+            es,
+            "y^-1",
+        ));
+        art.push(
+            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1").because(
+                crate::paper::validations::ECCENTRICITY_REACH,
+                ECCENTRICITY_FIT_REASON,
+            ),
+        );
+        art.push(RegeneratedValue::new(
+            format!("text:drift/{name}:I/slope_per_year"),
+            is,
+            "arcmin/y",
+        ));
+        art.push(RegeneratedValue::new(
+            format!("text:drift/{name}:I/value_at_J2000"),
+            iv,
+            "arcmin",
+        ));
+        rows.push(vec![
+            name.into(),
+            format!("({es:.5e} ± {ess:.3e}) t + {ev:.5e} ± {evs:.3e}"),
+            format!("({is:.5e} ± {iss:.3e}) t + {iv:.5} ± {ivs:.3e} arcmin"),
+        ]);
+    }
+    art.table = Some(TableRows {
+        header: vec!["body".into(), "e (t in years from J2000)".into(), "I".into()],
+        rows,
+    });
+    art.note("Least-squares straight lines through the osculating e and I sampled over the whole span; the 1σ come from the scatter about the line (the short-period and swap terms), as a formal error.");
+    art
+}
+
+/// Running-mean window (days) of a_J − a_E when locating the swaps.
+pub const SWAP_SMOOTHING_DAYS: f64 = 30.0;
+
+/// Swap epochs (years from J2000): sign changes of the smoothed a_J − a_E.
+pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Vec<f64> {
+    let [j, e] = series;
+    let w = ((smoothing_days / DAYS_PER_JULIAN_YEAR) / j.step_years)
+        .round()
+        .max(1.0) as usize;
+    let diff: Vec<f64> = (0..j.len())
+        .map(|i| j.semi_major_axis_km[i] - e.semi_major_axis_km[i])
+        .collect();
+    // Running mean over w samples.
+    let mut smooth = vec![0.0; diff.len().saturating_sub(w)];
+    let mut acc: f64 = diff[..w].iter().sum();
+    for i in 0..smooth.len() {
+        smooth[i] = acc / w as f64;
+        acc += diff[i + w] - diff[i];
+    }
+    let mut swaps = vec![];
+    for i in 1..smooth.len() {
+        if smooth[i - 1].signum() != smooth[i].signum() {
+            let f = smooth[i - 1] / (smooth[i - 1] - smooth[i]);
+            swaps.push(j.time_years(i - 1) + (f + 0.5 * w as f64) * j.step_years);
+        }
+    }
+    swaps
+}
+
+/// Swaps: epochs, amplitudes and their ratio. The amplitude of the swap of each body is the
+/// modulus of the φ term of its semi-major axis (`semi_major_axis[b]`, the fundamental of the
+/// square wave the swaps draw in a); the table also gives half the jump between the 1-year
+/// plateau means either side of each swap, which for a square wave is π/4 of it.
+pub fn swap_artifact(
+    series: &[ElementSeries; 2],
+    swaps: &[f64],
+    semi_major_axis: &[Spectrum; 2],
+    phi: &Fundamental,
+) -> Artifact {
+    let mut art = Artifact::new("text:swap", "The orbital swaps", Section::OrbitalMotion);
+    let mut rows = vec![];
+    let mut amplitudes = [vec![], vec![]];
+    for (b, s) in series.iter().enumerate() {
+        let mean_around = |t0: f64, t1: f64| -> f64 {
+            let vals: Vec<f64> = (0..s.len())
+                .filter(|&i| s.time_years(i) >= t0 && s.time_years(i) <= t1)
+                .map(|i| s.semi_major_axis_km[i])
+                .collect();
+            vals.iter().sum::<f64>() / vals.len().max(1) as f64
+        };
+        for &t in swaps {
+            let before = mean_around(t - 1.5, t - 0.5);
+            let after = mean_around(t + 0.5, t + 1.5);
+            if t - 1.5 > s.time_years(0) && t + 1.5 < s.time_years(s.len() - 1) {
+                amplitudes[b].push(0.5 * (after - before).abs());
+            }
+        }
+    }
+    let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let (half_jump_j, half_jump_e) = (mean(&amplitudes[0]), mean(&amplitudes[1]));
+    let phi_amplitude = |spec: &Spectrum| {
+        spec.terms
+            .iter()
+            .filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution)
+            .map(|t| t.modulus())
+            .reduce(f64::max)
+    };
+    match (
+        phi_amplitude(&semi_major_axis[0]),
+        phi_amplitude(&semi_major_axis[1]),
+    ) {
+        (Some(aj), Some(ae)) => {
+            art.push(RegeneratedValue::new("text:swap/Janus/amplitude_km", aj, "km"));
+            art.push(RegeneratedValue::new(
+                "text:swap/Epimetheus/amplitude_km",
+                ae,
+                "km",
+            ));
+            art.push(RegeneratedValue::new(
+                "text:swap/Epimetheus_over_Janus/amplitude_ratio",
+                ae / aj,
+                "1",
+            ));
+            rows.push(vec![
+                "φ term of a (km), Janus / Epimetheus".into(),
+                format!("{aj:.3} / {ae:.3}"),
+            ]);
+        }
+        _ => {
+            art.owe(
+                "text:swap/Janus/amplitude_km",
+                "no φ term in the semi-major axis spectrum",
+            );
+            art.owe(
+                "text:swap/Epimetheus",
+                "no φ term in the semi-major axis spectrum",
+            );
+        }
+    }
+    rows.push(vec![
+        "half jump of the 1-year plateau means (km), Janus / Epimetheus".into(),
+        format!("{half_jump_j:.3} / {half_jump_e:.3}"),
+    ]);
+    for t in swaps {
+        rows.push(vec![
+            "swap epoch (decimal year, smoothed a_J = a_E)".into(),
+            format!("{:.3}", 2000.0 + t),
+        ]);
+    }
+    art.table = Some(TableRows {
+        header: vec!["quantity".into(), "value".into()],
+        rows,
+    });
+    art.note(format!(
+        "{} swaps found. The swap amplitude is the modulus of the φ term of a (the fundamental of the square wave of the swaps; the paper's values and their ratio match its tab:smajan and tab:smaepim φ terms). Half the jump of the plateau means, mean over the swaps: Janus {half_jump_j:.2} km, Epimetheus {half_jump_e:.2} km, about π/4 of the φ term as for a square wave.",
+        swaps.len()
+    ));
+    art
+}
+
+/// `text:horseshoe` (the period 2π/φ of the horseshoe libration, two swaps) and
+/// `text:introduction` (the mass ratio of the pair, from the GM of `tab:param`).
+pub fn horseshoe_artifact(modes: &ProperModes, model: &SaturnSystemModel) -> Artifact {
+    let mut art = Artifact::new(
+        "text:horseshoe",
+        "Period of the horseshoe libration and mass ratio",
+        Section::OrbitalMotion,
+    );
+    let [gm_janus, gm_epimetheus] = model.satellite_gm_km3_s2;
+    let ratio = gm_janus / gm_epimetheus;
+    art.push(RegeneratedValue::new(
+        "text:introduction/Janus_over_Epimetheus/mass_ratio",
+        ratio,
+        "1",
+    ));
+    let mut rows = vec![vec![
+        "m_Janus / m_Epimetheus (tab:param GM)".into(),
+        format!("{ratio:.4}"),
+    ]];
+    if let Some(phi) = mode(modes, "phi") {
+        let period_years = 2.0 * PI / phi.frequency;
+        art.push(RegeneratedValue::new(
+            "text:horseshoe/phi/period_years",
+            period_years,
+            "y",
+        ));
+        rows.push(vec![
+            "2π/φ, period of the horseshoe libration (y)".into(),
+            format!("{period_years:.4}"),
+        ]);
+    } else {
+        art.owe("text:horseshoe/", "the proper mode φ was not found");
+    }
+    art.table = Some(TableRows {
+        header: vec!["quantity".into(), "value".into()],
+        rows,
+    });
+    art
+}
+
+/// Running mean of `values` over `window` samples, centred: entry i averages samples
+/// i − window/2 … i − window/2 + window − 1 (shorter windows at the ends).
+pub(super) fn centred_running_mean(values: &[f64], window: usize) -> Vec<f64> {
+    let n = values.len();
+    let mut prefix = vec![0.0; n + 1];
+    for i in 0..n {
+        prefix[i + 1] = prefix[i] + values[i];
+    }
+    (0..n)
+        .map(|i| {
+            let lo = i.saturating_sub(window / 2);
+            let hi = (lo + window).min(n);
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
+}
+
+/// Duration (years) of one swap of a semi-major-axis series: the time the running mean over
+/// `smoothing_days` takes to go from 10 % to 90 % of its jump between the plateau levels (the
+/// means over 0.5–1.5 y before and after the swap at `swap_years`). `None` when the plateaus
+/// are not both inside the series.
+pub fn swap_transition_years(s: &ElementSeries, swap_years: f64, smoothing_days: f64) -> Option<f64> {
+    let index_of = |t: f64| ((t - s.start_years) / s.step_years).round();
+    let (first, last) = (index_of(swap_years - 1.5), index_of(swap_years + 1.5));
+    if first < 0.0 || last >= s.len() as f64 {
+        return None;
+    }
+    let (first, last) = (first as usize, last as usize);
+    let window = ((smoothing_days / DAYS_PER_JULIAN_YEAR) / s.step_years)
+        .round()
+        .max(1.0) as usize;
+    let smooth = centred_running_mean(&s.semi_major_axis_km[first..=last], window);
+    let time = |i: usize| s.time_years(first + i);
+    let mean_between = |t0: f64, t1: f64| {
+        let v: Vec<f64> = (0..smooth.len())
+            .filter(|&i| time(i) >= t0 && time(i) <= t1)
+            .map(|i| s.semi_major_axis_km[first + i])
+            .collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    let before = mean_between(swap_years - 1.5, swap_years - 0.5);
+    let after = mean_between(swap_years + 0.5, swap_years + 1.5);
+    let jump = after - before;
+    if jump == 0.0 {
+        return None;
+    }
+    // Fraction of the jump made, and the first epochs past 10 % and past 90 % (interpolated).
+    let fraction: Vec<f64> = smooth.iter().map(|v| (v - before) / jump).collect();
+    let crossing = |level: f64| -> Option<f64> {
+        (1..fraction.len())
+            .find(|&i| fraction[i - 1] < level && fraction[i] >= level)
+            .map(|i| {
+                let f = (level - fraction[i - 1]) / (fraction[i] - fraction[i - 1]);
+                time(i - 1) + f * s.step_years
+            })
+    };
+    Some(crossing(0.9)? - crossing(0.1)?)
+}
+
+/// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
+/// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
+/// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
+/// `text:swap/Epimetheus/lambda_slope_removed_rad_per_year`) and the swap duration of (b)
+/// (`text:swap/transition/duration_months`, 10–90 % of the smoothed jump, mean over the swaps).
+pub fn swap_figure_artifact(
+    series: &[ElementSeries; 2],
+    swaps_years: &[f64],
+) -> Result<Artifact, OrbitalAnalysisError> {
+    let [janus, epimetheus] = series;
+    if epimetheus.len() < 3 {
+        return Err(OrbitalAnalysisError::TooShort("fig:swap needs at least 3 epochs"));
+    }
+    let mut art = Artifact::new("fig:swap", "The orbital swap", Section::OrbitalMotion);
+    let years = |s: &ElementSeries| {
+        (0..s.len())
+            .map(|i| 2000.0 + s.time_years(i))
+            .collect::<Vec<f64>>()
+    };
+    let (t_e, t_j) = (years(epimetheus), years(janus));
+    // The envelopes are drawn as points: as a line, the alternating minima and maxima would
+    // zigzag and the stroke joins would spike out of the panel.
+    let band = |name: &str, t: &[f64], y: &[f64]| {
+        let (x, y) = min_max_envelope(t, y, FIGURE_BINS);
+        Series {
+            name: name.into(),
+            x,
+            y,
+            points: true,
+        }
+    };
+    let panel_a = Panel {
+        title: "(a) semi-major axis of Epimetheus".into(),
+        x_label: "year (TDB)".into(),
+        y_label: "a (km)".into(),
+        series: vec![band(
+            "a_E (min/max per bin)",
+            &t_e,
+            &epimetheus.semi_major_axis_km,
+        )],
+    };
+    // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000); without a
+    // swap in the span, around its middle, so that the figure keeps its four panels.
+    let zoom_swap = swaps_years.iter().copied().find(|&t| t > 0.0).or_else(|| {
+        swaps_years
+            .iter()
+            .copied()
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+    });
+    let (zoom_centre, zoom_title) = match zoom_swap {
+        Some(t0) => (t0, format!("(b) zoom on the swap of {:.2}", 2000.0 + t0)),
+        None => {
+            art.owe("text:swap/transition/", "no swap inside the ephemeris span");
+            let middle = 0.5 * (epimetheus.time_years(0) + epimetheus.time_years(epimetheus.len() - 1));
+            (
+                middle,
+                "(b) no swap in the span: ±0.6 y around its middle".to_string(),
+            )
+        }
+    };
+    let idx: Vec<usize> = (0..epimetheus.len())
+        .filter(|&i| (epimetheus.time_years(i) - zoom_centre).abs() <= 0.6)
+        .collect();
+    let zoom_t: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
+    let zoom_a: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
+    let panel_b = Panel {
+        title: zoom_title,
+        x_label: "year (TDB)".into(),
+        y_label: "a (km)".into(),
+        series: vec![band("a_E", &zoom_t, &zoom_a)],
+    };
+    let panel_c = Panel {
+        title: "(c) semi-major axis of Janus".into(),
+        x_label: "year (TDB)".into(),
+        y_label: "a (km)".into(),
+        series: vec![band("a_J (min/max per bin)", &t_j, &janus.semi_major_axis_km)],
+    };
+    // (d): λ_E minus its least-squares line over the whole span (our own slope).
+    let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
+    let LineFit {
+        slope,
+        slope_sigma,
+        intercept,
+        ..
+    } = fit_line(&t_rel, &epimetheus.mean_longitude_rad);
+    let detrended: Vec<f64> = t_rel
+        .iter()
+        .zip(&epimetheus.mean_longitude_rad)
+        .map(|(t, l)| l - (slope * t + intercept))
+        .collect();
+    let panel_d = Panel {
+        title: format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
+        x_label: "year (TDB)".into(),
+        y_label: "λ_E − fitted line (rad)".into(),
+        series: vec![Series {
+            points: false,
+            ..band("λ_E detrended", &t_e, &detrended)
+        }],
+    };
+    art.figure = Some(Figure {
+        panels: vec![panel_a, panel_b, panel_c, panel_d],
+        columns: 2,
+    });
+    art.push(RegeneratedValue::new(
+        "text:swap/Epimetheus/lambda_slope_removed_rad_per_year",
+        slope,
+        "rad/y",
+    ));
+    let durations: Vec<f64> = swaps_years
+        .iter()
+        .filter_map(|&t| swap_transition_years(epimetheus, t, 10.0))
+        .collect();
+    let mut rows = vec![vec![
+        "slope removed from λ_E (rad/y)".to_string(),
+        format!("{slope:.8} ± {slope_sigma:.1e}"),
+    ]];
+    if !durations.is_empty() {
+        let mean_months = durations.iter().sum::<f64>() / durations.len() as f64 * 12.0;
+        art.push(RegeneratedValue::new(
+            "text:swap/transition/duration_months",
+            mean_months,
+            "month",
+        ));
+        rows.push(vec![
+            "swap duration of a_E, 10–90 % of the jump (months)".into(),
+            format!("{mean_months:.2} (mean of {} swaps)", durations.len()),
+        ]);
+    }
+    if durations.is_empty() && !swaps_years.is_empty() {
+        art.owe(
+            "text:swap/transition/",
+            "no swap has both of its 1-year plateaus inside the ephemeris span",
+        );
+    }
+    art.table = Some(TableRows {
+        header: vec!["quantity".into(), "value".into()],
+        rows,
+    });
+    art.note("All panels: the analysed samples reduced to the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width; (a)–(c) as points.");
+    art.note("The slope removed in (d) is the least-squares line through the unwrapped mean longitude of Epimetheus over the whole span (1σ from the scatter about it). The swap duration is the time the 10-day running mean of a_E takes from 10 % to 90 % of its jump between the 1-year plateau means either side of each swap.");
+    Ok(art)
+}

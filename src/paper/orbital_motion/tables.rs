@@ -1,0 +1,298 @@
+//! Section 2.1 of the paper, its tables: the proper modes (`tab:propmod`) and the term tables
+//! of the elements (`tab:smajan`, `tab:smaepim`, and the supplemental `tab:lambjan`, `tab:zjan`,
+//! `tab:zetajan`, `tab:lambepim`, `tab:zepim`, `tab:zetaepim`), each term named by its
+//! combination of the proper modes, with the constant term of a explained by the circular orbit
+//! of the force model.
+
+use super::*;
+
+/// How a term table prints its amplitudes: the series form, the sign the paper gives the
+/// amplitude in that form, and the unit.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct TermForm {
+    pub(super) convention: SeriesConvention,
+    pub(super) amplitude_sign: f64,
+    pub(super) amplitude_unit: &'static str,
+}
+
+/// A term table: terms of `spec` named by combinations of `names` within `bounds`.
+///
+/// A mode of `names` that the analysis did not find (the slow mode ω, absent from the built-in
+/// ephemeris) is left out of the naming: the terms are named with the other modes and their keys
+/// carry a 0 in its place, and the rows the table prints with that mode are declared owed with
+/// `absent_mode_reason`.
+pub(super) fn term_table(
+    label: &str,
+    title: &str,
+    spec: &Spectrum,
+    modes: &ProperModes,
+    names: &[&str],
+    bounds: Vec<(i32, i32)>,
+    form: TermForm,
+) -> Artifact {
+    let TermForm {
+        convention,
+        amplitude_sign,
+        amplitude_unit,
+    } = form;
+    let section = if label == "tab:smajan" || label == "tab:smaepim" {
+        Section::OrbitalMotion
+    } else {
+        Section::Supplemental
+    };
+    let mut art = Artifact::new(label, title, section);
+    let found: Vec<Option<Fundamental>> = names.iter().map(|n| mode(modes, n).cloned()).collect();
+    let absent: Vec<&str> = names
+        .iter()
+        .zip(&found)
+        .filter(|(_, f)| f.is_none())
+        .map(|(n, _)| *n)
+        .collect();
+    let fundamentals: Vec<Fundamental> = found.iter().flatten().cloned().collect();
+    let present_bounds: Vec<(i32, i32)> = bounds
+        .iter()
+        .zip(&found)
+        .filter(|(_, f)| f.is_some())
+        .map(|(b, _)| *b)
+        .collect();
+    if fundamentals.is_empty() {
+        art.owe(
+            format!("{label}/"),
+            "no proper mode of this table was found in the regenerated analysis",
+        );
+        return art;
+    }
+    for name in &absent {
+        art.owe(format!("{label}/"), absent_mode_reason(name));
+    }
+    // Writes a combination of the present modes in the order of `names`, 0 for an absent mode.
+    let full_combination = |present: &[i32]| -> String {
+        let mut it = present.iter();
+        found
+            .iter()
+            .map(|f| {
+                if f.is_some() {
+                    it.next().copied().unwrap_or(0)
+                } else {
+                    0
+                }
+            })
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let mut rows = vec![];
+    let mut seen = std::collections::BTreeSet::new();
+    for t in name_terms(
+        spec,
+        &fundamentals,
+        present_bounds,
+        convention,
+        amplitude_sign,
+        0.25,
+    ) {
+        let Some(present) = t.combination.as_deref() else {
+            rows.push(vec![
+                t.rank.to_string(),
+                "unidentified".into(),
+                format!("{:.6}", t.frequency_rad_per_year),
+                format!("{:.6e}", t.modulus),
+                String::new(),
+            ]);
+            continue;
+        };
+        let combo = full_combination(present);
+        rows.push(vec![
+            t.rank.to_string(),
+            combo.clone(),
+            format!("{:.7}", t.frequency_rad_per_year),
+            format!("{:.6}", t.amplitude),
+            format!("{:.5}", t.period_days),
+        ]);
+        if !seen.insert(combo.clone()) {
+            continue; // a second term on the same combination is shown in the table only
+        }
+        art.push(RegeneratedValue::new(
+            format!("{label}/{combo}/amplitude"),
+            t.amplitude,
+            amplitude_unit,
+        ));
+        if t.period_days.is_finite() {
+            art.push(RegeneratedValue::new(
+                format!("{label}/{combo}/period"),
+                t.period_days,
+                "d",
+            ));
+        }
+    }
+    art.table = Some(TableRows {
+        header: vec![
+            "N".into(),
+            format!("combination ({})", names.join(", ")),
+            "frequency (rad/y)".into(),
+            format!("amplitude ({amplitude_unit})"),
+            "period (d)".into(),
+        ],
+        rows,
+    });
+    if !absent.is_empty() {
+        art.note(format!(
+            "Not found by the analysis, left out of the naming (0 in its place): {}. {}",
+            absent.join(", "),
+            absent_mode_reason(absent[0])
+        ));
+    }
+    art
+}
+
+/// Highest frequency (rad/y) of a term counted as the slow mode ω: slower than the beat of φ's
+/// harmonics and than every precession, and of the order of the resolution 2π/(100 y).
+pub const SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR: f64 = 0.5;
+
+/// Why a proper mode is absent from the regenerated analysis.
+pub fn absent_mode_reason(name: &str) -> String {
+    if name == "omega" {
+        "the slow mode ω is not in this ephemeris: no term of ζ_J slower than 0.5 rad/y among the terms the analysis kept. \
+         The paper finds ω with the same amplitude in ζ_J and ζ_E and a period longer than its 100-y span, so it is a slow \
+         displacement of both orbit planes together with respect to the reference plane, not a mode of the pair. \
+         The built-in model integrates Janus and Epimetheus about Saturn's equator, with the Sun and the outer satellites \
+         only as rings in that equator, their inclinations left out (or not at all, with `perturber_rings = false`), so that \
+         plane is their Laplace plane and does not move: the forced term is zero by construction. \
+         HORIZONS or SPK input (`--ephemeris`), whose orbits feel the Sun and Titan in a frame tied to an adopted pole, can show it."
+            .into()
+    } else {
+        format!("the proper mode {name} was not found in the regenerated analysis")
+    }
+}
+
+/// Osculating semi-major axis (km; μ = G(M♄ + m)) of the circular orbit in Saturn's equator
+/// whose angular rate is `mean_motion_rad_per_year` under the central field of `model`: the
+/// radius r where n² r balances the model's own equatorial gravity (J2, J4, J6, and the
+/// perturber rings when the model has them), and
+/// a = 1/(2/r − (n r)²/μ). `None` if no radius within 3 % of Kepler's balances it (the
+/// oblateness moves it by ≈ 0.4 %; the perturber rings are tabulated only over 144,000–159,000 km).
+pub fn circular_orbit_osculating_a_km(
+    model: &SaturnSystemModel,
+    body: Body,
+    mean_motion_rad_per_year: f64,
+) -> Option<f64> {
+    let n = mean_motion_rad_per_year / (DAYS_PER_JULIAN_YEAR * 86_400.0);
+    let mu = model.two_body_mu_km3_s2(body);
+    // The relative acceleration of the satellite is Saturn's field scaled by (M♄ + m)/M♄ (see
+    // `SaturnSystemModel::accelerations`); in the equator it is radial.
+    let field_scale = mu / model.saturn.gm_km3_s2;
+    let excess = |r: f64| n * n * r + field_scale * model.central_field_km_s2(&[r, 0.0, 0.0])[0];
+    let kepler = (mu / (n * n)).cbrt();
+    let bracket = bracket_of(0.97 * kepler, 1.03 * kepler, excess);
+    if !(n > 0.0 && bracket.f_lo < 0.0 && bracket.f_hi > 0.0) {
+        return None;
+    }
+    // The radius grows while the excess is not positive (an exact zero counts below).
+    let place = |r: f64| -> Result<Halving, Infallible> {
+        Ok(if excess(r) > 0.0 {
+            Halving::Upper
+        } else {
+            Halving::Lower
+        })
+    };
+    let Ok(end) = bisect_by(bracket.lo, bracket.hi, FULL_PRECISION_HALVINGS, place);
+    let (lo, hi) = match end {
+        Ok(root) => (root, root),
+        Err(bracket) => bracket,
+    };
+    let r = 0.5 * (lo + hi);
+    let v = n * r;
+    Some(1.0 / (2.0 / r - v * v / mu))
+}
+
+/// The spread of a over the element conventions tried for the constant term (km): converting
+/// with the GM of Saturn and all its major satellites (tab:lapla) moves it by −38 km.
+pub(super) const CONVENTIONS_TRIED_SPREAD_KM: f64 = 38.0;
+
+/// Writes beside the constant term of a term table of a the closed-form value of
+/// [`circular_orbit_osculating_a_km`] at the regenerated λ frequency.
+pub(super) fn explain_constant_term(
+    art: &mut Artifact,
+    model: &SaturnSystemModel,
+    body: Body,
+    lambda_rad_per_year: Option<f64>,
+) {
+    let Some(closed_form) = lambda_rad_per_year.and_then(|n| circular_orbit_osculating_a_km(model, body, n))
+    else {
+        return;
+    };
+    let key = format!("{}/0,0,0/amplitude", art.label);
+    let Some(constant) = art.values.iter_mut().find(|v| v.key == key) else {
+        return;
+    };
+    let reason = format!(
+        "The constant term is the mean osculating a (μ = G(M♄ + m)). Under our J2, J4, J6 the circular orbit of our λ frequency has a = {closed_form:.2} km \
+         (closed form), {:+.2} km from our constant: the force model fixes a once the frequency is matched, so a printed constant below that value \
+         with the same frequency comes from another force model or element convention. Not found among those tried: with the states fixed, \
+         leaving m out of μ moves a by 5e-4 km and converting with the GM of Saturn and all its major satellites (tab:lapla) by −38 km; \
+         reading the frequency per tropical year of 365.2422 d moves the matched a by −2 km.",
+        constant.value - closed_form
+    );
+    // The conventions tried span 38 km (the GM of Saturn with all its major satellites): the
+    // cause accounts for a printed constant that far from ours, no further.
+    let covers_rel =
+        (CONVENTIONS_TRIED_SPREAD_KM + (constant.value - closed_form).abs()) / constant.value.abs();
+    constant.explanation = Some(crate::paper::artifact::Explanation {
+        text: reason,
+        covers_rel,
+    });
+    art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
+}
+
+/// `tab:propmod`: the proper modes with their frequency, phase at J2000 and period.
+pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
+    let mut art = Artifact::new(
+        "tab:propmod",
+        "Proper modes of the orbital motions",
+        Section::OrbitalMotion,
+    );
+    let mut rows = vec![];
+    for m in modes {
+        let period_days = 2.0 * PI / m.frequency * DAYS_PER_JULIAN_YEAR;
+        art.push(RegeneratedValue::new(
+            format!("tab:propmod/{}/frequency", m.name),
+            m.frequency,
+            "rad/y",
+        ));
+        art.push(RegeneratedValue::new(
+            format!("tab:propmod/{}/phase", m.name),
+            m.phase_rad * DEG_PER_RAD,
+            "deg",
+        ));
+        art.push(RegeneratedValue::new(
+            format!("tab:propmod/{}/period", m.name),
+            period_days,
+            "d",
+        ));
+        rows.push(vec![
+            m.name.clone(),
+            format!("{:.7}", m.frequency),
+            format!("{:.3}", m.phase_rad * DEG_PER_RAD),
+            format!("{period_days:.5}"),
+        ]);
+    }
+    if mode(modes, "omega").is_none() {
+        art.owe("tab:propmod/omega/", absent_mode_reason("omega"));
+    }
+    for row in ["lambda_J", "lambda_E", "varpi_J", "varpi_E", "Omega_J", "Omega_E"] {
+        art.quote(
+            format!("tab:propmod/{row}/JSP2008"),
+            "a literature value (Jacobson et al. 2008, fitted on 2003–2005) that the paper quotes for comparison, not one it computes",
+        );
+    }
+    art.table = Some(TableRows {
+        header: vec![
+            "mode".into(),
+            "frequency (rad/y)".into(),
+            "phase at J2000 (deg)".into(),
+            "period (d)".into(),
+        ],
+        rows,
+    });
+    art
+}

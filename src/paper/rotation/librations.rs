@@ -1,0 +1,370 @@
+//! Section 3 of the paper, its figures and spans: the tidal librations ψ and their residuals
+//! (`fig:tidlongi`, `text:tidlongi`), the mean motions between swaps (`tab:meanmotion`) and
+//! the physical librations γ on those spans with their fitted mean spins (`fig:forlongi`,
+//! `text:forlongi`, `tab:forlongi`).
+
+use super::*;
+
+/// Bins of the plotted envelopes (each keeps its minimum and maximum sample).
+pub(super) const PLOT_BINS: usize = crate::paper::orbital_motion::FIGURE_BINS;
+
+pub(super) fn decimal_years(outputs: &[OutputSample]) -> Vec<f64> {
+    outputs
+        .iter()
+        .map(|s| 2000.0 + s.time_days / DAYS_PER_JULIAN_YEAR)
+        .collect()
+}
+
+/// `fig:tidlongi` (ψ and its residual for both bodies) and `text:tidlongi` (largest residual of
+/// Janus in the central 20 years and in the first and last 10 years).
+pub(super) fn tidal_figure(
+    runs: &[BodyRotationRuns; 2],
+    spectra: &[OutputSpectra; 2],
+) -> (Artifact, Artifact) {
+    let mut fig = Artifact::new(
+        "fig:tidlongi",
+        "Tidal longitudinal librations ψ and their residuals",
+        Section::Rotation,
+    );
+    let mut panels = vec![];
+    let mut residual_janus = vec![];
+    for (run, spec) in runs.iter().zip(spectra) {
+        let x = decimal_years(&run.outputs);
+        let psi: Vec<f64> = run
+            .outputs
+            .iter()
+            .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
+            .collect();
+        let (px, py) = min_max_envelope(&x, &psi, PLOT_BINS);
+        let residual_arcmin: Vec<f64> = spec.tidal_residual_deg.iter().map(|r| r * 60.0).collect();
+        let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
+        let name = run.body.name();
+        panels.push(Panel {
+            title: format!("ψ of {name} (min–max envelope per bin)"),
+            x_label: "year".into(),
+            y_label: "ψ (deg)".into(),
+            series: vec![Series {
+                name: "ψ".into(),
+                x: px,
+                y: py,
+                points: true,
+            }],
+        });
+        panels.push(Panel {
+            title: format!("ψ − quasi-periodic series, {name} (envelope)"),
+            x_label: "year".into(),
+            y_label: "residual (arcmin)".into(),
+            series: vec![Series {
+                name: "residual".into(),
+                x: rx,
+                y: ry,
+                points: true,
+            }],
+        });
+        if run.body == Body::Janus {
+            residual_janus = x.into_iter().zip(residual_arcmin).collect::<Vec<_>>();
+        }
+    }
+    fig.figure = Some(Figure { panels, columns: 2 });
+    fig.note("Each plotted series keeps the minimum and maximum of every bin of the 3-hourly samples, so the envelopes of the 0.7-day oscillations are drawn faithfully.");
+    let mut text = Artifact::new(
+        "text:tidlongi",
+        "Residual of the quasi-periodic representation of ψ (Janus)",
+        Section::Rotation,
+    );
+    let largest = |keep: &dyn Fn(f64) -> bool| {
+        residual_janus
+            .iter()
+            .filter(|(x, _)| keep(*x))
+            .map(|(_, r)| r.abs())
+            .fold(0.0, f64::max)
+    };
+    let centre = largest(&|x| (1990.0..=2010.0).contains(&x));
+    let edges = largest(&|x| !(1960.0..=2040.0).contains(&x));
+    text.push(RegeneratedValue::new(
+        "text:tidlongi/residual/centre_arcmin",
+        centre,
+        "arcmin",
+    ));
+    text.push(RegeneratedValue::new(
+        "text:tidlongi/residual/edges_arcmin",
+        edges,
+        "arcmin",
+    ));
+    text.table = Some(TableRows {
+        header: vec!["part of the span".into(), "largest |residual| (arcmin)".into()],
+        rows: vec![
+            vec!["1990–2010".into(), format!("{centre:.3}")],
+            vec!["1950–1960 and 2040–2050".into(), format!("{edges:.3}")],
+        ],
+    });
+    text.note("The paper reads \"centre\" and \"edges\" off its plot; here they are the central 20 years and the first and last 10 years.");
+    (fig, text)
+}
+
+/// Mean motion on a span: slope of the unwrapped osculating mean longitude (rad/y) and its 1σ.
+pub fn mean_motion_on_span(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+    body: Body,
+    span_years: (f64, f64),
+) -> Result<(f64, f64), RotationSectionError> {
+    let (start, end) = span_days(span_years);
+    let mu = model.two_body_mu_km3_s2(body);
+    let mut times = vec![];
+    let mut longitudes = vec![];
+    for (i, state) in eph.states().iter().enumerate() {
+        let t = eph.time_days(i);
+        if t < start || t > end {
+            continue;
+        }
+        let elements = cartesian_to_elements(&body_state(state, body), mu).map_err(|e| {
+            RotationSectionError::Ephemeris {
+                body: body.name(),
+                message: e.to_string(),
+            }
+        })?;
+        times.push(t / DAYS_PER_JULIAN_YEAR);
+        longitudes.push(elements.mean_longitude_rad);
+    }
+    if times.len() < 3 {
+        return Err(RotationSectionError::Setup {
+            setting: "span between swaps",
+            value: span_years.0,
+            reason: "the ephemeris holds fewer than 3 samples on it",
+        });
+    }
+    let unwrapped = unwrap_angles(&longitudes);
+    let fit: LineFit = crate::numerics::fit::fit_line(&times, &unwrapped);
+    Ok((fit.slope, fit.slope_sigma))
+}
+
+/// `tab:meanmotion`: the mean motions of both bodies on the two spans between swaps.
+pub(super) fn mean_motion_table(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+) -> Result<(Artifact, [[f64; 2]; 2]), RotationSectionError> {
+    let mut art = Artifact::new(
+        "tab:meanmotion",
+        "Mean motions between two orbital swaps",
+        Section::Rotation,
+    );
+    let mut rows = vec![];
+    let mut out = [[0.0; 2]; 2];
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let mut row = vec![body.name().to_string()];
+        for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
+            let (n, sigma) = mean_motion_on_span(eph, model, body, span)?;
+            out[b][s] = n;
+            art.push(RegeneratedValue::new(
+                format!("tab:meanmotion/{}/{}", body.name(), span_label(span)),
+                n,
+                "rad/y",
+            ));
+            row.push(format!("{n:.5} ± {sigma:.3e}"));
+        }
+        rows.push(row);
+    }
+    art.table = Some(TableRows {
+        header: vec![
+            "body".into(),
+            "[1998.5:2001.7] (rad/y)".into(),
+            "[2002.5:2005.7] (rad/y)".into(),
+        ],
+        rows,
+    });
+    art.note("Least-squares slope of the osculating mean longitude (μ = G(M♄ + m)) of the hourly ephemeris on each span; the ± is the formal 1σ from the scatter about the line (short-period terms).");
+    Ok((art, out))
+}
+
+/// γ on one span: its fitted mean spin (rad/y), and the strongest term of its frequency analysis.
+pub(super) struct SpanLibration {
+    pub(super) mean_spin_rad_per_year: f64,
+    pub(super) frequency_rad_per_year: f64,
+    pub(super) amplitude_deg: f64,
+    /// Smallest and largest half peak-to-peak of γ over the whole cycles of the main term.
+    pub(super) cycle_amplitude_range_deg: (f64, f64),
+    pub(super) times_years: Vec<f64>,
+    pub(super) libration_deg: Vec<f64>,
+}
+
+/// Smallest and largest of `values` (∞, −∞ for none).
+pub(super) fn value_range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+/// Half the peak-to-peak of `values` over each whole cycle of length `period` (same unit as
+/// `times`, which must increase), from the first sample on: the amplitude envelope of an
+/// oscillation as one reads it on a plot. Cycles with fewer than 4 samples are skipped.
+pub fn cycle_amplitudes(times: &[f64], values: &[f64], period: f64) -> Vec<f64> {
+    let mut out = vec![];
+    let (Some(&t0), true) = (times.first(), period > 0.0) else {
+        return out;
+    };
+    let mut start = 0;
+    while start < times.len() {
+        let cycle_end = t0 + period * ((times[start] - t0) / period + 1.0).floor();
+        let end = start + times[start..].iter().take_while(|&&t| t < cycle_end).count();
+        let whole = end < times.len() || times[times.len() - 1] >= cycle_end;
+        if whole && end - start >= 4 {
+            let (lo, hi) = value_range(values[start..end].iter().copied());
+            out.push(0.5 * (hi - lo));
+        }
+        start = end.max(start + 1);
+    }
+    out
+}
+
+pub(super) fn span_libration(
+    body: Body,
+    outputs: &[OutputSample],
+    span_years: (f64, f64),
+) -> Result<SpanLibration, RotationSectionError> {
+    let (start, end) = span_days(span_years);
+    let gamma =
+        physical_libration_on_span(outputs, start, end).map_err(|source| RotationSectionError::Output {
+            body: body.name(),
+            source,
+        })?;
+    let t: Vec<f64> = gamma
+        .times_days
+        .iter()
+        .map(|d| d / DAYS_PER_JULIAN_YEAR)
+        .collect();
+    let deg: Vec<f64> = gamma.libration_rad.iter().map(|g| g * DEG_PER_RAD).collect();
+    let spectrum = naff_of(body, "gamma", real_signal(body, "gamma", &t, deg.clone())?, 3)?;
+    let main = spectrum
+        .by_amplitude()
+        .into_iter()
+        .find(|term| term.frequency > 100.0)
+        .ok_or(RotationSectionError::Naff {
+            body: body.name(),
+            signal: "gamma",
+            source: NaffError::BadOption {
+                name: "terms",
+                reason: "no short-period term found in γ".into(),
+            },
+        })?;
+    let cycles = cycle_amplitudes(&t, &deg, 2.0 * std::f64::consts::PI / main.frequency);
+    let cycle_amplitude_range_deg = value_range(cycles);
+    Ok(SpanLibration {
+        mean_spin_rad_per_year: gamma.mean_spin.slope_rad_per_day * DAYS_PER_JULIAN_YEAR,
+        frequency_rad_per_year: main.frequency,
+        amplitude_deg: main.modulus(),
+        cycle_amplitude_range_deg,
+        times_years: gamma
+            .times_days
+            .iter()
+            .map(|d| 2000.0 + d / DAYS_PER_JULIAN_YEAR)
+            .collect(),
+        libration_deg: deg,
+    })
+}
+
+/// `tab:forlongi`, `fig:forlongi` and `text:forlongi` (mean spins) for both bodies and spans.
+/// The artifacts of the physical librations and what the summary keeps of them, per body.
+pub(super) struct PhysicalLibrations {
+    pub(super) artifacts: Vec<Artifact>,
+    /// Amplitude of the main term on each span (deg).
+    pub(super) amplitudes_deg: [[f64; 2]; 2],
+    /// Smallest and largest per-cycle amplitude over both spans (deg).
+    pub(super) cycle_ranges_deg: [(f64, f64); 2],
+}
+
+pub(super) fn physical_libration_artifacts(
+    runs: &[BodyRotationRuns; 2],
+) -> Result<PhysicalLibrations, RotationSectionError> {
+    let mut table = Artifact::new(
+        "tab:forlongi",
+        "Longitudinal physical librations γ",
+        Section::Rotation,
+    );
+    let mut spins = Artifact::new(
+        "text:forlongi",
+        "Mean spins removed from the long-axis longitude",
+        Section::Rotation,
+    );
+    let mut figure = Artifact::new(
+        "fig:forlongi",
+        "Physical longitudinal librations γ",
+        Section::Rotation,
+    );
+    let mut panels = vec![];
+    let mut rows = vec![];
+    let mut amplitudes = [[0.0; 2]; 2];
+    let mut cycle_ranges = [(f64::INFINITY, f64::NEG_INFINITY); 2];
+    for (b, run) in runs.iter().enumerate() {
+        let name = run.body.name();
+        let mut row = vec![name.to_string()];
+        for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
+            let l = span_libration(run.body, &run.outputs, span)?;
+            let label = span_label(span);
+            amplitudes[b][s] = l.amplitude_deg;
+            let (lo, hi) = l.cycle_amplitude_range_deg;
+            cycle_ranges[b] = value_range([cycle_ranges[b].0, cycle_ranges[b].1, lo, hi]);
+            table.push(RegeneratedValue::new(
+                format!("tab:forlongi/{name}/frequency_{label}"),
+                l.frequency_rad_per_year,
+                "rad/y",
+            ));
+            table.push(RegeneratedValue::new(
+                format!("tab:forlongi/{name}/amplitude_{label}"),
+                l.amplitude_deg,
+                "deg",
+            ));
+            spins.push(RegeneratedValue::new(
+                format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"),
+                l.mean_spin_rad_per_year,
+                "rad/y",
+            ));
+            row.push(format!("{:.4}", l.frequency_rad_per_year));
+            row.push(format!(
+                "{:.4} (cycles {:.4}–{:.4})",
+                l.amplitude_deg, l.cycle_amplitude_range_deg.0, l.cycle_amplitude_range_deg.1
+            ));
+            row.push(format!("{:.6}", l.mean_spin_rad_per_year));
+            panels.push(Panel {
+                title: format!(
+                    "γ of {name}, [{}:{}], mean spin {:.6} rad/y removed",
+                    span.0, span.1, l.mean_spin_rad_per_year
+                ),
+                x_label: "year".into(),
+                y_label: "γ (deg)".into(),
+                series: {
+                    let (x, y) = min_max_envelope(&l.times_years, &l.libration_deg, PLOT_BINS);
+                    vec![Series {
+                        name: "γ".into(),
+                        x,
+                        y,
+                        points: true,
+                    }]
+                },
+            });
+        }
+        rows.push(row);
+    }
+    table.table = Some(TableRows {
+        header: vec![
+            "body".into(),
+            "frequency [1998.5:2001.7] (rad/y)".into(),
+            "amplitude (deg)".into(),
+            "mean spin (rad/y)".into(),
+            "frequency [2002.5:2005.7] (rad/y)".into(),
+            "amplitude (deg)".into(),
+            "mean spin (rad/y)".into(),
+        ],
+        rows,
+    });
+    table.note("γ is the inertial longitude of the long axis minus a straight line fitted on the span (the mean spin); the frequency and amplitude are those of the strongest short-period term of its frequency analysis on the span (3.2 years cannot split λ ± φ − ϖ from λ − ϖ, as the paper says).");
+    figure.figure = Some(Figure { panels, columns: 2 });
+    table.note("The amplitude column also gives, in brackets, the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
+    Ok(PhysicalLibrations {
+        artifacts: vec![table, spins, figure],
+        amplitudes_deg: amplitudes,
+        cycle_ranges_deg: cycle_ranges,
+    })
+}

@@ -1,0 +1,213 @@
+//! `tab:companafrek`: the free periods of both satellites, numerical (the runs of section 3),
+//! from the linearised 3-degree-of-freedom model (the "HS 2004" column), and from `equ:omegu`,
+//! `equ:tv` and `equ:tv2`.
+
+use super::*;
+
+/// Steps per forcing period of the RK4 monodromy integration of the Floquet analysis (its
+/// periods change by less than 1e-8 between 500 and 1000 steps, see `rotation::linear`).
+pub const FLOQUET_STEPS_PER_PERIOD: usize = 600;
+
+/// The free periods of one satellite (days), analytical and linearised.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreePeriodsOfBody {
+    /// T_u = 2π/ω_u with ω_u of `equ:omegu` ("Analytical 1").
+    pub t_u_equ_omegu_days: f64,
+    /// T_v of `equ:tv` with α of `equ:alfa2` ("Analytical 1").
+    pub t_v_equ_tv_days: f64,
+    /// T_v of `equ:tv2` with the analytical Cassini state 1 as ε0 (equal to `equ:tv` at small
+    /// angles; shown beside "Analytical 2").
+    pub t_v_equ_tv2_cassini_days: f64,
+    /// T_v of `equ:tv2` with the numerical mean obliquity as ε0 ("Analytical 2"), when available.
+    pub t_v_equ_tv2_numerical_days: Option<f64>,
+    /// T_u, T_v, T_w of the averaged linearised 3-degree-of-freedom model ("HS 2004").
+    pub linear_averaged_days: [f64; 3],
+    /// T_u, T_v, T_w of the Floquet analysis of the same model on the exact circular orbit.
+    pub linear_floquet_days: [f64; 3],
+    /// T_u, T_v, T_w of the numerical rotation runs ("Numerical"), when available.
+    pub numerical_days: Option<[f64; 3]>,
+}
+
+/// The free periods of one body: `equ:omegu` with the (B − A)/C of `tab:param`, `equ:tv` and
+/// `equ:tv2`, and the linearised model of [`crate::rotation::linear`] on the circular orbit of
+/// the regenerated n, Ω̇ and I.
+pub fn free_periods_of(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    numerical: Option<&BodyRotationSummary>,
+) -> Result<FreePeriodsOfBody, ValidationError> {
+    let sat = params.satellite(body);
+    let n = orbit.mean_motion_rad_per_year;
+    let omega_u = free_longitudinal_frequency(n, sat.b_minus_a_over_c())?;
+    let cassini = cassini_states_of(params, body, orbit)?;
+    let t_v = free_obliquity_period_days(
+        cassini.alpha_rad_per_year,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+    )?;
+    let state1 = cassini.states.state1_rad.unwrap_or(cassini.small_angle_rad[0]);
+    let t_v2_cassini = free_obliquity_period_from_obliquity_days(
+        state1,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+    )?;
+    let t_v2_numerical = numerical
+        .map(|r| {
+            free_obliquity_period_from_obliquity_days(
+                r.mean_obliquity_arcsec / ARCSEC_PER_RAD,
+                orbit.node_rate_rad_per_year,
+                orbit.inclination_rad,
+            )
+        })
+        .transpose()?;
+    let (averaged, floquet) = free_librations_of(
+        params,
+        body,
+        n,
+        orbit.node_rate_rad_per_year,
+        orbit.inclination_rad,
+        FLOQUET_STEPS_PER_PERIOD,
+    )
+    .map_err(|source| ValidationError::Linear {
+        body: body.name(),
+        source,
+    })?;
+    Ok(FreePeriodsOfBody {
+        t_u_equ_omegu_days: period_days(omega_u)?,
+        t_v_equ_tv_days: t_v,
+        t_v_equ_tv2_cassini_days: t_v2_cassini,
+        t_v_equ_tv2_numerical_days: t_v2_numerical,
+        linear_averaged_days: averaged.modes.periods_days,
+        linear_floquet_days: floquet.modes.periods_days,
+        numerical_days: numerical.map(|r| r.free_periods_days),
+    })
+}
+
+/// The artifact `tab:companafrek`: Numerical (section 3), HS 2004 (linearised averaged model),
+/// Analytical 1 (`equ:omegu`, `equ:tv`) and Analytical 2 (`equ:tv2` with the numerical
+/// obliquity), for both bodies; the Floquet periods of the linearised model are shown beside.
+pub fn free_periods_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
+    let mut art = Artifact::new(
+        "tab:companafrek",
+        "Free periods: numerical and analytical",
+        Section::Validations,
+    );
+    let mut rows = vec![];
+    let hs_reason = "The HS 2004 column is regenerated from our own linearisation (rotation::linear): the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength; Henrard & Schwanen's series expansion is not reproduced term by term.";
+    for body in Body::BOTH {
+        let name = body.name();
+        let orbit = orbits.body(body);
+        let p = free_periods_of(params, body, orbit, numerical_of(numerical, body))?;
+        let key = |row: &str, column: &str| format!("tab:companafrek/{name}:{row}/{column}");
+        art.push(RegeneratedValue::new(
+            key("T_u", "Analytical 1"),
+            p.t_u_equ_omegu_days,
+            "d",
+        ));
+        art.push(
+            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, "d").because(ALPHA_REACH, format!(
+                "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
+                cassini_states_of(params, body, orbit)?.alpha_rad_per_year
+            )),
+        );
+        for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+            art.push(
+                RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d")
+                    .because(HS_LINEARISATION_REACH, hs_reason),
+            );
+        }
+        match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
+            (Some(days), Some(t_v2)) => {
+                for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+                    art.push(RegeneratedValue::new(key(row, "Numerical"), days[m], "d"));
+                }
+                art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, "d"));
+            }
+            _ => {
+                let reason = numerical_owed_reason(numerical.err().unwrap_or_default());
+                for row in ["T_u", "T_v", "T_w"] {
+                    art.owe(key(row, "Numerical"), reason.clone());
+                }
+                art.owe(
+                    key("T_v", "Analytical 2"),
+                    format!("equ:tv2 with the numerical mean obliquity: {reason}"),
+                );
+            }
+        }
+        let owed = || "owed".to_string();
+        let num = |m: usize| p.numerical_days.map_or_else(owed, |d| cell(d[m], 5));
+        rows.push(vec![
+            format!("{name} T_u"),
+            num(0),
+            cell(p.linear_averaged_days[0], 5),
+            cell(p.t_u_equ_omegu_days, 5),
+            "-".into(),
+            cell(p.linear_floquet_days[0], 5),
+        ]);
+        rows.push(vec![
+            format!("{name} T_v"),
+            num(1),
+            cell(p.linear_averaged_days[1], 5),
+            cell(p.t_v_equ_tv_days, 5),
+            p.t_v_equ_tv2_numerical_days.map_or_else(owed, |t| cell(t, 5)),
+            cell(p.linear_floquet_days[1], 5),
+        ]);
+        rows.push(vec![
+            format!("{name} T_w"),
+            num(2),
+            cell(p.linear_averaged_days[2], 5),
+            "-".into(),
+            "-".into(),
+            cell(p.linear_floquet_days[2], 5),
+        ]);
+        rows.push(vec![
+            format!("{name} T_v, equ:tv2 with the analytical Cassini state 1"),
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            cell(p.t_v_equ_tv2_cassini_days, 5),
+            "-".into(),
+        ]);
+    }
+    art.table = Some(TableRows {
+        header: [
+            "period (d)",
+            "Numerical",
+            "HS 2004 (linearised, averaged)",
+            "Analytical 1",
+            "Analytical 2",
+            "Floquet (beyond the paper)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    });
+    art.note(
+        "Analytical 1: T_u = 2π/ω_u with ω_u = n √(3(B − A)/C) (equ:omegu, (B − A)/C of tab:param) and T_v = 2π/(α + Ω̇ cos I) \
+         (equ:tv, α of equ:alfa2); Analytical 2: T_v = −2π ε0/(Ω̇ sin I) (equ:tv2) with ε0 the numerical mean obliquity. \
+         n, Ω̇ and I are those regenerated in section 2.",
+    );
+    art.note(format!(
+        "HS 2004 column: {hs_reason} Its T_u is equ:omegu shortened by about 0.13 %: with Saturn's J2 the orbit of mean motion n \
+         has a slightly larger radius but a stronger tidal field, G M♄ (1 + (5/2) J2 (R♄/a)²)/a³ ≈ n² (1 + J2 (R♄/a)²). \
+         The last column is the Floquet analysis of the same circular orbit without averaging: on an inclined orbit the \
+         Hamiltonian keeps a modulation at twice the argument of latitude, which lengthens T_v and T_w by 9–22 % but leaves \
+         T_u unchanged to 1e-6. The numerical runs of section 3 follow the unaveraged dynamics, so their T_v and T_w are to be \
+         compared with the Floquet periods; most of the gap between the printed HS 2004 and Numerical columns is this averaging."
+    ));
+    art.note(
+        "Where our linearisation and the printed HS 2004 column part (rows below): our T_u and T_v come out about 0.5 % longer \
+         for both bodies, a common factor such as a different mean motion or time scale in the printed computation would give \
+         (not identified; Henrard & Schwanen's expansion is not available here to check), and T_w about 0.8 % (Janus) and \
+         2.3 % (Epimetheus) longer, a difference whose origin is not identified either. The linearisation itself is checked \
+         against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (rotation::linear, tests/rotation_runs.rs).",
+    );
+    Ok(art)
+}
+
+// ---------------------------------------------------------------------------------------------

@@ -1,0 +1,225 @@
+//! `tab:compamplibra`: the forced longitudinal librations γ and ψ of `equ:libfor` and
+//! `equ:libtid` with the numerical and the analytical T_u, beside the amplitudes of the runs.
+
+use super::*;
+
+/// Relative change of the free period T_u used to show the sensitivity of γ near the secondary
+/// resonance (3e-4, i.e. 0.03 %).
+pub const FREE_PERIOD_PERTURBATION: f64 = 3e-4;
+
+/// The forced longitudinal librations of one body (rad, signed amplitudes of sin(nt + φ)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LibrationAmplitudesOfBody {
+    /// γ and ψ with ω_u from `equ:omegu` ("Analytical 2").
+    pub gamma_equ_omegu_rad: f64,
+    pub psi_equ_omegu_rad: f64,
+    /// γ and ψ with ω_u = 2π/T_u of the numerical runs ("Analytical 1"), when available.
+    pub gamma_numerical_t_u_rad: Option<f64>,
+    pub psi_numerical_t_u_rad: Option<f64>,
+    /// Relative change of γ ("Analytical 1" when available, else "Analytical 2") for a relative
+    /// change [`FREE_PERIOD_PERTURBATION`] of T_u (first order, from dγ/dT_u).
+    pub gamma_relative_change_per_period_perturbation: f64,
+    /// The numerical amplitudes ("Numerical"): γ = −(mean of the two spans' |γ|), ψ = −max |ψ|.
+    pub gamma_numerical_rad: Option<f64>,
+    pub psi_numerical_rad: Option<f64>,
+}
+
+/// γ and ψ of `equ:libfor`, `equ:libtid` for a given free frequency.
+pub(super) fn librations_for(
+    orbit: &BodyOrbitInputs,
+    free_frequency_rad_per_year: f64,
+) -> Result<(f64, f64), ValidationError> {
+    let (e, n) = (orbit.eccentricity, orbit.mean_motion_rad_per_year);
+    Ok((
+        physical_libration_amplitude(e, n, free_frequency_rad_per_year)?,
+        tidal_libration_amplitude(e, n, free_frequency_rad_per_year)?,
+    ))
+}
+
+/// The librations of one body from `equ:libfor`, `equ:libtid` with the regenerated e and n, with
+/// ω_u from `equ:omegu` and, when the numerical results are given, from their T_u.
+pub fn libration_amplitudes_of(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    numerical: Option<&BodyRotationSummary>,
+) -> Result<LibrationAmplitudesOfBody, ValidationError> {
+    let n = orbit.mean_motion_rad_per_year;
+    let omega_u = free_longitudinal_frequency(n, params.satellite(body).b_minus_a_over_c())?;
+    let (gamma2, psi2) = librations_for(orbit, omega_u)?;
+    let analytical_1 = numerical
+        .map(|r| librations_for(orbit, frequency_rad_per_year(r.free_periods_days[0])?))
+        .transpose()?;
+    let (t_u, gamma_ref) = match (numerical, analytical_1) {
+        (Some(r), Some((g, _))) => (r.free_periods_days[0], g),
+        _ => (period_days(omega_u)?, gamma2),
+    };
+    let dgamma_dt = physical_libration_sensitivity_to_free_period(orbit.eccentricity, n, t_u)?;
+    Ok(LibrationAmplitudesOfBody {
+        gamma_equ_omegu_rad: gamma2,
+        psi_equ_omegu_rad: psi2,
+        gamma_numerical_t_u_rad: analytical_1.map(|x| x.0),
+        psi_numerical_t_u_rad: analytical_1.map(|x| x.1),
+        gamma_relative_change_per_period_perturbation: dgamma_dt * FREE_PERIOD_PERTURBATION * t_u / gamma_ref,
+        gamma_numerical_rad: numerical.map(numerical_gamma_rad),
+        psi_numerical_rad: numerical.map(|r| -r.tidal_libration_max_deg.abs() / DEG_PER_RAD),
+    })
+}
+
+/// The signed numerical γ: minus the mean of the two spans' amplitudes (both satellites librate
+/// below the secondary resonance, where `equ:libfor` is negative; the runs give magnitudes).
+pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> f64 {
+    -0.5 * (r.physical_libration_amplitude_deg[0].abs() + r.physical_libration_amplitude_deg[1].abs())
+        / DEG_PER_RAD
+}
+
+/// The artifact `tab:compamplibra`.
+pub fn libration_amplitudes_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    numerical: NumericalRotation,
+) -> Result<Artifact, ValidationError> {
+    let mut art = Artifact::new(
+        "tab:compamplibra",
+        "Longitudinal librations: numerical and analytical",
+        Section::Validations,
+    );
+    let mut rows = vec![];
+    for body in Body::BOTH {
+        let name = body.name();
+        let orbit = orbits.body(body);
+        let numerical_body = numerical_of(numerical, body);
+        let l = libration_amplitudes_of(params, body, orbit, numerical_body)?;
+        let key = |row: &str, column: &str| format!("tab:compamplibra/{name}:{row}/{column}");
+        let mut e_reason = format!(
+            "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
+            orbit.eccentricity
+        );
+        let mut e_reach = ECCENTRICITY_REACH;
+        if body == Body::Epimetheus {
+            e_reach += 0.4e-2;
+            e_reason.push_str(
+                " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
+                 tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
+                 close to the resonance, a |γ| about 0.4 % larger).",
+            );
+        }
+        art.push(
+            RegeneratedValue::new(
+                key("gamma", "Analytical 2"),
+                l.gamma_equ_omegu_rad * DEG_PER_RAD,
+                "deg",
+            )
+            .because(e_reach, e_reason.clone()),
+        );
+        art.push(
+            RegeneratedValue::new(
+                key("psi", "Analytical 2"),
+                l.psi_equ_omegu_rad * DEG_PER_RAD,
+                "deg",
+            )
+            .because(e_reach, e_reason.clone()),
+        );
+        let sensitivity = format!(
+            "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
+            100.0 * FREE_PERIOD_PERTURBATION,
+            100.0 * l.gamma_relative_change_per_period_perturbation.abs()
+        );
+        match (
+            l.gamma_numerical_t_u_rad,
+            l.psi_numerical_t_u_rad,
+            l.gamma_numerical_rad,
+            l.psi_numerical_rad,
+        ) {
+            (Some(g1), Some(p1), Some(gn), Some(pn)) => {
+                let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
+                // The deviation T_u's own reach carries through the resonance factor, plus e's.
+                let t_u_reach = l.gamma_relative_change_per_period_perturbation.abs()
+                    / FREE_PERIOD_PERTURBATION
+                    * NUMERICAL_FREE_PERIOD_REACH
+                    + e_reach;
+                let reason = format!(
+                    "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
+                );
+                art.push(
+                    RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg")
+                        .because(t_u_reach, reason.clone()),
+                );
+                art.push(
+                    RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg")
+                        .because(t_u_reach, reason),
+                );
+                art.push(RegeneratedValue::new(
+                    key("gamma", "Numerical"),
+                    gn * DEG_PER_RAD,
+                    "deg",
+                ));
+                art.push(RegeneratedValue::new(
+                    key("psi", "Numerical"),
+                    pn * DEG_PER_RAD,
+                    "deg",
+                ));
+            }
+            _ => {
+                let reason = numerical_owed_reason(numerical.err().unwrap_or_default());
+                for row in ["gamma", "psi"] {
+                    art.owe(key(row, "Numerical"), reason.clone());
+                    art.owe(
+                        key(row, "Analytical 1"),
+                        format!("equ:libfor / equ:libtid with the numerical T_u: {reason}"),
+                    );
+                }
+            }
+        }
+        let deg = |x: Option<f64>| x.map_or("owed".to_string(), |v| cell(v * DEG_PER_RAD, 5));
+        rows.push(vec![
+            format!("{name} γ (deg)"),
+            deg(l.gamma_numerical_rad),
+            deg(l.gamma_numerical_t_u_rad),
+            cell(l.gamma_equ_omegu_rad * DEG_PER_RAD, 5),
+        ]);
+        rows.push(vec![
+            format!("{name} ψ (deg)"),
+            deg(l.psi_numerical_rad),
+            deg(l.psi_numerical_t_u_rad),
+            cell(l.psi_equ_omegu_rad * DEG_PER_RAD, 5),
+        ]);
+        rows.push(vec![
+            format!(
+                "{name}: relative change of γ for +{:.2} % in T_u",
+                100.0 * FREE_PERIOD_PERTURBATION
+            ),
+            "-".into(),
+            "-".into(),
+            format!(
+                "{:+.3} %",
+                100.0 * l.gamma_relative_change_per_period_perturbation
+            ),
+        ]);
+        rows.push(vec![
+            format!("{name}: input e at J2000"),
+            "-".into(),
+            "-".into(),
+            format!("{:.5e}", orbit.eccentricity),
+        ]);
+    }
+    art.table = Some(TableRows {
+        header: ["", "Numerical", "Analytical 1", "Analytical 2"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
+    art.note(
+        "γ = 2e/(1 − (n/ω_u)²) (equ:libfor) and ψ = −2e/(1 − (ω_u/n)²) (equ:libtid), signed amplitudes of sin(nt + φ), with \
+         our e at J2000 and n of section 2. Analytical 1: ω_u = 2π/T_u with our numerical T_u; Analytical 2: ω_u of equ:omegu \
+         with (B − A)/C of tab:param. Numerical: minus the mean of the two spans' |γ| (tab:forlongi) and minus the largest |ψ| (tab:err).",
+    );
+    art.note(
+        "Epimetheus is close to the 1:1 secondary resonance ω_u = n ((B − A)/C = 1/3), so its γ is hypersensitive to T_u \
+         (see the sensitivity row): the Analytical 1 cell depends on the numerical T_u to 0.03 % and on e linearly. \
+         With the paper's own printed T_u and e as inputs the same formulas reproduce its Analytical 1 column to the printed \
+         digits (tests/validations.rs); the Epimetheus Analytical 2 cell as printed corresponds to ω_u = 2π/T_u with the \
+         printed Analytical 1 T_u of tab:companafrek rather than to equ:omegu with the tab:param moments.",
+    );
+    Ok(art)
+}
