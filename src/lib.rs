@@ -1,13 +1,55 @@
 //! # janus_epimetheus
 //!
 //! A reproduction, from its inputs, of every computation of Noyelles,
-//! *Theory of the rotation of Janus and Epimetheus* (LaTeX source in
-//! `../shared/paper/`). Equation and table labels of that source (e.g.
-//! `equ:Htotal`, `tab:freqlib`) are cited in the doc comments of the code
-//! that computes them.
+//! *Theory of the rotation of Janus and Epimetheus* (LaTeX source in `../shared/paper/`).
+//! Equation and table labels of that source (e.g. `equ:Htotal`, `tab:freqlib`) are cited in
+//! the doc comments of the code that computes them.
+//!
+//! ## From a notebook
+//!
+//! ```text
+//! :dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }
+//! let ctx = report::Context { params: Parameters::paper_default()?, cache: Cache::disabled(), ephemeris: EphemerisChoice::Builtin, progress: Progress::hidden() };
+//! let (artifacts, summary) = report::stages::orbital_motion::section_two(&ctx)?;   // then notebook::artifact_table(&artifacts[0])
+//! ```
+//!
+//! ## Layers
 //!
 //! Layers only point down:
-//! `bin → report → paper → rotation → ephemeris → {naff, analytic, elements, frames} → {params, units}`.
+//! `bin → report → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units}`.
+//!
+//! | layer | what it holds |
+//! |---|---|
+//! | [`params`], [`units`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants |
+//! | [`numerics`] | bracketed bisection, straight-line fit, binning for figures, compensated sums |
+//! | [`elements`], [`frames`] | osculating elements ↔ Cartesian states; reference frames |
+//! | [`naff`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series |
+//! | [`analytic`] | the closed formulas: Cassini states `equ:csavant`, librations `equ:libfor`/`equ:libtid`, `equ:omegu`, `equ:tv`, Laplace plane `equ:izero` |
+//! | [`ephemeris`], [`ephemeris_io`] | the built-in N-body ephemeris (forces, Gauss–Radau, propagator, fit) and the HORIZONS/SPK readers |
+//! | [`rotation`] | the rotation model `equ:Htotal`, its ABM10 integration, equilibria and linearisation |
+//! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints |
+//! | [`comparison`] | typed keys, units and tolerances; the judgement of regenerated against published values |
+//! | [`report`], [`cache`], [`notebook`] | the stages, the on-disk cache, the HTML/LaTeX report and the notebook display |
+//!
+//! ## Per paper label, the function that computes it
+//!
+//! | label | function |
+//! |---|---|
+//! | `text:introduction`, `text:horseshoe` | [`paper::orbital_motion::horseshoe_artifact`] |
+//! | `tab:propmod` | [`paper::orbital_motion::proper_modes_artifact`] |
+//! | `tab:smajan`, `tab:smaepim`, `tab:lambjan`, `tab:zjan`, `tab:zetajan`, `tab:lambepim`, `tab:zepim`, `tab:zetaepim` | [`paper::orbital_motion::orbital_motion_artifacts`] (term tables of `orbital_motion::tables`) |
+//! | `text:drift` | [`paper::orbital_motion::drift_artifact`] |
+//! | `text:swap`, `fig:swap` | [`paper::orbital_motion::swap_artifact`], [`paper::orbital_motion::swap_figure_artifact`] |
+//! | `fig:distance`, `text:distance` | [`paper::orbital_motion::distance_figure_artifact`] |
+//! | `text:interpolation` | [`paper::orbital_motion::interpolation_artifact`] |
+//! | `tab:meanmotion`, `fig:tidlongi`, `text:tidlongi`, `fig:forlongi`, `text:forlongi`, `tab:forlongi` | [`paper::rotation::rotation_artifacts`] (`rotation::librations`: `mean_motion_table`, `tidal_figure`, `physical_libration_artifacts`) |
+//! | `tab:freqlib`, `tab:longijan`, `tab:latijan`, `tab:longiepi`, `tab:latiepi`, `tab:obli2`, `text:obliquity`, `tab:err`, `tab:wobijan`, `tab:wobiepi` | [`paper::rotation::rotation_artifacts`] (`rotation::tables`: `free_period_table`, `body_term_tables`, `obliquity_table`, `obliquity_slope_artifact`, `error_table`) |
+//! | `tab:lescassini` | [`paper::validations::cassini_states_artifact`] |
+//! | `tab:companafrek` | [`paper::validations::free_periods_artifact`] |
+//! | `tab:compamplibra` | [`paper::validations::libration_amplitudes_artifact`] |
+//! | `tab:observ`, `tab:uncert`, `fig:errepime`, `tab:compobserv` | [`paper::discussion::observations_artifact`], [`paper::discussion::uncertainty_artifact`], [`paper::discussion::errepime_figure_artifact`], [`paper::discussion::comparison_with_observations_artifact`] |
+//! | `tab:lapla`, `text:laplace` | [`paper::laplace_plane::laplace_plane_artifacts`] |
+//! | `fig:cs` | [`paper::cassini_states::figure_cassini_states_artifact`] |
 
 pub mod analytic;
 pub mod cache;
