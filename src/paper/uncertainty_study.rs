@@ -1327,12 +1327,20 @@ pub fn uncertainty_mc_artifacts(
         (0.25, 0.33)
     };
     let curve_x: Vec<f64> = (0..200).map(|k| xlo + (xhi - xlo) * k as f64 / 199.0).collect();
-    let mut curve_y = Vec::with_capacity(curve_x.len());
+    // The curve diverges at 1/3: drawn up to twice the largest sample, so the samples stay readable.
+    let cap = 2.0 * gammas.iter().copied().fold(10.0, f64::max);
+    let (mut kept_x, mut curve_y) = (
+        Vec::with_capacity(curve_x.len()),
+        Vec::with_capacity(curve_x.len()),
+    );
     for &x in &curve_x {
-        curve_y.push(
-            physical_libration_amplitude(e, n, free_longitudinal_frequency(n, x)?)?.abs() * DEG_PER_RAD,
-        );
+        let y = physical_libration_amplitude(e, n, free_longitudinal_frequency(n, x)?)?.abs() * DEG_PER_RAD;
+        if y <= cap {
+            kept_x.push(x);
+            curve_y.push(y);
+        }
     }
+    let curve_x = kept_x;
     let mut scatter_series = vec![
         Series {
             name: "|γ| equ:libfor (the curve of fig:errepime)".into(),
