@@ -843,7 +843,7 @@ reason = "a synthetic period tolerance of 1e-3"
         );
         // One panel column (560 px) is enlarged to read at a notebook's font size.
         assert_eq!(notebook_width_px(560), NOTEBOOK_MIN_FIGURE_WIDTH_PX);
-        assert!(NOTEBOOK_MIN_FIGURE_WIDTH_PX > crate::report::plots::PANEL_WIDTH_PX);
+        const { assert!(NOTEBOOK_MIN_FIGURE_WIDTH_PX > crate::report::plots::PANEL_WIDTH_PX) };
         let empty = Figure {
             panels: vec![],
             columns: 1,

@@ -136,6 +136,10 @@ pub struct ObservedBody {
     pub a_km: Uncertain,
     pub b_km: Uncertain,
     pub c_km: Uncertain,
+    /// Observed amplitude of the physical longitudinal libration γ (deg, 1σ), Tiscareno et al.
+    /// (2009), as the paper quotes it in `tab:compobserv`; signed as the paper prints it. An
+    /// observation the full-model uncertainty study is held against, never a model input.
+    pub libration_gamma_deg: Uncertain,
     pub source: String,
 }
 
@@ -411,6 +415,19 @@ impl Validator<'_> {
                     },
                 )?;
             }
+        }
+        let gamma = obs.libration_gamma_deg;
+        let path = format!("observations.{k}.libration_gamma_deg");
+        self.require(gamma.value.is_finite(), &format!("{path}.value"), || {
+            format!(
+                "the observed γ must be a finite angle in degrees, got {}",
+                gamma.value
+            )
+        })?;
+        for (bar, v) in [("plus", gamma.plus), ("minus", gamma.minus)] {
+            self.require(v.is_finite() && v > 0.0, &format!("{path}.{bar}"), || {
+                format!("a 1σ bar must be positive, got {v}")
+            })?;
         }
         self.require(
             obs.b_minus_a_over_c.value < 1.0,

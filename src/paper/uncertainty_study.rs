@@ -1016,13 +1016,11 @@ mod tests {
 /// an observation, as (value, minus, plus) in its unit.
 pub type ShownInterval = (f64, f64, f64);
 
-/// What the report shows beside the study, per body [Janus, Epimetheus].
+/// The observation the study is held against, per body [Janus, Epimetheus].
 #[derive(Debug, Clone, Default)]
 pub struct ShownBeside {
-    /// `tab:uncert` of the paper: γ and ψ (deg), mean obliquity (arcsec).
-    pub paper_gamma: [Option<ShownInterval>; 2],
-    pub paper_psi: [Option<ShownInterval>; 2],
-    /// The observed γ of `tab:compobserv` (Tiscareno et al. 2009), deg.
+    /// The observed γ (deg) of `data/parameters.toml` (Tiscareno et al. 2009, quoted in
+    /// `tab:compobserv`): (value, minus, plus).
     pub observed_gamma: [Option<ShownInterval>; 2],
 }
 
@@ -1102,15 +1100,6 @@ pub fn uncertainty_mc_artifacts(
                 }),
                 _ => None,
             };
-            let paper = match q.quantity.as_str() {
-                "abs_gamma" => shown.paper_gamma[b],
-                "abs_psi" => shown.paper_psi[b],
-                _ => None,
-            }
-            .map(|(v, minus, plus)| {
-                // |x| of a negative interval v (+plus −minus): [|v| − plus, |v| + minus].
-                format!("{:.2} [{:.2}, {:.2}]", v.abs(), v.abs() - plus, v.abs() + minus)
-            });
             let d = if q.unit == "d" { 5 } else { 3 };
             rows.push(vec![
                 format!("{name} {} ({})", q.quantity, q.unit),
@@ -1126,7 +1115,6 @@ pub fn uncertainty_mc_artifacts(
                     fmt_quantile(&q.quantiles[4], d)
                 ),
                 ours.unwrap_or_else(|| "-".into()),
-                paper.unwrap_or_else(|| "-".into()),
             ]);
         }
         stats_of.push(stats);
@@ -1138,7 +1126,6 @@ pub fn uncertainty_mc_artifacts(
             "16 % – 84 % quantiles [95 % intervals]",
             "2.5 % – 97.5 % quantiles [95 % intervals]",
             "ours, closed formulas (tab:uncert): centre [bar ends]",
-            "paper, tab:uncert: |centre| [bar ends]",
         ]
         .map(String::from)
         .to_vec(),
@@ -1302,14 +1289,6 @@ pub fn uncertainty_mc_artifacts(
             x: vec![q.value, q.value],
             y: vec![0.0, peak],
             points: false,
-        });
-    }
-    if let Some((v, minus, plus)) = shown.paper_gamma[1] {
-        hist_series.push(Series {
-            name: "paper tab:uncert: centre and bar ends".into(),
-            x: vec![v.abs() - plus, v.abs(), v.abs() + minus],
-            y: vec![0.5 * peak; 3],
-            points: true,
         });
     }
     let orbit = orbits.body(Body::Epimetheus);

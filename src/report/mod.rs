@@ -109,6 +109,11 @@ impl Progress {
         Progress { bars: None }
     }
 
+    /// Whether bars are drawn.
+    pub fn is_visible(&self) -> bool {
+        self.bars.is_some()
+    }
+
     /// A bar of `total_steps` steps named `stage` (hidden when progress is hidden). Finish it
     /// with `finish_and_clear` or `finish_with_message`.
     pub fn bar(&self, stage: &str, total_steps: u64) -> ProgressBar {

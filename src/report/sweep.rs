@@ -457,7 +457,6 @@ pub fn study_inputs(
     };
     let ctx = crate::report::Context {
         params,
-        published_dir: PathBuf::from("data/published"),
         cache: match cache_dir {
             Some(d) => crate::cache::Cache::in_directory(d, false),
             None => crate::cache::Cache::disabled(),

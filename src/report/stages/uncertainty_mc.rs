@@ -7,7 +7,6 @@
 
 use super::{context_ephemeris_identity, hourly_ephemeris, orbital_summary};
 use crate::paper::artifact::{Artifact, Section};
-use crate::paper::published::load_published_dir;
 use crate::paper::uncertainty_study::{
     run_sample, uncertainty_mc_artifacts, SampleRecord, Sampling, ShownBeside, StudyContext, StudyPlan,
 };
@@ -79,27 +78,14 @@ pub fn report_sweep(ctx: &Context, samples: u64) -> Result<[Vec<SampleRecord>; 2
     Ok(records)
 }
 
-/// The published cells shown beside the study (display only).
+/// The observation the study is held against: the observed γ of each body (an input of
+/// `data/parameters.toml`). The paper's analytic intervals are not read here: the report shows
+/// `tab:uncert`, with its printed values, beside this section.
 fn shown_beside(ctx: &Context) -> ShownBeside {
     let mut shown = ShownBeside::default();
-    let Ok(published) = load_published_dir(&ctx.published_dir) else {
-        return shown;
-    };
-    let cell = |key: &str| {
-        published.get(key).map(|p| {
-            let (minus, plus) = match (p.sigma, p.minus, p.plus) {
-                (Some(s), _, _) => (s, s),
-                (None, Some(m), Some(p)) => (m, p),
-                _ => (0.0, 0.0),
-            };
-            (p.value, minus, plus)
-        })
-    };
     for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        shown.paper_gamma[b] = cell(&format!("tab:uncert/gamma/{name}"));
-        shown.paper_psi[b] = cell(&format!("tab:uncert/psi/{name}"));
-        shown.observed_gamma[b] = cell(&format!("tab:compobserv/{name}:gamma/ttb2009"));
+        let gamma = ctx.params.observed(body).libration_gamma_deg;
+        shown.observed_gamma[b] = Some((gamma.value, gamma.minus, gamma.plus));
     }
     shown
 }
