@@ -361,7 +361,7 @@ pub struct AveragedFreeLibrations {
     /// Frequencies of the three uncoupled 2×2 diagonal blocks (σ,Σ), (ρ,Ρ), (ξ,η), used to
     /// assign the eigenvalues to the modes.
     pub uncoupled_frequencies_rad_per_day: [f64; 3],
-    /// participation[m][b]: share of pair b (σΣ, ρΡ, ξη) in the eigenvector of mode m (u, v, w).
+    /// `participation[m][b]`: share of pair b (σΣ, ρΡ, ξη) in the eigenvector of mode m (u, v, w).
     pub participation: [[f64; 3]; 3],
     /// Largest |Re λ|/|λ| over the eigenvalues (0 for an elliptic equilibrium, up to roundoff).
     pub max_relative_real_part: f64,
@@ -531,7 +531,7 @@ pub struct FloquetFreeLibrations {
     pub mode_vectors: [[Complex<f64>; 6]; 3],
     /// Forcing period 2π/(n − Ω̇) (days).
     pub forcing_period_days: f64,
-    /// participation[m][b]: share of pair b in the monodromy eigenvector of mode m.
+    /// `participation[m][b]`: share of pair b in the monodromy eigenvector of mode m.
     pub participation: [[f64; 3]; 3],
     /// Largest ||μ| − 1| over the multipliers (0 for a linearly stable periodic orbit).
     pub max_multiplier_modulus_defect: f64,
