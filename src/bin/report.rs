@@ -344,8 +344,8 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     };
     eprintln!(
         "report: regenerating the paper into {} with the {} ephemeris: section 2 (orbits, NAFF of the elements), section 3 \
-         (century rotation runs, ABM10), the analytic checks and the appendices ({}; a warm cache \
-         skips the runs).",
+         (century rotation runs, ABM10), the analytic checks, the appendices and the full-model uncertainty sweep \
+         ({}; from an empty cache about 2 min on 2 cores, measured 97 s without the PDF; a warm cache skips the runs).",
         options.out.display(),
         options.ephemeris,
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
