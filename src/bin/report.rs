@@ -174,16 +174,7 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
     let shard: sweep::Shard = args.shard.parse().map_err(|e: sweep::SweepError| e.to_string())?;
     let sampling = args.sampling.parse()?;
     let out = args.out.clone().ok_or("--out DIR is required")?;
-    let cache_dir = if options.no_cache {
-        None
-    } else {
-        Some(
-            options
-                .cache
-                .clone()
-                .unwrap_or_else(janus_epimetheus::report::default_cache_dir),
-        )
-    };
+    let cache_dir = cache_dir(options);
     let definition = sweep::SweepDefinition {
         body,
         samples: args.samples.ok_or("--samples N is required")?,
@@ -217,6 +208,16 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
         sweep::shard_file(&out, body, shard).display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The stage cache folder: none with `--no-cache`, else `--cache DIR` or the default one.
+fn cache_dir(options: &Options) -> Option<PathBuf> {
+    (!options.no_cache).then(|| {
+        options
+            .cache
+            .clone()
+            .unwrap_or_else(janus_epimetheus::report::default_cache_dir)
+    })
 }
 
 fn policy_path(options: &Options) -> PathBuf {
@@ -325,16 +326,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         published_dir: options.published.clone(),
         policy_file: policy_path(&options),
         params_file: options.params.clone(),
-        cache_dir: if options.no_cache {
-            None
-        } else {
-            Some(
-                options
-                    .cache
-                    .clone()
-                    .unwrap_or_else(janus_epimetheus::report::default_cache_dir),
-            )
-        },
+        cache_dir: cache_dir(&options),
         fresh: options.fresh,
         only: options.only,
         ephemeris: options.ephemeris.clone(),
