@@ -19,6 +19,8 @@ pub const ARCSEC_PER_RAD: f64 = 180.0 * 3600.0 / std::f64::consts::PI;
 pub const ARCMIN_PER_RAD: f64 = 180.0 * 60.0 / std::f64::consts::PI;
 /// Degrees per radian.
 pub const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+/// Arcminutes per degree.
+pub const ARCMIN_PER_DEG: f64 = 60.0;
 
 /// Converts a time in days from J2000 to Julian years from J2000.
 pub fn days_to_years(days: f64) -> f64 {

@@ -162,8 +162,13 @@ fn section_two_from_the_built_in_ephemeris() {
         value(&interp, "text:interpolation/3h/max_error_km"),
         value(&interp, "text:interpolation/1h/max_error_km"),
     );
-    println!("interpolation: {e3:.1} km at 3 h, {e1:.2} km at 1 h");
+    let e3_every_half_hour = value(&interp, "text:interpolation/3h_every_half_hour/max_error_km");
+    println!("interpolation: {e3:.1} km at 3 h (hourly checks), {e3_every_half_hour:.1} km (every half hour), {e1:.2} km at 1 h");
     assert!((600.0..=1100.0).contains(&e3) && (6.0..=12.0).contains(&e1));
+    // A cubic spline's error goes as s²(1 − s)² across an interval: at a third of it (the hourly
+    // checks of a 3-h spline) (4/81)/(1/16) = 0.79 of the mid-point error, asymptotically.
+    let thirds_over_middle = e3 / e3_every_half_hour;
+    assert!((0.75..=0.9).contains(&thirds_over_middle), "{thirds_over_middle}");
 }
 
 /// fig:swap and fig:distance (issue 3 §4), from the artifacts of the century run.
@@ -217,8 +222,15 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     println!("fig:swap (d): slope {slope:.8} rad/y, proper λ {lambda:.8} rad/y");
     assert!(((slope - lambda) / lambda).abs() < 1e-6);
     let months = value(arts, "text:swap/transition/duration_months");
-    println!("swap duration (10-90 %): {months:.2} months");
+    let months_2_98 = value(arts, "text:swap/transition_2_to_98/duration_months");
+    println!("swap duration (10-90 %): {months:.2} months; 2-98 %: {months_2_98:.2} months");
     assert!(months > 1.0 && months < 12.0);
+    // a reaches its plateaus slowly (as 1/t in the horseshoe encounter): the 2–98 % time is
+    // well over the 10–90 % one (a tanh step would give atanh(0.96)/atanh(0.8) = 1.77 times).
+    assert!(
+        months_2_98 > 1.77 * months && months_2_98 < 12.0,
+        "{months_2_98} vs {months}"
+    );
     // fig:distance: the representation errors come from the truncated series of the horseshoe
     // libration, whose amplitudes in a and λ scale like the other body's mass: with the same
     // number of λ terms for both bodies, Epimetheus is worse represented than Janus by about

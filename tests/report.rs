@@ -280,6 +280,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
     let covering = Explanation {
         text: "an input differs by 2 %".into(),
         covers_rel: 2.0 * rel,
+        other_reading_ratio: None,
     };
     let explained = judged(
         &published,
@@ -300,6 +301,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
     let short = Explanation {
         text: "an input differs by 0.1 %".into(),
         covers_rel: 0.5 * rel,
+        other_reading_ratio: None,
     };
     let uncovered = judged(
         &published,

@@ -254,17 +254,25 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         }
     }
     row.reason = Some(match explanation {
-        Some(e) if relative <= e.covers_rel => Reason::Written {
+        Some(e) if e.covers(value, p.value, relative) => Reason::Written {
             text: e.text.clone(),
             covers_rel: e.covers_rel,
         },
         Some(e) => Reason::Unexplained {
-            text: format!(
-                "outside tolerance by {}; the written cause accounts for up to {} only ({})",
-                percent(relative),
-                percent(e.covers_rel),
-                e.text
-            ),
+            text: match e.other_reading_ratio {
+                Some(ratio) => format!(
+                    "outside tolerance by {}; the written cause covers a printed value between ours and the other reading, {}, only ({})",
+                    percent(relative),
+                    value * ratio,
+                    e.text
+                ),
+                None => format!(
+                    "outside tolerance by {}; the written cause accounts for up to {} only ({})",
+                    percent(relative),
+                    percent(e.covers_rel),
+                    e.text
+                ),
+            },
         },
         None => Reason::Unexplained {
             text: format!("outside tolerance ({} off); no cause written", percent(relative)),

@@ -78,6 +78,22 @@ pub struct Explanation {
     pub text: String,
     /// The largest relative deviation |x − p| / |p| this cause accounts for.
     pub covers_rel: f64,
+    /// For a cause that is the spread between two readings of the same quantity: the other
+    /// reading over ours. The cause then covers only a printed value between the two.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other_reading_ratio: Option<f64>,
+}
+
+impl Explanation {
+    /// Whether the cause accounts for a printed value `published` against our `value` (both in
+    /// the same unit) at relative deviation `relative`.
+    pub fn covers(&self, value: f64, published: f64, relative: f64) -> bool {
+        let between = self.other_reading_ratio.is_none_or(|ratio| {
+            let other = value * ratio;
+            (value.min(other)..=value.max(other)).contains(&published)
+        });
+        relative <= self.covers_rel && between
+    }
 }
 
 impl RegeneratedValue {
@@ -96,6 +112,24 @@ impl RegeneratedValue {
         self.explanation = Some(Explanation {
             text: reason.into(),
             covers_rel,
+            other_reading_ratio: None,
+        });
+        self
+    }
+    /// Attaches a cause that is the spread between our value and `other_reading`, another
+    /// reading of the same quantity (another convention the paper may have used, both measured
+    /// here): it covers a printed value between the two, and nothing outside them.
+    pub fn because_between(mut self, other_reading: f64, reason: impl Into<String>) -> Self {
+        let ratio = other_reading / self.value;
+        let covers_rel = if ratio.abs() >= 1.0 {
+            1.0 - 1.0 / ratio.abs()
+        } else {
+            1.0 / ratio.abs() - 1.0
+        };
+        self.explanation = Some(Explanation {
+            text: reason.into(),
+            covers_rel,
+            other_reading_ratio: Some(ratio),
         });
         self
     }
@@ -219,5 +253,40 @@ impl Artifact {
     pub fn note(&mut self, text: impl Into<String>) -> &mut Self {
         self.notes.push(text.into());
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_between_two_readings_covers_the_printed_values_between_them_only() {
+        // Ours 2.0, the other reading 5.0: a printed value from 2 to 5 is covered.
+        let value = RegeneratedValue::new("k", 2.0, "km").because_between(5.0, "two readings");
+        let e = value.explanation.unwrap();
+        assert!((e.covers_rel - 0.6).abs() < 1e-15);
+        let relative = |p: f64| ((2.0 - p) / p).abs();
+        for p in [2.0, 3.0, 5.0] {
+            assert!(e.covers(2.0, p, relative(p)), "{p}");
+        }
+        // Outside the span: below ours even where the relative deviation is smaller than
+        // covers_rel, and beyond the other reading.
+        assert!(relative(1.5) <= e.covers_rel && !e.covers(2.0, 1.5, relative(1.5)));
+        assert!(!e.covers(2.0, 5.5, relative(5.5)));
+        // The other way round (the other reading below ours): 2 → 0.8 covers 0.8..2 and its
+        // reach is 2/0.8 − 1 = 1.5.
+        let e = RegeneratedValue::new("k", 2.0, "km")
+            .because_between(0.8, "two readings")
+            .explanation
+            .unwrap();
+        assert!((e.covers_rel - 1.5).abs() < 1e-12);
+        assert!(e.covers(2.0, 1.0, 1.0) && !e.covers(2.0, 3.0, 1.0 / 3.0));
+        // In another unit (the comparison converts ours; the ratio carries over): 2 km = 2000 m.
+        let e = RegeneratedValue::new("k", 2.0, "km")
+            .because_between(5.0, "two readings")
+            .explanation
+            .unwrap();
+        assert!(e.covers(2000.0, 4000.0, 0.5) && !e.covers(2000.0, 6000.0, 2.0 / 3.0));
     }
 }

@@ -122,6 +122,9 @@ pub const PAPER_SERIES_LENGTHS: [SeriesLengths; 2] = [
     },
 ];
 
+/// The φ harmonics of λ the paper prints for Janus (tab:lambjan: φ, 3φ, 5φ, besides a 2ω term).
+pub const JANUS_LONGITUDE_HARMONICS_PRINTED: usize = 3;
+
 /// Numbers of λ terms of the truncation study of fig:distance.
 pub const LONGITUDE_TRUNCATION_STUDY: [usize; 5] = [2, 3, 5, 7, 9];
 
@@ -218,11 +221,26 @@ pub fn distance_figure_artifact(
             y_label: "distance (km)".into(),
             series,
         });
-        art.push(RegeneratedValue::new(
+        let value = RegeneratedValue::new(
             format!("text:distance/{}/max_qp_error_km", body.name()),
             worst_paper[b],
             "km",
-        ));
+        );
+        let shorter = by_longitude_terms
+            .iter()
+            .find(|(count, _)| *count == JANUS_LONGITUDE_HARMONICS_PRINTED)
+            .map(|(_, worst)| worst[b]);
+        art.push(match shorter {
+            Some(shorter) => value.because_between(
+                shorter,
+                format!(
+                    "The largest distance is the truncation (Gibbs) error of the λ series at the swaps, a sawtooth whose coefficients fall off only as the square of the harmonic order of φ, so it depends steeply on how many λ terms are kept: {:.0} km with the {} of the paper's table, {shorter:.0} km with {JANUS_LONGITUDE_HARMONICS_PRINTED} (the φ harmonics the paper prints for Janus, tab:lambjan); the paper does not say how many its plot kept, and a reading between the two is this error.",
+                    worst_paper[b],
+                    PAPER_SERIES_LENGTHS[b].mean_longitude
+                ),
+            ),
+            None => value,
+        });
         rows.push(vec![
             body.name().into(),
             format!("{:.0}", worst_paper[b]),
@@ -267,10 +285,16 @@ pub fn distance_figure_artifact(
 }
 
 /// Largest position error (km, either body) of a natural cubic spline through every
-/// `stride`-th epoch of `fine`, at the epochs it leaves out (section 2.3's held-out check),
-/// away from the first and last 2 days where the natural end condition dominates.
-pub fn held_out_spline_error_km(fine: &SampledEphemeris, stride: usize) -> Result<f64, OrbitalAnalysisError> {
-    let coarse = fine.subsample(0, stride)?;
+/// `knot_stride`-th epoch of `fine`, at the epochs it leaves out that lie on every
+/// `check_stride`-th epoch of `fine` (section 2.3's held-out check), away from the first and
+/// last 2 days where the natural end condition dominates. `check_stride = 1` checks every
+/// left-out epoch of `fine`.
+pub fn held_out_spline_error_km(
+    fine: &SampledEphemeris,
+    knot_stride: usize,
+    check_stride: usize,
+) -> Result<f64, OrbitalAnalysisError> {
+    let coarse = fine.subsample(0, knot_stride)?;
     let spline = coarse.to_spline()?;
     let (t0, t1) = (
         coarse.time_days(0) + 2.0,
@@ -278,7 +302,7 @@ pub fn held_out_spline_error_km(fine: &SampledEphemeris, stride: usize) -> Resul
     );
     let mut worst: f64 = 0.0;
     for i in 0..fine.len() {
-        if i % stride == 0 {
+        if i % knot_stride == 0 || i % check_stride != 0 {
             continue;
         }
         let t = fine.time_days(i);
@@ -303,17 +327,33 @@ pub fn held_out_spline_error_km(fine: &SampledEphemeris, stride: usize) -> Resul
 /// `text:interpolation`: held-out spline errors at 3 h and 1 h steps, from an ephemeris
 /// sampled every 30 min (`fine`, a short span suffices: the error depends on the local
 /// orbit, not on the date).
+///
+/// The paper's check dates: its ephemeris table was hourly (the step it kept), so a 3-h
+/// spline through that table can only be checked at the hourly dates between the knots, a
+/// third and two thirds of the way along each interval. The printed 3-h value is regenerated
+/// there; the largest error at every left-out half hour (which includes the mid-points, where
+/// a cubic spline's error s²(1 − s)² h⁴ f⁗/24 peaks) is kept beside it, beyond the paper. The
+/// 1-h spline is checked at the half hours, its mid-points.
 pub fn interpolation_artifact(fine_30_min: &SampledEphemeris) -> Result<Artifact, OrbitalAnalysisError> {
+    const HALF_HOURS_PER_HOUR: usize = 2;
+    const HALF_HOURS_PER_3H: usize = 6;
     let mut art = Artifact::new(
         "text:interpolation",
         "Interpolation error of the cubic splines",
         Section::OrbitalMotion,
     );
-    let e1 = held_out_spline_error_km(fine_30_min, 2)?;
-    let e3 = held_out_spline_error_km(fine_30_min, 6)?;
+    let e1 = held_out_spline_error_km(fine_30_min, HALF_HOURS_PER_HOUR, 1)?;
+    let e3_hourly = held_out_spline_error_km(fine_30_min, HALF_HOURS_PER_3H, HALF_HOURS_PER_HOUR)?;
+    let e3_half_hourly = held_out_spline_error_km(fine_30_min, HALF_HOURS_PER_3H, 1)?;
+    art.beyond_paper("text:interpolation/3h_every_half_hour/");
     art.push(RegeneratedValue::new(
         "text:interpolation/3h/max_error_km",
-        e3,
+        e3_hourly,
+        "km",
+    ));
+    art.push(RegeneratedValue::new(
+        "text:interpolation/3h_every_half_hour/max_error_km",
+        e3_half_hourly,
         "km",
     ));
     art.push(RegeneratedValue::new(
@@ -324,15 +364,29 @@ pub fn interpolation_artifact(fine_30_min: &SampledEphemeris) -> Result<Artifact
     art.table = Some(TableRows {
         header: vec![
             "sampling step".into(),
+            "checked at".into(),
             "largest held-out position error (km)".into(),
         ],
         rows: vec![
-            vec!["3 h".into(), format!("{e3:.1}")],
-            vec!["1 h".into(), format!("{e1:.2}")],
+            vec![
+                "3 h".into(),
+                "the hourly dates between the knots".into(),
+                format!("{e3_hourly:.1}"),
+            ],
+            vec![
+                "3 h (beyond the paper)".into(),
+                "every half hour between the knots".into(),
+                format!("{e3_half_hourly:.1}"),
+            ],
+            vec![
+                "1 h".into(),
+                "the half hours (mid-points)".into(),
+                format!("{e1:.2}"),
+            ],
         ],
     });
     art.note(format!(
-        "Natural cubic splines through the built-in ephemeris states sampled at 3 h and 1 h, compared with the integrated positions at the left-out 30-min epochs over {:.1} years around J2000 (the first and last 2 days excluded).",
+        "Natural cubic splines through the built-in ephemeris states sampled at 3 h and 1 h, compared with the integrated positions at left-out epochs over {:.1} years around J2000 (the first and last 2 days excluded). The paper's table was hourly, so its 3-h spline could only be checked at the hourly dates, a third of the way into each interval; the printed 3-h value is compared with that check. At a third of the interval the error of a cubic spline is (4/81)/(1/16) = 0.79 of its mid-point error.",
         (fine_30_min.time_days(fine_30_min.len() - 1) - fine_30_min.time_days(0)) / DAYS_PER_JULIAN_YEAR
     ));
     Ok(art)

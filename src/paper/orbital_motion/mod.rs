@@ -624,7 +624,7 @@ mod tests {
     }
 
     #[test]
-    fn swap_transition_of_a_smooth_step_is_its_10_to_90_percent_time() {
+    fn swap_transition_of_a_smooth_step_follows_the_tanh_law_at_each_level() {
         // a(t) = a0 + A tanh((t − t0)/τ): 10 % → 90 % of the jump takes 2 τ atanh(0.8).
         let tau = 0.1;
         let t0 = 0.3;
@@ -643,9 +643,16 @@ mod tests {
             inclination_vector: vec![Complex64::new(0.0, 0.0); n],
         };
         let expected = 2.0 * tau * 0.8f64.atanh();
-        let got = swap_transition_years(&s, t0, 1.0).unwrap();
+        let got = swap_transition_years(&s, t0, 1.0, 0.1).unwrap();
         assert!((got - expected).abs() < 2.0 * step, "{got} vs {expected}");
+        // 2 % → 98 %: 2 τ atanh(0.96), the same law at another level.
+        let expected_2_98 = 2.0 * tau * 0.96f64.atanh();
+        let got_2_98 = swap_transition_years(&s, t0, 1.0, 0.02).unwrap();
+        assert!(
+            (got_2_98 - expected_2_98).abs() < 2.0 * step,
+            "{got_2_98} vs {expected_2_98}"
+        );
         // Plateaus outside the series: no duration.
-        assert!(swap_transition_years(&s, 2.0, 1.0).is_none());
+        assert!(swap_transition_years(&s, 2.0, 1.0, 0.1).is_none());
     }
 }

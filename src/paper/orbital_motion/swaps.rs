@@ -255,53 +255,98 @@ pub(super) fn centred_running_mean(values: &[f64], window: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Duration (years) of one swap of a semi-major-axis series: the time the running mean over
-/// `smoothing_days` takes to go from 10 % to 90 % of its jump between the plateau levels (the
-/// means over 0.5–1.5 y before and after the swap at `swap_years`). `None` when the plateaus
-/// are not both inside the series.
-pub fn swap_transition_years(s: &ElementSeries, swap_years: f64, smoothing_days: f64) -> Option<f64> {
-    let index_of = |t: f64| ((t - s.start_years) / s.step_years).round();
-    let (first, last) = (index_of(swap_years - 1.5), index_of(swap_years + 1.5));
-    if first < 0.0 || last >= s.len() as f64 {
-        return None;
+/// Running-mean window (days) of a in the swap durations: long against the 0.35–0.7 d
+/// short-period terms, short against the transition.
+const TRANSITION_SMOOTHING_DAYS: f64 = 10.0;
+const MONTHS_PER_YEAR: f64 = 12.0;
+/// Fraction of the jump at which the rise time starts (and one minus it, where it ends).
+const RISE_LEVEL: f64 = 0.1;
+/// The smallest departure from a plateau a plotted panel shows, as a fraction of the jump.
+const VISIBLE_LEVEL: f64 = 0.02;
+
+/// The smoothed semi-major axis around one swap and its two plateaus.
+struct SwapProfile {
+    /// Epochs (years from J2000) of the window swap ± 1.5 y.
+    time_years: Vec<f64>,
+    /// Running mean of a over the smoothing window (km).
+    smooth_km: Vec<f64>,
+    /// Mean of the unsmoothed a over 0.5–1.5 y before and after the swap (km).
+    before_km: f64,
+    after_km: f64,
+}
+
+impl SwapProfile {
+    /// `None` when the plateaus are not both inside the series or a does not jump.
+    fn around(s: &ElementSeries, swap_years: f64, smoothing_days: f64) -> Option<Self> {
+        let index_of = |t: f64| ((t - s.start_years) / s.step_years).round();
+        let (first, last) = (index_of(swap_years - 1.5), index_of(swap_years + 1.5));
+        if first < 0.0 || last >= s.len() as f64 {
+            return None;
+        }
+        let (first, last) = (first as usize, last as usize);
+        let window = ((smoothing_days / DAYS_PER_JULIAN_YEAR) / s.step_years)
+            .round()
+            .max(1.0) as usize;
+        let raw = &s.semi_major_axis_km[first..=last];
+        let smooth_km = centred_running_mean(raw, window);
+        let time_years: Vec<f64> = (0..raw.len()).map(|i| s.time_years(first + i)).collect();
+        let plateau_mean = |t0: f64, t1: f64| {
+            let inside: Vec<f64> = (0..raw.len())
+                .filter(|&i| time_years[i] >= t0 && time_years[i] <= t1)
+                .map(|i| raw[i])
+                .collect();
+            inside.iter().sum::<f64>() / inside.len().max(1) as f64
+        };
+        let before_km = plateau_mean(swap_years - 1.5, swap_years - 0.5);
+        let after_km = plateau_mean(swap_years + 0.5, swap_years + 1.5);
+        (after_km != before_km).then_some(SwapProfile {
+            time_years,
+            smooth_km,
+            before_km,
+            after_km,
+        })
     }
-    let (first, last) = (first as usize, last as usize);
-    let window = ((smoothing_days / DAYS_PER_JULIAN_YEAR) / s.step_years)
-        .round()
-        .max(1.0) as usize;
-    let smooth = centred_running_mean(&s.semi_major_axis_km[first..=last], window);
-    let time = |i: usize| s.time_years(first + i);
-    let mean_between = |t0: f64, t1: f64| {
-        let v: Vec<f64> = (0..smooth.len())
-            .filter(|&i| time(i) >= t0 && time(i) <= t1)
-            .map(|i| s.semi_major_axis_km[first + i])
-            .collect();
-        v.iter().sum::<f64>() / v.len().max(1) as f64
-    };
-    let before = mean_between(swap_years - 1.5, swap_years - 0.5);
-    let after = mean_between(swap_years + 0.5, swap_years + 1.5);
-    let jump = after - before;
-    if jump == 0.0 {
-        return None;
+
+    /// Fraction of the jump made at each epoch.
+    fn fraction(&self) -> Vec<f64> {
+        let jump = self.after_km - self.before_km;
+        self.smooth_km
+            .iter()
+            .map(|v| (v - self.before_km) / jump)
+            .collect()
     }
-    // Fraction of the jump made, and the first epochs past 10 % and past 90 % (interpolated).
-    let fraction: Vec<f64> = smooth.iter().map(|v| (v - before) / jump).collect();
-    let crossing = |level: f64| -> Option<f64> {
+
+    /// First epoch (interpolated) at which the fraction of the jump passes `level`.
+    fn crossing_years(&self, level: f64) -> Option<f64> {
+        let fraction = self.fraction();
         (1..fraction.len())
             .find(|&i| fraction[i - 1] < level && fraction[i] >= level)
             .map(|i| {
                 let f = (level - fraction[i - 1]) / (fraction[i] - fraction[i - 1]);
-                time(i - 1) + f * s.step_years
+                self.time_years[i - 1] + f * (self.time_years[i] - self.time_years[i - 1])
             })
-    };
-    Some(crossing(0.9)? - crossing(0.1)?)
+    }
+}
+
+/// Duration (years) of one swap of a semi-major-axis series: the time the running mean over
+/// `smoothing_days` takes to go from `level` to `1 − level` of its jump between the plateau
+/// levels (the means over 0.5–1.5 y before and after the swap at `swap_years`); `level = 0.1`
+/// is the 10–90 % rise time. `None` when the plateaus are not both inside the series.
+pub fn swap_transition_years(
+    s: &ElementSeries,
+    swap_years: f64,
+    smoothing_days: f64,
+    level: f64,
+) -> Option<f64> {
+    let profile = SwapProfile::around(s, swap_years, smoothing_days)?;
+    Some(profile.crossing_years(1.0 - level)? - profile.crossing_years(level)?)
 }
 
 /// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
 /// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
 /// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
 /// `text:swap/Epimetheus/lambda_slope_removed_rad_per_year`) and the swap duration of (b)
-/// (`text:swap/transition/duration_months`, 10–90 % of the smoothed jump, mean over the swaps).
+/// (`text:swap/transition/duration_months`, plateau to plateau, mean over the swaps).
 pub fn swap_figure_artifact(
     series: &[ElementSeries; 2],
     swaps_years: &[f64],
@@ -405,27 +450,49 @@ pub fn swap_figure_artifact(
         slope,
         "rad/y",
     ));
-    let durations: Vec<f64> = swaps_years
-        .iter()
-        .filter_map(|&t| swap_transition_years(epimetheus, t, 10.0))
-        .collect();
+    // The regenerated duration is the 10–90 % rise time. The a profile reaches its plateaus only
+    // as 1/t (horseshoe encounter: the jump made goes as √(1 − θ_min/θ) while the separation θ
+    // grows linearly in t), so a duration read off a plot depends on the smallest departure
+    // from a plateau the plot shows; the 2–98 % time bounds what a panel resolves (about 1 mm of
+    // its 5 cm height for the jump), and the spread between the two is the cause's reach.
+    let mean_months = |level: f64| {
+        let d: Vec<f64> = swaps_years
+            .iter()
+            .filter_map(|&t| swap_transition_years(epimetheus, t, TRANSITION_SMOOTHING_DAYS, level))
+            .collect();
+        (!d.is_empty()).then(|| (d.iter().sum::<f64>() / d.len() as f64 * MONTHS_PER_YEAR, d.len()))
+    };
+    let rise = mean_months(RISE_LEVEL);
+    let visible = mean_months(VISIBLE_LEVEL);
     let mut rows = vec![vec![
         "slope removed from λ_E (rad/y)".to_string(),
         format!("{slope:.8} ± {slope_sigma:.1e}"),
     ]];
-    if !durations.is_empty() {
-        let mean_months = durations.iter().sum::<f64>() / durations.len() as f64 * 12.0;
+    if let (Some((rise_months, count)), Some((visible_months, _))) = (rise, visible) {
+        art.push(
+            RegeneratedValue::new("text:swap/transition/duration_months", rise_months, "month").because_between(
+                visible_months,
+                format!(
+                    "The paper reads the duration off its plot. a approaches its plateaus only as 1/t (in the horseshoe encounter the jump made goes as √(1 − θ_min/θ) while the separation θ grows linearly), so the reading depends on the smallest departure the plot shows: our swaps take {rise_months:.2} months from 10 % to 90 % of the jump and {visible_months:.2} months from 2 % to 98 % (about the 1 mm of a 5-cm panel that a plot can show); a reading anywhere between the two is this transition."
+                ),
+            ),
+        );
+        art.beyond_paper("text:swap/transition_2_to_98/");
         art.push(RegeneratedValue::new(
-            "text:swap/transition/duration_months",
-            mean_months,
+            "text:swap/transition_2_to_98/duration_months",
+            visible_months,
             "month",
         ));
         rows.push(vec![
             "swap duration of a_E, 10–90 % of the jump (months)".into(),
-            format!("{mean_months:.2} (mean of {} swaps)", durations.len()),
+            format!("{rise_months:.2} (mean of {count} swaps)"),
+        ]);
+        rows.push(vec![
+            "same, 2–98 % of the jump (months, beyond the paper)".into(),
+            format!("{visible_months:.2}"),
         ]);
     }
-    if durations.is_empty() && !swaps_years.is_empty() {
+    if rise.is_none() && !swaps_years.is_empty() {
         art.owe(
             "text:swap/transition/",
             "no swap has both of its 1-year plateaus inside the ephemeris span",
@@ -436,6 +503,6 @@ pub fn swap_figure_artifact(
         rows,
     });
     art.note("All panels: the analysed samples reduced to the smallest and largest value of each of 1,800 time bins, so the plateau thickness (short-period terms) is drawn at its true width; (a)–(c) as points.");
-    art.note("The slope removed in (d) is the least-squares line through the unwrapped mean longitude of Epimetheus over the whole span (1σ from the scatter about it). The swap duration is the time the 10-day running mean of a_E takes from 10 % to 90 % of its jump between the 1-year plateau means either side of each swap.");
+    art.note("The slope removed in (d) is the least-squares line through the unwrapped mean longitude of Epimetheus over the whole span (1σ from the scatter about it). The swap duration is the time the 10-day running mean of a_E takes from 10 % to 90 % of its jump between the 1-year plateau means either side of each swap (mean over the swaps); beside it, beyond the paper, the same from 2 % to 98 %.");
     Ok(art)
 }

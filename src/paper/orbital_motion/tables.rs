@@ -240,6 +240,7 @@ pub(super) fn explain_constant_term(
     constant.explanation = Some(crate::paper::artifact::Explanation {
         text: reason,
         covers_rel,
+        other_reading_ratio: None,
     });
     art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
 }

@@ -15,8 +15,10 @@ pub(super) fn decimal_years(outputs: &[OutputSample]) -> Vec<f64> {
         .collect()
 }
 
-/// `fig:tidlongi` (ψ and its residual for both bodies) and `text:tidlongi` (largest residual of
-/// Janus in the central 20 years and in the first and last 10 years).
+/// `fig:tidlongi` (ψ and its residual against its series cut to the printed rows, both bodies)
+/// and `text:tidlongi` (the level of the residual band of Janus in the central 20 years and in
+/// the first and last 10 years; beside it, the same against every term analysed and the
+/// largest residual there).
 pub(super) fn tidal_figure(
     runs: &[BodyRotationRuns; 2],
     spectra: &[OutputSpectra; 2],
@@ -27,7 +29,11 @@ pub(super) fn tidal_figure(
         Section::Rotation,
     );
     let mut panels = vec![];
-    let mut residual_janus = vec![];
+    // Residuals (arcmin) of Janus against its series cut to the printed rows (the figure's) and
+    // against every term analysed (beyond the paper).
+    let mut janus_years = vec![];
+    let mut residual_janus_printed_length: Vec<f64> = vec![];
+    let mut residual_janus_every_term: Vec<f64> = vec![];
     for (run, spec) in runs.iter().zip(spectra) {
         let x = decimal_years(&run.outputs);
         let psi: Vec<f64> = run
@@ -36,7 +42,13 @@ pub(super) fn tidal_figure(
             .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
             .collect();
         let (px, py) = min_max_envelope(&x, &psi, PLOT_BINS);
-        let residual_arcmin: Vec<f64> = spec.tidal_residual_deg.iter().map(|r| r * 60.0).collect();
+        let (table, rows) = PRINTED_OUTPUT_ROWS[run.body as usize][0];
+        let t = times_years(&run.outputs);
+        let residual_arcmin: Vec<f64> =
+            residuals_at_printed_length(&t, &psi, &spec.tidal_libration_deg, 0.0, rows)
+                .into_iter()
+                .map(|r| r * ARCMIN_PER_DEG)
+                .collect();
         let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
         let name = run.body.name();
         panels.push(Panel {
@@ -51,7 +63,7 @@ pub(super) fn tidal_figure(
             }],
         });
         panels.push(Panel {
-            title: format!("ψ − quasi-periodic series, {name} (envelope)"),
+            title: format!("ψ − its {rows} terms of {table}, {name} (envelope)"),
             x_label: "year".into(),
             y_label: "residual (arcmin)".into(),
             series: vec![Series {
@@ -62,7 +74,13 @@ pub(super) fn tidal_figure(
             }],
         });
         if run.body == Body::Janus {
-            residual_janus = x.into_iter().zip(residual_arcmin).collect::<Vec<_>>();
+            residual_janus_every_term = spec
+                .tidal_residual_deg
+                .iter()
+                .map(|r| r * ARCMIN_PER_DEG)
+                .collect();
+            residual_janus_printed_length = residual_arcmin;
+            janus_years = x;
         }
     }
     fig.figure = Some(Figure { panels, columns: 2 });
@@ -72,33 +90,97 @@ pub(super) fn tidal_figure(
         "Residual of the quasi-periodic representation of ψ (Janus)",
         Section::Rotation,
     );
-    let largest = |keep: &dyn Fn(f64) -> bool| {
-        residual_janus
+    // The paper reads a level off the plotted residual: the band the envelope fills, with the
+    // isolated spikes at the swaps (the Gibbs error it names separately) standing out of it. The
+    // regenerated level is the median, over the plotted bins of the part of the span, of each
+    // bin's largest |residual|; the largest |residual| itself is kept beside it.
+    let binned = |residual: &[f64]| {
+        let magnitude: Vec<f64> = residual.iter().map(|r| r.abs()).collect();
+        max_per_bin(&janus_years, &magnitude, PLOT_BINS)
+    };
+    let printed_length_bins = binned(&residual_janus_printed_length);
+    let every_term_bins = binned(&residual_janus_every_term);
+    let band_level = |(bin_years, bin_largest): &(Vec<f64>, Vec<f64>), keep: &dyn Fn(f64) -> bool| {
+        let mut levels: Vec<f64> = bin_years
             .iter()
-            .filter(|(x, _)| keep(*x))
+            .zip(bin_largest.iter())
+            .filter(|(x, _)| keep(**x))
+            .map(|(_, r)| *r)
+            .collect();
+        levels.sort_by(f64::total_cmp);
+        crate::paper::uncertainty_study::quantile_of_sorted(&levels, 0.5)
+    };
+    let largest = |keep: &dyn Fn(f64) -> bool| {
+        janus_years
+            .iter()
+            .zip(&residual_janus_printed_length)
+            .filter(|(x, _)| keep(**x))
             .map(|(_, r)| r.abs())
             .fold(0.0, f64::max)
     };
-    let centre = largest(&|x| (1990.0..=2010.0).contains(&x));
-    let edges = largest(&|x| !(1960.0..=2040.0).contains(&x));
-    text.push(RegeneratedValue::new(
-        "text:tidlongi/residual/centre_arcmin",
-        centre,
-        "arcmin",
-    ));
-    text.push(RegeneratedValue::new(
-        "text:tidlongi/residual/edges_arcmin",
-        edges,
-        "arcmin",
-    ));
+    let in_centre = |x: f64| (1990.0..=2010.0).contains(&x);
+    let at_edges = |x: f64| !(1960.0..=2040.0).contains(&x);
+    let (centre, edges) = (
+        band_level(&printed_length_bins, &in_centre),
+        band_level(&printed_length_bins, &at_edges),
+    );
+    let (centre_every_term, edges_every_term) = (
+        band_level(&every_term_bins, &in_centre),
+        band_level(&every_term_bins, &at_edges),
+    );
+    let (centre_peak, edges_peak) = (largest(&in_centre), largest(&at_edges));
+    let (table, rows) = PRINTED_OUTPUT_ROWS[Body::Janus as usize][0];
+    let cause = |part: &str, ours: f64, every_term: f64| {
+        format!(
+            "The level depends on the length of the representation: {ours:.2}′ in the {part} with the {rows} terms {table} prints (the representation of the figure), {every_term:.2}′ with the {TERMS_PER_SIGNAL} terms analysed here; a reading between the two is this residual."
+        )
+    };
+    for (part, name, level, every_term) in [
+        ("centre", "centre", centre, centre_every_term),
+        ("edges", "edges", edges, edges_every_term),
+    ] {
+        text.push(
+            RegeneratedValue::new(format!("text:tidlongi/residual/{name}_arcmin"), level, "arcmin")
+                .because_between(every_term, cause(part, level, every_term)),
+        );
+    }
+    text.beyond_paper("text:tidlongi/residual_every_term/");
+    text.beyond_paper("text:tidlongi/largest_residual/");
+    for (name, value) in [
+        ("residual_every_term/centre", centre_every_term),
+        ("residual_every_term/edges", edges_every_term),
+        ("largest_residual/centre", centre_peak),
+        ("largest_residual/edges", edges_peak),
+    ] {
+        text.push(RegeneratedValue::new(
+            format!("text:tidlongi/{name}_arcmin"),
+            value,
+            "arcmin",
+        ));
+    }
     text.table = Some(TableRows {
-        header: vec!["part of the span".into(), "largest |residual| (arcmin)".into()],
+        header: vec![
+            "part of the span".into(),
+            format!("level of the residual band, {rows} terms (arcmin)"),
+            format!("same, {TERMS_PER_SIGNAL} terms (beyond the paper)"),
+            "largest |residual| (arcmin, beyond the paper)".into(),
+        ],
         rows: vec![
-            vec!["1990–2010".into(), format!("{centre:.3}")],
-            vec!["1950–1960 and 2040–2050".into(), format!("{edges:.3}")],
+            vec![
+                "1990–2010".into(),
+                format!("{centre:.3}"),
+                format!("{centre_every_term:.3}"),
+                format!("{centre_peak:.3}"),
+            ],
+            vec![
+                "1950–1960 and 2040–2050".into(),
+                format!("{edges:.3}"),
+                format!("{edges_every_term:.3}"),
+                format!("{edges_peak:.3}"),
+            ],
         ],
     });
-    text.note("The paper reads \"centre\" and \"edges\" off its plot; here they are the central 20 years and the first and last 10 years.");
+    text.note(format!("The paper reads \"centre\" and \"edges\" off its plot; here they are the central 20 years and the first and last 10 years. The residual is ψ minus its series cut to the {rows} largest terms, as many as {table} prints (as in tab:err and the figure). The level of the band is the median, over the {PLOT_BINS} plotted bins of the whole run that fall in the part, of each bin's largest |residual|: what the eye reads as the band's height, the isolated spikes at the swaps (the Gibbs error) standing out of it. The largest |residual| includes those spikes."));
     (fig, text)
 }
 

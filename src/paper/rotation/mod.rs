@@ -24,7 +24,7 @@ use crate::ephemeris::nbody::{body_state, SaturnSystemModel};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum};
-use crate::numerics::binning::min_max_envelope;
+use crate::numerics::binning::{max_per_bin, min_max_envelope};
 use crate::numerics::fit::LineFit;
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
 use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
@@ -41,7 +41,7 @@ use crate::rotation::runs::{
     RunSettings, DEFAULT_STEP_DAYS,
 };
 use crate::rotation::spline_orbit::SplineOrbit;
-use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use crate::units::{ARCMIN_PER_DEG, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 

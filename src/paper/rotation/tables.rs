@@ -305,6 +305,7 @@ pub(super) fn body_term_tables(
         v.explanation = Some(crate::paper::artifact::Explanation {
             text: format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."),
             covers_rel: crate::paper::validations::ECCENTRICITY_REACH,
+            other_reading_ratio: None,
         });
     }
     let mut arts = vec![
@@ -451,7 +452,46 @@ pub(super) fn largest_magnitude(values: &[f64]) -> f64 {
     values.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
-/// `tab:err`: maximum amplitude and maximum error of the quasi-periodic representations.
+/// Rows the paper prints of the series of ψ, η and ε, per body [Janus, Epimetheus]:
+/// tab:longijan / tab:longiepi, tab:latijan / tab:latiepi, and the Janus and Epimetheus
+/// columns of tab:obli2 (the rows with an amplitude; Janus has "--" in two).
+pub(super) const PRINTED_OUTPUT_ROWS: [[(&str, usize); 3]; 2] = [
+    [("tab:longijan", 7), ("tab:latijan", 5), ("tab:obli2", 4)],
+    [("tab:longiepi", 11), ("tab:latiepi", 7), ("tab:obli2", 6)],
+];
+
+/// ψ, η or ε minus its series cut to the `count` largest terms (and minus `slope_per_year` t).
+pub(super) fn residuals_at_printed_length(
+    times_years: &[f64],
+    values: &[f64],
+    spectrum: &Spectrum,
+    slope_per_year: f64,
+    count: usize,
+) -> Vec<f64> {
+    let cut = Spectrum {
+        terms: spectrum.by_amplitude().into_iter().take(count).collect(),
+        ..spectrum.clone()
+    };
+    residuals(times_years, values, &cut, slope_per_year)
+}
+
+/// One output variable of `tab:err`: its samples, its spectrum, the slope removed before the
+/// analysis, and the printed table (label, rows) its representation is cut to.
+struct ErrorSignal<'a> {
+    variable: &'static str,
+    unit: &'static str,
+    values: &'a [f64],
+    spectrum: &'a Spectrum,
+    slope_per_year: f64,
+    printed: (&'static str, usize),
+    /// The paper's representation holds terms it found but did not print (tab:obli2's caption:
+    /// the node terms of ε), so its error is read against every term analysed.
+    more_found_than_printed: bool,
+}
+
+/// `tab:err`: maximum amplitude and maximum error of the quasi-periodic representations cut to
+/// the rows the paper prints (the paper compares its errors with those tables' terms), with
+/// the error of every term analysed beside it.
 pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> Artifact {
     let mut art = Artifact::new(
         "tab:err",
@@ -477,34 +517,92 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             .iter()
             .map(|s| s.obliquity_rad * ARCSEC_PER_RAD)
             .collect();
-        let eta_residual = residuals(&t, &eta, &spec.latitudinal_libration_arcsec, 0.0);
-        let epsilon_residual = residuals(
-            &t,
-            &epsilon,
-            &spec.obliquity_arcsec,
-            spec.obliquity_slope_arcsec_per_year,
-        );
-        let signals: [(&str, &str, &[f64], &[f64]); 3] = [
-            ("psi", "deg", &psi, &spec.tidal_residual_deg),
-            ("eta", "arcsec", &eta, &eta_residual),
-            ("epsilon", "arcsec", &epsilon, &epsilon_residual),
+        let rows_printed = PRINTED_OUTPUT_ROWS[run.body as usize];
+        let signals = [
+            ErrorSignal {
+                variable: "psi",
+                unit: "deg",
+                values: &psi,
+                spectrum: &spec.tidal_libration_deg,
+                slope_per_year: 0.0,
+                printed: rows_printed[0],
+                more_found_than_printed: false,
+            },
+            ErrorSignal {
+                variable: "eta",
+                unit: "arcsec",
+                values: &eta,
+                spectrum: &spec.latitudinal_libration_arcsec,
+                slope_per_year: 0.0,
+                printed: rows_printed[1],
+                more_found_than_printed: false,
+            },
+            ErrorSignal {
+                variable: "epsilon",
+                unit: "arcsec",
+                values: &epsilon,
+                spectrum: &spec.obliquity_arcsec,
+                slope_per_year: spec.obliquity_slope_arcsec_per_year,
+                printed: rows_printed[2],
+                more_found_than_printed: true,
+            },
         ];
-        for (variable, unit, values, residual) in signals {
-            let (amplitude, error) = (largest_magnitude(values), largest_magnitude(residual));
+        for signal in signals {
+            let ErrorSignal {
+                variable,
+                unit,
+                values,
+                spectrum,
+                slope_per_year: slope,
+                printed: (table, count),
+                more_found_than_printed,
+            } = signal;
+            let amplitude = largest_magnitude(values);
+            let error_every_term = largest_magnitude(&residuals(&t, values, spectrum, slope));
+            let error_printed_length =
+                largest_magnitude(&residuals_at_printed_length(&t, values, spectrum, slope, count));
             art.push(RegeneratedValue::new(
                 format!("tab:err/{name}:{variable}/amplitude"),
                 amplitude,
                 unit,
             ));
+            let lengths = format!(
+                "{error_printed_length:.3} {unit} with the {count} terms {table} prints, {error_every_term:.3} {unit} with the {TERMS_PER_SIGNAL} terms analysed here"
+            );
+            let (error, other_reading, other_key, why) = if more_found_than_printed {
+                (
+                    error_every_term,
+                    error_printed_length,
+                    "error_at_printed_length",
+                    format!("{table}'s caption says the analysis found node terms it does not print, so the error is read against every term"),
+                )
+            } else {
+                (
+                    error_printed_length,
+                    error_every_term,
+                    "error_every_term",
+                    format!("the paper compares its errors with the terms {table} prints, so the error is read against those"),
+                )
+            };
+            art.push(
+                RegeneratedValue::new(format!("tab:err/{name}:{variable}/error"), error, unit).because_between(
+                    other_reading,
+                    format!(
+                        "The error depends on the length of the representation: {lengths}; {why}. A reading between the two is this error."
+                    ),
+                ),
+            );
             art.push(RegeneratedValue::new(
-                format!("tab:err/{name}:{variable}/error"),
-                error,
+                format!("tab:err/{name}:{variable}/{other_key}"),
+                other_reading,
                 unit,
             ));
+            art.beyond_paper(format!("tab:err/{name}:{variable}/{other_key}"));
             rows.push(vec![
                 format!("{name} {variable}"),
                 format!("{amplitude:.4} {unit}"),
-                format!("{error:.4} {unit}"),
+                format!("{error_printed_length:.4} {unit} ({count} terms)"),
+                format!("{error_every_term:.4} {unit}"),
             ]);
         }
     }
@@ -512,11 +610,12 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
         header: vec![
             "variable".into(),
             "largest |x|".into(),
-            "largest |x − QP(x)|".into(),
+            "largest |x − QP(x)|, series cut to the printed rows".into(),
+            format!("same, all {TERMS_PER_SIGNAL} terms"),
         ],
         rows,
     });
-    art.note(format!("Measured on every 3-hour sample of the final runs, against the {TERMS_PER_SIGNAL}-term representations of the tables (the paper read its values off plots)."));
+    art.note(format!("Measured on every 3-hour sample of the final runs. Both errors are shown: against each series cut to as many of its largest terms as the paper's table prints (tab:longijan … tab:obli2, whose amplitudes the paper compares the errors with), and against all {TERMS_PER_SIGNAL} terms analysed. The compared error of ψ and η is the first; that of ε the second, since tab:obli2's caption says the analysis found node terms it does not print. The paper read its values off plots."));
     art
 }
 
