@@ -7,15 +7,14 @@ use janus_epimetheus::naff::{analyse, NaffOptions, Signal};
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::rotation::andoyer::{angular_momentum_inertial, ModifiedAndoyer};
 use janus_epimetheus::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
+use janus_epimetheus::rotation::free_modes::{free_librations, free_term_amplitudes, OrbitalFrequencies};
 use janus_epimetheus::rotation::hamiltonian::RotationModel;
 use janus_epimetheus::rotation::linear::{free_librations_of, CircularPrecessingOrbit};
 use janus_epimetheus::rotation::orbit_input::KeplerianPrecessingOrbit;
 use janus_epimetheus::rotation::outputs::{
     output_series, physical_libration_on_span, OutputSample, PolarMotionScale,
 };
-use janus_epimetheus::rotation::runs::{
-    free_librations, free_term_amplitudes, OrbitalFrequencies, RotationRun, RunError, RunOutput, RunSettings,
-};
+use janus_epimetheus::rotation::runs::{RotationRun, RunError, RunOutput, RunSettings};
 use std::f64::consts::PI;
 
 const DAYS_PER_YEAR: f64 = 365.25;

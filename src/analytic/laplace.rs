@@ -257,21 +257,41 @@ pub fn laplace_plane_budget(
     saturn_j2: f64,
     saturn_equatorial_radius_km: f64,
 ) -> Result<LaplacePlaneBudget, AnalyticError> {
+    budget_with_perturber_rates(
+        inputs,
+        mean_motion_rad_per_year,
+        semi_major_axis_km,
+        saturn_j2,
+        saturn_equatorial_radius_km,
+        |gm, a_i| {
+            perturber_node_rate(
+                mean_motion_rad_per_year,
+                gm,
+                inputs.saturn_gm_km3_s2,
+                semi_major_axis_km,
+                a_i,
+            )
+        },
+    )
+}
+
+/// Saturn's row from `equ:omegsat` (rad/y), one row per perturber of `inputs` with the rate
+/// `rate(GM_i, a_i)`, and the bound `equ:izero` of their sum.
+fn budget_with_perturber_rates(
+    inputs: &LaplaceInputs,
+    mean_motion_rad_per_year: f64,
+    semi_major_axis_km: f64,
+    saturn_j2: f64,
+    saturn_equatorial_radius_km: f64,
+    rate: impl Fn(f64, f64) -> Result<f64, AnalyticError>,
+) -> Result<LaplacePlaneBudget, AnalyticError> {
     let saturn = saturn_oblateness_node_rate(
         saturn_j2,
         mean_motion_rad_per_year,
         saturn_equatorial_radius_km,
         semi_major_axis_km,
     )?;
-    let perturbers = perturber_terms(inputs, |gm, a_i| {
-        perturber_node_rate(
-            mean_motion_rad_per_year,
-            gm,
-            inputs.saturn_gm_km3_s2,
-            semi_major_axis_km,
-            a_i,
-        )
-    })?;
+    let perturbers = perturber_terms(inputs, rate)?;
     budget_from_terms(perturbers, saturn)
 }
 
@@ -305,16 +325,14 @@ pub fn laplace_plane_budget_as_printed(
     saturn_j2: f64,
     saturn_equatorial_radius_km: f64,
 ) -> Result<LaplacePlaneBudget, AnalyticError> {
-    let saturn = saturn_oblateness_node_rate(
-        saturn_j2,
+    budget_with_perturber_rates(
+        inputs,
         mean_motion_rad_per_year,
-        saturn_equatorial_radius_km,
         semi_major_axis_km,
-    )?;
-    let perturbers = perturber_terms(inputs, |gm, a_i| {
-        omega_as_printed_convention(gm, inputs.saturn_gm_km3_s2, semi_major_axis_km, a_i)
-    })?;
-    budget_from_terms(perturbers, saturn)
+        saturn_j2,
+        saturn_equatorial_radius_km,
+        |gm, a_i| omega_as_printed_convention(gm, inputs.saturn_gm_km3_s2, semi_major_axis_km, a_i),
+    )
 }
 
 #[cfg(test)]

@@ -72,13 +72,13 @@ pub fn physical_libration_amplitude(
     mean_motion_rad_per_year: f64,
     free_frequency_rad_per_year: f64,
 ) -> Result<f64, AnalyticError> {
-    check_libration_inputs(
+    let q = mean_motion_rad_per_year / free_frequency_rad_per_year;
+    forced_libration_amplitude(
         eccentricity,
         mean_motion_rad_per_year,
         free_frequency_rad_per_year,
-    )?;
-    let q = mean_motion_rad_per_year / free_frequency_rad_per_year;
-    Ok(2.0 * eccentricity / (1.0 - q * q))
+        q,
+    )
 }
 
 /// Signed amplitude of the tidal libration ψ = −2e/(1 − (ω_u/n)²), Eq. `equ:libtid`, in rad.
@@ -87,13 +87,30 @@ pub fn tidal_libration_amplitude(
     mean_motion_rad_per_year: f64,
     free_frequency_rad_per_year: f64,
 ) -> Result<f64, AnalyticError> {
+    let q = free_frequency_rad_per_year / mean_motion_rad_per_year;
+    let amplitude = forced_libration_amplitude(
+        eccentricity,
+        mean_motion_rad_per_year,
+        free_frequency_rad_per_year,
+        q,
+    )?;
+    Ok(-amplitude)
+}
+
+/// 2e/(1 − q²), the common form of `equ:libfor` (q = n/ω_u) and `equ:libtid` (q = ω_u/n, sign
+/// flipped), after [`check_libration_inputs`].
+fn forced_libration_amplitude(
+    eccentricity: f64,
+    mean_motion_rad_per_year: f64,
+    free_frequency_rad_per_year: f64,
+    q: f64,
+) -> Result<f64, AnalyticError> {
     check_libration_inputs(
         eccentricity,
         mean_motion_rad_per_year,
         free_frequency_rad_per_year,
     )?;
-    let q = free_frequency_rad_per_year / mean_motion_rad_per_year;
-    Ok(-2.0 * eccentricity / (1.0 - q * q))
+    Ok(2.0 * eccentricity / (1.0 - q * q))
 }
 
 /// dγ/dT_u in rad per day: the derivative of `equ:libfor` with respect to the free period

@@ -154,11 +154,12 @@ pub fn physical_libration_interval(
     eccentricity: f64,
     b_minus_a_over_c: AsymmetricInterval,
 ) -> Result<AsymmetricInterval, AnalyticError> {
-    require_no_resonance(b_minus_a_over_c)?;
-    b_minus_a_over_c.map_monotone(|x| {
-        let wu = free_longitudinal_frequency(mean_motion_rad_per_year, x)?;
-        physical_libration_amplitude(eccentricity, mean_motion_rad_per_year, wu)
-    })
+    libration_interval(
+        mean_motion_rad_per_year,
+        eccentricity,
+        b_minus_a_over_c,
+        physical_libration_amplitude,
+    )
 }
 
 /// Tidal libration amplitude ψ (rad, signed, `equ:libtid`) over an interval of (B − A)/C.
@@ -167,10 +168,26 @@ pub fn tidal_libration_interval(
     eccentricity: f64,
     b_minus_a_over_c: AsymmetricInterval,
 ) -> Result<AsymmetricInterval, AnalyticError> {
+    libration_interval(
+        mean_motion_rad_per_year,
+        eccentricity,
+        b_minus_a_over_c,
+        tidal_libration_amplitude,
+    )
+}
+
+/// `amplitude(e, n, ω_u)` over an interval of (B − A)/C, with ω_u = n √(3(B − A)/C) (`equ:omegu`);
+/// errors if the interval reaches 1/3.
+fn libration_interval(
+    mean_motion_rad_per_year: f64,
+    eccentricity: f64,
+    b_minus_a_over_c: AsymmetricInterval,
+    amplitude: fn(f64, f64, f64) -> Result<f64, AnalyticError>,
+) -> Result<AsymmetricInterval, AnalyticError> {
     require_no_resonance(b_minus_a_over_c)?;
     b_minus_a_over_c.map_monotone(|x| {
         let wu = free_longitudinal_frequency(mean_motion_rad_per_year, x)?;
-        tidal_libration_amplitude(eccentricity, mean_motion_rad_per_year, wu)
+        amplitude(eccentricity, mean_motion_rad_per_year, wu)
     })
 }
 

@@ -1,6 +1,7 @@
 //! Straight-line least-squares fit y = slope·t + intercept, with the formal 1σ of both from
 //! the scatter about the line (used for the drifts of e and I in section 2, the mean motions
-//! of `tab:meanmotion` and the slope removed from λ and from ε).
+//! of `tab:meanmotion` and the slope removed from λ and from ε), and its centred form (the
+//! mean spin removed from the long-axis longitude, `rotation::outputs`).
 
 /// A fitted straight line and the formal 1σ of its coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,14 +14,43 @@ pub struct LineFit {
     pub intercept_sigma: f64,
 }
 
-/// Least-squares line through (t, y) (equal weights; at least three points for the σ).
-pub fn fit_line(t: &[f64], y: &[f64]) -> LineFit {
+/// The centred form of a least-squares line: y = mean_y + slope (t − mean_t).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CentredLine {
+    /// Mean of the abscissae t̄.
+    pub mean_t: f64,
+    /// Mean of the ordinates ȳ.
+    pub mean_y: f64,
+    /// S_tt = Σ (t − t̄)²; zero (slope undefined) when all t are equal.
+    pub sum_squared_deviations_t: f64,
+    /// S_ty / S_tt.
+    pub slope: f64,
+}
+
+/// The centred least-squares line through (t, y) (equal weights; t and y of the same length).
+pub fn centred_line(t: &[f64], y: &[f64]) -> CentredLine {
     let n = t.len() as f64;
     let (st, sy) = (t.iter().sum::<f64>(), y.iter().sum::<f64>());
     let (mt, my) = (st / n, sy / n);
     let stt: f64 = t.iter().map(|x| (x - mt) * (x - mt)).sum();
     let sty: f64 = t.iter().zip(y).map(|(x, v)| (x - mt) * (v - my)).sum();
-    let slope = sty / stt;
+    CentredLine {
+        mean_t: mt,
+        mean_y: my,
+        sum_squared_deviations_t: stt,
+        slope: sty / stt,
+    }
+}
+
+/// Least-squares line through (t, y) (equal weights; at least three points for the σ).
+pub fn fit_line(t: &[f64], y: &[f64]) -> LineFit {
+    let n = t.len() as f64;
+    let CentredLine {
+        mean_t: mt,
+        mean_y: my,
+        sum_squared_deviations_t: stt,
+        slope,
+    } = centred_line(t, y);
     let intercept = my - slope * mt;
     let rss: f64 = t
         .iter()

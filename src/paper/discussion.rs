@@ -24,11 +24,12 @@ use crate::paper::validations::{
     ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
 };
 use crate::params::{Body, Parameters};
+use crate::rotation::free_modes::amplitude_at_frequency;
 use crate::rotation::hamiltonian::RotationModel;
 use crate::rotation::linear::CircularPrecessingOrbit;
 use crate::rotation::orbit_input::KeplerianPrecessingOrbit;
 use crate::rotation::outputs::physical_libration_on_span;
-use crate::rotation::runs::{amplitude_at_frequency, RunSettings};
+use crate::rotation::runs::RunSettings;
 use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 
 /// The uncertainty study of one body (`tab:uncert`), angles in rad.

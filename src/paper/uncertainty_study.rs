@@ -54,12 +54,11 @@ use crate::paper::rotation::{excited_start, orbital_frequencies, span_libration,
 use crate::paper::validations::BodyOrbitInputs;
 use crate::params::{Body, Parameters, Uncertain, OBSERVATION_AGREEMENT_SIGMAS};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
+use crate::rotation::free_modes::{amplitude_at_frequency, OrbitalFrequencies};
 use crate::rotation::hamiltonian::RotationModel;
 use crate::rotation::orbit_input::OrbitInput;
 use crate::rotation::outputs::{output_series, OutputSample, PolarMotionScale};
-use crate::rotation::runs::{
-    amplitude_at_frequency, OrbitalFrequencies, RotationRun, RunOutput, RunSettings,
-};
+use crate::rotation::runs::{RotationRun, RunOutput, RunSettings};
 use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;

@@ -208,7 +208,7 @@ impl<O: OrbitInput> OdeSystem for DampedRotation<'_, O> {
     }
 
     fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), RotationError> {
-        crate::rotation::runs::rotation_derivative(self.equations, time, state, derivative)?;
+        self.equations.fast_derivative(time, state, derivative)?;
         let y: [f64; 6] = state.try_into().map_err(|_| RotationError::WrongLength {
             slice: "y",
             got: state.len(),

@@ -11,13 +11,20 @@
 //! dimension of a frequency. **Time unit: the day.** n is in rad/day and G M♄ in km³/day²;
 //! R♄ is Saturn's equatorial radius (the one its J2 is normalised with), in km.
 //!
-//! The partial derivatives of H are obtained by forward-mode automatic differentiation
-//! (`num-dual`), through the smooth form of the `equ:passage` matrix of
-//! [`crate::rotation::andoyer::inertial_to_body_matrix`].
+//! The partial derivatives of H are obtained in two ways, equal to rounding (test
+//! `hand_gradient_equals_automatic_differentiation`):
+//!
+//! * by forward-mode automatic differentiation (`num-dual`), through the smooth form of the
+//!   `equ:passage` matrix of [`crate::rotation::andoyer::inertial_to_body_matrix`]
+//!   ([`RotationModel::hamiltonian_and_gradient`], [`RotationEquations::derivative`]);
+//! * written out by hand ([`hamiltonian_gradient_by_hand`], [`RotationEquations::fast_derivative`],
+//!   [`FastRotationEquations`]), about five times faster: the right-hand side of the long runs.
 
 use crate::params::{Body, Parameters, Saturn};
+use crate::rotation::abm::OdeSystem;
 use crate::rotation::andoyer::{
-    inertial_to_body_matrix, mat_vec, AdScalar, AndoyerError, InertiaError, InertiaRatios,
+    inertial_to_body_matrix, mat_vec, AdScalar, AndoyerError, InertiaError, InertiaRatios, Mat3,
+    ModifiedAndoyer,
 };
 use crate::rotation::orbit_input::{OrbitInput, OrbitInputError, SaturnGeometry};
 use crate::units::SECONDS_PER_DAY;
@@ -222,8 +229,29 @@ impl<O: OrbitInput> RotationEquations<O> {
         6
     }
 
-    /// Writes dy/dt at (t_days, y) into `dydt`; fails outside the orbit span or on an invalid state.
+    /// Writes dy/dt at (t_days, y) into `dydt`, with the gradient by automatic differentiation
+    /// ([`RotationModel::hamilton_equations`]); fails outside the orbit span or on an invalid state.
     pub fn derivative(&mut self, t_days: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RotationError> {
+        self.derivative_with(t_days, y, dydt, RotationModel::hamilton_equations)
+    }
+
+    /// Writes dy/dt at (t_days, y) into `dydt`, with the hand-written gradient
+    /// ([`hamiltonian_gradient_by_hand`], the right-hand side of the long runs); same checks as
+    /// [`RotationEquations::derivative`].
+    pub fn fast_derivative(&mut self, t_days: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RotationError> {
+        self.derivative_with(t_days, y, dydt, |model, state, saturn| {
+            canonical_flow(&hamiltonian_gradient_by_hand(model, state, saturn))
+        })
+    }
+
+    /// Checks the state, finds Saturn at t_days, writes `flow` into `dydt` and counts the evaluation.
+    fn derivative_with(
+        &mut self,
+        t_days: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        flow: impl Fn(&RotationModel, &[f64; 6], &SaturnGeometry) -> [f64; 6],
+    ) -> Result<(), RotationError> {
         let state: [f64; 6] = y.try_into().map_err(|_| RotationError::WrongLength {
             slice: "y",
             got: y.len(),
@@ -234,10 +262,9 @@ impl<O: OrbitInput> RotationEquations<O> {
                 got: dydt.len(),
             });
         }
-        crate::rotation::andoyer::ModifiedAndoyer::from_array(&state)?;
+        ModifiedAndoyer::from_array(&state)?;
         let saturn = self.orbit.saturn_geometry(t_days)?;
-        let flow = self.model.hamilton_equations(&state, &saturn);
-        dydt.copy_from_slice(&flow);
+        dydt.copy_from_slice(&flow(&self.model, &state, &saturn));
         self.evaluations += 1;
         Ok(())
     }
@@ -247,6 +274,146 @@ impl<O: OrbitInput> RotationEquations<O> {
         let saturn = self.orbit.saturn_geometry(t_days)?;
         Ok(self.model.hamiltonian(y, &saturn))
     }
+}
+
+impl<O: OrbitInput> OdeSystem for RotationEquations<O> {
+    type Error = RotationError;
+    fn dimension(&self) -> usize {
+        RotationEquations::dimension(self)
+    }
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), Self::Error> {
+        RotationEquations::derivative(self, time, state, derivative)
+    }
+}
+
+/// [`RotationEquations`] with the hand-written gradient ([`RotationEquations::fast_derivative`]),
+/// as a system for the integrator.
+#[derive(Debug)]
+pub struct FastRotationEquations<'a, O: OrbitInput>(pub &'a mut RotationEquations<O>);
+
+impl<O: OrbitInput> OdeSystem for FastRotationEquations<'_, O> {
+    type Error = RotationError;
+    fn dimension(&self) -> usize {
+        6
+    }
+    fn derivative(&mut self, time: f64, state: &[f64], derivative: &mut [f64]) -> Result<(), RotationError> {
+        self.0.fast_derivative(time, state, derivative)
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The gradient written out by hand (the right-hand side of the long runs)
+// ---------------------------------------------------------------------------------------
+
+/// The gradient ∂H/∂(p, P, r, R, ξ_q, η_q) of `equ:Htotal` (divided by nC) written out by hand.
+///
+/// Same Hamiltonian as [`RotationModel::hamiltonian`]: the body-frame direction of Saturn is
+/// b = W(P, ξ_q, η_q) R3(−p) V(P, r, R) ŝ (the factorisation of
+/// [`crate::rotation::andoyer::inertial_to_body_matrix`]); V = k (a1 b_x² + a2 b_y²) with
+/// k = −(3/(2n)) G M♄ f/d³, a1 = γ1 + γ2, a2 = γ1 − γ2, so ∂V/∂q = 2k (a1 b_x ∂b_x/∂q + a2 b_y ∂b_y/∂q),
+/// and ∂b/∂q follows from the partial derivatives of the three factors. It gives the same values
+/// as the automatic differentiation of the model (checked to ~1e-13 in the tests) about five
+/// times faster, which the 100-year runs need.
+pub fn hamiltonian_gradient_by_hand(
+    model: &RotationModel,
+    y: &[f64; 6],
+    saturn: &SaturnGeometry,
+) -> [f64; 6] {
+    let n = model.normalising_mean_motion_rad_per_day;
+    let g1 = model.inertia.gamma1();
+    let g2 = model.inertia.gamma2();
+    let (p, big_p, r, big_r, xi, eta) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+    // Kinetic part, equ:kinrj.
+    let cx = (g1 + g2) / (1.0 - g1 - g2);
+    let ce = (g1 - g2) / (1.0 - g1 + g2);
+    let r2 = xi * xi + eta * eta;
+    let mix = xi * xi * cx + eta * eta * ce;
+    let mut grad = [
+        0.0,
+        big_p * n + mix * n / 2.0,
+        0.0,
+        0.0,
+        (-2.0 * xi * mix + (4.0 * big_p - r2) * 2.0 * xi * cx) * n / 8.0,
+        (-2.0 * eta * mix + (4.0 * big_p - r2) * 2.0 * eta * ce) * n / 8.0,
+    ];
+    let Some(field) = model.saturn else {
+        return grad;
+    };
+    // W = R3(q) R1(−J) R3(−q) and its partials in P, ξ, η.
+    let i = 0.5 / big_p;
+    let di_dp = -2.0 * i * i;
+    let s = (1.0 / big_p - r2 * i * i).sqrt();
+    let ds_dp = (-1.0 / (big_p * big_p) - 2.0 * r2 * i * di_dp) / (2.0 * s);
+    let ds_dxi = -xi * i * i / s;
+    let ds_deta = -eta * i * i / s;
+    let w = [
+        [1.0 - xi * xi * i, xi * eta * i, -xi * s],
+        [xi * eta * i, 1.0 - eta * eta * i, eta * s],
+        [xi * s, -eta * s, 1.0 - r2 * i],
+    ];
+    let dw_dp = [
+        [-xi * xi * di_dp, xi * eta * di_dp, -xi * ds_dp],
+        [xi * eta * di_dp, -eta * eta * di_dp, eta * ds_dp],
+        [xi * ds_dp, -eta * ds_dp, -r2 * di_dp],
+    ];
+    let dw_dxi = [
+        [-2.0 * xi * i, eta * i, -s - xi * ds_dxi],
+        [eta * i, 0.0, eta * ds_dxi],
+        [s + xi * ds_dxi, -eta * ds_dxi, -2.0 * xi * i],
+    ];
+    let dw_deta = [
+        [0.0, xi * i, -xi * ds_deta],
+        [xi * i, -2.0 * eta * i, s + eta * ds_deta],
+        [xi * ds_deta, -s - eta * ds_deta, -2.0 * eta * i],
+    ];
+    // V = R3(−r) R1(−K) R3(r) with c = 1 − cos K = R/P, and its partials in c and r.
+    let c = big_r / big_p;
+    let sk = (c * (2.0 - c)).sqrt();
+    let dsk_dc = (1.0 - c) / sk;
+    let (sr, cr) = r.sin_cos();
+    let v = [
+        [1.0 - c * sr * sr, -c * sr * cr, sk * sr],
+        [-c * sr * cr, 1.0 - c * cr * cr, sk * cr],
+        [-sk * sr, -sk * cr, 1.0 - c],
+    ];
+    let dv_dc = [
+        [-sr * sr, -sr * cr, dsk_dc * sr],
+        [-sr * cr, -cr * cr, dsk_dc * cr],
+        [-dsk_dc * sr, -dsk_dc * cr, -1.0],
+    ];
+    let cos_2r = cr * cr - sr * sr;
+    let dv_dr = [
+        [-2.0 * c * sr * cr, -c * cos_2r, sk * cr],
+        [-c * cos_2r, 2.0 * c * cr * sr, -sk * sr],
+        [-sk * cr, sk * sr, 0.0],
+    ];
+    let (sp, cp) = p.sin_cos();
+    let spin = [[cp, sp, 0.0], [-sp, cp, 0.0], [0.0, 0.0, 1.0]];
+    let dspin_dp = [[-sp, cp, 0.0], [-cp, -sp, 0.0], [0.0, 0.0, 0.0]];
+    let direction = saturn.direction_inertial;
+    let u = mat_vec(&v, &direction);
+    let spun = mat_vec(&spin, &u);
+    let b = mat_vec(&w, &spun);
+    let k = -1.5 * field.tidal_strength_per_day2(saturn.distance_km) / n;
+    let (a1, a2) = (g1 + g2, g1 - g2);
+    let dv_of = |db: [f64; 3]| 2.0 * k * (a1 * b[0] * db[0] + a2 * b[1] * db[1]);
+    let through_node = |dv: &Mat3<f64>| mat_vec(&w, &mat_vec(&spin, &mat_vec(dv, &direction)));
+    let db_dc = through_node(&dv_dc);
+    let db_dp_spin = mat_vec(&w, &mat_vec(&dspin_dp, &u));
+    let db_dr = through_node(&dv_dr);
+    let dw_spun = mat_vec(&dw_dp, &spun);
+    let db_dbig_p = [
+        dw_spun[0] - db_dc[0] * big_r / (big_p * big_p),
+        dw_spun[1] - db_dc[1] * big_r / (big_p * big_p),
+        dw_spun[2] - db_dc[2] * big_r / (big_p * big_p),
+    ];
+    grad[0] += dv_of(db_dp_spin);
+    grad[1] += dv_of(db_dbig_p);
+    grad[2] += dv_of(db_dr);
+    grad[3] += dv_of([db_dc[0] / big_p, db_dc[1] / big_p, db_dc[2] / big_p]);
+    grad[4] += dv_of(mat_vec(&dw_dxi, &spun));
+    grad[5] += dv_of(mat_vec(&dw_deta, &spun));
+    grad
 }
 
 #[cfg(test)]
@@ -399,5 +566,49 @@ mod tests {
             err,
             RotationError::Orbit(OrbitInputError::OutsideSpan { .. })
         ));
+    }
+
+    #[test]
+    fn hand_gradient_equals_automatic_differentiation() {
+        let params = Parameters::paper_default().unwrap();
+        let mut x = 0.412_345_f64;
+        let mut next = move || {
+            x = (x * 7919.0 + 0.377).fract();
+            x
+        };
+        let mut worst = 0.0_f64;
+        for body in Body::BOTH {
+            let model = RotationModel::from_parameters(&params, body, 9.05).unwrap();
+            for k in 0..40 {
+                let big_p = 0.9 + 0.2 * next();
+                let y = [
+                    6.0 * next() - 3.0,
+                    big_p,
+                    6.0 * next() - 3.0,
+                    big_p * (1e-6 + 0.5 * next()),
+                    0.6 * next() - 0.3,
+                    0.6 * next() - 0.3,
+                ];
+                let (a, b) = (0.7 * k as f64 + 0.2, 0.3 * k as f64 - 0.1);
+                let saturn = SaturnGeometry {
+                    direction_inertial: [a.cos() * b.cos(), a.sin() * b.cos(), b.sin()],
+                    distance_km: 151_000.0 + 300.0 * k as f64,
+                };
+                let (_, ad) = model.hamiltonian_and_gradient(&y, &saturn);
+                let hand = hamiltonian_gradient_by_hand(&model, &y, &saturn);
+                let scale = ad.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
+                for i in 0..6 {
+                    let relative = (hand[i] - ad[i]).abs() / scale;
+                    worst = worst.max(relative);
+                    assert!(
+                        relative < 1e-12,
+                        "{body:?} state {k} component {i}: hand {} vs AD {}",
+                        hand[i],
+                        ad[i]
+                    );
+                }
+            }
+        }
+        println!("hand gradient vs AD: worst difference {worst:.2e} of the largest component");
     }
 }

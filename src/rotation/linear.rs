@@ -684,31 +684,6 @@ fn lift_floquet_angle(theta: f64, averaged_rad_per_day: f64, period: f64) -> f64
     best
 }
 
-/// Cassini state 1 from `equ:csavant`, (α/(2Ω̇)) sin 2ε + sin(I + ε) = 0, solved by Newton from
-/// the small-obliquity approximation; α and Ω̇ in the same unit.
-pub fn cassini_state_1_obliquity_rad(
-    alpha: f64,
-    node_rate: f64,
-    inclination_rad: f64,
-) -> Result<f64, LinearError> {
-    let ratio = alpha / node_rate;
-    let mut e = -inclination_rad.sin() / (ratio + inclination_rad.cos());
-    for _ in 0..50 {
-        let f = 0.5 * ratio * (2.0 * e).sin() + (inclination_rad + e).sin();
-        let df = ratio * (2.0 * e).cos() + (inclination_rad + e).cos();
-        let step = f / df;
-        e -= step;
-        if step.abs() < 1e-16 {
-            return Ok(e);
-        }
-    }
-    Err(LinearError::NoConvergence {
-        what: "Cassini state 1",
-        iterations: 50,
-        last_step: f64::NAN,
-    })
-}
-
 /// The precession constant of the model for a synchronous body on a circular orbit of radius a:
 /// α = (3/2) ((C − A)/C) (G M♄/a³)(1 + (5/2) J2♄ (R♄/a)²)/n (`equ:alfa2` with the tidal factor of
 /// `equ:Htotal` in place of n²), in rad/day.
@@ -839,9 +814,12 @@ mod tests {
                     assert!(eq.state[0].abs() < 1e-12 && eq.state[2].abs() < 1e-12 && eq.wobble_rad < 1e-12);
                     assert!(eq.gradient_norm < 1e-13);
                     let alpha = model_precession_constant_rad_per_day(&model, &orbit).unwrap();
-                    let cassini =
-                        cassini_state_1_obliquity_rad(alpha, orbit.node_rate_rad_per_day, inclination)
-                            .unwrap();
+                    // Cassini state 1, the labelled root of equ:csavant of crate::analytic::cassini.
+                    let ratio = alpha / orbit.node_rate_rad_per_day;
+                    let cassini = crate::analytic::cassini::cassini_states(ratio, inclination)
+                        .unwrap()
+                        .state1_rad
+                        .unwrap();
                     let relative = (eq.obliquity_rad / cassini - 1.0).abs();
                     // equ:csavant neglects terms of relative order K² ~ I².
                     assert!(

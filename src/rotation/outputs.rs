@@ -268,7 +268,8 @@ impl LinearFit {
     }
 }
 
-/// Least-squares straight line through (t_i, θ_i) (θ already unwrapped).
+/// Least-squares straight line through (t_i, θ_i) (θ already unwrapped), in the centred form of
+/// [`crate::numerics::fit::centred_line`].
 pub fn fit_line(times_days: &[f64], values_rad: &[f64]) -> Result<LinearFit, OutputError> {
     if times_days.len() != values_rad.len() {
         return Err(OutputError::LengthMismatch {
@@ -286,14 +287,8 @@ pub fn fit_line(times_days: &[f64], values_rad: &[f64]) -> Result<LinearFit, Out
             found: count,
         });
     }
-    let epoch = times_days.iter().sum::<f64>() / count as f64;
-    let mean = values_rad.iter().sum::<f64>() / count as f64;
-    let (mut stt, mut sty) = (0.0, 0.0);
-    for (&t, &y) in times_days.iter().zip(values_rad) {
-        stt += (t - epoch) * (t - epoch);
-        sty += (t - epoch) * (y - mean);
-    }
-    if stt <= 0.0 {
+    let line = crate::numerics::fit::centred_line(times_days, values_rad);
+    if line.sum_squared_deviations_t <= 0.0 {
         return Err(OutputError::SpanTooShort {
             start_days: times_days[0],
             end_days: times_days[count - 1],
@@ -301,9 +296,9 @@ pub fn fit_line(times_days: &[f64], values_rad: &[f64]) -> Result<LinearFit, Out
         });
     }
     Ok(LinearFit {
-        slope_rad_per_day: sty / stt,
-        value_at_epoch_rad: mean,
-        epoch_days: epoch,
+        slope_rad_per_day: line.slope,
+        value_at_epoch_rad: line.mean_y,
+        epoch_days: line.mean_t,
     })
 }
 

@@ -10,7 +10,9 @@
 //! removed, which removes the bias that unresolved neighbours put on each frequency.
 //!
 //! Real signals are analysed with real sinusoids (cos ωτ, sin ωτ), so a term's mirror
-//! image at −ω never biases its frequency; complex signals with complex exponentials.
+//! image at −ω never biases its frequency; complex signals with complex exponentials. The
+//! iteration is written once (`iteration.rs`), generic over the sample type; `real.rs` and
+//! `complex.rs` give each basis its normal equations and projections.
 
 use super::fourier::{self, SpectrumSeeder};
 use super::window::{CentredGrid, HanningWindow};
@@ -30,6 +32,15 @@ pub struct Signal {
 enum SignalValues {
     Real(Vec<f64>),
     Complex(Vec<Complex64>),
+}
+
+impl SignalValues {
+    fn len(&self) -> usize {
+        match self {
+            SignalValues::Real(v) => v.len(),
+            SignalValues::Complex(v) => v.len(),
+        }
+    }
 }
 
 /// Whether a signal (and so its spectrum) is real or complex.
@@ -100,50 +111,44 @@ pub fn uniform_grid_of(times: &[f64]) -> Result<(f64, f64), NaffError> {
 impl Signal {
     /// A real signal sampled at `start + j·step`.
     pub fn real(start: f64, step: f64, values: Vec<f64>) -> Result<Self, NaffError> {
-        check_grid(start, step, values.len())?;
-        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err(NaffError::NonFinite {
-                index: i,
-                what: "value",
-            });
-        }
-        Ok(Signal {
-            start,
-            step,
-            values: SignalValues::Real(values),
-        })
+        let non_finite = values.iter().position(|v| !v.is_finite());
+        Self::checked(start, step, non_finite, SignalValues::Real(values))
     }
     /// A complex signal sampled at `start + j·step`.
     pub fn complex(start: f64, step: f64, values: Vec<Complex64>) -> Result<Self, NaffError> {
-        check_grid(start, step, values.len())?;
-        if let Some(i) = values
+        let non_finite = values
             .iter()
-            .position(|v| !(v.re.is_finite() && v.im.is_finite()))
-        {
-            return Err(NaffError::NonFinite {
-                index: i,
-                what: "value",
-            });
+            .position(|v| !(v.re.is_finite() && v.im.is_finite()));
+        Self::checked(start, step, non_finite, SignalValues::Complex(values))
+    }
+    /// The signal of `values` at `start + j·step`, after checking the grid and that no value
+    /// is non-finite (`non_finite` is the index of the first that is).
+    fn checked(
+        start: f64,
+        step: f64,
+        non_finite: Option<usize>,
+        values: SignalValues,
+    ) -> Result<Self, NaffError> {
+        check_grid(start, step, values.len())?;
+        if let Some(index) = non_finite {
+            return Err(NaffError::NonFinite { index, what: "value" });
         }
-        Ok(Signal {
-            start,
-            step,
-            values: SignalValues::Complex(values),
-        })
+        Ok(Signal { start, step, values })
     }
     /// A real signal at explicit times, which must be uniform and increasing.
     pub fn real_at(times: &[f64], values: Vec<f64>) -> Result<Self, NaffError> {
-        if times.len() != values.len() {
-            return Err(NaffError::LengthMismatch {
-                times: times.len(),
-                values: values.len(),
-            });
-        }
-        let (start, step) = uniform_grid_of(times)?;
-        Self::real(start, step, values)
+        Self::at(times, values, Self::real)
     }
     /// A complex signal at explicit times, which must be uniform and increasing.
     pub fn complex_at(times: &[f64], values: Vec<Complex64>) -> Result<Self, NaffError> {
+        Self::at(times, values, Self::complex)
+    }
+    /// `make(start, step, values)` with the grid of `times`, which must be uniform and increasing.
+    fn at<T>(
+        times: &[f64],
+        values: Vec<T>,
+        make: fn(f64, f64, Vec<T>) -> Result<Self, NaffError>,
+    ) -> Result<Self, NaffError> {
         if times.len() != values.len() {
             return Err(NaffError::LengthMismatch {
                 times: times.len(),
@@ -151,14 +156,11 @@ impl Signal {
             });
         }
         let (start, step) = uniform_grid_of(times)?;
-        Self::complex(start, step, values)
+        make(start, step, values)
     }
     /// Number of samples.
     pub fn len(&self) -> usize {
-        match &self.values {
-            SignalValues::Real(v) => v.len(),
-            SignalValues::Complex(v) => v.len(),
-        }
+        self.values.len()
     }
     /// Always false: a signal has at least [`MIN_SAMPLES`] samples.
     pub fn is_empty(&self) -> bool {
@@ -333,8 +335,8 @@ pub fn analyse(signal: &Signal, options: &NaffOptions) -> Result<Spectrum, NaffE
     let centre = signal.centre();
     let span = (signal.start, signal.start + grid.span());
     let (terms, stop, relative_residual) = match &signal.values {
-        SignalValues::Real(v) => real::run(&window, v, options)?,
-        SignalValues::Complex(v) => complex::run(&window, v, options)?,
+        SignalValues::Real(v) => iteration::run(&window, v.as_slice(), options)?,
+        SignalValues::Complex(v) => iteration::run(&window, v.as_slice(), options)?,
     };
     // Move phases from the centre of the span to the requested epoch.
     let shift = options.epoch - centre;
@@ -443,6 +445,8 @@ const SEARCH_TOLERANCE: f64 = 1e-6;
 /// A refinement sweep that moves no frequency by more than this (resolution units) ends it:
 /// each sweep shrinks the remaining error by the small coupling between terms.
 const SWEEP_CONVERGED: f64 = 1e-8;
+
+mod iteration;
 
 mod real;
 

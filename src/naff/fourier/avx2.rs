@@ -64,6 +64,16 @@ fn anchored(
     (cs, sn)
 }
 
+/// (cos, sin) of the lanes advanced by one step of the lane phases: the angle-addition
+/// formulas with (vsc, vss) the cos and sin of the phase step.
+#[target_feature(enable = "avx2")]
+fn rotated(cs: __m256d, sn: __m256d, vsc: __m256d, vss: __m256d) -> (__m256d, __m256d) {
+    (
+        _mm256_sub_pd(_mm256_mul_pd(cs, vsc), _mm256_mul_pd(sn, vss)),
+        _mm256_add_pd(_mm256_mul_pd(sn, vsc), _mm256_mul_pd(cs, vss)),
+    )
+}
+
 /// [`super::add_real_term`] with AVX2 vectors.
 #[target_feature(enable = "avx2")]
 pub(super) fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f64, s: f64) {
@@ -82,9 +92,7 @@ pub(super) fn add_real_term(grid: CentredGrid, out: &mut [f64], omega: f64, c: f
                     o[h],
                     _mm256_add_pd(_mm256_mul_pd(vc, cs[h]), _mm256_mul_pd(vs, sn[h])),
                 );
-                let next = _mm256_sub_pd(_mm256_mul_pd(cs[h], vsc), _mm256_mul_pd(sn[h], vss));
-                sn[h] = _mm256_add_pd(_mm256_mul_pd(sn[h], vsc), _mm256_mul_pd(cs[h], vss));
-                cs[h] = next;
+                (cs[h], sn[h]) = rotated(cs[h], sn[h], vsc, vss);
             }
             store(&mut out[j0..], o);
         }
@@ -122,9 +130,7 @@ pub(super) fn real_moments(window: &HanningWindow, data: &[f64], omega: f64) -> 
                 acc[3][h] = _mm256_add_pd(acc[3][h], twds);
                 acc[4][h] = _mm256_add_pd(acc[4][h], _mm256_mul_pd(tau, twdc));
                 acc[5][h] = _mm256_add_pd(acc[5][h], _mm256_mul_pd(tau, twds));
-                let next = _mm256_sub_pd(_mm256_mul_pd(cs[h], vsc), _mm256_mul_pd(sn[h], vss));
-                sn[h] = _mm256_add_pd(_mm256_mul_pd(sn[h], vsc), _mm256_mul_pd(cs[h], vss));
-                cs[h] = next;
+                (cs[h], sn[h]) = rotated(cs[h], sn[h], vsc, vss);
             }
         }
         base += BLOCK_SAMPLES;

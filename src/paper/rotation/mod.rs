@@ -31,15 +31,13 @@ use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::term_tables::{as_modulus_and_phase, name_terms, NamedTerm};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumError, EquilibriumTarget};
+use crate::rotation::free_modes::{free_librations_by_contrast, free_term_amplitudes, OrbitalFrequencies};
 use crate::rotation::hamiltonian::{RotationError, RotationModel};
 use crate::rotation::outputs::{
     fit_line, output_series, physical_libration_on_span, unwrap_angles, OutputError, OutputSample,
     PolarMotionScale,
 };
-use crate::rotation::runs::{
-    free_librations_by_contrast, free_term_amplitudes, OrbitalFrequencies, Progress, RotationRun, RunError,
-    RunSettings, DEFAULT_STEP_DAYS,
-};
+use crate::rotation::runs::{Progress, RotationRun, RunError, RunSettings, DEFAULT_STEP_DAYS};
 use crate::rotation::spline_orbit::SplineOrbit;
 use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use num_complex::Complex64;
@@ -140,7 +138,7 @@ pub struct BodyRotationRuns {
     /// The Cassini-state target of the damping and of the naive start.
     pub target: EquilibriumTarget,
     /// Free terms (u, v, w) of the excited run.
-    pub free: crate::rotation::runs::FreeLibrations,
+    pub free: crate::rotation::free_modes::FreeLibrations,
     /// Amplitudes of the free terms (signals ψ rad, R, ξ_q) in the naive run, the excited run and
     /// the first `free_run_days` of the final run.
     pub free_amplitudes_naive: [f64; 3],
