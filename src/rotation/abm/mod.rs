@@ -354,20 +354,6 @@ fn require_finite_state<E: std::error::Error + 'static>(
     }
 }
 
-/// At a new node: checks that its `state` is finite ([`AbmError::NonFiniteState`]), then
-/// evaluates the right-hand side there like [`evaluate_checked`].
-fn evaluate_at_node<S: OdeSystem>(
-    system: &mut S,
-    step: u64,
-    time: f64,
-    state: &[f64],
-    derivative: &mut [f64],
-    evaluation_count: &mut u64,
-) -> Result<(), AbmError<S::Error>> {
-    require_finite_state(state, step, time)?;
-    evaluate_checked(system, step, time, state, derivative, evaluation_count)
-}
-
 /// Evaluates the right-hand side, counting the call and checking the result is finite.
 fn evaluate_checked<S: OdeSystem>(
     system: &mut S,

@@ -5,8 +5,7 @@
 //! sub-intervals until the extrapolation error estimate is below the relative tolerance
 //! (1e-14 by default). Shown by `tests/abm.rs`: `start_phase_is_accurate_to_round_off`.
 
-use super::stepping::AbmIntegration;
-use super::{evaluate_at_node, evaluate_checked, AbmError, OdeSystem};
+use super::{evaluate_checked, AbmError, OdeSystem, StarterConfig};
 
 /// Work arrays of the Gragg–Bulirsch–Stoer start.
 #[derive(Debug, Clone)]
@@ -157,90 +156,72 @@ impl ExtrapolationWorkspace {
     }
 }
 
-impl AbmIntegration {
-    /// One step of the starting phase (extrapolated midpoint, subdivided until accurate).
-    pub(super) fn starter_step<S: OdeSystem>(&mut self, system: &mut S) -> Result<(), AbmError<S::Error>> {
-        let dimension = self.dimension;
-        let order = self.integrator.config.predictor_order;
-        let settings = self.integrator.config.starter;
-        let next = self.step_index + 1;
-        let start_time = self.time();
-        let next_time = self.node_time(next);
+/// The node a starting step leaves from: index `step − 1` at `start_time`, with its state, the
+/// Kahan compensation of the state and its derivative; the step reaches node `step` at `next_time`.
+pub(super) struct StartingNode<'a> {
+    pub(super) step: u64,
+    pub(super) start_time: f64,
+    pub(super) next_time: f64,
+    pub(super) step_size: f64,
+    pub(super) state: &'a [f64],
+    pub(super) compensation: &'a [f64],
+    pub(super) derivative: &'a [f64],
+}
+
+impl ExtrapolationWorkspace {
+    /// One step of the starting phase (extrapolated midpoint, subdivided until accurate): leaves
+    /// the state reached in `substep_state` and its compensation in `substep_compensation`, and
+    /// returns the largest extrapolation error estimate accepted and the sub-intervals used.
+    pub(super) fn starting_step<S: OdeSystem>(
+        &mut self,
+        system: &mut S,
+        settings: StarterConfig,
+        from: StartingNode<'_>,
+        evaluation_count: &mut u64,
+    ) -> Result<(f64, u32), AbmError<S::Error>> {
+        let next = from.step;
         let mut substeps: u32 = 1;
-        let estimate = loop {
-            let sub_interval = self.step_size / f64::from(substeps);
-            self.starter.substep_state.copy_from_slice(&self.state);
-            self.starter
-                .substep_compensation
-                .copy_from_slice(&self.compensation);
-            let newest = self.newest_slot * dimension;
-            self.starter
-                .substep_derivative
-                .copy_from_slice(&self.history[newest..newest + dimension]);
+        loop {
+            let sub_interval = from.step_size / f64::from(substeps);
+            self.substep_state.copy_from_slice(from.state);
+            self.substep_compensation.copy_from_slice(from.compensation);
+            self.substep_derivative.copy_from_slice(from.derivative);
             let mut worst: f64 = 0.0;
             for substep in 0..substeps {
-                let substep_time = start_time + f64::from(substep) * sub_interval;
+                let substep_time = from.start_time + f64::from(substep) * sub_interval;
                 if substep > 0 {
-                    let ExtrapolationWorkspace {
-                        substep_state,
-                        substep_derivative,
-                        ..
-                    } = &mut self.starter;
                     evaluate_checked(
                         system,
                         next,
                         substep_time,
-                        substep_state,
-                        substep_derivative,
-                        &mut self.diagnostics.derivative_evaluations,
+                        &self.substep_state,
+                        &mut self.substep_derivative,
+                        evaluation_count,
                     )?;
                 }
-                let estimate = self.starter.extrapolated_midpoint_step(
+                let estimate = self.extrapolated_midpoint_step(
                     system,
                     next,
                     substep_time,
                     sub_interval,
                     settings.relative_tolerance,
-                    &mut self.diagnostics.derivative_evaluations,
+                    evaluation_count,
                 )?;
                 worst = worst.max(estimate);
             }
             if worst <= settings.relative_tolerance {
-                break worst;
+                return Ok((worst, substeps));
             }
             if substeps.saturating_mul(2) > settings.max_substeps {
                 return Err(AbmError::StarterDidNotConverge {
                     step: next,
-                    time: next_time,
+                    time: from.next_time,
                     estimate: worst,
                     substeps,
                     tolerance: settings.relative_tolerance,
                 });
             }
             substeps *= 2;
-        };
-        evaluate_at_node(
-            system,
-            next,
-            next_time,
-            &self.starter.substep_state,
-            &mut self.final_derivative,
-            &mut self.diagnostics.derivative_evaluations,
-        )?;
-
-        // Commit: the new derivative goes to the next free slot of the ring buffer.
-        self.state.copy_from_slice(&self.starter.substep_state);
-        self.compensation
-            .copy_from_slice(&self.starter.substep_compensation);
-        let slot = (self.newest_slot + 1) % order;
-        self.history[slot * dimension..(slot + 1) * dimension].copy_from_slice(&self.final_derivative);
-        self.newest_slot = slot;
-        self.stored_derivatives += 1;
-        self.step_index = next;
-        self.diagnostics.starter_steps += 1;
-        self.diagnostics.starter_max_relative_error_estimate =
-            self.diagnostics.starter_max_relative_error_estimate.max(estimate);
-        self.diagnostics.starter_max_substeps = self.diagnostics.starter_max_substeps.max(substeps);
-        Ok(())
+        }
     }
 }

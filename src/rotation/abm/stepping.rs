@@ -13,10 +13,10 @@ use super::coefficients::{
     adams_bashforth_difference_coefficients, adams_bashforth_weights, adams_moulton_difference_coefficients,
     adams_moulton_weights, Rational,
 };
-use super::starter::ExtrapolationWorkspace;
+use super::starter::{ExtrapolationWorkspace, StartingNode};
 use super::{
-    evaluate_at_node, evaluate_checked, first_non_finite, previous_slot, AbmConfig, AbmConfigError, AbmError,
-    CorrectorOrder, OdeSystem,
+    evaluate_checked, first_non_finite, previous_slot, require_finite_state, AbmConfig, AbmConfigError,
+    AbmError, CorrectorOrder, OdeSystem,
 };
 
 // ---------------------------------------------------------------------------------------
@@ -27,7 +27,7 @@ use super::{
 /// Cheap to clone; an [`AbmIntegration`] carries its own copy.
 #[derive(Debug, Clone)]
 pub struct AbmIntegrator {
-    pub(super) config: AbmConfig,
+    config: AbmConfig,
     /// Weight of `f_{n−i}` in the predictor, `i = 0 … order−1`.
     predictor_weights: Vec<f64>,
     /// Weight of `f*_{n+1}` in the corrector.
@@ -251,29 +251,29 @@ pub struct AbmDiagnostics {
 /// work arrays. Continue it with [`AbmIntegration::advance`].
 #[derive(Debug, Clone)]
 pub struct AbmIntegration {
-    pub(super) integrator: AbmIntegrator,
-    pub(super) initial_time: f64,
-    pub(super) step_size: f64,
-    pub(super) step_index: u64,
-    pub(super) dimension: usize,
-    pub(super) state: Vec<f64>,
+    integrator: AbmIntegrator,
+    initial_time: f64,
+    step_size: f64,
+    step_index: u64,
+    dimension: usize,
+    state: Vec<f64>,
     /// Low-order bits lost when the increments were added to `state` (Kahan summation).
-    pub(super) compensation: Vec<f64>,
+    compensation: Vec<f64>,
     /// Ring buffer of derivatives, `order` slots of `dimension` values.
-    pub(super) history: Vec<f64>,
+    history: Vec<f64>,
     /// Slot holding the derivative at the current node.
-    pub(super) newest_slot: usize,
+    newest_slot: usize,
     /// Number of valid slots (< order during the starting phase).
-    pub(super) stored_derivatives: usize,
-    pub(super) predicted: Vec<f64>,
-    pub(super) predicted_derivative: Vec<f64>,
-    pub(super) corrected: Vec<f64>,
-    pub(super) corrected_compensation: Vec<f64>,
-    pub(super) final_derivative: Vec<f64>,
-    pub(super) accumulator: Vec<f64>,
-    pub(super) starter: ExtrapolationWorkspace,
-    pub(super) max_local_error_estimates: Vec<f64>,
-    pub(super) diagnostics: AbmDiagnostics,
+    stored_derivatives: usize,
+    predicted: Vec<f64>,
+    predicted_derivative: Vec<f64>,
+    corrected: Vec<f64>,
+    corrected_compensation: Vec<f64>,
+    final_derivative: Vec<f64>,
+    accumulator: Vec<f64>,
+    starter: ExtrapolationWorkspace,
+    max_local_error_estimates: Vec<f64>,
+    diagnostics: AbmDiagnostics,
 }
 
 impl AbmIntegration {
@@ -338,7 +338,7 @@ impl AbmIntegration {
             .begin(system, self.time(), &self.state, -self.step_size)
     }
 
-    pub(super) fn node_time(&self, step_index: u64) -> f64 {
+    fn node_time(&self, step_index: u64) -> f64 {
         self.initial_time + step_index as f64 * self.step_size
     }
 
@@ -376,6 +376,55 @@ impl AbmIntegration {
         Ok(())
     }
 
+    /// One step of the starting phase (the Gragg–Bulirsch–Stoer step of `starter.rs`), then
+    /// the derivative at the node reached, committed to the ring buffer.
+    fn starter_step<S: OdeSystem>(&mut self, system: &mut S) -> Result<(), AbmError<S::Error>> {
+        let dimension = self.dimension;
+        let order = self.integrator.config.predictor_order;
+        let next = self.step_index + 1;
+        let start_time = self.time();
+        let next_time = self.node_time(next);
+        let newest = self.newest_slot * dimension;
+        let (estimate, substeps) = self.starter.starting_step(
+            system,
+            self.integrator.config.starter,
+            StartingNode {
+                step: next,
+                start_time,
+                next_time,
+                step_size: self.step_size,
+                state: &self.state,
+                compensation: &self.compensation,
+                derivative: &self.history[newest..newest + dimension],
+            },
+            &mut self.diagnostics.derivative_evaluations,
+        )?;
+        require_finite_state(&self.starter.substep_state, next, next_time)?;
+        evaluate_checked(
+            system,
+            next,
+            next_time,
+            &self.starter.substep_state,
+            &mut self.final_derivative,
+            &mut self.diagnostics.derivative_evaluations,
+        )?;
+
+        // Commit: the new derivative goes to the next free slot of the ring buffer.
+        self.state.copy_from_slice(&self.starter.substep_state);
+        self.compensation
+            .copy_from_slice(&self.starter.substep_compensation);
+        let slot = (self.newest_slot + 1) % order;
+        self.history[slot * dimension..(slot + 1) * dimension].copy_from_slice(&self.final_derivative);
+        self.newest_slot = slot;
+        self.stored_derivatives += 1;
+        self.step_index = next;
+        self.diagnostics.starter_steps += 1;
+        self.diagnostics.starter_max_relative_error_estimate =
+            self.diagnostics.starter_max_relative_error_estimate.max(estimate);
+        self.diagnostics.starter_max_substeps = self.diagnostics.starter_max_substeps.max(substeps);
+        Ok(())
+    }
+
     /// One PECE step from node `n` to node `n + 1`.
     fn adams_step<S: OdeSystem>(&mut self, system: &mut S) -> Result<(), AbmError<S::Error>> {
         let dimension = self.dimension;
@@ -398,7 +447,8 @@ impl AbmIntegration {
         }
 
         // E.
-        evaluate_at_node(
+        require_finite_state(&self.predicted, next, next_time)?;
+        evaluate_checked(
             system,
             next,
             next_time,
@@ -427,7 +477,8 @@ impl AbmIntegration {
         }
 
         // E.
-        evaluate_at_node(
+        require_finite_state(&self.corrected, next, next_time)?;
+        evaluate_checked(
             system,
             next,
             next_time,
