@@ -9,8 +9,7 @@
 #
 # Executed copies and per-notebook logs and timings go to target/notebooks-run/. `R-results.ipynb` reads the
 # report's report/results.json (written by `report --check` before this step) and is the one notebook that
-# enables the library's `polars` feature; the shared evcxr build folder (target/evcxr) builds polars once. It is
-# left out of the default run until its evcxr failures are fixed (notebooks/README.md); RUN_POLARS_NOTEBOOK=1 runs it.
+# enables the library's `polars` feature; the shared evcxr build folder (target/evcxr) builds polars once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

@@ -11,8 +11,17 @@
 //!   for each printed column the regenerated value, the printed one and the status;
 //! - [`deviations_by_table`]: per label, how many cells are judged and deviate, and the largest
 //!   relative deviation, largest first;
+//! - [`status_counts`]: how many values have each status;
 //! - [`frame_table`]: a DataFrame shown as the notebooks show tables (HTML with the report's
 //!   status colours when it has a `status` column, and aligned text).
+//!
+//! Under evcxr every cell is compiled into its own library, each holding its own copy of polars
+//! and of the hash seed of polars' schemas (foldhash's global seed). A DataFrame caches its schema
+//! (a hash map of the column names) the first time a column is looked up, with the seed of the
+//! cell that looked it up: a frame kept from an earlier cell then answers "column not found" for
+//! every name. The functions here therefore work on, and return, frames without a cached schema
+//! ([`detached`]); a notebook that calls polars itself on a frame of an earlier cell calls
+//! [`detached`] first.
 //!
 //! Nothing is computed here: the frames rearrange the comparison rows the report wrote. polars is
 //! built with `default-features = false` and only `fmt` (see Cargo.toml); the crate re-exports it
@@ -91,6 +100,15 @@ pub fn judged_modulo_half_turn(row: &ComparisonRow) -> bool {
             .is_some_and(|p| p.ends_with(MODULO_HALF_TURN_NOTE))
 }
 
+/// The same columns under a new, empty schema cache, so that the first column lookup builds the
+/// schema with the hash seed of the code that looks (see the module header: under evcxr a frame
+/// kept from an earlier cell holds a schema hashed by another copy of polars).
+pub fn detached(frame: &DataFrame) -> DataFrame {
+    // The columns are reference-counted: this copies no data.
+    DataFrame::new(frame.height(), frame.columns().to_vec())
+        .expect("the columns of a DataFrame have its height and distinct names")
+}
+
 /// One row per published value of `results`, in its order. Columns: `label`, `row`, `column`,
 /// `unit`, `published`, `regenerated` (null when not regenerated), `deviation` (regenerated −
 /// published, in `unit`; phases wrapped), `rel_deviation`, `abs_rel_deviation`, `tolerance`,
@@ -137,6 +155,7 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
 /// `max_abs_rel_deviation` over the judged cells; sorted by `deviates`, then by the largest
 /// deviation, both descending. `frame` is a [`results_frame`].
 pub fn deviations_by_table(frame: &DataFrame) -> PolarsResult<DataFrame> {
+    let frame = &detached(frame);
     let status = frame.column("status")?.str()?;
     let deviates = status.equal("deviates");
     let judged = &deviates | &status.equal("reproduced");
@@ -186,19 +205,39 @@ pub fn deviations_by_table(frame: &DataFrame) -> PolarsResult<DataFrame> {
             .with_order_descending(true)
             .with_nulls_last(true),
     )?;
-    Ok(out)
+    Ok(detached(&out))
 }
 
 /// The rows of `frame` whose string column `name` equals `value`.
 pub fn rows_where(frame: &DataFrame, name: &str, value: &str) -> PolarsResult<DataFrame> {
+    let frame = detached(frame);
     let mask = frame.column(name)?.str()?.equal(value);
-    frame.filter(&mask)
+    Ok(detached(&frame.filter(&mask)?))
 }
 
 /// The rows of `frame` whose boolean column `name` is true.
 pub fn rows_flagged(frame: &DataFrame, name: &str) -> PolarsResult<DataFrame> {
+    let frame = detached(frame);
     let mask = frame.column(name)?.bool()?.clone();
-    frame.filter(&mask)
+    Ok(detached(&frame.filter(&mask)?))
+}
+
+/// Columns `status` (every status, in the order of the scoreboards) and `values` (how many rows
+/// of `frame`, a [`results_frame`], have it).
+pub fn status_counts(frame: &DataFrame) -> PolarsResult<DataFrame> {
+    let frame = detached(frame);
+    let status = frame.column("status")?.str()?;
+    let counts: Vec<u32> = Status::ALL
+        .iter()
+        .map(|s| status.equal(s.as_str()).num_trues() as u32)
+        .collect();
+    DataFrame::new_infer_height(vec![
+        Column::new(
+            "status".into(),
+            Status::ALL.iter().map(|s| s.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new("values".into(), counts),
+    ])
 }
 
 /// One printed table in its printed shape. Lead columns: `N` and one integer column per proper
@@ -295,6 +334,7 @@ pub fn paper_table_frame(
 /// prints them (nulls as `—`), rows coloured by their status when the frame has a `status`
 /// column.
 pub fn frame_table(title: impl Into<String>, frame: &DataFrame) -> PolarsResult<DisplayTable> {
+    let frame = &detached(frame);
     let header: Vec<String> = frame.get_column_names().iter().map(|n| n.to_string()).collect();
     let mut table = DisplayTable::new(title, header);
     for index in 0..frame.height() {
@@ -333,27 +373,77 @@ mod tests {
         read_results(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/results.json")).unwrap()
     }
 
+    fn names(frame: &DataFrame) -> Vec<String> {
+        frame.get_column_names().iter().map(|n| n.to_string()).collect()
+    }
+
+    fn strings(frame: &DataFrame, name: &str) -> Vec<Option<String>> {
+        frame
+            .column(name)
+            .unwrap()
+            .str()
+            .unwrap()
+            .iter()
+            .map(|s| s.map(str::to_string))
+            .collect()
+    }
+
     #[test]
     fn results_frame_has_one_row_per_published_value_with_its_judgement() {
         let results = golden();
         let frame = results_frame(&results).unwrap();
+        assert_eq!(
+            names(&frame),
+            [
+                "label",
+                "row",
+                "column",
+                "unit",
+                "published",
+                "regenerated",
+                "deviation",
+                "rel_deviation",
+                "abs_rel_deviation",
+                "tolerance",
+                "class",
+                "status",
+                "reason",
+                "print_inconsistency",
+                "body",
+                "phase_modulo_180"
+            ]
+        );
         assert_eq!(frame.height(), results.results.len());
+        let keys: Vec<String> = results.results.iter().map(|r| r.key.label.clone()).collect();
+        assert_eq!(
+            strings(&frame, "label"),
+            keys.into_iter().map(Some).collect::<Vec<_>>()
+        );
         let deviating = rows_where(&frame, "status", "deviates").unwrap();
         let expected = results
             .results
             .iter()
             .filter(|r| r.status == Status::Deviates)
             .count();
+        assert!(expected > 0);
         assert_eq!(deviating.height(), expected);
         let halves = rows_flagged(&frame, "phase_modulo_180").unwrap();
         assert!(halves.height() > 0);
-        assert!(halves
-            .column("column")
-            .unwrap()
-            .str()
-            .unwrap()
+        assert!(strings(&halves, "column")
             .iter()
-            .all(|c| c == Some("phase")));
+            .all(|c| c.as_deref() == Some("phase")));
+        assert_eq!(
+            halves.height(),
+            results
+                .results
+                .iter()
+                .filter(|r| judged_modulo_half_turn(r))
+                .count()
+        );
+    }
+
+    #[test]
+    fn the_cells_of_one_body_are_those_its_row_or_table_names() {
         assert_eq!(body_of("tab:longijan", "1,0,0"), Some(Body::Janus));
         assert_eq!(body_of("tab:smaepim", "1,0,0"), Some(Body::Epimetheus));
         assert_eq!(
@@ -361,15 +451,130 @@ mod tests {
             Some(Body::Epimetheus)
         );
         assert_eq!(body_of("tab:propmod", "phi"), None);
+        let results = golden();
+        let frame = results_frame(&results).unwrap();
+        let epimetheus = rows_where(&frame, "body", "Epimetheus").unwrap();
+        let expected = results
+            .results
+            .iter()
+            .filter(|r| body_of(&r.key.label, &r.key.row) == Some(Body::Epimetheus))
+            .count();
+        assert!(expected > 0);
+        assert_eq!(epimetheus.height(), expected);
+        assert!(strings(&epimetheus, "label").contains(&Some("tab:smaepim".to_string())));
+        assert!(!strings(&epimetheus, "label").contains(&Some("tab:smajan".to_string())));
+    }
+
+    #[test]
+    fn deviations_by_table_and_status_counts_add_up_to_the_frame() {
+        let results = golden();
+        let frame = results_frame(&results).unwrap();
+        let sum = |frame: &DataFrame, name: &str| -> usize {
+            frame
+                .column(name)
+                .unwrap()
+                .u32()
+                .unwrap()
+                .iter()
+                .flatten()
+                .map(|n| n as usize)
+                .sum()
+        };
         let by_table = deviations_by_table(&frame).unwrap();
-        let total: u32 = by_table
+        assert_eq!(
+            names(&by_table),
+            ["label", "values", "judged", "deviates", "max_abs_rel_deviation"]
+        );
+        assert_eq!(sum(&by_table, "values"), frame.height());
+        let deviating = results
+            .results
+            .iter()
+            .filter(|r| r.status == Status::Deviates)
+            .count();
+        assert_eq!(sum(&by_table, "deviates"), deviating);
+        let deviates: Vec<u32> = by_table
             .column("deviates")
             .unwrap()
             .u32()
             .unwrap()
             .iter()
             .flatten()
-            .sum();
-        assert_eq!(total as usize, expected);
+            .collect();
+        assert!(
+            deviates.windows(2).all(|w| w[0] >= w[1]),
+            "most deviating first: {deviates:?}"
+        );
+
+        let counts = status_counts(&frame).unwrap();
+        assert_eq!(
+            strings(&counts, "status"),
+            Status::ALL.map(|s| Some(s.as_str().to_string()))
+        );
+        assert_eq!(sum(&counts, "values"), results.results.len());
+        let reproduced = results
+            .results
+            .iter()
+            .filter(|r| r.status == Status::Reproduced)
+            .count();
+        assert_eq!(
+            sum(&rows_where(&counts, "status", "reproduced").unwrap(), "values"),
+            reproduced
+        );
+    }
+
+    #[test]
+    fn frames_returned_hold_no_cached_schema() {
+        let frame = results_frame(&golden()).unwrap();
+        // A lookup caches the schema; the functions neither keep it on their input's copy nor
+        // return it (under evcxr it would be hashed by another cell's copy of polars).
+        frame.column("status").unwrap();
+        assert!(frame.cached_schema().is_some());
+        assert!(detached(&frame).cached_schema().is_none());
+        assert_eq!(names(&detached(&frame)), names(&frame));
+        assert!(rows_where(&frame, "status", "missing")
+            .unwrap()
+            .cached_schema()
+            .is_none());
+        assert!(deviations_by_table(&frame).unwrap().cached_schema().is_none());
+    }
+
+    #[test]
+    fn a_paper_table_frame_has_the_printed_shape() {
+        let results = golden();
+        let published = crate::paper::published::load_published_dir(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published"),
+        )
+        .unwrap();
+        let frame = paper_table_frame("tab:propmod", &results.results, &published).unwrap();
+        let printed_rows: Vec<&str> = {
+            let mut rows = vec![];
+            for v in published.tables().iter().flat_map(|t| t.values.iter()) {
+                if crate::report::display_label(&v.key) == "tab:propmod" && !rows.contains(&v.row.as_str()) {
+                    rows.push(v.row.as_str());
+                }
+            }
+            rows
+        };
+        assert!(!printed_rows.is_empty());
+        assert_eq!(frame.height(), printed_rows.len());
+        assert_eq!(names(&frame)[0], "row");
+        assert_eq!(
+            strings(&frame, "row"),
+            printed_rows
+                .iter()
+                .map(|r| Some(r.to_string()))
+                .collect::<Vec<_>>()
+        );
+        // Per printed column: the regenerated value, the printed one and the status.
+        assert_eq!((frame.width() - 1) % 3, 0);
+        assert!(names(&frame).contains(&"frequency paper".to_string()));
+        assert!(names(&frame).contains(&"frequency status".to_string()));
+        let table = frame_table("tab:propmod", &frame).unwrap();
+        assert_eq!(table.rows.len(), frame.height());
+        assert_eq!(table.header, names(&frame));
+        assert!(matches!(
+            paper_table_frame("tab:nosuchtable", &results.results, &published),
+            Err(FramesError::UnknownLabel { .. })
+        ));
     }
 }
