@@ -278,13 +278,7 @@ pub fn paper_table_frame(
     if table.is_term_table() && !label.starts_with("text:") {
         let n: Vec<Option<i64>> = row_names
             .iter()
-            .map(|r| {
-                values
-                    .iter()
-                    .find(|v| v.row == *r)
-                    .and_then(|v| v.n)
-                    .map(|n| n as i64)
-            })
+            .map(|r| values.iter().find(|v| v.row == *r).and_then(|v| v.n))
             .collect();
         out.push(Column::new("N".into(), n));
         for (index, mode) in modes.iter().enumerate() {

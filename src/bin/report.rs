@@ -104,7 +104,7 @@ enum Command {
 
 #[derive(Debug, clap::Args)]
 struct SweepArgs {
-    /// Join the shards in DIR (every index exactly once) and write <Body>-statistics.json.
+    /// Join the shards in DIR (every index exactly once) and write BODY-statistics.json.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["body", "samples", "shard", "out"])]
     merge: Option<PathBuf>,
     /// Janus or Epimetheus.

@@ -292,7 +292,7 @@ fn same_sign_odd_sideband_pairs(
 }
 
 /// The sideband sign check. When the angle of a carrier c is modulated by f(φ), odd in φ with
-/// odd harmonics only ([`is_odd_modulation`]), the line c + kφ of cos(c + f(φ)) (or of
+/// odd harmonics only (`is_odd_modulation`), the line c + kφ of cos(c + f(φ)) (or of
 /// exp i(c + f(φ))) has the real coefficient E_k + O_k, where E_k, the cosine coefficient of
 /// cos f, is even in k and vanishes for odd k (cos f has period π), and O_k, the sine
 /// coefficient of sin f, is odd in k and vanishes for even k. So the sidebands c + kφ and
