@@ -6,38 +6,26 @@
 //! `cargo bench --bench uncertainty_sample [-- SAMPLES]` (default 8 per body). The ephemeris and
 //! section 2 come from the report's cache (.cache/), computed first when absent.
 
-use janus_epimetheus::paper::uncertainty_study::{
-    run_sample, SampleOutcome, Sampling, StudyContext, StudyPlan,
-};
+use janus_epimetheus::paper::uncertainty_study::{run_sample, SampleOutcome, Sampling, StudyPlan};
 use janus_epimetheus::params::Body;
-use janus_epimetheus::report::sweep::study_inputs;
-use janus_epimetheus::report::EphemerisChoice;
-use janus_epimetheus::rotation::spline_orbit::SplineOrbit;
+use janus_epimetheus::pipeline::Pipeline;
 use rayon::prelude::*;
 
 fn main() {
     let samples: u64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(8);
     let cache = janus_epimetheus::report::default_cache_dir();
     let clock = std::time::Instant::now();
-    let (params, summary, eph) =
-        study_inputs(None, Some(&cache), EphemerisChoice::Builtin, samples).expect("study inputs");
+    let pipeline = Pipeline::paper_default().expect("the paper's parameters");
+    pipeline.orbital_summary().expect("ephemeris and section 2");
     println!(
         "inputs (ephemeris + section 2, from {}): {:.1} s",
         cache.display(),
         clock.elapsed().as_secs_f64()
     );
     for body in Body::BOTH {
-        let spline = SplineOrbit::from_ephemeris(&eph, body).expect("spline");
-        let study = StudyContext::new(
-            &params,
-            body,
-            &spline,
-            &summary,
-            1,
-            Sampling::SplitNormal,
-            StudyPlan::default(),
-        )
-        .expect("study");
+        let study = pipeline
+            .study_context(body, 1, Sampling::SplitNormal, StudyPlan::default())
+            .expect("study");
         let t = std::time::Instant::now();
         let serial: Vec<_> = (0..samples).map(|k| run_sample(&study, k)).collect();
         let one_thread = t.elapsed().as_secs_f64() / samples as f64;

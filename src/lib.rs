@@ -9,14 +9,16 @@
 //!
 //! ```text
 //! :dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }
-//! let ctx = report::Context { params: Parameters::paper_default()?, cache: Cache::disabled(), ephemeris: EphemerisChoice::Builtin, progress: Progress::hidden() };
-//! let (artifacts, summary) = report::stages::orbital_motion::section_two(&ctx)?;   // then notebook::artifact_table(&artifacts[0])
+//! use janus_epimetheus::{cache::Cache, params::Parameters, pipeline::{EphemerisChoice, Pipeline}};
+//! let pipeline = Pipeline::new(Parameters::paper_default()?, EphemerisChoice::Builtin, Cache::disabled());
+//! let artifacts = pipeline.orbital_motion_artifacts()?;   // then notebook::artifact_table(&artifacts[0])
+//! let summary = pipeline.orbital_summary()?;              // what sections 3 and 4 take from section 2
 //! ```
 //!
 //! ## Layers
 //!
 //! Layers only point down:
-//! `bin → report → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units}`.
+//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units}`.
 //!
 //! | layer | what it holds |
 //! |---|---|
@@ -29,7 +31,8 @@
 //! | [`rotation`] | the rotation model `equ:Htotal`, its ABM10 integration, equilibria and linearisation |
 //! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints |
 //! | [`comparison`] | typed keys, units and tolerances; the judgement of regenerated against published values |
-//! | [`report`], [`cache`], [`notebook`] | the stages, the on-disk cache, the HTML/LaTeX report and the notebook display |
+//! | [`pipeline`], [`cache`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; the on-disk cache (one entry per stage) |
+//! | [`report`], [`notebook`] | the HTML/LaTeX report of a pipeline's results, `--check`, the sharded sweep; the notebook display |
 //!
 //! ## Per paper label, the function that computes it
 //!
@@ -63,6 +66,7 @@ pub mod notebook;
 pub mod numerics;
 pub mod paper;
 pub mod params;
+pub mod pipeline;
 #[cfg(feature = "polars")]
 pub mod polars_frames;
 pub mod report;

@@ -735,7 +735,7 @@ fn binary_rejects_bad_flags_naming_them_and_writes_nothing() {
 #[test]
 fn hourly_ephemeris_disk_cache_reuses_detects_corruption_and_keys_on_the_parameters() {
     use janus_epimetheus::cache::{Cache, CacheOutcome};
-    use janus_epimetheus::report::stages::cached_builtin_ephemeris;
+    use janus_epimetheus::pipeline::ephemeris::cached_builtin_ephemeris;
     let dir = tempfile::tempdir().unwrap();
     let cache = Cache::in_directory(dir.path(), false);
     let params = Parameters::paper_default().unwrap();
@@ -915,7 +915,7 @@ fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_s
 #[cfg(not(feature = "spk"))]
 #[test]
 fn spk_source_without_the_feature_is_an_error_saying_how_to_enable_it() {
-    let err = janus_epimetheus::report::stages::spk_ephemeris(std::path::Path::new("/data/sat441.bsp"))
+    let err = janus_epimetheus::pipeline::ephemeris::spk_ephemeris(std::path::Path::new("/data/sat441.bsp"))
         .unwrap_err()
         .to_string();
     assert!(

@@ -14,7 +14,7 @@
 
 use janus_epimetheus::ephemeris_io::check_span;
 use janus_epimetheus::ephemeris_io::horizons::read_janus_epimetheus;
-use janus_epimetheus::report::stages::{ephemeris_span_requirements, EPHEMERIS_STEP_DAYS};
+use janus_epimetheus::pipeline::ephemeris::{ephemeris_span_requirements, EPHEMERIS_STEP_DAYS};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;

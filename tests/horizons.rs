@@ -1102,7 +1102,7 @@ fn unbound_states_name_file_line_and_epoch() {
 #[test]
 fn a_short_table_says_which_stage_needs_how_much() {
     use janus_epimetheus::ephemeris_io::to_sampled_ephemeris;
-    use janus_epimetheus::report::stages::{check_ephemeris_span, ephemeris_span_requirements};
+    use janus_epimetheus::pipeline::ephemeris::{check_ephemeris_span, ephemeris_span_requirements};
     let dir = scratch_dir("short_span");
     let janus = Fixture::janus(TableLayout::Csv);
     let epimetheus = Fixture {
@@ -1141,8 +1141,8 @@ fn a_short_table_says_which_stage_needs_how_much() {
 
 #[test]
 fn cache_identity_follows_the_files_contents_and_names_a_deleted_file() {
-    use janus_epimetheus::report::stages::ephemeris_cache_identity;
-    use janus_epimetheus::report::EphemerisChoice;
+    use janus_epimetheus::pipeline::ephemeris::{ephemeris_cache_identity, EphemerisSourceError};
+    use janus_epimetheus::pipeline::EphemerisChoice;
     let dir = scratch_dir("cache_identity");
     let janus = Fixture::janus(TableLayout::Csv);
     let epimetheus = Fixture {
@@ -1171,8 +1171,8 @@ fn cache_identity_follows_the_files_contents_and_names_a_deleted_file() {
     // Deleted: an error naming the file.
     std::fs::remove_file(&e).unwrap();
     let error = ephemeris_cache_identity(&choice).unwrap_err();
-    match error.downcast_ref::<HorizonsError>() {
-        Some(HorizonsError::Io { file, .. }) => assert_eq!(file, &e),
+    match &error {
+        EphemerisSourceError::Horizons(HorizonsError::Io { file, .. }) => assert_eq!(file, &e),
         _ => panic!("expected HorizonsError::Io, got {error}"),
     }
     assert!(error.to_string().contains(&e.display().to_string()), "{error}");

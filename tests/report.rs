@@ -7,11 +7,9 @@ use janus_epimetheus::paper::artifact::{
     Artifact, Explanation, Figure, Panel, RegeneratedValue, Section, Series,
 };
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet, ToleranceClass};
+use janus_epimetheus::pipeline::{EphemerisChoice, Pipeline, Registry, StageError, StageId, StageOutcome};
 use janus_epimetheus::report::output::{read_results_file, results_json};
-use janus_epimetheus::report::{
-    check, display_label, owed_by, run, Context, EphemerisChoice, Registry, RunOptions, SectionError,
-    StageOutcome, PAPER_FIGURES,
-};
+use janus_epimetheus::report::{check, display_label, owed_by, run, RunOptions, PAPER_FIGURES};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -160,14 +158,10 @@ fn corrupt_cache_entry_is_recomputed_and_the_report_is_unchanged() {
 
 /// Only the (fast, orbit-free) appendix stage, for tests of the pipeline's mechanics.
 fn appendix_only() -> Registry {
-    Registry::empty().with(
-        "appendix-cassini-states",
-        Section::Appendix,
-        janus_epimetheus::report::stages::appendix::appendix_stage,
-    )
+    Registry::empty().with_stage(StageId::CassiniStates)
 }
 
-fn stage_with_bad_figure(_: &Context) -> Result<Vec<Artifact>, SectionError> {
+fn stage_with_bad_figure(_: &Pipeline) -> Result<Vec<Artifact>, StageError> {
     let mut artifact = Artifact::new("fig:broken", "a figure with a NaN", Section::Appendix);
     artifact.figure = Some(Figure {
         panels: vec![Panel {
@@ -571,6 +565,54 @@ fn bad_params_file_exits_2_naming_the_file() {
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("no-such-file.toml"));
+}
+
+/// The standard error of `report ARGS --out OUT`, which must exit with status 2.
+fn stderr_of_a_failed_run(args: &[&str], out: &Path) -> String {
+    let output = report_binary().args(args).arg("--out").arg(out).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    stderr
+}
+
+#[test]
+fn a_missing_horizons_folder_fails_the_stage_with_its_cause_chain_printed() {
+    let temp = tempfile::tempdir().unwrap();
+    let folder = temp.path().join("no-such-horizons-folder");
+    let janus = folder.join("janus.txt");
+    // In the library: the stage error keeps the HORIZONS error (naming the file) as a source.
+    let mut opts = options(&temp.path().join("lib-out"), None);
+    opts.ephemeris = EphemerisChoice::Horizons(folder.clone());
+    let error = run(&opts, &Registry::paper()).unwrap_err();
+    let mut sources = vec![];
+    let mut cause = std::error::Error::source(&error);
+    while let Some(e) = cause {
+        sources.push(e.to_string());
+        cause = e.source();
+    }
+    assert!(
+        error.to_string().contains("stage `orbital-motion` failed"),
+        "{error}"
+    );
+    assert!(
+        sources.iter().any(|s| s.contains(&janus.display().to_string())),
+        "{error}: {sources:?}"
+    );
+    // On the command line: `error: …` then one `caused by:` line per cause, the file named.
+    let out = temp.path().join("out");
+    let ephemeris = format!("horizons:{}", folder.display());
+    let stderr = stderr_of_a_failed_run(&["--no-cache", "--no-pdf", "--ephemeris", &ephemeris], &out);
+    let error_line = stderr
+        .lines()
+        .position(|l| l.starts_with("error: stage `orbital-motion` failed"));
+    let file_line = stderr
+        .lines()
+        .position(|l| l.starts_with("  caused by: ") && l.contains(&janus.display().to_string()));
+    assert!(
+        matches!((error_line, file_line), (Some(e), Some(f)) if e < f),
+        "{stderr}"
+    );
+    assert!(!out.join("results.json").exists(), "a failed run wrote a report");
 }
 
 #[test]

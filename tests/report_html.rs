@@ -6,7 +6,8 @@
 //! than 5 pt. Without Chromium or LaTeX those parts say they skipped.
 
 use janus_epimetheus::paper::published::load_published_dir;
-use janus_epimetheus::report::{display_label, run, EphemerisChoice, Registry, RunOptions, PAPER_FIGURES};
+use janus_epimetheus::pipeline::{EphemerisChoice, Registry};
+use janus_epimetheus::report::{display_label, run, RunOptions, PAPER_FIGURES};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;

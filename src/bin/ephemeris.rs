@@ -25,7 +25,7 @@ use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;
-use janus_epimetheus::report::Progress;
+use janus_epimetheus::pipeline::Progress;
 use janus_epimetheus::units::SECONDS_PER_DAY;
 use std::path::PathBuf;
 use std::process::ExitCode;

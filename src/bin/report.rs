@@ -10,9 +10,10 @@ use janus_epimetheus::comparison::golden::{self, ResultsFile};
 use janus_epimetheus::comparison::{rejudge, Reference};
 use janus_epimetheus::paper::artifact::Section;
 use janus_epimetheus::paper::published::load_published_dir;
+use janus_epimetheus::pipeline::{cause_chain, EphemerisChoice, Pipeline, Registry};
 use janus_epimetheus::report::output::{read_results_file, results_json};
 use janus_epimetheus::report::render::PdfOutcome;
-use janus_epimetheus::report::{check, run, summary, CheckReport, EphemerisChoice, Registry, RunOptions};
+use janus_epimetheus::report::{check, run, summary, CheckReport, RunOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -88,7 +89,7 @@ struct Options {
     no_pdf: bool,
     /// Samples per body of the full-model uncertainty study (section "Uncertainties from the
     /// full model"); more samples tighten the intervals of its quantiles.
-    #[arg(long, value_name = "N", default_value_t = janus_epimetheus::report::stages::uncertainty_mc::DEFAULT_MC_SAMPLES)]
+    #[arg(long, value_name = "N", default_value_t = janus_epimetheus::pipeline::uncertainty_mc::DEFAULT_MC_SAMPLES)]
     mc_samples: u64,
     #[command(subcommand)]
     command: Option<Command>,
@@ -120,7 +121,7 @@ struct SweepArgs {
     #[arg(long, required_unless_present = "merge")]
     out: Option<PathBuf>,
     /// Master seed (sample k draws from SHA-256(seed, body, k)).
-    #[arg(long, default_value_t = janus_epimetheus::report::stages::uncertainty_mc::REPORT_MASTER_SEED)]
+    #[arg(long, default_value_t = janus_epimetheus::pipeline::uncertainty_mc::REPORT_MASTER_SEED)]
     seed: u64,
     /// split-normal (default: the bars as 1σ) or uniform (within the bars).
     #[arg(long, default_value = "split-normal")]
@@ -188,16 +189,18 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
             plan
         },
     };
-    let (records, computed) = sweep::run_shard_with_context(
-        &out,
-        &definition,
-        shard,
-        options.params.as_deref(),
-        cache_dir.as_deref(),
-        options.ephemeris.clone(),
-        !args.quiet,
-    )
-    .map_err(|e| e.to_string())?;
+    let params = match &options.params {
+        Some(path) => janus_epimetheus::params::Parameters::from_toml_file(path),
+        None => janus_epimetheus::params::Parameters::paper_default(),
+    }
+    .map_err(|e| cause_chain(&e))?;
+    let cache = match &cache_dir {
+        Some(dir) => janus_epimetheus::cache::Cache::in_directory(dir, false),
+        None => janus_epimetheus::cache::Cache::disabled(),
+    };
+    let pipeline = Pipeline::new(params, options.ephemeris.clone(), cache);
+    let (records, computed) = sweep::run_shard_on_pipeline(&out, &definition, shard, &pipeline, !args.quiet)
+        .map_err(|e| cause_chain(&e))?;
     println!(
         "{} shard {}/{}: {} samples on disk ({} computed now) in {}",
         body.name(),
@@ -342,7 +345,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         options.ephemeris,
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
     );
-    let outcome = run(&run_options, &Registry::paper()).map_err(|e| e.to_string())?;
+    let outcome = run(&run_options, &Registry::paper()).map_err(|e| cause_chain(&e))?;
     println!(
         "report written to {} ({} files)",
         options.out.display(),

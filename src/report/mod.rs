@@ -1,25 +1,25 @@
-//! The report: runs the paper's sections, compares what they regenerate with the published
-//! numbers and renders the result (`report/index.html`, `report/paper.tex`, figures, CSV tables,
-//! `results.json`). It orchestrates and renders; every number comes from a section function of
-//! `crate::paper`.
+//! The report: runs a [`crate::pipeline::Pipeline`]'s stages, compares what they regenerate
+//! with the published numbers and renders the result (`report/index.html`, `report/paper.tex`,
+//! figures, CSV tables, `results.json`). It renders; every number comes from a section function
+//! of `crate::paper`, run by the pipeline.
 //!
 //! - [`compare`]: regenerated value vs published value, status per key;
 //! - [`plots`]: figures as SVG and PNG;
 //! - [`render`]: the Tera templates of the HTML page and the LaTeX article;
 //! - [`output`]: `results.json`, CSV, and [`transaction`]: the atomic, locked swap of the report directory;
-//! - this module: the [`Context`] handed to sections, the [`Registry`] of stages, the
-//!   [`run`] pipeline, and [`check`] behind `report --check`.
+//! - [`sweep`]: the sharded full-model uncertainty sweep (`report sweep`) on a pipeline;
+//! - this module: [`run`] (a registry of stages on a pipeline, then compare and render), and
+//!   [`check`] behind `report --check`.
 
 pub mod compare;
 pub mod output;
 pub mod paper_tables;
 pub mod plots;
 pub mod render;
-pub mod stages;
 pub mod sweep;
 pub mod transaction;
 
-use crate::cache::{Cache, CacheError, CacheKey, Lookup};
+use crate::cache::{Cache, CacheError};
 use crate::comparison::golden::{self, ResultsFile};
 use crate::comparison::{
     compare_with, status_counts, CompareError, Comparison, ComparisonRow, Reference, Status,
@@ -27,203 +27,10 @@ use crate::comparison::{
 use crate::paper::artifact::{Artifact, Section};
 use crate::paper::published::{load_published_dir, PublishedError};
 use crate::params::{Parameters, ParamsError};
-use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::io::IsTerminal;
+use crate::pipeline::{EphemerisChoice, Pipeline, Progress, Registry, StageError, StageOutcome};
+use serde::Serialize;
 use std::path::PathBuf;
-use std::str::FromStr;
 use std::time::{Duration, Instant};
-
-/// Where the orbits of Janus and Epimetheus come from (`--ephemeris`).
-#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum EphemerisChoice {
-    /// The crate's own N-body integration (the default).
-    Builtin,
-    /// A JPL HORIZONS vector table (text file).
-    Horizons(PathBuf),
-    /// A JPL SPK kernel (binary `.bsp`).
-    Spk(PathBuf),
-}
-
-/// A `--ephemeris` argument that is not `builtin`, `horizons:PATH` or `spk:PATH`.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("invalid ephemeris `{given}`: expected builtin, horizons:PATH or spk:PATH")]
-pub struct EphemerisChoiceError {
-    pub given: String,
-}
-
-impl FromStr for EphemerisChoice {
-    type Err = EphemerisChoiceError;
-    fn from_str(text: &str) -> Result<Self, Self::Err> {
-        let error = || EphemerisChoiceError {
-            given: text.to_string(),
-        };
-        if text == "builtin" {
-            return Ok(EphemerisChoice::Builtin);
-        }
-        let (kind, path) = text.split_once(':').ok_or_else(error)?;
-        if path.is_empty() {
-            return Err(error());
-        }
-        match kind {
-            "horizons" => Ok(EphemerisChoice::Horizons(PathBuf::from(path))),
-            "spk" => Ok(EphemerisChoice::Spk(PathBuf::from(path))),
-            _ => Err(error()),
-        }
-    }
-}
-
-impl fmt::Display for EphemerisChoice {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            EphemerisChoice::Builtin => f.write_str("builtin"),
-            EphemerisChoice::Horizons(p) => write!(f, "horizons:{}", p.display()),
-            EphemerisChoice::Spk(p) => write!(f, "spk:{}", p.display()),
-        }
-    }
-}
-
-/// Progress reporting handed to sections: indicatif bars on a terminal, nothing otherwise
-/// (not a TTY, or `CI=true`).
-#[derive(Debug, Clone)]
-pub struct Progress {
-    bars: Option<MultiProgress>,
-}
-
-impl Progress {
-    /// Bars on stderr when it is a terminal and `CI` is not `true`.
-    pub fn for_terminal() -> Self {
-        let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
-        if ci || !std::io::stderr().is_terminal() {
-            Self::hidden()
-        } else {
-            Progress {
-                bars: Some(MultiProgress::with_draw_target(ProgressDrawTarget::stderr())),
-            }
-        }
-    }
-
-    /// No bars.
-    pub fn hidden() -> Self {
-        Progress { bars: None }
-    }
-
-    /// Whether bars are drawn.
-    pub fn is_visible(&self) -> bool {
-        self.bars.is_some()
-    }
-
-    /// A bar of `total_steps` steps named `stage` (hidden when progress is hidden). Finish it
-    /// with `finish_and_clear` or `finish_with_message`.
-    pub fn bar(&self, stage: &str, total_steps: u64) -> ProgressBar {
-        match &self.bars {
-            None => ProgressBar::hidden(),
-            Some(multi) => {
-                let bar = multi.add(ProgressBar::new(total_steps));
-                let style =
-                    ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} {elapsed} {msg}")
-                        .unwrap_or_else(|_| ProgressStyle::default_bar())
-                        .progress_chars("=> ");
-                bar.set_style(style);
-                bar.set_prefix(stage.to_string());
-                bar
-            }
-        }
-    }
-}
-
-/// Everything a section function may use.
-#[derive(Debug, Clone)]
-pub struct Context {
-    /// The paper's inputs (validated).
-    pub params: Parameters,
-    /// The stage cache (for long intermediate computations: ephemeris, rotation runs, NAFF).
-    pub cache: Cache,
-    /// The orbit source.
-    pub ephemeris: EphemerisChoice,
-    /// Progress bars.
-    pub progress: Progress,
-    /// Samples per body of the full-model uncertainty study (`--mc-samples`).
-    pub mc_samples: u64,
-}
-
-/// Error type of section functions: any error, so sections can use `?` on their own error types.
-pub type SectionError = Box<dyn std::error::Error + Send + Sync>;
-
-/// A section function: regenerates the artifacts of one stage.
-pub type SectionFn = fn(&Context) -> Result<Vec<Artifact>, SectionError>;
-
-/// One stage of the report: a named section function.
-#[derive(Debug, Clone, Copy)]
-pub struct Stage {
-    /// Unique name (used in timings and cache file names).
-    pub name: &'static str,
-    /// The paper section it regenerates (`--only` selects on it).
-    pub section: Section,
-    /// The function.
-    pub run: SectionFn,
-}
-
-/// The ordered list of stages the report runs.
-#[derive(Debug, Clone, Default)]
-pub struct Registry {
-    stages: Vec<Stage>,
-}
-
-impl Registry {
-    /// No stage: the report then shows every published value as missing.
-    pub fn empty() -> Self {
-        Registry { stages: vec![] }
-    }
-
-    /// Appends a stage (sections join one line at a time in [`Registry::paper`]).
-    pub fn with(mut self, name: &'static str, section: Section, run: SectionFn) -> Self {
-        self.stages.push(Stage { name, section, run });
-        self
-    }
-
-    /// The stages of the paper that exist so far.
-    pub fn paper() -> Self {
-        Registry::empty()
-            .with(
-                "orbital-motion",
-                Section::OrbitalMotion,
-                stages::orbital_motion::orbital_motion_stage,
-            )
-            .with("rotation", Section::Rotation, stages::rotation::rotation_stage)
-            .with(
-                "validations",
-                Section::Validations,
-                stages::validations::validations_stage,
-            )
-            .with(
-                "discussion",
-                Section::Discussion,
-                stages::discussion::discussion_stage,
-            )
-            .with(
-                "uncertainty-mc",
-                Section::Discussion,
-                stages::uncertainty_mc::uncertainty_mc_stage,
-            )
-            .with(
-                "appendix-cassini-states",
-                Section::Appendix,
-                stages::appendix::appendix_stage,
-            )
-            .with(
-                "appendix-laplace-plane",
-                Section::Appendix,
-                stages::appendix::laplace_plane_stage,
-            )
-    }
-
-    /// The stages, in run order.
-    pub fn stages(&self) -> &[Stage] {
-        &self.stages
-    }
-}
 
 /// The paper section that regenerates a published table or text passage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -289,7 +96,7 @@ pub struct RunOptions {
     /// Try to compile `paper.tex` to `paper.pdf` when `pdflatex` is installed.
     pub build_pdf: bool,
     /// Samples per body of the full-model uncertainty study (`--mc-samples`, default
-    /// [`stages::uncertainty_mc::DEFAULT_MC_SAMPLES`]).
+    /// [`crate::pipeline::uncertainty_mc::DEFAULT_MC_SAMPLES`]).
     pub mc_samples: u64,
 }
 
@@ -306,7 +113,7 @@ impl Default for RunOptions {
             ephemeris: EphemerisChoice::Builtin,
             progress: true,
             build_pdf: true,
-            mc_samples: stages::uncertainty_mc::DEFAULT_MC_SAMPLES,
+            mc_samples: crate::pipeline::uncertainty_mc::DEFAULT_MC_SAMPLES,
         }
     }
 }
@@ -318,8 +125,8 @@ pub enum ReportError {
     Params(#[from] ParamsError),
     #[error("published tables: {0}")]
     Published(#[from] PublishedError),
-    #[error("stage `{stage}` failed: {source}")]
-    Stage { stage: String, source: SectionError },
+    #[error(transparent)]
+    Stage(#[from] StageError),
     #[error("comparison: {0}")]
     Compare(#[from] CompareError),
     #[error(transparent)]
@@ -328,18 +135,6 @@ pub enum ReportError {
     Render(#[from] render::RenderError),
     #[error(transparent)]
     Output(#[from] output::OutputError),
-}
-
-/// How a stage's artifacts were obtained.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StageOutcome {
-    Computed,
-    FromCache,
-    /// The cache entry was corrupt and the stage was recomputed.
-    RecomputedCorrupt,
-    /// Not run (`--only` another section) and not in the cache.
-    Skipped,
 }
 
 /// Wall time of one step of the run.
@@ -376,70 +171,20 @@ pub fn code_version() -> String {
     }
 }
 
-/// Identity of the running program for cache keys: SHA-256 of the executable, so that any
-/// change of code invalidates the stage entries (the crate version alone would not).
-fn executable_fingerprint() -> String {
-    std::env::current_exe()
-        .ok()
-        .and_then(|p| std::fs::read(p).ok())
-        .map(|bytes| crate::cache::sha256_hex(&bytes))
-        .unwrap_or_else(|| "unknown-executable".into())
-}
-
-/// Inputs of a stage's cache key besides the parameters.
-#[derive(Serialize)]
-struct StageKeyInputs<'a> {
-    ephemeris: &'a EphemerisChoice,
-    /// The digests of the ephemeris' input files ([`stages::ephemeris_cache_identity`]), or why
-    /// they cannot be read (then a stage that needs them fails naming the file).
-    ephemeris_contents: &'a str,
-    executable: &'a str,
-    /// The study's N, for the stage of the full-model uncertainty study only.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    mc_samples: Option<u64>,
-}
-
-fn run_stage(
-    stage: &Stage,
-    context: &Context,
-    key: &CacheKey,
-    options: &RunOptions,
-) -> Result<(Vec<Artifact>, StageOutcome), ReportError> {
-    let selected = options.only.is_none_or(|s| s == stage.section);
-    let lookup = context.cache.load::<Vec<Artifact>>(key);
-    match (lookup, selected) {
-        (Lookup::Hit(artifacts), _) => Ok((artifacts, StageOutcome::FromCache)),
-        (Lookup::Miss, false) | (Lookup::Corrupt(_), false) => Ok((vec![], StageOutcome::Skipped)),
-        (lookup, true) => {
-            let artifacts = (stage.run)(context).map_err(|source| ReportError::Stage {
-                stage: stage.name.to_string(),
-                source,
-            })?;
-            context.cache.store(key, &artifacts)?;
-            let outcome = if matches!(lookup, Lookup::Corrupt(_)) {
-                StageOutcome::RecomputedCorrupt
-            } else {
-                StageOutcome::Computed
-            };
-            Ok((artifacts, outcome))
-        }
-    }
-}
-
 /// Runs the report: loads the inputs and the published tables, runs (or reads from the cache)
 /// every stage of `registry`, compares, renders and writes the report directory atomically.
 /// On any error nothing of the previous report is changed.
 pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, ReportError> {
     let mut timings = vec![];
     let mut clock = Instant::now();
-    let mut lap = |name: &str, outcome: Option<StageOutcome>, timings: &mut Vec<StageTiming>| {
+    let lap = |name: &str, timings: &mut Vec<StageTiming>, clock: &mut Instant| {
         let elapsed: Duration = clock.elapsed();
         timings.push(StageTiming {
             name: name.to_string(),
             seconds: elapsed.as_secs_f64(),
-            outcome,
+            outcome: None,
         });
-        clock = Instant::now();
+        *clock = Instant::now();
     };
     let params = match &options.params_file {
         Some(path) => Parameters::from_toml_file(path)?,
@@ -457,41 +202,38 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     } else {
         Progress::hidden()
     };
-    let context = Context {
-        params,
-        cache,
-        ephemeris: options.ephemeris.clone(),
-        progress,
-        mc_samples: options.mc_samples,
-    };
-    lap("load inputs", None, &mut timings);
+    let pipeline = Pipeline::new(params, options.ephemeris.clone(), cache)
+        .with_progress(progress)
+        .with_mc_samples(options.mc_samples)
+        .computing_only(registry.computable(options.only));
+    lap("load inputs", &mut timings, &mut clock);
 
-    let fingerprint = executable_fingerprint();
-    let ephemeris_contents =
-        stages::ephemeris_cache_identity(&context.ephemeris).unwrap_or_else(|e| format!("unreadable: {e}"));
-    let overall = context
-        .progress
+    let overall = pipeline
+        .progress()
         .bar("report stages", registry.stages().len() as u64);
+    let stage_runs = registry.run(&pipeline, options.only, &|name| {
+        overall.set_message(name.to_string());
+        overall.inc(1);
+    })?;
+    overall.finish_and_clear();
+    // The stages' own times replace the lap of the loop.
+    clock = Instant::now();
     let mut artifacts = vec![];
     let mut skipped = vec![];
     for stage in registry.stages() {
-        overall.set_message(stage.name);
-        let inputs = StageKeyInputs {
-            ephemeris: &context.ephemeris,
-            ephemeris_contents: &ephemeris_contents,
-            executable: &fingerprint,
-            mc_samples: (stage.name == "uncertainty-mc").then_some(context.mc_samples),
+        let Some(done) = stage_runs.iter().find(|r| r.name == stage.name) else {
+            continue;
         };
-        let key = Cache::key(stage.name, &inputs, &context.params)?;
-        let (stage_artifacts, outcome) = run_stage(stage, &context, &key, options)?;
-        if outcome == StageOutcome::Skipped {
+        if done.outcome == StageOutcome::Skipped {
             skipped.push(stage.name);
         }
-        artifacts.extend(stage_artifacts);
-        lap(stage.name, Some(outcome), &mut timings);
-        overall.inc(1);
+        artifacts.extend(done.artifacts.iter().cloned());
+        timings.push(StageTiming {
+            name: done.name.to_string(),
+            seconds: done.seconds,
+            outcome: Some(done.outcome.clone()),
+        });
     }
-    overall.finish_and_clear();
     let mut labels: Vec<&str> = published.iter().map(|p| display_label(&p.key)).collect();
     labels.dedup();
     // Labels whose section has no stage in this registry: missing, and said so.
@@ -528,10 +270,10 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     }
     let reference = Reference::new(&published, &options.policy_file)?;
     let comparison = compare_with(&reference, &artifacts)?;
-    lap("compare", None, &mut timings);
+    lap("compare", &mut timings, &mut clock);
     let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "skipped").collect();
 
-    let meta = render::RunMetadata::now(&context.ephemeris, &code_version());
+    let meta = render::RunMetadata::now(pipeline.ephemeris(), &code_version());
     let pdf = render::render_report(
         &mut transaction,
         &published,
@@ -540,9 +282,9 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         &meta,
         options.build_pdf,
     )?;
-    lap("render", None, &mut timings);
+    lap("render", &mut timings, &mut clock);
     let written = transaction.commit()?;
-    lap("write", None, &mut timings);
+    lap("write", &mut timings, &mut clock);
     let rows = comparison.rows.clone();
     Ok(RunOutcome {
         rows,
@@ -697,20 +439,6 @@ pub fn default_cache_dir() -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ephemeris_choice_parses_and_prints_back() {
-        for text in ["builtin", "horizons:data/j.txt", "spk:/tmp/sat.bsp"] {
-            assert_eq!(text.parse::<EphemerisChoice>().unwrap().to_string(), text);
-        }
-        assert_eq!(
-            "spk:x".parse::<EphemerisChoice>().unwrap(),
-            EphemerisChoice::Spk("x".into())
-        );
-        for bad in ["", "horizons:", "jpl:x", "built-in"] {
-            assert!(bad.parse::<EphemerisChoice>().is_err(), "{bad}");
-        }
-    }
 
     #[test]
     fn every_published_label_is_owed_by_a_section() {

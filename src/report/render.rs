@@ -12,11 +12,12 @@ use super::output::{
 };
 use super::paper_tables::{paper_table_view, printed_text, PaperTableView, TableCounts};
 use super::plots::{self, PlotError};
-use super::{display_label, owed_by, owed_reason, EphemerisChoice, PAPER_FIGURES};
+use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
 use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
 use crate::paper::artifact::{Artifact, Section, TableRows};
 use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
+use crate::pipeline::EphemerisChoice;
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;

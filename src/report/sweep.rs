@@ -18,16 +18,14 @@
 //! bit those of a single-shard run of the same N.
 
 use crate::paper::uncertainty_study::{
-    quantity_statistics, SampleRecord, Sampling, StudyPlan, StudyStatistics,
+    quantity_statistics, run_sample, SampleRecord, Sampling, StudyPlan, StudyStatistics,
 };
 use crate::params::Body;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
+use crate::pipeline::samples::{compute_samples, sweep_bar};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 /// Errors of a sweep, each naming its file.
@@ -48,8 +46,8 @@ pub enum SweepError {
     #[error("{dir}: {message}")]
     Incomplete { dir: PathBuf, message: String },
     /// The inputs of the runs (parameters, ephemeris, orbital summary) could not be set up.
-    #[error("sweep set-up: {0}")]
-    Setup(String),
+    #[error("sweep set-up")]
+    Setup(#[source] Box<crate::pipeline::StageError>),
 }
 
 /// What defines a sweep of one body.
@@ -199,50 +197,6 @@ pub fn write_or_check_definition(dir: &Path, definition: &SweepDefinition) -> Re
         ),
         Err(e) => Err(io(&file)(e)),
     }
-}
-
-/// A progress bar for a sweep of `total` samples (hidden when `visible` is false).
-pub fn sweep_bar(label: &str, total: u64, visible: bool) -> ProgressBar {
-    if !visible {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-    let style = ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} samples, {msg}, ETA {eta}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_prefix(label.to_string());
-    bar.set_message("0 failures");
-    bar
-}
-
-/// Computes `indices` in parallel with `sample`, calling `done(record)` for each as it finishes
-/// and keeping the bar's position and failure count; returns the records in index order.
-pub fn compute_samples(
-    indices: &[u64],
-    sample: &(dyn Fn(u64) -> SampleRecord + Sync),
-    bar: &ProgressBar,
-    done: &(dyn Fn(&SampleRecord) -> Result<(), SweepError> + Sync),
-) -> Result<Vec<SampleRecord>, SweepError> {
-    let failures = AtomicU64::new(0);
-    let mut records = indices
-        .par_iter()
-        .map(|&k| {
-            let r = sample(k);
-            if matches!(
-                r.outcome,
-                crate::paper::uncertainty_study::SampleOutcome::Failed { .. }
-            ) {
-                let f = failures.fetch_add(1, Ordering::Relaxed) + 1;
-                bar.set_message(format!("{f} failures"));
-            }
-            done(&r)?;
-            bar.inc(1);
-            Ok(r)
-        })
-        .collect::<Result<Vec<SampleRecord>, SweepError>>()?;
-    records.sort_by_key(|r| r.index);
-    Ok(records)
 }
 
 /// Runs (or resumes) shard `shard` of the sweep `definition` into `dir` with `sample`.
@@ -404,68 +358,23 @@ pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, Sw
     Ok(out)
 }
 
-/// [`run_shard`] of the real study: the parameters (`params_file`, default the built-in
-/// `data/parameters.toml`), the ephemeris and the orbital summary of section 2 through the
-/// report's cache (`cache_dir`; computed when absent), the spline of the body's orbit.
-pub fn run_shard_with_context(
+/// [`run_shard`] of the real study on `pipeline` (its parameters, ephemeris and cache): the
+/// orbital summary of section 2 and the hourly ephemeris from the pipeline (read from its cache,
+/// computed when absent), the spline of the body's orbit.
+pub fn run_shard_on_pipeline(
     dir: &Path,
     definition: &SweepDefinition,
     shard: Shard,
-    params_file: Option<&Path>,
-    cache_dir: Option<&Path>,
-    ephemeris: crate::report::EphemerisChoice,
+    pipeline: &crate::pipeline::Pipeline,
     show_progress: bool,
 ) -> Result<(Vec<SampleRecord>, usize), SweepError> {
-    use crate::paper::uncertainty_study::{run_sample, StudyContext};
-    let setup = |e: &dyn std::fmt::Display| SweepError::Setup(e.to_string());
-    let (params, summary, eph) = study_inputs(params_file, cache_dir, ephemeris, definition.samples)?;
-    let spline = crate::rotation::spline_orbit::SplineOrbit::from_ephemeris(&eph, definition.body)
-        .map_err(|e| setup(&e))?;
-    let study = StudyContext::new(
-        &params,
-        definition.body,
-        &spline,
-        &summary,
-        definition.master_seed,
-        definition.sampling,
-        definition.plan,
-    )
-    .map_err(|e| setup(&e))?;
+    let study = pipeline
+        .study_context(
+            definition.body,
+            definition.master_seed,
+            definition.sampling,
+            definition.plan,
+        )
+        .map_err(|e| SweepError::Setup(Box::new(e)))?;
     run_shard(dir, definition, shard, &|k| run_sample(&study, k), show_progress)
-}
-
-/// The inputs every sample shares: the parameters (`params_file`, default the built-in
-/// `data/parameters.toml`), the orbital summary of section 2 and the hourly ephemeris, through
-/// the report's cache (`cache_dir`; computed when absent).
-pub fn study_inputs(
-    params_file: Option<&Path>,
-    cache_dir: Option<&Path>,
-    ephemeris: crate::report::EphemerisChoice,
-    samples: u64,
-) -> Result<
-    (
-        crate::params::Parameters,
-        crate::paper::orbital_motion::OrbitalSummary,
-        std::sync::Arc<crate::ephemeris::SampledEphemeris>,
-    ),
-    SweepError,
-> {
-    let setup = |e: &dyn std::fmt::Display| SweepError::Setup(e.to_string());
-    let params = match params_file {
-        Some(path) => crate::params::Parameters::from_toml_file(path).map_err(|e| setup(&e))?,
-        None => crate::params::Parameters::paper_default().map_err(|e| setup(&e))?,
-    };
-    let ctx = crate::report::Context {
-        params,
-        cache: match cache_dir {
-            Some(d) => crate::cache::Cache::in_directory(d, false),
-            None => crate::cache::Cache::disabled(),
-        },
-        ephemeris,
-        progress: crate::report::Progress::hidden(),
-        mc_samples: samples,
-    };
-    let summary = crate::report::stages::orbital_summary(&ctx).map_err(|e| setup(&e))?;
-    let eph = crate::report::stages::hourly_ephemeris(&ctx).map_err(|e| setup(&e))?;
-    Ok((ctx.params, summary, eph))
 }
