@@ -17,8 +17,10 @@ use crate::analytic::uncertainty::{
     tidal_libration_interval, AsymmetricInterval, EllipsoidInterval,
 };
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::full_model_run::{
+    full_model_run, FullModelPlan, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
+};
 use crate::paper::orbital_motion::OrbitalSummary;
-use crate::paper::uncertainty_study::{full_model_run, FullModelPlan};
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
     ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
@@ -362,12 +364,6 @@ pub fn errepime_window(b_minus_a_over_c: &AsymmetricInterval) -> (f64, f64) {
     (lo, hi)
 }
 
-/// Span (days) of the damped pass (then undamped back) that removes the free librations before
-/// each beyond-paper run of `fig:errepime` (damping rate [`ERREPIME_DAMPING_RATE_PER_DAY`]: 12
-/// e-foldings).
-pub const ERREPIME_DAMPING_DAYS: f64 = 400.0;
-/// Damping rate (1/day) of that pass.
-pub const ERREPIME_DAMPING_RATE_PER_DAY: f64 = 0.03;
 /// Span (days) over which γ is measured in each beyond-paper run.
 pub const ERREPIME_MEASURE_DAYS: f64 = 200.0;
 
@@ -424,7 +420,8 @@ pub fn numerical_physical_libration_rad(
         final_days: ERREPIME_MEASURE_DAYS,
         output_every_steps: RunSettings::new(0.0, 1.0).output_every_steps,
     };
-    let run = full_model_run(&varied, body, n, node, orbit.inclination_rad, kepler, &plan).map_err(fail)?;
+    let run = full_model_run(&varied, body, n, node, orbit.inclination_rad, kepler, &plan)
+        .map_err(|e| fail(e.to_string()))?;
     let gamma = physical_libration_on_span(&run.outputs, 0.0, ERREPIME_MEASURE_DAYS)
         .map_err(|e| fail(e.to_string()))?;
     Ok(amplitude_at_frequency(

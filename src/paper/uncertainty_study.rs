@@ -26,7 +26,7 @@
 //! varied parameter set must pass [`Parameters::validate`], like `data/parameters.toml`.
 //!
 //! **One sample** ([`run_sample`]): the damped-initial-condition procedure of section 3 (damped
-//! pass, undamped reverse pass; [`full_model_run`], shared with `fig:errepime`), then an
+//! pass, undamped reverse pass; [`full_model_run`] of [`crate::paper::full_model_run`], shared with `fig:errepime`), then an
 //! undamped final run over [`StudyPlan::final_span_years`] (1997.5–2006.5: three swaps, the two
 //! plateaus of `tab:forlongi` inside), then: |γ| = the mean over the two plateaus of the
 //! amplitude of the main short-period line (n − ϖ̇) of γ, exactly as `tab:forlongi`; |ψ| = the
@@ -49,105 +49,22 @@
 
 use crate::analytic::uncertainty::c_minus_a_over_c_ellipsoid;
 use crate::naff::{analyse, NaffOptions, Signal};
+use crate::paper::full_model_run::{
+    full_model_run, FullModelPlan, FullModelRun, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
+};
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::paper::rotation::{excited_start, orbital_frequencies, span_libration, SPANS_BETWEEN_SWAPS_YEARS};
 use crate::paper::validations::BodyOrbitInputs;
 use crate::params::{Body, Parameters, Uncertain, OBSERVATION_AGREEMENT_SIGMAS};
-use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
 use crate::rotation::free_modes::{amplitude_at_frequency, OrbitalFrequencies};
-use crate::rotation::hamiltonian::RotationModel;
 use crate::rotation::orbit_input::OrbitInput;
 use crate::rotation::outputs::{output_series, OutputSample, PolarMotionScale};
-use crate::rotation::runs::{RotationRun, RunOutput, RunSettings};
+use crate::rotation::runs::{RotationRun, RunSettings};
 use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-
-// ---------------------------------------------------------------------------------------
-// One full-model run (shared with fig:errepime)
-// ---------------------------------------------------------------------------------------
-
-/// The passes of one full-model run: damped pass of `damping_days` at `damping_rate_per_day`
-/// from a naive start at Cassini state 1 at `start_days`, undamped pass back to the start, then
-/// an undamped final run over [`start_days`, `start_days + final_days`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FullModelPlan {
-    pub start_days: f64,
-    pub damping_days: f64,
-    pub damping_rate_per_day: f64,
-    pub final_days: f64,
-    /// Steps (of the default 1/96 d) between kept samples.
-    pub output_every_steps: u64,
-}
-
-/// What one full-model run gives.
-#[derive(Debug, Clone)]
-pub struct FullModelRun {
-    pub model: RotationModel,
-    pub target: EquilibriumTarget,
-    /// The naive start (before damping), at the start of the span.
-    pub naive_state: [f64; 6],
-    /// The final undamped pass.
-    pub final_pass: RunOutput,
-    /// The output variables of the final pass.
-    pub outputs: Vec<OutputSample>,
-}
-
-/// Runs the full rotation model of `body` with the moments of `varied` along `orbit` by
-/// `plan` (the paper's damped initial conditions, then the final run). `n`, the node rate and
-/// I (rad/day, rad) fix the normalisation and the Cassini-state target. Errors are returned as
-/// their text (the callers record them).
-#[allow(clippy::too_many_arguments)]
-pub fn full_model_run<O: OrbitInput + Clone>(
-    varied: &Parameters,
-    body: Body,
-    mean_motion_rad_per_day: f64,
-    node_rate_rad_per_day: f64,
-    inclination_rad: f64,
-    orbit: O,
-    plan: &FullModelPlan,
-) -> Result<FullModelRun, String> {
-    let text = |e: &dyn std::fmt::Display| e.to_string();
-    let model =
-        RotationModel::from_parameters(varied, body, mean_motion_rad_per_day).map_err(|e| text(&e))?;
-    let target = EquilibriumTarget::cassini_state_1(
-        &model,
-        mean_motion_rad_per_day,
-        node_rate_rad_per_day,
-        inclination_rad,
-    )
-    .map_err(|e| text(&e))?;
-    let naive = naive_start(&orbit, plan.start_days, &target).map_err(|e| text(&e))?;
-    let damping = Damping::new(plan.damping_rate_per_day, target).map_err(|e| text(&e))?;
-    let settings = |end_days: f64| RunSettings {
-        output_every_steps: plan.output_every_steps,
-        ..RunSettings::new(plan.start_days, end_days)
-    };
-    let mut damping_run = RotationRun::new(
-        model,
-        orbit.clone(),
-        settings(plan.start_days + plan.damping_days),
-    )
-    .map_err(|e| text(&e))?;
-    let start = damping_run
-        .damped_initial_conditions(naive, damping, |_| {})
-        .map_err(|e| text(&e))?;
-    let mut run = RotationRun::new(model, orbit.clone(), settings(plan.start_days + plan.final_days))
-        .map_err(|e| text(&e))?;
-    let final_pass = run.forward(start, |_| {}).map_err(|e| text(&e))?;
-    let polar = PolarMotionScale::from_satellite(varied.satellite(body)).map_err(|e| text(&e))?;
-    let outputs =
-        output_series(&final_pass.times_days, &final_pass.states, &orbit, &polar).map_err(|e| text(&e))?;
-    Ok(FullModelRun {
-        model,
-        target,
-        naive_state: naive,
-        final_pass,
-        outputs,
-    })
-}
 
 // ---------------------------------------------------------------------------------------
 // Sampling
@@ -335,8 +252,8 @@ impl Default for StudyPlan {
     fn default() -> Self {
         StudyPlan {
             final_span_years: (1997.5, 2006.5),
-            damping_days: crate::paper::discussion::ERREPIME_DAMPING_DAYS,
-            damping_rate_per_day: crate::paper::discussion::ERREPIME_DAMPING_RATE_PER_DAY,
+            damping_days: ERREPIME_DAMPING_DAYS,
+            damping_rate_per_day: ERREPIME_DAMPING_RATE_PER_DAY,
             excited_days: 365.25,
             output_every_steps: 12,
         }
@@ -492,7 +409,8 @@ fn measure_sample<O: OrbitInput + Clone>(
         o.inclination_rad,
         ctx.orbit.clone(),
         &plan,
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
     let body = ctx.body;
     let mut gamma = [0.0; 2];
     let mut psi = [0.0; 2];

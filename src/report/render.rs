@@ -553,6 +553,33 @@ pub fn latex_escape(text: &str) -> String {
             'σ' => "$\\sigma$",
             'ω' => "$\\omega$",
             'Ω' => "$\\Omega$",
+            'Γ' => "$\\Gamma$",
+            'Δ' => "$\\Delta$",
+            'Θ' => "$\\Theta$",
+            'Λ' => "$\\Lambda$",
+            'Σ' => "$\\Sigma$",
+            'Φ' => "$\\Phi$",
+            'Ψ' => "$\\Psi$",
+            'δ' => "$\\delta$",
+            'θ' => "$\\theta$",
+            'κ' => "$\\kappa$",
+            'μ' => "$\\mu$",
+            'ν' => "$\\nu$",
+            'ξ' => "$\\xi$",
+            'ρ' => "$\\rho$",
+            'τ' => "$\\tau$",
+            'χ' => "$\\chi$",
+            // Saturn's symbol (M♄, its mass) as a subscript S: base LaTeX has no planet glyphs.
+            '♄' => "$_{\\mathrm{S}}$",
+            '·' => "$\\cdot$",
+            '√' => "$\\surd$",
+            '→' => "$\\to$",
+            '∝' => "$\\propto$",
+            '∞' => "$\\infty$",
+            '≠' => "$\\neq$",
+            '′' => "$'$",
+            '″' => "$''$",
+            '⁴' => "$^4$",
             '−' => "$-$",
             '–' => "--",
             '—' => "---",
@@ -781,6 +808,10 @@ mod tests {
             "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b"
         );
         assert_eq!(latex_escape("Noyellés 日"), "Noyellés ?");
+        assert_eq!(
+            latex_escape("μ = G(M♄ + m), √(1 − θ/θ′)"),
+            "$\\mu$ = G(M$_{\\mathrm{S}}$ + m), $\\surd$(1 $-$ $\\theta$/$\\theta$$'$)"
+        );
     }
 
     #[test]

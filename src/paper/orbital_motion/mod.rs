@@ -393,116 +393,106 @@ pub fn orbital_motion_artifacts(
     ];
     let (spectra, modes) = analyse_orbits(&series, terms)?;
     let mut out = vec![proper_modes_artifact(&modes)];
+    // Each printed term table: label, title, the analysed signal, the proper modes of its
+    // combinations with the range of each integer coefficient, and how the paper prints a term.
     let ae = |w: i32| (-w, w);
-    let mut sma_j = term_table(
-        "tab:smajan",
-        "Semi-major axis of Janus",
-        &spectra.semi_major_axis[0],
-        &modes,
-        &["lambda", "phi", "varpi_J"],
-        vec![ae(1), ae(30), ae(1)],
-        TermForm {
-            convention: SeriesConvention::Cosine,
-            amplitude_sign: 1.0,
-            amplitude_unit: "km",
+    let a_form = TermForm {
+        convention: SeriesConvention::Cosine,
+        amplitude_sign: 1.0,
+        amplitude_unit: "km",
+    };
+    let lambda_form = TermForm {
+        convention: SeriesConvention::Sine,
+        amplitude_sign: PAPER_SINE_SIGN,
+        amplitude_unit: "rad",
+    };
+    let vector_form = TermForm {
+        convention: SeriesConvention::Exponential,
+        amplitude_sign: 1.0,
+        amplitude_unit: "1",
+    };
+    let tables = [
+        TermTableSpec {
+            label: "tab:smajan",
+            title: "Semi-major axis of Janus",
+            spectrum: &spectra.semi_major_axis[0],
+            names: &["lambda", "phi", "varpi_J"],
+            ranges: vec![ae(1), ae(30), ae(1)],
+            form: a_form,
         },
-    );
-    let mut sma_e = term_table(
-        "tab:smaepim",
-        "Semi-major axis of Epimetheus",
-        &spectra.semi_major_axis[1],
-        &modes,
-        &["lambda", "phi", "varpi_E"],
-        vec![ae(1), ae(30), ae(1)],
-        TermForm {
-            convention: SeriesConvention::Cosine,
-            amplitude_sign: 1.0,
-            amplitude_unit: "km",
+        TermTableSpec {
+            label: "tab:smaepim",
+            title: "Semi-major axis of Epimetheus",
+            spectrum: &spectra.semi_major_axis[1],
+            names: &["lambda", "phi", "varpi_E"],
+            ranges: vec![ae(1), ae(30), ae(1)],
+            form: a_form,
         },
-    );
-    for (art, body) in [(&mut sma_j, Body::Janus), (&mut sma_e, Body::Epimetheus)] {
-        explain_constant_term(art, model, body, mode(&modes, "lambda").map(|m| m.frequency));
+        TermTableSpec {
+            label: "tab:lambjan",
+            title: "Mean longitude of Janus after removal of λ",
+            spectrum: &spectra.mean_longitude_residual[0],
+            names: &["phi", "omega"],
+            ranges: vec![ae(30), ae(3)],
+            form: lambda_form,
+        },
+        TermTableSpec {
+            label: "tab:lambepim",
+            title: "Mean longitude of Epimetheus after removal of λ − π",
+            spectrum: &spectra.mean_longitude_residual[1],
+            names: &["phi"],
+            ranges: vec![ae(30)],
+            form: lambda_form,
+        },
+        TermTableSpec {
+            label: "tab:zjan",
+            title: "z of Janus",
+            spectrum: &spectra.eccentricity_vector[0],
+            names: &["lambda", "phi", "varpi_J"],
+            ranges: vec![ae(1), ae(6), ae(1)],
+            form: vector_form,
+        },
+        TermTableSpec {
+            label: "tab:zepim",
+            title: "z of Epimetheus",
+            spectrum: &spectra.eccentricity_vector[1],
+            names: &["lambda", "phi", "varpi_E"],
+            ranges: vec![ae(1), ae(6), ae(1)],
+            form: vector_form,
+        },
+        TermTableSpec {
+            label: "tab:zetajan",
+            title: "ζ of Janus",
+            spectrum: &spectra.inclination_vector[0],
+            names: &["Omega_J", "omega"],
+            ranges: vec![ae(1), ae(2)],
+            form: vector_form,
+        },
+        TermTableSpec {
+            label: "tab:zetaepim",
+            title: "ζ of Epimetheus",
+            spectrum: &spectra.inclination_vector[1],
+            names: &["phi", "Omega_E", "omega"],
+            ranges: vec![ae(3), ae(1), ae(2)],
+            form: vector_form,
+        },
+    ];
+    for spec in tables {
+        let mut art = term_table(
+            spec.label,
+            spec.title,
+            spec.spectrum,
+            &modes,
+            spec.names,
+            spec.ranges,
+            spec.form,
+        );
+        let constant_of = [("tab:smajan", Body::Janus), ("tab:smaepim", Body::Epimetheus)];
+        if let Some((_, body)) = constant_of.into_iter().find(|(l, _)| *l == spec.label) {
+            explain_constant_term(&mut art, model, body, mode(&modes, "lambda").map(|m| m.frequency));
+        }
+        out.push(art);
     }
-    out.push(sma_j);
-    out.push(sma_e);
-    out.push(term_table(
-        "tab:lambjan",
-        "Mean longitude of Janus after removal of λ",
-        &spectra.mean_longitude_residual[0],
-        &modes,
-        &["phi", "omega"],
-        vec![ae(30), ae(3)],
-        TermForm {
-            convention: SeriesConvention::Sine,
-            amplitude_sign: PAPER_SINE_SIGN,
-            amplitude_unit: "rad",
-        },
-    ));
-    out.push(term_table(
-        "tab:lambepim",
-        "Mean longitude of Epimetheus after removal of λ − π",
-        &spectra.mean_longitude_residual[1],
-        &modes,
-        &["phi"],
-        vec![ae(30)],
-        TermForm {
-            convention: SeriesConvention::Sine,
-            amplitude_sign: PAPER_SINE_SIGN,
-            amplitude_unit: "rad",
-        },
-    ));
-    out.push(term_table(
-        "tab:zjan",
-        "z of Janus",
-        &spectra.eccentricity_vector[0],
-        &modes,
-        &["lambda", "phi", "varpi_J"],
-        vec![ae(1), ae(6), ae(1)],
-        TermForm {
-            convention: SeriesConvention::Exponential,
-            amplitude_sign: 1.0,
-            amplitude_unit: "1",
-        },
-    ));
-    out.push(term_table(
-        "tab:zepim",
-        "z of Epimetheus",
-        &spectra.eccentricity_vector[1],
-        &modes,
-        &["lambda", "phi", "varpi_E"],
-        vec![ae(1), ae(6), ae(1)],
-        TermForm {
-            convention: SeriesConvention::Exponential,
-            amplitude_sign: 1.0,
-            amplitude_unit: "1",
-        },
-    ));
-    out.push(term_table(
-        "tab:zetajan",
-        "ζ of Janus",
-        &spectra.inclination_vector[0],
-        &modes,
-        &["Omega_J", "omega"],
-        vec![ae(1), ae(2)],
-        TermForm {
-            convention: SeriesConvention::Exponential,
-            amplitude_sign: 1.0,
-            amplitude_unit: "1",
-        },
-    ));
-    out.push(term_table(
-        "tab:zetaepim",
-        "ζ of Epimetheus",
-        &spectra.inclination_vector[1],
-        &modes,
-        &["phi", "Omega_E", "omega"],
-        vec![ae(3), ae(1), ae(2)],
-        TermForm {
-            convention: SeriesConvention::Exponential,
-            amplitude_sign: 1.0,
-            amplitude_unit: "1",
-        },
-    ));
     out.push(drift_artifact(&series));
     let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
     out.push(swap_artifact(
@@ -538,6 +528,18 @@ pub fn orbital_motion_artifacts(
         0.5,
     ));
     Ok((out, orbital_summary(&series, &spectra, &modes)))
+}
+
+/// One printed term table of section 2: its label and title, the analysed signal, the proper
+/// modes of its combinations with the range of each integer coefficient, how the paper prints
+/// a term.
+struct TermTableSpec<'a> {
+    label: &'static str,
+    title: &'static str,
+    spectrum: &'a Spectrum,
+    names: &'static [&'static str],
+    ranges: Vec<(i32, i32)>,
+    form: TermForm,
 }
 
 /// Number of time bins of the long figure series: with at most two points per bin (see
