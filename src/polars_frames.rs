@@ -1,4 +1,4 @@
-//! polars DataFrames of the comparison (cargo feature `polars`, issue 17), for notebooks that
+//! polars DataFrames of the comparison (cargo feature `polars`), for notebooks that
 //! question the results as a reviewer would.
 //!
 //! - [`results_frame`]: one row per published value of a `results.json`
