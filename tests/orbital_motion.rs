@@ -126,6 +126,26 @@ fn section_two_from_the_built_in_ephemeris() {
             "{b} I"
         );
     }
+    // About an axisymmetric Saturn the pair keeps its z angular momentum; in the linear secular
+    // regime e and I are exchanged separately: m_J X_J dX_J/dt + m_E X_E dX_E/dt = 0 (the law the
+    // comparison holds the printed slopes to, data/tolerances.toml `secular_exchange`).
+    let (m_j, m_e) = (
+        params.satellite(Body::Janus).gm_km3_s2,
+        params.satellite(Body::Epimetheus).gm_km3_s2,
+    );
+    for (quantity, limit) in [("I", 2e-3), ("e", 2e-2)] {
+        let term = |b: &str, m: f64| {
+            m * value(&arts, &format!("text:drift/{b}:{quantity}/value_at_J2000"))
+                * value(&arts, &format!("text:drift/{b}:{quantity}/slope_per_year"))
+        };
+        let (janus, epimetheus) = (term("Janus", m_j), term("Epimetheus", m_e));
+        let residual = (janus + epimetheus) / janus.abs();
+        println!("exchange of {quantity}: residual {residual:.2e} of the Janus term");
+        assert!(
+            janus * epimetheus < 0.0 && residual.abs() <= limit,
+            "{quantity}: {residual:e}"
+        );
+    }
     // Swaps in January 2002, 2006, 2010 (± 1 month), as observed.
     let series = [
         element_series(&eph, &model, Body::Janus, 8).unwrap(),

@@ -322,6 +322,64 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
     );
 }
 
+/// A printed pair of slopes that breaks the exchange law of the two satellites (the I drifts of
+/// text:drift) covers a deviating slope only where ours is within tolerance of the value the law
+/// gives from the printed partner; the e pair keeps its law and excuses nothing.
+#[test]
+fn a_law_broken_by_the_printed_pair_covers_only_values_near_what_the_law_gives() {
+    use janus_epimetheus::comparison::consistency::exchange_implied_slope;
+    let published = published();
+    let value = |k: &str| published.get(k).unwrap().value;
+    let implied_epimetheus_i_slope = exchange_implied_slope(
+        value("text:introduction/Janus_over_Epimetheus/mass_ratio"),
+        [
+            value("text:drift/Janus:I/value_at_J2000"),
+            value("text:drift/Epimetheus:I/value_at_J2000"),
+        ],
+        [
+            value("text:drift/Janus:I/slope_per_year"),
+            value("text:drift/Epimetheus:I/slope_per_year"),
+        ],
+        1,
+    );
+    let key = "text:drift/Epimetheus:I/slope_per_year";
+    let reference = Reference::beside(&published).unwrap();
+    let rel = reference.cell(published.get(key).unwrap()).tolerance.rel.unwrap();
+    let reason_at = |regenerated: f64| {
+        let rows = judged(
+            &published,
+            &rows_with_one_value(&published, key, regenerated, None),
+        );
+        let row = rows.into_iter().find(|r| r.key.to_string() == key).unwrap();
+        (row.status, row.reason)
+    };
+    // The printed slope lies below the law's value, so a value half a tolerance above the law's
+    // deviates from the print, with the law as its cause.
+    assert!(implied_epimetheus_i_slope * (1.0 + 0.5 * rel) > value(key) * (1.0 + rel));
+    let (status, reason) = reason_at(implied_epimetheus_i_slope * (1.0 + 0.5 * rel));
+    assert_eq!(status, Status::Deviates);
+    assert!(
+        matches!(reason, Some(Reason::PublishedBreaksLaw { .. })),
+        "{reason:?}"
+    );
+    // Farther from the law's value than the tolerance: no cause.
+    let (status, reason) = reason_at(implied_epimetheus_i_slope * (1.0 + 2.0 * rel));
+    assert_eq!(status, Status::Deviates);
+    assert!(matches!(reason, Some(Reason::Unexplained { .. })), "{reason:?}");
+    // The printed e slopes keep their law within their errors: nothing is excused there.
+    let e_key = "text:drift/Epimetheus:e/slope_per_year";
+    let rows = judged(
+        &published,
+        &rows_with_one_value(&published, e_key, value(e_key) * (1.0 + 2.0 * rel), None),
+    );
+    let row = rows.iter().find(|r| r.key.to_string() == e_key).unwrap();
+    assert!(
+        matches!(row.reason, Some(Reason::Unexplained { .. })),
+        "{:?}",
+        row.reason
+    );
+}
+
 #[test]
 fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     let published = published();

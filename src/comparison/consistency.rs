@@ -6,10 +6,13 @@
 //! amplitude printed together with a phase that already holds the half turn ("a minus sign
 //! means a phase shift of 180°", applied twice) is one too. So is a pair of sidebands c ± kφ
 //! (k odd) of a phase-modulated carrier printed with one sign in a table without phases
-//! ([`sideband_sign_checks`]). This module only reads published numbers: it is part of the
+//! ([`sideband_sign_checks`]). Apart from misprints, a pair of printed secular slopes can break
+//! a law of every model of the two satellites about an axisymmetric Saturn, the exchange of e or
+//! I ([`secular_exchange_checks`]): not a print inconsistency, but a cause for a deviation of
+//! ours that keeps the law. This module only reads published numbers: it is part of the
 //! comparison, never of a computation.
 
-use super::policy::PhaseModulated;
+use super::policy::{PhaseModulated, SecularExchange};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, SeriesKind};
 use crate::units::{convert, DAYS_PER_JULIAN_YEAR};
 use std::collections::BTreeMap;
@@ -42,11 +45,21 @@ pub enum PrintCheck {
     /// One of a pair of odd sidebands c ± kφ printed with the same sign where the paper's own
     /// modulation series makes them opposite: the amplitude is judged on its modulus.
     SidebandSigns { text: String },
+    /// Not a misprint: the printed cell and its printed partner break, by more than their
+    /// printed errors allow, a law that every model of the two satellites about an axisymmetric
+    /// Saturn keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
+    /// the printed partner, in the cell's unit.
+    BreaksExchangeLaw { implied: f64, text: String },
 }
 
 impl PrintCheck {
+    /// Whether the paper's own numbers contradict the print (a print inconsistency, counted in
+    /// the scoreboard). A pair that breaks a law of the model class is not one.
     pub fn is_inconsistent(&self) -> bool {
-        !matches!(self, PrintCheck::Consistent)
+        !matches!(
+            self,
+            PrintCheck::Consistent | PrintCheck::BreaksExchangeLaw { .. }
+        )
     }
 }
 
@@ -331,9 +344,91 @@ pub fn sideband_sign_checks(
     Ok(out)
 }
 
+/// The law m_J X_J Ẋ_J + m_E X_E Ẋ_E = 0 applied to printed numbers: the slope of body `b`
+/// that the printed slope of the other body implies, with the printed mass ratio
+/// μ = m_J/m_E and values X (index 0 Janus, 1 Epimetheus).
+pub fn exchange_implied_slope(mass_ratio: f64, values: [f64; 2], slopes: [f64; 2], b: usize) -> f64 {
+    let weights = [mass_ratio * values[0], values[1]];
+    -weights[1 - b] * slopes[1 - b] / weights[b]
+}
+
+/// Two satellites about an axisymmetric Saturn exchange e and I so that the pair's z angular
+/// momentum is kept; at second order in e and I, and as long as the e and I exchanges do not
+/// mix (the linear secular regime), m_J X_J Ẋ_J + m_E X_E Ẋ_E = 0 for X = e and for X = I
+/// separately. When the printed slopes break this by more than `significance_sigma` of their
+/// printed errors, each slope cell gets [`PrintCheck::BreaksExchangeLaw`] with the value the law
+/// gives from its printed partner. Reads published numbers only.
+pub fn secular_exchange_checks(
+    published: &PublishedSet,
+    declared: &SecularExchange,
+) -> Result<Vec<(String, PrintCheck)>, String> {
+    let get = |key: &str| {
+        published
+            .get(key)
+            .ok_or_else(|| format!("`{key}` is not published"))
+    };
+    let mass_ratio = get(&declared.mass_ratio)?.value;
+    let values = [get(&declared.values[0])?.value, get(&declared.values[1])?.value];
+    let slope_cells = [get(&declared.slopes[0])?, get(&declared.slopes[1])?];
+    let slopes = [slope_cells[0].value, slope_cells[1].value];
+    if values.iter().chain(&slopes).any(|v| *v == 0.0) || mass_ratio <= 0.0 {
+        return Err("the exchange law needs a positive mass ratio and non-zero values and slopes".into());
+    }
+    let relative_sigma = |cell: &PublishedValue| {
+        cell.sigma
+            .map(|s| (s / cell.value).abs())
+            .ok_or_else(|| format!("`{}` has no printed error bar", cell.key))
+    };
+    let residual_sigma = relative_sigma(slope_cells[0])?.hypot(relative_sigma(slope_cells[1])?);
+    let mut out = vec![];
+    for b in 0..2 {
+        let implied = exchange_implied_slope(mass_ratio, values, slopes, b);
+        let residual = slopes[b] / implied - 1.0;
+        let significance = residual.abs() / residual_sigma;
+        if significance <= declared.significance_sigma {
+            continue;
+        }
+        let cell = slope_cells[b];
+        let partner = slope_cells[1 - b];
+        out.push((
+            cell.key.clone(),
+            PrintCheck::BreaksExchangeLaw {
+                implied,
+                text: format!(
+                    "the printed slopes of {q} break the exchange m_J {q}_J d{q}_J/dt + m_E {q}_E d{q}_E/dt = 0 by {:+.2} % ({significance:.1} σ of their printed errors), with the paper's mass ratio {} and {q} at J2000: from the printed {} ({} {}) the law gives {} {}; {}",
+                    100.0 * residual,
+                    mass_ratio,
+                    partner.key,
+                    crate::units::format_number(partner.value),
+                    partner.unit,
+                    crate::units::format_number(implied),
+                    cell.unit,
+                    declared.reason,
+                    q = declared.quantity,
+                ),
+            },
+        ));
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exchange_law_keeps_the_weighted_sum_zero() {
+        let (mu, values, slopes) = (3.6, [9.9, 21.2], [-9.3e-4, 1.5e-3]);
+        for b in 0..2 {
+            let mut s = slopes;
+            s[b] = exchange_implied_slope(mu, values, slopes, b);
+            let sum = mu * values[0] * s[0] + values[1] * s[1];
+            assert!(sum.abs() < 1e-15, "body {b}: {sum}");
+        }
+        // Epimetheus (the lighter) must move more: |dX_E/dt| = μ X_J/X_E |dX_J/dt|.
+        let e = exchange_implied_slope(mu, values, slopes, 1);
+        assert!((e - 3.6 * 9.9 * 9.3e-4 / 21.2).abs() < 1e-15);
+    }
 
     #[test]
     fn angles_wrap_into_their_ranges() {

@@ -49,6 +49,9 @@ pub enum Reason {
     Written { text: String, covers_rel: f64 },
     /// The printed cell contradicts the paper's own numbers, and our value is what they imply.
     PrintInconsistency { text: String },
+    /// The printed cell and its printed partner break a law of the two-satellite problem that
+    /// our model keeps; ours is within tolerance of the value the law gives from the partner.
+    PublishedBreaksLaw { text: String },
     /// Only the sign differs (a table without phases): the modulus is within tolerance.
     SignOnly { text: String },
     /// Outside tolerance, and no written cause accounts for the deviation.
@@ -64,6 +67,7 @@ impl Reason {
         match self {
             Reason::Written { text, .. }
             | Reason::PrintInconsistency { text }
+            | Reason::PublishedBreaksLaw { text }
             | Reason::SignOnly { text }
             | Reason::Unexplained { text }
             | Reason::NotRegenerated { text } => text,
@@ -163,6 +167,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
                 wrap_deg(*implied_deg)
             )),
             PrintCheck::Contradicts { text, .. } | PrintCheck::SidebandSigns { text } => Some(text.clone()),
+            PrintCheck::BreaksExchangeLaw { .. } => None,
         },
         explanation: None,
     }
@@ -170,6 +175,19 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
 
 fn percent(x: f64) -> String {
     format!("{:.3} %", 100.0 * x)
+}
+
+/// The value the exchange law gives for the cell from its printed partner, and the law's note,
+/// when the cell has one and ours is within the cell's tolerance of it.
+fn law_implied_accepts(cell: &Cell<'_>, value: f64) -> Option<(f64, String)> {
+    match cell.print_check {
+        PrintCheck::BreaksExchangeLaw { implied, text }
+            if cell.tolerance.accepts_distance(*implied, value - implied) =>
+        {
+            Some((*implied, text.clone()))
+        }
+        _ => None,
+    }
 }
 
 /// The one judgement (see the module header).
@@ -253,12 +271,19 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
             return row;
         }
     }
-    row.reason = Some(match explanation {
-        Some(e) if e.covers(value, p.value, relative) => Reason::Written {
+    let law = law_implied_accepts(cell, value);
+    row.reason = Some(match (explanation, law) {
+        (Some(e), _) if e.covers(value, p.value, relative) => Reason::Written {
             text: e.text.clone(),
             covers_rel: e.covers_rel,
         },
-        Some(e) => Reason::Unexplained {
+        (_, Some((implied, text))) => Reason::PublishedBreaksLaw {
+            text: format!(
+                "{text}. Ours is {} from that value, within tolerance: the deviation is the printed pair's departure from the law",
+                percent((value - implied) / implied.abs())
+            ),
+        },
+        (Some(e), None) => Reason::Unexplained {
             text: match e.other_reading_ratio {
                 Some(ratio) => format!(
                     "outside tolerance by {}; the written cause covers a printed value between ours and the other reading, {}, only ({})",
@@ -274,7 +299,7 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
                 ),
             },
         },
-        None => Reason::Unexplained {
+        (None, None) => Reason::Unexplained {
             text: format!("outside tolerance ({} off); no cause written", percent(relative)),
         },
     });

@@ -126,6 +126,20 @@ impl<'a> Reference<'a> {
                 }
             }
         }
+        for declared in &policy.secular_exchanges {
+            let flagged = consistency::secular_exchange_checks(published, declared).map_err(|message| {
+                PolicyError::Rule {
+                    path: policy.path.clone(),
+                    rule: format!("secular_exchange {}", declared.quantity),
+                    message,
+                }
+            })?;
+            for (key, check) in flagged {
+                if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
+                    checks.insert(key, check);
+                }
+            }
+        }
         Ok(Reference {
             published,
             policy,

@@ -106,6 +106,8 @@ struct PolicyFile {
     same_quantities: Vec<SameQuantity>,
     #[serde(rename = "phase_modulated", default)]
     phase_modulated: Vec<PhaseModulated>,
+    #[serde(rename = "secular_exchange", default)]
+    secular_exchanges: Vec<SecularExchange>,
 }
 
 /// Term tables whose lines are sidebands k·φ of carriers phase-modulated by the swaps: the
@@ -117,6 +119,26 @@ struct PolicyFile {
 pub struct PhaseModulated {
     pub tables: Vec<String>,
     pub modulation: String,
+    pub reason: String,
+}
+
+/// A pair of printed secular slopes that a law of the two-satellite problem ties together:
+/// m_J X_J Ẋ_J + m_E X_E Ẋ_E = 0 for the quantity X (e or I) of Janus and Epimetheus, with the
+/// printed mass ratio m_J/m_E. Used by the exchange check of [`super::consistency`].
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SecularExchange {
+    /// The quantity exchanged (a name for the notes: `e`, `I`).
+    pub quantity: String,
+    /// Key of the printed mass ratio m_J/m_E.
+    pub mass_ratio: String,
+    /// Keys of the printed X_J, X_E at the slopes' epoch.
+    pub values: [String; 2],
+    /// Keys of the printed slopes Ẋ_J, Ẋ_E (each with its printed 1-σ).
+    pub slopes: [String; 2],
+    /// The printed pair is held to break the law when its residual exceeds this many σ of the
+    /// printed slopes' errors.
+    pub significance_sigma: f64,
     pub reason: String,
 }
 
@@ -144,6 +166,7 @@ pub struct Policy {
     pub rules: Vec<Rule>,
     pub same_quantities: Vec<SameQuantity>,
     pub phase_modulated: Vec<PhaseModulated>,
+    pub secular_exchanges: Vec<SecularExchange>,
 }
 
 /// The tolerance a published value is judged with, resolved from its rule.
@@ -259,6 +282,7 @@ impl Policy {
             rules: file.rules,
             same_quantities: file.same_quantities,
             phase_modulated: file.phase_modulated,
+            secular_exchanges: file.secular_exchanges,
         })
     }
 
@@ -369,11 +393,22 @@ impl Policy {
             .same_quantities
             .iter()
             .map(|q| ("same_quantity", &q.keys[..]));
+        let exchange_keys: Vec<Vec<String>> = self
+            .secular_exchanges
+            .iter()
+            .map(|x| {
+                let mut keys = vec![x.mass_ratio.clone()];
+                keys.extend(x.values.iter().chain(&x.slopes).cloned());
+                keys
+            })
+            .collect();
+        let exchanges = exchange_keys.iter().map(|k| ("secular_exchange", &k[..]));
         for (rule, keys) in self
             .rules
             .iter()
             .filter_map(|r| r.keys.as_ref().map(|k| (r.id.as_str(), &k[..])))
             .chain(same)
+            .chain(exchanges)
         {
             for key in keys {
                 if published.get(key).is_none() {

@@ -466,6 +466,7 @@ pub fn build_view(
                 Some(Reason::Written { .. }) => "written cause",
                 Some(Reason::SignOnly { .. }) => "sign only",
                 Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
+                Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
                 _ => "unexplained",
             }
             .into(),
