@@ -7,8 +7,8 @@
 //! means a phase shift of 180°", applied twice) is one too. So is a pair of sidebands c ± kφ
 //! (k odd) of a phase-modulated carrier printed with one sign in a table without phases
 //! ([`sideband_sign_checks`]). Apart from misprints, a pair of printed secular slopes can break
-//! a law of every model of the two satellites about an axisymmetric Saturn, the exchange of e or
-//! I ([`secular_exchange_checks`]): not a print inconsistency, but a cause for a deviation of
+//! the law by which two satellites about an axisymmetric Saturn exchange e or I in the linear
+//! secular regime ([`secular_exchange_checks`]): not a print inconsistency, but a cause for a deviation of
 //! ours that keeps the law. This module only reads published numbers: it is part of the
 //! comparison, never of a computation.
 
@@ -46,8 +46,8 @@ pub enum PrintCheck {
     /// modulation series makes them opposite: the amplitude is judged on its modulus.
     SidebandSigns { text: String },
     /// Not a misprint: the printed cell and its printed partner break, by more than their
-    /// printed errors allow, a law that every model of the two satellites about an axisymmetric
-    /// Saturn keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
+    /// printed errors allow, the exchange law of two satellites about an axisymmetric Saturn
+    /// that our ephemeris keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
     /// the printed partner, in the cell's unit.
     BreaksExchangeLaw { implied: f64, text: String },
 }
