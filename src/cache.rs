@@ -54,6 +54,77 @@ pub enum CacheError {
     Write { path: PathBuf, source: std::io::Error },
 }
 
+/// An entry file that failed its checks (it is recomputed, never trusted).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: {problem}", path.display())]
+pub struct CorruptEntry {
+    /// The entry file.
+    pub path: PathBuf,
+    /// The check it failed.
+    #[source]
+    pub problem: EntryProblem,
+}
+
+/// The check a cache entry failed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EntryProblem {
+    /// The header ends before the named line.
+    #[error("truncated header (no {0} line)")]
+    TruncatedHeader(&'static str),
+    /// The named header line is not UTF-8.
+    #[error("{0} line is not UTF-8")]
+    NotUtf8(&'static str),
+    /// The first line is not the magic line of this kind of entry.
+    #[error("not a cache entry of this format")]
+    OtherFormat,
+    /// A header line does not start with its field name.
+    #[error("missing `{0}` header")]
+    MissingHeader(&'static str),
+    /// The entry records another key's digest.
+    #[error("entry belongs to another key")]
+    OtherKey,
+    /// The length header is not a whole number.
+    #[error("bad length header")]
+    BadLength,
+    /// The payload is not as long as the header says.
+    #[error("payload is {actual} bytes, header says {header} (truncated or extended)")]
+    LengthMismatch { actual: usize, header: usize },
+    /// The payload's SHA-256 is not the recorded one.
+    #[error("payload checksum mismatch")]
+    ChecksumMismatch,
+    /// The payload of a binary entry is not a whole number of f64.
+    #[error("payload of {0} bytes is not a whole number of f64")]
+    NotWholeF64s(usize),
+    /// The JSON payload does not decode into the stage's type.
+    #[error("payload does not decode: {0}")]
+    Payload(#[source] PayloadError),
+}
+
+/// The JSON error of a payload that does not decode, shared so that a lookup can be cloned and
+/// compared (two are equal when their messages are).
+#[derive(Debug, Clone)]
+pub struct PayloadError(pub std::sync::Arc<serde_json::Error>);
+
+impl std::fmt::Display for PayloadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for PayloadError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(self.0.as_ref())
+    }
+}
+
+impl PartialEq for PayloadError {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl Eq for PayloadError {}
+
 /// Error of [`Cache::get_or_compute`]: the cache failed, or the computation did.
 #[derive(Debug, thiserror::Error)]
 pub enum CachedComputeError<E> {
@@ -79,8 +150,8 @@ pub enum Lookup<T> {
     Hit(T),
     /// No entry under this key (or the cache is disabled, or `--fresh` was given).
     Miss,
-    /// An entry exists but failed its checks; the reason says which.
-    Corrupt(String),
+    /// An entry exists but failed its checks; the error says which.
+    Corrupt(CorruptEntry),
 }
 
 /// How [`Cache::get_or_compute`] obtained its value.
@@ -90,8 +161,8 @@ pub enum CacheOutcome {
     Hit,
     /// Computed: no entry existed.
     Computed,
-    /// Computed because the existing entry was corrupt (the reason says why).
-    RecomputedCorrupt(String),
+    /// Computed because the existing entry was corrupt (the error says why).
+    RecomputedCorrupt(CorruptEntry),
 }
 
 /// The stage cache: a directory of entry files, or disabled. Clones share their run state
@@ -336,12 +407,13 @@ impl Cache {
         let Some(bytes) = self.read_entry(&path) else {
             return Lookup::Miss;
         };
+        let corrupt = |problem| Lookup::Corrupt(CorruptEntry { path, problem });
         match decode_entry(&bytes, key) {
             Ok(payload) => match serde_json::from_slice(payload) {
                 Ok(value) => Lookup::Hit(value),
-                Err(e) => Lookup::Corrupt(format!("{}: payload does not decode: {e}", path.display())),
+                Err(e) => corrupt(EntryProblem::Payload(PayloadError(std::sync::Arc::new(e)))),
             },
-            Err(reason) => Lookup::Corrupt(format!("{}: {reason}", path.display())),
+            Err(problem) => corrupt(problem),
         }
     }
 
@@ -380,6 +452,7 @@ impl Cache {
         let Some(bytes) = self.read_entry(&path) else {
             return Lookup::Miss;
         };
+        let corrupt = |problem| Lookup::Corrupt(CorruptEntry { path, problem });
         match decode_entry_of_kind(&bytes, key, BINARY_ENTRY_MAGIC) {
             Ok(payload) if payload.len() % 8 == 0 => Lookup::Hit(
                 payload
@@ -387,12 +460,8 @@ impl Cache {
                     .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
                     .collect(),
             ),
-            Ok(payload) => Lookup::Corrupt(format!(
-                "{}: payload of {} bytes is not a whole number of f64",
-                path.display(),
-                payload.len()
-            )),
-            Err(reason) => Lookup::Corrupt(format!("{}: {reason}", path.display())),
+            Ok(payload) => corrupt(EntryProblem::NotWholeF64s(payload.len())),
+            Err(problem) => corrupt(problem),
         }
     }
 
@@ -466,49 +535,49 @@ impl Cache {
 }
 
 /// Checks an entry's header against `key` and its payload against the recorded length and
-/// checksum; returns the payload or the reason it is rejected.
-fn decode_entry<'a>(bytes: &'a [u8], key: &CacheKey) -> Result<&'a [u8], String> {
+/// checksum; returns the payload or the check it failed.
+fn decode_entry<'a>(bytes: &'a [u8], key: &CacheKey) -> Result<&'a [u8], EntryProblem> {
     decode_entry_of_kind(bytes, key, ENTRY_MAGIC)
 }
 
 /// [`decode_entry`] for an entry whose first line must be `magic`.
-fn decode_entry_of_kind<'a>(bytes: &'a [u8], key: &CacheKey, magic: &str) -> Result<&'a [u8], String> {
+fn decode_entry_of_kind<'a>(bytes: &'a [u8], key: &CacheKey, magic: &str) -> Result<&'a [u8], EntryProblem> {
     let mut rest = bytes;
-    let mut header_line = |name: &str| -> Result<String, String> {
+    let mut header_line = |name: &'static str| -> Result<String, EntryProblem> {
         let end = rest
             .iter()
             .position(|&b| b == b'\n')
-            .ok_or_else(|| format!("truncated header (no {name} line)"))?;
+            .ok_or(EntryProblem::TruncatedHeader(name))?;
         let line = std::str::from_utf8(&rest[..end])
-            .map_err(|_| format!("{name} line is not UTF-8"))?
+            .map_err(|_| EntryProblem::NotUtf8(name))?
             .to_string();
         rest = &rest[end + 1..];
         Ok(line)
     };
     if header_line("magic")? != magic {
-        return Err("not a cache entry of this format".into());
+        return Err(EntryProblem::OtherFormat);
     }
-    let field = |line: String, name: &str| -> Result<String, String> {
+    let field = |line: String, name: &'static str| -> Result<String, EntryProblem> {
         line.strip_prefix(&format!("{name} "))
             .map(str::to_string)
-            .ok_or_else(|| format!("missing `{name}` header"))
+            .ok_or(EntryProblem::MissingHeader(name))
     };
     let stored_key = field(header_line("key")?, "key")?;
     if stored_key != key.digest_hex {
-        return Err("entry belongs to another key".into());
+        return Err(EntryProblem::OtherKey);
     }
     let length: usize = field(header_line("length")?, "length")?
         .parse()
-        .map_err(|_| "bad length header".to_string())?;
+        .map_err(|_| EntryProblem::BadLength)?;
     let checksum = field(header_line("sha256")?, "sha256")?;
     if rest.len() != length {
-        return Err(format!(
-            "payload is {} bytes, header says {length} (truncated or extended)",
-            rest.len()
-        ));
+        return Err(EntryProblem::LengthMismatch {
+            actual: rest.len(),
+            header: length,
+        });
     }
     if sha256_hex(rest) != checksum {
-        return Err("payload checksum mismatch".into());
+        return Err(EntryProblem::ChecksumMismatch);
     }
     Ok(rest)
 }
@@ -553,14 +622,18 @@ mod tests {
         let full = std::fs::read(&path).unwrap();
 
         std::fs::write(&path, &full[..full.len() - 3]).unwrap();
-        assert!(matches!(cache.load::<Vec<f64>>(&key), Lookup::Corrupt(r) if r.contains("truncated")));
+        assert!(
+            matches!(cache.load::<Vec<f64>>(&key), Lookup::Corrupt(r) if r.to_string().contains("truncated"))
+        );
 
         // Same length, one digit changed: only the checksum can tell.
         let mut edited = full.clone();
         let last_digit = edited.iter().rposition(|b| *b == b'3').unwrap();
         edited[last_digit] = b'4';
         std::fs::write(&path, &edited).unwrap();
-        assert!(matches!(cache.load::<Vec<f64>>(&key), Lookup::Corrupt(r) if r.contains("checksum")));
+        assert!(
+            matches!(cache.load::<Vec<f64>>(&key), Lookup::Corrupt(r) if r.to_string().contains("checksum"))
+        );
 
         let mut calls = 0;
         let (value, outcome) = cache
@@ -598,18 +671,20 @@ mod tests {
         let full = std::fs::read(&path).unwrap();
         // Truncated by one byte: length check (and not a whole number of f64).
         std::fs::write(&path, &full[..full.len() - 1]).unwrap();
-        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("truncated")));
+        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.to_string().contains("truncated")));
         // One bit flipped in the payload: only the checksum can tell.
         let mut flipped = full.clone();
         let last = flipped.len() - 3;
         flipped[last] ^= 0x10;
         std::fs::write(&path, &flipped).unwrap();
-        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("checksum")));
+        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.to_string().contains("checksum")));
         // A JSON entry's magic in a binary file is rejected.
         let mut wrong_kind = full.clone();
         let _ = wrong_kind.splice(0..BINARY_ENTRY_MAGIC.len(), ENTRY_MAGIC.bytes());
         std::fs::write(&path, &wrong_kind).unwrap();
-        assert!(matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.contains("not a cache entry")));
+        assert!(
+            matches!(cache.load_f64s(&key), Lookup::Corrupt(r) if r.to_string().contains("not a cache entry"))
+        );
         let (again, outcome) = cache
             .get_or_compute_f64s(&key, || Ok::<_, std::convert::Infallible>(values.clone()))
             .unwrap();

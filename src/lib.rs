@@ -18,11 +18,11 @@
 //! ## Layers
 //!
 //! Layers only point down:
-//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units}`.
+//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units, error_chain}`.
 //!
 //! | layer | what it holds |
 //! |---|---|
-//! | [`params`], [`units`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants |
+//! | [`params`], [`units`], [`error_chain`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; an error's cause chain as text |
 //! | [`numerics`] | bracketed bisection, straight-line fit, binning for figures, compensated sums |
 //! | [`elements`], [`frames`] | osculating elements ↔ Cartesian states; reference frames |
 //! | [`naff`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series |
@@ -60,6 +60,7 @@ pub mod comparison;
 pub mod elements;
 pub mod ephemeris;
 pub mod ephemeris_io;
+pub mod error_chain;
 pub mod frames;
 pub mod naff;
 pub mod notebook;

@@ -394,7 +394,7 @@ pub fn comparison_table(
             r.key.to_string(),
             regenerated,
             paper,
-            r.unit.clone(),
+            r.unit.to_string(),
             rel,
             r.tolerance.clone(),
             r.status.as_str().into(),
@@ -569,6 +569,7 @@ mod tests {
     use crate::paper::artifact::{RegeneratedValue, Section};
     use crate::paper::published::parse_published_table;
     use crate::report::compare::compare;
+    use crate::units::Unit;
     use std::path::Path;
 
     /// A synthetic published term table of two rows and two columns, one with an exponent.
@@ -641,10 +642,18 @@ reason = "a synthetic period tolerance of 1e-3"
     fn synthetic_rows(set: &PublishedSet) -> Vec<ComparisonRow> {
         let mut art = Artifact::new("tab:synthetic", "A synthetic series", Section::OrbitalMotion);
         // Two cells inside their tolerance, one outside with a cause that covers it, none missing.
-        art.push(RegeneratedValue::new("tab:synthetic/0,1/amplitude", 13.2, "km"));
-        art.push(RegeneratedValue::new("tab:synthetic/0,1/period", 2901.0, "d"));
+        art.push(RegeneratedValue::new(
+            "tab:synthetic/0,1/amplitude",
+            13.2,
+            Unit::Km,
+        ));
+        art.push(RegeneratedValue::new(
+            "tab:synthetic/0,1/period",
+            2901.0,
+            Unit::Day,
+        ));
         art.push(
-            RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, "m")
+            RegeneratedValue::new("tab:synthetic/1,0/amplitude", 5.0, Unit::M)
                 .because(0.2, "synthetic deviation"),
         );
         compare(set, &[art]).expect("comparable")

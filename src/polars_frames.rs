@@ -34,6 +34,7 @@ use crate::comparison::{judge::MODULO_HALF_TURN_NOTE, ComparisonRow, Status};
 use crate::notebook::DisplayTable;
 use crate::paper::published::{PublishedSet, PublishedValue};
 use crate::params::Body;
+use crate::units::Unit;
 use polars::prelude::*;
 use std::path::Path;
 
@@ -123,7 +124,7 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
         Column::new("label".into(), text(&|r| r.key.label.clone())),
         Column::new("row".into(), text(&|r| r.key.row.clone())),
         Column::new("column".into(), text(&|r| r.key.column.clone())),
-        Column::new("unit".into(), text(&|r| r.unit.clone())),
+        Column::new("unit".into(), text(&|r| r.unit.to_string())),
         Column::new("published".into(), number(&|r| Some(r.published))),
         Column::new("regenerated".into(), number(&|r| r.value)),
         Column::new("deviation".into(), number(&|r| r.abs_dev)),
@@ -295,10 +296,7 @@ pub fn paper_table_frame(
         ));
     }
     for column in &columns {
-        let unit = values
-            .iter()
-            .find(|v| v.column == *column)
-            .map_or("", |v| v.unit.as_str());
+        let unit = values.iter().find(|v| v.column == *column).map(|v| v.unit);
         let (mut regenerated, mut paper, mut status) = (vec![], vec![], vec![]);
         for row in &row_names {
             let printed = cell(row, column);
@@ -312,10 +310,9 @@ pub fn paper_table_frame(
                     .to_string()
             }));
         }
-        let name = if unit.is_empty() || unit == "unprinted" {
-            column.to_string()
-        } else {
-            format!("{column} ({unit})")
+        let name = match unit {
+            None | Some(Unit::Unprinted) => column.to_string(),
+            Some(unit) => format!("{column} ({unit})"),
         };
         out.push(Column::new(name.as_str().into(), regenerated));
         out.push(Column::new(format!("{column} paper").as_str().into(), paper));

@@ -774,7 +774,7 @@ fn hourly_ephemeris_disk_cache_reuses_detects_corruption_and_keys_on_the_paramet
     std::fs::write(&entry[0], &bytes).unwrap();
     let (third, outcome) = cached_builtin_ephemeris(&cache, &params, &config).unwrap();
     assert!(
-        matches!(outcome, CacheOutcome::RecomputedCorrupt(ref r) if r.contains("checksum")),
+        matches!(outcome, CacheOutcome::RecomputedCorrupt(ref r) if r.to_string().contains("checksum")),
         "{outcome:?}"
     );
     assert!(same(&first, &third));

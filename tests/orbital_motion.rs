@@ -22,7 +22,7 @@ fn value(arts: &[Artifact], key: &str) -> f64 {
 
 fn published(set: &PublishedSet, key: &str, unit: &str) -> f64 {
     let p = set.get(key).unwrap_or_else(|| panic!("{key} not published"));
-    convert(p.value, &p.unit, unit).unwrap()
+    convert(p.value, p.unit, unit.parse().unwrap()).unwrap()
 }
 
 #[test]

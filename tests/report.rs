@@ -216,7 +216,7 @@ fn rows_with_one_value(
     value: f64,
     explanation: Option<Explanation>,
 ) -> Vec<ComparisonRow> {
-    let unit = published.get(key).unwrap().unit.clone();
+    let unit = published.get(key).unwrap().unit;
     let mut art = Artifact::new("tab:test", "one value", Section::Appendix);
     let mut v = RegeneratedValue::new(key, value, unit);
     v.explanation = explanation;

@@ -24,9 +24,9 @@ fn published(key: &str) -> f64 {
         .iter()
         .flat_map(|a| a.values.iter())
         .find(|v| v.key == key)
-        .map(|v| v.unit.clone())
+        .map(|v| v.unit)
         .unwrap();
-    janus_epimetheus::units::convert(p.value, &p.unit, &unit).unwrap()
+    janus_epimetheus::units::convert(p.value, p.unit, unit).unwrap()
 }
 
 struct Section {

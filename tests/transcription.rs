@@ -841,7 +841,7 @@ fn compare(label: &str, value: &PublishedValue, located: &LocatedCell, n_column:
         .or_else(|| stated_unit(label, &located.row, &located.column));
     match expected_unit {
         Some(unit) => check(
-            value.unit == unit,
+            value.unit.as_str() == unit,
             format!("unit `{}` but the paper states `{unit}`", value.unit),
         ),
         None => check(
@@ -1174,7 +1174,7 @@ fn table_reader_keys_rows_and_detects_a_wrong_digit() {
         row: "1,0".into(),
         column: "amplitude".into(),
         value: printed.parse().unwrap(),
-        unit: unit.into(),
+        unit: unit.parse().unwrap(),
         printed: printed.into(),
         exponent: None,
         n: Some(1),

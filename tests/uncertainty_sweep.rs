@@ -28,7 +28,12 @@ fn definition(samples: u64) -> SweepDefinition {
 fn stub_sample(params: &Parameters, def: &SweepDefinition, index: u64) -> SampleRecord {
     let mut rng = sample_rng(def.master_seed, def.body, index);
     let (inputs, outcome) = match draw_inputs(params, def.body, def.sampling, &mut rng) {
-        Err((inputs, reason)) => (inputs, SampleOutcome::Failed { reason }),
+        Err((inputs, error)) => (
+            inputs,
+            SampleOutcome::Failed {
+                reason: error.to_string(),
+            },
+        ),
         Ok((inputs, _)) if inputs.b_minus_a_over_c > 0.325 => (
             inputs,
             SampleOutcome::Failed {

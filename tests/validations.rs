@@ -63,7 +63,7 @@ fn printed(key: &str, unit: &str) -> f64 {
     let p = published_set()
         .get(key)
         .unwrap_or_else(|| panic!("{key} not published"));
-    convert(p.value, &p.unit, unit).unwrap()
+    convert(p.value, p.unit, unit.parse().unwrap()).unwrap()
 }
 
 /// A regenerated value of an artifact, in `unit`.
@@ -73,7 +73,7 @@ fn value(arts: &[Artifact], key: &str, unit: &str) -> f64 {
         .flat_map(|a| a.values.iter())
         .find(|v| v.key == key)
         .unwrap_or_else(|| panic!("{key} not regenerated"));
-    convert(v.value, &v.unit, unit).unwrap()
+    convert(v.value, v.unit, unit.parse().unwrap()).unwrap()
 }
 
 fn is_owed(arts: &[Artifact], key: &str) -> bool {
@@ -107,11 +107,16 @@ fn papers_orbit(body: Body) -> BodyOrbitInputs {
 
 const NOT_AVAILABLE: &str = "rotation results withheld by the test";
 
+/// The error that stands for rotation results the test withholds.
+fn withheld() -> std::io::Error {
+    std::io::Error::other(NOT_AVAILABLE)
+}
+
 #[test]
 fn analytic_targets_reached_with_the_regenerated_orbit() {
     let params = Parameters::paper_default().unwrap();
     let orbits = regenerated_orbits();
-    let arts = validation_artifacts(&params, orbits, Err(NOT_AVAILABLE)).unwrap();
+    let arts = validation_artifacts(&params, orbits, Err(&withheld())).unwrap();
     for b in ["Janus", "Epimetheus"] {
         let k = |row: &str| format!("tab:lescassini/{row}/{b}");
         assert!(
@@ -600,7 +605,7 @@ fn optical_libration_identity_holds_in_every_analytical_cell() {
 fn errepime_curve_grows_towards_the_secondary_resonance() {
     let params = Parameters::paper_default().unwrap();
     let orbits = regenerated_orbits();
-    let arts = discussion_artifacts(&params, orbits, Err(NOT_AVAILABLE)).unwrap();
+    let arts = discussion_artifacts(&params, orbits, Err(&withheld())).unwrap();
     let fig = arts
         .iter()
         .find(|a| a.label == "fig:errepime")

@@ -173,7 +173,10 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
         other => return Err(format!("--body {other:?}: expected Janus or Epimetheus")),
     };
     let shard: sweep::Shard = args.shard.parse().map_err(|e: sweep::SweepError| e.to_string())?;
-    let sampling = args.sampling.parse()?;
+    let sampling = args
+        .sampling
+        .parse()
+        .map_err(|e: janus_epimetheus::paper::uncertainty_study::UnknownSampling| e.to_string())?;
     let out = args.out.clone().ok_or("--out DIR is required")?;
     let cache_dir = cache_dir(options);
     let definition = sweep::SweepDefinition {

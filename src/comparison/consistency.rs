@@ -11,7 +11,7 @@
 
 use super::policy::PhaseModulated;
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, SeriesKind};
-use crate::units::{convert, DAYS_PER_JULIAN_YEAR};
+use crate::units::{convert, Unit, DAYS_PER_JULIAN_YEAR};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -140,19 +140,20 @@ fn check_period(modes: &PrintedModes, table: &PublishedTable, value: &PublishedV
     let Some(frequency) = modes.implied_frequency(table, value).filter(|f| *f != 0.0) else {
         return PrintCheck::Consistent;
     };
-    let Some(printed_days) = convert(value.value, &value.unit, "d") else {
+    let Some(printed_days) = convert(value.value, value.unit, Unit::Day) else {
         return PrintCheck::Consistent;
     };
     let printed_frequency = 2.0 * PI / printed_days * DAYS_PER_JULIAN_YEAR;
     let resolution = 2.0 * PI / PAPER_SPAN_YEARS;
     // The printed digits bound the frequency too: half a unit of the last digit of the period.
-    let half_unit_days = convert(super::policy::printed_half_unit(value), &value.unit, "d").unwrap_or(0.0);
+    let half_unit_days =
+        convert(super::policy::printed_half_unit(value), value.unit, Unit::Day).unwrap_or(0.0);
     let printed_precision = printed_frequency.abs() * half_unit_days / printed_days.abs();
     if (printed_frequency - frequency).abs() <= FREQUENCY_MATCH_RESOLUTIONS * resolution + printed_precision {
         return PrintCheck::Consistent;
     }
     let implied_days = 2.0 * PI / frequency * DAYS_PER_JULIAN_YEAR;
-    let implied = convert(implied_days, "d", &value.unit).unwrap_or(implied_days);
+    let implied = convert(implied_days, Unit::Day, value.unit).unwrap_or(implied_days);
     PrintCheck::Contradicts {
         implied,
         text: format!(
@@ -215,37 +216,75 @@ fn phi_multiplier(combination: &[String], k: &[i64]) -> Option<(i64, bool)> {
     Some((*k.get(at)?, others_zero))
 }
 
+/// Why a printed series is not an odd modulation in φ (see [`sideband_sign_checks`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NotOddModulation {
+    #[error("it is not a term table")]
+    NotTermTable,
+    #[error("it is not a real sine or cosine series")]
+    NotRealSeries,
+    #[error("row `{0}` is not an integer combination")]
+    NotCombination(String),
+    #[error("it has no `phi` column")]
+    NoPhi,
+    #[error("row `{0}` is an even multiple of φ")]
+    EvenMultiple(String),
+    #[error("it prints no odd multiple of φ")]
+    NoOddLine,
+}
+
+/// Why a `phase_modulated` declaration of the policy cannot be checked.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SidebandError {
+    #[error("modulation table `{0}` is not published")]
+    ModulationNotPublished(String),
+    #[error("modulation table `{table}` cannot be used")]
+    Modulation {
+        table: String,
+        #[source]
+        why: NotOddModulation,
+    },
+    #[error("table `{0}` is not published")]
+    TableNotPublished(String),
+    #[error("table `{0}` is not a term table")]
+    NotTermTable(String),
+    #[error("table `{0}` prints phases: its signs are not phases")]
+    PrintsPhases(String),
+    #[error("table `{0}` has no `phi` column")]
+    NoPhi(String),
+}
+
 /// Whether a printed series in φ makes the modulation of an angle an odd function of φ with
 /// odd harmonics only, f(−φ) = −f(φ) and f(φ + π) = −f(φ): a sine series of the angle, or the
 /// cosine series of a rate (its integral is a sine series), whose lines in φ alone are all odd
 /// multiples of φ. Lines free of φ (a slower mode, `0,2` of tab:lambjan) multiply the carrier
 /// separately and do not break the symmetry; lines of other carriers (λ − ϖ + kφ in a) are
 /// not part of the modulation.
-fn is_odd_modulation(table: &PublishedTable) -> Result<(), String> {
+fn is_odd_modulation(table: &PublishedTable) -> Result<(), NotOddModulation> {
     let Some(combination) = table.combination.as_ref() else {
-        return Err("it is not a term table".into());
+        return Err(NotOddModulation::NotTermTable);
     };
     if !matches!(table.series, Some(SeriesKind::Sine | SeriesKind::Cosine)) {
-        return Err("it is not a real sine or cosine series".into());
+        return Err(NotOddModulation::NotRealSeries);
     }
     let mut odd_lines = 0;
     for value in table.values.iter().filter(|v| v.column == "amplitude") {
         let k = value
             .combination_multipliers()
-            .ok_or_else(|| format!("row `{}` is not an integer combination", value.row))?;
+            .ok_or_else(|| NotOddModulation::NotCombination(value.row.clone()))?;
         let Some((phi, others_zero)) = phi_multiplier(combination, &k) else {
-            return Err("it has no `phi` column".into());
+            return Err(NotOddModulation::NoPhi);
         };
         if phi == 0 || !others_zero {
             continue; // free of φ, or a line of another carrier
         }
         if phi % 2 == 0 {
-            return Err(format!("row `{}` is an even multiple of φ", value.row));
+            return Err(NotOddModulation::EvenMultiple(value.row.clone()));
         }
         odd_lines += 1;
     }
     if odd_lines == 0 {
-        return Err("it prints no odd multiple of φ".into());
+        return Err(NotOddModulation::NoOddLine);
     }
     Ok(())
 }
@@ -254,19 +293,19 @@ fn is_odd_modulation(table: &PublishedTable) -> Result<(), String> {
 /// printed with the same sign, each pair once (k > 0 first).
 fn same_sign_odd_sideband_pairs(
     table: &PublishedTable,
-) -> Result<Vec<(&PublishedValue, &PublishedValue)>, String> {
+) -> Result<Vec<(&PublishedValue, &PublishedValue)>, SidebandError> {
     let label = &table.label;
     let combination = table
         .combination
         .as_ref()
-        .ok_or_else(|| format!("table `{label}` is not a term table"))?;
+        .ok_or_else(|| SidebandError::NotTermTable(label.clone()))?;
     if table.values.iter().any(|v| v.column == "phase") {
-        return Err(format!("table `{label}` prints phases: its signs are not phases"));
+        return Err(SidebandError::PrintsPhases(label.clone()));
     }
     let at = combination
         .iter()
         .position(|name| name == "phi")
-        .ok_or_else(|| format!("table `{label}` has no `phi` column"))?;
+        .ok_or_else(|| SidebandError::NoPhi(label.clone()))?;
     let amplitudes: Vec<(&PublishedValue, Vec<i64>)> = table
         .values
         .iter()
@@ -303,17 +342,19 @@ fn same_sign_odd_sideband_pairs(
 pub fn sideband_sign_checks(
     published: &PublishedSet,
     declared: &PhaseModulated,
-) -> Result<Vec<(String, PrintCheck)>, String> {
+) -> Result<Vec<(String, PrintCheck)>, SidebandError> {
     let modulation = published
         .table(&declared.modulation)
-        .ok_or_else(|| format!("modulation table `{}` is not published", declared.modulation))?;
-    is_odd_modulation(modulation)
-        .map_err(|why| format!("modulation table `{}` cannot be used: {why}", declared.modulation))?;
+        .ok_or_else(|| SidebandError::ModulationNotPublished(declared.modulation.clone()))?;
+    is_odd_modulation(modulation).map_err(|why| SidebandError::Modulation {
+        table: declared.modulation.clone(),
+        why,
+    })?;
     let mut out = vec![];
     for label in &declared.tables {
         let table = published
             .table(label)
-            .ok_or_else(|| format!("table `{label}` is not published"))?;
+            .ok_or_else(|| SidebandError::TableNotPublished(label.clone()))?;
         for (value, partner) in same_sign_odd_sideband_pairs(table)? {
             for (this, other) in [(value, partner), (partner, value)] {
                 out.push((
@@ -350,7 +391,7 @@ mod tests {
             row: row.into(),
             column: "amplitude".into(),
             value,
-            unit: "km".into(),
+            unit: Unit::Km,
             printed: format!("{value}"),
             exponent: None,
             n: None,
@@ -420,7 +461,10 @@ mod tests {
             &["phi", "omega"],
             &[("1,0", 0.5), ("2,0", 0.1)],
         );
-        assert!(is_odd_modulation(&even).unwrap_err().contains("even multiple"));
+        assert!(is_odd_modulation(&even)
+            .unwrap_err()
+            .to_string()
+            .contains("even multiple"));
         let rate = term_table(
             "tab:sma",
             SeriesKind::Cosine,

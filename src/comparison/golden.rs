@@ -9,6 +9,7 @@
 
 use super::judge::{ComparisonRow, Status};
 use super::BeyondPaperValue;
+use crate::units::Unit;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -31,7 +32,7 @@ pub struct ResultsFile {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SnapshotEntry {
     pub value: Option<f64>,
-    pub unit: String,
+    pub unit: Unit,
     pub status: Option<Status>,
     /// The largest deviation the section's written cause accounts for, if it wrote one.
     pub covers_rel: Option<f64>,
@@ -46,7 +47,7 @@ impl ResultsFile {
                 r.key.to_string(),
                 SnapshotEntry {
                     value: r.value,
-                    unit: r.unit.clone(),
+                    unit: r.unit,
                     status: Some(r.status),
                     covers_rel: r.explanation.as_ref().map(|e| e.covers_rel),
                 },
@@ -57,7 +58,7 @@ impl ResultsFile {
                 b.key.to_string(),
                 SnapshotEntry {
                     value: Some(b.value),
-                    unit: b.unit.clone(),
+                    unit: b.unit,
                     status: None,
                     covers_rel: None,
                 },

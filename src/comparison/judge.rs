@@ -9,6 +9,7 @@ use super::key::ResultKey;
 use super::policy::Tolerance;
 use crate::paper::artifact::Explanation;
 use crate::paper::published::{PublishedValue, ToleranceClass};
+use crate::units::Unit;
 use serde::{Deserialize, Serialize};
 
 /// Verdict of one comparison.
@@ -83,7 +84,7 @@ pub struct ComparisonRow {
     pub key: ResultKey,
     /// Regenerated value, converted to the published value's unit.
     pub value: Option<f64>,
-    pub unit: String,
+    pub unit: Unit,
     pub published: f64,
     /// value − published (for phases: wrapped, and modulo 180° where the paper prints the half
     /// turn twice).
@@ -147,12 +148,12 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
     ComparisonRow {
         key: p.key.parse().unwrap_or_else(|_| ResultKey::new(p.key.clone(), "?", "?")),
         value: None,
-        unit: p.unit.clone(),
+        unit: p.unit,
         published: p.value,
         abs_dev: None,
         rel_dev: None,
         rule: cell.tolerance.rule.clone(),
-        tolerance: cell.tolerance.describe(&p.unit),
+        tolerance: cell.tolerance.describe(p.unit),
         class: cell.tolerance.class,
         status: Status::Missing,
         reason: None,

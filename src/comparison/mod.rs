@@ -22,6 +22,7 @@ pub use key::ResultKey;
 
 use crate::paper::artifact::{Artifact, MissingValue, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue};
+use crate::units::Unit;
 use consistency::{PrintCheck, PrintedModes};
 use policy::{Policy, PolicyError, Tolerance};
 use serde::{Deserialize, Serialize};
@@ -32,7 +33,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
     #[error("value `{key}`: cannot convert unit `{from}` to the published unit `{to}`")]
-    Unit { key: String, from: String, to: String },
+    Unit { key: String, from: Unit, to: Unit },
     #[error("value `{key}` is regenerated twice (artifacts `{first}` and `{second}`)")]
     Duplicate {
         key: String,
@@ -113,11 +114,11 @@ impl<'a> Reference<'a> {
             }
         }
         for declared in &policy.phase_modulated {
-            let flagged = consistency::sideband_sign_checks(published, declared).map_err(|message| {
-                PolicyError::Rule {
+            let flagged = consistency::sideband_sign_checks(published, declared).map_err(|source| {
+                PolicyError::PhaseModulated {
                     path: policy.path.clone(),
                     rule: format!("phase_modulated {}", declared.tables.join(", ")),
-                    message,
+                    source,
                 }
             })?;
             for (key, check) in flagged {
@@ -153,7 +154,7 @@ impl<'a> Reference<'a> {
 pub struct BeyondPaperValue {
     pub key: ResultKey,
     pub value: f64,
-    pub unit: String,
+    pub unit: Unit,
 }
 
 /// The outcome of a comparison.
@@ -211,7 +212,7 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
                 beyond_paper.push(BeyondPaperValue {
                     key,
                     value: v.value,
-                    unit: v.unit.clone(),
+                    unit: v.unit,
                 });
             }
         }
@@ -227,10 +228,10 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
         let outcome = match (regenerated.get(p.key.as_str()), quoted) {
             (Some((v, _)), _) => {
                 let value =
-                    crate::units::convert(v.value, &v.unit, &p.unit).ok_or_else(|| CompareError::Unit {
+                    crate::units::convert(v.value, v.unit, p.unit).ok_or_else(|| CompareError::Unit {
                         key: p.key.clone(),
-                        from: v.unit.clone(),
-                        to: p.unit.clone(),
+                        from: v.unit,
+                        to: p.unit,
                     })?;
                 let mut row = judge(
                     &cell,

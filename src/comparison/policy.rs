@@ -11,6 +11,7 @@
 //! published value must match one, so nothing is left unjudged.
 
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, ToleranceClass};
+use crate::units::Unit;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -31,6 +32,13 @@ pub enum PolicyError {
         path: PathBuf,
         rule: String,
         message: String,
+    },
+    #[error("tolerance policy {path}: rule `{rule}`")]
+    PhaseModulated {
+        path: PathBuf,
+        rule: String,
+        #[source]
+        source: super::consistency::SidebandError,
     },
     #[error("tolerance policy {path}: no rule judges the published value `{key}` (every value needs one)")]
     Unjudged { path: PathBuf, key: String },
@@ -178,7 +186,7 @@ impl Tolerance {
     }
 
     /// A short human-readable description ("rel 0.03 or abs 0.05 km; printed ±0.0005").
-    pub fn describe(&self, unit: &str) -> String {
+    pub fn describe(&self, unit: Unit) -> String {
         let mut parts = vec![];
         if let Some(r) = self.rel {
             parts.push(format!("rel {r}"));

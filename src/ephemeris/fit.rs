@@ -13,10 +13,10 @@
 //!
 //! Residuals are in km: a, a₀·Δλ, a₀·Δz, 2a₀·Δζ (position-like scales).
 
-use super::nbody::{body_state, SaturnSystemModel};
+use super::nbody::{body_state, NbodyError, SaturnSystemModel};
 use super::representation::{BodyRepresentation, OrbitalRepresentation};
 use super::{integrate_ephemeris, EphemerisConfig, EphemerisError, STATE_COMPONENTS};
-use crate::elements::{cartesian_to_elements, OsculatingElements};
+use crate::elements::{cartesian_to_elements, ElementsError, OsculatingElements};
 use crate::numerics::roots::sign_change_midpoint;
 use crate::params::Body;
 use crate::units::{wrap_pi, DAYS_PER_JULIAN_YEAR};
@@ -72,8 +72,12 @@ impl Default for FitOptions {
 pub enum FitError {
     #[error("ephemeris: {0}")]
     Ephemeris(#[from] EphemerisError),
+    /// The Cartesian state of the initial elements.
     #[error("elements: {0}")]
-    Elements(String),
+    State(#[source] NbodyError),
+    /// The osculating elements of an integrated state.
+    #[error("elements: {0}")]
+    Elements(#[source] ElementsError),
     #[error("no epoch left to compare in the stage of half-span {half_span_years} y (all near swaps?)")]
     NoSamples { half_span_years: f64 },
     #[error("the normal equations are singular at stage {stage}, iteration {iteration}")]
@@ -117,7 +121,7 @@ impl InitialElements {
     pub fn state(&self, model: &SaturnSystemModel) -> Result<[f64; STATE_COMPONENTS], FitError> {
         model
             .state_from_elements(&Self::elements(&self.janus), &Self::elements(&self.epimetheus))
-            .map_err(|e| FitError::Elements(e.to_string()))
+            .map_err(FitError::State)
     }
     /// The representation read off at J2000 (the starting guess of the fit).
     pub fn read_off(rep: &OrbitalRepresentation) -> Self {
@@ -302,7 +306,7 @@ fn residuals(
                 .state(target.index)
                 .expect("target indices are on the grid");
             let el = cartesian_to_elements(&body_state(s, body), model.two_body_mu_km3_s2(body))
-                .map_err(|e| FitError::Elements(e.to_string()))?;
+                .map_err(FitError::Elements)?;
             let t = &target.elements[bi];
             out.push(el.semi_major_axis_km - t[0]);
             out.push(scale_km * wrap_pi(el.mean_longitude_rad - t[1]));

@@ -5,6 +5,7 @@
 //! deviates from the printed one). Artifacts never contain published numbers: the
 //! comparison with `data/published/` is made afterwards, in `crate::report::compare`.
 
+use crate::units::Unit;
 use serde::{Deserialize, Serialize};
 
 /// The paper's sections, in order (also the `--only` names of the report).
@@ -62,9 +63,8 @@ pub struct RegeneratedValue {
     /// `<label>/<row>/<column>` (same key as the published value it answers).
     pub key: String,
     pub value: f64,
-    /// Unit of `value` (same vocabulary as `data/published/`: km, deg, arcmin, arcsec,
-    /// rad, rad/y, y^-1, d, y, m, 1, 1e-3, month, ...).
-    pub unit: String,
+    /// Unit of `value` (the vocabulary of `data/published/`, [`Unit`]).
+    pub unit: Unit,
     /// Written explanation of a deviation from the printed value, with the largest deviation
     /// it accounts for: a deviation beyond that range is unexplained.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -97,11 +97,11 @@ impl Explanation {
 }
 
 impl RegeneratedValue {
-    pub fn new(key: impl Into<String>, value: f64, unit: impl Into<String>) -> Self {
+    pub fn new(key: impl Into<String>, value: f64, unit: Unit) -> Self {
         RegeneratedValue {
             key: key.into(),
             value,
-            unit: unit.into(),
+            unit,
             explanation: None,
         }
     }
@@ -263,7 +263,7 @@ mod tests {
     #[test]
     fn a_cause_between_two_readings_covers_the_printed_values_between_them_only() {
         // Ours 2.0, the other reading 5.0: a printed value from 2 to 5 is covered.
-        let value = RegeneratedValue::new("k", 2.0, "km").because_between(5.0, "two readings");
+        let value = RegeneratedValue::new("k", 2.0, Unit::Km).because_between(5.0, "two readings");
         let e = value.explanation.unwrap();
         assert!((e.covers_rel - 0.6).abs() < 1e-15);
         let relative = |p: f64| ((2.0 - p) / p).abs();
@@ -276,14 +276,14 @@ mod tests {
         assert!(!e.covers(2.0, 5.5, relative(5.5)));
         // The other way round (the other reading below ours): 2 → 0.8 covers 0.8..2 and its
         // reach is 2/0.8 − 1 = 1.5.
-        let e = RegeneratedValue::new("k", 2.0, "km")
+        let e = RegeneratedValue::new("k", 2.0, Unit::Km)
             .because_between(0.8, "two readings")
             .explanation
             .unwrap();
         assert!((e.covers_rel - 1.5).abs() < 1e-12);
         assert!(e.covers(2.0, 1.0, 1.0) && !e.covers(2.0, 3.0, 1.0 / 3.0));
         // In another unit (the comparison converts ours; the ratio carries over): 2 km = 2000 m.
-        let e = RegeneratedValue::new("k", 2.0, "km")
+        let e = RegeneratedValue::new("k", 2.0, Unit::Km)
             .because_between(5.0, "two readings")
             .explanation
             .unwrap();

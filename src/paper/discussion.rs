@@ -23,7 +23,7 @@ use crate::paper::full_model_run::{
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
-    ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
+    RotationRunFailure, ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
 };
 use crate::params::{Body, Parameters};
 use crate::rotation::free_modes::amplitude_at_frequency;
@@ -32,7 +32,7 @@ use crate::rotation::linear::CircularPrecessingOrbit;
 use crate::rotation::orbit_input::KeplerianPrecessingOrbit;
 use crate::rotation::outputs::physical_libration_on_span;
 use crate::rotation::runs::RunSettings;
-use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use crate::units::{Unit, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 
 /// The uncertainty study of one body (`tab:uncert`), angles in rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,7 +136,7 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
             RegeneratedValue::new(
                 format!("tab:uncert/gamma/{name}"),
                 s.gamma_rad.value * DEG_PER_RAD,
-                "deg",
+                Unit::Deg,
             )
             .because(ECCENTRICITY_REACH, e_reason.clone()),
         );
@@ -144,13 +144,13 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
             RegeneratedValue::new(
                 format!("tab:uncert/psi/{name}"),
                 s.psi_rad.value * DEG_PER_RAD,
-                "deg",
+                Unit::Deg,
             )
             .because(ECCENTRICITY_REACH, e_reason),
         );
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
-                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, "arcsec").because(INCLINATION_REACH, format!(
+                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, Unit::Arcsec).because(INCLINATION_REACH, format!(
                     "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
                     orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
                 )),
@@ -268,7 +268,7 @@ pub fn comparison_with_observations_artifact(
             RegeneratedValue::new(
                 key("gamma", "Mean values"),
                 s.gamma_rad.value * DEG_PER_RAD,
-                "deg",
+                Unit::Deg,
             )
             .because(ECCENTRICITY_REACH, mean_reason),
         );
@@ -277,7 +277,7 @@ pub fn comparison_with_observations_artifact(
                 RegeneratedValue::new(
                     key("Obliquity epsilon", "Mean values"),
                     eps.value * ARCSEC_PER_RAD,
-                    "arcsec",
+                    Unit::Arcsec,
                 )
                 .because(
                     INCLINATION_REACH,
@@ -286,7 +286,7 @@ pub fn comparison_with_observations_artifact(
             );
         }
         for row in ["Longitudinal offset", "Latitudinal offset"] {
-            art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, "deg"));
+            art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, Unit::Deg));
         }
         let r = numerical
             .ok()
@@ -296,19 +296,16 @@ pub fn comparison_with_observations_artifact(
                 art.push(RegeneratedValue::new(
                     key("gamma", "Our simulations"),
                     numerical_gamma_rad(r) * DEG_PER_RAD,
-                    "deg",
+                    Unit::Deg,
                 ));
                 art.push(RegeneratedValue::new(
                     key("Obliquity epsilon", "Our simulations"),
                     r.mean_obliquity_arcsec,
-                    "arcsec",
+                    Unit::Arcsec,
                 ));
             }
             None => {
-                let reason = format!(
-                    "needs the numerical rotation results of section 3, not available: {}",
-                    numerical.err().unwrap_or_default()
-                );
+                let reason = crate::paper::validations::numerical_owed_reason(numerical);
                 art.owe(key("gamma", "Our simulations"), reason.clone());
                 art.owe(key("Obliquity epsilon", "Our simulations"), reason);
             }
@@ -379,9 +376,9 @@ pub fn numerical_physical_libration_rad(
     orbit: &BodyOrbitInputs,
     b_minus_a_over_c: f64,
 ) -> Result<f64, ValidationError> {
-    let fail = |reason: String| ValidationError::RotationRun {
+    let fail = |failure: RotationRunFailure| ValidationError::RotationRun {
         b_minus_a_over_c,
-        reason,
+        source: failure,
     };
     let mut varied = params.clone();
     let sat = varied.satellite_mut(body);
@@ -394,12 +391,12 @@ pub fn numerical_physical_libration_rad(
         per_day(orbit.node_rate_rad_per_year),
         per_day(orbit.pericentre_rate_rad_per_year),
     );
-    let model = RotationModel::from_parameters(&varied, body, n).map_err(|e| fail(e.to_string()))?;
+    let model = RotationModel::from_parameters(&varied, body, n).map_err(|e| fail(e.into()))?;
     let field = model
         .saturn
-        .ok_or_else(|| fail("the model has no Saturn field".into()))?;
+        .ok_or_else(|| fail(RotationRunFailure::NoSaturnField))?;
     let circular = CircularPrecessingOrbit::from_mean_motion(n, node, orbit.inclination_rad, &field)
-        .map_err(|e| fail(e.to_string()))?;
+        .map_err(|e| fail(e.into()))?;
     let kepler = KeplerianPrecessingOrbit {
         semi_major_axis_km: circular.radius_km,
         eccentricity: orbit.eccentricity,
@@ -421,9 +418,9 @@ pub fn numerical_physical_libration_rad(
         output_every_steps: RunSettings::new(0.0, 1.0).output_every_steps,
     };
     let run = full_model_run(&varied, body, n, node, orbit.inclination_rad, kepler, &plan)
-        .map_err(|e| fail(e.to_string()))?;
-    let gamma = physical_libration_on_span(&run.outputs, 0.0, ERREPIME_MEASURE_DAYS)
-        .map_err(|e| fail(e.to_string()))?;
+        .map_err(|e| fail(e.into()))?;
+    let gamma =
+        physical_libration_on_span(&run.outputs, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.into()))?;
     Ok(amplitude_at_frequency(
         &gamma.times_days,
         &gamma.libration_rad,
@@ -442,23 +439,23 @@ pub fn model_physical_libration_rad(
     orbit: &BodyOrbitInputs,
     b_minus_a_over_c: f64,
 ) -> Result<(f64, f64), ValidationError> {
-    let fail = |reason: String| ValidationError::RotationRun {
+    let fail = |failure: RotationRunFailure| ValidationError::RotationRun {
         b_minus_a_over_c,
-        reason,
+        source: failure,
     };
     let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
     let n = per_day(orbit.mean_motion_rad_per_year);
-    let model = RotationModel::from_parameters(params, body, n).map_err(|e| fail(e.to_string()))?;
+    let model = RotationModel::from_parameters(params, body, n).map_err(|e| fail(e.into()))?;
     let field = model
         .saturn
-        .ok_or_else(|| fail("the model has no Saturn field".into()))?;
+        .ok_or_else(|| fail(RotationRunFailure::NoSaturnField))?;
     let circular = CircularPrecessingOrbit::from_mean_motion(
         n,
         per_day(orbit.node_rate_rad_per_year),
         orbit.inclination_rad,
         &field,
     )
-    .map_err(|e| fail(e.to_string()))?;
+    .map_err(|e| fail(e.into()))?;
     let omega_u = (3.0 * b_minus_a_over_c * field.tidal_strength_per_day2(circular.radius_km)).sqrt();
     let forcing = n - per_day(orbit.pericentre_rate_rad_per_year);
     Ok((
@@ -660,10 +657,10 @@ pub fn observations_artifact(params: &Parameters) -> Artifact {
         let o = params.observed(body);
         let name = body.name();
         let cells = [
-            ("B_minus_A_over_C", o.b_minus_a_over_c, "1"),
-            ("a", o.a_km, "km"),
-            ("b", o.b_km, "km"),
-            ("c", o.c_km, "km"),
+            ("B_minus_A_over_C", o.b_minus_a_over_c, Unit::One),
+            ("a", o.a_km, Unit::Km),
+            ("b", o.b_km, Unit::Km),
+            ("c", o.c_km, Unit::Km),
         ];
         let mut row = vec![name.to_string()];
         for (column, u, unit) in cells {

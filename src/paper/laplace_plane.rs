@@ -21,6 +21,7 @@ use crate::analytic::laplace::{laplace_plane_budget, laplace_plane_budget_as_pri
 use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
 use crate::paper::validations::{BodyOrbitInputs, OrbitInputs, ValidationError};
 use crate::params::{Body, Parameters};
+use crate::units::Unit;
 
 /// Both budgets of one satellite.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,23 +75,27 @@ pub fn laplace_plane_artifacts(
         let input = &params.laplace.perturber[k];
         let name = &printed.name;
         table.push(
-            RegeneratedValue::new(format!("tab:lapla/{name}/omega"), printed.node_rate, "unprinted")
-                .because(LAPLACE_PRINTED_DIGITS, printed_reason),
+            RegeneratedValue::new(
+                format!("tab:lapla/{name}/omega"),
+                printed.node_rate,
+                Unit::Unprinted,
+            )
+            .because(LAPLACE_PRINTED_DIGITS, printed_reason),
         );
         table.push(RegeneratedValue::new(
             format!("tab:lapla/{name}/GM"),
             input.gm_km3_s2,
-            "km^3/s^2",
+            Unit::Km3PerS2,
         ));
         table.push(RegeneratedValue::new(
             format!("tab:lapla/{name}/a"),
             input.semi_major_axis_km,
-            "km",
+            Unit::Km,
         ));
         table.push(RegeneratedValue::new(
             format!("tab:lapla/{name}/sin_i"),
             input.sin_inclination,
-            "1",
+            Unit::One,
         ));
         rows.push(vec![
             name.clone(),
@@ -104,7 +109,7 @@ pub fn laplace_plane_artifacts(
     // Saturn's row: equ:omegsat is a rate in rad/y in both conventions; the printed column has
     // no unit, so the value is keyed in that column's (absent) unit.
     table.push(
-        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, "unprinted").because(
+        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, Unit::Unprinted).because(
             LAPLACE_PRINTED_DIGITS,
             "equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus.",
         ),
@@ -112,10 +117,10 @@ pub fn laplace_plane_artifacts(
     table.push(RegeneratedValue::new(
         "tab:lapla/Saturn/GM",
         params.laplace.saturn_gm_km3_s2,
-        "km^3/s^2",
+        Unit::Km3PerS2,
     ));
-    table.push(RegeneratedValue::new("tab:lapla/Saturn/a", 0.0, "km"));
-    table.push(RegeneratedValue::new("tab:lapla/Saturn/sin_i", 0.0, "1"));
+    table.push(RegeneratedValue::new("tab:lapla/Saturn/a", 0.0, Unit::Km));
+    table.push(RegeneratedValue::new("tab:lapla/Saturn/sin_i", 0.0, Unit::One));
     rows.push(vec![
         "Saturn (equ:omegsat)".into(),
         format!("{saturn:.4}"),
@@ -178,7 +183,7 @@ pub fn laplace_plane_artifacts(
         budgets.as_printed.inclination_bound_rad,
         budgets.consistent.inclination_bound_rad,
     );
-    text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, "rad").because(
+    text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, Unit::Rad).because(
         // If the as-printed mixture reproduces the print (within its three printed digits), the
         // consistent bound deviates from the print by its ratio to the as-printed one.
         (consistent_bound / printed_bound - 1.0).abs() + LAPLACE_PRINTED_DIGITS * consistent_bound / printed_bound,

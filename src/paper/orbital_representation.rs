@@ -12,7 +12,7 @@ use crate::naff::combination::SeriesConvention;
 use crate::naff::series::{QuasiPeriodicSeries, SeriesTerm};
 use crate::paper::published::{PublishedSet, SeriesKind};
 use crate::params::Body;
-use crate::units::convert;
+use crate::units::{convert, Unit};
 use std::collections::BTreeMap;
 
 /// Errors assembling the representation.
@@ -46,19 +46,19 @@ pub fn published_proper_modes(
     for name in [
         "lambda", "phi", "varpi_J", "varpi_E", "Omega_J", "Omega_E", "omega",
     ] {
-        let get = |col: &str, unit: &str| -> Result<f64, RepresentationError> {
+        let get = |col: &str, unit: Unit| -> Result<f64, RepresentationError> {
             let key = format!("tab:propmod/{name}/{col}");
             let v = published
                 .get(&key)
                 .ok_or_else(|| RepresentationError::MissingValue(key.clone()))?;
-            convert(v.value, &v.unit, unit).ok_or(RepresentationError::Bad {
+            convert(v.value, v.unit, unit).ok_or(RepresentationError::Bad {
                 key,
                 reason: format!("unit {} is not {unit}", v.unit),
             })
         };
         modes.insert(
             name.to_string(),
-            (get("frequency", "rad/y")?, get("phase", "rad")?),
+            (get("frequency", Unit::RadPerYear)?, get("phase", Unit::Rad)?),
         );
     }
     Ok(modes)
@@ -67,7 +67,7 @@ pub fn published_proper_modes(
 fn series_from_table(
     published: &PublishedSet,
     label: &str,
-    amplitude_unit: &str,
+    amplitude_unit: Unit,
     modes: &BTreeMap<String, (f64, f64)>,
 ) -> Result<QuasiPeriodicSeries, RepresentationError> {
     let table = published
@@ -103,7 +103,7 @@ fn series_from_table(
             frequency += *ki as f64 * w;
             phase_rad += *ki as f64 * th;
         }
-        let printed = convert(v.value, &v.unit, amplitude_unit).ok_or(RepresentationError::Bad {
+        let printed = convert(v.value, v.unit, amplitude_unit).ok_or(RepresentationError::Bad {
             key: v.key.clone(),
             reason: format!("unit {} is not {amplitude_unit}", v.unit),
         })?;
@@ -138,15 +138,15 @@ pub fn published_orbital_representation(
                 -std::f64::consts::PI,
             ),
         };
-        let mut mean_longitude_rad = series_from_table(published, lam, "rad", &modes)?;
+        let mut mean_longitude_rad = series_from_table(published, lam, Unit::Rad, &modes)?;
         mean_longitude_rad.linear_rate = lambda_rate;
         mean_longitude_rad.linear_offset = lambda_phase + longitude_offset;
         Ok(BodyRepresentation {
             body: b,
-            semi_major_axis_km: series_from_table(published, sma, "km", &modes)?,
+            semi_major_axis_km: series_from_table(published, sma, Unit::Km, &modes)?,
             mean_longitude_rad,
-            eccentricity_vector: series_from_table(published, z, "1", &modes)?,
-            inclination_vector: series_from_table(published, zeta, "1", &modes)?,
+            eccentricity_vector: series_from_table(published, z, Unit::One, &modes)?,
+            inclination_vector: series_from_table(published, zeta, Unit::One, &modes)?,
         })
     };
     Ok(OrbitalRepresentation {

@@ -43,6 +43,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use crate::units::Unit;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -108,8 +109,10 @@ pub struct PublishedValue {
     pub column: String,
     /// The printed number in `unit` (with the cell's `\times10^{k}` applied).
     pub value: f64,
-    /// Unit of `value` as printed (`km`, `deg`, `arcmin`, `rad/y`, `d`, `y`, `1`, `1e-3`, ...).
-    pub unit: String,
+    /// Unit of `value` as printed (`km`, `deg`, `arcmin`, `rad/y`, `d`, `y`, `1`, `1e-3`, ...),
+    /// parsed when the file loads: an unknown unit is a [`PublishedError::Parse`] naming the
+    /// file and the line.
+    pub unit: Unit,
     /// The digits exactly as printed (mantissa only when `exponent` is set).
     pub printed: String,
     /// Power of ten printed after the mantissa (`\times10^{k}`), if any.
@@ -567,6 +570,22 @@ n = 1
         }
         assert!(err.to_string().contains("tab_b.toml:5"), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn unknown_unit_is_an_error_naming_file_line_and_unit() {
+        let text = GOOD.replace("unit = \"km\"", "unit = \"parsec\"");
+        let err = parse_published_table(&text, Path::new("tab_demo.toml")).unwrap_err();
+        match &err {
+            PublishedError::Parse { path, line, message } => {
+                assert!(path.ends_with("tab_demo.toml"), "{err}");
+                assert_eq!(*line, Some(11), "{err}");
+                assert!(message.contains("unknown unit `parsec`"), "{err}");
+            }
+            other => panic!("unexpected error {other}"),
+        }
+        let table = parse_published_table(GOOD, Path::new("tab_demo.toml")).unwrap();
+        assert_eq!(table.values[0].unit, Unit::Km);
     }
 
     #[test]

@@ -48,19 +48,22 @@
 //! distribution-free 95 % confidence interval of the order statistics (binomial ranks).
 
 use crate::analytic::uncertainty::c_minus_a_over_c_ellipsoid;
-use crate::naff::{analyse, NaffOptions, Signal};
+use crate::naff::{analyse, NaffError, NaffOptions, Signal};
 use crate::paper::full_model_run::{
-    full_model_run, FullModelPlan, FullModelRun, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
+    full_model_run, FullModelPlan, FullModelRun, FullModelRunError, ERREPIME_DAMPING_DAYS,
+    ERREPIME_DAMPING_RATE_PER_DAY,
 };
 use crate::paper::orbital_motion::OrbitalSummary;
-use crate::paper::rotation::{excited_start, orbital_frequencies, span_libration, SPANS_BETWEEN_SWAPS_YEARS};
-use crate::paper::validations::BodyOrbitInputs;
+use crate::paper::rotation::{
+    excited_start, orbital_frequencies, span_libration, RotationSectionError, SPANS_BETWEEN_SWAPS_YEARS,
+};
+use crate::paper::validations::{BodyOrbitInputs, ValidationError};
 use crate::params::{Body, Parameters, Uncertain, OBSERVATION_AGREEMENT_SIGMAS};
 use crate::rotation::free_modes::{amplitude_at_frequency, OrbitalFrequencies};
 use crate::rotation::orbit_input::OrbitInput;
-use crate::rotation::outputs::{output_series, OutputSample, PolarMotionScale};
-use crate::rotation::runs::{RotationRun, RunSettings};
-use crate::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use crate::rotation::outputs::{output_series, OutputError, OutputSample, PolarMotionScale};
+use crate::rotation::runs::{RotationRun, RunError, RunSettings};
+use crate::units::{Unit, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use serde::{Deserialize, Serialize};
@@ -80,17 +83,78 @@ pub enum Sampling {
     Uniform,
 }
 
+/// A sampling name that is neither `split-normal` nor `uniform`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown sampling `{0}`; expected split-normal or uniform")]
+pub struct UnknownSampling(pub String);
+
 impl std::str::FromStr for Sampling {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownSampling;
+    fn from_str(s: &str) -> Result<Self, UnknownSampling> {
         match s {
             "split-normal" => Ok(Sampling::SplitNormal),
             "uniform" => Ok(Sampling::Uniform),
-            _ => Err(format!(
-                "unknown sampling `{s}`; expected split-normal or uniform"
-            )),
+            _ => Err(UnknownSampling(s.to_string())),
         }
     }
+}
+
+/// Why the study of a body cannot be set up ([`StudyContext::new`]).
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The orbit inputs (n, Ω̇, ϖ̇, I, e) from the orbital summary of section 2.
+    #[error("orbit inputs of section 2")]
+    OrbitInputs(#[source] ValidationError),
+    /// The orbital frequencies forced lines are combinations of.
+    #[error("orbital frequencies")]
+    OrbitalFrequencies(#[source] RotationSectionError),
+}
+
+/// Why one sample failed. Its text is the `reason` of the sample's record
+/// ([`SampleOutcome::Failed`]); the error it wraps, if any, is its source.
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    /// The varied parameter set does not pass [`Parameters::validate`].
+    #[error("parameters invalid: {0}")]
+    InvalidParameters(#[source] crate::params::ParamsError),
+    /// The damped-initial-condition procedure or the final run.
+    #[error("{0}")]
+    FullModelRun(#[source] FullModelRunError),
+    /// The libration of a plateau.
+    #[error("{0}")]
+    Plateau(#[source] RotationSectionError),
+    /// |γ| beyond [`MAX_LIBRATION_DEG`] (or not finite).
+    #[error(
+        "left synchronous rotation: |γ| = {abs_gamma_deg:.1}° on the plateaus (above {MAX_LIBRATION_DEG}°)"
+    )]
+    LeftSynchronism { abs_gamma_deg: f64 },
+    /// The frequency analysis of ψ on a plateau.
+    #[error("NAFF of ψ: {0}")]
+    PlateauNaff(#[source] NaffError),
+    /// No line above 100 rad/y in ψ on a plateau.
+    #[error("no short-period line of ψ on {span_years:?}")]
+    NoShortPeriodLine { span_years: (f64, f64) },
+    /// The excited run could not be set up.
+    #[error("{0}")]
+    ExcitedSetup(#[source] RunError),
+    /// The excited run failed.
+    #[error("excited run: {0}")]
+    ExcitedRun(#[source] RunError),
+    /// The outputs (scale of the polar motion, output series) of the excited run.
+    #[error("{0}")]
+    ExcitedOutputs(#[source] OutputError),
+    /// The frequency analysis of ψ in the excited run.
+    #[error("NAFF of excited ψ: {0}")]
+    ExcitedNaff(#[source] NaffError),
+    /// Every line of the excited ψ is a combination of the orbital frequencies.
+    #[error("no line of the excited ψ is free of the orbital frequencies")]
+    NoFreeLine,
+    /// The strongest free-looking line of the excited run is still in the final run.
+    #[error("the damping did not settle: the line at {frequency_rad_per_day:.5} rad/d keeps {kept_fraction:.2} of its excited amplitude in the final run")]
+    NotSettled {
+        frequency_rad_per_day: f64,
+        kept_fraction: f64,
+    },
 }
 
 impl std::fmt::Display for Sampling {
@@ -166,13 +230,14 @@ pub struct SampleInputs {
 }
 
 /// Draws the inputs of one sample (see the module notes) and returns them with the varied
-/// parameter set, validated like `data/parameters.toml`.
+/// parameter set, validated like `data/parameters.toml` (a set that fails is returned with its
+/// inputs and [`SampleError::InvalidParameters`]).
 pub fn draw_inputs(
     params: &Parameters,
     body: Body,
     sampling: Sampling,
     rng: &mut impl RngCore,
-) -> Result<(SampleInputs, Parameters), (SampleInputs, String)> {
+) -> Result<(SampleInputs, Parameters), (SampleInputs, Box<SampleError>)> {
     let observed = params.observed(body).clone();
     let x = draw(&observed.b_minus_a_over_c, sampling, rng);
     let mut varied = params.clone();
@@ -225,7 +290,7 @@ pub fn draw_inputs(
     };
     match varied.validate(&format!("uncertainty sample of {}", body.name())) {
         Ok(()) => Ok((inputs, varied)),
-        Err(e) => Err((inputs, format!("parameters invalid: {e}"))),
+        Err(e) => Err((inputs, Box::new(SampleError::InvalidParameters(e)))),
     }
 }
 
@@ -286,10 +351,11 @@ impl<O: OrbitInput> StudyContext<O> {
         master_seed: u64,
         sampling: Sampling,
         plan: StudyPlan,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, StudyError> {
         let orbits = crate::paper::validations::OrbitInputs::from_orbital_summary(summary)
-            .map_err(|e| e.to_string())?;
-        let orbital = orbital_frequencies(summary, body, plan.excited_days).map_err(|e| e.to_string())?;
+            .map_err(StudyError::OrbitInputs)?;
+        let orbital =
+            orbital_frequencies(summary, body, plan.excited_days).map_err(StudyError::OrbitalFrequencies)?;
         Ok(StudyContext {
             params: params.clone(),
             body,
@@ -353,12 +419,19 @@ fn year_to_days(year: f64) -> f64 {
 pub fn run_sample<O: OrbitInput + Clone>(ctx: &StudyContext<O>, index: u64) -> SampleRecord {
     let mut rng = sample_rng(ctx.master_seed, ctx.body, index);
     let (inputs, outcome) = match draw_inputs(&ctx.params, ctx.body, ctx.sampling, &mut rng) {
-        Err((inputs, reason)) => (inputs, SampleOutcome::Failed { reason }),
+        Err((inputs, error)) => (
+            inputs,
+            SampleOutcome::Failed {
+                reason: error.to_string(),
+            },
+        ),
         Ok((inputs, varied)) => (
             inputs,
             match measure_sample(ctx, &varied) {
                 Ok(out) => SampleOutcome::Done(out),
-                Err(reason) => SampleOutcome::Failed { reason },
+                Err(error) => SampleOutcome::Failed {
+                    reason: error.to_string(),
+                },
             },
         ),
     };
@@ -387,7 +460,7 @@ pub const DAMPED_FREE_LINE_FRACTION: f64 = crate::paper::rotation::FREE_LINE_CON
 fn measure_sample<O: OrbitInput + Clone>(
     ctx: &StudyContext<O>,
     varied: &Parameters,
-) -> Result<SampleOutputs, String> {
+) -> Result<SampleOutputs, SampleError> {
     let o = &ctx.orbit_inputs;
     let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
     let (start, end) = (
@@ -410,20 +483,18 @@ fn measure_sample<O: OrbitInput + Clone>(
         ctx.orbit.clone(),
         &plan,
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(SampleError::FullModelRun)?;
     let body = ctx.body;
     let mut gamma = [0.0; 2];
     let mut psi = [0.0; 2];
     for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
-        let l = span_libration(body, &run.outputs, span).map_err(|e| e.to_string())?;
+        let l = span_libration(body, &run.outputs, span).map_err(SampleError::Plateau)?;
         gamma[s] = l.amplitude_deg;
         psi[s] = main_line_amplitude(&run.outputs, span, |x| x.tidal_libration_rad * DEG_PER_RAD)?;
     }
     let abs_gamma_deg = 0.5 * (gamma[0] + gamma[1]);
     if !(abs_gamma_deg.is_finite() && abs_gamma_deg <= MAX_LIBRATION_DEG) {
-        return Err(format!(
-            "left synchronous rotation: |γ| = {abs_gamma_deg:.1}° on the plateaus (above {MAX_LIBRATION_DEG}°)"
-        ));
+        return Err(SampleError::LeftSynchronism { abs_gamma_deg });
     }
     let mean_obliquity_arcsec = run.outputs.iter().map(|x| x.obliquity_rad).sum::<f64>()
         / run.outputs.len().max(1) as f64
@@ -444,7 +515,7 @@ fn main_line_amplitude(
     outputs: &[OutputSample],
     span_years: (f64, f64),
     value: impl Fn(&OutputSample) -> f64,
-) -> Result<f64, String> {
+) -> Result<f64, SampleError> {
     let (start, end) = (year_to_days(span_years.0), year_to_days(span_years.1));
     let inside: Vec<&OutputSample> = outputs
         .iter()
@@ -455,7 +526,7 @@ fn main_line_amplitude(
         .map(|s| s.time_days / DAYS_PER_JULIAN_YEAR)
         .collect();
     let v: Vec<f64> = inside.iter().map(|s| value(s)).collect();
-    let signal = Signal::real_at(&t, v).map_err(|e| format!("NAFF of ψ: {e}"))?;
+    let signal = Signal::real_at(&t, v).map_err(SampleError::PlateauNaff)?;
     let spectrum = analyse(
         &signal,
         &NaffOptions {
@@ -464,13 +535,13 @@ fn main_line_amplitude(
             ..NaffOptions::default()
         },
     )
-    .map_err(|e| format!("NAFF of ψ: {e}"))?;
+    .map_err(SampleError::PlateauNaff)?;
     spectrum
         .by_amplitude()
         .into_iter()
         .find(|term| term.frequency > 100.0)
         .map(|term| term.modulus())
-        .ok_or_else(|| format!("no short-period line of ψ on {span_years:?}"))
+        .ok_or(SampleError::NoShortPeriodLine { span_years })
 }
 
 /// T_u (days): the strongest line of ψ in a run from an excited start (section 3's
@@ -482,20 +553,21 @@ fn free_period_u<O: OrbitInput + Clone>(
     ctx: &StudyContext<O>,
     varied: &Parameters,
     run: &FullModelRun,
-) -> Result<f64, String> {
+) -> Result<f64, SampleError> {
     let start = run.final_pass.times_days[0];
     let settings = RunSettings {
         output_every_steps: ctx.plan.output_every_steps,
         ..RunSettings::new(start, start + ctx.plan.excited_days)
     };
     let mut excited_run =
-        RotationRun::new(run.model, ctx.orbit.clone(), settings).map_err(|e| e.to_string())?;
+        RotationRun::new(run.model, ctx.orbit.clone(), settings).map_err(SampleError::ExcitedSetup)?;
     let excited = excited_run
         .forward(excited_start(run.naive_state), |_| {})
-        .map_err(|e| format!("excited run: {e}"))?;
-    let polar = PolarMotionScale::from_satellite(varied.satellite(ctx.body)).map_err(|e| e.to_string())?;
-    let excited_out =
-        output_series(&excited.times_days, &excited.states, &ctx.orbit, &polar).map_err(|e| e.to_string())?;
+        .map_err(SampleError::ExcitedRun)?;
+    let polar =
+        PolarMotionScale::from_satellite(varied.satellite(ctx.body)).map_err(SampleError::ExcitedOutputs)?;
+    let excited_out = output_series(&excited.times_days, &excited.states, &ctx.orbit, &polar)
+        .map_err(SampleError::ExcitedOutputs)?;
     let psi: Vec<f64> = excited_out.iter().map(|s| s.tidal_libration_rad).collect();
     let count = psi.len().min(run.outputs.len());
     let reference: Vec<f64> = run.outputs[..count]
@@ -503,7 +575,7 @@ fn free_period_u<O: OrbitInput + Clone>(
         .map(|s| s.tidal_libration_rad)
         .collect();
     let reference_times = &run.final_pass.times_days[..count];
-    let signal = Signal::real_at(&excited.times_days, psi).map_err(|e| format!("NAFF of excited ψ: {e}"))?;
+    let signal = Signal::real_at(&excited.times_days, psi).map_err(SampleError::ExcitedNaff)?;
     let spectrum = analyse(
         &signal,
         &NaffOptions {
@@ -512,22 +584,20 @@ fn free_period_u<O: OrbitInput + Clone>(
             ..NaffOptions::default()
         },
     )
-    .map_err(|e| format!("NAFF of excited ψ: {e}"))?;
+    .map_err(SampleError::ExcitedNaff)?;
     let candidates: Vec<_> = spectrum
         .by_amplitude()
         .into_iter()
         .filter(|t| t.frequency.abs() > spectrum.resolution && !ctx.orbital.is_forced(t.frequency))
         .collect();
-    let first = candidates
-        .first()
-        .ok_or("no line of the excited ψ is free of the orbital frequencies")?;
+    let first = candidates.first().ok_or(SampleError::NoFreeLine)?;
     let w = first.frequency.abs();
     let left = amplitude_at_frequency(reference_times, &reference, w);
     if left >= DAMPED_FREE_LINE_FRACTION * first.modulus() {
-        return Err(format!(
-            "the damping did not settle: the line at {w:.5} rad/d keeps {:.2} of its excited amplitude in the final run",
-            left / first.modulus()
-        ));
+        return Err(SampleError::NotSettled {
+            frequency_rad_per_day: w,
+            kept_fraction: left / first.modulus(),
+        });
     }
     Ok(2.0 * std::f64::consts::PI / w)
 }
@@ -537,11 +607,11 @@ fn free_period_u<O: OrbitInput + Clone>(
 // ---------------------------------------------------------------------------------------
 
 /// The quantities of a sample, with their key names and units.
-pub const QUANTITIES: [(&str, &str); 4] = [
-    ("abs_gamma", "deg"),
-    ("abs_psi", "deg"),
-    ("mean_obliquity", "arcsec"),
-    ("T_u", "d"),
+pub const QUANTITIES: [(&str, Unit); 4] = [
+    ("abs_gamma", Unit::Deg),
+    ("abs_psi", Unit::Deg),
+    ("mean_obliquity", Unit::Arcsec),
+    ("T_u", Unit::Day),
 ];
 
 /// The value of quantity `name` (of [`QUANTITIES`]) in an outcome.
@@ -640,7 +710,7 @@ pub fn quantiles_with_errors(values: &[f64]) -> Vec<QuantileEstimate> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct QuantityStatistics {
     pub quantity: String,
-    pub unit: String,
+    pub unit: Unit,
     pub quantiles: Vec<QuantileEstimate>,
 }
 
@@ -690,7 +760,7 @@ pub fn quantity_statistics(body: Body, records: &[SampleRecord]) -> StudyStatist
             let values: Vec<f64> = done.iter().filter_map(|o| quantity_of(o, name)).collect();
             QuantityStatistics {
                 quantity: name.to_string(),
-                unit: unit.to_string(),
+                unit,
                 quantiles: quantiles_with_errors(&values),
             }
         })
@@ -733,6 +803,34 @@ pub fn consistent_interval(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_failed_sample_keeps_its_reason_text_and_its_cause() {
+        let settled = SampleError::NotSettled {
+            frequency_rad_per_day: 8.5,
+            kept_fraction: 0.25,
+        };
+        assert_eq!(
+            settled.to_string(),
+            "the damping did not settle: the line at 8.50000 rad/d keeps 0.25 of its excited amplitude in the final run"
+        );
+        assert_eq!(
+            SampleError::LeftSynchronism { abs_gamma_deg: 95.04 }.to_string(),
+            "left synchronous rotation: |γ| = 95.0° on the plateaus (above 90°)"
+        );
+        let naff = NaffError::BadOption {
+            name: "max_terms",
+            reason: "must be positive".into(),
+        };
+        let error = SampleError::PlateauNaff(naff.clone());
+        assert_eq!(error.to_string(), format!("NAFF of ψ: {naff}"));
+        let source = std::error::Error::source(&error).expect("the NAFF error is the source");
+        assert_eq!(source.to_string(), naff.to_string());
+        assert_eq!(
+            "gaussian".parse::<Sampling>().unwrap_err().to_string(),
+            "unknown sampling `gaussian`; expected split-normal or uniform"
+        );
+    }
 
     #[test]
     fn quantiles_of_a_known_normal_distribution() {
@@ -975,22 +1073,22 @@ pub fn uncertainty_mc_artifacts(
         art.push(RegeneratedValue::new(
             format!("text:uncertainty_mc/{name}:samples/count"),
             stats.samples as f64,
-            "1",
+            Unit::One,
         ));
         art.push(RegeneratedValue::new(
             format!("text:uncertainty_mc/{name}:failures/count"),
             stats.failures.len() as f64,
-            "1",
+            Unit::One,
         ));
         for q in &stats.quantities {
             for ((stat, _), e) in QUANTILES.iter().zip(&q.quantiles) {
                 let key = |suffix: &str| format!("text:uncertainty_mc/{name}:{}/{stat}{suffix}", q.quantity);
-                art.push(RegeneratedValue::new(key(""), e.value, q.unit.clone()));
+                art.push(RegeneratedValue::new(key(""), e.value, q.unit));
                 if let Some(v) = e.lower {
-                    art.push(RegeneratedValue::new(key("_ci95_low"), v, q.unit.clone()));
+                    art.push(RegeneratedValue::new(key("_ci95_low"), v, q.unit));
                 }
                 if let Some(v) = e.upper {
-                    art.push(RegeneratedValue::new(key("_ci95_high"), v, q.unit.clone()));
+                    art.push(RegeneratedValue::new(key("_ci95_high"), v, q.unit));
                 }
             }
             let a = &analytic[b];
@@ -1017,7 +1115,7 @@ pub fn uncertainty_mc_artifacts(
                 }),
                 _ => None,
             };
-            let d = if q.unit == "d" { 5 } else { 3 };
+            let d = if q.unit == Unit::Day { 5 } else { 3 };
             rows.push(vec![
                 format!("{name} {} ({})", q.quantity, q.unit),
                 fmt_quantile(&q.quantiles[2], d),

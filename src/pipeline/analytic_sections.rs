@@ -51,11 +51,14 @@ fn from_orbit_and_rotation(
         Ok(orbits) => orbits,
         Err(missing) => return Ok(owed(missing)),
     };
-    let numerical = pipeline.rotation_summary().map_err(|e| cause_line(&e));
+    let numerical = pipeline.rotation_summary();
     Ok(artifacts(
         pipeline.params(),
         &orbits,
-        numerical.as_ref().copied().map_err(String::as_str),
+        numerical
+            .as_ref()
+            .copied()
+            .map_err(|e| e as &(dyn std::error::Error + 'static)),
     )?)
 }
 

@@ -1,6 +1,6 @@
 //! [`StageError`]: why a stage of the pipeline failed, with the error of the module that failed
 //! kept as its source (rotation, NAFF through the sections, ephemeris readers, cache, …), so that
-//! the whole cause chain reaches the command line ([`cause_chain`]). Computes nothing of the
+//! the whole cause chain reaches the command line ([`cause_chain`], from [`crate::error_chain`]). Computes nothing of the
 //! paper.
 
 use crate::analytic::AnalyticError;
@@ -8,12 +8,13 @@ use crate::cache::{CacheError, CachedComputeError};
 use crate::ephemeris::builtin::BuiltinError;
 use crate::ephemeris::nbody::NbodyError;
 use crate::ephemeris::spline::SplineError;
+pub use crate::error_chain::{cause_chain, cause_line};
 use crate::paper::orbital_motion::OrbitalAnalysisError;
 use crate::paper::rotation::RotationSectionError;
+use crate::paper::uncertainty_study::StudyError;
 use crate::paper::validations::ValidationError;
 use crate::params::ParamsError;
 use crate::pipeline::ephemeris::EphemerisSourceError;
-use std::error::Error;
 use std::sync::Arc;
 
 /// Errors of the pipeline's stages; each variant keeps the error it wraps as its source.
@@ -63,8 +64,12 @@ pub enum StageError {
     #[error("analytical theory")]
     Analytic(#[from] AnalyticError),
     /// The full-model uncertainty study could not be set up for a body.
-    #[error("uncertainty study of {body}: {message}")]
-    Study { body: &'static str, message: String },
+    #[error("uncertainty study of {body}")]
+    Study {
+        body: &'static str,
+        #[source]
+        source: StudyError,
+    },
     /// A worker thread of a stage panicked.
     #[error("the {what} thread panicked")]
     Panicked { what: &'static str },
@@ -91,34 +96,6 @@ impl StageError {
             _ => false,
         }
     }
-}
-
-/// The messages of `error` and of each source in its chain, a source whose text the message
-/// before already shows left out.
-fn chain_messages(error: &(dyn Error + 'static)) -> Vec<String> {
-    let mut messages = vec![error.to_string()];
-    let mut shown = messages[0].clone();
-    let mut cause = error.source();
-    while let Some(e) = cause {
-        let text = e.to_string();
-        if !shown.contains(&text) {
-            messages.push(text.clone());
-        }
-        shown = text;
-        cause = e.source();
-    }
-    messages
-}
-
-/// The message of `error` followed by one `  caused by: …` line per source in its chain (a
-/// source whose text the line above already shows is not repeated): what the CLI prints.
-pub fn cause_chain(error: &(dyn Error + 'static)) -> String {
-    chain_messages(error).join("\n  caused by: ")
-}
-
-/// The cause chain of `error` on one line (`a: b: c`), for the reason of an owed value.
-pub fn cause_line(error: &(dyn Error + 'static)) -> String {
-    chain_messages(error).join(": ")
 }
 
 #[cfg(test)]
@@ -151,5 +128,25 @@ mod tests {
             source: Arc::new(StageError::NotRun { stage: "rotation" }),
         };
         assert!(not_run.is_not_run("rotation"));
+    }
+
+    #[test]
+    fn a_study_error_reaches_the_command_line_with_its_cause() {
+        let naff = crate::naff::NaffError::BadOption {
+            name: "max_terms",
+            reason: "must be positive".into(),
+        };
+        let section = RotationSectionError::Naff {
+            body: "Janus",
+            signal: "λ",
+            source: naff,
+        };
+        let error = StageError::Study {
+            body: "Janus",
+            source: StudyError::OrbitalFrequencies(section),
+        };
+        let chain = cause_chain(&error);
+        assert!(chain.starts_with("uncertainty study of Janus\n  caused by: orbital frequencies\n  caused by: Janus: frequency analysis of λ"), "{chain}");
+        assert!(chain.contains("must be positive"), "{chain}");
     }
 }

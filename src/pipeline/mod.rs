@@ -246,9 +246,9 @@ impl Pipeline {
         let summary = self.orbital_summary()?;
         let spline = SplineOrbit::from_ephemeris(self.hourly_ephemeris()?, body)?;
         StudyContext::new(&self.params, body, spline, summary, master_seed, sampling, plan).map_err(
-            |message| StageError::Study {
+            |source| StageError::Study {
                 body: body.name(),
-                message,
+                source,
             },
         )
     }

@@ -28,6 +28,7 @@ use crate::paper::artifact::{Artifact, Section};
 use crate::paper::published::{load_published_dir, PublishedError};
 use crate::params::{Parameters, ParamsError};
 use crate::pipeline::{EphemerisChoice, Pipeline, Progress, Registry, StageError, StageOutcome};
+use crate::units::Unit;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -303,7 +304,7 @@ pub struct CheckFailure {
     pub published: f64,
     pub regenerated: Option<f64>,
     pub deviation: Option<f64>,
-    pub unit: String,
+    pub unit: Unit,
     pub tolerance: String,
     /// Why it fails, or the cause that explains it.
     pub reason: String,
@@ -366,7 +367,7 @@ pub fn check(
         published: r.published,
         regenerated: r.value,
         deviation: r.abs_dev,
-        unit: r.unit.clone(),
+        unit: r.unit,
         tolerance: r.tolerance.clone(),
         reason: r
             .reason

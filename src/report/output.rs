@@ -15,8 +15,11 @@ pub enum OutputError {
     Write { path: PathBuf, source: std::io::Error },
     #[error("cannot read {path}: {source}")]
     Read { path: PathBuf, source: std::io::Error },
-    #[error("{path}: not a results file: {message}")]
-    ResultsFormat { path: PathBuf, message: String },
+    #[error("{path}: not a results file: {source}")]
+    ResultsFormat {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
     #[error("cannot serialise results.json: {0}")]
     Serialise(#[from] serde_json::Error),
     #[error(transparent)]
@@ -64,9 +67,9 @@ pub fn read_results_file(path: &Path) -> Result<ResultsFile, OutputError> {
         path: path.to_path_buf(),
         source,
     })?;
-    serde_json::from_str(&text).map_err(|e| OutputError::ResultsFormat {
+    serde_json::from_str(&text).map_err(|source| OutputError::ResultsFormat {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source,
     })
 }
 
@@ -123,7 +126,7 @@ pub fn comparison_csv(rows: &[CsvComparisonRow<'_>]) -> String {
             c.key.to_string(),
             r.row.to_string(),
             r.column.to_string(),
-            c.unit.clone(),
+            c.unit.to_string(),
             r.printed.to_string(),
             csv_number(Some(c.published)),
             csv_number(c.value),
@@ -155,12 +158,13 @@ mod tests {
     use super::*;
     use crate::comparison::{Reason, Status};
     use crate::paper::published::ToleranceClass;
+    use crate::units::Unit;
 
     fn row(key: &str, status: Status) -> ComparisonRow {
         ComparisonRow {
             key: key.parse().unwrap(),
             value: Some(0.1 + 0.2),
-            unit: "d".into(),
+            unit: Unit::Day,
             published: 0.3,
             abs_dev: Some(0.1 + 0.2 - 0.3),
             rel_dev: None,

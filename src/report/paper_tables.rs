@@ -10,6 +10,7 @@ use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
 use crate::paper::artifact::Artifact;
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
+use crate::units::Unit;
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -20,25 +21,15 @@ pub const TABLE_CSS: &str = include_str!("../../templates/paper_table.css");
 /// One table on its own with its style, as a notebook shows it.
 pub const NOTEBOOK_TABLE_TEMPLATE: &str = include_str!("../../templates/notebook_table.html.tera");
 
-/// A template of this module that Tera refused or failed to render (file and Tera's message
-/// with its causes).
+/// A template of this module that Tera refused or failed to render: the file, and Tera's error
+/// as the source; the message shows Tera's causes too (the cause says which variable or line
+/// failed).
 #[derive(Debug, thiserror::Error)]
-#[error("template {template}: {message}")]
+#[error("template {template}: {}", crate::error_chain::cause_line(source))]
 pub struct TableTemplateError {
     pub template: &'static str,
-    pub message: String,
-}
-
-/// Tera's error with its causes (the cause says which variable or line failed).
-pub(crate) fn tera_error_chain(error: &tera::Error) -> String {
-    let mut message = error.to_string();
-    let mut source = std::error::Error::source(error);
-    while let Some(s) = source {
-        message.push_str(": ");
-        message.push_str(&s.to_string());
-        source = s.source();
-    }
-    message
+    #[source]
+    pub source: tera::Error,
 }
 
 /// Adds the shared table partials (`paper_table.html`, `paper_table.css`) to a Tera engine;
@@ -48,9 +39,9 @@ pub fn add_table_partials(tera: &mut tera::Tera) -> Result<(), TableTemplateErro
         ("paper_table.html", TABLE_TEMPLATE),
         ("paper_table.css", TABLE_CSS),
     ])
-    .map_err(|e| TableTemplateError {
+    .map_err(|source| TableTemplateError {
         template: "templates/paper_table.html.tera",
-        message: tera_error_chain(&e),
+        source,
     })
 }
 
@@ -58,9 +49,9 @@ pub fn add_table_partials(tera: &mut tera::Tera) -> Result<(), TableTemplateErro
 /// for a notebook's output cell.
 pub fn render_table_html(view: &PaperTableView) -> Result<String, TableTemplateError> {
     const FILE: &str = "templates/notebook_table.html.tera";
-    let fail = |e: tera::Error| TableTemplateError {
+    let fail = |source: tera::Error| TableTemplateError {
         template: FILE,
-        message: tera_error_chain(&e),
+        source,
     };
     let mut tera = tera::Tera::default();
     add_table_partials(&mut tera)?;
@@ -272,7 +263,7 @@ fn tooltip(row: &ComparisonRow, printed: &str) -> String {
 
 fn cell_view(value: &PublishedValue, row: Option<&ComparisonRow>, column_has_unit: bool) -> CellView {
     let printed = printed_text(value);
-    let published = if column_has_unit || value.unit == "unprinted" {
+    let published = if column_has_unit || value.unit == Unit::Unprinted {
         printed.clone()
     } else {
         format!("{printed} {}", value.unit)
@@ -325,23 +316,19 @@ pub fn paper_table_view(
             row_names.push(v.row.clone());
         }
     }
+    // The unit the column's cells share, printed in its head (none for `unprinted`).
     let unit_of = |column: &str| {
-        let mut units = values
-            .iter()
-            .filter(|v| v.column == column)
-            .map(|v| v.unit.as_str());
-        let first = units.next().unwrap_or("");
-        if units.all(|u| u == first) {
-            first.to_string()
-        } else {
-            String::new()
+        let mut units = values.iter().filter(|v| v.column == column).map(|v| v.unit);
+        match units.next() {
+            Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => first.to_string(),
+            _ => String::new(),
         }
     };
     let value_columns: Vec<ValueColumn> = columns
         .iter()
         .map(|c| ValueColumn {
             name: display_column(c),
-            unit: unit_of(c).replace("unprinted", ""),
+            unit: unit_of(c),
         })
         .collect();
     let is_term = table.is_term_table() && !label.starts_with("text:");

@@ -29,10 +29,24 @@ static REGISTER_FONT: Once = Once::new();
 pub enum PlotError {
     #[error("figure `{label}`: {reason}")]
     InvalidData { label: String, reason: String },
-    #[error("figure `{label}`: drawing failed: {message}")]
-    Draw { label: String, message: String },
+    #[error("figure `{label}`: drawing failed")]
+    Draw {
+        label: String,
+        #[source]
+        source: DrawFailure,
+    },
     #[error("figure `{label}`: the shipped font assets/DejaVuSans.ttf could not be loaded")]
     Font { label: String },
+}
+
+/// What plotters reports when drawing fails (its `DrawingAreaErrorKind` over the backend's
+/// error: I/O of the SVG string or of the PNG file, font layout), kept as the source of
+/// [`PlotError::Draw`].
+pub type DrawFailure = Box<dyn std::error::Error + Send + Sync>;
+
+/// A plotters error, boxed with its backend error as its source.
+fn failure<E: std::error::Error + Send + Sync + 'static>(error: DrawingAreaErrorKind<E>) -> DrawFailure {
+    Box::new(error)
 }
 
 /// Line colours, in series order (colour-blind-safe palette of Wong 2011).
@@ -126,7 +140,10 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     scale: f64,
-) -> Result<(), String> {
+) -> Result<(), DrawFailure>
+where
+    DB::ErrorType: 'static,
+{
     let s = |v: f64| v * scale;
     let (x0, x1) = padded_range(panel.series.iter().flat_map(|se| se.x.iter().copied()), 0.0);
     let (y0, y1) = padded_range(panel.series.iter().flat_map(|se| se.y.iter().copied()), 0.06);
@@ -136,7 +153,7 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_area_size(s(42.0) as i32)
         .y_label_area_size(s(62.0) as i32)
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
+        .map_err(failure)?;
     chart
         .configure_mesh()
         .x_desc(panel.x_label.as_str())
@@ -146,14 +163,14 @@ fn draw_panel<DB: DrawingBackend>(
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(205, 205, 205))
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(failure)?;
     if y0 < 0.0 && y1 > 0.0 {
         chart
             .draw_series(std::iter::once(PathElement::new(
                 vec![(x0, 0.0), (x1, 0.0)],
                 BLACK.stroke_width(s(1.0) as u32),
             )))
-            .map_err(|e| e.to_string())?;
+            .map_err(failure)?;
     }
     for (index, series) in panel.series.iter().enumerate() {
         draw_series(
@@ -178,7 +195,7 @@ fn draw_panel<DB: DrawingBackend>(
         .border_style(BLACK)
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(|e| e.to_string())?;
+        .map_err(failure)?;
     Ok(())
 }
 
@@ -197,7 +214,10 @@ fn draw_series<DB: DrawingBackend>(
     colour: RGBColor,
     scale: f64,
     (x_min, x_max): (f64, f64),
-) -> Result<(), String> {
+) -> Result<(), DrawFailure>
+where
+    DB::ErrorType: 'static,
+{
     let s = |v: f64| v * scale;
     let points = series.x.iter().copied().zip(series.y.iter().copied());
     if series.points {
@@ -224,7 +244,7 @@ fn draw_series<DB: DrawingBackend>(
                     + Circle::new((0, 0), radius, colour.filled())
                     + Text::new(text, (dx as i32, -s(18.0) as i32), font.clone())
             }))
-            .map_err(|e| e.to_string())?;
+            .map_err(failure)?;
         if !annotate {
             drawn
                 .label(series.name.as_str())
@@ -235,7 +255,7 @@ fn draw_series<DB: DrawingBackend>(
         let legend_length = s(22.0) as i32;
         chart
             .draw_series(LineSeries::new(points, colour.stroke_width(width)))
-            .map_err(|e| e.to_string())?
+            .map_err(failure)?
             .label(series.name.as_str())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + legend_length, y)], colour.stroke_width(width))
@@ -248,13 +268,16 @@ fn draw_figure<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     figure: &Figure,
     scale: f64,
-) -> Result<(), String> {
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+) -> Result<(), DrawFailure>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(failure)?;
     let areas = root.split_evenly(grid(figure));
     for (area, panel) in areas.iter().zip(&figure.panels) {
         draw_panel(area, panel, scale)?;
     }
-    root.present().map_err(|e| e.to_string())
+    root.present().map_err(failure)
 }
 
 /// The figure as an SVG document (panels laid out in `figure.columns` columns).
@@ -264,9 +287,9 @@ pub fn render_svg(label: &str, figure: &Figure) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, svg_size_px(figure)).into_drawing_area();
-        draw_figure(root, figure, 1.0).map_err(|message| PlotError::Draw {
+        draw_figure(root, figure, 1.0).map_err(|source| PlotError::Draw {
             label: label.to_string(),
-            message,
+            source,
         })?;
     }
     Ok(svg)
@@ -278,9 +301,9 @@ pub fn render_png(label: &str, figure: &Figure, path: &Path) -> Result<(), PlotE
     register_font(label)?;
     let (w, h) = svg_size_px(figure);
     let root = BitMapBackend::new(path, (w * PNG_SCALE, h * PNG_SCALE)).into_drawing_area();
-    draw_figure(root, figure, PNG_SCALE as f64).map_err(|message| PlotError::Draw {
+    draw_figure(root, figure, PNG_SCALE as f64).map_err(|source| PlotError::Draw {
         label: label.to_string(),
-        message,
+        source,
     })
 }
 

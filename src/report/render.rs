@@ -29,8 +29,19 @@ const SECTIONS_TEXT: &str = include_str!("../../templates/sections.toml");
 /// Errors of rendering; each names the template or figure.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    #[error("template {template}: {message}")]
-    Template { template: &'static str, message: String },
+    /// `templates/sections.toml` does not parse.
+    #[error("template templates/sections.toml: {0}")]
+    Sections(#[source] toml::de::Error),
+    /// Tera refused or failed to render a template (the message shows Tera's causes too).
+    #[error("template {template}: {}", crate::error_chain::cause_line(source))]
+    Template {
+        template: &'static str,
+        #[source]
+        source: tera::Error,
+    },
+    /// The shared table partials.
+    #[error(transparent)]
+    TablePartials(#[from] super::paper_tables::TableTemplateError),
     #[error(transparent)]
     Plot(#[from] PlotError),
     #[error(transparent)]
@@ -241,11 +252,7 @@ fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
     struct Summary {
         summary: String,
     }
-    let parsed: BTreeMap<String, Summary> =
-        toml::from_str(SECTIONS_TEXT).map_err(|e| RenderError::Template {
-            template: "sections.toml",
-            message: e.to_string(),
-        })?;
+    let parsed: BTreeMap<String, Summary> = toml::from_str(SECTIONS_TEXT).map_err(RenderError::Sections)?;
     Ok(parsed.into_iter().map(|(k, v)| (k, v.summary)).collect())
 }
 
@@ -374,7 +381,7 @@ pub fn build_view(
                             key: c.key.to_string(),
                             row: c.key.row.replace('_', " "),
                             column: c.key.column.replace('_', " "),
-                            unit: c.unit.clone(),
+                            unit: c.unit.to_string(),
                             published: p.map(printed_text).unwrap_or_default(),
                             regenerated: format_option(c.value),
                             rel_dev: format_option(c.rel_dev),
@@ -615,34 +622,19 @@ fn latex_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::
 
 fn template_engine() -> Result<tera::Tera, RenderError> {
     let mut tera = tera::Tera::default();
-    super::paper_tables::add_table_partials(&mut tera).map_err(|e| RenderError::Template {
-        template: e.template,
-        message: e.message,
-    })?;
+    super::paper_tables::add_table_partials(&mut tera)?;
     tera.add_raw_template("index.html", INDEX_TEMPLATE)
-        .map_err(|e| RenderError::Template {
+        .map_err(|source| RenderError::Template {
             template: "templates/index.html.tera",
-            message: error_chain(&e),
+            source,
         })?;
     tera.add_raw_template("paper.tex", PAPER_TEMPLATE)
-        .map_err(|e| RenderError::Template {
+        .map_err(|source| RenderError::Template {
             template: "templates/paper.tex.tera",
-            message: error_chain(&e),
+            source,
         })?;
     tera.register_filter("latex", latex_filter);
     Ok(tera)
-}
-
-/// Tera's error with its causes (the cause says which variable or line failed).
-fn error_chain(error: &tera::Error) -> String {
-    let mut message = error.to_string();
-    let mut source = std::error::Error::source(error);
-    while let Some(s) = source {
-        message.push_str(": ");
-        message.push_str(&s.to_string());
-        source = s.source();
-    }
-    message
 }
 
 /// Renders a template of [`template_engine`] with the view.
@@ -652,14 +644,15 @@ fn render_template(
     file: &'static str,
     view: &ReportView,
 ) -> Result<String, RenderError> {
-    let context = tera::Context::from_serialize(view).map_err(|e| RenderError::Template {
+    let context = tera::Context::from_serialize(view).map_err(|source| RenderError::Template {
         template: file,
-        message: error_chain(&e),
+        source,
     })?;
-    tera.render(name, &context).map_err(|e| RenderError::Template {
-        template: file,
-        message: error_chain(&e),
-    })
+    tera.render(name, &context)
+        .map_err(|source| RenderError::Template {
+            template: file,
+            source,
+        })
 }
 
 /// The HTML page of a view.

@@ -33,11 +33,17 @@ use std::sync::Mutex;
 pub enum SweepError {
     #[error("{file}: {source}")]
     Io { file: PathBuf, source: std::io::Error },
-    #[error("{file}:{line}: not a sample record: {message}")]
+    #[error("{file}:{line}: not a sample record: {source}")]
     BadLine {
         file: PathBuf,
         line: usize,
-        message: String,
+        source: serde_json::Error,
+    },
+    /// A sweep definition or a sample record that does not (de)serialise.
+    #[error("{file}: {source}")]
+    Json {
+        file: PathBuf,
+        source: serde_json::Error,
     },
     #[error("{file}: {message}")]
     Inconsistent { file: PathBuf, message: String },
@@ -151,7 +157,7 @@ pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError
                 return Err(SweepError::BadLine {
                     file: file.to_path_buf(),
                     line: k + 1,
-                    message: e.to_string(),
+                    source: e,
                 })
             }
         }
@@ -162,9 +168,9 @@ pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError
 fn records_text(records: &[SampleRecord]) -> Result<String, SweepError> {
     let mut text = String::new();
     for r in records {
-        text.push_str(&serde_json::to_string(r).map_err(|e| SweepError::Inconsistent {
+        text.push_str(&serde_json::to_string(r).map_err(|e| SweepError::Json {
             file: PathBuf::new(),
-            message: e.to_string(),
+            source: e,
         })?);
         text.push('\n');
     }
@@ -176,11 +182,10 @@ pub fn write_or_check_definition(dir: &Path, definition: &SweepDefinition) -> Re
     let file = definition_file(dir, definition.body);
     match std::fs::read_to_string(&file) {
         Ok(text) => {
-            let found: SweepDefinition =
-                serde_json::from_str(&text).map_err(|e| SweepError::Inconsistent {
-                    file: file.clone(),
-                    message: e.to_string(),
-                })?;
+            let found: SweepDefinition = serde_json::from_str(&text).map_err(|e| SweepError::Json {
+                file: file.clone(),
+                source: e,
+            })?;
             if found != *definition {
                 return Err(SweepError::Inconsistent {
                     file,
@@ -244,9 +249,9 @@ pub fn run_shard(
             .map_err(io(&file))?,
     );
     let append = |r: &SampleRecord| -> Result<(), SweepError> {
-        let mut line = serde_json::to_string(r).map_err(|e| SweepError::Inconsistent {
+        let mut line = serde_json::to_string(r).map_err(|e| SweepError::Json {
             file: file.clone(),
-            message: e.to_string(),
+            source: e,
         })?;
         line.push('\n');
         let mut f = appender.lock().map_err(|_| SweepError::Inconsistent {
@@ -272,9 +277,9 @@ pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, Sw
     for body in Body::BOTH {
         let def_file = definition_file(dir, body);
         let definition: SweepDefinition = match std::fs::read_to_string(&def_file) {
-            Ok(text) => serde_json::from_str(&text).map_err(|e| SweepError::Inconsistent {
+            Ok(text) => serde_json::from_str(&text).map_err(|e| SweepError::Json {
                 file: def_file.clone(),
-                message: e.to_string(),
+                source: e,
             })?,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
             Err(e) => return Err(io(&def_file)(e)),

@@ -27,10 +27,6 @@ use crate::rotation::equilibrium::{DampedRotation, Damping};
 use crate::rotation::hamiltonian::{FastRotationEquations, RotationEquations, RotationError, RotationModel};
 use crate::rotation::orbit_input::OrbitInput;
 
-/// The hand-written gradient, re-exported where notebooks first found it (it lives in
-/// [`crate::rotation::hamiltonian`]).
-pub use crate::rotation::hamiltonian::hamiltonian_gradient_by_hand;
-
 /// The default integration step: 1/96 day (15 minutes).
 pub const DEFAULT_STEP_DAYS: f64 = 1.0 / 96.0;
 

@@ -25,7 +25,7 @@ use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section,
 use crate::paper::orbital_representation::PAPER_SINE_SIGN;
 use crate::paper::term_tables::name_terms;
 use crate::params::Body;
-use crate::units::{DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use crate::units::{Unit, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use num_complex::Complex64;
 use std::convert::Infallible;
 use std::f64::consts::PI;
@@ -399,17 +399,17 @@ pub fn orbital_motion_artifacts(
     let a_form = TermForm {
         convention: SeriesConvention::Cosine,
         amplitude_sign: 1.0,
-        amplitude_unit: "km",
+        amplitude_unit: Unit::Km,
     };
     let lambda_form = TermForm {
         convention: SeriesConvention::Sine,
         amplitude_sign: PAPER_SINE_SIGN,
-        amplitude_unit: "rad",
+        amplitude_unit: Unit::Rad,
     };
     let vector_form = TermForm {
         convention: SeriesConvention::Exponential,
         amplitude_sign: 1.0,
-        amplitude_unit: "1",
+        amplitude_unit: Unit::One,
     };
     let tables = [
         TermTableSpec {

@@ -3,6 +3,7 @@
 //! (`text:horseshoe`, with the mass ratio of `text:introduction`).
 
 use super::*;
+use crate::units::Unit;
 
 /// The linear drift fits of e and of I (arcmin) of one body: (slope, σ, value at J2000, σ) each.
 pub fn drift_fits(s: &ElementSeries) -> (LineFit, LineFit) {
@@ -46,10 +47,10 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
         art.push(RegeneratedValue::new(
             format!("text:drift/{name}:e/slope_per_year"),
             es,
-            "y^-1",
+            Unit::PerYear,
         ));
         art.push(
-            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, "1").because(
+            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, Unit::One).because(
                 crate::paper::validations::ECCENTRICITY_REACH,
                 ECCENTRICITY_FIT_REASON,
             ),
@@ -57,12 +58,12 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
         art.push(RegeneratedValue::new(
             format!("text:drift/{name}:I/slope_per_year"),
             is,
-            "arcmin/y",
+            Unit::ArcminPerYear,
         ));
         art.push(RegeneratedValue::new(
             format!("text:drift/{name}:I/value_at_J2000"),
             iv,
-            "arcmin",
+            Unit::Arcmin,
         ));
         rows.push(vec![
             name.into(),
@@ -150,16 +151,20 @@ pub fn swap_artifact(
         phi_amplitude(&semi_major_axis[1]),
     ) {
         (Some(aj), Some(ae)) => {
-            art.push(RegeneratedValue::new("text:swap/Janus/amplitude_km", aj, "km"));
+            art.push(RegeneratedValue::new(
+                "text:swap/Janus/amplitude_km",
+                aj,
+                Unit::Km,
+            ));
             art.push(RegeneratedValue::new(
                 "text:swap/Epimetheus/amplitude_km",
                 ae,
-                "km",
+                Unit::Km,
             ));
             art.push(RegeneratedValue::new(
                 "text:swap/Epimetheus_over_Janus/amplitude_ratio",
                 ae / aj,
-                "1",
+                Unit::One,
             ));
             rows.push(vec![
                 "φ term of a (km), Janus / Epimetheus".into(),
@@ -211,7 +216,7 @@ pub fn horseshoe_artifact(modes: &ProperModes, model: &SaturnSystemModel) -> Art
     art.push(RegeneratedValue::new(
         "text:introduction/Janus_over_Epimetheus/mass_ratio",
         ratio,
-        "1",
+        Unit::One,
     ));
     let mut rows = vec![vec![
         "m_Janus / m_Epimetheus (tab:param GM)".into(),
@@ -222,7 +227,7 @@ pub fn horseshoe_artifact(modes: &ProperModes, model: &SaturnSystemModel) -> Art
         art.push(RegeneratedValue::new(
             "text:horseshoe/phi/period_years",
             period_years,
-            "y",
+            Unit::Year,
         ));
         rows.push(vec![
             "2π/φ, period of the horseshoe libration (y)".into(),
@@ -448,7 +453,7 @@ pub fn swap_figure_artifact(
     art.push(RegeneratedValue::new(
         "text:swap/Epimetheus/lambda_slope_removed_rad_per_year",
         slope,
-        "rad/y",
+        Unit::RadPerYear,
     ));
     // The regenerated duration is the 10–90 % rise time. The a profile reaches its plateaus only
     // as 1/t (horseshoe encounter: the jump made goes as √(1 − θ_min/θ) while the separation θ
@@ -470,7 +475,7 @@ pub fn swap_figure_artifact(
     ]];
     if let (Some((rise_months, count)), Some((visible_months, _))) = (rise, visible) {
         art.push(
-            RegeneratedValue::new("text:swap/transition/duration_months", rise_months, "month").because_between(
+            RegeneratedValue::new("text:swap/transition/duration_months", rise_months, Unit::Month).because_between(
                 visible_months,
                 format!(
                     "The paper reads the duration off its plot. a approaches its plateaus only as 1/t (in the horseshoe encounter the jump made goes as √(1 − θ_min/θ) while the separation θ grows linearly), so the reading depends on the smallest departure the plot shows: our swaps take {rise_months:.2} months from 10 % to 90 % of the jump and {visible_months:.2} months from 2 % to 98 % (about the 1 mm of a 5-cm panel that a plot can show); a reading anywhere between the two is this transition."
@@ -481,7 +486,7 @@ pub fn swap_figure_artifact(
         art.push(RegeneratedValue::new(
             "text:swap/transition_2_to_98/duration_months",
             visible_months,
-            "month",
+            Unit::Month,
         ));
         rows.push(vec![
             "swap duration of a_E, 10–90 % of the jump (months)".into(),

@@ -5,6 +5,7 @@
 //! of the force model.
 
 use super::*;
+use crate::units::Unit;
 
 /// How a term table prints its amplitudes: the series form, the sign the paper gives the
 /// amplitude in that form, and the unit.
@@ -12,7 +13,7 @@ use super::*;
 pub(super) struct TermForm {
     pub(super) convention: SeriesConvention,
     pub(super) amplitude_sign: f64,
-    pub(super) amplitude_unit: &'static str,
+    pub(super) amplitude_unit: Unit,
 }
 
 /// A term table: terms of `spec` named by combinations of `names` within `bounds`.
@@ -121,7 +122,7 @@ pub(super) fn term_table(
             art.push(RegeneratedValue::new(
                 format!("{label}/{combo}/period"),
                 t.period_days,
-                "d",
+                Unit::Day,
             ));
         }
     }
@@ -258,17 +259,17 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
         art.push(RegeneratedValue::new(
             format!("tab:propmod/{}/frequency", m.name),
             m.frequency,
-            "rad/y",
+            Unit::RadPerYear,
         ));
         art.push(RegeneratedValue::new(
             format!("tab:propmod/{}/phase", m.name),
             m.phase_rad * DEG_PER_RAD,
-            "deg",
+            Unit::Deg,
         ));
         art.push(RegeneratedValue::new(
             format!("tab:propmod/{}/period", m.name),
             period_days,
-            "d",
+            Unit::Day,
         ));
         rows.push(vec![
             m.name.clone(),

@@ -4,6 +4,7 @@
 //! `text:forlongi`, `tab:forlongi`).
 
 use super::*;
+use crate::units::Unit;
 
 /// Bins of the plotted envelopes (each keeps its minimum and maximum sample).
 pub(super) const PLOT_BINS: usize = crate::paper::orbital_motion::FIGURE_BINS;
@@ -140,8 +141,12 @@ pub(super) fn tidal_figure(
         ("edges", "edges", edges, edges_every_term),
     ] {
         text.push(
-            RegeneratedValue::new(format!("text:tidlongi/residual/{name}_arcmin"), level, "arcmin")
-                .because_between(every_term, cause(part, level, every_term)),
+            RegeneratedValue::new(
+                format!("text:tidlongi/residual/{name}_arcmin"),
+                level,
+                Unit::Arcmin,
+            )
+            .because_between(every_term, cause(part, level, every_term)),
         );
     }
     text.beyond_paper("text:tidlongi/residual_every_term/");
@@ -155,7 +160,7 @@ pub(super) fn tidal_figure(
         text.push(RegeneratedValue::new(
             format!("text:tidlongi/{name}_arcmin"),
             value,
-            "arcmin",
+            Unit::Arcmin,
         ));
     }
     text.table = Some(TableRows {
@@ -200,10 +205,10 @@ pub fn mean_motion_on_span(
         if t < start || t > end {
             continue;
         }
-        let elements = cartesian_to_elements(&body_state(state, body), mu).map_err(|e| {
-            RotationSectionError::Ephemeris {
+        let elements = cartesian_to_elements(&body_state(state, body), mu).map_err(|source| {
+            RotationSectionError::Elements {
                 body: body.name(),
-                message: e.to_string(),
+                source,
             }
         })?;
         times.push(t / DAYS_PER_JULIAN_YEAR);
@@ -241,7 +246,7 @@ pub(super) fn mean_motion_table(
             art.push(RegeneratedValue::new(
                 format!("tab:meanmotion/{}/{}", body.name(), span_label(span)),
                 n,
-                "rad/y",
+                Unit::RadPerYear,
             ));
             row.push(format!("{n:.5} ± {sigma:.3e}"));
         }
@@ -391,17 +396,17 @@ pub(super) fn physical_libration_artifacts(
             table.push(RegeneratedValue::new(
                 format!("tab:forlongi/{name}/frequency_{label}"),
                 l.frequency_rad_per_year,
-                "rad/y",
+                Unit::RadPerYear,
             ));
             table.push(RegeneratedValue::new(
                 format!("tab:forlongi/{name}/amplitude_{label}"),
                 l.amplitude_deg,
-                "deg",
+                Unit::Deg,
             ));
             spins.push(RegeneratedValue::new(
                 format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"),
                 l.mean_spin_rad_per_year,
-                "rad/y",
+                Unit::RadPerYear,
             ));
             row.push(format!("{:.4}", l.frequency_rad_per_year));
             row.push(format!(

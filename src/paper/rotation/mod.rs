@@ -74,8 +74,16 @@ pub enum RotationSectionError {
     },
     #[error("orbital summary: {0}")]
     Orbital(#[from] OrbitalAnalysisError),
-    #[error("{body}: ephemeris: {message}")]
-    Ephemeris { body: &'static str, message: String },
+    #[error("{body}: ephemeris: {source}")]
+    Ephemeris {
+        body: &'static str,
+        source: crate::ephemeris::spline::SplineError,
+    },
+    #[error("{body}: ephemeris: {source}")]
+    Elements {
+        body: &'static str,
+        source: crate::elements::ElementsError,
+    },
     #[error("rotation setup: `{setting}` = {value} is invalid: {reason}")]
     Setup {
         setting: &'static str,
@@ -174,10 +182,8 @@ fn body_setting(
         summary.inclination_at_j2000_rad[b],
     )
     .map_err(|source| RotationSectionError::Equilibrium { body: name, source })?;
-    let orbit = SplineOrbit::from_ephemeris(eph, body).map_err(|e| RotationSectionError::Ephemeris {
-        body: name,
-        message: e.to_string(),
-    })?;
+    let orbit = SplineOrbit::from_ephemeris(eph, body)
+        .map_err(|source| RotationSectionError::Ephemeris { body: name, source })?;
     Ok((model, target, orbit))
 }
 

@@ -5,6 +5,7 @@
 //! residuals `tab:err`; the free periods `tab:freqlib`.
 
 use super::*;
+use crate::units::Unit;
 
 // ---------------------------------------------------------------------------------------
 // Frequency analyses of the output variables
@@ -158,7 +159,7 @@ pub(super) fn term_table_artifact(
     section: Section,
     names: &[&str],
     terms: &[NamedTerm],
-    amplitude_unit: &str,
+    amplitude_unit: Unit,
 ) -> Artifact {
     let mut art = Artifact::new(label, title, section);
     let mut seen = std::collections::BTreeSet::new();
@@ -190,12 +191,12 @@ pub(super) fn term_table_artifact(
             art.push(RegeneratedValue::new(
                 format!("{label}/{combo}/phase"),
                 t.phase_deg,
-                "deg",
+                Unit::Deg,
             ));
             art.push(RegeneratedValue::new(
                 format!("{label}/{combo}/period"),
                 t.period_days,
-                "d",
+                Unit::Day,
             ));
         }
     }
@@ -294,7 +295,7 @@ pub(super) fn body_term_tables(
         Section::Rotation,
         &longi_names,
         &psi_terms,
-        "deg",
+        Unit::Deg,
     );
     let e_at_j2000 = summary.eccentricity_at_j2000[crate::ephemeris::nbody::body_index(body)];
     for v in longi_table
@@ -316,7 +317,7 @@ pub(super) fn body_term_tables(
             Section::Rotation,
             &lati_names,
             &eta_terms,
-            "arcsec",
+            Unit::Arcsec,
         ),
         term_table_artifact(
             wobble,
@@ -324,7 +325,7 @@ pub(super) fn body_term_tables(
             Section::Supplemental,
             &wobble_names,
             &q_terms,
-            "m",
+            Unit::M,
         ),
     ];
     for a in arts.iter_mut() {
@@ -372,7 +373,7 @@ pub(super) fn obliquity_table(
                 art.push(RegeneratedValue::new(
                     format!("tab:obli2/{combo}/{}", body.name()),
                     t.amplitude,
-                    "arcsec",
+                    Unit::Arcsec,
                 ));
                 if t.period_days.is_finite() {
                     periods.entry(combo).or_insert(t.period_days);
@@ -384,7 +385,7 @@ pub(super) fn obliquity_table(
         art.push(RegeneratedValue::new(
             format!("tab:obli2/{combo}/period"),
             period,
-            "d",
+            Unit::Day,
         ));
     }
     art.table = Some(TableRows {
@@ -414,7 +415,7 @@ pub(super) fn obliquity_slope_artifact(spectra: &[OutputSpectra; 2]) -> Artifact
     art.push(RegeneratedValue::new(
         "text:obliquity/slope_removed/arcsec_per_year",
         spectra[0].obliquity_slope_arcsec_per_year,
-        "arcsec/y",
+        Unit::ArcsecPerYear,
     ));
     art.table = Some(TableRows {
         header: vec!["body".into(), "slope of ε (arcsec/y)".into()],
@@ -479,7 +480,7 @@ pub(super) fn residuals_at_printed_length(
 /// analysis, and the printed table (label, rows) its representation is cut to.
 struct ErrorSignal<'a> {
     variable: &'static str,
-    unit: &'static str,
+    unit: Unit,
     values: &'a [f64],
     spectrum: &'a Spectrum,
     slope_per_year: f64,
@@ -521,7 +522,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
         let signals = [
             ErrorSignal {
                 variable: "psi",
-                unit: "deg",
+                unit: Unit::Deg,
                 values: &psi,
                 spectrum: &spec.tidal_libration_deg,
                 slope_per_year: 0.0,
@@ -530,7 +531,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             },
             ErrorSignal {
                 variable: "eta",
-                unit: "arcsec",
+                unit: Unit::Arcsec,
                 values: &eta,
                 spectrum: &spec.latitudinal_libration_arcsec,
                 slope_per_year: 0.0,
@@ -539,7 +540,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             },
             ErrorSignal {
                 variable: "epsilon",
-                unit: "arcsec",
+                unit: Unit::Arcsec,
                 values: &epsilon,
                 spectrum: &spec.obliquity_arcsec,
                 slope_per_year: spec.obliquity_slope_arcsec_per_year,
@@ -630,7 +631,7 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
             art.push(RegeneratedValue::new(
                 format!("tab:freqlib/{mode}/{}", run.body.name()),
                 period,
-                "d",
+                Unit::Day,
             ));
             row.push(format!("{period:.5}"));
         }

@@ -3,6 +3,7 @@
 //! and the mean obliquities of the numerical runs).
 
 use super::*;
+use crate::units::Unit;
 
 /// The Cassini states of one satellite from its regenerated orbit (appendix "The Cassini
 /// states").
@@ -119,16 +120,20 @@ pub fn cassini_states_artifact(
         let far_states_reach = ALPHA_REACH / c.precession_ratio.abs() / std::f64::consts::FRAC_PI_2;
         let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
         art.push(
-            RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, "y^-1")
+            RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, Unit::PerYear)
                 .because(ALPHA_REACH, alpha_reason.clone()),
         );
         art.push(
-            RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, "1")
+            RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, Unit::One)
                 .because(ALPHA_REACH, alpha_reason),
         );
         art.push(
-            RegeneratedValue::new(key("alpha_over_Omegadot_crit"), c.critical_ratio_signed, "1")
-                .because(INCLINATION_REACH, inclination_reason.clone()),
+            RegeneratedValue::new(
+                key("alpha_over_Omegadot_crit"),
+                c.critical_ratio_signed,
+                Unit::One,
+            )
+            .because(INCLINATION_REACH, inclination_reason.clone()),
         );
         let state1 = c.states.state1_rad.ok_or(AnalyticError::Numerical {
             routine: "cassini_states_artifact",
@@ -139,19 +144,23 @@ pub fn cassini_states_artifact(
             reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 4"),
         })?;
         art.push(
-            RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, "arcsec")
+            RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, Unit::Arcsec)
                 .because(INCLINATION_REACH, inclination_reason),
         );
         art.push(
-            RegeneratedValue::new(key("Cassini State 2"), c.states.state2_rad * DEG_PER_RAD, "deg")
+            RegeneratedValue::new(
+                key("Cassini State 2"),
+                c.states.state2_rad * DEG_PER_RAD,
+                Unit::Deg,
+            )
+            .because(far_states_reach, far_states_reason),
+        );
+        art.push(
+            RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), Unit::Deg)
                 .because(far_states_reach, far_states_reason),
         );
         art.push(
-            RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), "deg")
-                .because(far_states_reach, far_states_reason),
-        );
-        art.push(
-            RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, "deg")
+            RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, Unit::Deg)
                 .because(far_states_reach, far_states_reason),
         );
         match numerical_of(numerical, body) {
@@ -159,14 +168,11 @@ pub fn cassini_states_artifact(
                 art.push(RegeneratedValue::new(
                     key("Numerical simulations"),
                     r.mean_obliquity_arcsec,
-                    "arcsec",
+                    Unit::Arcsec,
                 ));
             }
             None => {
-                art.owe(
-                    key("Numerical simulations"),
-                    numerical_owed_reason(numerical.err().unwrap_or_default()),
-                );
+                art.owe(key("Numerical simulations"), numerical_owed_reason(numerical));
             }
         }
         results.push((

@@ -3,6 +3,7 @@
 //! `equ:tv` and `equ:tv2`.
 
 use super::*;
+use crate::units::Unit;
 
 /// Steps per forcing period of the RK4 monodromy integration of the Floquet analysis (its
 /// periods change by less than 1e-8 between 500 and 1000 steps, see `rotation::linear`).
@@ -107,29 +108,29 @@ pub fn free_periods_artifact(
         art.push(RegeneratedValue::new(
             key("T_u", "Analytical 1"),
             p.t_u_equ_omegu_days,
-            "d",
+            Unit::Day,
         ));
         art.push(
-            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, "d").because(ALPHA_REACH, format!(
+            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, Unit::Day).because(ALPHA_REACH, format!(
                 "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
                 cassini_states_of(params, body, orbit)?.alpha_rad_per_year
             )),
         );
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
             art.push(
-                RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], "d")
+                RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], Unit::Day)
                     .because(HS_LINEARISATION_REACH, hs_reason),
             );
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
             (Some(days), Some(t_v2)) => {
                 for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-                    art.push(RegeneratedValue::new(key(row, "Numerical"), days[m], "d"));
+                    art.push(RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day));
                 }
-                art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, "d"));
+                art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, Unit::Day));
             }
             _ => {
-                let reason = numerical_owed_reason(numerical.err().unwrap_or_default());
+                let reason = numerical_owed_reason(numerical);
                 for row in ["T_u", "T_v", "T_w"] {
                     art.owe(key(row, "Numerical"), reason.clone());
                 }

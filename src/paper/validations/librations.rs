@@ -2,6 +2,7 @@
 //! `equ:libtid` with the numerical and the analytical T_u, beside the amplitudes of the runs.
 
 use super::*;
+use crate::units::Unit;
 
 /// Relative change of the free period T_u used to show the sensitivity of γ near the secondary
 /// resonance (3e-4, i.e. 0.03 %).
@@ -108,7 +109,7 @@ pub fn libration_amplitudes_artifact(
             RegeneratedValue::new(
                 key("gamma", "Analytical 2"),
                 l.gamma_equ_omegu_rad * DEG_PER_RAD,
-                "deg",
+                Unit::Deg,
             )
             .because(e_reach, e_reason.clone()),
         );
@@ -116,7 +117,7 @@ pub fn libration_amplitudes_artifact(
             RegeneratedValue::new(
                 key("psi", "Analytical 2"),
                 l.psi_equ_omegu_rad * DEG_PER_RAD,
-                "deg",
+                Unit::Deg,
             )
             .because(e_reach, e_reason.clone()),
         );
@@ -142,26 +143,26 @@ pub fn libration_amplitudes_artifact(
                     "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
                 );
                 art.push(
-                    RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, "deg")
+                    RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, Unit::Deg)
                         .because(t_u_reach, reason.clone()),
                 );
                 art.push(
-                    RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, "deg")
+                    RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, Unit::Deg)
                         .because(t_u_reach, reason),
                 );
                 art.push(RegeneratedValue::new(
                     key("gamma", "Numerical"),
                     gn * DEG_PER_RAD,
-                    "deg",
+                    Unit::Deg,
                 ));
                 art.push(RegeneratedValue::new(
                     key("psi", "Numerical"),
                     pn * DEG_PER_RAD,
-                    "deg",
+                    Unit::Deg,
                 ));
             }
             _ => {
-                let reason = numerical_owed_reason(numerical.err().unwrap_or_default());
+                let reason = numerical_owed_reason(numerical);
                 for row in ["gamma", "psi"] {
                     art.owe(key(row, "Numerical"), reason.clone());
                     art.owe(

@@ -53,8 +53,12 @@ pub enum ValidationError {
     #[error("orbital summary: {0}")]
     Orbital(#[from] OrbitalAnalysisError),
     /// A numerical rotation run (the beyond-paper points of `fig:errepime`) failed.
-    #[error("numerical rotation run at (B − A)/C = {b_minus_a_over_c}: {reason}")]
-    RotationRun { b_minus_a_over_c: f64, reason: String },
+    #[error("numerical rotation run at (B − A)/C = {b_minus_a_over_c}: {source}")]
+    RotationRun {
+        b_minus_a_over_c: f64,
+        #[source]
+        source: RotationRunFailure,
+    },
     /// An orbital input is not a finite number of the expected sign.
     #[error("orbital input `{parameter}` of {body} = {value} is invalid: {reason}")]
     InvalidOrbit {
@@ -63,6 +67,26 @@ pub enum ValidationError {
         value: f64,
         reason: &'static str,
     },
+}
+
+/// What failed in a numerical rotation run of `fig:errepime` ([`ValidationError::RotationRun`]).
+#[derive(Debug, thiserror::Error)]
+pub enum RotationRunFailure {
+    /// The rotation model of the varied parameters.
+    #[error("{0}")]
+    Model(#[from] crate::rotation::hamiltonian::RotationError),
+    /// The model has no Saturn field to set the orbit radius with.
+    #[error("the model has no Saturn field")]
+    NoSaturnField,
+    /// The circular precessing orbit of the mean motion.
+    #[error("{0}")]
+    Orbit(#[from] LinearError),
+    /// The damped initial conditions or the final run.
+    #[error("{0}")]
+    Run(#[from] crate::paper::full_model_run::FullModelRunError),
+    /// The physical libration of the run.
+    #[error("{0}")]
+    Libration(#[from] crate::rotation::outputs::OutputError),
 }
 
 /// The orbital quantities of one satellite that the analytical formulas take (regenerated in
@@ -179,8 +203,10 @@ impl OrbitInputs {
     }
 }
 
-/// The numerical rotation results of section 3, or the reason they are not available.
-pub type NumericalRotation<'a> = Result<&'a RotationSummary, &'a str>;
+/// The numerical rotation results of section 3, or the error that kept them from being
+/// computed (its cause chain, [`crate::error_chain::cause_line`], is the reason of the owed
+/// numerical cells).
+pub type NumericalRotation<'a> = Result<&'a RotationSummary, &'a (dyn std::error::Error + 'static)>;
 
 /// The numerical results of one body, if available.
 fn numerical_of<'a>(numerical: NumericalRotation<'a>, body: Body) -> Option<&'a BodyRotationSummary> {
@@ -198,8 +224,13 @@ fn cell(value: f64, decimals: usize) -> String {
     format!("{value:.decimals$}")
 }
 
-/// Text of the "owed" reason of a numerical cell.
-fn numerical_owed_reason(reason: &str) -> String {
+/// Text of the "owed" reason of a numerical cell: the cause chain of the error that kept the
+/// numerical results from being computed.
+pub(crate) fn numerical_owed_reason(numerical: NumericalRotation) -> String {
+    let reason = numerical
+        .err()
+        .map(crate::error_chain::cause_line)
+        .unwrap_or_default();
     format!("needs the numerical rotation results of section 3, not available: {reason}")
 }
 
