@@ -46,6 +46,14 @@ pub enum CompareError {
     Key { artifact: String, source: key::KeyError },
     #[error(transparent)]
     Policy(#[from] PolicyError),
+    /// A `phase_modulated` declaration of the policy cannot be checked.
+    #[error("tolerance policy {path}: rule `{rule}`")]
+    PhaseModulated {
+        path: PathBuf,
+        rule: String,
+        #[source]
+        source: consistency::SidebandError,
+    },
 }
 
 /// The default place of the policy: `tolerances.toml` beside the published directory.
@@ -115,7 +123,7 @@ impl<'a> Reference<'a> {
         }
         for declared in &policy.phase_modulated {
             let flagged = consistency::sideband_sign_checks(published, declared).map_err(|source| {
-                PolicyError::PhaseModulated {
+                CompareError::PhaseModulated {
                     path: policy.path.clone(),
                     rule: format!("phase_modulated {}", declared.tables.join(", ")),
                     source,

@@ -33,13 +33,6 @@ pub enum PolicyError {
         rule: String,
         message: String,
     },
-    #[error("tolerance policy {path}: rule `{rule}`")]
-    PhaseModulated {
-        path: PathBuf,
-        rule: String,
-        #[source]
-        source: super::consistency::SidebandError,
-    },
     #[error("tolerance policy {path}: no rule judges the published value `{key}` (every value needs one)")]
     Unjudged { path: PathBuf, key: String },
     #[error("tolerance policy {path}: rule `{rule}` names key `{key}`, which is not published")]

@@ -136,6 +136,8 @@ pub enum ReportError {
     Render(#[from] render::RenderError),
     #[error(transparent)]
     Output(#[from] output::OutputError),
+    #[error(transparent)]
+    Transaction(#[from] output::TransactionError),
 }
 
 /// Wall time of one step of the run.

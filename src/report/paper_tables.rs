@@ -254,7 +254,7 @@ fn tooltip(row: &ComparisonRow, printed: &str) -> String {
         row.tolerance, row.rule, row.class
     ));
     lines.push(format!("status {}", row.status.as_str()));
-    let reason = super::render::reason_text(row);
+    let reason = reason_text(row);
     if !reason.is_empty() {
         lines.push(reason);
     }
@@ -418,7 +418,7 @@ fn common_missing_reason(
         rows_by_key
             .get(&v.key)
             .filter(|r| r.status == Status::Missing)
-            .map(|r| super::render::reason_text(r))
+            .map(|r| reason_text(r))
     });
     let first = reasons.next()??;
     reasons
@@ -467,6 +467,17 @@ fn text_passage_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide: false,
+    }
+}
+
+/// The text of a row's reason and print inconsistency, for display.
+pub fn reason_text(row: &ComparisonRow) -> String {
+    let reason = row.reason.as_ref().map(|r| r.text().to_string());
+    match (reason, &row.print_inconsistency) {
+        (Some(r), Some(p)) if !r.contains(p.as_str()) => format!("{r} ({p})"),
+        (Some(r), _) => r,
+        (None, Some(p)) => p.clone(),
+        (None, None) => String::new(),
     }
 }
 

@@ -10,6 +10,7 @@
 use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
+pub use super::paper_tables::reason_text;
 use super::paper_tables::{paper_table_view, printed_text, PaperTableView, TableCounts};
 use super::plots::{self, PlotError};
 use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
@@ -46,6 +47,8 @@ pub enum RenderError {
     Plot(#[from] PlotError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Transaction(#[from] super::output::TransactionError),
 }
 
 /// What became of `paper.pdf`.
@@ -222,17 +225,6 @@ pub struct ReportView {
     pub ledger: Vec<LedgerView>,
     pub table_count: usize,
     pub figure_count: usize,
-}
-
-/// The text of a row's reason and print inconsistency, for display.
-pub fn reason_text(row: &ComparisonRow) -> String {
-    let reason = row.reason.as_ref().map(|r| r.text().to_string());
-    match (reason, &row.print_inconsistency) {
-        (Some(r), Some(p)) if !r.contains(p.as_str()) => format!("{r} ({p})"),
-        (Some(r), _) => r,
-        (None, Some(p)) => p.clone(),
-        (None, None) => String::new(),
-    }
 }
 
 /// The section a label is shown in: the artifact's, else the catalog's, else supplemental.

@@ -19,14 +19,12 @@
 //! two renames, the old report kept under `.<name>.old-<pid>-<n>` until the new one is in place;
 //! a run killed between them leaves no `<name>`, and the next run puts the old one back first.
 
-use super::output::OutputError;
 use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
-/// Failures of the transaction itself (locking, swapping); file writes are
-/// [`OutputError::Write`].
+/// Failures of the transaction: locking, writing the staged files, swapping.
 #[derive(Debug, thiserror::Error)]
 pub enum TransactionError {
     /// Another run holds the lock of this report directory.
@@ -42,6 +40,9 @@ pub enum TransactionError {
     /// The report path exists and is not a directory.
     #[error("report directory {path} exists and is not a directory")]
     NotADirectory { path: PathBuf },
+    /// A staged file or directory could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write { path: PathBuf, source: std::io::Error },
     /// The staged report could not be moved into place (the previous report is unchanged).
     #[error("cannot move the new report {staging} into place at {out}: {source}")]
     Swap {
@@ -186,18 +187,17 @@ fn carry_over(from: &Path, to: &Path, relative: &Path, skip: &dyn Fn(&Path) -> b
 impl ReportTransaction {
     /// Starts a report in `out_dir`: takes its lock (refusing when another run holds it),
     /// removes leftovers of dead runs, and creates the staging folder beside it.
-    pub fn begin(out_dir: &Path) -> Result<Self, OutputError> {
+    pub fn begin(out_dir: &Path) -> Result<Self, TransactionError> {
         let write_error = |path: &Path| {
             let path = path.to_path_buf();
-            move |source| OutputError::Write { path, source }
+            move |source| TransactionError::Write { path, source }
         };
         let target = match std::fs::canonicalize(out_dir) {
             Ok(real) if real.is_dir() => real,
             Ok(_) => {
                 return Err(TransactionError::NotADirectory {
                     path: out_dir.to_path_buf(),
-                }
-                .into())
+                })
             }
             Err(_) => out_dir.to_path_buf(),
         };
@@ -326,11 +326,11 @@ impl ReportTransaction {
 
     /// The staging path of `relative` (parent directories created), for writers that need a
     /// path (the PNG encoder). The file becomes part of the report at commit.
-    pub fn staged_path(&mut self, relative: impl AsRef<Path>) -> Result<PathBuf, OutputError> {
+    pub fn staged_path(&mut self, relative: impl AsRef<Path>) -> Result<PathBuf, TransactionError> {
         let relative = relative.as_ref().to_path_buf();
         let path = self.staging_dir.join(&relative);
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|source| OutputError::Write {
+            std::fs::create_dir_all(parent).map_err(|source| TransactionError::Write {
                 path: parent.to_path_buf(),
                 source,
             })?;
@@ -340,15 +340,19 @@ impl ReportTransaction {
     }
 
     /// Stages `bytes` as the file `relative` of the report.
-    pub fn write(&mut self, relative: impl AsRef<Path>, bytes: impl AsRef<[u8]>) -> Result<(), OutputError> {
+    pub fn write(
+        &mut self,
+        relative: impl AsRef<Path>,
+        bytes: impl AsRef<[u8]>,
+    ) -> Result<(), TransactionError> {
         let path = self.staged_path(relative)?;
-        std::fs::write(&path, bytes).map_err(|source| OutputError::Write { path, source })
+        std::fs::write(&path, bytes).map_err(|source| TransactionError::Write { path, source })
     }
 
     /// Makes the staged report the report: carries the previous report's unmanaged files over,
     /// swaps the staging folder in with one rename, removes the previous generation, and
     /// returns the relative paths written, sorted. On error the previous report is unchanged.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, TransactionError> {
         let staged = &self.staged;
         let skip = |rel: &Path| {
             let top_level_staging = rel.parent() == Some(Path::new(""))
@@ -356,7 +360,7 @@ impl ReportTransaction {
             top_level_staging || is_managed(rel) || staged.contains(rel)
         };
         carry_over(&self.target, &self.staging_dir, Path::new(""), &skip).map_err(|source| {
-            OutputError::Write {
+            TransactionError::Write {
                 path: self.staging_dir.clone(),
                 source,
             }
@@ -382,7 +386,7 @@ impl ReportTransaction {
             std::fs::rename(&self.target, &old).map_err(swap_error)?;
             if let Err(e) = std::fs::rename(&self.staging_dir, &self.target) {
                 let _ = std::fs::rename(&old, &self.target);
-                return Err(swap_error(e).into());
+                return Err(swap_error(e));
             }
             let _ = std::fs::remove_dir_all(&old);
         }
