@@ -99,10 +99,10 @@ pub enum EphemerisSourceError {
         path.display()
     )]
     SpkFeatureMissing { path: PathBuf },
-    /// The SPK reader failed.
+    /// The SPK reader failed (boxed: the reader's error is large).
     #[cfg(feature = "spk")]
     #[error(transparent)]
-    Spk(#[from] crate::ephemeris_io::spk::SpkError),
+    Spk(Box<crate::ephemeris_io::spk::SpkError>),
     /// The read tables could not be turned into a sampled ephemeris.
     #[error("{origin}: the tables do not form one ephemeris")]
     Conversion {
@@ -272,7 +272,8 @@ pub fn cached_builtin_ephemeris(
 #[cfg(feature = "spk")]
 pub fn spk_ephemeris(path: &Path) -> Result<SampledEphemeris, EphemerisSourceError> {
     use crate::ephemeris_io::spk::{read_spk_janus_epimetheus, UniformSampling};
-    let tables = read_spk_janus_epimetheus(&[path.to_path_buf()], &UniformSampling::hourly_1950_to_2050())?;
+    let tables = read_spk_janus_epimetheus(&[path.to_path_buf()], &UniformSampling::hourly_1950_to_2050())
+        .map_err(|e| EphemerisSourceError::Spk(Box::new(e)))?;
     crate::ephemeris_io::to_sampled_ephemeris(&tables).map_err(|source| EphemerisSourceError::Conversion {
         origin: format!("spk:{}", path.display()),
         source,
