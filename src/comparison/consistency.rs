@@ -409,8 +409,17 @@ pub fn secular_exchange_checks(
             .ok_or_else(|| format!("`{key}` is not published"))
     };
     let mass_ratio = get(&declared.mass_ratio)?.value;
-    let values = [get(&declared.values[0])?.value, get(&declared.values[1])?.value];
+    let value_cells = [get(&declared.values[0])?, get(&declared.values[1])?];
     let slope_cells = [get(&declared.slopes[0])?, get(&declared.slopes[1])?];
+    for pair in [value_cells, slope_cells] {
+        if pair[0].unit != pair[1].unit {
+            return Err(format!(
+                "`{}` ({}) and `{}` ({}) must share a unit",
+                pair[0].key, pair[0].unit, pair[1].key, pair[1].unit
+            ));
+        }
+    }
+    let values = [value_cells[0].value, value_cells[1].value];
     let slopes = [slope_cells[0].value, slope_cells[1].value];
     if values.iter().chain(&slopes).any(|v| *v == 0.0) || mass_ratio <= 0.0 {
         return Err("the exchange law needs a positive mass ratio and non-zero values and slopes".into());
