@@ -275,6 +275,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         text: "an input differs by 2 %".into(),
         covers_rel: 2.0 * rel,
         other_reading_ratio: None,
+        free_libration: None,
     };
     let explained = judged(
         &published,
@@ -296,6 +297,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         text: "an input differs by 0.1 %".into(),
         covers_rel: 0.5 * rel,
         other_reading_ratio: None,
+        free_libration: None,
     };
     let uncovered = judged(
         &published,
@@ -378,6 +380,57 @@ fn a_law_broken_by_the_printed_pair_covers_only_values_near_what_the_law_gives()
         "{:?}",
         row.reason
     );
+}
+
+#[test]
+fn a_free_libration_implied_by_the_printed_excursion_covers_only_errors_it_raises_to_the_print() {
+    use janus_epimetheus::paper::artifact::FreeLibrationResponse;
+    use janus_epimetheus::units::Unit;
+    let published = published();
+    let key = "tab:err/Janus:epsilon/error";
+    let printed = published.get(key).unwrap().value;
+    let printed_excursion = published.get("tab:err/Janus:epsilon/amplitude").unwrap().value
+        - published.get("tab:obli2/0,0,0/Janus").unwrap().value;
+    let reason_at = |regenerated: f64, our_excursion: f64, error_per_amplitude: f64| {
+        let explanation = Explanation {
+            text: "a probe run".into(),
+            covers_rel: 0.0,
+            other_reading_ratio: None,
+            free_libration: Some(FreeLibrationResponse {
+                unit: Unit::Arcsec,
+                probe_amplitude: 0.1,
+                excursion: our_excursion,
+                excursion_per_amplitude: 1.0,
+                value_per_amplitude: error_per_amplitude,
+            }),
+        };
+        let rows = judged(
+            &published,
+            &rows_with_one_value(&published, key, regenerated, Some(explanation)),
+        );
+        let row = rows.into_iter().find(|r| r.key.to_string() == key).unwrap();
+        assert_eq!(row.status, Status::Deviates, "{regenerated}");
+        row.reason.unwrap()
+    };
+    // Our excursion 0.06 below the printed one: the print implies a free amplitude A of
+    // printed − 0.06, which brings an error of printed − A (ours) up to the printed error.
+    let amplitude = printed_excursion - 0.06;
+    assert!(amplitude > 0.0);
+    let ours = 0.2 * printed;
+    let reason = reason_at(ours, 0.06, (printed - ours) / amplitude);
+    assert!(
+        matches!(reason, Reason::FreeLibrationInPrint { .. }),
+        "{reason:?}"
+    );
+    // An error that barely answers the free libration stays far from the print: no cause.
+    let reason = reason_at(ours, 0.06, 0.1 * (printed - ours) / amplitude);
+    assert!(matches!(reason, Reason::Unexplained { .. }), "{reason:?}");
+    // One that answers it four times over overshoots the print: no cause either.
+    let reason = reason_at(ours, 0.06, 4.0 * (printed - ours) / amplitude);
+    assert!(matches!(reason, Reason::Unexplained { .. }), "{reason:?}");
+    // Our excursion already as large as the printed one: the print implies no free libration.
+    let reason = reason_at(ours, printed_excursion + 0.01, (printed - ours) / amplitude);
+    assert!(matches!(reason, Reason::Unexplained { .. }), "{reason:?}");
 }
 
 #[test]

@@ -184,6 +184,63 @@ fn obliquity_physical_librations_and_polar_motion() {
     );
 }
 
+/// The probe of `tab:err`: the angular momentum tilted by δK at the start leaves the forced
+/// solution as it is and adds a free libration of the obliquity, at the free period T_v and of
+/// amplitude δK for Janus (the free motion keeps its angular distance from the equilibrium in
+/// the linear regime); the error and the excursion of ε grow with it.
+#[test]
+fn the_free_libration_probe_adds_a_free_line_of_the_tilt_to_the_obliquity() {
+    use janus_epimetheus::naff::{analyse, NaffOptions, Signal};
+    for run in &section().runs {
+        let tilt = run.free_libration_probe.tilt_rad;
+        let times: Vec<f64> = run.outputs.iter().map(|o| o.time_days).collect();
+        let difference: Vec<f64> = run
+            .outputs
+            .iter()
+            .zip(&run.free_libration_probe.obliquity_rad)
+            .map(|(o, probe)| (probe - o.obliquity_rad) / tilt)
+            .collect();
+        let largest = difference.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        let mean = difference.iter().sum::<f64>() / difference.len() as f64;
+        // Four years hold 670 free periods: the line is resolved from its neighbours.
+        let four_years = (4.0 * 365.25 * 8.0) as usize;
+        let spectrum = analyse(
+            &Signal::real_at(&times[..four_years], difference[..four_years].to_vec()).unwrap(),
+            &NaffOptions {
+                max_terms: 3,
+                ..NaffOptions::default()
+            },
+        )
+        .unwrap();
+        let strongest = spectrum.by_amplitude()[0];
+        let period_days = 2.0 * std::f64::consts::PI / strongest.frequency.abs();
+        let name = run.body.name();
+        let free_period = value(&format!("tab:freqlib/T_v/{name}"));
+        println!(
+            "{name}: largest |Δε|/δK {largest:.4}, mean {mean:.2e}, strongest line {period_days:.5} d ({:.3} δK) against T_v {free_period:.5} d",
+            strongest.modulus()
+        );
+        assert!(
+            mean.abs() < 0.02,
+            "{name}: the probe moves the mean obliquity by {mean} δK"
+        );
+        assert!(
+            (period_days / free_period - 1.0).abs() < 5e-3,
+            "{name}: strongest line of Δε at {period_days} d, T_v {free_period} d"
+        );
+        if run.body == Body::Janus {
+            assert!((largest - 1.0).abs() < 0.1, "Janus: largest |Δε| {largest} δK");
+        }
+        for column in ["excursion", "error"] {
+            let ours = value(&format!("tab:err/{name}:epsilon/{column}"));
+            let with_probe = value(&format!(
+                "tab:err/{name}:epsilon/{column}_with_free_libration_probe"
+            ));
+            assert!(with_probe > ours, "{name} {column}: {with_probe} ≤ {ours}");
+        }
+    }
+}
+
 #[test]
 fn bad_settings_are_named_errors() {
     let s = section();

@@ -12,7 +12,7 @@
 //! ours that keeps the law. This module only reads published numbers: it is part of the
 //! comparison, never of a computation.
 
-use super::policy::{PhaseModulated, SecularExchange};
+use super::policy::{FreeLibrationInPrint, PhaseModulated, SecularExchange};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, SeriesKind};
 use crate::units::{convert, Unit, DAYS_PER_JULIAN_YEAR};
 use std::collections::BTreeMap;
@@ -50,6 +50,10 @@ pub enum PrintCheck {
     /// that our ephemeris keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
     /// the printed partner, in the cell's unit.
     BreaksExchangeLaw { implied: f64, text: String },
+    /// Not a misprint: the printed largest value and mean of the signal whose largest error
+    /// this cell is, and their difference `excursion` (in the cell's unit), with which the
+    /// judge weighs a free libration in the paper's run ([`printed_excursion_check`]).
+    PrintedExcursion { excursion: f64, text: String },
 }
 
 impl PrintCheck {
@@ -58,7 +62,9 @@ impl PrintCheck {
     pub fn is_inconsistent(&self) -> bool {
         !matches!(
             self,
-            PrintCheck::Consistent | PrintCheck::BreaksExchangeLaw { .. }
+            PrintCheck::Consistent
+                | PrintCheck::BreaksExchangeLaw { .. }
+                | PrintCheck::PrintedExcursion { .. }
         )
     }
 }
@@ -460,6 +466,50 @@ pub fn secular_exchange_checks(
         ));
     }
     Ok(out)
+}
+
+/// The excursion the paper prints for the signal of a `tab:err` error cell: its printed largest
+/// value minus its printed mean, as a [`PrintCheck::PrintedExcursion`] of the error cell. The
+/// three cells must share a unit. Reads published numbers only.
+pub fn printed_excursion_check(
+    published: &PublishedSet,
+    declared: &FreeLibrationInPrint,
+) -> Result<(String, PrintCheck), String> {
+    let get = |key: &str| {
+        published
+            .get(key)
+            .ok_or_else(|| format!("`{key}` is not published"))
+    };
+    let (error, maximum, mean) = (
+        get(&declared.error)?,
+        get(&declared.maximum)?,
+        get(&declared.mean)?,
+    );
+    for other in [maximum, mean] {
+        if other.unit != error.unit {
+            return Err(format!(
+                "`{}` ({}) and `{}` ({}) must share a unit",
+                other.key, other.unit, error.key, error.unit
+            ));
+        }
+    }
+    let excursion = maximum.value - mean.value;
+    Ok((
+        error.key.clone(),
+        PrintCheck::PrintedExcursion {
+            excursion,
+            text: format!(
+                "the paper prints the largest value {} {unit} ({}) and the mean {} {unit} ({}): an excursion of {} {unit}; {}",
+                maximum.printed,
+                maximum.key,
+                mean.printed,
+                mean.key,
+                crate::units::format_number(excursion),
+                declared.reason,
+                unit = error.unit,
+            ),
+        },
+    ))
 }
 
 #[cfg(test)]

@@ -142,13 +142,24 @@ pub fn diff_table(changes: &[Change]) -> String {
             .status
             .map_or("beyond paper".to_string(), |s| s.as_str().to_string()),
     };
+    // The key column is as wide as the longest key of its label (at least 52), so that the
+    // columns stay aligned.
+    let key_width = |label: &str| {
+        changes
+            .iter()
+            .filter(|c| c.label() == label)
+            .map(|c| c.key.chars().count())
+            .fold(52, usize::max)
+    };
     let mut out = String::new();
     let mut current = "";
+    let mut width = 52;
     for c in changes {
         if c.label() != current {
             current = c.label();
+            width = key_width(current);
             out.push_str(&format!(
-                "\n{current}\n  {:<52} {:>18} {:>18} {:>14}  status\n",
+                "\n{current}\n  {:<width$} {:>18} {:>18} {:>14}  status\n",
                 "key", "old", "new", "change"
             ));
         }
@@ -159,7 +170,7 @@ pub fn diff_table(changes: &[Change]) -> String {
             format!("{old_status} → {new_status}")
         };
         out.push_str(&format!(
-            "  {:<52} {:>18} {:>18} {:>14}  {status_text}\n",
+            "  {:<width$} {:>18} {:>18} {:>14}  {status_text}\n",
             c.key,
             number(c.old.as_ref().and_then(|e| e.value)),
             number(c.new.as_ref().and_then(|e| e.value)),

@@ -53,6 +53,10 @@ pub enum Reason {
     /// The printed cell and its printed partner break a law of the two-satellite problem that
     /// our model keeps; ours is within tolerance of the value the law gives from the partner.
     PublishedBreaksLaw { text: String },
+    /// The printed error of a representation holds a free libration that the paper's printed
+    /// excursion of the signal implies and that our damped run does not hold; with that free
+    /// libration added (at the response our section measured), ours is within tolerance.
+    FreeLibrationInPrint { text: String },
     /// Only the sign differs (a table without phases): the modulus is within tolerance.
     SignOnly { text: String },
     /// Outside tolerance, and no written cause accounts for the deviation.
@@ -69,6 +73,7 @@ impl Reason {
             Reason::Written { text, .. }
             | Reason::PrintInconsistency { text }
             | Reason::PublishedBreaksLaw { text }
+            | Reason::FreeLibrationInPrint { text }
             | Reason::SignOnly { text }
             | Reason::Unexplained { text }
             | Reason::NotRegenerated { text } => text,
@@ -168,7 +173,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
                 wrap_deg(*implied_deg)
             )),
             PrintCheck::Contradicts { text, .. } | PrintCheck::SidebandSigns { text } => Some(text.clone()),
-            PrintCheck::BreaksExchangeLaw { .. } => None,
+            PrintCheck::BreaksExchangeLaw { .. } | PrintCheck::PrintedExcursion { .. } => None,
         },
         explanation: None,
     }
@@ -189,6 +194,35 @@ fn law_implied_accepts(cell: &Cell<'_>, value: f64) -> Option<(f64, String)> {
         }
         _ => None,
     }
+}
+
+/// The cause of a deviating error cell whose printed excursion implies a free libration: the
+/// free amplitude A that brings our excursion to the printed one (through the response our
+/// section measured), and ours with A added, when that is within the cell's tolerance.
+fn free_libration_accepts(cell: &Cell<'_>, value: f64, explanation: Option<&Explanation>) -> Option<String> {
+    let PrintCheck::PrintedExcursion { excursion, text } = cell.print_check else {
+        return None;
+    };
+    let response = explanation?.free_libration?;
+    let unit = cell.published.unit;
+    let in_published_unit = |x: f64| crate::units::convert(x, response.unit, unit);
+    let amplitude =
+        response.amplitude_for_excursion(crate::units::convert(*excursion, unit, response.unit)?)?;
+    let with_free = value + in_published_unit(response.value_per_amplitude * amplitude)?;
+    cell.tolerance
+        .accepts_distance(cell.published.value, with_free - cell.published.value)
+        .then(|| {
+            format!(
+                "{text}. Our excursion is {:.4} {ru}; a free libration of {:.4} {ru} would raise it to the printed one (at the measured {:.3} per unit of free amplitude) and our error, at {:.3} per unit, to {:.4} {unit}, within tolerance of the printed {} {unit}: the printed error holds a free libration that our damped run leaves out.",
+                response.excursion,
+                amplitude,
+                response.excursion_per_amplitude,
+                response.value_per_amplitude,
+                with_free,
+                cell.published.printed,
+                ru = response.unit,
+            )
+        })
 }
 
 /// The one judgement (see the module header).
@@ -273,18 +307,20 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         }
     }
     let law = law_implied_accepts(cell, value);
-    row.reason = Some(match (explanation, law) {
-        (Some(e), _) if e.covers(value, p.value, relative) => Reason::Written {
+    let free_libration = free_libration_accepts(cell, value, explanation);
+    row.reason = Some(match (explanation, law, free_libration) {
+        (Some(e), _, _) if e.covers(value, p.value, relative) => Reason::Written {
             text: e.text.clone(),
             covers_rel: e.covers_rel,
         },
-        (_, Some((implied, text))) => Reason::PublishedBreaksLaw {
+        (_, None, Some(text)) => Reason::FreeLibrationInPrint { text },
+        (_, Some((implied, text)), _) => Reason::PublishedBreaksLaw {
             text: format!(
                 "{text}. Ours is {} from that value, within tolerance: the deviation is the printed pair's departure from the law",
                 percent((value - implied) / implied.abs())
             ),
         },
-        (Some(e), None) => Reason::Unexplained {
+        (Some(e), None, None) => Reason::Unexplained {
             text: match e.other_reading_ratio {
                 Some(ratio) => format!(
                     "outside tolerance by {}; the written cause covers a printed value between ours and the other reading, {}, only ({})",
@@ -300,7 +336,7 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
                 ),
             },
         },
-        (None, None) => Reason::Unexplained {
+        (None, None, None) => Reason::Unexplained {
             text: format!("outside tolerance ({} off); no cause written", percent(relative)),
         },
     });

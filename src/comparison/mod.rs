@@ -149,6 +149,19 @@ impl<'a> Reference<'a> {
                 }
             }
         }
+        for declared in &policy.free_librations {
+            let (key, check) =
+                consistency::printed_excursion_check(published, declared).map_err(|message| {
+                    PolicyError::Rule {
+                        path: policy.path.clone(),
+                        rule: format!("free_libration {}", declared.error),
+                        message,
+                    }
+                })?;
+            if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
+                checks.insert(key, check);
+            }
+        }
         Ok(Reference {
             published,
             policy,

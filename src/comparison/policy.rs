@@ -109,6 +109,8 @@ struct PolicyFile {
     phase_modulated: Vec<PhaseModulated>,
     #[serde(rename = "secular_exchange", default)]
     secular_exchanges: Vec<SecularExchange>,
+    #[serde(rename = "free_libration", default)]
+    free_librations: Vec<FreeLibrationInPrint>,
 }
 
 /// Term tables whose lines are sidebands k·φ of carriers phase-modulated by the swaps: the
@@ -143,6 +145,22 @@ pub struct SecularExchange {
     pub reason: String,
 }
 
+/// A largest error of a representation (`tab:err`) that a free libration in the paper's run
+/// may have raised: the paper prints the signal's largest value and its mean, whose difference
+/// (the excursion) a free libration raises too. Used by the excursion check of
+/// [`super::consistency`] and by the judge, with the response our section measures.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeLibrationInPrint {
+    /// Key of the printed largest error.
+    pub error: String,
+    /// Key of the printed largest value of the signal.
+    pub maximum: String,
+    /// Key of the printed mean of the signal (the constant term of its series).
+    pub mean: String,
+    pub reason: String,
+}
+
 /// Two printed cells that hold the same quantity (the paper prints it twice).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -168,6 +186,7 @@ pub struct Policy {
     pub same_quantities: Vec<SameQuantity>,
     pub phase_modulated: Vec<PhaseModulated>,
     pub secular_exchanges: Vec<SecularExchange>,
+    pub free_librations: Vec<FreeLibrationInPrint>,
 }
 
 /// The tolerance a published value is judged with, resolved from its rule.
@@ -284,6 +303,7 @@ impl Policy {
             same_quantities: file.same_quantities,
             phase_modulated: file.phase_modulated,
             secular_exchanges: file.secular_exchanges,
+            free_librations: file.free_librations,
         })
     }
 
@@ -404,12 +424,19 @@ impl Policy {
             })
             .collect();
         let exchanges = exchange_keys.iter().map(|k| ("secular_exchange", &k[..]));
+        let free_keys: Vec<[String; 3]> = self
+            .free_librations
+            .iter()
+            .map(|f| [f.error.clone(), f.maximum.clone(), f.mean.clone()])
+            .collect();
+        let free = free_keys.iter().map(|k| ("free_libration", &k[..]));
         for (rule, keys) in self
             .rules
             .iter()
             .filter_map(|r| r.keys.as_ref().map(|k| (r.id.as_str(), &k[..])))
             .chain(same)
             .chain(exchanges)
+            .chain(free)
         {
             for key in keys {
                 if published.get(key).is_none() {

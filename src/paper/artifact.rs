@@ -82,6 +82,35 @@ pub struct Explanation {
     /// reading over ours. The cause then covers only a printed value between the two.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other_reading_ratio: Option<f64>,
+    /// For the largest error of a representation: how the error and the signal's largest
+    /// excursion respond to a free libration that our run does not hold (measured by a probe
+    /// run). The comparison pairs it with an excursion the paper prints.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub free_libration: Option<FreeLibrationResponse>,
+}
+
+/// How a signal of a rotation run answers a free libration added to it, measured by rerunning
+/// the final run from a start tilted off the equilibrium by `probe_amplitude` (`tab:err`).
+/// All quantities are in `unit`, the unit of the value the response is attached to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FreeLibrationResponse {
+    pub unit: Unit,
+    /// The tilt of the probe, which is the amplitude of the free libration it starts.
+    pub probe_amplitude: f64,
+    /// Largest value of the signal minus its constant term, in our run.
+    pub excursion: f64,
+    /// Secant slope, from our run to the probe run, of the excursion against the free amplitude.
+    pub excursion_per_amplitude: f64,
+    /// Secant slope of the value (the largest error) against the free amplitude.
+    pub value_per_amplitude: f64,
+}
+
+impl FreeLibrationResponse {
+    /// The free amplitude that brings our excursion to `excursion` (same unit), if positive.
+    pub fn amplitude_for_excursion(&self, excursion: f64) -> Option<f64> {
+        let amplitude = (excursion - self.excursion) / self.excursion_per_amplitude;
+        (amplitude.is_finite() && amplitude > 0.0).then_some(amplitude)
+    }
 }
 
 impl Explanation {
@@ -113,6 +142,7 @@ impl RegeneratedValue {
             text: reason.into(),
             covers_rel,
             other_reading_ratio: None,
+            free_libration: None,
         });
         self
     }
@@ -130,7 +160,31 @@ impl RegeneratedValue {
             text: reason.into(),
             covers_rel,
             other_reading_ratio: Some(ratio),
+            free_libration: None,
         });
+        self
+    }
+    /// Attaches the measured response of the value to a free libration (see
+    /// [`FreeLibrationResponse`]) to its explanation; a value without one gets an explanation
+    /// that covers no deviation by itself (`covers_rel` 0).
+    pub fn with_free_libration_response(
+        mut self,
+        response: FreeLibrationResponse,
+        text: impl Into<String>,
+    ) -> Self {
+        let explanation = self.explanation.get_or_insert_with(|| Explanation {
+            text: String::new(),
+            covers_rel: 0.0,
+            other_reading_ratio: None,
+            free_libration: None,
+        });
+        let text = text.into();
+        if explanation.text.is_empty() {
+            explanation.text = text;
+        } else {
+            explanation.text = format!("{} {text}", explanation.text);
+        }
+        explanation.free_libration = Some(response);
         self
     }
 }

@@ -466,6 +466,7 @@ pub fn build_view(
                 Some(Reason::SignOnly { .. }) => "sign only",
                 Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
                 Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
+                Some(Reason::FreeLibrationInPrint { .. }) => "free libration in the print",
                 _ => "unexplained",
             }
             .into(),

@@ -242,6 +242,7 @@ pub(super) fn explain_constant_term(
         text: reason,
         covers_rel,
         other_reading_ratio: None,
+        free_libration: None,
     });
     art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
 }

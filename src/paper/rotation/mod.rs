@@ -13,6 +13,9 @@
 //!   `tab:longiepi`, `tab:latiepi`, `tab:obli2` (after the removal of a fitted slope, as its
 //!   caption says), `tab:wobijan`, `tab:wobiepi`; `tab:err` and `fig:tidlongi` (the residuals of
 //!   the quasi-periodic representation of ψ);
+//! * the free-libration probe of `tab:err`: the final run again from its start with the angular
+//!   momentum tilted by [`FREE_LIBRATION_PROBE_TILT_ARCSEC`], which measures how the error of the
+//!   representation of ε and its excursion answer a free libration that the damped start leaves out;
 //! * `tab:meanmotion` (slopes of the osculating mean longitudes between swaps), the physical
 //!   librations γ on those spans with their fitted mean spins (`fig:forlongi`, `tab:forlongi`).
 //!
@@ -156,6 +159,8 @@ pub struct BodyRotationRuns {
     pub initial_state: [f64; 6],
     /// The output variables of the final run.
     pub outputs: Vec<OutputSample>,
+    /// The obliquity of the free-libration probe at the samples of `outputs`.
+    pub free_libration_probe: FreeLibrationProbe,
     /// Wall-clock seconds of the final pass and of all passes.
     pub final_pass_seconds: f64,
     pub all_passes_seconds: f64,
@@ -241,6 +246,42 @@ pub fn excited_start(naive: [f64; 6]) -> [f64; 6] {
     excited
 }
 
+/// Tilt δK of the angular momentum that starts the free-libration probe (`tab:err`): 0.1″,
+/// small against the mean obliquities (6″ and 11″), so that the free libration it starts stays
+/// in the linear regime, and five times the short-period variations of the obliquity of Janus
+/// (0.02″), so that Janus' response is that of its free line.
+pub const FREE_LIBRATION_PROBE_TILT_ARCSEC: f64 = 0.1;
+
+/// The final run restarted from its initial state with the angular momentum tilted by
+/// [`FREE_LIBRATION_PROBE_TILT_ARCSEC`]: a free libration of the obliquity of that amplitude
+/// on top of the forced solution. How `tab:err` answers a free libration is measured on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeLibrationProbe {
+    pub tilt_rad: f64,
+    /// ε (rad) at the sample times of the final run.
+    pub obliquity_rad: Vec<f64>,
+}
+
+/// `state` (p, P, r, R, ξ_q, η_q) with the angle K between the angular momentum and the
+/// inertial axis e3 raised by `tilt_rad` (R = P(1 − cos K)), the other variables kept: the
+/// angular momentum moved by `tilt_rad` in the plane of e3, that is off its equilibrium by that
+/// angle in the obliquity.
+pub fn momentum_tilted(state: [f64; 6], tilt_rad: f64) -> Result<[f64; 6], RotationSectionError> {
+    let (p_momentum, r_momentum) = (state[1], state[3]);
+    let cos_k = 1.0 - r_momentum / p_momentum;
+    let tilted_k = cos_k.clamp(-1.0, 1.0).acos() + tilt_rad;
+    if !(p_momentum > 0.0 && (0.0..=std::f64::consts::PI).contains(&tilted_k)) {
+        return Err(RotationSectionError::Setup {
+            setting: "free-libration probe tilt (rad)",
+            value: tilt_rad,
+            reason: "the tilted angle K must stay within [0, π] and P must be positive",
+        });
+    }
+    let mut tilted = state;
+    tilted[3] = p_momentum * (1.0 - tilted_k.cos());
+    Ok(tilted)
+}
+
 /// All runs of one body: naive and excited free runs, damped and reverse passes, final run.
 /// `progress(pass, fraction)` is called along the passes.
 pub fn run_body(
@@ -318,6 +359,20 @@ pub fn run_body(
         .map_err(run_error)?;
     let outputs = output_series(&final_pass.times_days, &final_pass.states, &orbit, &polar)
         .map_err(|source| RotationSectionError::Output { body: name, source })?;
+    let probe_tilt_rad = FREE_LIBRATION_PROBE_TILT_ARCSEC / ARCSEC_PER_RAD;
+    let probe_pass = final_run
+        .forward(momentum_tilted(initial_state, probe_tilt_rad)?, |p: Progress| {
+            progress("free-libration probe", p.fraction)
+        })
+        .map_err(run_error)?;
+    let free_libration_probe = FreeLibrationProbe {
+        tilt_rad: probe_tilt_rad,
+        obliquity_rad: output_series(&probe_pass.times_days, &probe_pass.states, &orbit, &polar)
+            .map_err(|source| RotationSectionError::Output { body: name, source })?
+            .iter()
+            .map(|s| s.obliquity_rad)
+            .collect(),
+    };
     let head = naive_run.times_days.len().min(outputs.len());
     let final_psi: Vec<f64> = outputs[..head].iter().map(|s| s.tidal_libration_rad).collect();
     // The free periods: the lines of a run started away from the equilibrium that the final
@@ -370,6 +425,7 @@ pub fn run_body(
         free_amplitudes_final,
         initial_state,
         outputs,
+        free_libration_probe,
         final_pass_seconds: final_pass.elapsed_seconds,
         all_passes_seconds: timer.elapsed().as_secs_f64(),
     })

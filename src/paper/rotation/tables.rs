@@ -5,6 +5,7 @@
 //! residuals `tab:err`; the free periods `tab:freqlib`.
 
 use super::*;
+use crate::paper::artifact::FreeLibrationResponse;
 use crate::units::Unit;
 
 // ---------------------------------------------------------------------------------------
@@ -307,6 +308,7 @@ pub(super) fn body_term_tables(
             text: format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."),
             covers_rel: crate::paper::validations::ECCENTRICITY_REACH,
             other_reading_ratio: None,
+            free_libration: None,
         });
     }
     let mut arts = vec![
@@ -488,6 +490,52 @@ struct ErrorSignal<'a> {
     /// The paper's representation holds terms it found but did not print (tab:obli2's caption:
     /// the node terms of ε), so its error is read against every term analysed.
     more_found_than_printed: bool,
+    /// The signal in the free-libration probe run and the probe's amplitude, where measured.
+    probe: Option<(Vec<f64>, f64)>,
+}
+
+/// Largest value of `values` minus their mean after the removal of `slope_per_year` t.
+fn excursion_above_mean(times_years: &[f64], values: &[f64], slope_per_year: f64) -> f64 {
+    let mean = times_years
+        .iter()
+        .zip(values)
+        .map(|(t, v)| v - slope_per_year * t)
+        .sum::<f64>()
+        / values.len() as f64;
+    values.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - mean
+}
+
+/// The largest error of the representation of `values` as `tab:err` reads it for `signal`:
+/// against every term analysed, or against the series cut to the printed rows.
+fn representation_error(t: &[f64], signal: &ErrorSignal<'_>, values: &[f64]) -> f64 {
+    let (_, count) = signal.printed;
+    let residual = if signal.more_found_than_printed {
+        residuals(t, values, signal.spectrum, signal.slope_per_year)
+    } else {
+        residuals_at_printed_length(t, values, signal.spectrum, signal.slope_per_year, count)
+    };
+    largest_magnitude(&residual)
+}
+
+/// How the error of `tab:err` and the excursion of `signal` answer the free libration of its
+/// probe run (`probe`, started `probe_amplitude` off the equilibrium).
+fn free_libration_response(
+    t: &[f64],
+    signal: &ErrorSignal<'_>,
+    probe: &[f64],
+    probe_amplitude: f64,
+) -> FreeLibrationResponse {
+    let excursion = excursion_above_mean(t, signal.values, signal.slope_per_year);
+    let probe_excursion = excursion_above_mean(t, probe, signal.slope_per_year);
+    FreeLibrationResponse {
+        unit: signal.unit,
+        probe_amplitude,
+        excursion,
+        excursion_per_amplitude: (probe_excursion - excursion) / probe_amplitude,
+        value_per_amplitude: (representation_error(t, signal, probe)
+            - representation_error(t, signal, signal.values))
+            / probe_amplitude,
+    }
 }
 
 /// `tab:err`: maximum amplitude and maximum error of the quasi-periodic representations cut to
@@ -518,6 +566,13 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             .iter()
             .map(|s| s.obliquity_rad * ARCSEC_PER_RAD)
             .collect();
+        let probe_arcsec: Vec<f64> = run
+            .free_libration_probe
+            .obliquity_rad
+            .iter()
+            .map(|e| e * ARCSEC_PER_RAD)
+            .collect();
+        let probe_tilt_arcsec = run.free_libration_probe.tilt_rad * ARCSEC_PER_RAD;
         let rows_printed = PRINTED_OUTPUT_ROWS[run.body as usize];
         let signals = [
             ErrorSignal {
@@ -528,6 +583,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 slope_per_year: 0.0,
                 printed: rows_printed[0],
                 more_found_than_printed: false,
+                probe: None,
             },
             ErrorSignal {
                 variable: "eta",
@@ -537,6 +593,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 slope_per_year: 0.0,
                 printed: rows_printed[1],
                 more_found_than_printed: false,
+                probe: None,
             },
             ErrorSignal {
                 variable: "epsilon",
@@ -546,9 +603,14 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 slope_per_year: spec.obliquity_slope_arcsec_per_year,
                 printed: rows_printed[2],
                 more_found_than_printed: true,
+                probe: Some((probe_arcsec, probe_tilt_arcsec)),
             },
         ];
         for signal in signals {
+            let response = signal
+                .probe
+                .as_ref()
+                .map(|(probe, amplitude)| free_libration_response(&t, &signal, probe, *amplitude));
             let ErrorSignal {
                 variable,
                 unit,
@@ -557,6 +619,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 slope_per_year: slope,
                 printed: (table, count),
                 more_found_than_printed,
+                probe: _,
             } = signal;
             let amplitude = largest_magnitude(values);
             let error_every_term = largest_magnitude(&residuals(&t, values, spectrum, slope));
@@ -585,14 +648,41 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                     format!("the paper compares its errors with the terms {table} prints, so the error is read against those"),
                 )
             };
-            art.push(
+            let mut error_value =
                 RegeneratedValue::new(format!("tab:err/{name}:{variable}/error"), error, unit).because_between(
                     other_reading,
                     format!(
                         "The error depends on the length of the representation: {lengths}; {why}. A reading between the two is this error."
                     ),
-                ),
-            );
+                );
+            if let Some(r) = response {
+                error_value = error_value.with_free_libration_response(
+                    r,
+                    format!(
+                        "A free libration of amplitude A, which the damped start of our run leaves out, adds to the error: measured by a probe run started {a:.2} {unit} off the equilibrium, the largest excursion of ε above its mean grows from {exc:.4} {unit} by {de:.3}·A and the error by {dv:.3}·A.",
+                        a = r.probe_amplitude,
+                        exc = r.excursion,
+                        de = r.excursion_per_amplitude,
+                        dv = r.value_per_amplitude,
+                    ),
+                );
+                for (column, value) in [
+                    ("excursion", r.excursion),
+                    (
+                        "excursion_with_free_libration_probe",
+                        r.excursion + r.excursion_per_amplitude * r.probe_amplitude,
+                    ),
+                    (
+                        "error_with_free_libration_probe",
+                        error + r.value_per_amplitude * r.probe_amplitude,
+                    ),
+                ] {
+                    let key = format!("tab:err/{name}:{variable}/{column}");
+                    art.push(RegeneratedValue::new(key.clone(), value, unit));
+                    art.beyond_paper(key);
+                }
+            }
+            art.push(error_value);
             art.push(RegeneratedValue::new(
                 format!("tab:err/{name}:{variable}/{other_key}"),
                 other_reading,
@@ -616,7 +706,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
         ],
         rows,
     });
-    art.note(format!("Measured on every 3-hour sample of the final runs. Both errors are shown: against each series cut to as many of its largest terms as the paper's table prints (tab:longijan … tab:obli2, whose amplitudes the paper compares the errors with), and against all {TERMS_PER_SIGNAL} terms analysed. The compared error of ψ and η is the first; that of ε the second, since tab:obli2's caption says the analysis found node terms it does not print. The paper read its values off plots."));
+    art.note(format!("Measured on every 3-hour sample of the final runs. Both errors are shown: against each series cut to as many of its largest terms as the paper's table prints (tab:longijan … tab:obli2, whose amplitudes the paper compares the errors with), and against all {TERMS_PER_SIGNAL} terms analysed. The compared error of ψ and η is the first; that of ε the second, since tab:obli2's caption says the analysis found node terms it does not print. The paper read its values off plots. Beyond the paper, for ε: the final run restarted with its angular momentum tilted by {FREE_LIBRATION_PROBE_TILT_ARCSEC}″ (a free libration of that amplitude on the forced solution) gives how the error and the excursion of ε above its mean answer a free libration (the columns *_with_free_libration_probe); the comparison uses it with the excursion the paper prints (data/tolerances.toml, free_libration)."));
     art
 }
 
