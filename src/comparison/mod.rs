@@ -64,6 +64,13 @@ pub fn default_policy_path(published_dir: &Path) -> PathBuf {
         .join("tolerances.toml")
 }
 
+/// Gives `key` the check `check` unless an earlier check already flagged it.
+fn flag_if_consistent(checks: &mut BTreeMap<String, PrintCheck>, key: String, check: PrintCheck) {
+    if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
+        checks.insert(key, check);
+    }
+}
+
 /// What every published value is judged with: its tolerance and its print check.
 #[derive(Debug, Clone)]
 pub struct Reference<'a> {
@@ -130,9 +137,7 @@ impl<'a> Reference<'a> {
                 }
             })?;
             for (key, check) in flagged {
-                if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
-                    checks.insert(key, check);
-                }
+                flag_if_consistent(&mut checks, key, check);
             }
         }
         for declared in &policy.secular_exchanges {
@@ -144,9 +149,7 @@ impl<'a> Reference<'a> {
                 }
             })?;
             for (key, check) in flagged {
-                if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
-                    checks.insert(key, check);
-                }
+                flag_if_consistent(&mut checks, key, check);
             }
         }
         for declared in &policy.free_librations {
@@ -158,9 +161,7 @@ impl<'a> Reference<'a> {
                         message,
                     }
                 })?;
-            if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
-                checks.insert(key, check);
-            }
+            flag_if_consistent(&mut checks, key, check);
         }
         Ok(Reference {
             published,
