@@ -505,36 +505,25 @@ fn excursion_above_mean(times_years: &[f64], values: &[f64], slope_per_year: f64
     values.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - mean
 }
 
-/// The largest error of the representation of `values` as `tab:err` reads it for `signal`:
-/// against every term analysed, or against the series cut to the printed rows.
-fn representation_error(t: &[f64], signal: &ErrorSignal<'_>, values: &[f64]) -> f64 {
-    let (_, count) = signal.printed;
-    let residual = if signal.more_found_than_printed {
-        residuals(t, values, signal.spectrum, signal.slope_per_year)
-    } else {
-        residuals_at_printed_length(t, values, signal.spectrum, signal.slope_per_year, count)
-    };
-    largest_magnitude(&residual)
-}
-
-/// How the error of `tab:err` and the excursion of `signal` answer the free libration of its
-/// probe run (`probe`, started `probe_amplitude` off the equilibrium).
+/// How the largest error of a representation and the excursion of its signal (`values`, with
+/// `slope_per_year` removed for the mean) answer the free libration of the probe run (`probe`,
+/// started `probe_amplitude` off the equilibrium), from our error and the probe's, read alike.
 fn free_libration_response(
     t: &[f64],
-    signal: &ErrorSignal<'_>,
-    probe: &[f64],
-    probe_amplitude: f64,
+    values: &[f64],
+    slope_per_year: f64,
+    unit: Unit,
+    (probe, probe_amplitude): (&[f64], f64),
+    (error, probe_error): (f64, f64),
 ) -> FreeLibrationResponse {
-    let excursion = excursion_above_mean(t, signal.values, signal.slope_per_year);
-    let probe_excursion = excursion_above_mean(t, probe, signal.slope_per_year);
+    let excursion = excursion_above_mean(t, values, slope_per_year);
+    let probe_excursion = excursion_above_mean(t, probe, slope_per_year);
     FreeLibrationResponse {
-        unit: signal.unit,
+        unit,
         probe_amplitude,
         excursion,
         excursion_per_amplitude: (probe_excursion - excursion) / probe_amplitude,
-        value_per_amplitude: (representation_error(t, signal, probe)
-            - representation_error(t, signal, signal.values))
-            / probe_amplitude,
+        value_per_amplitude: (probe_error - error) / probe_amplitude,
     }
 }
 
@@ -607,10 +596,6 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             },
         ];
         for signal in signals {
-            let response = signal
-                .probe
-                .as_ref()
-                .map(|(probe, amplitude)| free_libration_response(&t, &signal, probe, *amplitude));
             let ErrorSignal {
                 variable,
                 unit,
@@ -619,12 +604,14 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 slope_per_year: slope,
                 printed: (table, count),
                 more_found_than_printed,
-                probe: _,
+                probe,
             } = signal;
+            let every_term_of = |v: &[f64]| largest_magnitude(&residuals(&t, v, spectrum, slope));
+            let printed_length_of =
+                |v: &[f64]| largest_magnitude(&residuals_at_printed_length(&t, v, spectrum, slope, count));
             let amplitude = largest_magnitude(values);
-            let error_every_term = largest_magnitude(&residuals(&t, values, spectrum, slope));
-            let error_printed_length =
-                largest_magnitude(&residuals_at_printed_length(&t, values, spectrum, slope, count));
+            let error_every_term = every_term_of(values);
+            let error_printed_length = printed_length_of(values);
             art.push(RegeneratedValue::new(
                 format!("tab:err/{name}:{variable}/amplitude"),
                 amplitude,
@@ -655,6 +642,21 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                         "The error depends on the length of the representation: {lengths}; {why}. A reading between the two is this error."
                     ),
                 );
+            let response = probe.map(|(probe, probe_amplitude)| {
+                let probe_error = if more_found_than_printed {
+                    every_term_of(&probe)
+                } else {
+                    printed_length_of(&probe)
+                };
+                free_libration_response(
+                    &t,
+                    values,
+                    slope,
+                    unit,
+                    (&probe, probe_amplitude),
+                    (error, probe_error),
+                )
+            });
             if let Some(r) = response {
                 error_value = error_value.with_free_libration_response(
                     r,
