@@ -234,6 +234,27 @@ pub struct PaperTableView {
     pub wide: bool,
 }
 
+/// Whether rows named `Body:variable` are printed under one heading per variable (the bodies
+/// alternate while each variable stays together, as in tab:err) rather than per body.
+fn groups_by_variable(row_names: &[String]) -> bool {
+    let pairs: Vec<(&str, &str)> = row_names.iter().filter_map(|n| n.split_once(':')).collect();
+    let changes = |same: fn(&(&str, &str), &(&str, &str)) -> bool| {
+        pairs.windows(2).filter(|w| !same(&w[0], &w[1])).count()
+    };
+    changes(|a, b| a.1 == b.1) < changes(|a, b| a.0 == b.0)
+}
+
+/// The heading of a group of rows that share an output variable, named as the paper's group
+/// rows name them (tab:err); another name is shown as it is written.
+fn variable_heading(variable: &str) -> String {
+    match variable {
+        "psi" => "Tidal longitudinal librations ψ".into(),
+        "eta" => "Latitudinal librations η".into(),
+        "epsilon" => "Obliquity ε".into(),
+        other => other.replace('_', " "),
+    }
+}
+
 fn display_column(name: &str) -> String {
     match name.split_once('_') {
         Some((head, span)) if span.contains('-') => format!("{head} [{}]", span.replace('-', ":")),
@@ -332,6 +353,7 @@ pub fn paper_table_view(
         })
         .collect();
     let is_term = table.is_term_table() && !label.starts_with("text:");
+    let by_variable = groups_by_variable(&row_names);
     let rows = row_names
         .iter()
         .map(|name| {
@@ -347,6 +369,9 @@ pub fn paper_table_view(
                 })
                 .collect();
             let (group, short) = match name.split_once(':') {
+                Some((body, variable)) if !is_term && by_variable => {
+                    (Some(variable_heading(variable)), body.to_string())
+                }
                 Some((g, r)) if !is_term => (Some(g.to_string()), r.to_string()),
                 _ => (None, name.clone()),
             };
@@ -496,5 +521,26 @@ mod tests {
         );
         assert_eq!(display_column("Analytical 1"), "Analytical 1");
         assert_eq!(printed_decimals("13.182"), 3);
+    }
+
+    #[test]
+    fn rows_that_alternate_bodies_are_grouped_by_variable() {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        // tab:err: the bodies alternate, each variable stays together.
+        assert!(groups_by_variable(&names(&[
+            "Janus:psi",
+            "Epimetheus:psi",
+            "Janus:eta",
+            "Epimetheus:eta"
+        ])));
+        // tab:freqlib-like: each body stays together.
+        assert!(!groups_by_variable(&names(&[
+            "Janus:T_u",
+            "Janus:T_v",
+            "Epimetheus:T_u",
+            "Epimetheus:T_v"
+        ])));
+        assert!(!groups_by_variable(&names(&["Janus:psi"])));
+        assert_eq!(variable_heading("eta"), "Latitudinal librations η");
     }
 }
