@@ -247,8 +247,17 @@ fn a_must_value(published: &PublishedSet) -> (String, f64, f64) {
     (p.key.clone(), p.value, reference.cell(p).tolerance.rel.unwrap())
 }
 
+/// The rows re-judged with their own explanations trusted, as a section's causes are when they
+/// come from the committed snapshot.
 fn judged(published: &PublishedSet, rows: &[ComparisonRow]) -> Vec<ComparisonRow> {
-    rejudge(&Reference::beside(published).unwrap(), rows)
+    let trusted = janus_epimetheus::report::output::ResultsFile {
+        ephemeris: "builtin".into(),
+        code_version: String::new(),
+        results: rows.to_vec(),
+        beyond_paper: vec![],
+        scoreboard: None,
+    };
+    rejudge(&Reference::beside(published).unwrap(), rows, Some(&trusted))
 }
 
 #[test]
@@ -259,7 +268,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         &published,
         &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), None),
     );
-    let verdict = check(&outside, None, None);
+    let verdict = check(&outside, &[], None, None);
     assert_eq!(verdict.exit_code(), 1);
     let failure = verdict
         .failures
@@ -276,12 +285,13 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         covers_rel: 2.0 * rel,
         other_reading_ratio: None,
         free_libration: None,
+        propagated: None,
     };
     let explained = judged(
         &published,
         &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(covering)),
     );
-    let verdict = check(&explained, None, None);
+    let verdict = check(&explained, &[], None, None);
     assert!(
         verdict
             .explained
@@ -298,12 +308,13 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         covers_rel: 0.5 * rel,
         other_reading_ratio: None,
         free_libration: None,
+        propagated: None,
     };
     let uncovered = judged(
         &published,
         &rows_with_one_value(&published, &key, value * (1.0 + 1.5 * rel), Some(short)),
     );
-    let verdict = check(&uncovered, None, None);
+    let verdict = check(&uncovered, &[], None, None);
     let failure = verdict
         .failures
         .iter()
@@ -403,6 +414,7 @@ fn a_free_libration_implied_by_the_printed_excursion_covers_only_errors_it_raise
                 excursion_per_amplitude: 1.0,
                 value_per_amplitude: error_per_amplitude,
             }),
+            propagated: None,
         };
         let rows = judged(
             &published,
@@ -439,7 +451,7 @@ fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     let (key, value, _) = a_must_value(&published);
     let base = rows_with_one_value(&published, &key, value, None);
     let fails_on_key = |rows: Vec<ComparisonRow>| {
-        check(&judged(&published, &rows), None, None)
+        check(&judged(&published, &rows), &[], None, None)
             .failures
             .iter()
             .any(|f| f.key == key)
@@ -458,13 +470,13 @@ fn a_deleted_null_or_non_finite_must_value_fails_the_check() {
     nan.iter_mut().find(|r| r.key.to_string() == key).unwrap().value = Some(f64::NAN);
     assert!(fails_on_key(nan), "a NaN passed");
     // An empty file fails on every must value.
-    let empty = check(&judged(&published, &[]), None, None);
+    let empty = check(&judged(&published, &[]), &[], None, None);
     let reference = Reference::beside(&published).unwrap();
-    let musts = published
+    let judged_values = published
         .iter()
-        .filter(|p| reference.cell(p).tolerance.class == ToleranceClass::Must)
+        .filter(|p| reference.cell(p).tolerance.class != ToleranceClass::Info)
         .count();
-    assert_eq!(empty.failures.len(), musts);
+    assert_eq!(empty.failures.len(), judged_values);
 }
 
 #[test]
@@ -808,5 +820,138 @@ fn a_quoted_value_is_counted_apart_from_the_missing_ones() {
         .unwrap();
     assert_eq!(other.status, Status::Missing);
     // A quoted value is never a failure of --check.
-    assert!(!check(&rows, None, None).failures.iter().any(|f| f.key == key));
+    assert!(!check(&rows, &[], None, None)
+        .failures
+        .iter()
+        .any(|f| f.key == key));
+}
+
+/// A results file's own explanation excuses nothing: a `must` value moved by 50 % with a written
+/// cause that claims to cover 100 % fails when the file is re-judged alone (as with
+/// `--no-golden`) and when the causes come from the committed golden snapshot.
+#[test]
+fn a_results_file_cannot_excuse_its_own_deviation() {
+    let published = published();
+    let golden = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
+    let target = golden
+        .results
+        .iter()
+        .find(|r| {
+            r.class == ToleranceClass::Must
+                && r.status == Status::Reproduced
+                && r.explanation.is_none()
+                && r.value.is_some()
+        })
+        .expect("a reproduced must value without a cause");
+    let mut rows = golden.results.clone();
+    let moved = rows.iter_mut().find(|r| r.key == target.key).unwrap();
+    moved.value = Some(1.5 * target.value.unwrap());
+    moved.explanation = Some(Explanation {
+        text: "a cause written into the file".into(),
+        covers_rel: 1.0,
+        other_reading_ratio: None,
+        free_libration: None,
+        propagated: None,
+    });
+    moved.reason = None;
+    let reference = Reference::beside(&published).unwrap();
+    let key = target.key.to_string();
+    for trusted in [None, Some(&golden)] {
+        let judged = rejudge(&reference, &rows, trusted);
+        let row = judged.iter().find(|r| r.key.to_string() == key).unwrap();
+        assert!(
+            row.fails_check(),
+            "{key} with trusted = {}: {:?}",
+            trusted.is_some(),
+            row.reason
+        );
+        let verdict = check(&judged, &[], None, None);
+        assert!(verdict.failures.iter().any(|f| f.key == key));
+    }
+}
+
+/// Every judged cell carries its provenance: the observed shape parameters are inputs, the
+/// cells of the fitted orbital tables are calibrated only on the built-in ephemeris, and the
+/// free periods printed again in tab:companafrek are repeats of tab:freqlib.
+#[test]
+fn provenance_separates_inputs_calibrated_cells_and_repeats() {
+    use janus_epimetheus::comparison::Provenance;
+    let published = published();
+    let golden = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
+    for fitted in [true, false] {
+        let reference = Reference::beside(&published)
+            .unwrap()
+            .with_fitted_ephemeris(fitted);
+        let judged = rejudge(&reference, &golden.results, Some(&golden));
+        let of = |key: &str| {
+            &judged
+                .iter()
+                .find(|r| r.key.to_string() == key)
+                .unwrap()
+                .provenance
+        };
+        assert_eq!(of("tab:observ/Janus/a"), &Provenance::Input);
+        assert_eq!(
+            of("text:introduction/Janus_over_Epimetheus/mass_ratio"),
+            &Provenance::Input
+        );
+        let calibrated = of("tab:zepim/0,0,1/amplitude");
+        if fitted {
+            assert_eq!(calibrated, &Provenance::Calibrated);
+        } else {
+            assert_eq!(calibrated, &Provenance::Independent);
+        }
+        assert_eq!(
+            of("tab:companafrek/Janus:T_u/Numerical"),
+            &Provenance::Repeat {
+                of: "tab:freqlib/T_u/Janus".parse().unwrap()
+            }
+        );
+        assert_eq!(of("tab:freqlib/T_u/Janus"), &Provenance::Independent);
+        let counts = janus_epimetheus::comparison::Scoreboard::of(&judged);
+        assert_eq!(
+            counts.judged,
+            counts.independent_judged + counts.calibrated_judged + counts.inputs + counts.repeats
+        );
+    }
+}
+
+/// A deviation without a cause passes the check only while the known deviations list it at its
+/// present value; a listed value that moved fails, and so does a listing of a cell that no
+/// longer deviates.
+#[test]
+fn known_deviations_are_strict_expected_failures() {
+    use janus_epimetheus::comparison::{stale_known, KnownDeviations};
+    let published = published();
+    let (key, value, rel) = a_must_value(&published);
+    let deviating = value * (1.0 + 3.0 * rel);
+    let listing = |listed: f64| {
+        KnownDeviations::parse(
+            &format!("[[deviation]]\nkey = \"{key}\"\nvalue = {listed:e}\ntried = \"nothing that covers it was found\"\n"),
+            Path::new("known.toml"),
+        )
+        .unwrap()
+    };
+    let rows = rows_with_one_value(&published, &key, deviating, None);
+    let judge_with = |known: KnownDeviations, rows: &[ComparisonRow]| {
+        let reference = Reference::beside(&published).unwrap().with_known(known);
+        let judged = rejudge(&reference, rows, None);
+        let stale = stale_known(&reference, &judged);
+        check(&judged, &stale, None, None)
+    };
+    let unlisted = judge_with(KnownDeviations::default(), &rows);
+    assert!(unlisted.failures.iter().any(|f| f.key == key));
+    let listed = judge_with(listing(deviating), &rows);
+    assert!(!listed.failures.iter().any(|f| f.key == key));
+    assert!(listed.known_unexplained.iter().any(|f| f.key == key));
+    assert!(listed.stale_known.is_empty());
+    let moved = judge_with(listing(deviating * (1.0 + 1e-6)), &rows);
+    assert!(
+        moved.failures.iter().any(|f| f.key == key),
+        "a listed value that moved passes"
+    );
+    let back_in_tolerance = rows_with_one_value(&published, &key, value, None);
+    let stale = judge_with(listing(deviating), &back_in_tolerance);
+    assert_eq!(stale.stale_known.len(), 1, "a stale listing passes");
+    assert_eq!(stale.exit_code(), 1);
 }

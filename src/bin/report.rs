@@ -245,13 +245,20 @@ fn read_golden(options: &Options) -> Result<Option<ResultsFile>, String> {
 fn check_existing_results(options: &Options, results: &Path) -> Result<ExitCode, String> {
     let file = read_results_file(results).map_err(|e| e.to_string())?;
     let published = load_published_dir(&options.published).map_err(|e| format!("published tables: {e}"))?;
-    let reference = Reference::new(&published, &policy_path(options)).map_err(|e| e.to_string())?;
-    let rows = rejudge(&reference, &file.results);
+    let reference = Reference::new(&published, &policy_path(options))
+        .map_err(|e| e.to_string())?
+        .with_fitted_ephemeris(file.ephemeris == "builtin");
+    let golden = read_golden(options)?;
+    // The file's own explanations excuse nothing: the sections' causes come from the committed
+    // snapshot, or from nowhere with --no-golden.
+    let rows = rejudge(&reference, &file.results, golden.as_ref());
+    let stale = janus_epimetheus::comparison::stale_known(&reference, &rows);
     let rejudged = ResultsFile {
         results: rows.clone(),
+        scoreboard: None,
         ..file
     };
-    let verdict = check(&rows, Some(&rejudged), read_golden(options)?.as_ref());
+    let verdict = check(&rows, &stale, Some(&rejudged), golden.as_ref());
     print!("{}", summary(&rows, 5));
     print_verdict(&verdict);
     Ok(ExitCode::from(verdict.exit_code() as u8))
@@ -266,6 +273,22 @@ fn print_verdict(verdict: &CheckReport) {
         );
         print!("{}", CheckReport::table(&verdict.explained));
     }
+    if !verdict.known_unexplained.is_empty() {
+        println!(
+            "{} value(s) deviate without a cause, listed in the known deviations at their present value (not failing):",
+            verdict.known_unexplained.len()
+        );
+        print!("{}", CheckReport::table(&verdict.known_unexplained));
+    }
+    if !verdict.stale_known.is_empty() {
+        println!(
+            "check failed: {} listing(s) of the known deviations match no deviation without a cause (remove them):",
+            verdict.stale_known.len()
+        );
+        for line in &verdict.stale_known {
+            println!("  {line}");
+        }
+    }
     if !verdict.unexplained_should.is_empty() {
         println!(
             "{} value(s) of class `should` deviate without a cause (not failing):",
@@ -275,7 +298,7 @@ fn print_verdict(verdict: &CheckReport) {
     }
     if !verdict.failures.is_empty() {
         println!(
-            "check failed: {} value(s) of class `must` outside their tolerance or missing without a cause",
+            "check failed: {} value(s) outside their tolerance or missing without a cause, and not listed in the known deviations",
             verdict.failures.len()
         );
         print!("{}", CheckReport::table(&verdict.failures));
@@ -289,7 +312,7 @@ fn print_verdict(verdict: &CheckReport) {
         print!("{}", golden::diff_table(&verdict.golden_changes));
     }
     if verdict.exit_code() == 0 {
-        println!("check passed: every value of class `must` within its tolerance or explained, and the golden snapshot unchanged");
+        println!("check passed: every judged value within its tolerance, caused, or listed as a known deviation at its value, and the golden snapshot unchanged");
     }
 }
 
@@ -384,6 +407,7 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         code_version: String::new(),
         results: outcome.comparison.rows.clone(),
         beyond_paper: outcome.comparison.beyond_paper.clone(),
+        scoreboard: None,
     };
     if options.update_golden {
         let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison)
@@ -392,7 +416,12 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         println!("golden snapshot written to {}", options.golden.display());
     }
     if options.check {
-        let verdict = check(&outcome.rows, Some(&results), read_golden(&options)?.as_ref());
+        let verdict = check(
+            &outcome.rows,
+            &outcome.stale_known,
+            Some(&results),
+            read_golden(&options)?.as_ref(),
+        );
         print_verdict(&verdict);
         return Ok(ExitCode::from(verdict.exit_code() as u8));
     }

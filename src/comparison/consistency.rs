@@ -45,6 +45,9 @@ pub enum PrintCheck {
     /// One of a pair of odd sidebands c ± kφ printed with the same sign where the paper's own
     /// modulation series makes them opposite: the amplitude is judged on its modulus.
     SidebandSigns { text: String },
+    /// The paper prints the same quantity twice with values that differ beyond their printed
+    /// digits: flagged on both cells, each still judged against its own printed value.
+    PrintedTwice { text: String },
     /// Not a misprint: the printed cell and its printed partner break, by more than their
     /// printed errors allow, the exchange law of two satellites about an axisymmetric Saturn
     /// that our ephemeris keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
@@ -391,6 +394,117 @@ pub fn sideband_sign_checks(
     Ok(out)
 }
 
+/// Samples of φ over one turn for the Fourier coefficients of a modulation: the mean over a
+/// uniform grid is the trapezoidal rule, exact to rounding for the few harmonics printed.
+const MODULATION_SAMPLES: usize = 4096;
+
+/// The modulation f(φ) = Σ A_j sin(jφ) of an angle from its printed sine series in φ (the rows
+/// in φ alone; rows of other modes are left out).
+fn sine_modulation(table: &PublishedTable) -> Option<Vec<(i64, f64)>> {
+    if table.series != Some(SeriesKind::Sine) {
+        return None;
+    }
+    let combination = table.combination.as_ref()?;
+    let harmonics: Vec<(i64, f64)> = table
+        .values
+        .iter()
+        .filter(|v| v.column == "amplitude")
+        .filter_map(|v| {
+            let k = v.combination_multipliers()?;
+            let (phi, others_zero) = phi_multiplier(combination, &k)?;
+            (phi != 0 && others_zero).then_some((phi, v.value))
+        })
+        .collect();
+    (!harmonics.is_empty()).then_some(harmonics)
+}
+
+/// The real part of c_k / c_0, where c_k = (1/2π) ∫ exp(i(f(φ) − kφ)) dφ are the lines of
+/// exp(i f(φ)) for the modulation f: a carrier c modulated by f has its line c + kφ equal to its
+/// line c times this ratio.
+pub fn sideband_ratio(modulation: &[(i64, f64)], k: i64) -> f64 {
+    let line = |k: i64| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for j in 0..MODULATION_SAMPLES {
+            let phi = 2.0 * PI * j as f64 / MODULATION_SAMPLES as f64;
+            let f: f64 = modulation.iter().map(|(m, a)| a * (*m as f64 * phi).sin()).sum();
+            let arg = f - k as f64 * phi;
+            re += arg.cos();
+            im += arg.sin();
+        }
+        (re, im)
+    };
+    let ((re_k, im_k), (re_0, im_0)) = (line(k), line(0));
+    (re_k * re_0 + im_k * im_0) / (re_0 * re_0 + im_0 * im_0)
+}
+
+/// The sign check of the even sidebands c + kφ (k even, k ≠ 0) of a table without phases,
+/// computed from the paper's own numbers: with the carrier's angle modulated by the printed sine
+/// series f(φ) of `declared.modulation`, the line c + kφ is the printed line c times
+/// Re(c_k / c_0) ([`sideband_ratio`]). For even k this does not depend on the sign of f (c_−k =
+/// c_k and f → −f maps c_k to c_−k), so it holds even where the printed signs of f and of the
+/// semi-major axis disagree. A printed even sideband whose sign is not the predicted one gets
+/// [`PrintCheck::Contradicts`] with the predicted line as the value the paper's numbers imply.
+/// Declarations whose modulation is not a sine series in φ have no such check.
+pub fn even_sideband_sign_checks(
+    published: &PublishedSet,
+    declared: &PhaseModulated,
+) -> Vec<(String, PrintCheck)> {
+    let Some(modulation) = published.table(&declared.modulation).and_then(sine_modulation) else {
+        return vec![];
+    };
+    let mut out = vec![];
+    for table in declared.tables.iter().filter_map(|label| published.table(label)) {
+        let Some(combination) = table.combination.as_ref() else {
+            continue;
+        };
+        let Some(at) = combination.iter().position(|name| name == "phi") else {
+            continue;
+        };
+        let amplitudes: Vec<(&PublishedValue, Vec<i64>)> = table
+            .values
+            .iter()
+            .filter(|v| v.column == "amplitude")
+            .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
+            .collect();
+        for (value, k) in &amplitudes {
+            let phi = k[at];
+            let carrier_free = k.iter().enumerate().all(|(i, ki)| i == at || *ki == 0);
+            if phi == 0 || phi % 2 != 0 || carrier_free {
+                continue;
+            }
+            let mut carrier_row = k.clone();
+            carrier_row[at] = 0;
+            let Some((carrier, _)) = amplitudes.iter().find(|(_, m)| *m == carrier_row) else {
+                continue;
+            };
+            let ratio = sideband_ratio(&modulation, phi);
+            let predicted = carrier.value * ratio;
+            if predicted.signum() == value.value.signum() {
+                continue;
+            }
+            out.push((
+                value.key.clone(),
+                PrintCheck::Contradicts {
+                    implied: predicted,
+                    text: format!(
+                        "print inconsistency: the even sideband {} is printed {}, but the carrier {} ({}) modulated by the printed series in φ of {} ({}) gives {} × {:.5} = {}",
+                        value.row,
+                        value.printed,
+                        carrier.row,
+                        carrier.printed,
+                        declared.modulation,
+                        declared.reason,
+                        carrier.printed,
+                        ratio,
+                        crate::units::format_number(predicted)
+                    ),
+                },
+            ));
+        }
+    }
+    out
+}
+
 /// The law m_J X_J Ẋ_J + m_E X_E Ẋ_E = 0 applied to printed numbers: the slope of body `b`
 /// that the printed slope of the other body implies, with the printed mass ratio
 /// μ = m_J/m_E and values X (index 0 Janus, 1 Epimetheus).
@@ -598,6 +712,21 @@ mod tests {
         }
         // The first pair has the Bessel size J1(β) for the leading term alone (β = 0.55346).
         assert!((line(1).0 - 0.2616).abs() < 0.01, "{:?}", line(1));
+    }
+
+    /// The even sidebands of a modulated carrier do not depend on the sign of the modulation,
+    /// and a Bessel limit holds for a single harmonic: c_k/c_0 = J_k(β)/J_0(β).
+    #[test]
+    fn even_sideband_ratios_are_even_in_the_modulation() {
+        let f = [(1, 1.99423), (3, -0.22886), (5, 0.07271)];
+        let minus_f: Vec<(i64, f64)> = f.iter().map(|(k, a)| (*k, -a)).collect();
+        for k in [2, 4, -2] {
+            assert!((sideband_ratio(&f, k) - sideband_ratio(&minus_f, k)).abs() < 1e-12);
+        }
+        // J2(0.5)/J0(0.5) = 0.030604/0.938470.
+        let single = [(1, 0.5)];
+        assert!((sideband_ratio(&single, 2) - 0.030604 / 0.938470).abs() < 1e-5);
+        assert!((sideband_ratio(&single, 1) - 0.242268 / 0.938470).abs() < 1e-5);
     }
 
     #[test]

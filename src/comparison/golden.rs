@@ -26,6 +26,10 @@ pub struct ResultsFile {
     pub results: Vec<ComparisonRow>,
     #[serde(default)]
     pub beyond_paper: Vec<BeyondPaperValue>,
+    /// The counts by status and provenance, with the headline (recomputed from the rows when a
+    /// file is read back; never trusted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scoreboard: Option<super::Scoreboard>,
 }
 
 /// One regenerated number of a results file, as the snapshot sees it.

@@ -7,6 +7,7 @@
 use super::consistency::{wrap_deg, wrap_half_turn_deg, PrintCheck};
 use super::key::ResultKey;
 use super::policy::Tolerance;
+use super::provenance::Provenance;
 use crate::paper::artifact::Explanation;
 use crate::paper::published::{PublishedValue, ToleranceClass};
 use crate::units::Unit;
@@ -57,8 +58,9 @@ pub enum Reason {
     /// excursion of the signal implies and that our damped run does not hold; with that free
     /// libration added (at the response our section measured), ours is within tolerance.
     FreeLibrationInPrint { text: String },
-    /// Only the sign differs (a table without phases): the modulus is within tolerance.
-    SignOnly { text: String },
+    /// The deviation is that of another printed cell carried through a sensitivity measured in
+    /// the run: what is left once it is removed lies within tolerance.
+    Propagated { text: String },
     /// Outside tolerance, and no written cause accounts for the deviation.
     Unexplained { text: String },
     /// Not regenerated; the section that owns the cell says why.
@@ -74,7 +76,7 @@ impl Reason {
             | Reason::PrintInconsistency { text }
             | Reason::PublishedBreaksLaw { text }
             | Reason::FreeLibrationInPrint { text }
-            | Reason::SignOnly { text }
+            | Reason::Propagated { text }
             | Reason::Unexplained { text }
             | Reason::NotRegenerated { text } => text,
             Reason::QuotedFrom { source } => source,
@@ -112,15 +114,32 @@ pub struct ComparisonRow {
     /// The cause the section wrote for a deviation of this value, whether or not it applies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explanation: Option<Explanation>,
+    /// Where the regenerated number comes from (the scoreboard's headline counts only the
+    /// independent ones).
+    #[serde(default)]
+    pub provenance: Provenance,
+    /// For a deviation without a cause that `data/known-deviations.toml` lists at this value:
+    /// what was tried.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub known_unexplained: Option<String>,
+    /// For an amplitude judged on its modulus (a print whose sign the paper's own numbers
+    /// contradict): the signed deviation value − published, beside the relaxed `abs_dev`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signed_abs_dev: Option<f64>,
 }
 
 impl ComparisonRow {
-    /// Whether `report --check` fails on this row: a `must` value that deviates without a
-    /// cause, or that is missing without its section saying why.
-    pub fn fails_check(&self) -> bool {
-        self.class == ToleranceClass::Must
-            && matches!(self.status, Status::Deviates | Status::Missing)
+    /// Whether the row deviates (or is missing) without a cause.
+    pub fn is_unexplained(&self) -> bool {
+        matches!(self.status, Status::Deviates | Status::Missing)
             && !self.reason.as_ref().is_some_and(Reason::is_cause)
+    }
+
+    /// Whether `report --check` fails on this row: a judged value (`must` or `should`) that
+    /// deviates without a cause, or that is missing without its section saying why, unless the
+    /// known deviations list it at its present value.
+    pub fn fails_check(&self) -> bool {
+        self.class != ToleranceClass::Info && self.is_unexplained() && self.known_unexplained.is_none()
     }
 }
 
@@ -130,8 +149,6 @@ pub struct Cell<'a> {
     pub published: &'a PublishedValue,
     pub tolerance: &'a Tolerance,
     pub print_check: &'a PrintCheck,
-    /// The table prints no phase column, so an amplitude's sign is its only phase information.
-    pub sign_is_phase: bool,
 }
 
 /// What was regenerated for a cell.
@@ -172,10 +189,15 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
                 "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); {MODULO_HALF_TURN_NOTE}",
                 wrap_deg(*implied_deg)
             )),
-            PrintCheck::Contradicts { text, .. } | PrintCheck::SidebandSigns { text } => Some(text.clone()),
+            PrintCheck::Contradicts { text, .. }
+            | PrintCheck::SidebandSigns { text }
+            | PrintCheck::PrintedTwice { text } => Some(text.clone()),
             PrintCheck::BreaksExchangeLaw { .. } | PrintCheck::PrintedExcursion { .. } => None,
         },
         explanation: None,
+        provenance: Provenance::Independent,
+        known_unexplained: None,
+        signed_abs_dev: None,
     }
 }
 
@@ -271,6 +293,9 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         _ => value - p.value,
     };
     row.abs_dev = Some(distance);
+    if sideband_modulus {
+        row.signed_abs_dev = Some(value - p.value);
+    }
     row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
     let tolerance = cell.tolerance;
     if tolerance.accepts_distance(p.value, distance) {
@@ -279,18 +304,6 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     }
     row.status = Status::Deviates;
     let relative = row.rel_dev.map_or(f64::INFINITY, f64::abs);
-    if cell.sign_is_phase && p.column == "amplitude" && value.signum() != p.value.signum() {
-        let modulus_distance = value.abs() - p.value.abs();
-        if tolerance.accepts_distance(p.value, modulus_distance) {
-            row.reason = Some(Reason::SignOnly {
-                text: format!(
-                    "the modulus agrees ({} off); the sign, which in this table without phases stands for the term's phase relative to its combination's, differs by a half turn",
-                    percent((modulus_distance / p.value).abs())
-                ),
-            });
-            return row;
-        }
-    }
     if let PrintCheck::Contradicts { implied, text } = cell.print_check {
         let to_implied = if is_phase {
             wrap_half_turn_deg(value - implied)
@@ -309,7 +322,7 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     let law = law_implied_accepts(cell, value);
     let free_libration = free_libration_accepts(cell, value, explanation);
     row.reason = Some(match (explanation, law, free_libration) {
-        (Some(e), _, _) if e.covers(value, p.value, relative) => Reason::Written {
+        (Some(e), _, _) if e.covers(value, p.value, relative, tolerance.printed_half_unit) => Reason::Written {
             text: e.text.clone(),
             covers_rel: e.covers_rel,
         },
@@ -326,6 +339,11 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
                     "outside tolerance by {}; the written cause covers a printed value between ours and the other reading, {}, only ({})",
                     percent(relative),
                     value * ratio,
+                    e.text
+                ),
+                None if e.covers_rel == 0.0 => format!(
+                    "outside tolerance ({} off); no cause found (the section remarks: {})",
+                    percent(relative),
                     e.text
                 ),
                 None => format!(

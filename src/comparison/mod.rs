@@ -15,10 +15,14 @@ pub mod consistency;
 pub mod golden;
 pub mod judge;
 pub mod key;
+pub mod known;
 pub mod policy;
+pub mod provenance;
 
 pub use judge::{judge, Cell, ComparisonRow, Reason, Regenerated, Status};
 pub use key::ResultKey;
+pub use known::{KnownDeviation, KnownDeviations};
+pub use provenance::{Provenance, Scoreboard};
 
 use crate::paper::artifact::{Artifact, MissingValue, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue};
@@ -46,6 +50,8 @@ pub enum CompareError {
     Key { artifact: String, source: key::KeyError },
     #[error(transparent)]
     Policy(#[from] PolicyError),
+    #[error(transparent)]
+    Known(#[from] known::KnownError),
     /// A `phase_modulated` declaration of the policy cannot be checked.
     #[error("tolerance policy {path}: rule `{rule}`")]
     PhaseModulated {
@@ -78,15 +84,31 @@ pub struct Reference<'a> {
     pub policy: Policy,
     tolerances: BTreeMap<String, Tolerance>,
     checks: BTreeMap<String, PrintCheck>,
-    /// Labels of the term tables without a phase column.
-    phaseless_tables: Vec<String>,
+    /// The deviations without a cause that are listed, with what was tried.
+    pub known: KnownDeviations,
+    /// Whether the ephemeris of the run is the built-in one, fitted to the paper's orbital
+    /// representation (its tables' cells are then calibrated, not independent).
+    pub fitted_ephemeris: bool,
 }
 
 impl<'a> Reference<'a> {
     /// With the policy at `policy_path`.
     pub fn new(published: &'a PublishedSet, policy_path: &Path) -> Result<Self, CompareError> {
         let policy = Policy::load(policy_path)?;
-        Self::with_policy(published, policy)
+        let known = KnownDeviations::load(&known::default_known_path(policy_path))?;
+        Ok(Self::with_policy(published, policy)?.with_known(known))
+    }
+
+    /// With the deviations listed in `known`.
+    pub fn with_known(mut self, known: KnownDeviations) -> Self {
+        self.known = known;
+        self
+    }
+
+    /// For a run on the built-in, fitted ephemeris (`true`, the default) or on an external one.
+    pub fn with_fitted_ephemeris(mut self, fitted: bool) -> Self {
+        self.fitted_ephemeris = fitted;
+        self
     }
 
     /// With the policy beside the published directory ([`default_policy_path`]).
@@ -98,11 +120,7 @@ impl<'a> Reference<'a> {
         let tolerances = policy.resolve_all(published)?;
         let modes = PrintedModes::from_published(published);
         let mut checks = BTreeMap::new();
-        let mut phaseless_tables = vec![];
         for table in published.tables() {
-            if table.is_term_table() && !table.values.iter().any(|v| v.column == "phase") {
-                phaseless_tables.push(table.label.clone());
-            }
             for value in &table.values {
                 checks.insert(value.key.clone(), consistency::check(&modes, table, value));
             }
@@ -115,16 +133,10 @@ impl<'a> Reference<'a> {
             if (pa.value - pb.value).abs() > policy::printed_half_unit(pa) + policy::printed_half_unit(pb) {
                 for (this, other) in [(pa, pb), (pb, pa)] {
                     let text = format!(
-                        "print inconsistency: the paper prints the same quantity as {} {} in {} ({})",
+                        "print inconsistency: the paper prints the same quantity as {} {} in {} ({}); each cell is judged against its own print",
                         other.printed, other.unit, other.key, pair.reason
                     );
-                    checks.insert(
-                        this.key.clone(),
-                        PrintCheck::Contradicts {
-                            implied: other.value,
-                            text,
-                        },
-                    );
+                    checks.insert(this.key.clone(), PrintCheck::PrintedTwice { text });
                 }
             }
         }
@@ -137,6 +149,9 @@ impl<'a> Reference<'a> {
                 }
             })?;
             for (key, check) in flagged {
+                flag_if_consistent(&mut checks, key, check);
+            }
+            for (key, check) in consistency::even_sideband_sign_checks(published, declared) {
                 flag_if_consistent(&mut checks, key, check);
             }
         }
@@ -168,18 +183,17 @@ impl<'a> Reference<'a> {
             policy,
             tolerances,
             checks,
-            phaseless_tables,
+            known: KnownDeviations::default(),
+            fitted_ephemeris: true,
         })
     }
 
     /// The judging context of one published value.
     pub fn cell(&self, value: &'a PublishedValue) -> Cell<'_> {
-        let label = value.key.split('/').next().unwrap_or_default();
         Cell {
             published: value,
             tolerance: &self.tolerances[&value.key],
             print_check: &self.checks[&value.key],
-            sign_is_phase: self.phaseless_tables.iter().any(|l| l == label),
         }
     }
 }
@@ -287,6 +301,7 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
         };
         rows.push(outcome);
     }
+    complete(reference, &mut rows);
     Ok(Comparison { rows, beyond_paper })
 }
 
@@ -297,12 +312,26 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
 }
 
 /// Re-judges rows read back from a `results.json` against the published data and the policy:
-/// status and reason are recomputed from each row's value and its section's explanation, and a
-/// published value whose row is absent is judged as not regenerated, so neither an edited
-/// status nor a deleted row can hide a failure.
-pub fn rejudge(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<ComparisonRow> {
+/// status, provenance and reason are recomputed from each row's value alone, and a published
+/// value whose row is absent is judged as not regenerated, so neither an edited status nor a
+/// deleted row can hide a failure. The file's own explanations and reasons excuse nothing: the
+/// causes the sections wrote are taken from `trusted` (the committed golden snapshot) when it is
+/// given, and from nowhere otherwise.
+pub fn rejudge(
+    reference: &Reference<'_>,
+    rows: &[ComparisonRow],
+    trusted: Option<&golden::ResultsFile>,
+) -> Vec<ComparisonRow> {
     let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    reference
+    let trusted_explanations: BTreeMap<String, &crate::paper::artifact::Explanation> = trusted
+        .map(|file| {
+            file.results
+                .iter()
+                .filter_map(|r| r.explanation.as_ref().map(|e| (r.key.to_string(), e)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut judged: Vec<ComparisonRow> = reference
         .published
         .iter()
         .map(|p| {
@@ -310,22 +339,141 @@ pub fn rejudge(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<Compari
             let Some(row) = by_key.get(&p.key) else {
                 return judge(&cell, Regenerated::NotRegenerated { reason: None });
             };
+            let explanation = trusted_explanations.get(&p.key).copied();
             let mut judged = match (row.value, &row.reason) {
-                (Some(value), _) => judge(
-                    &cell,
-                    Regenerated::Value {
-                        value,
-                        explanation: row.explanation.as_ref(),
-                    },
-                ),
+                (Some(value), _) => judge(&cell, Regenerated::Value { value, explanation }),
                 (None, Some(Reason::QuotedFrom { source })) => judge(&cell, Regenerated::Quoted { source }),
                 (None, Some(Reason::NotRegenerated { text })) => {
                     judge(&cell, Regenerated::NotRegenerated { reason: Some(text) })
                 }
                 (None, _) => judge(&cell, Regenerated::NotRegenerated { reason: None }),
             };
-            judged.explanation = row.explanation.clone();
+            judged.explanation = explanation.cloned();
             judged
+        })
+        .collect();
+    complete(reference, &mut judged);
+    judged
+}
+
+/// Whether a `[[printed_input]]` declaration of the policy names the cell.
+fn is_declared_input(policy: &Policy, key: &ResultKey) -> bool {
+    policy.printed_inputs.iter().any(|d| d.matches(key))
+}
+
+/// The provenance a cell has before repeats are looked for.
+fn declared_provenance(reference: &Reference<'_>, key: &ResultKey) -> Provenance {
+    if is_declared_input(&reference.policy, key) {
+        Provenance::Input
+    } else if reference.fitted_ephemeris
+        && crate::paper::orbital_representation::FITTED_TABLES.contains(&key.label.as_str())
+    {
+        Provenance::Calibrated
+    } else {
+        Provenance::Independent
+    }
+}
+
+/// A deviation carried from another cell through a measured sensitivity
+/// ([`crate::paper::artifact::Propagation`]): ours divided by (q/q_printed)^s, with q the
+/// quantity at `from_key`, judged with the cell's tolerance; the reason when that is within it.
+fn propagated_reason(
+    reference: &Reference<'_>,
+    rows: &[ComparisonRow],
+    row: &ComparisonRow,
+) -> Option<Reason> {
+    let explanation = row.explanation.as_ref()?;
+    let propagation = explanation.propagated.as_ref()?;
+    let value = row.value?;
+    let from = rows.iter().find(|r| r.key.to_string() == propagation.from_key)?;
+    let ratio = from.value? / from.published;
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return None;
+    }
+    let carried = ratio.powf(propagation.log_sensitivity);
+    let corrected = value / carried;
+    let p = reference.published.get(&row.key.to_string())?;
+    let tolerance = &reference.tolerances[&p.key];
+    tolerance
+        .accepts_distance(p.value, corrected - p.value)
+        .then(|| Reason::Propagated {
+            text: format!(
+                "{} Our {} is {:+.3} % from its print; at the measured d ln|x|/d ln q = {:.3} that carries {:+.3} % into this value, which leaves {:+.3} % ({} {}), within tolerance.",
+                explanation.text,
+                propagation.from_key,
+                100.0 * (ratio - 1.0),
+                propagation.log_sensitivity,
+                100.0 * (carried - 1.0),
+                100.0 * (corrected - p.value) / p.value.abs(),
+                crate::units::format_number(corrected),
+                p.unit
+            ),
+        })
+}
+
+/// Completes judged rows: the provenance of each (inputs, calibrated cells, repeats), the
+/// deviations carried from other cells, and the known deviations.
+fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
+    for row in rows.iter_mut() {
+        row.provenance = declared_provenance(reference, &row.key);
+    }
+    provenance::mark_repeats(rows, |key| crate::paper::catalog::rank(&key.label));
+    let carried: Vec<(usize, Reason)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.status == Status::Deviates && r.is_unexplained())
+        .filter_map(|(i, r)| propagated_reason(reference, rows, r).map(|reason| (i, reason)))
+        .collect();
+    for (i, reason) in carried {
+        rows[i].reason = Some(reason);
+    }
+    for row in rows.iter_mut() {
+        row.known_unexplained = None;
+        if !row.is_unexplained() {
+            continue;
+        }
+        let (Some(listed), Some(value)) = (reference.known.by_key.get(&row.key.to_string()), row.value)
+        else {
+            continue;
+        };
+        if listed.still_at(value) {
+            row.known_unexplained = Some(listed.tried.clone());
+        } else if let Some(Reason::Unexplained { text }) = &mut row.reason {
+            text.push_str(&format!(
+                "; listed in the known deviations at {}, but now {}: it moved",
+                listed.value, value
+            ));
+        }
+    }
+}
+
+/// Listings of the known deviations that no longer match a deviation without a cause: a key
+/// not published, or a cell now reproduced or caused (the listing is to be removed).
+pub fn stale_known(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<String> {
+    reference
+        .known
+        .by_key
+        .values()
+        .filter_map(|listed| {
+            let row = rows.iter().find(|r| r.key.to_string() == listed.key);
+            match row {
+                None => Some(format!(
+                    "{}: listed in {} but not published",
+                    listed.key,
+                    reference.known.path.display()
+                )),
+                Some(r) if !r.is_unexplained() => Some(format!(
+                    "{}: listed in {} as a deviation without a cause, but it is now {}{}",
+                    listed.key,
+                    reference.known.path.display(),
+                    r.status.as_str(),
+                    r.reason
+                        .as_ref()
+                        .map(|x| format!(" ({})", x.text()))
+                        .unwrap_or_default()
+                )),
+                Some(_) => None,
+            }
         })
         .collect()
 }

@@ -70,8 +70,6 @@ pub struct Rule {
     pub columns: Option<Vec<String>>,
     /// Rows the rule applies to (exact names, or a prefix ending in `*`); all when absent.
     pub rows: Option<Vec<String>>,
-    /// Exact keys: a per-cell override, which the policy allows only with its own reason.
-    pub keys: Option<Vec<String>>,
     /// Only term tables (`true`) or only other tables (`false`).
     pub term_table: Option<bool>,
     /// Only values printed as approximate (`true`) or only exact ones (`false`).
@@ -111,6 +109,33 @@ struct PolicyFile {
     secular_exchanges: Vec<SecularExchange>,
     #[serde(rename = "free_libration", default)]
     free_librations: Vec<FreeLibrationInPrint>,
+    #[serde(rename = "printed_input", default)]
+    printed_inputs: Vec<PrintedInput>,
+}
+
+/// Printed cells that are inputs of the project printed back (or literal zeros, or ratios of
+/// inputs): counted apart from the reproduced cells (`comparison::provenance`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrintedInput {
+    pub labels: Vec<String>,
+    /// Columns; all when absent.
+    pub columns: Option<Vec<String>>,
+    /// Rows; all when absent.
+    pub rows: Option<Vec<String>>,
+    pub reason: String,
+}
+
+impl PrintedInput {
+    /// Whether the declaration names the cell `key`.
+    pub fn matches(&self, key: &super::key::ResultKey) -> bool {
+        let in_list = |list: &Option<Vec<String>>, name: &str| {
+            list.as_ref().is_none_or(|l| l.iter().any(|x| x == name))
+        };
+        self.labels.contains(&key.label)
+            && in_list(&self.columns, &key.column)
+            && in_list(&self.rows, &key.row)
+    }
 }
 
 /// Term tables whose lines are sidebands k·φ of carriers phase-modulated by the swaps: the
@@ -187,6 +212,7 @@ pub struct Policy {
     pub phase_modulated: Vec<PhaseModulated>,
     pub secular_exchanges: Vec<SecularExchange>,
     pub free_librations: Vec<FreeLibrationInPrint>,
+    pub printed_inputs: Vec<PrintedInput>,
 }
 
 /// The tolerance a published value is judged with, resolved from its rule.
@@ -282,8 +308,11 @@ impl Policy {
             if rule.reason.trim().len() < 20 {
                 return Err(rule_error(rule, "the reason must say why (at least a sentence)"));
             }
-            if rule.class == ToleranceClass::Info && rule.labels.is_none() && rule.keys.is_none() {
-                return Err(rule_error(rule, "class `info` is only for named values the paper quotes from other works (give labels or keys)"));
+            if rule.class == ToleranceClass::Info && rule.labels.is_none() {
+                return Err(rule_error(
+                    rule,
+                    "class `info` is only for named values the paper quotes from other works (give labels)",
+                ));
             }
             for (name, x) in [
                 ("rel", rule.rel),
@@ -304,6 +333,7 @@ impl Policy {
             phase_modulated: file.phase_modulated,
             secular_exchanges: file.secular_exchanges,
             free_librations: file.free_librations,
+            printed_inputs: file.printed_inputs,
         })
     }
 
@@ -320,7 +350,6 @@ impl Policy {
         in_list(&rule.labels, label)
             && in_list(&rule.columns, &value.column)
             && in_list(&rule.rows, &value.row)
-            && rule.keys.as_ref().is_none_or(|k| k.contains(&value.key))
             && rule.term_table.is_none_or(|t| t == table.is_term_table())
             && rule.approx.is_none_or(|a| a == value.approx)
     }
@@ -408,7 +437,7 @@ impl Policy {
     }
 
     /// The tolerance of every published value; an error for a value no rule judges, and for a
-    /// per-key rule naming a key that is not published.
+    /// declaration naming a key that is not published.
     pub fn resolve_all(&self, published: &PublishedSet) -> Result<BTreeMap<String, Tolerance>, PolicyError> {
         let same = self
             .same_quantities
@@ -430,14 +459,7 @@ impl Policy {
             .map(|f| [f.error.clone(), f.maximum.clone(), f.mean.clone()])
             .collect();
         let free = free_keys.iter().map(|k| ("free_libration", &k[..]));
-        for (rule, keys) in self
-            .rules
-            .iter()
-            .filter_map(|r| r.keys.as_ref().map(|k| (r.id.as_str(), &k[..])))
-            .chain(same)
-            .chain(exchanges)
-            .chain(free)
-        {
+        for (rule, keys) in same.chain(exchanges).chain(free) {
             for key in keys {
                 if published.get(key).is_none() {
                     return Err(PolicyError::UnknownKey {

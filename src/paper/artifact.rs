@@ -87,6 +87,20 @@ pub struct Explanation {
     /// run). The comparison pairs it with an excursion the paper prints.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub free_libration: Option<FreeLibrationResponse>,
+    /// For a value that follows another printed quantity through a sensitivity measured in the
+    /// run: the comparison carries that quantity's deviation from its print into this value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propagated: Option<Propagation>,
+}
+
+/// A value's dependence on another regenerated quantity, measured in the run: d ln(value) /
+/// d ln(quantity at `from_key`). The comparison multiplies it by that quantity's relative
+/// deviation from its own print; what remains of this value's deviation is judged with its
+/// tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Propagation {
+    pub from_key: String,
+    pub log_sensitivity: f64,
 }
 
 /// How a signal of a rotation run answers a free libration added to it, measured by rerunning
@@ -114,12 +128,23 @@ impl FreeLibrationResponse {
 }
 
 impl Explanation {
+    /// A remark that bounds no deviation (`covers_rel` 0): context for the reader, never a cause.
+    pub fn remark(text: impl Into<String>) -> Self {
+        Explanation {
+            text: text.into(),
+            covers_rel: 0.0,
+            other_reading_ratio: None,
+            free_libration: None,
+            propagated: None,
+        }
+    }
     /// Whether the cause accounts for a printed value `published` against our `value` (both in
-    /// the same unit) at relative deviation `relative`.
-    pub fn covers(&self, value: f64, published: f64, relative: f64) -> bool {
+    /// the same unit) at relative deviation `relative`; a printed value stands for the interval
+    /// of half a unit of its last digit, `printed_half_unit`, about it.
+    pub fn covers(&self, value: f64, published: f64, relative: f64, printed_half_unit: f64) -> bool {
         let between = self.other_reading_ratio.is_none_or(|ratio| {
             let other = value * ratio;
-            (value.min(other)..=value.max(other)).contains(&published)
+            (value.min(other) - printed_half_unit..=value.max(other) + printed_half_unit).contains(&published)
         });
         relative <= self.covers_rel && between
     }
@@ -143,6 +168,7 @@ impl RegeneratedValue {
             covers_rel,
             other_reading_ratio: None,
             free_libration: None,
+            propagated: None,
         });
         self
     }
@@ -161,7 +187,35 @@ impl RegeneratedValue {
             covers_rel,
             other_reading_ratio: Some(ratio),
             free_libration: None,
+            propagated: None,
         });
+        self
+    }
+    /// Attaches a dependence on another regenerated quantity (the key of its original cell) with
+    /// the sensitivity d ln(value) / d ln(quantity) measured in the run; it bounds nothing by
+    /// itself (see [`Propagation`]).
+    pub fn propagated_from(
+        mut self,
+        from_key: impl Into<String>,
+        log_sensitivity: f64,
+        reason: impl Into<String>,
+    ) -> Self {
+        self.explanation = Some(Explanation {
+            text: reason.into(),
+            covers_rel: 0.0,
+            other_reading_ratio: None,
+            free_libration: None,
+            propagated: Some(Propagation {
+                from_key: from_key.into(),
+                log_sensitivity,
+            }),
+        });
+        self
+    }
+    /// Attaches a remark on the value that bounds no deviation (`covers_rel` 0): context for
+    /// the reader, never a cause.
+    pub fn noting(mut self, remark: impl Into<String>) -> Self {
+        self.explanation = Some(Explanation::remark(remark));
         self
     }
     /// Attaches the measured response of the value to a free libration (see
@@ -177,6 +231,7 @@ impl RegeneratedValue {
             covers_rel: 0.0,
             other_reading_ratio: None,
             free_libration: None,
+            propagated: None,
         });
         let text = text.into();
         if explanation.text.is_empty() {
@@ -322,12 +377,12 @@ mod tests {
         assert!((e.covers_rel - 0.6).abs() < 1e-15);
         let relative = |p: f64| ((2.0 - p) / p).abs();
         for p in [2.0, 3.0, 5.0] {
-            assert!(e.covers(2.0, p, relative(p)), "{p}");
+            assert!(e.covers(2.0, p, relative(p), 0.0), "{p}");
         }
         // Outside the span: below ours even where the relative deviation is smaller than
         // covers_rel, and beyond the other reading.
-        assert!(relative(1.5) <= e.covers_rel && !e.covers(2.0, 1.5, relative(1.5)));
-        assert!(!e.covers(2.0, 5.5, relative(5.5)));
+        assert!(relative(1.5) <= e.covers_rel && !e.covers(2.0, 1.5, relative(1.5), 0.0));
+        assert!(!e.covers(2.0, 5.5, relative(5.5), 0.0));
         // The other way round (the other reading below ours): 2 → 0.8 covers 0.8..2 and its
         // reach is 2/0.8 − 1 = 1.5.
         let e = RegeneratedValue::new("k", 2.0, Unit::Km)
@@ -335,12 +390,12 @@ mod tests {
             .explanation
             .unwrap();
         assert!((e.covers_rel - 1.5).abs() < 1e-12);
-        assert!(e.covers(2.0, 1.0, 1.0) && !e.covers(2.0, 3.0, 1.0 / 3.0));
+        assert!(e.covers(2.0, 1.0, 1.0, 0.0) && !e.covers(2.0, 3.0, 1.0 / 3.0, 0.0));
         // In another unit (the comparison converts ours; the ratio carries over): 2 km = 2000 m.
         let e = RegeneratedValue::new("k", 2.0, Unit::Km)
             .because_between(5.0, "two readings")
             .explanation
             .unwrap();
-        assert!(e.covers(2000.0, 4000.0, 0.5) && !e.covers(2000.0, 6000.0, 2.0 / 3.0));
+        assert!(e.covers(2000.0, 4000.0, 0.5, 0.0) && !e.covers(2000.0, 6000.0, 2.0 / 3.0, 0.0));
     }
 }

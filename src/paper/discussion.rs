@@ -23,7 +23,7 @@ use crate::paper::full_model_run::{
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
-    RotationRunFailure, ValidationError, ECCENTRICITY_REACH, INCLINATION_REACH,
+    RotationRunFailure, ValidationError,
 };
 use crate::params::{Body, Parameters};
 use crate::rotation::free_modes::amplitude_at_frequency;
@@ -138,7 +138,7 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
                 s.gamma_rad.value * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(ECCENTRICITY_REACH, e_reason.clone()),
+            .noting(e_reason.clone()),
         );
         art.push(
             RegeneratedValue::new(
@@ -146,11 +146,11 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
                 s.psi_rad.value * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(ECCENTRICITY_REACH, e_reason),
+            .noting(e_reason),
         );
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
-                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, Unit::Arcsec).because(INCLINATION_REACH, format!(
+                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
                     "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
                     orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
                 )),
@@ -270,7 +270,7 @@ pub fn comparison_with_observations_artifact(
                 s.gamma_rad.value * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(ECCENTRICITY_REACH, mean_reason),
+            .noting(mean_reason),
         );
         if let Some(eps) = s.mean_obliquity_rad {
             art.push(
@@ -279,10 +279,7 @@ pub fn comparison_with_observations_artifact(
                     eps.value * ARCSEC_PER_RAD,
                     Unit::Arcsec,
                 )
-                .because(
-                    INCLINATION_REACH,
-                    "Cassini state 1 at our I; see tab:uncert and tab:lescassini.",
-                ),
+                .noting("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
             );
         }
         for row in ["Longitudinal offset", "Latitudinal offset"] {

@@ -32,10 +32,6 @@ pub struct LaplacePlaneBudgets {
     pub as_printed: LaplacePlaneBudget,
 }
 
-/// The reach of a value computed from the printed three-digit inputs of `tab:lapla`: half a
-/// unit of the third digit, relative (0.5 %).
-pub const LAPLACE_PRINTED_DIGITS: f64 = 5e-3;
-
 /// The two budgets for a satellite of mean motion n and mean semi-major axis a.
 pub fn laplace_plane_budgets(
     params: &Parameters,
@@ -80,7 +76,7 @@ pub fn laplace_plane_artifacts(
                 printed.node_rate,
                 Unit::Unprinted,
             )
-            .because(LAPLACE_PRINTED_DIGITS, printed_reason),
+            .noting(printed_reason),
         );
         table.push(RegeneratedValue::new(
             format!("tab:lapla/{name}/GM"),
@@ -109,10 +105,8 @@ pub fn laplace_plane_artifacts(
     // Saturn's row: equ:omegsat is a rate in rad/y in both conventions; the printed column has
     // no unit, so the value is keyed in that column's (absent) unit.
     table.push(
-        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, Unit::Unprinted).because(
-            LAPLACE_PRINTED_DIGITS,
-            "equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus.",
-        ),
+        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, Unit::Unprinted)
+            .noting("equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus."),
     );
     table.push(RegeneratedValue::new(
         "tab:lapla/Saturn/GM",
@@ -183,10 +177,9 @@ pub fn laplace_plane_artifacts(
         budgets.as_printed.inclination_bound_rad,
         budgets.consistent.inclination_bound_rad,
     );
-    text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, Unit::Rad).because(
-        // If the as-printed mixture reproduces the print (within its three printed digits), the
-        // consistent bound deviates from the print by its ratio to the as-printed one.
-        (consistent_bound / printed_bound - 1.0).abs() + LAPLACE_PRINTED_DIGITS * consistent_bound / printed_bound,
+    // Two conventions, both computed: the cause covers a printed bound between them.
+    text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, Unit::Rad).because_between(
+        printed_bound,
         format!(
         "Keyed: the bound with every ω in rad/y, {consistent_bound:.3e} rad ({:.2} mas). The printed bound comes from the \
          as-printed mixture (dimensionless perturber terms against Saturn's rad/y): that convention gives {printed_bound:.3e} rad \

@@ -120,6 +120,20 @@ fn series_from_table(
     Ok(series)
 }
 
+/// The tables of the paper's orbital representation, which the built-in ephemeris is fitted to
+/// (`tab:propmod` and the a, λ, z, ζ series of both bodies).
+pub const FITTED_TABLES: [&str; 9] = [
+    "tab:propmod",
+    "tab:smajan",
+    "tab:smaepim",
+    "tab:lambjan",
+    "tab:lambepim",
+    "tab:zjan",
+    "tab:zepim",
+    "tab:zetajan",
+    "tab:zetaepim",
+];
+
 /// The representation printed in the paper, for both bodies.
 pub fn published_orbital_representation(
     published: &PublishedSet,

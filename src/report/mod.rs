@@ -152,6 +152,8 @@ pub struct StageTiming {
 #[derive(Debug, Clone)]
 pub struct RunOutcome {
     pub rows: Vec<ComparisonRow>,
+    /// Listings of the known deviations that match no deviation without a cause any more.
+    pub stale_known: Vec<String>,
     /// The rows and the values beyond the paper, as written to `results.json`.
     pub comparison: Comparison,
     pub artifacts: Vec<Artifact>,
@@ -271,8 +273,12 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         }
         artifacts.insert(0, note);
     }
-    let reference = Reference::new(&published, &options.policy_file)?;
+    let reference = Reference::new(&published, &options.policy_file)?.with_fitted_ephemeris(matches!(
+        pipeline.ephemeris(),
+        crate::pipeline::EphemerisChoice::Builtin
+    ));
     let comparison = compare_with(&reference, &artifacts)?;
+    let stale_known = crate::comparison::stale_known(&reference, &comparison.rows);
     lap("compare", &mut timings, &mut clock);
     let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "skipped").collect();
 
@@ -291,6 +297,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let rows = comparison.rows.clone();
     Ok(RunOutcome {
         rows,
+        stale_known,
         comparison,
         artifacts,
         timings,
@@ -325,12 +332,20 @@ pub struct CheckReport {
     pub unexplained_should: Vec<CheckFailure>,
     /// Regenerated values that moved against the golden snapshot: the check fails.
     pub golden_changes: Vec<golden::Change>,
+    /// Deviations without a cause listed in the known deviations at their present value: shown,
+    /// not failing.
+    pub known_unexplained: Vec<CheckFailure>,
+    /// Listings of the known deviations that match no deviation without a cause any more: the
+    /// check fails until they are removed.
+    pub stale_known: Vec<String>,
 }
 
 impl CheckReport {
     /// Process exit code: 1 when a `must` value fails or the snapshot moved, 0 otherwise.
     pub fn exit_code(&self) -> i32 {
-        i32::from(!self.failures.is_empty() || !self.golden_changes.is_empty())
+        i32::from(
+            !self.failures.is_empty() || !self.golden_changes.is_empty() || !self.stale_known.is_empty(),
+        )
     }
 
     /// The table (key, published, regenerated, deviation, tolerance) of `rows`, each followed
@@ -358,9 +373,11 @@ impl CheckReport {
 }
 
 /// The `--check` verdict: rows are judged by [`ComparisonRow::fails_check`]; with a golden
-/// snapshot, every regenerated value of `results` must also equal its snapshot value.
+/// snapshot, every regenerated value of `results` must also equal its snapshot value; every
+/// listing of the known deviations must still match a deviation without a cause.
 pub fn check(
     rows: &[ComparisonRow],
+    stale_known: &[String],
     results: Option<&ResultsFile>,
     golden_file: Option<&ResultsFile>,
 ) -> CheckReport {
@@ -382,12 +399,21 @@ pub fn check(
         let caused = r.reason.as_ref().is_some_and(|x| x.is_cause());
         if r.fails_check() {
             report.failures.push(as_failure(r));
+        } else if r.known_unexplained.is_some() {
+            report.known_unexplained.push(CheckFailure {
+                reason: format!(
+                    "known, unexplained: {}",
+                    r.known_unexplained.as_deref().unwrap_or_default()
+                ),
+                ..as_failure(r)
+            });
         } else if r.status == Status::Deviates && caused {
             report.explained.push(as_failure(r));
         } else if r.status == Status::Deviates {
             report.unexplained_should.push(as_failure(r));
         }
     }
+    report.stale_known = stale_known.to_vec();
     if let (Some(results), Some(golden_file)) = (results, golden_file) {
         report.golden_changes = golden::diff(golden_file, results);
     }

@@ -55,6 +55,7 @@ pub fn results_json(
         code_version: code_version.to_string(),
         results: comparison.rows.clone(),
         beyond_paper: comparison.beyond_paper.clone(),
+        scoreboard: Some(crate::comparison::Scoreboard::of(&comparison.rows)),
     };
     let mut text = serde_json::to_string_pretty(&file)?;
     text.push('\n');
@@ -177,6 +178,9 @@ mod tests {
             }),
             print_inconsistency: None,
             explanation: None,
+            provenance: Default::default(),
+            known_unexplained: None,
+            signed_abs_dev: None,
         }
     }
 

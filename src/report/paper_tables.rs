@@ -181,36 +181,7 @@ pub struct PaperRowView {
 }
 
 /// Counts of one table.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct TableCounts {
-    pub judged: usize,
-    pub reproduced: usize,
-    pub deviates: usize,
-    pub missing: usize,
-    pub quoted: usize,
-    pub print_inconsistencies: usize,
-}
-
-impl TableCounts {
-    pub fn of<'a>(rows: impl IntoIterator<Item = &'a ComparisonRow>) -> Self {
-        let mut c = TableCounts::default();
-        for r in rows {
-            match r.status {
-                Status::Reproduced => c.reproduced += 1,
-                Status::Deviates => c.deviates += 1,
-                Status::Missing => c.missing += 1,
-                Status::Quoted => c.quoted += 1,
-            }
-            if matches!(r.status, Status::Reproduced | Status::Deviates) {
-                c.judged += 1;
-            }
-            if r.print_inconsistency.is_some() {
-                c.print_inconsistencies += 1;
-            }
-        }
-        c
-    }
-}
+pub use crate::comparison::Scoreboard as TableCounts;
 
 /// A printed table (or the numbers of one passage of the text), in its printed shape.
 #[derive(Debug, Clone, Serialize)]

@@ -216,7 +216,7 @@ pub struct ReportView {
     pub meta: RunMetadata,
     pub totals: TableCounts,
     pub total_values: usize,
-    /// judged reproduced / judged, in percent.
+    /// The headline: reproduced / judged among the independent cells, in percent.
     pub reproduced_percent: String,
     pub by_section: Vec<ScoreLine>,
     pub by_table: Vec<ScoreLine>,
@@ -462,8 +462,9 @@ pub fn build_view(
                 .map(|d| format!("{:+.3} %", 100.0 * d))
                 .unwrap_or_else(|| "—".into()),
             kind: match &r.reason {
+                _ if r.known_unexplained.is_some() => "known, unexplained",
                 Some(Reason::Written { .. }) => "written cause",
-                Some(Reason::SignOnly { .. }) => "sign only",
+                Some(Reason::Propagated { .. }) => "carried from another cell",
                 Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
                 Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
                 Some(Reason::FreeLibrationInPrint { .. }) => "free libration in the print",
@@ -473,11 +474,7 @@ pub fn build_view(
             reason: reason_text(r),
         })
         .collect();
-    let reproduced_percent = if totals.judged == 0 {
-        "—".into()
-    } else {
-        format!("{:.1}", 100.0 * totals.reproduced as f64 / totals.judged as f64)
-    };
+    let reproduced_percent = totals.headline_percent.map_or("—".into(), |p| format!("{p:.1}"));
     let view = ReportView {
         meta: meta.clone(),
         totals,

@@ -50,10 +50,8 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
             Unit::PerYear,
         ));
         art.push(
-            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, Unit::One).because(
-                crate::paper::validations::ECCENTRICITY_REACH,
-                ECCENTRICITY_FIT_REASON,
-            ),
+            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, Unit::One)
+                .noting(ECCENTRICITY_FIT_REASON),
         );
         art.push(RegeneratedValue::new(
             format!("text:drift/{name}:I/slope_per_year"),

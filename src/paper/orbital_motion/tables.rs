@@ -206,10 +206,6 @@ pub fn circular_orbit_osculating_a_km(
     Some(1.0 / (2.0 / r - v * v / mu))
 }
 
-/// The spread of a over the element conventions tried for the constant term (km): converting
-/// with the GM of Saturn and all its major satellites (tab:lapla) moves it by −38 km.
-pub(super) const CONVENTIONS_TRIED_SPREAD_KM: f64 = 38.0;
-
 /// Writes beside the constant term of a term table of a the closed-form value of
 /// [`circular_orbit_osculating_a_km`] at the regenerated λ frequency.
 pub(super) fn explain_constant_term(
@@ -234,16 +230,9 @@ pub(super) fn explain_constant_term(
          reading the frequency per tropical year of 365.2422 d moves the matched a by −2 km.",
         constant.value - closed_form
     );
-    // The conventions tried span 38 km (the GM of Saturn with all its major satellites): the
-    // cause accounts for a printed constant that far from ours, no further.
-    let covers_rel =
-        (CONVENTIONS_TRIED_SPREAD_KM + (constant.value - closed_form).abs()) / constant.value.abs();
-    constant.explanation = Some(crate::paper::artifact::Explanation {
-        text: reason,
-        covers_rel,
-        other_reading_ratio: None,
-        free_libration: None,
-    });
+    // No convention tried reaches the printed constant: a remark, not a cause (the cell is a
+    // known deviation without a cause, data/known-deviations.toml).
+    constant.explanation = Some(crate::paper::artifact::Explanation::remark(reason));
     art.note(format!("Closed-form osculating a of the circular orbit at our λ frequency: {closed_form:.2} km (see the reason beside the constant term)."));
 }
 

@@ -304,12 +304,7 @@ pub(super) fn body_term_tables(
         .iter_mut()
         .filter(|v| v.key.ends_with("/amplitude") && v.explanation.is_none())
     {
-        v.explanation = Some(crate::paper::artifact::Explanation {
-            text: format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000)."),
-            covers_rel: crate::paper::validations::ECCENTRICITY_REACH,
-            other_reading_ratio: None,
-            free_libration: None,
-        });
+        v.explanation = Some(crate::paper::artifact::Explanation::remark(format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000).")));
     }
     let mut arts = vec![
         longi_table,

@@ -62,33 +62,6 @@ pub fn cassini_states_of(
     })
 }
 
-/// How far our α (equ:alfa2) may sit from the paper's: the paper's α is slightly larger than
-/// equ:alfa2 gives with any mean motion it prints; the mean motions it prints span 3302.8 to
-/// 3305.2 rad/y (tab:meanmotion), and the moments of tab:param are printed to three digits
-/// (half a unit of the third digit of C/MR² = 0.470 is 0.1 %): 0.3 % in all.
-pub const ALPHA_REACH: f64 = 3e-3;
-
-/// How far a quantity ∝ I may sit from the paper's: our I at J2000 is fitted to the ζ series
-/// (text:drift) and its slope differs from the paper's by up to 7 % per century, i.e. 0.3 %
-/// of I over the half span; 0.5 % in all.
-pub const INCLINATION_REACH: f64 = 5e-3;
-
-/// How far a quantity ∝ e may sit from the paper's: e is fitted to the z series through the
-/// initial state (text:drift); its slope differs from the paper's by 1.3 % per century, i.e.
-/// 0.2 % of e over the half span, and the fit's choice of cost moves it further (ephemeris::fit);
-/// 0.5 % in all.
-pub const ECCENTRICITY_REACH: f64 = 5e-3;
-
-/// How far our numerical free periods may sit from the paper's (tab:freqlib): the free
-/// periods follow from the moments of tab:param, printed to three digits (0.1 % each), and
-/// from the mean orbit: 0.5 %.
-pub const NUMERICAL_FREE_PERIOD_REACH: f64 = 5e-3;
-
-/// How far our own linearisation (rotation::linear) may sit from Henrard & Schwanen's series
-/// expansion, which it does not reproduce term by term: the terms of order e² and I² that the
-/// expansion truncates, and the averaging over the argument of latitude, ≈ 3 %.
-pub const HS_LINEARISATION_REACH: f64 = 3e-2;
-
 /// The artifact `tab:lescassini`: the Cassini states of both satellites, and the numerical mean
 /// obliquities beside (owed when the rotation results are not available).
 pub fn cassini_states_artifact(
@@ -115,17 +88,14 @@ pub fn cassini_states_artifact(
         let inclination_reason = format!(
             "ε1 ≈ sin I/(|α/Ω̇| − cos I) and the critical ratio depend on I: our I at J2000 from the drift fit of section 2 is {i_arcmin:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); with the paper's own α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs)."
         );
-        // States 2 and 4 move by ≈ δ(1/|α/Ω̇|) rad = ALPHA_REACH/|α/Ω̇| rad when α moves by
-        // ALPHA_REACH, relative to their ≈ 90° distance from 0.
-        let far_states_reach = ALPHA_REACH / c.precession_ratio.abs() / std::f64::consts::FRAC_PI_2;
         let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
         art.push(
             RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, Unit::PerYear)
-                .because(ALPHA_REACH, alpha_reason.clone()),
+                .noting(alpha_reason.clone()),
         );
         art.push(
             RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, Unit::One)
-                .because(ALPHA_REACH, alpha_reason),
+                .noting(alpha_reason),
         );
         art.push(
             RegeneratedValue::new(
@@ -133,7 +103,7 @@ pub fn cassini_states_artifact(
                 c.critical_ratio_signed,
                 Unit::One,
             )
-            .because(INCLINATION_REACH, inclination_reason.clone()),
+            .noting(inclination_reason.clone()),
         );
         let state1 = c.states.state1_rad.ok_or(AnalyticError::Numerical {
             routine: "cassini_states_artifact",
@@ -145,7 +115,7 @@ pub fn cassini_states_artifact(
         })?;
         art.push(
             RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, Unit::Arcsec)
-                .because(INCLINATION_REACH, inclination_reason),
+                .noting(inclination_reason),
         );
         art.push(
             RegeneratedValue::new(
@@ -153,15 +123,15 @@ pub fn cassini_states_artifact(
                 c.states.state2_rad * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(far_states_reach, far_states_reason),
+            .noting(far_states_reason),
         );
         art.push(
             RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), Unit::Deg)
-                .because(far_states_reach, far_states_reason),
+                .noting(far_states_reason),
         );
         art.push(
             RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, Unit::Deg)
-                .because(far_states_reach, far_states_reason),
+                .noting(far_states_reason),
         );
         match numerical_of(numerical, body) {
             Some(r) => {

@@ -99,7 +99,7 @@ pub fn free_periods_artifact(
         Section::Validations,
     );
     let mut rows = vec![];
-    let hs_reason = "The HS 2004 column is regenerated from our own linearisation (rotation::linear): the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength; Henrard & Schwanen's series expansion is not reproduced term by term.";
+    let hs_reason = "The HS 2004 column is a substitute theory: our own linearisation of the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength. Henrard & Schwanen's series expansion is not implemented here, so a difference from their printed periods has no cause found.";
     for body in Body::BOTH {
         let name = body.name();
         let orbit = orbits.body(body);
@@ -111,7 +111,7 @@ pub fn free_periods_artifact(
             Unit::Day,
         ));
         art.push(
-            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, Unit::Day).because(ALPHA_REACH, format!(
+            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, Unit::Day).noting(format!(
                 "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
                 cassini_states_of(params, body, orbit)?.alpha_rad_per_year
             )),
@@ -119,7 +119,7 @@ pub fn free_periods_artifact(
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
             art.push(
                 RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], Unit::Day)
-                    .because(HS_LINEARISATION_REACH, hs_reason),
+                    .noting(hs_reason),
             );
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {

@@ -67,6 +67,22 @@ pub fn libration_amplitudes_of(
     })
 }
 
+/// d ln|γ| / d ln T_u and d ln|ψ| / d ln T_u of `equ:libfor` and `equ:libtid` at the free
+/// period `t_u_days`, by a central difference of relative step [`FREE_PERIOD_PERTURBATION`].
+pub fn log_sensitivities_to_free_period(
+    orbit: &BodyOrbitInputs,
+    t_u_days: f64,
+) -> Result<(f64, f64), ValidationError> {
+    let h = FREE_PERIOD_PERTURBATION;
+    let at = |scale: f64| -> Result<(f64, f64), ValidationError> {
+        librations_for(orbit, frequency_rad_per_year(t_u_days * scale)?)
+    };
+    let ((g_hi, p_hi), (g_lo, p_lo)) = (at(1.0 + h)?, at(1.0 - h)?);
+    let step = (1.0 + h).ln() - (1.0 - h).ln();
+    let slope = |hi: f64, lo: f64| (hi.abs().ln() - lo.abs().ln()) / step;
+    Ok((slope(g_hi, g_lo), slope(p_hi, p_lo)))
+}
+
 /// The signed numerical γ: minus the mean of the two spans' amplitudes (both satellites librate
 /// below the secondary resonance, where `equ:libfor` is negative; the runs give magnitudes).
 pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> f64 {
@@ -96,9 +112,7 @@ pub fn libration_amplitudes_artifact(
             "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
             orbit.eccentricity
         );
-        let mut e_reach = ECCENTRICITY_REACH;
         if body == Body::Epimetheus {
-            e_reach += 0.4e-2;
             e_reason.push_str(
                 " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
                  tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
@@ -111,7 +125,7 @@ pub fn libration_amplitudes_artifact(
                 l.gamma_equ_omegu_rad * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(e_reach, e_reason.clone()),
+            .noting(e_reason.clone()),
         );
         art.push(
             RegeneratedValue::new(
@@ -119,7 +133,7 @@ pub fn libration_amplitudes_artifact(
                 l.psi_equ_omegu_rad * DEG_PER_RAD,
                 Unit::Deg,
             )
-            .because(e_reach, e_reason.clone()),
+            .noting(e_reason.clone()),
         );
         let sensitivity = format!(
             "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
@@ -134,21 +148,20 @@ pub fn libration_amplitudes_artifact(
         ) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
                 let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
-                // The deviation T_u's own reach carries through the resonance factor, plus e's.
-                let t_u_reach = l.gamma_relative_change_per_period_perturbation.abs()
-                    / FREE_PERIOD_PERTURBATION
-                    * NUMERICAL_FREE_PERIOD_REACH
-                    + e_reach;
+                // Analytical 1 follows our numerical T_u: the comparison carries T_u's own
+                // deviation from its print into it, through the sensitivity measured here.
+                let (gamma_sensitivity, psi_sensitivity) = log_sensitivities_to_free_period(orbit, t_u_days)?;
                 let reason = format!(
-                    "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (compare tab:companafrek/{name}:T_u/Numerical). {sensitivity} {e_reason}"
+                    "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (tab:freqlib/T_u/{name}). {sensitivity} {e_reason}"
                 );
+                let t_u_key = format!("tab:freqlib/T_u/{name}");
                 art.push(
                     RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, Unit::Deg)
-                        .because(t_u_reach, reason.clone()),
+                        .propagated_from(t_u_key.clone(), gamma_sensitivity, reason.clone()),
                 );
                 art.push(
                     RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, Unit::Deg)
-                        .because(t_u_reach, reason),
+                        .propagated_from(t_u_key, psi_sensitivity, reason),
                 );
                 art.push(RegeneratedValue::new(
                     key("gamma", "Numerical"),
