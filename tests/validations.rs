@@ -336,6 +336,8 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
             physical_libration_cycle_range_deg: (0.29, 0.31),
             tidal_libration_max_deg: 1.0,
             mean_motion_rad_per_year: [3304.0, 3304.0],
+            physical_libration_phase_to_forcing_deg: [180.0, 180.0],
+            tidal_libration_phase_to_forcing_deg: 180.0,
         };
         let l = libration_amplitudes_of(&params, body, &orbit, Some(&numerical)).unwrap();
         let k = |row: &str, column: &str| format!("tab:compamplibra/{b}:{row}/{column}");
@@ -493,6 +495,9 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
             ),
             tidal_libration_max_deg: u.psi_rad.value.abs() * DEG_PER_RAD,
             mean_motion_rad_per_year: [orbits.body(body).mean_motion_rad_per_year; 2],
+            // Both satellites have ω_u < n: γ and ψ oppose their forcing (equ:libfor, equ:libtid).
+            physical_libration_phase_to_forcing_deg: [178.0, -179.0],
+            tidal_libration_phase_to_forcing_deg: 179.5,
         }
     };
     RotationSummary {
@@ -553,7 +558,8 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
             (tv2 / tv - 1.0).abs() < 2.0 * (orbit.inclination_rad + eps).powi(2),
             "{b}: {tv2} vs {tv}"
         );
-        // Numerical γ: minus the mean of the spans; compobserv repeats it, and the study's γ.
+        // Numerical γ: the measured sign (anti-phase here) times the mean of the spans; compobserv
+        // repeats it, and the study's γ.
         let gamma = value(&arts, &format!("tab:compamplibra/{b}:gamma/Numerical"), "deg");
         assert!(
             (gamma + 0.5 * (s.physical_libration_amplitude_deg[0] + s.physical_libration_amplitude_deg[1]))
@@ -572,6 +578,63 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
             value(&arts, &format!("tab:compamplibra/{b}:psi/Numerical"), "deg"),
             -s.tidal_libration_max_deg
         );
+    }
+}
+
+#[test]
+fn numerical_signs_follow_the_phases_measured_on_the_runs() {
+    // The Numerical γ and ψ take the sign read from the phase of their main line to the forcing
+    // 2e sin M: + near 0°, − near 180°, owed near quadrature; the phases are kept beyond the paper.
+    let params = Parameters::paper_default().unwrap();
+    let orbits = OrbitInputs {
+        bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)],
+    };
+    let mut summary = synthetic_summary(&params, &orbits);
+    summary.bodies[0].physical_libration_phase_to_forcing_deg = [3.0, -2.0];
+    summary.bodies[0].tidal_libration_phase_to_forcing_deg = 1.0;
+    summary.bodies[1].physical_libration_phase_to_forcing_deg = [178.0, 95.0];
+    summary.bodies[1].tidal_libration_phase_to_forcing_deg = -80.0;
+    let mut arts = validation_artifacts(&params, &orbits, Ok(&summary)).unwrap();
+    arts.extend(discussion_artifacts(&params, &orbits, Ok(&summary)).unwrap());
+    let janus = &summary.bodies[0];
+    let gamma = value(&arts, "tab:compamplibra/Janus:gamma/Numerical", "deg");
+    let magnitude =
+        0.5 * (janus.physical_libration_amplitude_deg[0] + janus.physical_libration_amplitude_deg[1]);
+    assert!((gamma - magnitude).abs() < 1e-14, "{gamma} vs +{magnitude}");
+    assert_eq!(
+        value(&arts, "tab:compobserv/Janus:gamma/Our simulations", "deg"),
+        gamma
+    );
+    assert_eq!(
+        value(&arts, "tab:compamplibra/Janus:psi/Numerical", "deg"),
+        janus.tidal_libration_max_deg
+    );
+    let phase = value(&arts, "tab:compamplibra/Janus:gamma/phase_to_forcing_deg", "deg");
+    assert!((phase - 0.5).abs() < 1e-3, "{phase}");
+    for key in [
+        "tab:compamplibra/Epimetheus:gamma/Numerical",
+        "tab:compamplibra/Epimetheus:psi/Numerical",
+        "tab:compobserv/Epimetheus:gamma/Our simulations",
+    ] {
+        assert!(is_owed(&arts, key), "{key} must be owed");
+    }
+    assert_eq!(
+        value(
+            &arts,
+            "tab:compamplibra/Epimetheus:psi/phase_to_forcing_deg",
+            "deg"
+        ),
+        -80.0
+    );
+    let table = arts.iter().find(|a| a.label == "tab:compamplibra").unwrap();
+    for b in ["Janus", "Epimetheus"] {
+        for row in ["gamma", "psi"] {
+            let key = format!("tab:compamplibra/{b}:{row}/phase_to_forcing_deg");
+            assert!(
+                table.beyond_paper.iter().any(|p| key.starts_with(p.as_str())),
+                "{key}"
+            );
+        }
     }
 }
 

@@ -293,11 +293,21 @@ pub fn comparison_with_observations_artifact(
             .map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
         match r {
             Some(r) => {
-                art.push(RegeneratedValue::new(
-                    key("gamma", "Our simulations"),
-                    numerical_gamma_rad(r) * DEG_PER_RAD,
-                    Unit::Deg,
-                ));
+                match numerical_gamma_rad(r) {
+                    Ok(gamma) => {
+                        art.push(RegeneratedValue::new(
+                            key("gamma", "Our simulations"),
+                            gamma * DEG_PER_RAD,
+                            Unit::Deg,
+                        ));
+                    }
+                    Err(e) => {
+                        art.owe(
+                            key("gamma", "Our simulations"),
+                            format!("the sign of the amplitude is not measured: {e}"),
+                        );
+                    }
+                }
                 art.push(RegeneratedValue::new(
                     key("Obliquity epsilon", "Our simulations"),
                     r.mean_obliquity_arcsec,
@@ -313,7 +323,9 @@ pub fn comparison_with_observations_artifact(
         let sims_gamma = r.map_or("owed".to_string(), |r| {
             let spread =
                 0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0);
-            format!("{:.3} ± {:.3}", numerical_gamma_rad(r) * DEG_PER_RAD, spread)
+            numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
+                format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
+            })
         });
         rows.push(vec![
             format!("{name} γ (deg)"),
@@ -342,7 +354,7 @@ pub fn comparison_with_observations_artifact(
         rows,
     });
     art.note(
-        "Our simulations: γ is minus the mean of the two spans' amplitudes (± half the range of the amplitude over the orbital cycles of both spans, as read on fig:forlongi), ε the mean obliquity \
+        "Our simulations: γ is the mean of the two spans' amplitudes with the sign measured on the runs (the phase of its main line to its forcing 2e sin M, see tab:compamplibra) (± half the range of the amplitude over the orbital cycles of both spans, as read on fig:forlongi), ε the mean obliquity \
          of the runs (section 3). Mean values: the uncertainty study (tab:uncert). The offsets of the sub-Saturn point are 0 \
          in the model, whose principal axes of inertia are aligned with the figure axes by construction.",
     );

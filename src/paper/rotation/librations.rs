@@ -269,6 +269,8 @@ pub(crate) struct SpanLibration {
     pub(crate) mean_spin_rad_per_year: f64,
     pub(crate) frequency_rad_per_year: f64,
     pub(crate) amplitude_deg: f64,
+    /// That term (deg, phase at J2000).
+    pub(crate) main_line: Term,
     /// Smallest and largest half peak-to-peak of γ over the whole cycles of the main term.
     pub(crate) cycle_amplitude_range_deg: (f64, f64),
     pub(crate) times_years: Vec<f64>,
@@ -342,6 +344,7 @@ pub(crate) fn span_libration(
         mean_spin_rad_per_year: gamma.mean_spin.slope_rad_per_day * DAYS_PER_JULIAN_YEAR,
         frequency_rad_per_year: main.frequency,
         amplitude_deg: main.modulus(),
+        main_line: main,
         cycle_amplitude_range_deg,
         times_years: gamma
             .times_days
@@ -358,6 +361,8 @@ pub(super) struct PhysicalLibrations {
     pub(super) artifacts: Vec<Artifact>,
     /// Amplitude of the main term on each span (deg).
     pub(super) amplitudes_deg: [[f64; 2]; 2],
+    /// The main term on each span (deg, phase at J2000).
+    pub(super) main_lines: [[Term; 2]; 2],
     /// Smallest and largest per-cycle amplitude over both spans (deg).
     pub(super) cycle_ranges_deg: [(f64, f64); 2],
 }
@@ -383,6 +388,10 @@ pub(super) fn physical_libration_artifacts(
     let mut panels = vec![];
     let mut rows = vec![];
     let mut amplitudes = [[0.0; 2]; 2];
+    let mut main_lines = [[Term {
+        frequency: 0.0,
+        amplitude: Complex64::new(0.0, 0.0),
+    }; 2]; 2];
     let mut cycle_ranges = [(f64::INFINITY, f64::NEG_INFINITY); 2];
     for (b, run) in runs.iter().enumerate() {
         let name = run.body.name();
@@ -391,6 +400,7 @@ pub(super) fn physical_libration_artifacts(
             let l = span_libration(run.body, &run.outputs, span)?;
             let label = span_label(span);
             amplitudes[b][s] = l.amplitude_deg;
+            main_lines[b][s] = l.main_line;
             let (lo, hi) = l.cycle_amplitude_range_deg;
             cycle_ranges[b] = value_range([cycle_ranges[b].0, cycle_ranges[b].1, lo, hi]);
             table.push(RegeneratedValue::new(
@@ -452,6 +462,7 @@ pub(super) fn physical_libration_artifacts(
     Ok(PhysicalLibrations {
         artifacts: vec![table, spins, figure],
         amplitudes_deg: amplitudes,
+        main_lines,
         cycle_ranges_deg: cycle_ranges,
     })
 }

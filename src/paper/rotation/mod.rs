@@ -17,7 +17,9 @@
 //!   momentum tilted by [`FREE_LIBRATION_PROBE_TILT_ARCSEC`], which measures how the error of the
 //!   representation of ε and its excursion answer a free libration that the damped start leaves out;
 //! * `tab:meanmotion` (slopes of the osculating mean longitudes between swaps), the physical
-//!   librations γ on those spans with their fitted mean spins (`fig:forlongi`, `tab:forlongi`).
+//!   librations γ on those spans with their fitted mean spins (`fig:forlongi`, `tab:forlongi`);
+//! * the phases of the main lines of γ and ψ to their forcing 2e sin M, whose signs are those
+//!   of the amplitudes of `equ:libfor` and `equ:libtid` ([`forced_phase`]).
 //!
 //! Every number is computed from the ephemeris, the parameters and the orbital summary of
 //! section 2; nothing published enters.
@@ -26,7 +28,7 @@ use crate::elements::cartesian_to_elements;
 use crate::ephemeris::nbody::{body_state, SaturnSystemModel};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
-use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum};
+use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum, Term};
 use crate::numerics::binning::{max_per_bin, min_max_envelope};
 use crate::numerics::fit::LineFit;
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
@@ -46,6 +48,7 @@ use crate::units::{ARCMIN_PER_DEG, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
+pub mod forced_phase;
 mod librations;
 mod tables;
 
@@ -86,6 +89,15 @@ pub enum RotationSectionError {
     Elements {
         body: &'static str,
         source: crate::elements::ElementsError,
+    },
+    #[error(
+        "{body}: no line of the forcing 2e sin M within {tolerance_rad_per_year} rad/y of the main line of {signal} at {frequency_rad_per_year} rad/y"
+    )]
+    ForcingLine {
+        body: &'static str,
+        signal: &'static str,
+        frequency_rad_per_year: f64,
+        tolerance_rad_per_year: f64,
     },
     #[error("rotation setup: `{setting}` = {value} is invalid: {reason}")]
     Setup {
@@ -451,6 +463,12 @@ pub struct BodyRotationSummary {
     pub tidal_libration_max_deg: f64,
     /// Mean motions (rad/y) fitted on the two spans (`tab:meanmotion`).
     pub mean_motion_rad_per_year: [f64; 2],
+    /// Phase (deg, in (−180°, 180°]) of the main line of γ on each span between swaps to the
+    /// line of the same frequency of its forcing 2e sin M on that span ([`forced_phase`]).
+    pub physical_libration_phase_to_forcing_deg: [f64; 2],
+    /// Phase (deg) of the main line of ψ over the final run to its line of the forcing over the
+    /// run, ψ oriented as in `equ:libtid` (ψ = γ − 2e sin M).
+    pub tidal_libration_phase_to_forcing_deg: f64,
 }
 
 /// The numerical rotation results of both bodies, [Janus, Epimetheus].
@@ -483,6 +501,16 @@ pub fn rotation_artifacts(
     arts.push(tidal_text);
     let physical = physical_libration_artifacts(runs)?;
     arts.extend(physical.artifacts);
+    let mut phases = [([0.0; 2], 0.0); 2];
+    for (b, (run, spec)) in runs.iter().zip(&spectra).enumerate() {
+        phases[b] = forced_phase::forced_phases_of(
+            run,
+            &physical.main_lines[b],
+            &spec.tidal_libration_deg,
+            eph,
+            model,
+        )?;
+    }
     let bodies = [0, 1].map(|b| {
         let (run, spec) = (&runs[b], &spectra[b]);
         let mean_obliquity = spec
@@ -510,6 +538,8 @@ pub fn rotation_artifacts(
                 .fold(0.0, f64::max)
                 * DEG_PER_RAD,
             mean_motion_rad_per_year: mean_motions[b],
+            physical_libration_phase_to_forcing_deg: phases[b].0,
+            tidal_libration_phase_to_forcing_deg: phases[b].1,
         }
     });
     for run in runs {

@@ -1,7 +1,14 @@
 //! `tab:compamplibra`: the forced longitudinal librations γ and ψ of `equ:libfor` and
 //! `equ:libtid` with the numerical and the analytical T_u, beside the amplitudes of the runs.
+//!
+//! The amplitudes of `equ:libfor` and `equ:libtid` are signed: + for a libration in phase with
+//! its forcing 2e sin M, − for one in anti-phase. The runs give magnitudes (the amplitude of the
+//! main line of γ, the largest |ψ|) and, separately, the phase of each main line to its forcing
+//! ([`crate::paper::rotation::forced_phase`]); the "Numerical" cells are the sign read from
+//! that phase times the magnitude.
 
 use super::*;
+use crate::paper::rotation::forced_phase::{forced_response_sign, sign_on_spans, ForcedPhaseError};
 use crate::units::Unit;
 
 /// Relative change of the free period T_u used to show the sensitivity of γ near the secondary
@@ -20,9 +27,21 @@ pub struct LibrationAmplitudesOfBody {
     /// Relative change of γ ("Analytical 1" when available, else "Analytical 2") for a relative
     /// change [`FREE_PERIOD_PERTURBATION`] of T_u (first order, from dγ/dT_u).
     pub gamma_relative_change_per_period_perturbation: f64,
-    /// The numerical amplitudes ("Numerical"): γ = −(mean of the two spans' |γ|), ψ = −max |ψ|.
-    pub gamma_numerical_rad: Option<f64>,
-    pub psi_numerical_rad: Option<f64>,
+    /// The numerical amplitudes ("Numerical"): γ = the measured sign times the mean of the two
+    /// spans' |γ|, ψ = the measured sign times max |ψ|.
+    pub gamma_numerical: Option<MeasuredLibration>,
+    pub psi_numerical: Option<MeasuredLibration>,
+}
+
+/// A numerical forced libration with its sign measured on the runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasuredLibration {
+    /// Phase (deg) of its main line to the forcing 2e sin M (for γ, the mean direction of the
+    /// two spans').
+    pub phase_to_forcing_deg: f64,
+    /// The signed amplitude (rad): the sign read from the phase times the magnitude of the
+    /// runs; the reason when no sign could be read.
+    pub signed_rad: Result<f64, ForcedPhaseError>,
 }
 
 /// γ and ψ of `equ:libfor`, `equ:libtid` for a given free frequency.
@@ -62,16 +81,46 @@ pub fn libration_amplitudes_of(
         gamma_numerical_t_u_rad: analytical_1.map(|x| x.0),
         psi_numerical_t_u_rad: analytical_1.map(|x| x.1),
         gamma_relative_change_per_period_perturbation: dgamma_dt * FREE_PERIOD_PERTURBATION * t_u / gamma_ref,
-        gamma_numerical_rad: numerical.map(numerical_gamma_rad),
-        psi_numerical_rad: numerical.map(|r| -r.tidal_libration_max_deg.abs() / DEG_PER_RAD),
+        gamma_numerical: numerical.map(numerical_gamma),
+        psi_numerical: numerical.map(numerical_psi),
     })
 }
 
-/// The signed numerical γ: minus the mean of the two spans' amplitudes (both satellites librate
-/// below the secondary resonance, where `equ:libfor` is negative; the runs give magnitudes).
-pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> f64 {
-    -0.5 * (r.physical_libration_amplitude_deg[0].abs() + r.physical_libration_amplitude_deg[1].abs())
+/// The magnitude of the numerical γ (rad): the mean of the two spans' amplitudes.
+pub fn numerical_gamma_magnitude_rad(r: &BodyRotationSummary) -> f64 {
+    0.5 * (r.physical_libration_amplitude_deg[0].abs() + r.physical_libration_amplitude_deg[1].abs())
         / DEG_PER_RAD
+}
+
+/// The magnitude of the numerical ψ (rad): the largest |ψ| of the final run.
+pub fn numerical_psi_magnitude_rad(r: &BodyRotationSummary) -> f64 {
+    r.tidal_libration_max_deg.abs() / DEG_PER_RAD
+}
+
+/// The numerical γ: the sign read on both spans between swaps (they must agree) times
+/// [`numerical_gamma_magnitude_rad`].
+pub fn numerical_gamma(r: &BodyRotationSummary) -> MeasuredLibration {
+    MeasuredLibration {
+        phase_to_forcing_deg: crate::paper::rotation::forced_phase::circular_mean_deg(
+            &r.physical_libration_phase_to_forcing_deg,
+        ),
+        signed_rad: sign_on_spans(r.physical_libration_phase_to_forcing_deg)
+            .map(|sign| sign.factor() * numerical_gamma_magnitude_rad(r)),
+    }
+}
+
+/// The numerical ψ: the sign read over the final run times [`numerical_psi_magnitude_rad`].
+pub fn numerical_psi(r: &BodyRotationSummary) -> MeasuredLibration {
+    MeasuredLibration {
+        phase_to_forcing_deg: r.tidal_libration_phase_to_forcing_deg,
+        signed_rad: forced_response_sign(r.tidal_libration_phase_to_forcing_deg)
+            .map(|sign| sign.factor() * numerical_psi_magnitude_rad(r)),
+    }
+}
+
+/// The signed numerical γ (rad) of [`numerical_gamma`], or why its sign is not known.
+pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> Result<f64, ForcedPhaseError> {
+    numerical_gamma(r).signed_rad
 }
 
 /// The artifact `tab:compamplibra`.
@@ -88,6 +137,9 @@ pub fn libration_amplitudes_artifact(
     let mut rows = vec![];
     for body in Body::BOTH {
         let name = body.name();
+        for row in ["gamma", "psi"] {
+            art.beyond_paper(format!("tab:compamplibra/{name}:{row}/phase_to_forcing_deg"));
+        }
         let orbit = orbits.body(body);
         let numerical_body = numerical_of(numerical, body);
         let l = libration_amplitudes_of(params, body, orbit, numerical_body)?;
@@ -129,8 +181,8 @@ pub fn libration_amplitudes_artifact(
         match (
             l.gamma_numerical_t_u_rad,
             l.psi_numerical_t_u_rad,
-            l.gamma_numerical_rad,
-            l.psi_numerical_rad,
+            l.gamma_numerical,
+            l.psi_numerical,
         ) {
             (Some(g1), Some(p1), Some(gn), Some(pn)) => {
                 let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
@@ -150,16 +202,28 @@ pub fn libration_amplitudes_artifact(
                     RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, Unit::Deg)
                         .because(t_u_reach, reason),
                 );
-                art.push(RegeneratedValue::new(
-                    key("gamma", "Numerical"),
-                    gn * DEG_PER_RAD,
-                    Unit::Deg,
-                ));
-                art.push(RegeneratedValue::new(
-                    key("psi", "Numerical"),
-                    pn * DEG_PER_RAD,
-                    Unit::Deg,
-                ));
+                for (row, measured) in [("gamma", gn), ("psi", pn)] {
+                    art.push(RegeneratedValue::new(
+                        key(row, "phase_to_forcing_deg"),
+                        measured.phase_to_forcing_deg,
+                        Unit::Deg,
+                    ));
+                    match measured.signed_rad {
+                        Ok(v) => {
+                            art.push(RegeneratedValue::new(
+                                key(row, "Numerical"),
+                                v * DEG_PER_RAD,
+                                Unit::Deg,
+                            ));
+                        }
+                        Err(e) => {
+                            art.owe(
+                                key(row, "Numerical"),
+                                format!("the sign of the amplitude is not measured: {e}"),
+                            );
+                        }
+                    }
+                }
             }
             _ => {
                 let reason = numerical_owed_reason(numerical);
@@ -173,15 +237,25 @@ pub fn libration_amplitudes_artifact(
             }
         }
         let deg = |x: Option<f64>| x.map_or("owed".to_string(), |v| cell(v * DEG_PER_RAD, 5));
+        let measured = |m: Option<MeasuredLibration>| {
+            m.map_or("owed".to_string(), |m| match m.signed_rad {
+                Ok(v) => format!(
+                    "{} (phase to 2e sin M {:.1}°)",
+                    cell(v * DEG_PER_RAD, 5),
+                    m.phase_to_forcing_deg
+                ),
+                Err(_) => format!("owed (phase to 2e sin M {:.1}°)", m.phase_to_forcing_deg),
+            })
+        };
         rows.push(vec![
             format!("{name} γ (deg)"),
-            deg(l.gamma_numerical_rad),
+            measured(l.gamma_numerical),
             deg(l.gamma_numerical_t_u_rad),
             cell(l.gamma_equ_omegu_rad * DEG_PER_RAD, 5),
         ]);
         rows.push(vec![
             format!("{name} ψ (deg)"),
-            deg(l.psi_numerical_rad),
+            measured(l.psi_numerical),
             deg(l.psi_numerical_t_u_rad),
             cell(l.psi_equ_omegu_rad * DEG_PER_RAD, 5),
         ]);
@@ -213,8 +287,18 @@ pub fn libration_amplitudes_artifact(
     art.note(
         "γ = 2e/(1 − (n/ω_u)²) (equ:libfor) and ψ = −2e/(1 − (ω_u/n)²) (equ:libtid), signed amplitudes of sin(nt + φ), with \
          our e at J2000 and n of section 2. Analytical 1: ω_u = 2π/T_u with our numerical T_u; Analytical 2: ω_u of equ:omegu \
-         with (B − A)/C of tab:param. Numerical: minus the mean of the two spans' |γ| (tab:forlongi) and minus the largest |ψ| (tab:err).",
+         with (B − A)/C of tab:param. Numerical: the measured sign times the mean of the two spans' |γ| (tab:forlongi) and times the largest |ψ| (tab:err).",
     );
+    art.note(format!(
+        "The sign of each Numerical cell is measured, not imposed: the phase of the main line of γ (on each span between swaps) and of ψ \
+         (over the final run, ψ oriented as in equ:libtid, ψ = γ − 2e sin M) minus the phase of the line of the same frequency of the \
+         forcing 2e sin M = 2(k sin λ − h cos λ), from the osculating elements of the ephemeris the runs follow, analysed alike \
+         and compared at the middle of the span. Within 90° of 0° the libration is in phase with its forcing (+), within 90° \
+         of 180° in anti-phase (−); within {:.0}° of quadrature no sign is read and the cell is owed. γ's two spans must agree; \
+         its phase_to_forcing_deg is the mean direction of the two. The phases are given beyond the paper \
+         (tab:compamplibra/<body>:<row>/phase_to_forcing_deg).",
+        crate::paper::rotation::forced_phase::UNDETERMINED_HALF_WIDTH_DEG
+    ));
     art.note(
         "Epimetheus is close to the 1:1 secondary resonance ω_u = n ((B − A)/C = 1/3), so its γ is hypersensitive to T_u \
          (see the sensitivity row): the Analytical 1 cell depends on the numerical T_u to 0.03 % and on e linearly. \
