@@ -323,7 +323,9 @@ fn looks_numeric(cell: &str) -> bool {
         && t.chars().all(|c| c.is_ascii_digit() || "+-−.eE×^ ±%".contains(c))
 }
 
-pub use crate::report::paper_tables::{format_like_printed, printed_decimals, printed_text};
+pub use crate::report::paper_tables::{
+    format_like_printed, printed_decimals, printed_text, printed_with_marks,
+};
 
 /// A number with `significant` significant digits, in scientific notation when very small
 /// or very large.
@@ -360,6 +362,22 @@ pub fn status_counts_text(rows: &[ComparisonRow]) -> String {
             let _ = writeln!(out, "  {:<10} {count}", status.as_str());
         }
     }
+    let board = crate::comparison::Scoreboard::of(rows);
+    let _ = writeln!(
+        out,
+        "  independent {} judged, {} reproduced{}; calibrated {} ({} agree); inputs {}; repeats {}; without a cause {} ({} known)",
+        board.independent_judged,
+        board.independent_reproduced,
+        board
+            .headline_percent
+            .map_or(String::new(), |p| format!(" ({p:.1} %)")),
+        board.calibrated_judged,
+        board.calibrated_reproduced,
+        board.inputs,
+        board.repeats,
+        board.unexplained,
+        board.known_unexplained
+    );
     out
 }
 
@@ -388,7 +406,7 @@ pub fn comparison_table(
             (Some(v), None) => format_significant(v, 7),
             (None, _) => "—".into(),
         };
-        let paper = printed.map_or_else(|| format_significant(r.published, 7), printed_text);
+        let paper = printed.map_or_else(|| format_significant(r.published, 7), printed_with_marks);
         let rel = r.rel_dev.map_or_else(|| "—".into(), |d| format!("{d:+.2e}"));
         table.rows.push(vec![
             r.key.to_string(),
@@ -467,7 +485,7 @@ pub fn side_by_side(
                         .and_then(|r| r.value)
                         .map_or_else(|| "—".into(), |v| format_like_printed(v, p));
                     let status = comparison.map_or("not compared", |r| r.status.as_str());
-                    cells.extend([regenerated, printed_text(p), status.to_string()]);
+                    cells.extend([regenerated, printed_with_marks(p), status.to_string()]);
                 }
             }
         }

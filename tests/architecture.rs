@@ -136,3 +136,42 @@ fn no_import_cycle_between_files_and_no_file_over_700_lines_of_code() {
     assert!(cycles.is_empty(), "modules on an import cycle: {cycles:?}");
     assert!(modules.len() > 50, "only {} files read", modules.len());
 }
+
+/// No typed constant bounds a cause: every `.because(x, …)` of the library's code takes a
+/// bound computed in the run (a measured ratio, a spread between two computed readings), never
+/// an upper-case constant or a numeric literal. The test modules' fixtures are left out.
+#[test]
+fn no_constant_bounds_a_cause() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = vec![];
+    source_files(&src, &mut files);
+    let mut offenders = vec![];
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let code = code_lines(&text).join("\n");
+        let mut rest = code.as_str();
+        while let Some(at) = rest.find(".because(") {
+            rest = &rest[at + ".because(".len()..];
+            let argument: String = rest
+                .trim_start()
+                .chars()
+                .take_while(|c| *c != ',' && *c != ')')
+                .collect();
+            let argument = argument.trim();
+            let last = argument.rsplit("::").next().unwrap_or(argument);
+            let constant = argument.chars().next().is_some_and(|c| c.is_ascii_digit())
+                || (!last.is_empty()
+                    && last.chars().any(|c| c.is_ascii_uppercase())
+                    && last
+                        .chars()
+                        .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_'));
+            if constant {
+                offenders.push(format!("{}: .because({argument}, …)", file.display()));
+            }
+        }
+    }
+    assert!(
+        offenders.is_empty(),
+        "causes bounded by typed constants: {offenders:?}"
+    );
+}

@@ -955,3 +955,32 @@ fn known_deviations_are_strict_expected_failures() {
     assert_eq!(stale.stale_known.len(), 1, "a stale listing passes");
     assert_eq!(stale.exit_code(), 1);
 }
+
+/// The amplitude floor is a fraction of the table's leading amplitude in the cell's own unit:
+/// tab:longijan prints its amplitudes in degrees and arcminutes in one column, and its leading
+/// line (1.03°) sets the floor of both kinds of cell.
+#[test]
+fn the_amplitude_floor_converts_the_leading_line_to_the_cell_unit() {
+    use janus_epimetheus::units::{convert, Unit};
+    let published = published();
+    let reference = Reference::beside(&published).unwrap();
+    let table = published.table("tab:longijan").unwrap();
+    let amplitudes: Vec<_> = table.values.iter().filter(|v| v.column == "amplitude").collect();
+    let leading_deg = amplitudes
+        .iter()
+        .filter_map(|v| convert(v.value, v.unit, Unit::Deg))
+        .map(f64::abs)
+        .fold(0.0, f64::max);
+    assert!((leading_deg - 1.03).abs() < 1e-12, "{leading_deg}");
+    let units: std::collections::BTreeSet<String> = amplitudes.iter().map(|v| v.unit.to_string()).collect();
+    assert!(units.len() > 1, "the column mixes units: {units:?}");
+    for v in amplitudes {
+        let floor = reference.cell(v).tolerance.abs.unwrap();
+        let expected = 0.01 * convert(leading_deg, Unit::Deg, v.unit).unwrap();
+        assert!(
+            (floor - expected).abs() <= 1e-12 * expected,
+            "{}: {floor} vs {expected}",
+            v.key
+        );
+    }
+}

@@ -18,11 +18,13 @@ pub mod key;
 pub mod known;
 pub mod policy;
 pub mod provenance;
+pub mod scoreboard;
 
 pub use judge::{judge, Cell, ComparisonRow, Reason, Regenerated, Status};
 pub use key::ResultKey;
 pub use known::{KnownDeviation, KnownDeviations};
-pub use provenance::{Provenance, Scoreboard};
+pub use provenance::Provenance;
+pub use scoreboard::Scoreboard;
 
 use crate::paper::artifact::{Artifact, MissingValue, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue};
@@ -124,6 +126,9 @@ impl<'a> Reference<'a> {
             for value in &table.values {
                 checks.insert(value.key.clone(), consistency::check(&modes, table, value));
             }
+        }
+        for (_, bar) in published.bars() {
+            checks.insert(bar.key.clone(), PrintCheck::Consistent);
         }
         for pair in &policy.same_quantities {
             let [a, b] = &pair.keys;
@@ -417,7 +422,7 @@ fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
     for row in rows.iter_mut() {
         row.provenance = declared_provenance(reference, &row.key);
     }
-    provenance::mark_repeats(rows, |key| crate::paper::catalog::rank(&key.label));
+    scoreboard::mark_repeats(rows, |key| crate::paper::catalog::rank(&key.label));
     let carried: Vec<(usize, Reason)> = rows
         .iter()
         .enumerate()

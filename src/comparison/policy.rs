@@ -74,6 +74,9 @@ pub struct Rule {
     pub term_table: Option<bool>,
     /// Only values printed as approximate (`true`) or only exact ones (`false`).
     pub approx: Option<bool>,
+    /// Only printed error bars (`true`); a rule without it judges the values, never their bars.
+    #[serde(default)]
+    pub error_bar: bool,
     pub class: ToleranceClass,
     /// Relative tolerance (fraction of the published value).
     pub rel: Option<f64>,
@@ -352,6 +355,7 @@ impl Policy {
             && in_list(&rule.rows, &value.row)
             && rule.term_table.is_none_or(|t| t == table.is_term_table())
             && rule.approx.is_none_or(|a| a == value.approx)
+            && rule.error_bar == value.bar.is_some()
     }
 
     /// The rule that judges `value` of `table`, if any.
@@ -359,8 +363,9 @@ impl Policy {
         self.rules.iter().find(|r| Self::matches(r, table, value))
     }
 
-    /// The largest printed |amplitude| of the value's table and body column.
-    fn leading_amplitude(
+    /// The largest printed |amplitude| of the value's table and body column, each converted to
+    /// the value's own unit first (a column may mix degrees and arcminutes).
+    pub fn leading_amplitude(
         table: &PublishedTable,
         value: &PublishedValue,
         reference: FloorReference,
@@ -374,7 +379,8 @@ impl Policy {
                     || v.combination_multipliers()
                         .is_none_or(|k| k.iter().any(|&x| x != 0))
             })
-            .map(|v| v.value.abs())
+            .filter_map(|v| crate::units::convert(v.value, v.unit, value.unit))
+            .map(f64::abs)
             .reduce(f64::max)
     }
 
@@ -475,6 +481,9 @@ impl Policy {
             for value in &table.values {
                 out.insert(value.key.clone(), self.resolve(table, value)?);
             }
+        }
+        for (table, bar) in published.bars() {
+            out.insert(bar.key.clone(), self.resolve(table, bar)?);
         }
         Ok(out)
     }

@@ -335,6 +335,26 @@ impl Artifact {
         self.values.push(value);
         self
     }
+    /// Adds the error bar of the value at `key`, an interval about it: its lower and upper bars
+    /// (positive, in `unit`) as `key/minus` and `key/plus`, and their mean as `key/sigma`, so
+    /// that whichever form the paper prints is judged; the parts it does not print are beyond the
+    /// paper.
+    pub fn push_interval_bars(&mut self, key: &str, unit: Unit, minus: f64, plus: f64) -> &mut Self {
+        self.push(RegeneratedValue::new(format!("{key}/minus"), minus, unit));
+        self.push(RegeneratedValue::new(format!("{key}/plus"), plus, unit));
+        self.push(RegeneratedValue::new(
+            format!("{key}/sigma"),
+            0.5 * (minus + plus),
+            unit,
+        ));
+        self.beyond_paper.push(format!("{key}/"));
+        self
+    }
+    /// Adds a symmetric error bar of the value at `key` (a formal 1σ, or the half range of a
+    /// quantity over a run) as `key/sigma`, in `unit`.
+    pub fn push_sigma(&mut self, key: &str, unit: Unit, sigma: f64) -> &mut Self {
+        self.push(RegeneratedValue::new(format!("{key}/sigma"), sigma, unit))
+    }
     /// Declares values not produced yet.
     pub fn owe(&mut self, key_prefix: impl Into<String>, reason: impl Into<String>) -> &mut Self {
         self.missing.push(MissingValue {

@@ -22,8 +22,8 @@ use crate::paper::full_model_run::{
 };
 use crate::paper::orbital_motion::OrbitalSummary;
 use crate::paper::validations::{
-    model_c_minus_a_over_c, numerical_gamma_rad, BodyOrbitInputs, NumericalRotation, OrbitInputs,
-    RotationRunFailure, ValidationError,
+    model_c_minus_a_over_c, numerical_gamma_rad, numerical_gamma_spread_deg, BodyOrbitInputs,
+    NumericalRotation, OrbitInputs, RotationRunFailure, ValidationError,
 };
 use crate::params::{Body, Parameters};
 use crate::rotation::free_modes::amplitude_at_frequency;
@@ -148,7 +148,23 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
             )
             .noting(e_reason),
         );
+        // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
+        // equ:libtid, equ:csavant with equ:cma), below and above the central value.
+        for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
+            art.push_interval_bars(
+                &format!("tab:uncert/{row}/{name}"),
+                Unit::Deg,
+                interval.minus() * DEG_PER_RAD,
+                interval.plus() * DEG_PER_RAD,
+            );
+        }
         if let Some(eps) = s.mean_obliquity_rad {
+            art.push_interval_bars(
+                &format!("tab:uncert/Mean obliquity/{name}"),
+                Unit::Arcsec,
+                eps.minus() * ARCSEC_PER_RAD,
+                eps.plus() * ARCSEC_PER_RAD,
+            );
             art.push(
                 RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
                     "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
@@ -272,7 +288,19 @@ pub fn comparison_with_observations_artifact(
             )
             .noting(mean_reason),
         );
+        art.push_interval_bars(
+            &key("gamma", "Mean values"),
+            Unit::Deg,
+            s.gamma_rad.minus() * DEG_PER_RAD,
+            s.gamma_rad.plus() * DEG_PER_RAD,
+        );
         if let Some(eps) = s.mean_obliquity_rad {
+            art.push_interval_bars(
+                &key("Obliquity epsilon", "Mean values"),
+                Unit::Arcsec,
+                eps.minus() * ARCSEC_PER_RAD,
+                eps.plus() * ARCSEC_PER_RAD,
+            );
             art.push(
                 RegeneratedValue::new(
                     key("Obliquity epsilon", "Mean values"),
@@ -305,6 +333,11 @@ pub fn comparison_with_observations_artifact(
                         );
                     }
                 }
+                art.push_sigma(
+                    &key("gamma", "Our simulations"),
+                    Unit::Deg,
+                    numerical_gamma_spread_deg(r),
+                );
                 art.push(RegeneratedValue::new(
                     key("Obliquity epsilon", "Our simulations"),
                     r.mean_obliquity_arcsec,
@@ -318,8 +351,7 @@ pub fn comparison_with_observations_artifact(
             }
         }
         let sims_gamma = r.map_or("owed".to_string(), |r| {
-            let spread =
-                0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0);
+            let spread = numerical_gamma_spread_deg(r);
             numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
                 format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
             })
@@ -673,11 +705,9 @@ pub fn observations_artifact(params: &Parameters) -> Artifact {
         ];
         let mut row = vec![name.to_string()];
         for (column, u, unit) in cells {
-            art.push(RegeneratedValue::new(
-                format!("tab:observ/{name}/{column}"),
-                u.value,
-                unit,
-            ));
+            let observed = format!("tab:observ/{name}/{column}");
+            art.push(RegeneratedValue::new(observed.clone(), u.value, unit));
+            art.push_interval_bars(&observed, unit, u.minus, u.plus);
             row.push(format!("{} +{} −{}", u.value, u.plus, u.minus));
         }
         rows.push(row);

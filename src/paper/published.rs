@@ -132,9 +132,71 @@ pub struct PublishedValue {
     pub bound: Option<Bound>,
     /// Verbatim excerpt of the LaTeX source containing the number (text values).
     pub context: Option<String>,
+    /// For a value derived from another's printed error bar: which part of the bar it is (set
+    /// by the loader, never transcribed).
+    #[serde(skip)]
+    pub bar: Option<BarPart>,
+}
+
+/// A part of a printed error bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum BarPart {
+    /// The symmetric bar `± σ`.
+    Sigma,
+    /// The upper bar of an asymmetric pair `+p`.
+    Plus,
+    /// The lower bar of an asymmetric pair `−m` (positive).
+    Minus,
+}
+
+impl BarPart {
+    pub const ALL: [BarPart; 3] = [BarPart::Sigma, BarPart::Plus, BarPart::Minus];
+
+    /// The name of the part in a result key (`…/sigma`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BarPart::Sigma => "sigma",
+            BarPart::Plus => "plus",
+            BarPart::Minus => "minus",
+        }
+    }
+
+    /// The part named `text`, if any.
+    pub fn parse(text: &str) -> Option<BarPart> {
+        BarPart::ALL.into_iter().find(|p| p.as_str() == text)
+    }
 }
 
 impl PublishedValue {
+    /// The printed error bars of this value, each as a published value of its own keyed
+    /// `<key>/<part>`, in the value's unit, its digits those of the transcribed bar.
+    pub fn error_bars(&self) -> Vec<PublishedValue> {
+        [
+            (BarPart::Sigma, self.sigma),
+            (BarPart::Plus, self.plus),
+            (BarPart::Minus, self.minus),
+        ]
+        .into_iter()
+        .filter_map(|(part, bar)| {
+            bar.map(|bar| PublishedValue {
+                key: format!("{}/{}", self.key, part.as_str()),
+                value: bar,
+                printed: format!("{bar}"),
+                exponent: None,
+                n: None,
+                sigma: None,
+                plus: None,
+                minus: None,
+                approx: false,
+                bound: None,
+                context: None,
+                bar: Some(part),
+                ..self.clone()
+            })
+        })
+        .collect()
+    }
+
     /// Number of decimals of the printed mantissa (`"13.182"` → 3, `"-47"` → 0).
     pub fn printed_decimals(&self) -> usize {
         printed_decimals(&self.printed)
@@ -296,12 +358,43 @@ pub struct PublishedSet {
     tables: Vec<PublishedTable>,
     /// key → (index in `tables`, index in that table's `values`).
     index: BTreeMap<String, (usize, usize)>,
+    /// The printed error bars of the values, as values of their own (`<key>/sigma`, `…/plus`,
+    /// `…/minus`), with the index of the table of the value they belong to.
+    bars: Vec<(usize, PublishedValue)>,
+    /// Every key, values and bars, → where it is.
+    all: BTreeMap<String, Location>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Location {
+    Value(usize, usize),
+    Bar(usize),
 }
 
 impl PublishedSet {
     /// The value of a key, e.g. `tab:freqlib/T_u/Janus`.
     pub fn get(&self, key: &str) -> Option<&PublishedValue> {
-        self.index.get(key).map(|&(t, v)| &self.tables[t].values[v])
+        self.all.get(key).map(|&at| self.at(at))
+    }
+
+    fn at(&self, location: Location) -> &PublishedValue {
+        match location {
+            Location::Value(t, v) => &self.tables[t].values[v],
+            Location::Bar(i) => &self.bars[i].1,
+        }
+    }
+
+    /// The table a value or a bar belongs to.
+    pub fn table_of(&self, key: &str) -> Option<&PublishedTable> {
+        match self.all.get(key)? {
+            Location::Value(t, _) => Some(&self.tables[*t]),
+            Location::Bar(i) => Some(&self.tables[self.bars[*i].0]),
+        }
+    }
+
+    /// The printed error bars, each with the table of its value.
+    pub fn bars(&self) -> impl Iterator<Item = (&PublishedTable, &PublishedValue)> + '_ {
+        self.bars.iter().map(|(t, v)| (&self.tables[*t], v))
     }
 
     /// The table of a label, e.g. `tab:propmod` (or `text`).
@@ -319,14 +412,14 @@ impl PublishedSet {
         &self.tables
     }
 
-    /// Every value, sorted by key (deterministic).
+    /// Every value and every printed error bar, sorted by key (deterministic).
     pub fn iter(&self) -> impl Iterator<Item = &PublishedValue> + '_ {
-        self.index.values().map(|&(t, v)| &self.tables[t].values[v])
+        self.all.values().map(|&at| self.at(at))
     }
 
-    /// Number of values in the set.
+    /// Number of values in the set (error bars included).
     pub fn len(&self) -> usize {
-        self.index.len()
+        self.all.len()
     }
 
     /// Whether the set holds no value.
@@ -359,6 +452,15 @@ impl PublishedSet {
                 });
             }
             new_entries.insert(value.key.clone(), (table_index, value_index));
+        }
+        for (key, &(t, v)) in &new_entries {
+            self.all.insert(key.clone(), Location::Value(t, v));
+        }
+        for value in &table.values {
+            for bar in value.error_bars() {
+                self.all.insert(bar.key.clone(), Location::Bar(self.bars.len()));
+                self.bars.push((table_index, bar));
+            }
         }
         self.index.extend(new_entries);
         self.tables.push(table);

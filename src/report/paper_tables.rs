@@ -253,8 +253,77 @@ fn tooltip(row: &ComparisonRow, printed: &str) -> String {
     lines.join("\n")
 }
 
-fn cell_view(value: &PublishedValue, row: Option<&ComparisonRow>, column_has_unit: bool) -> CellView {
-    let printed = printed_text(value);
+/// The printed marks of a value around its digits: ≈ or < before, its error bar after.
+pub fn printed_with_marks(value: &PublishedValue) -> String {
+    let mut text = printed_text(value);
+    if value.approx {
+        text = format!("≈{text}");
+    }
+    if value.bound.is_some() {
+        text = format!("<{text}");
+    }
+    match (value.sigma, value.plus, value.minus) {
+        (Some(sigma), _, _) => format!("{text} ±{sigma}"),
+        (None, Some(plus), Some(minus)) => format!("{text} +{plus}/−{minus}"),
+        _ => text,
+    }
+}
+
+/// The rows of the printed error bars of `value` (sigma, plus, minus), where judged.
+pub fn bar_rows<'a>(
+    value: &PublishedValue,
+    rows_by_key: &HashMap<String, &'a ComparisonRow>,
+) -> Vec<&'a ComparisonRow> {
+    value
+        .error_bars()
+        .iter()
+        .filter_map(|bar| rows_by_key.get(&bar.key).copied())
+        .collect()
+}
+
+/// The rows of `values` and of their printed error bars.
+pub fn rows_with_bars<'a>(
+    values: &[&PublishedValue],
+    rows_by_key: &HashMap<String, &'a ComparisonRow>,
+) -> Vec<&'a ComparisonRow> {
+    values
+        .iter()
+        .flat_map(|v| {
+            rows_by_key
+                .get(&v.key)
+                .copied()
+                .into_iter()
+                .chain(bar_rows(v, rows_by_key))
+        })
+        .collect()
+}
+
+/// Our error bar beside our value, in the form the paper prints it, each part rounded like its
+/// printed bar and marked † when it lies outside its tolerance.
+fn regenerated_bar_text(value: &PublishedValue, rows_by_key: &HashMap<String, &ComparisonRow>) -> String {
+    let part = |bar: &PublishedValue| {
+        rows_by_key.get(&bar.key).and_then(|row| {
+            let v = row.value.filter(|v| v.is_finite())?;
+            let mark = if row.status == Status::Deviates { "†" } else { "" };
+            Some(format!("{}{mark}", format_like_printed(v, bar)))
+        })
+    };
+    let bars = value.error_bars();
+    let of = |name: &str| bars.iter().find(|b| b.key.ends_with(name)).and_then(part);
+    match (value.sigma.is_some(), of("/sigma"), of("/plus"), of("/minus")) {
+        (true, Some(sigma), _, _) => format!(" ±{sigma}"),
+        (false, _, Some(plus), Some(minus)) => format!(" +{plus}/−{minus}"),
+        _ => String::new(),
+    }
+}
+
+fn cell_view(
+    value: &PublishedValue,
+    rows_by_key: &HashMap<String, &ComparisonRow>,
+    column_has_unit: bool,
+) -> CellView {
+    let row = rows_by_key.get(&value.key).copied();
+    let printed = printed_with_marks(value);
     let published = if column_has_unit || value.unit == Unit::Unprinted {
         printed.clone()
     } else {
@@ -271,7 +340,11 @@ fn cell_view(value: &PublishedValue, row: Option<&ComparisonRow>, column_has_uni
     };
     let regenerated = match (row.status, row.value) {
         (Status::Quoted, _) => "quoted".into(),
-        (_, Some(v)) if v.is_finite() => format_like_printed(v, value),
+        (_, Some(v)) if v.is_finite() => format!(
+            "{}{}",
+            format_like_printed(v, value),
+            regenerated_bar_text(value, rows_by_key)
+        ),
         (_, Some(v)) => v.to_string(),
         (_, None) => "—".into(),
     };
@@ -336,7 +409,7 @@ pub fn paper_table_view(
                     of_row
                         .iter()
                         .find(|v| &v.column == c)
-                        .map(|v| cell_view(v, rows_by_key.get(&v.key).copied(), !vc.unit.is_empty()))
+                        .map(|v| cell_view(v, rows_by_key, !vc.unit.is_empty()))
                 })
                 .collect();
             let (group, short) = match name.split_once(':') {
@@ -371,7 +444,7 @@ pub fn paper_table_view(
             }
         })
         .collect();
-    let counts = TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied()));
+    let counts = TableCounts::of(rows_with_bars(values, rows_by_key));
     let all_missing_reason = common_missing_reason(values, rows_by_key);
     let modes: Vec<ModeColumn> = if is_term {
         table
@@ -442,7 +515,7 @@ fn text_passage_view(
             ),
             n: String::new(),
             combination: vec![],
-            cells: vec![Some(cell_view(v, rows_by_key.get(&v.key).copied(), false))],
+            cells: vec![Some(cell_view(v, rows_by_key, false))],
         })
         .collect();
     PaperTableView {
@@ -458,7 +531,7 @@ fn text_passage_view(
             unit: String::new(),
         }],
         rows,
-        counts: TableCounts::of(values.iter().filter_map(|v| rows_by_key.get(&v.key).copied())),
+        counts: TableCounts::of(rows_with_bars(values, rows_by_key)),
         all_missing_reason: common_missing_reason(values, rows_by_key),
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),

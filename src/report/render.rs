@@ -341,10 +341,7 @@ pub fn build_view(
             };
             let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
             view.notes = fresh_notes(section, view.notes);
-            let of_label: Vec<&ComparisonRow> = values
-                .iter()
-                .filter_map(|v| rows_by_key.get(&v.key).copied())
-                .collect();
+            let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &rows_by_key);
             let csv_input: Vec<CsvComparisonRow<'_>> = values
                 .iter()
                 .filter_map(|p| {

@@ -44,25 +44,29 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
             i_fit.intercept,
             i_fit.intercept_sigma,
         );
+        let key = |quantity: &str, column: &str| format!("text:drift/{name}:{quantity}/{column}");
         art.push(RegeneratedValue::new(
-            format!("text:drift/{name}:e/slope_per_year"),
+            key("e", "slope_per_year"),
             es,
             Unit::PerYear,
         ));
+        art.push_sigma(&key("e", "slope_per_year"), Unit::PerYear, ess);
         art.push(
-            RegeneratedValue::new(format!("text:drift/{name}:e/value_at_J2000"), ev, Unit::One)
-                .noting(ECCENTRICITY_FIT_REASON),
+            RegeneratedValue::new(key("e", "value_at_J2000"), ev, Unit::One).noting(ECCENTRICITY_FIT_REASON),
         );
+        art.push_sigma(&key("e", "value_at_J2000"), Unit::One, evs);
         art.push(RegeneratedValue::new(
-            format!("text:drift/{name}:I/slope_per_year"),
+            key("I", "slope_per_year"),
             is,
             Unit::ArcminPerYear,
         ));
+        art.push_sigma(&key("I", "slope_per_year"), Unit::ArcminPerYear, iss);
         art.push(RegeneratedValue::new(
-            format!("text:drift/{name}:I/value_at_J2000"),
+            key("I", "value_at_J2000"),
             iv,
             Unit::Arcmin,
         ));
+        art.push_sigma(&key("I", "value_at_J2000"), Unit::Arcmin, ivs);
         rows.push(vec![
             name.into(),
             format!("({es:.5e} ± {ess:.3e}) t + {ev:.5e} ± {evs:.3e}"),

@@ -243,11 +243,13 @@ pub(super) fn mean_motion_table(
         for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
             let (n, sigma) = mean_motion_on_span(eph, model, body, span)?;
             out[b][s] = n;
+            let mean_motion_key = format!("tab:meanmotion/{}/{}", body.name(), span_label(span));
             art.push(RegeneratedValue::new(
-                format!("tab:meanmotion/{}/{}", body.name(), span_label(span)),
+                mean_motion_key.clone(),
                 n,
                 Unit::RadPerYear,
             ));
+            art.push_sigma(&mean_motion_key, Unit::RadPerYear, sigma);
             row.push(format!("{n:.5} ± {sigma:.3e}"));
         }
         rows.push(row);
@@ -402,17 +404,20 @@ pub(super) fn physical_libration_artifacts(
             amplitudes[b][s] = l.amplitude_deg;
             main_lines[b][s] = l.main_line;
             let (lo, hi) = l.cycle_amplitude_range_deg;
-            cycle_ranges[b] = value_range([cycle_ranges[b].0, cycle_ranges[b].1, lo, hi]);
+            cycle_ranges[b] = (cycle_ranges[b].0.min(lo), cycle_ranges[b].1.max(hi));
             table.push(RegeneratedValue::new(
                 format!("tab:forlongi/{name}/frequency_{label}"),
                 l.frequency_rad_per_year,
                 Unit::RadPerYear,
             ));
+            let amplitude_key = format!("tab:forlongi/{name}/amplitude_{label}");
             table.push(RegeneratedValue::new(
-                format!("tab:forlongi/{name}/amplitude_{label}"),
+                amplitude_key.clone(),
                 l.amplitude_deg,
                 Unit::Deg,
             ));
+            // The ± of the amplitude: half the range of the per-cycle amplitudes on the span.
+            table.push_sigma(&amplitude_key, Unit::Deg, 0.5 * (hi - lo));
             spins.push(RegeneratedValue::new(
                 format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"),
                 l.mean_spin_rad_per_year,

@@ -108,6 +108,12 @@ pub fn numerical_gamma_magnitude_rad(r: &BodyRotationSummary) -> f64 {
         / DEG_PER_RAD
 }
 
+/// The variation of the numerical γ's amplitude over the runs (deg): half the range of its
+/// per-cycle amplitudes over both spans between swaps, the ± one reads on `fig:forlongi`.
+pub fn numerical_gamma_spread_deg(r: &BodyRotationSummary) -> f64 {
+    0.5 * (r.physical_libration_cycle_range_deg.1 - r.physical_libration_cycle_range_deg.0)
+}
+
 /// The magnitude of the numerical ψ (rad): the largest |ψ| of the final run.
 pub fn numerical_psi_magnitude_rad(r: &BodyRotationSummary) -> f64 {
     r.tidal_libration_max_deg.abs() / DEG_PER_RAD
@@ -236,6 +242,13 @@ pub fn libration_amplitudes_artifact(
                             );
                         }
                     }
+                }
+                if let Some(r) = numerical_body {
+                    art.push_sigma(
+                        &key("gamma", "Numerical"),
+                        Unit::Deg,
+                        numerical_gamma_spread_deg(r),
+                    );
                 }
             }
             _ => {
