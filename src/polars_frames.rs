@@ -2,9 +2,9 @@
 //! question the results as a reviewer would.
 //!
 //! - [`results_frame`]: one row per published value of a `results.json`
-//!   ([`crate::comparison::golden::ResultsFile`]): label, row, column, unit, the published and the
-//!   regenerated value, the deviation (absolute and relative), the tolerance, its class, the
-//!   status, the reason, plus the body the cell belongs to and whether the paper's phase is judged
+//!   ([`crate::comparison::golden::ResultsFile`]): label, row, column, the part of a printed error
+//!   bar, unit, the published and the regenerated value, the deviation (absolute and relative),
+//!   the tolerance, its class, the status, the provenance, the reason, plus the body the cell belongs to and whether the paper's phase is judged
 //!   modulo 180° (a negative amplitude printed with a phase that already holds the half turn);
 //! - [`paper_table_frame`]: one printed table of the paper in its printed shape: one line per
 //!   printed row (term tables: N and the integer combination, one column per proper mode), and
@@ -111,9 +111,10 @@ pub fn detached(frame: &DataFrame) -> DataFrame {
 }
 
 /// One row per published value of `results`, in its order. Columns: `label`, `row`, `column`,
-/// `unit`, `published`, `regenerated` (null when not regenerated), `deviation` (regenerated −
+/// `bar` (sigma, plus or minus for a printed error bar, else null), `unit`, `published`, `regenerated` (null when not regenerated), `deviation` (regenerated −
 /// published, in `unit`; phases wrapped), `rel_deviation`, `abs_rel_deviation`, `tolerance`,
-/// `class` (must, should, info), `status` (reproduced, deviates, missing, quoted), `reason` (null
+/// `class` (must, should, info), `status` (reproduced, deviates, missing, quoted), `provenance`
+/// (independent, calibrated, input, repeat), `reason` (null
 /// when none), `print_inconsistency`, `body` (Janus, Epimetheus or null), `phase_modulo_180`.
 pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
     let rows = &results.results;
@@ -124,6 +125,10 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
         Column::new("label".into(), text(&|r| r.key.label.clone())),
         Column::new("row".into(), text(&|r| r.key.row.clone())),
         Column::new("column".into(), text(&|r| r.key.column.clone())),
+        Column::new(
+            "bar".into(),
+            optional_text(&|r| r.key.bar.map(|b| b.as_str().to_string())),
+        ),
         Column::new("unit".into(), text(&|r| r.unit.to_string())),
         Column::new("published".into(), number(&|r| Some(r.published))),
         Column::new("regenerated".into(), number(&|r| r.value)),
@@ -133,6 +138,7 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
         Column::new("tolerance".into(), text(&|r| r.tolerance.clone())),
         Column::new("class".into(), text(&|r| r.class.to_string())),
         Column::new("status".into(), text(&|r| r.status.as_str().to_string())),
+        Column::new("provenance".into(), text(&|r| r.provenance.as_str().to_string())),
         Column::new(
             "reason".into(),
             optional_text(&|r| Some(crate::report::render::reason_text(r)).filter(|t| !t.is_empty())),
@@ -389,6 +395,7 @@ mod tests {
                 "label",
                 "row",
                 "column",
+                "bar",
                 "unit",
                 "published",
                 "regenerated",
@@ -398,6 +405,7 @@ mod tests {
                 "tolerance",
                 "class",
                 "status",
+                "provenance",
                 "reason",
                 "print_inconsistency",
                 "body",

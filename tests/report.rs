@@ -97,7 +97,7 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
     }
     // One comparison CSV per published label, with one line per published cell.
     let mut per_label: BTreeMap<String, usize> = BTreeMap::new();
-    for p in published.iter() {
+    for p in published.iter().filter(|p| p.bar.is_none()) {
         *per_label
             .entry(display_label(&p.key).replace(':', "_"))
             .or_default() += 1;

@@ -1089,7 +1089,9 @@ fn transcription_matches_the_latex_source() {
         problems.len(),
         problems.join("\n")
     );
-    assert_eq!(checked_values, set.len(), "every published value is checked");
+    // The error bars are derived from their values' sigma, plus and minus, checked above.
+    let values = set.iter().filter(|v| v.bar.is_none()).count();
+    assert_eq!(checked_values, values, "every published value is checked");
     println!(
         "transcription: {checked_values} values checked against {}",
         path.display()
@@ -1184,6 +1186,7 @@ fn table_reader_keys_rows_and_detects_a_wrong_digit() {
         approx: false,
         bound: None,
         context: None,
+        bar: None,
     };
     // The demo label has no stated unit: a unitless cell is reported, as is a wrong digit.
     assert_eq!(

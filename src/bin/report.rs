@@ -46,8 +46,9 @@ struct Options {
     /// covers the deviation, or when a regenerated value moved against the golden snapshot.
     #[arg(long)]
     check: bool,
-    /// With --check: judge this results.json instead of running the report (status and
-    /// reasons are recomputed from its values; its own verdicts are ignored).
+    /// With --check: judge this results.json instead of running the report (status, provenance
+    /// and reasons are recomputed from its values; its own verdicts, reasons and explanations are
+    /// ignored: the sections' causes come from the golden snapshot, none with --no-golden).
     #[arg(long, value_name = "FILE", requires = "check")]
     results: Option<PathBuf>,
     /// The golden snapshot that --check diffs every regenerated value against.

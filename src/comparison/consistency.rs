@@ -311,6 +311,16 @@ fn is_odd_modulation(table: &PublishedTable) -> Result<(), NotOddModulation> {
     Ok(())
 }
 
+/// The amplitude cells of a term table with their integer combinations.
+fn amplitude_rows(table: &PublishedTable) -> Vec<(&PublishedValue, Vec<i64>)> {
+    table
+        .values
+        .iter()
+        .filter(|v| v.column == "amplitude")
+        .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
+        .collect()
+}
+
 /// The pairs of amplitudes c + kφ, c − kφ (k odd, c ≠ 0) of a table without phases that are
 /// printed with the same sign, each pair once (k > 0 first).
 fn same_sign_odd_sideband_pairs(
@@ -328,12 +338,7 @@ fn same_sign_odd_sideband_pairs(
         .iter()
         .position(|name| name == "phi")
         .ok_or_else(|| SidebandError::NoPhi(label.clone()))?;
-    let amplitudes: Vec<(&PublishedValue, Vec<i64>)> = table
-        .values
-        .iter()
-        .filter(|v| v.column == "amplitude")
-        .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
-        .collect();
+    let amplitudes = amplitude_rows(table);
     let mut pairs = vec![];
     for (value, k) in &amplitudes {
         let phi = k[at];
@@ -460,12 +465,7 @@ pub fn even_sideband_sign_checks(
         let Some(at) = combination.iter().position(|name| name == "phi") else {
             continue;
         };
-        let amplitudes: Vec<(&PublishedValue, Vec<i64>)> = table
-            .values
-            .iter()
-            .filter(|v| v.column == "amplitude")
-            .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
-            .collect();
+        let amplitudes = amplitude_rows(table);
         for (value, k) in &amplitudes {
             let phi = k[at];
             let carrier_free = k.iter().enumerate().all(|(i, ki)| i == at || *ki == 0);
@@ -669,6 +669,7 @@ mod tests {
             approx: false,
             bound: None,
             context: None,
+            bar: None,
         }
     }
 

@@ -453,7 +453,8 @@ fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
 }
 
 /// Listings of the known deviations that no longer match a deviation without a cause: a key
-/// not published, or a cell now reproduced or caused (the listing is to be removed).
+/// not published, or a cell now reproduced or caused (the listing is to be removed). A cell that
+/// this run did not regenerate, for a reason its section gives, is not judged stale.
 pub fn stale_known(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<String> {
     reference
         .known
@@ -467,6 +468,10 @@ pub fn stale_known(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<Str
                     listed.key,
                     reference.known.path.display()
                 )),
+                // A cell not regenerated in this run (a stage left out) says nothing of its listing.
+                Some(r) if r.status == Status::Missing && r.reason.as_ref().is_some_and(Reason::is_cause) => {
+                    None
+                }
                 Some(r) if !r.is_unexplained() => Some(format!(
                     "{}: listed in {} as a deviation without a cause, but it is now {}{}",
                     listed.key,

@@ -8,7 +8,7 @@
 //!   ([`crate::paper::orbital_representation::FITTED_TABLES`]); with a HORIZONS table or an SPK
 //!   kernel the ephemeris is not fitted and these cells are independent again;
 //! - `repeat`: the same regenerated number as an earlier cell of the paper (in the paper's order),
-//!   found by comparing the regenerated values themselves;
+//!   found by comparing the regenerated values themselves ([`super::scoreboard::mark_repeats`]);
 //! - `independent`: everything else. The headline is the share reproduced among these.
 
 use super::key::ResultKey;

@@ -579,6 +579,7 @@ pub fn latex_escape(text: &str) -> String {
             '–' => "--",
             '—' => "---",
             '≈' => "$\\approx$",
+            '†' => "$^{\\dagger}$",
             '×' => "$\\times$",
             '±' => "$\\pm$",
             '≤' => "$\\leq$",

@@ -64,7 +64,10 @@ pub(super) fn term_table(
         return art;
     }
     for name in &absent {
-        art.owe(format!("{label}/"), absent_mode_reason(name));
+        art.owe(
+            format!("{label}/"),
+            format!("{} {}", absent_mode_reason(name), slow_lines_of(spec)),
+        );
     }
     // Writes a combination of the present modes in the order of `names`, 0 for an absent mode.
     let full_combination = |present: &[i32]| -> String {
@@ -149,6 +152,31 @@ pub(super) fn term_table(
 /// Highest frequency (rad/y) of a term counted as the slow mode ω: slower than the beat of φ's
 /// harmonics and than every precession, and of the order of the resolution 2π/(100 y).
 pub const SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR: f64 = 0.5;
+
+/// What the analysis of one element finds between the resolution of its span and
+/// [`SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR`], where the lines k ω of the slow mode would lie.
+pub fn slow_lines_of(spec: &Spectrum) -> String {
+    let slow: Vec<String> = spec
+        .by_amplitude()
+        .iter()
+        .filter(|t| {
+            t.frequency.abs() >= spec.resolution && t.frequency.abs() < SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR
+        })
+        .map(|t| format!("{:.3e} at {:+.4} rad/y", t.modulus(), t.frequency))
+        .collect();
+    if slow.is_empty() {
+        format!(
+            "The frequency analysis of this element keeps no line between the resolution of its span ({:.4} rad/y) and {SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR} rad/y, where its lines k ω would be.",
+            spec.resolution
+        )
+    } else {
+        format!(
+            "The frequency analysis of this element keeps, between the resolution of its span ({:.4} rad/y) and {SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR} rad/y, only: {}; none is taken for a line of ω.",
+            spec.resolution,
+            slow.join(", ")
+        )
+    }
+}
 
 /// Why a proper mode is absent from the regenerated analysis.
 pub fn absent_mode_reason(name: &str) -> String {

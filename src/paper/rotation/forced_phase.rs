@@ -192,24 +192,14 @@ pub fn eccentric_forcing_deg(
     body: Body,
     (start_days, end_days): (f64, f64),
 ) -> Result<(Vec<f64>, Vec<f64>), RotationSectionError> {
-    let mu = model.two_body_mu_km3_s2(body);
-    let mut times_years = vec![];
-    let mut forcing_deg = vec![];
-    for (i, state) in eph.states().iter().enumerate() {
-        let t = eph.time_days(i);
-        if t < start_days || t > end_days {
-            continue;
-        }
-        let elements = cartesian_to_elements(&body_state(state, body), mu).map_err(|source| {
-            RotationSectionError::Elements {
-                body: body.name(),
-                source,
-            }
-        })?;
-        let (sin_l, cos_l) = elements.mean_longitude_rad.sin_cos();
-        times_years.push(t / DAYS_PER_JULIAN_YEAR);
-        forcing_deg.push(2.0 * (elements.k * sin_l - elements.h * cos_l) * DEG_PER_RAD);
-    }
+    let (times_years, forcing_deg) =
+        super::librations::osculating_elements_on(eph, model, body, (start_days, end_days))?
+            .into_iter()
+            .map(|(t, elements)| {
+                let (sin_l, cos_l) = elements.mean_longitude_rad.sin_cos();
+                (t, 2.0 * (elements.k * sin_l - elements.h * cos_l) * DEG_PER_RAD)
+            })
+            .unzip();
     Ok((times_years, forcing_deg))
 }
 

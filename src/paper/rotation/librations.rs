@@ -189,20 +189,19 @@ pub(super) fn tidal_figure(
     (fig, text)
 }
 
-/// Mean motion on a span: slope of the unwrapped osculating mean longitude (rad/y) and its 1σ.
-pub fn mean_motion_on_span(
+/// The osculating elements (μ = G(M♄ + m)) of `body` at the ephemeris samples with start ≤ t ≤
+/// end (days), each with its time in Julian years from J2000.
+pub(super) fn osculating_elements_on(
     eph: &SampledEphemeris,
     model: &SaturnSystemModel,
     body: Body,
-    span_years: (f64, f64),
-) -> Result<(f64, f64), RotationSectionError> {
-    let (start, end) = span_days(span_years);
+    (start_days, end_days): (f64, f64),
+) -> Result<Vec<(f64, crate::elements::OsculatingElements)>, RotationSectionError> {
     let mu = model.two_body_mu_km3_s2(body);
-    let mut times = vec![];
-    let mut longitudes = vec![];
+    let mut out = vec![];
     for (i, state) in eph.states().iter().enumerate() {
         let t = eph.time_days(i);
-        if t < start || t > end {
+        if t < start_days || t > end_days {
             continue;
         }
         let elements = cartesian_to_elements(&body_state(state, body), mu).map_err(|source| {
@@ -211,9 +210,23 @@ pub fn mean_motion_on_span(
                 source,
             }
         })?;
-        times.push(t / DAYS_PER_JULIAN_YEAR);
-        longitudes.push(elements.mean_longitude_rad);
+        out.push((t / DAYS_PER_JULIAN_YEAR, elements));
     }
+    Ok(out)
+}
+
+/// Mean motion on a span: slope of the unwrapped osculating mean longitude (rad/y) and its 1σ.
+pub fn mean_motion_on_span(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+    body: Body,
+    span_years: (f64, f64),
+) -> Result<(f64, f64), RotationSectionError> {
+    let (times, longitudes): (Vec<f64>, Vec<f64>) =
+        osculating_elements_on(eph, model, body, span_days(span_years))?
+            .into_iter()
+            .map(|(t, elements)| (t, elements.mean_longitude_rad))
+            .unzip();
     if times.len() < 3 {
         return Err(RotationSectionError::Setup {
             setting: "span between swaps",
