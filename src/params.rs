@@ -80,6 +80,8 @@ pub struct Satellite {
     pub c22: f64,
     pub j2_printed_unit: f64,
     pub c22_printed_unit: f64,
+    /// One unit of the last printed digit of A/MR², B/MR², C/MR² (tab:param prints 0.360, ...).
+    pub moments_printed_unit: f64,
     pub source: String,
 }
 
@@ -578,13 +580,14 @@ impl Validator<'_> {
             },
         )?;
         // Printed units: powers of ten leaving at least three significant digits.
-        for (name, unit, value) in [
-            ("j2", sat.j2_printed_unit, sat.j2),
-            ("c22", sat.c22_printed_unit, sat.c22),
+        for (name, value_name, unit, value) in [
+            ("j2", "j2", sat.j2_printed_unit, sat.j2),
+            ("c22", "c22", sat.c22_printed_unit, sat.c22),
+            ("moments", "c_over_mr2", sat.moments_printed_unit, sat.c_over_mr2),
         ] {
             let unit_path = path(&format!("{name}_printed_unit"));
             self.positive(&unit_path, unit)?;
-            self.finite(&path(name), value)?;
+            self.finite(&path(value_name), value)?;
             let exponent = unit.log10();
             self.require((exponent - exponent.round()).abs() < 1e-9, &unit_path, || {
                 format!("a printed unit is a power of ten (one unit of the last printed digit), got {unit}")

@@ -845,3 +845,29 @@ fn bad_orbital_inputs_are_errors_naming_the_parameter() {
         "{err}"
     );
 }
+
+/// The input-rounding allowance of the linearised free periods follows the moments that the
+/// printed digits leave free: C − B = J2 − 2 C22 is fixed to ½ u(J2) + u(C22), and T_w of
+/// Epimetheus (C − B = 0.007 M R²) is the period it moves most, by about half that relative
+/// spread (T_w ∝ (C − B)^(−1/2)); T_u, which follows (B − A)/C, moves far less.
+#[test]
+fn the_rounding_of_the_printed_moments_moves_t_w_of_epimetheus_most() {
+    use janus_epimetheus::paper::validations::input_rounding_of_linear_periods;
+    let params = Parameters::paper_default().unwrap();
+    let sat = params.satellite(Body::Epimetheus);
+    let spread =
+        input_rounding_of_linear_periods(&params, Body::Epimetheus, &papers_orbit(Body::Epimetheus)).unwrap();
+    let c_minus_b = sat.j2 - 2.0 * sat.c22;
+    let estimate = 0.5 * (0.5 * sat.j2_printed_unit + sat.c22_printed_unit) / c_minus_b;
+    assert!(
+        spread[2] > 0.5 * estimate && spread[2] < 2.0 * estimate,
+        "T_w spread {:.3e} against the estimate {estimate:.3e}",
+        spread[2]
+    );
+    assert!(
+        spread[0] < 0.2 * spread[2],
+        "T_u {:.3e} vs T_w {:.3e}",
+        spread[0],
+        spread[2]
+    );
+}

@@ -40,6 +40,8 @@ pub struct SnapshotEntry {
     pub status: Option<Status>,
     /// The largest deviation the section's written cause accounts for, if it wrote one.
     pub covers_rel: Option<f64>,
+    /// The input-rounding allowance the section measured, if any.
+    pub input_rounding_rel: Option<f64>,
 }
 
 impl ResultsFile {
@@ -54,6 +56,7 @@ impl ResultsFile {
                     unit: r.unit,
                     status: Some(r.status),
                     covers_rel: r.explanation.as_ref().map(|e| e.covers_rel),
+                    input_rounding_rel: r.input_rounding_rel,
                 },
             );
         }
@@ -65,6 +68,7 @@ impl ResultsFile {
                     unit: b.unit,
                     status: None,
                     covers_rel: None,
+                    input_rounding_rel: None,
                 },
             );
         }
@@ -125,6 +129,7 @@ pub fn diff(old: &ResultsFile, new: &ResultsFile) -> Vec<Change> {
                         && o.unit == n.unit
                         && o.status == n.status
                         && same_number(o.covers_rel, n.covers_rel)
+                        && same_number(o.input_rounding_rel, n.input_rounding_rel)
                 }
                 _ => false,
             };

@@ -126,6 +126,10 @@ pub struct ComparisonRow {
     /// contradict): the signed deviation value − published, beside the relaxed `abs_dev`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub signed_abs_dev: Option<f64>,
+    /// The relative change the rounding of the printed inputs makes to this value, measured by
+    /// its section and added to the tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_rounding_rel: Option<f64>,
 }
 
 impl ComparisonRow {
@@ -158,6 +162,8 @@ pub enum Regenerated<'a> {
     Value {
         value: f64,
         explanation: Option<&'a Explanation>,
+        /// The relative change the rounding of the printed inputs makes, measured by the section.
+        input_rounding_rel: Option<f64>,
     },
     /// Not regenerated: the section's declared reason (or none).
     NotRegenerated { reason: Option<&'a str> },
@@ -198,6 +204,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
         provenance: Provenance::Independent,
         known_unexplained: None,
         signed_abs_dev: None,
+        input_rounding_rel: None,
     }
 }
 
@@ -271,7 +278,17 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
             });
             return row;
         }
-        Regenerated::Value { value, explanation } => (value, explanation),
+        Regenerated::Value {
+            value,
+            explanation,
+            input_rounding_rel,
+        } => {
+            row.input_rounding_rel = input_rounding_rel;
+            if let Some(a) = input_rounding_rel {
+                row.tolerance = format!("{} + input rounding {} (measured)", row.tolerance, percent(a));
+            }
+            (value, explanation)
+        }
     };
     row.value = Some(value);
     if !value.is_finite() {
@@ -298,7 +315,13 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     }
     row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
     let tolerance = cell.tolerance;
-    if tolerance.accepts_distance(p.value, distance) {
+    // The rounding of the printed inputs, measured by the section, moves the value by up to
+    // a·|p|: the deviation beyond that is what the tolerance judges.
+    let beyond_rounding = match row.input_rounding_rel {
+        Some(a) => distance.signum() * (distance.abs() - a * p.value.abs()).max(0.0),
+        None => distance,
+    };
+    if tolerance.accepts_distance(p.value, beyond_rounding) {
         row.status = Status::Reproduced;
         return row;
     }

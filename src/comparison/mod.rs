@@ -293,6 +293,7 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
                     Regenerated::Value {
                         value,
                         explanation: v.explanation.as_ref(),
+                        input_rounding_rel: v.input_rounding_rel,
                     },
                 );
                 row.explanation = v.explanation.clone();
@@ -319,22 +320,17 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
 /// Re-judges rows read back from a `results.json` against the published data and the policy:
 /// status, provenance and reason are recomputed from each row's value alone, and a published
 /// value whose row is absent is judged as not regenerated, so neither an edited status nor a
-/// deleted row can hide a failure. The file's own explanations and reasons excuse nothing: the
-/// causes the sections wrote are taken from `trusted` (the committed golden snapshot) when it is
-/// given, and from nowhere otherwise.
+/// deleted row can hide a failure. The file's own explanations, reasons and input-rounding
+/// allowances excuse nothing: what the sections measured is taken from `trusted` (the committed
+/// golden snapshot) when it is given, and from nowhere otherwise.
 pub fn rejudge(
     reference: &Reference<'_>,
     rows: &[ComparisonRow],
     trusted: Option<&golden::ResultsFile>,
 ) -> Vec<ComparisonRow> {
     let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let trusted_explanations: BTreeMap<String, &crate::paper::artifact::Explanation> = trusted
-        .map(|file| {
-            file.results
-                .iter()
-                .filter_map(|r| r.explanation.as_ref().map(|e| (r.key.to_string(), e)))
-                .collect()
-        })
+    let trusted_rows: BTreeMap<String, &ComparisonRow> = trusted
+        .map(|file| file.results.iter().map(|r| (r.key.to_string(), r)).collect())
         .unwrap_or_default();
     let mut judged: Vec<ComparisonRow> = reference
         .published
@@ -344,9 +340,18 @@ pub fn rejudge(
             let Some(row) = by_key.get(&p.key) else {
                 return judge(&cell, Regenerated::NotRegenerated { reason: None });
             };
-            let explanation = trusted_explanations.get(&p.key).copied();
+            let trusted_row = trusted_rows.get(&p.key);
+            let explanation = trusted_row.and_then(|r| r.explanation.as_ref());
+            let input_rounding_rel = trusted_row.and_then(|r| r.input_rounding_rel);
             let mut judged = match (row.value, &row.reason) {
-                (Some(value), _) => judge(&cell, Regenerated::Value { value, explanation }),
+                (Some(value), _) => judge(
+                    &cell,
+                    Regenerated::Value {
+                        value,
+                        explanation,
+                        input_rounding_rel,
+                    },
+                ),
                 (None, Some(Reason::QuotedFrom { source })) => judge(&cell, Regenerated::Quoted { source }),
                 (None, Some(Reason::NotRegenerated { text })) => {
                     judge(&cell, Regenerated::NotRegenerated { reason: Some(text) })

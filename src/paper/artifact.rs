@@ -69,6 +69,10 @@ pub struct RegeneratedValue {
     /// it accounts for: a deviation beyond that range is unexplained.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explanation: Option<Explanation>,
+    /// How far the rounding of the printed inputs moves this value, relative, measured in the
+    /// run: added to the value's tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_rounding_rel: Option<f64>,
 }
 
 /// Why a regenerated value may differ from the printed one, and by how much at most.
@@ -157,7 +161,14 @@ impl RegeneratedValue {
             value,
             unit,
             explanation: None,
+            input_rounding_rel: None,
         }
+    }
+    /// Attaches the relative change of the value that the rounding of the printed inputs makes,
+    /// measured in the run (the comparison adds it to the tolerance).
+    pub fn with_input_rounding(mut self, relative: f64) -> Self {
+        self.input_rounding_rel = Some(relative);
+        self
     }
     /// Attaches the cause of a deviation from the printed value and the largest relative
     /// deviation it accounts for (`covers_rel`, e.g. 0.01 for "up to 1 %"); the comparison

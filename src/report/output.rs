@@ -181,6 +181,7 @@ mod tests {
             provenance: Default::default(),
             known_unexplained: None,
             signed_abs_dev: None,
+            input_rounding_rel: None,
         }
     }
 

@@ -717,6 +717,23 @@ pub fn free_librations_of(
     Ok((averaged, floquet))
 }
 
+/// The free periods (days) of the averaged model alone (no Floquet analysis), for the same
+/// orbit as [`free_librations_of`].
+pub fn averaged_free_periods_of(
+    params: &crate::params::Parameters,
+    body: crate::params::Body,
+    mean_motion_rad_per_year: f64,
+    node_rate_rad_per_year: f64,
+    inclination_rad: f64,
+) -> Result<[f64; 3], LinearError> {
+    let n = crate::units::rad_per_year_to_rad_per_day(mean_motion_rad_per_year);
+    let node_rate = crate::units::rad_per_year_to_rad_per_day(node_rate_rad_per_year);
+    let model = RotationModel::from_parameters(params, body, n)?;
+    let field = model.saturn.ok_or(LinearError::NoForcing)?;
+    let orbit = CircularPrecessingOrbit::from_mean_motion(n, node_rate, inclination_rad, &field)?;
+    Ok(averaged_free_librations(&model, &orbit)?.modes.periods_days)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -85,6 +85,58 @@ pub fn free_periods_of(
     })
 }
 
+/// How far the rounding of the printed inputs moves the free periods of the averaged linearised
+/// model, relative, for T_u, T_v, T_w: the largest change over the corners of the box of J2,
+/// C22 and C/MR² each moved by half a unit of its last printed digit (tab:param), with A and B
+/// following from them (A = C − J2 − 2 C22, B = C − J2 + 2 C22 in units of M R²). The moments
+/// enter the model only through A/C and B/C (equ:gama1, equ:gama2), and J2, C22, printed with
+/// more digits than A and B, fix them more closely than A and B's own digits do.
+pub fn input_rounding_of_linear_periods(
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+) -> Result<[f64; 3], ValidationError> {
+    let periods = |p: &Parameters| {
+        crate::rotation::linear::averaged_free_periods_of(
+            p,
+            body,
+            orbit.mean_motion_rad_per_year,
+            orbit.node_rate_rad_per_year,
+            orbit.inclination_rad,
+        )
+        .map_err(|source| ValidationError::Linear {
+            body: body.name(),
+            source,
+        })
+    };
+    let central = periods(params)?;
+    let sat = params.satellite(body);
+    let halves = [
+        0.5 * sat.j2_printed_unit,
+        0.5 * sat.c22_printed_unit,
+        0.5 * sat.moments_printed_unit,
+    ];
+    let mut spread = [0.0_f64; 3];
+    for corner in 0..8 {
+        let sign = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
+        let (j2, c22, c) = (
+            sat.j2 + sign(0) * halves[0],
+            sat.c22 + sign(1) * halves[1],
+            sat.c_over_mr2 + sign(2) * halves[2],
+        );
+        let mut moved = params.clone();
+        let s = moved.satellite_mut(body);
+        s.a_over_mr2 = c - j2 - 2.0 * c22;
+        s.b_over_mr2 = c - j2 + 2.0 * c22;
+        s.c_over_mr2 = c;
+        let t = periods(&moved)?;
+        for m in 0..3 {
+            spread[m] = spread[m].max((t[m] / central[m] - 1.0).abs());
+        }
+    }
+    Ok(spread)
+}
+
 /// The artifact `tab:companafrek`: Numerical (section 3), HS 2004 (linearised averaged model),
 /// Analytical 1 (`equ:omegu`, `equ:tv`) and Analytical 2 (`equ:tv2` with the numerical
 /// obliquity), for both bodies; the Floquet periods of the linearised model are shown beside.
@@ -116,10 +168,12 @@ pub fn free_periods_artifact(
                 cassini_states_of(params, body, orbit)?.alpha_rad_per_year
             )),
         );
+        let rounding = input_rounding_of_linear_periods(params, body, orbit)?;
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
             art.push(
                 RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], Unit::Day)
-                    .noting(hs_reason),
+                    .noting(hs_reason)
+                    .with_input_rounding(rounding[m]),
             );
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
