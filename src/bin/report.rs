@@ -290,13 +290,6 @@ fn print_verdict(verdict: &CheckReport) {
             println!("  {line}");
         }
     }
-    if !verdict.unexplained_should.is_empty() {
-        println!(
-            "{} value(s) of class `should` deviate without a cause (not failing):",
-            verdict.unexplained_should.len()
-        );
-        print!("{}", CheckReport::table(&verdict.unexplained_should));
-    }
     if !verdict.failures.is_empty() {
         println!(
             "check failed: {} value(s) outside their tolerance or missing without a cause, and not listed in the known deviations",

@@ -328,8 +328,6 @@ pub struct CheckReport {
     /// Values outside their tolerance whose cause accounts for the deviation (a finding, shown
     /// in the report): they do not fail the check.
     pub explained: Vec<CheckFailure>,
-    /// `should` values outside their tolerance without a cause: shown, not failing.
-    pub unexplained_should: Vec<CheckFailure>,
     /// Regenerated values that moved against the golden snapshot: the check fails.
     pub golden_changes: Vec<golden::Change>,
     /// Deviations without a cause listed in the known deviations at their present value: shown,
@@ -409,8 +407,6 @@ pub fn check(
             });
         } else if r.status == Status::Deviates && caused {
             report.explained.push(as_failure(r));
-        } else if r.status == Status::Deviates {
-            report.unexplained_should.push(as_failure(r));
         }
     }
     report.stale_known = stale_known.to_vec();
