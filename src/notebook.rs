@@ -726,17 +726,19 @@ reason = "a synthetic period tolerance of 1e-3"
             2,
             "two printed rows"
         );
-        // The regenerated value above the printed one; the reason on hover (title attribute).
-        assert!(
-            html.contains("<span class=\"regen\">5.00×10^-3</span><span class=\"printed\">4.5×10^-3</span>")
-        );
+        // The regenerated value above the printed one, with its mark (†: outside tolerance); the
+        // reason in the cell's tip, shown on hover, tap or keyboard focus.
+        assert!(html.contains(
+            "<span class=\"regen\">5.00×10^-3<span class=\"mark\" title=\"outside its tolerance\">†</span></span><span class=\"printed\">4.5×10^-3</span>"
+        ));
         let deviating = html.split("status-deviates\"").nth(1).unwrap();
+        assert!(deviating.starts_with(" tabindex=\"0\""), "the cell takes focus");
         // (Tera's HTML escaping writes `/` as `&#x2F;`, which the browser reads back.)
         let title = deviating
-            .split("title=\"")
+            .split("<span class=\"tip\" role=\"tooltip\">")
             .nth(1)
             .unwrap()
-            .split('"')
+            .split("</span>")
             .next()
             .unwrap()
             .replace("&#x2F;", "/");

@@ -85,6 +85,89 @@ fn check_document(document: &str, what: &str, out: &Path) {
     }
 }
 
+/// Phrases by which a note points at something printed beside it: a note that uses one must sit
+/// in a block that prints our full table (or the figure's numbers).
+const POINTERS: [&str; 9] = [
+    "our full table",
+    "last column",
+    "last row",
+    "in brackets",
+    "rows below",
+    "the row ",
+    "see the table",
+    "both errors are shown",
+    "the figure's numbers",
+];
+
+/// The blocks of the page (one per table or figure) and what each prints: its notes, and
+/// whether it shows a table of our own rows.
+fn blocks(document: &str) -> Vec<(String, Vec<String>, bool)> {
+    document
+        .split("<section class=\"paper-")
+        .skip(1)
+        .map(|block| {
+            let block = &block[..block.find("</section>").unwrap_or(block.len())];
+            let label = block
+                .split("data-label=\"")
+                .nth(1)
+                .and_then(|r| r.split('"').next())
+                .unwrap_or("")
+                .to_string();
+            let notes = block
+                .split("<p class=\"note\">")
+                .skip(1)
+                .map(|n| n[..n.find("</p>").unwrap_or(n.len())].to_string())
+                .collect();
+            let own = block.contains("class=\"own-table\"") || block.contains("The figure's numbers");
+            (label, notes, own)
+        })
+        .collect()
+}
+
+/// Every reference a note makes resolves on the page: a label it names (`tab:…`, `fig:…`) is a
+/// table or figure of the page, and a pointer phrase sits beside the table it points at.
+fn unresolved_note_references(document: &str) -> Vec<String> {
+    let labels: BTreeSet<String> = blocks(document).into_iter().map(|(l, _, _)| l).collect();
+    let mut problems = vec![];
+    for (label, notes, own) in blocks(document) {
+        for note in notes {
+            let lower = note.to_lowercase();
+            for pointer in POINTERS {
+                if lower.contains(pointer) && !own {
+                    problems.push(format!(
+                        "{label}: note says `{pointer}` but no table of ours is printed beside it"
+                    ));
+                }
+            }
+            for prefix in ["tab:", "fig:"] {
+                for (i, _) in note.match_indices(prefix) {
+                    let name: String = note[i..]
+                        .chars()
+                        .take_while(|c| c.is_ascii_alphanumeric() || *c == ':' || *c == '_')
+                        .collect();
+                    let name = name.trim_end_matches(':').to_string();
+                    if !labels.contains(&name) {
+                        problems.push(format!(
+                            "{label}: note names `{name}`, which the page does not show"
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    problems
+}
+
+#[test]
+fn the_note_reference_checker_finds_dangling_pointers() {
+    let page = "<section class=\"paper-table\" data-label=\"tab:a\"><p class=\"note\">see the last column; compare tab:b.</p></section>\
+                <section class=\"paper-table\" data-label=\"tab:c\"><div class=\"own-table\"></div><p class=\"note\">the last column of our full table; tab:a.</p></section>";
+    let problems = unresolved_note_references(page);
+    assert_eq!(problems.len(), 2, "{problems:?}");
+    assert!(problems[0].contains("tab:a") && problems[0].contains("last column"));
+    assert!(problems[1].contains("`tab:b`"));
+}
+
 /// Overfull boxes wider than `limit_pt` and errors of a LaTeX log.
 fn latex_log_problems(log: &str, limit_pt: f64) -> Vec<String> {
     log.lines()
@@ -151,6 +234,12 @@ fn page_and_pdf_show_every_table_and_figure() {
         page.len()
     );
     check_document(&page, "index.html", &out);
+    let dangling = unresolved_note_references(&page);
+    assert!(
+        dangling.is_empty(),
+        "notes point at nothing:\n{}",
+        dangling.join("\n")
+    );
     check_latex(&out, temp.path());
 
     if !Path::new(CHROMIUM).exists() {

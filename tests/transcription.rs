@@ -20,10 +20,11 @@ use janus_epimetheus::paper::published::{
 };
 
 /// Every label the transcription must cover (plus `text`).
-const EXPECTED_LABELS: [&str; 27] = [
+const EXPECTED_LABELS: [&str; 28] = [
     "tab:propmod",
     "tab:smajan",
     "tab:smaepim",
+    "tab:param",
     "tab:meanmotion",
     "tab:freqlib",
     "tab:longijan",
@@ -87,7 +88,7 @@ struct Cell {
 }
 
 /// Unit words that may follow a number inside a cell.
-const CELL_UNITS: [&str; 6] = ["deg", "d", "y", "arcmin", "arcsec", "km"];
+const CELL_UNITS: [&str; 7] = ["deg", "d", "y", "arcmin", "arcsec", "km", "km^3/s^2"];
 
 /// Reads a decimal number (optional sign, digits, commas, point) at the start
 /// of `s`; returns it and the rest of the string.
@@ -158,6 +159,8 @@ fn parse_cell(raw: &str) -> Result<Option<Cell>, String> {
     let mut s = trimmed
         .replace("\\approx", " ")
         .replace("^{\\circ}", " deg ")
+        // tab:param writes km^3 s^-2 as `km$^3$.s$^{-2}$`; the schema's unit is km^3/s^2.
+        .replace("km$^3$.s$^{-2}$", " km^3/s^2 ")
         .replace('$', " ");
     s = s.trim().to_string();
     let upper_bound = s.starts_with('<');
@@ -226,8 +229,11 @@ struct LatexTable {
 /// Splits a row on `&`, expanding `\multicolumn{k}{..}{text}` into k copies of `text`.
 fn split_cells(row: &str) -> Vec<String> {
     let mut cells = Vec::new();
+    // An escaped ampersand (`Pioneer \& Voyager`) is text, not a column separator.
+    let row = row.replace("\\&", "\u{1}");
     for cell in row.split('&') {
-        let cell = cell.trim();
+        let restored = cell.replace('\u{1}', "\\&");
+        let cell = restored.trim();
         if let Some(rest) = cell.strip_prefix("\\multicolumn{") {
             let close = rest.find('}').expect("multicolumn count");
             let count: usize = rest[..close].parse().expect("multicolumn count");
@@ -309,6 +315,16 @@ fn row_name(raw: &str) -> Result<String, String> {
         "gamma (^circ)" => "gamma",
         "psi (^circ)" => "psi",
         "Mean obliquity (arcsec)" => "Mean obliquity",
+        // tab:param: Saturn's radii, J2 and GM, the moons' GM, radius and moments.
+        "mathcalR_saturn (mean)" => "R_mean",
+        "(equatorial)" => "R_equatorial",
+        "J_2saturn" | "J_2" => "J2",
+        "C_22" => "C22",
+        "mathcalGM_saturn" | "mathcalGM_J" | "mathcalGM_E" => "GM",
+        "mathcalR" => "R",
+        "A/MmathcalR^2" => "A_over_MR2",
+        "B/MmathcalR^2" => "B_over_MR2",
+        "C/MmathcalR^2" => "C_over_MR2",
         other => {
             let name = other.replace("ascnode", "Omega");
             if name
@@ -506,6 +522,11 @@ fn layouts() -> Vec<Layout> {
                 ("amplitude_2002.5-2005.7", &["[2002.5:2005.7]", "Amplitude"]),
             ],
         ),
+        {
+            let mut param = named("tab:param", Rows::GroupedByBody, &[("value", &["Values"])]);
+            param.columns.push(Column::Text("References"));
+            param
+        },
         named("tab:lescassini", Rows::Named, bodies),
         named(
             "tab:companafrek",
@@ -623,6 +644,8 @@ fn stated_unit(label: &str, row: &str, column: &str) -> Option<&'static str> {
         // Header "(B-A)/C" is a ratio; "a (km)" etc.
         ("tab:observ", "B_minus_A_over_C") => "1",
         ("tab:observ", _) => "km",
+        // tab:param: J2, C22 and the moments are pure numbers (the radii and GM print their unit).
+        ("tab:param", _) if !row.ends_with(":GM") && !row.contains(":R") => "1",
         // Row names "gamma (deg)", "Mean obliquity (arcsec)".
         ("tab:uncert", _) => match row {
             "gamma" | "psi" => "deg",

@@ -12,43 +12,53 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Section {
+    /// The inputs of the model: `tab:param`, the constants the paper does not print, the ephemeris.
+    Inputs,
     OrbitalMotion,
     Rotation,
     Validations,
     Discussion,
     Appendix,
     Supplemental,
+    /// What this project computes past the paper (its own numbering of tables and figures).
+    BeyondPaper,
 }
 
 impl Section {
-    pub const ALL: [Section; 6] = [
+    pub const ALL: [Section; 8] = [
+        Section::Inputs,
         Section::OrbitalMotion,
         Section::Rotation,
         Section::Validations,
         Section::Discussion,
         Section::Appendix,
         Section::Supplemental,
+        Section::BeyondPaper,
     ];
     /// Name used on the command line and in file names.
     pub fn slug(self) -> &'static str {
         match self {
+            Section::Inputs => "inputs",
             Section::OrbitalMotion => "orbital-motion",
             Section::Rotation => "rotation",
             Section::Validations => "validations",
             Section::Discussion => "discussion",
             Section::Appendix => "appendix",
             Section::Supplemental => "supplemental",
+            Section::BeyondPaper => "beyond-paper",
         }
     }
     /// Heading as in the paper.
     pub fn title(self) -> &'static str {
         match self {
+            Section::Inputs => "Inputs of the model",
             Section::OrbitalMotion => "2. An analysis of the orbital motion",
             Section::Rotation => "3. The rotation",
             Section::Validations => "3.5 Analytical validations",
             Section::Discussion => "4. Discussion",
             Section::Appendix => "Appendices A–C",
             Section::Supplemental => "Supplemental material",
+            Section::BeyondPaper => "Beyond the paper",
         }
     }
     /// Parses a slug.

@@ -37,6 +37,8 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("fig:distance", OrbitalMotion, "Distance between the ephemeris positions and those rebuilt from the quasi-periodic series of the elements."),
     entry("text:distance", OrbitalMotion, "The largest of those distances, and the least distance between the two satellites."),
     entry("text:interpolation", OrbitalMotion, "The largest cubic-spline error of the positions at 3 h and 1 h sampling, at dates between the nodes."),
+    entry("tab:param", Inputs, "The physical parameters of Saturn and of the two moons as data/parameters.toml holds them; J2 and C22 of the moons recomputed from their moments A, B, C."),
+    entry("fig01", Rotation, "The frames and angles of the Andoyer variables (equ:modified) as the rotation model defines them."),
     entry("tab:meanmotion", Rotation, "Slopes of the mean longitudes between swaps, over the two plateaus."),
     entry("tab:freqlib", Rotation, "The free periods, found by NAFF in the undamped runs of the 3-degree-of-freedom rotation (equ:Htotal, ABM10) along the spline of the ephemeris."),
     entry("tab:longijan", Rotation, "NAFF of the tidal librations ψ of Janus (equ:psicross) over the century run from damped initial conditions."),
@@ -56,8 +58,8 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("tab:compamplibra", Validations, "γ and ψ from equ:libfor and equ:libtid with the numerical (1) and analytical (2) T_u, beside the runs' amplitudes."),
     entry("tab:observ", Discussion, "The observed shape parameters (inputs, printed back)."),
     entry("tab:uncert", Discussion, "γ, ψ and the mean obliquity across the tab:observ error bars, by the closed formulas (equ:libfor, equ:libtid, equ:cma)."),
-    entry("text:uncertainty_mc", Discussion, "Beyond the paper: the tab:observ bars through the full model, one damped start and 9-year run on the spline of the ephemeris per sample; quantiles with their order-statistic errors."),
-    entry("fig:uncertainty_mc", Discussion, "Beyond the paper: the distribution of |γ| of Epimetheus over the full-model samples, and |γ| against (B − A)/C over equ:libfor."),
+    entry("text:uncertainty_mc", BeyondPaper, "Beyond the paper: the tab:observ bars through the full model, one damped start and 9-year run on the spline of the ephemeris per sample; quantiles with their order-statistic errors."),
+    entry("fig:uncertainty_mc", BeyondPaper, "Beyond the paper: the distribution of |γ| of Epimetheus over the full-model samples, and |γ| against (B − A)/C over equ:libfor."),
     entry("fig:errepime", Discussion, "γ of Epimetheus against (B − A)/C: equ:libfor, our models, and full-model runs."),
     entry("tab:compobserv", Discussion, "Our numerical and central values beside the observations of Tiscareno et al. (2009)."),
     entry("tab:lapla", Appendix, "Node rates of equ:omegi, equ:omegsun and equ:omegsat from the perturbers' inputs."),
@@ -74,12 +76,13 @@ pub const PAPER_ORDER: &[Entry] = &[
 ];
 
 /// The figures of the paper, with their captions' short titles, in paper order.
-pub const PAPER_FIGURES: [(&str, &str); 6] = [
+pub const PAPER_FIGURES: [(&str, &str); 7] = [
     ("fig:swap", "The orbital swap"),
     (
         "fig:distance",
         "Distance between HORIZONS positions and the periodic representation",
     ),
+    ("fig01", "The Andoyer variables"),
     ("fig:tidlongi", "Tidal longitudinal librations ψ"),
     ("fig:forlongi", "Physical longitudinal librations γ"),
     (
@@ -90,10 +93,11 @@ pub const PAPER_FIGURES: [(&str, &str); 6] = [
 ];
 
 /// The numeric tables of the paper, in the order they appear in it (the report shows them so).
-pub const PAPER_TABLES: [&str; 27] = [
+pub const PAPER_TABLES: [&str; 28] = [
     "tab:propmod",
     "tab:smajan",
     "tab:smaepim",
+    "tab:param",
     "tab:meanmotion",
     "tab:freqlib",
     "tab:longijan",
@@ -120,6 +124,19 @@ pub const PAPER_TABLES: [&str; 27] = [
     "tab:wobiepi",
 ];
 
+/// The number the paper gives a table or a figure ("Table 12", "Figure 4"), from its place in
+/// [`PAPER_TABLES`] or [`PAPER_FIGURES`] (the paper numbers each kind in order of appearance);
+/// `None` for a passage of the text or an item beyond the paper.
+pub fn paper_number(label: &str) -> Option<String> {
+    if let Some(i) = PAPER_TABLES.iter().position(|l| *l == label) {
+        return Some(format!("Table {}", i + 1));
+    }
+    PAPER_FIGURES
+        .iter()
+        .position(|(l, _)| *l == label)
+        .map(|i| format!("Figure {}", i + 1))
+}
+
 /// The catalog entry of a label.
 pub fn entry_of(label: &str) -> Option<&'static Entry> {
     PAPER_ORDER.iter().find(|e| e.label == label)
@@ -136,6 +153,26 @@ pub fn rank(label: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tables_and_figures_carry_the_papers_numbers() {
+        assert_eq!(paper_number("tab:err").as_deref(), Some("Table 12"));
+        assert_eq!(paper_number("tab:param").as_deref(), Some("Table 4"));
+        assert_eq!(paper_number("fig:tidlongi").as_deref(), Some("Figure 4"));
+        assert_eq!(paper_number("fig01").as_deref(), Some("Figure 3"));
+        assert_eq!(paper_number("text:drift"), None);
+        // The catalog lists tables and figures in the same order as the numbered lists.
+        let catalogued = |prefix: &str| -> Vec<&str> {
+            PAPER_ORDER
+                .iter()
+                .map(|e| e.label)
+                .filter(|l| l.starts_with(prefix) && paper_number(l).is_some())
+                .collect()
+        };
+        assert_eq!(catalogued("tab:"), PAPER_TABLES.to_vec());
+        let figures: Vec<&str> = PAPER_FIGURES.iter().map(|(l, _)| *l).collect();
+        assert_eq!(catalogued("fig"), figures);
+    }
 
     #[test]
     fn every_published_label_and_paper_figure_is_catalogued_once() {

@@ -230,7 +230,7 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
         "Finding: the ellipsoid relation at the central semi-axes gives (C − A)/C = {:.4}, not the model's {:.4} \
          (tab:param moments); its box extremes are [{:.4}, {:.4}], i.e. {:.4} +{:.4} −{:.4} about the model's value. The paper's \
          bars are reproduced by the second reading (box extremes taken about the moments' value), which is the one keyed here; \
-         centred on equ:cma the obliquity interval is shown in the last row.",
+         the obliquity interval centred on equ:cma is the last row of our full table.",
         jc.value,
         j.c_minus_a_over_c_model,
         jc.lower,
@@ -662,7 +662,7 @@ pub fn errepime_figure_artifact(
          measured over {ERREPIME_MEASURE_DAYS} d at the anomalistic frequency n − dϖ/dt. Two effects the paper's curve leaves \
          out: (1) the model's own frequencies (forcing n − dϖ/dt, Saturn's J2 in the tidal strength) move the resonance below \
          1/3, raising the linear curve; (2) the libration is a pendulum whose frequency drops with amplitude, which detunes it \
-         from the forcing: the first harmonic balance, f² G = ω_u² J1(2(G − 2e)), follows the runs (see the table), and at the \
+         from the forcing: the first harmonic balance, f² G = ω_u² J1(2(G − 2e)), follows the runs (the harmonic-balance column of the figure's numbers), and at the \
          upper end of the bar |γ| is {:.1}° in the runs against {:.1}° from equ:libfor. The lower bound of tab:uncert for \
          Epimetheus, taken from the linear formula, is therefore too far from the centre.",
         runs_y[4],

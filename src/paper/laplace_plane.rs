@@ -60,7 +60,7 @@ pub fn laplace_plane_artifacts(
         Section::Appendix,
     );
     let mut rows = vec![];
-    let printed_reason = "As-printed convention: −(M_i/M♄)(a/a_i)² b_{3/2}^{(1)}(a/a_i) with a our mean semi-major axis of Janus (equ:omegi without its 1/4 and without n); the consistent rate in rad/y is shown beside.";
+    let printed_reason = "As-printed convention: −(M_i/M♄)(a/a_i)² b(a/a_i), b the Laplace coefficient of equ:laplacoeff (s = 3/2, index 1), with a our mean semi-major axis of Janus (equ:omegi without its 1/4 and without n); the consistent rate in rad/y is shown beside.";
     for (k, (printed, consistent)) in budgets
         .as_printed
         .perturbers
@@ -149,10 +149,10 @@ pub fn laplace_plane_artifacts(
         rows,
     });
     table.note(format!(
-        "Finding: the printed ω of the perturbers are −(M_i/M♄)(a/a_i)² b_{{3/2}}^{{(1)}}(a/a_i), dimensionless: equ:omegi taken \
+        "Finding: the printed ω of the perturbers are −(M_i/M♄)(a/a_i)² b(a/a_i), with b the Laplace coefficient of equ:laplacoeff (s = 3/2, index 1), dimensionless: equ:omegi taken \
          literally has a factor 1/4 and no n, and the rate in rad/y has both (n/4); neither reproduces the print, this form does. \
          Saturn's printed row is equ:omegsat in rad/y. Here a = {:.3} km and n = {:.4} rad/y (Janus, section 2); GM, a_i and \
-         sin i_k are the table's input columns (echoed). b_{{3/2}}^{{(1)}} by the trapezoidal rule, checked against its \
+         sin i_k are the table's input columns (echoed). b by the trapezoidal rule, checked against its \
          hypergeometric series to 1e-12.",
         orbit.semi_major_axis_km, orbit.mean_motion_rad_per_year
     ));

@@ -1167,7 +1167,7 @@ pub fn uncertainty_mc_artifacts(
         plan.excited_days
     ));
     art.note(format!(
-        "N = {n_samples} samples per body. Each quantile is the interpolated order statistic; in brackets, the \
+        "N = {n_samples} samples per body. In our full table each quantile is the interpolated order statistic; in brackets, the \
          distribution-free 95 % interval of the true quantile (order statistics X_(r), X_(s) with binomial ranks): it \
          states the sampling error of N honestly, and \"unbounded\" says that N is too small to bound that side (the \
          2.5/97.5 % quantiles need N ≥ 146 for two-sided bounds). More samples: report --mc-samples N, or a sharded \

@@ -79,6 +79,7 @@ pub struct Pipeline {
     validations: OnceLock<Memo<Vec<Artifact>>>,
     discussion: OnceLock<Memo<Vec<Artifact>>>,
     cassini_states: OnceLock<Memo<Vec<Artifact>>>,
+    inputs: OnceLock<Memo<Vec<Artifact>>>,
     laplace_plane: OnceLock<Memo<Vec<Artifact>>>,
 }
 
@@ -103,6 +104,7 @@ impl Pipeline {
             validations: OnceLock::new(),
             discussion: OnceLock::new(),
             cassini_states: OnceLock::new(),
+            inputs: OnceLock::new(),
             laplace_plane: OnceLock::new(),
         }
     }
@@ -256,6 +258,15 @@ impl Pipeline {
     /// The artifacts of a stage.
     pub fn artifacts(&self, stage: StageId) -> Result<&[Artifact], StageError> {
         Ok(match stage {
+            StageId::Inputs => self.in_process(stage, &self.inputs, || {
+                Ok(Memoised {
+                    value: vec![crate::paper::inputs::parameters_artifact(
+                        &self.params,
+                        &self.ephemeris.to_string(),
+                    )],
+                    outcome: CacheOutcome::Computed,
+                })
+            })?,
             StageId::OrbitalMotion => &self.orbital_motion()?.0,
             StageId::Rotation => &self.rotation()?.0,
             StageId::Validations => self.memoised(stage, &self.validations, &(), || {
@@ -285,6 +296,7 @@ impl Pipeline {
             cell.get().and_then(|m| m.as_ref().ok()).map(|m| &m.outcome)
         }
         match stage {
+            StageId::Inputs => of(&self.inputs),
             StageId::OrbitalMotion => of(&self.orbital_motion),
             StageId::Rotation => of(&self.rotation),
             StageId::Validations => of(&self.validations),

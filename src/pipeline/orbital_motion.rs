@@ -6,7 +6,6 @@
 use super::ephemeris::{EphemerisChoice, EPHEMERIS_STEP_DAYS};
 use super::{Pipeline, SectionResult, StageError};
 use crate::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
-use crate::ephemeris::export::forces_description;
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::EphemerisConfig;
 use crate::paper::orbital_motion::{
@@ -20,7 +19,6 @@ pub const ANALYSIS_STEP_DAYS: f64 = 3.0 / 24.0;
 /// Artifacts and summary of section 2, computed on the pipeline's hourly ephemeris.
 pub(super) fn compute(pipeline: &Pipeline) -> Result<SectionResult<OrbitalSummary>, StageError> {
     let params = pipeline.params();
-    let source = pipeline.ephemeris().to_string();
     let model = SaturnSystemModel::from_parameters(params)?;
     let bar = pipeline.progress().bar("orbital motion", 3);
     let hourly = pipeline.hourly_ephemeris()?;
@@ -43,18 +41,5 @@ pub(super) fn compute(pipeline: &Pipeline) -> Result<SectionResult<OrbitalSummar
     }
     bar.inc(1);
     bar.finish_and_clear();
-    let builtin_note = format!(
-        "The built-in ephemeris is an N-body integration (forces: {}) started from initial elements fitted element by element to \
-         the paper's own orbital representation (data/ephemeris-fit.toml: the initial z to the published z series, ζ to the ζ \
-         series, a and λ to theirs), standing in for the HORIZONS data the paper used: its agreement with the orbital tables is \
-         partly by construction.",
-        forces_description(&model)
-    );
-    for a in artifacts.iter_mut() {
-        a.note(format!("Ephemeris: {source}."));
-        if source == "builtin" {
-            a.note(builtin_note.clone());
-        }
-    }
     Ok((artifacts, summary))
 }

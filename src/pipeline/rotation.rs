@@ -15,7 +15,6 @@ pub(super) fn compute(
     pipeline: &Pipeline,
     setup: &RotationSetup,
 ) -> Result<SectionResult<RotationSummary>, StageError> {
-    let source = pipeline.ephemeris().to_string();
     let summary = pipeline.orbital_summary()?;
     let eph = pipeline.hourly_ephemeris()?;
     let model = SaturnSystemModel::from_parameters(pipeline.params())?;
@@ -42,9 +41,6 @@ pub(super) fn compute(
         )
     });
     let runs = [janus?, epimetheus?];
-    let (mut artifacts, rotation) = rotation_artifacts(&runs, eph, &model, summary)?;
-    for a in artifacts.iter_mut() {
-        a.note(format!("Ephemeris: {source}."));
-    }
+    let (artifacts, rotation) = rotation_artifacts(&runs, eph, &model, summary)?;
     Ok((artifacts, rotation))
 }

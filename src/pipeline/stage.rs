@@ -14,6 +14,8 @@ use std::time::Instant;
 /// The stages of the paper's pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum StageId {
+    /// The inputs of the model: `tab:param` and the orbit source ([`crate::paper::inputs`]).
+    Inputs,
     /// Section 2: orbits, NAFF of the elements ([`super::orbital_motion`]).
     OrbitalMotion,
     /// Section 3: the rotation runs and their analyses ([`super::rotation`]).
@@ -32,7 +34,8 @@ pub enum StageId {
 
 impl StageId {
     /// Every stage, in the paper's order.
-    pub const ALL: [StageId; 7] = [
+    pub const ALL: [StageId; 8] = [
+        StageId::Inputs,
         StageId::OrbitalMotion,
         StageId::Rotation,
         StageId::Validations,
@@ -45,6 +48,7 @@ impl StageId {
     /// Unique name (timings, cache file names, `StageError`).
     pub fn name(self) -> &'static str {
         match self {
+            StageId::Inputs => "inputs",
             StageId::OrbitalMotion => "orbital-motion",
             StageId::Rotation => "rotation",
             StageId::Validations => "validations",
@@ -63,10 +67,12 @@ impl StageId {
     /// The paper section it regenerates (`--only` selects on it).
     pub fn section(self) -> Section {
         match self {
+            StageId::Inputs => Section::Inputs,
             StageId::OrbitalMotion => Section::OrbitalMotion,
             StageId::Rotation => Section::Rotation,
             StageId::Validations => Section::Validations,
-            StageId::Discussion | StageId::UncertaintyMc => Section::Discussion,
+            StageId::Discussion => Section::Discussion,
+            StageId::UncertaintyMc => Section::BeyondPaper,
             StageId::CassiniStates | StageId::LaplacePlane => Section::Appendix,
         }
     }
@@ -74,13 +80,13 @@ impl StageId {
     /// Whether the stage reads the orbits (its cache entry is then keyed by the ephemeris'
     /// identity): every stage but the orbit-free `fig:cs`.
     pub fn reads_ephemeris(self) -> bool {
-        self != StageId::CassiniStates
+        !matches!(self, StageId::CassiniStates | StageId::Inputs)
     }
 
     /// The stages whose results this one reads (through the pipeline).
     pub fn needs(self) -> &'static [StageId] {
         match self {
-            StageId::OrbitalMotion | StageId::CassiniStates => &[],
+            StageId::Inputs | StageId::OrbitalMotion | StageId::CassiniStates => &[],
             StageId::Rotation | StageId::UncertaintyMc | StageId::LaplacePlane => &[StageId::OrbitalMotion],
             StageId::Validations | StageId::Discussion => &[StageId::OrbitalMotion, StageId::Rotation],
         }

@@ -87,7 +87,7 @@ pub fn view_of_label(
     let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
     let title = match label.strip_prefix("text:") {
         Some(topic) => format!("Numbers of the text: {topic}"),
-        None => table.title.clone(),
+        None => display_name(&table.title),
     };
     let caption = crate::paper::catalog::entry_of(label)
         .map(|e| e.caption)
@@ -187,6 +187,9 @@ pub use crate::comparison::Scoreboard as TableCounts;
 #[derive(Debug, Clone, Serialize)]
 pub struct PaperTableView {
     pub label: String,
+    /// "Table 12" as the paper numbers it, "Table B1" beyond the paper, empty for a passage of
+    /// the text (set by the report's layout).
+    pub number: String,
     pub anchor: String,
     pub title: String,
     /// What was regenerated, from what (the catalog's words).
@@ -203,6 +206,49 @@ pub struct PaperTableView {
     pub csv_file: String,
     /// More than seven columns in all: the PDF sets it in smaller type.
     pub wide: bool,
+    /// Our computation in full (the artifact's own rows, with what the printed shape has no room
+    /// for: extra columns, bars, sensitivities), shown under the printed table; empty when the
+    /// table is a term table (whose own rows repeat it).
+    pub own_header: Vec<String>,
+    pub own_rows: Vec<Vec<String>>,
+}
+
+impl PaperTableView {
+    /// A view with nothing in it (the carrier of [`PaperTableView::with_own_rows`] alone).
+    pub fn empty() -> Self {
+        PaperTableView {
+            label: String::new(),
+            number: String::new(),
+            anchor: String::new(),
+            title: String::new(),
+            caption: String::new(),
+            is_term_table: false,
+            series: String::new(),
+            modes: vec![],
+            columns: vec![],
+            rows: vec![],
+            counts: TableCounts::of(std::iter::empty()),
+            all_missing_reason: None,
+            notes: vec![],
+            csv_file: String::new(),
+            wide: false,
+            own_header: vec![],
+            own_rows: vec![],
+        }
+    }
+
+    /// Shows the artifact's own rows under the printed table.
+    pub fn with_own_rows(mut self, header: &[String], rows: &[Vec<String>]) -> Self {
+        let first_as_name = |row: &[String]| -> Vec<String> {
+            row.iter()
+                .enumerate()
+                .map(|(i, c)| if i == 0 { display_name(c) } else { c.clone() })
+                .collect()
+        };
+        self.own_header = header.to_vec();
+        self.own_rows = rows.iter().map(|r| first_as_name(r)).collect();
+        self
+    }
 }
 
 /// Whether rows named `Body:variable` are printed under one heading per variable (the bodies
@@ -222,14 +268,83 @@ fn variable_heading(variable: &str) -> String {
         "psi" => "Tidal longitudinal librations ψ".into(),
         "eta" => "Latitudinal librations η".into(),
         "epsilon" => "Obliquity ε".into(),
-        other => other.replace('_', " "),
+        other => display_name(other),
     }
+}
+
+/// The symbol of an ASCII name of the published files (`varpi` → ϖ), or the word itself.
+fn symbol_of_word(word: &str) -> &str {
+    match word {
+        "lambda" => "λ",
+        "phi" => "φ",
+        "varpi" => "ϖ",
+        "Omega" => "Ω",
+        "Omegadot" => "Ω̇",
+        "omega" => "ω",
+        "psi" => "ψ",
+        "eta" => "η",
+        "epsilon" => "ε",
+        "gamma" => "γ",
+        "alpha" => "α",
+        "zeta" => "ζ",
+        "over" => "/",
+        "minus" => "−",
+        "pi" => "π",
+        other => other,
+    }
+}
+
+/// A row, column or title name of the published files as a reader expects it: ASCII Greek
+/// names as symbols (`varpi_J` → ϖ_J, `alpha_over_Omegadot` → α/Ω̇, `B_minus_A_over_C` →
+/// (B − A)/C); a one-letter symbol keeps its subscript (`T_u`), other underscores are spaces.
+pub fn display_name(name: &str) -> String {
+    if name == "B_minus_A_over_C" {
+        return "(B − A)/C".into();
+    }
+    let mut out = String::new();
+    let mut identifier = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            identifier.push(c);
+        } else {
+            out.push_str(&display_identifier(&identifier));
+            identifier.clear();
+            out.push(c);
+        }
+    }
+    out.push_str(&display_identifier(&identifier));
+    out
+}
+
+/// One identifier of [`display_name`]: its underscore-separated words as symbols.
+fn display_identifier(identifier: &str) -> String {
+    let parts: Vec<&str> = identifier.split('_').filter(|p| !p.is_empty()).collect();
+    let mut out = String::new();
+    let mut previous_symbol = false;
+    for (j, part) in parts.iter().enumerate() {
+        // `over` and `minus` are operators only inside a compound name (`alpha_over_Omegadot`).
+        let symbol = match *part {
+            "over" | "minus" if parts.len() == 1 => part,
+            word => symbol_of_word(word),
+        };
+        let is_symbol = symbol != *part || part.chars().count() == 1;
+        if j > 0 {
+            let joined = matches!(symbol, "/" | "−") || out.ends_with('/') || out.ends_with('−');
+            if !joined {
+                let subscript = previous_symbol && part.chars().count() <= 3 && j == parts.len() - 1;
+                out.push(if subscript { '_' } else { ' ' });
+            }
+        }
+        out.push_str(symbol);
+        previous_symbol = is_symbol;
+    }
+    out
 }
 
 fn display_column(name: &str) -> String {
     match name.split_once('_') {
         Some((head, span)) if span.contains('-') => format!("{head} [{}]", span.replace('-', ":")),
-        _ => name.replace('_', " "),
+        _ => display_name(name),
     }
 }
 
@@ -324,7 +439,7 @@ fn cell_view(
 ) -> CellView {
     let row = rows_by_key.get(&value.key).copied();
     let printed = printed_with_marks(value);
-    let published = if column_has_unit || value.unit == Unit::Unprinted {
+    let published = if column_has_unit || matches!(value.unit, Unit::Unprinted | Unit::One) {
         printed.clone()
     } else {
         format!("{printed} {}", value.unit)
@@ -340,11 +455,20 @@ fn cell_view(
     };
     let regenerated = match (row.status, row.value) {
         (Status::Quoted, _) => "quoted".into(),
-        (_, Some(v)) if v.is_finite() => format!(
-            "{}{}",
-            format_like_printed(v, value),
-            regenerated_bar_text(value, rows_by_key)
-        ),
+        (_, Some(v)) if v.is_finite() => {
+            let digits = format!(
+                "{}{}",
+                format_like_printed(v, value),
+                regenerated_bar_text(value, rows_by_key)
+            );
+            // A column whose cells mix units (years and days, degrees and arcminutes) gives each
+            // of our values its unit, as each printed one has.
+            if column_has_unit || matches!(value.unit, Unit::Unprinted | Unit::One) {
+                digits
+            } else {
+                format!("{digits} {}", value.unit)
+            }
+        }
         (_, Some(v)) => v.to_string(),
         (_, None) => "—".into(),
     };
@@ -421,7 +545,7 @@ pub fn paper_table_view(
             };
             PaperRowView {
                 group,
-                name: short.replace('_', " "),
+                name: display_name(&short),
                 n: of_row
                     .iter()
                     .find_map(|v| v.n)
@@ -458,6 +582,7 @@ pub fn paper_table_view(
     };
     let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
     PaperTableView {
+        number: String::new(),
         label: label.into(),
         anchor: file_stem(label),
         title: title.into(),
@@ -475,6 +600,8 @@ pub fn paper_table_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide,
+        own_header: vec![],
+        own_rows: vec![],
     }
 }
 
@@ -510,8 +637,8 @@ fn text_passage_view(
             group: None,
             name: format!(
                 "{} {}",
-                v.row.replace(['_', ':'], " "),
-                v.column.replace('_', " ")
+                display_name(&v.row.replace(':', " ")),
+                display_name(&v.column)
             ),
             n: String::new(),
             combination: vec![],
@@ -519,6 +646,7 @@ fn text_passage_view(
         })
         .collect();
     PaperTableView {
+        number: String::new(),
         label: label.into(),
         anchor: file_stem(label),
         title: title.into(),
@@ -536,6 +664,8 @@ fn text_passage_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide: false,
+        own_header: vec![],
+        own_rows: vec![],
     }
 }
 
@@ -553,6 +683,26 @@ pub fn reason_text(row: &ComparisonRow) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ascii_names_read_as_symbols() {
+        assert_eq!(display_name("varpi_J"), "ϖ_J");
+        assert_eq!(display_name("Omega_E"), "Ω_E");
+        assert_eq!(display_name("alpha_over_Omegadot_crit"), "α/Ω̇ crit");
+        assert_eq!(display_name("alpha_over_Omegadot"), "α/Ω̇");
+        assert_eq!(display_name("B_minus_A_over_C"), "(B − A)/C");
+        assert_eq!(display_name("T_u"), "T_u");
+        assert_eq!(display_name("value_at_J2000"), "value at J2000");
+        assert_eq!(
+            display_name("z = e exp(i varpi) for Janus"),
+            "z = e exp(i ϖ) for Janus"
+        );
+        assert_eq!(display_name("Cassini State 4"), "Cassini State 4");
+        assert_eq!(
+            display_name("removal of lambda - pi over the run"),
+            "removal of λ - π over the run"
+        );
+    }
 
     #[test]
     fn modes_and_columns_read_as_printed() {

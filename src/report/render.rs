@@ -11,7 +11,7 @@ use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
 pub use super::paper_tables::reason_text;
-use super::paper_tables::{paper_table_view, printed_text, PaperTableView, TableCounts};
+use super::paper_tables::{display_name, paper_table_view, printed_text, PaperTableView, TableCounts};
 use super::plots::{self, PlotError};
 use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
 use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
@@ -157,6 +157,8 @@ pub struct LedgerView {
 #[derive(Debug, Clone, Serialize)]
 pub struct FigureView {
     pub label: String,
+    /// "Figure 4" as the paper numbers it, or "Figure B1" beyond the paper.
+    pub number: String,
     pub anchor: String,
     pub title: String,
     pub caption: String,
@@ -210,6 +212,20 @@ pub struct DeviationView {
     pub reason: String,
 }
 
+/// One erratum of the paper: a printed number that its own numbers contradict, or a finding
+/// of a section about what the print means, with the evidence computed in the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct ErratumView {
+    /// "E1", "E2", … in the order of the paper.
+    pub number: String,
+    pub label: String,
+    /// The cell (empty for a finding about a whole table).
+    pub key: String,
+    pub printed: String,
+    pub ours: String,
+    pub evidence: String,
+}
+
 /// Everything the templates receive.
 #[derive(Debug, Clone, Serialize)]
 pub struct ReportView {
@@ -221,19 +237,20 @@ pub struct ReportView {
     pub by_section: Vec<ScoreLine>,
     pub by_table: Vec<ScoreLine>,
     pub deviations: Vec<DeviationView>,
+    /// The paper's own inconsistencies and the sections' findings, one entry each.
+    pub errata: Vec<ErratumView>,
     pub sections: Vec<SectionView>,
     pub ledger: Vec<LedgerView>,
     pub table_count: usize,
     pub figure_count: usize,
 }
 
-/// The section a label is shown in: the artifact's, else the catalog's, else supplemental.
+/// The section a label is shown in: the catalog's (the layout of the rebuilt paper), else the
+/// artifact's, else supplemental.
 fn section_of(label: &str, artifacts: &[Artifact]) -> Section {
-    artifacts
-        .iter()
-        .find(|a| a.label == label)
-        .map(|a| a.section)
-        .or_else(|| catalog::entry_of(label).map(|e| e.section))
+    catalog::entry_of(label)
+        .map(|e| e.section)
+        .or_else(|| artifacts.iter().find(|a| a.label == label).map(|a| a.section))
         .or_else(|| owed_by(label).map(|o| o.section))
         .unwrap_or(Section::Supplemental)
 }
@@ -249,9 +266,10 @@ fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
 }
 
 fn rows_view(label: &str, table: &TableRows) -> RowsView {
+    let shown = PaperTableView::empty().with_own_rows(&table.header, &table.rows);
     RowsView {
-        header: table.header.clone(),
-        rows: table.rows.clone(),
+        header: shown.own_header,
+        rows: shown.own_rows,
         csv_file: format!("tables/{}.rows.csv", file_stem(label)),
     }
 }
@@ -304,10 +322,22 @@ pub fn build_view(
     // A note shared by several artifacts of a section (the ephemeris used) is shown once, at its
     // first artifact.
     let mut shown_notes: std::collections::HashSet<(Section, String)> = std::collections::HashSet::new();
-    let mut fresh_notes = |section: Section, notes: Vec<String>| -> Vec<String> {
+    // A finding about what the print means is an erratum: the note at its table points to it.
+    let mut findings: Vec<(String, String)> = vec![];
+    let mut fresh_notes = |section: Section, label: &str, notes: Vec<String>| -> Vec<String> {
         notes
             .into_iter()
             .filter(|n| shown_notes.insert((section, n.clone())))
+            .map(|n| match n.strip_prefix("Finding: ") {
+                Some(finding) => {
+                    findings.push((label.to_string(), finding.to_string()));
+                    format!(
+                        "A finding on this table is listed with the errata (F{}).",
+                        findings.len()
+                    )
+                }
+                None => n,
+            })
             .collect()
     };
     let mut sections: Vec<SectionView> = Section::ALL
@@ -337,10 +367,16 @@ pub fn build_view(
         if let Some((table, values)) = values_of.get(label) {
             let title = match label.strip_prefix("text:") {
                 Some(topic) => format!("Numbers of the text: {topic}"),
-                None => table.title.clone(),
+                None => display_name(&table.title),
             };
             let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
-            view.notes = fresh_notes(section, view.notes);
+            if let Some(own) = artifact
+                .and_then(|a| a.table.as_ref())
+                .filter(|_| !view.is_term_table)
+            {
+                view = view.with_own_rows(&own.header, &own.rows);
+            }
+            view.notes = fresh_notes(section, label, view.notes);
             let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &rows_by_key);
             let csv_input: Vec<CsvComparisonRow<'_>> = values
                 .iter()
@@ -368,8 +404,8 @@ pub fn build_view(
                         let p = published.get(&c.key.to_string());
                         RowView {
                             key: c.key.to_string(),
-                            row: c.key.row.replace('_', " "),
-                            column: c.key.column.replace('_', " "),
+                            row: display_name(&c.key.row),
+                            column: display_name(&c.key.column),
                             unit: c.unit.to_string(),
                             published: p.map(printed_text).unwrap_or_default(),
                             regenerated: format_option(c.value),
@@ -412,6 +448,7 @@ pub fn build_view(
                 .find(|(l, _)| l == label)
                 .map(|(_, t)| t.to_string());
             let view = FigureView {
+                number: String::new(),
                 label: label.clone(),
                 anchor: stem.clone(),
                 title: artifact
@@ -424,7 +461,11 @@ pub fn build_view(
                 png_file: has_figure.then_some(png_file),
                 missing_reason: (!has_figure && label.starts_with("fig:")).then(|| owed_reason(label)),
                 regenerated,
-                notes: fresh_notes(section, artifact.map(|a| a.notes.clone()).unwrap_or_default()),
+                notes: fresh_notes(
+                    section,
+                    label,
+                    artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+                ),
             };
             if label.starts_with("fig:") {
                 figure_count += 1;
@@ -436,6 +477,7 @@ pub fn build_view(
             });
         }
     }
+    number_items(&mut sections);
     let totals = TableCounts::of(rows.iter());
     let by_section = Section::ALL
         .iter()
@@ -445,10 +487,28 @@ pub fn build_view(
             counts: TableCounts::of(rows.iter().filter(|r| section_of(&r.key.label, artifacts) == *s)),
         })
         .collect();
+    let errata = errata_of(rows, published, &findings);
+    let erratum_of: HashMap<&str, &str> = errata
+        .iter()
+        .filter(|e| !e.key.is_empty())
+        .map(|e| (e.key.as_str(), e.number.as_str()))
+        .collect();
+    let mut first_with_reason: HashMap<String, usize> = HashMap::new();
+    let mut first_with_sentence: HashMap<String, usize> = HashMap::new();
     let deviations = rows
         .iter()
         .filter(|r| r.status == Status::Deviates)
-        .map(|r| DeviationView {
+        .enumerate()
+        .map(|(i, r)| {
+            let text = reason_text(r);
+            let shared = first_with_reason.get(&text).copied();
+            if shared.is_none() {
+                first_with_reason.insert(text.clone(), i + 1);
+            }
+            let text = without_repeated_sentences(&text, i + 1, &mut first_with_sentence);
+            (r, text, shared)
+        })
+        .map(|(r, text, shared)| DeviationView {
             key: r.key.to_string(),
             anchor: file_stem(&r.key.label),
             class: r.class.to_string(),
@@ -468,7 +528,11 @@ pub fn build_view(
                 _ => "unexplained",
             }
             .into(),
-            reason: reason_text(r),
+            reason: match (erratum_of.get(r.key.to_string().as_str()), shared) {
+                (Some(e), _) => format!("A print inconsistency of the paper: see erratum {e}."),
+                (None, Some(n)) if !text.is_empty() => format!("Same as cause {n}."),
+                _ => text,
+            },
         })
         .collect();
     let reproduced_percent = totals.headline_percent.map_or("—".into(), |p| format!("{p:.1}"));
@@ -480,6 +544,7 @@ pub fn build_view(
         by_section,
         by_table,
         deviations,
+        errata,
         sections,
         ledger,
         table_count,
@@ -488,12 +553,144 @@ pub fn build_view(
     Ok((view, csv_files))
 }
 
+/// Sentences of 100 characters or more shorter than their first print: a cause that repeats
+/// a long sentence of an earlier cause says "(as in cause N)" in its place. `first` maps each
+/// long sentence to the cause that printed it first.
+fn without_repeated_sentences(text: &str, cause: usize, first: &mut HashMap<String, usize>) -> String {
+    let mut out = String::new();
+    for sentence in text.split_inclusive(". ") {
+        let key = sentence.trim().to_string();
+        if key.chars().count() < 100 {
+            out.push_str(sentence);
+            continue;
+        }
+        match first.get(&key) {
+            Some(&n) if n != cause => out.push_str(&format!("(As in cause {n}.) ")),
+            _ => {
+                first.insert(key, cause);
+                out.push_str(sentence);
+            }
+        }
+    }
+    out.trim_end().to_string()
+}
+
+/// The errata: every cell whose print the paper's own numbers contradict (a print check of
+/// `comparison::consistency`, a printed pair that breaks a law our model keeps, a free libration
+/// the print holds), in the paper's order, then the sections' findings (`Finding:` notes).
+fn errata_of(
+    rows: &[ComparisonRow],
+    published: &PublishedSet,
+    findings: &[(String, String)],
+) -> Vec<ErratumView> {
+    let mut flagged: Vec<&ComparisonRow> = rows
+        .iter()
+        .filter(|r| {
+            r.print_inconsistency.is_some()
+                || matches!(
+                    r.reason,
+                    Some(Reason::PrintInconsistency { .. })
+                        | Some(Reason::PublishedBreaksLaw { .. })
+                        | Some(Reason::FreeLibrationInPrint { .. })
+                )
+        })
+        .collect();
+    flagged.sort_by_key(|r| catalog::rank(&r.key.label));
+    let mut errata: Vec<ErratumView> = flagged
+        .iter()
+        .enumerate()
+        .map(|(i, r)| ErratumView {
+            number: format!("E{}", i + 1),
+            label: r.key.label.clone(),
+            key: r.key.to_string(),
+            printed: published
+                .get(&r.key.to_string())
+                .map(printed_text)
+                .unwrap_or_else(|| format_number(r.published)),
+            ours: format_option(r.value),
+            evidence: reason_text(r),
+        })
+        .collect();
+    errata.extend(findings.iter().enumerate().map(|(i, (label, text))| ErratumView {
+        number: format!("F{}", i + 1),
+        label: label.clone(),
+        key: String::new(),
+        printed: String::new(),
+        ours: String::new(),
+        evidence: text.clone(),
+    }));
+    errata
+}
+
+/// Gives every table and figure its number: the paper's ("Table 12", "Figure 4"), or beyond
+/// the paper its own series ("Table B1", "Figure B1") in the order shown. Passages of the text
+/// carry no number.
+fn number_items(sections: &mut [SectionView]) {
+    let (mut beyond_tables, mut beyond_figures) = (0, 0);
+    for item in sections.iter_mut().flat_map(|s| s.items.iter_mut()) {
+        if let Some(t) = item.table.as_mut() {
+            t.number = catalog::paper_number(&t.label).unwrap_or_else(|| {
+                if t.label.starts_with("text:")
+                    && catalog::entry_of(&t.label).is_some_and(|e| e.section != Section::BeyondPaper)
+                {
+                    String::new()
+                } else {
+                    beyond_tables += 1;
+                    format!("Table B{beyond_tables}")
+                }
+            });
+        }
+        if let Some(f) = item.figure.as_mut() {
+            f.number = catalog::paper_number(&f.label).unwrap_or_else(|| {
+                beyond_figures += 1;
+                format!("Figure B{beyond_figures}")
+            });
+        }
+    }
+}
+
 /// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
 /// report turned into math, anything else outside Latin-1 replaced by `?`.
 pub fn latex_escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len() + 8);
     let mut chars = text.chars().peekable();
+    // The two characters before `c`, to tell a one-letter symbol (`T` of `T_u`) from a word.
+    let (mut previous, mut before_previous): (Option<char>, Option<char>) = (None, None);
     while let Some(c) = chars.next() {
+        let one_letter_symbol =
+            previous.is_some_and(char::is_alphabetic) && !before_previous.is_some_and(char::is_alphanumeric);
+        before_previous = previous;
+        previous = Some(c);
+        // `T_u`, `ω_u`, `C_22`: the subscript of a one-letter symbol is typeset as one.
+        if c == '_' && one_letter_symbol {
+            let subscript: String = {
+                let mut ahead = chars.clone();
+                let mut taken = String::new();
+                while let Some(&d) = ahead.peek() {
+                    if d.is_alphanumeric() && taken.chars().count() < 4 {
+                        taken.push(d);
+                        ahead.next();
+                    } else {
+                        break;
+                    }
+                }
+                let ends_word = !ahead.peek().is_some_and(|d| d.is_alphanumeric() || *d == '_');
+                if ends_word {
+                    taken
+                } else {
+                    String::new()
+                }
+            };
+            if !subscript.is_empty() {
+                for _ in subscript.chars() {
+                    chars.next();
+                }
+                previous = subscript.chars().last();
+                let inner = latex_escape(&subscript);
+                out.push_str(&format!("\\textsubscript{{{inner}}}"));
+                continue;
+            }
+        }
         // A base letter followed by a combining dot above (U+0307) is a time derivative.
         if chars.peek() == Some(&'\u{307}') {
             chars.next();
@@ -775,10 +972,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_long_sentence_is_printed_once() {
+        let long = "A sentence that is long enough to count as one the reader should not have to read twice in the list of causes.";
+        let mut first = HashMap::new();
+        assert_eq!(
+            without_repeated_sentences(&format!("{long} Short one."), 1, &mut first),
+            format!("{long} Short one.")
+        );
+        assert_eq!(
+            without_repeated_sentences(&format!("{long} Other short."), 2, &mut first),
+            "(As in cause 1.) Other short."
+        );
+    }
+
+    #[test]
     fn latex_escape_handles_specials_and_symbols() {
         assert_eq!(
-            latex_escape("a_b & 50% #1 {x} $"),
-            "a\\_b \\& 50\\% \\#1 \\{x\\} \\$"
+            latex_escape("ab_c & 50% #1 {x} $"),
+            "ab\\_c \\& 50\\% \\#1 \\{x\\} \\$"
+        );
+        // One-letter symbols take their subscript; words keep the underscore (keys, file names).
+        assert_eq!(
+            latex_escape("T_u = 2π/ω_u, C_22, value_at_J2000, T_uv_w"),
+            "T\\textsubscript{u} = 2$\\pi$/$\\omega$\\textsubscript{u}, C\\textsubscript{22}, value\\_at\\_J2000, T\\_uv\\_w"
         );
         assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
         assert_eq!(

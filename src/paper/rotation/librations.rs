@@ -476,7 +476,7 @@ pub(super) fn physical_libration_artifacts(
     });
     table.note("γ is the inertial longitude of the long axis minus a straight line fitted on the span (the mean spin); the frequency and amplitude are those of the strongest short-period term of its frequency analysis on the span (3.2 years cannot split λ ± φ − ϖ from λ − ϖ, as the paper says).");
     figure.figure = Some(Figure { panels, columns: 2 });
-    table.note("The amplitude column also gives, in brackets, the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
+    table.note("In our full table the amplitude column also gives, in parentheses after \"cycles\", the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
     Ok(PhysicalLibrations {
         artifacts: vec![table, spins, figure],
         amplitudes_deg: amplitudes,

@@ -250,17 +250,17 @@ pub fn free_periods_artifact(
     art.note(format!(
         "HS 2004 column: {hs_reason} Its T_u is equ:omegu shortened by about 0.13 %: with Saturn's J2 the orbit of mean motion n \
          has a slightly larger radius but a stronger tidal field, G M♄ (1 + (5/2) J2 (R♄/a)²)/a³ ≈ n² (1 + J2 (R♄/a)²). \
-         The last column is the Floquet analysis of the same circular orbit without averaging: on an inclined orbit the \
+         The Floquet column of our full table is the analysis of the same circular orbit without averaging: on an inclined orbit the \
          Hamiltonian keeps a modulation at twice the argument of latitude, which lengthens T_v and T_w by 9–22 % but leaves \
          T_u unchanged to 1e-6. The numerical runs of section 3 follow the unaveraged dynamics, so their T_v and T_w are to be \
          compared with the Floquet periods; most of the gap between the printed HS 2004 and Numerical columns is this averaging."
     ));
     art.note(
-        "Where our linearisation and the printed HS 2004 column part (rows below): our T_u and T_v come out about 0.5 % longer \
+        "Where our linearisation and the printed HS 2004 column part (the rows of our full table): our T_u and T_v come out about 0.5 % longer \
          for both bodies, a common factor such as a different mean motion or time scale in the printed computation would give \
          (not identified; Henrard & Schwanen's expansion is not available here to check), and T_w about 0.8 % (Janus) and \
          2.3 % (Epimetheus) longer, a difference whose origin is not identified either. The linearisation itself is checked \
-         against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (rotation::linear, tests/rotation_runs.rs).",
+         against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (in the project's tests of the rotation runs).",
     );
     Ok(art)
 }

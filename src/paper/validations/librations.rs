@@ -327,7 +327,7 @@ pub fn libration_amplitudes_artifact(
     ));
     art.note(
         "Epimetheus is close to the 1:1 secondary resonance ω_u = n ((B − A)/C = 1/3), so its γ is hypersensitive to T_u \
-         (see the sensitivity row): the Analytical 1 cell depends on the numerical T_u to 0.03 % and on e linearly. \
+         (the row \"relative change of γ\" of our full table): the Analytical 1 cell depends on the numerical T_u to 0.03 % and on e linearly. \
          With the paper's own printed T_u and e as inputs the same formulas reproduce its Analytical 1 column to the printed \
          digits (tests/validations.rs); the Epimetheus Analytical 2 cell as printed corresponds to ω_u = 2π/T_u with the \
          printed Analytical 1 T_u of tab:companafrek rather than to equ:omegu with the tab:param moments.",
