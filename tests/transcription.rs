@@ -1,7 +1,9 @@
 //! Checks the transcription of the paper's published numbers
 //! (`data/published/*.toml`) against the paper's LaTeX source, when the
 //! source is present at `../shared/paper/000_bb4f2f26f9eacd3a.txt` relative
-//! to the crate root.
+//! to the crate root. Without it the check is skipped, except in CI
+//! (the environment variable `JANUS_CI` set, as `.ci/run` does), where a
+//! missing source fails the test.
 //!
 //! For every transcribed table the test parses the `tabular` environment of
 //! the table carrying that `\label`, reads each row's key (the integer
@@ -1056,9 +1058,18 @@ fn every_expected_label_has_a_file() {
 #[test]
 fn transcription_matches_the_latex_source() {
     let path = paper_path();
-    let Ok(paper) = std::fs::read_to_string(&path) else {
-        println!("transcription test skipped: {} not found", path.display());
-        return;
+    let paper = match std::fs::read_to_string(&path) {
+        Ok(paper) => paper,
+        Err(e) if std::env::var_os("JANUS_CI").is_some() => {
+            panic!(
+                "{}: {e} (the paper's LaTeX source is required in CI, JANUS_CI is set)",
+                path.display()
+            )
+        }
+        Err(_) => {
+            println!("transcription test skipped: {} not found", path.display());
+            return;
+        }
     };
     let set = load_published_dir(published_dir()).expect("data/published loads");
     let tables = latex_tables(&paper);
