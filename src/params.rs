@@ -66,6 +66,22 @@ impl Body {
     }
 }
 
+/// A name that is not one of the two bodies (parsing a [`Body`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown body `{0}`; expected {names}", names = Body::BOTH.map(Body::name).join(" or "))]
+pub struct UnknownBody(pub String);
+
+impl std::str::FromStr for Body {
+    type Err = UnknownBody;
+    /// The name as printed ([`Body::name`]) or in lower case ([`Body::key`]).
+    fn from_str(text: &str) -> Result<Self, UnknownBody> {
+        Body::BOTH
+            .into_iter()
+            .find(|b| text == b.name() || text == b.key())
+            .ok_or_else(|| UnknownBody(text.to_string()))
+    }
+}
+
 /// A rigid satellite (`tab:param`), moments normalised by M R² with R the mean radius.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -669,6 +685,19 @@ impl Validator<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_body_parses_from_its_name_and_an_unknown_name_lists_the_valid_ones() {
+        for body in Body::BOTH {
+            assert_eq!(body.name().parse::<Body>(), Ok(body));
+            assert_eq!(body.key().parse::<Body>(), Ok(body));
+        }
+        let error = "Jupiter".parse::<Body>().unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "unknown body `Jupiter`; expected Janus or Epimetheus"
+        );
+    }
 
     #[test]
     fn built_in_parameters_are_valid() {

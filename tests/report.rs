@@ -52,16 +52,14 @@ fn files_under(dir: &Path, sub: &str) -> BTreeMap<String, Vec<u8>> {
 }
 
 #[test]
-fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_value() {
+fn two_computations_give_byte_identical_results_and_tables_and_cover_every_published_value() {
     let temp = tempfile::tempdir().unwrap();
-    let (out1, out2, cache) = (
-        temp.path().join("a"),
-        temp.path().join("b"),
-        temp.path().join("cache"),
-    );
-    let first = run(&options(&out1, Some(&cache)), &appendix_only()).unwrap();
-    let second = run(&options(&out2, Some(&cache)), &appendix_only()).unwrap();
-    // The second run reads the appendix stage from the cache and must not differ in any byte.
+    let (out1, out2) = (temp.path().join("a"), temp.path().join("b"));
+    let (cache1, cache2) = (temp.path().join("cache-a"), temp.path().join("cache-b"));
+    let first = run(&options(&out1, Some(&cache1)), &appendix_only()).unwrap();
+    let second = run(&options(&out2, Some(&cache2)), &appendix_only()).unwrap();
+    // Each run starts from an empty cache of its own and computes the appendix stage: two
+    // computations, which must not differ in any byte.
     let stage = |o: &janus_epimetheus::report::RunOutcome| {
         o.timings
             .iter()
@@ -69,7 +67,7 @@ fn two_runs_give_byte_identical_results_and_tables_and_cover_every_published_val
             .and_then(|t| t.outcome.clone())
     };
     assert_eq!(stage(&first), Some(StageOutcome::Computed));
-    assert_eq!(stage(&second), Some(StageOutcome::FromCache));
+    assert_eq!(stage(&second), Some(StageOutcome::Computed));
     assert_eq!(
         std::fs::read(out1.join("results.json")).unwrap(),
         std::fs::read(out2.join("results.json")).unwrap()
@@ -655,6 +653,44 @@ fn binary_full_run_with_check_succeeds_and_writes_the_report() {
     ] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
+}
+
+/// The exit status and standard error of `report ARGS`.
+fn status_and_stderr(args: &[&str]) -> (Option<i32>, String) {
+    let output = report_binary().args(args).output().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn sweep_refuses_an_unknown_body_naming_the_valid_ones() {
+    let temp = tempfile::tempdir().unwrap();
+    let out = temp.path().join("sweep");
+    let out = out.to_str().unwrap();
+    let (code, stderr) = status_and_stderr(&["sweep", "--body", "Jupiter", "--samples", "4", "--out", out]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("invalid value 'Jupiter' for '--body <BODY>': unknown body `Jupiter`; expected Janus or Epimetheus"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("Some("), "{stderr}");
+    assert!(!Path::new(out).exists(), "a refused sweep wrote {out}");
+}
+
+#[test]
+fn sweep_refuses_zero_samples() {
+    let temp = tempfile::tempdir().unwrap();
+    let out = temp.path().join("sweep");
+    let out = out.to_str().unwrap();
+    let (code, stderr) = status_and_stderr(&["sweep", "--body", "Janus", "--samples", "0", "--out", out]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("invalid value '0' for '--samples <SAMPLES>'"),
+        "{stderr}"
+    );
+    assert!(!Path::new(out).exists(), "a refused sweep wrote {out}");
 }
 
 #[test]

@@ -111,9 +111,9 @@ struct SweepArgs {
     merge: Option<PathBuf>,
     /// Janus or Epimetheus.
     #[arg(long, required_unless_present = "merge")]
-    body: Option<String>,
-    /// Samples N of the whole sweep (all shards).
-    #[arg(long, required_unless_present = "merge")]
+    body: Option<janus_epimetheus::params::Body>,
+    /// Samples N of the whole sweep (all shards), at least 1.
+    #[arg(long, required_unless_present = "merge", value_parser = clap::value_parser!(u64).range(1..))]
     samples: Option<u64>,
     /// This process's share, i/n: the samples k with k mod n = i.
     #[arg(long, default_value = "0/1")]
@@ -168,11 +168,7 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let body = match args.body.as_deref() {
-        Some("Janus") | Some("janus") => janus_epimetheus::params::Body::Janus,
-        Some("Epimetheus") | Some("epimetheus") => janus_epimetheus::params::Body::Epimetheus,
-        other => return Err(format!("--body {other:?}: expected Janus or Epimetheus")),
-    };
+    let body = args.body.ok_or("--body NAME is required")?;
     let shard: sweep::Shard = args.shard.parse().map_err(|e: sweep::SweepError| e.to_string())?;
     let sampling = args
         .sampling
@@ -357,15 +353,16 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         build_pdf: !options.no_pdf,
         mc_samples: options.mc_samples,
     };
+    let registry = Registry::paper();
     eprintln!(
-        "report: regenerating the paper into {} with the {} ephemeris: section 2 (orbits, NAFF of the elements), section 3 \
-         (century rotation runs, ABM10), the analytic checks, the appendices and the full-model uncertainty sweep \
-         ({}; from an empty cache about 2 min on 2 cores, measured 97 s without the PDF; a warm cache skips the runs).",
+        "report: regenerating the paper into {} with the {} ephemeris: {}{} ({}; a warm cache skips the runs).",
         options.out.display(),
         options.ephemeris,
+        registry.plan(options.only),
+        options.only.map_or(String::new(), |_| "; the other stages are read from the cache when present".to_string()),
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
     );
-    let outcome = run(&run_options, &Registry::paper()).map_err(|e| cause_chain(&e))?;
+    let outcome = run(&run_options, &registry).map_err(|e| cause_chain(&e))?;
     println!(
         "report written to {} ({} files)",
         options.out.display(),

@@ -85,6 +85,19 @@ impl StageId {
             StageId::Validations | StageId::Discussion => &[StageId::OrbitalMotion, StageId::Rotation],
         }
     }
+
+    /// What the stage computes, in a few words (the first line of a run lists them).
+    pub fn summary(self) -> &'static str {
+        match self {
+            StageId::OrbitalMotion => "section 2 (orbits, NAFF of the elements)",
+            StageId::Rotation => "section 3 (century rotation runs, ABM10)",
+            StageId::Validations => "the analytical validations of section 3.5",
+            StageId::Discussion => "the discussion of section 4",
+            StageId::UncertaintyMc => "the full-model uncertainty sweep",
+            StageId::CassiniStates => "the Cassini states of appendix A",
+            StageId::LaplacePlane => "the mean Laplace plane of appendix B",
+        }
+    }
 }
 
 /// A stage function outside the paper's stages (e.g. a test's).
@@ -108,6 +121,14 @@ pub struct Stage {
 }
 
 impl Stage {
+    /// What the stage computes ([`StageId::summary`]; a stage function's name).
+    pub fn summary(&self) -> &'static str {
+        match self.kind {
+            StageKind::Paper(id) => id.summary(),
+            StageKind::Function(_) => self.name,
+        }
+    }
+
     /// The stages this one needs (none for a stage function).
     pub fn needs(&self) -> &'static [StageId] {
         match self.kind {
@@ -237,6 +258,24 @@ impl Registry {
         Some(set)
     }
 
+    /// What a run restricted to `only` (every stage when `None`) computes from an empty cache,
+    /// in run order: the summaries of the stages of the section and of those they need, as
+    /// "a, b and c".
+    pub fn plan(&self, only: Option<Section>) -> String {
+        let computable = self.computable(only);
+        let summaries: Vec<&str> = self
+            .run_order()
+            .into_iter()
+            .filter(|stage| computable.as_ref().is_none_or(|set| set.contains(stage.name)))
+            .map(Stage::summary)
+            .collect();
+        match summaries.split_last() {
+            None => "no stage".to_string(),
+            Some((last, [])) => last.to_string(),
+            Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        }
+    }
+
     /// Runs the stages of `only` (every stage when `None`) on `pipeline` in
     /// [`Registry::run_order`]: their failure fails the run. Then the other stages, whose
     /// results come from the pipeline's memo (computed as a need of a stage that ran) or from the
@@ -307,6 +346,25 @@ fn run_stage(stage: &Stage, pipeline: &Pipeline) -> Result<StageRun, StageError>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_plan_lists_only_the_stages_a_restricted_run_computes() {
+        let registry = Registry::paper();
+        assert_eq!(
+            registry.plan(Some(Section::Appendix)),
+            "section 2 (orbits, NAFF of the elements), the Cassini states of appendix A and the mean Laplace plane of appendix B"
+        );
+        assert_eq!(
+            registry.plan(Some(Section::Rotation)),
+            "section 2 (orbits, NAFF of the elements) and section 3 (century rotation runs, ABM10)"
+        );
+        let everything = registry.plan(None);
+        for id in StageId::ALL {
+            assert!(everything.contains(id.summary()), "{everything}");
+        }
+        assert_eq!(registry.plan(Some(Section::Supplemental)), "no stage");
+        assert_eq!(Registry::empty().plan(None), "no stage");
+    }
 
     #[test]
     fn every_stage_runs_after_what_it_needs() {
