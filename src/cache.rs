@@ -183,8 +183,8 @@ struct RunState {
     failures: AtomicUsize,
 }
 
-/// Lower-case hex of bytes.
-fn to_hex(bytes: &[u8]) -> String {
+/// Lower-case hex of bytes (the one hex encoding of the crate: digests, seeds).
+pub fn to_hex(bytes: &[u8]) -> String {
     let mut out = String::with_capacity(bytes.len() * 2);
     for b in bytes {
         let _ = write!(out, "{b:02x}");
@@ -195,24 +195,6 @@ fn to_hex(bytes: &[u8]) -> String {
 /// Hex SHA-256 of bytes.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     to_hex(&Sha256::digest(bytes))
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    static WRITES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let number = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let temp = dir.join(format!(".{file_name}.tmp-{}-{number}", std::process::id()));
-    std::fs::write(&temp, bytes)
-        .and_then(|()| std::fs::rename(&temp, path))
-        .inspect_err(|_| {
-            let _ = std::fs::remove_file(&temp);
-        })
 }
 
 /// The project root above `start`: the nearest ancestor (or `start` itself) holding a
@@ -327,7 +309,7 @@ impl Cache {
 
     /// Writes an entry file atomically and remembers it; a failure warns (once) and is skipped.
     fn write_entry(&self, path: PathBuf, bytes: &[u8]) {
-        match write_atomically(&path, bytes) {
+        match crate::atomic_file::write_atomically(&path, bytes) {
             Ok(()) => {
                 if let Ok(mut stored) = self.run.stored.lock() {
                     stored.insert(path);

@@ -18,11 +18,11 @@
 //! ## Layers
 //!
 //! Layers only point down:
-//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units, error_chain}`.
+//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units, error_chain, atomic_file}`.
 //!
 //! | layer | what it holds |
 //! |---|---|
-//! | [`params`], [`units`], [`error_chain`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; an error's cause chain as text |
+//! | [`params`], [`units`], [`error_chain`], [`atomic_file`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; an error's cause chain as text; the one atomic write-then-rename of a file |
 //! | [`numerics`] | bracketed bisection, straight-line fit, binning for figures, compensated sums |
 //! | [`elements`], [`frames`] | osculating elements ↔ Cartesian states; reference frames |
 //! | [`naff`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series |
@@ -55,6 +55,7 @@
 //! | `fig:cs` | [`paper::cassini_states::figure_cassini_states_artifact`] |
 
 pub mod analytic;
+pub mod atomic_file;
 pub mod cache;
 pub mod comparison;
 pub mod elements;

@@ -10,7 +10,7 @@
 //! every cell not reproduced.
 //!
 //! Nothing here computes anything of the paper. The helpers only arrange what the report's
-//! comparison (`crate::report::compare::compare`) already produced, and the rows of an
+//! comparison (`crate::comparison::compare`) already produced, and the rows of an
 //! [`Artifact`]'s own table, so that a notebook shows the same numbers as the report. The
 //! published digits are shown exactly as printed in the paper (`PublishedValue::printed`), and
 //! each regenerated number is rounded to the same number of decimals, so that the two can be read
@@ -23,7 +23,7 @@
 
 use crate::paper::artifact::{Artifact, Figure};
 use crate::paper::published::PublishedSet;
-use crate::report::compare::{ComparisonRow, Status};
+use crate::comparison::{ComparisonRow, Status};
 use crate::report::paper_tables::{render_table_html, view_of_label, PaperTableView, TABLE_CSS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -355,7 +355,7 @@ pub fn rows_of_labels<S: AsRef<str>>(rows: &[ComparisonRow], labels: &[S]) -> Ve
 /// Counts by status of `rows`, one `status: count` line each, in the order reproduced,
 /// deviates, reported, missing, quoted (statuses without rows are left out).
 pub fn status_counts_text(rows: &[ComparisonRow]) -> String {
-    let counts = crate::report::compare::status_counts(rows);
+    let counts = crate::comparison::status_counts(rows);
     let mut out = format!("{} published values compared\n", rows.len());
     for status in Status::ALL {
         if let Some(count) = counts.get(&status) {
@@ -572,6 +572,156 @@ pub fn artifact_table(artifact: &Artifact) -> Option<DisplayTable> {
     })
 }
 
+/// The labels of `published` that the report places in `section` (each once, in the order of
+/// the published set).
+pub fn section_labels(published: &PublishedSet, section: crate::paper::artifact::Section) -> Vec<String> {
+    let mut labels: Vec<String> = published
+        .iter()
+        .map(|p| crate::report::display_label(&p.key).to_string())
+        .collect();
+    labels.dedup();
+    labels.retain(|l| crate::report::owed_by(l).is_some_and(|o| o.section == section));
+    labels
+}
+
+/// The report's comparison of `artifacts` over the published values of `labels`, exactly as the
+/// report does it: every label is first declared owed by `section` (the artifacts' own values
+/// and reasons take precedence), then the rows of those labels are kept.
+pub fn compared_rows<S: AsRef<str>>(
+    published: &PublishedSet,
+    artifacts: &[Artifact],
+    labels: &[S],
+    section: crate::paper::artifact::Section,
+) -> Result<Vec<ComparisonRow>, crate::comparison::CompareError> {
+    let mut owed = Artifact::new("owed", "values owed by open issues", section);
+    for label in labels {
+        owed.owe(
+            format!("{}/", label.as_ref()),
+            crate::report::owed_reason(label.as_ref()),
+        );
+    }
+    let mut compared = Vec::with_capacity(artifacts.len() + 1);
+    compared.push(owed);
+    compared.extend_from_slice(artifacts);
+    Ok(rows_of_labels(
+        &crate::comparison::compare(published, &compared)?,
+        labels,
+    ))
+}
+
+/// The notes of the artifacts of `label` (how each was computed, what was found), one `• ` line
+/// each.
+pub fn notes_text(artifacts: &[Artifact], label: &str) -> String {
+    artifacts
+        .iter()
+        .filter(|a| a.label == label)
+        .flat_map(|a| a.notes.iter())
+        .map(|n| format!("• {n}\n"))
+        .collect()
+}
+
+/// Prints [`notes_text`].
+pub fn notes_of(artifacts: &[Artifact], label: &str) {
+    print!("{}", notes_text(artifacts, label));
+}
+
+/// Prints the own table of the artifact of `label` ([`artifact_table`]: the rows the paper does
+/// not print, such as inputs, other conventions, error bars), when it has one.
+pub fn own_table(artifacts: &[Artifact], label: &str) {
+    if let Some(table) = artifacts
+        .iter()
+        .find(|a| a.label == label)
+        .and_then(artifact_table)
+    {
+        println!("{table}");
+    }
+}
+
+/// One column of a notebook's plain-text table: its header and its cells, already formatted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub header: String,
+    pub cells: Vec<String>,
+}
+
+/// A column of numbers in scientific notation with `digits` decimals.
+pub fn sci(header: &str, values: &[f64], digits: usize) -> Column {
+    column(header, values.iter().map(|v| format!("{v:.digits$e}")))
+}
+
+/// A column of numbers in fixed notation with `digits` decimals.
+pub fn fixed(header: &str, values: &[f64], digits: usize) -> Column {
+    column(header, values.iter().map(|v| format!("{v:.digits$}")))
+}
+
+/// A column of optional numbers in scientific notation (`-` when absent).
+pub fn sci_opt(header: &str, values: &[Option<f64>], digits: usize) -> Column {
+    column(
+        header,
+        values
+            .iter()
+            .map(|v| v.map_or("-".to_owned(), |v| format!("{v:.digits$e}"))),
+    )
+}
+
+/// A column of text (or of anything printable).
+pub fn text<T: std::fmt::Display>(header: &str, values: &[T]) -> Column {
+    column(header, values.iter().map(|v| v.to_string()))
+}
+
+fn column(header: &str, cells: impl Iterator<Item = String>) -> Column {
+    Column {
+        header: header.to_owned(),
+        cells: cells.collect(),
+    }
+}
+
+/// The columns as an aligned plain-text table: the headers, a rule, then one line per row, each
+/// cell right-aligned to its column's widest entry and the columns two spaces apart.
+pub fn columns_text(columns: &[Column]) -> String {
+    let rows = columns.iter().map(|c| c.cells.len()).max().unwrap_or(0);
+    let widths: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            c.cells
+                .iter()
+                .chain([&c.header])
+                .map(|cell| cell.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |cell: &dyn Fn(&Column) -> &str| -> String {
+        let cells: Vec<String> = columns
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{:>w$}", cell(c)))
+            .collect();
+        cells.join("  ")
+    };
+    let mut out = line(&|c| c.header.as_str());
+    out.push('\n');
+    out.push_str(
+        &widths
+            .iter()
+            .map(|w| "-".repeat(*w))
+            .collect::<Vec<_>>()
+            .join("  "),
+    );
+    out.push('\n');
+    for r in 0..rows {
+        out.push_str(&line(&|c| c.cells.get(r).map_or("", String::as_str)));
+        out.push('\n');
+    }
+    out
+}
+
+/// Prints [`columns_text`] (a notebook's own scans; the paper's tables go through
+/// [`paper_table`]).
+pub fn show(columns: Vec<Column>) {
+    print!("{}", columns_text(&columns));
+}
+
 /// Keys (`<label>/<row>/<column>`) of the comparison rows that fall under `label`, with their
 /// (row, column) split; used to check that a table shows every compared cell.
 pub fn compared_cells<'a>(label: &str, rows: &'a [ComparisonRow]) -> Vec<(&'a str, &'a str)> {
@@ -584,9 +734,39 @@ pub fn compared_cells<'a>(label: &str, rows: &'a [ComparisonRow]) -> Vec<(&'a st
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn columns_are_right_aligned_under_their_headers() {
+        let text = columns_text(&[
+            sci("x", &[1.5, 250.0], 1),
+            fixed("fixed value", &[0.5], 3),
+            sci_opt("opt", &[None, Some(2.0)], 0),
+            super::text("n", &[7, 12]),
+        ]);
+        assert_eq!(
+            text,
+            [
+                "    x  fixed value  opt   n\n",
+                "-----  -----------  ---  --\n",
+                "1.5e0        0.500    -   7\n",
+                "2.5e2               2e0  12\n",
+            ]
+            .concat()
+        );
+    }
+
+    #[test]
+    fn notes_are_listed_for_their_label_only() {
+        let mut a = Artifact::new("tab:a", "A", Section::Appendix);
+        a.notes.push("first".into());
+        a.notes.push("second".into());
+        let mut b = Artifact::new("tab:b", "B", Section::Appendix);
+        b.notes.push("other".into());
+        assert_eq!(notes_text(&[a, b], "tab:a"), "• first\n• second\n");
+    }
     use crate::paper::artifact::{RegeneratedValue, Section};
     use crate::paper::published::parse_published_table;
-    use crate::report::compare::compare;
+    use crate::comparison::compare;
     use crate::units::Unit;
     use std::path::Path;
 

@@ -19,6 +19,8 @@ use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::units::{DAYS_PER_JULIAN_YEAR, SECONDS_PER_DAY};
 use std::sync::OnceLock;
 
+mod common;
+
 fn model() -> SaturnSystemModel {
     SaturnSystemModel::from_parameters(&Parameters::paper_default().unwrap()).unwrap()
 }
@@ -814,10 +816,11 @@ fn committed_fit_and_representation() -> (
 ) {
     use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
     use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
-    use janus_epimetheus::paper::published::load_published_dir;
     let fit = parse_fit(EMBEDDED_FIT_TOML, "data/ephemeris-fit.toml").unwrap();
-    let published = load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap();
-    (fit, published_orbital_representation(&published).unwrap())
+    (
+        fit,
+        published_orbital_representation(common::published_set()).unwrap(),
+    )
 }
 
 /// Asserts that `rerun` lies within the committed 1σ of `committed` in every parameter.

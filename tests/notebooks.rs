@@ -16,6 +16,8 @@ use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// The line that loads the library in every notebook's parameter cell.
 const LIBRARY_DEP_LINE: &str = r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }"#;
 /// The same with the library's `polars` feature (the results notebook, `R-results.ipynb`, only).
@@ -50,8 +52,7 @@ fn notebooks_dir() -> PathBuf {
 }
 
 fn paper_source() -> Option<String> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/paper/000_bb4f2f26f9eacd3a.txt");
-    std::fs::read_to_string(path).ok()
+    std::fs::read_to_string(common::paper_source_path()).ok()
 }
 
 /// A cell's source, which nbformat allows as one string or a list of lines.

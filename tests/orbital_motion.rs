@@ -8,21 +8,13 @@ use janus_epimetheus::paper::orbital_motion::{
     circular_orbit_osculating_a_km, element_series, interpolation_artifact, orbital_motion_artifacts,
     swap_epochs_years,
 };
-use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::params::{Body, Parameters};
-use janus_epimetheus::units::convert;
+
+mod common;
+use common::published_in;
 
 fn value(arts: &[Artifact], key: &str) -> f64 {
-    arts.iter()
-        .flat_map(|a| a.values.iter())
-        .find(|v| v.key == key)
-        .unwrap_or_else(|| panic!("{key} not regenerated"))
-        .value
-}
-
-fn published(set: &PublishedSet, key: &str, unit: &str) -> f64 {
-    let p = set.get(key).unwrap_or_else(|| panic!("{key} not published"));
-    convert(p.value, p.unit, unit.parse().unwrap()).unwrap()
+    common::regenerated(arts, key).value
 }
 
 #[test]
@@ -36,9 +28,8 @@ fn section_two_from_the_built_in_ephemeris() {
     };
     let (eph, _, model) = builtin_ephemeris(&params, &init, &config).unwrap();
     let (arts, _) = orbital_motion_artifacts(&eph, &model, 1, &Default::default()).unwrap();
-    let set = load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap();
     let rel = |key: &str, unit: &str| {
-        let (ours, theirs) = (value(&arts, key), published(&set, key, unit));
+        let (ours, theirs) = (value(&arts, key), published_in(key, unit));
         println!(
             "{key}: {ours:.7} vs {theirs:.7} (rel {:.2e})",
             (ours - theirs) / theirs
@@ -47,7 +38,7 @@ fn section_two_from_the_built_in_ephemeris() {
     };
     assert!(rel("tab:propmod/lambda/frequency", "rad/y") <= 2e-5);
     assert!(rel("tab:propmod/phi/frequency", "rad/y") <= 5e-3);
-    let phase = value(&arts, "tab:propmod/phi/phase") - published(&set, "tab:propmod/phi/phase", "deg");
+    let phase = value(&arts, "tab:propmod/phi/phase") - published_in("tab:propmod/phi/phase", "deg");
     assert!(phase.abs() <= 2.0, "phi phase off by {phase}°");
     for m in ["varpi_J", "varpi_E", "Omega_J", "Omega_E"] {
         assert!(rel(&format!("tab:propmod/{m}/frequency"), "rad/y") <= 3e-3, "{m}");
@@ -112,7 +103,7 @@ fn section_two_from_the_built_in_ephemeris() {
         ("tab:smajan/0,0,0/amplitude", "km"),
         ("tab:smaepim/0,0,0/amplitude", "km"),
     ] {
-        let d = value(&arts, key) - published(&set, key, unit);
+        let d = value(&arts, key) - published_in(key, unit);
         println!("{key}: offset {d:.2} km");
         assert!(d.abs() <= 7.0);
     }

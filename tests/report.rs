@@ -6,36 +6,19 @@ use janus_epimetheus::comparison::{compare, rejudge, Comparison, ComparisonRow, 
 use janus_epimetheus::paper::artifact::{
     Artifact, Explanation, Figure, Panel, RegeneratedValue, Section, Series,
 };
-use janus_epimetheus::paper::published::{load_published_dir, PublishedSet, ToleranceClass};
+use janus_epimetheus::paper::published::{PublishedSet, ToleranceClass};
 use janus_epimetheus::pipeline::{EphemerisChoice, Pipeline, Registry, StageError, StageId, StageOutcome};
 use janus_epimetheus::report::output::{read_results_file, results_json};
-use janus_epimetheus::report::{check, display_label, owed_by, run, RunOptions, PAPER_FIGURES};
+use janus_epimetheus::report::{check, display_label, owed_by, run, PAPER_FIGURES};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn crate_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{crate_root, test_run_options as options};
 
 fn published() -> PublishedSet {
-    load_published_dir(crate_root().join("data/published")).unwrap()
-}
-
-fn options(out: &Path, cache: Option<&Path>) -> RunOptions {
-    RunOptions {
-        out_dir: out.to_path_buf(),
-        published_dir: crate_root().join("data/published"),
-        policy_file: crate_root().join("data/tolerances.toml"),
-        params_file: None,
-        cache_dir: cache.map(Path::to_path_buf),
-        fresh: false,
-        only: None,
-        ephemeris: EphemerisChoice::Builtin,
-        progress: false,
-        build_pdf: false,
-        mc_samples: 4,
-    }
+    common::published_set().clone()
 }
 
 /// Every file under `dir/sub`, name → bytes.

@@ -5,35 +5,22 @@
 //! exists, `paper.tex` is compiled and its log must hold no error and no overfull box wider
 //! than 5 pt. Without Chromium or LaTeX those parts say they skipped.
 
-use janus_epimetheus::paper::published::load_published_dir;
-use janus_epimetheus::pipeline::{EphemerisChoice, Registry};
-use janus_epimetheus::report::{display_label, run, RunOptions, PAPER_FIGURES};
+use janus_epimetheus::pipeline::Registry;
+use janus_epimetheus::report::{display_label, run, PAPER_FIGURES};
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+
+mod common;
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 
 fn render_report(out: &Path) {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let options = RunOptions {
-        out_dir: out.to_path_buf(),
-        published_dir: root.join("data/published"),
-        policy_file: root.join("data/tolerances.toml"),
-        params_file: None,
-        cache_dir: None,
-        fresh: false,
-        only: None,
-        ephemeris: EphemerisChoice::Builtin,
-        progress: false,
-        build_pdf: false,
-        mc_samples: 4,
-    };
-    run(&options, &Registry::paper()).unwrap();
+    run(&common::test_run_options(out, None), &Registry::paper()).unwrap();
 }
 
 fn paper_labels() -> BTreeSet<String> {
-    let published = load_published_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published")).unwrap();
+    let published = common::published_set();
     let mut labels: BTreeSet<String> = published
         .iter()
         .map(|p| display_label(&p.key).to_string())

@@ -6,26 +6,20 @@ use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris::{EphemerisConfig, SampledEphemeris};
 use janus_epimetheus::paper::artifact::Artifact;
 use janus_epimetheus::paper::orbital_motion::{orbital_motion_artifacts, OrbitalSummary, TermBudget};
-use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::paper::rotation::{
     rotation_artifacts, run_body, BodyRotationRuns, RotationSectionError, RotationSetup, RotationSummary,
 };
 use janus_epimetheus::params::{Body, Parameters};
 use std::sync::OnceLock;
 
+mod common;
+
 /// The published value of `key` in the unit our artifacts use (comparison only).
 fn published(key: &str) -> f64 {
-    static SET: OnceLock<PublishedSet> = OnceLock::new();
-    let set = SET
-        .get_or_init(|| load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap());
-    let p = set.get(key).unwrap_or_else(|| panic!("{key} not published"));
-    let unit = section()
-        .artifacts
-        .iter()
-        .flat_map(|a| a.values.iter())
-        .find(|v| v.key == key)
-        .map(|v| v.unit)
-        .unwrap();
+    let p = common::published_set()
+        .get(key)
+        .unwrap_or_else(|| panic!("{key} not published"));
+    let unit = common::regenerated(&section().artifacts, key).unit;
     janus_epimetheus::units::convert(p.value, p.unit, unit).unwrap()
 }
 
@@ -67,13 +61,7 @@ fn section() -> &'static Section {
 }
 
 fn value(key: &str) -> f64 {
-    section()
-        .artifacts
-        .iter()
-        .flat_map(|a| a.values.iter())
-        .find(|v| v.key == key)
-        .unwrap_or_else(|| panic!("{key} not regenerated"))
-        .value
+    common::regenerated(&section().artifacts, key).value
 }
 
 fn within(key: &str, relative: f64) {

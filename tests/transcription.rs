@@ -15,7 +15,7 @@
 //! error bars, inside a verbatim excerpt of the body text.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use janus_epimetheus::paper::published::{
     load_published_dir, Bound, PublishedSet, PublishedValue, SeriesKind,
@@ -59,12 +59,11 @@ const EXPECTED_LABELS: [&str; 27] = [
 /// is not a value column.
 const NOT_TRANSCRIBED: &[(&str, &str)] = &[];
 
-fn paper_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/paper/000_bb4f2f26f9eacd3a.txt")
-}
+mod common;
+use common::paper_source_path as paper_path;
 
 fn published_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published")
+    common::crate_root().join("data/published")
 }
 
 // ---------------------------------------------------------------------------

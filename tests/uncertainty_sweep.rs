@@ -59,10 +59,7 @@ fn stub_sample(params: &Parameters, def: &SweepDefinition, index: u64) -> Sample
         body: def.body,
         index,
         master_seed: def.master_seed,
-        seed: sample_seed(def.master_seed, def.body, index)
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect(),
+        seed: janus_epimetheus::cache::to_hex(&sample_seed(def.master_seed, def.body, index)),
         sampling: def.sampling,
         inputs,
         outcome,

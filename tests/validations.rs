@@ -22,7 +22,6 @@ use janus_epimetheus::paper::discussion::{
 };
 use janus_epimetheus::paper::laplace_plane::{laplace_plane_artifacts, laplace_plane_budgets};
 use janus_epimetheus::paper::orbital_motion::orbital_motion_artifacts;
-use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::paper::rotation::{BodyRotationSummary, RotationSummary};
 use janus_epimetheus::paper::validations::{
     free_periods_of, libration_amplitudes_of, validation_artifacts, BodyOrbitInputs, OrbitInputs,
@@ -30,7 +29,7 @@ use janus_epimetheus::paper::validations::{
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::rotation::hamiltonian::RotationModel;
 use janus_epimetheus::rotation::linear::CircularPrecessingOrbit;
-use janus_epimetheus::units::{convert, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use janus_epimetheus::units::{ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -53,28 +52,8 @@ fn regenerated_orbits() -> &'static OrbitInputs {
     })
 }
 
-fn published_set() -> &'static PublishedSet {
-    static SET: OnceLock<PublishedSet> = OnceLock::new();
-    SET.get_or_init(|| load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published")).unwrap())
-}
-
-/// A published value in `unit`.
-fn printed(key: &str, unit: &str) -> f64 {
-    let p = published_set()
-        .get(key)
-        .unwrap_or_else(|| panic!("{key} not published"));
-    convert(p.value, p.unit, unit.parse().unwrap()).unwrap()
-}
-
-/// A regenerated value of an artifact, in `unit`.
-fn value(arts: &[Artifact], key: &str, unit: &str) -> f64 {
-    let v = arts
-        .iter()
-        .flat_map(|a| a.values.iter())
-        .find(|v| v.key == key)
-        .unwrap_or_else(|| panic!("{key} not regenerated"));
-    convert(v.value, v.unit, unit.parse().unwrap()).unwrap()
-}
+mod common;
+use common::{published_in as printed, published_set, regenerated_in as value};
 
 fn is_owed(arts: &[Artifact], key: &str) -> bool {
     arts.iter()

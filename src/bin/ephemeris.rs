@@ -110,9 +110,8 @@ fn fit_progress(
 /// Writes a fit file atomically (temporary file, then rename).
 fn write_fit(result: &FitResult, path: &std::path::Path) -> Result<(), String> {
     let text = toml::to_string_pretty(result).map_err(|e| e.to_string())?;
-    let tmp = path.with_extension("toml.tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    janus_epimetheus::atomic_file::write_atomically(path, text)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     eprintln!(
         "fit written to {} ({:.0} s of fitting in all)",
         path.display(),

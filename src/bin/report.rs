@@ -403,7 +403,8 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     if options.update_golden {
         let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison)
             .map_err(|e| e.to_string())?;
-        write_atomically(&options.golden, &text)?;
+        janus_epimetheus::atomic_file::write_atomically(&options.golden, text)
+            .map_err(|e| format!("cannot write {}: {e}", options.golden.display()))?;
         println!("golden snapshot written to {}", options.golden.display());
     }
     if options.check {
@@ -417,17 +418,6 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         return Ok(ExitCode::from(verdict.exit_code() as u8));
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// Writes `text` to `path` through a temporary file in the same folder and a rename.
-fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
-    let error = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(error)?;
-    }
-    let temporary = path.with_extension(format!("tmp-{}", std::process::id()));
-    std::fs::write(&temporary, text).map_err(error)?;
-    std::fs::rename(&temporary, path).map_err(error)
 }
 
 fn main() -> ExitCode {

@@ -151,13 +151,7 @@ pub fn write_states_csv(
         path: path.to_path_buf(),
         source,
     };
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "export".into());
-    let temp = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
-    let result = (|| -> std::io::Result<usize> {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&temp)?);
+    crate::atomic_file::write_atomically_with(path, |out| {
         writeln!(out, "{CSV_HEADER}")?;
         let mut lines = 0;
         for i in rows {
@@ -178,16 +172,9 @@ pub fn write_states_csv(
                 lines += 1;
             }
         }
-        out.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         Ok(lines)
-    })();
-    match result.and_then(|lines| std::fs::rename(&temp, path).map(|_| lines)) {
-        Ok(lines) => Ok(lines),
-        Err(source) => {
-            let _ = std::fs::remove_file(&temp);
-            Err(write_error(source))
-        }
-    }
+    })
+    .map_err(write_error)
 }
 
 /// One body of the `--initial-state` JSON.

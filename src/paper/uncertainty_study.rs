@@ -405,10 +405,6 @@ pub struct SampleRecord {
     pub outcome: SampleOutcome,
 }
 
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
 /// Days from J2000 of a decimal year.
 fn year_to_days(year: f64) -> f64 {
     (year - 2000.0) * DAYS_PER_JULIAN_YEAR
@@ -439,7 +435,7 @@ pub fn run_sample<O: OrbitInput + Clone>(ctx: &StudyContext<O>, index: u64) -> S
         body: ctx.body,
         index,
         master_seed: ctx.master_seed,
-        seed: hex(&sample_seed(ctx.master_seed, ctx.body, index)),
+        seed: crate::cache::to_hex(&sample_seed(ctx.master_seed, ctx.body, index)),
         sampling: ctx.sampling,
         inputs,
         outcome,

@@ -106,14 +106,9 @@ fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
     }
 }
 
-/// Writes `text` to `path` through a temporary file in the same folder and a rename.
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(io(parent))?;
-    }
-    let temporary = path.with_extension(format!("tmp-{}", std::process::id()));
-    std::fs::write(&temporary, text).map_err(io(&temporary))?;
-    std::fs::rename(&temporary, path).map_err(io(path))
+/// Writes `text` to `path` atomically ([`crate::atomic_file::write_atomically`]).
+fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
+    crate::atomic_file::write_atomically(path, text).map_err(io(path))
 }
 
 /// The definition file of a body's sweep in `dir`.
