@@ -94,8 +94,8 @@ impl StageId {
             StageId::Validations => "the analytical validations of section 3.5",
             StageId::Discussion => "the discussion of section 4",
             StageId::UncertaintyMc => "the full-model uncertainty sweep",
-            StageId::CassiniStates => "the Cassini states of appendix A",
-            StageId::LaplacePlane => "the mean Laplace plane of appendix B",
+            StageId::CassiniStates => "the Cassini states of appendix B",
+            StageId::LaplacePlane => "the mean Laplace plane of appendix A",
         }
     }
 }
@@ -352,7 +352,7 @@ mod tests {
         let registry = Registry::paper();
         assert_eq!(
             registry.plan(Some(Section::Appendix)),
-            "section 2 (orbits, NAFF of the elements), the Cassini states of appendix A and the mean Laplace plane of appendix B"
+            "section 2 (orbits, NAFF of the elements), the Cassini states of appendix B and the mean Laplace plane of appendix A"
         );
         assert_eq!(
             registry.plan(Some(Section::Rotation)),
