@@ -1,11 +1,9 @@
 //! Time of the built-in ephemeris: Saturn (J2, J4, J6, perturber rings) + Janus + Epimetheus, 1950–2050 at
-//! 1 h output, from the committed fitted state at J2000 (issue 3 target: ≤ 3 s on one core;
-//! REBOUND WHFast + REBOUNDx at a 10-min step takes about 13 s for the same sampling here).
+//! 1 h output, from the committed fitted state at J2000 (target: ≤ 3 s on one core).
 //!
-//! `cargo bench --bench ephemeris_speed` times the default configuration and the previous
-//! default (15-min step, sweeps until round-off convergence) as the baseline, and prints their
-//! ratio. Variants: `-- 4:converge 2:1e-9 3:1e-12 ...` (integration steps per output hour : sweep
-//! tolerance or `converge`). With `ACCURACY=1` each variant also reports the issue's accuracy
+//! `cargo bench --bench ephemeris_speed` times the default configuration and, as the baseline, a
+//! 15-min step with sweeps until round-off convergence, and prints their ratio. Variants: `-- 4:converge 2:1e-9 3:1e-12 ...` (integration steps per output hour : sweep
+//! tolerance or `converge`). With `ACCURACY=1` each variant also reports the accuracy
 //! measures: the largest relative energy deviation over the century and the largest position
 //! difference against the same run at half the step over 50 years. No assertion: timings
 //! depend on the machine; the accuracy bars are asserted in tests/ephemeris.rs.
@@ -86,7 +84,7 @@ fn time_century(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant) -> (
     (cpu_s.unwrap_or(wall_s), eph)
 }
 
-/// The issue's accuracy measures for a variant (energy drift over the century run `eph`;
+/// The accuracy measures for a variant (energy drift over the century run `eph`;
 /// position difference after 50 y against the same policy at half the step).
 fn accuracy(model: &SaturnSystemModel, initial: &[f64; 12], v: Variant, eph: &SampledEphemeris) {
     let e0 = model.barycentric_energy(initial);

@@ -48,10 +48,6 @@ pub enum CacheError {
         what: &'static str,
         source: serde_json::Error,
     },
-    /// The cache directory or an entry could not be written (no longer returned by
-    /// [`Cache::store`], which warns and continues; kept for callers that match on it).
-    #[error("cache: cannot write {path}: {source}")]
-    Write { path: PathBuf, source: std::io::Error },
 }
 
 /// An entry file that failed its checks (it is recomputed, never trusted).

@@ -1,5 +1,4 @@
-//! The stage cache when it cannot be used, in fresh mode, and where it lives (issue 15, items 6
-//! and 8): a cache that cannot be read or written degrades to computing with one warning line;
+//! The stage cache when it cannot be used, in fresh mode, and where it lives: a cache that cannot be read or written degrades to computing with one warning line;
 //! `--fresh` serves the entries stored in the same run but no earlier one; the default
 //! directory is found from the current directory, and a run of the binary from another folder
 //! neither uses the build tree's cache nor calls git.

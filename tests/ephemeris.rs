@@ -1,4 +1,4 @@
-//! Physics and numerics checks of the built-in ephemeris (issue 3 §1, §3): conservation laws
+//! Physics and numerics checks of the built-in ephemeris: conservation laws
 //! of the Saturn–Janus–Epimetheus integration, step-halving convergence, the horseshoe
 //! (orbital swap) behaviour, the element conversions and the spline interpolation.
 //!

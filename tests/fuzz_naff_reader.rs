@@ -1,5 +1,5 @@
-//! Property-based fuzzing of the `naff` CSV reader and the normalised analysis behind it
-//! (issue 15, item 7): mutated CSV texts — random bytes, truncated lines, extra or missing
+//! Property-based fuzzing of the `naff` CSV reader and the normalised analysis behind it:
+//! mutated CSV texts — random bytes, truncated lines, extra or missing
 //! fields, NaN, infinities, huge, tiny and subnormal numbers, a byte-order mark, CRLF line
 //! ends, deleted, repeated and swapped rows — are fed to `parse_csv_signal`, and the texts
 //! that parse to the analysis with one to three terms. Neither may panic, and every value

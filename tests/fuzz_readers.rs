@@ -1,4 +1,4 @@
-//! Property tests of the input readers (issue 15): mutated HORIZONS vector tables and mutated
+//! Property tests of the input readers: mutated HORIZONS vector tables and mutated
 //! parameter files must never panic, and whatever they accept must be finite and pass the
 //! readers' own checks ([`check_states`], [`check_uniform_grid`], [`Parameters::validate`]).
 //!

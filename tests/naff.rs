@@ -1,4 +1,4 @@
-//! Accuracy of the frequency analysis on synthetic signals built here (issue: foundation §4).
+//! Accuracy of the frequency analysis on synthetic signals built here.
 
 use janus_epimetheus::naff::{analyse, CombinationSpace, Fundamental, NaffOptions, Signal, StopReason};
 use num_complex::Complex64;

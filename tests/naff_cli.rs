@@ -1,4 +1,4 @@
-//! The `naff` command and its CSV reader on bad or extreme input (issue 15, item 7): numbers
+//! The `naff` command and its CSV reader on bad or extreme input: numbers
 //! far from order 1 are analysed after normalisation, options out of range are refused
 //! naming the option, file errors name file, line and column, and bad input exits with 2.
 //!

@@ -1,4 +1,4 @@
-//! Structure of the committed notebooks (`notebooks/*.ipynb`, issue 7).
+//! Structure of the committed notebooks (`notebooks/*.ipynb`).
 //!
 //! Each notebook must be valid JSON in nbformat 4 for the evcxr (`rust`) kernel, be committed
 //! without outputs or execution counts (so diffs stay readable), and start its code with a
@@ -24,7 +24,7 @@ const LIBRARY_DEP_LINE: &str = r#":dep janus_epimetheus = { path = "..", package
 const LIBRARY_POLARS_DEP_LINE: &str =
     r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus", features = ["polars"] }"#;
 
-/// The notebooks issue 7 asks for, one per section of the paper.
+/// The notebooks, one per section of the paper and appendix, the supplemental tables and the results.
 const EXPECTED_NOTEBOOKS: [&str; 10] = [
     "02-orbital-motion.ipynb",
     "03-rotation-model.ipynb",
@@ -207,7 +207,7 @@ fn good_parameter_cell() -> String {
 }
 
 #[test]
-fn every_notebook_of_issue_7_is_committed() {
+fn every_expected_notebook_is_committed() {
     let present: BTreeSet<String> = std::fs::read_dir(notebooks_dir())
         .expect("notebooks/ exists")
         .filter_map(|e| e.ok())

@@ -1,4 +1,4 @@
-//! Section 2 regenerated from the built-in ephemeris (issue 3's bar, measured): proper
+//! Section 2 regenerated from the built-in ephemeris: proper
 //! modes, semi-major-axis terms, drifts, swaps and interpolation errors against the paper.
 
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
@@ -182,7 +182,7 @@ fn section_two_from_the_built_in_ephemeris() {
     assert!((0.75..=0.9).contains(&thirds_over_middle), "{thirds_over_middle}");
 }
 
-/// fig:swap and fig:distance (issue 3 §4), from the artifacts of the century run.
+/// fig:swap and fig:distance, from the artifacts of the century run.
 fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     let figure = |label: &str| {
         arts.iter()

@@ -1,5 +1,5 @@
 //! Validation of the parameter file (`tab:param`, `tab:observ`, `tab:lapla` inputs): each probe
-//! of issue 15 (item 4) edits the shipped `data/parameters.toml` and must be refused at load,
+//! edits the shipped `data/parameters.toml` and must be refused at load,
 //! with the error naming the parameter by its TOML path and the file.
 
 use janus_epimetheus::params::{Parameters, ParamsError, DEFAULT_PARAMETERS_TOML};

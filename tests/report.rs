@@ -282,8 +282,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
         verdict.explained
     );
     assert!(!verdict.failures.iter().any(|f| f.key == key));
-    // ...but a cause that accounts for less than the deviation explains nothing (issue: a reason
-    // of any size excused a deviation of any size).
+    // ...but a cause that accounts for less than the deviation explains nothing.
     let short = Explanation {
         text: "an input differs by 0.1 %".into(),
         covers_rel: 0.5 * rel,

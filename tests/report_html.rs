@@ -44,7 +44,7 @@ fn image_sources(document: &str) -> Vec<String> {
         .collect()
 }
 
-/// The largest page the report may write (issue: 11 MB with inline figures).
+/// The largest page the report may write (figures are files beside it, not inlined).
 const MAX_INDEX_BYTES: usize = 3 * 1024 * 1024;
 
 fn check_document(document: &str, what: &str, out: &Path) {

@@ -1,4 +1,4 @@
-//! The report directory's transaction (issue 15, item 5): a run killed between staging and swap
+//! The report directory's transaction: a run killed between staging and swap
 //! leaves the previous report whole; staging folders of dead processes are removed by the next
 //! run; a second run into the same directory is refused, naming the holder; a commit leaves
 //! only the report and its lock file beside it.

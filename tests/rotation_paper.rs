@@ -1,5 +1,5 @@
-//! Section 3 of the paper on the built-in ephemeris (issue 4's numbers): the whole section is
-//! computed once (≈ 1 min) and each test reads its artifacts.
+//! Section 3 of the paper on the built-in ephemeris: the whole section is
+//! computed once per test binary and each test reads its artifacts.
 
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;

@@ -46,10 +46,10 @@ pub struct FitOptions {
     /// The last stage ends when an iteration moves every parameter by less than this many of
     /// its 1σ, so that the committed state sits on the solution to well within its stated
     /// uncertainty. It must stay above the noise floor of the iteration: the integration is not
-    /// a smooth function of the initial state at the level of its own error (≈16 m after 50 y,
-    /// see `EphemerisConfig`; the number of implicit sweeps per step changes with the state),
-    /// and measured on the ±50 y stage the steps stall at 0.14–0.16σ (mostly in a and λ; the
-    /// formal 1σ of q and p is ≈100 m of position).
+    /// a smooth function of the initial state at the level of its own error (see
+    /// `EphemerisConfig`; the number of implicit sweeps per step changes with the state), so on
+    /// the ±50 y stage the steps stop shrinking at a fraction of 1σ, mostly in a and λ (the
+    /// progress lines of `ephemeris --fit` print each step in units of σ).
     pub final_step_sigma_stop: f64,
 }
 
@@ -632,15 +632,14 @@ fn family_rms(r: &[f64]) -> [f64; 4] {
 /// A_gᵀ r_g = 0; the three sets of equations are coupled (the mean motion, hence λ, depends on
 /// e and I; the apse and node rates on a) and are solved together by a damped Newton
 /// iteration (`element_wise_iteration`). A plain Gauss–Seidel sweep over the blocks converges
-/// to the same point but slowly: measured, its steps shrank by only ≈0.8 per sweep.
+/// to the same point but slowly, its steps shrinking by a factor not far below one per sweep.
 ///
-/// Why not one least-squares cost over all residuals: the λ residuals (≈1,100 km rms) are
-/// dominated by the truncation of the published λ series near the swaps, and through the weak
-/// dependence of the mean motion on e and I they pull those elements. Measured at the
-/// committed state, one joint Gauss–Newton step would lower the λ rms by 5 km (of 1,100) while
-/// moving e of Janus by +6.6 % and of Epimetheus by +2.9 %, and I by −1.9 % / +2.0 %; weighting
-/// each family by its own rms instead moves e by −9.4 % / −7.5 %. The element-wise equations
-/// hold there exactly (their step is zero to 1e-5).
+/// Why not one least-squares cost over all residuals: the λ residuals are dominated by the
+/// truncation of the published λ series near the swaps, and through the weak dependence of the
+/// mean motion on e and I they pull those elements: one joint Gauss–Newton step from the
+/// committed state lowers the λ rms by a small fraction while moving e and I by percents,
+/// whereas the element-wise equations hold there (their step is zero to the iteration's
+/// tolerance).
 ///
 /// `progress` is called after each iteration.
 pub fn fit_to_representation(

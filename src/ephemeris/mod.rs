@@ -75,32 +75,12 @@ impl Default for EphemerisConfig {
     /// [`DEFAULT_SWEEP_POLICY`].
     ///
     /// Accuracy bars: relative energy drift ≤ 1e-11 over 100 y, half-step position
-    /// difference ≤ 10 m after 50 y. On the synthetic horseshoe state of tests/ephemeris.rs and
-    /// on the committed fitted state (`ACCURACY=1 cargo bench --bench ephemeris_speed` prints
-    /// these, with the run times):
-    ///
-    /// | step, sweeps                  | max ΔE/E, 100 y | half-step Δr, 50 y |
-    /// |-------------------------------|-----------------|--------------------|
-    /// | 15 min, until converged (old) | 6.0e-13         | 5.6–5.8 m          |
-    /// | 15 min, tolerance 1e-9 (1)    | 8.1e-13         | 11.0 m             |
-    /// | 20 min, 1 sweep               | 8.8e-12         | 160 m              |
-    /// | 30 min, tolerance 1e-9 (2)    | 1.2e-12         | 4.5–5.8 m          |
-    ///
-    /// A single sweep is not enough at 20 min or more; at 30 min two are, and the tolerance
-    /// picks them.
-    ///
-    /// With the perturber rings (switch `[ephemeris_model] perturber_rings`, on by default),
-    /// 30 min, tolerance 1e-9: max ΔE/E 6.4e-13 over 100 y and half-step Δr 6.1 m after 50 y
-    /// (measured with a six-term ring table on a narrower interval; the ten-term one conserves
-    /// energy to 1.4e-13 over 10 y, tests). `cargo bench --bench ephemeris_speed` prints the
-    /// cost of the rings.
-    ///
-    /// Caveat, measured on the fitted state: against a 7.5-min run with sweeps to round-off
-    /// convergence the default run differs by 15.8 m after 50 y (the old 15-min default by
-    /// 5.8 m; a 30-min run with converged sweeps by 17.9 m). The error left is the round-off
-    /// drift described in [`nbody`], which grows in proportion to the step, so the half-step
-    /// difference understates the error of the coarser run; the half-step bar holds, the
-    /// error itself is ≈ 16 m, negligible beside the 9 km of the 1-h spline interpolation.
+    /// difference ≤ 10 m after 50 y; `tests/ephemeris.rs` holds them on the synthetic horseshoe
+    /// state, and `ACCURACY=1 cargo bench --bench ephemeris_speed` measures them (with the run
+    /// times and the cost of the perturber rings) for this step and its alternatives on the
+    /// committed fitted state. The error left is the round-off drift described in [`nbody`],
+    /// which grows in proportion to the step, so the half-step difference understates the
+    /// error of the coarser run.
     fn default() -> Self {
         EphemerisConfig {
             start_days: -50.0 * DAYS_PER_JULIAN_YEAR,

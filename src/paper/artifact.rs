@@ -3,7 +3,7 @@
 //! values under the result keys `<label>/<row>/<column>` used by `data/published/`, the
 //! rows for its CSV export, its figure data, and written notes (for instance why a value
 //! deviates from the printed one). Artifacts never contain published numbers: the
-//! comparison with `data/published/` is made afterwards, in `crate::report::compare`.
+//! comparison with `data/published/` is made afterwards, in `crate::comparison`.
 
 use crate::units::Unit;
 use serde::{Deserialize, Serialize};

@@ -33,8 +33,8 @@
 //! same for the tidal libration ψ; the mean obliquity = the time mean of ε over the final run;
 //! T_u = the period of the strongest line of ψ in an excited run that the damped final run does
 //! not show and that is not a combination of the orbital frequencies (section 3's contrast).
-//! Doubling the final run (`report sweep --final-end-year 2015.5`) leaves |γ|, |ψ| and T_u
-//! bit-identical and moves the mean-obliquity quantiles by ≤ 0.004 arcsec (24 samples).
+//! A longer final run (`report sweep --final-end-year 2015.5`) checks that the statistics do
+//! not depend on the run's length.
 //!
 //! **Failures** are records, never dropped: a parameter set that fails validation, a run that
 //! diverges (|P − 1| > 0.5: the spin left synchronism), a non-finite state, γ beyond 90° (no

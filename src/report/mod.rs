@@ -3,7 +3,7 @@
 //! figures, CSV tables, `results.json`). It renders; every number comes from a section function
 //! of `crate::paper`, run by the pipeline.
 //!
-//! - [`compare`]: regenerated value vs published value, status per key;
+//! - the comparison itself (regenerated value vs published value, status per key) is [`crate::comparison`];
 //! - [`plots`]: figures as SVG and PNG;
 //! - [`render`]: the Tera templates of the HTML page and the LaTeX article;
 //! - [`output`]: `results.json`, CSV, and [`transaction`]: the atomic, locked swap of the report directory;
@@ -11,7 +11,6 @@
 //! - this module: [`run`] (a registry of stages on a pipeline, then compare and render), and
 //!   [`check`] behind `report --check`.
 
-pub mod compare;
 pub mod output;
 pub mod paper_tables;
 pub mod plots;
