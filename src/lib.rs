@@ -17,22 +17,21 @@
 //!
 //! ## Layers
 //!
-//! Layers only point down:
-//! `bin → report → pipeline → paper → rotation → ephemeris → {naff, analytic, elements, frames} → numerics → {params, units, error_chain, atomic_file}`.
+//! Imports only point down this chain, or stay inside one layer (`ARCHITECTURE.md` states the
+//! invariants; `tests/architecture.rs` checks them):
+//!
+//! bin → polars_frames → notebook → report → {pipeline, comparison} → paper → rotation → ephemeris_io → ephemeris → {naff, analytic, elements, frames} → {params, units, numerics, cache, error_chain, atomic_file}
 //!
 //! | layer | what it holds |
 //! |---|---|
-//! | [`params`], [`units`], [`error_chain`], [`atomic_file`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; an error's cause chain as text; the one atomic write-then-rename of a file |
-//! | [`numerics`] | bracketed bisection, straight-line fit, binning for figures, compensated sums |
-//! | [`elements`], [`frames`] | osculating elements ↔ Cartesian states; reference frames |
-//! | [`naff`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series |
-//! | [`analytic`] | the closed formulas: Cassini states `equ:csavant`, librations `equ:libfor`/`equ:libtid`, `equ:omegu`, `equ:tv`, Laplace plane `equ:izero` |
-//! | [`ephemeris`], [`ephemeris_io`] | the built-in N-body ephemeris (forces, Gauss–Radau, propagator, fit) and the HORIZONS/SPK readers |
+//! | [`params`], [`units`], [`numerics`], [`cache`], [`error_chain`], [`atomic_file`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; bracketed bisection, straight-line fit, binning for figures, compensated sums, order statistics; the on-disk stage cache (one entry per stage) and the hex encoding; an error's cause chain as text; the one atomic write-then-rename of a file |
+//! | [`naff`], [`analytic`], [`elements`], [`frames`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series; the closed formulas: Cassini states `equ:csavant`, librations `equ:libfor`/`equ:libtid`, `equ:omegu`, `equ:tv`, Laplace plane `equ:izero`; osculating elements ↔ Cartesian states; reference frames |
+//! | [`ephemeris`], [`ephemeris_io`] | the built-in N-body ephemeris (forces, Gauss–Radau, propagator, fit); above it, the HORIZONS/SPK readers that fill its sampled form |
 //! | [`rotation`] | the rotation model `equ:Htotal`, its ABM10 integration, equilibria and linearisation |
-//! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints |
-//! | [`comparison`] | typed keys, units and tolerances; the judgement of regenerated against published values |
-//! | [`pipeline`], [`cache`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; the on-disk cache (one entry per stage) |
-//! | [`report`], [`notebook`] | the HTML/LaTeX report of a pipeline's results, `--check`, the sharded sweep; the notebook display |
+//! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints; a section imports only the shared modules of `paper` and the sections before it |
+//! | [`pipeline`], [`comparison`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; typed keys, units and tolerances, the judgement of regenerated against published values |
+//! | [`report`] | the HTML/LaTeX report of a pipeline's results, `--check`, the sharded sweep |
+//! | [`notebook`], `polars_frames` (feature `polars`) | the notebook display; DataFrames of the results |
 //!
 //! ## Per paper label, the function that computes it
 //!

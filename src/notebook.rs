@@ -21,9 +21,9 @@
 //! `EVCXR_END_CONTENT` on standard output; [`DisplayTable::evcxr_display`] writes a
 //! `text/plain` and a `text/html` one.
 
+use crate::comparison::{ComparisonRow, Status};
 use crate::paper::artifact::{Artifact, Figure};
 use crate::paper::published::PublishedSet;
-use crate::comparison::{ComparisonRow, Status};
 use crate::report::paper_tables::{render_table_html, view_of_label, PaperTableView, TABLE_CSS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -764,9 +764,9 @@ mod tests {
         b.notes.push("other".into());
         assert_eq!(notes_text(&[a, b], "tab:a"), "• first\n• second\n");
     }
+    use crate::comparison::compare;
     use crate::paper::artifact::{RegeneratedValue, Section};
     use crate::paper::published::parse_published_table;
-    use crate::comparison::compare;
     use crate::units::Unit;
     use std::path::Path;
 

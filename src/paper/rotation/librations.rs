@@ -109,7 +109,7 @@ pub(super) fn tidal_figure(
             .map(|(_, r)| *r)
             .collect();
         levels.sort_by(f64::total_cmp);
-        crate::paper::uncertainty_study::quantile_of_sorted(&levels, 0.5)
+        crate::numerics::order_statistics::quantile_of_sorted(&levels, 0.5)
     };
     let largest = |keep: &dyn Fn(f64) -> bool| {
         janus_years
