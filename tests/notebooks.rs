@@ -1,4 +1,4 @@
-//! Structure of the committed notebooks (`notebooks/*.ipynb`, issue 7).
+//! Structure of the committed notebooks (`notebooks/*.ipynb`).
 //!
 //! Each notebook must be valid JSON in nbformat 4 for the evcxr (`rust`) kernel, be committed
 //! without outputs or execution counts (so diffs stay readable), and start its code with a
@@ -16,13 +16,15 @@ use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// The line that loads the library in every notebook's parameter cell.
 const LIBRARY_DEP_LINE: &str = r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }"#;
 /// The same with the library's `polars` feature (the results notebook, `R-results.ipynb`, only).
 const LIBRARY_POLARS_DEP_LINE: &str =
     r#":dep janus_epimetheus = { path = "..", package = "janus-epimetheus", features = ["polars"] }"#;
 
-/// The notebooks issue 7 asks for, one per section of the paper.
+/// The notebooks, one per section of the paper and appendix, the supplemental tables and the results.
 const EXPECTED_NOTEBOOKS: [&str; 10] = [
     "02-orbital-motion.ipynb",
     "03-rotation-model.ipynb",
@@ -50,8 +52,7 @@ fn notebooks_dir() -> PathBuf {
 }
 
 fn paper_source() -> Option<String> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/paper/000_bb4f2f26f9eacd3a.txt");
-    std::fs::read_to_string(path).ok()
+    std::fs::read_to_string(common::paper_source_path()).ok()
 }
 
 /// A cell's source, which nbformat allows as one string or a list of lines.
@@ -206,7 +207,7 @@ fn good_parameter_cell() -> String {
 }
 
 #[test]
-fn every_notebook_of_issue_7_is_committed() {
+fn every_expected_notebook_is_committed() {
     let present: BTreeSet<String> = std::fs::read_dir(notebooks_dir())
         .expect("notebooks/ exists")
         .filter_map(|e| e.ok())
