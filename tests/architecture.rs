@@ -44,6 +44,7 @@ const LAYERS: &[&[&str]] = &[
 /// The section modules of `paper/` in the paper's order; a section may import the sections
 /// before it (what they computed: their summaries), never one after it.
 const PAPER_SECTIONS: &[&str] = &[
+    "inputs",
     "orbital_motion",
     "rotation",
     "validations",

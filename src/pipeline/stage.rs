@@ -95,6 +95,7 @@ impl StageId {
     /// What the stage computes, in a few words (the first line of a run lists them).
     pub fn summary(self) -> &'static str {
         match self {
+            StageId::Inputs => "the inputs of the model (tab:param, the orbit source)",
             StageId::OrbitalMotion => "section 2 (orbits, NAFF of the elements)",
             StageId::Rotation => "section 3 (century rotation runs, ABM10)",
             StageId::Validations => "the analytical validations of section 3.5",

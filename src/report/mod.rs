@@ -11,6 +11,8 @@
 //! - this module: [`run`] (a registry of stages on a pipeline, then compare and render), and
 //!   [`check`] behind `report --check`.
 
+pub mod errata;
+pub mod latex;
 pub mod output;
 pub mod paper_tables;
 pub mod plots;

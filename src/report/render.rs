@@ -7,6 +7,10 @@
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
+pub use super::errata::ErratumView;
+use super::errata::{errata_of, without_repeated_sentences};
+pub use super::latex::latex_escape;
+use super::latex::latex_filter;
 use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
@@ -210,20 +214,6 @@ pub struct DeviationView {
     pub rel_dev: String,
     pub kind: String,
     pub reason: String,
-}
-
-/// One erratum of the paper: a printed number that its own numbers contradict, or a finding
-/// of a section about what the print means, with the evidence computed in the run.
-#[derive(Debug, Clone, Serialize)]
-pub struct ErratumView {
-    /// "E1", "E2", … in the order of the paper.
-    pub number: String,
-    pub label: String,
-    /// The cell (empty for a finding about a whole table).
-    pub key: String,
-    pub printed: String,
-    pub ours: String,
-    pub evidence: String,
 }
 
 /// Everything the templates receive.
@@ -553,75 +543,6 @@ pub fn build_view(
     Ok((view, csv_files))
 }
 
-/// Sentences of 100 characters or more shorter than their first print: a cause that repeats
-/// a long sentence of an earlier cause says "(as in cause N)" in its place. `first` maps each
-/// long sentence to the cause that printed it first.
-fn without_repeated_sentences(text: &str, cause: usize, first: &mut HashMap<String, usize>) -> String {
-    let mut out = String::new();
-    for sentence in text.split_inclusive(". ") {
-        let key = sentence.trim().to_string();
-        if key.chars().count() < 100 {
-            out.push_str(sentence);
-            continue;
-        }
-        match first.get(&key) {
-            Some(&n) if n != cause => out.push_str(&format!("(As in cause {n}.) ")),
-            _ => {
-                first.insert(key, cause);
-                out.push_str(sentence);
-            }
-        }
-    }
-    out.trim_end().to_string()
-}
-
-/// The errata: every cell whose print the paper's own numbers contradict (a print check of
-/// `comparison::consistency`, a printed pair that breaks a law our model keeps, a free libration
-/// the print holds), in the paper's order, then the sections' findings (`Finding:` notes).
-fn errata_of(
-    rows: &[ComparisonRow],
-    published: &PublishedSet,
-    findings: &[(String, String)],
-) -> Vec<ErratumView> {
-    let mut flagged: Vec<&ComparisonRow> = rows
-        .iter()
-        .filter(|r| {
-            r.print_inconsistency.is_some()
-                || matches!(
-                    r.reason,
-                    Some(Reason::PrintInconsistency { .. })
-                        | Some(Reason::PublishedBreaksLaw { .. })
-                        | Some(Reason::FreeLibrationInPrint { .. })
-                )
-        })
-        .collect();
-    flagged.sort_by_key(|r| catalog::rank(&r.key.label));
-    let mut errata: Vec<ErratumView> = flagged
-        .iter()
-        .enumerate()
-        .map(|(i, r)| ErratumView {
-            number: format!("E{}", i + 1),
-            label: r.key.label.clone(),
-            key: r.key.to_string(),
-            printed: published
-                .get(&r.key.to_string())
-                .map(printed_text)
-                .unwrap_or_else(|| format_number(r.published)),
-            ours: format_option(r.value),
-            evidence: reason_text(r),
-        })
-        .collect();
-    errata.extend(findings.iter().enumerate().map(|(i, (label, text))| ErratumView {
-        number: format!("F{}", i + 1),
-        label: label.clone(),
-        key: String::new(),
-        printed: String::new(),
-        ours: String::new(),
-        evidence: text.clone(),
-    }));
-    errata
-}
-
 /// Gives every table and figure its number: the paper's ("Table 12", "Figure 4"), or beyond
 /// the paper its own series ("Table B1", "Figure B1") in the order shown. Passages of the text
 /// carry no number.
@@ -647,163 +568,6 @@ fn number_items(sections: &mut [SectionView]) {
             });
         }
     }
-}
-
-/// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
-/// report turned into math, anything else outside Latin-1 replaced by `?`.
-pub fn latex_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len() + 8);
-    let mut chars = text.chars().peekable();
-    // The two characters before `c`, to tell a one-letter symbol (`T` of `T_u`) from a word.
-    let (mut previous, mut before_previous): (Option<char>, Option<char>) = (None, None);
-    while let Some(c) = chars.next() {
-        let one_letter_symbol =
-            previous.is_some_and(char::is_alphabetic) && !before_previous.is_some_and(char::is_alphanumeric);
-        before_previous = previous;
-        previous = Some(c);
-        // `T_u`, `ω_u`, `C_22`: the subscript of a one-letter symbol is typeset as one.
-        if c == '_' && one_letter_symbol {
-            let subscript: String = {
-                let mut ahead = chars.clone();
-                let mut taken = String::new();
-                while let Some(&d) = ahead.peek() {
-                    if d.is_alphanumeric() && taken.chars().count() < 4 {
-                        taken.push(d);
-                        ahead.next();
-                    } else {
-                        break;
-                    }
-                }
-                let ends_word = !ahead.peek().is_some_and(|d| d.is_alphanumeric() || *d == '_');
-                if ends_word {
-                    taken
-                } else {
-                    String::new()
-                }
-            };
-            if !subscript.is_empty() {
-                for _ in subscript.chars() {
-                    chars.next();
-                }
-                previous = subscript.chars().last();
-                let inner = latex_escape(&subscript);
-                out.push_str(&format!("\\textsubscript{{{inner}}}"));
-                continue;
-            }
-        }
-        // A base letter followed by a combining dot above (U+0307) is a time derivative.
-        if chars.peek() == Some(&'\u{307}') {
-            chars.next();
-            let inner = latex_escape(&c.to_string());
-            let inner = inner.trim_start_matches('$').trim_end_matches('$');
-            out.push_str(&format!("$\\dot{{{inner}}}$"));
-            continue;
-        }
-        // A power written `^-6` or `^11` (a printed ×10^k, a unit km^3) is a superscript.
-        if c == '^'
-            && chars
-                .peek()
-                .is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−')
-        {
-            let mut exponent = String::new();
-            while let Some(&d) = chars.peek() {
-                if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
-                    exponent.push(if d == '−' { '-' } else { d });
-                    chars.next();
-                } else {
-                    break;
-                }
-            }
-            out.push_str(&format!("\\textsuperscript{{{exponent}}}"));
-            continue;
-        }
-        let replacement: &str = match c {
-            '\\' => "\\textbackslash{}",
-            '{' => "\\{",
-            '}' => "\\}",
-            '$' => "\\$",
-            '&' => "\\&",
-            '#' => "\\#",
-            '^' => "\\^{}",
-            '_' => "\\_",
-            '%' => "\\%",
-            '~' => "\\~{}",
-            '<' => "$<$",
-            '>' => "$>$",
-            '|' => "$|$",
-            'α' => "$\\alpha$",
-            'β' => "$\\beta$",
-            'γ' => "$\\gamma$",
-            'ε' => "$\\epsilon$",
-            'ζ' => "$\\zeta$",
-            'η' => "$\\eta$",
-            'λ' => "$\\lambda$",
-            'φ' => "$\\phi$",
-            'ϖ' => "$\\varpi$",
-            'π' => "$\\pi$",
-            'ψ' => "$\\psi$",
-            'σ' => "$\\sigma$",
-            'ω' => "$\\omega$",
-            'Ω' => "$\\Omega$",
-            'Γ' => "$\\Gamma$",
-            'Δ' => "$\\Delta$",
-            'Θ' => "$\\Theta$",
-            'Λ' => "$\\Lambda$",
-            'Σ' => "$\\Sigma$",
-            'Φ' => "$\\Phi$",
-            'Ψ' => "$\\Psi$",
-            'δ' => "$\\delta$",
-            'θ' => "$\\theta$",
-            'κ' => "$\\kappa$",
-            'μ' => "$\\mu$",
-            'ν' => "$\\nu$",
-            'ξ' => "$\\xi$",
-            'ρ' => "$\\rho$",
-            'τ' => "$\\tau$",
-            'χ' => "$\\chi$",
-            // Saturn's symbol (M♄, its mass) as a subscript S: base LaTeX has no planet glyphs.
-            '♄' => "$_{\\mathrm{S}}$",
-            '·' => "$\\cdot$",
-            '√' => "$\\surd$",
-            '→' => "$\\to$",
-            '∝' => "$\\propto$",
-            '∞' => "$\\infty$",
-            '≠' => "$\\neq$",
-            '′' => "$'$",
-            '″' => "$''$",
-            '⁴' => "$^4$",
-            '−' => "$-$",
-            '–' => "--",
-            '—' => "---",
-            '≈' => "$\\approx$",
-            '†' => "$^{\\dagger}$",
-            '×' => "$\\times$",
-            '±' => "$\\pm$",
-            '≤' => "$\\leq$",
-            '≥' => "$\\geq$",
-            '²' => "$^2$",
-            '³' => "$^3$",
-            '°' => "$^\\circ$",
-            '…' => "\\ldots{}",
-            '\u{307}' => "",
-            c if c.is_ascii() || ('\u{c0}'..='\u{ff}').contains(&c) => {
-                out.push(c);
-                continue;
-            }
-            _ => "?",
-        };
-        out.push_str(replacement);
-    }
-    out
-}
-
-fn latex_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::Result<tera::Value> {
-    let text = match value {
-        tera::Value::String(s) => s.clone(),
-        tera::Value::Null => String::new(),
-        other => other.to_string(),
-    };
-    Ok(tera::Value::String(latex_escape(&text)))
 }
 
 fn template_engine() -> Result<tera::Tera, RenderError> {
@@ -970,47 +734,6 @@ pub fn render_report(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_long_sentence_is_printed_once() {
-        let long = "A sentence that is long enough to count as one the reader should not have to read twice in the list of causes.";
-        let mut first = HashMap::new();
-        assert_eq!(
-            without_repeated_sentences(&format!("{long} Short one."), 1, &mut first),
-            format!("{long} Short one.")
-        );
-        assert_eq!(
-            without_repeated_sentences(&format!("{long} Other short."), 2, &mut first),
-            "(As in cause 1.) Other short."
-        );
-    }
-
-    #[test]
-    fn latex_escape_handles_specials_and_symbols() {
-        assert_eq!(
-            latex_escape("ab_c & 50% #1 {x} $"),
-            "ab\\_c \\& 50\\% \\#1 \\{x\\} \\$"
-        );
-        // One-letter symbols take their subscript; words keep the underscore (keys, file names).
-        assert_eq!(
-            latex_escape("T_u = 2π/ω_u, C_22, value_at_J2000, T_uv_w"),
-            "T\\textsubscript{u} = 2$\\pi$/$\\omega$\\textsubscript{u}, C\\textsubscript{22}, value\\_at\\_J2000, T\\_uv\\_w"
-        );
-        assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
-        assert_eq!(
-            latex_escape("x^2 ~ y\\z < 1"),
-            "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1"
-        );
-        assert_eq!(
-            latex_escape("1.3×10^-6 km^3 a^b"),
-            "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b"
-        );
-        assert_eq!(latex_escape("Noyellés 日"), "Noyellés ?");
-        assert_eq!(
-            latex_escape("μ = G(M♄ + m), √(1 − θ/θ′)"),
-            "$\\mu$ = G(M$_{\\mathrm{S}}$ + m), $\\surd$(1 $-$ $\\theta$/$\\theta$$'$)"
-        );
-    }
 
     #[test]
     fn numbers_keep_seven_significant_digits() {

@@ -1,0 +1,197 @@
+//! The `latex` filter of `templates/paper.tex.tera`: plain text (notes, names, numbers) as LaTeX,
+//! special characters escaped, the report's Unicode symbols as math, a one-letter symbol's
+//! subscript typeset as one.
+
+use std::collections::HashMap;
+
+/// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
+/// report turned into math, anything else outside Latin-1 replaced by `?`.
+pub fn latex_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut chars = text.chars().peekable();
+    // The two characters before `c`, to tell a one-letter symbol (`T` of `T_u`) from a word.
+    let (mut previous, mut before_previous): (Option<char>, Option<char>) = (None, None);
+    while let Some(c) = chars.next() {
+        let one_letter_symbol =
+            previous.is_some_and(char::is_alphabetic) && !before_previous.is_some_and(char::is_alphanumeric);
+        before_previous = previous;
+        previous = Some(c);
+        // `T_u`, `ω_u`, `C_22`: the subscript of a one-letter symbol is typeset as one.
+        if c == '_' && one_letter_symbol {
+            let subscript: String = {
+                let mut ahead = chars.clone();
+                let mut taken = String::new();
+                while let Some(&d) = ahead.peek() {
+                    if d.is_alphanumeric() && taken.chars().count() < 4 {
+                        taken.push(d);
+                        ahead.next();
+                    } else {
+                        break;
+                    }
+                }
+                let ends_word = !ahead.peek().is_some_and(|d| d.is_alphanumeric() || *d == '_');
+                if ends_word {
+                    taken
+                } else {
+                    String::new()
+                }
+            };
+            if !subscript.is_empty() {
+                for _ in subscript.chars() {
+                    chars.next();
+                }
+                previous = subscript.chars().last();
+                let inner = latex_escape(&subscript);
+                out.push_str(&format!("\\textsubscript{{{inner}}}"));
+                continue;
+            }
+        }
+        // A base letter followed by a combining dot above (U+0307) is a time derivative.
+        if chars.peek() == Some(&'\u{307}') {
+            chars.next();
+            let inner = latex_escape(&c.to_string());
+            let inner = inner.trim_start_matches('$').trim_end_matches('$');
+            out.push_str(&format!("$\\dot{{{inner}}}$"));
+            continue;
+        }
+        // A power written `^-6` or `^11` (a printed ×10^k, a unit km^3) is a superscript.
+        if c == '^'
+            && chars
+                .peek()
+                .is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−')
+        {
+            let mut exponent = String::new();
+            while let Some(&d) = chars.peek() {
+                if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
+                    exponent.push(if d == '−' { '-' } else { d });
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            out.push_str(&format!("\\textsuperscript{{{exponent}}}"));
+            continue;
+        }
+        let replacement: &str = match c {
+            '\\' => "\\textbackslash{}",
+            '{' => "\\{",
+            '}' => "\\}",
+            '$' => "\\$",
+            '&' => "\\&",
+            '#' => "\\#",
+            '^' => "\\^{}",
+            '_' => "\\_",
+            '%' => "\\%",
+            '~' => "\\~{}",
+            '<' => "$<$",
+            '>' => "$>$",
+            '|' => "$|$",
+            'α' => "$\\alpha$",
+            'β' => "$\\beta$",
+            'γ' => "$\\gamma$",
+            'ε' => "$\\epsilon$",
+            'ζ' => "$\\zeta$",
+            'η' => "$\\eta$",
+            'λ' => "$\\lambda$",
+            'φ' => "$\\phi$",
+            'ϖ' => "$\\varpi$",
+            'π' => "$\\pi$",
+            'ψ' => "$\\psi$",
+            'σ' => "$\\sigma$",
+            'ω' => "$\\omega$",
+            'Ω' => "$\\Omega$",
+            'Γ' => "$\\Gamma$",
+            'Δ' => "$\\Delta$",
+            'Θ' => "$\\Theta$",
+            'Λ' => "$\\Lambda$",
+            'Σ' => "$\\Sigma$",
+            'Φ' => "$\\Phi$",
+            'Ψ' => "$\\Psi$",
+            'δ' => "$\\delta$",
+            'θ' => "$\\theta$",
+            'κ' => "$\\kappa$",
+            'μ' => "$\\mu$",
+            'ν' => "$\\nu$",
+            'ξ' => "$\\xi$",
+            'ρ' => "$\\rho$",
+            'τ' => "$\\tau$",
+            'χ' => "$\\chi$",
+            // Saturn's symbol (M♄, its mass) as a subscript S: base LaTeX has no planet glyphs.
+            '♄' => "$_{\\mathrm{S}}$",
+            '·' => "$\\cdot$",
+            '√' => "$\\surd$",
+            '→' => "$\\to$",
+            '∝' => "$\\propto$",
+            '∞' => "$\\infty$",
+            '≠' => "$\\neq$",
+            '′' => "$'$",
+            '″' => "$''$",
+            '⁴' => "$^4$",
+            '−' => "$-$",
+            '–' => "--",
+            '—' => "---",
+            '≈' => "$\\approx$",
+            '†' => "$^{\\dagger}$",
+            '×' => "$\\times$",
+            '±' => "$\\pm$",
+            '≤' => "$\\leq$",
+            '≥' => "$\\geq$",
+            '²' => "$^2$",
+            '³' => "$^3$",
+            '°' => "$^\\circ$",
+            '…' => "\\ldots{}",
+            '\u{307}' => "",
+            c if c.is_ascii() || ('\u{c0}'..='\u{ff}').contains(&c) => {
+                out.push(c);
+                continue;
+            }
+            _ => "?",
+        };
+        out.push_str(replacement);
+    }
+    out
+}
+
+pub(super) fn latex_filter(
+    value: &tera::Value,
+    _: &HashMap<String, tera::Value>,
+) -> tera::Result<tera::Value> {
+    let text = match value {
+        tera::Value::String(s) => s.clone(),
+        tera::Value::Null => String::new(),
+        other => other.to_string(),
+    };
+    Ok(tera::Value::String(latex_escape(&text)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latex_escape_handles_specials_and_symbols() {
+        assert_eq!(
+            latex_escape("ab_c & 50% #1 {x} $"),
+            "ab\\_c \\& 50\\% \\#1 \\{x\\} \\$"
+        );
+        // One-letter symbols take their subscript; words keep the underscore (keys, file names).
+        assert_eq!(
+            latex_escape("T_u = 2π/ω_u, C_22, value_at_J2000, T_uv_w"),
+            "T\\textsubscript{u} = 2$\\pi$/$\\omega$\\textsubscript{u}, C\\textsubscript{22}, value\\_at\\_J2000, T\\_uv\\_w"
+        );
+        assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
+        assert_eq!(
+            latex_escape("x^2 ~ y\\z < 1"),
+            "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1"
+        );
+        assert_eq!(
+            latex_escape("1.3×10^-6 km^3 a^b"),
+            "1.3$\\times$10\\textsuperscript{-6} km\\textsuperscript{3} a\\^{}b"
+        );
+        assert_eq!(latex_escape("Noyellés 日"), "Noyellés ?");
+        assert_eq!(
+            latex_escape("μ = G(M♄ + m), √(1 − θ/θ′)"),
+            "$\\mu$ = G(M$_{\\mathrm{S}}$ + m), $\\surd$(1 $-$ $\\theta$/$\\theta$$'$)"
+        );
+    }
+}
