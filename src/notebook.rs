@@ -820,23 +820,14 @@ reason = "a synthetic period tolerance of 1e-3"
     #[test]
     fn figures_are_drawn_by_the_report_renderer() {
         use crate::paper::artifact::{Panel, Series};
-        let line = Series {
-            name: "a line".into(),
-            x: vec![0.0, 1.0, 2.0],
-            y: vec![1.0, 3.0, 2.0],
-            points: false,
-        };
-        let marker = Series {
-            name: "marker".into(),
-            x: vec![1.5],
-            y: vec![2.5],
-            points: true,
-        };
+        let line = Series::line("a line", vec![0.0, 1.0, 2.0], vec![1.0, 3.0, 2.0]);
+        let marker = Series::points("marker", vec![1.5], vec![2.5]);
         let panel = Panel {
             title: "synthetic panel".into(),
             x_label: "x".into(),
             y_label: "y".into(),
             series: vec![line, marker],
+            frame: Default::default(),
         };
         let figure = Figure {
             panels: vec![panel.clone(), panel],

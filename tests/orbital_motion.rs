@@ -3,7 +3,7 @@
 
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
-use janus_epimetheus::paper::artifact::Artifact;
+use janus_epimetheus::paper::artifact::{Artifact, SeriesStyle};
 use janus_epimetheus::paper::orbital_motion::{
     circular_orbit_osculating_a_km, element_series, interpolation_artifact, orbital_motion_artifacts,
     swap_epochs_years,
@@ -219,10 +219,14 @@ fn figures_of_section_two(arts: &[Artifact], swaps_years: &[f64]) {
     let swap = figure("fig:swap");
     assert_eq!(swap.panels.len(), 4);
     // (a) and (c): the plateaus of a_E and a_J are on opposite sides, the jumps in the mass ratio
-    // (the envelope keeps the extreme samples, so its spread is the swap jump plus the plateau thickness).
+    // (each panel is the min–max band of the samples per bin, so its spread is the swap jump plus
+    // the plateau thickness).
     let spread = |p: usize| {
-        let y = &swap.panels[p].series[0].y;
-        y.iter().copied().fold(f64::MIN, f64::max) - y.iter().copied().fold(f64::MAX, f64::min)
+        let series = &swap.panels[p].series[0];
+        let SeriesStyle::Band { upper } = &series.style else {
+            panic!("fig:swap panel {p} is not a min–max band");
+        };
+        upper.iter().copied().fold(f64::MIN, f64::max) - series.y.iter().copied().fold(f64::MAX, f64::min)
     };
     println!(
         "fig:swap spreads: a_E {:.1} km, a_J {:.1} km",

@@ -168,12 +168,8 @@ fn stage_with_bad_figure(_: &Pipeline) -> Result<Vec<Artifact>, StageError> {
             title: "broken".into(),
             x_label: "x".into(),
             y_label: "y".into(),
-            series: vec![Series {
-                name: "nan".into(),
-                x: vec![0.0, 1.0],
-                y: vec![0.0, f64::NAN],
-                points: false,
-            }],
+            series: vec![Series::line("nan", vec![0.0, 1.0], vec![0.0, f64::NAN])],
+            frame: Default::default(),
         }],
         columns: 1,
     });

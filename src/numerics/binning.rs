@@ -34,6 +34,34 @@ pub fn min_max_envelope(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64
     (xs, ys)
 }
 
+/// Downsamples (x, y) for plotting as a band: the samples are cut into `bins` runs of equal
+/// length and each run gives its mean abscissa, its smallest and its largest sample. Drawn as a
+/// filled band, every value the samples take between the extremes stays covered (the extremes
+/// alone, drawn as points, leave the inside of a fast oscillation blank).
+pub fn min_max_band(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n == 0 || bins == 0 {
+        return (vec![], vec![], vec![]);
+    }
+    let run = n.div_ceil(bins);
+    let mut out = (
+        Vec::with_capacity(bins),
+        Vec::with_capacity(bins),
+        Vec::with_capacity(bins),
+    );
+    for start in (0..n).step_by(run) {
+        let end = (start + run).min(n);
+        let samples = &y[start..end];
+        let lo = samples.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        out.0
+            .push(x[start..end].iter().sum::<f64>() / (end - start) as f64);
+        out.1.push(lo);
+        out.2.push(hi);
+    }
+    out
+}
+
 /// Downsamples (x, y) for plotting by keeping the largest sample of each of `bins` runs of
 /// equal length (so that the peaks of an error curve survive).
 pub fn max_per_bin(x: &[f64], y: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
@@ -67,6 +95,22 @@ mod tests {
         assert_eq!(ys, [5.0, -1.0, 3.0, -4.0]);
         let (xs, ys) = max_per_bin(&x, &y, 2);
         assert_eq!((xs, ys), (vec![1.0, 4.0], vec![5.0, 3.0]));
+    }
+
+    #[test]
+    fn each_band_bin_spans_its_samples_at_their_mean_abscissa() {
+        let x: Vec<f64> = (0..8).map(f64::from).collect();
+        let y = [0.0, 5.0, -1.0, 2.0, 3.0, -4.0, 1.0, 0.5];
+        let (xs, lo, hi) = min_max_band(&x, &y, 2);
+        assert_eq!(xs, [1.5, 5.5]);
+        assert_eq!(lo, [-1.0, -4.0]);
+        assert_eq!(hi, [5.0, 3.0]);
+        // A fast oscillation through zero: every bin's band contains zero.
+        let t: Vec<f64> = (0..10_000).map(|k| k as f64 * 0.01).collect();
+        let s: Vec<f64> = t.iter().map(|v| (7.0 * v).sin()).collect();
+        let (_, lo, hi) = min_max_band(&t, &s, 100);
+        assert!(lo.iter().zip(&hi).all(|(l, h)| *l < 0.0 && *h > 0.0));
+        assert_eq!(min_max_band(&[], &[], 3), (vec![], vec![], vec![]));
     }
 
     #[test]

@@ -263,15 +263,100 @@ pub struct MissingValue {
     pub reason: String,
 }
 
-/// A line series of a figure panel.
+/// How a series is drawn. The renderer stacks them so that bands and bars lie under lines,
+/// lines under markers, and [`SeriesStyle::Highlighted`] markers above everything.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind")]
+pub enum SeriesStyle {
+    /// A polyline through the points.
+    #[default]
+    Line,
+    /// Markers; a series of one point is a marked location, labelled with its name beside it.
+    Points,
+    /// Large outlined markers drawn above every other series (inputs or observations marked on
+    /// computed curves).
+    Highlighted,
+    /// A filled band, `y` its lower edge and `upper` its upper edge at each `x` (the min–max
+    /// envelope of a long sampled series).
+    Band { upper: Vec<f64> },
+    /// A histogram: `x` the centres of equal bins of width `width`, `y` the counts; filled as
+    /// one outline.
+    Bars { width: f64 },
+    /// A vertical line across the panel at each `x` (`y` is ignored for the axis range), labelled
+    /// with the series name at its top instead of in the legend.
+    VerticalLine,
+    /// An element of a schematic drawing (no legend): a stroke or the name written at the points.
+    Sketch { stroke: SketchStroke, colour: usize },
+}
+
+/// The strokes of a schematic ([`SeriesStyle::Sketch`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SketchStroke {
+    Solid,
+    /// Hidden parts of a drawn solid.
+    Dashed,
+    /// A polyline ending with an arrowhead at its last point.
+    Arrow,
+    /// The series name written centred on its first point.
+    Text,
+    /// The series name written from its first point rightwards (a key line of the drawing).
+    KeyText,
+}
+
+/// A series of a figure panel.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Series {
     pub name: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
-    /// Draw as points instead of a line.
     #[serde(default)]
-    pub points: bool,
+    pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A polyline.
+    pub fn line(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series {
+            name: name.into(),
+            x,
+            y,
+            style: SeriesStyle::Line,
+        }
+    }
+    /// Markers.
+    pub fn points(name: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series {
+            name: name.into(),
+            x,
+            y,
+            style: SeriesStyle::Points,
+        }
+    }
+    /// A filled band between `lower` and `upper`.
+    pub fn band(name: impl Into<String>, x: Vec<f64>, lower: Vec<f64>, upper: Vec<f64>) -> Self {
+        Series {
+            name: name.into(),
+            x,
+            y: lower,
+            style: SeriesStyle::Band { upper },
+        }
+    }
+    /// True for a marker series ([`SeriesStyle::Points`] or [`SeriesStyle::Highlighted`]).
+    pub fn is_markers(&self) -> bool {
+        matches!(self.style, SeriesStyle::Points | SeriesStyle::Highlighted)
+    }
+}
+
+/// How a panel is framed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PanelFrame {
+    /// A chart: axes, grid and legend.
+    #[default]
+    Axes,
+    /// A schematic: no axes, equal scales on x and y, no legend.
+    Schematic,
 }
 
 /// One panel of a figure.
@@ -281,6 +366,8 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    #[serde(default)]
+    pub frame: PanelFrame,
 }
 
 /// Data of a figure (rendering is the report's business).

@@ -9,7 +9,7 @@
 
 use crate::analytic::cassini::{figure_cassini_states, CassiniCurve};
 use crate::analytic::AnalyticError;
-use crate::paper::artifact::{Artifact, Figure, Panel, Section, Series, TableRows};
+use crate::paper::artifact::{Artifact, Figure, Panel, PanelFrame, Section, Series, TableRows};
 
 /// Grid points per panel of `fig:cs` (the curve is smooth; 1201 points resolve it far beyond
 /// the printed resolution).
@@ -25,23 +25,20 @@ fn panel_title(curve: &CassiniCurve) -> String {
 
 /// One panel of `fig:cs`: the curve, then one marked point per Cassini state.
 fn cassini_panel(curve: &CassiniCurve) -> Panel {
-    let mut series = vec![Series {
-        name: "left side of equ:csavant".into(),
-        x: curve.obliquity_rad.clone(),
-        y: curve.value.clone(),
-        points: false,
-    }];
-    series.extend(curve.states.iter().map(|&(state, obliquity_rad)| Series {
-        name: format!("state {state}"),
-        x: vec![obliquity_rad],
-        y: vec![0.0],
-        points: true,
+    let mut series = vec![Series::line(
+        "left side of the Cassini-state equation",
+        curve.obliquity_rad.clone(),
+        curve.value.clone(),
+    )];
+    series.extend(curve.states.iter().map(|&(state, obliquity_rad)| {
+        Series::points(format!("state {state}"), vec![obliquity_rad], vec![0.0])
     }));
     Panel {
         title: panel_title(curve),
         x_label: "obliquity ε (rad)".into(),
         y_label: "(α/(2 dΩ/dt)) sin 2ε + sin(I + ε)".into(),
         series,
+        frame: PanelFrame::Axes,
     }
 }
 
@@ -54,9 +51,11 @@ pub fn figure_cassini_states_artifact() -> Result<Artifact, AnalyticError> {
         "Locations of the Cassini states (equ:csavant)",
         Section::Appendix,
     );
+    // One panel per row, at the full width of the page, so that the four roots of the narrow
+    // −1.3 curve stand apart.
     artifact.figure = Some(Figure {
         panels: curves.iter().map(cassini_panel).collect(),
-        columns: 2,
+        columns: 1,
     });
     let rows = curves
         .iter()
@@ -102,7 +101,7 @@ mod tests {
         let figure = artifact.figure.as_ref().unwrap();
         assert_eq!(figure.panels.len(), 2);
         for (panel, ratio) in figure.panels.iter().zip([-100.0, -1.3]) {
-            let marked: Vec<&Series> = panel.series.iter().filter(|s| s.points).collect();
+            let marked: Vec<&Series> = panel.series.iter().filter(|s| s.is_markers()).collect();
             let names: Vec<&str> = marked.iter().map(|s| s.name.as_str()).collect();
             assert_eq!(names, ["state 1", "state 4", "state 3", "state 2"]);
             for s in marked {

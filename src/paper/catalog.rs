@@ -37,6 +37,7 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("fig:distance", OrbitalMotion, "Distance between the ephemeris positions and those rebuilt from the quasi-periodic series of the elements."),
     entry("text:distance", OrbitalMotion, "The largest of those distances, and the least distance between the two satellites."),
     entry("text:interpolation", OrbitalMotion, "The largest cubic-spline error of the positions at 3 h and 1 h sampling, at dates between the nodes."),
+    entry("fig01", Rotation, "Drawn here, not regenerated from a run: the inertial plane, the plane normal to the angular momentum G and the body's equator, each as its unit circle (far halves dashed); h and K place the G-plane on the inertial plane (N its node), g and J place the equator on the G-plane (N′ its node), and l turns the long axis f₁ away from N′. The frames come from the rotations of equ:passage with angles enlarged for legibility."),
     entry("tab:meanmotion", Rotation, "Slopes of the mean longitudes between swaps, over the two plateaus."),
     entry("tab:freqlib", Rotation, "The free periods, found by NAFF in the undamped runs of the 3-degree-of-freedom rotation (equ:Htotal, ABM10) along the spline of the ephemeris."),
     entry("tab:longijan", Rotation, "NAFF of the tidal librations ψ of Janus (equ:psicross) over the century run from damped initial conditions."),
@@ -74,12 +75,13 @@ pub const PAPER_ORDER: &[Entry] = &[
 ];
 
 /// The figures of the paper, with their captions' short titles, in paper order.
-pub const PAPER_FIGURES: [(&str, &str); 6] = [
+pub const PAPER_FIGURES: [(&str, &str); 7] = [
     ("fig:swap", "The orbital swap"),
     (
         "fig:distance",
         "Distance between HORIZONS positions and the periodic representation",
     ),
+    ("fig01", "The Andoyer variables"),
     ("fig:tidlongi", "Tidal longitudinal librations ψ"),
     ("fig:forlongi", "Physical longitudinal librations γ"),
     (

@@ -16,7 +16,9 @@ use crate::analytic::uncertainty::{
     c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval,
     tidal_libration_interval, AsymmetricInterval, EllipsoidInterval,
 };
-use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::artifact::{
+    Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
+};
 use crate::paper::full_model_run::{
     full_model_run, FullModelPlan, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
 };
@@ -576,49 +578,38 @@ pub fn errepime_figure_artifact(
         x_label: "(B − A)/C".into(),
         y_label: "amplitude (deg)".into(),
         series: vec![
+            Series::line("|γ|, closed formula of the forced libration", x.clone(), gamma),
+            Series::line("|ψ|, closed formula of the tidal libration", x.clone(), psi),
+            // Raised above the run dots by the renderer (highlighted markers are drawn last).
             Series {
-                name: "|γ| (equ:libfor)".into(),
-                x: x.clone(),
-                y: gamma,
-                points: false,
-            },
-            Series {
-                name: "|ψ| (equ:libtid)".into(),
-                x: x.clone(),
-                y: psi,
-                points: false,
-            },
-            Series {
-                name: "tab:observ: lower, central, upper".into(),
+                name: "observed bar of (B − A)/C: lower end, centre, upper end".into(),
                 x: marks.to_vec(),
                 y: marked_y.clone(),
-                points: true,
+                style: SeriesStyle::Highlighted,
             },
             Series {
-                name: "resonance ω_u = n ((B − A)/C = 1/3)".into(),
-                x: vec![1.0 / 3.0, 1.0 / 3.0],
-                y: vec![0.0, y_max],
-                points: false,
+                name: "resonance ω_u = n, (B − A)/C = 1/3".into(),
+                x: vec![1.0 / 3.0],
+                y: vec![y_max],
+                style: SeriesStyle::VerticalLine,
             },
-            Series {
-                name: "|γ|, equ:libfor at n − dϖ/dt with Saturn's J2 (beyond the paper)".into(),
-                x: x.clone(),
-                y: gamma_model,
-                points: false,
-            },
-            Series {
-                name: "|γ|, same, nonlinear (harmonic balance)".into(),
-                x: x.clone(),
-                y: gamma_balance,
-                points: false,
-            },
-            Series {
-                name: "|γ|, full-model runs (beyond the paper)".into(),
-                x: runs_x.to_vec(),
-                y: runs_y.clone(),
-                points: true,
-            },
+            Series::line(
+                "|γ|, same formula at n − dϖ/dt with Saturn's J2 (beyond the paper)",
+                x.clone(),
+                gamma_model,
+            ),
+            Series::line(
+                "|γ|, same, nonlinear (harmonic balance)",
+                x.clone(),
+                gamma_balance,
+            ),
+            Series::points(
+                "|γ|, full-model runs (beyond the paper)",
+                runs_x.to_vec(),
+                runs_y.clone(),
+            ),
         ],
+        frame: PanelFrame::Axes,
     };
     let mut art = Artifact::new(
         "fig:errepime",

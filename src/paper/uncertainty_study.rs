@@ -1057,7 +1057,9 @@ pub fn uncertainty_mc_artifacts(
     shown: &ShownBeside,
 ) -> Result<Vec<crate::paper::artifact::Artifact>, crate::paper::validations::ValidationError> {
     use crate::analytic::librations::{free_longitudinal_frequency, physical_libration_amplitude};
-    use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+    use crate::paper::artifact::{
+        Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
+    };
     let analytic = crate::paper::discussion::uncertainty_study(params, orbits)?;
     let mut art = Artifact::new(
         "text:uncertainty_mc",
@@ -1283,27 +1285,23 @@ pub fn uncertainty_mc_artifacts(
     for g in &gammas {
         counts[(((g - gmin) / width) as usize).min(bins - 1)] += 1;
     }
-    let (mut hx, mut hy) = (vec![], vec![]);
-    for (k, c) in counts.iter().enumerate() {
-        let (x0, x1) = (gmin + k as f64 * width, gmin + (k + 1) as f64 * width);
-        hx.extend([x0, x0, x1, x1]);
-        hy.extend([0.0, *c as f64, *c as f64, 0.0]);
-    }
+    let bin_centres: Vec<f64> = (0..bins).map(|k| gmin + (k as f64 + 0.5) * width).collect();
     let peak = counts.iter().copied().max().unwrap_or(1) as f64;
     let stats_e = &stats_of[1];
     let gq = &stats_e.quantities[0].quantiles;
     let mut hist_series = vec![Series {
         name: format!("|γ| of Epimetheus, {} full-model samples", gammas.len()),
-        x: hx,
-        y: hy,
-        points: false,
+        x: bin_centres,
+        y: counts.iter().map(|&c| c as f64).collect(),
+        style: SeriesStyle::Bars { width },
     }];
-    for (label, q) in [("median", &gq[2]), ("16 %", &gq[1]), ("84 %", &gq[3])] {
+    // Each quantile a vertical line labelled with its level and value at its top.
+    for (label, q) in [("16 %", &gq[1]), ("median", &gq[2]), ("84 %", &gq[3])] {
         hist_series.push(Series {
-            name: format!("{label} quantile"),
-            x: vec![q.value, q.value],
-            y: vec![0.0, peak],
-            points: false,
+            name: format!("{label}: {:.2}°", q.value),
+            x: vec![q.value],
+            y: vec![peak],
+            style: SeriesStyle::VerticalLine,
         });
     }
     let orbit = orbits.body(Body::Epimetheus);
@@ -1336,38 +1334,34 @@ pub fn uncertainty_mc_artifacts(
     }
     let curve_x = kept_x;
     let mut scatter_series = vec![
-        Series {
-            name: "|γ| equ:libfor (the curve of fig:errepime)".into(),
-            x: curve_x,
-            y: curve_y,
-            points: false,
-        },
-        Series {
-            name: "|γ| full-model samples".into(),
-            x: done.iter().map(|p| p.0).collect(),
-            y: gammas.clone(),
-            points: true,
-        },
+        Series::line(
+            "|γ|, closed formula of the forced libration (the sensitivity figure's curve)",
+            curve_x,
+            curve_y,
+        ),
+        Series::points(
+            "|γ| full-model samples",
+            done.iter().map(|p| p.0).collect(),
+            gammas.clone(),
+        ),
     ];
     if !failed_x.is_empty() {
-        scatter_series.push(Series {
-            name: "failed samples (at |γ| = 0)".into(),
-            y: vec![0.0; failed_x.len()],
-            x: failed_x,
-            points: true,
-        });
+        scatter_series.push(Series::points(
+            "failed samples (at |γ| = 0)",
+            failed_x.clone(),
+            vec![0.0; failed_x.len()],
+        ));
     }
     if let Some((v, minus, plus)) = shown.observed_gamma[1] {
         for (label, level) in [
             ("observed |γ| − 1σ", v.abs() - plus),
             ("observed |γ| + 1σ", v.abs() + minus),
         ] {
-            scatter_series.push(Series {
-                name: format!("{label} (tab:compobserv)"),
-                x: vec![xlo, xhi],
-                y: vec![level, level],
-                points: false,
-            });
+            scatter_series.push(Series::line(
+                format!("{label} (Tiscareno et al. 2009)"),
+                vec![xlo, xhi],
+                vec![level, level],
+            ));
         }
     }
     let mut fig = Artifact::new(
@@ -1382,12 +1376,14 @@ pub fn uncertainty_mc_artifacts(
                 x_label: "|γ| (deg)".into(),
                 y_label: "samples per bin".into(),
                 series: hist_series,
+                frame: PanelFrame::Axes,
             },
             Panel {
                 title: "|γ| of Epimetheus against (B − A)/C".into(),
                 x_label: "(B − A)/C".into(),
                 y_label: "|γ| (deg)".into(),
                 series: scatter_series,
+                frame: PanelFrame::Axes,
             },
         ],
         columns: 2,

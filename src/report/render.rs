@@ -393,7 +393,8 @@ pub fn build_view(
             });
             table_count += 1;
         }
-        let is_figure = label.starts_with("fig:") || (!values_of.contains_key(label) && artifact.is_some());
+        let paper_figure = label.starts_with("fig:") || PAPER_FIGURES.iter().any(|(l, _)| l == label);
+        let is_figure = paper_figure || (!values_of.contains_key(label) && artifact.is_some());
         if is_figure {
             let regenerated = artifact
                 .and_then(|a| a.table.as_ref())
@@ -422,11 +423,11 @@ pub fn build_view(
                 image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
                 svg_file: has_figure.then_some(svg_file),
                 png_file: has_figure.then_some(png_file),
-                missing_reason: (!has_figure && label.starts_with("fig:")).then(|| owed_reason(label)),
+                missing_reason: (!has_figure && paper_figure).then(|| owed_reason(label)),
                 regenerated,
                 notes: fresh_notes(section, artifact.map(|a| a.notes.clone()).unwrap_or_default()),
             };
-            if label.starts_with("fig:") {
+            if paper_figure {
                 figure_count += 1;
             }
             sections[section_index(section)].items.push(ItemView {

@@ -208,12 +208,7 @@ pub fn distance_figure_artifact(
             .iter()
             .map(|(d, name, years)| {
                 let (x, y) = max_per_bin(years, &d.distance_km[b], FIGURE_BINS);
-                Series {
-                    name: (*name).into(),
-                    x,
-                    y,
-                    points: true,
-                }
+                Series::points(*name, x, y)
             })
             .collect();
         panels.push(Panel {
@@ -221,6 +216,7 @@ pub fn distance_figure_artifact(
             x_label: "year (TDB)".into(),
             y_label: "distance (km)".into(),
             series,
+            frame: PanelFrame::Axes,
         });
         let value = RegeneratedValue::new(
             format!("text:distance/{}/max_qp_error_km", body.name()),

@@ -18,10 +18,12 @@ use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::series::QuasiPeriodicSeries;
 use crate::naff::{analyse, NaffOptions, Signal, Spectrum};
-use crate::numerics::binning::{max_per_bin, min_max_envelope};
+use crate::numerics::binning::{max_per_bin, min_max_band};
 use crate::numerics::fit::{fit_line, LineFit};
 use crate::numerics::roots::{bisect_by, bracket_of, Halving, FULL_PRECISION_HALVINGS};
-use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::artifact::{
+    Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, TableRows,
+};
 use crate::paper::orbital_representation::PAPER_SINE_SIGN;
 use crate::paper::term_tables::name_terms;
 use crate::params::Body;
@@ -543,12 +545,14 @@ struct TermTableSpec<'a> {
 }
 
 /// Number of time bins of the long figure series: with at most two points per bin (see
-/// [`min_max_envelope`]) a series stays under 4,000 points.
+/// [`crate::numerics::binning::min_max_envelope`], one bin for [`min_max_band`]) a series stays under
+/// 4,000 points.
 pub const FIGURE_BINS: usize = 1800;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numerics::binning::min_max_envelope;
 
     #[test]
     fn envelopes_keep_the_extremes_and_the_point_budget() {

@@ -349,6 +349,11 @@ pub fn swap_transition_years(
     Some(profile.crossing_years(1.0 - level)? - profile.crossing_years(level)?)
 }
 
+/// Bins of the zoom of `fig:swap` (b) over its 1.2 years: 1.46 d each, two orbits of Epimetheus
+/// (0.69 d), so that every bin holds the whole swing of the short-period terms and the band keeps
+/// its width (finer bins of a few 3-hourly samples would each catch only part of it).
+const ZOOM_BINS: usize = 300;
+
 /// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
 /// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
 /// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
@@ -369,26 +374,24 @@ pub fn swap_figure_artifact(
             .collect::<Vec<f64>>()
     };
     let (t_e, t_j) = (years(epimetheus), years(janus));
-    // The envelopes are drawn as points: as a line, the alternating minima and maxima would
-    // zigzag and the stroke joins would spike out of the panel.
-    let band = |name: &str, t: &[f64], y: &[f64]| {
-        let (x, y) = min_max_envelope(t, y, FIGURE_BINS);
-        Series {
-            name: name.into(),
-            x,
-            y,
-            points: true,
-        }
+    // Each time bin is drawn as the filled range between its smallest and largest sample, so a
+    // plateau reads as one band whose width is the short-period oscillation (its two edges drawn
+    // as points would read as two levels).
+    let band_of = |name: &str, t: &[f64], y: &[f64], bins: usize| {
+        let (x, lower, upper) = min_max_band(t, y, bins);
+        Series::band(name, x, lower, upper)
     };
+    let band = |name: &str, t: &[f64], y: &[f64]| band_of(name, t, y, FIGURE_BINS);
     let panel_a = Panel {
         title: "(a) semi-major axis of Epimetheus".into(),
         x_label: "year (TDB)".into(),
         y_label: "a (km)".into(),
         series: vec![band(
-            "a_E (min/max per bin)",
+            "a_E (min–max per bin)",
             &t_e,
             &epimetheus.semi_major_axis_km,
         )],
+        frame: PanelFrame::Axes,
     };
     // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000); without a
     // swap in the span, around its middle, so that the figure keeps its four panels.
@@ -418,13 +421,15 @@ pub fn swap_figure_artifact(
         title: zoom_title,
         x_label: "year (TDB)".into(),
         y_label: "a (km)".into(),
-        series: vec![band("a_E", &zoom_t, &zoom_a)],
+        series: vec![band_of("a_E (min–max per bin)", &zoom_t, &zoom_a, ZOOM_BINS)],
+        frame: PanelFrame::Axes,
     };
     let panel_c = Panel {
         title: "(c) semi-major axis of Janus".into(),
         x_label: "year (TDB)".into(),
         y_label: "a (km)".into(),
-        series: vec![band("a_J (min/max per bin)", &t_j, &janus.semi_major_axis_km)],
+        series: vec![band("a_J (min–max per bin)", &t_j, &janus.semi_major_axis_km)],
+        frame: PanelFrame::Axes,
     };
     // (d): λ_E minus its least-squares line over the whole span (our own slope).
     let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
@@ -443,10 +448,8 @@ pub fn swap_figure_artifact(
         title: format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
         x_label: "year (TDB)".into(),
         y_label: "λ_E − fitted line (rad)".into(),
-        series: vec![Series {
-            points: false,
-            ..band("λ_E detrended", &t_e, &detrended)
-        }],
+        series: vec![band("λ_E detrended (min–max per bin)", &t_e, &detrended)],
+        frame: PanelFrame::Axes,
     };
     art.figure = Some(Figure {
         panels: vec![panel_a, panel_b, panel_c, panel_d],

@@ -9,6 +9,11 @@ use crate::units::Unit;
 /// Bins of the plotted envelopes (each keeps its minimum and maximum sample).
 pub(super) const PLOT_BINS: usize = crate::paper::orbital_motion::FIGURE_BINS;
 
+/// The letter of the `index`-th panel as the captions name them: (a), (b), … row by row.
+pub(super) fn panel_letter(index: usize) -> char {
+    char::from(b'a' + (index % 26) as u8)
+}
+
 pub(super) fn decimal_years(outputs: &[OutputSample]) -> Vec<f64> {
     outputs
         .iter()
@@ -42,7 +47,7 @@ pub(super) fn tidal_figure(
             .iter()
             .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
             .collect();
-        let (px, py) = min_max_envelope(&x, &psi, PLOT_BINS);
+        let (px, psi_low, psi_high) = min_max_band(&x, &psi, PLOT_BINS);
         let (table, rows) = PRINTED_OUTPUT_ROWS[run.body as usize][0];
         let t = times_years(&run.outputs);
         let residual_arcmin: Vec<f64> =
@@ -50,29 +55,31 @@ pub(super) fn tidal_figure(
                 .into_iter()
                 .map(|r| r * ARCMIN_PER_DEG)
                 .collect();
-        let (rx, ry) = min_max_envelope(&x, &residual_arcmin, PLOT_BINS);
+        // Drawn as filled min–max bands: the residual oscillates through zero within every bin,
+        // and the bin extremes alone (drawn as points) would leave a blank band around zero.
+        let (rx, residual_low, residual_high) = min_max_band(&x, &residual_arcmin, PLOT_BINS);
         let name = run.body.name();
         panels.push(Panel {
-            title: format!("ψ of {name} (min–max envelope per bin)"),
+            title: format!("({}) ψ of {name}", panel_letter(panels.len())),
             x_label: "year".into(),
             y_label: "ψ (deg)".into(),
-            series: vec![Series {
-                name: "ψ".into(),
-                x: px,
-                y: py,
-                points: true,
-            }],
+            series: vec![Series::band("ψ (min–max per bin)", px, psi_low, psi_high)],
+            frame: PanelFrame::Axes,
         });
         panels.push(Panel {
-            title: format!("ψ − its {rows} terms of {table}, {name} (envelope)"),
+            title: format!(
+                "({}) ψ − its {rows} terms of {table}, {name}",
+                panel_letter(panels.len())
+            ),
             x_label: "year".into(),
             y_label: "residual (arcmin)".into(),
-            series: vec![Series {
-                name: "residual".into(),
-                x: rx,
-                y: ry,
-                points: true,
-            }],
+            series: vec![Series::band(
+                "residual (min–max per bin)",
+                rx,
+                residual_low,
+                residual_high,
+            )],
+            frame: PanelFrame::Axes,
         });
         if run.body == Body::Janus {
             residual_janus_every_term = spec
@@ -444,20 +451,19 @@ pub(super) fn physical_libration_artifacts(
             row.push(format!("{:.6}", l.mean_spin_rad_per_year));
             panels.push(Panel {
                 title: format!(
-                    "γ of {name}, [{}:{}], mean spin {:.6} rad/y removed",
-                    span.0, span.1, l.mean_spin_rad_per_year
+                    "({}) {name}, {}–{}, less {:.6} rad/y",
+                    panel_letter(panels.len()),
+                    span.0,
+                    span.1,
+                    l.mean_spin_rad_per_year
                 ),
                 x_label: "year".into(),
-                y_label: "γ (deg)".into(),
+                y_label: "γ, mean spin removed (deg)".into(),
                 series: {
-                    let (x, y) = min_max_envelope(&l.times_years, &l.libration_deg, PLOT_BINS);
-                    vec![Series {
-                        name: "γ".into(),
-                        x,
-                        y,
-                        points: true,
-                    }]
+                    let (x, low, high) = min_max_band(&l.times_years, &l.libration_deg, PLOT_BINS);
+                    vec![Series::band("γ (min–max per bin)", x, low, high)]
                 },
+                frame: PanelFrame::Axes,
             });
         }
         rows.push(row);

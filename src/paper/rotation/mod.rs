@@ -29,9 +29,11 @@ use crate::ephemeris::nbody::{body_state, SaturnSystemModel};
 use crate::ephemeris::SampledEphemeris;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum, Term};
-use crate::numerics::binning::{max_per_bin, min_max_envelope};
+use crate::numerics::binning::{max_per_bin, min_max_band};
 use crate::numerics::fit::LineFit;
-use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::artifact::{
+    Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, TableRows,
+};
 use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::term_tables::{as_modulus_and_phase, name_terms, NamedTerm};
 use crate::params::{Body, Parameters};
@@ -48,6 +50,7 @@ use crate::units::{ARCMIN_PER_DEG, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
+pub mod andoyer_figure;
 pub mod forced_phase;
 mod librations;
 mod tables;
@@ -558,6 +561,7 @@ pub fn rotation_artifacts(
             run.all_passes_seconds
         ));
     }
+    arts.push(andoyer_figure::andoyer_figure_artifact());
     Ok((arts, RotationSummary { bodies }))
 }
 
