@@ -45,6 +45,7 @@
 //! | `text:swap`, `fig:swap` | [`paper::orbital_motion::swap_artifact`], [`paper::orbital_motion::swap_figure_artifact`] |
 //! | `fig:distance`, `text:distance` | [`paper::orbital_motion::distance_figure_artifact`] |
 //! | `text:interpolation` | [`paper::orbital_motion::interpolation_artifact`] |
+//! | `fig01` (a schematic drawn from `equ:passage`, no run) | [`paper::rotation::andoyer_figure::andoyer_figure_artifact`] |
 //! | `tab:meanmotion`, `fig:tidlongi`, `text:tidlongi`, `fig:forlongi`, `text:forlongi`, `tab:forlongi` | [`paper::rotation::rotation_artifacts`] (`rotation::librations`: `mean_motion_table`, `tidal_figure`, `physical_libration_artifacts`) |
 //! | `tab:freqlib`, `tab:longijan`, `tab:latijan`, `tab:longiepi`, `tab:latiepi`, `tab:obli2`, `text:obliquity`, `tab:err`, `tab:wobijan`, `tab:wobiepi` | [`paper::rotation::rotation_artifacts`] (`rotation::tables`: `free_period_table`, `body_term_tables`, `obliquity_table`, `obliquity_slope_artifact`, `error_table`) |
 //! | `tab:lescassini` | [`paper::validations::cassini_states_artifact`] |

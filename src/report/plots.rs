@@ -186,12 +186,15 @@ fn y_extent(series: &Series) -> Vec<f64> {
 /// never lies on the frame.
 const EDGE_CLEARANCE: f64 = 0.04;
 
+/// The x and y ranges of a panel's axes.
+type AxisRanges = ((f64, f64), (f64, f64));
+
 /// Fraction of the y span added above the data per vertical-line label.
 const LABEL_HEADROOM: f64 = 0.07;
 
 /// Axis ranges of a chart panel: x tight on the data, but widened so that vertical lines and
 /// isolated or highlighted markers stand inside the frame; y with a 6 % margin.
-fn chart_ranges(panel: &Panel) -> ((f64, f64), (f64, f64)) {
+fn chart_ranges(panel: &Panel) -> AxisRanges {
     let (mut x0, mut x1) = padded_range(panel.series.iter().flat_map(x_extent), 0.0);
     let span = x1 - x0;
     for series in &panel.series {
@@ -320,7 +323,7 @@ fn build_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     panel: &Panel,
     sizes: Sizes,
-    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ((x0, x1), (y0, y1)): AxisRanges,
 ) -> Result<Chart<'a, DB>, DrawFailure>
 where
     DB::ErrorType: 'static,
@@ -778,7 +781,7 @@ fn plan_panel(
     panel: &Panel,
     sizes: Sizes,
     (w, h): (u32, u32),
-) -> Result<(((f64, f64), (f64, f64)), LegendPlace), DrawFailure> {
+) -> Result<(AxisRanges, LegendPlace), DrawFailure> {
     let mut scratch = String::new();
     let probe = SVGBackend::with_string(&mut scratch, (w.max(1), h.max(1))).into_drawing_area();
     let ranges = match panel.frame {
@@ -796,7 +799,7 @@ fn plan_panel(
 
 /// Ranges of a schematic: the data's box with a 4 % margin, widened along one axis so that one
 /// unit is as long on x as on y.
-fn equal_scale_ranges(panel: &Panel, frame: PixelBox) -> ((f64, f64), (f64, f64)) {
+fn equal_scale_ranges(panel: &Panel, frame: PixelBox) -> AxisRanges {
     let (x0, x1) = padded_range(panel.series.iter().flat_map(|s| s.x.iter().copied()), 0.04);
     let (y0, y1) = padded_range(panel.series.iter().flat_map(|s| s.y.iter().copied()), 0.04);
     let (pw, ph) = (
@@ -1221,6 +1224,74 @@ mod tests {
             render_svg("fig:nan", &figure),
             Err(PlotError::InvalidData { .. })
         ));
+    }
+
+    fn panel_of(series: Vec<Series>) -> Panel {
+        Panel {
+            title: "legend test".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series,
+            frame: PanelFrame::Axes,
+        }
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_are_not_or_below_the_chart() {
+        register_font("fig:legend").unwrap();
+        let sizes = Sizes {
+            scale: 1.0,
+            raster: false,
+        };
+        let x: Vec<f64> = (0..=100).map(|k| k as f64 / 100.0).collect();
+        // A rising line fills the upper right and the lower left: the legend goes upper left.
+        let rising = panel_of(vec![Series::line("rising", x.clone(), x.clone())]);
+        let (_, place) = plan_panel(&rising, sizes, (PANEL_WIDTH_PX, PANEL_HEIGHT_PX)).unwrap();
+        let LegendPlace::Inside((left, top)) = place else {
+            panic!("{place:?}");
+        };
+        assert!(
+            left < PANEL_WIDTH_PX as i32 / 2 && top < PANEL_HEIGHT_PX as i32 / 2,
+            "{place:?}"
+        );
+        // A band over the whole panel leaves no free place: the legend goes below the chart.
+        let full = panel_of(vec![Series::band(
+            "band",
+            x.clone(),
+            vec![0.0; 101],
+            vec![1.0; 101],
+        )]);
+        let (_, place) = plan_panel(&full, sizes, (PANEL_WIDTH_PX, PANEL_HEIGHT_PX)).unwrap();
+        assert!(
+            matches!(place, LegendPlace::Below { strip_height } if strip_height > 0),
+            "{place:?}"
+        );
+    }
+
+    #[test]
+    fn vertical_lines_and_highlighted_markers_stay_off_the_frame() {
+        let mut marker = Series::points("observed", vec![1.0], vec![0.5]);
+        marker.style = SeriesStyle::Highlighted;
+        let line = Series {
+            name: "resonance".into(),
+            x: vec![1.0],
+            y: vec![1.0],
+            style: SeriesStyle::VerticalLine,
+        };
+        let x: Vec<f64> = (0..=10).map(|k| k as f64 / 10.0).collect();
+        let panel = panel_of(vec![Series::line("curve", x.clone(), x), marker, line]);
+        let ((x0, x1), (_, y1)) = chart_ranges(&panel);
+        assert_eq!(x0, 0.0);
+        assert!((x1 - (1.0 + EDGE_CLEARANCE)).abs() < 1e-12, "{x1}");
+        assert!(y1 > 1.06, "room above the data for the line's label: {y1}");
+    }
+
+    #[test]
+    fn a_band_needs_an_upper_edge_per_abscissa() {
+        let mut figure = sine_figure();
+        figure.panels[0].series[0] = Series::band("band", vec![0.0, 1.0], vec![0.0, 0.0], vec![1.0]);
+        let err = render_svg("fig:band", &figure).unwrap_err();
+        assert!(err.to_string().contains("upper band edges"), "{err}");
     }
 
     #[test]
