@@ -62,6 +62,7 @@ pub mod ephemeris;
 pub mod ephemeris_io;
 pub mod error_chain;
 pub mod frames;
+pub mod inversion;
 pub mod naff;
 pub mod notebook;
 pub mod numerics;

@@ -102,6 +102,134 @@ enum Command {
     /// --shard 3/8 --out DIR` computes samples k ≡ 3 (mod 8) into DIR (resuming a killed shard);
     /// `report sweep --merge DIR` checks and joins the shards and writes the statistics.
     Sweep(SweepArgs),
+    /// The inversion of the observed librations (beyond the paper), sharded: `report invert
+    /// --body Epimetheus --shard 3/8 --out DIR` runs the units u ≡ 3 (mod 8) of the body's grid of
+    /// forward runs into DIR (resuming a killed shard); `report invert --merge DIR` checks and
+    /// joins the shards and prints the posteriors of every observation set and prior.
+    Invert(InvertArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct InvertArgs {
+    /// Join the shards in DIR (every unit exactly once), write BODY-inversion.json, print the
+    /// posteriors.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["body", "shard", "out"])]
+    merge: Option<PathBuf>,
+    /// Janus or Epimetheus.
+    #[arg(long, required_unless_present = "merge")]
+    body: Option<String>,
+    /// This process's share, i/n: the units u with u mod n = i.
+    #[arg(long, default_value = "0/1")]
+    shard: String,
+    /// Folder of the shard files.
+    #[arg(long, required_unless_present = "merge")]
+    out: Option<PathBuf>,
+    /// Master seed (the nuisance draws; the nodes are fixed).
+    #[arg(long, default_value_t = janus_epimetheus::inversion::grid::INVERSION_MASTER_SEED)]
+    seed: u64,
+    /// Nuisance draws per node (default: the report's, 3 for Janus, 1 for Epimetheus).
+    #[arg(long)]
+    draws: Option<u64>,
+    /// Nodes per prior range (broad and shape-model; default: the report's, 17 and 9 or 13).
+    #[arg(long, num_args = 2, value_names = ["BROAD", "SHAPE"])]
+    nodes: Option<Vec<usize>>,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Observation file (default: the built-in data/observations.toml).
+    #[arg(long, value_name = "FILE")]
+    observations: Option<PathBuf>,
+}
+
+fn run_invert(options: &Options, args: &InvertArgs) -> Result<ExitCode, String> {
+    use janus_epimetheus::inversion::{grid, sweep};
+    use janus_epimetheus::report::sweep::{Shard, SweepError};
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let params = load_params(options)?;
+    let cache = match &cache_dir(options) {
+        Some(dir) => janus_epimetheus::cache::Cache::in_directory(dir, false),
+        None => janus_epimetheus::cache::Cache::disabled(),
+    };
+    let pipeline = Pipeline::new(params.clone(), options.ephemeris.clone(), cache);
+    if let Some(dir) = &args.merge {
+        let observations = match &args.observations {
+            Some(path) => janus_epimetheus::inversion::observations::Observations::from_toml_file(path),
+            None => janus_epimetheus::inversion::observations::Observations::paper_default(),
+        }
+        .map_err(|e| e.to_string())?;
+        let merged = sweep::merge(dir).map_err(|e| e.to_string())?;
+        let summary = pipeline.orbital_summary().map_err(|e| cause_chain(&e))?;
+        let orbits = janus_epimetheus::paper::validations::OrbitInputs::from_orbital_summary(summary)
+            .map_err(|e| cause_chain(&e))?;
+        for (def, records) in &merged {
+            println!(
+                "{}: {} units merged into {}",
+                def.body.name(),
+                records.len(),
+                sweep::merged_file(dir, def.body).display()
+            );
+            let lines = janus_epimetheus::paper::inversion::posterior_lines(
+                &params,
+                &orbits,
+                &observations,
+                def,
+                records,
+            );
+            for line in lines {
+                println!("  {line}");
+            }
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let body = match args.body.as_deref() {
+        Some("Janus") | Some("janus") => janus_epimetheus::params::Body::Janus,
+        Some("Epimetheus") | Some("epimetheus") => janus_epimetheus::params::Body::Epimetheus,
+        other => return Err(format!("--body {other:?}: expected Janus or Epimetheus")),
+    };
+    let shard: Shard = args.shard.parse().map_err(|e: SweepError| e.to_string())?;
+    let out = args.out.clone().ok_or("--out DIR is required")?;
+    let mut definition = grid::GridDefinition::default_for(&params, body, args.seed);
+    if let Some(m) = args.draws {
+        definition.nuisance_draws = m.max(1);
+    }
+    if let Some(n) = &args.nodes {
+        definition = definition.with_node_counts(&params, n[0], n[1]);
+    }
+    let ctx = pipeline
+        .study_context(
+            body,
+            args.seed,
+            janus_epimetheus::paper::uncertainty_study::Sampling::SplitNormal,
+            definition.plan,
+        )
+        .map_err(|e| cause_chain(&e))?;
+    let (records, computed) = sweep::run_shard(&out, &definition, shard, &|u| {
+        grid::run_unit(&ctx, &definition, u)
+    })
+    .map_err(|e| cause_chain(&e))?;
+    println!(
+        "{} shard {}/{}: {} units on disk ({} computed now) in {}",
+        body.name(),
+        shard.index,
+        shard.count,
+        records.len(),
+        computed,
+        sweep::shard_file(&out, body, shard).display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn load_params(options: &Options) -> Result<janus_epimetheus::params::Parameters, String> {
+    match &options.params {
+        Some(path) => janus_epimetheus::params::Parameters::from_toml_file(path),
+        None => janus_epimetheus::params::Parameters::paper_default(),
+    }
+    .map_err(|e| cause_chain(&e))
 }
 
 #[derive(Debug, clap::Args)]
@@ -337,6 +465,9 @@ fn diff_files(old: &Path, new: &Path) -> Result<ExitCode, String> {
 fn main_with_result(options: Options) -> Result<ExitCode, String> {
     if let Some(Command::Sweep(args)) = &options.command {
         return run_sweep(&options, args);
+    }
+    if let Some(Command::Invert(args)) = &options.command {
+        return run_invert(&options, args);
     }
     if let Some(files) = &options.diff {
         return diff_files(&files[0], &files[1]);

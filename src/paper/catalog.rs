@@ -58,6 +58,8 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("tab:uncert", Discussion, "γ, ψ and the mean obliquity across the tab:observ error bars, by the closed formulas (equ:libfor, equ:libtid, equ:cma)."),
     entry("text:uncertainty_mc", Discussion, "Beyond the paper: the tab:observ bars through the full model, one damped start and 9-year run on the spline of the ephemeris per sample; quantiles with their order-statistic errors."),
     entry("fig:uncertainty_mc", Discussion, "Beyond the paper: the distribution of |γ| of Epimetheus over the full-model samples, and |γ| against (B − A)/C over equ:libfor."),
+    entry("text:inversion", Discussion, "Beyond the paper: (B − A)/C inferred from the observed librations (Tiscareno et al. 2009; Lainey et al. 2023) through the full model, beside equ:libfor and the shape model."),
+    entry("fig:inversion", Discussion, "Beyond the paper: prior, likelihood and posterior of (B − A)/C, over the full-model γ against (B − A)/C and the observed bands."),
     entry("fig:errepime", Discussion, "γ of Epimetheus against (B − A)/C: equ:libfor, our models, and full-model runs."),
     entry("tab:compobserv", Discussion, "Our numerical and central values beside the observations of Tiscareno et al. (2009)."),
     entry("tab:lapla", Appendix, "Node rates of equ:omegi, equ:omegsun and equ:omegsat from the perturbers' inputs."),

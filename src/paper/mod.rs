@@ -9,6 +9,7 @@ pub mod cassini_states;
 pub mod catalog;
 pub mod discussion;
 pub mod full_model_run;
+pub mod inversion;
 pub mod laplace_plane;
 pub mod orbital_motion;
 pub mod orbital_representation;

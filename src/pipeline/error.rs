@@ -70,6 +70,9 @@ pub enum StageError {
         #[source]
         source: StudyError,
     },
+    /// The observation file of the inversion (`data/observations.toml`).
+    #[error("observations of the inversion")]
+    Observations(#[source] Box<crate::inversion::observations::ObservationsError>),
     /// A worker thread of a stage panicked.
     #[error("the {what} thread panicked")]
     Panicked { what: &'static str },

@@ -10,7 +10,8 @@
 //! - [`ephemeris`]: the ephemeris choice and its loaders (built-in, HORIZONS, SPK);
 //! - [`error`]: [`StageError`], which keeps the failing module's error as its source;
 //! - one file per section stage: [`orbital_motion`] (section 2), [`rotation`] (section 3),
-//!   [`analytic_sections`] (3.5, 4, appendices), [`uncertainty_mc`] (beyond the paper);
+//!   [`analytic_sections`] (3.5, 4, appendices), [`uncertainty_mc`] and [`inversion`] (beyond
+//!   the paper);
 //! - [`samples`], [`progress`]: parallel study samples, progress bars.
 //!
 //! One cache layer: each stage's result is one entry of [`crate::cache::Cache`], keyed by the
@@ -20,6 +21,7 @@
 pub mod analytic_sections;
 pub mod ephemeris;
 pub mod error;
+pub mod inversion;
 pub mod orbital_motion;
 pub mod progress;
 pub mod rotation;
@@ -76,6 +78,8 @@ pub struct Pipeline {
     rotation: OnceLock<Memo<SectionResult<RotationSummary>>>,
     uncertainty_samples: OnceLock<Memo<[Vec<SampleRecord>; 2]>>,
     uncertainty_mc: OnceLock<Memo<Vec<Artifact>>>,
+    inversion_grids: OnceLock<Memo<inversion::InversionGrids>>,
+    inversion: OnceLock<Memo<Vec<Artifact>>>,
     validations: OnceLock<Memo<Vec<Artifact>>>,
     discussion: OnceLock<Memo<Vec<Artifact>>>,
     cassini_states: OnceLock<Memo<Vec<Artifact>>>,
@@ -100,6 +104,8 @@ impl Pipeline {
             rotation: OnceLock::new(),
             uncertainty_samples: OnceLock::new(),
             uncertainty_mc: OnceLock::new(),
+            inversion_grids: OnceLock::new(),
+            inversion: OnceLock::new(),
             validations: OnceLock::new(),
             discussion: OnceLock::new(),
             cassini_states: OnceLock::new(),
@@ -234,6 +240,14 @@ impl Pipeline {
         })
     }
 
+    /// The grids of forward runs of the inversion for both bodies (stage `inversion`).
+    pub fn inversion_grids(&self) -> Result<&inversion::InversionGrids, StageError> {
+        let inputs = ("inversion/v1", inversion::definitions(self));
+        self.memoised(StageId::Inversion, &self.inversion_grids, &inputs, || {
+            inversion::compute_grids(self)
+        })
+    }
+
     /// The context the full-model uncertainty study of `body` shares between its samples: the
     /// pipeline's parameters, the spline of its ephemeris and its orbital summary.
     pub fn study_context(
@@ -270,6 +284,12 @@ impl Pipeline {
                     outcome: CacheOutcome::Computed,
                 })
             })?,
+            StageId::Inversion => self.in_process(stage, &self.inversion, || {
+                Ok(Memoised {
+                    value: inversion::artifacts(self)?,
+                    outcome: CacheOutcome::Computed,
+                })
+            })?,
             StageId::CassiniStates => self.memoised(stage, &self.cassini_states, &(), || {
                 analytic_sections::cassini_states()
             })?,
@@ -290,6 +310,7 @@ impl Pipeline {
             StageId::Validations => of(&self.validations),
             StageId::Discussion => of(&self.discussion),
             StageId::UncertaintyMc => of(&self.uncertainty_samples),
+            StageId::Inversion => of(&self.inversion_grids),
             StageId::CassiniStates => of(&self.cassini_states),
             StageId::LaplacePlane => of(&self.laplace_plane),
         }

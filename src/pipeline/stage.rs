@@ -24,6 +24,8 @@ pub enum StageId {
     Discussion,
     /// Beyond the paper: the full-model uncertainty study ([`super::uncertainty_mc`]).
     UncertaintyMc,
+    /// Beyond the paper: (B − A)/C from the observed librations ([`super::inversion`]).
+    Inversion,
     /// Appendix: `fig:cs`.
     CassiniStates,
     /// Appendix: the mean Laplace plane.
@@ -32,12 +34,13 @@ pub enum StageId {
 
 impl StageId {
     /// Every stage, in the paper's order.
-    pub const ALL: [StageId; 7] = [
+    pub const ALL: [StageId; 8] = [
         StageId::OrbitalMotion,
         StageId::Rotation,
         StageId::Validations,
         StageId::Discussion,
         StageId::UncertaintyMc,
+        StageId::Inversion,
         StageId::CassiniStates,
         StageId::LaplacePlane,
     ];
@@ -50,6 +53,7 @@ impl StageId {
             StageId::Validations => "validations",
             StageId::Discussion => "discussion",
             StageId::UncertaintyMc => "uncertainty-mc",
+            StageId::Inversion => "inversion",
             StageId::CassiniStates => "appendix-cassini-states",
             StageId::LaplacePlane => "appendix-laplace-plane",
         }
@@ -66,7 +70,7 @@ impl StageId {
             StageId::OrbitalMotion => Section::OrbitalMotion,
             StageId::Rotation => Section::Rotation,
             StageId::Validations => Section::Validations,
-            StageId::Discussion | StageId::UncertaintyMc => Section::Discussion,
+            StageId::Discussion | StageId::UncertaintyMc | StageId::Inversion => Section::Discussion,
             StageId::CassiniStates | StageId::LaplacePlane => Section::Appendix,
         }
     }
@@ -83,6 +87,7 @@ impl StageId {
             StageId::OrbitalMotion | StageId::CassiniStates => &[],
             StageId::Rotation | StageId::UncertaintyMc | StageId::LaplacePlane => &[StageId::OrbitalMotion],
             StageId::Validations | StageId::Discussion => &[StageId::OrbitalMotion, StageId::Rotation],
+            StageId::Inversion => &[StageId::OrbitalMotion, StageId::UncertaintyMc],
         }
     }
 }

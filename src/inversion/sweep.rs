@@ -1,0 +1,240 @@
+//! The inversion's grid of forward runs, sharded like the uncertainty sweep
+//! ([`crate::report::sweep`], whose [`Shard`] and atomic writes it shares): `report invert
+//! --body B --shard i/n --out DIR` computes the units u ≡ i (mod n) of the body's grid
+//! ([`super::grid`]) into `DIR/B-invert-shard-i-of-n.jsonl`, one record a line, appended as each
+//! run finishes (a killed shard resumes: a truncated last line is dropped and recomputed);
+//! `--merge DIR` checks that every unit is present once and writes `DIR/B-inversion.json` (the
+//! grid's records in unit order), from which the posteriors follow. Each unit is a function of
+//! (seed, body, unit) only, so any split merges to the same bytes.
+
+use super::grid::{GridDefinition, UnitRecord};
+use crate::params::Body;
+use crate::report::sweep::{write_atomically, Shard, SweepError};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The definition file of a body's grid in `dir`.
+pub fn definition_file(dir: &Path, body: Body) -> PathBuf {
+    dir.join(format!("{}-invert.json", body.name()))
+}
+
+/// The shard file of `shard`.
+pub fn shard_file(dir: &Path, body: Body, shard: Shard) -> PathBuf {
+    dir.join(format!(
+        "{}-invert-shard-{}-of-{}.jsonl",
+        body.name(),
+        shard.index,
+        shard.count
+    ))
+}
+
+/// The merged grid written by [`merge`].
+pub fn merged_file(dir: &Path, body: Body) -> PathBuf {
+    dir.join(format!("{}-inversion.json", body.name()))
+}
+
+fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+    move |source| SweepError::Io {
+        file: file.to_path_buf(),
+        source,
+    }
+}
+
+fn json(file: &Path) -> impl FnOnce(serde_json::Error) -> SweepError + '_ {
+    move |source| SweepError::Json {
+        file: file.to_path_buf(),
+        source,
+    }
+}
+
+/// The complete records of a shard file and whether its last line was truncated (dropped).
+pub fn read_units(file: &Path) -> Result<(Vec<UnitRecord>, bool), SweepError> {
+    let text = match std::fs::read_to_string(file) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((vec![], false)),
+        Err(e) => return Err(io(file)(e)),
+    };
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let mut out = vec![];
+    let mut truncated = false;
+    for (k, line) in lines.iter().enumerate() {
+        if !line.ends_with('\n') {
+            truncated = true;
+            continue;
+        }
+        let r = serde_json::from_str(line.trim_end()).map_err(|source| SweepError::BadLine {
+            file: file.to_path_buf(),
+            line: k + 1,
+            source,
+        })?;
+        out.push(r);
+    }
+    Ok((out, truncated))
+}
+
+fn units_text(records: &[UnitRecord]) -> String {
+    let mut text = String::new();
+    for r in records {
+        text.push_str(&serde_json::to_string(r).expect("a unit record serialises"));
+        text.push('\n');
+    }
+    text
+}
+
+fn write_or_check_definition(dir: &Path, definition: &GridDefinition) -> Result<(), SweepError> {
+    let file = definition_file(dir, definition.body);
+    match std::fs::read_to_string(&file) {
+        Ok(text) => {
+            let found: GridDefinition = serde_json::from_str(&text).map_err(json(&file))?;
+            if found != *definition {
+                return Err(SweepError::Inconsistent {
+                    file,
+                    message: "this folder holds another inversion grid (seed, nodes, draws, step or plan differ): use another --out".into(),
+                });
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => write_atomically(
+            &file,
+            &serde_json::to_string_pretty(definition).expect("a definition serialises"),
+        ),
+        Err(e) => Err(io(&file)(e)),
+    }
+}
+
+/// Runs (or resumes) `shard` of the grid `definition` into `dir`, each unit by `unit`, in
+/// parallel. Returns (records now in the shard file, units computed by this call).
+pub fn run_shard(
+    dir: &Path,
+    definition: &GridDefinition,
+    shard: Shard,
+    unit: &(dyn Fn(u64) -> UnitRecord + Sync),
+) -> Result<(Vec<UnitRecord>, usize), SweepError> {
+    write_or_check_definition(dir, definition)?;
+    let file = shard_file(dir, definition.body, shard);
+    let (mut kept, truncated) = read_units(&file)?;
+    let wanted = shard.indices(definition.units());
+    for r in &kept {
+        if r.body != definition.body || r.master_seed != definition.master_seed || !wanted.contains(&r.unit) {
+            return Err(SweepError::Inconsistent {
+                file: file.clone(),
+                message: format!("unit {} does not belong to this shard of this grid", r.unit),
+            });
+        }
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    kept.retain(|r| seen.insert(r.unit));
+    if truncated || kept.len() != seen.len() {
+        write_atomically(&file, &units_text(&kept))?;
+    }
+    let todo: Vec<u64> = wanted.iter().copied().filter(|u| !seen.contains(u)).collect();
+    let appender = Mutex::new(
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&file)
+            .map_err(io(&file))?,
+    );
+    let computed = todo
+        .par_iter()
+        .map(|&u| {
+            let r = unit(u);
+            let mut line = serde_json::to_string(&r).map_err(json(&file))?;
+            line.push('\n');
+            let mut f = appender.lock().map_err(|_| SweepError::Inconsistent {
+                file: file.clone(),
+                message: "a unit thread panicked".into(),
+            })?;
+            f.write_all(line.as_bytes()).map_err(io(&file))?;
+            Ok(r)
+        })
+        .collect::<Result<Vec<UnitRecord>, SweepError>>()?;
+    let count = computed.len();
+    let mut all = kept;
+    all.extend(computed);
+    all.sort_by_key(|r| r.unit);
+    write_atomically(&file, &units_text(&all))?;
+    Ok((all, count))
+}
+
+/// Joins the shard files of every body's grid in `dir` (each unit exactly once) and writes
+/// [`merged_file`]. Returns the definition and the records per body found.
+pub fn merge(dir: &Path) -> Result<Vec<(GridDefinition, Vec<UnitRecord>)>, SweepError> {
+    let mut out = vec![];
+    for body in Body::BOTH {
+        let def_file = definition_file(dir, body);
+        let definition: GridDefinition = match std::fs::read_to_string(&def_file) {
+            Ok(text) => serde_json::from_str(&text).map_err(json(&def_file))?,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(e) => return Err(io(&def_file)(e)),
+        };
+        let prefix = format!("{}-invert-shard-", body.name());
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(io(dir))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".jsonl"))
+            })
+            .collect();
+        files.sort();
+        let mut by_unit: BTreeMap<u64, (UnitRecord, PathBuf)> = BTreeMap::new();
+        for file in files {
+            let (records, truncated) = read_units(&file)?;
+            if truncated {
+                return Err(SweepError::Inconsistent {
+                    file,
+                    message: "ends with a truncated line: rerun its shard to resume it".into(),
+                });
+            }
+            for r in records {
+                if r.body != body || r.master_seed != definition.master_seed || r.unit >= definition.units() {
+                    return Err(SweepError::Inconsistent {
+                        file,
+                        message: format!("unit {} belongs to another grid", r.unit),
+                    });
+                }
+                if let Some((_, first)) = by_unit.get(&r.unit) {
+                    return Err(SweepError::Inconsistent {
+                        file: file.clone(),
+                        message: format!("unit {} is also in {}", r.unit, first.display()),
+                    });
+                }
+                by_unit.insert(r.unit, (r, file.clone()));
+            }
+        }
+        let missing: Vec<String> = (0..definition.units())
+            .filter(|u| !by_unit.contains_key(u))
+            .map(|u| u.to_string())
+            .collect();
+        if !missing.is_empty() {
+            return Err(SweepError::Incomplete {
+                dir: dir.to_path_buf(),
+                message: format!(
+                    "{}: {} of {} units missing: {}",
+                    body.name(),
+                    missing.len(),
+                    definition.units(),
+                    missing.iter().take(20).cloned().collect::<Vec<_>>().join(", ")
+                ),
+            });
+        }
+        let records: Vec<UnitRecord> = by_unit.into_values().map(|(r, _)| r).collect();
+        write_atomically(
+            &merged_file(dir, body),
+            &serde_json::to_string_pretty(&(&definition, &records)).expect("the grid serialises"),
+        )?;
+        out.push((definition, records));
+    }
+    if out.is_empty() {
+        return Err(SweepError::Incomplete {
+            dir: dir.to_path_buf(),
+            message: "no <Body>-invert.json: nothing to merge".into(),
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,549 @@
+//! Beyond the paper: "The moments of inertia from the observed librations", the report's
+//! artifacts of the inversion of [`crate::inversion`] (the paper's conclusion hopes for it).
+//! For each body, observation set (`data/observations.toml`) and prior: the posterior of
+//! (B − A)/C through the full model (`equ:Htotal`), beside the same inversion through the
+//! closed formula `equ:libfor` (posterior with the same prior and data, and the direct inverse
+//! x(γ) = 1/(3 (1 − 2e/γ)) of the observed γ and of γ ± σ), the importance reweighting of the
+//! prior sweep of `text:uncertainty_mc` (shape prior only: it is what the sweep draws) and the
+//! shape-model value of `tab:observ`, with the number of σ separating the inference from it.
+//!
+//! Keys: `text:inversion/<Body>:b_minus_a_over_c_<set>_<prior>/<statistic>` (full model),
+//! `…_linear_<set>_<prior>/…` (closed formula), `…_reweighted_<set>_shape_prior/…`,
+//! `…_closed_form_<set>/…`, `…_shape/value`; all beyond the paper.
+
+use crate::inversion::forward::{linear_b_minus_a_over_c, linear_gamma_deg};
+use crate::inversion::grid::{curves_of, GridDefinition, UnitRecord};
+use crate::inversion::likelihood::{
+    gaussian_likelihood, posterior, reweighted_sweep, GammaCurves, NoPosterior, Posterior, Prior, Summary,
+};
+use crate::inversion::observations::Observations;
+use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
+use crate::paper::uncertainty_study::{SampleOutcome, SampleRecord};
+use crate::paper::validations::OrbitInputs;
+use crate::params::{Body, Parameters};
+use crate::units::Unit;
+
+/// The label and title of the stage's artifacts.
+pub const INVERSION_LABELS: [(&str, &str); 2] = [
+    (
+        "text:inversion",
+        "The moments of inertia from the observed librations (beyond the paper)",
+    ),
+    (
+        "fig:inversion",
+        "The moments of inertia from the observed librations: prior, likelihood, posterior",
+    ),
+];
+
+/// One inversion: body × observation set × prior.
+#[derive(Debug, Clone)]
+pub struct Inversion {
+    pub body: Body,
+    pub set: String,
+    pub prior: Prior,
+    pub observed_deg: f64,
+    pub sigma_deg: f64,
+    pub full: Result<(Posterior, Summary), NoPosterior>,
+    /// Forward runs the full-model posterior rests on (Kish).
+    pub effective_runs: f64,
+    pub linear: Result<(Posterior, Summary), NoPosterior>,
+    /// The sweep reweighted (shape prior only): its summary and effective sample size.
+    pub reweighted: Option<(Option<Summary>, f64)>,
+}
+
+/// Every inversion of the observation file on the grids (Janus, Epimetheus) and the sweeps.
+pub fn invert_all(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    grids: &[(GridDefinition, Vec<UnitRecord>); 2],
+    sweeps: &[Vec<SampleRecord>; 2],
+) -> Vec<Inversion> {
+    let mut out = vec![];
+    for b in 0..2 {
+        out.extend(invert_body(
+            params,
+            orbits,
+            observations,
+            &grids[b].0,
+            &grids[b].1,
+            Some(&sweeps[b]),
+        ));
+    }
+    out
+}
+
+/// The inversions of one body's grid (and of its prior sweep, when given).
+pub fn invert_body(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    definition: &GridDefinition,
+    records: &[UnitRecord],
+    sweep: Option<&[SampleRecord]>,
+) -> Vec<Inversion> {
+    let mut out = vec![];
+    {
+        let body = definition.body;
+        let curves = curves_of(definition, records);
+        let shape = params.observed(body).b_minus_a_over_c;
+        let e = orbits.body(body).eccentricity;
+        let samples: Vec<(f64, Option<f64>)> = sweep
+            .unwrap_or(&[])
+            .iter()
+            .map(|r| {
+                let g = match &r.outcome {
+                    SampleOutcome::Done(o) => Some(o.abs_gamma_deg),
+                    SampleOutcome::Failed { .. } => None,
+                };
+                (r.inputs.b_minus_a_over_c, g)
+            })
+            .collect();
+        for set in observations.sets() {
+            let Some(obs) = observations.of(&set, body) else {
+                continue;
+            };
+            let (g, s) = (obs.gamma_deg, obs.sigma_deg);
+            for prior in Prior::BOTH {
+                let full = posterior(prior, &shape, |x| curves.likelihood(g, s, x)).map(|p| {
+                    let sm = p.summary();
+                    (p, sm)
+                });
+                let effective_runs = full.as_ref().map_or(0.0, |(p, _)| curves.effective_runs(p, g, s));
+                let linear = posterior(prior, &shape, |x| {
+                    gaussian_likelihood(g, s, linear_gamma_deg(e, x))
+                })
+                .map(|p| {
+                    let sm = p.summary();
+                    (p, sm)
+                });
+                let reweighted =
+                    (prior == Prior::ShapeModel && sweep.is_some()).then(|| reweighted_sweep(&samples, g, s));
+                out.push(Inversion {
+                    body,
+                    set: set.clone(),
+                    prior,
+                    observed_deg: g,
+                    sigma_deg: s,
+                    full,
+                    effective_runs,
+                    linear,
+                    reweighted,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// One line per inversion of one body's grid (for `report invert --merge`).
+pub fn posterior_lines(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    definition: &GridDefinition,
+    records: &[UnitRecord],
+) -> Vec<String> {
+    let shape = params.observed(definition.body).b_minus_a_over_c.value;
+    invert_body(params, orbits, observations, definition, records, None)
+        .iter()
+        .map(|inv| {
+            let full = match &inv.full {
+                Ok((_, sm)) => format!(
+                    "full model {} (runs {:.1}, {:+.2}σ from the shape value {shape:.3})",
+                    interval(sm),
+                    inv.effective_runs,
+                    sm.sigmas_from(shape) * (sm.median - shape).signum()
+                ),
+                Err(e) => format!("full model: {e}"),
+            };
+            let linear = match &inv.linear {
+                Ok((_, sm)) => format!("equ:libfor {}", interval(sm)),
+                Err(e) => format!("equ:libfor: {e}"),
+            };
+            format!("{} {}: {full}; {linear}", inv.set, inv.prior.slug())
+        })
+        .collect()
+}
+
+fn push_summary(art: &mut Artifact, quantity: &str, sm: &Summary) {
+    for (stat, v) in [
+        ("median", sm.median),
+        ("q16", sm.q16),
+        ("q84", sm.q84),
+        ("q2.5", sm.q2_5),
+        ("q97.5", sm.q97_5),
+    ] {
+        art.push(RegeneratedValue::new(format!("{quantity}/{stat}"), v, Unit::One));
+    }
+}
+
+fn interval(sm: &Summary) -> String {
+    format!(
+        "{:.4} [{:.4}, {:.4}] [{:.4}, {:.4}]",
+        sm.median, sm.q16, sm.q84, sm.q2_5, sm.q97_5
+    )
+}
+
+/// The artifacts: `text:inversion` (values, table, notes) and `fig:inversion`.
+pub fn inversion_artifacts(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    grids: &[(GridDefinition, Vec<UnitRecord>); 2],
+    sweeps: &[Vec<SampleRecord>; 2],
+) -> Vec<Artifact> {
+    let inversions = invert_all(params, orbits, observations, grids, sweeps);
+    let mut art = Artifact::new(INVERSION_LABELS[0].0, INVERSION_LABELS[0].1, Section::Discussion);
+    art.beyond_paper("text:inversion/");
+    let mut rows = vec![];
+    for body in Body::BOTH {
+        let name = body.name();
+        let shape = params.observed(body).b_minus_a_over_c;
+        let e = orbits.body(body).eccentricity;
+        art.push(RegeneratedValue::new(
+            format!("text:inversion/{name}:b_minus_a_over_c_shape/value"),
+            shape.value,
+            Unit::One,
+        ));
+        for set in observations.sets() {
+            let Some(obs) = observations.of(&set, body) else {
+                continue;
+            };
+            let q = format!("text:inversion/{name}:b_minus_a_over_c_closed_form_{set}");
+            for (stat, g) in [
+                ("value", obs.gamma_deg),
+                ("at_gamma_minus_sigma", obs.gamma_deg - obs.sigma_deg),
+                ("at_gamma_plus_sigma", obs.gamma_deg + obs.sigma_deg),
+            ] {
+                match linear_b_minus_a_over_c(e, g) {
+                    Some(x) => {
+                        art.push(RegeneratedValue::new(format!("{q}/{stat}"), x, Unit::One));
+                    }
+                    None => {
+                        art.owe(
+                            format!("{q}/{stat}"),
+                            format!("γ = {g:.2}° ≥ 0 has no preimage below the 1:1 resonance in equ:libfor"),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    for inv in &inversions {
+        let name = inv.body.name();
+        let shape = params.observed(inv.body).b_minus_a_over_c.value;
+        let q = format!(
+            "text:inversion/{name}:b_minus_a_over_c_{}_{}",
+            inv.set,
+            inv.prior.slug()
+        );
+        let ql = format!(
+            "text:inversion/{name}:b_minus_a_over_c_linear_{}_{}",
+            inv.set,
+            inv.prior.slug()
+        );
+        let mut row = vec![format!(
+            "{name} {} ({:.2}° ± {:.2}°) {}",
+            inv.set,
+            inv.observed_deg,
+            inv.sigma_deg,
+            inv.prior.slug().replace('_', " ")
+        )];
+        match &inv.full {
+            Ok((_, sm)) => {
+                push_summary(&mut art, &q, sm);
+                art.push(RegeneratedValue::new(
+                    format!("{q}/ess_runs"),
+                    inv.effective_runs,
+                    Unit::One,
+                ));
+                art.push(RegeneratedValue::new(
+                    format!("{q}/sigmas_from_shape"),
+                    sm.sigmas_from(shape),
+                    Unit::One,
+                ));
+                row.push(interval(sm));
+                row.push(format!("{:.1}", inv.effective_runs));
+                row.push(format!("{:.2}", sm.sigmas_from(shape)));
+            }
+            Err(e) => {
+                art.owe(format!("{q}/"), e.to_string());
+                row.extend(["-".into(), "-".into(), "-".into()]);
+            }
+        }
+        match &inv.linear {
+            Ok((_, sm)) => {
+                push_summary(&mut art, &ql, sm);
+                art.push(RegeneratedValue::new(
+                    format!("{ql}/sigmas_from_shape"),
+                    sm.sigmas_from(shape),
+                    Unit::One,
+                ));
+                row.push(interval(sm));
+                row.push(format!("{:.2}", sm.sigmas_from(shape)));
+            }
+            Err(e) => {
+                art.owe(format!("{ql}/"), e.to_string());
+                row.extend(["-".into(), "-".into()]);
+            }
+        }
+        match &inv.reweighted {
+            Some((Some(sm), ess)) => {
+                let qr = format!(
+                    "text:inversion/{name}:b_minus_a_over_c_reweighted_{}_shape_prior",
+                    inv.set
+                );
+                push_summary(&mut art, &qr, sm);
+                art.push(RegeneratedValue::new(format!("{qr}/ess"), *ess, Unit::One));
+                row.push(format!(
+                    "{:.4} [{:.4}, {:.4}], ESS {:.1}",
+                    sm.median, sm.q16, sm.q84, ess
+                ));
+            }
+            Some((None, _)) => row.push("no sample carries weight".into()),
+            None => row.push("-".into()),
+        }
+        row.push(format!("{shape:.3}"));
+        rows.push(row);
+    }
+    art.table = Some(TableRows {
+        header: [
+            "body, observation set (γ ± 1σ), prior",
+            "full model: median [68 %] [95 %]",
+            "full model: runs carrying the posterior (Kish)",
+            "full model: σ from the shape value",
+            "equ:libfor: median [68 %] [95 %]",
+            "equ:libfor: σ from the shape value",
+            "prior sweep reweighted: median [68 %], ESS",
+            "shape model (tab:observ)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    });
+    notes(&mut art, params, orbits, grids, &inversions);
+    vec![art, figure(params, orbits, observations, grids, &inversions)]
+}
+
+fn notes(
+    art: &mut Artifact,
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    grids: &[(GridDefinition, Vec<UnitRecord>); 2],
+    inversions: &[Inversion],
+) {
+    let (d0, _) = &grids[0];
+    art.note(format!(
+        "Beyond the paper, whose conclusion hopes for it: (B − A)/C inferred from the observed γ \
+         (data/observations.toml) through the full model. One grid of forward runs per body (seed {}, {} nodes for Janus \
+         with {} draws of its (C − A)/C from the semi-axes through equ:cma, {} nodes for Epimetheus, which draws nothing \
+         else), each run the damped start and 1997.5–2006.5 run of text:uncertainty_mc at an ABM step of {:.0} min for \
+         Janus and {:.0} min for Epimetheus (the longest steps that keep |γ| within 1e-4 of the 15-min value; at longer \
+         steps the damped pass fails: tests/inversion_step.rs prints the table), 1/|γ| linear in 1/((B − A)/C) between \
+         nodes for each draw (exact for equ:libfor), the likelihood (Gaussian in the signed γ, model γ = −|γ| below the 1:1 \
+         resonance) averaged over the draws and integrated against each prior on 8001 points. A failed run (diverged, \
+         left synchronism) has likelihood 0: the observed body librates. Priors: the tab:observ bar as the sweep draws \
+         it (split normal, truncated at 3σ), or uniform on [0.01, 1/3). Beside it, the same posterior with equ:libfor as \
+         the forward model (e of section 2) and the direct inverse 1/(3 (1 − 2e/γ)); the 128-sample prior sweep \
+         reweighted by the likelihood is an independent check (other runs, the 15-min step) of the shape-prior \
+         posterior, with its effective sample size.",
+        d0.master_seed,
+        d0.nodes.len(),
+        d0.nuisance_draws,
+        grids[1].0.nodes.len(),
+        d0.step.step_days() * 1440.0,
+        grids[1].0.step.step_days() * 1440.0
+    ));
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let failed: Vec<String> = grids[b]
+            .1
+            .iter()
+            .filter(|r| r.outcome.abs_gamma_deg().is_none())
+            .map(|r| format!("{:.4}", r.b_minus_a_over_c))
+            .collect();
+        art.note(format!(
+            "{}: {} of {} forward runs failed (likelihood 0){}",
+            body.name(),
+            failed.len(),
+            grids[b].1.len(),
+            if failed.is_empty() {
+                ".".to_string()
+            } else {
+                let mut f = failed.clone();
+                f.dedup();
+                format!(", at (B − A)/C = {}.", f.join(", "))
+            }
+        ));
+    }
+    // Janus: what the data constrain and what they do not.
+    let curves = curves_of(&grids[0].0, &grids[0].1);
+    let janus: Vec<&Inversion> = inversions.iter().filter(|i| i.body == Body::Janus).collect();
+    for inv in janus.iter().filter(|i| i.prior == Prior::BroadUniform) {
+        if let Ok((_, sm)) = &inv.full {
+            let spread = nuisance_spread(&curves, sm.median);
+            let width = (sm.q84 - sm.q16)
+                / (Prior::BroadUniform
+                    .support(&params.observed(Body::Janus).b_minus_a_over_c)
+                    .1
+                    - 0.01);
+            art.note(format!(
+                "Janus, {} (σ = {}°), uniform prior: the 68 % interval spans {:.0} % of the prior's range; at the median, \
+                 the draws of (C − A)/C ({} draws, {:.4}–{:.4}) move |γ| by {:.4}°, {:.1} % of σ: the libration constrains \
+                 (B − A)/C and not (C − A)/C, which enters γ only through the orbit-spin coupling.",
+                inv.set,
+                inv.sigma_deg,
+                100.0 * width,
+                grids[0].0.nuisance_draws,
+                grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::INFINITY, f64::min),
+                grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::NEG_INFINITY, f64::max),
+                spread,
+                100.0 * spread / inv.sigma_deg
+            ));
+        }
+    }
+    let _ = orbits;
+}
+
+/// max − min over the draws of |γ| at `x`.
+fn nuisance_spread(curves: &GammaCurves, x: f64) -> f64 {
+    let g: Vec<f64> = (0..curves.abs_gamma_deg.len())
+        .filter_map(|m| curves.abs_gamma_at(m, x))
+        .collect();
+    g.iter().copied().fold(f64::NEG_INFINITY, f64::max) - g.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+fn thinned(p: &Posterior, values: &[f64], every: usize) -> (Vec<f64>, Vec<f64>) {
+    p.x.iter()
+        .zip(values)
+        .step_by(every)
+        .map(|(a, b)| (*a, *b))
+        .unzip()
+}
+
+fn figure(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    grids: &[(GridDefinition, Vec<UnitRecord>); 2],
+    inversions: &[Inversion],
+) -> Artifact {
+    let mut fig = Artifact::new(INVERSION_LABELS[1].0, INVERSION_LABELS[1].1, Section::Discussion);
+    let mut panels = vec![];
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        let name = body.name();
+        let mut dens = vec![];
+        for inv in inversions.iter().filter(|i| i.body == body) {
+            if let Ok((p, _)) = &inv.full {
+                let (x, y) = thinned(p, &p.density, 20);
+                dens.push(Series {
+                    name: format!("posterior, {} {}", inv.set, inv.prior.slug().replace('_', " ")),
+                    x,
+                    y,
+                    points: false,
+                });
+                if inv.prior == Prior::ShapeModel && inv.set == observations.sets()[0] {
+                    let (x, y) = thinned(p, &p.prior, 20);
+                    dens.push(Series {
+                        name: "shape-model prior (tab:observ)".into(),
+                        x,
+                        y,
+                        points: false,
+                    });
+                }
+                if inv.prior == Prior::BroadUniform {
+                    let peak = p.density.iter().copied().fold(0.0, f64::max);
+                    let lmax = p.likelihood.iter().copied().fold(0.0, f64::max);
+                    if lmax > 0.0 {
+                        let scaled: Vec<f64> = p.likelihood.iter().map(|l| l / lmax * peak).collect();
+                        let (x, y) = thinned(p, &scaled, 20);
+                        dens.push(Series {
+                            name: format!("likelihood, {} (scaled to the posterior's peak)", inv.set),
+                            x,
+                            y,
+                            points: false,
+                        });
+                    }
+                }
+            }
+        }
+        panels.push(Panel {
+            title: format!("{name}: prior, likelihood and posterior of (B − A)/C"),
+            x_label: "(B − A)/C".into(),
+            y_label: "density".into(),
+            series: dens,
+        });
+        let curves = curves_of(&grids[b].0, &grids[b].1);
+        let e = orbits.body(body).eccentricity;
+        let mut series = vec![];
+        for m in 0..curves.abs_gamma_deg.len() {
+            let (x, y): (Vec<f64>, Vec<f64>) = curves
+                .nodes
+                .iter()
+                .zip(&curves.abs_gamma_deg[m])
+                .filter_map(|(x, g)| g.map(|g| (*x, -g)))
+                .filter(|(x, _)| *x < 1.0 / 3.0)
+                .unzip();
+            series.push(Series {
+                name: if m == 0 {
+                    "full model γ (grid runs)".into()
+                } else {
+                    format!("full model γ, nuisance draw {m}")
+                },
+                x,
+                y,
+                points: true,
+            });
+        }
+        let ymin = series
+            .iter()
+            .flat_map(|s| s.y.iter().copied())
+            .fold(0.0, f64::min);
+        let (lx, ly): (Vec<f64>, Vec<f64>) = (0..200)
+            .map(|i| 0.01 + (1.0 / 3.0 - 0.012) * i as f64 / 199.0)
+            .map(|x| (x, linear_gamma_deg(e, x)))
+            .filter(|(_, g)| *g >= 1.5 * ymin)
+            .unzip();
+        series.push(Series {
+            name: "equ:libfor".into(),
+            x: lx,
+            y: ly,
+            points: false,
+        });
+        for set in observations.sets() {
+            if let Some(obs) = observations.of(&set, body) {
+                for (label, level) in [
+                    ("−1σ", obs.gamma_deg - obs.sigma_deg),
+                    ("+1σ", obs.gamma_deg + obs.sigma_deg),
+                ] {
+                    series.push(Series {
+                        name: format!("observed γ {label}, {set}"),
+                        x: vec![0.01, 1.0 / 3.0],
+                        y: vec![level, level],
+                        points: false,
+                    });
+                }
+            }
+        }
+        let shape = params.observed(body).b_minus_a_over_c.value;
+        series.push(Series {
+            name: "shape-model (B − A)/C".into(),
+            x: vec![shape, shape],
+            y: vec![1.5 * ymin, 0.0],
+            points: false,
+        });
+        panels.push(Panel {
+            title: format!("{name}: γ against (B − A)/C, with the observed bands"),
+            x_label: "(B − A)/C".into(),
+            y_label: "γ (deg)".into(),
+            series,
+        });
+    }
+    fig.figure = Some(Figure { panels, columns: 2 });
+    fig.note(
+        "Left: the posteriors of text:inversion (both observation sets, both priors), the shape-model prior and the \
+         likelihood under the uniform prior (scaled). Right: the signed γ of the grid's full-model runs (one series per \
+         nuisance draw of Janus), equ:libfor, the observed ±1σ bands and the shape-model value.",
+    );
+    fig
+}
