@@ -323,7 +323,7 @@ pub fn reweighted_sweep(
     let ess = kish(&w.iter().map(|p| p.1).collect::<Vec<_>>());
     w.sort_by(|a, b| a.0.total_cmp(&b.0));
     let total: f64 = w.iter().map(|p| p.1).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return (None, ess);
     }
     // Weighted quantile: the x where the cumulative weight (mid-point rule) reaches p.

@@ -60,14 +60,14 @@ pub fn invert_all(
     sweeps: &[Vec<SampleRecord>; 2],
 ) -> Vec<Inversion> {
     let mut out = vec![];
-    for b in 0..2 {
+    for ((definition, records), sweep) in grids.iter().zip(sweeps) {
         out.extend(invert_body(
             params,
             orbits,
             observations,
-            &grids[b].0,
-            &grids[b].1,
-            Some(&sweeps[b]),
+            definition,
+            records,
+            Some(sweep),
         ));
     }
     out
@@ -322,14 +322,13 @@ pub fn inversion_artifacts(
         .to_vec(),
         rows,
     });
-    notes(&mut art, params, orbits, grids, &inversions);
+    notes(&mut art, params, grids, &inversions);
     vec![art, figure(params, orbits, observations, grids, &inversions)]
 }
 
 fn notes(
     art: &mut Artifact,
     params: &Parameters,
-    orbits: &OrbitInputs,
     grids: &[(GridDefinition, Vec<UnitRecord>); 2],
     inversions: &[Inversion],
 ) {
@@ -402,7 +401,6 @@ fn notes(
             ));
         }
     }
-    let _ = orbits;
 }
 
 /// max − min over the draws of |γ| at `x`.
