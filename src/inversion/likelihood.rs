@@ -304,6 +304,18 @@ impl Summary {
     }
 }
 
+/// The separation of the median from the shape model's value in units of the quadrature sum of
+/// the posterior's half-width and the shape model's own bar, each on the side facing the other:
+/// how many σ apart the two determinations are when both errors count.
+pub fn sigmas_between(sm: &Summary, shape: &Uncertain) -> f64 {
+    let (post, bar) = if shape.value < sm.median {
+        (sm.median - sm.q16, shape.plus)
+    } else {
+        (sm.q84 - sm.median, shape.minus)
+    };
+    (sm.median - shape.value).abs() / (post * post + bar * bar).sqrt()
+}
+
 /// The prior sweep reweighted by the likelihood: the weighted quantiles and Kish's effective
 /// sample size. `samples` are ((B − A)/C, |γ| or `None` for a failed sample).
 pub fn reweighted_sweep(

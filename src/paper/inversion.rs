@@ -14,7 +14,8 @@
 use crate::inversion::forward::{linear_b_minus_a_over_c, linear_gamma_deg};
 use crate::inversion::grid::{curves_of, GridDefinition, UnitRecord};
 use crate::inversion::likelihood::{
-    gaussian_likelihood, posterior, reweighted_sweep, GammaCurves, NoPosterior, Posterior, Prior, Summary,
+    gaussian_likelihood, posterior, reweighted_sweep, sigmas_between, GammaCurves, NoPosterior, Posterior,
+    Prior, Summary,
 };
 use crate::inversion::observations::Observations;
 use crate::paper::artifact::{Artifact, Figure, Panel, RegeneratedValue, Section, Series, TableRows};
@@ -232,7 +233,8 @@ pub fn inversion_artifacts(
     }
     for inv in &inversions {
         let name = inv.body.name();
-        let shape = params.observed(inv.body).b_minus_a_over_c.value;
+        let bar = params.observed(inv.body).b_minus_a_over_c;
+        let shape = bar.value;
         let q = format!(
             "text:inversion/{name}:b_minus_a_over_c_{}_{}",
             inv.set,
@@ -264,8 +266,17 @@ pub fn inversion_artifacts(
                     Unit::One,
                 ));
                 row.push(interval(sm));
+                art.push(RegeneratedValue::new(
+                    format!("{q}/sigmas_from_shape_with_its_bar"),
+                    sigmas_between(sm, &bar),
+                    Unit::One,
+                ));
                 row.push(format!("{:.1}", inv.effective_runs));
-                row.push(format!("{:.2}", sm.sigmas_from(shape)));
+                row.push(format!(
+                    "{:.2} ({:.2})",
+                    sm.sigmas_from(shape),
+                    sigmas_between(sm, &bar)
+                ));
             }
             Err(e) => {
                 art.owe(format!("{q}/"), e.to_string());
@@ -280,8 +291,17 @@ pub fn inversion_artifacts(
                     sm.sigmas_from(shape),
                     Unit::One,
                 ));
+                art.push(RegeneratedValue::new(
+                    format!("{ql}/sigmas_from_shape_with_its_bar"),
+                    sigmas_between(sm, &bar),
+                    Unit::One,
+                ));
                 row.push(interval(sm));
-                row.push(format!("{:.2}", sm.sigmas_from(shape)));
+                row.push(format!(
+                    "{:.2} ({:.2})",
+                    sm.sigmas_from(shape),
+                    sigmas_between(sm, &bar)
+                ));
             }
             Err(e) => {
                 art.owe(format!("{ql}/"), e.to_string());
@@ -312,9 +332,9 @@ pub fn inversion_artifacts(
             "body, observation set (γ ± 1σ), prior",
             "full model: median [68 %] [95 %]",
             "full model: runs carrying the posterior (Kish)",
-            "full model: σ from the shape value",
+            "full model: σ from the shape value (with the shape bar in quadrature)",
             "equ:libfor: median [68 %] [95 %]",
-            "equ:libfor: σ from the shape value",
+            "equ:libfor: σ from the shape value (with the shape bar in quadrature)",
             "prior sweep reweighted: median [68 %], ESS",
             "shape model (tab:observ)",
         ]
@@ -375,6 +395,13 @@ fn notes(
             }
         ));
     }
+    art.note(
+        "σ from the shape value: |median − shape value| over the posterior's half-width on the side of the shape value \
+         (the data's σ, the prior's included); in brackets, with the shape model's own bar of tab:observ added in \
+         quadrature (the two determinations compared as independent). The shape value is that of a homogeneous body \
+         (tab:observ, Tiscareno et al. 2009): a (B − A)/C below it is a body whose mass is less spread along its long \
+         axis than its shape says, e.g. denser towards the centre; the numbers go no further than the separation.",
+    );
     // Janus: what the data constrain and what they do not.
     let curves = curves_of(&grids[0].0, &grids[0].1);
     let janus: Vec<&Inversion> = inversions.iter().filter(|i| i.body == Body::Janus).collect();
@@ -388,8 +415,8 @@ fn notes(
                     - 0.01);
             art.note(format!(
                 "Janus, {} (σ = {}°), uniform prior: the 68 % interval spans {:.0} % of the prior's range; at the median, \
-                 the draws of (C − A)/C ({} draws, {:.4}–{:.4}) move |γ| by {:.4}°, {:.1} % of σ: the libration constrains \
-                 (B − A)/C and not (C − A)/C, which enters γ only through the orbit-spin coupling.",
+                 the draws of (C − A)/C ({} draws, {:.4}–{:.4}) move |γ| by {:.1e}°, {:.1e} of σ: the libration \
+                 constrains (B − A)/C and says nothing of (C − A)/C.",
                 inv.set,
                 inv.sigma_deg,
                 100.0 * width,
@@ -397,7 +424,7 @@ fn notes(
                 grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::INFINITY, f64::min),
                 grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::NEG_INFINITY, f64::max),
                 spread,
-                100.0 * spread / inv.sigma_deg
+                spread / inv.sigma_deg
             ));
         }
     }
