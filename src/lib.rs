@@ -20,7 +20,7 @@
 //! Imports only point down this chain, or stay inside one layer (`ARCHITECTURE.md` states the
 //! invariants; `tests/architecture.rs` checks them):
 //!
-//! bin → polars_frames → notebook → report → {pipeline, comparison} → paper → rotation → ephemeris_io → ephemeris → {naff, analytic, elements, frames} → {params, units, numerics, cache, error_chain, atomic_file}
+//! bin → polars_frames → notebook → report → {pipeline, comparison} → {paper, inversion} → rotation → ephemeris_io → ephemeris → {naff, analytic, elements, frames} → {params, units, numerics, cache, error_chain, atomic_file}
 //!
 //! | layer | what it holds |
 //! |---|---|
@@ -63,6 +63,7 @@ pub mod ephemeris;
 pub mod ephemeris_io;
 pub mod error_chain;
 pub mod frames;
+pub mod inversion;
 pub mod naff;
 pub mod notebook;
 pub mod numerics;

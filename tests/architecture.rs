@@ -26,7 +26,7 @@ const LAYERS: &[&[&str]] = &[
     &["notebook"],
     &["report"],
     &["pipeline", "comparison"],
-    &["paper"],
+    &["paper", "inversion"],
     &["rotation"],
     &["ephemeris_io"],
     &["ephemeris"],
@@ -52,6 +52,7 @@ const PAPER_SECTIONS: &[&str] = &[
     "laplace_plane",
     "cassini_states",
     "uncertainty_study",
+    "inversion",
 ];
 
 /// The modules of `paper/` that every section shares (no section imported by them).

@@ -10,6 +10,7 @@ pub mod catalog;
 pub mod discussion;
 pub mod full_model_run;
 pub mod inputs;
+pub mod inversion;
 pub mod laplace_plane;
 pub mod orbital_motion;
 pub mod orbital_representation;

@@ -26,6 +26,8 @@ pub enum StageId {
     Discussion,
     /// Beyond the paper: the full-model uncertainty study ([`super::uncertainty_mc`]).
     UncertaintyMc,
+    /// Beyond the paper: (B − A)/C from the observed librations ([`super::inversion`]).
+    Inversion,
     /// Appendix: `fig:cs`.
     CassiniStates,
     /// Appendix: the mean Laplace plane.
@@ -34,13 +36,14 @@ pub enum StageId {
 
 impl StageId {
     /// Every stage, in the paper's order.
-    pub const ALL: [StageId; 8] = [
+    pub const ALL: [StageId; 9] = [
         StageId::Inputs,
         StageId::OrbitalMotion,
         StageId::Rotation,
         StageId::Validations,
         StageId::Discussion,
         StageId::UncertaintyMc,
+        StageId::Inversion,
         StageId::CassiniStates,
         StageId::LaplacePlane,
     ];
@@ -54,6 +57,7 @@ impl StageId {
             StageId::Validations => "validations",
             StageId::Discussion => "discussion",
             StageId::UncertaintyMc => "uncertainty-mc",
+            StageId::Inversion => "inversion",
             StageId::CassiniStates => "appendix-cassini-states",
             StageId::LaplacePlane => "appendix-laplace-plane",
         }
@@ -72,7 +76,7 @@ impl StageId {
             StageId::Rotation => Section::Rotation,
             StageId::Validations => Section::Validations,
             StageId::Discussion => Section::Discussion,
-            StageId::UncertaintyMc => Section::BeyondPaper,
+            StageId::UncertaintyMc | StageId::Inversion => Section::BeyondPaper,
             StageId::CassiniStates | StageId::LaplacePlane => Section::Appendix,
         }
     }
@@ -89,6 +93,7 @@ impl StageId {
             StageId::Inputs | StageId::OrbitalMotion | StageId::CassiniStates => &[],
             StageId::Rotation | StageId::UncertaintyMc | StageId::LaplacePlane => &[StageId::OrbitalMotion],
             StageId::Validations | StageId::Discussion => &[StageId::OrbitalMotion, StageId::Rotation],
+            StageId::Inversion => &[StageId::OrbitalMotion, StageId::UncertaintyMc],
         }
     }
 
@@ -101,6 +106,7 @@ impl StageId {
             StageId::Validations => "the analytical validations of section 3.5",
             StageId::Discussion => "the discussion of section 4",
             StageId::UncertaintyMc => "the full-model uncertainty sweep",
+            StageId::Inversion => "the inversion of the observed librations",
             StageId::CassiniStates => "the Cassini states of appendix B",
             StageId::LaplacePlane => "the mean Laplace plane of appendix A",
         }

@@ -12,6 +12,7 @@
 //!   [`check`] behind `report --check`.
 
 pub mod errata;
+pub mod invert_sweep;
 pub mod latex;
 pub mod output;
 pub mod paper_tables;

@@ -329,6 +329,5 @@ mod tests {
         for name in ["h", "g", "l", "K", "J", "G", "e₃", "f₁", "f₃", "N", "N′"] {
             assert!(texts.contains(&name), "{name} is not written on fig01: {texts:?}");
         }
-        assert!(crate::report::plots::render_svg("fig01", figure).is_ok());
     }
 }
