@@ -7,6 +7,11 @@
 //! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states, columns
 //!   t_tdb_days_from_j2000, body, x, y, z (km), vx, vy, vz (km/s), Saturn-centred in Saturn's
 //!   equatorial frame (see `janus_epimetheus::ephemeris::export`);
+//! * `--export-spk FILE.bsp [--spk-step 2h] [--from 1950] [--to 2050] [--spk-big-endian]`: the
+//!   same states as an SPK kernel (type 13, Janus 610 and Epimetheus 611 relative to Saturn 699,
+//!   J2000 frame) that SPICE, `spiceypy` or `anise` read; the interpolation error of the step is
+//!   measured against the integration at the halfway epochs, printed and written in the comments
+//!   (see `janus_epimetheus::ephemeris::export::spk_export_from_half_steps`);
 //! * `--initial-state`: the fitted initial state, GM values and J2/J4/J6 as JSON on stdout.
 //!
 //! Without `--fit`, the state comes from the fit file given by `--fit-file` if it exists,
@@ -15,13 +20,15 @@
 use clap::Parser;
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
 use janus_epimetheus::ephemeris::export::{
-    parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport,
+    builtin_spk_export, parse_duration_days, parse_year_days, spk_comments, write_states_csv, ExportSpan,
+    InitialStateReport, SPK_DEFAULT_STEP,
 };
 use janus_epimetheus::ephemeris::fit::{
     fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements,
 };
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
+use janus_epimetheus::ephemeris_io::daf::{write_spk_type13, ByteOrder};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;
@@ -64,6 +71,15 @@ struct Args {
     /// Last epoch of --export, decimal year.
     #[arg(long, default_value = "2050")]
     to: String,
+    /// Write the states as an SPK kernel (type 13, little-endian unless --spk-big-endian).
+    #[arg(long, value_name = "FILE.bsp")]
+    export_spk: Option<PathBuf>,
+    /// Step between the states of --export-spk; its interpolation error is measured and printed.
+    #[arg(long, default_value = SPK_DEFAULT_STEP)]
+    spk_step: String,
+    /// Write --export-spk big-endian (`BIG-IEEE`, the order of the Cassini archive's kernels).
+    #[arg(long)]
+    spk_big_endian: bool,
     /// Print the fitted initial state, GM values and J2/J4/J6 as JSON.
     #[arg(long)]
     initial_state: bool,
@@ -122,9 +138,11 @@ fn write_fit(result: &FitResult, path: &std::path::Path) -> Result<(), String> {
 }
 
 fn run(args: &Args) -> Result<(), String> {
-    if !(args.fit || args.refine || args.export.is_some() || args.initial_state) {
+    if !(args.fit || args.refine || args.export.is_some() || args.export_spk.is_some() || args.initial_state)
+    {
         return Err(
-            "nothing to do: give --fit, --refine, --export FILE.csv or --initial-state (see --help)".into(),
+            "nothing to do: give --fit, --refine, --export FILE.csv, --export-spk FILE.bsp or --initial-state (see --help)"
+                .into(),
         );
     }
     let params = Parameters::paper_default().map_err(|e| e.to_string())?;
@@ -171,7 +189,7 @@ fn run(args: &Args) -> Result<(), String> {
         bar.finish_and_clear();
         write_fit(&result, &args.fit_file)?;
     }
-    if args.export.is_none() && !args.initial_state {
+    if args.export.is_none() && args.export_spk.is_none() && !args.initial_state {
         return Ok(());
     }
     let fit = load_fit(args)?;
@@ -203,6 +221,46 @@ fn run(args: &Args) -> Result<(), String> {
         );
         debug_assert!(summary.step_s <= max_step_days * SECONDS_PER_DAY * (1.0 + 1e-9));
     }
+    if let Some(path) = &args.export_spk {
+        export_spk(args, &model, &fit, path)?;
+    }
+    Ok(())
+}
+
+/// `--export-spk`: integrates at half the SPK step, writes every second state as SPK type 13 and
+/// measures the interpolation at the states in between.
+fn export_spk(
+    args: &Args,
+    model: &SaturnSystemModel,
+    fit: &FitResult,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    let step_days = parse_duration_days(&args.spk_step, "--spk-step").map_err(|e| e.to_string())?;
+    let from_days = parse_year_days(&args.from, "--from").map_err(|e| e.to_string())?;
+    let to_days = parse_year_days(&args.to, "--to").map_err(|e| e.to_string())?;
+    let state = fit.fitted.state(model).map_err(|e| e.to_string())?;
+    let clock = std::time::Instant::now();
+    let export =
+        builtin_spk_export(model, &state, from_days, to_days, step_days).map_err(|e| e.to_string())?;
+    let order = if args.spk_big_endian {
+        ByteOrder::BigIeee
+    } else {
+        ByteOrder::LittleIeee
+    };
+    let bytes = write_spk_type13(path, &export.segments, &spk_comments(model, fit, &export), order)
+        .map_err(|e| e.to_string())?;
+    eprintln!(
+        "{} written ({} bytes, {}, 2 segments of {} states every {} h, {:.1} s); interpolation error at the {} halfway epochs: at most {:.3} m, {:.3e} m/s",
+        path.display(),
+        bytes,
+        order.format_name(),
+        export.segments[0].states.len(),
+        step_days * 24.0,
+        clock.elapsed().as_secs_f64(),
+        export.checked_epochs,
+        export.max_interpolation_error_km * 1e3,
+        export.max_interpolation_error_km_s * 1e3
+    );
     Ok(())
 }
 

@@ -4,6 +4,7 @@
 //! cartesian states in Saturn's equatorial frame of J2000 (see [`crate::frames`]). This module holds
 //! the neutral output of the readers, [`StateTable`], and the checks shared by them:
 //! * [`horizons`]: HORIZONS vector tables (plain and CSV layouts);
+//! * [`daf`]: the checks, byte-order conversion and writer of DAF/SPK kernels (no feature);
 //! * `spk` (cargo feature `spk`): SPK kernels read with the `anise` crate.
 //!
 //! Integrity of the input data, checked here so that every reader refuses the same things:
@@ -15,6 +16,7 @@
 //! * [`file_sha256`]: the SHA-256 of an input file, for cache keys that follow the contents of
 //!   the files rather than their names.
 
+pub mod daf;
 pub mod horizons;
 #[cfg(feature = "spk")]
 pub mod spk;

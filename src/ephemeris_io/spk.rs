@@ -23,17 +23,18 @@
 //!    The kernel must cover the whole grid for 610, 611 and 699, or [`SpkError::OutsideCoverage`]
 //!    says which body falls short.
 
-use std::collections::HashMap;
 use std::path::PathBuf;
 
 use anise::almanac::Almanac;
 use anise::frames::Frame;
+use anise::naif::SPK;
 use anise::time::Epoch;
 use thiserror::Error;
 
 use crate::frames::FrameId;
 use crate::units::SECONDS_PER_DAY;
 
+use super::daf::{body_label, calendar_tdb, open_spk, DafError, SegmentSummary};
 use super::{JanusEpimetheusTables, StateTable, EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID, SATURN_NAIF_ID};
 
 /// A uniform time grid.
@@ -114,18 +115,32 @@ pub enum SpkError {
         /// The id asked for.
         naif_id: i32,
     },
-    /// The loaded kernels do not hold a body needed for the query.
-    #[error("kernels {kernels:?} hold no data for NAIF {naif_id} (they hold {available:?})")]
-    BodyNotInKernels {
+    /// A kernel is not a readable SPK (see [`DafError`]: transfer file, other DAF kind, byte
+    /// order, truncation, summary addresses, digest).
+    #[error(transparent)]
+    Daf(#[from] DafError),
+    /// The kernels lack a body needed for the query (or Saturn, 699, to refer it to).
+    #[error("kernels {} hold no {}: they hold {}", list_paths(kernels), missing.join(", "), held.join("; "))]
+    MissingBodies {
         /// The kernels loaded.
         kernels: Vec<PathBuf>,
-        /// The body missing.
-        naif_id: i32,
-        /// The bodies present.
-        available: Vec<i32>,
+        /// The bodies missing, labelled (e.g. `Janus (610)`, or `Saturn (699) to refer Janus (610) to`).
+        missing: Vec<String>,
+        /// What the kernels hold: each body with its centre and coverage windows in calendar dates.
+        held: Vec<String>,
+    },
+    /// The kernels hold the bodies, but at no common epoch.
+    #[error("kernels {} give {} relative to Saturn (699) at no common epoch: they hold {}", list_paths(kernels), bodies.join(", "), held.join("; "))]
+    NoCommonCoverage {
+        /// The kernels loaded.
+        kernels: Vec<PathBuf>,
+        /// The bodies asked for, labelled.
+        bodies: Vec<String>,
+        /// What the kernels hold (as in [`SpkError::MissingBodies`]).
+        held: Vec<String>,
     },
     /// The grid reaches outside the kernels' coverage of a body.
-    #[error("kernels {kernels:?} cover NAIF {naif_id} from {covered_from} to {covered_to}, not the requested {requested_from} to {requested_to}")]
+    #[error("kernels {} cover {} relative to Saturn (699) from {covered_from} to {covered_to} at most, not the requested {requested_from} to {requested_to}", list_paths(kernels), body_label(*naif_id))]
     OutsideCoverage {
         /// The kernels loaded.
         kernels: Vec<PathBuf>,
@@ -168,12 +183,7 @@ pub fn read_spk_janus_epimetheus(
     kernel_paths: &[PathBuf],
     sampling: &UniformSampling,
 ) -> Result<JanusEpimetheusTables, SpkError> {
-    let ids = [JANUS_NAIF_ID, EPIMETHEUS_NAIF_ID];
-    let almanac = load_checked(kernel_paths, &ids, sampling)?;
-    Ok(JanusEpimetheusTables {
-        janus: sample_relative_to_saturn(&almanac, kernel_paths, JANUS_NAIF_ID, sampling)?,
-        epimetheus: sample_relative_to_saturn(&almanac, kernel_paths, EPIMETHEUS_NAIF_ID, sampling)?,
-    })
+    OpenedKernels::open(kernel_paths)?.janus_epimetheus(sampling)
 }
 
 /// Reads the Saturn-centred states of each body of `satellite_naif_ids` (each a satellite of
@@ -183,39 +193,243 @@ pub fn read_spk_saturn_satellites(
     satellite_naif_ids: &[i32],
     sampling: &UniformSampling,
 ) -> Result<Vec<StateTable>, SpkError> {
-    let almanac = load_checked(kernel_paths, satellite_naif_ids, sampling)?;
-    satellite_naif_ids
-        .iter()
-        .map(|&naif_id| sample_relative_to_saturn(&almanac, kernel_paths, naif_id, sampling))
-        .collect()
-}
-
-/// Checks the request (ids, grid, files) before loading any kernel, then the kernels' content and
-/// coverage (of each body and of Saturn, 699) before any state is computed.
-fn load_checked(
-    kernel_paths: &[PathBuf],
-    satellite_naif_ids: &[i32],
-    sampling: &UniformSampling,
-) -> Result<Almanac, SpkError> {
     for &naif_id in satellite_naif_ids {
         check_saturn_satellite(naif_id)?;
     }
     sampling.validate()?;
-    if kernel_paths.is_empty() {
-        return Err(SpkError::NoKernel);
+    let opened = OpenedKernels::open(kernel_paths)?;
+    opened.check_bodies(satellite_naif_ids)?;
+    opened.check_coverage(satellite_naif_ids, sampling)?;
+    satellite_naif_ids
+        .iter()
+        .map(|&naif_id| sample_relative_to_saturn(&opened.almanac, kernel_paths, naif_id, sampling))
+        .collect()
+}
+
+/// `[a.bsp, b.bsp]`, for messages.
+fn list_paths(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    format!("[{}]", names.join(", "))
+}
+
+/// SPK kernels checked by [`crate::ephemeris_io::daf`], put in the machine's byte order in
+/// memory (no temporary file) and loaded into one `anise` almanac, with the segment summaries
+/// of each.
+pub struct OpenedKernels {
+    /// The kernel files, in load order.
+    pub paths: Vec<PathBuf>,
+    /// Every segment of every kernel, in file order.
+    pub segments: Vec<SegmentSummary>,
+    almanac: Almanac,
+}
+
+/// The coverage of one body relative to one centre: merged windows, TDB seconds past J2000.
+fn leg_windows(segments: &[SegmentSummary], target: i32, centre: i32) -> Vec<(f64, f64)> {
+    let mut windows: Vec<(f64, f64)> = segments
+        .iter()
+        .filter(|s| s.target == target && s.centre == centre)
+        .map(|s| (s.start_tdb_s, s.end_tdb_s))
+        .collect();
+    windows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut merged: Vec<(f64, f64)> = Vec::new();
+    for (start, end) in windows {
+        match merged.last_mut() {
+            Some(last) if start <= last.1 => last.1 = last.1.max(end),
+            _ => merged.push((start, end)),
+        }
     }
-    if let Some(path) = kernel_paths.iter().find(|p| !p.is_file()) {
-        return Err(SpkError::MissingFile { path: path.clone() });
+    merged
+}
+
+/// The windows common to two sets of windows.
+fn intersect_windows(a: &[(f64, f64)], b: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut common = Vec::new();
+    for &(a0, a1) in a {
+        for &(b0, b1) in b {
+            let (start, end) = (a0.max(b0), a1.min(b1));
+            if start <= end {
+                common.push((start, end));
+            }
+        }
     }
-    let almanac = load_kernels(kernel_paths)?;
-    let domains = almanac.spk_domains().map_err(|e| SpkError::Load {
-        path: kernel_paths[0].clone(),
-        message: e.to_string(),
-    })?;
-    for &naif_id in satellite_naif_ids.iter().chain(&[SATURN_NAIF_ID]) {
-        check_coverage(kernel_paths, &domains, naif_id, sampling)?;
+    common
+}
+
+impl OpenedKernels {
+    /// Checks and loads each kernel (any DAF refusal names its file).
+    pub fn open(kernel_paths: &[PathBuf]) -> Result<Self, SpkError> {
+        if kernel_paths.is_empty() {
+            return Err(SpkError::NoKernel);
+        }
+        if let Some(path) = kernel_paths.iter().find(|p| !p.is_file()) {
+            return Err(SpkError::MissingFile { path: path.clone() });
+        }
+        let mut almanac = Almanac::default();
+        let mut segments = Vec::new();
+        for path in kernel_paths {
+            let kernel = open_spk(path)?;
+            segments.extend(kernel.segments);
+            let spk = SPK::parse(kernel.native_bytes).map_err(|e| SpkError::Load {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            almanac = almanac.with_spk_as(spk, Some(path.display().to_string()));
+        }
+        Ok(OpenedKernels {
+            paths: kernel_paths.to_vec(),
+            segments,
+            almanac,
+        })
     }
-    Ok(almanac)
+
+    /// The centre of `body` in the kernels (that of its first segment).
+    fn centre_of(&self, body: i32) -> Option<i32> {
+        self.segments.iter().find(|s| s.target == body).map(|s| s.centre)
+    }
+
+    /// `body`, its centre, the centre's centre … as far as the kernels go.
+    fn chain(&self, body: i32) -> Vec<i32> {
+        let mut chain = vec![body];
+        while let Some(centre) = self.centre_of(*chain.last().expect("non-empty")) {
+            if chain.contains(&centre) || chain.len() > 16 {
+                break;
+            }
+            chain.push(centre);
+        }
+        chain
+    }
+
+    /// The legs (target, centre) joining `body` to Saturn (699), or `None` when the kernels do
+    /// not join them.
+    fn legs_to_saturn(&self, body: i32) -> Option<Vec<(i32, i32)>> {
+        let (from_body, from_saturn) = (self.chain(body), self.chain(SATURN_NAIF_ID));
+        let meeting = from_body.iter().position(|n| from_saturn.contains(n))?;
+        let on_saturn_side = from_saturn.iter().position(|n| *n == from_body[meeting])?;
+        let legs = |chain: &[i32], up_to: usize| -> Vec<(i32, i32)> {
+            chain[..=up_to].windows(2).map(|w| (w[0], w[1])).collect()
+        };
+        let mut all = legs(&from_body, meeting);
+        all.extend(legs(&from_saturn, on_saturn_side));
+        Some(all)
+    }
+
+    /// Refuses kernels in which a body of `naif_ids` (or Saturn, to refer it to) is missing,
+    /// naming what the kernels hold.
+    pub fn check_bodies(&self, naif_ids: &[i32]) -> Result<(), SpkError> {
+        let mut missing = Vec::new();
+        for &body in naif_ids {
+            if self.centre_of(body).is_none() {
+                missing.push(body_label(body));
+            } else if self.legs_to_saturn(body).is_none() {
+                missing.push(format!(
+                    "{} to refer {} to",
+                    body_label(SATURN_NAIF_ID),
+                    body_label(body)
+                ));
+            }
+        }
+        if missing.is_empty() {
+            return Ok(());
+        }
+        missing.dedup();
+        Err(SpkError::MissingBodies {
+            kernels: self.paths.clone(),
+            missing,
+            held: self.holdings(),
+        })
+    }
+
+    /// Each (body, centre) the kernels hold with its coverage windows in calendar dates.
+    pub fn holdings(&self) -> Vec<String> {
+        let mut pairs: Vec<(i32, i32)> = self.segments.iter().map(|s| (s.target, s.centre)).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        if pairs.is_empty() {
+            return vec!["no segment".to_string()];
+        }
+        pairs
+            .into_iter()
+            .map(|(target, centre)| {
+                let windows: Vec<String> = leg_windows(&self.segments, target, centre)
+                    .iter()
+                    .map(|&(a, b)| format!("{} to {}", calendar_tdb(a), calendar_tdb(b)))
+                    .collect();
+                format!(
+                    "{} relative to {}: {}",
+                    body_label(target),
+                    body_label(centre),
+                    windows.join(", ")
+                )
+            })
+            .collect()
+    }
+
+    /// The longest window (TDB days from J2000) over which the kernels give every body of
+    /// `naif_ids` relative to Saturn, every leg of the chain covered. Refuses kernels that lack a
+    /// body ([`OpenedKernels::check_bodies`]) or whose windows have no epoch in common.
+    pub fn common_window_days(&self, naif_ids: &[i32]) -> Result<(f64, f64), SpkError> {
+        self.check_bodies(naif_ids)?;
+        let mut common = vec![(f64::NEG_INFINITY, f64::INFINITY)];
+        for &body in naif_ids {
+            for (target, centre) in self.legs_to_saturn(body).unwrap_or_default() {
+                common = intersect_windows(&common, &leg_windows(&self.segments, target, centre));
+            }
+        }
+        common
+            .into_iter()
+            .filter(|w| w.0.is_finite() && w.1.is_finite())
+            .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+            .map(|(a, b)| (a / SECONDS_PER_DAY, b / SECONDS_PER_DAY))
+            .ok_or_else(|| SpkError::NoCommonCoverage {
+                kernels: self.paths.clone(),
+                bodies: naif_ids.iter().map(|&b| body_label(b)).collect(),
+                held: self.holdings(),
+            })
+    }
+
+    /// Checks that every leg joining each body of `naif_ids` to Saturn covers the whole grid,
+    /// from the segments' own epochs (exact TDB seconds, as the SPK lookup compares them).
+    fn check_coverage(&self, naif_ids: &[i32], sampling: &UniformSampling) -> Result<(), SpkError> {
+        let (from_s, to_s) = (
+            sampling.start_tdb_days_from_j2000 * SECONDS_PER_DAY,
+            sampling.end_tdb_days_from_j2000() * SECONDS_PER_DAY,
+        );
+        for &naif_id in naif_ids {
+            let mut windows = vec![(f64::NEG_INFINITY, f64::INFINITY)];
+            for (target, centre) in self.legs_to_saturn(naif_id).unwrap_or_default() {
+                windows = intersect_windows(&windows, &leg_windows(&self.segments, target, centre));
+            }
+            if windows.iter().any(|&(a, b)| a <= from_s && to_s <= b) {
+                continue;
+            }
+            let (covered_from, covered_to) = windows
+                .iter()
+                .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+                .map(|&(a, b)| (calendar_tdb(a), calendar_tdb(b)))
+                .unwrap_or_else(|| ("nothing".to_string(), "nothing".to_string()));
+            return Err(SpkError::OutsideCoverage {
+                kernels: self.paths.clone(),
+                naif_id,
+                covered_from,
+                covered_to,
+                requested_from: calendar_tdb(from_s),
+                requested_to: calendar_tdb(to_s),
+            });
+        }
+        Ok(())
+    }
+
+    /// Janus and Epimetheus relative to Saturn on `sampling`, in Saturn's equatorial frame.
+    pub fn janus_epimetheus(&self, sampling: &UniformSampling) -> Result<JanusEpimetheusTables, SpkError> {
+        let ids = [JANUS_NAIF_ID, EPIMETHEUS_NAIF_ID];
+        sampling.validate()?;
+        self.check_bodies(&ids)?;
+        self.check_coverage(&ids, sampling)?;
+        Ok(JanusEpimetheusTables {
+            janus: sample_relative_to_saturn(&self.almanac, &self.paths, JANUS_NAIF_ID, sampling)?,
+            epimetheus: sample_relative_to_saturn(&self.almanac, &self.paths, EPIMETHEUS_NAIF_ID, sampling)?,
+        })
+    }
 }
 
 /// Refuses ids that are not Saturn satellites (6xx with xx in 01–98).
@@ -227,22 +441,6 @@ pub fn check_saturn_satellite(naif_id: i32) -> Result<(), SpkError> {
     }
 }
 
-/// Loads every kernel into one almanac.
-fn load_kernels(kernel_paths: &[PathBuf]) -> Result<Almanac, SpkError> {
-    let mut almanac = Almanac::default();
-    for path in kernel_paths {
-        let text_path = path.to_str().ok_or_else(|| SpkError::Load {
-            path: path.clone(),
-            message: "path is not valid UTF-8".to_string(),
-        })?;
-        almanac = almanac.load(text_path).map_err(|e| SpkError::Load {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
-    }
-    Ok(almanac)
-}
-
 /// The epoch at which `anise` evaluates an SPK for a time in TDB days from J2000.
 ///
 /// SPK segments are indexed by SPICE's "ET", which is TDB in seconds past J2000, and `anise`
@@ -252,37 +450,6 @@ fn load_kernels(kernel_paths: &[PathBuf]) -> Result<Almanac, SpkError> {
 /// query itself runs on an f64 of seconds (as in SPICE), resolving 2.4e-7 s at 1950 (4 mm).
 fn epoch_of(time_tdb_days_from_j2000: f64) -> Epoch {
     Epoch::from_et_seconds(time_tdb_days_from_j2000 * SECONDS_PER_DAY)
-}
-
-/// Checks that the kernels hold `naif_id` over the whole grid.
-fn check_coverage(
-    kernel_paths: &[PathBuf],
-    domains: &HashMap<i32, (Epoch, Epoch)>,
-    naif_id: i32,
-    sampling: &UniformSampling,
-) -> Result<(), SpkError> {
-    let Some(&(covered_from, covered_to)) = domains.get(&naif_id) else {
-        let mut available: Vec<i32> = domains.keys().copied().collect();
-        available.sort_unstable();
-        return Err(SpkError::BodyNotInKernels {
-            kernels: kernel_paths.to_vec(),
-            naif_id,
-            available,
-        });
-    };
-    let requested_from = epoch_of(sampling.start_tdb_days_from_j2000);
-    let requested_to = epoch_of(sampling.end_tdb_days_from_j2000());
-    if requested_from < covered_from || requested_to > covered_to {
-        return Err(SpkError::OutsideCoverage {
-            kernels: kernel_paths.to_vec(),
-            naif_id,
-            covered_from: covered_from.to_string(),
-            covered_to: covered_to.to_string(),
-            requested_from: requested_from.to_string(),
-            requested_to: requested_to.to_string(),
-        });
-    }
-    Ok(())
 }
 
 /// Samples one body relative to Saturn's centre and rotates it into Saturn's equatorial frame.
@@ -396,8 +563,10 @@ mod tests {
         let result = read_spk_janus_epimetheus(std::slice::from_ref(&path), &hourly_day());
         std::fs::remove_dir_all(&dir).ok();
         match result {
-            Err(SpkError::Load { path: p, .. }) => assert_eq!(p, path),
-            other => panic!("expected Load, got {other:?}"),
+            Err(SpkError::Daf(DafError::NotDaf { file, found })) => {
+                assert_eq!((file, found.as_str()), (path, "this is "));
+            }
+            other => panic!("expected NotDaf, got {other:?}"),
         }
     }
 
@@ -620,15 +789,18 @@ mod tests {
             step_days: 1.0 / 24.0,
             epochs: 24,
         };
-        match read_spk_janus_epimetheus(std::slice::from_ref(&no_epimetheus), &inside) {
-            Err(SpkError::BodyNotInKernels {
-                naif_id, available, ..
-            }) => {
-                assert_eq!(naif_id, 611);
-                assert!(available.contains(&610) && available.contains(&699));
-            }
-            other => panic!("expected BodyNotInKernels, got {other:?}"),
-        }
+        let refusal = read_spk_janus_epimetheus(std::slice::from_ref(&no_epimetheus), &inside).unwrap_err();
+        assert!(
+            matches!(refusal, SpkError::MissingBodies { ref missing, .. } if missing == &["Epimetheus (611)"])
+        );
+        let window = "1999-12-30 12:00 TDB to 2000-01-03 12:00 TDB";
+        assert_eq!(
+            refusal.to_string(),
+            format!(
+                "kernels [{}] hold no Epimetheus (611): they hold Janus (610) relative to Saturn barycentre (6): {window}; Saturn (699) relative to Saturn barycentre (6): {window}",
+                no_epimetheus.display()
+            )
+        );
         let no_saturn = write_kernel(
             "no-699.bsp",
             &[
@@ -636,10 +808,19 @@ mod tests {
                 segment(611, epimetheus_wrt_barycentre),
             ],
         );
-        assert!(matches!(
-            read_spk_janus_epimetheus(std::slice::from_ref(&no_saturn), &inside),
-            Err(SpkError::BodyNotInKernels { naif_id: 699, .. })
-        ));
+        match read_spk_janus_epimetheus(std::slice::from_ref(&no_saturn), &inside) {
+            Err(SpkError::MissingBodies { missing, held, .. }) => {
+                assert_eq!(
+                    missing,
+                    [
+                        "Saturn (699) to refer Janus (610) to",
+                        "Saturn (699) to refer Epimetheus (611) to"
+                    ]
+                );
+                assert_eq!(held.len(), 2);
+            }
+            other => panic!("expected MissingBodies, got {other:?}"),
+        }
         let full = write_kernel(
             "coverage.bsp",
             &[

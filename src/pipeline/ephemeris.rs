@@ -268,16 +268,31 @@ pub fn cached_builtin_ephemeris(
 }
 
 /// Reads an SPK kernel (cargo feature `spk`) on the paper's hourly 1950–2050 grid, in Saturn's
-/// equatorial frame of J2000.
+/// equatorial frame of J2000. Before any state is computed the kernel is checked
+/// ([`crate::ephemeris_io::daf`]: a big-endian kernel is converted in memory), its bodies
+/// (610, 611 and Saturn, else a refusal naming what it holds) and the window they share against
+/// the stages' spans ([`ephemeris_span_requirements`], the refusal of a short HORIZONS table).
 #[cfg(feature = "spk")]
 pub fn spk_ephemeris(path: &Path) -> Result<SampledEphemeris, EphemerisSourceError> {
-    use crate::ephemeris_io::spk::{read_spk_janus_epimetheus, UniformSampling};
-    let tables = read_spk_janus_epimetheus(&[path.to_path_buf()], &UniformSampling::hourly_1950_to_2050())
-        .map_err(|e| EphemerisSourceError::Spk(Box::new(e)))?;
-    crate::ephemeris_io::to_sampled_ephemeris(&tables).map_err(|source| EphemerisSourceError::Conversion {
-        origin: format!("spk:{}", path.display()),
-        source,
-    })
+    use crate::ephemeris_io::spk::{OpenedKernels, UniformSampling};
+    use crate::ephemeris_io::{EPIMETHEUS_NAIF_ID, JANUS_NAIF_ID};
+    let origin = format!("spk:{}", path.display());
+    let spk = |e| EphemerisSourceError::Spk(Box::new(e));
+    let kernels = OpenedKernels::open(&[path.to_path_buf()]).map_err(spk)?;
+    let window = kernels
+        .common_window_days(&[JANUS_NAIF_ID, EPIMETHEUS_NAIF_ID])
+        .map_err(spk)?;
+    check_span(
+        &origin,
+        window,
+        &ephemeris_span_requirements(),
+        PAIR_TIME_TOLERANCE_DAYS,
+    )?;
+    let tables = kernels
+        .janus_epimetheus(&UniformSampling::hourly_1950_to_2050())
+        .map_err(spk)?;
+    crate::ephemeris_io::to_sampled_ephemeris(&tables)
+        .map_err(|source| EphemerisSourceError::Conversion { origin, source })
 }
 
 /// Without the cargo feature `spk` an SPK kernel cannot be read: an error saying how to enable it.
