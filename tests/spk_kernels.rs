@@ -6,13 +6,12 @@
 //! that read states through `anise` need the cargo feature `spk`
 //! (`cargo test --release --locked --features spk --test spk_kernels`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
-use janus_epimetheus::ephemeris::export::{builtin_spk_export, spk_comments, ExportSpan, SpkExport};
+use janus_epimetheus::ephemeris::export::{builtin_spk_export, spk_comments, SpkExport};
 use janus_epimetheus::ephemeris::fit::FitResult;
-use janus_epimetheus::ephemeris::integrate_ephemeris;
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris_io::daf::{
     open_spk_bytes, spk_type13_bytes, to_byte_order, ByteOrder, DafError, DigestCheck, RECORD_BYTES,
@@ -256,15 +255,18 @@ fn daf_layer_never_panics_on_a_flipped_byte_and_accepts_only_harmless_flips() {
     assert!(accepted > 0 && refused > 0);
 }
 
-fn temp_kernel(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, bytes).unwrap();
-    path
-}
-
 #[cfg(feature = "spk")]
 mod through_anise {
     use super::*;
+    use janus_epimetheus::ephemeris::export::ExportSpan;
+    use janus_epimetheus::ephemeris::integrate_ephemeris;
+    use std::path::PathBuf;
+
+    fn temp_kernel(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        path
+    }
     use janus_epimetheus::ephemeris_io::spk::{
         read_spk_janus_epimetheus, OpenedKernels, SpkError, UniformSampling,
     };

@@ -791,7 +791,7 @@ impl Type13Segment {
                 "the name must be at most {SPK_NAME_CHARS} ASCII characters"
             )));
         }
-        if !(self.window_size % 2 == 0 && (2..=16).contains(&self.window_size)) {
+        if !(self.window_size.is_multiple_of(2) && (2..=16).contains(&self.window_size)) {
             return Err(bad(format!(
                 "window size {} is not even in 2–16",
                 self.window_size
