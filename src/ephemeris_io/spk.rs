@@ -9,6 +9,14 @@
 //! frame (the ICRF, [`FrameId::Icrf`]) and are rotated into Saturn's equatorial frame of J2000
 //! ([`FrameId::SaturnEquatorJ2000`], see [`crate::frames`]).
 //!
+//! Each kernel is first checked and put in the machine's byte order in memory by
+//! [`crate::ephemeris_io::daf`] (a `BIG-IEEE` kernel such as the Cassini archive's is converted;
+//! a transfer file, another DAF kind, a truncated file or a summary pointing past the end is
+//! refused with its own message), then parsed by `anise` from those bytes ([`OpenedKernels`]).
+//! The bodies are checked from the segment summaries before any state is computed: a kernel that
+//! does not join 610 or 611 to 699 is refused naming the missing bodies and what it holds, with
+//! each body's centre and coverage windows in calendar dates ([`SpkError::MissingBodies`]).
+//!
 //! # How to run it
 //! 1. Get a Saturn satellite kernel holding 610, 611 and 699 (e.g. `sat441.bsp`, or the paper's
 //!    `sat299.bsp` with `sat317.bsp`) from NAIF's generic kernels, on a machine with network access.
@@ -20,8 +28,8 @@
 //!    let kernels = vec![std::path::PathBuf::from("/data/naif/sat441.bsp")];
 //!    let pair = read_spk_janus_epimetheus(&kernels, &UniformSampling::hourly_1950_to_2050())?;
 //!    ```
-//!    The kernel must cover the whole grid for 610, 611 and 699, or [`SpkError::OutsideCoverage`]
-//!    says which body falls short.
+//!    The kernel must cover the whole grid for 610, 611 and the legs joining them to 699, or
+//!    [`SpkError::OutsideCoverage`] says which body falls short.
 
 use std::path::PathBuf;
 
