@@ -110,6 +110,59 @@ fn exported_kernel_reads_back_its_segments_in_both_byte_orders() {
     );
 }
 
+#[test]
+fn binary_writes_the_kernel_in_either_byte_order_with_the_measured_error_in_its_comments() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut kernels = Vec::new();
+    for (name, extra) in [("little.bsp", None), ("big.bsp", Some("--spk-big-endian"))] {
+        let path = dir.path().join(name);
+        let mut args = vec![
+            "--export-spk",
+            path.to_str().unwrap(),
+            "--from",
+            "2000",
+            "--to",
+            "2000.02",
+        ];
+        args.extend(extra);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_ephemeris"))
+            .args(&args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        assert!(
+            err.contains("interpolation error at the 175 halfway epochs: at most"),
+            "{err}"
+        );
+        kernels.push(open_spk_bytes(&path, &std::fs::read(&path).unwrap()).unwrap());
+    }
+    let (little, big) = (&kernels[0], &kernels[1]);
+    assert_eq!(
+        (little.order_on_disk, big.order_on_disk),
+        (ByteOrder::LittleIeee, ByteOrder::BigIeee)
+    );
+    assert_eq!(little.native_bytes, big.native_bytes);
+    // 2000.0 to 2000.02 (7.305 d) every hour: 176 states from J2000.
+    assert_eq!(little.segments[0].start_tdb_s, 0.0);
+    assert_eq!(little.segments[0].end_tdb_s, 175.0 * 3600.0);
+    assert!(
+        little
+            .comments
+            .contains("states every 1 h from 2000-01-01 12:00 TDB to 2000-01-08 19:00 TDB"),
+        "{}",
+        little.comments
+    );
+    // No temporary file is left beside the kernels.
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["big.bsp", "little.bsp"]);
+}
+
 /// A copy of `bytes` whose first summary's end address points past the end of the file.
 fn with_summary_past_the_end(bytes: &[u8]) -> (Vec<u8>, usize) {
     let kernel = open_spk_bytes(Path::new("k"), bytes).unwrap();
