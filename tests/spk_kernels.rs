@@ -10,12 +10,12 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
-use janus_epimetheus::ephemeris::export::{builtin_spk_export, spk_comments, SpkExport};
 use janus_epimetheus::ephemeris::fit::FitResult;
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris_io::daf::{
     open_spk_bytes, spk_type13_bytes, to_byte_order, ByteOrder, DafError, DigestCheck, RECORD_BYTES,
 };
+use janus_epimetheus::ephemeris_io::spk_export::{builtin_spk_export, spk_comments, SpkExport};
 use janus_epimetheus::params::Parameters;
 use janus_epimetheus::units::DAYS_PER_JULIAN_YEAR;
 

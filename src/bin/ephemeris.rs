@@ -11,7 +11,7 @@
 //!   same states as an SPK kernel (type 13, Janus 610 and Epimetheus 611 relative to Saturn 699,
 //!   J2000 frame) that SPICE, `spiceypy` or `anise` read; the interpolation error of the step is
 //!   measured against the integration at the halfway epochs, printed and written in the comments
-//!   (see `janus_epimetheus::ephemeris::export::spk_export_from_half_steps`);
+//!   (see `janus_epimetheus::ephemeris_io::spk_export::spk_export_from_half_steps`);
 //! * `--initial-state`: the fitted initial state, GM values and J2/J4/J6 as JSON on stdout.
 //!
 //! Without `--fit`, the state comes from the fit file given by `--fit-file` if it exists,
@@ -20,8 +20,7 @@
 use clap::Parser;
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
 use janus_epimetheus::ephemeris::export::{
-    builtin_spk_export, parse_duration_days, parse_year_days, spk_comments, write_states_csv, ExportSpan,
-    InitialStateReport, SPK_DEFAULT_STEP,
+    parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport,
 };
 use janus_epimetheus::ephemeris::fit::{
     fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements,
@@ -29,6 +28,7 @@ use janus_epimetheus::ephemeris::fit::{
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
 use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::ephemeris_io::daf::{write_spk_type13, ByteOrder};
+use janus_epimetheus::ephemeris_io::spk_export::{builtin_spk_export, spk_comments, SPK_DEFAULT_STEP};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;

@@ -5,7 +5,8 @@
 //! the neutral output of the readers, [`StateTable`], and the checks shared by them:
 //! * [`horizons`]: HORIZONS vector tables (plain and CSV layouts);
 //! * [`daf`]: the checks, byte-order conversion and writer of DAF/SPK kernels (no feature);
-//! * `spk` (cargo feature `spk`): SPK kernels read with the `anise` crate.
+//! * `spk` (cargo feature `spk`): SPK kernels read with the `anise` crate;
+//! * [`spk_export`]: the built-in ephemeris as SPK segments (`ephemeris --export-spk`).
 //!
 //! Integrity of the input data, checked here so that every reader refuses the same things:
 //! * [`check_states`]: the states look like a satellite of Saturn sampled finely enough for the
@@ -20,6 +21,7 @@ pub mod daf;
 pub mod horizons;
 #[cfg(feature = "spk")]
 pub mod spk;
+pub mod spk_export;
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
