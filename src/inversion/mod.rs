@@ -8,7 +8,7 @@
 //!   with the ABM step chosen by a convergence measurement; `equ:libfor` and its inverse);
 //! - [`likelihood`]: priors, likelihood and the posterior on a 1-D grid in (B − A)/C, the
 //!   importance reweighting of the prior sweep, the statistics;
-//! - [`sweep`]: the grid of forward runs, seeded and sharded like the uncertainty sweep.
+//! - the shard files of the grid (`crate::report::invert_sweep`): the grid of forward runs, seeded and sharded like the uncertainty sweep.
 //!
 //! **Method, and why.** The unknown is one number per body, (B − A)/C; the only other input
 //! the study draws is (C − A)/C of Janus (from the semi-axes through `equ:cma`), whose effect on

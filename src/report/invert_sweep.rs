@@ -1,7 +1,7 @@
 //! The inversion's grid of forward runs, sharded like the uncertainty sweep
 //! ([`crate::report::sweep`], whose [`Shard`] and atomic writes it shares): `report invert
 //! --body B --shard i/n --out DIR` computes the units u ≡ i (mod n) of the body's grid
-//! ([`super::grid`]) into `DIR/B-invert-shard-i-of-n.jsonl`, one record a line, appended as each
+//! ([`crate::inversion::grid`]) into `DIR/B-invert-shard-i-of-n.jsonl`, one record a line, appended as each
 //! run finishes (a killed shard resumes: a truncated last line is dropped and recomputed);
 //! `--merge DIR` checks that every unit is present once and writes `DIR/B-inversion.json` (the
 //! grid's records in unit order), from which the posteriors follow. Each unit is a function of

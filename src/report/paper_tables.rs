@@ -211,6 +211,9 @@ pub struct PaperTableView {
     /// table is a term table (whose own rows repeat it).
     pub own_header: Vec<String>,
     pub own_rows: Vec<Vec<String>>,
+    /// The LaTeX column specification of our own rows: `l r r …` when they fit the text block,
+    /// else wrapping columns whose widths follow their longest cells.
+    pub own_latex_columns: String,
 }
 
 impl PaperTableView {
@@ -234,6 +237,7 @@ impl PaperTableView {
             wide: false,
             own_header: vec![],
             own_rows: vec![],
+            own_latex_columns: String::new(),
         }
     }
 
@@ -247,8 +251,42 @@ impl PaperTableView {
         };
         self.own_header = header.to_vec();
         self.own_rows = rows.iter().map(|r| first_as_name(r)).collect();
+        self.own_latex_columns = latex_columns(&self.own_header, &self.own_rows);
         self
     }
+}
+
+/// Characters of `\scriptsize` type that one line of the PDF's text block holds.
+const SCRIPTSIZE_CHARACTERS_PER_LINE: usize = 130;
+
+/// The LaTeX columns of a table of strings: left then right-aligned when its widest row fits
+/// the line; otherwise wrapping columns, each given a share of 85 % of the line (the rest is
+/// the gaps between columns) in proportion to its longest cell, the first at least a fifth.
+fn latex_columns(header: &[String], rows: &[Vec<String>]) -> String {
+    let columns = header.len().max(rows.iter().map(Vec::len).max().unwrap_or(0));
+    let widths: Vec<usize> = (0..columns)
+        .map(|c| {
+            std::iter::once(header)
+                .chain(rows.iter().map(Vec::as_slice))
+                .filter_map(|r| r.get(c))
+                .map(|cell| cell.chars().count())
+                .max()
+                .unwrap_or(1)
+                .max(1)
+        })
+        .collect();
+    let total: usize = widths.iter().map(|w| w + 2).sum();
+    if total <= SCRIPTSIZE_CHARACTERS_PER_LINE {
+        return (0..columns).map(|c| if c == 0 { "l" } else { "r" }).collect();
+    }
+    let sum: usize = widths.iter().sum();
+    widths
+        .iter()
+        .map(|w| {
+            let share = 0.85 * *w as f64 / sum as f64;
+            format!(">{{\\raggedright\\arraybackslash}}p{{{share:.3}\\linewidth}}")
+        })
+        .collect()
 }
 
 /// Whether rows named `Body:variable` are printed under one heading per variable (the bodies
@@ -602,6 +640,7 @@ pub fn paper_table_view(
         wide,
         own_header: vec![],
         own_rows: vec![],
+        own_latex_columns: String::new(),
     }
 }
 
@@ -666,6 +705,7 @@ fn text_passage_view(
         wide: false,
         own_header: vec![],
         own_rows: vec![],
+        own_latex_columns: String::new(),
     }
 }
 
@@ -683,6 +723,15 @@ pub fn reason_text(row: &ComparisonRow) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn our_rows_wrap_when_wider_than_the_line() {
+        let narrow = latex_columns(&["a".into(), "b".into()], &[vec!["x".into(), "1.0".into()]]);
+        assert_eq!(narrow, "lr");
+        let long = "a long cell ".repeat(12);
+        let wide = latex_columns(&["a".into(), "b".into()], &[vec![long.clone(), long]]);
+        assert_eq!(wide.matches("p{0.425\\linewidth}").count(), 2, "{wide}");
+    }
 
     #[test]
     fn ascii_names_read_as_symbols() {

@@ -147,6 +147,8 @@ pub struct RowsView {
     pub header: Vec<String>,
     pub rows: Vec<Vec<String>>,
     pub csv_file: String,
+    /// The LaTeX column specification (see `PaperTableView::own_latex_columns`).
+    pub latex_columns: String,
 }
 
 /// The ledger of one label: every published cell, key by key.
@@ -260,6 +262,7 @@ fn rows_view(label: &str, table: &TableRows) -> RowsView {
     RowsView {
         header: shown.own_header,
         rows: shown.own_rows,
+        latex_columns: shown.own_latex_columns,
         csv_file: format!("tables/{}.rows.csv", file_stem(label)),
     }
 }
@@ -564,8 +567,14 @@ fn number_items(sections: &mut [SectionView]) {
         }
         if let Some(f) = item.figure.as_mut() {
             f.number = catalog::paper_number(&f.label).unwrap_or_else(|| {
-                beyond_figures += 1;
-                format!("Figure B{beyond_figures}")
+                // A passage of numbers beyond the paper, shown with its own rows, is a table.
+                if f.label.starts_with("text:") {
+                    beyond_tables += 1;
+                    format!("Table B{beyond_tables}")
+                } else {
+                    beyond_figures += 1;
+                    format!("Figure B{beyond_figures}")
+                }
             });
         }
     }
