@@ -260,30 +260,55 @@ impl PaperTableView {
 const SCRIPTSIZE_CHARACTERS_PER_LINE: usize = 130;
 
 /// The LaTeX columns of a table of strings: left then right-aligned when its widest row fits
-/// the line; otherwise wrapping columns, each given a share of 85 % of the line (the rest is
-/// the gaps between columns) in proportion to its longest cell, the first at least a fifth.
+/// the line; otherwise wrapping columns sharing 85 % of the line (the rest is the gaps between
+/// columns): each at least as wide as its longest word, the rest shared in proportion to its
+/// longest cell. When even the longest words do not fit, the plain columns are kept and the
+/// PDF scales the table to the line.
 fn latex_columns(header: &[String], rows: &[Vec<String>]) -> String {
     let columns = header.len().max(rows.iter().map(Vec::len).max().unwrap_or(0));
+    let cells_of = |c: usize| {
+        std::iter::once(header)
+            .chain(rows.iter().map(Vec::as_slice))
+            .filter_map(move |r| r.get(c))
+    };
+    let longest =
+        |c: usize, measure: &dyn Fn(&String) -> usize| cells_of(c).map(measure).max().unwrap_or(1).max(1);
     let widths: Vec<usize> = (0..columns)
+        .map(|c| longest(c, &|cell| cell.chars().count()))
+        .collect();
+    let words: Vec<usize> = (0..columns)
         .map(|c| {
-            std::iter::once(header)
-                .chain(rows.iter().map(Vec::as_slice))
-                .filter_map(|r| r.get(c))
-                .map(|cell| cell.chars().count())
-                .max()
-                .unwrap_or(1)
-                .max(1)
+            longest(c, &|cell| {
+                cell.split_whitespace()
+                    .map(|w| w.chars().count())
+                    .max()
+                    .unwrap_or(0)
+            }) + 1
         })
         .collect();
     let total: usize = widths.iter().map(|w| w + 2).sum();
-    if total <= SCRIPTSIZE_CHARACTERS_PER_LINE {
-        return (0..columns).map(|c| if c == 0 { "l" } else { "r" }).collect();
+    let plain = || {
+        (0..columns)
+            .map(|c| if c == 0 { "l" } else { "r" })
+            .collect::<String>()
+    };
+    let available = 0.85 * SCRIPTSIZE_CHARACTERS_PER_LINE as f64;
+    let least: f64 = words.iter().map(|w| *w as f64).sum();
+    if total <= SCRIPTSIZE_CHARACTERS_PER_LINE || least > available {
+        return plain();
     }
-    let sum: usize = widths.iter().sum();
-    widths
+    let slack: Vec<f64> = widths
         .iter()
-        .map(|w| {
-            let share = 0.85 * *w as f64 / sum as f64;
+        .zip(&words)
+        .map(|(w, m)| w.saturating_sub(*m) as f64)
+        .collect();
+    let slack_sum: f64 = slack.iter().sum::<f64>().max(1.0);
+    words
+        .iter()
+        .zip(&slack)
+        .map(|(m, extra)| {
+            let chars = *m as f64 + (available - least) * extra / slack_sum;
+            let share = chars / SCRIPTSIZE_CHARACTERS_PER_LINE as f64;
             format!(">{{\\raggedright\\arraybackslash}}p{{{share:.3}\\linewidth}}")
         })
         .collect()
@@ -731,6 +756,22 @@ mod tests {
         let long = "a long cell ".repeat(12);
         let wide = latex_columns(&["a".into(), "b".into()], &[vec![long.clone(), long]]);
         assert_eq!(wide.matches("p{0.425\\linewidth}").count(), 2, "{wide}");
+        // A column is never narrower than its longest word.
+        let word = "Epimetheus".to_string();
+        let skewed = latex_columns(&["a".into(), "b".into()], &[vec![word, "x ".repeat(150)]]);
+        let first: f64 = skewed
+            .split("p{")
+            .nth(1)
+            .unwrap()
+            .split('\\')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            first * SCRIPTSIZE_CHARACTERS_PER_LINE as f64 >= 11.0 - 1e-9,
+            "{skewed}"
+        );
     }
 
     #[test]
