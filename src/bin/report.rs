@@ -141,16 +141,22 @@ struct InvertArgs {
     observations: Option<PathBuf>,
 }
 
+/// Sizes rayon's global pool (`--threads`); the default pool uses every core.
+fn use_threads(threads: Option<usize>) -> Result<(), String> {
+    match threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| e.to_string()),
+        None => Ok(()),
+    }
+}
+
 fn run_invert(options: &Options, args: &InvertArgs) -> Result<ExitCode, String> {
     use janus_epimetheus::inversion::grid;
     use janus_epimetheus::report::invert_sweep as sweep;
     use janus_epimetheus::report::sweep::{Shard, SweepError};
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| e.to_string())?;
-    }
+    use_threads(args.threads)?;
     let params = load_params(options)?;
     let cache = match &cache_dir(options) {
         Some(dir) => janus_epimetheus::cache::Cache::in_directory(dir, false),
@@ -270,12 +276,7 @@ struct SweepArgs {
 
 fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
     use janus_epimetheus::report::sweep;
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| e.to_string())?;
-    }
+    use_threads(args.threads)?;
     if let Some(dir) = &args.merge {
         for (stats, _) in sweep::merge(dir).map_err(|e| e.to_string())? {
             println!(

@@ -20,7 +20,7 @@
 use crate::analytic::uncertainty::c_minus_a_over_c_ellipsoid;
 use crate::paper::full_model_run::FullModelRunError;
 use crate::paper::rotation::{span_libration, SPANS_BETWEEN_SWAPS_YEARS};
-use crate::paper::uncertainty_study::{draw, StudyContext, MAX_LIBRATION_DEG};
+use crate::paper::uncertainty_study::{draw, set_moment_ratios, StudyContext, MAX_LIBRATION_DEG};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
 use crate::rotation::hamiltonian::RotationModel;
@@ -112,16 +112,7 @@ pub fn moments_at(params: &Parameters, body: Body, x: f64, k: f64) -> Result<Par
         Body::Janus => varied.observations.janus.b_minus_a_over_c.value = x,
         Body::Epimetheus => varied.observations.epimetheus.b_minus_a_over_c.value = x,
     }
-    let sat = varied.satellite_mut(body);
-    match body {
-        Body::Janus => {
-            sat.a_over_mr2 = sat.c_over_mr2 * (1.0 - k);
-            sat.b_over_mr2 = sat.a_over_mr2 + x * sat.c_over_mr2;
-        }
-        Body::Epimetheus => sat.a_over_mr2 = sat.b_over_mr2 - x * sat.c_over_mr2,
-    }
-    sat.j2 = sat.j2_from_moments();
-    sat.c22 = sat.c22_from_moments();
+    set_moment_ratios(varied.satellite_mut(body), body, x, k);
     varied
         .validate(&format!("inversion run of {}", body.name()))
         .map_err(|e| format!("parameters invalid: {e}"))?;

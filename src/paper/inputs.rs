@@ -1,7 +1,6 @@
 //! The inputs of the model, gathered once: `tab:param` as `data/parameters.toml` holds it, with
-//! the moons' J2 and C22 recomputed from their moments (the paper derives them so: for a body of
-//! principal moments A ≤ B ≤ C, J2 = (C − (A + B)/2)/(MR²) and C22 = (B − A)/(4MR²), the
-//! coefficients of `equ:Vpert1`/`equ:Vpert2`); the constants the paper uses without printing
+//! the moons' J2 and C22 recomputed from their moments (the paper derives them so, by
+//! `Satellite::j2_from_moments` and `c22_from_moments`, `equ:gama1`/`equ:gama2`); the constants the paper uses without printing
 //! them (Saturn's J4 and J6, the polar radii that turn polar motion into metres); and the orbit
 //! source of the run, with the fit status of the built-in ephemeris.
 
@@ -11,16 +10,6 @@ use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
 use crate::params::{Body, Parameters};
 use crate::units::Unit;
-
-/// J2 of a body from its moments, each in units of MR² (A ≤ B ≤ C).
-pub fn j2_from_moments(a_over_mr2: f64, b_over_mr2: f64, c_over_mr2: f64) -> f64 {
-    c_over_mr2 - 0.5 * (a_over_mr2 + b_over_mr2)
-}
-
-/// C22 of a body from its moments, each in units of MR².
-pub fn c22_from_moments(a_over_mr2: f64, b_over_mr2: f64) -> f64 {
-    0.25 * (b_over_mr2 - a_over_mr2)
-}
 
 /// The sentence that says where the orbits of this run come from and, for the built-in
 /// ephemeris, what it integrates and how well it was fitted (from `data/ephemeris-fit.toml`).
@@ -72,8 +61,7 @@ pub fn parameters_artifact(params: &Parameters, ephemeris: &str) -> Artifact {
     for body in Body::BOTH {
         let b = params.satellite(body);
         let name = body.name();
-        let j2 = j2_from_moments(b.a_over_mr2, b.b_over_mr2, b.c_over_mr2);
-        let c22 = c22_from_moments(b.a_over_mr2, b.b_over_mr2);
+        let (j2, c22) = (b.j2_from_moments(), b.c22_from_moments());
         for (row, value, unit) in [
             ("GM", b.gm_km3_s2, Unit::Km3PerS2),
             ("R", b.mean_radius_km, Unit::Km),
@@ -129,16 +117,26 @@ pub fn parameters_artifact(params: &Parameters, ephemeris: &str) -> Artifact {
 mod tests {
     use super::*;
 
+    /// A satellite of the paper's inputs with its moments A, B, C (in MR²) replaced.
+    fn with_moments(a: f64, b: f64, c: f64) -> crate::params::Satellite {
+        let mut sat = Parameters::paper_default()
+            .unwrap()
+            .satellite(Body::Janus)
+            .clone();
+        (sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2) = (a, b, c);
+        sat
+    }
+
     #[test]
     fn gravity_coefficients_follow_from_the_moments() {
         // In units of MR²: J2 = C − (A + B)/2 and C22 = (B − A)/4.
-        let (a, b, c) = (0.3, 0.4, 0.5);
-        assert!((j2_from_moments(a, b, c) - 0.15).abs() < 1e-15);
-        assert!((c22_from_moments(a, b) - 0.025).abs() < 1e-15);
+        let body = with_moments(0.3, 0.4, 0.5);
+        assert!((body.j2_from_moments() - 0.15).abs() < 1e-15);
+        assert!((body.c22_from_moments() - 0.025).abs() < 1e-15);
         // An axisymmetric body about its axis of largest moment has no C22.
-        assert_eq!(c22_from_moments(0.4, 0.4), 0.0);
+        assert_eq!(with_moments(0.4, 0.4, 0.5).c22_from_moments(), 0.0);
         // A sphere has neither.
-        assert_eq!(j2_from_moments(0.4, 0.4, 0.4), 0.0);
+        assert_eq!(with_moments(0.4, 0.4, 0.4).j2_from_moments(), 0.0);
     }
 
     #[test]
@@ -146,8 +144,7 @@ mod tests {
         let params = Parameters::paper_default().unwrap();
         for body in Body::BOTH {
             let b = params.satellite(body);
-            let j2 = j2_from_moments(b.a_over_mr2, b.b_over_mr2, b.c_over_mr2);
-            let c22 = c22_from_moments(b.a_over_mr2, b.b_over_mr2);
+            let (j2, c22) = (b.j2_from_moments(), b.c22_from_moments());
             assert!(
                 (j2 - b.j2).abs() <= 0.5 * b.j2_printed_unit,
                 "{body:?} J2 {j2} vs {}",

@@ -229,6 +229,21 @@ pub struct SampleInputs {
     pub c22: f64,
 }
 
+/// Sets the moments of `sat` to the ratios (B − A)/C = `x` and, for Janus, (C − A)/C = `k`,
+/// with J2 and C22 from the moments: Janus keeps its C, Epimetheus its B and C (its (C − A)/C
+/// follows x). Shared by the Monte Carlo draws and the inversion's forward runs.
+pub fn set_moment_ratios(sat: &mut crate::params::Satellite, body: Body, x: f64, k: f64) {
+    match body {
+        Body::Janus => {
+            sat.a_over_mr2 = sat.c_over_mr2 * (1.0 - k);
+            sat.b_over_mr2 = sat.a_over_mr2 + x * sat.c_over_mr2;
+        }
+        Body::Epimetheus => sat.a_over_mr2 = sat.b_over_mr2 - x * sat.c_over_mr2,
+    }
+    sat.j2 = sat.j2_from_moments();
+    sat.c22 = sat.c22_from_moments();
+}
+
 /// Draws the inputs of one sample (see the module notes) and returns them with the varied
 /// parameter set, validated like `data/parameters.toml` (a set that fails is returned with its
 /// inputs and [`SampleError::InvalidParameters`]).
@@ -269,15 +284,7 @@ pub fn draw_inputs(
         Body::Epimetheus => ((base.c_over_mr2 - base.b_over_mr2) / base.c_over_mr2 + x, None),
     };
     let sat = varied.satellite_mut(body);
-    match body {
-        Body::Janus => {
-            sat.a_over_mr2 = sat.c_over_mr2 * (1.0 - k);
-            sat.b_over_mr2 = sat.a_over_mr2 + x * sat.c_over_mr2;
-        }
-        Body::Epimetheus => sat.a_over_mr2 = sat.b_over_mr2 - x * sat.c_over_mr2,
-    }
-    sat.j2 = sat.j2_from_moments();
-    sat.c22 = sat.c22_from_moments();
+    set_moment_ratios(sat, body, x, k);
     let inputs = SampleInputs {
         b_minus_a_over_c: x,
         c_minus_a_over_c: k,

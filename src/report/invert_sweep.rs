@@ -7,17 +7,11 @@
 //! grid's records in unit order), from which the posteriors follow. Each unit is a function of
 //! (seed, body, unit) only, so any split merges to the same bytes.
 
-use super::sweep::{Shard, SweepError};
+use super::sweep::{
+    io, json_lines_text, read_json_lines, write_atomically, write_or_check_json_definition, Shard, SweepError,
+};
 use crate::inversion::grid::{GridDefinition, UnitRecord};
 use crate::params::Body;
-
-/// Writes `text` to `path` atomically, an I/O failure naming the file.
-fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), SweepError> {
-    crate::atomic_file::write_atomically(path, text).map_err(|source| SweepError::Io {
-        file: path.to_path_buf(),
-        source,
-    })
-}
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -44,13 +38,6 @@ pub fn merged_file(dir: &Path, body: Body) -> PathBuf {
     dir.join(format!("{}-inversion.json", body.name()))
 }
 
-fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
-    move |source| SweepError::Io {
-        file: file.to_path_buf(),
-        source,
-    }
-}
-
 fn json(file: &Path) -> impl FnOnce(serde_json::Error) -> SweepError + '_ {
     move |source| SweepError::Json {
         file: file.to_path_buf(),
@@ -60,57 +47,13 @@ fn json(file: &Path) -> impl FnOnce(serde_json::Error) -> SweepError + '_ {
 
 /// The complete records of a shard file and whether its last line was truncated (dropped).
 pub fn read_units(file: &Path) -> Result<(Vec<UnitRecord>, bool), SweepError> {
-    let text = match std::fs::read_to_string(file) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((vec![], false)),
-        Err(e) => return Err(io(file)(e)),
-    };
-    let lines: Vec<&str> = text.split_inclusive('\n').collect();
-    let mut out = vec![];
-    let mut truncated = false;
-    for (k, line) in lines.iter().enumerate() {
-        if !line.ends_with('\n') {
-            truncated = true;
-            continue;
-        }
-        let r = serde_json::from_str(line.trim_end()).map_err(|source| SweepError::BadLine {
-            file: file.to_path_buf(),
-            line: k + 1,
-            source,
-        })?;
-        out.push(r);
-    }
-    Ok((out, truncated))
-}
-
-fn units_text(records: &[UnitRecord]) -> String {
-    let mut text = String::new();
-    for r in records {
-        text.push_str(&serde_json::to_string(r).expect("a unit record serialises"));
-        text.push('\n');
-    }
-    text
+    read_json_lines(file)
 }
 
 fn write_or_check_definition(dir: &Path, definition: &GridDefinition) -> Result<(), SweepError> {
-    let file = definition_file(dir, definition.body);
-    match std::fs::read_to_string(&file) {
-        Ok(text) => {
-            let found: GridDefinition = serde_json::from_str(&text).map_err(json(&file))?;
-            if found != *definition {
-                return Err(SweepError::Inconsistent {
-                    file,
-                    message: "this folder holds another inversion grid (seed, nodes, draws, step or plan differ): use another --out".into(),
-                });
-            }
-            Ok(())
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => write_atomically(
-            &file,
-            &serde_json::to_string_pretty(definition).expect("a definition serialises"),
-        ),
-        Err(e) => Err(io(&file)(e)),
-    }
+    write_or_check_json_definition(definition_file(dir, definition.body), definition, |_| {
+        "this folder holds another inversion grid (seed, nodes, draws, step or plan differ): use another --out".into()
+    })
 }
 
 /// Runs (or resumes) `shard` of the grid `definition` into `dir`, each unit by `unit`, in
@@ -136,7 +79,7 @@ pub fn run_shard(
     let mut seen = std::collections::BTreeSet::new();
     kept.retain(|r| seen.insert(r.unit));
     if truncated || kept.len() != seen.len() {
-        write_atomically(&file, &units_text(&kept))?;
+        write_atomically(&file, &json_lines_text(&kept)?)?;
     }
     let todo: Vec<u64> = wanted.iter().copied().filter(|u| !seen.contains(u)).collect();
     let appender = Mutex::new(
@@ -164,7 +107,7 @@ pub fn run_shard(
     let mut all = kept;
     all.extend(computed);
     all.sort_by_key(|r| r.unit);
-    write_atomically(&file, &units_text(&all))?;
+    write_atomically(&file, &json_lines_text(&all)?)?;
     Ok((all, count))
 }
 

@@ -8,7 +8,7 @@
 
 use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
-use crate::paper::artifact::Artifact;
+use crate::paper::artifact::{Artifact, TableRows};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
 use crate::units::Unit;
 use serde::Serialize;
@@ -207,52 +207,48 @@ pub struct PaperTableView {
     /// More than seven columns in all: the PDF sets it in smaller type.
     pub wide: bool,
     /// Our computation in full (the artifact's own rows, with what the printed shape has no room
-    /// for: extra columns, bars, sensitivities), shown under the printed table; empty when the
-    /// table is a term table (whose own rows repeat it).
-    pub own_header: Vec<String>,
-    pub own_rows: Vec<Vec<String>>,
-    /// The LaTeX column specification of our own rows: `l r r …` when they fit the text block,
-    /// else wrapping columns whose widths follow their longest cells.
-    pub own_latex_columns: String,
+    /// for: extra columns, bars, sensitivities), shown under the printed table; none for a term
+    /// table (whose own rows repeat it).
+    pub own: Option<OwnRows>,
 }
 
-impl PaperTableView {
-    /// A view with nothing in it (the carrier of [`PaperTableView::with_own_rows`] alone).
-    pub fn empty() -> Self {
-        PaperTableView {
-            label: String::new(),
-            number: String::new(),
-            anchor: String::new(),
-            title: String::new(),
-            caption: String::new(),
-            is_term_table: false,
-            series: String::new(),
-            modes: vec![],
-            columns: vec![],
-            rows: vec![],
-            counts: TableCounts::of(std::iter::empty()),
-            all_missing_reason: None,
-            notes: vec![],
-            csv_file: String::new(),
-            wide: false,
-            own_header: vec![],
-            own_rows: vec![],
-            own_latex_columns: String::new(),
+/// An artifact's own rows as the report shows them (under a printed table, or as a figure's
+/// numbers), with their CSV file and their LaTeX columns.
+#[derive(Debug, Clone, Serialize)]
+pub struct OwnRows {
+    pub header: Vec<String>,
+    /// The rows, the first cell of each a name as a reader expects it ([`display_name`]).
+    pub rows: Vec<Vec<String>>,
+    pub csv_file: String,
+    /// The LaTeX column specification: `l r r …` when the rows fit the text block, else
+    /// wrapping columns whose widths follow their cells ([`latex_columns`]).
+    pub latex_columns: String,
+}
+
+impl OwnRows {
+    /// The own rows of the artifact `label`.
+    pub fn of(label: &str, table: &TableRows) -> Self {
+        let rows: Vec<Vec<String>> = table
+            .rows
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .map(|(i, c)| if i == 0 { display_name(c) } else { c.clone() })
+                    .collect()
+            })
+            .collect();
+        OwnRows {
+            latex_columns: latex_columns(&table.header, &rows),
+            header: table.header.clone(),
+            rows,
+            csv_file: Self::csv_file_of(label),
         }
     }
 
-    /// Shows the artifact's own rows under the printed table.
-    pub fn with_own_rows(mut self, header: &[String], rows: &[Vec<String>]) -> Self {
-        let first_as_name = |row: &[String]| -> Vec<String> {
-            row.iter()
-                .enumerate()
-                .map(|(i, c)| if i == 0 { display_name(c) } else { c.clone() })
-                .collect()
-        };
-        self.own_header = header.to_vec();
-        self.own_rows = rows.iter().map(|r| first_as_name(r)).collect();
-        self.own_latex_columns = latex_columns(&self.own_header, &self.own_rows);
-        self
+    /// The CSV file of the artifact `label`'s own rows.
+    pub fn csv_file_of(label: &str) -> String {
+        format!("tables/{}.rows.csv", file_stem(label))
     }
 }
 
@@ -663,9 +659,7 @@ pub fn paper_table_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide,
-        own_header: vec![],
-        own_rows: vec![],
-        own_latex_columns: String::new(),
+        own: None,
     }
 }
 
@@ -728,9 +722,7 @@ fn text_passage_view(
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
         csv_file: format!("tables/{}.csv", file_stem(label)),
         wide: false,
-        own_header: vec![],
-        own_rows: vec![],
-        own_latex_columns: String::new(),
+        own: None,
     }
 }
 

@@ -15,11 +15,13 @@ use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
 pub use super::paper_tables::reason_text;
-use super::paper_tables::{display_name, paper_table_view, printed_text, PaperTableView, TableCounts};
+use super::paper_tables::{
+    display_name, paper_table_view, printed_text, OwnRows, PaperTableView, TableCounts,
+};
 use super::plots::{self, PlotError};
 use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
 use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
-use crate::paper::artifact::{Artifact, Section, TableRows};
+use crate::paper::artifact::{Artifact, Section};
 use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
 use crate::pipeline::EphemerisChoice;
@@ -141,16 +143,6 @@ pub struct RowView {
     pub reason: String,
 }
 
-/// A regenerated table (an artifact's own rows).
-#[derive(Debug, Clone, Serialize)]
-pub struct RowsView {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
-    pub csv_file: String,
-    /// The LaTeX column specification (see `PaperTableView::own_latex_columns`).
-    pub latex_columns: String,
-}
-
 /// The ledger of one label: every published cell, key by key.
 #[derive(Debug, Clone, Serialize)]
 pub struct LedgerView {
@@ -174,7 +166,7 @@ pub struct FigureView {
     pub png_file: Option<String>,
     pub missing_reason: Option<String>,
     /// The artifact's own table beside the figure (values beyond the paper are marked so).
-    pub regenerated: Option<RowsView>,
+    pub regenerated: Option<OwnRows>,
     pub notes: Vec<String>,
 }
 
@@ -255,16 +247,6 @@ fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
     }
     let parsed: BTreeMap<String, Summary> = toml::from_str(SECTIONS_TEXT).map_err(RenderError::Sections)?;
     Ok(parsed.into_iter().map(|(k, v)| (k, v.summary)).collect())
-}
-
-fn rows_view(label: &str, table: &TableRows) -> RowsView {
-    let shown = PaperTableView::empty().with_own_rows(&table.header, &table.rows);
-    RowsView {
-        header: shown.own_header,
-        rows: shown.own_rows,
-        latex_columns: shown.own_latex_columns,
-        csv_file: format!("tables/{}.rows.csv", file_stem(label)),
-    }
 }
 
 /// The largest SVG the HTML page shows; a denser figure is shown as its PNG.
@@ -363,11 +345,10 @@ pub fn build_view(
                 None => display_name(&table.title),
             };
             let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
-            if let Some(own) = artifact
-                .and_then(|a| a.table.as_ref())
-                .filter(|_| !view.is_term_table)
-            {
-                view = view.with_own_rows(&own.header, &own.rows);
+            if !view.is_term_table {
+                view.own = artifact
+                    .and_then(|a| a.table.as_ref())
+                    .map(|t| OwnRows::of(label, t));
             }
             view.notes = fresh_notes(section, label, view.notes);
             let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &rows_by_key);
@@ -412,8 +393,7 @@ pub fn build_view(
                     .collect(),
             });
             if let Some(t) = artifact.and_then(|a| a.table.as_ref()) {
-                let rows = rows_view(label, t);
-                csv_files.insert(rows.csv_file.clone(), rows_csv(t));
+                csv_files.insert(OwnRows::csv_file_of(label), rows_csv(t));
             }
             sections[section_index(section)].items.push(ItemView {
                 kind: "table",
@@ -427,7 +407,7 @@ pub fn build_view(
         if is_figure {
             let regenerated = artifact
                 .and_then(|a| a.table.as_ref())
-                .map(|t| rows_view(label, t));
+                .map(|t| OwnRows::of(label, t));
             if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
                 csv_files.insert(view.csv_file.clone(), rows_csv(t));
             }

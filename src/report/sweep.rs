@@ -99,7 +99,7 @@ impl Shard {
     }
 }
 
-fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+pub(super) fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
     move |source| SweepError::Io {
         file: file.to_path_buf(),
         source,
@@ -107,7 +107,7 @@ fn io(file: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
 }
 
 /// Writes `text` to `path` atomically ([`crate::atomic_file::write_atomically`]).
-fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
+pub(super) fn write_atomically(path: &Path, text: &str) -> Result<(), SweepError> {
     crate::atomic_file::write_atomically(path, text).map_err(io(path))
 }
 
@@ -131,9 +131,11 @@ pub fn statistics_file(dir: &Path, body: Body) -> PathBuf {
     dir.join(format!("{}-statistics.json", body.name()))
 }
 
-/// Reads the complete records of a shard file; a truncated last line (no newline, or not a
-/// record) is dropped and reported as `true`; any other bad line is an error naming it.
-pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError> {
+/// The complete records of a JSON-lines shard file and whether its last line was truncated
+/// (dropped): shared by the uncertainty sweep and the inversion's grid.
+pub(super) fn read_json_lines<T: serde::de::DeserializeOwned>(
+    file: &Path,
+) -> Result<(Vec<T>, bool), SweepError> {
     let text = match std::fs::read_to_string(file) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((vec![], false)),
@@ -144,7 +146,7 @@ pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError
     let lines: Vec<&str> = text.split_inclusive('\n').collect();
     for (k, line) in lines.iter().enumerate() {
         let last = k + 1 == lines.len();
-        match serde_json::from_str::<SampleRecord>(line.trim_end()) {
+        match serde_json::from_str::<T>(line.trim_end()) {
             Ok(r) if line.ends_with('\n') => records.push(r),
             Ok(_) | Err(_) if last && !line.ends_with('\n') => truncated = true,
             Ok(_) => unreachable!("a line without a newline is the last"),
@@ -160,7 +162,13 @@ pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError
     Ok((records, truncated))
 }
 
-fn records_text(records: &[SampleRecord]) -> Result<String, SweepError> {
+/// The complete records of a shard file and whether its last line was truncated (dropped).
+pub fn read_records(file: &Path) -> Result<(Vec<SampleRecord>, bool), SweepError> {
+    read_json_lines(file)
+}
+
+/// Records as JSON lines, one a line.
+pub(super) fn json_lines_text<T: Serialize>(records: &[T]) -> Result<String, SweepError> {
     let mut text = String::new();
     for r in records {
         text.push_str(&serde_json::to_string(r).map_err(|e| SweepError::Json {
@@ -172,21 +180,26 @@ fn records_text(records: &[SampleRecord]) -> Result<String, SweepError> {
     Ok(text)
 }
 
-/// Writes the definition, or checks it against the one already in `dir`.
-pub fn write_or_check_definition(dir: &Path, definition: &SweepDefinition) -> Result<(), SweepError> {
-    let file = definition_file(dir, definition.body);
+/// Writes `definition` to `file`, or checks it against the one already there; `mismatch`
+/// says, from the definition found, why the folder cannot be reused.
+pub(super) fn write_or_check_json_definition<T>(
+    file: PathBuf,
+    definition: &T,
+    mismatch: impl FnOnce(&T) -> String,
+) -> Result<(), SweepError>
+where
+    T: Serialize + serde::de::DeserializeOwned + PartialEq,
+{
     match std::fs::read_to_string(&file) {
         Ok(text) => {
-            let found: SweepDefinition = serde_json::from_str(&text).map_err(|e| SweepError::Json {
+            let found: T = serde_json::from_str(&text).map_err(|e| SweepError::Json {
                 file: file.clone(),
                 source: e,
             })?;
             if found != *definition {
                 return Err(SweepError::Inconsistent {
+                    message: mismatch(&found),
                     file,
-                    message: format!(
-                        "this folder holds another sweep ({found:?}); this run is {definition:?}: use another --out"
-                    ),
                 });
             }
             Ok(())
@@ -197,6 +210,13 @@ pub fn write_or_check_definition(dir: &Path, definition: &SweepDefinition) -> Re
         ),
         Err(e) => Err(io(&file)(e)),
     }
+}
+
+/// Writes the definition, or checks it against the one already in `dir`.
+pub fn write_or_check_definition(dir: &Path, definition: &SweepDefinition) -> Result<(), SweepError> {
+    write_or_check_json_definition(definition_file(dir, definition.body), definition, |found| {
+        format!("this folder holds another sweep ({found:?}); this run is {definition:?}: use another --out")
+    })
 }
 
 /// Runs (or resumes) shard `shard` of the sweep `definition` into `dir` with `sample`.
@@ -227,7 +247,7 @@ pub fn run_shard(
     let mut seen = std::collections::BTreeSet::new();
     kept.retain(|r| seen.insert(r.index));
     if truncated || kept.len() != seen.len() {
-        write_atomically(&file, &records_text(&kept)?)?;
+        write_atomically(&file, &json_lines_text(&kept)?)?;
     }
     let todo: Vec<u64> = wanted.iter().copied().filter(|k| !seen.contains(k)).collect();
     let bar = sweep_bar(
@@ -261,7 +281,7 @@ pub fn run_shard(
     let mut all = kept;
     all.extend(computed);
     all.sort_by_key(|r| r.index);
-    write_atomically(&file, &records_text(&all)?)?;
+    write_atomically(&file, &json_lines_text(&all)?)?;
     Ok((all, count))
 }
 
