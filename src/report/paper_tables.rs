@@ -221,7 +221,7 @@ pub struct OwnRows {
     pub rows: Vec<Vec<String>>,
     pub csv_file: String,
     /// The LaTeX column specification: `l r r …` when the rows fit the text block, else
-    /// wrapping columns whose widths follow their cells ([`latex_columns`]).
+    /// wrapping columns whose widths follow their cells (the `latex_columns` function).
     pub latex_columns: String,
 }
 
