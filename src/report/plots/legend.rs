@@ -344,6 +344,17 @@ pub(super) fn highlight_ring(colour: RGBColor, sizes: Sizes, radius: i32) -> [Ci
     ]
 }
 
+/// The panel's series that have a legend entry, each with its index in the panel (which picks
+/// its colour).
+fn legend_entries(panel: &Panel) -> Vec<(usize, &Series)> {
+    panel
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| in_legend(s))
+        .collect()
+}
+
 /// Draws the legend entries in a box at panel-relative `top_left`, one per row.
 pub(super) fn draw_legend_box<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -354,12 +365,7 @@ pub(super) fn draw_legend_box<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let entries: Vec<(usize, &Series)> = panel
-        .series
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| in_legend(s))
-        .collect();
+    let entries = legend_entries(panel);
     let only: Vec<&Series> = entries.iter().map(|(_, s)| *s).collect();
     let (w, h) = legend_box_size(area, &only, sizes);
     let (x, y) = top_left;
@@ -393,12 +399,7 @@ pub(super) fn draw_legend_strip<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let entries: Vec<(usize, &Series)> = panel
-        .series
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| in_legend(s))
-        .collect();
+    let entries = legend_entries(panel);
     let only: Vec<&Series> = entries.iter().map(|(_, s)| *s).collect();
     let margin = sizes.px(12.0) as i32;
     let (width, _) = strip.dim_in_pixel();
