@@ -1,4 +1,4 @@
-//! Cost of one sample of the full-model uncertainty study (src/paper/uncertainty_study.rs):
+//! Cost of one sample of the full-model uncertainty study (src/paper/monte_carlo/):
 //! the damped start, the 9-year final run on the spline of the built-in ephemeris, the excited
 //! run for T_u and the frequency analyses. Prints seconds per sample on one thread and the
 //! throughput on all cores (rayon), for each body.
@@ -6,7 +6,7 @@
 //! `cargo bench --bench uncertainty_sample [-- SAMPLES]` (default 8 per body). The ephemeris and
 //! section 2 come from the report's cache (.cache/), computed first when absent.
 
-use janus_epimetheus::paper::uncertainty_study::{run_sample, SampleOutcome, Sampling, StudyPlan};
+use janus_epimetheus::paper::monte_carlo::{run_sample, SampleOutcome, Sampling, StudyPlan};
 use janus_epimetheus::params::Body;
 use janus_epimetheus::pipeline::Pipeline;
 use rayon::prelude::*;

@@ -50,9 +50,10 @@
 //! | `tab:lescassini` | [`paper::validations::cassini_states_artifact`] |
 //! | `tab:companafrek` | [`paper::validations::free_periods_artifact`] |
 //! | `tab:compamplibra` | [`paper::validations::libration_amplitudes_artifact`] |
-//! | `tab:observ`, `tab:uncert`, `fig:errepime`, `tab:compobserv` | [`paper::discussion::observations_artifact`], [`paper::discussion::uncertainty_artifact`], [`paper::discussion::errepime_figure_artifact`], [`paper::discussion::comparison_with_observations_artifact`] |
+//! | `tab:observ`, `tab:uncert`, `fig:errepime`, `tab:compobserv` | [`paper::discussion::observations_artifact`], [`paper::discussion::propagated_uncertainty_artifact`], [`paper::discussion::errepime_figure_artifact`], [`paper::discussion::comparison_with_observations_artifact`] |
 //! | `tab:lapla`, `text:laplace` | [`paper::laplace_plane::laplace_plane_artifacts`] |
 //! | `fig:cs` | [`paper::cassini_states::figure_cassini_states_artifact`] |
+//! | `text:uncertainty_mc`, `fig:uncertainty_mc` (beyond the paper: the `tab:observ` bars through the full model) | [`paper::monte_carlo::uncertainty_mc_artifacts`] (`monte_carlo::artifacts`) |
 
 pub mod analytic;
 pub mod atomic_file;

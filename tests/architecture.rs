@@ -51,7 +51,7 @@ const PAPER_SECTIONS: &[&str] = &[
     "discussion",
     "laplace_plane",
     "cassini_states",
-    "uncertainty_study",
+    "monte_carlo",
     "inversion",
 ];
 
@@ -431,37 +431,20 @@ fn the_published_numbers_reach_only_the_comparison_the_fit_representation_and_th
     );
 }
 
-/// Files over 700 lines of code that wait for their split, each with the count it may not
-/// exceed: the listing fails once the file grows past it, and once the file is under 700 lines
-/// (remove the listing then). `paper/uncertainty_study.rs` holds the sampling, one sample's run,
-/// and the report artifacts after its test module.
-const OVER_700_LINES_UNTIL_SPLIT: &[(&str, usize)] = &[("src/paper/uncertainty_study.rs", 925)];
-
 #[test]
 fn no_import_cycle_between_files_and_no_file_over_700_lines_of_code() {
     let modules = modules();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut too_long = vec![];
-    let mut stale = vec![];
     for (file, _) in modules.values() {
         let text = without_test_items(&std::fs::read_to_string(file).unwrap());
         let lines = code_lines(&text).len();
-        let relative = file.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-        let listed = OVER_700_LINES_UNTIL_SPLIT.iter().find(|(f, _)| *f == relative);
-        match listed {
-            Some(&(_, bound)) if lines <= 700 || lines > bound => {
-                stale.push(format!("{relative}: {lines} lines, listed at {bound}"))
-            }
-            Some(_) => {}
-            None if lines > 700 => too_long.push(format!("{} ({lines} lines)", file.display())),
-            None => {}
+        if lines > 700 {
+            let relative = file.strip_prefix(root).unwrap().display().to_string();
+            too_long.push(format!("{relative} ({lines} lines)"));
         }
     }
     assert!(too_long.is_empty(), "files over 700 lines of code: {too_long:?}");
-    assert!(
-        stale.is_empty(),
-        "listings of OVER_700_LINES_UNTIL_SPLIT that no longer hold: {stale:?}"
-    );
     let edges = import_edges(&modules, false);
     // A cycle exists when some module reaches itself.
     let mut cycles = vec![];

@@ -11,7 +11,7 @@ use janus_epimetheus::inversion::forward::{
 use janus_epimetheus::inversion::grid::{GridDefinition, UnitRecord};
 use janus_epimetheus::inversion::likelihood::{posterior, trapezoid, GammaCurves, Prior};
 use janus_epimetheus::inversion::observations::Observations;
-use janus_epimetheus::paper::uncertainty_study::{Sampling, StudyPlan};
+use janus_epimetheus::paper::monte_carlo::{Sampling, StudyPlan};
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::pipeline::Pipeline;
 use janus_epimetheus::report::invert_sweep::{merge, merged_file, run_shard, shard_file};

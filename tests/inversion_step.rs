@@ -9,7 +9,7 @@
 use janus_epimetheus::inversion::forward::{
     full_model_gamma, inversion_step, nominal_c_minus_a_over_c, StepMultiple, STEP_CONVERGENCE_RELATIVE,
 };
-use janus_epimetheus::paper::uncertainty_study::{Sampling, StudyPlan};
+use janus_epimetheus::paper::monte_carlo::{Sampling, StudyPlan};
 use janus_epimetheus::params::Body;
 use janus_epimetheus::pipeline::Pipeline;
 

@@ -5,9 +5,9 @@
 //! replace the rotation run by a cheap deterministic function of them, so the file logic is
 //! tested without hours of integration.
 
-use janus_epimetheus::paper::uncertainty_study::{
-    draw_inputs, quantity_statistics, sample_rng, sample_seed, SampleOutcome, SampleOutputs, SampleRecord,
-    Sampling, StudyPlan,
+use janus_epimetheus::paper::monte_carlo::{
+    draw_inputs, quantity_statistics, sample_rng, sample_seed, RecordedCause, SampleError, SampleOutcome,
+    SampleOutputs, SampleRecord, Sampling, StudyPlan,
 };
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::report::sweep::{merge, read_records, run_shard, shard_file, Shard, SweepDefinition};
@@ -31,13 +31,15 @@ fn stub_sample(params: &Parameters, def: &SweepDefinition, index: u64) -> Sample
         Err((inputs, error)) => (
             inputs,
             SampleOutcome::Failed {
-                reason: error.to_string(),
+                error: SampleError::InvalidParameters {
+                    cause: RecordedCause::of(&error),
+                },
             },
         ),
         Ok((inputs, _)) if inputs.b_minus_a_over_c > 0.325 => (
             inputs,
             SampleOutcome::Failed {
-                reason: "stub: too close to the resonance".into(),
+                error: SampleError::LeftSynchronism { abs_gamma_deg: 95.0 },
             },
         ),
         Ok((inputs, _)) => {

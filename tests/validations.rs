@@ -18,7 +18,7 @@ use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_
 use janus_epimetheus::ephemeris::EphemerisConfig;
 use janus_epimetheus::paper::artifact::Artifact;
 use janus_epimetheus::paper::discussion::{
-    discussion_artifacts, model_physical_libration_rad, uncertainty_of, uncertainty_study,
+    discussion_artifacts, model_physical_libration_rad, propagated_uncertainties, propagated_uncertainty_of,
 };
 use janus_epimetheus::paper::laplace_plane::{laplace_plane_artifacts, laplace_plane_budgets};
 use janus_epimetheus::paper::orbital_motion::orbital_motion_artifacts;
@@ -171,7 +171,7 @@ fn analytic_targets_reached_with_the_regenerated_orbit() {
 fn uncertainty_targets_reached_with_the_regenerated_orbit() {
     let params = Parameters::paper_default().unwrap();
     let orbits = regenerated_orbits();
-    let [janus, epimetheus] = uncertainty_study(&params, orbits).unwrap();
+    let [janus, epimetheus] = propagated_uncertainties(&params, orbits).unwrap();
     let bars = |key: &str| {
         let p = published_set().get(key).unwrap();
         (p.sigma.or(p.plus).unwrap(), p.sigma.or(p.minus).unwrap())
@@ -402,9 +402,9 @@ fn uncertainty_arithmetic_reproduces_the_printed_table_with_the_papers_inputs() 
     let orbits = OrbitInputs {
         bodies: [papers_orbit(Body::Janus), papers_orbit(Body::Epimetheus)],
     };
-    let [janus, epimetheus] = uncertainty_study(&params, &orbits).unwrap();
+    let [janus, epimetheus] = propagated_uncertainties(&params, &orbits).unwrap();
     let check = |key: &str,
-                 interval: janus_epimetheus::analytic::uncertainty::AsymmetricInterval,
+                 interval: janus_epimetheus::analytic::error_propagation::AsymmetricInterval,
                  scale: f64,
                  unit: &str| {
         let p = published_set().get(key).unwrap();
@@ -451,7 +451,7 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
     // rotation summary for which the numerical and analytical columns must agree.
     let body_summary = |body: Body| {
         let p = free_periods_of(params, body, orbits.body(body), None).unwrap();
-        let u = uncertainty_of(params, body, orbits.body(body)).unwrap();
+        let u = propagated_uncertainty_of(params, body, orbits.body(body)).unwrap();
         let eps = janus_epimetheus::paper::validations::cassini_states_of(params, body, orbits.body(body))
             .unwrap()
             .states
@@ -624,7 +624,7 @@ fn optical_libration_identity_holds_in_every_analytical_cell() {
     let orbits = regenerated_orbits();
     let summary = synthetic_summary(&params, orbits);
     let arts = validation_artifacts(&params, orbits, Ok(&summary)).unwrap();
-    let study = uncertainty_study(&params, orbits).unwrap();
+    let study = propagated_uncertainties(&params, orbits).unwrap();
     for (k, (b, body)) in ["Janus", "Epimetheus"].into_iter().zip(Body::BOTH).enumerate() {
         let two_e = 2.0 * orbits.body(body).eccentricity;
         for column in ["Analytical 1", "Analytical 2"] {
@@ -667,7 +667,7 @@ fn errepime_curve_grows_towards_the_secondary_resonance() {
     let pole = (2.0 * e / 3.0) * (1.0 - 3.0 * d) / d * DEG_PER_RAD;
     assert!((y / pole - 1.0).abs() < 1e-12, "{y} vs {pole}");
     // The marked points are the tab:uncert interval of Epimetheus.
-    let u = uncertainty_study(&params, orbits).unwrap()[1];
+    let u = propagated_uncertainties(&params, orbits).unwrap()[1];
     let marks = &fig.panels[0].series[2];
     assert_eq!(
         marks.x,

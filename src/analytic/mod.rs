@@ -9,7 +9,7 @@
 //!   librations (`equ:libfor`, `equ:libtid`) and the free obliquity period (`equ:tv`, `equ:tv2`);
 //! - [`obliquity_free`]: the obliquity Hamiltonian (`equ:hamilk` … `equ:hamilk5`) and a numerical
 //!   integration of the spin-axis equation `equ:ward` that measures the free obliquity frequency;
-//! - [`uncertainty`]: (C−A)/C from the ellipsoid relation `equ:cma` and the propagation of the
+//! - [`error_propagation`]: (C−A)/C from the ellipsoid relation `equ:cma` and the propagation of the
 //!   observed error bars (`tab:observ`) into γ, ψ and the Cassini-state-1 obliquity.
 //!
 //! Every function takes its physical inputs (mean motion, node rate, inclination, eccentricity,
@@ -17,10 +17,10 @@
 //! Julian year unless a name says otherwise.
 
 pub mod cassini;
+pub mod error_propagation;
 pub mod laplace;
 pub mod librations;
 pub mod obliquity_free;
-pub mod uncertainty;
 
 use crate::numerics::roots::{bisect_infallible, Bracket, FULL_PRECISION_HALVINGS};
 

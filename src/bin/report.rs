@@ -211,7 +211,7 @@ fn run_invert(options: &Options, args: &InvertArgs) -> Result<ExitCode, String> 
         .study_context(
             body,
             args.seed,
-            janus_epimetheus::paper::uncertainty_study::Sampling::SplitNormal,
+            janus_epimetheus::paper::monte_carlo::Sampling::SplitNormal,
             definition.plan,
         )
         .map_err(|e| cause_chain(&e))?;
@@ -303,7 +303,7 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
     let sampling = args
         .sampling
         .parse()
-        .map_err(|e: janus_epimetheus::paper::uncertainty_study::UnknownSampling| e.to_string())?;
+        .map_err(|e: janus_epimetheus::paper::monte_carlo::UnknownSampling| e.to_string())?;
     let out = args.out.clone().ok_or("--out DIR is required")?;
     let cache_dir = cache_dir(options);
     let definition = sweep::SweepDefinition {
@@ -312,7 +312,7 @@ fn run_sweep(options: &Options, args: &SweepArgs) -> Result<ExitCode, String> {
         master_seed: args.seed,
         sampling,
         plan: {
-            let mut plan = janus_epimetheus::paper::uncertainty_study::StudyPlan::default();
+            let mut plan = janus_epimetheus::paper::monte_carlo::StudyPlan::default();
             if let Some(end) = args.final_end_year {
                 plan.final_span_years.1 = end;
             }

@@ -2,7 +2,7 @@
 //! of the physical libration γ at the orbital period.
 //!
 //! - **Full model** ([`full_model_gamma`]): the run of one sample of the full-model uncertainty
-//!   study ([`crate::paper::uncertainty_study`]): `equ:Htotal` integrated by ABM10 along the
+//!   study ([`crate::paper::monte_carlo`]): `equ:Htotal` integrated by ABM10 along the
 //!   spline of the ephemeris, with the damped initial conditions of section 3, then |γ| as the
 //!   mean over the two plateaus of `tab:forlongi` of the main short-period line. Only γ is
 //!   measured (no ψ, no excited run for T_u), and the ABM step is a multiple of the default
@@ -17,10 +17,10 @@
 //! their `tab:observ` bars through `equ:cma` ([`draw_nuisance`]); Epimetheus has none (the paper
 //! declines `equ:cma` for it and the study keeps its B and C).
 
-use crate::analytic::uncertainty::c_minus_a_over_c_ellipsoid;
+use crate::analytic::error_propagation::c_minus_a_over_c_ellipsoid;
 use crate::paper::full_model_run::FullModelRunError;
+use crate::paper::monte_carlo::{draw, set_moment_ratios, StudyContext, MAX_LIBRATION_DEG};
 use crate::paper::rotation::{span_libration, SPANS_BETWEEN_SWAPS_YEARS};
-use crate::paper::uncertainty_study::{draw, set_moment_ratios, StudyContext, MAX_LIBRATION_DEG};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumTarget};
 use crate::rotation::hamiltonian::RotationModel;
@@ -133,7 +133,7 @@ pub fn draw_nuisance(params: &Parameters, body: Body, rng: &mut impl RngCore) ->
         return base;
     }
     let obs = params.observed(body);
-    let sampling = crate::paper::uncertainty_study::Sampling::SplitNormal;
+    let sampling = crate::paper::monte_carlo::Sampling::SplitNormal;
     for _ in 0..1000 {
         let abc = [
             draw(&obs.a_km, sampling, rng),

@@ -7,7 +7,7 @@
 
 use super::forward::{draw_nuisance, full_model_gamma, inversion_step, ForwardOutcome, StepMultiple};
 use super::likelihood::{GammaCurves, Prior, BROAD_PRIOR_RANGE};
-use crate::paper::uncertainty_study::{StudyContext, StudyPlan};
+use crate::paper::monte_carlo::{StudyContext, StudyPlan};
 use crate::params::{Body, Parameters};
 use crate::rotation::orbit_input::OrbitInput;
 use rand_chacha::rand_core::SeedableRng;

@@ -2,7 +2,7 @@
 //!
 //! - **Priors** ([`Prior`]): the shape-model bars of `tab:observ` as the uncertainty study draws
 //!   them (split normal, the printed half-widths as 1σ each side, truncated at 3σ: the density
-//!   of [`crate::paper::uncertainty_study::draw`]), or uniform on [`BROAD_PRIOR_RANGE`], below
+//!   of [`crate::paper::monte_carlo::draw`]), or uniform on [`BROAD_PRIOR_RANGE`], below
 //!   the 1:1 secondary resonance (B − A)/C = 1/3 of `equ:omegu` (ω_u = n).
 //! - **Likelihood**: the observed signed γ is Gaussian about the model's −|γ| with the observed
 //!   1σ; averaged over the nuisance draws; zero where a run failed (module [`super`]).

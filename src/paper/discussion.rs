@@ -8,13 +8,13 @@
 //! Inputs: `tab:observ` and `tab:param` ([`crate::params`]), the regenerated orbit of section 2
 //! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.
 
+use crate::analytic::error_propagation::{
+    c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval,
+    tidal_libration_interval, AsymmetricInterval, EllipsoidInterval,
+};
 use crate::analytic::librations::{
     free_longitudinal_frequency, physical_libration_amplitude, physical_libration_amplitude_harmonic_balance,
     tidal_libration_amplitude,
-};
-use crate::analytic::uncertainty::{
-    c_minus_a_over_c_ellipsoid_interval, cassini_state1_obliquity_interval, physical_libration_interval,
-    tidal_libration_interval, AsymmetricInterval, EllipsoidInterval,
 };
 use crate::paper::artifact::{
     Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
@@ -36,9 +36,10 @@ use crate::rotation::outputs::physical_libration_on_span;
 use crate::rotation::runs::RunSettings;
 use crate::units::{Unit, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 
-/// The uncertainty study of one body (`tab:uncert`), angles in rad.
+/// The closed-form propagation of the `tab:observ` bars of one body (`tab:uncert`), angles in
+/// rad. The Monte Carlo counterpart through the full model is [`crate::paper::monte_carlo`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UncertaintyOfBody {
+pub struct PropagatedUncertainty {
     /// (B − A)/C of `tab:observ` with its bars.
     pub b_minus_a_over_c: AsymmetricInterval,
     /// γ over that interval (`equ:libfor` with `equ:omegu`).
@@ -56,13 +57,13 @@ pub struct UncertaintyOfBody {
     pub mean_obliquity_ellipsoid_centred_rad: Option<AsymmetricInterval>,
 }
 
-/// The uncertainty study of one body: the (B − A)/C bars into γ and ψ; for Janus, the box of the
-/// semi-axes into (C − A)/C by `equ:cma` and into the Cassini-state-1 obliquity.
-pub fn uncertainty_of(
+/// The closed-form propagation of one body: the (B − A)/C bars into γ and ψ; for Janus, the box
+/// of the semi-axes into (C − A)/C by `equ:cma` and into the Cassini-state-1 obliquity.
+pub fn propagated_uncertainty_of(
     params: &Parameters,
     body: Body,
     orbit: &BodyOrbitInputs,
-) -> Result<UncertaintyOfBody, ValidationError> {
+) -> Result<PropagatedUncertainty, ValidationError> {
     let observed = params.observed(body);
     let x = AsymmetricInterval::from_uncertain(observed.b_minus_a_over_c);
     let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
@@ -85,7 +86,7 @@ pub fn uncertainty_of(
         ),
         Body::Epimetheus => (None, None),
     };
-    Ok(UncertaintyOfBody {
+    Ok(PropagatedUncertainty {
         b_minus_a_over_c: x,
         gamma_rad: gamma,
         psi_rad: psi,
@@ -96,14 +97,14 @@ pub fn uncertainty_of(
     })
 }
 
-/// The study for both bodies, [Janus, Epimetheus].
-pub fn uncertainty_study(
+/// The closed-form propagation for both bodies, [Janus, Epimetheus].
+pub fn propagated_uncertainties(
     params: &Parameters,
     orbits: &OrbitInputs,
-) -> Result<[UncertaintyOfBody; 2], ValidationError> {
+) -> Result<[PropagatedUncertainty; 2], ValidationError> {
     Ok([
-        uncertainty_of(params, Body::Janus, orbits.body(Body::Janus))?,
-        uncertainty_of(params, Body::Epimetheus, orbits.body(Body::Epimetheus))?,
+        propagated_uncertainty_of(params, Body::Janus, orbits.body(Body::Janus))?,
+        propagated_uncertainty_of(params, Body::Epimetheus, orbits.body(Body::Epimetheus))?,
     ])
 }
 
@@ -120,8 +121,11 @@ fn interval_cell(i: &AsymmetricInterval, scale: f64, decimals: usize) -> String 
 
 /// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
 /// carries the central value only).
-pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result<Artifact, ValidationError> {
-    let study = uncertainty_study(params, orbits)?;
+pub fn propagated_uncertainty_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<Artifact, ValidationError> {
+    let study = propagated_uncertainties(params, orbits)?;
     let mut art = Artifact::new(
         "tab:uncert",
         "Uncertainty of the librations and of the obliquity",
@@ -249,7 +253,7 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
     Ok(art)
 }
 
-/// The artifact `tab:compobserv`: our numerical results (section 3) and the uncertainty study
+/// The artifact `tab:compobserv`: our numerical results (section 3) and the closed-form propagation
 /// beside the observations of Tiscareno et al. 2009 (shown from the published table only; they
 /// are not inputs of any computation here). The model has no offset of the sub-Saturn point:
 /// its principal axes are the geometric ones, so both offsets are 0 by construction.
@@ -258,7 +262,7 @@ pub fn comparison_with_observations_artifact(
     orbits: &OrbitInputs,
     numerical: NumericalRotation,
 ) -> Result<Artifact, ValidationError> {
-    let study = uncertainty_study(params, orbits)?;
+    let study = propagated_uncertainties(params, orbits)?;
     let mut art = Artifact::new(
         "tab:compobserv",
         "Comparison with the observations of Tiscareno et al. 2009",
@@ -529,7 +533,7 @@ pub fn errepime_figure_artifact(
     let body = Body::Epimetheus;
     let orbit = orbits.body(body);
     let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
-    let s = uncertainty_of(params, body, orbit)?;
+    let s = propagated_uncertainty_of(params, body, orbit)?;
     let (lo, hi) = errepime_window(&s.b_minus_a_over_c);
     let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES)
         .map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64)
@@ -670,13 +674,13 @@ pub fn discussion_artifacts(
 ) -> Result<Vec<Artifact>, ValidationError> {
     Ok(vec![
         observations_artifact(params),
-        uncertainty_artifact(params, orbits)?,
+        propagated_uncertainty_artifact(params, orbits)?,
         comparison_with_observations_artifact(params, orbits, numerical)?,
         errepime_figure_artifact(params, orbits)?,
     ])
 }
 
-/// The artifact `tab:observ`: the observed inputs of the uncertainty study as this crate reads
+/// The artifact `tab:observ`: the observed inputs whose bars section 4.1 propagates, as this crate reads
 /// them from `data/parameters.toml` (inputs, echoed so the report shows they match the print).
 pub fn observations_artifact(params: &Parameters) -> Artifact {
     let mut art = Artifact::new(

@@ -2,7 +2,7 @@
 //! a damped pass from a naive start at Cassini state 1, `equ:csavant`, then an undamped pass
 //! back; `equ:Htotal` integrated by ABM10), then an undamped final run and its output variables.
 //! Shared by the beyond-paper points of `fig:errepime` ([`crate::paper::discussion`]) and the
-//! full-model uncertainty study ([`crate::paper::uncertainty_study`]), which is why it lives
+//! full-model uncertainty study ([`crate::paper::monte_carlo`]), which is why it lives
 //! apart from both.
 
 use crate::params::{Body, Parameters};

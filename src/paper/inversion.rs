@@ -21,7 +21,7 @@ use crate::inversion::observations::Observations;
 use crate::paper::artifact::{
     Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
 };
-use crate::paper::uncertainty_study::{SampleOutcome, SampleRecord};
+use crate::paper::monte_carlo::{SampleOutcome, SampleRecord};
 use crate::paper::validations::OrbitInputs;
 use crate::params::{Body, Parameters};
 use crate::units::Unit;

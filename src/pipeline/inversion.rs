@@ -11,7 +11,7 @@ use crate::inversion::grid::{run_unit, GridDefinition, UnitRecord, INVERSION_MAS
 use crate::inversion::observations::Observations;
 use crate::paper::artifact::{Artifact, Section};
 use crate::paper::inversion::{inversion_artifacts, INVERSION_LABELS};
-use crate::paper::uncertainty_study::Sampling;
+use crate::paper::monte_carlo::Sampling;
 use crate::params::Body;
 use rayon::prelude::*;
 

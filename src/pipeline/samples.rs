@@ -1,8 +1,8 @@
-//! The samples of the full-model uncertainty study ([`crate::paper::uncertainty_study`])
+//! The samples of the full-model uncertainty study ([`crate::paper::monte_carlo`])
 //! computed in parallel over the cores (rayon) with a progress bar: shared by the pipeline's
 //! `uncertainty-mc` stage and the sharded `report sweep` ([`crate::report::sweep`]).
 
-use crate::paper::uncertainty_study::{SampleOutcome, SampleRecord};
+use crate::paper::monte_carlo::{SampleOutcome, SampleRecord};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};

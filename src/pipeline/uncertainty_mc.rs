@@ -1,5 +1,5 @@
 //! The stage "Uncertainties from the full model" (`uncertainty-mc`, beyond the paper, beside
-//! `tab:uncert` of section 4): the full-model sweep of [`crate::paper::uncertainty_study`] for
+//! `tab:uncert` of section 4): the full-model sweep of [`crate::paper::monte_carlo`] for
 //! both bodies with the pipeline's N ([`super::Pipeline::mc_samples`], `report --mc-samples N`),
 //! in parallel with a progress bar, cached on disk as one entry (the samples); then its
 //! artifacts. Needs the orbital summary of section 2 and the hourly ephemeris. The paper's
@@ -9,7 +9,7 @@ use super::analytic_sections::orbits_or_owed;
 use super::samples::{compute_samples, sweep_bar};
 use super::{Pipeline, StageError};
 use crate::paper::artifact::{Artifact, Section};
-use crate::paper::uncertainty_study::{
+use crate::paper::monte_carlo::{
     run_sample, uncertainty_mc_artifacts, SampleRecord, Sampling, ShownBeside, StudyPlan,
 };
 use crate::params::Body;
@@ -47,7 +47,7 @@ pub(super) struct SweepInputs {
 impl SweepInputs {
     pub(super) fn of(pipeline: &Pipeline) -> Self {
         SweepInputs {
-            version: "uncertainty_mc/v1",
+            version: "uncertainty_mc/v2",
             samples: pipeline.mc_samples(),
             master_seed: REPORT_MASTER_SEED,
             sampling: Sampling::SplitNormal,
@@ -88,7 +88,7 @@ fn shown_beside(pipeline: &Pipeline) -> ShownBeside {
     let mut shown = ShownBeside::default();
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let gamma = pipeline.params().observed(body).libration_gamma_deg;
-        shown.observed_gamma[b] = Some((gamma.value, gamma.minus, gamma.plus));
+        shown.observed_gamma_deg[b] = Some((gamma.value, gamma.minus, gamma.plus));
     }
     shown
 }

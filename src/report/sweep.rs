@@ -1,4 +1,4 @@
-//! The full-model uncertainty study ([`crate::paper::uncertainty_study`]) at scale: a sweep of
+//! The full-model uncertainty study ([`crate::paper::monte_carlo`]) at scale: a sweep of
 //! one body split into shards (sample k belongs to shard k mod n), each shard one JSON-lines
 //! file of [`SampleRecord`]s, so that a cluster scheduler (a Slurm job array, GNU parallel)
 //! runs the shards and [`merge`] joins them.
@@ -17,7 +17,7 @@
 //! Each sample depends only on (master seed, body, index), so the merged statistics are bit for
 //! bit those of a single-shard run of the same N.
 
-use crate::paper::uncertainty_study::{
+use crate::paper::monte_carlo::{
     quantity_statistics, run_sample, SampleRecord, Sampling, StudyPlan, StudyStatistics,
 };
 use crate::params::Body;

@@ -1,4 +1,4 @@
-//! Propagation of the observational uncertainties of `tab:observ` through the analytical formulae
+//! Closed-form propagation of the observational uncertainties of `tab:observ` through the analytical formulae
 //! (section "Uncertainty of the solutions", `tab:uncert`):
 //!
 //! - (C − A)/C ≈ (a² − c²)/(a² + b²) for a homogeneous ellipsoid of semi-axes a ≥ b ≥ c,
