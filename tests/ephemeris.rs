@@ -891,8 +891,7 @@ fn an_iteration_from_the_committed_fit_stays_within_its_uncertainty() {
 fn the_full_fit_rerun_from_the_committed_starting_guess_lands_on_the_committed_state() {
     // The committed state was made as the binary makes it: `ephemeris --fit` (the staged fit)
     // then `ephemeris --refine` (the last stage iterated again until its steps are below
-    // 0.3σ). The whole fit takes about 6 minutes on two cores (the Jacobian columns run in
-    // parallel).
+    // 0.3σ). The whole fit takes minutes (the Jacobian columns run in parallel).
     use janus_epimetheus::ephemeris::fit::{fit_to_representation, refine_fit, FitOptions};
     let (committed, rep) = committed_fit_and_representation();
     let staged = fit_to_representation(

@@ -98,7 +98,8 @@ fn section_two_from_the_built_in_ephemeris() {
         println!("{key}: {:.3} km, closed form {closed:.3} km", value(&arts, key));
         assert!((value(&arts, key) - closed).abs() < 1.0);
     }
-    // The constant terms: about 5 km above the printed ones under our force model (see the issue).
+    // The constant terms: the mean a of our force model, a few km from the printed ones (the offset
+    // is printed; 7 km bounds it).
     for (key, unit) in [
         ("tab:smajan/0,0,0/amplitude", "km"),
         ("tab:smaepim/0,0,0/amplitude", "km"),

@@ -157,15 +157,14 @@ fn staging_folders_of_dead_processes_are_removed_and_those_of_live_ones_kept() {
     write_report(&out, "old");
     let dead = dead_pid();
     let beside = temp.path().join(format!(".report.staging-{dead}-0"));
-    let inside = out.join(format!(".staging-{dead}-7")); // layout of earlier versions
     let live = temp.path().join(".report.staging-1-0"); // PID 1 is always alive
     let unrelated = temp.path().join(format!(".other.staging-{dead}-0"));
-    for dir in [&beside, &inside, &live, &unrelated] {
+    for dir in [&beside, &live, &unrelated] {
         std::fs::create_dir_all(dir.join("figures")).unwrap();
         std::fs::write(dir.join("figures/big.png"), vec![0u8; 4096]).unwrap();
     }
     let t = ReportTransaction::begin(&out).unwrap();
-    assert!(!beside.exists() && !inside.exists(), "dead staging kept");
+    assert!(!beside.exists(), "dead staging kept");
     assert!(
         live.exists() && unrelated.exists(),
         "staging of a live process or of another report removed"

@@ -89,8 +89,8 @@ fn the_damping_leaves_less_than_one_percent_of_the_free_librations() {
 }
 
 #[test]
-fn free_periods_match_issue_targets() {
-    // Issue 4: T_u within 1 % of tab:freqlib.
+fn free_periods_are_within_one_percent_of_tab_freqlib() {
+    // T_u within 1 % of tab:freqlib.
     within("tab:freqlib/T_u/Janus", 0.01);
     within("tab:freqlib/T_u/Epimetheus", 0.01);
     // The summary carries the same numbers.
@@ -102,7 +102,7 @@ fn free_periods_match_issue_targets() {
 
 #[test]
 fn mean_motions_between_swaps() {
-    // Issue 4: each within 0.03 rad/y.
+    // Each within 0.03 rad/y.
     for key in [
         "tab:meanmotion/Janus/1998.5-2001.7",
         "tab:meanmotion/Janus/2002.5-2005.7",

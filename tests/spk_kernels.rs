@@ -1,4 +1,4 @@
-//! SPK kernels made here (issue 28): the built-in ephemeris exported as SPK type 13 and read
+//! SPK kernels made here: the built-in ephemeris exported as SPK type 13 and read
 //! back; big-endian copies; kernels refused with their own message (no Janus, truncated,
 //! corrupted summary, transfer format); bytes flipped at random.
 //!
@@ -52,8 +52,7 @@ fn two_month_export() -> &'static SpkExport {
 #[test]
 fn interpolation_error_of_the_export_step_converges_and_is_below_a_metre_at_one_hour() {
     // Hermite of degree 15 through 8 states: the error at the halfway epochs falls steeply
-    // with the step (measured here over 60 days from 2003.0, Janus and Epimetheus: 150 km at
-    // 4 h, 5.9 km at 3 h, 28 m at 2 h, 0.9 mm at 1 h).
+    // with the step (printed below for 60 days from 2003.0, Janus and Epimetheus).
     let errors_m: Vec<(f64, f64)> = [4.0, 3.0, 2.0, 1.5, 1.0]
         .iter()
         .map(|&h| (h, export(60.0, h).max_interpolation_error_km * 1e3))

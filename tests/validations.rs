@@ -1,6 +1,6 @@
-//! Issue 5's bar for the paper layer of the analytical validations (`tab:lescassini`,
+//! The paper layer of the analytical validations (`tab:lescassini`,
 //! `tab:companafrek`, `tab:compamplibra`), the discussion (`tab:uncert`, `tab:compobserv`,
-//! `fig:errepime`) and the Laplace-plane appendix (`tab:lapla`, `text:laplace`):
+//! `fig:errepime`) and the Laplace-plane appendix (`tab:lapla`, `text:laplace`), checked three ways:
 //!
 //! * the targets reached with the orbital inputs regenerated from the built-in ephemeris
 //!   (built once per test binary);
@@ -388,7 +388,7 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
                     printed(&k("gamma", "Analytical 2"), "deg"),
                 );
                 assert!(r > 1e-3 && r < 5e-3);
-                // 0.03 % in T_u moves γ by about 0.5 % (the issue's statement).
+                // Near the secondary resonance γ is steep in T_u: 0.03 % in T_u moves it by 0.3–1 %.
                 let s = l.gamma_relative_change_per_period_perturbation.abs();
                 assert!(s > 3e-3 && s < 1e-2, "sensitivity {s}");
             }

@@ -396,7 +396,7 @@ mod tests {
                     let residual = cassini_equation(e, r, inc);
                     // The equation is checked normalised by its scale 1 + |r|: at the best double ε
                     // the residual is |f'| ulp(ε) ≈ |r| · 4e-16, so an absolute 1e-14 is out of reach
-                    // for |r| ≫ 10 (measured: ≤ 3.6e-14 absolute for |r| ≤ 118, ≤ 6.2e-16 normalised).
+                    // for |r| ≫ 10, while the normalised residual stays at a few ulp.
                     assert!(
                         residual.abs() / (1.0 + r.abs()) < 1e-14,
                         "r={r} I={inc} state {label}: {residual:e}"

@@ -48,8 +48,8 @@ pub struct FitOptions {
     /// uncertainty. It must stay above the noise floor of the iteration: the integration is not
     /// a smooth function of the initial state at the level of its own error (see
     /// `EphemerisConfig`; the number of implicit sweeps per step changes with the state), so on
-    /// the ±50 y stage the steps stop shrinking at a fraction of 1σ, mostly in a and λ (the
-    /// progress lines of `ephemeris --fit` print each step in units of σ).
+    /// a long stage the steps stop shrinking at some fraction of 1σ (the progress lines of
+    /// `ephemeris --fit` print each step in units of σ: the floor of a run is read there).
     pub final_step_sigma_stop: f64,
 }
 
@@ -357,11 +357,11 @@ pub fn refine_fit(
 ///
 /// The integration is not a perfectly smooth function of its initial state at the mm level
 /// (the number of implicit sweeps per step changes with the state), so the steps must move the
-/// residuals far above that. Measured on an earlier fitted state over ±50 y: Jacobian columns
-/// of λ, q of Janus and p of Epimetheus taken with steps 1e-9, 1e-8, 1e-7 differ from those
-/// with 1e-6 by 10–42 %, 1.2–5.3 % and 0.15–0.45 %, falling as 1/step (noise, not curvature).
-/// With 1e-8 an earlier fit stalled on a noisy cost valley, and two runs of nearly the same
-/// model ended up to 3.8σ apart in ζ.
+/// residuals far above that. A forward difference then carries that noise divided by the step:
+/// a column error that falls as 1/step as the step grows is noise, one that grows with it is
+/// curvature, and the steps sit where the first has become small and the second has not yet
+/// grown. A noisy Jacobian makes the damped Newton iteration wander on a rough cost valley and
+/// two fits of nearly the same model stop at different points.
 const FD_STEPS: [f64; 6] = [1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6];
 
 /// The three blocks of the element-wise fit: which residual families (0 a, 1 λ, 2 z, 3 ζ)

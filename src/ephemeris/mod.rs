@@ -335,8 +335,8 @@ pub enum SweepPolicy {
 }
 
 /// The policy of [`integrate_ephemeris`]: stop sweeping once a sweep changes the node
-/// accelerations by ≤ 1e-9 relative. With the default 30-min step that takes 2 sweeps per
-/// step (1 at 15 min); measured accuracy in [`EphemerisConfig::default`].
+/// accelerations by ≤ 1e-9 relative (the sweeps a run took are counted in its
+/// [`PropagationStats`]); the accuracy bars are in [`EphemerisConfig::default`].
 pub const DEFAULT_SWEEP_POLICY: SweepPolicy = SweepPolicy::Tolerance(1e-9);
 
 /// Work and timing summary of a built-in ephemeris run.

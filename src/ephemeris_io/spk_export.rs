@@ -10,10 +10,12 @@ use crate::ephemeris::{EphemerisConfig, SampledEphemeris};
 use crate::units::SECONDS_PER_DAY;
 
 /// Default step between the states of `ephemeris --export-spk`: 1 h, the paper's sampling.
-/// The interpolation error measured at the halfway epochs (`tests/spk_kernels.rs`, 60 days of
-/// the built-in ephemeris from 2003.0) is about 1 mm at 1 h, 0.3 m at 1.5 h and 28 m at 2 h:
-/// the eccentricity harmonics (2n, 3n, 4n of the mean motion n) dominate the 16th derivative,
-/// and the worst epochs are the first and last half steps, where the window is one-sided.
+/// The interpolation error at the halfway epochs falls steeply with the step (a Hermite of
+/// degree 15: as the 16th power of the step once it resolves the eccentricity harmonics 2n, 3n,
+/// 4n of the mean motion n, which dominate the 16th derivative); the worst epochs are the first
+/// and last half steps, where the window is one-sided. `tests/spk_kernels.rs` measures it over
+/// 60 days of the built-in ephemeris at steps from 4 h to 1 h, prints it, and checks that it
+/// converges and stays below a metre at this step.
 pub const SPK_DEFAULT_STEP: &str = "1h";
 
 /// States per interpolation window of the exported SPK segments (type 13, Hermite of degree

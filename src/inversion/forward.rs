@@ -64,10 +64,10 @@ impl StepMultiple {
 /// The step of the inversion's forward runs of `body`: the longest of
 /// [`StepMultiple::CANDIDATES`] at which |γ| stays within 1e-4 (relative) of its value at the
 /// default step at two values of (B − A)/C of the body, as measured by
-/// `tests/inversion_step.rs` (which prints the table). Measured: Janus 2.7e-5 and 6.4e-5 at
-/// 30 min, and at 45 min and beyond the damped pass fails within its first 200 steps (the
-/// Andoyer R leaves [0, 2]); Epimetheus fails at 30 min already (P < 0 within 125 steps),
-/// so it keeps the default 15 min.
+/// `tests/inversion_step.rs`, which runs every candidate step, prints the table of the
+/// differences and failures and checks this choice. A step too long for a body fails in the
+/// damped pass (the Andoyer R leaves [0, 2], or P turns negative) rather than drifting: Janus
+/// holds at 30 min, Epimetheus keeps the default 15 min.
 pub fn inversion_step(body: Body) -> StepMultiple {
     match body {
         Body::Janus => StepMultiple(2),

@@ -53,11 +53,11 @@ pub enum NaffError {
 /// χ_p ∝ (1 + cos(πτ/T))^p = 2^p cos^{2p}(πτ/2T) ≈ 2^p exp(−p (πτ/2T)²): its rms width is
 /// 2T/(π√(2p)), a tenth of the half-span T at p = 20, so higher orders only discard data,
 /// and the main lobe of its transform spans 2(p+1) resolution units, so neighbouring lines
-/// overlap ever more. Measured on two lines 12.7 resolution units apart (20001 samples):
-/// frequencies to round-off (1e-15) for p ≤ 20, errors 4e-10 at p = 30, 1e-7 at p = 40 and
-/// a lost weak line at p = 50 (the closed-form transform sums 2p+1 Dirichlet kernels with
-/// coefficients up to 2^{-p} C(2p, p) ~ 2^p, which cancel). From p ≈ 515 C(2p, p) overflows
-/// and every amplitude is NaN. The bound keeps the analysis at round-off accuracy.
+/// overlap ever more. Round-off grows with p as well: the closed-form transform sums 2p+1
+/// Dirichlet kernels with coefficients up to 2^{-p} C(2p, p) ~ 2^p, which cancel, so two close
+/// lines lose frequency digits beyond p = 20 and a weak line can be lost altogether; from
+/// p ≈ 515 C(2p, p) overflows and every amplitude is NaN. The bound keeps the analysis at
+/// round-off accuracy.
 pub const MAX_WINDOW_ORDER: u32 = 20;
 
 /// Largest number of terms one analysis may look for. Each term costs passes over the

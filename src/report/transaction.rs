@@ -5,8 +5,8 @@
 //!    [`begin`](ReportTransaction::begin) to commit or drop; a second run into the same
 //!    directory is refused with an error naming the holder's PID (a second transaction of the
 //!    same process too; only a lock a child being spawned inherited for an instant is waited for);
-//! 2. removes what runs killed earlier left: staging folders `.<name>.staging-<pid>-<n>` (and
-//!    the old layout `<name>/.staging-<pid>-<n>`) whose process is no longer alive;
+//! 2. removes what runs killed earlier left: staging folders `.<name>.staging-<pid>-<n>` whose
+//!    process is no longer alive;
 //! 3. stages every file of the new report in a sibling folder `.<name>.staging-<pid>-<n>` (same
 //!    file system as the report, so renames are atomic);
 //! 4. at [`commit`](ReportTransaction::commit), links the files of the old report it does not
@@ -282,9 +282,9 @@ impl ReportTransaction {
         Ok((file, key))
     }
 
-    /// Removes the staging folders of dead runs (new layout beside the report, old layout
-    /// inside it) and, when the report is missing after an interrupted two-rename swap, puts
-    /// the old generation back. Best effort: what cannot be removed is left for the next run.
+    /// Removes the staging folders of dead runs and, when the report is missing after an
+    /// interrupted two-rename swap, puts the old generation back. Best effort: what cannot be
+    /// removed is left for the next run.
     fn remove_leftovers(target: &Path, parent: &Path, prefix: &str) {
         let staging = format!("{prefix}.staging");
         let old = format!("{prefix}.old");
@@ -301,15 +301,6 @@ impl ReportTransaction {
                 let _ = std::fs::remove_dir_all(&path);
             } else if leftover_pid(&name, &staging).is_some_and(|pid| !process_is_alive(pid)) {
                 let _ = std::fs::remove_dir_all(&path);
-            }
-        }
-        let Ok(entries) = std::fs::read_dir(target) else {
-            return;
-        };
-        for entry in entries.flatten() {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            if leftover_pid(&name, ".staging").is_some_and(|pid| !process_is_alive(pid)) {
-                let _ = std::fs::remove_dir_all(entry.path());
             }
         }
     }

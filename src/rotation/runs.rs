@@ -12,14 +12,16 @@
 //! **Step.** The ABM10 PECE scheme is stable for h ω < 0.144 (`abm` module notes), ω the
 //! fastest free frequency of the linearised system; the fastest here is Epimetheus' ω_u
 //! (period ≈ 0.74 d from the model's own `equ:omegu`), i.e. h < 0.017 d; at h = 1/48 d
-//! (h ω_u ≈ 0.18) the run indeed blows up within a week (tests/rotation_runs.rs). The default
+//! (h ω_u ≈ 0.18) the run indeed blows up (tests/rotation_runs.rs). The default
 //! step is [`DEFAULT_STEP_DAYS`] = 1/96 d (15 min, 4 steps per hourly sample), h ω_u ≈ 0.09.
-//! Measured by step halving on Epimetheus (e = 0.01, I = 6e-3, with free librations, 20 days):
-//! |y(1/96) − y(1/192)| = 9.5e-9 and |y(1/192) − y(1/384)| = 2.6e-12 (ratio ≈ 3600, order ≥ 10),
-//! so the error of the default step is ≈ 1e-8 rad per 20 days, mostly a phase drift of p; it
-//! grows about linearly, to ≈ 2e-5 rad over 100 years (1e-3 of a 1° libration). The right-hand
+//! The scheme is of order 10, so halving the step divides the error by about 2^10, and the
+//! difference between the default step and half of it is the default step's error: mostly a
+//! phase drift of p, growing about linearly in time.
+//! `tests/rotation_runs.rs` (`step_halving_shows_tenth_order_and_measures_the_default_step_error`)
+//! measures both on Epimetheus with free librations over 20 days, prints them and bounds them.
+//! The right-hand
 //! side uses the hand-written gradient ([`FastRotationEquations`], equal to the automatic
-//! differentiation of the model to 3e-16, see [`crate::rotation::hamiltonian`]).
+//! differentiation of the model to rounding, see [`crate::rotation::hamiltonian`]).
 
 use crate::params::{Body, Parameters};
 use crate::rotation::abm::{AbmConfig, AbmError, AbmIntegrator, OdeSystem};

@@ -8,14 +8,12 @@
 //! of the 15th-order Gauss–Radau scheme) and [`propagator`] (the fixed-step propagation with
 //! its implicit sweeps). Their items are re-exported here.
 //!
-//! Round-off behaviour (measured, see `tests/ephemeris.rs`): the energy error is not a pure
-//! random walk but a slow linear drift whose rate is proportional to the step, about
-//! 2e-17 (n h)² per step (n the mean motion), of either sign depending on the node family.
-//! Forming τⱼh and h² exactly removed about a third of it; double-double weights, more
-//! sweeps, Jacobi instead of Gauss–Seidel sweeps, a double-double force or compensated
-//! stage positions did not change it. Its origin is not identified. It amounts to a relative
-//! energy drift of ≈ 6e-13 per century at a 15-min step and ≈ 1.2e-12 at the default 30-min
-//! step.
+//! Round-off behaviour: the energy error is not a pure random walk but a slow linear drift
+//! whose rate grows with the step, of either sign depending on the node family; the products
+//! τⱼh and h² are formed exactly because a rounded one adds a drift of the same kind
+//! ([`Propagator::step`]). Its origin is not identified. `tests/ephemeris.rs`
+//! (`barycentric_energy_is_conserved_over_the_century`) prints the largest energy deviation over
+//! a century of the default ephemeris and bounds it.
 
 // Index loops over small fixed-size state arrays read closer to the formulas.
 #![allow(clippy::needless_range_loop)]
@@ -155,7 +153,7 @@ mod tests {
     #[test]
     fn global_error_on_an_eccentric_kepler_orbit_shows_order_about_15() {
         // e = 0.5, 10 orbits, against the analytic Kepler solution; steps chosen so that the
-        // truncation error dominates round-off (measured: 3.9e-7 at 16, 3.3e-11 at 32 steps/orbit).
+        // truncation error dominates round-off at both (the order below is measured on them).
         let coarse = kepler_error(16, 10, 0.5);
         let fine = kepler_error(32, 10, 0.5);
         let order = (coarse / fine).log2();

@@ -120,8 +120,8 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
     /// The products τⱼ·h and h² are formed exactly (as f64 pairs, with fused multiply-add):
     /// a rounded τⱼ·h would put every stage position a fixed fraction of an ulp along the
     /// velocity, and a rounded h² would scale every acceleration increment by a fixed factor,
-    /// both at every step with the same sign. Measured here, such fixed rounding errors
-    /// produce a secular energy drift growing like the step size (≈ 2e-17 (nh)² per step).
+    /// both at every step with the same sign: fixed rounding errors of that kind add up to a
+    /// secular energy drift instead of averaging out.
     pub fn step(&mut self) -> Result<(), NbodyError> {
         let h = self.step_s;
         let h2 = h * h;
