@@ -162,9 +162,10 @@ fn method_note(plan: &StudyPlan) -> String {
          pass of {} d at {}/d and undamped pass back (as fig:errepime), then a final run {:.1}–{:.1} (three swaps). \
          |γ| and |ψ| are the mean over the two plateaus of tab:forlongi of the main short-period line (NAFF), the mean \
          obliquity the time mean of ε over the final run, T_u the period of the free line of ψ in an excited run of {} d \
-         that the damped run does not show. Doubling the final run (to 2015.5; `report sweep --final-end-year`, 24 \
-         samples of Epimetheus) leaves |γ|, |ψ| and T_u bit-identical (they are measured on the fixed plateaus and \
-         excited run) and moves the quantiles of the mean obliquity by at most 0.004 arcsec.",
+         that the damped run does not show. A longer final run (`report sweep --final-end-year`) leaves |γ|, |ψ| and \
+         T_u as they are (they are measured on the fixed plateaus and on the excited run, which it does not change); \
+         only the mean obliquity, a time mean over the whole final run, depends on the run's length, and such a sweep \
+         measures by how much.",
         plan.damping_days,
         plan.damping_rate_per_day,
         plan.final_span_years.0,
