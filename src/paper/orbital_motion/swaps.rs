@@ -21,8 +21,8 @@ pub fn drift_fits(s: &ElementSeries) -> (LineFit, LineFit) {
 pub const ECCENTRICITY_FIT_REASON: &str = "e is not fitted directly: the built-in ephemeris starts from initial elements fitted element by \
      element (ephemeris::fit), the initial z of each body to the published z series, so e at J2000 of the drift fit carries the \
      truncation error of that series and the forced short-period terms of our force model (J2, J4, J6, the mutual attraction and the \
-     perturber rings), which differ from those of the paper's HORIZONS orbits. Fitting a, λ, z and ζ with one cost instead lets the λ \
-     residuals of the truncated series near the swaps pull e (measured: +6.6 % for Janus). With a real HORIZONS table \
+     perturber rings), which differ from those of the paper's HORIZONS orbits. Fitting a, λ, z and ζ with one cost instead would let the λ \
+     residuals of the truncated series near the swaps pull e. With a real HORIZONS table \
      (--ephemeris horizons:DIR) e is read, not fitted.";
 
 /// Drifts of e and I (the linear fits of section 2.1), keys `text:drift/...`.
