@@ -20,16 +20,16 @@
 //! Imports only point down this chain, or stay inside one layer (`ARCHITECTURE.md` states the
 //! invariants; `tests/architecture.rs` checks them):
 //!
-//! bin → polars_frames → notebook → report → {pipeline, comparison} → {paper, inversion} → rotation → ephemeris_io → ephemeris → {naff, analytic, elements, frames} → {params, units, numerics, cache, error_chain, atomic_file}
+//! bin → polars_frames → notebook → report → {pipeline, comparison} → {paper, inversion} → rotation → ephemeris_io → ephemeris → {naff, analytic, elements, frames} → {params, units, numerics, cache, error_chain, atomic_file, key}
 //!
 //! | layer | what it holds |
 //! |---|---|
-//! | [`params`], [`units`], [`numerics`], [`cache`], [`error_chain`], [`atomic_file`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; bracketed bisection, straight-line fit, binning for figures, compensated sums, order statistics; the on-disk stage cache (one entry per stage) and the hex encoding; an error's cause chain as text; the one atomic write-then-rename of a file |
+//! | [`params`], [`units`], [`numerics`], [`cache`], [`error_chain`], [`atomic_file`], [`key`] | the paper's inputs (`tab:param`, `tab:lapla`) validated; unit constants and the typed [`units::Unit`] of published and regenerated values; bracketed bisection, straight-line fit, binning for figures, compensated sums, order statistics; the on-disk stage cache (one entry per stage) and the hex encoding; an error's cause chain as text; the one atomic write-then-rename of a file; the typed result keys, labels and columns |
 //! | [`naff`], [`analytic`], [`elements`], [`frames`] | the frequency analysis `equ:naff` (real and complex signals), combinations, series; the closed formulas: Cassini states `equ:csavant`, librations `equ:libfor`/`equ:libtid`, `equ:omegu`, `equ:tv`, Laplace plane `equ:izero`; osculating elements ↔ Cartesian states; reference frames |
 //! | [`ephemeris`], [`ephemeris_io`] | the built-in N-body ephemeris (forces, Gauss–Radau, propagator, fit); above it, the HORIZONS/SPK readers that fill its sampled form |
 //! | [`rotation`] | the rotation model `equ:Htotal`, its ABM10 integration, equilibria and linearisation |
 //! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints; a section imports only the shared modules of `paper` and the sections before it |
-//! | [`pipeline`], [`comparison`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; typed keys, units and tolerances, the judgement of regenerated against published values |
+//! | [`pipeline`], [`comparison`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; tolerances, print checks, the judgement of regenerated against published values |
 //! | [`report`] | the HTML/LaTeX report of a pipeline's results, `--check`, the sharded sweep |
 //! | [`notebook`], `polars_frames` (feature `polars`) | the notebook display; DataFrames of the results |
 //!
@@ -64,6 +64,7 @@ pub mod ephemeris_io;
 pub mod error_chain;
 pub mod frames;
 pub mod inversion;
+pub mod key;
 pub mod naff;
 pub mod notebook;
 pub mod numerics;

@@ -22,6 +22,7 @@
 //! `text/plain` and a `text/html` one.
 
 use crate::comparison::{ComparisonRow, Status};
+use crate::key::{Column as KeyColumn, Label, ResultKey};
 use crate::paper::artifact::{Artifact, Figure};
 use crate::paper::published::PublishedSet;
 use crate::report::paper_tables::{render_table_html, view_of_label, PaperTableView, TABLE_CSS};
@@ -400,7 +401,7 @@ pub fn comparison_table(
     ];
     let mut table = DisplayTable::new(title, header.iter().map(|h| h.to_string()).collect());
     for r in rows {
-        let printed = published.get(&r.key.to_string());
+        let printed = published.get(&r.key);
         let regenerated = match (r.value, printed) {
             (Some(v), Some(p)) => format_like_printed(v, p),
             (Some(v), None) => format_significant(v, 7),
@@ -437,14 +438,14 @@ pub fn side_by_side(
     let table = published
         .table(label)
         .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
-    let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
+    let by_key: BTreeMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
     let mut row_names: Vec<&str> = Vec::new();
-    let mut columns: Vec<&str> = Vec::new();
+    let mut columns: Vec<&KeyColumn> = Vec::new();
     for v in &table.values {
         if !row_names.contains(&v.row.as_str()) {
             row_names.push(&v.row);
         }
-        if !columns.contains(&v.column.as_str()) {
+        if !columns.contains(&&v.column) {
             columns.push(&v.column);
         }
     }
@@ -460,7 +461,7 @@ pub fn side_by_side(
         let unit = table
             .values
             .iter()
-            .find(|v| v.column == *c)
+            .find(|v| v.column == **c)
             .map(|v| v.unit.as_str())
             .unwrap_or("");
         header.push(format!("{c} ({unit})"));
@@ -476,11 +477,11 @@ pub fn side_by_side(
         }
         cells.push(row.to_string());
         for c in &columns {
-            let printed = table.values.iter().find(|v| v.row == *row && v.column == *c);
+            let printed = table.values.iter().find(|v| v.row == *row && v.column == **c);
             match printed {
                 None => cells.extend(["".to_string(), "".to_string(), "".to_string()]),
                 Some(p) => {
-                    let comparison = by_key.get(p.key.as_str());
+                    let comparison = by_key.get(&p.key);
                     let regenerated = comparison
                         .and_then(|r| r.value)
                         .map_or_else(|| "—".into(), |v| format_like_printed(v, p));
@@ -536,7 +537,9 @@ pub fn paper_table(
     rows: &[ComparisonRow],
     published: &PublishedSet,
 ) -> Result<PaperTable, DisplayError> {
-    let view = view_of_label(label, published, rows, None)
+    let view = Label::parse(label)
+        .ok()
+        .and_then(|typed| view_of_label(&typed, published, rows, None))
         .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
     let of_label = rows_of_labels(rows, &[label]);
     let mut text = match side_by_side(label, rows, published) {
@@ -593,12 +596,13 @@ pub fn compared_rows<S: AsRef<str>>(
     labels: &[S],
     section: crate::paper::artifact::Section,
 ) -> Result<Vec<ComparisonRow>, crate::comparison::CompareError> {
-    let mut owed = Artifact::new("owed", "values owed by open issues", section);
+    let mut owed = Artifact::declarations("values owed by open issues", section);
     for label in labels {
-        owed.owe(
-            format!("{}/", label.as_ref()),
-            crate::report::owed_reason(label.as_ref()),
-        );
+        let label = Label::parse(label.as_ref()).map_err(|source| crate::comparison::CompareError::Key {
+            artifact: owed.title.clone(),
+            source,
+        })?;
+        owed.owe(label.all_keys(), crate::report::owed_reason(label.as_str()));
     }
     let mut compared = Vec::with_capacity(artifacts.len() + 1);
     compared.push(owed);

@@ -30,7 +30,8 @@
 pub use polars;
 
 use crate::comparison::golden::ResultsFile;
-use crate::comparison::{judge::MODULO_HALF_TURN_NOTE, ComparisonRow, Status};
+use crate::comparison::{ComparisonRow, Status};
+use crate::key::{Column as KeyColumn, Label, ResultKey};
 use crate::notebook::DisplayTable;
 use crate::paper::published::{PublishedSet, PublishedValue};
 use crate::params::Body;
@@ -70,35 +71,23 @@ pub fn read_results(path: impl AsRef<Path>) -> Result<ResultsFile, FramesError> 
     })
 }
 
-/// The body a result belongs to: named at the head of its row (`Janus:T_u`), else by its table
-/// (the paper's labels end in `jan` for Janus, `epi`/`epim` for Epimetheus: `tab:longijan`,
-/// `tab:smaepim`); `None` for a value of the pair or of neither.
-pub fn body_of(label: &str, row: &str) -> Option<Body> {
-    if let Some((head, _)) = row.split_once(':') {
-        for body in [Body::Janus, Body::Epimetheus] {
-            if head.eq_ignore_ascii_case(body.name()) {
-                return Some(body);
-            }
-        }
-    }
-    let name = label.split_once(':').map_or(label, |(_, n)| n);
-    if name.ends_with("jan") {
-        Some(Body::Janus)
-    } else if name.ends_with("epi") || name.ends_with("epim") {
-        Some(Body::Epimetheus)
-    } else {
-        None
-    }
+/// The body a result belongs to: named at the head of its row (`Janus:T_u`), else the body of its
+/// table in the paper's catalog (`tab:longijan`, `tab:smaepim`); `None` for a value of the pair or
+/// of neither.
+pub fn body_of(key: &ResultKey) -> Option<Body> {
+    key.row_qualifier()
+        .and_then(|head| head.parse().ok())
+        .or_else(|| crate::paper::catalog::entry_of(key.label.as_str()).and_then(|e| e.body))
 }
 
 /// Whether the paper's phase of this row is judged modulo 180° (its print check found a negative
 /// amplitude printed with a phase that already holds the half turn).
 pub fn judged_modulo_half_turn(row: &ComparisonRow) -> bool {
-    row.key.column == "phase"
+    row.key.column == KeyColumn::Phase
         && row
             .print_inconsistency
-            .as_deref()
-            .is_some_and(|p| p.ends_with(MODULO_HALF_TURN_NOTE))
+            .as_ref()
+            .is_some_and(|p| p.is_modulo_half_turn())
 }
 
 /// The same columns under a new, empty schema cache, so that the first column lookup builds the
@@ -122,9 +111,9 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
     let number = |f: &dyn Fn(&ComparisonRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<Option<f64>>>();
     let optional_text = |f: &dyn Fn(&ComparisonRow) -> Option<String>| rows.iter().map(f).collect::<Vec<_>>();
     DataFrame::new_infer_height(vec![
-        Column::new("label".into(), text(&|r| r.key.label.clone())),
+        Column::new("label".into(), text(&|r| r.key.label.to_string())),
         Column::new("row".into(), text(&|r| r.key.row.clone())),
-        Column::new("column".into(), text(&|r| r.key.column.clone())),
+        Column::new("column".into(), text(&|r| r.key.column.to_string())),
         Column::new(
             "bar".into(),
             optional_text(&|r| r.key.bar.map(|b| b.as_str().to_string())),
@@ -145,11 +134,11 @@ pub fn results_frame(results: &ResultsFile) -> PolarsResult<DataFrame> {
         ),
         Column::new(
             "print_inconsistency".into(),
-            optional_text(&|r| r.print_inconsistency.clone()),
+            optional_text(&|r| r.print_inconsistency.as_ref().map(|p| p.text.clone())),
         ),
         Column::new(
             "body".into(),
-            optional_text(&|r| body_of(&r.key.label, &r.key.row).map(|b| b.name().to_string())),
+            optional_text(&|r| body_of(&r.key).map(|b| b.name().to_string())),
         ),
         Column::new(
             "phase_modulo_180".into(),
@@ -256,33 +245,35 @@ pub fn paper_table_frame(
     rows: &[ComparisonRow],
     published: &PublishedSet,
 ) -> Result<DataFrame, FramesError> {
-    let under_label = |v: &&PublishedValue| crate::report::display_label(&v.key) == label;
+    let unknown = || FramesError::UnknownLabel { label: label.into() };
+    let typed = Label::parse(label).map_err(|_| unknown())?;
+    let under_label = |v: &&PublishedValue| v.key.label == typed;
     let table = published
         .tables()
         .iter()
         .find(|t| t.values.iter().any(|v| under_label(&v)))
-        .ok_or_else(|| FramesError::UnknownLabel { label: label.into() })?;
+        .ok_or_else(unknown)?;
     let values: Vec<&PublishedValue> = published
         .tables()
         .iter()
         .flat_map(|t| t.values.iter())
         .filter(under_label)
         .collect();
-    let (mut row_names, mut columns): (Vec<&str>, Vec<&str>) = (vec![], vec![]);
+    let (mut row_names, mut columns): (Vec<&str>, Vec<&KeyColumn>) = (vec![], vec![]);
     for v in &values {
         if !row_names.contains(&v.row.as_str()) {
             row_names.push(&v.row);
         }
-        if !columns.contains(&v.column.as_str()) {
+        if !columns.contains(&&v.column) {
             columns.push(&v.column);
         }
     }
-    let by_key: std::collections::HashMap<String, &ComparisonRow> =
-        rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let cell = |row: &str, column: &str| values.iter().find(|v| v.row == row && v.column == column);
+    let by_key: std::collections::HashMap<&ResultKey, &ComparisonRow> =
+        rows.iter().map(|r| (&r.key, r)).collect();
+    let cell = |row: &str, column: &KeyColumn| values.iter().find(|v| v.row == row && v.column == *column);
     let mut out: Vec<Column> = vec![];
     let modes = table.combination.clone().unwrap_or_default();
-    if table.is_term_table() && !label.starts_with("text:") {
+    if table.is_term_table() && !typed.is_text() {
         let n: Vec<Option<i64>> = row_names
             .iter()
             .map(|r| values.iter().find(|v| v.row == *r).and_then(|v| v.n))
@@ -302,11 +293,11 @@ pub fn paper_table_frame(
         ));
     }
     for column in &columns {
-        let unit = values.iter().find(|v| v.column == *column).map(|v| v.unit);
+        let unit = values.iter().find(|v| v.column == **column).map(|v| v.unit);
         let (mut regenerated, mut paper, mut status) = (vec![], vec![], vec![]);
         for row in &row_names {
             let printed = cell(row, column);
-            let compared = printed.and_then(|p| by_key.get(p.key.as_str()));
+            let compared = printed.and_then(|p| by_key.get(&p.key));
             regenerated.push(compared.and_then(|r| r.value));
             paper.push(printed.map(|p| p.value));
             status.push(printed.map(|_| {
@@ -413,7 +404,7 @@ mod tests {
             ]
         );
         assert_eq!(frame.height(), results.results.len());
-        let keys: Vec<String> = results.results.iter().map(|r| r.key.label.clone()).collect();
+        let keys: Vec<String> = results.results.iter().map(|r| r.key.label.to_string()).collect();
         assert_eq!(
             strings(&frame, "label"),
             keys.into_iter().map(Some).collect::<Vec<_>>()
@@ -443,20 +434,23 @@ mod tests {
 
     #[test]
     fn the_cells_of_one_body_are_those_its_row_or_table_names() {
-        assert_eq!(body_of("tab:longijan", "1,0,0"), Some(Body::Janus));
-        assert_eq!(body_of("tab:smaepim", "1,0,0"), Some(Body::Epimetheus));
+        let body = |key: &str| body_of(&key.parse().unwrap());
+        assert_eq!(body("tab:longijan/1,0,0/amplitude"), Some(Body::Janus));
+        assert_eq!(body("tab:smaepim/1,0,0/amplitude"), Some(Body::Epimetheus));
         assert_eq!(
-            body_of("tab:companafrek", "Epimetheus:T_u"),
+            body("tab:companafrek/Epimetheus:T_u/Numerical"),
             Some(Body::Epimetheus)
         );
-        assert_eq!(body_of("tab:propmod", "phi"), None);
+        assert_eq!(body("tab:propmod/phi/frequency"), None);
+        // A table of both bodies keyed by column names no body.
+        assert_eq!(body("tab:freqlib/T_u/Janus"), None);
         let results = golden();
         let frame = results_frame(&results).unwrap();
         let epimetheus = rows_where(&frame, "body", "Epimetheus").unwrap();
         let expected = results
             .results
             .iter()
-            .filter(|r| body_of(&r.key.label, &r.key.row) == Some(Body::Epimetheus))
+            .filter(|r| body_of(&r.key) == Some(Body::Epimetheus))
             .count();
         assert!(expected > 0);
         assert_eq!(epimetheus.height(), expected);
@@ -548,7 +542,7 @@ mod tests {
         let printed_rows: Vec<&str> = {
             let mut rows = vec![];
             for v in published.tables().iter().flat_map(|t| t.values.iter()) {
-                if crate::report::display_label(&v.key) == "tab:propmod" && !rows.contains(&v.row.as_str()) {
+                if v.key.label == "tab:propmod" && !rows.contains(&v.row.as_str()) {
                     rows.push(v.row.as_str());
                 }
             }

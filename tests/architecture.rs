@@ -38,6 +38,7 @@ const LAYERS: &[&[&str]] = &[
         "cache",
         "error_chain",
         "atomic_file",
+        "key",
     ],
 ];
 

@@ -83,7 +83,7 @@ fn section_two_from_the_built_in_ephemeris() {
     assert!(value(&arts, "tab:lambjan/1,0/amplitude").abs() > 0.1);
     let zetajan = arts.iter().find(|a| a.label == "tab:zetajan").unwrap();
     assert!(
-        zetajan.values.iter().all(|v| !v.key.contains("/0,1/")),
+        zetajan.values.iter().all(|v| v.key.row != "0,1"),
         "an ω row regenerated without ω"
     );
     assert!(zetajan.missing.iter().any(|m| m.reason.contains("slow mode ω")));

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod common;
-use common::{crate_root, test_run_options as options};
+use common::{crate_root, key_of, test_run_options as options};
 
 fn published() -> PublishedSet {
     common::published_set().clone()
@@ -66,21 +66,21 @@ fn two_computations_give_byte_identical_results_and_tables_and_cover_every_publi
     assert_eq!(rows.len(), published.len());
     for row in rows
         .iter()
-        .filter(|r| owed_by(&r.key.label).is_some_and(|o| o.section != Section::Appendix))
+        .filter(|r| owed_by(r.key.label.as_str()).is_some_and(|o| o.section != Section::Appendix))
     {
-        let owed = owed_by(&row.key.label).unwrap();
+        let owed = owed_by(row.key.label.as_str()).unwrap();
         assert_eq!(row.status, Status::Missing, "{}", row.key);
         let Some(Reason::NotRegenerated { text }) = &row.reason else {
             panic!("{}: {:?}", row.key, row.reason)
         };
         assert!(text.contains(owed.section.slug()), "{}: {text}", row.key);
-        assert_eq!(row.published, published.get(&row.key.to_string()).unwrap().value);
+        assert_eq!(row.published, published.get(&row.key).unwrap().value);
     }
     // One comparison CSV per published label, with one line per published cell.
     let mut per_label: BTreeMap<String, usize> = BTreeMap::new();
     for p in published.iter().filter(|p| p.bar.is_none()) {
         *per_label
-            .entry(display_label(&p.key).replace(':', "_"))
+            .entry(display_label(&p.key).as_str().replace(':', "_"))
             .or_default() += 1;
     }
     for (stem, count) in per_label {
@@ -193,7 +193,7 @@ fn rows_with_one_value(
     value: f64,
     explanation: Option<Explanation>,
 ) -> Vec<ComparisonRow> {
-    let unit = published.get(key).unwrap().unit;
+    let unit = published.get(&key_of(key)).unwrap().unit;
     let mut art = Artifact::new("tab:test", "one value", Section::Appendix);
     let mut v = RegeneratedValue::new(key, value, unit);
     v.explanation = explanation;
@@ -221,7 +221,11 @@ fn a_must_value(published: &PublishedSet) -> (String, f64, f64) {
                 && p.value != 0.0
         })
         .unwrap();
-    (p.key.clone(), p.value, reference.cell(p).tolerance.rel.unwrap())
+    (
+        p.key.to_string(),
+        p.value,
+        reference.cell(p).tolerance.rel.unwrap(),
+    )
 }
 
 /// The rows re-judged with their own explanations trusted, as a section's causes are when they
@@ -318,7 +322,7 @@ fn check_fails_exactly_when_a_must_value_leaves_its_tolerance_uncovered() {
 fn a_law_broken_by_the_printed_pair_covers_only_values_near_what_the_law_gives() {
     use janus_epimetheus::comparison::consistency::exchange_implied_slope;
     let published = published();
-    let value = |k: &str| published.get(k).unwrap().value;
+    let value = |k: &str| published.get(&key_of(k)).unwrap().value;
     let implied_epimetheus_i_slope = exchange_implied_slope(
         value("text:introduction/Janus_over_Epimetheus/mass_ratio"),
         [
@@ -333,7 +337,11 @@ fn a_law_broken_by_the_printed_pair_covers_only_values_near_what_the_law_gives()
     );
     let key = "text:drift/Epimetheus:I/slope_per_year";
     let reference = Reference::beside(&published).unwrap();
-    let rel = reference.cell(published.get(key).unwrap()).tolerance.rel.unwrap();
+    let rel = reference
+        .cell(published.get(&key_of(key)).unwrap())
+        .tolerance
+        .rel
+        .unwrap();
     let reason_at = |regenerated: f64| {
         let rows = judged(
             &published,
@@ -375,9 +383,12 @@ fn a_free_libration_implied_by_the_printed_excursion_covers_only_errors_it_raise
     use janus_epimetheus::units::Unit;
     let published = published();
     let key = "tab:err/Janus:epsilon/error";
-    let printed = published.get(key).unwrap().value;
-    let printed_excursion = published.get("tab:err/Janus:epsilon/amplitude").unwrap().value
-        - published.get("tab:obli2/0,0,0/Janus").unwrap().value;
+    let printed = published.get(&key_of(key)).unwrap().value;
+    let printed_excursion = published
+        .get(&key_of("tab:err/Janus:epsilon/amplitude"))
+        .unwrap()
+        .value
+        - published.get(&key_of("tab:obli2/0,0,0/Janus")).unwrap().value;
     let reason_at = |regenerated: f64, our_excursion: f64, error_per_amplitude: f64| {
         let explanation = Explanation {
             text: "a probe run".into(),
@@ -470,7 +481,7 @@ fn the_golden_snapshot_names_a_moved_value() {
     row.value = row.value.map(|v| v * (1.0 + 1e-6));
     let changes = diff(&file, &moved);
     assert_eq!(
-        changes.iter().map(|c| c.key.as_str()).collect::<Vec<_>>(),
+        changes.iter().map(|c| c.key.to_string()).collect::<Vec<_>>(),
         vec![key.as_str()]
     );
     // Below the snapshot tolerance nothing moves.

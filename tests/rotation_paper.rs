@@ -17,7 +17,7 @@ mod common;
 /// The published value of `key` in the unit our artifacts use (comparison only).
 fn published(key: &str) -> f64 {
     let p = common::published_set()
-        .get(key)
+        .get(&common::key_of(key))
         .unwrap_or_else(|| panic!("{key} not published"));
     let unit = common::regenerated(&section().artifacts, key).unit;
     janus_epimetheus::units::convert(p.value, p.unit, unit).unwrap()

@@ -950,7 +950,7 @@ fn check_table(layout: &Layout, latex: &LatexTable, set: &PublishedSet) -> Vec<S
     }
     // Forward: every transcribed value is the number of its cell.
     for value in &toml_table.values {
-        match by_key.get(&value.key) {
+        match by_key.get(&value.key.to_string()) {
             Some(cell) => problems.extend(compare(label, value, cell, n_column)),
             None => problems.push(format!("{}: no such numeric cell in the paper", value.key)),
         }
@@ -958,7 +958,8 @@ fn check_table(layout: &Layout, latex: &LatexTable, set: &PublishedSet) -> Vec<S
     // Reverse: every numeric cell is transcribed, or excused.
     let excused: BTreeSet<&str> = NOT_TRANSCRIBED.iter().map(|(key, _)| *key).collect();
     for key in by_key.keys() {
-        if set.get(key).is_none() && !excused.contains(key.as_str()) {
+        let published = key.parse().ok().and_then(|key| set.get(&key));
+        if published.is_none() && !excused.contains(key.as_str()) {
             problems.push(format!("{key}: numeric cell of the paper not transcribed"));
         }
     }
@@ -1204,7 +1205,7 @@ fn table_reader_keys_rows_and_detects_a_wrong_digit() {
     );
 
     let value = |printed: &str, unit: &str| PublishedValue {
-        key: "tab:demo/1,0/amplitude".into(),
+        key: "tab:demo/1,0/amplitude".parse().unwrap(),
         topic: None,
         row: "1,0".into(),
         column: "amplitude".into(),

@@ -16,6 +16,7 @@ use janus_epimetheus::analytic::librations::{
 };
 use janus_epimetheus::ephemeris::builtin::{builtin_ephemeris, committed_initial_elements};
 use janus_epimetheus::ephemeris::EphemerisConfig;
+use janus_epimetheus::key::KeyPrefix;
 use janus_epimetheus::paper::artifact::Artifact;
 use janus_epimetheus::paper::discussion::{
     discussion_artifacts, model_physical_libration_rad, uncertainty_of, uncertainty_study,
@@ -53,12 +54,13 @@ fn regenerated_orbits() -> &'static OrbitInputs {
 }
 
 mod common;
-use common::{published_in as printed, published_set, regenerated_in as value};
+use common::{key_of, published_in as printed, published_set, regenerated_in as value};
 
 fn is_owed(arts: &[Artifact], key: &str) -> bool {
+    let key = key_of(key);
     arts.iter()
         .flat_map(|a| a.missing.iter())
-        .any(|m| key.starts_with(&m.key_prefix))
+        .any(|m| m.key_prefix.matches(&key))
 }
 
 /// |ours/theirs − 1|, printed.
@@ -173,7 +175,7 @@ fn uncertainty_targets_reached_with_the_regenerated_orbit() {
     let orbits = regenerated_orbits();
     let [janus, epimetheus] = uncertainty_study(&params, orbits).unwrap();
     let bars = |key: &str| {
-        let p = published_set().get(key).unwrap();
+        let p = published_set().get(&key_of(key)).unwrap();
         (p.sigma.or(p.plus).unwrap(), p.sigma.or(p.minus).unwrap())
     };
     for (label, interval, scale, unit) in [
@@ -407,7 +409,7 @@ fn uncertainty_arithmetic_reproduces_the_printed_table_with_the_papers_inputs() 
                  interval: janus_epimetheus::analytic::uncertainty::AsymmetricInterval,
                  scale: f64,
                  unit: &str| {
-        let p = published_set().get(key).unwrap();
+        let p = published_set().get(&key_of(key)).unwrap();
         assert!(rel(key, interval.value * scale, printed(key, unit)) < 0.02);
         assert!(
             rel(
@@ -499,13 +501,18 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
             panic!("{} still owed: {}", m.key_prefix, m.reason);
         }
     }
-    let quoted: Vec<&str> = arts
+    let quoted: Vec<&KeyPrefix> = arts
         .iter()
         .flat_map(|a| a.quoted.iter())
-        .map(|m| m.key_prefix.as_str())
+        .map(|m| &m.key_prefix)
         .collect();
     assert_eq!(quoted.len(), 6, "{quoted:?}");
-    assert!(quoted.iter().all(|k| k.ends_with("/ttb2009")), "{quoted:?}");
+    assert!(
+        quoted
+            .iter()
+            .all(|k| k.column.as_ref().is_some_and(|c| *c == "ttb2009")),
+        "{quoted:?}"
+    );
     for (b, body) in ["Janus", "Epimetheus"].into_iter().zip(Body::BOTH) {
         let s = &summary.bodies[if body == Body::Janus { 0 } else { 1 }];
         let orbit = orbits.body(body);
@@ -608,11 +615,8 @@ fn numerical_signs_follow_the_phases_measured_on_the_runs() {
     let table = arts.iter().find(|a| a.label == "tab:compamplibra").unwrap();
     for b in ["Janus", "Epimetheus"] {
         for row in ["gamma", "psi"] {
-            let key = format!("tab:compamplibra/{b}:{row}/phase_to_forcing_deg");
-            assert!(
-                table.beyond_paper.iter().any(|p| key.starts_with(p.as_str())),
-                "{key}"
-            );
+            let key = table.label.qualified_key(b, row, "phase_to_forcing_deg");
+            assert!(table.beyond_paper.iter().any(|p| p.matches(&key)), "{key}");
         }
     }
 }

@@ -13,6 +13,7 @@
 //! comparison, never of a computation.
 
 use super::policy::{FreeLibrationInPrint, PhaseModulated, SecularExchange};
+use crate::key::{Column, ResultKey};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, SeriesKind};
 use crate::units::{convert, Unit, DAYS_PER_JULIAN_YEAR};
 use std::collections::BTreeMap;
@@ -72,6 +73,128 @@ impl PrintCheck {
     }
 }
 
+/// How the note of a phase judged modulo 180° ends (a negative amplitude printed with a phase
+/// that already holds the half turn).
+pub const MODULO_HALF_TURN_NOTE: &str = "judged modulo 180°";
+
+/// The kinds of print inconsistency a comparison row carries (the flagged [`PrintCheck`]s).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum InconsistencyKind {
+    /// [`PrintCheck::HalfTurnTwice`]: the phase is judged modulo 180°.
+    HalfTurnTwice,
+    /// [`PrintCheck::Contradicts`].
+    Contradicts,
+    /// [`PrintCheck::SidebandSigns`]: the amplitude is judged on its modulus.
+    SidebandSigns,
+    /// [`PrintCheck::PrintedTwice`].
+    PrintedTwice,
+}
+
+/// The opening of every note, after which each kind's own words follow.
+const NOTE_OPENING: &str = "print inconsistency: ";
+
+impl InconsistencyKind {
+    /// The words that open the notes of each kind, after [`NOTE_OPENING`]: the notes are built
+    /// in this module, and a note read back from a `results.json` is given its kind by them.
+    const OPENINGS: [(InconsistencyKind, &'static str); 6] = [
+        (
+            InconsistencyKind::HalfTurnTwice,
+            "negative amplitude printed with a phase that already holds the half turn",
+        ),
+        (InconsistencyKind::Contradicts, "the printed period "),
+        (InconsistencyKind::Contradicts, "the printed phase "),
+        (InconsistencyKind::Contradicts, "the even sideband "),
+        (InconsistencyKind::SidebandSigns, "the sidebands "),
+        (
+            InconsistencyKind::PrintedTwice,
+            "the paper prints the same quantity as ",
+        ),
+    ];
+
+    /// The kind of a note built here, from its opening words.
+    fn of_note(text: &str) -> Option<InconsistencyKind> {
+        let words = text.strip_prefix(NOTE_OPENING)?;
+        Self::OPENINGS
+            .iter()
+            .find(|(_, opening)| words.starts_with(opening))
+            .map(|(kind, _)| *kind)
+    }
+}
+
+/// A print inconsistency of the paper found in one cell, as its comparison row carries it: its
+/// kind and the note that says it. `results.json` holds the note; reading it back gives the kind
+/// again (an unknown note is an error).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrintInconsistency {
+    pub kind: InconsistencyKind,
+    pub text: String,
+}
+
+impl PrintInconsistency {
+    /// Whether the cell's phase is judged modulo 180°.
+    pub fn is_modulo_half_turn(&self) -> bool {
+        self.kind == InconsistencyKind::HalfTurnTwice
+    }
+}
+
+impl std::fmt::Display for PrintInconsistency {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// A note that none of the kinds opens with.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("print inconsistency note `{0}` is not of a known kind")]
+pub struct UnknownInconsistency(pub String);
+
+impl std::str::FromStr for PrintInconsistency {
+    type Err = UnknownInconsistency;
+    fn from_str(text: &str) -> Result<Self, UnknownInconsistency> {
+        let kind = InconsistencyKind::of_note(text).ok_or_else(|| UnknownInconsistency(text.to_string()))?;
+        Ok(PrintInconsistency {
+            kind,
+            text: text.to_string(),
+        })
+    }
+}
+
+impl serde::Serialize for PrintInconsistency {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.text)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for PrintInconsistency {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        text.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+impl PrintCheck {
+    /// The print inconsistency this check flags in its cell, with its note (`None` for a
+    /// consistent cell and for the checks that are not misprints).
+    pub fn inconsistency(&self) -> Option<PrintInconsistency> {
+        let (kind, text) = match self {
+            PrintCheck::Consistent
+            | PrintCheck::BreaksExchangeLaw { .. }
+            | PrintCheck::PrintedExcursion { .. } => return None,
+            PrintCheck::HalfTurnTwice { implied_deg } => (
+                InconsistencyKind::HalfTurnTwice,
+                format!(
+                    "{NOTE_OPENING}negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); {MODULO_HALF_TURN_NOTE}",
+                    wrap_deg(*implied_deg)
+                ),
+            ),
+            PrintCheck::Contradicts { text, .. } => (InconsistencyKind::Contradicts, text.clone()),
+            PrintCheck::SidebandSigns { text } => (InconsistencyKind::SidebandSigns, text.clone()),
+            PrintCheck::PrintedTwice { text } => (InconsistencyKind::PrintedTwice, text.clone()),
+        };
+        Some(PrintInconsistency { kind, text })
+    }
+}
+
 /// Frequencies (rad/y) and phases at J2000 (deg) of the proper modes as printed in `tab:propmod`.
 #[derive(Debug, Clone, Default)]
 pub struct PrintedModes {
@@ -84,14 +207,14 @@ impl PrintedModes {
         let mut modes = PrintedModes::default();
         if let Some(table) = published.table("tab:propmod") {
             for v in &table.values {
-                match v.column.as_str() {
-                    "frequency" => {
+                match &v.column {
+                    Column::Frequency => {
                         modes.frequency.insert(v.row.clone(), v.value);
                     }
-                    "phase" => {
+                    Column::Phase => {
                         modes.phase_deg.insert(v.row.clone(), v.value);
                     }
-                    _ => {}
+                    Column::Amplitude | Column::Period | Column::Named(_) => {}
                 }
             }
         }
@@ -151,10 +274,10 @@ pub fn check(modes: &PrintedModes, table: &PublishedTable, value: &PublishedValu
     if table.label == "tab:propmod" || !table.is_term_table() {
         return PrintCheck::Consistent;
     }
-    match value.column.as_str() {
-        "period" => check_period(modes, table, value),
-        "phase" => check_phase(modes, table, value),
-        _ => PrintCheck::Consistent,
+    match &value.column {
+        Column::Period => check_period(modes, table, value),
+        Column::Phase => check_phase(modes, table, value),
+        Column::Amplitude | Column::Frequency | Column::Named(_) => PrintCheck::Consistent,
     }
 }
 
@@ -193,7 +316,7 @@ fn row_amplitude<'a>(table: &'a PublishedTable, value: &PublishedValue) -> Optio
     table
         .values
         .iter()
-        .find(|v| v.row == value.row && v.column == "amplitude")
+        .find(|v| v.row == value.row && v.column == Column::Amplitude)
 }
 
 fn check_phase(modes: &PrintedModes, table: &PublishedTable, value: &PublishedValue) -> PrintCheck {
@@ -290,7 +413,7 @@ fn is_odd_modulation(table: &PublishedTable) -> Result<(), NotOddModulation> {
         return Err(NotOddModulation::NotRealSeries);
     }
     let mut odd_lines = 0;
-    for value in table.values.iter().filter(|v| v.column == "amplitude") {
+    for value in table.values.iter().filter(|v| v.column == Column::Amplitude) {
         let k = value
             .combination_multipliers()
             .ok_or_else(|| NotOddModulation::NotCombination(value.row.clone()))?;
@@ -316,7 +439,7 @@ fn amplitude_rows(table: &PublishedTable) -> Vec<(&PublishedValue, Vec<i64>)> {
     table
         .values
         .iter()
-        .filter(|v| v.column == "amplitude")
+        .filter(|v| v.column == Column::Amplitude)
         .filter_map(|v| v.combination_multipliers().map(|k| (v, k)))
         .collect()
 }
@@ -331,7 +454,7 @@ fn same_sign_odd_sideband_pairs(
         .combination
         .as_ref()
         .ok_or_else(|| SidebandError::NotTermTable(label.clone()))?;
-    if table.values.iter().any(|v| v.column == "phase") {
+    if table.values.iter().any(|v| v.column == Column::Phase) {
         return Err(SidebandError::PrintsPhases(label.clone()));
     }
     let at = combination
@@ -369,19 +492,19 @@ fn same_sign_odd_sideband_pairs(
 pub fn sideband_sign_checks(
     published: &PublishedSet,
     declared: &PhaseModulated,
-) -> Result<Vec<(String, PrintCheck)>, SidebandError> {
+) -> Result<Vec<(ResultKey, PrintCheck)>, SidebandError> {
     let modulation = published
-        .table(&declared.modulation)
-        .ok_or_else(|| SidebandError::ModulationNotPublished(declared.modulation.clone()))?;
+        .table_of_label(&declared.modulation)
+        .ok_or_else(|| SidebandError::ModulationNotPublished(declared.modulation.to_string()))?;
     is_odd_modulation(modulation).map_err(|why| SidebandError::Modulation {
-        table: declared.modulation.clone(),
+        table: declared.modulation.to_string(),
         why,
     })?;
     let mut out = vec![];
     for label in &declared.tables {
         let table = published
-            .table(label)
-            .ok_or_else(|| SidebandError::TableNotPublished(label.clone()))?;
+            .table_of_label(label)
+            .ok_or_else(|| SidebandError::TableNotPublished(label.to_string()))?;
         for (value, partner) in same_sign_odd_sideband_pairs(table)? {
             for (this, other) in [(value, partner), (partner, value)] {
                 out.push((
@@ -413,7 +536,7 @@ fn sine_modulation(table: &PublishedTable) -> Option<Vec<(i64, f64)>> {
     let harmonics: Vec<(i64, f64)> = table
         .values
         .iter()
-        .filter(|v| v.column == "amplitude")
+        .filter(|v| v.column == Column::Amplitude)
         .filter_map(|v| {
             let k = v.combination_multipliers()?;
             let (phi, others_zero) = phi_multiplier(combination, &k)?;
@@ -453,12 +576,19 @@ pub fn sideband_ratio(modulation: &[(i64, f64)], k: i64) -> f64 {
 pub fn even_sideband_sign_checks(
     published: &PublishedSet,
     declared: &PhaseModulated,
-) -> Vec<(String, PrintCheck)> {
-    let Some(modulation) = published.table(&declared.modulation).and_then(sine_modulation) else {
+) -> Vec<(ResultKey, PrintCheck)> {
+    let Some(modulation) = published
+        .table_of_label(&declared.modulation)
+        .and_then(sine_modulation)
+    else {
         return vec![];
     };
     let mut out = vec![];
-    for table in declared.tables.iter().filter_map(|label| published.table(label)) {
+    for table in declared
+        .tables
+        .iter()
+        .filter_map(|label| published.table_of_label(label))
+    {
         let Some(combination) = table.combination.as_ref() else {
             continue;
         };
@@ -522,8 +652,8 @@ pub fn exchange_implied_slope(mass_ratio: f64, values: [f64; 2], slopes: [f64; 2
 pub fn secular_exchange_checks(
     published: &PublishedSet,
     declared: &SecularExchange,
-) -> Result<Vec<(String, PrintCheck)>, String> {
-    let get = |key: &str| {
+) -> Result<Vec<(ResultKey, PrintCheck)>, String> {
+    let get = |key: &ResultKey| {
         published
             .get(key)
             .ok_or_else(|| format!("`{key}` is not published"))
@@ -588,8 +718,8 @@ pub fn secular_exchange_checks(
 pub fn printed_excursion_check(
     published: &PublishedSet,
     declared: &FreeLibrationInPrint,
-) -> Result<(String, PrintCheck), String> {
-    let get = |key: &str| {
+) -> Result<(ResultKey, PrintCheck), String> {
+    let get = |key: &ResultKey| {
         published
             .get(key)
             .ok_or_else(|| format!("`{key}` is not published"))
@@ -629,6 +759,7 @@ pub fn printed_excursion_check(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::key::Label;
 
     #[test]
     fn exchange_law_keeps_the_weighted_sum_zero() {
@@ -654,10 +785,10 @@ mod tests {
     }
     fn amplitude(label: &str, row: &str, value: f64) -> PublishedValue {
         PublishedValue {
-            key: format!("{label}/{row}/amplitude"),
+            key: Label::new(label).key(row, Column::Amplitude),
             topic: None,
             row: row.into(),
-            column: "amplitude".into(),
+            column: Column::Amplitude,
             value,
             unit: Unit::Km,
             printed: format!("{value}"),

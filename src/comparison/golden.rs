@@ -9,6 +9,7 @@
 
 use super::judge::{ComparisonRow, Status};
 use super::BeyondPaperValue;
+use crate::key::{Label, ResultKey};
 use crate::units::Unit;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -46,11 +47,11 @@ pub struct SnapshotEntry {
 
 impl ResultsFile {
     /// Every key with its entry (published rows and beyond-the-paper values).
-    pub fn entries(&self) -> BTreeMap<String, SnapshotEntry> {
+    pub fn entries(&self) -> BTreeMap<ResultKey, SnapshotEntry> {
         let mut out = BTreeMap::new();
         for r in &self.results {
             out.insert(
-                r.key.to_string(),
+                r.key.clone(),
                 SnapshotEntry {
                     value: r.value,
                     unit: r.unit,
@@ -62,7 +63,7 @@ impl ResultsFile {
         }
         for b in &self.beyond_paper {
             out.insert(
-                b.key.to_string(),
+                b.key.clone(),
                 SnapshotEntry {
                     value: Some(b.value),
                     unit: b.unit,
@@ -79,14 +80,14 @@ impl ResultsFile {
 /// One difference between two results files.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Change {
-    pub key: String,
+    pub key: ResultKey,
     pub old: Option<SnapshotEntry>,
     pub new: Option<SnapshotEntry>,
 }
 
 impl Change {
-    pub fn label(&self) -> &str {
-        self.key.split('/').next().unwrap_or(&self.key)
+    pub fn label(&self) -> &Label {
+        &self.key.label
     }
 
     /// new − old, when both are numbers.
@@ -117,7 +118,7 @@ fn same_number(a: Option<f64>, b: Option<f64>) -> bool {
 /// differs between `old` and `new`, or that is in one file only; in key order.
 pub fn diff(old: &ResultsFile, new: &ResultsFile) -> Vec<Change> {
     let (a, b) = (old.entries(), new.entries());
-    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    let mut keys: Vec<&ResultKey> = a.keys().chain(b.keys()).collect();
     keys.sort();
     keys.dedup();
     keys.into_iter()
@@ -153,22 +154,23 @@ pub fn diff_table(changes: &[Change]) -> String {
     };
     // The key column is as wide as the longest key of its label (at least 52), so that the
     // columns stay aligned.
-    let key_width = |label: &str| {
+    let key_width = |label: &Label| {
         changes
             .iter()
             .filter(|c| c.label() == label)
-            .map(|c| c.key.chars().count())
+            .map(|c| c.key.to_string().chars().count())
             .fold(52, usize::max)
     };
     let mut out = String::new();
-    let mut current = "";
+    let mut current: Option<&Label> = None;
     let mut width = 52;
     for c in changes {
-        if c.label() != current {
-            current = c.label();
-            width = key_width(current);
+        if current != Some(c.label()) {
+            let label = c.label();
+            current = Some(label);
+            width = key_width(label);
             out.push_str(&format!(
-                "\n{current}\n  {:<width$} {:>18} {:>18} {:>14}  status\n",
+                "\n{label}\n  {:<width$} {:>18} {:>18} {:>14}  status\n",
                 "key", "old", "new", "change"
             ));
         }

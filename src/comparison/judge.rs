@@ -4,10 +4,10 @@
 //! (`comparison::policy`) and the print checks (`comparison::consistency`) alone, so a
 //! `results.json` read back is judged exactly as a fresh run.
 
-use super::consistency::{wrap_deg, wrap_half_turn_deg, PrintCheck};
-use super::key::ResultKey;
+use super::consistency::{wrap_deg, wrap_half_turn_deg, PrintCheck, PrintInconsistency};
 use super::policy::Tolerance;
 use super::provenance::Provenance;
+use crate::key::{Column, ResultKey};
 use crate::paper::artifact::Explanation;
 use crate::paper::published::{PublishedValue, ToleranceClass};
 use crate::units::Unit;
@@ -110,7 +110,7 @@ pub struct ComparisonRow {
     pub reason: Option<Reason>,
     /// A print inconsistency of the paper found in this cell (also when it is reproduced).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub print_inconsistency: Option<String>,
+    pub print_inconsistency: Option<PrintInconsistency>,
     /// The cause the section wrote for a deviation of this value, whether or not it applies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explanation: Option<Explanation>,
@@ -171,14 +171,12 @@ pub enum Regenerated<'a> {
     Quoted { source: &'a str },
 }
 
-/// How the print note of a phase judged modulo 180° ends (a negative amplitude printed with a
-/// phase that already holds the half turn); `results.json` readers select these rows by it.
-pub const MODULO_HALF_TURN_NOTE: &str = "judged modulo 180°";
+pub use super::consistency::MODULO_HALF_TURN_NOTE;
 
 fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
     let p = cell.published;
     ComparisonRow {
-        key: p.key.parse().unwrap_or_else(|_| ResultKey::new(p.key.clone(), "?", "?")),
+        key: p.key.clone(),
         value: None,
         unit: p.unit,
         published: p.value,
@@ -189,17 +187,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
         class: cell.tolerance.class,
         status: Status::Missing,
         reason: None,
-        print_inconsistency: match cell.print_check {
-            PrintCheck::Consistent => None,
-            PrintCheck::HalfTurnTwice { implied_deg } => Some(format!(
-                "print inconsistency: negative amplitude printed with a phase that already holds the half turn (the combination's phase is {:.3}°); {MODULO_HALF_TURN_NOTE}",
-                wrap_deg(*implied_deg)
-            )),
-            PrintCheck::Contradicts { text, .. }
-            | PrintCheck::SidebandSigns { text }
-            | PrintCheck::PrintedTwice { text } => Some(text.clone()),
-            PrintCheck::BreaksExchangeLaw { .. } | PrintCheck::PrintedExcursion { .. } => None,
-        },
+        print_inconsistency: cell.print_check.inconsistency(),
         explanation: None,
         provenance: Provenance::Independent,
         known_unexplained: None,
@@ -298,16 +286,16 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         });
         return row;
     }
-    let is_phase = p.column == "phase";
     let half_turn = matches!(cell.print_check, PrintCheck::HalfTurnTwice { .. });
-    let sideband_modulus =
-        matches!(cell.print_check, PrintCheck::SidebandSigns { .. }) && p.column == "amplitude";
-    let distance = match (is_phase, half_turn) {
-        (true, true) => wrap_half_turn_deg(value - p.value),
-        (true, false) => wrap_deg(value - p.value),
+    let sideband = matches!(cell.print_check, PrintCheck::SidebandSigns { .. });
+    let is_phase = matches!(p.column, Column::Phase);
+    let sideband_modulus = sideband && matches!(p.column, Column::Amplitude);
+    let distance = match &p.column {
+        Column::Phase if half_turn => wrap_half_turn_deg(value - p.value),
+        Column::Phase => wrap_deg(value - p.value),
         // The paper's sign contradicts its own modulation series: the modulus is judged.
-        _ if sideband_modulus => value.abs() - p.value.abs(),
-        _ => value - p.value,
+        Column::Amplitude if sideband => value.abs() - p.value.abs(),
+        Column::Amplitude | Column::Period | Column::Frequency | Column::Named(_) => value - p.value,
     };
     row.abs_dev = Some(distance);
     if sideband_modulus {

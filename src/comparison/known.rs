@@ -5,6 +5,7 @@
 //! cause; an unlisted unexplained deviation fails, and so does a listing that no longer matches.
 
 use super::golden::{GOLDEN_ABS_FLOOR, GOLDEN_REL};
+use crate::key::ResultKey;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -14,7 +15,7 @@ use std::path::{Path, PathBuf};
 #[serde(deny_unknown_fields)]
 pub struct KnownDeviation {
     /// The result key of the cell.
-    pub key: String,
+    pub key: ResultKey,
     /// Our value when it was listed, in the published unit.
     pub value: f64,
     /// What was tried to find the cause, with the numbers measured.
@@ -49,7 +50,7 @@ pub enum KnownError {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct KnownDeviations {
     pub path: PathBuf,
-    pub by_key: BTreeMap<String, KnownDeviation>,
+    pub by_key: BTreeMap<ResultKey, KnownDeviation>,
 }
 
 /// The default place of the file: `known-deviations.toml` beside the policy file.
@@ -122,8 +123,8 @@ mod tests {
         let path = Path::new("known.toml");
         let ok = "[[deviation]]\nkey = \"tab:x/r/c\"\nvalue = 1.5\ntried = \"two conventions, both computed here\"\n";
         let known = KnownDeviations::parse(ok, path).unwrap();
-        assert!(known.by_key["tab:x/r/c"].still_at(1.5 * (1.0 + 1e-12)));
-        assert!(!known.by_key["tab:x/r/c"].still_at(1.5 * (1.0 + 1e-6)));
+        assert!(known.by_key[&"tab:x/r/c".parse::<ResultKey>().unwrap()].still_at(1.5 * (1.0 + 1e-12)));
+        assert!(!known.by_key[&"tab:x/r/c".parse::<ResultKey>().unwrap()].still_at(1.5 * (1.0 + 1e-6)));
         let terse = ok.replace("two conventions, both computed here", "none");
         assert!(KnownDeviations::parse(&terse, path).is_err());
         let twice = format!("{ok}{ok}");

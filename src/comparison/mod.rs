@@ -1,7 +1,6 @@
 //! The comparison of regenerated values with the published ones: the only code that reads
 //! `data/published/` next to computed numbers.
 //!
-//! - [`key`]: the typed result key `<label>/<row>/<column>`;
 //! - [`policy`]: the tolerance policy `data/tolerances.toml` (every printed number judged, by
 //!   kind of quantity, each rule with its reason);
 //! - [`consistency`]: print checks of the term tables against the paper's own `tab:propmod`;
@@ -14,18 +13,17 @@
 pub mod consistency;
 pub mod golden;
 pub mod judge;
-pub mod key;
 pub mod known;
 pub mod policy;
 pub mod provenance;
 pub mod scoreboard;
 
 pub use judge::{judge, Cell, ComparisonRow, Reason, Regenerated, Status};
-pub use key::ResultKey;
 pub use known::{KnownDeviation, KnownDeviations};
 pub use provenance::Provenance;
 pub use scoreboard::Scoreboard;
 
+use crate::key::{KeyError, ResultKey};
 use crate::paper::artifact::{Artifact, MissingValue, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue};
 use crate::units::Unit;
@@ -49,7 +47,7 @@ pub enum CompareError {
     #[error("regenerated values that are not published and not declared beyond the paper (artifact: key): {}", .0.join(", "))]
     Undeclared(Vec<String>),
     #[error("artifact `{artifact}`: {source}")]
-    Key { artifact: String, source: key::KeyError },
+    Key { artifact: String, source: KeyError },
     #[error(transparent)]
     Policy(#[from] PolicyError),
     #[error(transparent)]
@@ -73,7 +71,7 @@ pub fn default_policy_path(published_dir: &Path) -> PathBuf {
 }
 
 /// Gives `key` the check `check` unless an earlier check already flagged it.
-fn flag_if_consistent(checks: &mut BTreeMap<String, PrintCheck>, key: String, check: PrintCheck) {
+fn flag_if_consistent(checks: &mut BTreeMap<ResultKey, PrintCheck>, key: ResultKey, check: PrintCheck) {
     if matches!(checks.get(&key), Some(PrintCheck::Consistent) | None) {
         checks.insert(key, check);
     }
@@ -84,8 +82,8 @@ fn flag_if_consistent(checks: &mut BTreeMap<String, PrintCheck>, key: String, ch
 pub struct Reference<'a> {
     pub published: &'a PublishedSet,
     pub policy: Policy,
-    tolerances: BTreeMap<String, Tolerance>,
-    checks: BTreeMap<String, PrintCheck>,
+    tolerances: BTreeMap<ResultKey, Tolerance>,
+    checks: BTreeMap<ResultKey, PrintCheck>,
     /// The deviations without a cause that are listed, with what was tried.
     pub known: KnownDeviations,
     /// Whether the ephemeris of the run is the built-in one, fitted to the paper's orbital
@@ -149,7 +147,15 @@ impl<'a> Reference<'a> {
             let flagged = consistency::sideband_sign_checks(published, declared).map_err(|source| {
                 CompareError::PhaseModulated {
                     path: policy.path.clone(),
-                    rule: format!("phase_modulated {}", declared.tables.join(", ")),
+                    rule: format!(
+                        "phase_modulated {}",
+                        declared
+                            .tables
+                            .iter()
+                            .map(|l| l.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                     source,
                 }
             })?;
@@ -221,46 +227,38 @@ pub struct Comparison {
     pub beyond_paper: Vec<BeyondPaperValue>,
 }
 
-/// The reason of the declaration with the longest key prefix matching `key`, if any.
-fn longest_prefix<'a>(declared: impl Iterator<Item = &'a MissingValue>, key: &str) -> Option<&'a str> {
+/// The reason of the narrowest declaration matching `key`, if any.
+fn longest_prefix<'a>(declared: impl Iterator<Item = &'a MissingValue>, key: &ResultKey) -> Option<&'a str> {
     declared
-        .filter(|m| key.starts_with(&m.key_prefix))
-        .max_by_key(|m| m.key_prefix.len())
+        .filter(|m| m.key_prefix.matches(key))
+        .max_by_key(|m| m.key_prefix.depth())
         .map(|m| m.reason.as_str())
 }
 
 /// Judges every published value of `reference` against the artifacts.
 pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result<Comparison, CompareError> {
-    let mut regenerated: BTreeMap<&str, (&RegeneratedValue, &str)> = BTreeMap::new();
+    let mut regenerated: BTreeMap<&ResultKey, (&RegeneratedValue, &str)> = BTreeMap::new();
     let mut beyond_paper = vec![];
     let mut undeclared = vec![];
     for a in artifacts {
         for v in &a.values {
-            if let Some((_, first)) = regenerated.insert(v.key.as_str(), (v, a.label.as_str())) {
+            if let Some((_, first)) = regenerated.insert(&v.key, (v, a.label.as_str())) {
                 return Err(CompareError::Duplicate {
-                    key: v.key.clone(),
+                    key: v.key.to_string(),
                     first: first.into(),
-                    second: a.label.clone(),
+                    second: a.label.to_string(),
                 });
             }
             if reference.published.get(&v.key).is_none() {
-                let key: ResultKey = v.key.parse().map_err(|source| CompareError::Key {
-                    artifact: a.label.clone(),
-                    source,
-                })?;
+                let key = v.key.clone();
                 // A further line of a printed term table (the frequency analysis finds more lines
                 // than the paper prints) goes beyond the paper by nature; anything else must be
                 // declared by its artifact.
                 let further_line = reference
                     .published
-                    .table(&key.label)
+                    .table_of_label(&key.label)
                     .is_some_and(|t| t.is_term_table() && t.values.iter().any(|p| p.column == key.column));
-                if !further_line
-                    && !a
-                        .beyond_paper
-                        .iter()
-                        .any(|prefix| v.key.starts_with(prefix.as_str()))
-                {
+                if !further_line && !a.beyond_paper.iter().any(|prefix| prefix.matches(&v.key)) {
                     undeclared.push(format!("{}: {}", a.label, v.key));
                     continue;
                 }
@@ -275,16 +273,17 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
     if !undeclared.is_empty() {
         return Err(CompareError::Undeclared(undeclared));
     }
-    beyond_paper.sort_by(|a, b| a.key.cmp(&b.key));
+    // By label, row, column and bar (the order of `results.json` since its first version).
+    beyond_paper.sort_by(|a, b| a.key.parts().cmp(&b.key.parts()));
     let mut rows = vec![];
     for p in reference.published.iter() {
         let cell = reference.cell(p);
         let quoted = longest_prefix(artifacts.iter().flat_map(|a| a.quoted.iter()), &p.key);
-        let outcome = match (regenerated.get(p.key.as_str()), quoted) {
+        let outcome = match (regenerated.get(&p.key), quoted) {
             (Some((v, _)), _) => {
                 let value =
                     crate::units::convert(v.value, v.unit, p.unit).ok_or_else(|| CompareError::Unit {
-                        key: p.key.clone(),
+                        key: p.key.to_string(),
                         from: v.unit,
                         to: p.unit,
                     })?;
@@ -328,9 +327,9 @@ pub fn rejudge(
     rows: &[ComparisonRow],
     trusted: Option<&golden::ResultsFile>,
 ) -> Vec<ComparisonRow> {
-    let by_key: BTreeMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let trusted_rows: BTreeMap<String, &ComparisonRow> = trusted
-        .map(|file| file.results.iter().map(|r| (r.key.to_string(), r)).collect())
+    let by_key: BTreeMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
+    let trusted_rows: BTreeMap<&ResultKey, &ComparisonRow> = trusted
+        .map(|file| file.results.iter().map(|r| (&r.key, r)).collect())
         .unwrap_or_default();
     let mut judged: Vec<ComparisonRow> = reference
         .published
@@ -395,14 +394,14 @@ fn propagated_reason(
     let explanation = row.explanation.as_ref()?;
     let propagation = explanation.propagated.as_ref()?;
     let value = row.value?;
-    let from = rows.iter().find(|r| r.key.to_string() == propagation.from_key)?;
+    let from = rows.iter().find(|r| r.key == propagation.from_key)?;
     let ratio = from.value? / from.published;
     if !(ratio.is_finite() && ratio > 0.0) {
         return None;
     }
     let carried = ratio.powf(propagation.log_sensitivity);
     let corrected = value / carried;
-    let p = reference.published.get(&row.key.to_string())?;
+    let p = reference.published.get(&row.key)?;
     let tolerance = &reference.tolerances[&p.key];
     tolerance
         .accepts_distance(p.value, corrected - p.value)
@@ -427,7 +426,7 @@ fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
     for row in rows.iter_mut() {
         row.provenance = declared_provenance(reference, &row.key);
     }
-    scoreboard::mark_repeats(rows, |key| crate::paper::catalog::rank(&key.label));
+    scoreboard::mark_repeats(rows, |key| crate::paper::catalog::rank(key.label.as_str()));
     let carried: Vec<(usize, Reason)> = rows
         .iter()
         .enumerate()
@@ -442,8 +441,7 @@ fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
         if !row.is_unexplained() {
             continue;
         }
-        let (Some(listed), Some(value)) = (reference.known.by_key.get(&row.key.to_string()), row.value)
-        else {
+        let (Some(listed), Some(value)) = (reference.known.by_key.get(&row.key), row.value) else {
             continue;
         };
         if listed.still_at(value) {
@@ -466,7 +464,7 @@ pub fn stale_known(reference: &Reference<'_>, rows: &[ComparisonRow]) -> Vec<Str
         .by_key
         .values()
         .filter_map(|listed| {
-            let row = rows.iter().find(|r| r.key.to_string() == listed.key);
+            let row = rows.iter().find(|r| r.key == listed.key);
             match row {
                 None => Some(format!(
                     "{}: listed in {} but not published",
@@ -500,4 +498,49 @@ pub fn status_counts(rows: &[ComparisonRow]) -> BTreeMap<Status, usize> {
         *m.entry(r.status).or_insert(0) += 1;
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use consistency::{InconsistencyKind, PrintInconsistency};
+
+    /// Every print inconsistency the checks find in the published data is written as a note that
+    /// reads back as the same kind: a `results.json` read again keeps the typed check.
+    #[test]
+    fn every_print_inconsistency_reads_back_as_its_kind() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published");
+        let published = crate::paper::published::load_published_dir(dir).unwrap();
+        let reference = Reference::beside(&published).unwrap();
+        let mut kinds = std::collections::BTreeSet::new();
+        for value in published.iter() {
+            let Some(found) = reference.cell(value).print_check.inconsistency() else {
+                continue;
+            };
+            let json = serde_json::to_string(&found).unwrap();
+            assert_eq!(
+                json,
+                serde_json::to_string(&found.text).unwrap(),
+                "written as its note"
+            );
+            let back: PrintInconsistency = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, found, "{}", value.key);
+            kinds.insert(format!("{:?}", found.kind));
+        }
+        // The published data hold every kind but none is left out of the round trip.
+        for kind in [
+            InconsistencyKind::HalfTurnTwice,
+            InconsistencyKind::Contradicts,
+            InconsistencyKind::SidebandSigns,
+            InconsistencyKind::PrintedTwice,
+        ] {
+            assert!(
+                kinds.contains(&format!("{kind:?}")),
+                "no {kind:?} in the published data"
+            );
+        }
+        assert!("print inconsistency: something else"
+            .parse::<PrintInconsistency>()
+            .is_err());
+    }
 }

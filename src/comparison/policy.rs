@@ -10,6 +10,7 @@
 //! the printed digits is reproduced). The first rule whose selectors all match applies; every
 //! published value must match one, so nothing is left unjudged.
 
+use crate::key::{Label, ResultKey};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, ToleranceClass};
 use crate::units::Unit;
 use serde::Deserialize;
@@ -121,7 +122,7 @@ struct PolicyFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PrintedInput {
-    pub labels: Vec<String>,
+    pub labels: Vec<Label>,
     /// Columns; all when absent.
     pub columns: Option<Vec<String>>,
     /// Rows; all when absent.
@@ -131,12 +132,12 @@ pub struct PrintedInput {
 
 impl PrintedInput {
     /// Whether the declaration names the cell `key`.
-    pub fn matches(&self, key: &super::key::ResultKey) -> bool {
+    pub fn matches(&self, key: &ResultKey) -> bool {
         let in_list = |list: &Option<Vec<String>>, name: &str| {
             list.as_ref().is_none_or(|l| l.iter().any(|x| x == name))
         };
         self.labels.contains(&key.label)
-            && in_list(&self.columns, &key.column)
+            && in_list(&self.columns, key.column.as_str())
             && in_list(&self.rows, &key.row)
     }
 }
@@ -148,8 +149,8 @@ impl PrintedInput {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseModulated {
-    pub tables: Vec<String>,
-    pub modulation: String,
+    pub tables: Vec<Label>,
+    pub modulation: Label,
     pub reason: String,
 }
 
@@ -162,11 +163,11 @@ pub struct SecularExchange {
     /// The quantity exchanged (a name for the notes: `e`, `I`).
     pub quantity: String,
     /// Key of the printed mass ratio m_J/m_E.
-    pub mass_ratio: String,
+    pub mass_ratio: ResultKey,
     /// Keys of the printed X_J, X_E at the slopes' epoch.
-    pub values: [String; 2],
+    pub values: [ResultKey; 2],
     /// Keys of the printed slopes Ẋ_J, Ẋ_E (each with its printed 1-σ).
-    pub slopes: [String; 2],
+    pub slopes: [ResultKey; 2],
     /// The printed pair is held to break the law when its residual exceeds this many σ of the
     /// printed slopes' errors.
     pub significance_sigma: f64,
@@ -181,11 +182,11 @@ pub struct SecularExchange {
 #[serde(deny_unknown_fields)]
 pub struct FreeLibrationInPrint {
     /// Key of the printed largest error.
-    pub error: String,
+    pub error: ResultKey,
     /// Key of the printed largest value of the signal.
-    pub maximum: String,
+    pub maximum: ResultKey,
     /// Key of the printed mean of the signal (the constant term of its series).
-    pub mean: String,
+    pub mean: ResultKey,
     pub reason: String,
 }
 
@@ -193,7 +194,7 @@ pub struct FreeLibrationInPrint {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SameQuantity {
-    pub keys: [String; 2],
+    pub keys: [ResultKey; 2],
     pub reason: String,
 }
 
@@ -341,7 +342,7 @@ impl Policy {
     }
 
     fn matches(rule: &Rule, table: &PublishedTable, value: &PublishedValue) -> bool {
-        let label = value.key.split('/').next().unwrap_or_default();
+        let label = value.key.label.as_str();
         let in_list = |list: &Option<Vec<String>>, name: &str| {
             list.as_ref().is_none_or(|l| {
                 l.iter().any(|x| match x.strip_suffix('*') {
@@ -351,7 +352,7 @@ impl Policy {
             })
         };
         in_list(&rule.labels, label)
-            && in_list(&rule.columns, &value.column)
+            && in_list(&rule.columns, value.column.as_str())
             && in_list(&rule.rows, &value.row)
             && rule.term_table.is_none_or(|t| t == table.is_term_table())
             && rule.approx.is_none_or(|a| a == value.approx)
@@ -405,7 +406,7 @@ impl Policy {
     pub fn resolve(&self, table: &PublishedTable, value: &PublishedValue) -> Result<Tolerance, PolicyError> {
         let rule = self.rule_for(table, value).ok_or_else(|| PolicyError::Unjudged {
             path: self.path.clone(),
-            key: value.key.clone(),
+            key: value.key.to_string(),
         })?;
         let mut abs: Option<f64> = rule.abs;
         let mut raise = |x: f64| abs = Some(abs.map_or(x, |a| a.max(x)));
@@ -444,12 +445,15 @@ impl Policy {
 
     /// The tolerance of every published value; an error for a value no rule judges, and for a
     /// declaration naming a key that is not published.
-    pub fn resolve_all(&self, published: &PublishedSet) -> Result<BTreeMap<String, Tolerance>, PolicyError> {
+    pub fn resolve_all(
+        &self,
+        published: &PublishedSet,
+    ) -> Result<BTreeMap<ResultKey, Tolerance>, PolicyError> {
         let same = self
             .same_quantities
             .iter()
             .map(|q| ("same_quantity", &q.keys[..]));
-        let exchange_keys: Vec<Vec<String>> = self
+        let exchange_keys: Vec<Vec<ResultKey>> = self
             .secular_exchanges
             .iter()
             .map(|x| {
@@ -459,7 +463,7 @@ impl Policy {
             })
             .collect();
         let exchanges = exchange_keys.iter().map(|k| ("secular_exchange", &k[..]));
-        let free_keys: Vec<[String; 3]> = self
+        let free_keys: Vec<[ResultKey; 3]> = self
             .free_librations
             .iter()
             .map(|f| [f.error.clone(), f.maximum.clone(), f.mean.clone()])
@@ -471,7 +475,7 @@ impl Policy {
                     return Err(PolicyError::UnknownKey {
                         path: self.path.clone(),
                         rule: rule.to_string(),
-                        key: key.clone(),
+                        key: key.to_string(),
                     });
                 }
             }

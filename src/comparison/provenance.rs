@@ -11,7 +11,7 @@
 //!   found by comparing the regenerated values themselves ([`super::scoreboard::mark_repeats`]);
 //! - `independent`: everything else. The headline is the share reproduced among these.
 
-use super::key::ResultKey;
+use crate::key::ResultKey;
 use serde::{Deserialize, Serialize};
 
 /// The provenance of one judged cell.

@@ -3,8 +3,8 @@
 //! ([`mark_repeats`]) that gives a cell the provenance `repeat`.
 
 use super::judge::{ComparisonRow, Status};
-use super::key::ResultKey;
 use super::provenance::{same_number, Provenance};
+use crate::key::ResultKey;
 use serde::{Deserialize, Serialize};
 
 /// Marks every regenerated row that repeats the value of an earlier row as a repeat of it.
@@ -12,7 +12,10 @@ use serde::{Deserialize, Serialize};
 /// marked as inputs are neither originals nor repeats.
 pub fn mark_repeats(rows: &mut [ComparisonRow], order: impl Fn(&ResultKey) -> usize) {
     let mut ranked: Vec<usize> = (0..rows.len()).collect();
-    ranked.sort_by_key(|&i| (order(&rows[i].key), rows[i].key.clone()));
+    // Within a rank, by label, row, column and bar.
+    ranked.sort_by(|&i, &j| {
+        (order(&rows[i].key), rows[i].key.parts()).cmp(&(order(&rows[j].key), rows[j].key.parts()))
+    });
     let mut originals: Vec<usize> = vec![];
     for i in ranked {
         let Some(value) = rows[i].value else { continue };

@@ -5,6 +5,7 @@
 //! deviates from the printed one). Artifacts never contain published numbers: the
 //! comparison with `data/published/` is made afterwards, in `crate::comparison`.
 
+use crate::key::{BarPart, IntoResultKey, KeyPrefix, Label, ResultKey};
 use crate::units::Unit;
 use serde::{Deserialize, Serialize};
 
@@ -71,7 +72,7 @@ impl Section {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegeneratedValue {
     /// `<label>/<row>/<column>` (same key as the published value it answers).
-    pub key: String,
+    pub key: ResultKey,
     pub value: f64,
     /// Unit of `value` (the vocabulary of `data/published/`, [`Unit`]).
     pub unit: Unit,
@@ -113,7 +114,7 @@ pub struct Explanation {
 /// tolerance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Propagation {
-    pub from_key: String,
+    pub from_key: ResultKey,
     pub log_sensitivity: f64,
 }
 
@@ -165,9 +166,11 @@ impl Explanation {
 }
 
 impl RegeneratedValue {
-    pub fn new(key: impl Into<String>, value: f64, unit: Unit) -> Self {
+    /// The value at `key` (typed, or a key written in the code as text: a malformed text is a
+    /// mistake of the code, and panics naming it).
+    pub fn new(key: impl IntoResultKey, value: f64, unit: Unit) -> Self {
         RegeneratedValue {
-            key: key.into(),
+            key: key.into_result_key(),
             value,
             unit,
             explanation: None,
@@ -217,7 +220,7 @@ impl RegeneratedValue {
     /// itself (see [`Propagation`]).
     pub fn propagated_from(
         mut self,
-        from_key: impl Into<String>,
+        from_key: impl IntoResultKey,
         log_sensitivity: f64,
         reason: impl Into<String>,
     ) -> Self {
@@ -227,7 +230,7 @@ impl RegeneratedValue {
             other_reading_ratio: None,
             free_libration: None,
             propagated: Some(Propagation {
-                from_key: from_key.into(),
+                from_key: from_key.into_result_key(),
                 log_sensitivity,
             }),
         });
@@ -269,7 +272,7 @@ impl RegeneratedValue {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissingValue {
     /// A key, or a key prefix such as `tab:freqlib/` for a whole table.
-    pub key_prefix: String,
+    pub key_prefix: KeyPrefix,
     pub reason: String,
 }
 
@@ -399,7 +402,7 @@ pub struct TableRows {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Artifact {
     /// LaTeX label (`tab:propmod`, `fig:cs`) or `text:<topic>`.
-    pub label: String,
+    pub label: Label,
     pub title: String,
     pub section: Section,
     pub values: Vec<RegeneratedValue>,
@@ -413,7 +416,7 @@ pub struct Artifact {
     /// Key prefixes of regenerated values that go beyond the paper (no published counterpart:
     /// a Floquet column, full-model points of a figure): kept in the golden snapshot.
     #[serde(default)]
-    pub beyond_paper: Vec<String>,
+    pub beyond_paper: Vec<KeyPrefix>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<TableRows>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -423,8 +426,23 @@ pub struct Artifact {
     pub notes: Vec<String>,
 }
 
+/// The label of an artifact that only declares values owed ([`Artifact::declarations`]).
+const DECLARATIONS_LABEL: &str = "text:declarations";
+
 impl Artifact {
-    pub fn new(label: impl Into<String>, title: impl Into<String>, section: Section) -> Self {
+    /// An artifact that regenerates nothing and only declares values owed (a report's sections
+    /// without a stage, a notebook's labels that it does not compute): compared with the
+    /// others, never shown.
+    pub fn declarations(title: impl Into<String>, section: Section) -> Self {
+        Artifact::new(Label::new(DECLARATIONS_LABEL), title, section)
+    }
+
+    /// Whether this artifact only declares values owed ([`Artifact::declarations`]).
+    pub fn is_declarations(&self) -> bool {
+        self.label == DECLARATIONS_LABEL
+    }
+
+    pub fn new(label: impl Into<Label>, title: impl Into<String>, section: Section) -> Self {
         Artifact {
             label: label.into(),
             title: title.into(),
@@ -447,24 +465,24 @@ impl Artifact {
     /// (positive, in `unit`) as `key/minus` and `key/plus`, and their mean as `key/sigma`, so
     /// that whichever form the paper prints is judged; the parts it does not print are beyond the
     /// paper.
-    pub fn push_interval_bars(&mut self, key: &str, unit: Unit, minus: f64, plus: f64) -> &mut Self {
-        self.push(RegeneratedValue::new(format!("{key}/minus"), minus, unit));
-        self.push(RegeneratedValue::new(format!("{key}/plus"), plus, unit));
+    pub fn push_interval_bars(&mut self, key: &ResultKey, unit: Unit, minus: f64, plus: f64) -> &mut Self {
+        self.push(RegeneratedValue::new(key.with_bar(BarPart::Minus), minus, unit));
+        self.push(RegeneratedValue::new(key.with_bar(BarPart::Plus), plus, unit));
         self.push(RegeneratedValue::new(
-            format!("{key}/sigma"),
+            key.with_bar(BarPart::Sigma),
             0.5 * (minus + plus),
             unit,
         ));
-        self.beyond_paper.push(format!("{key}/"));
+        self.beyond_paper.push(key.bars());
         self
     }
     /// Adds a symmetric error bar of the value at `key` (a formal 1σ, or the half range of a
     /// quantity over a run) as `key/sigma`, in `unit`.
-    pub fn push_sigma(&mut self, key: &str, unit: Unit, sigma: f64) -> &mut Self {
-        self.push(RegeneratedValue::new(format!("{key}/sigma"), sigma, unit))
+    pub fn push_sigma(&mut self, key: &ResultKey, unit: Unit, sigma: f64) -> &mut Self {
+        self.push(RegeneratedValue::new(key.with_bar(BarPart::Sigma), sigma, unit))
     }
     /// Declares values not produced yet.
-    pub fn owe(&mut self, key_prefix: impl Into<String>, reason: impl Into<String>) -> &mut Self {
+    pub fn owe(&mut self, key_prefix: impl Into<KeyPrefix>, reason: impl Into<String>) -> &mut Self {
         self.missing.push(MissingValue {
             key_prefix: key_prefix.into(),
             reason: reason.into(),
@@ -473,7 +491,7 @@ impl Artifact {
     }
     /// Declares printed values quoted by the paper from another work (`source` names it):
     /// they are compared with nothing and counted apart (status `quoted`).
-    pub fn quote(&mut self, key_prefix: impl Into<String>, source: impl Into<String>) -> &mut Self {
+    pub fn quote(&mut self, key_prefix: impl Into<KeyPrefix>, source: impl Into<String>) -> &mut Self {
         self.quoted.push(MissingValue {
             key_prefix: key_prefix.into(),
             reason: source.into(),
@@ -482,7 +500,7 @@ impl Artifact {
     }
     /// Declares the values under `key_prefix` as going beyond the paper (nothing printed to
     /// compare them with).
-    pub fn beyond_paper(&mut self, key_prefix: impl Into<String>) -> &mut Self {
+    pub fn beyond_paper(&mut self, key_prefix: impl Into<KeyPrefix>) -> &mut Self {
         self.beyond_paper.push(key_prefix.into());
         self
     }
@@ -500,7 +518,7 @@ mod tests {
     #[test]
     fn a_cause_between_two_readings_covers_the_printed_values_between_them_only() {
         // Ours 2.0, the other reading 5.0: a printed value from 2 to 5 is covered.
-        let value = RegeneratedValue::new("k", 2.0, Unit::Km).because_between(5.0, "two readings");
+        let value = RegeneratedValue::new("tab:k/r/c", 2.0, Unit::Km).because_between(5.0, "two readings");
         let e = value.explanation.unwrap();
         assert!((e.covers_rel - 0.6).abs() < 1e-15);
         let relative = |p: f64| ((2.0 - p) / p).abs();
@@ -513,14 +531,14 @@ mod tests {
         assert!(!e.covers(2.0, 5.5, relative(5.5), 0.0));
         // The other way round (the other reading below ours): 2 → 0.8 covers 0.8..2 and its
         // reach is 2/0.8 − 1 = 1.5.
-        let e = RegeneratedValue::new("k", 2.0, Unit::Km)
+        let e = RegeneratedValue::new("tab:k/r/c", 2.0, Unit::Km)
             .because_between(0.8, "two readings")
             .explanation
             .unwrap();
         assert!((e.covers_rel - 1.5).abs() < 1e-12);
         assert!(e.covers(2.0, 1.0, 1.0, 0.0) && !e.covers(2.0, 3.0, 1.0 / 3.0, 0.0));
         // In another unit (the comparison converts ours; the ratio carries over): 2 km = 2000 m.
-        let e = RegeneratedValue::new("k", 2.0, Unit::Km)
+        let e = RegeneratedValue::new("tab:k/r/c", 2.0, Unit::Km)
             .because_between(5.0, "two readings")
             .explanation
             .unwrap();

@@ -3,6 +3,7 @@
 //! it is regenerated from. The report lays the paper out in this order.
 
 use crate::paper::artifact::Section;
+use crate::params::Body;
 
 /// One printed artifact of the paper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,6 +13,9 @@ pub struct Entry {
     pub section: Section,
     /// What is regenerated, and from what.
     pub caption: &'static str,
+    /// The body every number of the artifact is about, for a table of one body (`tab:smajan`);
+    /// `None` for an artifact of both or of neither (its rows may name the body).
+    pub body: Option<Body>,
 }
 
 const fn entry(label: &'static str, section: Section, caption: &'static str) -> Entry {
@@ -19,17 +23,29 @@ const fn entry(label: &'static str, section: Section, caption: &'static str) -> 
         label,
         section,
         caption,
+        body: None,
     }
 }
 
+impl Entry {
+    /// The entry of a table of one body.
+    const fn of(self, body: Body) -> Entry {
+        Entry {
+            body: Some(body),
+            ..self
+        }
+    }
+}
+
+use Body::{Epimetheus, Janus};
 use Section::*;
 
 /// Everything the paper prints, in its order.
 pub const PAPER_ORDER: &[Entry] = &[
     entry("text:introduction", OrbitalMotion, "The mass ratio of Janus to Epimetheus, from the GM of tab:param."),
     entry("tab:propmod", OrbitalMotion, "Frequency analysis (NAFF, equ:naff) of the osculating elements of the built-in N-body ephemeris over 1950–2050 sampled every 3 h: the proper modes, named by the element they dominate."),
-    entry("tab:smajan", OrbitalMotion, "NAFF of the semi-major axis of Janus; each line named by its integer combination of the proper modes."),
-    entry("tab:smaepim", OrbitalMotion, "NAFF of the semi-major axis of Epimetheus."),
+    entry("tab:smajan", OrbitalMotion, "NAFF of the semi-major axis of Janus; each line named by its integer combination of the proper modes.").of(Janus),
+    entry("tab:smaepim", OrbitalMotion, "NAFF of the semi-major axis of Epimetheus.").of(Epimetheus),
     entry("text:drift", OrbitalMotion, "Linear least-squares fits of e and I over the century."),
     entry("text:horseshoe", OrbitalMotion, "The period of the resonant argument φ, from tab:propmod."),
     entry("fig:swap", OrbitalMotion, "The semi-major axes and the mean longitude of Epimetheus through the swaps, from the built-in ephemeris."),
@@ -41,10 +57,10 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("fig01", Rotation, "Drawn here, not regenerated from a run: the inertial plane, the plane normal to the angular momentum G and the body's equator, each as its unit circle (far halves dashed); h and K place the G-plane on the inertial plane (N its node), g and J place the equator on the G-plane (N′ its node), and l turns the long axis f₁ away from N′. The frames come from the rotations of equ:passage with angles enlarged for legibility."),
     entry("tab:meanmotion", Rotation, "Slopes of the mean longitudes between swaps, over the two plateaus."),
     entry("tab:freqlib", Rotation, "The free periods, found by NAFF in the undamped runs of the 3-degree-of-freedom rotation (equ:Htotal, ABM10) along the spline of the ephemeris."),
-    entry("tab:longijan", Rotation, "NAFF of the tidal librations ψ of Janus (equ:psicross) over the century run from damped initial conditions."),
-    entry("tab:latijan", Rotation, "NAFF of the latitudinal librations η of Janus (equ:etacross)."),
-    entry("tab:longiepi", Rotation, "NAFF of ψ of Epimetheus."),
-    entry("tab:latiepi", Rotation, "NAFF of η of Epimetheus."),
+    entry("tab:longijan", Rotation, "NAFF of the tidal librations ψ of Janus (equ:psicross) over the century run from damped initial conditions.").of(Janus),
+    entry("tab:latijan", Rotation, "NAFF of the latitudinal librations η of Janus (equ:etacross).").of(Janus),
+    entry("tab:longiepi", Rotation, "NAFF of ψ of Epimetheus.").of(Epimetheus),
+    entry("tab:latiepi", Rotation, "NAFF of η of Epimetheus.").of(Epimetheus),
     entry("tab:obli2", Rotation, "NAFF of the orbital obliquity ε of both bodies, after the removal of a fitted slope."),
     entry("text:obliquity", Rotation, "The slope removed from ε before its analysis."),
     entry("tab:err", Rotation, "Largest amplitudes of the output variables and largest residuals of their quasi-periodic series."),
@@ -67,14 +83,14 @@ pub const PAPER_ORDER: &[Entry] = &[
     entry("tab:lapla", Appendix, "Node rates of equ:omegi, equ:omegsun and equ:omegsat from the perturbers' inputs."),
     entry("text:laplace", Appendix, "The bound of equ:izero on the inclination of the Laplace plane."),
     entry("fig:cs", Appendix, "The function of equ:csavant whose roots are the Cassini states, for α/Ω̇ = −100 and −1.3."),
-    entry("tab:lambjan", Supplemental, "NAFF of the mean longitude of Janus after removal of λ."),
-    entry("tab:zjan", Supplemental, "NAFF of z = e exp(iϖ) of Janus."),
-    entry("tab:zetajan", Supplemental, "NAFF of ζ = sin(I/2) exp(iΩ) of Janus."),
-    entry("tab:lambepim", Supplemental, "NAFF of the mean longitude of Epimetheus after removal of λ − π."),
-    entry("tab:zepim", Supplemental, "NAFF of z of Epimetheus."),
-    entry("tab:zetaepim", Supplemental, "NAFF of ζ of Epimetheus."),
-    entry("tab:wobijan", Supplemental, "NAFF of the polar motion Q1 + iQ2 of Janus (equ:Q1, equ:Q2), in metres."),
-    entry("tab:wobiepi", Supplemental, "NAFF of the polar motion of Epimetheus."),
+    entry("tab:lambjan", Supplemental, "NAFF of the mean longitude of Janus after removal of λ.").of(Janus),
+    entry("tab:zjan", Supplemental, "NAFF of z = e exp(iϖ) of Janus.").of(Janus),
+    entry("tab:zetajan", Supplemental, "NAFF of ζ = sin(I/2) exp(iΩ) of Janus.").of(Janus),
+    entry("tab:lambepim", Supplemental, "NAFF of the mean longitude of Epimetheus after removal of λ − π.").of(Epimetheus),
+    entry("tab:zepim", Supplemental, "NAFF of z of Epimetheus.").of(Epimetheus),
+    entry("tab:zetaepim", Supplemental, "NAFF of ζ of Epimetheus.").of(Epimetheus),
+    entry("tab:wobijan", Supplemental, "NAFF of the polar motion Q1 + iQ2 of Janus (equ:Q1, equ:Q2), in metres.").of(Janus),
+    entry("tab:wobiepi", Supplemental, "NAFF of the polar motion of Epimetheus.").of(Epimetheus),
 ];
 
 /// The figures of the paper, with their captions' short titles, in paper order.
@@ -177,11 +193,32 @@ mod tests {
     }
 
     #[test]
+    fn a_table_is_of_one_body_when_its_transcribed_title_names_that_body_alone() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published");
+        let published = crate::paper::published::load_published_dir(dir).unwrap();
+        let mut of_one_body = 0;
+        for table in published.tables().iter().filter(|t| t.label != "text") {
+            let named: Vec<Body> = Body::BOTH
+                .into_iter()
+                .filter(|b| table.title.contains(b.name()))
+                .collect();
+            let expected = match named[..] {
+                [body] => Some(body),
+                _ => None,
+            };
+            let entry = entry_of(&table.label).unwrap();
+            assert_eq!(entry.body, expected, "{}: {}", table.label, table.title);
+            of_one_body += usize::from(expected.is_some());
+        }
+        assert_eq!(of_one_body, 14);
+    }
+
+    #[test]
     fn every_published_label_and_paper_figure_is_catalogued_once() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/published");
         let published = crate::paper::published::load_published_dir(dir).unwrap();
         for p in published.iter() {
-            let label = p.key.split('/').next().unwrap();
+            let label = p.key.label.as_str();
             assert!(entry_of(label).is_some(), "{label} is not in the catalog");
         }
         let mut labels: Vec<&str> = PAPER_ORDER.iter().map(|e| e.label).collect();

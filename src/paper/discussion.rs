@@ -127,6 +127,7 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
         "Uncertainty of the librations and of the obliquity",
         Section::Discussion,
     );
+    let label = art.label.clone();
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let name = body.name();
         let s = &study[b];
@@ -136,39 +137,36 @@ pub fn uncertainty_artifact(params: &Parameters, orbits: &OrbitInputs) -> Result
         );
         art.push(
             RegeneratedValue::new(
-                format!("tab:uncert/gamma/{name}"),
+                label.key("gamma", name),
                 s.gamma_rad.value * DEG_PER_RAD,
                 Unit::Deg,
             )
             .noting(e_reason.clone()),
         );
         art.push(
-            RegeneratedValue::new(
-                format!("tab:uncert/psi/{name}"),
-                s.psi_rad.value * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(e_reason),
+            RegeneratedValue::new(label.key("psi", name), s.psi_rad.value * DEG_PER_RAD, Unit::Deg)
+                .noting(e_reason),
         );
         // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
         // equ:libtid, equ:csavant with equ:cma), below and above the central value.
         for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
             art.push_interval_bars(
-                &format!("tab:uncert/{row}/{name}"),
+                &label.key(row, name),
                 Unit::Deg,
                 interval.minus() * DEG_PER_RAD,
                 interval.plus() * DEG_PER_RAD,
             );
         }
         if let Some(eps) = s.mean_obliquity_rad {
+            let key = label.key("Mean obliquity", name);
             art.push_interval_bars(
-                &format!("tab:uncert/Mean obliquity/{name}"),
+                &key,
                 Unit::Arcsec,
                 eps.minus() * ARCSEC_PER_RAD,
                 eps.plus() * ARCSEC_PER_RAD,
             );
             art.push(
-                RegeneratedValue::new(format!("tab:uncert/Mean obliquity/{name}"), eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
+                RegeneratedValue::new(key, eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
                     "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
                     orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
                 )),
@@ -265,9 +263,10 @@ pub fn comparison_with_observations_artifact(
         Section::Discussion,
     );
     let mut rows = vec![];
+    let label = art.label.clone();
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let name = body.name();
-        let key = |row: &str, column: &str| format!("tab:compobserv/{name}:{row}/{column}");
+        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
         let s = &study[b];
         for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
             art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
@@ -696,7 +695,7 @@ pub fn observations_artifact(params: &Parameters) -> Artifact {
         ];
         let mut row = vec![name.to_string()];
         for (column, u, unit) in cells {
-            let observed = format!("tab:observ/{name}/{column}");
+            let observed = art.label.key(name, column);
             art.push(RegeneratedValue::new(observed.clone(), u.value, unit));
             art.push_interval_bars(&observed, unit, u.minus, u.plus);
             row.push(format!("{} +{} −{}", u.value, u.plus, u.minus));

@@ -47,7 +47,8 @@ pub fn parameters_artifact(params: &Parameters, ephemeris: &str) -> Artifact {
         "Physical parameters of Saturn, Janus and Epimetheus",
         Section::Inputs,
     );
-    let key = |body: &str, row: &str| format!("tab:param/{body}:{row}/value");
+    let label = art.label.clone();
+    let key = |body: &str, row: &str| label.qualified_key(body, row, "value");
     let s = &params.saturn;
     for (row, value, unit) in [
         ("R_mean", s.radius_mean_km, Unit::Km),

@@ -18,6 +18,7 @@ use crate::inversion::likelihood::{
     Prior, Summary,
 };
 use crate::inversion::observations::Observations;
+use crate::key::qualified_row;
 use crate::paper::artifact::{
     Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
 };
@@ -170,6 +171,7 @@ pub fn posterior_lines(
 }
 
 fn push_summary(art: &mut Artifact, quantity: &str, sm: &Summary) {
+    let label = art.label.clone();
     for (stat, v) in [
         ("median", sm.median),
         ("q16", sm.q16),
@@ -177,7 +179,7 @@ fn push_summary(art: &mut Artifact, quantity: &str, sm: &Summary) {
         ("q2.5", sm.q2_5),
         ("q97.5", sm.q97_5),
     ] {
-        art.push(RegeneratedValue::new(format!("{quantity}/{stat}"), v, Unit::One));
+        art.push(RegeneratedValue::new(label.key(quantity, stat), v, Unit::One));
     }
 }
 
@@ -198,14 +200,15 @@ pub fn inversion_artifacts(
 ) -> Vec<Artifact> {
     let inversions = invert_all(params, orbits, observations, grids, sweeps);
     let mut art = Artifact::new(INVERSION_LABELS[0].0, INVERSION_LABELS[0].1, Section::Discussion);
-    art.beyond_paper("text:inversion/");
+    let label = art.label.clone();
+    art.beyond_paper(&label);
     let mut rows = vec![];
     for body in Body::BOTH {
         let name = body.name();
         let shape = params.observed(body).b_minus_a_over_c;
         let e = orbits.body(body).eccentricity;
         art.push(RegeneratedValue::new(
-            format!("text:inversion/{name}:b_minus_a_over_c_shape/value"),
+            label.qualified_key(name, "b_minus_a_over_c_shape", "value"),
             shape.value,
             Unit::One,
         ));
@@ -213,7 +216,7 @@ pub fn inversion_artifacts(
             let Some(obs) = observations.of(&set, body) else {
                 continue;
             };
-            let q = format!("text:inversion/{name}:b_minus_a_over_c_closed_form_{set}");
+            let q = qualified_row(name, &format!("b_minus_a_over_c_closed_form_{set}"));
             for (stat, g) in [
                 ("value", obs.gamma_deg),
                 ("at_gamma_minus_sigma", obs.gamma_deg - obs.sigma_deg),
@@ -221,11 +224,11 @@ pub fn inversion_artifacts(
             ] {
                 match linear_b_minus_a_over_c(e, g) {
                     Some(x) => {
-                        art.push(RegeneratedValue::new(format!("{q}/{stat}"), x, Unit::One));
+                        art.push(RegeneratedValue::new(label.key(&q, stat), x, Unit::One));
                     }
                     None => {
                         art.owe(
-                            format!("{q}/{stat}"),
+                            label.key(&q, stat),
                             format!("γ = {g:.2}° ≥ 0 has no preimage below the 1:1 resonance in equ:libfor"),
                         );
                     }
@@ -237,15 +240,13 @@ pub fn inversion_artifacts(
         let name = inv.body.name();
         let bar = params.observed(inv.body).b_minus_a_over_c;
         let shape = bar.value;
-        let q = format!(
-            "text:inversion/{name}:b_minus_a_over_c_{}_{}",
-            inv.set,
-            inv.prior.slug()
+        let q = qualified_row(
+            name,
+            &format!("b_minus_a_over_c_{}_{}", inv.set, inv.prior.slug()),
         );
-        let ql = format!(
-            "text:inversion/{name}:b_minus_a_over_c_linear_{}_{}",
-            inv.set,
-            inv.prior.slug()
+        let ql = qualified_row(
+            name,
+            &format!("b_minus_a_over_c_linear_{}_{}", inv.set, inv.prior.slug()),
         );
         let mut row = vec![format!(
             "{name} {} ({:.2}° ± {:.2}°) {}",
@@ -258,18 +259,18 @@ pub fn inversion_artifacts(
             Ok((_, sm)) => {
                 push_summary(&mut art, &q, sm);
                 art.push(RegeneratedValue::new(
-                    format!("{q}/ess_runs"),
+                    label.key(&q, "ess_runs"),
                     inv.effective_runs,
                     Unit::One,
                 ));
                 art.push(RegeneratedValue::new(
-                    format!("{q}/sigmas_from_shape"),
+                    label.key(&q, "sigmas_from_shape"),
                     sm.sigmas_from(shape),
                     Unit::One,
                 ));
                 row.push(interval(sm));
                 art.push(RegeneratedValue::new(
-                    format!("{q}/sigmas_from_shape_with_its_bar"),
+                    label.key(&q, "sigmas_from_shape_with_its_bar"),
                     sigmas_between(sm, &bar),
                     Unit::One,
                 ));
@@ -281,7 +282,7 @@ pub fn inversion_artifacts(
                 ));
             }
             Err(e) => {
-                art.owe(format!("{q}/"), e.to_string());
+                art.owe(label.row_keys(&q), e.to_string());
                 row.extend(["-".into(), "-".into(), "-".into()]);
             }
         }
@@ -289,12 +290,12 @@ pub fn inversion_artifacts(
             Ok((_, sm)) => {
                 push_summary(&mut art, &ql, sm);
                 art.push(RegeneratedValue::new(
-                    format!("{ql}/sigmas_from_shape"),
+                    label.key(&ql, "sigmas_from_shape"),
                     sm.sigmas_from(shape),
                     Unit::One,
                 ));
                 art.push(RegeneratedValue::new(
-                    format!("{ql}/sigmas_from_shape_with_its_bar"),
+                    label.key(&ql, "sigmas_from_shape_with_its_bar"),
                     sigmas_between(sm, &bar),
                     Unit::One,
                 ));
@@ -306,18 +307,18 @@ pub fn inversion_artifacts(
                 ));
             }
             Err(e) => {
-                art.owe(format!("{ql}/"), e.to_string());
+                art.owe(label.row_keys(&ql), e.to_string());
                 row.extend(["-".into(), "-".into()]);
             }
         }
         match &inv.reweighted {
             Some((Some(sm), ess)) => {
-                let qr = format!(
-                    "text:inversion/{name}:b_minus_a_over_c_reweighted_{}_shape_prior",
-                    inv.set
+                let qr = qualified_row(
+                    name,
+                    &format!("b_minus_a_over_c_reweighted_{}_shape_prior", inv.set),
                 );
                 push_summary(&mut art, &qr, sm);
-                art.push(RegeneratedValue::new(format!("{qr}/ess"), *ess, Unit::One));
+                art.push(RegeneratedValue::new(label.key(&qr, "ess"), *ess, Unit::One));
                 row.push(format!(
                     "{:.4} [{:.4}, {:.4}], ESS {:.1}",
                     sm.median, sm.q16, sm.q84, ess

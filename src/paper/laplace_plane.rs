@@ -70,29 +70,14 @@ pub fn laplace_plane_artifacts(
     {
         let input = &params.laplace.perturber[k];
         let name = &printed.name;
-        table.push(
-            RegeneratedValue::new(
-                format!("tab:lapla/{name}/omega"),
-                printed.node_rate,
-                Unit::Unprinted,
-            )
-            .noting(printed_reason),
-        );
-        table.push(RegeneratedValue::new(
-            format!("tab:lapla/{name}/GM"),
-            input.gm_km3_s2,
-            Unit::Km3PerS2,
-        ));
-        table.push(RegeneratedValue::new(
-            format!("tab:lapla/{name}/a"),
-            input.semi_major_axis_km,
-            Unit::Km,
-        ));
-        table.push(RegeneratedValue::new(
-            format!("tab:lapla/{name}/sin_i"),
-            input.sin_inclination,
-            Unit::One,
-        ));
+        let key = |column: &str| table.label.key(name, column);
+        let values = [
+            RegeneratedValue::new(key("omega"), printed.node_rate, Unit::Unprinted).noting(printed_reason),
+            RegeneratedValue::new(key("GM"), input.gm_km3_s2, Unit::Km3PerS2),
+            RegeneratedValue::new(key("a"), input.semi_major_axis_km, Unit::Km),
+            RegeneratedValue::new(key("sin_i"), input.sin_inclination, Unit::One),
+        ];
+        table.values.extend(values);
         rows.push(vec![
             name.clone(),
             format!("{:.4e}", printed.node_rate),

@@ -8,6 +8,7 @@
 //! not independent of these tables; with a real HORIZONS table or SPK kernel they are.
 
 use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation};
+use crate::key::{Column, Label};
 use crate::naff::combination::SeriesConvention;
 use crate::naff::series::{QuasiPeriodicSeries, SeriesTerm};
 use crate::paper::published::{PublishedSet, SeriesKind};
@@ -46,19 +47,22 @@ pub fn published_proper_modes(
     for name in [
         "lambda", "phi", "varpi_J", "varpi_E", "Omega_J", "Omega_E", "omega",
     ] {
-        let get = |col: &str, unit: Unit| -> Result<f64, RepresentationError> {
-            let key = format!("tab:propmod/{name}/{col}");
+        let get = |column: Column, unit: Unit| -> Result<f64, RepresentationError> {
+            let key = Label::new("tab:propmod").key(name, column);
             let v = published
                 .get(&key)
-                .ok_or_else(|| RepresentationError::MissingValue(key.clone()))?;
+                .ok_or_else(|| RepresentationError::MissingValue(key.to_string()))?;
             convert(v.value, v.unit, unit).ok_or(RepresentationError::Bad {
-                key,
+                key: key.to_string(),
                 reason: format!("unit {} is not {unit}", v.unit),
             })
         };
         modes.insert(
             name.to_string(),
-            (get("frequency", Unit::RadPerYear)?, get("phase", Unit::Rad)?),
+            (
+                get(Column::Frequency, Unit::RadPerYear)?,
+                get(Column::Phase, Unit::Rad)?,
+            ),
         );
     }
     Ok(modes)
@@ -89,22 +93,22 @@ fn series_from_table(
         }
     };
     let mut series = QuasiPeriodicSeries::new(convention, 0.0);
-    for v in table.values.iter().filter(|v| v.column == "amplitude") {
+    for v in table.values.iter().filter(|v| v.column == Column::Amplitude) {
         let k = v.combination_multipliers().ok_or(RepresentationError::Bad {
-            key: v.key.clone(),
+            key: v.key.to_string(),
             reason: "row is not an integer combination".into(),
         })?;
         let (mut frequency, mut phase_rad) = (0.0, 0.0);
         for (ki, name) in k.iter().zip(&names) {
             let (w, th) = modes.get(name).ok_or(RepresentationError::Bad {
-                key: v.key.clone(),
+                key: v.key.to_string(),
                 reason: format!("unknown mode {name}"),
             })?;
             frequency += *ki as f64 * w;
             phase_rad += *ki as f64 * th;
         }
         let printed = convert(v.value, v.unit, amplitude_unit).ok_or(RepresentationError::Bad {
-            key: v.key.clone(),
+            key: v.key.to_string(),
             reason: format!("unit {} is not {amplitude_unit}", v.unit),
         })?;
         let amplitude = match convention {

@@ -43,6 +43,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use crate::key::{Column, Label, ResultKey};
 use crate::units::Unit;
 use serde::Deserialize;
 use thiserror::Error;
@@ -100,13 +101,13 @@ pub enum Bound {
 #[serde(deny_unknown_fields)]
 pub struct PublishedValue {
     /// `<label>/<row>/<column>` (`text:<topic>/<row>/<column>` in `text.toml`).
-    pub key: String,
+    pub key: ResultKey,
     /// Passage of the running text (only in `text.toml`).
     pub topic: Option<String>,
     /// Row name, or integer combination in term tables.
     pub row: String,
     /// Column name.
-    pub column: String,
+    pub column: Column,
     /// The printed number in `unit` (with the cell's `\times10^{k}` applied).
     pub value: f64,
     /// Unit of `value` as printed (`km`, `deg`, `arcmin`, `rad/y`, `d`, `y`, `1`, `1e-3`, ...),
@@ -138,34 +139,7 @@ pub struct PublishedValue {
     pub bar: Option<BarPart>,
 }
 
-/// A part of a printed error bar.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum BarPart {
-    /// The symmetric bar `± σ`.
-    Sigma,
-    /// The upper bar of an asymmetric pair `+p`.
-    Plus,
-    /// The lower bar of an asymmetric pair `−m` (positive).
-    Minus,
-}
-
-impl BarPart {
-    pub const ALL: [BarPart; 3] = [BarPart::Sigma, BarPart::Plus, BarPart::Minus];
-
-    /// The name of the part in a result key (`…/sigma`).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            BarPart::Sigma => "sigma",
-            BarPart::Plus => "plus",
-            BarPart::Minus => "minus",
-        }
-    }
-
-    /// The part named `text`, if any.
-    pub fn parse(text: &str) -> Option<BarPart> {
-        BarPart::ALL.into_iter().find(|p| p.as_str() == text)
-    }
-}
+pub use crate::key::BarPart;
 
 impl PublishedValue {
     /// The printed error bars of this value, each as a published value of its own keyed
@@ -179,7 +153,7 @@ impl PublishedValue {
         .into_iter()
         .filter_map(|(part, bar)| {
             bar.map(|bar| PublishedValue {
-                key: format!("{}/{}", self.key, part.as_str()),
+                key: self.key.with_bar(part),
                 value: bar,
                 printed: format!("{bar}"),
                 exponent: None,
@@ -274,6 +248,16 @@ pub enum PublishedError {
         /// Directory searched.
         dir: PathBuf,
     },
+    /// The label of a value (the file's, with the value's topic) is not a label.
+    #[error("{path}: value `{key}`: `{label}` is not a table (`tab:…`), figure or text (`text:…`) label")]
+    InvalidLabel {
+        /// File holding the value.
+        path: PathBuf,
+        /// Key of the value.
+        key: String,
+        /// The label built from the file's label and the topic.
+        label: String,
+    },
     /// A value's key is not `<label>/<row>/<column>`.
     #[error("{path}: key `{key}` does not match its fields, expected `{expected}`")]
     KeyMismatch {
@@ -357,12 +341,12 @@ pub struct PublishedSet {
     dir: PathBuf,
     tables: Vec<PublishedTable>,
     /// key → (index in `tables`, index in that table's `values`).
-    index: BTreeMap<String, (usize, usize)>,
+    index: BTreeMap<ResultKey, (usize, usize)>,
     /// The printed error bars of the values, as values of their own (`<key>/sigma`, `…/plus`,
     /// `…/minus`), with the index of the table of the value they belong to.
     bars: Vec<(usize, PublishedValue)>,
     /// Every key, values and bars, → where it is.
-    all: BTreeMap<String, Location>,
+    all: BTreeMap<ResultKey, Location>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -373,7 +357,7 @@ enum Location {
 
 impl PublishedSet {
     /// The value of a key, e.g. `tab:freqlib/T_u/Janus`.
-    pub fn get(&self, key: &str) -> Option<&PublishedValue> {
+    pub fn get(&self, key: &ResultKey) -> Option<&PublishedValue> {
         self.all.get(key).map(|&at| self.at(at))
     }
 
@@ -385,7 +369,7 @@ impl PublishedSet {
     }
 
     /// The table a value or a bar belongs to.
-    pub fn table_of(&self, key: &str) -> Option<&PublishedTable> {
+    pub fn table_of(&self, key: &ResultKey) -> Option<&PublishedTable> {
         match self.all.get(key)? {
             Location::Value(t, _) => Some(&self.tables[*t]),
             Location::Bar(i) => Some(&self.tables[self.bars[*i].0]),
@@ -400,6 +384,12 @@ impl PublishedSet {
     /// The table of a label, e.g. `tab:propmod` (or `text`).
     pub fn table(&self, label: &str) -> Option<&PublishedTable> {
         self.tables.iter().find(|t| t.label == label)
+    }
+
+    /// The table that prints the values of `label` (`None` for a passage of the text, whose
+    /// values are in `text`).
+    pub fn table_of_label(&self, label: &Label) -> Option<&PublishedTable> {
+        self.table(label.as_str())
     }
 
     /// Directory the set was loaded from.
@@ -446,7 +436,7 @@ impl PublishedSet {
             };
             if let Some(first) = first {
                 return Err(PublishedError::DuplicateKey {
-                    key: value.key.clone(),
+                    key: value.key.to_string(),
                     first,
                     second: table.source_file.clone(),
                 });
@@ -524,9 +514,9 @@ pub fn parse_published_table(text: &str, path: &Path) -> Result<PublishedTable, 
     let mut seen = BTreeMap::new();
     for value in &table.values {
         validate_value(&table, value)?;
-        if seen.insert(value.key.as_str(), ()).is_some() {
+        if seen.insert(&value.key, ()).is_some() {
             return Err(PublishedError::DuplicateKey {
-                key: value.key.clone(),
+                key: value.key.to_string(),
                 first: table.source_file.clone(),
                 second: table.source_file.clone(),
             });
@@ -544,12 +534,8 @@ fn line_of_offset(text: &str, offset: usize) -> usize {
 /// Checks one value against the rules of [`parse_published_table`].
 fn validate_value(table: &PublishedTable, value: &PublishedValue) -> Result<(), PublishedError> {
     let path = || table.source_file.clone();
-    let key = || value.key.clone();
-    let names = [
-        ("row", Some(&value.row)),
-        ("column", Some(&value.column)),
-        ("topic", value.topic.as_ref()),
-    ];
+    let key = || value.key.to_string();
+    let names = [("row", Some(&value.row)), ("topic", value.topic.as_ref())];
     for (field, name) in names {
         if let Some(name) = name {
             if name.is_empty() || name.contains('/') {
@@ -562,15 +548,22 @@ fn validate_value(table: &PublishedTable, value: &PublishedValue) -> Result<(), 
             }
         }
     }
-    let expected = match &value.topic {
-        Some(topic) => format!("{}:{}/{}/{}", table.label, topic, value.row, value.column),
-        None => format!("{}/{}/{}", table.label, value.row, value.column),
+    let label = match &value.topic {
+        Some(topic) => format!("{}:{topic}", table.label),
+        None => table.label.clone(),
     };
+    let expected = Label::parse(&label)
+        .map_err(|_| PublishedError::InvalidLabel {
+            path: path(),
+            key: key(),
+            label,
+        })?
+        .key(&value.row, &value.column);
     if value.key != expected {
         return Err(PublishedError::KeyMismatch {
             path: path(),
             key: key(),
-            expected,
+            expected: expected.to_string(),
         });
     }
     if value.printed.trim().is_empty() {
@@ -645,7 +638,7 @@ n = 1
         let dir = temp_dir("good");
         std::fs::write(dir.join("tab_demo.toml"), GOOD).unwrap();
         let set = load_published_dir(&dir).unwrap();
-        let value = set.get("tab:demo/1,-1/amplitude").unwrap();
+        let value = set.get(&"tab:demo/1,-1/amplitude".parse().unwrap()).unwrap();
         assert_eq!(value.value, 2.5);
         assert_eq!(value.combination_multipliers(), Some(vec![1, -1]));
         assert_eq!(set.tables()[0].series, Some(SeriesKind::Sine));
@@ -770,11 +763,22 @@ n = 1
             parse_published_table(&bad_row, Path::new("a.toml")),
             Err(PublishedError::InvalidCombination { expected: 2, .. })
         ));
-        let slash = GOOD.replace("column = \"amplitude\"", "column = \"a/b\"");
+        let slash = GOOD.replace("row = \"1,-1\"", "row = \"1/-1\"");
         assert!(matches!(
             parse_published_table(&slash, Path::new("a.toml")),
-            Err(PublishedError::InvalidName { field: "column", .. })
+            Err(PublishedError::InvalidName { field: "row", .. })
         ));
+        // A column is typed where the file is read: one holding a `/` fails there, naming the
+        // file, the line and the column.
+        let slash = GOOD.replace("column = \"amplitude\"", "column = \"a/b\"");
+        let err = parse_published_table(&slash, Path::new("a.toml")).unwrap_err();
+        match &err {
+            PublishedError::Parse { line, message, .. } => {
+                assert_eq!(*line, Some(9), "{err}");
+                assert!(message.contains("column `a/b`"), "{err}");
+            }
+            other => panic!("unexpected error {other}"),
+        }
     }
 
     #[test]

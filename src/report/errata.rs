@@ -70,16 +70,16 @@ pub(super) fn errata_of(
                 )
         })
         .collect();
-    flagged.sort_by_key(|r| catalog::rank(&r.key.label));
+    flagged.sort_by_key(|r| catalog::rank(r.key.label.as_str()));
     let mut errata: Vec<ErratumView> = flagged
         .iter()
         .enumerate()
         .map(|(i, r)| ErratumView {
             number: format!("E{}", i + 1),
-            label: r.key.label.clone(),
+            label: r.key.label.to_string(),
             key: r.key.to_string(),
             printed: published
-                .get(&r.key.to_string())
+                .get(&r.key)
                 .map(printed_text)
                 .unwrap_or_else(|| format_number(r.published)),
             ours: r.value.map(format_number).unwrap_or_else(|| "—".into()),

@@ -26,6 +26,7 @@ use crate::comparison::golden::{self, ResultsFile};
 use crate::comparison::{
     compare_with, status_counts, CompareError, Comparison, ComparisonRow, Reference, Status,
 };
+use crate::key::{Label, LabelKind, ResultKey};
 use crate::paper::artifact::{Artifact, Section};
 use crate::paper::published::{load_published_dir, PublishedError};
 use crate::params::{Parameters, ParamsError};
@@ -51,16 +52,19 @@ pub use crate::paper::catalog::{PAPER_FIGURES, PAPER_TABLES};
 
 /// Sort rank of a label for display: paper tables in paper order, then text passages, then
 /// anything else (alphabetically, by the caller's stable sort).
-pub fn display_rank(label: &str) -> usize {
+pub fn display_rank(label: &Label) -> usize {
     PAPER_TABLES
         .iter()
-        .position(|l| *l == label)
-        .unwrap_or(if label.starts_with("text:") { 1000 } else { 2000 })
+        .position(|l| label == l)
+        .unwrap_or(match label.kind() {
+            LabelKind::Text => 1000,
+            LabelKind::Table | LabelKind::Figure => 2000,
+        })
 }
 
 /// Display label of a published value's group: the table label, or `text:<topic>` for text values.
-pub fn display_label(key: &str) -> &str {
-    key.split('/').next().unwrap_or(key)
+pub fn display_label(key: &ResultKey) -> &Label {
+    &key.label
 }
 
 /// The reason shown for a value whose section did not run.
@@ -241,30 +245,30 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
             outcome: Some(done.outcome.clone()),
         });
     }
-    let mut labels: Vec<&str> = published.iter().map(|p| display_label(&p.key)).collect();
+    let mut labels: Vec<&Label> = published.iter().map(|p| display_label(&p.key)).collect();
     labels.dedup();
     // Labels whose section has no stage in this registry: missing, and said so.
-    let mut absent = Artifact::new("skipped", "sections without a stage", Section::Supplemental);
+    let mut absent = Artifact::declarations("sections without a stage", Section::Supplemental);
     for label in &labels {
         if let Some(owner) =
-            owed_by(label).filter(|o| !registry.stages().iter().any(|s| s.section == o.section))
+            owed_by(label.as_str()).filter(|o| !registry.stages().iter().any(|s| s.section == o.section))
         {
             absent.owe(
-                format!("{label}/"),
+                label.all_keys(),
                 format!("section `{}` has no stage in this run", owner.section.slug()),
             );
         }
     }
     artifacts.insert(0, absent);
     if let Some(only) = options.only {
-        let mut note = Artifact::new("skipped", "stages not run", only);
+        let mut note = Artifact::declarations("stages not run", only);
         for stage in registry.stages().iter().filter(|s| skipped.contains(&s.name)) {
             for label in labels
                 .iter()
-                .filter(|l| owed_by(l).is_some_and(|o| o.section == stage.section))
+                .filter(|l| owed_by(l.as_str()).is_some_and(|o| o.section == stage.section))
             {
                 note.owe(
-                    format!("{label}/"),
+                    label.all_keys(),
                     format!(
                         "stage `{}` not run (--only {}) and not in the cache",
                         stage.name,
@@ -282,7 +286,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let comparison = compare_with(&reference, &artifacts)?;
     let stale_known = crate::comparison::stale_known(&reference, &comparison.rows);
     lap("compare", &mut timings, &mut clock);
-    let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| a.label != "skipped").collect();
+    let artifacts: Vec<Artifact> = artifacts.into_iter().filter(|a| !a.is_declarations()).collect();
 
     let meta = render::RunMetadata::now(pipeline.ephemeris(), &code_version());
     let pdf = render::render_report(
@@ -473,8 +477,8 @@ mod tests {
         let published = load_published_dir(dir).unwrap();
         for p in published.iter() {
             let label = display_label(&p.key);
-            assert!(owed_by(label).is_some(), "{label} has no owning section");
-            if label.starts_with("tab:") {
+            assert!(owed_by(label.as_str()).is_some(), "{label} has no owning section");
+            if label.is_table() {
                 assert!(
                     display_rank(label) < PAPER_TABLES.len(),
                     "{label} missing from PAPER_TABLES"

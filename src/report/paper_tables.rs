@@ -8,6 +8,7 @@
 
 use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
+use crate::key::{BarPart, Column, Label, ResultKey};
 use crate::paper::artifact::{Artifact, TableRows};
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
 use crate::units::Unit;
@@ -68,12 +69,12 @@ pub fn render_table_html(view: &PaperTableView) -> Result<String, TableTemplateE
 /// published has this label. The CSV link is left out (`csv_file` empty): outside the report
 /// folder there is no file to point to.
 pub fn view_of_label(
-    label: &str,
+    label: &Label,
     published: &PublishedSet,
     rows: &[ComparisonRow],
     artifact: Option<&Artifact>,
 ) -> Option<PaperTableView> {
-    let under_label = |v: &&PublishedValue| crate::report::display_label(&v.key) == label;
+    let under_label = |v: &&PublishedValue| v.key.label == *label;
     let table = published
         .tables()
         .iter()
@@ -84,17 +85,22 @@ pub fn view_of_label(
         .flat_map(|t| t.values.iter())
         .filter(under_label)
         .collect();
-    let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let title = match label.strip_prefix("text:") {
-        Some(topic) => format!("Numbers of the text: {topic}"),
-        None => display_name(&table.title),
-    };
-    let caption = crate::paper::catalog::entry_of(label)
+    let rows_by_key: HashMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
+    let title = view_title(label, table);
+    let caption = crate::paper::catalog::entry_of(label.as_str())
         .map(|e| e.caption)
         .unwrap_or("Beyond the paper.");
     let mut view = paper_table_view(label, &title, caption, table, &values, &rows_by_key, artifact);
     view.csv_file = String::new();
     Some(view)
+}
+
+/// The title shown for the published values of `label`: the table's, or the passage's topic.
+pub fn view_title(label: &Label, table: &PublishedTable) -> String {
+    match label.topic() {
+        Some(topic) => format!("Numbers of the text: {topic}"),
+        None => display_name(&table.title),
+    }
 }
 
 pub use crate::paper::published::printed_decimals;
@@ -186,7 +192,7 @@ pub use crate::comparison::Scoreboard as TableCounts;
 /// A printed table (or the numbers of one passage of the text), in its printed shape.
 #[derive(Debug, Clone, Serialize)]
 pub struct PaperTableView {
-    pub label: String,
+    pub label: Label,
     /// "Table 12" as the paper numbers it, "Table B1" beyond the paper, empty for a passage of
     /// the text (set by the report's layout).
     pub number: String,
@@ -446,7 +452,7 @@ pub fn printed_with_marks(value: &PublishedValue) -> String {
 /// The rows of the printed error bars of `value` (sigma, plus, minus), where judged.
 pub fn bar_rows<'a>(
     value: &PublishedValue,
-    rows_by_key: &HashMap<String, &'a ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &'a ComparisonRow>,
 ) -> Vec<&'a ComparisonRow> {
     value
         .error_bars()
@@ -458,7 +464,7 @@ pub fn bar_rows<'a>(
 /// The rows of `values` and of their printed error bars.
 pub fn rows_with_bars<'a>(
     values: &[&PublishedValue],
-    rows_by_key: &HashMap<String, &'a ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &'a ComparisonRow>,
 ) -> Vec<&'a ComparisonRow> {
     values
         .iter()
@@ -474,7 +480,7 @@ pub fn rows_with_bars<'a>(
 
 /// Our error bar beside our value, in the form the paper prints it, each part rounded like its
 /// printed bar and marked † when it lies outside its tolerance.
-fn regenerated_bar_text(value: &PublishedValue, rows_by_key: &HashMap<String, &ComparisonRow>) -> String {
+fn regenerated_bar_text(value: &PublishedValue, rows_by_key: &HashMap<&ResultKey, &ComparisonRow>) -> String {
     let part = |bar: &PublishedValue| {
         rows_by_key.get(&bar.key).and_then(|row| {
             let v = row.value.filter(|v| v.is_finite())?;
@@ -483,8 +489,13 @@ fn regenerated_bar_text(value: &PublishedValue, rows_by_key: &HashMap<String, &C
         })
     };
     let bars = value.error_bars();
-    let of = |name: &str| bars.iter().find(|b| b.key.ends_with(name)).and_then(part);
-    match (value.sigma.is_some(), of("/sigma"), of("/plus"), of("/minus")) {
+    let of = |bar: BarPart| bars.iter().find(|b| b.key.bar == Some(bar)).and_then(part);
+    match (
+        value.sigma.is_some(),
+        of(BarPart::Sigma),
+        of(BarPart::Plus),
+        of(BarPart::Minus),
+    ) {
         (true, Some(sigma), _, _) => format!(" ±{sigma}"),
         (false, _, Some(plus), Some(minus)) => format!(" +{plus}/−{minus}"),
         _ => String::new(),
@@ -493,7 +504,7 @@ fn regenerated_bar_text(value: &PublishedValue, rows_by_key: &HashMap<String, &C
 
 fn cell_view(
     value: &PublishedValue,
-    rows_by_key: &HashMap<String, &ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &ComparisonRow>,
     column_has_unit: bool,
 ) -> CellView {
     let row = rows_by_key.get(&value.key).copied();
@@ -509,7 +520,7 @@ fn cell_view(
             published,
             status: "missing".into(),
             flagged: false,
-            tooltip: value.key.clone(),
+            tooltip: value.key.to_string(),
         };
     };
     let regenerated = match (row.status, row.value) {
@@ -543,18 +554,18 @@ fn cell_view(
 /// The printed shape of `values` (one table, or one passage of the text) with each cell's
 /// comparison.
 pub fn paper_table_view(
-    label: &str,
+    label: &Label,
     title: &str,
     caption: &str,
     table: &PublishedTable,
     values: &[&PublishedValue],
-    rows_by_key: &HashMap<String, &ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &ComparisonRow>,
     artifact: Option<&Artifact>,
 ) -> PaperTableView {
-    if label.starts_with("text:") {
+    if label.is_text() {
         return text_passage_view(label, title, caption, values, rows_by_key, artifact);
     }
-    let mut columns: Vec<String> = vec![];
+    let mut columns: Vec<Column> = vec![];
     let mut row_names: Vec<String> = vec![];
     for v in values {
         if !columns.contains(&v.column) {
@@ -565,8 +576,8 @@ pub fn paper_table_view(
         }
     }
     // The unit the column's cells share, printed in its head (none for `unprinted`).
-    let unit_of = |column: &str| {
-        let mut units = values.iter().filter(|v| v.column == column).map(|v| v.unit);
+    let unit_of = |column: &Column| {
+        let mut units = values.iter().filter(|v| v.column == *column).map(|v| v.unit);
         match units.next() {
             Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => first.to_string(),
             _ => String::new(),
@@ -575,11 +586,11 @@ pub fn paper_table_view(
     let value_columns: Vec<ValueColumn> = columns
         .iter()
         .map(|c| ValueColumn {
-            name: display_column(c),
+            name: display_column(c.as_str()),
             unit: unit_of(c),
         })
         .collect();
-    let is_term = table.is_term_table() && !label.starts_with("text:");
+    let is_term = table.is_term_table();
     let by_variable = groups_by_variable(&row_names);
     let rows = row_names
         .iter()
@@ -642,8 +653,8 @@ pub fn paper_table_view(
     let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
     PaperTableView {
         number: String::new(),
-        label: label.into(),
-        anchor: file_stem(label),
+        label: label.clone(),
+        anchor: file_stem(label.as_str()),
         title: title.into(),
         caption: caption.into(),
         is_term_table: is_term,
@@ -657,7 +668,7 @@ pub fn paper_table_view(
         counts,
         all_missing_reason,
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-        csv_file: format!("tables/{}.csv", file_stem(label)),
+        csv_file: format!("tables/{}.csv", file_stem(label.as_str())),
         wide,
         own: None,
     }
@@ -666,7 +677,7 @@ pub fn paper_table_view(
 /// The reason shared by every cell when none is regenerated.
 fn common_missing_reason(
     values: &[&PublishedValue],
-    rows_by_key: &HashMap<String, &ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &ComparisonRow>,
 ) -> Option<String> {
     let mut reasons = values.iter().map(|v| {
         rows_by_key
@@ -682,11 +693,11 @@ fn common_missing_reason(
 
 /// The numbers of one passage of the text: one line per number (what it is, ours, the print).
 fn text_passage_view(
-    label: &str,
+    label: &Label,
     title: &str,
     caption: &str,
     values: &[&PublishedValue],
-    rows_by_key: &HashMap<String, &ComparisonRow>,
+    rows_by_key: &HashMap<&ResultKey, &ComparisonRow>,
     artifact: Option<&Artifact>,
 ) -> PaperTableView {
     let rows = values
@@ -696,7 +707,7 @@ fn text_passage_view(
             name: format!(
                 "{} {}",
                 display_name(&v.row.replace(':', " ")),
-                display_name(&v.column)
+                display_name(v.column.as_str())
             ),
             n: String::new(),
             combination: vec![],
@@ -705,8 +716,8 @@ fn text_passage_view(
         .collect();
     PaperTableView {
         number: String::new(),
-        label: label.into(),
-        anchor: file_stem(label),
+        label: label.clone(),
+        anchor: file_stem(label.as_str()),
         title: title.into(),
         caption: caption.into(),
         is_term_table: false,
@@ -720,7 +731,7 @@ fn text_passage_view(
         counts: TableCounts::of(rows_with_bars(values, rows_by_key)),
         all_missing_reason: common_missing_reason(values, rows_by_key),
         notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-        csv_file: format!("tables/{}.csv", file_stem(label)),
+        csv_file: format!("tables/{}.csv", file_stem(label.as_str())),
         wide: false,
         own: None,
     }
@@ -730,9 +741,9 @@ fn text_passage_view(
 pub fn reason_text(row: &ComparisonRow) -> String {
     let reason = row.reason.as_ref().map(|r| r.text().to_string());
     match (reason, &row.print_inconsistency) {
-        (Some(r), Some(p)) if !r.contains(p.as_str()) => format!("{r} ({p})"),
+        (Some(r), Some(p)) if !r.contains(p.text.as_str()) => format!("{r} ({p})"),
         (Some(r), _) => r,
-        (None, Some(p)) => p.clone(),
+        (None, Some(p)) => p.text.clone(),
         (None, None) => String::new(),
     }
 }

@@ -16,11 +16,12 @@ use super::output::{
 };
 pub use super::paper_tables::reason_text;
 use super::paper_tables::{
-    display_name, paper_table_view, printed_text, OwnRows, PaperTableView, TableCounts,
+    display_name, paper_table_view, printed_text, view_title, OwnRows, PaperTableView, TableCounts,
 };
 use super::plots::{self, PlotError};
 use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
 use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
+use crate::key::{Label, ResultKey};
 use crate::paper::artifact::{Artifact, Section};
 use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
@@ -154,7 +155,7 @@ pub struct LedgerView {
 /// One figure of the paper, regenerated or not.
 #[derive(Debug, Clone, Serialize)]
 pub struct FigureView {
-    pub label: String,
+    pub label: Label,
     /// "Figure 4" as the paper numbers it, or "Figure B1" beyond the paper.
     pub number: String,
     pub anchor: String,
@@ -231,11 +232,11 @@ pub struct ReportView {
 
 /// The section a label is shown in: the catalog's (the layout of the rebuilt paper), else the
 /// artifact's, else supplemental.
-fn section_of(label: &str, artifacts: &[Artifact]) -> Section {
-    catalog::entry_of(label)
+fn section_of(label: &Label, artifacts: &[Artifact]) -> Section {
+    catalog::entry_of(label.as_str())
         .map(|e| e.section)
-        .or_else(|| artifacts.iter().find(|a| a.label == label).map(|a| a.section))
-        .or_else(|| owed_by(label).map(|o| o.section))
+        .or_else(|| artifacts.iter().find(|a| a.label == *label).map(|a| a.section))
+        .or_else(|| owed_by(label.as_str()).map(|o| o.section))
         .unwrap_or(Section::Supplemental)
 }
 
@@ -263,11 +264,11 @@ pub fn build_view(
 ) -> Result<(ReportView, BTreeMap<String, String>), RenderError> {
     let summaries = section_summaries()?;
     let mut csv_files = BTreeMap::new();
-    let rows_by_key: HashMap<String, &ComparisonRow> = rows.iter().map(|r| (r.key.to_string(), r)).collect();
-    let artifact_of = |label: &str| artifacts.iter().find(|a| a.label == label);
+    let rows_by_key: HashMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
+    let artifact_of = |label: &Label| artifacts.iter().find(|a| a.label == *label);
     // Published values grouped by label (a text passage is its own label), in file order.
     let mut values_of: BTreeMap<
-        String,
+        Label,
         (
             &crate::paper::published::PublishedTable,
             Vec<&crate::paper::published::PublishedValue>,
@@ -276,16 +277,16 @@ pub fn build_view(
     for table in published.tables() {
         for v in &table.values {
             values_of
-                .entry(display_label(&v.key).to_string())
+                .entry(display_label(&v.key).clone())
                 .or_insert((table, vec![]))
                 .1
                 .push(v);
         }
     }
-    let mut labels: Vec<String> = values_of.keys().cloned().collect();
+    let mut labels: Vec<Label> = values_of.keys().cloned().collect();
     for (label, _) in PAPER_FIGURES {
         if !labels.iter().any(|l| l == label) {
-            labels.push(label.to_string());
+            labels.push(Label::new(label));
         }
     }
     for a in artifacts {
@@ -293,13 +294,13 @@ pub fn build_view(
             labels.push(a.label.clone());
         }
     }
-    labels.sort_by_key(|l| (catalog::rank(l), l.clone()));
+    labels.sort_by_key(|l| (catalog::rank(l.as_str()), l.clone()));
     // A note shared by several artifacts of a section (the ephemeris used) is shown once, at its
     // first artifact.
     let mut shown_notes: std::collections::HashSet<(Section, String)> = std::collections::HashSet::new();
     // A finding about what the print means is an erratum: the note at its table points to it.
     let mut findings: Vec<(String, String)> = vec![];
-    let mut fresh_notes = |section: Section, label: &str, notes: Vec<String>| -> Vec<String> {
+    let mut fresh_notes = |section: Section, label: &Label, notes: Vec<String>| -> Vec<String> {
         notes
             .into_iter()
             .filter(|n| shown_notes.insert((section, n.clone())))
@@ -335,20 +336,17 @@ pub fn build_view(
     let mut ledger = vec![];
     for label in &labels {
         let artifact = artifact_of(label);
-        let caption = catalog::entry_of(label)
+        let caption = catalog::entry_of(label.as_str())
             .map(|e| e.caption)
             .unwrap_or("Beyond the paper.");
         let section = section_of(label, artifacts);
         if let Some((table, values)) = values_of.get(label) {
-            let title = match label.strip_prefix("text:") {
-                Some(topic) => format!("Numbers of the text: {topic}"),
-                None => display_name(&table.title),
-            };
+            let title = view_title(label, table);
             let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
             if !view.is_term_table {
                 view.own = artifact
                     .and_then(|a| a.table.as_ref())
-                    .map(|t| OwnRows::of(label, t));
+                    .map(|t| OwnRows::of(label.as_str(), t));
             }
             view.notes = fresh_notes(section, label, view.notes);
             let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &rows_by_key);
@@ -357,7 +355,7 @@ pub fn build_view(
                 .filter_map(|p| {
                     rows_by_key.get(&p.key).map(|c| CsvComparisonRow {
                         row: &p.row,
-                        column: &p.column,
+                        column: p.column.as_str(),
                         printed: &p.printed,
                         comparison: c,
                     })
@@ -365,21 +363,21 @@ pub fn build_view(
                 .collect();
             csv_files.insert(view.csv_file.clone(), comparison_csv(&csv_input));
             by_table.push(ScoreLine {
-                title: label.clone(),
+                title: label.to_string(),
                 anchor: view.anchor.clone(),
                 counts: TableCounts::of(of_label.iter().copied()),
             });
             ledger.push(LedgerView {
-                label: label.clone(),
+                label: label.to_string(),
                 anchor: view.anchor.clone(),
                 rows: of_label
                     .iter()
                     .map(|c| {
-                        let p = published.get(&c.key.to_string());
+                        let p = published.get(&c.key);
                         RowView {
                             key: c.key.to_string(),
                             row: display_name(&c.key.row),
-                            column: display_name(&c.key.column),
+                            column: display_name(c.key.column.as_str()),
                             unit: c.unit.to_string(),
                             published: p.map(printed_text).unwrap_or_default(),
                             regenerated: format_option(c.value),
@@ -393,7 +391,7 @@ pub fn build_view(
                     .collect(),
             });
             if let Some(t) = artifact.and_then(|a| a.table.as_ref()) {
-                csv_files.insert(OwnRows::csv_file_of(label), rows_csv(t));
+                csv_files.insert(OwnRows::csv_file_of(label.as_str()), rows_csv(t));
             }
             sections[section_index(section)].items.push(ItemView {
                 kind: "table",
@@ -402,24 +400,24 @@ pub fn build_view(
             });
             table_count += 1;
         }
-        let paper_figure = label.starts_with("fig:") || PAPER_FIGURES.iter().any(|(l, _)| l == label);
+        let paper_figure = label.is_figure() || PAPER_FIGURES.iter().any(|(l, _)| label == l);
         let is_figure = paper_figure || (!values_of.contains_key(label) && artifact.is_some());
         if is_figure {
             let regenerated = artifact
                 .and_then(|a| a.table.as_ref())
-                .map(|t| OwnRows::of(label, t));
+                .map(|t| OwnRows::of(label.as_str(), t));
             if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
                 csv_files.insert(view.csv_file.clone(), rows_csv(t));
             }
             let has_figure = artifact.is_some_and(|a| a.figure.is_some());
-            let stem = file_stem(label);
+            let stem = file_stem(label.as_str());
             let (svg_file, png_file) = (format!("figures/{stem}.svg"), format!("figures/{stem}.png"));
             let light = svg_sizes
                 .get(label.as_str())
                 .is_some_and(|n| *n <= LIGHT_SVG_BYTES);
             let default_title = PAPER_FIGURES
                 .iter()
-                .find(|(l, _)| l == label)
+                .find(|(l, _)| label == l)
                 .map(|(_, t)| t.to_string());
             let view = FigureView {
                 number: String::new(),
@@ -428,12 +426,12 @@ pub fn build_view(
                 title: artifact
                     .map(|a| a.title.clone())
                     .or(default_title)
-                    .unwrap_or_else(|| label.clone()),
+                    .unwrap_or_else(|| label.to_string()),
                 caption: caption.into(),
                 image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
                 svg_file: has_figure.then_some(svg_file),
                 png_file: has_figure.then_some(png_file),
-                missing_reason: (!has_figure && paper_figure).then(|| owed_reason(label)),
+                missing_reason: (!has_figure && paper_figure).then(|| owed_reason(label.as_str())),
                 regenerated,
                 notes: fresh_notes(
                     section,
@@ -484,7 +482,7 @@ pub fn build_view(
         })
         .map(|(r, text, shared)| DeviationView {
             key: r.key.to_string(),
-            anchor: file_stem(&r.key.label),
+            anchor: file_stem(r.key.label.as_str()),
             class: r.class.to_string(),
             published: format_number(r.published),
             regenerated: format_option(r.value),
@@ -534,9 +532,9 @@ fn number_items(sections: &mut [SectionView]) {
     let (mut beyond_tables, mut beyond_figures) = (0, 0);
     for item in sections.iter_mut().flat_map(|s| s.items.iter_mut()) {
         if let Some(t) = item.table.as_mut() {
-            t.number = catalog::paper_number(&t.label).unwrap_or_else(|| {
-                if t.label.starts_with("text:")
-                    && catalog::entry_of(&t.label).is_some_and(|e| e.section != Section::BeyondPaper)
+            t.number = catalog::paper_number(t.label.as_str()).unwrap_or_else(|| {
+                if t.label.is_text()
+                    && catalog::entry_of(t.label.as_str()).is_some_and(|e| e.section != Section::BeyondPaper)
                 {
                     String::new()
                 } else {
@@ -546,9 +544,9 @@ fn number_items(sections: &mut [SectionView]) {
             });
         }
         if let Some(f) = item.figure.as_mut() {
-            f.number = catalog::paper_number(&f.label).unwrap_or_else(|| {
+            f.number = catalog::paper_number(f.label.as_str()).unwrap_or_else(|| {
                 // A passage of numbers beyond the paper, shown with its own rows, is a table.
-                if f.label.starts_with("text:") {
+                if f.label.is_text() {
                     beyond_tables += 1;
                     format!("Table B{beyond_tables}")
                 } else {
@@ -689,13 +687,13 @@ pub fn render_report(
         let Some(data) = artifact.figure.as_ref() else {
             continue;
         };
-        let stem = file_stem(&artifact.label);
-        let svg = plots::render_svg(&artifact.label, data)?;
+        let stem = file_stem(artifact.label.as_str());
+        let svg = plots::render_svg(artifact.label.as_str(), data)?;
         transaction.write(format!("figures/{stem}.svg"), &svg)?;
-        svg_sizes.insert(artifact.label.clone(), svg.len());
+        svg_sizes.insert(artifact.label.to_string(), svg.len());
         let png_file = format!("figures/{stem}.png");
         let staged = transaction.staged_path(&png_file)?;
-        plots::render_png(&artifact.label, data, &staged)?;
+        plots::render_png(artifact.label.as_str(), data, &staged)?;
         png_files.push((png_file, staged));
     }
     let (view, csv_files) = build_view(published, artifacts, &comparison.rows, meta, &svg_sizes)?;

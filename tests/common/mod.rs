@@ -4,6 +4,7 @@
 //! test run (built-in ephemeris, no PDF, four uncertainty samples).
 #![allow(dead_code)] // each test binary uses a different part
 
+use janus_epimetheus::key::ResultKey;
 use janus_epimetheus::paper::artifact::{Artifact, RegeneratedValue};
 use janus_epimetheus::paper::published::{load_published_dir, PublishedSet};
 use janus_epimetheus::pipeline::EphemerisChoice;
@@ -28,19 +29,25 @@ pub fn published_set() -> &'static PublishedSet {
     SET.get_or_init(|| load_published_dir(crate_root().join("data/published")).unwrap())
 }
 
+/// The result key written as `text` in a test.
+pub fn key_of(text: &str) -> ResultKey {
+    text.parse().unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// The published value of `key` in `unit`.
 pub fn published_in(key: &str, unit: &str) -> f64 {
     let p = published_set()
-        .get(key)
+        .get(&key_of(key))
         .unwrap_or_else(|| panic!("{key} not published"));
     convert(p.value, p.unit, unit.parse().unwrap()).unwrap()
 }
 
 /// The regenerated value of `key` among the values of `arts`.
 pub fn regenerated<'a>(arts: &'a [Artifact], key: &str) -> &'a RegeneratedValue {
+    let typed = key_of(key);
     arts.iter()
         .flat_map(|a| a.values.iter())
-        .find(|v| v.key == key)
+        .find(|v| v.key == typed)
         .unwrap_or_else(|| panic!("{key} not regenerated"))
 }
 

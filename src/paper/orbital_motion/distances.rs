@@ -201,8 +201,10 @@ pub fn distance_figure_artifact(
             d.times_years.iter().map(|t| 2000.0 + t).collect::<Vec<f64>>(),
         )
     });
+    // The figure's artifact carries the numbers of the passage `text:distance` beside it.
+    let text_label = Label::new("text:distance");
     // The paper prints the largest distance of Epimetheus only; Janus' goes beyond it.
-    art.beyond_paper("text:distance/Janus/");
+    art.beyond_paper(text_label.row_keys(Body::Janus.name()));
     for (b, body) in Body::BOTH.into_iter().enumerate() {
         let series = drawn
             .iter()
@@ -219,7 +221,7 @@ pub fn distance_figure_artifact(
             frame: PanelFrame::Axes,
         });
         let value = RegeneratedValue::new(
-            format!("text:distance/{}/max_qp_error_km", body.name()),
+            text_label.key(body.name(), "max_qp_error_km"),
             worst_paper[b],
             Unit::Km,
         );

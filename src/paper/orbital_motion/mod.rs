@@ -15,6 +15,7 @@ use crate::elements::{ElementsError, OsculatingElements};
 use crate::ephemeris::nbody::SaturnSystemModel;
 use crate::ephemeris::representation::{BodyRepresentation, OrbitalRepresentation, SeriesLengths};
 use crate::ephemeris::SampledEphemeris;
+use crate::key::{Column, Label};
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::series::QuasiPeriodicSeries;
 use crate::naff::{analyse, NaffOptions, Signal, Spectrum};
@@ -618,12 +619,12 @@ mod tests {
         assert!(art
             .missing
             .iter()
-            .any(|m| m.key_prefix == "text:swap/transition/"));
+            .any(|m| m.key_prefix == "text:swap/transition/".into()));
         // The fitted slope of a pure line is its rate.
         let slope = art
             .values
             .iter()
-            .find(|v| v.key.ends_with("lambda_slope_removed_rad_per_year"))
+            .find(|v| v.key.column == "lambda_slope_removed_rad_per_year")
             .unwrap()
             .value;
         assert!((slope - 3304.0).abs() < 1e-9);

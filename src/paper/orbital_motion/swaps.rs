@@ -44,7 +44,8 @@ pub fn drift_artifact(series: &[ElementSeries; 2]) -> Artifact {
             i_fit.intercept,
             i_fit.intercept_sigma,
         );
-        let key = |quantity: &str, column: &str| format!("text:drift/{name}:{quantity}/{column}");
+        let label = art.label.clone();
+        let key = |quantity: &str, column: &str| label.qualified_key(name, quantity, column);
         art.push(RegeneratedValue::new(
             key("e", "slope_per_year"),
             es,
@@ -179,7 +180,11 @@ pub fn swap_artifact(
                 "no φ term in the semi-major axis spectrum",
             );
             art.owe(
-                "text:swap/Epimetheus",
+                "text:swap/Epimetheus/amplitude_km",
+                "no φ term in the semi-major axis spectrum",
+            );
+            art.owe(
+                "text:swap/Epimetheus_over_Janus/amplitude_ratio",
                 "no φ term in the semi-major axis spectrum",
             );
         }

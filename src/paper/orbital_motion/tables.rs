@@ -246,7 +246,7 @@ pub(super) fn explain_constant_term(
     else {
         return;
     };
-    let key = format!("{}/0,0,0/amplitude", art.label);
+    let key = art.label.key("0,0,0", Column::Amplitude);
     let Some(constant) = art.values.iter_mut().find(|v| v.key == key) else {
         return;
     };
@@ -274,21 +274,13 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
     let mut rows = vec![];
     for m in modes {
         let period_days = 2.0 * PI / m.frequency * DAYS_PER_JULIAN_YEAR;
-        art.push(RegeneratedValue::new(
-            format!("tab:propmod/{}/frequency", m.name),
-            m.frequency,
-            Unit::RadPerYear,
-        ));
-        art.push(RegeneratedValue::new(
-            format!("tab:propmod/{}/phase", m.name),
-            m.phase_rad * DEG_PER_RAD,
-            Unit::Deg,
-        ));
-        art.push(RegeneratedValue::new(
-            format!("tab:propmod/{}/period", m.name),
-            period_days,
-            Unit::Day,
-        ));
+        let key = |column: Column| art.label.key(&m.name, column);
+        let values = [
+            RegeneratedValue::new(key(Column::Frequency), m.frequency, Unit::RadPerYear),
+            RegeneratedValue::new(key(Column::Phase), m.phase_rad * DEG_PER_RAD, Unit::Deg),
+            RegeneratedValue::new(key(Column::Period), period_days, Unit::Day),
+        ];
+        art.values.extend(values);
         rows.push(vec![
             m.name.clone(),
             format!("{:.7}", m.frequency),
@@ -300,8 +292,9 @@ pub fn proper_modes_artifact(modes: &ProperModes) -> Artifact {
         art.owe("tab:propmod/omega/", absent_mode_reason("omega"));
     }
     for row in ["lambda_J", "lambda_E", "varpi_J", "varpi_E", "Omega_J", "Omega_E"] {
+        let key = art.label.key(row, "JSP2008");
         art.quote(
-            format!("tab:propmod/{row}/JSP2008"),
+            key,
             "a literature value (Jacobson et al. 2008, fitted on 2003–2005) that the paper quotes for comparison, not one it computes",
         );
     }

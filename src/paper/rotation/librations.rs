@@ -147,28 +147,22 @@ pub(super) fn tidal_figure(
         ("centre", "centre", centre, centre_every_term),
         ("edges", "edges", edges, edges_every_term),
     ] {
+        let key = text.label.key("residual", format!("{name}_arcmin"));
         text.push(
-            RegeneratedValue::new(
-                format!("text:tidlongi/residual/{name}_arcmin"),
-                level,
-                Unit::Arcmin,
-            )
-            .because_between(every_term, cause(part, level, every_term)),
+            RegeneratedValue::new(key, level, Unit::Arcmin)
+                .because_between(every_term, cause(part, level, every_term)),
         );
     }
     text.beyond_paper("text:tidlongi/residual_every_term/");
     text.beyond_paper("text:tidlongi/largest_residual/");
-    for (name, value) in [
-        ("residual_every_term/centre", centre_every_term),
-        ("residual_every_term/edges", edges_every_term),
-        ("largest_residual/centre", centre_peak),
-        ("largest_residual/edges", edges_peak),
+    for (row, column, value) in [
+        ("residual_every_term", "centre_arcmin", centre_every_term),
+        ("residual_every_term", "edges_arcmin", edges_every_term),
+        ("largest_residual", "centre_arcmin", centre_peak),
+        ("largest_residual", "edges_arcmin", edges_peak),
     ] {
-        text.push(RegeneratedValue::new(
-            format!("text:tidlongi/{name}_arcmin"),
-            value,
-            Unit::Arcmin,
-        ));
+        let key = text.label.key(row, column);
+        text.push(RegeneratedValue::new(key, value, Unit::Arcmin));
     }
     text.table = Some(TableRows {
         header: vec![
@@ -263,7 +257,7 @@ pub(super) fn mean_motion_table(
         for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
             let (n, sigma) = mean_motion_on_span(eph, model, body, span)?;
             out[b][s] = n;
-            let mean_motion_key = format!("tab:meanmotion/{}/{}", body.name(), span_label(span));
+            let mean_motion_key = art.label.key(body.name(), span_label(span));
             art.push(RegeneratedValue::new(
                 mean_motion_key.clone(),
                 n,
@@ -425,12 +419,13 @@ pub(super) fn physical_libration_artifacts(
             main_lines[b][s] = l.main_line;
             let (lo, hi) = l.cycle_amplitude_range_deg;
             cycle_ranges[b] = (cycle_ranges[b].0.min(lo), cycle_ranges[b].1.max(hi));
+            let frequency_key = table.label.key(name, format!("frequency_{label}"));
             table.push(RegeneratedValue::new(
-                format!("tab:forlongi/{name}/frequency_{label}"),
+                frequency_key,
                 l.frequency_rad_per_year,
                 Unit::RadPerYear,
             ));
-            let amplitude_key = format!("tab:forlongi/{name}/amplitude_{label}");
+            let amplitude_key = table.label.key(name, format!("amplitude_{label}"));
             table.push(RegeneratedValue::new(
                 amplitude_key.clone(),
                 l.amplitude_deg,
@@ -438,8 +433,9 @@ pub(super) fn physical_libration_artifacts(
             ));
             // The ± of the amplitude: half the range of the per-cycle amplitudes on the span.
             table.push_sigma(&amplitude_key, Unit::Deg, 0.5 * (hi - lo));
+            let spin_key = spins.label.qualified_key(name, label, "mean_spin_rad_per_year");
             spins.push(RegeneratedValue::new(
-                format!("text:forlongi/{name}:{label}/mean_spin_rad_per_year"),
+                spin_key,
                 l.mean_spin_rad_per_year,
                 Unit::RadPerYear,
             ));

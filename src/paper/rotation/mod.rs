@@ -27,6 +27,7 @@
 use crate::elements::cartesian_to_elements;
 use crate::ephemeris::nbody::{body_state, SaturnSystemModel};
 use crate::ephemeris::SampledEphemeris;
+use crate::key::Column;
 use crate::naff::combination::{Fundamental, SeriesConvention};
 use crate::naff::{analyse, NaffError, NaffOptions, Signal, Spectrum, Term};
 use crate::numerics::binning::{max_per_bin, min_max_band};

@@ -302,7 +302,7 @@ pub(super) fn body_term_tables(
     for v in longi_table
         .values
         .iter_mut()
-        .filter(|v| v.key.ends_with("/amplitude") && v.explanation.is_none())
+        .filter(|v| v.key.column == Column::Amplitude && v.key.bar.is_none() && v.explanation.is_none())
     {
         v.explanation = Some(crate::paper::artifact::Explanation::remark(format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000).")));
     }
@@ -367,11 +367,8 @@ pub(super) fn obliquity_table(
             ]);
             let Some(combo) = combo else { continue };
             if seen.insert(combo.clone()) {
-                art.push(RegeneratedValue::new(
-                    format!("tab:obli2/{combo}/{}", body.name()),
-                    t.amplitude,
-                    Unit::Arcsec,
-                ));
+                let key = art.label.key(&combo, body.name());
+                art.push(RegeneratedValue::new(key, t.amplitude, Unit::Arcsec));
                 if t.period_days.is_finite() {
                     periods.entry(combo).or_insert(t.period_days);
                 }
@@ -379,11 +376,8 @@ pub(super) fn obliquity_table(
         }
     }
     for (combo, period) in periods {
-        art.push(RegeneratedValue::new(
-            format!("tab:obli2/{combo}/period"),
-            period,
-            Unit::Day,
-        ));
+        let key = art.label.key(&combo, Column::Period);
+        art.push(RegeneratedValue::new(key, period, Unit::Day));
     }
     art.table = Some(TableRows {
         header: vec![
@@ -531,6 +525,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
         "Maximum amplitudes and errors of the quasi-periodic representations",
         Section::Rotation,
     );
+    let label = art.label.clone();
     let mut rows = vec![];
     for (run, spec) in runs.iter().zip(spectra) {
         let t = times_years(&run.outputs);
@@ -607,11 +602,8 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
             let amplitude = largest_magnitude(values);
             let error_every_term = every_term_of(values);
             let error_printed_length = printed_length_of(values);
-            art.push(RegeneratedValue::new(
-                format!("tab:err/{name}:{variable}/amplitude"),
-                amplitude,
-                unit,
-            ));
+            let key = |column: &str| label.qualified_key(name, variable, column);
+            art.push(RegeneratedValue::new(key("amplitude"), amplitude, unit));
             let lengths = format!(
                 "{error_printed_length:.3} {unit} with the {count} terms {table} prints, {error_every_term:.3} {unit} with the {TERMS_PER_SIGNAL} terms analysed here"
             );
@@ -631,7 +623,7 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                 )
             };
             let mut error_value =
-                RegeneratedValue::new(format!("tab:err/{name}:{variable}/error"), error, unit).because_between(
+                RegeneratedValue::new(key("error"), error, unit).because_between(
                     other_reading,
                     format!(
                         "The error depends on the length of the representation: {lengths}; {why}. A reading between the two is this error."
@@ -674,18 +666,13 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
                         error + r.value_per_amplitude * r.probe_amplitude,
                     ),
                 ] {
-                    let key = format!("tab:err/{name}:{variable}/{column}");
-                    art.push(RegeneratedValue::new(key.clone(), value, unit));
-                    art.beyond_paper(key);
+                    art.push(RegeneratedValue::new(key(column), value, unit));
+                    art.beyond_paper(key(column));
                 }
             }
             art.push(error_value);
-            art.push(RegeneratedValue::new(
-                format!("tab:err/{name}:{variable}/{other_key}"),
-                other_reading,
-                unit,
-            ));
-            art.beyond_paper(format!("tab:err/{name}:{variable}/{other_key}"));
+            art.push(RegeneratedValue::new(key(other_key), other_reading, unit));
+            art.beyond_paper(key(other_key));
             rows.push(vec![
                 format!("{name} {variable}"),
                 format!("{amplitude:.4} {unit}"),
@@ -715,11 +702,8 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
         let mut row = vec![mode.to_string()];
         for run in runs {
             let period = run.free.modes[m].period_days;
-            art.push(RegeneratedValue::new(
-                format!("tab:freqlib/{mode}/{}", run.body.name()),
-                period,
-                Unit::Day,
-            ));
+            let key = art.label.key(mode, run.body.name());
+            art.push(RegeneratedValue::new(key, period, Unit::Day));
             row.push(format!("{period:.5}"));
         }
         rows.push(row);

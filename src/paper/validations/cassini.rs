@@ -75,11 +75,12 @@ pub fn cassini_states_artifact(
         Section::Validations,
     );
     let mut results = vec![];
+    let label = art.label.clone();
     for body in Body::BOTH {
         let orbit = orbits.body(body);
         let c = cassini_states_of(params, body, orbit)?;
         let name = body.name();
-        let key = |row: &str| format!("tab:lescassini/{row}/{name}");
+        let key = |row: &str| label.key(row, name);
         let i_arcmin = orbit.inclination_rad * ARCMIN_PER_RAD;
         let alpha_reason = format!(
             "α = (3/2) n (J2 + 2C22)/(C/MR²) (equ:alfa2) with our n = {:.4} rad/y (proper mode λ) and tab:param; the paper's α is slightly larger than this formula gives with any mean motion the paper prints (the n it used for α is not identified).",

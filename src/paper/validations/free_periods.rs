@@ -152,11 +152,12 @@ pub fn free_periods_artifact(
     );
     let mut rows = vec![];
     let hs_reason = "The HS 2004 column is a substitute theory: our own linearisation of the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength. Henrard & Schwanen's series expansion is not implemented here, so a difference from their printed periods has no cause found.";
+    let label = art.label.clone();
     for body in Body::BOTH {
         let name = body.name();
         let orbit = orbits.body(body);
         let p = free_periods_of(params, body, orbit, numerical_of(numerical, body))?;
-        let key = |row: &str, column: &str| format!("tab:companafrek/{name}:{row}/{column}");
+        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
         art.push(RegeneratedValue::new(
             key("T_u", "Analytical 1"),
             p.t_u_equ_omegu_days,

@@ -157,15 +157,16 @@ pub fn libration_amplitudes_artifact(
         Section::Validations,
     );
     let mut rows = vec![];
+    let label = art.label.clone();
     for body in Body::BOTH {
         let name = body.name();
+        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
         for row in ["gamma", "psi"] {
-            art.beyond_paper(format!("tab:compamplibra/{name}:{row}/phase_to_forcing_deg"));
+            art.beyond_paper(key(row, "phase_to_forcing_deg"));
         }
         let orbit = orbits.body(body);
         let numerical_body = numerical_of(numerical, body);
         let l = libration_amplitudes_of(params, body, orbit, numerical_body)?;
-        let key = |row: &str, column: &str| format!("tab:compamplibra/{name}:{row}/{column}");
         let mut e_reason = format!(
             "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
             orbit.eccentricity
@@ -212,7 +213,7 @@ pub fn libration_amplitudes_artifact(
                 let reason = format!(
                     "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (tab:freqlib/T_u/{name}). {sensitivity} {e_reason}"
                 );
-                let t_u_key = format!("tab:freqlib/T_u/{name}");
+                let t_u_key = Label::new("tab:freqlib").key("T_u", name);
                 art.push(
                     RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, Unit::Deg)
                         .propagated_from(t_u_key.clone(), gamma_sensitivity, reason.clone()),

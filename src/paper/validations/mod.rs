@@ -23,6 +23,7 @@ use crate::analytic::librations::{
     physical_libration_sensitivity_to_free_period, tidal_libration_amplitude,
 };
 use crate::analytic::AnalyticError;
+use crate::key::Label;
 use crate::paper::artifact::{Artifact, RegeneratedValue, Section, TableRows};
 use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::rotation::{BodyRotationSummary, RotationSummary};
@@ -254,7 +255,8 @@ pub fn owed_artifacts(labels: &[(&str, &str)], section: Section, reason: &str) -
         .iter()
         .map(|(label, title)| {
             let mut art = Artifact::new(*label, *title, section);
-            art.owe(format!("{label}/"), reason);
+            let all = art.label.all_keys();
+            art.owe(all, reason);
             art
         })
         .collect()
