@@ -505,6 +505,29 @@ fn report_binary() -> Command {
     command
 }
 
+/// The first line of a run restricted to one section lists the stages that run computes (here
+/// none: no stage regenerates the supplemental tables by itself), and no other.
+#[test]
+fn the_first_line_of_a_restricted_run_lists_only_its_stages() {
+    let temp = tempfile::tempdir().unwrap();
+    let output = report_binary()
+        .args(["--no-pdf", "--only", "supplemental", "--out"])
+        .arg(temp.path().join("out"))
+        .arg("--cache")
+        .arg(temp.path().join("cache"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    let first = stderr.lines().next().unwrap_or_default();
+    let registry = Registry::paper();
+    let plan = registry.plan(Some(Section::Supplemental));
+    assert!(first.contains(&format!("ephemeris: {plan};")), "{first}");
+    for id in StageId::ALL {
+        assert!(!first.contains(id.summary()), "`{}` in {first}", id.summary());
+    }
+}
+
 #[test]
 fn binary_check_on_a_results_file_exits_1_with_the_diff_line() {
     let published = published();
@@ -666,6 +689,21 @@ fn sweep_refuses_an_unknown_body_naming_the_valid_ones() {
     );
     assert!(!stderr.contains("Some("), "{stderr}");
     assert!(!Path::new(out).exists(), "a refused sweep wrote {out}");
+}
+
+#[test]
+fn invert_refuses_an_unknown_body_naming_the_valid_ones() {
+    let temp = tempfile::tempdir().unwrap();
+    let out = temp.path().join("invert");
+    let out = out.to_str().unwrap();
+    let (code, stderr) = status_and_stderr(&["invert", "--body", "Jupiter", "--out", out]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("invalid value 'Jupiter' for '--body <BODY>': unknown body `Jupiter`; expected Janus or Epimetheus"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("Some("), "{stderr}");
+    assert!(!Path::new(out).exists(), "a refused inversion wrote {out}");
 }
 
 #[test]

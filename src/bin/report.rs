@@ -117,7 +117,7 @@ struct InvertArgs {
     merge: Option<PathBuf>,
     /// Janus or Epimetheus.
     #[arg(long, required_unless_present = "merge")]
-    body: Option<String>,
+    body: Option<janus_epimetheus::params::Body>,
     /// This process's share, i/n: the units u with u mod n = i.
     #[arg(long, default_value = "0/1")]
     shard: String,
@@ -193,11 +193,7 @@ fn run_invert(options: &Options, args: &InvertArgs) -> Result<ExitCode, String> 
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let body = match args.body.as_deref() {
-        Some("Janus") | Some("janus") => janus_epimetheus::params::Body::Janus,
-        Some("Epimetheus") | Some("epimetheus") => janus_epimetheus::params::Body::Epimetheus,
-        other => return Err(format!("--body {other:?}: expected Janus or Epimetheus")),
-    };
+    let body = args.body.ok_or("--body NAME is required")?;
     let shard: Shard = args.shard.parse().map_err(|e: SweepError| e.to_string())?;
     let out = args.out.clone().ok_or("--out DIR is required")?;
     let mut definition = grid::GridDefinition::default_for(&params, body, args.seed);
