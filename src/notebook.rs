@@ -814,7 +814,6 @@ n = 3
         std::fs::create_dir_all(&published).unwrap();
         std::fs::write(published.join("synthetic.toml"), text).unwrap();
         let policy = r#"
-[phase_reach_deg]
 [[rule]]
 id = "amplitudes"
 columns = ["amplitude"]

@@ -998,3 +998,91 @@ fn the_amplitude_floor_converts_the_leading_line_to_the_cell_unit() {
         );
     }
 }
+
+/// A term's phase tolerance adds Σ |k_i| reach_i, each mode's reach measured in the run as the
+/// distance of our `tab:propmod` phase from its print, never read from a file: the same line is
+/// reproduced or deviates as our mode phases move, and its tolerance gives the measured figures.
+/// A `tab:propmod` cell is within its own reach only while it is calibrated (built-in, fitted
+/// ephemeris); with an external ephemeris it is judged without it.
+#[test]
+fn the_phase_tolerances_add_the_reach_measured_in_the_run() {
+    use janus_epimetheus::comparison::compare_with;
+    use janus_epimetheus::units::Unit;
+    let published = published();
+    let printed = |key: &str| published.get(key).unwrap().value;
+    // λ − 2φ − ϖ_J of Janus, judged by `term-phases` (1° plus the reach).
+    let line = "tab:longijan/1,-2,-1/phase";
+    let varpi = "tab:propmod/varpi_J/phase";
+    let run = |offsets: [f64; 3], line_offset: f64, fitted: bool| -> Vec<ComparisonRow> {
+        let mut art = Artifact::new("tab:test", "phases", Section::Appendix);
+        for (mode, offset) in ["lambda", "phi", "varpi_J"].into_iter().zip(offsets) {
+            let key = format!("tab:propmod/{mode}/phase");
+            art.push(RegeneratedValue::new(
+                key.clone(),
+                printed(&key) + offset,
+                Unit::Deg,
+            ));
+        }
+        art.push(RegeneratedValue::new(
+            line,
+            printed(line) + line_offset,
+            Unit::Deg,
+        ));
+        let reference = Reference::beside(&published)
+            .unwrap()
+            .with_fitted_ephemeris(fitted);
+        compare_with(&reference, &[art]).unwrap().rows
+    };
+    let row =
+        |rows: &[ComparisonRow], key: &str| rows.iter().find(|r| r.key.to_string() == key).unwrap().clone();
+    // Reach λ 0.05°, φ 0.02°, ϖ_J 1.5°: 1 + 0.05 + 2 × 0.02 + 1.5 = 2.59°.
+    let offsets = [0.05, -0.02, 1.5];
+    let inside = run(offsets, -2.58, true);
+    let judged = row(&inside, line);
+    assert_eq!(judged.status, Status::Reproduced, "{}", judged.tolerance);
+    assert!(
+        judged.tolerance.contains("abs 2.59 deg") && judged.tolerance.contains("measured in this run"),
+        "{}",
+        judged.tolerance
+    );
+    assert_eq!(row(&run(offsets, -2.60, true), line).status, Status::Deviates);
+    // A smaller measured reach of ϖ_J narrows the tolerance by the same amount.
+    assert_eq!(
+        row(&run([0.05, -0.02, 0.5], -2.58, true), line).status,
+        Status::Deviates
+    );
+    assert_eq!(
+        row(&run([0.05, -0.02, 0.5], -1.58, true), line).status,
+        Status::Reproduced
+    );
+    // The calibrated mode cell is within its own residual; an independent one is not.
+    assert_eq!(row(&inside, varpi).status, Status::Reproduced);
+    assert!(
+        row(&inside, varpi).tolerance.contains("own residual"),
+        "{}",
+        row(&inside, varpi).tolerance
+    );
+    let external = run(offsets, -2.58, false);
+    let independent = row(&external, varpi);
+    assert_eq!(independent.status, Status::Deviates);
+    assert!(
+        independent
+            .tolerance
+            .contains("not judged against its own residual"),
+        "{}",
+        independent.tolerance
+    );
+    assert_eq!(row(&external, line).status, Status::Reproduced);
+    // The slow mode ω is not regenerated: no reach, said in the tolerance of its missing cell.
+    let omega = row(&inside, "tab:propmod/omega/phase");
+    assert_eq!(omega.status, Status::Missing);
+    assert!(
+        omega.tolerance.contains("no reach for omega"),
+        "{}",
+        omega.tolerance
+    );
+    // Re-judging the rows measures the reach again from their values.
+    let rejudged = rejudge(&Reference::beside(&published).unwrap(), &inside, None);
+    assert_eq!(row(&rejudged, line).tolerance, judged.tolerance);
+    assert_eq!(row(&rejudged, line).status, Status::Reproduced);
+}

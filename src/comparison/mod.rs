@@ -4,6 +4,8 @@
 //! - [`key`]: the typed result key `<label>/<row>/<column>`;
 //! - [`policy`]: the tolerance policy `data/tolerances.toml` (every printed number judged, by
 //!   kind of quantity, each rule with its reason);
+//! - [`phase_reach`]: the phase reach of the proper modes, measured in the run, that the phase
+//!   tolerances add;
 //! - [`consistency`]: print checks of the term tables against the paper's own `tab:propmod`;
 //! - [`judge`](mod@judge): the one judgement, status and typed reason per published value;
 //! - [`golden`]: the snapshot of every regenerated value that CI diffs.
@@ -16,6 +18,7 @@ pub mod golden;
 pub mod judge;
 pub mod key;
 pub mod known;
+pub mod phase_reach;
 pub mod policy;
 pub mod provenance;
 pub mod scoreboard;
@@ -30,6 +33,7 @@ use crate::paper::artifact::{Artifact, MissingValue, RegeneratedValue};
 use crate::paper::published::{PublishedSet, PublishedValue};
 use crate::units::Unit;
 use consistency::{PrintCheck, PrintedModes};
+use phase_reach::MeasuredPhaseReach;
 use policy::{Policy, PolicyError, Tolerance};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -193,6 +197,25 @@ impl<'a> Reference<'a> {
         })
     }
 
+    /// This reference with the phase reach of the proper modes measured in the run added to
+    /// the tolerances of the phases whose rule asks for it ([`phase_reach`]).
+    pub fn with_phase_reach(&self, reach: &MeasuredPhaseReach) -> Reference<'a> {
+        let mut out = self.clone();
+        for (key, tolerance) in out.tolerances.iter_mut() {
+            if tolerance.phase_reach.is_some() {
+                *tolerance =
+                    tolerance.with_phase_reach(|mode| reach.for_cell(mode, key, self.fitted_ephemeris));
+                if let (Some(share), Some(note)) = (
+                    tolerance.phase_reach.as_mut(),
+                    reach.note_for(key, self.fitted_ephemeris),
+                ) {
+                    share.note = Some(note);
+                }
+            }
+        }
+        out
+    }
+
     /// The judging context of one published value.
     pub fn cell(&self, value: &'a PublishedValue) -> Cell<'_> {
         Cell {
@@ -276,6 +299,11 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
         return Err(CompareError::Undeclared(undeclared));
     }
     beyond_paper.sort_by(|a, b| a.key.cmp(&b.key));
+    let reach = MeasuredPhaseReach::measure(reference.published, |key| {
+        let (v, _) = regenerated.get(key)?;
+        crate::units::convert(v.value, v.unit, reference.published.get(key)?.unit)
+    });
+    let reference = &reference.with_phase_reach(&reach);
     let mut rows = vec![];
     for p in reference.published.iter() {
         let cell = reference.cell(p);
@@ -320,7 +348,8 @@ pub fn compare(published: &PublishedSet, artifacts: &[Artifact]) -> Result<Vec<C
 /// Re-judges rows read back from a `results.json` against the published data and the policy:
 /// status, provenance and reason are recomputed from each row's value alone, and a published
 /// value whose row is absent is judged as not regenerated, so neither an edited status nor a
-/// deleted row can hide a failure. The file's own explanations, reasons and input-rounding
+/// deleted row can hide a failure. The phase reach of the proper modes is measured again from
+/// the rows' values. The file's own explanations, reasons and input-rounding
 /// allowances excuse nothing: what the sections measured is taken from `trusted` (the committed
 /// golden snapshot) when it is given, and from nowhere otherwise.
 pub fn rejudge(
@@ -332,6 +361,9 @@ pub fn rejudge(
     let trusted_rows: BTreeMap<String, &ComparisonRow> = trusted
         .map(|file| file.results.iter().map(|r| (r.key.to_string(), r)).collect())
         .unwrap_or_default();
+    // The phase reach is measured again from the file's own values.
+    let reach = MeasuredPhaseReach::measure(reference.published, |key| by_key.get(key)?.value);
+    let reference = &reference.with_phase_reach(&reach);
     let mut judged: Vec<ComparisonRow> = reference
         .published
         .iter()

@@ -6,8 +6,9 @@
 //! its tolerance without an explanation that covers the deviation; `should`: reported only)
 //! and a tolerance: relative, absolute, a floor tied to the table's leading printed term (the
 //! level below which a line is not resolved), the phase reach of the proper modes a term
-//! combines, the printed error bar, and always the printed precision (a value that rounds to
-//! the printed digits is reproduced). The first rule whose selectors all match applies; every
+//! combines (Σ |k_i| reach_i, each reach measured in the run by [`super::phase_reach`]; the
+//! policy holds only which cells add it), the printed error bar, and always the printed
+//! precision (a value that rounds to the printed digits is reproduced). The first rule whose selectors all match applies; every
 //! published value must match one, so nothing is left unjudged.
 
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, ToleranceClass};
@@ -88,7 +89,8 @@ pub struct Rule {
     pub floor_reference: FloorReference,
     /// Absolute floor in the value's unit (e.g. a cut-off stated in the caption).
     pub floor_abs: Option<f64>,
-    /// Phases: add Σ |k_i| × reach_i over the row's combination ([`Policy::phase_reach_deg`]).
+    /// Phases: add Σ |k_i| × reach_i over the row's combination, with the reach of each proper
+    /// mode measured in the run ([`super::phase_reach`], applied by [`Tolerance::with_phase_reach`]).
     #[serde(default)]
     pub add_phase_reach: bool,
     /// Accept a value inside the printed error bar (`±σ`, `+p/−m`).
@@ -100,8 +102,6 @@ pub struct Rule {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PolicyFile {
-    /// Phase accuracy at J2000 of each proper mode of the orbit (deg), by mode name.
-    phase_reach_deg: BTreeMap<String, PhaseReach>,
     #[serde(rename = "rule")]
     rules: Vec<Rule>,
     #[serde(rename = "same_quantity", default)]
@@ -197,19 +197,10 @@ pub struct SameQuantity {
     pub reason: String,
 }
 
-/// The phase reach of one proper mode, with its reason.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PhaseReach {
-    pub deg: f64,
-    pub reason: String,
-}
-
 /// The loaded policy.
 #[derive(Debug, Clone)]
 pub struct Policy {
     pub path: PathBuf,
-    pub phase_reach_deg: BTreeMap<String, PhaseReach>,
     pub rules: Vec<Rule>,
     pub same_quantities: Vec<SameQuantity>,
     pub phase_modulated: Vec<PhaseModulated>,
@@ -225,13 +216,56 @@ pub struct Tolerance {
     pub rule: String,
     pub class: ToleranceClass,
     pub rel: Option<f64>,
-    /// Absolute tolerance in the value's unit: the rule's `abs`, its floor and the phase reach,
-    /// whichever is largest.
+    /// Absolute tolerance in the value's unit: the rule's `abs`, its floor and, once measured,
+    /// the rule's `abs` plus the phase reach, whichever is largest.
     pub abs: Option<f64>,
     /// Half a unit of the last printed digit, in the value's unit.
     pub printed_half_unit: f64,
     /// Accept values inside the printed error bar: (below, above) the value, positive.
     pub error_bar: Option<(f64, f64)>,
+    /// For a phase whose rule adds the phase reach of the proper modes it combines.
+    pub phase_reach: Option<PhaseReachShare>,
+}
+
+/// The share of a phase tolerance owed to the proper modes of the cell's combination: the
+/// rule's `abs` plus Σ |k_i| reach_i, with the reach of each mode measured in the run
+/// ([`super::phase_reach`]), never typed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhaseReachShare {
+    /// |k_i| of each mode with k_i ≠ 0, in the table's order (in `tab:propmod`, the row's own
+    /// mode, once).
+    pub multiples: Vec<(String, u32)>,
+    /// The rule's own `abs` (deg), to which the reach is added.
+    pub rule_abs_deg: f64,
+    /// Σ |k_i| reach_i (deg) over the modes whose reach was measured, with each mode's reach
+    /// (deg); `None` until [`Tolerance::with_phase_reach`].
+    pub measured: Option<(f64, Vec<(String, u32, f64)>)>,
+    /// The modes of the combination without a reach, each with why.
+    pub without_reach: Vec<(String, String)>,
+    /// What the reader should know of the reach of this cell (e.g. that it is the cell's own
+    /// residual, for a calibrated mode cell).
+    pub note: Option<String>,
+}
+
+/// Σ |k_i| reach_i over `multiples`, with `reach(mode)` the reach of a mode (deg) or why it
+/// has none: the sum over the modes that have one, each term (mode, |k|, reach), and the modes
+/// without one with their reason.
+#[allow(clippy::type_complexity)]
+pub fn compose_phase_reach(
+    multiples: &[(String, u32)],
+    reach: impl Fn(&str) -> Result<f64, String>,
+) -> (f64, Vec<(String, u32, f64)>, Vec<(String, String)>) {
+    let (mut sum, mut terms, mut without) = (0.0, vec![], vec![]);
+    for (mode, k) in multiples {
+        match reach(mode) {
+            Ok(r) => {
+                sum += f64::from(*k) * r;
+                terms.push((mode.clone(), *k, r));
+            }
+            Err(why) => without.push((mode.clone(), why)),
+        }
+    }
+    (sum, terms, without)
 }
 
 impl Tolerance {
@@ -249,14 +283,37 @@ impl Tolerance {
         within_rel || within_abs || within_printed || within_bar
     }
 
-    /// A short human-readable description ("rel 0.03 or abs 0.05 km; printed ±0.0005").
+    /// This tolerance with the phase reach of its modes added (a tolerance without a phase
+    /// share is returned as it is): `reach(mode)` gives a mode's reach measured in the run
+    /// (deg), or why it has none; the absolute tolerance becomes the rule's `abs` plus
+    /// Σ |k_i| reach_i over the modes that have one, or stays the larger floor.
+    pub fn with_phase_reach(&self, reach: impl Fn(&str) -> Result<f64, String>) -> Tolerance {
+        let mut out = self.clone();
+        let Some(share) = out.phase_reach.as_mut() else {
+            return out;
+        };
+        let (sum, terms, without) = compose_phase_reach(&share.multiples, reach);
+        let with_reach = share.rule_abs_deg + sum;
+        out.abs = Some(out.abs.map_or(with_reach, |a| a.max(with_reach)));
+        share.measured = Some((sum, terms));
+        share.without_reach = without;
+        out
+    }
+
+    /// A short human-readable description ("rel 0.03 or abs 0.05 km; printed ±0.0005"); a
+    /// phase reach is given with its measured terms.
     pub fn describe(&self, unit: Unit) -> String {
         let mut parts = vec![];
         if let Some(r) = self.rel {
             parts.push(format!("rel {r}"));
         }
         if let Some(a) = self.abs {
-            parts.push(format!("abs {} {unit}", crate::units::format_number(a)));
+            let reach = self
+                .phase_reach
+                .as_ref()
+                .map(PhaseReachShare::describe)
+                .unwrap_or_default();
+            parts.push(format!("abs {} {unit}{reach}", crate::units::format_number(a)));
         }
         if self.error_bar.is_some() {
             parts.push("error bar".to_string());
@@ -266,6 +323,34 @@ impl Tolerance {
             crate::units::format_number(self.printed_half_unit)
         ));
         parts.join(" or ")
+    }
+}
+
+impl PhaseReachShare {
+    /// " (= 1 + phase reach measured in this run: 2 × 0.0518 lambda + 1 × 1.66 varpi_J)".
+    fn describe(&self) -> String {
+        let number = crate::units::format_number;
+        let mut text = match &self.measured {
+            None => " + phase reach (not measured)".to_string(),
+            Some((_, terms)) if terms.is_empty() => " (no phase reach)".to_string(),
+            Some((sum, terms)) => format!(
+                " (= {} + phase reach {} measured in this run: {})",
+                number(self.rule_abs_deg),
+                number(*sum),
+                terms
+                    .iter()
+                    .map(|(mode, k, r)| format!("{k} × {} {mode}", number(*r)))
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            ),
+        };
+        for (mode, why) in &self.without_reach {
+            text.push_str(&format!("; no reach for {mode}: {why}"));
+        }
+        if let Some(note) = &self.note {
+            text.push_str(&format!("; {note}"));
+        }
+        text
     }
 }
 
@@ -330,7 +415,6 @@ impl Policy {
         }
         Ok(Policy {
             path: path.to_path_buf(),
-            phase_reach_deg: file.phase_reach_deg,
             rules: file.rules,
             same_quantities: file.same_quantities,
             phase_modulated: file.phase_modulated,
@@ -384,21 +468,22 @@ impl Policy {
             .reduce(f64::max)
     }
 
-    /// Σ |k_i| × reach_i over the row's combination (deg), when every mode has a reach; the
-    /// reach of the row's own mode in a table of the modes.
-    fn phase_reach(&self, table: &PublishedTable, value: &PublishedValue) -> Option<f64> {
+    /// |k_i| of each mode of the row's combination with k_i ≠ 0; the row's own mode, once, in a
+    /// table of the modes (no combination).
+    fn phase_multiples(table: &PublishedTable, value: &PublishedValue) -> Option<Vec<(String, u32)>> {
         let Some(modes) = table.combination.as_ref() else {
             // A table of the modes themselves (tab:propmod): the row names the mode.
-            return self.phase_reach_deg.get(&value.row).map(|r| r.deg);
+            return Some(vec![(value.row.clone(), 1)]);
         };
         let k = value.combination_multipliers()?;
-        let mut sum = 0.0;
-        for (mode, &ki) in modes.iter().zip(&k) {
-            if ki != 0 {
-                sum += ki.unsigned_abs() as f64 * self.phase_reach_deg.get(mode)?.deg;
-            }
-        }
-        Some(sum)
+        Some(
+            modes
+                .iter()
+                .zip(&k)
+                .filter(|(_, &ki)| ki != 0)
+                .map(|(mode, &ki)| (mode.clone(), ki.unsigned_abs() as u32))
+                .collect(),
+        )
     }
 
     /// The tolerance of one published value.
@@ -417,14 +502,34 @@ impl Policy {
         if let Some(f) = rule.floor_abs {
             raise(f);
         }
-        if rule.add_phase_reach {
-            let reach = self.phase_reach(table, value).ok_or_else(|| PolicyError::Rule {
+        let phase_reach = if rule.add_phase_reach {
+            let rule_error = |message: String| PolicyError::Rule {
                 path: self.path.clone(),
                 rule: rule.id.clone(),
-                message: format!("`{}`: a mode of its combination has no phase reach", value.key),
+                message,
+            };
+            if value.unit != Unit::Deg {
+                return Err(rule_error(format!(
+                    "`{}`: the phase reach is in degrees, the value in {}",
+                    value.key, value.unit
+                )));
+            }
+            let multiples = Self::phase_multiples(table, value).ok_or_else(|| {
+                rule_error(format!(
+                    "`{}`: the row is not an integer combination of modes",
+                    value.key
+                ))
             })?;
-            raise(rule.abs.unwrap_or(0.0) + reach);
-        }
+            Some(PhaseReachShare {
+                multiples,
+                rule_abs_deg: rule.abs.unwrap_or(0.0),
+                measured: None,
+                without_reach: vec![],
+                note: None,
+            })
+        } else {
+            None
+        };
         let error_bar = rule
             .within_error_bar
             .then_some(match (value.sigma, value.minus, value.plus) {
@@ -439,6 +544,7 @@ impl Policy {
             abs,
             printed_half_unit: printed_half_unit(value),
             error_bar: error_bar.flatten(),
+            phase_reach,
         })
     }
 
@@ -486,5 +592,106 @@ impl Policy {
             out.insert(bar.key.clone(), self.resolve(table, bar)?);
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn published() -> PublishedSet {
+        crate::paper::published::load_published_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/data/published"))
+            .unwrap()
+    }
+
+    fn policy() -> Policy {
+        Policy::load(&PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/data/tolerances.toml"
+        )))
+        .unwrap()
+    }
+
+    #[test]
+    fn the_phase_reach_is_the_sum_of_the_multiples_of_each_mode_reach() {
+        let multiples: Vec<(String, u32)> = [("lambda", 2), ("phi", 3), ("varpi_J", 1), ("omega", 1)]
+            .map(|(m, k)| (m.to_string(), k))
+            .to_vec();
+        let reach = |mode: &str| match mode {
+            "lambda" => Ok(0.05),
+            "phi" => Ok(0.01),
+            "varpi_J" => Ok(1.6),
+            _ => Err("not regenerated".to_string()),
+        };
+        let (sum, terms, without) = compose_phase_reach(&multiples, reach);
+        assert!((sum - (2.0 * 0.05 + 3.0 * 0.01 + 1.6)).abs() < 1e-12, "{sum}");
+        assert_eq!(terms.len(), 3);
+        assert_eq!(
+            without,
+            vec![("omega".to_string(), "not regenerated".to_string())]
+        );
+
+        // The tolerance of a phase whose rule has abs 1°: 1° + the sum, and nothing before the
+        // reach is measured.
+        let tolerance = Tolerance {
+            rule: "term-phases".into(),
+            class: ToleranceClass::Must,
+            rel: None,
+            abs: Some(1.0),
+            printed_half_unit: 5e-4,
+            error_bar: None,
+            phase_reach: Some(PhaseReachShare {
+                multiples,
+                rule_abs_deg: 1.0,
+                measured: None,
+                without_reach: vec![],
+                note: None,
+            }),
+        };
+        assert!(!tolerance.accepts_distance(100.0, 1.5));
+        assert!(tolerance.describe(Unit::Deg).contains("not measured"));
+        let measured = tolerance.with_phase_reach(reach);
+        let total = 1.0 + sum;
+        assert_eq!(measured.abs, Some(total));
+        assert!(measured.accepts_distance(100.0, -(total - 1e-9)));
+        assert!(!measured.accepts_distance(100.0, total + 1e-6));
+        let text = measured.describe(Unit::Deg);
+        assert!(
+            text.contains("measured in this run") && text.contains("2 × 0.05 lambda"),
+            "{text}"
+        );
+        assert!(text.contains("no reach for omega: not regenerated"), "{text}");
+        // A larger reach of one mode widens the tolerance by its multiple.
+        let wider = tolerance.with_phase_reach(|m| if m == "phi" { Ok(0.11) } else { reach(m) });
+        assert!((wider.abs.unwrap() - total - 3.0 * 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_phase_rule_takes_the_multiples_of_the_row_and_types_no_reach() {
+        let (set, policy) = (published(), policy());
+        let tolerances = policy.resolve_all(&set).unwrap();
+        // tab:longijan combines (λ, φ, ϖ_J): the row 1,-2,-1 has |k| = (1, 2, 1).
+        let line = &tolerances["tab:longijan/1,-2,-1/phase"];
+        let share = line.phase_reach.as_ref().unwrap();
+        let names = |m: &[(String, u32)]| m.iter().map(|(n, k)| (n.clone(), *k)).collect::<Vec<_>>();
+        assert_eq!(
+            names(&share.multiples),
+            [("lambda", 1), ("phi", 2), ("varpi_J", 1)].map(|(n, k)| (n.to_string(), k))
+        );
+        // Before the run measures the reach, only the rule's own abs.
+        assert_eq!(line.abs, Some(share.rule_abs_deg));
+        assert!(share.measured.is_none());
+        // In the table of the modes, the row is the mode.
+        let mode = tolerances["tab:propmod/varpi_J/phase"]
+            .phase_reach
+            .as_ref()
+            .unwrap();
+        assert_eq!(names(&mode.multiples), vec![("varpi_J".to_string(), 1)]);
+        // An amplitude adds no reach.
+        assert!(tolerances["tab:longijan/1,-2,-1/amplitude"].phase_reach.is_none());
+        // The policy types no reach: a table of typed reaches is refused.
+        let text = std::fs::read_to_string(&policy.path).unwrap();
+        let typed = format!("[phase_reach_deg]\nlambda = {{ deg = 0.1, reason = \"typed\" }}\n{text}");
+        assert!(Policy::parse(&typed, &policy.path).is_err());
     }
 }
