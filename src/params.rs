@@ -126,7 +126,39 @@ impl Satellite {
     pub fn c_minus_a_over_c(&self) -> f64 {
         (self.c_over_mr2 - self.a_over_mr2) / self.c_over_mr2
     }
+    /// The satellite with its printed inputs J2, C22 and C/MR² moved by `halves[i]` times half a
+    /// unit of their last printed digit (e.g. `[1.0, 0.0, -1.0]`: J2 up, C22 kept, C/MR² down).
+    /// A and B follow (A = C − J2 − 2 C22, B = C − J2 + 2 C22 in units of M R², `equ:gama1`,
+    /// `equ:gama2`), so that a model that reads the moments sees the rounding of the printed
+    /// inputs. J2 and C22 carry more digits than A and B, so they fix the moments more closely
+    /// than A and B's own digits would.
+    pub fn with_printed_inputs_moved(&self, halves: [f64; 3]) -> Satellite {
+        let j2 = self.j2 + halves[0] * 0.5 * self.j2_printed_unit;
+        let c22 = self.c22 + halves[1] * 0.5 * self.c22_printed_unit;
+        let c = self.c_over_mr2 + halves[2] * 0.5 * self.moments_printed_unit;
+        Satellite {
+            a_over_mr2: c - j2 - 2.0 * c22,
+            b_over_mr2: c - j2 + 2.0 * c22,
+            c_over_mr2: c,
+            j2,
+            c22,
+            ..self.clone()
+        }
+    }
+
+    /// The satellite at one corner of the box of its printed inputs J2, C22 and C/MR², each moved
+    /// by half a unit of its last printed digit ([`Satellite::with_printed_inputs_moved`];
+    /// `corner` in 0..[`PRINTED_ROUNDING_CORNERS`]: bit 0 the sign of J2's move, bit 1 C22's,
+    /// bit 2 C/MR²'s, set for +).
+    pub fn at_printed_rounding_corner(&self, corner: usize) -> Satellite {
+        let sign = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
+        self.with_printed_inputs_moved([sign(0), sign(1), sign(2)])
+    }
 }
+
+/// The number of corners of the box of the printed inputs J2, C22 and C/MR² of a satellite
+/// ([`Satellite::at_printed_rounding_corner`]).
+pub const PRINTED_ROUNDING_CORNERS: usize = 8;
 
 /// A value with an asymmetric 1σ interval (both bounds positive), as in `tab:observ`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -267,6 +299,21 @@ impl Parameters {
             Body::Janus => &mut self.janus,
             Body::Epimetheus => &mut self.epimetheus,
         }
+    }
+
+    /// These parameters with `body` at one corner of the box of its printed inputs
+    /// ([`Satellite::at_printed_rounding_corner`]).
+    pub fn at_printed_rounding_corner(&self, body: Body, corner: usize) -> Parameters {
+        let mut moved = self.clone();
+        *moved.satellite_mut(body) = self.satellite(body).at_printed_rounding_corner(corner);
+        moved
+    }
+
+    /// These parameters with the printed inputs of `body` moved ([`Satellite::with_printed_inputs_moved`]).
+    pub fn with_printed_inputs_moved(&self, body: Body, halves: [f64; 3]) -> Parameters {
+        let mut moved = self.clone();
+        *moved.satellite_mut(body) = self.satellite(body).with_printed_inputs_moved(halves);
+        moved
     }
 
     /// The observations of one satellite (`tab:observ`).

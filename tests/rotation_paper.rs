@@ -100,6 +100,96 @@ fn free_periods_match_issue_targets() {
     );
 }
 
+/// The input-rounding allowance of the numerical free periods is measured by rerunning the
+/// free-period measurement with each printed input moved by half a unit of its last digit: the
+/// measurement at the printed inputs is the section's own, J2 leaves T_u alone (it follows
+/// B − A = 4 C22) while C22 and C/MR² move it in opposite senses, T_w of Epimetheus, whose C − B
+/// = J2 − 2 C22 is small, is the most sensitive and mostly to J2, and each tab:freqlib cell carries
+/// the sum of the larger changes.
+#[test]
+fn free_periods_carry_their_measured_input_rounding_allowance() {
+    use janus_epimetheus::paper::rotation::free_period_rounding::free_periods_at;
+    let s = section();
+    let params = Parameters::paper_default().unwrap();
+    let epimetheus = &s.runs[1];
+    let central = free_periods_at(
+        &params,
+        &s.eph,
+        &s.summary,
+        Body::Epimetheus,
+        &RotationSetup::default(),
+    )
+    .unwrap();
+    assert_eq!(central, epimetheus.free_period_rounding.central_days);
+    assert_eq!(central, epimetheus.free.modes.map(|m| m.period_days));
+    for run in &s.runs {
+        let rounding = &run.free_period_rounding;
+        assert_eq!(rounding.moves.len(), 6);
+        let up = |input: usize| {
+            rounding
+                .moves
+                .iter()
+                .find(|x| x.input == input && x.halves > 0.0)
+                .unwrap()
+        };
+        // J2 (input 0) does not enter T_u; C22 (1) shortens it, C/MR² (2) lengthens it.
+        assert!(up(0).numerical_rel[0].abs() < 1e-7, "{:?}", up(0));
+        assert!(
+            up(1).numerical_rel[0] < -1e-5 && up(2).numerical_rel[0] > 1e-5,
+            "{rounding:?}"
+        );
+        let allowance = rounding.numerical_rel();
+        for (m, mode) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+            let expected: f64 = (0..3)
+                .map(|input| {
+                    rounding
+                        .moves
+                        .iter()
+                        .filter(|x| x.input == input)
+                        .map(|x| x.numerical_rel[m].abs())
+                        .fold(0.0, f64::max)
+                })
+                .sum();
+            assert_eq!(allowance[m], expected);
+            assert!(
+                allowance[m] > 1e-4 && allowance[m] < 1e-2,
+                "{mode}: {}",
+                allowance[m]
+            );
+            let key = format!("tab:freqlib/{mode}/{}", run.body.name());
+            assert_eq!(
+                common::regenerated(&s.artifacts, &key).input_rounding_rel,
+                Some(allowance[m])
+            );
+            assert_eq!(
+                s.rotation.bodies[if run.body == Body::Janus { 0 } else { 1 }]
+                    .free_periods_input_rounding_rel[m],
+                allowance[m]
+            );
+        }
+        println!(
+            "{}: allowance {allowance:?}, linear {:?}",
+            run.body.name(),
+            rounding.linear_rel()
+        );
+    }
+    // Epimetheus: T_w moves most, and J2 gives most of it; the linear model agrees within 30 %.
+    let rounding = &epimetheus.free_period_rounding;
+    let allowance = rounding.numerical_rel();
+    assert!(
+        allowance[2] > allowance[0] && allowance[2] > allowance[1],
+        "{allowance:?}"
+    );
+    let j2_share = rounding
+        .moves
+        .iter()
+        .filter(|x| x.input == 0)
+        .map(|x| x.numerical_rel[2].abs())
+        .fold(0.0, f64::max);
+    assert!(j2_share > 0.5 * allowance[2], "{j2_share} of {}", allowance[2]);
+    assert!((allowance[2] / rounding.linear_rel()[2] - 1.0).abs() < 0.3);
+}
+
 #[test]
 fn mean_motions_between_swaps() {
     // Issue 4: each within 0.03 rad/y.

@@ -310,6 +310,7 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
         // Analytical 1: the paper's numerical T_u (tab:freqlib), through the same code path as the report.
         let numerical = BodyRotationSummary {
             free_periods_days: [printed(&format!("tab:freqlib/T_u/{b}"), "d"), 2.0, 2.0],
+            free_periods_input_rounding_rel: [1e-3; 3],
             mean_obliquity_arcsec: 6.0,
             physical_libration_amplitude_deg: [0.3, 0.3],
             physical_libration_cycle_range_deg: (0.29, 0.31),
@@ -463,6 +464,7 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
                 p.linear_floquet_days[1],
                 p.linear_floquet_days[2],
             ],
+            free_periods_input_rounding_rel: [1e-3; 3],
             mean_obliquity_arcsec: eps * ARCSEC_PER_RAD,
             physical_libration_amplitude_deg: [
                 u.gamma_rad.value.abs() * DEG_PER_RAD * 0.99,
@@ -510,9 +512,17 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
         let s = &summary.bodies[if body == Body::Janus { 0 } else { 1 }];
         let orbit = orbits.body(body);
         for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+            let key = format!("tab:companafrek/{b}:{row}/Numerical");
+            assert_eq!(value(&arts, &key, "d"), s.free_periods_days[m]);
+            // The repeat of tab:freqlib carries the allowance the rotation runs measured.
+            let cell = arts
+                .iter()
+                .flat_map(|a| a.values.iter())
+                .find(|v| v.key == key)
+                .unwrap();
             assert_eq!(
-                value(&arts, &format!("tab:companafrek/{b}:{row}/Numerical"), "d"),
-                s.free_periods_days[m]
+                cell.input_rounding_rel,
+                Some(s.free_periods_input_rounding_rel[m])
             );
         }
         assert_eq!(

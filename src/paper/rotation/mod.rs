@@ -7,7 +7,9 @@
 //! whole ephemeris span (1950–2050), integrated by ABM10 (`equ:equhamil`). Then:
 //!
 //! * `tab:freqlib`: the free periods T_u, T_v, T_w from an undamped run started away from the
-//!   equilibrium (NAFF; the forced lines are the combinations of the orbital frequencies);
+//!   equilibrium (NAFF; the forced lines are the combinations of the orbital frequencies), with
+//!   their input-rounding allowance: the same measurement repeated with each printed J2, C22
+//!   and C/MR² moved by half a unit of its last digit ([`free_period_rounding`]);
 //! * the output variables of the final run: ψ (`equ:psicross`), η (`equ:etacross`), ε,
 //!   Q1 + iQ2 (`equ:Q1`, `equ:Q2`) and their quasi-periodic tables `tab:longijan`, `tab:latijan`,
 //!   `tab:longiepi`, `tab:latiepi`, `tab:obli2` (after the removal of a fitted slope, as its
@@ -44,7 +46,7 @@ use crate::rotation::outputs::{
     fit_line, output_series, physical_libration_on_span, unwrap_angles, OutputError, OutputSample,
     PolarMotionScale,
 };
-use crate::rotation::runs::{Progress, RotationRun, RunError, RunSettings, DEFAULT_STEP_DAYS};
+use crate::rotation::runs::{Progress, RotationRun, RunError, RunOutput, RunSettings, DEFAULT_STEP_DAYS};
 use crate::rotation::spline_orbit::SplineOrbit;
 use crate::units::{ARCMIN_PER_DEG, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use num_complex::Complex64;
@@ -52,6 +54,7 @@ use serde::{Deserialize, Serialize};
 
 pub mod andoyer_figure;
 pub mod forced_phase;
+pub mod free_period_rounding;
 mod librations;
 mod tables;
 
@@ -83,6 +86,11 @@ pub enum RotationSectionError {
     },
     #[error("orbital summary: {0}")]
     Orbital(#[from] OrbitalAnalysisError),
+    #[error("{body}: linearised model: {source}")]
+    Linear {
+        body: &'static str,
+        source: crate::rotation::linear::LinearError,
+    },
     #[error("{body}: ephemeris: {source}")]
     Ephemeris {
         body: &'static str,
@@ -165,6 +173,9 @@ pub struct BodyRotationRuns {
     pub target: EquilibriumTarget,
     /// Free terms (u, v, w) of the excited run.
     pub free: crate::rotation::free_modes::FreeLibrations,
+    /// The free periods measured again at the corners of the box of the printed inputs: their
+    /// input-rounding allowance.
+    pub free_period_rounding: free_period_rounding::FreePeriodRounding,
     /// Amplitudes of the free terms (signals ψ rad, R, ξ_q) in the naive run, the excited run and
     /// the first `free_run_days` of the final run.
     pub free_amplitudes_naive: [f64; 3],
@@ -297,6 +308,79 @@ pub fn momentum_tilted(state: [f64; 6], tilt_rad: f64) -> Result<[f64; 6], Rotat
     Ok(tilted)
 }
 
+/// ψ of a run, the signal of the free mode u.
+fn tidal_libration_of(
+    body: Body,
+    run: &RunOutput,
+    orbit: &SplineOrbit,
+    polar: &PolarMotionScale,
+) -> Result<Vec<f64>, RotationSectionError> {
+    let samples = output_series(&run.times_days, &run.states, orbit, polar).map_err(|source| {
+        RotationSectionError::Output {
+            body: body.name(),
+            source,
+        }
+    })?;
+    Ok(samples.iter().map(|s| s.tidal_libration_rad).collect())
+}
+
+/// The paper's initial conditions from `naive`: a damped pass toward `target`, then the undamped
+/// reverse pass back to `start`.
+#[allow(clippy::too_many_arguments)]
+fn damped_start(
+    body: Body,
+    model: RotationModel,
+    orbit: &SplineOrbit,
+    target: EquilibriumTarget,
+    setup: &RotationSetup,
+    start: f64,
+    naive: [f64; 6],
+    progress: &mut dyn FnMut(&'static str, f64),
+) -> Result<[f64; 6], RotationSectionError> {
+    let name = body.name();
+    let run_error = |source| RotationSectionError::Run { body: name, source };
+    let damping = Damping::new(setup.damping_rate_per_day, target)
+        .map_err(|source| RotationSectionError::Equilibrium { body: name, source })?;
+    let mut damping_run = RotationRun::new(
+        model,
+        orbit.clone(),
+        run_settings(setup, start, start + setup.damping_span_days),
+    )
+    .map_err(run_error)?;
+    damping_run
+        .damped_initial_conditions(naive, damping, |p: Progress| progress(p.pass, p.fraction))
+        .map_err(run_error)
+}
+
+/// The free terms of the run `excited` (with its ψ) by contrast with `reference` (with its ψ),
+/// a run from the same start time whose free librations are damped
+/// ([`free_librations_by_contrast`]).
+fn free_lines(
+    summary: &OrbitalSummary,
+    body: Body,
+    setup: &RotationSetup,
+    excited: (&RunOutput, &[f64]),
+    reference: (&RunOutput, &[f64]),
+) -> Result<crate::rotation::free_modes::FreeLibrations, RotationSectionError> {
+    let orbital = orbital_frequencies(summary, body, setup.free_run_days)?;
+    // Sidebands of a free line: within the band of the swap harmonics searched, ±8 φ.
+    let sideband_half_width = 8.0 * summary.frequency_rad_per_year("phi")?.abs() / DAYS_PER_JULIAN_YEAR;
+    free_librations_by_contrast(
+        excited.0,
+        excited.1,
+        reference.0,
+        reference.1,
+        &orbital,
+        FREE_LINE_CONTRAST,
+        sideband_half_width,
+        25,
+    )
+    .map_err(|source| RotationSectionError::Run {
+        body: body.name(),
+        source,
+    })
+}
+
 /// All runs of one body: naive and excited free runs, damped and reverse passes, final run.
 /// `progress(pass, fraction)` is called along the passes.
 pub fn run_body(
@@ -337,12 +421,7 @@ pub fn run_body(
         .map_err(|source| RotationSectionError::Output { body: name, source })?;
     let naive = naive_start(&orbit, start, &target)
         .map_err(|source| RotationSectionError::Equilibrium { body: name, source })?;
-    let psi_of =
-        |times: &[f64], states: &[[f64; 6]], orbit: &SplineOrbit| -> Result<Vec<f64>, RotationSectionError> {
-            let samples = output_series(times, states, orbit, &polar)
-                .map_err(|source| RotationSectionError::Output { body: name, source })?;
-            Ok(samples.iter().map(|s| s.tidal_libration_rad).collect())
-        };
+    let psi_of = |run: &RunOutput, orbit: &SplineOrbit| tidal_libration_of(body, run, orbit, &polar);
     // Undamped run from the naive start: the reference amplitudes of the free terms.
     let mut free_run = RotationRun::new(
         model,
@@ -353,19 +432,8 @@ pub fn run_body(
     let naive_run = free_run
         .forward(naive, |p: Progress| progress("naive", p.fraction))
         .map_err(run_error)?;
-    let naive_psi = psi_of(&naive_run.times_days, &naive_run.states, &orbit)?;
-    // The paper's initial conditions: damped pass, then undamped reverse pass to the start.
-    let damping = Damping::new(setup.damping_rate_per_day, target)
-        .map_err(|source| RotationSectionError::Equilibrium { body: name, source })?;
-    let mut damping_run = RotationRun::new(
-        model,
-        orbit.clone(),
-        run_settings(setup, start, start + setup.damping_span_days),
-    )
-    .map_err(run_error)?;
-    let initial_state = damping_run
-        .damped_initial_conditions(naive, damping, |p: Progress| progress(p.pass, p.fraction))
-        .map_err(run_error)?;
+    let naive_psi = psi_of(&naive_run, &orbit)?;
+    let initial_state = damped_start(body, model, &orbit, target, setup, start, naive, progress)?;
     // The final undamped run.
     let mut final_run =
         RotationRun::new(model, orbit.clone(), run_settings(setup, start, end)).map_err(run_error)?;
@@ -397,21 +465,14 @@ pub fn run_body(
             progress("excited", p.fraction)
         })
         .map_err(run_error)?;
-    let excited_psi = psi_of(&excited.times_days, &excited.states, &orbit)?;
-    let orbital = orbital_frequencies(summary, body, setup.free_run_days)?;
-    // Sidebands of a free line: within the band of the swap harmonics searched, ±8 φ.
-    let sideband_half_width = 8.0 * summary.frequency_rad_per_year("phi")?.abs() / DAYS_PER_JULIAN_YEAR;
-    let free = free_librations_by_contrast(
-        &excited,
-        &excited_psi,
-        &final_pass,
-        &final_psi,
-        &orbital,
-        FREE_LINE_CONTRAST,
-        sideband_half_width,
-        25,
-    )
-    .map_err(run_error)?;
+    let excited_psi = psi_of(&excited, &orbit)?;
+    let free = free_lines(
+        summary,
+        body,
+        setup,
+        (&excited, &excited_psi),
+        (&final_pass, &final_psi),
+    )?;
     let free_frequencies = free.modes.map(|m| m.frequency_rad_per_day);
     let free_amplitudes_excited = free_term_amplitudes(
         &excited.times_days,
@@ -431,10 +492,20 @@ pub fn run_body(
         &final_psi,
         free_frequencies,
     );
+    let free_period_rounding = free_period_rounding::free_period_rounding(
+        params,
+        eph,
+        summary,
+        body,
+        setup,
+        free.modes.map(|m| m.period_days),
+        &mut |fraction| progress("input rounding", fraction),
+    )?;
     Ok(BodyRotationRuns {
         body,
         target,
         free,
+        free_period_rounding,
         free_amplitudes_naive,
         free_amplitudes_excited,
         free_amplitudes_final,
@@ -454,6 +525,9 @@ pub struct BodyRotationSummary {
     /// Free periods T_u, T_v, T_w (days) from the frequency analysis of an undamped run from a
     /// start away from the equilibrium (`tab:freqlib`).
     pub free_periods_days: [f64; 3],
+    /// How far the rounding of the printed inputs moves T_u, T_v, T_w, relative: the largest
+    /// change over the corners of the box of J2, C22 and C/MR², measured by the same runs.
+    pub free_periods_input_rounding_rel: [f64; 3],
     /// Mean obliquity ε (arcsec): the constant term of the obliquity series (`tab:obli2`).
     pub mean_obliquity_arcsec: f64,
     /// Amplitude of the physical libration γ (deg) on the two spans between swaps
@@ -531,6 +605,7 @@ pub fn rotation_artifacts(
         });
         BodyRotationSummary {
             free_periods_days: run.free.modes.map(|m| m.period_days),
+            free_periods_input_rounding_rel: run.free_period_rounding.numerical_rel(),
             mean_obliquity_arcsec: mean_obliquity,
             physical_libration_amplitude_deg: physical.amplitudes_deg[b],
             physical_libration_cycle_range_deg: physical.cycle_ranges_deg[b],

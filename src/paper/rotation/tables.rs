@@ -707,6 +707,34 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
     art
 }
 
+/// The note of `tab:freqlib` on the input-rounding allowance of one body's free periods.
+fn input_rounding_note(run: &BodyRotationRuns) -> String {
+    let rounding = &run.free_period_rounding;
+    let percent = |x: [f64; 3]| x.map(|v| format!("{:.3} %", 100.0 * v)).join(", ");
+    let inputs = crate::paper::rotation::free_period_rounding::MOVED_INPUTS;
+    let ratios = rounding
+        .response_ratios()
+        .iter()
+        .zip(["T_u", "T_v", "T_w"])
+        .map(|(by_input, period)| {
+            let each: Vec<String> = by_input
+                .iter()
+                .map(|(input, ratio)| format!("{ratio:.2} ({})", inputs[*input]))
+                .collect();
+            format!("{period} {}", each.join(", "))
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    format!(
+        "{}: input-rounding allowance (measured): the free periods measured again by the same runs and analysis with each of J2, C22 and C/MR² of tab:param moved down and up by half a unit of its last printed digit (A and B following) move T_u, T_v, T_w by {} (the sum over the three inputs of the larger change of each), the allowance beside their tolerance. The averaged linearised model (HS 2004 column of tab:companafrek) moved alike: {} (over the 8 corners of the box of the three inputs: {}). The numerical change over the linear one, each input moved up: {} (J2 leaves T_u unchanged in both).",
+        run.body.name(),
+        percent(rounding.numerical_rel()),
+        percent(rounding.linear_rel()),
+        percent(rounding.linear_corner_rel),
+        ratios
+    )
+}
+
 /// `tab:freqlib`, with the damping check in the notes.
 pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
     let mut art = Artifact::new("tab:freqlib", "Periods of the free librations", Section::Rotation);
@@ -715,11 +743,14 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
         let mut row = vec![mode.to_string()];
         for run in runs {
             let period = run.free.modes[m].period_days;
-            art.push(RegeneratedValue::new(
-                format!("tab:freqlib/{mode}/{}", run.body.name()),
-                period,
-                Unit::Day,
-            ));
+            art.push(
+                RegeneratedValue::new(
+                    format!("tab:freqlib/{mode}/{}", run.body.name()),
+                    period,
+                    Unit::Day,
+                )
+                .with_input_rounding(run.free_period_rounding.numerical_rel()[m]),
+            );
             row.push(format!("{period:.5}"));
         }
         rows.push(row);
@@ -729,6 +760,9 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
         rows,
     });
     art.note(format!("NAFF of ψ (u), R (v) and ξ_q (w) of a 10-year undamped run started away from the equilibrium (naive start with the spin angle turned by 0.02 rad, R raised by 10 %, ξ_q = 3e-4): in each signal, the strongest line that the final run (free librations damped) shows with less than {FREE_LINE_CONTRAST} of its amplitude, that is not a combination of the orbital frequencies with the free frequencies already found, and that lies farther than 8φ from them (their swap sidebands)."));
+    for run in runs {
+        art.note(input_rounding_note(run));
+    }
     for run in runs {
         let ratio = |m: usize| run.free_amplitudes_final[m] / run.free_amplitudes_naive[m];
         let ratio_excited = |m: usize| run.free_amplitudes_final[m] / run.free_amplitudes_excited[m];

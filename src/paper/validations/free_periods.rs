@@ -27,6 +27,8 @@ pub struct FreePeriodsOfBody {
     pub linear_floquet_days: [f64; 3],
     /// T_u, T_v, T_w of the numerical rotation runs ("Numerical"), when available.
     pub numerical_days: Option<[f64; 3]>,
+    /// Their input-rounding allowance, measured by the same runs, relative.
+    pub numerical_input_rounding_rel: Option<[f64; 3]>,
 }
 
 /// The free periods of one body: `equ:omegu` with the (B − A)/C of `tab:param`, `equ:tv` and
@@ -82,15 +84,15 @@ pub fn free_periods_of(
         linear_averaged_days: averaged.modes.periods_days,
         linear_floquet_days: floquet.modes.periods_days,
         numerical_days: numerical.map(|r| r.free_periods_days),
+        numerical_input_rounding_rel: numerical.map(|r| r.free_periods_input_rounding_rel),
     })
 }
 
 /// How far the rounding of the printed inputs moves the free periods of the averaged linearised
 /// model, relative, for T_u, T_v, T_w: the largest change over the corners of the box of J2,
 /// C22 and C/MR² each moved by half a unit of its last printed digit (tab:param), with A and B
-/// following from them (A = C − J2 − 2 C22, B = C − J2 + 2 C22 in units of M R²). The moments
-/// enter the model only through A/C and B/C (equ:gama1, equ:gama2), and J2, C22, printed with
-/// more digits than A and B, fix them more closely than A and B's own digits do.
+/// following from them ([`crate::params::Satellite::at_printed_rounding_corner`]). The moments
+/// enter the model only through A/C and B/C (equ:gama1, equ:gama2).
 pub fn input_rounding_of_linear_periods(
     params: &Parameters,
     body: Body,
@@ -110,26 +112,9 @@ pub fn input_rounding_of_linear_periods(
         })
     };
     let central = periods(params)?;
-    let sat = params.satellite(body);
-    let halves = [
-        0.5 * sat.j2_printed_unit,
-        0.5 * sat.c22_printed_unit,
-        0.5 * sat.moments_printed_unit,
-    ];
     let mut spread = [0.0_f64; 3];
-    for corner in 0..8 {
-        let sign = |bit: usize| if corner >> bit & 1 == 1 { 1.0 } else { -1.0 };
-        let (j2, c22, c) = (
-            sat.j2 + sign(0) * halves[0],
-            sat.c22 + sign(1) * halves[1],
-            sat.c_over_mr2 + sign(2) * halves[2],
-        );
-        let mut moved = params.clone();
-        let s = moved.satellite_mut(body);
-        s.a_over_mr2 = c - j2 - 2.0 * c22;
-        s.b_over_mr2 = c - j2 + 2.0 * c22;
-        s.c_over_mr2 = c;
-        let t = periods(&moved)?;
+    for corner in 0..crate::params::PRINTED_ROUNDING_CORNERS {
+        let t = periods(&params.at_printed_rounding_corner(body, corner))?;
         for m in 0..3 {
             spread[m] = spread[m].max((t[m] / central[m] - 1.0).abs());
         }
@@ -178,8 +163,12 @@ pub fn free_periods_artifact(
         }
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
             (Some(days), Some(t_v2)) => {
+                let rounding = p.numerical_input_rounding_rel.unwrap_or_default();
                 for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-                    art.push(RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day));
+                    art.push(
+                        RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day)
+                            .with_input_rounding(rounding[m]),
+                    );
                 }
                 art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, Unit::Day));
             }
