@@ -237,9 +237,9 @@ pub struct PhaseReachShare {
     pub multiples: Vec<(String, u32)>,
     /// The rule's own `abs` (deg), to which the reach is added.
     pub rule_abs_deg: f64,
-    /// Σ |k_i| reach_i (deg) over the modes whose reach was measured, with each mode's reach
-    /// (deg); `None` until [`Tolerance::with_phase_reach`].
-    pub measured: Option<(f64, Vec<(String, u32, f64)>)>,
+    /// Σ |k_i| reach_i (deg) over the modes whose reach was measured, with its terms; `None`
+    /// until [`Tolerance::with_phase_reach`].
+    pub measured: Option<(f64, Vec<ReachTerm>)>,
     /// The modes of the combination without a reach, each with why.
     pub without_reach: Vec<(String, String)>,
     /// What the reader should know of the reach of this cell (e.g. that it is the cell's own
@@ -247,20 +247,33 @@ pub struct PhaseReachShare {
     pub note: Option<String>,
 }
 
+/// One term |k_i| reach_i of a phase reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReachTerm {
+    pub mode: String,
+    /// |k_i|.
+    pub multiple: u32,
+    /// The mode's reach (deg).
+    pub reach_deg: f64,
+}
+
 /// Σ |k_i| reach_i over `multiples`, with `reach(mode)` the reach of a mode (deg) or why it
-/// has none: the sum over the modes that have one, each term (mode, |k|, reach), and the modes
-/// without one with their reason.
-#[allow(clippy::type_complexity)]
+/// has none: the sum over the modes that have one, its terms, and the modes without one with
+/// their reason.
 pub fn compose_phase_reach(
     multiples: &[(String, u32)],
     reach: impl Fn(&str) -> Result<f64, String>,
-) -> (f64, Vec<(String, u32, f64)>, Vec<(String, String)>) {
+) -> (f64, Vec<ReachTerm>, Vec<(String, String)>) {
     let (mut sum, mut terms, mut without) = (0.0, vec![], vec![]);
     for (mode, k) in multiples {
         match reach(mode) {
             Ok(r) => {
                 sum += f64::from(*k) * r;
-                terms.push((mode.clone(), *k, r));
+                terms.push(ReachTerm {
+                    mode: mode.clone(),
+                    multiple: *k,
+                    reach_deg: r,
+                });
             }
             Err(why) => without.push((mode.clone(), why)),
         }
@@ -339,7 +352,7 @@ impl PhaseReachShare {
                 number(*sum),
                 terms
                     .iter()
-                    .map(|(mode, k, r)| format!("{k} × {} {mode}", number(*r)))
+                    .map(|t| format!("{} × {} {}", t.multiple, number(t.reach_deg), t.mode))
                     .collect::<Vec<_>>()
                     .join(" + ")
             ),
