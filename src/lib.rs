@@ -30,7 +30,7 @@
 //! | [`rotation`] | the rotation model `equ:Htotal`, its ABM10 integration, equilibria and linearisation |
 //! | [`paper`] | each section of the paper regenerated as artifacts (tables, figures, passages); the [`paper::catalog`] of what the paper prints; a section imports only the shared modules of `paper` and the sections before it |
 //! | [`pipeline`], [`comparison`] | the [`pipeline::Pipeline`]: parameters, ephemeris source, the stages and their memoised results, what each stage needs; typed keys, units and tolerances, the judgement of regenerated against published values |
-//! | [`report`] | the HTML/LaTeX report of a pipeline's results, `--check`, the sharded sweep |
+//! | [`report`] | the HTML/LaTeX report of a pipeline's results and the model's equations in it, `--check`, the sharded sweep |
 //! | [`notebook`], `polars_frames` (feature `polars`) | the notebook display; DataFrames of the results |
 //!
 //! ## Per paper label, the function that computes it

@@ -1,11 +1,14 @@
 //! The rebuilt paper as its readers see it. The report is rendered into a temporary folder; the
 //! HTML page is checked (every table and figure of the paper present by label, every image it
-//! shows a file of the report, at most 3 MB, nothing fetched), then, when `/usr/bin/chromium`
+//! shows a file of the report, at most 3 MB, nothing fetched, every equation of
+//! `templates/equations.toml` typeset in its section and every label of the prose a reference to
+//! a typeset equation, in the page and in `paper.tex`), then, when `/usr/bin/chromium`
 //! exists, opened headless (DOM checked, no script errors, a screenshot); and, when `pdflatex`
 //! exists, `paper.tex` is compiled and its log must hold no error and no overfull box wider
 //! than 5 pt. Without Chromium or LaTeX those parts say they skipped.
 
 use janus_epimetheus::pipeline::Registry;
+use janus_epimetheus::report::equations::{anchor_of, equations};
 use janus_epimetheus::report::{display_label, run, PAPER_FIGURES};
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -155,6 +158,99 @@ fn the_note_reference_checker_finds_dangling_pointers() {
     assert!(problems[1].contains("`tab:b`"));
 }
 
+/// What is wrong with the equations of the page: an equation of `templates/equations.toml` not
+/// shown in its section, a reference to an equation the page does not show, or a label `equ:…`
+/// printed raw (not the label under a typeset equation, nor the one after the link of a reference).
+fn equation_problems(document: &str) -> Vec<String> {
+    let mut problems = vec![];
+    let section_of = |at: usize| {
+        document[..at]
+            .rfind("<h2 id=\"section-")
+            .map(|s| document[s + 16..].split('"').next().unwrap_or("").to_string())
+    };
+    for e in equations().unwrap() {
+        let id = format!("id=\"{}\"", anchor_of(&e.label));
+        match document.find(&id) {
+            None => problems.push(format!("{}: not on the page", e.label)),
+            Some(at) if section_of(at).as_deref() != Some(e.section.as_str()) => problems.push(format!(
+                "{}: shown in {:?}, not in {}",
+                e.label,
+                section_of(at),
+                e.section
+            )),
+            Some(_) => {}
+        }
+    }
+    for (i, _) in document.match_indices("href=\"#eq-") {
+        let name = document[i + 10..].split('"').next().unwrap_or("");
+        if !document.contains(&format!("id=\"eq-{name}\"")) {
+            problems.push(format!("a reference to equ:{name}, which the page does not show"));
+        }
+    }
+    for (i, _) in document.match_indices("equ:") {
+        let before = &document[..i];
+        let inside_tag = before.rfind('<') > before.rfind('>');
+        let attribute = before
+            .rsplit("=\"")
+            .nth(1)
+            .and_then(|b| b.rsplit(' ').next())
+            .unwrap_or("");
+        let allowed = before.ends_with("<span class=\"label\">")
+            || (inside_tag && (attribute == "alt" || attribute == "data-label"));
+        if !allowed {
+            let name: String = document[i..]
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == ':')
+                .collect();
+            problems.push(format!(
+                "`{name}` printed raw: …{}",
+                &before[before.len().saturating_sub(60)..]
+            ));
+        }
+    }
+    problems
+}
+
+#[test]
+fn the_equation_checker_finds_missing_and_raw_labels() {
+    let page = "<h2 id=\"section-rotation\">x</h2><div class=\"equation\" id=\"eq-Htotal\" data-label=\"equ:Htotal\">\
+                <span class=\"label\">equ:Htotal</span></div><p>see equ:kinrj and <a href=\"#eq-nosuch\">Eq. (1)</a></p>";
+    let problems = equation_problems(page);
+    assert!(
+        problems.iter().any(|p| p.contains("`equ:kinrj` printed raw")),
+        "{problems:?}"
+    );
+    assert!(problems.iter().any(|p| p.contains("equ:nosuch")), "{problems:?}");
+    assert!(
+        problems
+            .iter()
+            .any(|p| p.starts_with("equ:naff: not on the page")),
+        "{problems:?}"
+    );
+    assert!(
+        !problems.iter().any(|p| p.starts_with("equ:Htotal")),
+        "{problems:?}"
+    );
+}
+
+/// The same for `paper.tex`: each equation set once with its number, and no label outside the
+/// `\eqlabel` that sets it.
+fn latex_equation_problems(tex: &str) -> Vec<String> {
+    let mut problems = vec![];
+    for e in equations().unwrap() {
+        let display = format!("{}\n\\tag{{{}}}\n\\end{{equation}}", e.latex, e.number);
+        if tex.matches(&display).count() != 1 {
+            problems.push(format!("{}: not set once as equation ({})", e.label, e.number));
+        }
+    }
+    for (i, _) in tex.match_indices("equ:") {
+        if !tex[..i].ends_with("\\eqlabel{") {
+            problems.push(format!("raw label at …{}", &tex[i.saturating_sub(50)..i + 12]));
+        }
+    }
+    problems
+}
+
 /// Overfull boxes wider than `limit_pt` and errors of a LaTeX log.
 fn latex_log_problems(log: &str, limit_pt: f64) -> Vec<String> {
     log.lines()
@@ -226,6 +322,19 @@ fn page_and_pdf_show_every_table_and_figure() {
         dangling.is_empty(),
         "notes point at nothing:\n{}",
         dangling.join("\n")
+    );
+    let equations_shown = equation_problems(&page);
+    assert!(
+        equations_shown.is_empty(),
+        "index.html:\n{}",
+        equations_shown.join("\n")
+    );
+    let tex = std::fs::read_to_string(out.join("paper.tex")).unwrap();
+    let equations_set = latex_equation_problems(&tex);
+    assert!(
+        equations_set.is_empty(),
+        "paper.tex:\n{}",
+        equations_set.join("\n")
     );
     check_latex(&out, temp.path());
 

@@ -1,6 +1,7 @@
 //! The `latex` filter of `templates/paper.tex.tera`: plain text (notes, names, numbers) as LaTeX,
 //! special characters escaped, the report's Unicode symbols as math, a one-letter symbol's
-//! subscript typeset as one.
+//! subscript typeset as one, and each equation label a reference to the typeset equation
+//! (`super::equations`).
 
 use std::collections::HashMap;
 
@@ -46,12 +47,17 @@ pub fn latex_escape(text: &str) -> String {
                 continue;
             }
         }
-        // A base letter followed by a combining dot above (U+0307) is a time derivative.
-        if chars.peek() == Some(&'\u{307}') {
+        // A base letter followed by a combining dot above (U+0307) is a time derivative, one
+        // followed by a combining circumflex (U+0302) a unit vector.
+        if let Some(accent) = chars.peek().and_then(|d| match d {
+            '\u{307}' => Some("dot"),
+            '\u{302}' => Some("hat"),
+            _ => None,
+        }) {
             chars.next();
             let inner = latex_escape(&c.to_string());
             let inner = inner.trim_start_matches('$').trim_end_matches('$');
-            out.push_str(&format!("$\\dot{{{inner}}}$"));
+            out.push_str(&format!("$\\{accent}{{{inner}}}$"));
             continue;
         }
         // A power written `^-6` or `^11` (a printed ×10^k, a unit km^3) is a superscript.
@@ -140,10 +146,12 @@ pub fn latex_escape(text: &str) -> String {
             '₁' => "$_1$",
             '₂' => "$_2$",
             '₃' => "$_3$",
+            '₀' => "$_0$",
+            '⊙' => "$\\odot$",
             '³' => "$^3$",
             '°' => "$^\\circ$",
             '…' => "\\ldots{}",
-            '\u{307}' => "",
+            '\u{307}' | '\u{302}' => "",
             c if c.is_ascii() || ('\u{c0}'..='\u{ff}').contains(&c) => {
                 out.push(c);
                 continue;
@@ -155,6 +163,7 @@ pub fn latex_escape(text: &str) -> String {
     out
 }
 
+/// The `latex` filter: [`latex_escape`], then each equation label as `Eq.~(19)` and the label.
 pub(super) fn latex_filter(
     value: &tera::Value,
     _: &HashMap<String, tera::Value>,
@@ -164,7 +173,9 @@ pub(super) fn latex_filter(
         tera::Value::Null => String::new(),
         other => other.to_string(),
     };
-    Ok(tera::Value::String(latex_escape(&text)))
+    Ok(tera::Value::String(super::equations::references_latex(
+        &latex_escape(&text),
+    )))
 }
 
 #[cfg(test)]
@@ -183,6 +194,7 @@ mod tests {
             "T\\textsubscript{u} = 2$\\pi$/$\\omega$\\textsubscript{u}, C\\textsubscript{22}, value\\_at\\_J2000, T\\_uv\\_w"
         );
         assert_eq!(latex_escape("α/Ω̇ = −100"), "$\\alpha$/$\\dot{\\Omega}$ = $-$100");
+        assert_eq!(latex_escape("−x̂, i₀, a⊙"), "$-$$\\hat{x}$, i$_0$, a$\\odot$");
         assert_eq!(
             latex_escape("x^2 ~ y\\z < 1"),
             "x\\textsuperscript{2} \\~{} y\\textbackslash{}z $<$ 1"

@@ -6,11 +6,13 @@
 //! - the comparison itself (regenerated value vs published value, status per key) is [`crate::comparison`];
 //! - [`plots`]: figures as SVG and PNG;
 //! - [`render`]: the Tera templates of the HTML page and the LaTeX article;
+//! - [`equations`]: the model's equations as MathML and LaTeX, and the references to them in the prose;
 //! - [`output`]: `results.json`, CSV, and [`transaction`]: the atomic, locked swap of the report directory;
 //! - [`sweep`]: the sharded full-model uncertainty sweep (`report sweep`) on a pipeline;
 //! - this module: [`run`] (a registry of stages on a pipeline, then compare and render), and
 //!   [`check`] behind `report --check`.
 
+pub mod equations;
 pub mod errata;
 pub mod invert_sweep;
 pub mod latex;

@@ -32,9 +32,12 @@ pub struct TableTemplateError {
     pub source: tera::Error,
 }
 
-/// Adds the shared table partials (`paper_table.html`, `paper_table.css`) to a Tera engine;
+/// Adds the shared table partials (`paper_table.html`, `paper_table.css`) and the filters they use
+/// (`eqrefs`, `eqrefs_text`: equation labels as references) to a Tera engine;
 /// a template that imports or includes them must be added after.
 pub fn add_table_partials(tera: &mut tera::Tera) -> Result<(), TableTemplateError> {
+    tera.register_filter("eqrefs", super::equations::html_filter);
+    tera.register_filter("eqrefs_text", super::equations::text_filter);
     tera.add_raw_templates([
         ("paper_table.html", TABLE_TEMPLATE),
         ("paper_table.css", TABLE_CSS),

@@ -49,6 +49,9 @@ pub enum RenderError {
     /// The shared table partials.
     #[error(transparent)]
     TablePartials(#[from] super::paper_tables::TableTemplateError),
+    /// `templates/equations.toml` is invalid.
+    #[error(transparent)]
+    Equations(#[from] super::equations::EquationError),
     #[error(transparent)]
     Plot(#[from] PlotError),
     #[error(transparent)]
@@ -186,6 +189,8 @@ pub struct SectionView {
     pub title: String,
     /// What the section computes and how, in our words (`templates/sections.toml`).
     pub summary: String,
+    /// The equations it first uses (`templates/equations.toml`).
+    pub equations: Vec<super::equations::EquationView>,
     pub items: Vec<ItemView>,
 }
 
@@ -315,15 +320,18 @@ pub fn build_view(
             })
             .collect()
     };
-    let mut sections: Vec<SectionView> = Section::ALL
+    let mut sections = Section::ALL
         .iter()
-        .map(|s| SectionView {
-            slug: s.slug().into(),
-            title: s.title().into(),
-            summary: summaries.get(s.slug()).cloned().unwrap_or_default(),
-            items: vec![],
+        .map(|s| {
+            Ok(SectionView {
+                slug: s.slug().into(),
+                title: s.title().into(),
+                summary: summaries.get(s.slug()).cloned().unwrap_or_default(),
+                equations: super::equations::views_of_section(s.slug())?,
+                items: vec![],
+            })
         })
-        .collect();
+        .collect::<Result<Vec<SectionView>, RenderError>>()?;
     let section_index = |s: Section| {
         Section::ALL
             .iter()
