@@ -480,13 +480,24 @@ impl Validator<'_> {
         self.source(&format!("observations.{k}.source"), &obs.source)
     }
 
-    /// One satellite (`tab:param`) against physics and against its `tab:observ` entry.
+    /// One satellite (`tab:param`) against physics and against its `tab:observ` entry: its bulk
+    /// density, its radii, its moments, and the printed units of J2, C22 and the moments.
     fn satellite(&self, k: &str, sat: &Satellite, obs: &ObservedBody) -> Result<(), ParamsError> {
         let path = |name: &str| format!("{k}.{name}");
+        self.satellite_density(&path, sat)?;
+        self.satellite_radii(&path, sat, obs)?;
+        self.satellite_moments(&path, sat, obs)?;
+        self.satellite_printed_units(&path, sat)?;
+        self.satellite_printed_coefficients(&path, sat)?;
+        self.source(&path("source"), &sat.source)
+    }
+
+    /// Positive GM and radii, and a bulk density (from GM and the mean radius) within
+    /// [`SATELLITE_DENSITY_RANGE_KG_M3`].
+    fn satellite_density(&self, path: &dyn Fn(&str) -> String, sat: &Satellite) -> Result<(), ParamsError> {
         self.positive(&path("gm_km3_s2"), sat.gm_km3_s2)?;
         self.positive(&path("mean_radius_km"), sat.mean_radius_km)?;
         self.positive(&path("polar_radius_km"), sat.polar_radius_km)?;
-        // Bulk density from GM and the mean radius.
         let volume_m3 = 4.0 / 3.0 * std::f64::consts::PI * (sat.mean_radius_km * 1e3).powi(3);
         let density = sat.gm_km3_s2 / GRAVITATIONAL_CONSTANT_KM3_KG_S2 / volume_m3;
         let (low, high) = SATELLITE_DENSITY_RANGE_KG_M3;
@@ -495,8 +506,17 @@ impl Validator<'_> {
                 "GM {} km³/s² with the mean radius {} km gives a density of {density:.0} kg/m³, outside [{low}, {high}]",
                 sat.gm_km3_s2, sat.mean_radius_km
             )
-        })?;
-        // Radii: c ≤ (abc)^{1/3} ≤ a for an ellipsoid, and agreement with tab:observ.
+        })
+    }
+
+    /// Radii: c ≤ (abc)^{1/3} ≤ a for an ellipsoid, and agreement with `tab:observ` within
+    /// [`OBSERVATION_AGREEMENT_SIGMAS`].
+    fn satellite_radii(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+        obs: &ObservedBody,
+    ) -> Result<(), ParamsError> {
         self.require(
             sat.polar_radius_km <= sat.mean_radius_km,
             &path("polar_radius_km"),
@@ -517,6 +537,16 @@ impl Validator<'_> {
                 )
             },
         )?;
+        self.satellite_radii_as_observed(path, sat, obs)
+    }
+
+    /// The mean radius against (a b c)^{1/3} and the polar radius against c of `tab:observ`.
+    fn satellite_radii_as_observed(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+        obs: &ObservedBody,
+    ) -> Result<(), ParamsError> {
         let bar = |u: &Uncertain| u.plus.max(u.minus);
         let observed_mean = (obs.a_km.value * obs.b_km.value * obs.c_km.value).cbrt();
         let relative_sigma = ((bar(&obs.a_km) / obs.a_km.value).powi(2)
@@ -546,10 +576,18 @@ impl Validator<'_> {
                     bar(&obs.c_km)
                 )
             },
-        )?;
-        // Moments: positive, at most a thin shell's, strictly ordered A < B < C (a triaxial body:
-        // γ2 = (B − A)/2C > 0 gives the libration its restoring torque, γ1 > 0 the obliquity
-        // its own; equ:gama1, equ:gama2), triangle inequality A + B ≥ C.
+        )
+    }
+
+    /// Moments: positive, at most a thin shell's, strictly ordered A < B < C (a triaxial body:
+    /// γ2 = (B − A)/2C > 0 gives the libration its restoring torque, γ1 > 0 the obliquity
+    /// its own; equ:gama1, equ:gama2), triangle inequality A + B ≥ C, and (B − A)/C as observed.
+    fn satellite_moments(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+        obs: &ObservedBody,
+    ) -> Result<(), ParamsError> {
         for (name, v) in [
             ("a_over_mr2", sat.a_over_mr2),
             ("b_over_mr2", sat.b_over_mr2),
@@ -560,6 +598,28 @@ impl Validator<'_> {
                 format!("{v} exceeds 2/3, the moment of a thin spherical shell of the mean radius")
             })?;
         }
+        self.satellite_moments_ordered(path, sat)?;
+        let u = obs.b_minus_a_over_c;
+        let from_moments = sat.b_minus_a_over_c();
+        let sigma = if from_moments > u.value { u.plus } else { u.minus };
+        self.require(
+            (from_moments - u.value).abs() <= OBSERVATION_AGREEMENT_SIGMAS * sigma,
+            &path("b_over_mr2"),
+            || {
+                format!(
+                    "(B − A)/C = {from_moments:.4} from the moments differs from tab:observ's {} (+{} −{}) by more than {OBSERVATION_AGREEMENT_SIGMAS}σ",
+                    u.value, u.plus, u.minus
+                )
+            },
+        )
+    }
+
+    /// A < B < C, and A + B ≥ C.
+    fn satellite_moments_ordered(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+    ) -> Result<(), ParamsError> {
         self.require(sat.a_over_mr2 < sat.b_over_mr2, &path("a_over_mr2"), || {
             format!(
                 "A < B required for a triaxial body (B − A > 0, equ:gama2), got A/MR² = {} ≥ B/MR² = {}",
@@ -581,21 +641,15 @@ impl Validator<'_> {
                     sat.a_over_mr2, sat.b_over_mr2, sat.c_over_mr2
                 )
             },
-        )?;
-        let u = obs.b_minus_a_over_c;
-        let from_moments = sat.b_minus_a_over_c();
-        let sigma = if from_moments > u.value { u.plus } else { u.minus };
-        self.require(
-            (from_moments - u.value).abs() <= OBSERVATION_AGREEMENT_SIGMAS * sigma,
-            &path("b_over_mr2"),
-            || {
-                format!(
-                    "(B − A)/C = {from_moments:.4} from the moments differs from tab:observ's {} (+{} −{}) by more than {OBSERVATION_AGREEMENT_SIGMAS}σ",
-                    u.value, u.plus, u.minus
-                )
-            },
-        )?;
-        // Printed units: powers of ten leaving at least three significant digits.
+        )
+    }
+
+    /// Printed units: powers of ten leaving at least three significant digits.
+    fn satellite_printed_units(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+    ) -> Result<(), ParamsError> {
         for (name, value_name, unit, value) in [
             ("j2", "j2", sat.j2_printed_unit, sat.j2),
             ("c22", "c22", sat.c22_printed_unit, sat.c22),
@@ -614,7 +668,16 @@ impl Validator<'_> {
                 )
             })?;
         }
-        // J2 and C22 as printed must agree with the moments to half a unit of their last digit.
+        Ok(())
+    }
+
+    /// J2 and C22 as printed agree with the moments (`equ:gama1`, `equ:gama2`) to half a unit of
+    /// their last printed digit.
+    fn satellite_printed_coefficients(
+        &self,
+        path: &dyn Fn(&str) -> String,
+        sat: &Satellite,
+    ) -> Result<(), ParamsError> {
         let j2_moments = sat.j2_from_moments();
         self.require((j2_moments - sat.j2).abs() <= 0.5 * sat.j2_printed_unit * (1.0 + 1e-9), &path("j2"), || {
             format!(
@@ -628,8 +691,7 @@ impl Validator<'_> {
                 "C22 = {} is inconsistent with the moments (equ:gama2 gives {c22_moments:.6e}) beyond half a printed unit ({})",
                 sat.c22, sat.c22_printed_unit
             )
-        })?;
-        self.source(&path("source"), &sat.source)
+        })
     }
 
     /// `tab:lapla`: Saturn's GM agreeing with `tab:param`'s ([`SATURN_GM_AGREEMENT`]), at least
