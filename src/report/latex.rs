@@ -18,25 +18,7 @@ pub fn latex_escape(text: &str) -> String {
         previous = Some(c);
         // `T_u`, `ω_u`, `C_22`: the subscript of a one-letter symbol is typeset as one.
         if c == '_' && one_letter_symbol {
-            let subscript: String = {
-                let mut ahead = chars.clone();
-                let mut taken = String::new();
-                while let Some(&d) = ahead.peek() {
-                    if d.is_alphanumeric() && taken.chars().count() < 4 {
-                        taken.push(d);
-                        ahead.next();
-                    } else {
-                        break;
-                    }
-                }
-                let ends_word = !ahead.peek().is_some_and(|d| d.is_alphanumeric() || *d == '_');
-                if ends_word {
-                    taken
-                } else {
-                    String::new()
-                }
-            };
-            if !subscript.is_empty() {
+            if let Some(subscript) = symbol_subscript(&chars) {
                 for _ in subscript.chars() {
                     chars.next();
                 }
@@ -60,99 +42,151 @@ pub fn latex_escape(text: &str) -> String {
                 .peek()
                 .is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '−')
         {
-            let mut exponent = String::new();
-            while let Some(&d) = chars.peek() {
-                if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
-                    exponent.push(if d == '−' { '-' } else { d });
-                    chars.next();
-                } else {
-                    break;
-                }
-            }
+            let exponent = take_exponent(&mut chars);
             out.push_str(&format!("\\textsuperscript{{{exponent}}}"));
             continue;
         }
-        let replacement: &str = match c {
-            '\\' => "\\textbackslash{}",
-            '{' => "\\{",
-            '}' => "\\}",
-            '$' => "\\$",
-            '&' => "\\&",
-            '#' => "\\#",
-            '^' => "\\^{}",
-            '_' => "\\_",
-            '%' => "\\%",
-            '~' => "\\~{}",
-            '<' => "$<$",
-            '>' => "$>$",
-            '|' => "$|$",
-            'α' => "$\\alpha$",
-            'β' => "$\\beta$",
-            'γ' => "$\\gamma$",
-            'ε' => "$\\epsilon$",
-            'ζ' => "$\\zeta$",
-            'η' => "$\\eta$",
-            'λ' => "$\\lambda$",
-            'φ' => "$\\phi$",
-            'ϖ' => "$\\varpi$",
-            'π' => "$\\pi$",
-            'ψ' => "$\\psi$",
-            'σ' => "$\\sigma$",
-            'ω' => "$\\omega$",
-            'Ω' => "$\\Omega$",
-            'Γ' => "$\\Gamma$",
-            'Δ' => "$\\Delta$",
-            'Θ' => "$\\Theta$",
-            'Λ' => "$\\Lambda$",
-            'Σ' => "$\\Sigma$",
-            'Φ' => "$\\Phi$",
-            'Ψ' => "$\\Psi$",
-            'δ' => "$\\delta$",
-            'θ' => "$\\theta$",
-            'κ' => "$\\kappa$",
-            'μ' => "$\\mu$",
-            'ν' => "$\\nu$",
-            'ξ' => "$\\xi$",
-            'ρ' => "$\\rho$",
-            'τ' => "$\\tau$",
-            'χ' => "$\\chi$",
-            // Saturn's symbol (M♄, its mass) as a subscript S: base LaTeX has no planet glyphs.
-            '♄' => "$_{\\mathrm{S}}$",
-            '·' => "$\\cdot$",
-            '√' => "$\\surd$",
-            '→' => "$\\to$",
-            '∝' => "$\\propto$",
-            '∞' => "$\\infty$",
-            '≠' => "$\\neq$",
-            '′' => "$'$",
-            '″' => "$''$",
-            '⁴' => "$^4$",
-            '−' => "$-$",
-            '–' => "--",
-            '—' => "---",
-            '≈' => "$\\approx$",
-            '†' => "$^{\\dagger}$",
-            '×' => "$\\times$",
-            '±' => "$\\pm$",
-            '≤' => "$\\leq$",
-            '≥' => "$\\geq$",
-            '²' => "$^2$",
-            '₁' => "$_1$",
-            '₂' => "$_2$",
-            '₃' => "$_3$",
-            '³' => "$^3$",
-            '°' => "$^\\circ$",
-            '…' => "\\ldots{}",
-            '\u{307}' => "",
-            c if c.is_ascii() || ('\u{c0}'..='\u{ff}').contains(&c) => {
-                out.push(c);
-                continue;
-            }
-            _ => "?",
-        };
-        out.push_str(replacement);
+        match character_latex(c) {
+            Some(replacement) => out.push_str(replacement),
+            None if c.is_ascii() || ('\u{c0}'..='\u{ff}').contains(&c) => out.push(c),
+            None => out.push('?'),
+        }
     }
     out
+}
+
+/// The subscript that follows the `_` of a one-letter symbol (`u` of `T_u`, `22` of `C_22`):
+/// up to four letters or digits that end the word; `None` when the word goes on (`T_uv_w`, a
+/// key or a file name keeps its underscores).
+fn symbol_subscript(after_underscore: &std::iter::Peekable<std::str::Chars<'_>>) -> Option<String> {
+    let mut ahead = after_underscore.clone();
+    let mut taken = String::new();
+    while let Some(&d) = ahead.peek() {
+        if d.is_alphanumeric() && taken.chars().count() < 4 {
+            taken.push(d);
+            ahead.next();
+        } else {
+            break;
+        }
+    }
+    let ends_word = !ahead.peek().is_some_and(|d| d.is_alphanumeric() || *d == '_');
+    (ends_word && !taken.is_empty()).then_some(taken)
+}
+
+/// The exponent after a `^` (digits, after an optional leading minus sign, `−` written `-`),
+/// taken from `chars`.
+fn take_exponent(chars: &mut std::iter::Peekable<std::str::Chars<'_>>) -> String {
+    let mut exponent = String::new();
+    while let Some(&d) = chars.peek() {
+        if d.is_ascii_digit() || (exponent.is_empty() && (d == '-' || d == '−')) {
+            exponent.push(if d == '−' { '-' } else { d });
+            chars.next();
+        } else {
+            break;
+        }
+    }
+    exponent
+}
+
+/// The LaTeX of one character that is not written as itself: a special character of LaTeX, a
+/// Greek letter or another symbol of the report; `None` for the others.
+fn character_latex(c: char) -> Option<&'static str> {
+    latex_special(c)
+        .or_else(|| greek_letter(c))
+        .or_else(|| report_symbol(c))
+}
+
+/// LaTeX's special characters, escaped (`<`, `>` and `|` as math).
+fn latex_special(c: char) -> Option<&'static str> {
+    Some(match c {
+        '\\' => "\\textbackslash{}",
+        '{' => "\\{",
+        '}' => "\\}",
+        '$' => "\\$",
+        '&' => "\\&",
+        '#' => "\\#",
+        '^' => "\\^{}",
+        '_' => "\\_",
+        '%' => "\\%",
+        '~' => "\\~{}",
+        '<' => "$<$",
+        '>' => "$>$",
+        '|' => "$|$",
+        _ => return None,
+    })
+}
+
+/// The Greek letters of the report, as math.
+fn greek_letter(c: char) -> Option<&'static str> {
+    Some(match c {
+        'α' => "$\\alpha$",
+        'β' => "$\\beta$",
+        'γ' => "$\\gamma$",
+        'ε' => "$\\epsilon$",
+        'ζ' => "$\\zeta$",
+        'η' => "$\\eta$",
+        'λ' => "$\\lambda$",
+        'φ' => "$\\phi$",
+        'ϖ' => "$\\varpi$",
+        'π' => "$\\pi$",
+        'ψ' => "$\\psi$",
+        'σ' => "$\\sigma$",
+        'ω' => "$\\omega$",
+        'Ω' => "$\\Omega$",
+        'Γ' => "$\\Gamma$",
+        'Δ' => "$\\Delta$",
+        'Θ' => "$\\Theta$",
+        'Λ' => "$\\Lambda$",
+        'Σ' => "$\\Sigma$",
+        'Φ' => "$\\Phi$",
+        'Ψ' => "$\\Psi$",
+        'δ' => "$\\delta$",
+        'θ' => "$\\theta$",
+        'κ' => "$\\kappa$",
+        'μ' => "$\\mu$",
+        'ν' => "$\\nu$",
+        'ξ' => "$\\xi$",
+        'ρ' => "$\\rho$",
+        'τ' => "$\\tau$",
+        'χ' => "$\\chi$",
+        _ => return None,
+    })
+}
+
+/// The other symbols of the report (operators, primes, dashes, super- and subscript digits),
+/// in LaTeX.
+fn report_symbol(c: char) -> Option<&'static str> {
+    Some(match c {
+        // Saturn's symbol (M♄, its mass) as a subscript S: base LaTeX has no planet glyphs.
+        '♄' => "$_{\\mathrm{S}}$",
+        '·' => "$\\cdot$",
+        '√' => "$\\surd$",
+        '→' => "$\\to$",
+        '∝' => "$\\propto$",
+        '∞' => "$\\infty$",
+        '≠' => "$\\neq$",
+        '′' => "$'$",
+        '″' => "$''$",
+        '⁴' => "$^4$",
+        '−' => "$-$",
+        '–' => "--",
+        '—' => "---",
+        '≈' => "$\\approx$",
+        '†' => "$^{\\dagger}$",
+        '×' => "$\\times$",
+        '±' => "$\\pm$",
+        '≤' => "$\\leq$",
+        '≥' => "$\\geq$",
+        '²' => "$^2$",
+        '₁' => "$_1$",
+        '₂' => "$_2$",
+        '₃' => "$_3$",
+        '³' => "$^3$",
+        '°' => "$^\\circ$",
+        '…' => "\\ldots{}",
+        '\u{307}' => "",
+        _ => return None,
+    })
 }
 
 pub(super) fn latex_filter(
