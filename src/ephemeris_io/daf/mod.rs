@@ -344,6 +344,31 @@ fn daf_kind_description(kind: &str) -> &'static str {
 
 /// Reads the file record and the summary chain of `bytes`, in the order the file declares.
 fn read_layout(file: &Path, bytes: &[u8]) -> Result<Layout, DafError> {
+    check_spk_id_word(file, bytes)?;
+    let order = declared_byte_order(file, bytes)?;
+    check_ftp_string(file, bytes)?;
+    let (nd, ni) = (order.i32_at(bytes, 8), order.i32_at(bytes, 12));
+    if (nd, ni) != (SPK_ND as i32, SPK_NI as i32) {
+        return Err(DafError::SummaryLayout {
+            file: file.to_path_buf(),
+            nd,
+            ni,
+        });
+    }
+    let pointers = ChainPointers::read(bytes, order);
+    let whole_records = check_extent(file, bytes.len(), pointers.free)?;
+    let summary_records = walk_summary_chain(file, bytes, order, pointers, whole_records)?;
+    Ok(Layout {
+        order,
+        first_summary_record: pointers.first as usize,
+        summary_records,
+        records: whole_records,
+    })
+}
+
+/// Refuses a transfer file, a file that does not start like a DAF, one shorter than its file
+/// record, and a DAF of another kind than SPK.
+fn check_spk_id_word(file: &Path, bytes: &[u8]) -> Result<(), DafError> {
     let file = || file.to_path_buf();
     if bytes.starts_with(b"DAFETF") {
         return Err(DafError::TransferFormat { file: file() });
@@ -374,114 +399,141 @@ fn read_layout(file: &Path, bytes: &[u8]) -> Result<Layout, DafError> {
             kind,
         });
     }
-    let order = match &bytes[88..96] {
-        b"LTL-IEEE" => ByteOrder::LittleIeee,
-        b"BIG-IEEE" => ByteOrder::BigIeee,
-        other => {
-            return Err(DafError::UnknownByteOrder {
-                file: file(),
-                found: escaped(other),
-            })
-        }
-    };
+    Ok(())
+}
+
+/// The byte order the file record declares (`LTL-IEEE` or `BIG-IEEE`).
+fn declared_byte_order(file: &Path, bytes: &[u8]) -> Result<ByteOrder, DafError> {
+    match &bytes[88..96] {
+        b"LTL-IEEE" => Ok(ByteOrder::LittleIeee),
+        b"BIG-IEEE" => Ok(ByteOrder::BigIeee),
+        other => Err(DafError::UnknownByteOrder {
+            file: file.to_path_buf(),
+            found: escaped(other),
+        }),
+    }
+}
+
+/// Refuses a damaged FTP validation string (a text-mode transfer). Files written before the
+/// FTP string was introduced have NUL bytes there.
+fn check_ftp_string(file: &Path, bytes: &[u8]) -> Result<(), DafError> {
     let ftp = &bytes[FTP_OFFSET..FTP_OFFSET + FTP_VALIDATION_STRING.len()];
-    // Files written before the FTP string was introduced have NUL bytes there.
     if ftp.iter().any(|&b| b != 0) && ftp != FTP_VALIDATION_STRING {
         return Err(DafError::FtpDamaged {
-            file: file(),
+            file: file.to_path_buf(),
             found: escaped(ftp),
         });
     }
-    let (nd, ni) = (order.i32_at(bytes, 8), order.i32_at(bytes, 12));
-    if (nd, ni) != (SPK_ND as i32, SPK_NI as i32) {
-        return Err(DafError::SummaryLayout { file: file(), nd, ni });
+    Ok(())
+}
+
+/// The file record's pointers: the first and last summary records (FWARD, BWARD) and the first
+/// free address (FREE).
+#[derive(Debug, Clone, Copy)]
+struct ChainPointers {
+    first: i64,
+    last: i64,
+    free: i64,
+}
+
+impl ChainPointers {
+    fn read(bytes: &[u8], order: ByteOrder) -> Self {
+        ChainPointers {
+            first: order.i32_at(bytes, 76) as i64,
+            last: order.i32_at(bytes, 80) as i64,
+            free: order.i32_at(bytes, 84) as i64,
+        }
     }
-    let (fward, bward, free) = (
-        order.i32_at(bytes, 76) as i64,
-        order.i32_at(bytes, 80) as i64,
-        order.i32_at(bytes, 84) as i64,
-    );
-    let whole_records = bytes.len() / RECORD_BYTES;
-    let partial_bytes = bytes.len() % RECORD_BYTES;
-    let needed_records = if free >= 2 {
-        ((free - 1) as usize).div_ceil(WORDS_PER_RECORD)
-    } else {
-        0
-    };
+}
+
+/// The number of whole records of a file of `file_bytes` bytes, checked to hold every record
+/// up to the first free address `free`.
+fn check_extent(file: &Path, file_bytes: usize, free: i64) -> Result<usize, DafError> {
+    let whole_records = file_bytes / RECORD_BYTES;
+    let partial_bytes = file_bytes % RECORD_BYTES;
     if free < 2 {
         return Err(DafError::SummaryChain {
-            file: file(),
+            file: file.to_path_buf(),
             reason: format!("the file record's first free address is {free}, below the first word after it"),
         });
     }
+    let needed_records = ((free - 1) as usize).div_ceil(WORDS_PER_RECORD);
     if needed_records > whole_records || partial_bytes > 0 {
         return Err(DafError::Truncated {
-            file: file(),
-            file_bytes: bytes.len(),
+            file: file.to_path_buf(),
+            file_bytes,
             whole_records,
             partial_bytes,
             free_address: free,
             needed_records,
         });
     }
+    Ok(whole_records)
+}
+
+/// The summary records from the first to the last, following each record's NEXT pointer: every
+/// record within the file, none reached twice, each holding a possible number of summaries, and
+/// the chain ending where the file record says.
+fn walk_summary_chain(
+    file: &Path,
+    bytes: &[u8],
+    order: ByteOrder,
+    pointers: ChainPointers,
+    whole_records: usize,
+) -> Result<Vec<usize>, DafError> {
+    let broken = |reason: String| DafError::SummaryChain {
+        file: file.to_path_buf(),
+        reason,
+    };
+    let ChainPointers {
+        first: fward,
+        last: bward,
+        ..
+    } = pointers;
     let in_file = |record: i64| record >= 2 && record < whole_records as i64;
     if !in_file(fward) || !in_file(bward) {
-        return Err(DafError::SummaryChain {
-            file: file(),
-            reason: format!(
-                "the file record names summary records {fward} (first) and {bward} (last); a summary record and its name record must lie within records 2–{whole_records}"
-            ),
-        });
+        return Err(broken(format!(
+            "the file record names summary records {fward} (first) and {bward} (last); a summary record and its name record must lie within records 2–{whole_records}"
+        )));
     }
     let mut summary_records = Vec::new();
     let mut record = fward as usize;
     loop {
         if summary_records.contains(&record) {
-            return Err(DafError::SummaryChain {
-                file: file(),
-                reason: format!("record {record} is reached twice (a loop)"),
-            });
+            return Err(broken(format!("record {record} is reached twice (a loop)")));
         }
-        let base = (record - 1) * RECORD_BYTES;
-        let next = order.f64_at(bytes, base);
-        let count = order.f64_at(bytes, base + 2 * WORD_BYTES);
-        if !(count.fract() == 0.0 && (0.0..=SUMMARIES_PER_RECORD as f64).contains(&count)) {
-            return Err(DafError::SummaryChain {
-                file: file(),
-                reason: format!(
-                    "summary record {record} says it holds {count} summaries (at most {SUMMARIES_PER_RECORD} fit)"
-                ),
-            });
-        }
+        let next = summary_record_next(bytes, order, record).map_err(broken)?;
         summary_records.push(record);
         if next == 0.0 {
             break;
         }
         if !(next.fract() == 0.0 && in_file(next as i64) && next < i32::MAX as f64) {
-            return Err(DafError::SummaryChain {
-                file: file(),
-                reason: format!(
-                    "summary record {record} points to record {next} next, outside records 2–{}",
-                    whole_records - 1
-                ),
-            });
+            return Err(broken(format!(
+                "summary record {record} points to record {next} next, outside records 2–{}",
+                whole_records - 1
+            )));
         }
         record = next as usize;
     }
     if record as i64 != bward {
-        return Err(DafError::SummaryChain {
-            file: file(),
-            reason: format!(
-                "the chain from record {fward} ends at record {record}, but the file record names {bward} as the last"
-            ),
-        });
+        return Err(broken(format!(
+            "the chain from record {fward} ends at record {record}, but the file record names {bward} as the last"
+        )));
     }
-    Ok(Layout {
-        order,
-        first_summary_record: fward as usize,
-        summary_records,
-        records: whole_records,
-    })
+    Ok(summary_records)
+}
+
+/// The NEXT pointer of summary record `record` (0 for the last), its summary count checked.
+fn summary_record_next(bytes: &[u8], order: ByteOrder, record: usize) -> Result<f64, String> {
+    let base = (record - 1) * RECORD_BYTES;
+    let next = order.f64_at(bytes, base);
+    let count = order.f64_at(bytes, base + 2 * WORD_BYTES);
+    if !(count.fract() == 0.0 && (0.0..=SUMMARIES_PER_RECORD as f64).contains(&count)) {
+        return Err(format!(
+            "summary record {record} says it holds {count} summaries (at most {SUMMARIES_PER_RECORD} fit)"
+        ));
+    }
+    Ok(next)
 }
 
 fn reverse_words(bytes: &mut [u8], word_bytes: usize) {
