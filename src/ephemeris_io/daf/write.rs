@@ -158,6 +158,41 @@ pub fn spk_type13_bytes(
     comments: &str,
     order: ByteOrder,
 ) -> Result<Vec<u8>, DafWriteError> {
+    check_kernel_inputs(segments, comments)?;
+    let placeholder = "0".repeat(64);
+    let comment_text = format!("{}\n{DIGEST_LABEL}{placeholder}\n", comments.trim_end());
+    let comment_records = (comment_text.len() + 1).div_ceil(COMMENT_CHARS_PER_RECORD);
+    let fward = 2 + comment_records;
+    let first_data_address = (fward + 1) * WORDS_PER_RECORD + 1;
+    // Built little-endian, converted at the end.
+    let (summary_record, name_record, data) = summary_name_and_data(segments, first_data_address);
+    let free = first_data_address + data.len();
+    if free > i32::MAX as usize {
+        return Err(DafWriteError::BadSegment {
+            segment: "all".to_string(),
+            reason: format!("{free} words exceed the 32-bit addresses of a DAF"),
+        });
+    }
+    let mut bytes = file_record(fward, free);
+    bytes.resize(fward.saturating_sub(1) * RECORD_BYTES, 0);
+    bytes.extend_from_slice(&summary_record);
+    bytes.extend_from_slice(&name_record);
+    for value in data {
+        bytes.extend_from_slice(&ByteOrder::LittleIeee.f64_bytes(value));
+    }
+    bytes.resize(bytes.len().div_ceil(RECORD_BYTES) * RECORD_BYTES, 0);
+    let digest = numbers_digest(&bytes, fward);
+    write_comment_area(&mut bytes, &comment_text.replace(&placeholder, &digest));
+    if order != ByteOrder::LittleIeee {
+        bytes = to_byte_order(Path::new("<kernel being written>"), &bytes, order)
+            .expect("a kernel just written has a valid layout");
+    }
+    Ok(bytes)
+}
+
+/// Refuses a kernel of no segment or more than one summary record holds, an unusable segment,
+/// and comments other than printable ASCII and newlines.
+fn check_kernel_inputs(segments: &[Type13Segment], comments: &str) -> Result<(), DafWriteError> {
     if segments.is_empty() || segments.len() > SUMMARIES_PER_RECORD {
         return Err(DafWriteError::BadSegment {
             segment: format!("{} segments", segments.len()),
@@ -173,13 +208,15 @@ pub fn spk_type13_bytes(
             reason: "the comment area takes printable ASCII and newlines only".to_string(),
         });
     }
-    let placeholder = "0".repeat(64);
-    let comment_text = format!("{}\n{DIGEST_LABEL}{placeholder}\n", comments.trim_end());
-    let comment_records = (comment_text.len() + 1).div_ceil(COMMENT_CHARS_PER_RECORD);
-    let fward = 2 + comment_records;
-    let first_data_address = (fward + 1) * WORDS_PER_RECORD + 1;
+    Ok(())
+}
 
-    // Built little-endian, converted at the end.
+/// The summary record and the name record of `segments` (little-endian, one record each), and
+/// the segments' data, which starts at word `first_data_address`.
+fn summary_name_and_data(
+    segments: &[Type13Segment],
+    first_data_address: usize,
+) -> (Vec<u8>, Vec<u8>, Vec<f64>) {
     let little = ByteOrder::LittleIeee;
     let mut data: Vec<f64> = Vec::new();
     let mut summary_record = Vec::with_capacity(RECORD_BYTES);
@@ -207,14 +244,13 @@ pub fn spk_type13_bytes(
     }
     summary_record.resize(RECORD_BYTES, 0);
     name_record.resize(RECORD_BYTES, b' ');
-    let free = first_data_address + data.len();
-    if free > i32::MAX as usize {
-        return Err(DafWriteError::BadSegment {
-            segment: "all".to_string(),
-            reason: format!("{free} words exceed the 32-bit addresses of a DAF"),
-        });
-    }
+    (summary_record, name_record, data)
+}
 
+/// The file record (little-endian) of a kernel whose summary chain is record `fward` alone and
+/// whose first free address is `free`.
+fn file_record(fward: usize, free: usize) -> Vec<u8> {
+    let little = ByteOrder::LittleIeee;
     let mut file_record = Vec::with_capacity(RECORD_BYTES);
     file_record.extend_from_slice(b"DAF/SPK ");
     file_record.extend_from_slice(&little.i32_bytes(SPK_ND as i32));
@@ -227,19 +263,13 @@ pub fn spk_type13_bytes(
     file_record.resize(FTP_OFFSET, 0);
     file_record.extend_from_slice(FTP_VALIDATION_STRING);
     file_record.resize(RECORD_BYTES, 0);
+    file_record
+}
 
-    let mut bytes = file_record;
-    bytes.resize(fward.saturating_sub(1) * RECORD_BYTES, 0);
-    bytes.extend_from_slice(&summary_record);
-    bytes.extend_from_slice(&name_record);
-    for value in data {
-        bytes.extend_from_slice(&little.f64_bytes(value));
-    }
-    bytes.resize(bytes.len().div_ceil(RECORD_BYTES) * RECORD_BYTES, 0);
-
-    let digest = numbers_digest(&bytes, fward);
+/// Writes `comment_text` into the comment records (from record 2): newlines as NUL, ended by
+/// the end-of-comments mark.
+fn write_comment_area(bytes: &mut [u8], comment_text: &str) {
     let mut comment_bytes: Vec<u8> = comment_text
-        .replace(&placeholder, &digest)
         .bytes()
         .map(|b| if b == b'\n' { 0 } else { b })
         .collect();
@@ -248,11 +278,6 @@ pub fn spk_type13_bytes(
         let start = (k + 1) * RECORD_BYTES;
         bytes[start..start + chunk.len()].copy_from_slice(chunk);
     }
-    if order != little {
-        bytes = to_byte_order(Path::new("<kernel being written>"), &bytes, order)
-            .expect("a kernel just written has a valid layout");
-    }
-    Ok(bytes)
 }
 
 /// Writes an SPK kernel ([`spk_type13_bytes`]) atomically (temporary file, then rename).
