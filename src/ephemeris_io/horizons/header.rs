@@ -78,9 +78,17 @@ pub(super) fn parse_header(
     })
 }
 
+/// The character that opens HORIZONS' trailing `{source: ...}` note of a header entry.
+const SOURCE_NOTE_OPENING: char = '{';
+
 /// The value of a header entry without HORIZONS' trailing `{source: ...}` note.
 pub(super) fn strip_source_note(value: &str) -> String {
-    value.split('{').next().unwrap_or("").trim().to_string()
+    value
+        .split(SOURCE_NOTE_OPENING)
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_string()
 }
 
 /// The NAIF id written in parentheses at the end of a body name, e.g. 699 in `Saturn (699)`.
