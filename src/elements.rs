@@ -237,6 +237,41 @@ pub fn cartesian_to_elements(
     mu_km3_s2: f64,
 ) -> Result<OsculatingElements, ElementsError> {
     check_mu(mu_km3_s2)?;
+    check_finite_state(state)?;
+    let r = &state.position_km;
+    let v = &state.velocity_km_s;
+    let r_norm = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+    let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let inverse_a = 2.0 / r_norm - v2 / mu_km3_s2;
+    if !(inverse_a > 0.0) || r_norm == 0.0 {
+        return Err(ElementsError::NotElliptic {
+            inverse_semi_major_axis_per_km: inverse_a,
+        });
+    }
+    let a = 1.0 / inverse_a;
+    let (q, p) = pole_q_p(r, v)?;
+    // Into the orbital plane (third component vanishes up to rounding).
+    let rot = plane_to_reference(q, p);
+    let rp = mat_t_vec(&rot, r);
+    let vp = mat_t_vec(&rot, v);
+    let (k, h) = in_plane_eccentricity_vector(&rp, &vp, r_norm, v2, mu_km3_s2);
+    if !(Complex64::new(k, h).norm() < 1.0) {
+        return Err(ElementsError::NotElliptic {
+            inverse_semi_major_axis_per_km: inverse_a,
+        });
+    }
+    Ok(OsculatingElements {
+        semi_major_axis_km: a,
+        mean_longitude_rad: crate::units::wrap_pi(mean_longitude_in_plane(&rp, a, k, h)),
+        k,
+        h,
+        q,
+        p,
+    })
+}
+
+/// Refuses a state with a component that is not finite, naming it.
+fn check_finite_state(state: &CartesianState) -> Result<(), ElementsError> {
     const NAMES: [&str; 6] = ["x", "y", "z", "vx", "vy", "vz"];
     for (i, value) in state
         .position_km
@@ -251,19 +286,11 @@ pub fn cartesian_to_elements(
             });
         }
     }
-    let r = &state.position_km;
-    let v = &state.velocity_km_s;
-    let r_norm = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-    let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    let inverse_a = 2.0 / r_norm - v2 / mu_km3_s2;
-    if !(inverse_a > 0.0) || r_norm == 0.0 {
-        return Err(ElementsError::NotElliptic {
-            inverse_semi_major_axis_per_km: inverse_a,
-        });
-    }
-    let a = 1.0 / inverse_a;
+    Ok(())
+}
 
-    // Orbit normal → ζ.
+/// ζ = (q, p) = sin(I/2) (cos Ω, sin Ω) of the orbit normal r × v.
+fn pole_q_p(r: &[f64; 3], v: &[f64; 3]) -> Result<(f64, f64), ElementsError> {
     let g = Vector3::from(*r).cross(&Vector3::from(*v));
     let g_norm = g.norm();
     if g_norm == 0.0 {
@@ -275,42 +302,36 @@ pub fn cartesian_to_elements(
         return Err(ElementsError::RetrogradeEquatorial);
     }
     let denom = two_cos_half_i_sq.sqrt();
-    let q = -w[1] / denom;
-    let p = w[0] / denom;
+    Ok((-w[1] / denom, w[0] / denom))
+}
 
-    // Into the orbital plane (third component vanishes up to rounding).
-    let rot = plane_to_reference(q, p);
-    let rp = mat_t_vec(&rot, r);
-    let vp = mat_t_vec(&rot, v);
-
-    // Eccentricity vector in the plane: ((v² − μ/r) r − (r·v) v)/μ.
+/// The eccentricity vector (k, h) in the orbital plane, ((v² − μ/r) r − (r·v) v)/μ, from the
+/// in-plane position `rp` and velocity `vp`.
+fn in_plane_eccentricity_vector(
+    rp: &[f64; 3],
+    vp: &[f64; 3],
+    r_norm: f64,
+    v2: f64,
+    mu_km3_s2: f64,
+) -> (f64, f64) {
     let rv = rp[0] * vp[0] + rp[1] * vp[1];
     let c1 = v2 - mu_km3_s2 / r_norm;
     let k = (c1 * rp[0] - rv * vp[0]) / mu_km3_s2;
     let h = (c1 * rp[1] - rv * vp[1]) / mu_km3_s2;
-    let z = Complex64::new(k, h);
-    if !(z.norm() < 1.0) {
-        return Err(ElementsError::NotElliptic {
-            inverse_semi_major_axis_per_km: inverse_a,
-        });
-    }
+    (k, h)
+}
 
-    // Eccentric longitude: w = (X+iY)/a + z = A u + B ū with u = e^{iF}; solve the 2×2 system.
+/// The mean longitude λ = F − k sin F + h cos F (not wrapped) of the in-plane position `rp` on
+/// the ellipse of semi-major axis `a` and eccentricity vector (k, h), through the eccentric
+/// longitude F: w = (X+iY)/a + z = A u + B ū with u = e^{iF}, a 2×2 linear system.
+fn mean_longitude_in_plane(rp: &[f64; 3], a: f64, k: f64, h: f64) -> f64 {
+    let z = Complex64::new(k, h);
     let (coef_a, coef_b) = ellipse_coefficients(z);
     let wc = Complex64::new(rp[0], rp[1]) / a + z;
     let u = (coef_a * wc - coef_b * wc.conj()) / (coef_a * coef_a - coef_b.norm_sqr());
     let eccentric_longitude = u.im.atan2(u.re);
     let (sin_f, cos_f) = eccentric_longitude.sin_cos();
-    let lambda = eccentric_longitude - k * sin_f + h * cos_f;
-
-    Ok(OsculatingElements {
-        semi_major_axis_km: a,
-        mean_longitude_rad: crate::units::wrap_pi(lambda),
-        k,
-        h,
-        q,
-        p,
-    })
+    eccentric_longitude - k * sin_f + h * cos_f
 }
 
 /// Solves λ = F − k sin F + h cos F for the eccentric longitude F (Newton's method).
