@@ -141,44 +141,109 @@ pub fn parse_csv_signal(
     columns: &SignalColumns,
     time_scale: f64,
 ) -> Result<CsvSignal, SignalFileError> {
-    if !(time_scale.is_finite() && time_scale > 0.0) {
-        let reason = format!("{time_scale} is not finite and positive");
-        return Err(SignalFileError::Whole {
-            path: path.into(),
-            source: NaffError::BadOption {
-                name: "time_scale",
-                reason,
-            },
-        });
-    }
+    check_time_scale(path, time_scale)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
+    let (_, header_line) = lines
         .next()
         .ok_or_else(|| SignalFileError::Empty { path: path.into() })?;
-    let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
-    let find = |c: &str| {
-        names
-            .iter()
-            .position(|n| *n == c)
-            .ok_or_else(|| SignalFileError::MissingColumn {
-                path: path.into(),
-                column: c.into(),
-                available: names.join(", "),
-            })
-    };
-    let it = find(&columns.time)?;
-    let ir = find(&columns.real)?;
-    let ii = columns.imaginary.as_deref().map(find).transpose()?;
+    let header = CsvHeader::parse(header_line, columns, path)?;
     let mut times = vec![];
     let mut re = vec![];
     let mut im = vec![];
     let mut line_numbers = vec![];
     for (idx, line) in lines {
         let line_no = idx + 1;
+        let sample = header.sample(line, line_no, time_scale, path)?;
+        times.push(sample.time);
+        re.push(sample.real);
+        im.extend(sample.imaginary);
+        line_numbers.push(line_no);
+    }
+    let (start, step) = check_time_grid(&times, &line_numbers, path, header.names[header.time])?;
+    let values = if header.imaginary.is_some() {
+        SampleValues::Complex(re.iter().zip(&im).map(|(&a, &b)| Complex64::new(a, b)).collect())
+    } else {
+        SampleValues::Real(re)
+    };
+    Ok(CsvSignal {
+        path: path.into(),
+        times,
+        values,
+        lines: line_numbers,
+        start,
+        step,
+    })
+}
+
+/// Refuses a time scale that is not finite and positive.
+fn check_time_scale(path: &Path, time_scale: f64) -> Result<(), SignalFileError> {
+    if time_scale.is_finite() && time_scale > 0.0 {
+        return Ok(());
+    }
+    let reason = format!("{time_scale} is not finite and positive");
+    Err(SignalFileError::Whole {
+        path: path.into(),
+        source: NaffError::BadOption {
+            name: "time_scale",
+            reason,
+        },
+    })
+}
+
+/// The header row: the column names and where the signal's columns are among them.
+struct CsvHeader<'a> {
+    names: Vec<&'a str>,
+    time: usize,
+    real: usize,
+    imaginary: Option<usize>,
+}
+
+/// One row's sample: the time (scaled) and the value's parts.
+struct CsvSample {
+    time: f64,
+    real: f64,
+    imaginary: Option<f64>,
+}
+
+impl<'a> CsvHeader<'a> {
+    /// The names of `line` and the positions of `columns`, each required.
+    fn parse(line: &'a str, columns: &SignalColumns, path: &Path) -> Result<Self, SignalFileError> {
+        let names: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
+        let find = |c: &str| {
+            names
+                .iter()
+                .position(|n| *n == c)
+                .ok_or_else(|| SignalFileError::MissingColumn {
+                    path: path.into(),
+                    column: c.into(),
+                    available: names.join(", "),
+                })
+        };
+        let time = find(&columns.time)?;
+        let real = find(&columns.real)?;
+        let imaginary = columns.imaginary.as_deref().map(find).transpose()?;
+        Ok(CsvHeader {
+            names,
+            time,
+            real,
+            imaginary,
+        })
+    }
+
+    /// The sample of data line `line` (number `line_no`): as many fields as the header, finite
+    /// numbers, a time still finite once multiplied by `time_scale`.
+    fn sample(
+        &self,
+        line: &str,
+        line_no: usize,
+        time_scale: f64,
+        path: &Path,
+    ) -> Result<CsvSample, SignalFileError> {
+        let names = &self.names;
         let cells: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
         if cells.len() != names.len() {
             return Err(SignalFileError::FieldCount {
@@ -207,31 +272,19 @@ pub fn parse_csv_signal(
             }
             Ok(v)
         };
-        let t = number(it)? * time_scale;
-        if !t.is_finite() {
-            return Err(not_finite(it, format!("{} × time scale {time_scale}", cells[it])));
+        let time = number(self.time)? * time_scale;
+        if !time.is_finite() {
+            return Err(not_finite(
+                self.time,
+                format!("{} × time scale {time_scale}", cells[self.time]),
+            ));
         }
-        times.push(t);
-        re.push(number(ir)?);
-        if let Some(ii) = ii {
-            im.push(number(ii)?);
-        }
-        line_numbers.push(line_no);
+        Ok(CsvSample {
+            time,
+            real: number(self.real)?,
+            imaginary: self.imaginary.map(number).transpose()?,
+        })
     }
-    let (start, step) = check_time_grid(&times, &line_numbers, path, names[it])?;
-    let values = if ii.is_some() {
-        SampleValues::Complex(re.iter().zip(&im).map(|(&a, &b)| Complex64::new(a, b)).collect())
-    } else {
-        SampleValues::Real(re)
-    };
-    Ok(CsvSignal {
-        path: path.into(),
-        times,
-        values,
-        lines: line_numbers,
-        start,
-        step,
-    })
 }
 
 /// Checks that the times are strictly increasing with a uniform step, and returns the first
