@@ -150,87 +150,161 @@ pub(super) fn run<S: Sample>(
     signal: &[S],
     options: &NaffOptions,
 ) -> Result<Extraction, NaffError> {
-    let grid = window.grid();
-    let resolution = grid.frequency_resolution();
-    let mut seeder = SpectrumSeeder::new(grid.n);
-    let mut m = Model::<S> {
-        freqs: vec![],
-        amplitudes: S::Amplitudes::default(),
-        rhs: vec![],
-    };
-    let mut r = signal.to_vec();
-    let signal_power = S::weighted_power(window, signal);
-    let search_tolerance = if options.refinement_sweeps > 0 {
-        SEARCH_TOLERANCE
-    } else {
-        FINE_TOLERANCE
-    };
-    let stop;
-    let mut retried = false;
-    loop {
-        if m.freqs.len() >= options.max_terms {
-            stop = StopReason::MaxTerms;
-            break;
+    let mut search = Search::new(window, signal, options);
+    let stop = search.find_terms()?;
+    if search.model.freqs.is_empty() {
+        return Ok((vec![], stop, 1.0));
+    }
+    search.finish(stop)
+}
+
+/// An analysis under way: the signal, the model of the terms found so far and the remainder
+/// (signal − model).
+struct Search<'a, S: Sample> {
+    window: &'a HanningWindow,
+    signal: &'a [S],
+    options: &'a NaffOptions,
+    seeder: SpectrumSeeder,
+    model: Model<S>,
+    remainder: Vec<S>,
+    /// Σ w |signal|², the scale of the remainder's power.
+    signal_power: f64,
+}
+
+impl<'a, S: Sample> Search<'a, S> {
+    fn new(window: &'a HanningWindow, signal: &'a [S], options: &'a NaffOptions) -> Self {
+        Search {
+            window,
+            signal,
+            options,
+            seeder: SpectrumSeeder::new(window.grid().n),
+            model: Model {
+                freqs: vec![],
+                amplitudes: S::Amplitudes::default(),
+                rhs: vec![],
+            },
+            remainder: signal.to_vec(),
+            signal_power: S::weighted_power(window, signal),
         }
-        if S::weighted_power(window, &r) <= ROUND_OFF_POWER * signal_power {
-            stop = StopReason::Exhausted;
-            break;
-        }
-        let (seed, bin) = S::strongest(&mut seeder, window, &r);
-        let (w, rhs) = match S::constant_sums(window, signal, seed, bin) {
-            Some(rhs) => (0.0, rhs),
-            None => {
-                let found = S::refine(window, &r, None, seed, 2.0 * bin, search_tolerance);
-                (found.frequency, m.signal_sums(window, signal, None, &found))
+    }
+
+    /// Adds the strongest term of the remainder, one at a time, until a stop: the term count,
+    /// an exhausted remainder, a frequency not resolved from one found (after one refinement of
+    /// all the terms, which may remove the leftover of a coarsely located one), or a term
+    /// below the amplitude floor.
+    fn find_terms(&mut self) -> Result<StopReason, NaffError> {
+        let mut retried = false;
+        loop {
+            if let Some(stop) = self.stop_before_search() {
+                return Ok(stop);
             }
-        };
-        if let Some(&near) = m
-            .freqs
-            .iter()
-            .min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs()))
-        {
-            let sep = (near - w).abs() / resolution;
-            if sep < options.min_separation_resolutions {
-                // Perhaps only the leftover of a term located with the coarse search
-                // tolerance: refine everything once and search again before giving up.
-                if !retried && options.refinement_sweeps > 0 {
+            let (w, rhs) = self.strongest_remaining();
+            if let Some((near, sep)) = self.unresolved_from_found(w) {
+                if !retried && self.options.refinement_sweeps > 0 {
                     retried = true;
-                    refine_all(window, signal, &mut m, &mut r, options.refinement_sweeps)?;
+                    self.refine_all(self.options.refinement_sweeps)?;
                     continue;
                 }
-                stop = StopReason::CloseFrequencies {
+                return Ok(StopReason::CloseFrequencies {
                     candidate: w,
                     existing: near,
                     separation_resolutions: sep,
-                };
-                break;
+                });
+            }
+            retried = false;
+            if let Some(stop) = self.add_term(w, rhs)? {
+                return Ok(stop);
             }
         }
-        retried = false;
+    }
+
+    /// The term count reached, or nothing left above round-off in the remainder.
+    fn stop_before_search(&self) -> Option<StopReason> {
+        if self.model.freqs.len() >= self.options.max_terms {
+            return Some(StopReason::MaxTerms);
+        }
+        if S::weighted_power(self.window, &self.remainder) <= ROUND_OFF_POWER * self.signal_power {
+            return Some(StopReason::Exhausted);
+        }
+        None
+    }
+
+    /// The frequency of the strongest peak of the remainder (0 for the constant), located with
+    /// the coarse tolerance when a final refinement follows, and the signal's projections there.
+    fn strongest_remaining(&mut self) -> (f64, S::Sums) {
+        let search_tolerance = if self.options.refinement_sweeps > 0 {
+            SEARCH_TOLERANCE
+        } else {
+            FINE_TOLERANCE
+        };
+        let (window, signal) = (self.window, self.signal);
+        let (seed, bin) = S::strongest(&mut self.seeder, window, &self.remainder);
+        match S::constant_sums(window, signal, seed, bin) {
+            Some(rhs) => (0.0, rhs),
+            None => {
+                let found = S::refine(window, &self.remainder, None, seed, 2.0 * bin, search_tolerance);
+                (
+                    found.frequency,
+                    self.model.signal_sums(window, signal, None, &found),
+                )
+            }
+        }
+    }
+
+    /// The found frequency nearest to `w` and their separation in resolution units, when it is
+    /// below the separation required.
+    fn unresolved_from_found(&self, w: f64) -> Option<(f64, f64)> {
+        let resolution = self.window.grid().frequency_resolution();
+        let &near = self
+            .model
+            .freqs
+            .iter()
+            .min_by(|a, b| (*a - w).abs().total_cmp(&(*b - w).abs()))?;
+        let sep = (near - w).abs() / resolution;
+        (sep < self.options.min_separation_resolutions).then_some((near, sep))
+    }
+
+    /// Adds the term at `w` (projections `rhs`) to the model and the remainder; drops it again
+    /// and stops when its amplitude is below the floor.
+    fn add_term(&mut self, w: f64, rhs: S::Sums) -> Result<Option<StopReason>, NaffError> {
+        let m = &mut self.model;
         m.freqs.push(w);
         m.rhs.push(rhs);
-        m.solve(window)?;
+        m.solve(self.window)?;
         let last = m.freqs.len() - 1;
         let modulus = S::modulus(S::amplitude(&m.amplitudes, last));
-        if modulus < options.amplitude_floor {
+        if modulus < self.options.amplitude_floor {
             m.freqs.pop();
             m.rhs.pop();
-            m.solve(window)?;
-            stop = StopReason::AmplitudeFloor {
+            m.solve(self.window)?;
+            return Ok(Some(StopReason::AmplitudeFloor {
                 frequency: w,
                 modulus,
-            };
-            break;
+            }));
         }
-        m.residual(window, signal, &mut r);
+        m.residual(self.window, self.signal, &mut self.remainder);
+        Ok(None)
     }
-    if m.freqs.is_empty() {
-        return Ok((vec![], stop, 1.0));
+
+    /// [`refine_all`] on this search's model and remainder.
+    fn refine_all(&mut self, sweeps: usize) -> Result<(), NaffError> {
+        refine_all(
+            self.window,
+            self.signal,
+            &mut self.model,
+            &mut self.remainder,
+            sweeps,
+        )
     }
-    refine_all(window, signal, &mut m, &mut r, options.refinement_sweeps)?;
-    let rel = (S::weighted_power(window, &r) / signal_power).sqrt();
-    let terms = (0..m.freqs.len())
-        .map(|i| (m.freqs[i], S::complex_amplitude(S::amplitude(&m.amplitudes, i))))
-        .collect();
-    Ok((terms, stop, rel))
+
+    /// The final refinement, then the terms, `stop` and the relative residual.
+    fn finish(mut self, stop: StopReason) -> Result<Extraction, NaffError> {
+        self.refine_all(self.options.refinement_sweeps)?;
+        let rel = (S::weighted_power(self.window, &self.remainder) / self.signal_power).sqrt();
+        let m = &self.model;
+        let terms = (0..m.freqs.len())
+            .map(|i| (m.freqs[i], S::complex_amplitude(S::amplitude(&m.amplitudes, i))))
+            .collect();
+        Ok((terms, stop, rel))
+    }
 }
