@@ -123,19 +123,30 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
     /// both at every step with the same sign. Measured here, such fixed rounding errors
     /// produce a secular energy drift growing like the step size (≈ 2e-17 (nh)² per step).
     pub fn step(&mut self) -> Result<(), NbodyError> {
-        let h = self.step_s;
-        let h2 = h * h;
-        let h2_low = h.mul_add(h, -h2);
         let t0 = self.time_s();
-        let sc = self.scheme;
-        let a0 = self.start_acceleration;
-        let mut acc = [a0; RADAU_NODES];
+        let mut acc = self.predicted_node_accelerations();
+        // The compensated velocity (stored value minus its pending correction).
+        let mut v = [0.0; D];
+        for c in 0..D {
+            v[c] = self.velocity[c] - self.velocity_compensation[c];
+        }
+        let drift = NodeDrift::new(self.scheme, self.step_s, &v);
+        self.sweep_until_converged(&mut acc, &drift, t0)?;
+        self.update_state(&acc, &v);
+        self.end_step(acc)
+    }
+
+    /// The first guess of the node accelerations: the previous step's polynomial extrapolated
+    /// to this step's nodes, or the start acceleration at every node on the first step.
+    #[inline]
+    fn predicted_node_accelerations(&self) -> [[f64; D]; RADAU_NODES] {
+        let mut acc = [self.start_acceleration; RADAU_NODES];
         if self.has_history {
             let prev = &self.previous_nodes;
             for j in 1..RADAU_NODES {
                 let mut guess = [0.0; D];
                 for (l, pl) in prev.iter().enumerate() {
-                    let w = sc.predictor_matrix[j][l];
+                    let w = self.scheme.predictor_matrix[j][l];
                     for c in 0..D {
                         guess[c] += w * pl[c];
                     }
@@ -143,49 +154,23 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
                 acc[j] = guess;
             }
         }
-        // The compensated velocity (stored value minus its pending correction), and the
-        // velocity part τⱼh·v of each node position (as high and low products), which the
-        // sweeps do not change.
-        let mut v = [0.0; D];
-        for c in 0..D {
-            v[c] = self.velocity[c] - self.velocity_compensation[c];
-        }
-        let mut drift_high = [[0.0; D]; RADAU_NODES];
-        let mut drift_low = [[0.0; D]; RADAU_NODES];
-        for j in 1..RADAU_NODES {
-            let tau = sc.nodes[j];
-            let tau_h = tau * h;
-            let tau_h_low = tau.mul_add(h, -tau_h) + sc.nodes_low[j] * h;
-            for c in 0..D {
-                drift_high[j][c] = tau_h * v[c];
-                drift_low[j][c] = tau_h_low * v[c];
-            }
-        }
+        acc
+    }
+
+    /// Gauss–Seidel sweeps of the node equations until round-off convergence, no further
+    /// improvement, or the sweep tolerance; an error when neither is reached within
+    /// [`MAX_ITERATIONS`] sweeps (unless the last change is within 1e-13).
+    #[inline]
+    fn sweep_until_converged(
+        &mut self,
+        acc: &mut [[f64; D]; RADAU_NODES],
+        drift: &NodeDrift<D>,
+        t0: f64,
+    ) -> Result<(), NbodyError> {
         let mut previous_change = f64::INFINITY;
-        let mut converged = false;
         let mut last_relative = f64::INFINITY;
         for iteration in 0..MAX_ITERATIONS {
-            let mut change = 0.0f64;
-            let mut scale = 0.0f64;
-            // Gauss–Seidel sweep: each node uses the freshest accelerations of the others.
-            for j in 1..RADAU_NODES {
-                let row = &sc.node_position_matrix[j];
-                let mut x = [0.0; D];
-                for c in 0..D {
-                    let mut sum = 0.0;
-                    for l in 0..RADAU_NODES {
-                        sum += row[l] * acc[l][c];
-                    }
-                    x[c] =
-                        self.position[c] + (drift_high[j][c] + (drift_low[j][c] + (h2 * sum + h2_low * sum)));
-                }
-                let a_new = self.model.acceleration(t0 + sc.nodes[j] * h, &x);
-                for c in 0..D {
-                    change = change.max((a_new[c] - acc[j][c]).abs());
-                    scale = scale.max(a_new[c].abs());
-                }
-                acc[j] = a_new;
-            }
+            let (change, scale) = self.sweep(acc, drift, t0);
             self.stats.force_evaluations += (RADAU_NODES - 1) as u64;
             self.stats.iterations += 1;
             last_relative = change / scale;
@@ -194,25 +179,61 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             }
             // Converged at round-off level, or no longer improving (round-off floor reached).
             if last_relative <= 1e-15 || (iteration >= 2 && change >= previous_change) {
-                converged = true;
-                break;
+                return Ok(());
             }
             // The requested tolerance is reached.
             if self
                 .sweep_tolerance
                 .is_some_and(|tolerance| last_relative <= tolerance)
             {
-                converged = true;
-                break;
+                return Ok(());
             }
             previous_change = change;
         }
-        if !converged && last_relative > 1e-13 {
+        if last_relative > 1e-13 {
             return Err(NbodyError::NoConvergence {
                 time_s: t0,
                 relative_change: last_relative,
             });
         }
+        Ok(())
+    }
+
+    /// One Gauss–Seidel sweep: each node's position from the freshest accelerations of the
+    /// others, then its acceleration. Returns the largest change of an acceleration component
+    /// and the largest component.
+    #[inline]
+    fn sweep(&self, acc: &mut [[f64; D]; RADAU_NODES], drift: &NodeDrift<D>, t0: f64) -> (f64, f64) {
+        let (h, sc) = (self.step_s, self.scheme);
+        let (h2, h2_low) = exact_square(h);
+        let mut change = 0.0f64;
+        let mut scale = 0.0f64;
+        for j in 1..RADAU_NODES {
+            let row = &sc.node_position_matrix[j];
+            let mut x = [0.0; D];
+            for c in 0..D {
+                let mut sum = 0.0;
+                for l in 0..RADAU_NODES {
+                    sum += row[l] * acc[l][c];
+                }
+                x[c] = self.position[c] + (drift.high[j][c] + (drift.low[j][c] + (h2 * sum + h2_low * sum)));
+            }
+            let a_new = self.model.acceleration(t0 + sc.nodes[j] * h, &x);
+            for c in 0..D {
+                change = change.max((a_new[c] - acc[j][c]).abs());
+                scale = scale.max(a_new[c].abs());
+            }
+            acc[j] = a_new;
+        }
+        (change, scale)
+    }
+
+    /// Adds the step's increments of position and velocity (the quadrature of the node
+    /// accelerations `acc`; `v` the compensated start velocity) with compensated sums.
+    #[inline]
+    fn update_state(&mut self, acc: &[[f64; D]; RADAU_NODES], v: &[f64; D]) {
+        let (h, sc) = (self.step_s, self.scheme);
+        let (h2, h2_low) = exact_square(h);
         for c in 0..D {
             let (mut dx_acc, mut dx_low) = (0.0, 0.0);
             let (mut dv_acc, mut dv_low) = (0.0, 0.0);
@@ -229,6 +250,12 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
             kahan_add(&mut self.position[c], &mut self.position_compensation[c], dx);
             kahan_add(&mut self.velocity[c], &mut self.velocity_compensation[c], dv);
         }
+    }
+
+    /// Counts the step, evaluates the acceleration at the new state (node 0 of the next step),
+    /// checks it and keeps the node accelerations `acc` for the next predictor.
+    #[inline]
+    fn end_step(&mut self, acc: [[f64; D]; RADAU_NODES]) -> Result<(), NbodyError> {
         self.steps_done += 1;
         self.stats.steps += 1;
         let t1 = self.time_s();
@@ -241,5 +268,39 @@ impl<'a, M: AccelerationModel<D>, const D: usize> Propagator<'a, M, D> {
         self.start_acceleration = a_end;
         self.has_history = true;
         Ok(())
+    }
+}
+
+/// h² as an unevaluated sum of two f64, high and low (exact, by fused multiply-add).
+#[inline]
+fn exact_square(h: f64) -> (f64, f64) {
+    let h2 = h * h;
+    (h2, h.mul_add(h, -h2))
+}
+
+/// The velocity part τⱼh·v of each node position, as high and low products (τⱼh exact as a
+/// pair): the sweeps do not change it.
+struct NodeDrift<const D: usize> {
+    high: [[f64; D]; RADAU_NODES],
+    low: [[f64; D]; RADAU_NODES],
+}
+
+impl<const D: usize> NodeDrift<D> {
+    #[inline]
+    fn new(sc: &GaussRadau15, h: f64, v: &[f64; D]) -> Self {
+        let mut drift = NodeDrift {
+            high: [[0.0; D]; RADAU_NODES],
+            low: [[0.0; D]; RADAU_NODES],
+        };
+        for j in 1..RADAU_NODES {
+            let tau = sc.nodes[j];
+            let tau_h = tau * h;
+            let tau_h_low = tau.mul_add(h, -tau_h) + sc.nodes_low[j] * h;
+            for c in 0..D {
+                drift.high[j][c] = tau_h * v[c];
+                drift.low[j][c] = tau_h_low * v[c];
+            }
+        }
+        drift
     }
 }
