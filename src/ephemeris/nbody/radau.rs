@@ -116,50 +116,10 @@ fn polish_root(x: f64, f: impl Fn(Dd) -> (Dd, Dd)) -> Dd {
 impl GaussRadau15 {
     /// Builds the scheme (nodes and all weights) from first principles.
     pub fn new() -> Self {
-        // Radau nodes on [−1, 1] with −1 included: −1 and the 7 roots of P7 + P8.
-        let radau_function = |x: Dd| {
-            let (p8, p7) = legendre_pair_dd(8, x);
-            let (_, p6) = legendre_pair_dd(7, x);
-            let derivative = legendre_derivative_dd(8, x, p8, p7) + legendre_derivative_dd(7, x, p7, p6);
-            (p7 + p8, derivative)
-        };
-        let radau: Vec<Dd> = bracketed_roots(|x| {
-            let (p8, p7) = legendre_pair(8, x);
-            p7 + p8
-        })
-        .into_iter()
-        .map(|x| polish_root(x, radau_function))
-        .collect();
-        // The root count of P7 + P8 in (−1, 1) is a mathematical fact (7), not an input.
-        debug_assert_eq!(radau.len(), RADAU_NODES - 1);
-        let half = Dd::new(0.5);
-        let mut nodes_dd = [Dd::new(0.0); RADAU_NODES];
-        for (i, x) in radau.iter().take(RADAU_NODES - 1).enumerate() {
-            nodes_dd[i + 1] = half * (*x + Dd::new(1.0));
-        }
+        let nodes_dd = radau_nodes_dd();
         // 8-point Gauss–Legendre rule on [0, 1]: exact for the degree ≤ 8 integrands below.
-        let gauss: Vec<(Dd, Dd)> = bracketed_roots(|x| legendre_pair(8, x).0)
-            .into_iter()
-            .map(|x0| {
-                let x = polish_root(x0, |x| {
-                    let (p8, p7) = legendre_pair_dd(8, x);
-                    (p8, legendre_derivative_dd(8, x, p8, p7))
-                });
-                let (p8, p7) = legendre_pair_dd(8, x);
-                let dp8 = legendre_derivative_dd(8, x, p8, p7);
-                let weight = Dd::new(1.0) / ((Dd::new(1.0) - x * x) * dp8 * dp8);
-                (half * (x + Dd::new(1.0)), weight)
-            })
-            .collect();
-        let lagrange = |l: usize, t: Dd| -> Dd {
-            let mut v = Dd::new(1.0);
-            for m in 0..RADAU_NODES {
-                if m != l {
-                    v = v * (t - nodes_dd[m]) / (nodes_dd[l] - nodes_dd[m]);
-                }
-            }
-            v
-        };
+        let gauss = gauss_legendre_unit_interval();
+        let lagrange = |l: usize, t: Dd| lagrange_basis(&nodes_dd, l, t);
         let one = Dd::new(1.0);
         let mut scheme = GaussRadau15 {
             nodes: nodes_dd.map(|x| x.hi),
@@ -196,6 +156,61 @@ impl GaussRadau15 {
         }
         scheme
     }
+}
+
+/// The Gauss–Radau nodes on [0, 1] in double-double: 0 and the images of the 7 roots of
+/// P7 + P8 in (−1, 1) (the nodes on [−1, 1] with −1 included).
+fn radau_nodes_dd() -> [Dd; RADAU_NODES] {
+    let radau_function = |x: Dd| {
+        let (p8, p7) = legendre_pair_dd(8, x);
+        let (_, p6) = legendre_pair_dd(7, x);
+        let derivative = legendre_derivative_dd(8, x, p8, p7) + legendre_derivative_dd(7, x, p7, p6);
+        (p7 + p8, derivative)
+    };
+    let radau: Vec<Dd> = bracketed_roots(|x| {
+        let (p8, p7) = legendre_pair(8, x);
+        p7 + p8
+    })
+    .into_iter()
+    .map(|x| polish_root(x, radau_function))
+    .collect();
+    // The root count of P7 + P8 in (−1, 1) is a mathematical fact (7), not an input.
+    debug_assert_eq!(radau.len(), RADAU_NODES - 1);
+    let half = Dd::new(0.5);
+    let mut nodes_dd = [Dd::new(0.0); RADAU_NODES];
+    for (i, x) in radau.iter().take(RADAU_NODES - 1).enumerate() {
+        nodes_dd[i + 1] = half * (*x + Dd::new(1.0));
+    }
+    nodes_dd
+}
+
+/// The 8-point Gauss–Legendre rule on [0, 1] in double-double: (node, weight) pairs.
+fn gauss_legendre_unit_interval() -> Vec<(Dd, Dd)> {
+    let half = Dd::new(0.5);
+    bracketed_roots(|x| legendre_pair(8, x).0)
+        .into_iter()
+        .map(|x0| {
+            let x = polish_root(x0, |x| {
+                let (p8, p7) = legendre_pair_dd(8, x);
+                (p8, legendre_derivative_dd(8, x, p8, p7))
+            });
+            let (p8, p7) = legendre_pair_dd(8, x);
+            let dp8 = legendre_derivative_dd(8, x, p8, p7);
+            let weight = Dd::new(1.0) / ((Dd::new(1.0) - x * x) * dp8 * dp8);
+            (half * (x + Dd::new(1.0)), weight)
+        })
+        .collect()
+}
+
+/// The Lagrange basis polynomial L_l of the nodes at `t`.
+fn lagrange_basis(nodes: &[Dd; RADAU_NODES], l: usize, t: Dd) -> Dd {
+    let mut v = Dd::new(1.0);
+    for m in 0..RADAU_NODES {
+        if m != l {
+            v = v * (t - nodes[m]) / (nodes[l] - nodes[m]);
+        }
+    }
+    v
 }
 
 impl Default for GaussRadau15 {
