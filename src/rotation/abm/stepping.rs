@@ -427,25 +427,10 @@ impl AbmIntegration {
 
     /// One PECE step from node `n` to node `n + 1`.
     fn adams_step<S: OdeSystem>(&mut self, system: &mut S) -> Result<(), AbmError<S::Error>> {
-        let dimension = self.dimension;
-        let order = self.integrator.config.predictor_order;
-        let h = self.step_size;
         let next = self.step_index + 1;
         let next_time = self.node_time(next);
-
-        // P: Adams–Bashforth. Slots are walked from the newest derivative backwards.
-        self.accumulator.fill(0.0);
-        add_weighted_history(
-            &mut self.accumulator,
-            &self.history,
-            self.newest_slot,
-            &self.integrator.predictor_weights,
-            order,
-        );
-        for j in 0..dimension {
-            self.predicted[j] = self.state[j] + h * self.accumulator[j];
-        }
-
+        // P.
+        self.predict();
         // E.
         require_finite_state(&self.predicted, next, next_time)?;
         evaluate_checked(
@@ -456,26 +441,8 @@ impl AbmIntegration {
             &mut self.predicted_derivative,
             &mut self.diagnostics.derivative_evaluations,
         )?;
-
-        // C: Adams–Moulton, with compensated summation of the increment.
-        let weight_of_prediction = self.integrator.corrector_weight_of_prediction;
-        for (sum, &value) in self.accumulator.iter_mut().zip(&self.predicted_derivative) {
-            *sum = weight_of_prediction * value;
-        }
-        add_weighted_history(
-            &mut self.accumulator,
-            &self.history,
-            self.newest_slot,
-            &self.integrator.corrector_weights_of_history,
-            order,
-        );
-        for j in 0..dimension {
-            let increment = h * self.accumulator[j] + self.compensation[j];
-            let updated = self.state[j] + increment;
-            self.corrected_compensation[j] = increment - (updated - self.state[j]);
-            self.corrected[j] = updated;
-        }
-
+        // C.
+        self.correct();
         // E.
         require_finite_state(&self.corrected, next, next_time)?;
         evaluate_checked(
@@ -486,8 +453,57 @@ impl AbmIntegration {
             &mut self.final_derivative,
             &mut self.diagnostics.derivative_evaluations,
         )?;
+        self.commit_adams_step(next);
+        Ok(())
+    }
 
-        // Commit.
+    /// P: the Adams–Bashforth prediction into `predicted`. Slots are walked from the newest
+    /// derivative backwards.
+    #[inline]
+    fn predict(&mut self) {
+        let h = self.step_size;
+        self.accumulator.fill(0.0);
+        add_weighted_history(
+            &mut self.accumulator,
+            &self.history,
+            self.newest_slot,
+            &self.integrator.predictor_weights,
+            self.integrator.config.predictor_order,
+        );
+        for j in 0..self.dimension {
+            self.predicted[j] = self.state[j] + h * self.accumulator[j];
+        }
+    }
+
+    /// C: the Adams–Moulton correction into `corrected`, from the derivative at the prediction,
+    /// with compensated summation of the increment (its lost bits in `corrected_compensation`).
+    #[inline]
+    fn correct(&mut self) {
+        let h = self.step_size;
+        let weight_of_prediction = self.integrator.corrector_weight_of_prediction;
+        for (sum, &value) in self.accumulator.iter_mut().zip(&self.predicted_derivative) {
+            *sum = weight_of_prediction * value;
+        }
+        add_weighted_history(
+            &mut self.accumulator,
+            &self.history,
+            self.newest_slot,
+            &self.integrator.corrector_weights_of_history,
+            self.integrator.config.predictor_order,
+        );
+        for j in 0..self.dimension {
+            let increment = h * self.accumulator[j] + self.compensation[j];
+            let updated = self.state[j] + increment;
+            self.corrected_compensation[j] = increment - (updated - self.state[j]);
+            self.corrected[j] = updated;
+        }
+    }
+
+    /// Commit: the local error estimates, the corrected state as the state of node `next`, and
+    /// its derivative in the oldest slot of the ring buffer (the one after the newest).
+    #[inline]
+    fn commit_adams_step(&mut self, next: u64) {
+        let (dimension, order) = (self.dimension, self.integrator.config.predictor_order);
         let factor = self.integrator.local_error_factor;
         for j in 0..dimension {
             let estimate = factor * (self.corrected[j] - self.predicted[j]).abs();
@@ -497,7 +513,6 @@ impl AbmIntegration {
         }
         std::mem::swap(&mut self.state, &mut self.corrected);
         std::mem::swap(&mut self.compensation, &mut self.corrected_compensation);
-        // The oldest slot is the one after the newest.
         let oldest = if self.newest_slot + 1 == order {
             0
         } else {
@@ -506,7 +521,6 @@ impl AbmIntegration {
         self.history[oldest * dimension..(oldest + 1) * dimension].copy_from_slice(&self.final_derivative);
         self.newest_slot = oldest;
         self.step_index = next;
-        Ok(())
     }
 }
 
