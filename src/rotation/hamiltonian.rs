@@ -322,98 +322,156 @@ pub fn hamiltonian_gradient_by_hand(
     let n = model.normalising_mean_motion_rad_per_day;
     let g1 = model.inertia.gamma1();
     let g2 = model.inertia.gamma2();
-    let (p, big_p, r, big_r, xi, eta) = (y[0], y[1], y[2], y[3], y[4], y[5]);
-    // Kinetic part, equ:kinrj.
+    let mut grad = kinetic_gradient(y, n, g1, g2);
+    let Some(field) = model.saturn else {
+        return grad;
+    };
+    let k = -1.5 * field.tidal_strength_per_day2(saturn.distance_km) / n;
+    let potential = potential_gradient(y, &saturn.direction_inertial, k, (g1 + g2, g1 - g2));
+    for (g, v) in grad.iter_mut().zip(potential) {
+        *g += v;
+    }
+    grad
+}
+
+/// The gradient of the kinetic part `equ:kinrj`, with the normalising mean motion `n` and γ1, γ2.
+#[inline]
+fn kinetic_gradient(y: &[f64; 6], n: f64, g1: f64, g2: f64) -> [f64; 6] {
+    let (big_p, xi, eta) = (y[1], y[4], y[5]);
     let cx = (g1 + g2) / (1.0 - g1 - g2);
     let ce = (g1 - g2) / (1.0 - g1 + g2);
     let r2 = xi * xi + eta * eta;
     let mix = xi * xi * cx + eta * eta * ce;
-    let mut grad = [
+    [
         0.0,
         big_p * n + mix * n / 2.0,
         0.0,
         0.0,
         (-2.0 * xi * mix + (4.0 * big_p - r2) * 2.0 * xi * cx) * n / 8.0,
         (-2.0 * eta * mix + (4.0 * big_p - r2) * 2.0 * eta * ce) * n / 8.0,
-    ];
-    let Some(field) = model.saturn else {
-        return grad;
-    };
-    // W = R3(q) R1(−J) R3(−q) and its partials in P, ξ, η.
-    let i = 0.5 / big_p;
-    let di_dp = -2.0 * i * i;
-    let s = (1.0 / big_p - r2 * i * i).sqrt();
-    let ds_dp = (-1.0 / (big_p * big_p) - 2.0 * r2 * i * di_dp) / (2.0 * s);
-    let ds_dxi = -xi * i * i / s;
-    let ds_deta = -eta * i * i / s;
-    let w = [
-        [1.0 - xi * xi * i, xi * eta * i, -xi * s],
-        [xi * eta * i, 1.0 - eta * eta * i, eta * s],
-        [xi * s, -eta * s, 1.0 - r2 * i],
-    ];
-    let dw_dp = [
-        [-xi * xi * di_dp, xi * eta * di_dp, -xi * ds_dp],
-        [xi * eta * di_dp, -eta * eta * di_dp, eta * ds_dp],
-        [xi * ds_dp, -eta * ds_dp, -r2 * di_dp],
-    ];
-    let dw_dxi = [
-        [-2.0 * xi * i, eta * i, -s - xi * ds_dxi],
-        [eta * i, 0.0, eta * ds_dxi],
-        [s + xi * ds_dxi, -eta * ds_dxi, -2.0 * xi * i],
-    ];
-    let dw_deta = [
-        [0.0, xi * i, -xi * ds_deta],
-        [xi * i, -2.0 * eta * i, s + eta * ds_deta],
-        [xi * ds_deta, -s - eta * ds_deta, -2.0 * eta * i],
-    ];
-    // V = R3(−r) R1(−K) R3(r) with c = 1 − cos K = R/P, and its partials in c and r.
-    let c = big_r / big_p;
-    let sk = (c * (2.0 - c)).sqrt();
-    let dsk_dc = (1.0 - c) / sk;
-    let (sr, cr) = r.sin_cos();
-    let v = [
-        [1.0 - c * sr * sr, -c * sr * cr, sk * sr],
-        [-c * sr * cr, 1.0 - c * cr * cr, sk * cr],
-        [-sk * sr, -sk * cr, 1.0 - c],
-    ];
-    let dv_dc = [
-        [-sr * sr, -sr * cr, dsk_dc * sr],
-        [-sr * cr, -cr * cr, dsk_dc * cr],
-        [-dsk_dc * sr, -dsk_dc * cr, -1.0],
-    ];
-    let cos_2r = cr * cr - sr * sr;
-    let dv_dr = [
-        [-2.0 * c * sr * cr, -c * cos_2r, sk * cr],
-        [-c * cos_2r, 2.0 * c * cr * sr, -sk * sr],
-        [-sk * cr, sk * sr, 0.0],
-    ];
-    let (sp, cp) = p.sin_cos();
-    let spin = [[cp, sp, 0.0], [-sp, cp, 0.0], [0.0, 0.0, 1.0]];
-    let dspin_dp = [[-sp, cp, 0.0], [-cp, -sp, 0.0], [0.0, 0.0, 0.0]];
-    let direction = saturn.direction_inertial;
-    let u = mat_vec(&v, &direction);
+    ]
+}
+
+/// The gradient of the potential V = k (a1 b_x² + a2 b_y²), `(a1, a2)` = (γ1 + γ2, γ1 − γ2),
+/// with b = W R3(−p) V ŝ the body-frame direction of Saturn (`direction` = ŝ, inertial), through
+/// the partials of the three factors.
+#[inline]
+fn potential_gradient(y: &[f64; 6], direction: &[f64; 3], k: f64, (a1, a2): (f64, f64)) -> [f64; 6] {
+    let (p, big_p, r, big_r, xi, eta) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+    let wobble = WobbleAndPartials::new(big_p, xi, eta);
+    let node = NodeAndPartials::new(big_r / big_p, r);
+    let (spin, dspin_dp) = spin_and_partial(p);
+    let u = mat_vec(&node.v, direction);
     let spun = mat_vec(&spin, &u);
-    let b = mat_vec(&w, &spun);
-    let k = -1.5 * field.tidal_strength_per_day2(saturn.distance_km) / n;
-    let (a1, a2) = (g1 + g2, g1 - g2);
+    let b = mat_vec(&wobble.w, &spun);
     let dv_of = |db: [f64; 3]| 2.0 * k * (a1 * b[0] * db[0] + a2 * b[1] * db[1]);
-    let through_node = |dv: &Mat3<f64>| mat_vec(&w, &mat_vec(&spin, &mat_vec(dv, &direction)));
-    let db_dc = through_node(&dv_dc);
-    let db_dp_spin = mat_vec(&w, &mat_vec(&dspin_dp, &u));
-    let db_dr = through_node(&dv_dr);
-    let dw_spun = mat_vec(&dw_dp, &spun);
+    let through_node = |dv: &Mat3<f64>| mat_vec(&wobble.w, &mat_vec(&spin, &mat_vec(dv, direction)));
+    let db_dc = through_node(&node.dv_dc);
+    let db_dp_spin = mat_vec(&wobble.w, &mat_vec(&dspin_dp, &u));
+    let db_dr = through_node(&node.dv_dr);
+    let dw_spun = mat_vec(&wobble.dw_dp, &spun);
     let db_dbig_p = [
         dw_spun[0] - db_dc[0] * big_r / (big_p * big_p),
         dw_spun[1] - db_dc[1] * big_r / (big_p * big_p),
         dw_spun[2] - db_dc[2] * big_r / (big_p * big_p),
     ];
-    grad[0] += dv_of(db_dp_spin);
-    grad[1] += dv_of(db_dbig_p);
-    grad[2] += dv_of(db_dr);
-    grad[3] += dv_of([db_dc[0] / big_p, db_dc[1] / big_p, db_dc[2] / big_p]);
-    grad[4] += dv_of(mat_vec(&dw_dxi, &spun));
-    grad[5] += dv_of(mat_vec(&dw_deta, &spun));
-    grad
+    [
+        dv_of(db_dp_spin),
+        dv_of(db_dbig_p),
+        dv_of(db_dr),
+        dv_of([db_dc[0] / big_p, db_dc[1] / big_p, db_dc[2] / big_p]),
+        dv_of(mat_vec(&wobble.dw_dxi, &spun)),
+        dv_of(mat_vec(&wobble.dw_deta, &spun)),
+    ]
+}
+
+/// W = R3(q) R1(−J) R3(−q) (the wobble factor of [`inertial_to_body_matrix`]) and its partials
+/// in P, ξ_q and η_q.
+struct WobbleAndPartials {
+    w: Mat3<f64>,
+    dw_dp: Mat3<f64>,
+    dw_dxi: Mat3<f64>,
+    dw_deta: Mat3<f64>,
+}
+
+impl WobbleAndPartials {
+    #[inline]
+    fn new(big_p: f64, xi: f64, eta: f64) -> Self {
+        let r2 = xi * xi + eta * eta;
+        let i = 0.5 / big_p;
+        let di_dp = -2.0 * i * i;
+        let s = (1.0 / big_p - r2 * i * i).sqrt();
+        let ds_dp = (-1.0 / (big_p * big_p) - 2.0 * r2 * i * di_dp) / (2.0 * s);
+        let ds_dxi = -xi * i * i / s;
+        let ds_deta = -eta * i * i / s;
+        WobbleAndPartials {
+            w: [
+                [1.0 - xi * xi * i, xi * eta * i, -xi * s],
+                [xi * eta * i, 1.0 - eta * eta * i, eta * s],
+                [xi * s, -eta * s, 1.0 - r2 * i],
+            ],
+            dw_dp: [
+                [-xi * xi * di_dp, xi * eta * di_dp, -xi * ds_dp],
+                [xi * eta * di_dp, -eta * eta * di_dp, eta * ds_dp],
+                [xi * ds_dp, -eta * ds_dp, -r2 * di_dp],
+            ],
+            dw_dxi: [
+                [-2.0 * xi * i, eta * i, -s - xi * ds_dxi],
+                [eta * i, 0.0, eta * ds_dxi],
+                [s + xi * ds_dxi, -eta * ds_dxi, -2.0 * xi * i],
+            ],
+            dw_deta: [
+                [0.0, xi * i, -xi * ds_deta],
+                [xi * i, -2.0 * eta * i, s + eta * ds_deta],
+                [xi * ds_deta, -s - eta * ds_deta, -2.0 * eta * i],
+            ],
+        }
+    }
+}
+
+/// V = R3(−r) R1(−K) R3(r) (the node factor of [`inertial_to_body_matrix`]) with c = 1 − cos K
+/// = R/P, and its partials in c and r.
+struct NodeAndPartials {
+    v: Mat3<f64>,
+    dv_dc: Mat3<f64>,
+    dv_dr: Mat3<f64>,
+}
+
+impl NodeAndPartials {
+    #[inline]
+    fn new(c: f64, r: f64) -> Self {
+        let sk = (c * (2.0 - c)).sqrt();
+        let dsk_dc = (1.0 - c) / sk;
+        let (sr, cr) = r.sin_cos();
+        let cos_2r = cr * cr - sr * sr;
+        NodeAndPartials {
+            v: [
+                [1.0 - c * sr * sr, -c * sr * cr, sk * sr],
+                [-c * sr * cr, 1.0 - c * cr * cr, sk * cr],
+                [-sk * sr, -sk * cr, 1.0 - c],
+            ],
+            dv_dc: [
+                [-sr * sr, -sr * cr, dsk_dc * sr],
+                [-sr * cr, -cr * cr, dsk_dc * cr],
+                [-dsk_dc * sr, -dsk_dc * cr, -1.0],
+            ],
+            dv_dr: [
+                [-2.0 * c * sr * cr, -c * cos_2r, sk * cr],
+                [-c * cos_2r, 2.0 * c * cr * sr, -sk * sr],
+                [-sk * cr, sk * sr, 0.0],
+            ],
+        }
+    }
+}
+
+/// R3(−p), the spin factor, and its derivative in p.
+#[inline]
+fn spin_and_partial(p: f64) -> (Mat3<f64>, Mat3<f64>) {
+    let (sp, cp) = p.sin_cos();
+    (
+        [[cp, sp, 0.0], [-sp, cp, 0.0], [0.0, 0.0, 1.0]],
+        [[-sp, cp, 0.0], [-cp, -sp, 0.0], [0.0, 0.0, 0.0]],
+    )
 }
 
 #[cfg(test)]
