@@ -585,10 +585,47 @@ pub fn floquet_free_librations(
     averaged: &AveragedFreeLibrations,
     steps_per_period: usize,
 ) -> Result<FloquetFreeLibrations, LinearError> {
-    let mut z0 = Vector6::from(averaged.equilibrium.state);
+    let start = Vector6::from(averaged.equilibrium.state);
+    let (z0, iterations) = periodic_orbit_start(model, orbit, start, steps_per_period)?;
+    let flow = periodic_orbit_flow(model, orbit, &z0, steps_per_period);
+    let phi = flow.monodromy;
+    let period = 2.0 * PI / orbit.argument_of_latitude_rate_rad_per_day();
+    let multipliers = FloquetMultipliers::of(&phi)?;
+    let modes = (0..3)
+        .map(|mode| {
+            let mu = multipliers.upper[multipliers.owner[mode]];
+            let averaged_frequency = averaged.modes.frequencies_rad_per_day[mode];
+            floquet_mode(&phi, mu, mode, averaged_frequency, &flow.samples, period)
+        })
+        .collect::<Result<Vec<FloquetMode>, LinearError>>()?;
+    Ok(FloquetFreeLibrations {
+        periodic_orbit_start: to_array(&z0),
+        obliquity_range_rad: flow.obliquity_range_rad,
+        modes: FreeModes::from_frequencies(std::array::from_fn(|m| modes[m].dominant_rad_per_day)),
+        dominant_harmonic_share: std::array::from_fn(|m| modes[m].dominant_share),
+        nearest_to_averaged: FreeModes::from_frequencies(std::array::from_fn(|m| {
+            modes[m].nearest_rad_per_day
+        })),
+        mode_vectors: std::array::from_fn(|m| modes[m].vector),
+        forcing_period_days: period,
+        max_multiplier_modulus_defect: multipliers.max_modulus_defect,
+        participation: multipliers.participation,
+        iterations,
+        monodromy: phi,
+    })
+}
+
+/// The start of the forced periodic orbit, by Newton's method on the return map from `start`
+/// (to steps below 1e-12, at most 30 iterations), and the iterations taken.
+fn periodic_orbit_start(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+    start: Vector6<f64>,
+    steps_per_period: usize,
+) -> Result<(Vector6<f64>, usize), LinearError> {
+    let mut z0 = start;
     let max_iterations = 30;
     let mut last_step = f64::INFINITY;
-    let mut result = None;
     for iteration in 1..=max_iterations {
         let (z1, phi) = monodromy(model, orbit, &z0, steps_per_period, |_, _| {});
         let residual = z1 - z0;
@@ -599,70 +636,121 @@ pub fn floquet_free_librations(
         z0 -= step;
         last_step = step.amax();
         if last_step < 1e-12 {
-            result = Some(iteration);
-            break;
+            return Ok((z0, iteration));
         }
     }
-    let iterations = result.ok_or(LinearError::NoConvergence {
+    Err(LinearError::NoConvergence {
         what: "periodic orbit",
         iterations: max_iterations,
         last_step,
-    })?;
+    })
+}
+
+/// One forcing period along the periodic orbit.
+struct PeriodicOrbitFlow {
+    /// Φ(T), the monodromy matrix.
+    monodromy: Matrix6<f64>,
+    /// Φ(t) at the RK4 steps, one period long without repeating its end point.
+    samples: Vec<Matrix6<f64>>,
+    /// Smallest and largest obliquity along the orbit (rad).
+    obliquity_range_rad: (f64, f64),
+}
+
+/// The flow and the obliquity range along the periodic orbit starting at `z0`.
+fn periodic_orbit_flow(
+    model: &RotationModel,
+    orbit: &CircularPrecessingOrbit,
+    z0: &Vector6<f64>,
+    steps_per_period: usize,
+) -> PeriodicOrbitFlow {
     let mut obliquity_min = f64::INFINITY;
     let mut obliquity_max = f64::NEG_INFINITY;
-    let mut flow_samples: Vec<Matrix6<f64>> = Vec::with_capacity(steps_per_period + 1);
-    let (_, phi) = monodromy(model, orbit, &z0, steps_per_period, |z, phi_t| {
-        flow_samples.push(*phi_t);
+    let mut samples: Vec<Matrix6<f64>> = Vec::with_capacity(steps_per_period + 1);
+    let (_, phi) = monodromy(model, orbit, z0, steps_per_period, |z, phi_t| {
+        samples.push(*phi_t);
         let e = obliquity_of_state(orbit, &to_array(z));
         obliquity_min = obliquity_min.min(e);
         obliquity_max = obliquity_max.max(e);
     });
-    let period = 2.0 * PI / orbit.argument_of_latitude_rate_rad_per_day();
-    let multipliers = phi.complex_eigenvalues();
-    let max_defect = multipliers
-        .iter()
-        .fold(0.0_f64, |m, mu| m.max((mu.norm() - 1.0).abs()));
-    // One multiplier per conjugate pair (Im μ > 0), assigned to a mode by its eigenvector.
-    let upper: Vec<Complex<f64>> = multipliers.iter().filter(|mu| mu.im > 0.0).copied().collect();
-    if upper.len() != 3 {
-        return Err(LinearError::NotElliptic {
-            re: max_defect,
-            im: upper.len() as f64,
-        });
-    }
-    let (owner, participation) = modes_by_participation(&phi, &upper).ok_or(LinearError::AmbiguousModes {
-        what: "Floquet multipliers",
-    })?;
-    // The samples must be one period long without repeating its end point.
-    flow_samples.truncate(steps_per_period);
-    let mut nearest = [0.0; 3];
-    let mut dominant = [0.0; 3];
-    let mut dominant_share = [0.0; 3];
-    let mut mode_vectors = [[Complex::new(0.0, 0.0); 6]; 3];
-    for mode in 0..3 {
-        let mu = upper[owner[mode]];
-        let theta = mu.im.atan2(mu.re);
-        nearest[mode] = lift_floquet_angle(theta, averaged.modes.frequencies_rad_per_day[mode], period);
-        let x0 = eigenvector(&phi, mu).ok_or(LinearError::AmbiguousModes {
-            what: "Floquet eigenvector",
-        })?;
-        let (frequency, share) = dominant_harmonic(&flow_samples, &x0, theta, mode, period);
-        mode_vectors[mode] = [x0[0], x0[1], x0[2], x0[3], x0[4], x0[5]];
-        dominant[mode] = frequency;
-        dominant_share[mode] = share;
-    }
-    Ok(FloquetFreeLibrations {
-        periodic_orbit_start: to_array(&z0),
-        obliquity_range_rad: (obliquity_min, obliquity_max),
-        modes: FreeModes::from_frequencies(dominant),
-        dominant_harmonic_share: dominant_share,
-        nearest_to_averaged: FreeModes::from_frequencies(nearest),
-        mode_vectors,
-        forcing_period_days: period,
-        max_multiplier_modulus_defect: max_defect,
-        participation,
-        iterations,
+    samples.truncate(steps_per_period);
+    PeriodicOrbitFlow {
         monodromy: phi,
+        samples,
+        obliquity_range_rad: (obliquity_min, obliquity_max),
+    }
+}
+
+/// The Floquet multipliers of a monodromy matrix: one per conjugate pair (Im μ > 0), each
+/// assigned to a mode by its eigenvector.
+struct FloquetMultipliers {
+    /// The multipliers with Im μ > 0.
+    upper: Vec<Complex<f64>>,
+    /// `owner[mode]`: the index in `upper` of the mode's multiplier.
+    owner: [usize; 3],
+    /// `participation[m][b]`: share of pair b in the eigenvector of mode m.
+    participation: [[f64; 3]; 3],
+    /// Largest ||μ| − 1| over all the multipliers.
+    max_modulus_defect: f64,
+}
+
+impl FloquetMultipliers {
+    fn of(phi: &Matrix6<f64>) -> Result<Self, LinearError> {
+        let multipliers = phi.complex_eigenvalues();
+        let max_defect = multipliers
+            .iter()
+            .fold(0.0_f64, |m, mu| m.max((mu.norm() - 1.0).abs()));
+        let upper: Vec<Complex<f64>> = multipliers.iter().filter(|mu| mu.im > 0.0).copied().collect();
+        if upper.len() != 3 {
+            return Err(LinearError::NotElliptic {
+                re: max_defect,
+                im: upper.len() as f64,
+            });
+        }
+        let (owner, participation) =
+            modes_by_participation(phi, &upper).ok_or(LinearError::AmbiguousModes {
+                what: "Floquet multipliers",
+            })?;
+        Ok(FloquetMultipliers {
+            upper,
+            owner,
+            participation,
+            max_modulus_defect: max_defect,
+        })
+    }
+}
+
+/// One Floquet mode: its frequencies and its eigenvector of the monodromy matrix.
+struct FloquetMode {
+    /// The representative (±θ + 2πk)/T closest to the averaged frequency.
+    nearest_rad_per_day: f64,
+    /// The frequency of the dominant harmonic in the mode's own pair.
+    dominant_rad_per_day: f64,
+    /// That harmonic's share of the pair's power.
+    dominant_share: f64,
+    /// The unit eigenvector, order (σ, Σ, ρ, Ρ, ξ_q, η_q) at u = 0.
+    vector: [Complex<f64>; 6],
+}
+
+/// Mode `mode` of multiplier `mu` on the monodromy matrix `phi`, over one period of `flow_samples`.
+fn floquet_mode(
+    phi: &Matrix6<f64>,
+    mu: Complex<f64>,
+    mode: usize,
+    averaged_rad_per_day: f64,
+    flow_samples: &[Matrix6<f64>],
+    period: f64,
+) -> Result<FloquetMode, LinearError> {
+    let theta = mu.im.atan2(mu.re);
+    let nearest = lift_floquet_angle(theta, averaged_rad_per_day, period);
+    let x0 = eigenvector(phi, mu).ok_or(LinearError::AmbiguousModes {
+        what: "Floquet eigenvector",
+    })?;
+    let (frequency, share) = dominant_harmonic(flow_samples, &x0, theta, mode, period);
+    Ok(FloquetMode {
+        nearest_rad_per_day: nearest,
+        dominant_rad_per_day: frequency,
+        dominant_share: share,
+        vector: [x0[0], x0[1], x0[2], x0[3], x0[4], x0[5]],
     })
 }
 
