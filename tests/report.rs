@@ -1058,7 +1058,7 @@ fn the_phase_tolerances_add_the_reach_measured_in_the_run() {
     use janus_epimetheus::comparison::compare_with;
     use janus_epimetheus::units::Unit;
     let published = published();
-    let printed = |key: &str| published.get(key).unwrap().value;
+    let printed = |key: &str| published.get(&key.parse().unwrap()).unwrap().value;
     // λ − 2φ − ϖ_J of Janus, judged by `term-phases` (1° plus the reach).
     let line = "tab:longijan/1,-2,-1/phase";
     let varpi = "tab:propmod/varpi_J/phase";

@@ -525,7 +525,7 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
             let cell = arts
                 .iter()
                 .flat_map(|a| a.values.iter())
-                .find(|v| v.key == key)
+                .find(|v| v.key.to_string() == key)
                 .unwrap();
             assert_eq!(
                 cell.input_rounding_rel,

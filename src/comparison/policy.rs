@@ -688,7 +688,7 @@ mod tests {
         let (set, policy) = (published(), policy());
         let tolerances = policy.resolve_all(&set).unwrap();
         // tab:longijan combines (λ, φ, ϖ_J): the row 1,-2,-1 has |k| = (1, 2, 1).
-        let line = &tolerances["tab:longijan/1,-2,-1/phase"];
+        let line = &tolerances[&"tab:longijan/1,-2,-1/phase".parse::<ResultKey>().unwrap()];
         let share = line.phase_reach.as_ref().unwrap();
         let names = |m: &[(String, u32)]| m.iter().map(|(n, k)| (n.clone(), *k)).collect::<Vec<_>>();
         assert_eq!(
@@ -699,13 +699,17 @@ mod tests {
         assert_eq!(line.abs, Some(share.rule_abs_deg));
         assert!(share.measured.is_none());
         // In the table of the modes, the row is the mode.
-        let mode = tolerances["tab:propmod/varpi_J/phase"]
+        let mode = tolerances[&"tab:propmod/varpi_J/phase".parse::<ResultKey>().unwrap()]
             .phase_reach
             .as_ref()
             .unwrap();
         assert_eq!(names(&mode.multiples), vec![("varpi_J".to_string(), 1)]);
         // An amplitude adds no reach.
-        assert!(tolerances["tab:longijan/1,-2,-1/amplitude"].phase_reach.is_none());
+        assert!(
+            tolerances[&"tab:longijan/1,-2,-1/amplitude".parse::<ResultKey>().unwrap()]
+                .phase_reach
+                .is_none()
+        );
         // The policy types no reach: a table of typed reaches is refused.
         let text = std::fs::read_to_string(&policy.path).unwrap();
         let typed = format!("[phase_reach_deg]\nlambda = {{ deg = 0.1, reason = \"typed\" }}\n{text}");

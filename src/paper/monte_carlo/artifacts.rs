@@ -11,6 +11,7 @@ use super::statistics::{
     consistent_interval, quantity_statistics, QuantileEstimate, QuantileLevel, StudyQuantity, StudyStatistics,
 };
 use crate::analytic::librations::{free_longitudinal_frequency, physical_libration_amplitude};
+use crate::key::Label;
 use crate::paper::artifact::{
     Artifact, Figure, Panel, PanelFrame, RegeneratedValue, Section, Series, SeriesStyle, TableRows,
 };
@@ -56,22 +57,25 @@ fn compute<'a>(
 /// quantity each quantile with the ends of its 95 % interval that N bounds.
 fn values(computed: &Computed) -> Vec<RegeneratedValue> {
     let mut out = vec![];
+    let label = Label::of_topic("uncertainty_mc").expect("a valid topic");
     for (body, stats) in Body::BOTH.into_iter().zip(&computed.statistics) {
         let name = body.name();
         out.push(RegeneratedValue::new(
-            format!("text:uncertainty_mc/{name}:samples/count"),
+            label.qualified_key(name, "samples", "count"),
             stats.samples as f64,
             Unit::One,
         ));
         out.push(RegeneratedValue::new(
-            format!("text:uncertainty_mc/{name}:failures/count"),
+            label.qualified_key(name, "failures", "count"),
             stats.failures.len() as f64,
             Unit::One,
         ));
         for q in &stats.quantities {
             for (level, e) in QuantileLevel::ALL.iter().zip(&q.quantiles) {
                 let stat = level.key_name();
-                let key = |suffix: &str| format!("text:uncertainty_mc/{name}:{}/{stat}{suffix}", q.quantity);
+                let key = |suffix: &str| {
+                    label.qualified_key(name, q.quantity.to_string(), format!("{stat}{suffix}"))
+                };
                 out.push(RegeneratedValue::new(key(""), e.value, q.unit));
                 if let Some(v) = e.lower {
                     out.push(RegeneratedValue::new(key("_ci95_low"), v, q.unit));
@@ -532,7 +536,7 @@ mod tests {
         let records = records(&params, 20);
         let computed = compute(&params, &orbits(), &records).unwrap();
         let values = values(&computed);
-        let value = |key: &str| values.iter().find(|v| v.key == key).map(|v| v.value);
+        let value = |key: &str| values.iter().find(|v| v.key.to_string() == key).map(|v| v.value);
         assert_eq!(value("text:uncertainty_mc/Epimetheus:samples/count"), Some(20.0));
         assert_eq!(value("text:uncertainty_mc/Janus:failures/count"), Some(5.0));
         // 15 successes: the median is bounded on both sides, the 2.5 % quantile on neither.
