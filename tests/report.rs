@@ -101,7 +101,7 @@ fn two_computations_give_byte_identical_results_and_tables_and_cover_every_publi
         );
     }
     let tex = std::fs::read_to_string(out1.join("paper.tex")).unwrap();
-    assert!(tex.contains("\\includegraphics[width=\\textwidth]{figures/fig_cs.png}"));
+    assert!(tex.contains("\\keptfigure{figures/fig_cs.png}"));
     assert!(tex.contains("has no stage in this run"));
 }
 

@@ -302,6 +302,40 @@ fn check_latex(out: &Path, temp: &Path) {
     let problems = latex_log_problems(&log, 5.0);
     assert!(problems.is_empty(), "paper.tex: {problems:#?}");
     assert!(std::fs::read(dir.join("paper.pdf")).unwrap().starts_with(b"%PDF"));
+    if !has("pdftotext") {
+        println!("skipped the page check: pdftotext is not installed");
+        return;
+    }
+    let text = Command::new("pdftotext")
+        .args(["-layout", "paper.pdf", "-"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let sparse = sparse_pages(&String::from_utf8_lossy(&text.stdout));
+    assert!(sparse.is_empty(), "nearly empty pages of paper.pdf: {sparse:?}");
+}
+
+/// Fewest lines of text a page holds, the last page excepted: a page with less is nearly empty
+/// (a figure page holds its caption, notes or numbers too).
+const MIN_LINES_PER_PAGE: usize = 8;
+
+/// The pages (1-based) of `pdftotext` output (pages split by form feeds) that hold fewer than
+/// [`MIN_LINES_PER_PAGE`] lines of text, the last page excepted.
+fn sparse_pages(text: &str) -> Vec<usize> {
+    let pages: Vec<&str> = text.trim_end_matches('\u{c}').split('\u{c}').collect();
+    pages[..pages.len().saturating_sub(1)]
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.lines().filter(|l| !l.trim().is_empty()).count() < MIN_LINES_PER_PAGE)
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
+#[test]
+fn the_page_check_finds_a_nearly_empty_page() {
+    let full = "line\n".repeat(30);
+    let text = format!("{full}\u{c}two\nlines\n\u{c}{full}\u{c}last\n\u{c}");
+    assert_eq!(sparse_pages(&text), vec![2]);
 }
 
 #[test]
