@@ -16,6 +16,7 @@
 //! from the built-in model) has no reach, and its own cells are missing with their section's
 //! reason.
 
+use super::consistency::wrap_deg;
 use crate::key::{Column, ResultKey};
 use crate::paper::published::PublishedSet;
 use std::collections::BTreeMap;
@@ -36,11 +37,6 @@ pub struct ModeReach {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeasuredPhaseReach {
     pub by_mode: BTreeMap<String, ModeReach>,
-}
-
-/// An angle in degrees wrapped to (−180, 180].
-fn wrap_deg(angle: f64) -> f64 {
-    super::consistency::wrap_deg(angle)
 }
 
 impl MeasuredPhaseReach {
