@@ -290,78 +290,10 @@ pub fn run_shard(
 pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, SweepError> {
     let mut out = vec![];
     for body in Body::BOTH {
-        let def_file = definition_file(dir, body);
-        let definition: SweepDefinition = match std::fs::read_to_string(&def_file) {
-            Ok(text) => serde_json::from_str(&text).map_err(|e| SweepError::Json {
-                file: def_file.clone(),
-                source: e,
-            })?,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
-            Err(e) => return Err(io(&def_file)(e)),
+        let Some(definition) = read_definition(dir, body)? else {
+            continue;
         };
-        let prefix = format!("{}-shard-", body.name());
-        let mut by_index: BTreeMap<u64, (SampleRecord, PathBuf)> = BTreeMap::new();
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map_err(io(dir))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.file_name()
-                    .and_then(|n| n.to_str())
-                    .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".jsonl"))
-            })
-            .collect();
-        entries.sort();
-        for file in entries {
-            let (records, truncated) = read_records(&file)?;
-            if truncated {
-                return Err(SweepError::Inconsistent {
-                    file,
-                    message: "ends with a truncated line: rerun its shard to resume it".into(),
-                });
-            }
-            for r in records {
-                if r.master_seed != definition.master_seed
-                    || r.sampling != definition.sampling
-                    || r.body != body
-                {
-                    return Err(SweepError::Inconsistent {
-                        file,
-                        message: format!("sample {} belongs to another sweep", r.index),
-                    });
-                }
-                if let Some((_, first)) = by_index.get(&r.index) {
-                    return Err(SweepError::Inconsistent {
-                        file: file.clone(),
-                        message: format!("sample {} is also in {}", r.index, first.display()),
-                    });
-                }
-                by_index.insert(r.index, (r, file.clone()));
-            }
-        }
-        let missing: Vec<u64> = (0..definition.samples)
-            .filter(|k| !by_index.contains_key(k))
-            .collect();
-        if !missing.is_empty() {
-            let shown: Vec<String> = missing.iter().take(20).map(u64::to_string).collect();
-            return Err(SweepError::Incomplete {
-                dir: dir.to_path_buf(),
-                message: format!(
-                    "{}: {} of {} samples missing: {}{}",
-                    body.name(),
-                    missing.len(),
-                    definition.samples,
-                    shown.join(", "),
-                    if missing.len() > 20 { ", …" } else { "" }
-                ),
-            });
-        }
-        if let Some((&k, _)) = by_index.range(definition.samples..).next() {
-            return Err(SweepError::Inconsistent {
-                file: by_index[&k].1.clone(),
-                message: format!("sample {k} is beyond the sweep's {} samples", definition.samples),
-            });
-        }
-        let records: Vec<SampleRecord> = by_index.into_values().map(|(r, _)| r).collect();
+        let records = merged_records(dir, body, &definition)?;
         let stats = quantity_statistics(body, &records);
         write_atomically(
             &statistics_file(dir, body),
@@ -376,6 +308,119 @@ pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, Sw
         });
     }
     Ok(out)
+}
+
+/// The definition of a body's sweep in `dir`, `None` when there is none.
+fn read_definition(dir: &Path, body: Body) -> Result<Option<SweepDefinition>, SweepError> {
+    let def_file = definition_file(dir, body);
+    match std::fs::read_to_string(&def_file) {
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| SweepError::Json {
+                file: def_file.clone(),
+                source: e,
+            }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(io(&def_file)(e)),
+    }
+}
+
+/// The shard files of a body's sweep in `dir`, sorted.
+fn shard_files(dir: &Path, body: Body) -> Result<Vec<PathBuf>, SweepError> {
+    let prefix = format!("{}-shard-", body.name());
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".jsonl"))
+        })
+        .collect();
+    entries.sort();
+    Ok(entries)
+}
+
+/// The records of all the shard files of `body`'s sweep `definition` in `dir`, in index order:
+/// every shard complete, every record of this sweep, every index 0..N exactly once.
+fn merged_records(
+    dir: &Path,
+    body: Body,
+    definition: &SweepDefinition,
+) -> Result<Vec<SampleRecord>, SweepError> {
+    let mut by_index: BTreeMap<u64, (SampleRecord, PathBuf)> = BTreeMap::new();
+    for file in shard_files(dir, body)? {
+        add_shard_records(&mut by_index, file, body, definition)?;
+    }
+    check_every_index_once(dir, body, definition, &by_index)?;
+    Ok(by_index.into_values().map(|(r, _)| r).collect())
+}
+
+/// Adds the records of one shard file to `by_index` (each with its file), refusing a truncated
+/// file, a record of another sweep and an index already present.
+fn add_shard_records(
+    by_index: &mut BTreeMap<u64, (SampleRecord, PathBuf)>,
+    file: PathBuf,
+    body: Body,
+    definition: &SweepDefinition,
+) -> Result<(), SweepError> {
+    let (records, truncated) = read_records(&file)?;
+    if truncated {
+        return Err(SweepError::Inconsistent {
+            file,
+            message: "ends with a truncated line: rerun its shard to resume it".into(),
+        });
+    }
+    for r in records {
+        if r.master_seed != definition.master_seed || r.sampling != definition.sampling || r.body != body {
+            return Err(SweepError::Inconsistent {
+                file,
+                message: format!("sample {} belongs to another sweep", r.index),
+            });
+        }
+        if let Some((_, first)) = by_index.get(&r.index) {
+            return Err(SweepError::Inconsistent {
+                file: file.clone(),
+                message: format!("sample {} is also in {}", r.index, first.display()),
+            });
+        }
+        by_index.insert(r.index, (r, file.clone()));
+    }
+    Ok(())
+}
+
+/// Refuses a merge that misses an index 0..N (naming the first 20 missing) or holds one
+/// beyond N.
+fn check_every_index_once(
+    dir: &Path,
+    body: Body,
+    definition: &SweepDefinition,
+    by_index: &BTreeMap<u64, (SampleRecord, PathBuf)>,
+) -> Result<(), SweepError> {
+    let missing: Vec<u64> = (0..definition.samples)
+        .filter(|k| !by_index.contains_key(k))
+        .collect();
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(20).map(u64::to_string).collect();
+        return Err(SweepError::Incomplete {
+            dir: dir.to_path_buf(),
+            message: format!(
+                "{}: {} of {} samples missing: {}{}",
+                body.name(),
+                missing.len(),
+                definition.samples,
+                shown.join(", "),
+                if missing.len() > 20 { ", …" } else { "" }
+            ),
+        });
+    }
+    if let Some((&k, _)) = by_index.range(definition.samples..).next() {
+        return Err(SweepError::Inconsistent {
+            file: by_index[&k].1.clone(),
+            message: format!("sample {k} is beyond the sweep's {} samples", definition.samples),
+        });
+    }
+    Ok(())
 }
 
 /// [`run_shard`] of the real study on `pipeline` (its parameters, ephemeris and cache): the
