@@ -10,7 +10,8 @@
 
 use clap::{Parser, ValueEnum};
 use janus_epimetheus::naff::input::{read_csv_signal, SignalColumns};
-use janus_epimetheus::naff::{NaffError, NaffOptions, SignalKind, StopReason, MAX_TERMS, MAX_WINDOW_ORDER};
+use janus_epimetheus::naff::listing::{spectrum_json, spectrum_table};
+use janus_epimetheus::naff::{NaffError, NaffOptions, MAX_TERMS, MAX_WINDOW_ORDER};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -93,123 +94,61 @@ fn flag_of(option: &str) -> &str {
     }
 }
 
-/// `x` with `decimals` decimals, or in exponent notation (as many significant digits) when
-/// fixed notation would hide its digits (|x| < 1e-3) or be unreadably long (|x| ≥ 1e12).
-fn fixed_or_exponent(x: f64, decimals: usize) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-3..1e12).contains(&x.abs()) {
-        format!("{x:.decimals$e}")
-    } else {
-        format!("{x:.decimals$}")
+/// The unit symbol frequencies are given per (rad per day or per year).
+fn unit_symbol(unit: TimeUnit) -> &'static str {
+    match unit {
+        TimeUnit::Day => "d",
+        TimeUnit::Year => "y",
     }
 }
 
-#[derive(serde::Serialize)]
-struct JsonTerm {
-    frequency: f64,
-    amplitude: f64,
-    phase_deg: f64,
-    re: f64,
-    im: f64,
+/// The message of a failed analysis: an invalid option named by its flag, else the file's error.
+fn analysis_error(args: &Args, error: NaffError) -> String {
+    match error {
+        NaffError::BadOption { name, reason } => {
+            let hint = if name == "epoch" && args.epoch.is_none() {
+                " (the default epoch; give one with --epoch)"
+            } else {
+                ""
+            };
+            format!("invalid value for {}: {reason}{hint}", flag_of(name))
+        }
+        e => format!("{}: {e}", args.file.display()),
+    }
 }
 
-fn main() -> ExitCode {
-    let args = Args::parse();
+/// Reads the signal, analyses it and prints the listing.
+fn run(args: &Args) -> Result<(), String> {
     let columns = SignalColumns {
         time: args.time.clone(),
         real: args.real.clone(),
         imaginary: args.imaginary.clone(),
     };
-    let signal = match read_csv_signal(&args.file, &columns, 1.0) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("naff: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let signal = read_csv_signal(&args.file, &columns, 1.0).map_err(|e| e.to_string())?;
     let options = NaffOptions {
         max_terms: args.terms,
         window_order: args.window,
         epoch: args.epoch.unwrap_or(0.0),
         ..Default::default()
     };
-    let spectrum = match signal.analyse(&options) {
-        Ok(s) => s,
-        Err(NaffError::BadOption { name, reason }) => {
-            let hint = if name == "epoch" && args.epoch.is_none() {
-                " (the default epoch; give one with --epoch)"
-            } else {
-                ""
-            };
-            eprintln!("naff: invalid value for {}: {reason}{hint}", flag_of(name));
-            return ExitCode::from(2);
-        }
-        Err(e) => {
-            eprintln!("naff: {}: {e}", args.file.display());
-            return ExitCode::from(2);
-        }
-    };
-    let unit = match args.time_unit {
-        TimeUnit::Day => "d",
-        TimeUnit::Year => "y",
-    };
+    let spectrum = signal.analyse(&options).map_err(|e| analysis_error(args, e))?;
     if args.json {
-        let rows: Vec<JsonTerm> = spectrum
-            .terms
-            .iter()
-            .map(|t| JsonTerm {
-                frequency: t.frequency,
-                amplitude: t.modulus(),
-                phase_deg: t.phase_rad().to_degrees(),
-                re: t.amplitude.re,
-                im: t.amplitude.im,
-            })
-            .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rows).expect("terms serialise")
-        );
+        println!("{}", spectrum_json(&spectrum));
     } else {
-        let kind = match spectrum.kind {
-            SignalKind::Real => "real signal: terms |A| cos(ω(t − epoch) + φ)",
-            SignalKind::Complex => "complex signal: terms A e^{i(ω(t − epoch) + φ)}",
-        };
-        println!("# {} — {kind}", args.file.display());
-        println!("# resolution 2π/span = {:.6e} rad/{unit}", spectrum.resolution);
-        println!(
-            "{:>4} {:>22} {:>16} {:>12} {:>18}",
-            "N",
-            format!("frequency (rad/{unit})"),
-            "amplitude",
-            "phase (deg)",
-            format!("period ({unit})")
-        );
-        for (i, t) in spectrum.terms.iter().enumerate() {
-            let period = if t.frequency == 0.0 {
-                f64::INFINITY
-            } else {
-                t.period()
-            };
-            println!(
-                "{:>4} {:>22} {:>16.9e} {:>12.6} {:>18}",
-                i + 1,
-                fixed_or_exponent(t.frequency, 12),
-                t.modulus(),
-                t.phase_rad().to_degrees(),
-                fixed_or_exponent(period, 9)
-            );
-        }
-        let why = match &spectrum.stop {
-            StopReason::MaxTerms => "maximum number of terms reached".to_string(),
-            StopReason::AmplitudeFloor { modulus, .. } => format!("next term below the amplitude floor ({modulus:.3e})"),
-            StopReason::CloseFrequencies { candidate, existing, separation_resolutions } => format!(
-                "next frequency {candidate:.9} is within {separation_resolutions:.2} resolution units of {existing:.9}: not resolved on this span"
-            ),
-            StopReason::Exhausted => "nothing measurable left".to_string(),
-        };
-        println!(
-            "# stopped: {why}; relative residual {:.3e}",
-            spectrum.relative_residual
+        print!(
+            "{}",
+            spectrum_table(&spectrum, &args.file, unit_symbol(args.time_unit))
         );
     }
-    ExitCode::SUCCESS
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("naff: {message}");
+            ExitCode::from(2)
+        }
+    }
 }

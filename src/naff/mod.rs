@@ -17,6 +17,7 @@ pub mod analysis;
 pub mod combination;
 pub mod fourier;
 pub mod input;
+pub mod listing;
 pub mod series;
 pub mod window;
 
