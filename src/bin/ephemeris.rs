@@ -20,20 +20,18 @@
 use clap::Parser;
 use janus_epimetheus::ephemeris::builtin::{parse_fit, EMBEDDED_FIT_TOML};
 use janus_epimetheus::ephemeris::export::{
-    parse_duration_days, parse_year_days, write_states_csv, ExportSpan, InitialStateReport,
+    export_states_csv, parse_duration_days, parse_year_days, ExportSpan, InitialStateReport,
 };
 use janus_epimetheus::ephemeris::fit::{
     fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements,
 };
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
-use janus_epimetheus::ephemeris::{integrate_ephemeris, EphemerisConfig};
 use janus_epimetheus::ephemeris_io::daf::{write_spk_type13, ByteOrder};
 use janus_epimetheus::ephemeris_io::spk_export::{builtin_spk_export, spk_comments, SPK_DEFAULT_STEP};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::params::Parameters;
 use janus_epimetheus::pipeline::Progress;
-use janus_epimetheus::units::SECONDS_PER_DAY;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -147,46 +145,10 @@ fn run(args: &Args) -> Result<(), String> {
     let params = Parameters::paper_default().map_err(|e| e.to_string())?;
     let model = SaturnSystemModel::from_parameters(&params).map_err(|e| e.to_string())?;
     if args.fit {
-        let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
-        let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
-        let mut options = FitOptions::default();
-        if let Some(s) = &args.stages {
-            options.stage_half_spans_years = s
-                .split(',')
-                .map(|x| {
-                    x.trim()
-                        .parse::<f64>()
-                        .map_err(|_| format!("--stages: `{x}` is not a number"))
-                })
-                .collect::<Result<_, _>>()?;
-        }
-        let start = InitialElements::read_off(&rep);
-        eprintln!(
-            "ephemeris --fit: {} stages (half-spans {:?} years), about 5 minutes on 2 cores; the fit goes to {}",
-            options.stage_half_spans_years.len(),
-            options.stage_half_spans_years,
-            args.fit_file.display()
-        );
-        let (bar, report) = fit_progress("fit", &options, options.stage_half_spans_years.len());
-        let result =
-            fit_to_representation(&model, &rep, start, &options, report).map_err(|e| e.to_string())?;
-        bar.finish_and_clear();
-        write_fit(&result, &args.fit_file)?;
+        fit(args, &model)?;
     }
     if args.refine {
-        let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
-        let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
-        let fit = load_fit(args)?;
-        let options = FitOptions::default();
-        eprintln!(
-            "ephemeris --refine: the last stage of {} again (minutes on 2 cores); the fit goes to {}",
-            args.fit_file.display(),
-            args.fit_file.display()
-        );
-        let (bar, report) = fit_progress("refinement", &options, 1);
-        let result = refine_fit(&model, &rep, &fit, &options, report).map_err(|e| e.to_string())?;
-        bar.finish_and_clear();
-        write_fit(&result, &args.fit_file)?;
+        refine(args, &model)?;
     }
     if args.export.is_none() && args.export_spk.is_none() && !args.initial_state {
         return Ok(());
@@ -200,29 +162,84 @@ fn run(args: &Args) -> Result<(), String> {
         );
     }
     if let Some(path) = &args.export {
-        let span = ExportSpan {
-            from_days: parse_year_days(&args.from, "--from").map_err(|e| e.to_string())?,
-            to_days: parse_year_days(&args.to, "--to").map_err(|e| e.to_string())?,
-            step_days: parse_duration_days(&args.step, "--step").map_err(|e| e.to_string())?,
-        };
-        let default = EphemerisConfig::default();
-        let max_step_days = default.output_step_days / default.steps_per_output as f64;
-        let (config, rows) = span.integration(max_step_days).map_err(|e| e.to_string())?;
-        let state = fit.fitted.state(&model).map_err(|e| e.to_string())?;
-        let clock = std::time::Instant::now();
-        let (eph, summary) = integrate_ephemeris(&model, &state, 0.0, &config).map_err(|e| e.to_string())?;
-        let lines = write_states_csv(&eph, rows, path).map_err(|e| e.to_string())?;
-        eprintln!(
-            "{lines} rows written to {} (integration step {:.0} s, {:.1} s)",
-            path.display(),
-            summary.step_s,
-            clock.elapsed().as_secs_f64()
-        );
-        debug_assert!(summary.step_s <= max_step_days * SECONDS_PER_DAY * (1.0 + 1e-9));
+        export_csv(args, &model, &fit, path)?;
     }
     if let Some(path) = &args.export_spk {
         export_spk(args, &model, &fit, path)?;
     }
+    Ok(())
+}
+
+/// The half-spans (years) of `--stages`, comma-separated.
+fn stage_half_spans(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("--stages: `{x}` is not a number"))
+        })
+        .collect()
+}
+
+/// `--fit`: fits the initial elements to the published representation and writes the fit file.
+fn fit(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
+    let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
+    let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
+    let mut options = FitOptions::default();
+    if let Some(s) = &args.stages {
+        options.stage_half_spans_years = stage_half_spans(s)?;
+    }
+    let start = InitialElements::read_off(&rep);
+    eprintln!(
+        "ephemeris --fit: {} stages (half-spans {:?} years), about 5 minutes on 2 cores; the fit goes to {}",
+        options.stage_half_spans_years.len(),
+        options.stage_half_spans_years,
+        args.fit_file.display()
+    );
+    let (bar, report) = fit_progress("fit", &options, options.stage_half_spans_years.len());
+    let result = fit_to_representation(model, &rep, start, &options, report).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    write_fit(&result, &args.fit_file)
+}
+
+/// `--refine`: continues the fit's last stage and writes the fit file back.
+fn refine(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
+    let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
+    let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
+    let fit = load_fit(args)?;
+    let options = FitOptions::default();
+    eprintln!(
+        "ephemeris --refine: the last stage of {} again (minutes on 2 cores); the fit goes to {}",
+        args.fit_file.display(),
+        args.fit_file.display()
+    );
+    let (bar, report) = fit_progress("refinement", &options, 1);
+    let result = refine_fit(model, &rep, &fit, &options, report).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    write_fit(&result, &args.fit_file)
+}
+
+/// `--export`: the sampled states as CSV.
+fn export_csv(
+    args: &Args,
+    model: &SaturnSystemModel,
+    fit: &FitResult,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    let span = ExportSpan {
+        from_days: parse_year_days(&args.from, "--from").map_err(|e| e.to_string())?,
+        to_days: parse_year_days(&args.to, "--to").map_err(|e| e.to_string())?,
+        step_days: parse_duration_days(&args.step, "--step").map_err(|e| e.to_string())?,
+    };
+    let clock = std::time::Instant::now();
+    let export = export_states_csv(model, &fit.fitted, &span, path).map_err(|e| e.to_string())?;
+    eprintln!(
+        "{} rows written to {} (integration step {:.0} s, {:.1} s)",
+        export.lines,
+        path.display(),
+        export.step_s,
+        clock.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

@@ -28,6 +28,12 @@ pub enum ExportError {
     /// The output file could not be written.
     #[error("cannot write {path}: {source}")]
     Write { path: PathBuf, source: std::io::Error },
+    /// The fitted elements give no state.
+    #[error(transparent)]
+    State(super::fit::FitError),
+    /// The integration failed.
+    #[error(transparent)]
+    Integration(super::EphemerisError),
 }
 
 /// Parses a duration such as `1h`, `30min`, `15m`, `90s`, `0.5d` into days (a bare number is
@@ -175,6 +181,38 @@ pub fn write_states_csv(
         Ok(lines)
     })
     .map_err(write_error)
+}
+
+/// What [`export_states_csv`] did: the lines written and the integration step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CsvExport {
+    /// Lines written (one per epoch and body), the header left out.
+    pub lines: usize,
+    /// The integration step (s).
+    pub step_s: f64,
+}
+
+/// `--export`: integrates the built-in ephemeris from the `fitted` elements (at J2000) over
+/// `span` ([`ExportSpan::integration`], with an integration step at most that of
+/// [`EphemerisConfig::default`]) and writes the span's epochs to `path` ([`write_states_csv`]).
+pub fn export_states_csv(
+    model: &SaturnSystemModel,
+    fitted: &InitialElements,
+    span: &ExportSpan,
+    path: &Path,
+) -> Result<CsvExport, ExportError> {
+    let default = EphemerisConfig::default();
+    let max_step_days = default.output_step_days / default.steps_per_output as f64;
+    let (config, rows) = span.integration(max_step_days)?;
+    let state = fitted.state(model).map_err(ExportError::State)?;
+    let (eph, summary) =
+        super::integrate_ephemeris(model, &state, 0.0, &config).map_err(ExportError::Integration)?;
+    let lines = write_states_csv(&eph, rows, path)?;
+    debug_assert!(summary.step_s <= max_step_days * SECONDS_PER_DAY * (1.0 + 1e-9));
+    Ok(CsvExport {
+        lines,
+        step_s: summary.step_s,
+    })
 }
 
 /// One body of the `--initial-state` JSON.
