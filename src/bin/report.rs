@@ -11,9 +11,9 @@ use janus_epimetheus::comparison::{rejudge, Reference};
 use janus_epimetheus::paper::artifact::Section;
 use janus_epimetheus::paper::published::load_published_dir;
 use janus_epimetheus::pipeline::{cause_chain, EphemerisChoice, Pipeline, Registry};
-use janus_epimetheus::report::output::{read_results_file, results_json};
+use janus_epimetheus::report::output::{read_results_file, write_golden_snapshot};
 use janus_epimetheus::report::render::PdfOutcome;
-use janus_epimetheus::report::{check, run, summary, CheckReport, RunOptions};
+use janus_epimetheus::report::{check, run, summary, CheckReport, RunOptions, RunOutcome, StageTiming};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -473,19 +473,30 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     if let Some(results) = &options.results {
         return check_existing_results(&options, results);
     }
-    let run_options = RunOptions {
+    run_report(&options)
+}
+
+/// The report's settings from the options.
+fn run_options(options: &Options) -> RunOptions {
+    RunOptions {
         out_dir: options.out.clone(),
         published_dir: options.published.clone(),
-        policy_file: policy_path(&options),
+        policy_file: policy_path(options),
         params_file: options.params.clone(),
-        cache_dir: cache_dir(&options),
+        cache_dir: cache_dir(options),
         fresh: options.fresh,
         only: options.only,
         ephemeris: options.ephemeris.clone(),
         progress: true,
         build_pdf: !options.no_pdf,
         mc_samples: options.mc_samples,
-    };
+    }
+}
+
+/// Regenerates the paper, prints what was written and, with `--update-golden`, `--check`,
+/// rewrites the golden snapshot and judges the run.
+fn run_report(options: &Options) -> Result<ExitCode, String> {
+    let run_options = run_options(options);
     let registry = Registry::paper();
     eprintln!(
         "report: regenerating the paper into {} with the {} ephemeris: {}{} ({}; a warm cache skips the runs).",
@@ -496,6 +507,39 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
         run_options.cache_dir.as_ref().map_or("no cache".to_string(), |d| format!("cache {}", d.display()))
     );
     let outcome = run(&run_options, &registry).map_err(|e| cause_chain(&e))?;
+    print_outcome(options, &outcome);
+    if options.update_golden {
+        write_golden_snapshot(
+            &options.golden,
+            &options.ephemeris.to_string(),
+            &outcome.comparison,
+        )
+        .map_err(|e| e.to_string())?;
+        println!("golden snapshot written to {}", options.golden.display());
+    }
+    if options.check {
+        let results = ResultsFile {
+            ephemeris: options.ephemeris.to_string(),
+            code_version: String::new(),
+            results: outcome.comparison.rows.clone(),
+            beyond_paper: outcome.comparison.beyond_paper.clone(),
+            scoreboard: None,
+        };
+        let verdict = check(
+            &outcome.rows,
+            &outcome.stale_known,
+            Some(&results),
+            read_golden(options)?.as_ref(),
+        );
+        print_verdict(&verdict);
+        return Ok(ExitCode::from(verdict.exit_code() as u8));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints where the report went, how the PDF fared, the summary and, with `--timings`, the
+/// stage times.
+fn print_outcome(options: &Options, outcome: &RunOutcome) {
     println!(
         "report written to {} ({} files)",
         options.out.display(),
@@ -511,46 +555,26 @@ fn main_with_result(options: Options) -> Result<ExitCode, String> {
     }
     print!("{}", summary(&outcome.rows, 5));
     if options.timings {
-        println!("timings:");
-        for t in &outcome.timings {
-            let how = t
-                .outcome
-                .as_ref()
-                .map(|o| format!(" ({o:?})"))
-                .unwrap_or_default();
-            println!("  {:<32} {:>9.3} s{how}", t.name, t.seconds);
-        }
-        println!(
-            "  {:<32} {:>9.3} s",
-            "total",
-            outcome.timings.iter().map(|t| t.seconds).sum::<f64>()
-        );
+        print_timings(&outcome.timings);
     }
-    let results = ResultsFile {
-        ephemeris: options.ephemeris.to_string(),
-        code_version: String::new(),
-        results: outcome.comparison.rows.clone(),
-        beyond_paper: outcome.comparison.beyond_paper.clone(),
-        scoreboard: None,
-    };
-    if options.update_golden {
-        let text = results_json(&results.ephemeris, "golden snapshot", &outcome.comparison)
-            .map_err(|e| e.to_string())?;
-        janus_epimetheus::atomic_file::write_atomically(&options.golden, text)
-            .map_err(|e| format!("cannot write {}: {e}", options.golden.display()))?;
-        println!("golden snapshot written to {}", options.golden.display());
+}
+
+/// The time of each stage and the total.
+fn print_timings(timings: &[StageTiming]) {
+    println!("timings:");
+    for t in timings {
+        let how = t
+            .outcome
+            .as_ref()
+            .map(|o| format!(" ({o:?})"))
+            .unwrap_or_default();
+        println!("  {:<32} {:>9.3} s{how}", t.name, t.seconds);
     }
-    if options.check {
-        let verdict = check(
-            &outcome.rows,
-            &outcome.stale_known,
-            Some(&results),
-            read_golden(&options)?.as_ref(),
-        );
-        print_verdict(&verdict);
-        return Ok(ExitCode::from(verdict.exit_code() as u8));
-    }
-    Ok(ExitCode::SUCCESS)
+    println!(
+        "  {:<32} {:>9.3} s",
+        "total",
+        timings.iter().map(|t| t.seconds).sum::<f64>()
+    );
 }
 
 fn main() -> ExitCode {

@@ -62,6 +62,20 @@ pub fn results_json(
     Ok(text)
 }
 
+/// Writes the golden snapshot of `comparison` (its `results.json`, code version `golden
+/// snapshot`) to `path`, atomically.
+pub fn write_golden_snapshot(
+    path: &Path,
+    ephemeris: &str,
+    comparison: &Comparison,
+) -> Result<(), OutputError> {
+    let text = results_json(ephemeris, "golden snapshot", comparison)?;
+    crate::atomic_file::write_atomically(path, text).map_err(|source| OutputError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Reads a `results.json` back (an error names the file and what is wrong).
 pub fn read_results_file(path: &Path) -> Result<ResultsFile, OutputError> {
     let text = std::fs::read_to_string(path).map_err(|source| OutputError::Read {
