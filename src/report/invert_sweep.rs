@@ -8,12 +8,12 @@
 //! (seed, body, unit) only, so any split merges to the same bytes.
 
 use super::sweep::{
-    io, json_lines_text, read_json_lines, write_atomically, write_or_check_json_definition, Shard, SweepError,
+    collect_shard_records, io, json_lines_text, read_json_definition, read_json_lines, shard_files,
+    write_atomically, write_or_check_json_definition, RecordNames, Shard, SweepError,
 };
 use crate::inversion::grid::{GridDefinition, UnitRecord};
 use crate::params::Body;
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -116,48 +116,18 @@ pub fn run_shard(
 pub fn merge(dir: &Path) -> Result<Vec<(GridDefinition, Vec<UnitRecord>)>, SweepError> {
     let mut out = vec![];
     for body in Body::BOTH {
-        let def_file = definition_file(dir, body);
-        let definition: GridDefinition = match std::fs::read_to_string(&def_file) {
-            Ok(text) => serde_json::from_str(&text).map_err(json(&def_file))?,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
-            Err(e) => return Err(io(&def_file)(e)),
+        let Some(definition) = read_json_definition::<GridDefinition>(&definition_file(dir, body))? else {
+            continue;
         };
-        let prefix = format!("{}-invert-shard-", body.name());
-        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map_err(io(dir))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.file_name()
-                    .and_then(|n| n.to_str())
-                    .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".jsonl"))
-            })
-            .collect();
-        files.sort();
-        let mut by_unit: BTreeMap<u64, (UnitRecord, PathBuf)> = BTreeMap::new();
-        for file in files {
-            let (records, truncated) = read_units(&file)?;
-            if truncated {
-                return Err(SweepError::Inconsistent {
-                    file,
-                    message: "ends with a truncated line: rerun its shard to resume it".into(),
-                });
-            }
-            for r in records {
-                if r.body != body || r.master_seed != definition.master_seed || r.unit >= definition.units() {
-                    return Err(SweepError::Inconsistent {
-                        file,
-                        message: format!("unit {} belongs to another grid", r.unit),
-                    });
-                }
-                if let Some((_, first)) = by_unit.get(&r.unit) {
-                    return Err(SweepError::Inconsistent {
-                        file: file.clone(),
-                        message: format!("unit {} is also in {}", r.unit, first.display()),
-                    });
-                }
-                by_unit.insert(r.unit, (r, file.clone()));
-            }
-        }
+        let by_unit = collect_shard_records(
+            shard_files(dir, &format!("{}-invert-shard-", body.name()))?,
+            |r: &UnitRecord| r.unit,
+            |r| r.body == body && r.master_seed == definition.master_seed && r.unit < definition.units(),
+            RecordNames {
+                record: "unit",
+                whole: "grid",
+            },
+        )?;
         let missing: Vec<String> = (0..definition.units())
             .filter(|u| !by_unit.contains_key(u))
             .map(|u| u.to_string())

@@ -290,7 +290,7 @@ pub fn run_shard(
 pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, SweepError> {
     let mut out = vec![];
     for body in Body::BOTH {
-        let Some(definition) = read_definition(dir, body)? else {
+        let Some(definition) = read_json_definition::<SweepDefinition>(&definition_file(dir, body))? else {
             continue;
         };
         let records = merged_records(dir, body, &definition)?;
@@ -310,35 +310,79 @@ pub fn merge(dir: &Path) -> Result<Vec<(StudyStatistics, Vec<SampleRecord>)>, Sw
     Ok(out)
 }
 
-/// The definition of a body's sweep in `dir`, `None` when there is none.
-fn read_definition(dir: &Path, body: Body) -> Result<Option<SweepDefinition>, SweepError> {
-    let def_file = definition_file(dir, body);
-    match std::fs::read_to_string(&def_file) {
+/// The definition in `file` (a sweep's or the inversion grid's), `None` when there is none.
+pub(super) fn read_json_definition<T: serde::de::DeserializeOwned>(
+    file: &Path,
+) -> Result<Option<T>, SweepError> {
+    match std::fs::read_to_string(file) {
         Ok(text) => serde_json::from_str(&text)
             .map(Some)
             .map_err(|e| SweepError::Json {
-                file: def_file.clone(),
+                file: file.to_path_buf(),
                 source: e,
             }),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(io(&def_file)(e)),
+        Err(e) => Err(io(file)(e)),
     }
 }
 
-/// The shard files of a body's sweep in `dir`, sorted.
-fn shard_files(dir: &Path, body: Body) -> Result<Vec<PathBuf>, SweepError> {
-    let prefix = format!("{}-shard-", body.name());
+/// The shard files in `dir` whose names start with `prefix` (and end in `.jsonl`), sorted.
+pub(super) fn shard_files(dir: &Path, prefix: &str) -> Result<Vec<PathBuf>, SweepError> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.file_name()
                 .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".jsonl"))
+                .is_some_and(|n| n.starts_with(prefix) && n.ends_with(".jsonl"))
         })
         .collect();
     entries.sort();
     Ok(entries)
+}
+
+/// What [`collect_shard_records`] calls a record and the whole it belongs to, in messages
+/// (`sample` of a `sweep`, `unit` of a `grid`).
+pub(super) struct RecordNames {
+    pub(super) record: &'static str,
+    pub(super) whole: &'static str,
+}
+
+/// The records of the shard `files` by their `key`, each with its file: every file complete,
+/// every record of this whole (`belongs`), no key twice.
+pub(super) fn collect_shard_records<T: serde::de::DeserializeOwned>(
+    files: Vec<PathBuf>,
+    key: impl Fn(&T) -> u64,
+    belongs: impl Fn(&T) -> bool,
+    names: RecordNames,
+) -> Result<BTreeMap<u64, (T, PathBuf)>, SweepError> {
+    let mut by_key: BTreeMap<u64, (T, PathBuf)> = BTreeMap::new();
+    for file in files {
+        let (records, truncated) = read_json_lines::<T>(&file)?;
+        if truncated {
+            return Err(SweepError::Inconsistent {
+                file,
+                message: "ends with a truncated line: rerun its shard to resume it".into(),
+            });
+        }
+        for r in records {
+            let k = key(&r);
+            if !belongs(&r) {
+                return Err(SweepError::Inconsistent {
+                    file,
+                    message: format!("{} {k} belongs to another {}", names.record, names.whole),
+                });
+            }
+            if let Some((_, first)) = by_key.get(&k) {
+                return Err(SweepError::Inconsistent {
+                    file: file.clone(),
+                    message: format!("{} {k} is also in {}", names.record, first.display()),
+                });
+            }
+            by_key.insert(k, (r, file.clone()));
+        }
+    }
+    Ok(by_key)
 }
 
 /// The records of all the shard files of `body`'s sweep `definition` in `dir`, in index order:
@@ -348,45 +392,17 @@ fn merged_records(
     body: Body,
     definition: &SweepDefinition,
 ) -> Result<Vec<SampleRecord>, SweepError> {
-    let mut by_index: BTreeMap<u64, (SampleRecord, PathBuf)> = BTreeMap::new();
-    for file in shard_files(dir, body)? {
-        add_shard_records(&mut by_index, file, body, definition)?;
-    }
+    let by_index = collect_shard_records(
+        shard_files(dir, &format!("{}-shard-", body.name()))?,
+        |r: &SampleRecord| r.index,
+        |r| r.master_seed == definition.master_seed && r.sampling == definition.sampling && r.body == body,
+        RecordNames {
+            record: "sample",
+            whole: "sweep",
+        },
+    )?;
     check_every_index_once(dir, body, definition, &by_index)?;
     Ok(by_index.into_values().map(|(r, _)| r).collect())
-}
-
-/// Adds the records of one shard file to `by_index` (each with its file), refusing a truncated
-/// file, a record of another sweep and an index already present.
-fn add_shard_records(
-    by_index: &mut BTreeMap<u64, (SampleRecord, PathBuf)>,
-    file: PathBuf,
-    body: Body,
-    definition: &SweepDefinition,
-) -> Result<(), SweepError> {
-    let (records, truncated) = read_records(&file)?;
-    if truncated {
-        return Err(SweepError::Inconsistent {
-            file,
-            message: "ends with a truncated line: rerun its shard to resume it".into(),
-        });
-    }
-    for r in records {
-        if r.master_seed != definition.master_seed || r.sampling != definition.sampling || r.body != body {
-            return Err(SweepError::Inconsistent {
-                file,
-                message: format!("sample {} belongs to another sweep", r.index),
-            });
-        }
-        if let Some((_, first)) = by_index.get(&r.index) {
-            return Err(SweepError::Inconsistent {
-                file: file.clone(),
-                message: format!("sample {} is also in {}", r.index, first.display()),
-            });
-        }
-        by_index.insert(r.index, (r, file.clone()));
-    }
-    Ok(())
 }
 
 /// Refuses a merge that misses an index 0..N (naming the first 20 missing) or holds one
