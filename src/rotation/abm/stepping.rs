@@ -399,11 +399,9 @@ impl AbmIntegration {
             },
             &mut self.diagnostics.derivative_evaluations,
         )?;
-        require_finite_state(&self.starter.substep_state, next, next_time)?;
-        evaluate_checked(
+        evaluate_at_node(
             system,
-            next,
-            next_time,
+            (next, next_time),
             &self.starter.substep_state,
             &mut self.final_derivative,
             &mut self.diagnostics.derivative_evaluations,
@@ -432,11 +430,9 @@ impl AbmIntegration {
         // P.
         self.predict();
         // E.
-        require_finite_state(&self.predicted, next, next_time)?;
-        evaluate_checked(
+        evaluate_at_node(
             system,
-            next,
-            next_time,
+            (next, next_time),
             &self.predicted,
             &mut self.predicted_derivative,
             &mut self.diagnostics.derivative_evaluations,
@@ -444,11 +440,9 @@ impl AbmIntegration {
         // C.
         self.correct();
         // E.
-        require_finite_state(&self.corrected, next, next_time)?;
-        evaluate_checked(
+        evaluate_at_node(
             system,
-            next,
-            next_time,
+            (next, next_time),
             &self.corrected,
             &mut self.final_derivative,
             &mut self.diagnostics.derivative_evaluations,
@@ -522,6 +516,20 @@ impl AbmIntegration {
         self.newest_slot = oldest;
         self.step_index = next;
     }
+}
+
+/// The derivative at node `step` (time `time`) of `state` into `derivative`, both checked
+/// finite (an error names the node and the component), the evaluation counted.
+#[inline]
+fn evaluate_at_node<S: OdeSystem>(
+    system: &mut S,
+    (step, time): (u64, f64),
+    state: &[f64],
+    derivative: &mut [f64],
+    evaluation_count: &mut u64,
+) -> Result<(), AbmError<S::Error>> {
+    require_finite_state(state, step, time)?;
+    evaluate_checked(system, step, time, state, derivative, evaluation_count)
 }
 
 /// Adds Σ_i `weights[i]` f_{n−i} to `accumulator`, the derivatives f_{n−i} read from the ring
