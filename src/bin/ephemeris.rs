@@ -26,6 +26,7 @@ use janus_epimetheus::ephemeris::fit::{
     fit_to_representation, refine_fit, FitOptions, FitResult, InitialElements,
 };
 use janus_epimetheus::ephemeris::nbody::SaturnSystemModel;
+use janus_epimetheus::ephemeris::representation::OrbitalRepresentation;
 use janus_epimetheus::ephemeris_io::daf::{write_spk_type13, ByteOrder};
 use janus_epimetheus::ephemeris_io::spk_export::{builtin_spk_export, spk_comments, SPK_DEFAULT_STEP};
 use janus_epimetheus::paper::orbital_representation::published_orbital_representation;
@@ -181,10 +182,15 @@ fn stage_half_spans(text: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// The published orbital representation (of `--published`) the fit is made to.
+fn representation(args: &Args) -> Result<OrbitalRepresentation, String> {
+    let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
+    published_orbital_representation(&published).map_err(|e| e.to_string())
+}
+
 /// `--fit`: fits the initial elements to the published representation and writes the fit file.
 fn fit(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
-    let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
-    let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
+    let rep = representation(args)?;
     let mut options = FitOptions::default();
     if let Some(s) = &args.stages {
         options.stage_half_spans_years = stage_half_spans(s)?;
@@ -204,8 +210,7 @@ fn fit(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
 
 /// `--refine`: continues the fit's last stage and writes the fit file back.
 fn refine(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
-    let published = load_published_dir(&args.published).map_err(|e| e.to_string())?;
-    let rep = published_orbital_representation(&published).map_err(|e| e.to_string())?;
+    let rep = representation(args)?;
     let fit = load_fit(args)?;
     let options = FitOptions::default();
     eprintln!(
