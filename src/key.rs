@@ -147,11 +147,6 @@ impl Label {
         &self.text
     }
 
-    /// The label of the passage of the text on `topic` (`drift` → `text:drift`).
-    pub fn of_topic(topic: &str) -> Result<Label, KeyError> {
-        Label::parse(&format!("text:{topic}"))
-    }
-
     /// The topic of a passage of the text (`text:drift` → `drift`).
     pub fn topic(&self) -> Option<&str> {
         self.text.strip_prefix("text:").filter(|_| self.is_text())
@@ -455,23 +450,6 @@ impl ResultKey {
     pub fn with_bar(&self, bar: BarPart) -> Self {
         ResultKey {
             bar: Some(bar),
-            ..self.clone()
-        }
-    }
-
-    /// The same label and row, another column.
-    pub fn with_column(&self, column: impl Into<Column>) -> Self {
-        ResultKey {
-            column: column.into(),
-            bar: None,
-            ..self.clone()
-        }
-    }
-
-    /// The key of the number this error bar belongs to (itself when it names no bar).
-    pub fn without_bar(&self) -> Self {
-        ResultKey {
-            bar: None,
             ..self.clone()
         }
     }

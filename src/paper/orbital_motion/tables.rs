@@ -42,6 +42,7 @@ pub(super) fn term_table(
         Section::Supplemental
     };
     let mut art = Artifact::new(label, title, section);
+    let label = art.label.clone();
     let found: Vec<Option<Fundamental>> = names.iter().map(|n| mode(modes, n).cloned()).collect();
     let absent: Vec<&str> = names
         .iter()
@@ -58,14 +59,14 @@ pub(super) fn term_table(
         .collect();
     if fundamentals.is_empty() {
         art.owe(
-            format!("{label}/"),
+            label.all_keys(),
             "no proper mode of this table was found in the regenerated analysis",
         );
         return art;
     }
     for name in &absent {
         art.owe(
-            format!("{label}/"),
+            label.all_keys(),
             format!("{} {}", absent_mode_reason(name), slow_lines_of(spec)),
         );
     }
@@ -117,13 +118,13 @@ pub(super) fn term_table(
             continue; // a second term on the same combination is shown in the table only
         }
         art.push(RegeneratedValue::new(
-            format!("{label}/{combo}/amplitude"),
+            label.key(&combo, Column::Amplitude),
             t.amplitude,
             amplitude_unit,
         ));
         if t.period_days.is_finite() {
             art.push(RegeneratedValue::new(
-                format!("{label}/{combo}/period"),
+                label.key(&combo, Column::Period),
                 t.period_days,
                 Unit::Day,
             ));

@@ -163,6 +163,7 @@ pub(super) fn term_table_artifact(
     amplitude_unit: Unit,
 ) -> Artifact {
     let mut art = Artifact::new(label, title, section);
+    let label = art.label.clone();
     let mut seen = std::collections::BTreeSet::new();
     let mut rows = vec![];
     for t in terms {
@@ -184,18 +185,18 @@ pub(super) fn term_table_artifact(
             continue;
         }
         art.push(RegeneratedValue::new(
-            format!("{label}/{combo}/amplitude"),
+            label.key(&combo, Column::Amplitude),
             t.amplitude,
             amplitude_unit,
         ));
         if t.period_days.is_finite() {
             art.push(RegeneratedValue::new(
-                format!("{label}/{combo}/phase"),
+                label.key(&combo, Column::Phase),
                 t.phase_deg,
                 Unit::Deg,
             ));
             art.push(RegeneratedValue::new(
-                format!("{label}/{combo}/period"),
+                label.key(&combo, Column::Period),
                 t.period_days,
                 Unit::Day,
             ));
