@@ -41,6 +41,9 @@ struct Computed<'a> {
     propagated: [PropagatedUncertainty; 2],
 }
 
+/// The label of the study's numbers.
+const MC_LABEL: &str = "text:uncertainty_mc";
+
 fn compute<'a>(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -56,8 +59,8 @@ fn compute<'a>(
 /// The keyed values of `text:uncertainty_mc`: per body the sample and failure counts, then per
 /// quantity each quantile with the ends of its 95 % interval that N bounds.
 fn values(computed: &Computed) -> Vec<RegeneratedValue> {
+    let label = Label::new(MC_LABEL);
     let mut out = vec![];
-    let label = Label::of_topic("uncertainty_mc").expect("a valid topic");
     for (body, stats) in Body::BOTH.into_iter().zip(&computed.statistics) {
         let name = body.name();
         out.push(RegeneratedValue::new(
@@ -74,7 +77,7 @@ fn values(computed: &Computed) -> Vec<RegeneratedValue> {
             for (level, e) in QuantileLevel::ALL.iter().zip(&q.quantiles) {
                 let stat = level.key_name();
                 let key = |suffix: &str| {
-                    label.qualified_key(name, q.quantity.to_string(), format!("{stat}{suffix}"))
+                    label.qualified_key(name, q.quantity.key_name(), format!("{stat}{suffix}"))
                 };
                 out.push(RegeneratedValue::new(key(""), e.value, q.unit));
                 if let Some(v) = e.lower {
@@ -461,11 +464,12 @@ pub fn uncertainty_mc_artifacts(
 ) -> Result<Vec<Artifact>, ValidationError> {
     let computed = compute(params, orbits, records)?;
     let mut art = Artifact::new(
-        "text:uncertainty_mc",
+        Label::new(MC_LABEL),
         "Uncertainties from the full model (beyond the paper)",
         Section::Discussion,
     );
-    art.beyond_paper("text:uncertainty_mc/");
+    let every_value = art.label.all_keys();
+    art.beyond_paper(every_value);
     art.values = values(&computed);
     art.table = Some(rows(&computed));
     art.notes = notes(params, plan, shown, &computed);
@@ -536,12 +540,14 @@ mod tests {
         let records = records(&params, 20);
         let computed = compute(&params, &orbits(), &records).unwrap();
         let values = values(&computed);
-        let value = |key: &str| values.iter().find(|v| v.key.to_string() == key).map(|v| v.value);
+        let value_at = |key: crate::key::ResultKey| values.iter().find(|v| v.key == key).map(|v| v.value);
+        let value = |key: &str| value_at(key.parse().unwrap());
         assert_eq!(value("text:uncertainty_mc/Epimetheus:samples/count"), Some(20.0));
         assert_eq!(value("text:uncertainty_mc/Janus:failures/count"), Some(5.0));
         // 15 successes: the median is bounded on both sides, the 2.5 % quantile on neither.
         for suffix in ["", "_ci95_low", "_ci95_high"] {
-            assert!(value(&format!("text:uncertainty_mc/Janus:T_u/median{suffix}")).is_some());
+            let key = Label::new(MC_LABEL).qualified_key("Janus", "T_u", format!("median{suffix}"));
+            assert!(value_at(key).is_some());
         }
         assert!(value("text:uncertainty_mc/Janus:abs_gamma/q2.5").is_some());
         assert!(value("text:uncertainty_mc/Janus:abs_gamma/q2.5_ci95_low").is_none());
