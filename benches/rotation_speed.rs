@@ -6,6 +6,10 @@
 //! `cargo bench --bench rotation_speed -- section` times the whole of section 3 instead, on the
 //! built-in ephemeris: the ephemeris and section 2 (its inputs), then for each body the naive,
 //! damped, reverse, final and excited passes, then all the analyses. Target ≤ 60 s.
+//!
+//! `cargo bench --bench rotation_speed -- gradient` times the right-hand side alone, by automatic
+//! differentiation and by the hand-written gradient, in turns on the same states, and prints the
+//! ratio of their times (the speed-up the long runs get from the hand gradient).
 
 use janus_epimetheus::params::{Body, Parameters};
 use janus_epimetheus::rotation::equilibrium::{naive_start, EquilibriumTarget};
@@ -57,6 +61,38 @@ fn section() {
     );
 }
 
+/// Times the two right-hand sides of the same model and orbit, alternating batches so that a
+/// noisy machine slows both alike, and prints each per evaluation and their ratio.
+fn gradient(model: RotationModel, orbit: KeplerianPrecessingOrbit, start: [f64; 6]) {
+    use janus_epimetheus::rotation::hamiltonian::RotationEquations;
+    let mut equations = RotationEquations::new(model, orbit);
+    let mut dydt = [0.0; 6];
+    let (mut automatic_s, mut hand_s, batches, per_batch) = (0.0, 0.0, 20, 5_000);
+    for _ in 0..batches {
+        let t = std::time::Instant::now();
+        for k in 0..per_batch {
+            equations
+                .derivative(k as f64 * 0.01, &start, &mut dydt)
+                .expect("derivative");
+        }
+        automatic_s += t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        for k in 0..per_batch {
+            equations
+                .fast_derivative(k as f64 * 0.01, &start, &mut dydt)
+                .expect("derivative");
+        }
+        hand_s += t.elapsed().as_secs_f64();
+    }
+    let count = f64::from(batches * per_batch);
+    println!(
+        "right-hand side: automatic differentiation {:.3} µs, hand gradient {:.3} µs per evaluation; ratio {:.2}",
+        1e6 * automatic_s / count,
+        1e6 * hand_s / count,
+        automatic_s / hand_s
+    );
+}
+
 fn main() {
     if std::env::args().any(|a| a == "section") {
         section();
@@ -95,6 +131,10 @@ fn main() {
     };
     let target = EquilibriumTarget::cassini_state_1(&model, n, node_rate, inclination).expect("equilibrium");
     let start = naive_start(&orbit, 0.0, &target).expect("start");
+    if std::env::args().any(|a| a == "gradient") {
+        gradient(model, orbit, start);
+        return;
+    }
     let mut settings = RunSettings::new(0.0, span_days);
     settings.output_every_steps = (1.0 / 24.0 / DEFAULT_STEP_DAYS).round() as u64;
     let mut run = RotationRun::new(model, orbit, settings).expect("run settings");

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The inversion of the observed librations (src/inversion/) on a Slurm cluster: one shard of
+# The inversion of the observed librations (src/inversion/, src/paper/inversion.rs) on a Slurm cluster: one shard of
 # the body's grid of forward runs per array task, then the merge as a dependent job.
 #
 #   scripts/invert-slurm.sh Epimetheus 5000 5000 1 32 inversions/epi    # 10,000 runs
@@ -19,8 +19,9 @@ report="$root/target/release/report"
 cache=${CACHE:-$root/.cache}
 test -x "$report" || { echo "build first: cargo build --release (no $report)" >&2; exit 2; }
 mkdir -p "$out/logs"
-# The ephemeris and the orbital summary into the cache once, before the array starts.
-"$report" --cache "$cache" sweep --body "$body" --samples 0 --out "$out/.warm" --quiet
+# The ephemeris and the orbital summary into the cache once, before the array starts (the report's
+# orbital-motion stages; its pages in $out/.warm are not used).
+"$report" --cache "$cache" --only orbital-motion --no-pdf --out "$out/.warm" >/dev/null
 
 array_job=$(sbatch --parsable <<SLURM
 #!/usr/bin/env bash

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The full-model uncertainty study (src/paper/uncertainty_study.rs) on a Slurm cluster: one
+# The full-model uncertainty study (src/paper/monte_carlo/) on a Slurm cluster: one
 # shard per array task, then the merge as a dependent job.
 #
 #   scripts/sweep-slurm.sh Epimetheus 2000 32 sweeps/epimetheus
@@ -25,8 +25,9 @@ report="$root/target/release/report"
 cache=${CACHE:-$root/.cache}
 test -x "$report" || { echo "build first: cargo build --release (no $report)" >&2; exit 2; }
 mkdir -p "$out/logs"
-# Compute the shared inputs once, before the array starts (a sweep of 0 samples).
-"$report" --cache "$cache" sweep --body "$body" --samples 0 --out "$out/.warm" --quiet
+# Compute the shared inputs once, before the array starts: the report's orbital-motion stages
+# (the ephemeris and the orbital summary) into the cache; its pages in $out/.warm are not used.
+"$report" --cache "$cache" --only orbital-motion --no-pdf --out "$out/.warm" >/dev/null
 
 array_job=$(sbatch --parsable <<SLURM
 #!/usr/bin/env bash

@@ -1,7 +1,7 @@
 //! `ephemeris`: the built-in ephemeris of Janus and Epimetheus.
 //!
 //! * `--fit`: fit the initial elements at J2000 to the paper's published orbital
-//!   representation and write `data/ephemeris-fit.toml` (about 5 minutes on 2 cores);
+//!   representation and write `data/ephemeris-fit.toml` (minutes; the stages print their progress);
 //! * `--refine`: continue the fit in `--fit-file` (or the committed one) with its last stage,
 //!   until the steps fall below 0.3σ, and write it back (minutes);
 //! * `--export FILE.csv [--step 1h] [--from 1950] [--to 2050]`: sampled states, columns
@@ -197,7 +197,7 @@ fn fit(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
     }
     let start = InitialElements::read_off(&rep);
     eprintln!(
-        "ephemeris --fit: {} stages (half-spans {:?} years), about 5 minutes on 2 cores; the fit goes to {}",
+        "ephemeris --fit: {} stages (half-spans {:?} years), each printing its progress; the fit goes to {}",
         options.stage_half_spans_years.len(),
         options.stage_half_spans_years,
         args.fit_file.display()
@@ -214,7 +214,7 @@ fn refine(args: &Args, model: &SaturnSystemModel) -> Result<(), String> {
     let fit = load_fit(args)?;
     let options = FitOptions::default();
     eprintln!(
-        "ephemeris --refine: the last stage of {} again (minutes on 2 cores); the fit goes to {}",
+        "ephemeris --refine: the last stage of {} again; the fit goes to {}",
         args.fit_file.display(),
         args.fit_file.display()
     );

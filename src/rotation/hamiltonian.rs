@@ -18,7 +18,8 @@
 //!   `equ:passage` matrix of [`crate::rotation::andoyer::inertial_to_body_matrix`]
 //!   ([`RotationModel::hamiltonian_and_gradient`], [`RotationEquations::derivative`]);
 //! * written out by hand ([`hamiltonian_gradient_by_hand`], [`RotationEquations::fast_derivative`],
-//!   [`FastRotationEquations`]), about five times faster: the right-hand side of the long runs.
+//!   [`FastRotationEquations`]), faster (the ratio is measured by `benches/rotation_speed.rs`): the
+//!   right-hand side of the long runs.
 
 use crate::params::{Body, Parameters, Saturn};
 use crate::rotation::abm::OdeSystem;
@@ -312,8 +313,8 @@ impl<O: OrbitInput> OdeSystem for FastRotationEquations<'_, O> {
 /// [`crate::rotation::andoyer::inertial_to_body_matrix`]); V = k (a1 b_x² + a2 b_y²) with
 /// k = −(3/(2n)) G M♄ f/d³, a1 = γ1 + γ2, a2 = γ1 − γ2, so ∂V/∂q = 2k (a1 b_x ∂b_x/∂q + a2 b_y ∂b_y/∂q),
 /// and ∂b/∂q follows from the partial derivatives of the three factors. It gives the same values
-/// as the automatic differentiation of the model (checked to ~1e-13 in the tests) about five
-/// times faster, which the 100-year runs need.
+/// as the automatic differentiation of the model (checked to ~1e-13 in the tests), faster, which the
+/// 100-year runs need (`benches/rotation_speed.rs` measures the ratio).
 pub fn hamiltonian_gradient_by_hand(
     model: &RotationModel,
     y: &[f64; 6],
