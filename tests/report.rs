@@ -979,6 +979,68 @@ fn provenance_separates_inputs_calibrated_cells_and_repeats() {
     }
 }
 
+/// A number our computation gives once (an original and its repeats) that the paper prints with
+/// different values is flagged on the cells whose print differs, naming the other print; cells
+/// whose prints agree within their rounding are not flagged, and no declaration lists the pairs.
+#[test]
+fn cells_printed_twice_with_different_values_are_found_from_the_repeats() {
+    use janus_epimetheus::comparison::consistency::InconsistencyKind;
+    use janus_epimetheus::comparison::Provenance;
+    let published = published();
+    let golden = read_results_file(&crate_root().join("tests/golden/results.json")).unwrap();
+    let judged = rejudge(
+        &Reference::beside(&published).unwrap(),
+        &golden.results,
+        Some(&golden),
+    );
+    let row = |key: &str| judged.iter().find(|r| r.key.to_string() == key).unwrap();
+    let printed_twice = |key: &str| {
+        row(key)
+            .print_inconsistency
+            .as_ref()
+            .is_some_and(|p| p.kind == InconsistencyKind::PrintedTwice)
+    };
+    // γ of Epimetheus: −9.2 in tab:uncert, −9.9 among tab:compobserv's mean values; one number here.
+    let mean = "tab:compobserv/Epimetheus:gamma/Mean values";
+    assert_eq!(
+        row(mean).provenance,
+        Provenance::Repeat {
+            of: "tab:uncert/gamma/Epimetheus".parse().unwrap()
+        }
+    );
+    assert!(printed_twice(mean) && printed_twice("tab:uncert/gamma/Epimetheus"));
+    assert!(row(mean)
+        .print_inconsistency
+        .as_ref()
+        .unwrap()
+        .text
+        .contains("-9.2"));
+    // The upper bars of γ and ψ of Epimetheus (4.3 and 4.4): one number here.
+    assert!(
+        printed_twice("tab:uncert/gamma/Epimetheus/plus") && printed_twice("tab:uncert/psi/Epimetheus/plus")
+    );
+    // Repeats printed alike are not flagged: T_u of Janus, in tab:freqlib and tab:companafrek.
+    assert!(!printed_twice("tab:freqlib/T_u/Janus") && !printed_twice("tab:companafrek/Janus:T_u/Numerical"));
+    // Every flag sits on a cell of a repeat group whose prints differ beyond their rounding.
+    for r in judged.iter().filter(|r| printed_twice(&r.key.to_string())) {
+        let group = |x: &ComparisonRow| match &x.provenance {
+            Provenance::Repeat { of } => of.clone(),
+            _ => x.key.clone(),
+        };
+        let others: Vec<&ComparisonRow> = judged
+            .iter()
+            .filter(|o| o.key != r.key && group(o) == group(r))
+            .collect();
+        assert!(
+            others
+                .iter()
+                .any(|o| o.published != r.published || o.unit != r.unit),
+            "{} flagged without a differing print in its group",
+            r.key
+        );
+    }
+}
+
 /// A deviation without a cause passes the check only while the known deviations list it at its
 /// present value; a listed value that moved fails, and so does a listing of a cell that no
 /// longer deviates.

@@ -190,6 +190,47 @@ fn free_periods_carry_their_measured_input_rounding_allowance() {
     assert!((allowance[2] / rounding.linear_rel()[2] - 1.0).abs() < 0.3);
 }
 
+/// The analysis-window allowance of the free periods: on the first and the last 80 % of the same
+/// runs the free lines are found again within one Fourier resolution 2π/T of the shorter window
+/// (the same line, not a neighbour), the allowance is the larger relative change of the two, and
+/// every tab:freqlib cell carries it.
+#[test]
+fn free_periods_carry_their_measured_analysis_window_allowance() {
+    use janus_epimetheus::paper::rotation::free_period_window::WINDOW_SHARE;
+    let s = section();
+    let setup = RotationSetup::default();
+    let resolution_rad_per_day = 2.0 * std::f64::consts::PI / (WINDOW_SHARE * setup.free_run_days);
+    for (b, run) in s.runs.iter().enumerate() {
+        let window = &run.free_period_window;
+        for (m, mode) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+            let whole = run.free.modes[m].period_days;
+            let frequency = |t: f64| 2.0 * std::f64::consts::PI / t;
+            for shifted in [window.early_days[m], window.late_days[m]] {
+                let shift = (frequency(shifted) - frequency(whole)).abs();
+                println!(
+                    "{} {mode}: {shifted:.6} d against {whole:.6} d, {:.3} of a resolution",
+                    run.body.name(),
+                    shift / resolution_rad_per_day
+                );
+                assert!(
+                    shift < resolution_rad_per_day,
+                    "{:?} {mode}: {window:?}",
+                    run.body
+                );
+            }
+            let change = |t: f64| (t / whole - 1.0).abs();
+            let expected = change(window.early_days[m]).max(change(window.late_days[m]));
+            assert_eq!(window.allowance_rel[m], expected);
+            let key = format!("tab:freqlib/{mode}/{}", run.body.name());
+            assert_eq!(
+                common::regenerated(&s.artifacts, &key).analysis_window_rel,
+                Some(expected)
+            );
+            assert_eq!(s.rotation.bodies[b].free_periods_window_rel[m], expected);
+        }
+    }
+}
+
 #[test]
 fn mean_motions_between_swaps() {
     // Each within 0.03 rad/y.

@@ -313,6 +313,7 @@ fn libration_arithmetic_reproduces_the_printed_digits_with_the_papers_inputs() {
         let numerical = BodyRotationSummary {
             free_periods_days: [printed(&format!("tab:freqlib/T_u/{b}"), "d"), 2.0, 2.0],
             free_periods_input_rounding_rel: [1e-3; 3],
+            free_periods_window_rel: [2e-4; 3],
             mean_obliquity_arcsec: 6.0,
             physical_libration_amplitude_deg: [0.3, 0.3],
             physical_libration_cycle_range_deg: (0.29, 0.31),
@@ -467,6 +468,7 @@ fn synthetic_summary(params: &Parameters, orbits: &OrbitInputs) -> RotationSumma
                 p.linear_floquet_days[2],
             ],
             free_periods_input_rounding_rel: [1e-3; 3],
+            free_periods_window_rel: [2e-4; 3],
             mean_obliquity_arcsec: eps * ARCSEC_PER_RAD,
             physical_libration_amplitude_deg: [
                 u.gamma_rad.value.abs() * DEG_PER_RAD * 0.99,
@@ -531,6 +533,7 @@ fn numerical_columns_are_filled_from_a_rotation_summary() {
                 cell.input_rounding_rel,
                 Some(s.free_periods_input_rounding_rel[m])
             );
+            assert_eq!(cell.analysis_window_rel, Some(s.free_periods_window_rel[m]));
         }
         assert_eq!(
             value(

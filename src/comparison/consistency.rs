@@ -46,9 +46,6 @@ pub enum PrintCheck {
     /// One of a pair of odd sidebands c ± kφ printed with the same sign where the paper's own
     /// modulation series makes them opposite: the amplitude is judged on its modulus.
     SidebandSigns { text: String },
-    /// The paper prints the same quantity twice with values that differ beyond their printed
-    /// digits: flagged on both cells, each still judged against its own printed value.
-    PrintedTwice { text: String },
     /// Not a misprint: the printed cell and its printed partner break, by more than their
     /// printed errors allow, the exchange law of two satellites about an axisymmetric Saturn
     /// that our ephemeris keeps ([`secular_exchange_checks`]). `implied` is the value the law gives from
@@ -86,7 +83,8 @@ pub enum InconsistencyKind {
     Contradicts,
     /// [`PrintCheck::SidebandSigns`]: the amplitude is judged on its modulus.
     SidebandSigns,
-    /// [`PrintCheck::PrintedTwice`].
+    /// A number our computation gives once that the paper prints twice with different values
+    /// ([`PrintInconsistency::printed_twice`]).
     PrintedTwice,
 }
 
@@ -131,6 +129,23 @@ pub struct PrintInconsistency {
 }
 
 impl PrintInconsistency {
+    /// The note of a cell whose number our computation gives once for several printed cells, when
+    /// the `others` (each its print, unit and key) are printed otherwise, beyond the rounding of
+    /// both prints.
+    pub fn printed_twice(others: &[(&str, crate::units::Unit, &ResultKey)]) -> Self {
+        let prints: Vec<String> = others
+            .iter()
+            .map(|(printed, unit, key)| format!("{printed} {unit} in {key}"))
+            .collect();
+        PrintInconsistency {
+            kind: InconsistencyKind::PrintedTwice,
+            text: format!(
+                "{NOTE_OPENING}the paper prints the same quantity as {} (our computation gives these cells one number); each cell is judged against its own print",
+                prints.join(" and as ")
+            ),
+        }
+    }
+
     /// Whether the cell's phase is judged modulo 180°.
     pub fn is_modulo_half_turn(&self) -> bool {
         self.kind == InconsistencyKind::HalfTurnTwice
@@ -189,7 +204,6 @@ impl PrintCheck {
             ),
             PrintCheck::Contradicts { text, .. } => (InconsistencyKind::Contradicts, text.clone()),
             PrintCheck::SidebandSigns { text } => (InconsistencyKind::SidebandSigns, text.clone()),
-            PrintCheck::PrintedTwice { text } => (InconsistencyKind::PrintedTwice, text.clone()),
         };
         Some(PrintInconsistency { kind, text })
     }

@@ -43,6 +43,8 @@ pub struct SnapshotEntry {
     pub covers_rel: Option<f64>,
     /// The input-rounding allowance the section measured, if any.
     pub input_rounding_rel: Option<f64>,
+    /// The analysis-window allowance the section measured, if any.
+    pub analysis_window_rel: Option<f64>,
 }
 
 impl ResultsFile {
@@ -58,6 +60,7 @@ impl ResultsFile {
                     status: Some(r.status),
                     covers_rel: r.explanation.as_ref().map(|e| e.covers_rel),
                     input_rounding_rel: r.input_rounding_rel,
+                    analysis_window_rel: r.analysis_window_rel,
                 },
             );
         }
@@ -70,6 +73,7 @@ impl ResultsFile {
                     status: None,
                     covers_rel: None,
                     input_rounding_rel: None,
+                    analysis_window_rel: None,
                 },
             );
         }
@@ -131,6 +135,7 @@ pub fn diff(old: &ResultsFile, new: &ResultsFile) -> Vec<Change> {
                         && o.status == n.status
                         && same_number(o.covers_rel, n.covers_rel)
                         && same_number(o.input_rounding_rel, n.input_rounding_rel)
+                        && same_number(o.analysis_window_rel, n.analysis_window_rel)
                 }
                 _ => false,
             };

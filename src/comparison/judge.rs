@@ -130,6 +130,10 @@ pub struct ComparisonRow {
     /// its section and added to the tolerance.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub input_rounding_rel: Option<f64>,
+    /// The relative change that moving the window of the analysed run makes to this value,
+    /// measured by its section and added to the tolerance beside the input rounding.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_window_rel: Option<f64>,
 }
 
 impl ComparisonRow {
@@ -164,6 +168,8 @@ pub enum Regenerated<'a> {
         explanation: Option<&'a Explanation>,
         /// The relative change the rounding of the printed inputs makes, measured by the section.
         input_rounding_rel: Option<f64>,
+        /// The relative change that moving the analysed window makes, measured by the section.
+        analysis_window_rel: Option<f64>,
     },
     /// Not regenerated: the section's declared reason (or none).
     NotRegenerated { reason: Option<&'a str> },
@@ -193,6 +199,7 @@ fn row_skeleton(cell: &Cell<'_>) -> ComparisonRow {
         known_unexplained: None,
         signed_abs_dev: None,
         input_rounding_rel: None,
+        analysis_window_rel: None,
     }
 }
 
@@ -270,10 +277,15 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
             value,
             explanation,
             input_rounding_rel,
+            analysis_window_rel,
         } => {
             row.input_rounding_rel = input_rounding_rel;
+            row.analysis_window_rel = analysis_window_rel;
             if let Some(a) = input_rounding_rel {
                 row.tolerance = format!("{} + input rounding {} (measured)", row.tolerance, percent(a));
+            }
+            if let Some(a) = analysis_window_rel {
+                row.tolerance = format!("{} + analysis window {} (measured)", row.tolerance, percent(a));
             }
             (value, explanation)
         }
@@ -303,12 +315,13 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
     }
     row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
     let tolerance = cell.tolerance;
-    // The rounding of the printed inputs, measured by the section, moves the value by up to
-    // a·|p|: the deviation beyond that is what the tolerance judges.
-    let beyond_rounding = match row.input_rounding_rel {
-        Some(a) => distance.signum() * (distance.abs() - a * p.value.abs()).max(0.0),
-        None => distance,
-    };
+    // The rounding of the printed inputs and the choice of the analysed window, measured by the
+    // section, move the value by up to a·|p| together: the deviation beyond that is what the
+    // tolerance judges.
+    let measured_allowance_rel =
+        row.input_rounding_rel.unwrap_or(0.0) + row.analysis_window_rel.unwrap_or(0.0);
+    let beyond_rounding =
+        distance.signum() * (distance.abs() - measured_allowance_rel * p.value.abs()).max(0.0);
     if tolerance.accepts_distance(p.value, beyond_rounding) {
         row.status = Status::Reproduced;
         return row;

@@ -132,21 +132,6 @@ impl<'a> Reference<'a> {
         for (_, bar) in published.bars() {
             checks.insert(bar.key.clone(), PrintCheck::Consistent);
         }
-        for pair in &policy.same_quantities {
-            let [a, b] = &pair.keys;
-            let (Some(pa), Some(pb)) = (published.get(a), published.get(b)) else {
-                continue;
-            };
-            if (pa.value - pb.value).abs() > policy::printed_half_unit(pa) + policy::printed_half_unit(pb) {
-                for (this, other) in [(pa, pb), (pb, pa)] {
-                    let text = format!(
-                        "print inconsistency: the paper prints the same quantity as {} {} in {} ({}); each cell is judged against its own print",
-                        other.printed, other.unit, other.key, pair.reason
-                    );
-                    checks.insert(this.key.clone(), PrintCheck::PrintedTwice { text });
-                }
-            }
-        }
         for declared in &policy.phase_modulated {
             let flagged = consistency::sideband_sign_checks(published, declared).map_err(|source| {
                 CompareError::PhaseModulated {
@@ -321,6 +306,7 @@ pub fn compare_with(reference: &Reference<'_>, artifacts: &[Artifact]) -> Result
                         value,
                         explanation: v.explanation.as_ref(),
                         input_rounding_rel: v.input_rounding_rel,
+                        analysis_window_rel: v.analysis_window_rel,
                     },
                 );
                 row.explanation = v.explanation.clone();
@@ -374,6 +360,7 @@ pub fn rejudge(
             let trusted_row = trusted_rows.get(&p.key);
             let explanation = trusted_row.and_then(|r| r.explanation.as_ref());
             let input_rounding_rel = trusted_row.and_then(|r| r.input_rounding_rel);
+            let analysis_window_rel = trusted_row.and_then(|r| r.analysis_window_rel);
             let mut judged = match (row.value, &row.reason) {
                 (Some(value), _) => judge(
                     &cell,
@@ -381,6 +368,7 @@ pub fn rejudge(
                         value,
                         explanation,
                         input_rounding_rel,
+                        analysis_window_rel,
                     },
                 ),
                 (None, Some(Reason::QuotedFrom { source })) => judge(&cell, Regenerated::Quoted { source }),
@@ -459,6 +447,7 @@ fn complete(reference: &Reference<'_>, rows: &mut [ComparisonRow]) {
         row.provenance = declared_provenance(reference, &row.key);
     }
     scoreboard::mark_repeats(rows, |key| crate::paper::catalog::rank(key.label.as_str()));
+    scoreboard::flag_printed_twice(rows, reference.published);
     let carried: Vec<(usize, Reason)> = rows
         .iter()
         .enumerate()
@@ -545,10 +534,20 @@ mod tests {
         let published = crate::paper::published::load_published_dir(dir).unwrap();
         let reference = Reference::beside(&published).unwrap();
         let mut kinds = std::collections::BTreeSet::new();
-        for value in published.iter() {
-            let Some(found) = reference.cell(value).print_check.inconsistency() else {
-                continue;
-            };
+        // The printed-twice note is made from two cells' prints once their rows are repeats.
+        let (first, second) = (published.iter().next().unwrap(), published.iter().nth(1).unwrap());
+        let printed_twice = PrintInconsistency::printed_twice(&[(&second.printed, second.unit, &second.key)]);
+        let notes = published
+            .iter()
+            .filter_map(|value| {
+                reference
+                    .cell(value)
+                    .print_check
+                    .inconsistency()
+                    .map(|n| (value, n))
+            })
+            .chain(std::iter::once((first, printed_twice)));
+        for (value, found) in notes {
             let json = serde_json::to_string(&found).unwrap();
             assert_eq!(
                 json,
@@ -559,7 +558,7 @@ mod tests {
             assert_eq!(back, found, "{}", value.key);
             kinds.insert(format!("{:?}", found.kind));
         }
-        // The published data hold every kind but none is left out of the round trip.
+        // Every kind is in the round trip.
         for kind in [
             InconsistencyKind::HalfTurnTwice,
             InconsistencyKind::Contradicts,

@@ -105,8 +105,6 @@ pub struct Rule {
 struct PolicyFile {
     #[serde(rename = "rule")]
     rules: Vec<Rule>,
-    #[serde(rename = "same_quantity", default)]
-    same_quantities: Vec<SameQuantity>,
     #[serde(rename = "phase_modulated", default)]
     phase_modulated: Vec<PhaseModulated>,
     #[serde(rename = "secular_exchange", default)]
@@ -190,20 +188,11 @@ pub struct FreeLibrationInPrint {
     pub reason: String,
 }
 
-/// Two printed cells that hold the same quantity (the paper prints it twice).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SameQuantity {
-    pub keys: [ResultKey; 2],
-    pub reason: String,
-}
-
 /// The loaded policy.
 #[derive(Debug, Clone)]
 pub struct Policy {
     pub path: PathBuf,
     pub rules: Vec<Rule>,
-    pub same_quantities: Vec<SameQuantity>,
     pub phase_modulated: Vec<PhaseModulated>,
     pub secular_exchanges: Vec<SecularExchange>,
     pub free_librations: Vec<FreeLibrationInPrint>,
@@ -430,7 +419,6 @@ impl Policy {
         Ok(Policy {
             path: path.to_path_buf(),
             rules: file.rules,
-            same_quantities: file.same_quantities,
             phase_modulated: file.phase_modulated,
             secular_exchanges: file.secular_exchanges,
             free_librations: file.free_librations,
@@ -568,10 +556,6 @@ impl Policy {
         &self,
         published: &PublishedSet,
     ) -> Result<BTreeMap<ResultKey, Tolerance>, PolicyError> {
-        let same = self
-            .same_quantities
-            .iter()
-            .map(|q| ("same_quantity", &q.keys[..]));
         let exchange_keys: Vec<Vec<ResultKey>> = self
             .secular_exchanges
             .iter()
@@ -588,7 +572,7 @@ impl Policy {
             .map(|f| [f.error.clone(), f.maximum.clone(), f.mean.clone()])
             .collect();
         let free = free_keys.iter().map(|k| ("free_libration", &k[..]));
-        for (rule, keys) in same.chain(exchanges).chain(free) {
+        for (rule, keys) in exchanges.chain(free) {
             for key in keys {
                 if published.get(key).is_none() {
                     return Err(PolicyError::UnknownKey {

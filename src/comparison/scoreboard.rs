@@ -2,10 +2,15 @@
 //! share reproduced among the independent cells), and the search for repeats
 //! ([`mark_repeats`]) that gives a cell the provenance `repeat`.
 
+use super::consistency::PrintInconsistency;
 use super::judge::{ComparisonRow, Status};
+use super::policy::printed_half_unit;
 use super::provenance::{same_number, Provenance};
 use crate::key::ResultKey;
+use crate::paper::published::PublishedSet;
+use crate::units::convert;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Marks every regenerated row that repeats the value of an earlier row as a repeat of it.
 /// `order` gives the rank of a row in the paper (earlier rows are the originals); rows already
@@ -34,6 +39,55 @@ pub fn mark_repeats(rows: &mut [ComparisonRow], order: impl Fn(&ResultKey) -> us
                 }
             }
             None => originals.push(i),
+        }
+    }
+}
+
+/// Flags the cells that the paper prints twice with different values: among the rows that our
+/// computation gives as one number (an original and its repeats, [`mark_repeats`]), a row whose
+/// print differs from other rows' prints by more than the two prints' half units gets the
+/// note naming those prints ([`PrintInconsistency::printed_twice`]), unless it already
+/// carries a print inconsistency. Each cell stays judged against its own print.
+pub fn flag_printed_twice(rows: &mut [ComparisonRow], published: &PublishedSet) {
+    let mut groups: BTreeMap<ResultKey, Vec<usize>> = BTreeMap::new();
+    for (i, row) in rows.iter().enumerate() {
+        let original = match &row.provenance {
+            Provenance::Repeat { of } => of.clone(),
+            _ => row.key.clone(),
+        };
+        groups.entry(original).or_default().push(i);
+    }
+    let mut notes: Vec<(usize, PrintInconsistency)> = vec![];
+    for members in groups.values().filter(|m| m.len() > 1) {
+        for &i in members {
+            let Some(this) = published.get(&rows[i].key) else {
+                continue;
+            };
+            let differs = |j: &&usize| {
+                let Some(other) = published.get(&rows[**j].key) else {
+                    return false;
+                };
+                let in_this_unit = |x: f64| convert(x, other.unit, this.unit);
+                match (in_this_unit(other.value), in_this_unit(printed_half_unit(other))) {
+                    (Some(v), Some(half)) => (v - this.value).abs() > printed_half_unit(this) + half,
+                    _ => false,
+                }
+            };
+            let others: Vec<(&str, crate::units::Unit, &ResultKey)> = members
+                .iter()
+                .filter(|&&j| j != i)
+                .filter(differs)
+                .filter_map(|&j| published.get(&rows[j].key))
+                .map(|other| (other.printed.as_str(), other.unit, &other.key))
+                .collect();
+            if !others.is_empty() {
+                notes.push((i, PrintInconsistency::printed_twice(&others)));
+            }
+        }
+    }
+    for (i, note) in notes {
+        if rows[i].print_inconsistency.is_none() {
+            rows[i].print_inconsistency = Some(note);
         }
     }
 }

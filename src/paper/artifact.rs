@@ -84,6 +84,10 @@ pub struct RegeneratedValue {
     /// run: added to the value's tolerance.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub input_rounding_rel: Option<f64>,
+    /// How far the value moves when the window of the run it was analysed on moves, relative,
+    /// measured in the run: added to the value's tolerance beside the input rounding.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis_window_rel: Option<f64>,
 }
 
 /// Why a regenerated value may differ from the printed one, and by how much at most.
@@ -175,12 +179,19 @@ impl RegeneratedValue {
             unit,
             explanation: None,
             input_rounding_rel: None,
+            analysis_window_rel: None,
         }
     }
     /// Attaches the relative change of the value that the rounding of the printed inputs makes,
     /// measured in the run (the comparison adds it to the tolerance).
     pub fn with_input_rounding(mut self, relative: f64) -> Self {
         self.input_rounding_rel = Some(relative);
+        self
+    }
+    /// Attaches the relative change of the value when the window of the run it was analysed on
+    /// moves, measured in the run (the comparison adds it to the tolerance).
+    pub fn with_analysis_window(mut self, relative: f64) -> Self {
+        self.analysis_window_rel = Some(relative);
         self
     }
     /// Attaches the cause of a deviation from the printed value and the largest relative

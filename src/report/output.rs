@@ -196,6 +196,7 @@ mod tests {
             known_unexplained: None,
             signed_abs_dev: None,
             input_rounding_rel: None,
+            analysis_window_rel: None,
         }
     }
 

@@ -9,7 +9,9 @@
 //! * `tab:freqlib`: the free periods T_u, T_v, T_w from an undamped run started away from the
 //!   equilibrium (NAFF; the forced lines are the combinations of the orbital frequencies), with
 //!   their input-rounding allowance: the same measurement repeated with each printed J2, C22
-//!   and C/MR² moved by half a unit of its last digit ([`free_period_rounding`]);
+//!   and C/MR² moved by half a unit of its last digit ([`free_period_rounding`]), and their
+//!   analysis-window allowance: the same lines found on the first and the last shares of the same
+//!   runs ([`free_period_window`]);
 //! * the output variables of the final run: ψ (`equ:psicross`), η (`equ:etacross`), ε,
 //!   Q1 + iQ2 (`equ:Q1`, `equ:Q2`) and their quasi-periodic tables `tab:longijan`, `tab:latijan`,
 //!   `tab:longiepi`, `tab:latiepi`, `tab:obli2` (after the removal of a fitted slope, as its
@@ -56,6 +58,7 @@ use serde::{Deserialize, Serialize};
 pub mod andoyer_figure;
 pub mod forced_phase;
 pub mod free_period_rounding;
+pub mod free_period_window;
 mod librations;
 mod tables;
 
@@ -177,6 +180,8 @@ pub struct BodyRotationRuns {
     /// The free periods measured again at the corners of the box of the printed inputs: their
     /// input-rounding allowance.
     pub free_period_rounding: free_period_rounding::FreePeriodRounding,
+    /// The free periods found again on shifted windows of the same runs: their window allowance.
+    pub free_period_window: free_period_window::FreePeriodWindow,
     /// Amplitudes of the free terms (signals ψ rad, R, ξ_q) in the naive run, the excited run and
     /// the first `free_run_days` of the final run.
     pub free_amplitudes_naive: [f64; 3],
@@ -474,6 +479,14 @@ pub fn run_body(
         (&excited, &excited_psi),
         (&final_pass, &final_psi),
     )?;
+    let free_period_window = free_period_window::free_period_window(
+        summary,
+        body,
+        setup,
+        (&excited, &excited_psi),
+        (&final_pass, &final_psi),
+        free.modes.map(|m| m.period_days),
+    )?;
     let free_frequencies = free.modes.map(|m| m.frequency_rad_per_day);
     let free_amplitudes_excited = free_term_amplitudes(
         &excited.times_days,
@@ -507,6 +520,7 @@ pub fn run_body(
         target,
         free,
         free_period_rounding,
+        free_period_window,
         free_amplitudes_naive,
         free_amplitudes_excited,
         free_amplitudes_final,
@@ -529,6 +543,9 @@ pub struct BodyRotationSummary {
     /// How far the rounding of the printed inputs moves T_u, T_v, T_w, relative: the largest
     /// change over the corners of the box of J2, C22 and C/MR², measured by the same runs.
     pub free_periods_input_rounding_rel: [f64; 3],
+    /// How far T_u, T_v, T_w move when the analysed window moves, relative: the larger change
+    /// over the first and the last shares of the same runs ([`free_period_window`]).
+    pub free_periods_window_rel: [f64; 3],
     /// Mean obliquity ε (arcsec): the constant term of the obliquity series (`tab:obli2`).
     pub mean_obliquity_arcsec: f64,
     /// Amplitude of the physical libration γ (deg) on the two spans between swaps
@@ -607,6 +624,7 @@ pub fn rotation_artifacts(
         BodyRotationSummary {
             free_periods_days: run.free.modes.map(|m| m.period_days),
             free_periods_input_rounding_rel: run.free_period_rounding.numerical_rel(),
+            free_periods_window_rel: run.free_period_window.allowance_rel,
             mean_obliquity_arcsec: mean_obliquity,
             physical_libration_amplitude_deg: physical.amplitudes_deg[b],
             physical_libration_cycle_range_deg: physical.cycle_ranges_deg[b],

@@ -695,6 +695,21 @@ pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra
     art
 }
 
+/// The note of `tab:freqlib` on the window allowance of one body's free periods.
+fn analysis_window_note(run: &BodyRotationRuns) -> String {
+    let window = &run.free_period_window;
+    let days = |t: [f64; 3]| t.map(|v| format!("{v:.5}")).join(", ");
+    let percent = |x: [f64; 3]| x.map(|v| format!("{:.3} %", 100.0 * v)).join(", ");
+    format!(
+        "{}: analysis-window allowance (measured): the same free lines found on the first and on the last {:.0} % of the excited and final runs give T_u, T_v, T_w = {} d and {} d; the larger change against the whole run, {}, is the allowance beside their tolerance (the paper does not say over which years its periods were measured).",
+        run.body.name(),
+        100.0 * crate::paper::rotation::free_period_window::WINDOW_SHARE,
+        days(window.early_days),
+        days(window.late_days),
+        percent(window.allowance_rel),
+    )
+}
+
 /// The note of `tab:freqlib` on the input-rounding allowance of one body's free periods.
 fn input_rounding_note(run: &BodyRotationRuns) -> String {
     let rounding = &run.free_period_rounding;
@@ -734,7 +749,8 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
             let key = art.label.key(mode, run.body.name());
             art.push(
                 RegeneratedValue::new(key, period, Unit::Day)
-                    .with_input_rounding(run.free_period_rounding.numerical_rel()[m]),
+                    .with_input_rounding(run.free_period_rounding.numerical_rel()[m])
+                    .with_analysis_window(run.free_period_window.allowance_rel[m]),
             );
             row.push(format!("{period:.5}"));
         }
@@ -747,6 +763,9 @@ pub(super) fn free_period_table(runs: &[BodyRotationRuns; 2]) -> Artifact {
     art.note(format!("NAFF of ψ (u), R (v) and ξ_q (w) of a 10-year undamped run started away from the equilibrium (naive start with the spin angle turned by 0.02 rad, R raised by 10 %, ξ_q = 3e-4): in each signal, the strongest line that the final run (free librations damped) shows with less than {FREE_LINE_CONTRAST} of its amplitude, that is not a combination of the orbital frequencies with the free frequencies already found, and that lies farther than 8φ from them (their swap sidebands)."));
     for run in runs {
         art.note(input_rounding_note(run));
+    }
+    for run in runs {
+        art.note(analysis_window_note(run));
     }
     for run in runs {
         let ratio = |m: usize| run.free_amplitudes_final[m] / run.free_amplitudes_naive[m];

@@ -29,6 +29,8 @@ pub struct FreePeriodsOfBody {
     pub numerical_days: Option<[f64; 3]>,
     /// Their input-rounding allowance, measured by the same runs, relative.
     pub numerical_input_rounding_rel: Option<[f64; 3]>,
+    /// Their analysis-window allowance, as measured by section 3.
+    pub numerical_window_rel: Option<[f64; 3]>,
 }
 
 /// The free periods of one body: `equ:omegu` with the (B − A)/C of `tab:param`, `equ:tv` and
@@ -85,6 +87,7 @@ pub fn free_periods_of(
         linear_floquet_days: floquet.modes.periods_days,
         numerical_days: numerical.map(|r| r.free_periods_days),
         numerical_input_rounding_rel: numerical.map(|r| r.free_periods_input_rounding_rel),
+        numerical_window_rel: numerical.map(|r| r.free_periods_window_rel),
     })
 }
 
@@ -165,10 +168,12 @@ pub fn free_periods_artifact(
         match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
             (Some(days), Some(t_v2)) => {
                 let rounding = p.numerical_input_rounding_rel.unwrap_or_default();
+                let window = p.numerical_window_rel.unwrap_or_default();
                 for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
                     art.push(
                         RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day)
-                            .with_input_rounding(rounding[m]),
+                            .with_input_rounding(rounding[m])
+                            .with_analysis_window(window[m]),
                     );
                 }
                 art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, Unit::Day));
