@@ -21,37 +21,10 @@ use janus_epimetheus::paper::published::{
     load_published_dir, Bound, PublishedSet, PublishedValue, SeriesKind,
 };
 
-/// Every label the transcription must cover (plus `text`).
-const EXPECTED_LABELS: [&str; 28] = [
-    "tab:propmod",
-    "tab:smajan",
-    "tab:smaepim",
-    "tab:param",
-    "tab:meanmotion",
-    "tab:freqlib",
-    "tab:longijan",
-    "tab:latijan",
-    "tab:longiepi",
-    "tab:latiepi",
-    "tab:obli2",
-    "tab:err",
-    "tab:forlongi",
-    "tab:lescassini",
-    "tab:companafrek",
-    "tab:compamplibra",
-    "tab:observ",
-    "tab:uncert",
-    "tab:compobserv",
-    "tab:lapla",
-    "tab:lambjan",
-    "tab:zjan",
-    "tab:zetajan",
-    "tab:lambepim",
-    "tab:zepim",
-    "tab:zetaepim",
-    "tab:wobijan",
-    "tab:wobiepi",
-];
+// Every label the transcription must cover (plus `text`): the paper's tables as the library's
+// catalog lists them, which the transcription test holds to the order of the `\label{tab:…}`s
+// of the LaTeX source.
+use janus_epimetheus::paper::catalog::PAPER_TABLES as EXPECTED_LABELS;
 
 /// Numeric cells deliberately left out of the transcription, as
 /// (`key`, reason). Every other numeric cell of a transcribed table must be
@@ -1094,6 +1067,18 @@ fn transcription_matches_the_latex_source() {
             return;
         }
     };
+    let in_source_order: Vec<&str> = paper
+        .match_indices("\\label{tab:")
+        .filter_map(|(at, _)| {
+            let label = &paper[at + "\\label{".len()..];
+            label.find('}').map(|end| &label[..end])
+        })
+        .collect();
+    assert_eq!(
+        in_source_order,
+        EXPECTED_LABELS.to_vec(),
+        "the catalog's tables are the paper's, in its order"
+    );
     let set = load_published_dir(published_dir()).expect("data/published loads");
     let tables = latex_tables(&paper);
     let mut problems = Vec::new();
