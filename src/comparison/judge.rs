@@ -249,17 +249,19 @@ fn free_libration_accepts(cell: &Cell<'_>, value: f64, explanation: Option<&Expl
         })
 }
 
-/// The one judgement (see the module header).
-pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
-    let mut row = row_skeleton(cell);
-    let p = cell.published;
-    let (value, explanation) = match regenerated {
+/// The regenerated value with its explanation, the value and its measured allowances recorded on
+/// the row; `None` for a cell without one (quoted, or not regenerated), whose row is then complete.
+fn regenerated_value<'a>(
+    row: &mut ComparisonRow,
+    regenerated: Regenerated<'a>,
+) -> Option<(f64, Option<&'a Explanation>)> {
+    match regenerated {
         Regenerated::Quoted { source } => {
             row.status = Status::Quoted;
             row.reason = Some(Reason::QuotedFrom {
                 source: source.to_string(),
             });
-            return row;
+            None
         }
         Regenerated::NotRegenerated { reason } => {
             row.status = Status::Missing;
@@ -271,7 +273,7 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
                     text: "not regenerated, and no section says why".into(),
                 },
             });
-            return row;
+            None
         }
         Regenerated::Value {
             value,
@@ -287,69 +289,66 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
             if let Some(a) = analysis_window_rel {
                 row.tolerance = format!("{} + analysis window {} (measured)", row.tolerance, percent(a));
             }
-            (value, explanation)
+            row.value = Some(value);
+            Some((value, explanation))
         }
-    };
-    row.value = Some(value);
-    if !value.is_finite() {
-        row.status = Status::Deviates;
-        row.reason = Some(Reason::Unexplained {
-            text: format!("the regenerated value is not a finite number ({value})"),
-        });
-        return row;
     }
+}
+
+/// The signed distance of `value` to the print that the tolerance judges: phases wrapped (modulo
+/// a half turn where the print holds the half turn twice), the modulus of an amplitude whose sign
+/// the paper's own modulation series contradicts.
+fn judged_distance(cell: &Cell<'_>, value: f64) -> f64 {
+    let p = cell.published;
     let half_turn = matches!(cell.print_check, PrintCheck::HalfTurnTwice { .. });
     let sideband = matches!(cell.print_check, PrintCheck::SidebandSigns { .. });
-    let is_phase = matches!(p.column, Column::Phase);
-    let sideband_modulus = sideband && matches!(p.column, Column::Amplitude);
-    let distance = match &p.column {
+    match &p.column {
         Column::Phase if half_turn => wrap_half_turn_deg(value - p.value),
         Column::Phase => wrap_deg(value - p.value),
         // The paper's sign contradicts its own modulation series: the modulus is judged.
         Column::Amplitude if sideband => value.abs() - p.value.abs(),
         Column::Amplitude | Column::Period | Column::Frequency | Column::Named(_) => value - p.value,
+    }
+}
+
+/// The distance beyond the measured allowances of the row (input rounding and analysis window),
+/// which move the value by up to a·|p| together.
+fn beyond_measured_allowances(row: &ComparisonRow, published: f64, distance: f64) -> f64 {
+    let allowance_rel = row.input_rounding_rel.unwrap_or(0.0) + row.analysis_window_rel.unwrap_or(0.0);
+    distance.signum() * (distance.abs() - allowance_rel * published.abs()).max(0.0)
+}
+
+/// The print inconsistency that accepts a deviating value: the paper's own numbers imply another
+/// value for the cell, and ours is within tolerance of that one.
+fn contradicted_print_accepts(cell: &Cell<'_>, value: f64) -> Option<Reason> {
+    let PrintCheck::Contradicts { implied, text } = cell.print_check else {
+        return None;
     };
-    row.abs_dev = Some(distance);
-    if sideband_modulus {
-        row.signed_abs_dev = Some(value - p.value);
-    }
-    row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
-    let tolerance = cell.tolerance;
-    // The rounding of the printed inputs and the choice of the analysed window, measured by the
-    // section, move the value by up to a·|p| together: the deviation beyond that is what the
-    // tolerance judges.
-    let measured_allowance_rel =
-        row.input_rounding_rel.unwrap_or(0.0) + row.analysis_window_rel.unwrap_or(0.0);
-    let beyond_rounding =
-        distance.signum() * (distance.abs() - measured_allowance_rel * p.value.abs()).max(0.0);
-    if tolerance.accepts_distance(p.value, beyond_rounding) {
-        row.status = Status::Reproduced;
-        return row;
-    }
-    row.status = Status::Deviates;
-    let relative = row.rel_dev.map_or(f64::INFINITY, f64::abs);
-    if let PrintCheck::Contradicts { implied, text } = cell.print_check {
-        let to_implied = if is_phase {
-            wrap_half_turn_deg(value - implied)
-        } else {
-            value - implied
-        };
-        if tolerance.accepts_distance(*implied, to_implied) {
-            // The paper's own numbers say what the cell should hold: judged against that, flagged.
-            row.status = Status::Reproduced;
-            row.reason = Some(Reason::PrintInconsistency {
-                text: format!("{text}; ours agrees with the latter"),
-            });
-            return row;
-        }
-    }
+    let to_implied = if matches!(cell.published.column, Column::Phase) {
+        wrap_half_turn_deg(value - implied)
+    } else {
+        value - implied
+    };
+    cell.tolerance
+        .accepts_distance(*implied, to_implied)
+        .then(|| Reason::PrintInconsistency {
+            text: format!("{text}; ours agrees with the latter"),
+        })
+}
+
+/// Why a value deviates: a written cause that covers it, a free libration the print holds, a
+/// printed pair that breaks the exchange law, or unexplained (with what the section remarked).
+fn deviation_reason(cell: &Cell<'_>, value: f64, relative: f64, explanation: Option<&Explanation>) -> Reason {
+    let p = cell.published;
     let law = law_implied_accepts(cell, value);
     let free_libration = free_libration_accepts(cell, value, explanation);
-    row.reason = Some(match (explanation, law, free_libration) {
-        (Some(e), _, _) if e.covers(value, p.value, relative, tolerance.printed_half_unit) => Reason::Written {
-            text: e.text.clone(),
-            covers_rel: e.covers_rel,
-        },
+    match (explanation, law, free_libration) {
+        (Some(e), _, _) if e.covers(value, p.value, relative, cell.tolerance.printed_half_unit) => {
+            Reason::Written {
+                text: e.text.clone(),
+                covers_rel: e.covers_rel,
+            }
+        }
         (_, None, Some(text)) => Reason::FreeLibrationInPrint { text },
         (_, Some((implied, text)), _) => Reason::PublishedBreaksLaw {
             text: format!(
@@ -381,6 +380,46 @@ pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
         (None, None, None) => Reason::Unexplained {
             text: format!("outside tolerance ({} off); no cause written", percent(relative)),
         },
-    });
+    }
+}
+
+/// The one judgement (see the module header).
+pub fn judge(cell: &Cell<'_>, regenerated: Regenerated<'_>) -> ComparisonRow {
+    let p = cell.published;
+    let mut row = row_skeleton(cell);
+    let Some((value, explanation)) = regenerated_value(&mut row, regenerated) else {
+        return row;
+    };
+    if !value.is_finite() {
+        row.status = Status::Deviates;
+        row.reason = Some(Reason::Unexplained {
+            text: format!("the regenerated value is not a finite number ({value})"),
+        });
+        return row;
+    }
+    let distance = judged_distance(cell, value);
+    row.abs_dev = Some(distance);
+    let sideband_modulus =
+        matches!(cell.print_check, PrintCheck::SidebandSigns { .. }) && matches!(p.column, Column::Amplitude);
+    if sideband_modulus {
+        row.signed_abs_dev = Some(value - p.value);
+    }
+    row.rel_dev = (p.value != 0.0).then(|| distance / p.value.abs());
+    if cell
+        .tolerance
+        .accepts_distance(p.value, beyond_measured_allowances(&row, p.value, distance))
+    {
+        row.status = Status::Reproduced;
+        return row;
+    }
+    if let Some(reason) = contradicted_print_accepts(cell, value) {
+        // The paper's own numbers say what the cell should hold: judged against that, flagged.
+        row.status = Status::Reproduced;
+        row.reason = Some(reason);
+        return row;
+    }
+    row.status = Status::Deviates;
+    let relative = row.rel_dev.map_or(f64::INFINITY, f64::abs);
+    row.reason = Some(deviation_reason(cell, value, relative, explanation));
     row
 }

@@ -43,7 +43,9 @@ use crate::paper::orbital_motion::{OrbitalAnalysisError, OrbitalSummary};
 use crate::paper::term_tables::{as_modulus_and_phase, name_terms, NamedTerm};
 use crate::params::{Body, Parameters};
 use crate::rotation::equilibrium::{naive_start, Damping, EquilibriumError, EquilibriumTarget};
-use crate::rotation::free_modes::{free_librations_by_contrast, free_term_amplitudes, OrbitalFrequencies};
+use crate::rotation::free_modes::{
+    free_librations_by_contrast, free_term_amplitudes, FreeLibrations, OrbitalFrequencies,
+};
 use crate::rotation::hamiltonian::{RotationError, RotationModel};
 use crate::rotation::outputs::{
     fit_line, output_series, physical_libration_on_span, unwrap_angles, OutputError, OutputSample,
@@ -387,20 +389,12 @@ fn free_lines(
     })
 }
 
-/// All runs of one body: naive and excited free runs, damped and reverse passes, final run.
-/// `progress(pass, fraction)` is called along the passes.
-pub fn run_body(
-    params: &Parameters,
+/// The final span (days) of the setup inside the ephemeris span, with the damping span and the
+/// free run inside it; an error names the setting that is not.
+fn final_span_days(
     eph: &SampledEphemeris,
-    summary: &OrbitalSummary,
-    body: Body,
     setup: &RotationSetup,
-    progress: &mut dyn FnMut(&'static str, f64),
-) -> Result<BodyRotationRuns, RotationSectionError> {
-    let name = body.name();
-    let timer = std::time::Instant::now();
-    let run_error = |source| RotationSectionError::Run { body: name, source };
-    let (model, target, orbit) = body_setting(params, eph, summary, body)?;
+) -> Result<(f64, f64), RotationSectionError> {
     let (eph_start, eph_end) = (eph.time_days(0), eph.time_days(eph.len() - 1));
     let (start, end) = setup.final_span_days.unwrap_or((eph_start, eph_end));
     if !(start >= eph_start && end <= eph_end && start < end) {
@@ -423,6 +417,84 @@ pub fn run_body(
             });
         }
     }
+    Ok((start, end))
+}
+
+/// The amplitudes of the free terms of `frequencies` (signals ψ rad, R, ξ_q) in the first
+/// `count` samples of a run with its tidal libration `psi`.
+fn free_amplitudes_of(run: &RunOutput, psi: &[f64], count: usize, frequencies: [f64; 3]) -> [f64; 3] {
+    free_term_amplitudes(
+        &run.times_days[..count],
+        &run.states[..count],
+        &psi[..count],
+        frequencies,
+    )
+}
+
+/// The free lines of the excited run against the reference run (`free_lines`), and how far they
+/// move over shifted windows of the same runs ([`free_period_window`]).
+fn free_lines_and_window(
+    summary: &OrbitalSummary,
+    body: Body,
+    setup: &RotationSetup,
+    excited: (&RunOutput, &[f64]),
+    reference: (&RunOutput, &[f64]),
+) -> Result<(FreeLibrations, free_period_window::FreePeriodWindow), RotationSectionError> {
+    let free = free_lines(summary, body, setup, excited, reference)?;
+    let window = free_period_window::free_period_window(
+        summary,
+        body,
+        setup,
+        excited,
+        reference,
+        free.modes.map(|m| m.period_days),
+    )?;
+    Ok((free, window))
+}
+
+/// The final run again from its start with the angular momentum tilted by
+/// [`FREE_LIBRATION_PROBE_TILT_ARCSEC`]: its obliquity at the samples of the final run.
+fn free_libration_probe_of(
+    body: Body,
+    final_run: &mut RotationRun<SplineOrbit>,
+    initial_state: [f64; 6],
+    orbit: &SplineOrbit,
+    polar: &PolarMotionScale,
+    progress: &mut dyn FnMut(&'static str, f64),
+) -> Result<FreeLibrationProbe, RotationSectionError> {
+    let name = body.name();
+    let tilt_rad = FREE_LIBRATION_PROBE_TILT_ARCSEC / ARCSEC_PER_RAD;
+    let probe_pass = final_run
+        .forward(momentum_tilted(initial_state, tilt_rad)?, |p: Progress| {
+            progress("free-libration probe", p.fraction)
+        })
+        .map_err(|source| RotationSectionError::Run { body: name, source })?;
+    let obliquity_rad = output_series(&probe_pass.times_days, &probe_pass.states, orbit, polar)
+        .map_err(|source| RotationSectionError::Output { body: name, source })?
+        .iter()
+        .map(|s| s.obliquity_rad)
+        .collect();
+    Ok(FreeLibrationProbe {
+        tilt_rad,
+        obliquity_rad,
+    })
+}
+
+/// All runs of one body: naive and excited free runs, damped and reverse passes, final run.
+/// `progress(pass, fraction)` is called along the passes.
+pub fn run_body(
+    params: &Parameters,
+    eph: &SampledEphemeris,
+    summary: &OrbitalSummary,
+    body: Body,
+    setup: &RotationSetup,
+    progress: &mut dyn FnMut(&'static str, f64),
+) -> Result<BodyRotationRuns, RotationSectionError> {
+    let name = body.name();
+    let timer = std::time::Instant::now();
+    let run_error = |source| RotationSectionError::Run { body: name, source };
+    let (model, target, orbit) = body_setting(params, eph, summary, body)?;
+    let (start, end) = final_span_days(eph, setup)?;
     let polar = PolarMotionScale::from_satellite(params.satellite(body))
         .map_err(|source| RotationSectionError::Output { body: name, source })?;
     let naive = naive_start(&orbit, start, &target)
@@ -448,20 +520,8 @@ pub fn run_body(
         .map_err(run_error)?;
     let outputs = output_series(&final_pass.times_days, &final_pass.states, &orbit, &polar)
         .map_err(|source| RotationSectionError::Output { body: name, source })?;
-    let probe_tilt_rad = FREE_LIBRATION_PROBE_TILT_ARCSEC / ARCSEC_PER_RAD;
-    let probe_pass = final_run
-        .forward(momentum_tilted(initial_state, probe_tilt_rad)?, |p: Progress| {
-            progress("free-libration probe", p.fraction)
-        })
-        .map_err(run_error)?;
-    let free_libration_probe = FreeLibrationProbe {
-        tilt_rad: probe_tilt_rad,
-        obliquity_rad: output_series(&probe_pass.times_days, &probe_pass.states, &orbit, &polar)
-            .map_err(|source| RotationSectionError::Output { body: name, source })?
-            .iter()
-            .map(|s| s.obliquity_rad)
-            .collect(),
-    };
+    let free_libration_probe =
+        free_libration_probe_of(body, &mut final_run, initial_state, &orbit, &polar, progress)?;
     let head = naive_run.times_days.len().min(outputs.len());
     let final_psi: Vec<f64> = outputs[..head].iter().map(|s| s.tidal_libration_rad).collect();
     // The free periods: the lines of a run started away from the equilibrium that the final
@@ -472,40 +532,23 @@ pub fn run_body(
         })
         .map_err(run_error)?;
     let excited_psi = psi_of(&excited, &orbit)?;
-    let free = free_lines(
+    let (free, free_period_window) = free_lines_and_window(
         summary,
         body,
         setup,
         (&excited, &excited_psi),
         (&final_pass, &final_psi),
-    )?;
-    let free_period_window = free_period_window::free_period_window(
-        summary,
-        body,
-        setup,
-        (&excited, &excited_psi),
-        (&final_pass, &final_psi),
-        free.modes.map(|m| m.period_days),
     )?;
     let free_frequencies = free.modes.map(|m| m.frequency_rad_per_day);
-    let free_amplitudes_excited = free_term_amplitudes(
-        &excited.times_days,
-        &excited.states,
-        &excited_psi,
-        free_frequencies,
-    );
-    let free_amplitudes_naive = free_term_amplitudes(
-        &naive_run.times_days,
-        &naive_run.states,
+    let free_amplitudes_excited =
+        free_amplitudes_of(&excited, &excited_psi, excited.times_days.len(), free_frequencies);
+    let free_amplitudes_naive = free_amplitudes_of(
+        &naive_run,
         &naive_psi,
+        naive_run.times_days.len(),
         free_frequencies,
     );
-    let free_amplitudes_final = free_term_amplitudes(
-        &final_pass.times_days[..head],
-        &final_pass.states[..head],
-        &final_psi,
-        free_frequencies,
-    );
+    let free_amplitudes_final = free_amplitudes_of(&final_pass, &final_psi, head, free_frequencies);
     let free_period_rounding = free_period_rounding::free_period_rounding(
         params,
         eph,
