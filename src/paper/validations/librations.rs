@@ -145,7 +145,9 @@ pub fn numerical_gamma_rad(r: &BodyRotationSummary) -> Result<f64, ForcedPhaseEr
     numerical_gamma(r).signed_rad
 }
 
-/// The artifact `tab:compamplibra`.
+/// The artifact `tab:compamplibra`: for each body the librations computed
+/// ([`libration_amplitudes_of`]), their values and their display rows; then the table and the
+/// notes.
 pub fn libration_amplitudes_artifact(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -157,136 +159,207 @@ pub fn libration_amplitudes_artifact(
         Section::Validations,
     );
     let mut rows = vec![];
-    let label = art.label.clone();
     for body in Body::BOTH {
-        let name = body.name();
-        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
-        for row in ["gamma", "psi"] {
-            art.beyond_paper(key(row, "phase_to_forcing_deg"));
-        }
         let orbit = orbits.body(body);
-        let numerical_body = numerical_of(numerical, body);
-        let l = libration_amplitudes_of(params, body, orbit, numerical_body)?;
-        let mut e_reason = format!(
-            "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
-            orbit.eccentricity
+        let librations = libration_amplitudes_of(params, body, orbit, numerical_of(numerical, body))?;
+        push_libration_values(&mut art, body, orbit, numerical, &librations)?;
+        rows.extend(libration_rows(body.name(), orbit, &librations));
+    }
+    art.table = Some(TableRows {
+        header: ["", "Numerical", "Analytical 1", "Analytical 2"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
+    add_libration_notes(&mut art);
+    Ok(art)
+}
+
+/// The keys `tab:compamplibra/<body>:<row>/<column>` of one body.
+struct BodyKeys {
+    label: Label,
+    body: &'static str,
+}
+
+impl BodyKeys {
+    fn at(&self, row: &str, column: &str) -> crate::key::ResultKey {
+        self.label.qualified_key(self.body, row, column)
+    }
+}
+
+/// The values of one body: the phases declared beyond the paper, the Analytical 2 cells, then
+/// the Analytical 1 and Numerical cells when the runs are available, or those cells owed.
+fn push_libration_values(
+    art: &mut Artifact,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    numerical: NumericalRotation,
+    l: &LibrationAmplitudesOfBody,
+) -> Result<(), ValidationError> {
+    let keys = BodyKeys {
+        label: art.label.clone(),
+        body: body.name(),
+    };
+    for row in ["gamma", "psi"] {
+        art.beyond_paper(keys.at(row, "phase_to_forcing_deg"));
+    }
+    let e_remark = eccentricity_remark(body, orbit);
+    for (row, value_rad) in [("gamma", l.gamma_equ_omegu_rad), ("psi", l.psi_equ_omegu_rad)] {
+        art.push(
+            RegeneratedValue::new(keys.at(row, "Analytical 2"), value_rad * DEG_PER_RAD, Unit::Deg)
+                .noting(e_remark.clone()),
         );
-        if body == Body::Epimetheus {
-            e_reason.push_str(
-                " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
-                 tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
-                 close to the resonance, a |γ| about 0.4 % larger).",
+    }
+    match (
+        numerical_of(numerical, body),
+        l.gamma_numerical_t_u_rad.zip(l.psi_numerical_t_u_rad),
+        l.gamma_numerical.zip(l.psi_numerical),
+    ) {
+        (Some(run), Some(analytical_1_rad), Some((gamma, psi))) => {
+            push_analytical_1(art, &keys, orbit, run, analytical_1_rad, l, &e_remark)?;
+            push_numerical(art, &keys, [("gamma", gamma), ("psi", psi)]);
+            art.push_sigma(
+                &keys.at("gamma", "Numerical"),
+                Unit::Deg,
+                numerical_gamma_spread_deg(run),
             );
         }
-        art.push(
-            RegeneratedValue::new(
-                key("gamma", "Analytical 2"),
-                l.gamma_equ_omegu_rad * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(e_reason.clone()),
+        _ => owe_numerical(art, &keys, numerical),
+    }
+    Ok(())
+}
+
+/// The remark on the Analytical cells of one body: γ and ψ follow e, and for Epimetheus the
+/// printed Analytical 2 follows another ω_u than `equ:omegu`.
+fn eccentricity_remark(body: Body, orbit: &BodyOrbitInputs) -> String {
+    let name = body.name();
+    let mut remark = format!(
+        "γ and ψ are proportional to e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000, which the paper used).",
+        orbit.eccentricity
+    );
+    if body == Body::Epimetheus {
+        remark.push_str(
+            " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
+             tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
+             close to the resonance, a |γ| about 0.4 % larger).",
         );
-        art.push(
-            RegeneratedValue::new(
-                key("psi", "Analytical 2"),
-                l.psi_equ_omegu_rad * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(e_reason.clone()),
-        );
-        let sensitivity = format!(
-            "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
-            100.0 * FREE_PERIOD_PERTURBATION,
-            100.0 * l.gamma_relative_change_per_period_perturbation.abs()
-        );
-        match (
-            l.gamma_numerical_t_u_rad,
-            l.psi_numerical_t_u_rad,
-            l.gamma_numerical,
-            l.psi_numerical,
-        ) {
-            (Some(g1), Some(p1), Some(gn), Some(pn)) => {
-                let t_u_days = numerical_body.map_or(f64::NAN, |r| r.free_periods_days[0]);
-                // Analytical 1 follows our numerical T_u: the comparison carries T_u's own
-                // deviation from its print into it, through the sensitivity measured here.
-                let (gamma_sensitivity, psi_sensitivity) = log_sensitivities_to_free_period(orbit, t_u_days)?;
-                let reason = format!(
-                    "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (tab:freqlib/T_u/{name}). {sensitivity} {e_reason}"
-                );
-                let t_u_key = Label::new("tab:freqlib").key("T_u", name);
-                art.push(
-                    RegeneratedValue::new(key("gamma", "Analytical 1"), g1 * DEG_PER_RAD, Unit::Deg)
-                        .propagated_from(t_u_key.clone(), gamma_sensitivity, reason.clone()),
-                );
-                art.push(
-                    RegeneratedValue::new(key("psi", "Analytical 1"), p1 * DEG_PER_RAD, Unit::Deg)
-                        .propagated_from(t_u_key, psi_sensitivity, reason),
-                );
-                for (row, measured) in [("gamma", gn), ("psi", pn)] {
-                    art.push(RegeneratedValue::new(
-                        key(row, "phase_to_forcing_deg"),
-                        measured.phase_to_forcing_deg,
-                        Unit::Deg,
-                    ));
-                    match measured.signed_rad {
-                        Ok(v) => {
-                            art.push(RegeneratedValue::new(
-                                key(row, "Numerical"),
-                                v * DEG_PER_RAD,
-                                Unit::Deg,
-                            ));
-                        }
-                        Err(e) => {
-                            art.owe(
-                                key(row, "Numerical"),
-                                format!("the sign of the amplitude is not measured: {e}"),
-                            );
-                        }
-                    }
-                }
-                if let Some(r) = numerical_body {
-                    art.push_sigma(
-                        &key("gamma", "Numerical"),
-                        Unit::Deg,
-                        numerical_gamma_spread_deg(r),
-                    );
-                }
+    }
+    remark
+}
+
+/// The Analytical 1 cells (γ, ψ in rad, from the numerical T_u of `run`): each follows our
+/// numerical T_u, so the comparison carries T_u's own deviation from its print into it, through
+/// the sensitivity measured here.
+fn push_analytical_1(
+    art: &mut Artifact,
+    keys: &BodyKeys,
+    orbit: &BodyOrbitInputs,
+    run: &BodyRotationSummary,
+    (gamma_rad, psi_rad): (f64, f64),
+    l: &LibrationAmplitudesOfBody,
+    e_remark: &str,
+) -> Result<(), ValidationError> {
+    let t_u_days = run.free_periods_days[0];
+    let (gamma_sensitivity, psi_sensitivity) = log_sensitivities_to_free_period(orbit, t_u_days)?;
+    let sensitivity = format!(
+        "Near the secondary resonance a {:.2} % change of T_u changes γ by {:.2} %.",
+        100.0 * FREE_PERIOD_PERTURBATION,
+        100.0 * l.gamma_relative_change_per_period_perturbation.abs()
+    );
+    let reason = format!(
+        "Analytical 1 uses our numerical T_u, {t_u_days:.5} d (tab:freqlib/T_u/{}). {sensitivity} {e_remark}",
+        keys.body
+    );
+    let t_u_key = Label::new("tab:freqlib").key("T_u", keys.body);
+    art.push(
+        RegeneratedValue::new(
+            keys.at("gamma", "Analytical 1"),
+            gamma_rad * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .propagated_from(t_u_key.clone(), gamma_sensitivity, reason.clone()),
+    );
+    art.push(
+        RegeneratedValue::new(keys.at("psi", "Analytical 1"), psi_rad * DEG_PER_RAD, Unit::Deg)
+            .propagated_from(t_u_key, psi_sensitivity, reason),
+    );
+    Ok(())
+}
+
+/// The Numerical cells of each row: its phase to the forcing, and the signed amplitude, or the
+/// cell owed when no sign could be read.
+fn push_numerical(art: &mut Artifact, keys: &BodyKeys, measured: [(&str, MeasuredLibration); 2]) {
+    for (row, measured) in measured {
+        art.push(RegeneratedValue::new(
+            keys.at(row, "phase_to_forcing_deg"),
+            measured.phase_to_forcing_deg,
+            Unit::Deg,
+        ));
+        match measured.signed_rad {
+            Ok(v) => {
+                art.push(RegeneratedValue::new(
+                    keys.at(row, "Numerical"),
+                    v * DEG_PER_RAD,
+                    Unit::Deg,
+                ));
             }
-            _ => {
-                let reason = numerical_owed_reason(numerical);
-                for row in ["gamma", "psi"] {
-                    art.owe(key(row, "Numerical"), reason.clone());
-                    art.owe(
-                        key(row, "Analytical 1"),
-                        format!("equ:libfor / equ:libtid with the numerical T_u: {reason}"),
-                    );
-                }
+            Err(e) => {
+                art.owe(
+                    keys.at(row, "Numerical"),
+                    format!("the sign of the amplitude is not measured: {e}"),
+                );
             }
         }
-        let deg = |x: Option<f64>| x.map_or("owed".to_string(), |v| cell(v * DEG_PER_RAD, 5));
-        let measured = |m: Option<MeasuredLibration>| {
-            m.map_or("owed".to_string(), |m| match m.signed_rad {
-                Ok(v) => format!(
-                    "{} (phase to 2e sin M {:.1}°)",
-                    cell(v * DEG_PER_RAD, 5),
-                    m.phase_to_forcing_deg
-                ),
-                Err(_) => format!("owed (phase to 2e sin M {:.1}°)", m.phase_to_forcing_deg),
-            })
-        };
-        rows.push(vec![
+    }
+}
+
+/// The Numerical and Analytical 1 cells owed, with the reason the runs are not available.
+fn owe_numerical(art: &mut Artifact, keys: &BodyKeys, numerical: NumericalRotation) {
+    let reason = numerical_owed_reason(numerical);
+    for row in ["gamma", "psi"] {
+        art.owe(keys.at(row, "Numerical"), reason.clone());
+        art.owe(
+            keys.at(row, "Analytical 1"),
+            format!("equ:libfor / equ:libtid with the numerical T_u: {reason}"),
+        );
+    }
+}
+
+/// A display cell in degrees of an amplitude in rad, or "owed".
+fn degrees_or_owed(amplitude_rad: Option<f64>) -> String {
+    amplitude_rad.map_or("owed".to_string(), |v| cell(v * DEG_PER_RAD, 5))
+}
+
+/// A display cell of a measured libration: its signed amplitude (deg), or "owed", with its
+/// phase to the forcing.
+fn measured_cell(measured: Option<MeasuredLibration>) -> String {
+    measured.map_or("owed".to_string(), |m| match m.signed_rad {
+        Ok(v) => format!(
+            "{} (phase to 2e sin M {:.1}°)",
+            cell(v * DEG_PER_RAD, 5),
+            m.phase_to_forcing_deg
+        ),
+        Err(_) => format!("owed (phase to 2e sin M {:.1}°)", m.phase_to_forcing_deg),
+    })
+}
+
+/// The display rows of one body: γ and ψ in the three columns, the relative change of γ for
+/// the perturbation of T_u, and the input e.
+fn libration_rows(name: &str, orbit: &BodyOrbitInputs, l: &LibrationAmplitudesOfBody) -> Vec<Vec<String>> {
+    vec![
+        vec![
             format!("{name} γ (deg)"),
-            measured(l.gamma_numerical),
-            deg(l.gamma_numerical_t_u_rad),
+            measured_cell(l.gamma_numerical),
+            degrees_or_owed(l.gamma_numerical_t_u_rad),
             cell(l.gamma_equ_omegu_rad * DEG_PER_RAD, 5),
-        ]);
-        rows.push(vec![
+        ],
+        vec![
             format!("{name} ψ (deg)"),
-            measured(l.psi_numerical),
-            deg(l.psi_numerical_t_u_rad),
+            measured_cell(l.psi_numerical),
+            degrees_or_owed(l.psi_numerical_t_u_rad),
             cell(l.psi_equ_omegu_rad * DEG_PER_RAD, 5),
-        ]);
-        rows.push(vec![
+        ],
+        vec![
             format!(
                 "{name}: relative change of γ for +{:.2} % in T_u",
                 100.0 * FREE_PERIOD_PERTURBATION
@@ -297,20 +370,19 @@ pub fn libration_amplitudes_artifact(
                 "{:+.3} %",
                 100.0 * l.gamma_relative_change_per_period_perturbation
             ),
-        ]);
-        rows.push(vec![
+        ],
+        vec![
             format!("{name}: input e at J2000"),
             "-".into(),
             "-".into(),
             format!("{:.5e}", orbit.eccentricity),
-        ]);
-    }
-    art.table = Some(TableRows {
-        header: ["", "Numerical", "Analytical 1", "Analytical 2"]
-            .map(String::from)
-            .to_vec(),
-        rows,
-    });
+        ],
+    ]
+}
+
+/// The notes of `tab:compamplibra`: the formulas and columns, how the signs are measured, and
+/// the resonance of Epimetheus.
+fn add_libration_notes(art: &mut Artifact) {
     art.note(
         "γ = 2e/(1 − (n/ω_u)²) (equ:libfor) and ψ = −2e/(1 − (ω_u/n)²) (equ:libtid), signed amplitudes of sin(nt + φ), with \
          our e at J2000 and n of section 2. Analytical 1: ω_u = 2π/T_u with our numerical T_u; Analytical 2: ω_u of equ:omegu \
@@ -333,5 +405,4 @@ pub fn libration_amplitudes_artifact(
          digits (tests/validations.rs); the Epimetheus Analytical 2 cell as printed corresponds to ω_u = 2π/T_u with the \
          printed Analytical 1 T_u of tab:companafrek rather than to equ:omegu with the tab:param moments.",
     );
-    Ok(art)
 }
