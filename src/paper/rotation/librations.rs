@@ -29,142 +29,225 @@ pub(super) fn tidal_figure(
     runs: &[BodyRotationRuns; 2],
     spectra: &[OutputSpectra; 2],
 ) -> (Artifact, Artifact) {
+    let mut panels = vec![];
+    let mut janus = JanusResidual::default();
+    for (run, spec) in runs.iter().zip(spectra) {
+        let plot = TidalLibrationPlot::of(run, spec);
+        panels.push(plot.psi_panel(panels.len()));
+        panels.push(plot.residual_panel(panels.len()));
+        if run.body == Body::Janus {
+            janus = JanusResidual::of(plot, spec);
+        }
+    }
+    (tidal_figure_artifact(panels), tidal_text_artifact(&janus))
+}
+
+/// ψ of one body and its residual against its series cut to the printed rows, as plotted.
+struct TidalLibrationPlot {
+    body: Body,
+    /// The sample times (decimal years).
+    years: Vec<f64>,
+    psi_deg: Vec<f64>,
+    residual_arcmin: Vec<f64>,
+}
+
+impl TidalLibrationPlot {
+    fn of(run: &BodyRotationRuns, spec: &OutputSpectra) -> Self {
+        let psi_deg: Vec<f64> = run
+            .outputs
+            .iter()
+            .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
+            .collect();
+        let (_, rows) = PRINTED_OUTPUT_ROWS[run.body as usize][0];
+        let t = times_years(&run.outputs);
+        let residual_arcmin = residuals_at_printed_length(&t, &psi_deg, &spec.tidal_libration_deg, 0.0, rows)
+            .into_iter()
+            .map(|r| r * ARCMIN_PER_DEG)
+            .collect();
+        TidalLibrationPlot {
+            body: run.body,
+            years: decimal_years(&run.outputs),
+            psi_deg,
+            residual_arcmin,
+        }
+    }
+
+    /// The panel of ψ, the `index`-th of the figure.
+    fn psi_panel(&self, index: usize) -> Panel {
+        let (x, low, high) = min_max_band(&self.years, &self.psi_deg, PLOT_BINS);
+        Panel {
+            title: format!("({}) ψ of {}", panel_letter(index), self.body.name()),
+            x_label: "year".into(),
+            y_label: "ψ (deg)".into(),
+            series: vec![Series::band("ψ (min–max per bin)", x, low, high)],
+            frame: PanelFrame::Axes,
+        }
+    }
+
+    /// The panel of the residual, the `index`-th of the figure. It is drawn as a filled min–max
+    /// band: the residual oscillates through zero within every bin, and the bin extremes alone
+    /// (drawn as points) would leave a blank band around zero.
+    fn residual_panel(&self, index: usize) -> Panel {
+        let (table, rows) = PRINTED_OUTPUT_ROWS[self.body as usize][0];
+        let (x, low, high) = min_max_band(&self.years, &self.residual_arcmin, PLOT_BINS);
+        Panel {
+            title: format!(
+                "({}) ψ − its {rows} terms of {table}, {}",
+                panel_letter(index),
+                self.body.name()
+            ),
+            x_label: "year".into(),
+            y_label: "residual (arcmin)".into(),
+            series: vec![Series::band("residual (min–max per bin)", x, low, high)],
+            frame: PanelFrame::Axes,
+        }
+    }
+}
+
+/// The residuals of ψ of Janus (arcmin) against its series cut to the printed rows (the
+/// figure's) and against every term analysed (beyond the paper), with the largest |residual| of
+/// each plotted bin of both.
+#[derive(Default)]
+struct JanusResidual {
+    years: Vec<f64>,
+    printed_length_arcmin: Vec<f64>,
+    /// (bin centres in years, largest |residual| of the bin) for each representation.
+    printed_length_bins: (Vec<f64>, Vec<f64>),
+    every_term_bins: (Vec<f64>, Vec<f64>),
+}
+
+/// The residual of ψ in one part of the span (arcmin).
+struct ResidualLevels {
+    /// The level of the band against the series cut to the printed rows.
+    level: f64,
+    /// The same against every term analysed.
+    level_every_term: f64,
+    /// The largest |residual| against the series cut to the printed rows.
+    largest: f64,
+}
+
+impl JanusResidual {
+    fn of(plot: TidalLibrationPlot, spec: &OutputSpectra) -> Self {
+        let every_term_arcmin: Vec<f64> = spec
+            .tidal_residual_deg
+            .iter()
+            .map(|r| r * ARCMIN_PER_DEG)
+            .collect();
+        let binned = |residual: &[f64]| {
+            let magnitude: Vec<f64> = residual.iter().map(|r| r.abs()).collect();
+            max_per_bin(&plot.years, &magnitude, PLOT_BINS)
+        };
+        JanusResidual {
+            printed_length_bins: binned(&plot.residual_arcmin),
+            every_term_bins: binned(&every_term_arcmin),
+            years: plot.years,
+            printed_length_arcmin: plot.residual_arcmin,
+        }
+    }
+
+    /// The levels in the part of the span whose years `keep` accepts. The paper reads a level
+    /// off the plotted residual: the band the envelope fills, with the isolated spikes at the
+    /// swaps (the Gibbs error it names separately) standing out of it. The regenerated level is
+    /// the median, over the plotted bins of the part, of each bin's largest |residual|; the
+    /// largest |residual| itself is kept beside it.
+    fn levels(&self, keep: &dyn Fn(f64) -> bool) -> ResidualLevels {
+        let band_level = |(bin_years, bin_largest): &(Vec<f64>, Vec<f64>)| {
+            let mut levels: Vec<f64> = bin_years
+                .iter()
+                .zip(bin_largest.iter())
+                .filter(|(x, _)| keep(**x))
+                .map(|(_, r)| *r)
+                .collect();
+            levels.sort_by(f64::total_cmp);
+            crate::numerics::order_statistics::quantile_of_sorted(&levels, 0.5)
+        };
+        ResidualLevels {
+            level: band_level(&self.printed_length_bins),
+            level_every_term: band_level(&self.every_term_bins),
+            largest: self
+                .years
+                .iter()
+                .zip(&self.printed_length_arcmin)
+                .filter(|(x, _)| keep(**x))
+                .map(|(_, r)| r.abs())
+                .fold(0.0, f64::max),
+        }
+    }
+}
+
+/// The artifact `fig:tidlongi` of the panels.
+fn tidal_figure_artifact(panels: Vec<Panel>) -> Artifact {
     let mut fig = Artifact::new(
         "fig:tidlongi",
         "Tidal longitudinal librations ψ and their residuals",
         Section::Rotation,
     );
-    let mut panels = vec![];
-    // Residuals (arcmin) of Janus against its series cut to the printed rows (the figure's) and
-    // against every term analysed (beyond the paper).
-    let mut janus_years = vec![];
-    let mut residual_janus_printed_length: Vec<f64> = vec![];
-    let mut residual_janus_every_term: Vec<f64> = vec![];
-    for (run, spec) in runs.iter().zip(spectra) {
-        let x = decimal_years(&run.outputs);
-        let psi: Vec<f64> = run
-            .outputs
-            .iter()
-            .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
-            .collect();
-        let (px, psi_low, psi_high) = min_max_band(&x, &psi, PLOT_BINS);
-        let (table, rows) = PRINTED_OUTPUT_ROWS[run.body as usize][0];
-        let t = times_years(&run.outputs);
-        let residual_arcmin: Vec<f64> =
-            residuals_at_printed_length(&t, &psi, &spec.tidal_libration_deg, 0.0, rows)
-                .into_iter()
-                .map(|r| r * ARCMIN_PER_DEG)
-                .collect();
-        // Drawn as filled min–max bands: the residual oscillates through zero within every bin,
-        // and the bin extremes alone (drawn as points) would leave a blank band around zero.
-        let (rx, residual_low, residual_high) = min_max_band(&x, &residual_arcmin, PLOT_BINS);
-        let name = run.body.name();
-        panels.push(Panel {
-            title: format!("({}) ψ of {name}", panel_letter(panels.len())),
-            x_label: "year".into(),
-            y_label: "ψ (deg)".into(),
-            series: vec![Series::band("ψ (min–max per bin)", px, psi_low, psi_high)],
-            frame: PanelFrame::Axes,
-        });
-        panels.push(Panel {
-            title: format!(
-                "({}) ψ − its {rows} terms of {table}, {name}",
-                panel_letter(panels.len())
-            ),
-            x_label: "year".into(),
-            y_label: "residual (arcmin)".into(),
-            series: vec![Series::band(
-                "residual (min–max per bin)",
-                rx,
-                residual_low,
-                residual_high,
-            )],
-            frame: PanelFrame::Axes,
-        });
-        if run.body == Body::Janus {
-            residual_janus_every_term = spec
-                .tidal_residual_deg
-                .iter()
-                .map(|r| r * ARCMIN_PER_DEG)
-                .collect();
-            residual_janus_printed_length = residual_arcmin;
-            janus_years = x;
-        }
-    }
     fig.figure = Some(Figure { panels, columns: 2 });
     fig.note("Each plotted series keeps the minimum and maximum of every bin of the 3-hourly samples, so the envelopes of the 0.7-day oscillations are drawn faithfully.");
+    fig
+}
+
+/// The artifact `text:tidlongi`: the residual levels of Janus in the central 20 years and in the
+/// first and last 10 years, their values, table and note.
+fn tidal_text_artifact(janus: &JanusResidual) -> Artifact {
     let mut text = Artifact::new(
         "text:tidlongi",
         "Residual of the quasi-periodic representation of ψ (Janus)",
         Section::Rotation,
     );
-    // The paper reads a level off the plotted residual: the band the envelope fills, with the
-    // isolated spikes at the swaps (the Gibbs error it names separately) standing out of it. The
-    // regenerated level is the median, over the plotted bins of the part of the span, of each
-    // bin's largest |residual|; the largest |residual| itself is kept beside it.
-    let binned = |residual: &[f64]| {
-        let magnitude: Vec<f64> = residual.iter().map(|r| r.abs()).collect();
-        max_per_bin(&janus_years, &magnitude, PLOT_BINS)
-    };
-    let printed_length_bins = binned(&residual_janus_printed_length);
-    let every_term_bins = binned(&residual_janus_every_term);
-    let band_level = |(bin_years, bin_largest): &(Vec<f64>, Vec<f64>), keep: &dyn Fn(f64) -> bool| {
-        let mut levels: Vec<f64> = bin_years
-            .iter()
-            .zip(bin_largest.iter())
-            .filter(|(x, _)| keep(**x))
-            .map(|(_, r)| *r)
-            .collect();
-        levels.sort_by(f64::total_cmp);
-        crate::numerics::order_statistics::quantile_of_sorted(&levels, 0.5)
-    };
-    let largest = |keep: &dyn Fn(f64) -> bool| {
-        janus_years
-            .iter()
-            .zip(&residual_janus_printed_length)
-            .filter(|(x, _)| keep(**x))
-            .map(|(_, r)| r.abs())
-            .fold(0.0, f64::max)
-    };
-    let in_centre = |x: f64| (1990.0..=2010.0).contains(&x);
-    let at_edges = |x: f64| !(1960.0..=2040.0).contains(&x);
-    let (centre, edges) = (
-        band_level(&printed_length_bins, &in_centre),
-        band_level(&printed_length_bins, &at_edges),
-    );
-    let (centre_every_term, edges_every_term) = (
-        band_level(&every_term_bins, &in_centre),
-        band_level(&every_term_bins, &at_edges),
-    );
-    let (centre_peak, edges_peak) = (largest(&in_centre), largest(&at_edges));
+    let centre = janus.levels(&|x: f64| (1990.0..=2010.0).contains(&x));
+    let edges = janus.levels(&|x: f64| !(1960.0..=2040.0).contains(&x));
+    push_residual_values(&mut text, &centre, &edges);
+    text.table = Some(residual_table(&centre, &edges));
+    let (table, rows) = PRINTED_OUTPUT_ROWS[Body::Janus as usize][0];
+    text.note(format!("The paper reads \"centre\" and \"edges\" off its plot; here they are the central 20 years and the first and last 10 years. The residual is ψ minus its series cut to the {rows} largest terms, as many as {table} prints (as in tab:err and the figure). The level of the band is the median, over the {PLOT_BINS} plotted bins of the whole run that fall in the part, of each bin's largest |residual|: what the eye reads as the band's height, the isolated spikes at the swaps (the Gibbs error) standing out of it. The largest |residual| includes those spikes."));
+    text
+}
+
+/// The values of `text:tidlongi`: the printed levels, each explained by the spread to the level
+/// against every term, then the levels against every term and the largest residuals (beyond the
+/// paper).
+fn push_residual_values(text: &mut Artifact, centre: &ResidualLevels, edges: &ResidualLevels) {
     let (table, rows) = PRINTED_OUTPUT_ROWS[Body::Janus as usize][0];
     let cause = |part: &str, ours: f64, every_term: f64| {
         format!(
             "The level depends on the length of the representation: {ours:.2}′ in the {part} with the {rows} terms {table} prints (the representation of the figure), {every_term:.2}′ with the {TERMS_PER_SIGNAL} terms analysed here; a reading between the two is this residual."
         )
     };
-    for (part, name, level, every_term) in [
-        ("centre", "centre", centre, centre_every_term),
-        ("edges", "edges", edges, edges_every_term),
-    ] {
-        let key = text.label.key("residual", format!("{name}_arcmin"));
+    for (part, levels) in [("centre", centre), ("edges", edges)] {
+        let key = text.label.key("residual", format!("{part}_arcmin"));
         text.push(
-            RegeneratedValue::new(key, level, Unit::Arcmin)
-                .because_between(every_term, cause(part, level, every_term)),
+            RegeneratedValue::new(key, levels.level, Unit::Arcmin).because_between(
+                levels.level_every_term,
+                cause(part, levels.level, levels.level_every_term),
+            ),
         );
     }
     text.beyond_paper("text:tidlongi/residual_every_term/");
     text.beyond_paper("text:tidlongi/largest_residual/");
     for (row, column, value) in [
-        ("residual_every_term", "centre_arcmin", centre_every_term),
-        ("residual_every_term", "edges_arcmin", edges_every_term),
-        ("largest_residual", "centre_arcmin", centre_peak),
-        ("largest_residual", "edges_arcmin", edges_peak),
+        ("residual_every_term", "centre_arcmin", centre.level_every_term),
+        ("residual_every_term", "edges_arcmin", edges.level_every_term),
+        ("largest_residual", "centre_arcmin", centre.largest),
+        ("largest_residual", "edges_arcmin", edges.largest),
     ] {
         let key = text.label.key(row, column);
         text.push(RegeneratedValue::new(key, value, Unit::Arcmin));
     }
-    text.table = Some(TableRows {
+}
+
+/// The display table of `text:tidlongi`.
+fn residual_table(centre: &ResidualLevels, edges: &ResidualLevels) -> TableRows {
+    let (_, rows) = PRINTED_OUTPUT_ROWS[Body::Janus as usize][0];
+    let cells = |part: &str, levels: &ResidualLevels| {
+        vec![
+            part.into(),
+            format!("{:.3}", levels.level),
+            format!("{:.3}", levels.level_every_term),
+            format!("{:.3}", levels.largest),
+        ]
+    };
+    TableRows {
         header: vec![
             "part of the span".into(),
             format!("level of the residual band, {rows} terms (arcmin)"),
@@ -172,22 +255,10 @@ pub(super) fn tidal_figure(
             "largest |residual| (arcmin, beyond the paper)".into(),
         ],
         rows: vec![
-            vec![
-                "1990–2010".into(),
-                format!("{centre:.3}"),
-                format!("{centre_every_term:.3}"),
-                format!("{centre_peak:.3}"),
-            ],
-            vec![
-                "1950–1960 and 2040–2050".into(),
-                format!("{edges:.3}"),
-                format!("{edges_every_term:.3}"),
-                format!("{edges_peak:.3}"),
-            ],
+            cells("1990–2010", centre),
+            cells("1950–1960 and 2040–2050", edges),
         ],
-    });
-    text.note(format!("The paper reads \"centre\" and \"edges\" off its plot; here they are the central 20 years and the first and last 10 years. The residual is ψ minus its series cut to the {rows} largest terms, as many as {table} prints (as in tab:err and the figure). The level of the band is the median, over the {PLOT_BINS} plotted bins of the whole run that fall in the part, of each bin's largest |residual|: what the eye reads as the band's height, the isolated spikes at the swaps (the Gibbs error) standing out of it. The largest |residual| includes those spikes."));
-    (fig, text)
+    }
 }
 
 /// The osculating elements (μ = G(M♄ + m)) of `body` at the ephemeris samples with start ≤ t ≤
@@ -371,7 +442,6 @@ pub(crate) fn span_libration(
     })
 }
 
-/// `tab:forlongi`, `fig:forlongi` and `text:forlongi` (mean spins) for both bodies and spans.
 /// The artifacts of the physical librations and what the summary keeps of them, per body.
 pub(super) struct PhysicalLibrations {
     pub(super) artifacts: Vec<Artifact>,
@@ -383,6 +453,9 @@ pub(super) struct PhysicalLibrations {
     pub(super) cycle_ranges_deg: [(f64, f64); 2],
 }
 
+/// `tab:forlongi`, `fig:forlongi` and `text:forlongi` (mean spins) for both bodies and spans:
+/// γ on each span ([`span_libration`]) gives its values, its cells of the table and its panel;
+/// then the table, its notes and the figure.
 pub(super) fn physical_libration_artifacts(
     runs: &[BodyRotationRuns; 2],
 ) -> Result<PhysicalLibrations, RotationSectionError> {
@@ -394,11 +467,6 @@ pub(super) fn physical_libration_artifacts(
     let mut spins = Artifact::new(
         "text:forlongi",
         "Mean spins removed from the long-axis longitude",
-        Section::Rotation,
-    );
-    let mut figure = Artifact::new(
-        "fig:forlongi",
-        "Physical longitudinal librations γ",
         Section::Rotation,
     );
     let mut panels = vec![];
@@ -414,57 +482,99 @@ pub(super) fn physical_libration_artifacts(
         let mut row = vec![name.to_string()];
         for (s, span) in SPANS_BETWEEN_SWAPS_YEARS.into_iter().enumerate() {
             let l = span_libration(run.body, &run.outputs, span)?;
-            let label = span_label(span);
             amplitudes[b][s] = l.amplitude_deg;
             main_lines[b][s] = l.main_line;
             let (lo, hi) = l.cycle_amplitude_range_deg;
             cycle_ranges[b] = (cycle_ranges[b].0.min(lo), cycle_ranges[b].1.max(hi));
-            let frequency_key = table.label.key(name, format!("frequency_{label}"));
-            table.push(RegeneratedValue::new(
-                frequency_key,
-                l.frequency_rad_per_year,
-                Unit::RadPerYear,
-            ));
-            let amplitude_key = table.label.key(name, format!("amplitude_{label}"));
-            table.push(RegeneratedValue::new(
-                amplitude_key.clone(),
-                l.amplitude_deg,
-                Unit::Deg,
-            ));
-            // The ± of the amplitude: half the range of the per-cycle amplitudes on the span.
-            table.push_sigma(&amplitude_key, Unit::Deg, 0.5 * (hi - lo));
-            let spin_key = spins.label.qualified_key(name, label, "mean_spin_rad_per_year");
-            spins.push(RegeneratedValue::new(
-                spin_key,
-                l.mean_spin_rad_per_year,
-                Unit::RadPerYear,
-            ));
-            row.push(format!("{:.4}", l.frequency_rad_per_year));
-            row.push(format!(
-                "{:.4} (cycles {:.4}–{:.4})",
-                l.amplitude_deg, l.cycle_amplitude_range_deg.0, l.cycle_amplitude_range_deg.1
-            ));
-            row.push(format!("{:.6}", l.mean_spin_rad_per_year));
-            panels.push(Panel {
-                title: format!(
-                    "({}) {name}, {}–{}, less {:.6} rad/y",
-                    panel_letter(panels.len()),
-                    span.0,
-                    span.1,
-                    l.mean_spin_rad_per_year
-                ),
-                x_label: "year".into(),
-                y_label: "γ, mean spin removed (deg)".into(),
-                series: {
-                    let (x, low, high) = min_max_band(&l.times_years, &l.libration_deg, PLOT_BINS);
-                    vec![Series::band("γ (min–max per bin)", x, low, high)]
-                },
-                frame: PanelFrame::Axes,
-            });
+            push_span_libration_values(&mut table, &mut spins, name, span, &l);
+            row.extend(span_libration_cells(&l));
+            panels.push(span_libration_panel(name, span, &l, panels.len()));
         }
         rows.push(row);
     }
-    table.table = Some(TableRows {
+    table.table = Some(physical_libration_table(rows));
+    add_physical_libration_notes(&mut table);
+    let mut figure = Artifact::new(
+        "fig:forlongi",
+        "Physical longitudinal librations γ",
+        Section::Rotation,
+    );
+    figure.figure = Some(Figure { panels, columns: 2 });
+    Ok(PhysicalLibrations {
+        artifacts: vec![table, spins, figure],
+        amplitudes_deg: amplitudes,
+        main_lines,
+        cycle_ranges_deg: cycle_ranges,
+    })
+}
+
+/// The values of γ of `body` on one span: the frequency and amplitude of its main term with the
+/// ± of the amplitude (half the range of the per-cycle amplitudes on the span) in `tab:forlongi`,
+/// its mean spin in `text:forlongi`.
+fn push_span_libration_values(
+    table: &mut Artifact,
+    spins: &mut Artifact,
+    body: &str,
+    span: (f64, f64),
+    l: &SpanLibration,
+) {
+    let label = span_label(span);
+    let frequency_key = table.label.key(body, format!("frequency_{label}"));
+    table.push(RegeneratedValue::new(
+        frequency_key,
+        l.frequency_rad_per_year,
+        Unit::RadPerYear,
+    ));
+    let amplitude_key = table.label.key(body, format!("amplitude_{label}"));
+    table.push(RegeneratedValue::new(
+        amplitude_key.clone(),
+        l.amplitude_deg,
+        Unit::Deg,
+    ));
+    let (lo, hi) = l.cycle_amplitude_range_deg;
+    table.push_sigma(&amplitude_key, Unit::Deg, 0.5 * (hi - lo));
+    let spin_key = spins.label.qualified_key(body, label, "mean_spin_rad_per_year");
+    spins.push(RegeneratedValue::new(
+        spin_key,
+        l.mean_spin_rad_per_year,
+        Unit::RadPerYear,
+    ));
+}
+
+/// The cells of one span in a row of `tab:forlongi`: frequency, amplitude (with its per-cycle
+/// range), mean spin.
+fn span_libration_cells(l: &SpanLibration) -> [String; 3] {
+    [
+        format!("{:.4}", l.frequency_rad_per_year),
+        format!(
+            "{:.4} (cycles {:.4}–{:.4})",
+            l.amplitude_deg, l.cycle_amplitude_range_deg.0, l.cycle_amplitude_range_deg.1
+        ),
+        format!("{:.6}", l.mean_spin_rad_per_year),
+    ]
+}
+
+/// The panel of γ of `body` on one span, the `index`-th of `fig:forlongi`.
+fn span_libration_panel(body: &str, span: (f64, f64), l: &SpanLibration, index: usize) -> Panel {
+    let (x, low, high) = min_max_band(&l.times_years, &l.libration_deg, PLOT_BINS);
+    Panel {
+        title: format!(
+            "({}) {body}, {}–{}, less {:.6} rad/y",
+            panel_letter(index),
+            span.0,
+            span.1,
+            l.mean_spin_rad_per_year
+        ),
+        x_label: "year".into(),
+        y_label: "γ, mean spin removed (deg)".into(),
+        series: vec![Series::band("γ (min–max per bin)", x, low, high)],
+        frame: PanelFrame::Axes,
+    }
+}
+
+/// The display table of `tab:forlongi` with its `rows`.
+fn physical_libration_table(rows: Vec<Vec<String>>) -> TableRows {
+    TableRows {
         header: vec![
             "body".into(),
             "frequency [1998.5:2001.7] (rad/y)".into(),
@@ -475,14 +585,11 @@ pub(super) fn physical_libration_artifacts(
             "mean spin (rad/y)".into(),
         ],
         rows,
-    });
+    }
+}
+
+/// The notes of `tab:forlongi`: what γ and its columns are.
+fn add_physical_libration_notes(table: &mut Artifact) {
     table.note("γ is the inertial longitude of the long axis minus a straight line fitted on the span (the mean spin); the frequency and amplitude are those of the strongest short-period term of its frequency analysis on the span (3.2 years cannot split λ ± φ − ϖ from λ − ϖ, as the paper says).");
-    figure.figure = Some(Figure { panels, columns: 2 });
     table.note("In our full table the amplitude column also gives, in parentheses after \"cycles\", the smallest and largest half peak-to-peak of γ over the whole cycles of its main term on the span: the variation of the amplitude one reads on fig:forlongi.");
-    Ok(PhysicalLibrations {
-        artifacts: vec![table, spins, figure],
-        amplitudes_deg: amplitudes,
-        main_lines,
-        cycle_ranges_deg: cycle_ranges,
-    })
 }
