@@ -190,7 +190,9 @@ fn interval(sm: &Summary) -> String {
     )
 }
 
-/// The artifacts: `text:inversion` (values, table, notes) and `fig:inversion`.
+/// The artifacts: `text:inversion` (values, table, notes) and `fig:inversion`. Every inversion
+/// is computed first ([`invert_all`]); then come the shape values and direct inverses of each
+/// body, each inversion's values and row, the table, the notes and the figure.
 pub fn inversion_artifacts(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -202,135 +204,174 @@ pub fn inversion_artifacts(
     let mut art = Artifact::new(INVERSION_LABELS[0].0, INVERSION_LABELS[0].1, Section::Discussion);
     let label = art.label.clone();
     art.beyond_paper(&label);
-    let mut rows = vec![];
     for body in Body::BOTH {
-        let name = body.name();
-        let shape = params.observed(body).b_minus_a_over_c;
-        let e = orbits.body(body).eccentricity;
-        art.push(RegeneratedValue::new(
-            label.qualified_key(name, "b_minus_a_over_c_shape", "value"),
-            shape.value,
-            Unit::One,
-        ));
-        for set in observations.sets() {
-            let Some(obs) = observations.of(&set, body) else {
-                continue;
-            };
-            let q = qualified_row(name, &format!("b_minus_a_over_c_closed_form_{set}"));
-            for (stat, g) in [
-                ("value", obs.gamma_deg),
-                ("at_gamma_minus_sigma", obs.gamma_deg - obs.sigma_deg),
-                ("at_gamma_plus_sigma", obs.gamma_deg + obs.sigma_deg),
-            ] {
-                match linear_b_minus_a_over_c(e, g) {
-                    Some(x) => {
-                        art.push(RegeneratedValue::new(label.key(&q, stat), x, Unit::One));
-                    }
-                    None => {
-                        art.owe(
-                            label.key(&q, stat),
-                            format!("γ = {g:.2}° ≥ 0 has no preimage below the 1:1 resonance in equ:libfor"),
-                        );
-                    }
+        push_shape_and_direct_inverses(&mut art, params, orbits, observations, body);
+    }
+    for inv in &inversions {
+        push_inversion_values(&mut art, params, inv);
+    }
+    art.table = Some(inversion_table(
+        inversions.iter().map(|inv| inversion_row(params, inv)).collect(),
+    ));
+    notes(&mut art, params, grids, &inversions);
+    vec![art, figure(params, orbits, observations, grids, &inversions)]
+}
+
+/// The shape-model value of `body` and, for each observation set, the direct inverse of
+/// `equ:libfor` at the observed γ and at γ ∓ σ (owed where γ has no preimage).
+fn push_shape_and_direct_inverses(
+    art: &mut Artifact,
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    body: Body,
+) {
+    let label = art.label.clone();
+    let name = body.name();
+    let e = orbits.body(body).eccentricity;
+    art.push(RegeneratedValue::new(
+        label.qualified_key(name, "b_minus_a_over_c_shape", "value"),
+        params.observed(body).b_minus_a_over_c.value,
+        Unit::One,
+    ));
+    for set in observations.sets() {
+        let Some(obs) = observations.of(&set, body) else {
+            continue;
+        };
+        let q = qualified_row(name, &format!("b_minus_a_over_c_closed_form_{set}"));
+        for (stat, g) in [
+            ("value", obs.gamma_deg),
+            ("at_gamma_minus_sigma", obs.gamma_deg - obs.sigma_deg),
+            ("at_gamma_plus_sigma", obs.gamma_deg + obs.sigma_deg),
+        ] {
+            match linear_b_minus_a_over_c(e, g) {
+                Some(x) => {
+                    art.push(RegeneratedValue::new(label.key(&q, stat), x, Unit::One));
+                }
+                None => {
+                    art.owe(
+                        label.key(&q, stat),
+                        format!("γ = {g:.2}° ≥ 0 has no preimage below the 1:1 resonance in equ:libfor"),
+                    );
                 }
             }
         }
     }
-    for inv in &inversions {
+}
+
+/// The rows of the keys of one inversion: full model, closed formula, reweighted sweep.
+struct InversionRows {
+    full: String,
+    linear: String,
+    reweighted: String,
+}
+
+impl InversionRows {
+    fn of(inv: &Inversion) -> Self {
         let name = inv.body.name();
-        let bar = params.observed(inv.body).b_minus_a_over_c;
-        let shape = bar.value;
-        let q = qualified_row(
-            name,
-            &format!("b_minus_a_over_c_{}_{}", inv.set, inv.prior.slug()),
-        );
-        let ql = qualified_row(
-            name,
-            &format!("b_minus_a_over_c_linear_{}_{}", inv.set, inv.prior.slug()),
-        );
-        let mut row = vec![format!(
-            "{name} {} ({:.2}° ± {:.2}°) {}",
-            inv.set,
-            inv.observed_deg,
-            inv.sigma_deg,
-            inv.prior.slug().replace('_', " ")
-        )];
-        match &inv.full {
-            Ok((_, sm)) => {
-                push_summary(&mut art, &q, sm);
-                art.push(RegeneratedValue::new(
-                    label.key(&q, "ess_runs"),
-                    inv.effective_runs,
-                    Unit::One,
-                ));
-                art.push(RegeneratedValue::new(
-                    label.key(&q, "sigmas_from_shape"),
-                    sm.sigmas_from(shape),
-                    Unit::One,
-                ));
-                row.push(interval(sm));
-                art.push(RegeneratedValue::new(
-                    label.key(&q, "sigmas_from_shape_with_its_bar"),
-                    sigmas_between(sm, &bar),
-                    Unit::One,
-                ));
-                row.push(format!("{:.1}", inv.effective_runs));
-                row.push(format!(
-                    "{:.2} ({:.2})",
-                    sm.sigmas_from(shape),
-                    sigmas_between(sm, &bar)
-                ));
-            }
-            Err(e) => {
-                art.owe(label.row_keys(&q), e.to_string());
-                row.extend(["-".into(), "-".into(), "-".into()]);
-            }
+        let (set, prior) = (&inv.set, inv.prior.slug());
+        InversionRows {
+            full: qualified_row(name, &format!("b_minus_a_over_c_{set}_{prior}")),
+            linear: qualified_row(name, &format!("b_minus_a_over_c_linear_{set}_{prior}")),
+            reweighted: qualified_row(name, &format!("b_minus_a_over_c_reweighted_{set}_shape_prior")),
         }
-        match &inv.linear {
-            Ok((_, sm)) => {
-                push_summary(&mut art, &ql, sm);
-                art.push(RegeneratedValue::new(
-                    label.key(&ql, "sigmas_from_shape"),
-                    sm.sigmas_from(shape),
-                    Unit::One,
-                ));
-                art.push(RegeneratedValue::new(
-                    label.key(&ql, "sigmas_from_shape_with_its_bar"),
-                    sigmas_between(sm, &bar),
-                    Unit::One,
-                ));
-                row.push(interval(sm));
-                row.push(format!(
-                    "{:.2} ({:.2})",
-                    sm.sigmas_from(shape),
-                    sigmas_between(sm, &bar)
-                ));
-            }
-            Err(e) => {
-                art.owe(label.row_keys(&ql), e.to_string());
-                row.extend(["-".into(), "-".into()]);
-            }
-        }
-        match &inv.reweighted {
-            Some((Some(sm), ess)) => {
-                let qr = qualified_row(
-                    name,
-                    &format!("b_minus_a_over_c_reweighted_{}_shape_prior", inv.set),
-                );
-                push_summary(&mut art, &qr, sm);
-                art.push(RegeneratedValue::new(label.key(&qr, "ess"), *ess, Unit::One));
-                row.push(format!(
-                    "{:.4} [{:.4}, {:.4}], ESS {:.1}",
-                    sm.median, sm.q16, sm.q84, ess
-                ));
-            }
-            Some((None, _)) => row.push("no sample carries weight".into()),
-            None => row.push("-".into()),
-        }
-        row.push(format!("{shape:.3}"));
-        rows.push(row);
     }
-    art.table = Some(TableRows {
+}
+
+/// The values of one inversion: the full-model posterior (summary, runs carrying it, σ from
+/// the shape value without and with its bar), the same through `equ:libfor`, and the
+/// reweighted sweep; a posterior that does not exist is owed with its reason.
+fn push_inversion_values(art: &mut Artifact, params: &Parameters, inv: &Inversion) {
+    let label = art.label.clone();
+    let bar = params.observed(inv.body).b_minus_a_over_c;
+    let rows = InversionRows::of(inv);
+    let push_separations = |art: &mut Artifact, row: &str, sm: &Summary| {
+        art.push(RegeneratedValue::new(
+            label.key(row, "sigmas_from_shape"),
+            sm.sigmas_from(bar.value),
+            Unit::One,
+        ));
+        art.push(RegeneratedValue::new(
+            label.key(row, "sigmas_from_shape_with_its_bar"),
+            sigmas_between(sm, &bar),
+            Unit::One,
+        ));
+    };
+    match &inv.full {
+        Ok((_, sm)) => {
+            push_summary(art, &rows.full, sm);
+            art.push(RegeneratedValue::new(
+                label.key(&rows.full, "ess_runs"),
+                inv.effective_runs,
+                Unit::One,
+            ));
+            push_separations(art, &rows.full, sm);
+        }
+        Err(e) => {
+            art.owe(label.row_keys(&rows.full), e.to_string());
+        }
+    }
+    match &inv.linear {
+        Ok((_, sm)) => {
+            push_summary(art, &rows.linear, sm);
+            push_separations(art, &rows.linear, sm);
+        }
+        Err(e) => {
+            art.owe(label.row_keys(&rows.linear), e.to_string());
+        }
+    }
+    if let Some((Some(sm), ess)) = &inv.reweighted {
+        push_summary(art, &rows.reweighted, sm);
+        art.push(RegeneratedValue::new(
+            label.key(&rows.reweighted, "ess"),
+            *ess,
+            Unit::One,
+        ));
+    }
+}
+
+/// The display row of one inversion, in the columns of [`inversion_table`].
+fn inversion_row(params: &Parameters, inv: &Inversion) -> Vec<String> {
+    let bar = params.observed(inv.body).b_minus_a_over_c;
+    let separations = |sm: &Summary| {
+        format!(
+            "{:.2} ({:.2})",
+            sm.sigmas_from(bar.value),
+            sigmas_between(sm, &bar)
+        )
+    };
+    let mut row = vec![format!(
+        "{} {} ({:.2}° ± {:.2}°) {}",
+        inv.body.name(),
+        inv.set,
+        inv.observed_deg,
+        inv.sigma_deg,
+        inv.prior.slug().replace('_', " ")
+    )];
+    match &inv.full {
+        Ok((_, sm)) => row.extend([
+            interval(sm),
+            format!("{:.1}", inv.effective_runs),
+            separations(sm),
+        ]),
+        Err(_) => row.extend(["-".into(), "-".into(), "-".into()]),
+    }
+    match &inv.linear {
+        Ok((_, sm)) => row.extend([interval(sm), separations(sm)]),
+        Err(_) => row.extend(["-".into(), "-".into()]),
+    }
+    row.push(match &inv.reweighted {
+        Some((Some(sm), ess)) => format!("{:.4} [{:.4}, {:.4}], ESS {:.1}", sm.median, sm.q16, sm.q84, ess),
+        Some((None, _)) => "no sample carries weight".into(),
+        None => "-".into(),
+    });
+    row.push(format!("{:.3}", bar.value));
+    row
+}
+
+/// The display table of `text:inversion` with its `rows`.
+fn inversion_table(rows: Vec<Vec<String>>) -> TableRows {
+    TableRows {
         header: [
             "body, observation set (γ ± 1σ), prior",
             "full model: median [68 %] [95 %]",
@@ -344,19 +385,38 @@ pub fn inversion_artifacts(
         .map(String::from)
         .to_vec(),
         rows,
-    });
-    notes(&mut art, params, grids, &inversions);
-    vec![art, figure(params, orbits, observations, grids, &inversions)]
+    }
 }
 
+/// The notes of `text:inversion`: the method, the failed forward runs of each body, what the
+/// σ from the shape value means, and what the data constrain for Janus.
 fn notes(
     art: &mut Artifact,
     params: &Parameters,
     grids: &[(GridDefinition, Vec<UnitRecord>); 2],
     inversions: &[Inversion],
 ) {
+    art.note(method_note(grids));
+    for (b, body) in Body::BOTH.into_iter().enumerate() {
+        art.note(failed_runs_note(body, &grids[b].1));
+    }
+    art.note(
+        "σ from the shape value: |median − shape value| over the posterior's half-width on the side of the shape value \
+         (the data's σ, the prior's included); in brackets, with the shape model's own bar of tab:observ added in \
+         quadrature (the two determinations compared as independent). The shape value is that of a homogeneous body \
+         (tab:observ, Tiscareno et al. 2009): a (B − A)/C below it is a body whose mass is less spread along its long \
+         axis than its shape says, e.g. denser towards the centre; the numbers go no further than the separation.",
+    );
+    for note in janus_constraint_notes(params, &grids[0], inversions) {
+        art.note(note);
+    }
+}
+
+/// The note on the method: the grids, their runs and steps, the likelihood, the priors and the
+/// checks beside the full model.
+fn method_note(grids: &[(GridDefinition, Vec<UnitRecord>); 2]) -> String {
     let (d0, _) = &grids[0];
-    art.note(format!(
+    format!(
         "Beyond the paper, whose conclusion hopes for it: (B − A)/C inferred from the observed γ \
          (data/observations.toml) through the full model. One grid of forward runs per body (seed {}, {} nodes for Janus \
          with {} draws of its (C − A)/C from the semi-axes through equ:cma, {} nodes for Epimetheus, which draws nothing \
@@ -376,61 +436,65 @@ fn notes(
         grids[1].0.nodes.len(),
         d0.step.step_days() * 1440.0,
         grids[1].0.step.step_days() * 1440.0
-    ));
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let failed: Vec<String> = grids[b]
-            .1
-            .iter()
-            .filter(|r| r.outcome.abs_gamma_deg().is_none())
-            .map(|r| format!("{:.4}", r.b_minus_a_over_c))
-            .collect();
-        art.note(format!(
-            "{}: {} of {} forward runs failed (likelihood 0){}",
-            body.name(),
-            failed.len(),
-            grids[b].1.len(),
-            if failed.is_empty() {
-                ".".to_string()
-            } else {
-                let mut f = failed.clone();
-                f.dedup();
-                format!(", at (B − A)/C = {}.", f.join(", "))
-            }
-        ));
-    }
-    art.note(
-        "σ from the shape value: |median − shape value| over the posterior's half-width on the side of the shape value \
-         (the data's σ, the prior's included); in brackets, with the shape model's own bar of tab:observ added in \
-         quadrature (the two determinations compared as independent). The shape value is that of a homogeneous body \
-         (tab:observ, Tiscareno et al. 2009): a (B − A)/C below it is a body whose mass is less spread along its long \
-         axis than its shape says, e.g. denser towards the centre; the numbers go no further than the separation.",
-    );
-    // Janus: what the data constrain and what they do not.
-    let curves = curves_of(&grids[0].0, &grids[0].1);
-    let janus: Vec<&Inversion> = inversions.iter().filter(|i| i.body == Body::Janus).collect();
-    for inv in janus.iter().filter(|i| i.prior == Prior::BroadUniform) {
-        if let Ok((_, sm)) = &inv.full {
+    )
+}
+
+/// The note on the forward runs of `body` that failed (likelihood 0), with where they failed.
+fn failed_runs_note(body: Body, records: &[UnitRecord]) -> String {
+    let mut failed: Vec<String> = records
+        .iter()
+        .filter(|r| r.outcome.abs_gamma_deg().is_none())
+        .map(|r| format!("{:.4}", r.b_minus_a_over_c))
+        .collect();
+    let count = failed.len();
+    failed.dedup();
+    format!(
+        "{}: {count} of {} forward runs failed (likelihood 0){}",
+        body.name(),
+        records.len(),
+        if failed.is_empty() {
+            ".".to_string()
+        } else {
+            format!(", at (B − A)/C = {}.", failed.join(", "))
+        }
+    )
+}
+
+/// For each full-model posterior of Janus under the uniform prior: the share of the prior's
+/// range its 68 % interval spans, and how far the draws of (C − A)/C move |γ| at its median
+/// (what the data constrain and what they do not).
+fn janus_constraint_notes(
+    params: &Parameters,
+    (definition, records): &(GridDefinition, Vec<UnitRecord>),
+    inversions: &[Inversion],
+) -> Vec<String> {
+    let curves = curves_of(definition, records);
+    let prior_width = Prior::BroadUniform
+        .support(&params.observed(Body::Janus).b_minus_a_over_c)
+        .1
+        - 0.01;
+    let c_minus_a = || records.iter().map(|r| r.c_minus_a_over_c);
+    inversions
+        .iter()
+        .filter(|i| i.body == Body::Janus && i.prior == Prior::BroadUniform)
+        .filter_map(|inv| inv.full.as_ref().ok().map(|(_, sm)| (inv, sm)))
+        .map(|(inv, sm)| {
             let spread = nuisance_spread(&curves, sm.median);
-            let width = (sm.q84 - sm.q16)
-                / (Prior::BroadUniform
-                    .support(&params.observed(Body::Janus).b_minus_a_over_c)
-                    .1
-                    - 0.01);
-            art.note(format!(
+            format!(
                 "Janus, {} (σ = {}°), uniform prior: the 68 % interval spans {:.0} % of the prior's range; at the median, \
                  the draws of (C − A)/C ({} draws, {:.4}–{:.4}) move |γ| by {:.1e}°, {:.1e} of σ: the libration \
                  constrains (B − A)/C and says nothing of (C − A)/C.",
                 inv.set,
                 inv.sigma_deg,
-                100.0 * width,
-                grids[0].0.nuisance_draws,
-                grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::INFINITY, f64::min),
-                grids[0].1.iter().map(|r| r.c_minus_a_over_c).fold(f64::NEG_INFINITY, f64::max),
+                100.0 * ((sm.q84 - sm.q16) / prior_width),
+                definition.nuisance_draws,
+                c_minus_a().fold(f64::INFINITY, f64::min),
+                c_minus_a().fold(f64::NEG_INFINITY, f64::max),
                 spread,
                 spread / inv.sigma_deg
-            ));
-        }
-    }
+            )
+        })
+        .collect()
 }
 
 /// max − min over the draws of |γ| at `x`.
@@ -449,6 +513,18 @@ fn thinned(p: &Posterior, values: &[f64], every: usize) -> (Vec<f64>, Vec<f64>) 
         .unzip()
 }
 
+/// A polyline of a figure panel.
+fn line(name: impl Into<String>, (x, y): (Vec<f64>, Vec<f64>)) -> Series {
+    Series {
+        name: name.into(),
+        x,
+        y,
+        style: SeriesStyle::Line,
+    }
+}
+
+/// `fig:inversion`: for each body, the panel of its posteriors and the panel of γ against
+/// (B − A)/C.
 fn figure(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -459,115 +535,8 @@ fn figure(
     let mut fig = Artifact::new(INVERSION_LABELS[1].0, INVERSION_LABELS[1].1, Section::Discussion);
     let mut panels = vec![];
     for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        let mut dens = vec![];
-        for inv in inversions.iter().filter(|i| i.body == body) {
-            if let Ok((p, _)) = &inv.full {
-                let (x, y) = thinned(p, &p.density, 20);
-                dens.push(Series {
-                    name: format!("posterior, {} {}", inv.set, inv.prior.slug().replace('_', " ")),
-                    x,
-                    y,
-                    style: SeriesStyle::Line,
-                });
-                if inv.prior == Prior::ShapeModel && inv.set == observations.sets()[0] {
-                    let (x, y) = thinned(p, &p.prior, 20);
-                    dens.push(Series {
-                        name: "shape-model prior (tab:observ)".into(),
-                        x,
-                        y,
-                        style: SeriesStyle::Line,
-                    });
-                }
-                if inv.prior == Prior::BroadUniform {
-                    let peak = p.density.iter().copied().fold(0.0, f64::max);
-                    let lmax = p.likelihood.iter().copied().fold(0.0, f64::max);
-                    if lmax > 0.0 {
-                        let scaled: Vec<f64> = p.likelihood.iter().map(|l| l / lmax * peak).collect();
-                        let (x, y) = thinned(p, &scaled, 20);
-                        dens.push(Series {
-                            name: format!("likelihood, {} (scaled to the posterior's peak)", inv.set),
-                            x,
-                            y,
-                            style: SeriesStyle::Line,
-                        });
-                    }
-                }
-            }
-        }
-        panels.push(Panel {
-            frame: PanelFrame::Axes,
-            title: format!("{name}: prior, likelihood and posterior of (B − A)/C"),
-            x_label: "(B − A)/C".into(),
-            y_label: "density".into(),
-            series: dens,
-        });
-        let curves = curves_of(&grids[b].0, &grids[b].1);
-        let e = orbits.body(body).eccentricity;
-        let mut series = vec![];
-        for m in 0..curves.abs_gamma_deg.len() {
-            let (x, y): (Vec<f64>, Vec<f64>) = curves
-                .nodes
-                .iter()
-                .zip(&curves.abs_gamma_deg[m])
-                .filter_map(|(x, g)| g.map(|g| (*x, -g)))
-                .filter(|(x, _)| *x < 1.0 / 3.0)
-                .unzip();
-            series.push(Series {
-                name: if m == 0 {
-                    "full model γ (grid runs)".into()
-                } else {
-                    format!("full model γ, nuisance draw {m}")
-                },
-                x,
-                y,
-                style: SeriesStyle::Points,
-            });
-        }
-        let ymin = series
-            .iter()
-            .flat_map(|s| s.y.iter().copied())
-            .fold(0.0, f64::min);
-        let (lx, ly): (Vec<f64>, Vec<f64>) = (0..200)
-            .map(|i| 0.01 + (1.0 / 3.0 - 0.012) * i as f64 / 199.0)
-            .map(|x| (x, linear_gamma_deg(e, x)))
-            .filter(|(_, g)| *g >= 1.5 * ymin)
-            .unzip();
-        series.push(Series {
-            name: "equ:libfor".into(),
-            x: lx,
-            y: ly,
-            style: SeriesStyle::Line,
-        });
-        for set in observations.sets() {
-            if let Some(obs) = observations.of(&set, body) {
-                for (label, level) in [
-                    ("−1σ", obs.gamma_deg - obs.sigma_deg),
-                    ("+1σ", obs.gamma_deg + obs.sigma_deg),
-                ] {
-                    series.push(Series {
-                        name: format!("observed γ {label}, {set}"),
-                        x: vec![0.01, 1.0 / 3.0],
-                        y: vec![level, level],
-                        style: SeriesStyle::Line,
-                    });
-                }
-            }
-        }
-        let shape = params.observed(body).b_minus_a_over_c.value;
-        series.push(Series {
-            name: "shape-model (B − A)/C".into(),
-            x: vec![shape, shape],
-            y: vec![1.5 * ymin, 0.0],
-            style: SeriesStyle::Line,
-        });
-        panels.push(Panel {
-            frame: PanelFrame::Axes,
-            title: format!("{name}: γ against (B − A)/C, with the observed bands"),
-            x_label: "(B − A)/C".into(),
-            y_label: "γ (deg)".into(),
-            series,
-        });
+        panels.push(posterior_panel(body, observations, inversions));
+        panels.push(gamma_panel(params, orbits, observations, &grids[b], body));
     }
     fig.figure = Some(Figure { panels, columns: 2 });
     fig.note(
@@ -576,4 +545,116 @@ fn figure(
          nuisance draw of Janus), equ:libfor, the observed ±1σ bands and the shape-model value.",
     );
     fig
+}
+
+/// The panel of the full-model posteriors of `body`, with the shape-model prior (once) and the
+/// likelihood of each set under the uniform prior, scaled to the posterior's peak.
+fn posterior_panel(body: Body, observations: &Observations, inversions: &[Inversion]) -> Panel {
+    let mut series = vec![];
+    for inv in inversions.iter().filter(|i| i.body == body) {
+        let Ok((p, _)) = &inv.full else {
+            continue;
+        };
+        series.push(line(
+            format!("posterior, {} {}", inv.set, inv.prior.slug().replace('_', " ")),
+            thinned(p, &p.density, 20),
+        ));
+        if inv.prior == Prior::ShapeModel && inv.set == observations.sets()[0] {
+            series.push(line("shape-model prior (tab:observ)", thinned(p, &p.prior, 20)));
+        }
+        if inv.prior == Prior::BroadUniform {
+            let peak = p.density.iter().copied().fold(0.0, f64::max);
+            let lmax = p.likelihood.iter().copied().fold(0.0, f64::max);
+            if lmax > 0.0 {
+                let scaled: Vec<f64> = p.likelihood.iter().map(|l| l / lmax * peak).collect();
+                series.push(line(
+                    format!("likelihood, {} (scaled to the posterior's peak)", inv.set),
+                    thinned(p, &scaled, 20),
+                ));
+            }
+        }
+    }
+    Panel {
+        frame: PanelFrame::Axes,
+        title: format!("{}: prior, likelihood and posterior of (B − A)/C", body.name()),
+        x_label: "(B − A)/C".into(),
+        y_label: "density".into(),
+        series,
+    }
+}
+
+/// The panel of γ against (B − A)/C of `body`: the grid's full-model runs, `equ:libfor`, the
+/// observed ±1σ levels and the shape-model value.
+fn gamma_panel(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+    observations: &Observations,
+    (definition, records): &(GridDefinition, Vec<UnitRecord>),
+    body: Body,
+) -> Panel {
+    let mut series = grid_gamma_series(&curves_of(definition, records));
+    let ymin = series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold(0.0, f64::min);
+    let e = orbits.body(body).eccentricity;
+    series.push(line(
+        "equ:libfor",
+        (0..200)
+            .map(|i| 0.01 + (1.0 / 3.0 - 0.012) * i as f64 / 199.0)
+            .map(|x| (x, linear_gamma_deg(e, x)))
+            .filter(|(_, g)| *g >= 1.5 * ymin)
+            .unzip(),
+    ));
+    for set in observations.sets() {
+        if let Some(obs) = observations.of(&set, body) {
+            for (label, level) in [
+                ("−1σ", obs.gamma_deg - obs.sigma_deg),
+                ("+1σ", obs.gamma_deg + obs.sigma_deg),
+            ] {
+                series.push(line(
+                    format!("observed γ {label}, {set}"),
+                    (vec![0.01, 1.0 / 3.0], vec![level, level]),
+                ));
+            }
+        }
+    }
+    let shape = params.observed(body).b_minus_a_over_c.value;
+    series.push(line(
+        "shape-model (B − A)/C",
+        (vec![shape, shape], vec![1.5 * ymin, 0.0]),
+    ));
+    Panel {
+        frame: PanelFrame::Axes,
+        title: format!("{}: γ against (B − A)/C, with the observed bands", body.name()),
+        x_label: "(B − A)/C".into(),
+        y_label: "γ (deg)".into(),
+        series,
+    }
+}
+
+/// The signed γ (deg) of the grid's full-model runs below the 1:1 resonance, one series of
+/// points per nuisance draw.
+fn grid_gamma_series(curves: &GammaCurves) -> Vec<Series> {
+    (0..curves.abs_gamma_deg.len())
+        .map(|m| {
+            let (x, y): (Vec<f64>, Vec<f64>) = curves
+                .nodes
+                .iter()
+                .zip(&curves.abs_gamma_deg[m])
+                .filter_map(|(x, g)| g.map(|g| (*x, -g)))
+                .filter(|(x, _)| *x < 1.0 / 3.0)
+                .unzip();
+            Series {
+                name: if m == 0 {
+                    "full model γ (grid runs)".into()
+                } else {
+                    format!("full model γ, nuisance draw {m}")
+                },
+                x,
+                y,
+                style: SeriesStyle::Points,
+            }
+        })
+        .collect()
 }
