@@ -46,7 +46,8 @@ pub fn laplace_plane_budgets(
 }
 
 /// The artifacts `tab:lapla` (ω column as printed, input columns echoed) and `text:laplace`
-/// (the bound i0), for Janus (the table's a is Janus' mean semi-major axis).
+/// (the bound i0), for Janus (the table's a is Janus' mean semi-major axis); Epimetheus'
+/// consistent budget is shown beside.
 pub fn laplace_plane_artifacts(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -54,23 +55,52 @@ pub fn laplace_plane_artifacts(
     let orbit = orbits.body(Body::Janus);
     let budgets = laplace_plane_budgets(params, orbit)?;
     let epimetheus = laplace_plane_budgets(params, orbits.body(Body::Epimetheus))?;
+    Ok(vec![
+        budget_table_artifact(params, orbit, &budgets, &epimetheus),
+        inclination_bound_artifact(orbit, &budgets),
+    ])
+}
+
+/// `tab:lapla`: the values of the perturbers and of Saturn, the display rows and the notes.
+fn budget_table_artifact(
+    params: &Parameters,
+    orbit: &BodyOrbitInputs,
+    budgets: &LaplacePlaneBudgets,
+    epimetheus: &LaplacePlaneBudgets,
+) -> Artifact {
     let mut table = Artifact::new(
         "tab:lapla",
         "Determination of the Laplace plane",
         Section::Appendix,
     );
-    let mut rows = vec![];
+    push_perturber_values(&mut table, params, budgets);
+    push_saturn_values(&mut table, params, budgets);
+    table.table = Some(TableRows {
+        header: [
+            "",
+            "ω as printed (Janus)",
+            "ω (rad/y), Janus",
+            "ω (rad/y), Epimetheus",
+            "sin i_k",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: budget_rows(params, budgets, epimetheus),
+    });
+    add_budget_notes(&mut table, params, orbit, budgets);
+    table
+}
+
+/// Each perturber's row of `tab:lapla`: its ω as printed, and its inputs GM, a and sin i echoed.
+fn push_perturber_values(table: &mut Artifact, params: &Parameters, budgets: &LaplacePlaneBudgets) {
     let printed_reason = "As-printed convention: −(M_i/M♄)(a/a_i)² b(a/a_i), b the Laplace coefficient of equ:laplacoeff (s = 3/2, index 1), with a our mean semi-major axis of Janus (equ:omegi without its 1/4 and without n); the consistent rate in rad/y is shown beside.";
-    for (k, (printed, consistent)) in budgets
+    for (printed, input) in budgets
         .as_printed
         .perturbers
         .iter()
-        .zip(&budgets.consistent.perturbers)
-        .enumerate()
+        .zip(&params.laplace.perturber)
     {
-        let input = &params.laplace.perturber[k];
-        let name = &printed.name;
-        let key = |column: &str| table.label.key(name, column);
+        let key = |column: &str| table.label.key(&printed.name, column);
         let values = [
             RegeneratedValue::new(key("omega"), printed.node_rate, Unit::Unprinted).noting(printed_reason),
             RegeneratedValue::new(key("GM"), input.gm_km3_s2, Unit::Km3PerS2),
@@ -78,20 +108,19 @@ pub fn laplace_plane_artifacts(
             RegeneratedValue::new(key("sin_i"), input.sin_inclination, Unit::One),
         ];
         table.values.extend(values);
-        rows.push(vec![
-            name.clone(),
-            format!("{:.4e}", printed.node_rate),
-            format!("{:.4e}", consistent.node_rate),
-            format!("{:.4e}", epimetheus.consistent.perturbers[k].node_rate),
-            format!("{}", input.sin_inclination),
-        ]);
     }
-    let saturn = budgets.consistent.saturn_node_rate_rad_per_year;
-    // Saturn's row: equ:omegsat is a rate in rad/y in both conventions; the printed column has
-    // no unit, so the value is keyed in that column's (absent) unit.
+}
+
+/// Saturn's row of `tab:lapla`: `equ:omegsat` is a rate in rad/y in both conventions; the
+/// printed column has no unit, so the value is keyed in that column's (absent) unit.
+fn push_saturn_values(table: &mut Artifact, params: &Parameters, budgets: &LaplacePlaneBudgets) {
     table.push(
-        RegeneratedValue::new("tab:lapla/Saturn/omega", saturn, Unit::Unprinted)
-            .noting("equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus."),
+        RegeneratedValue::new(
+            "tab:lapla/Saturn/omega",
+            budgets.consistent.saturn_node_rate_rad_per_year,
+            Unit::Unprinted,
+        )
+        .noting("equ:omegsat, −(3/2) J2 n (R♄/a)², in rad/y with our n and a of Janus."),
     );
     table.push(RegeneratedValue::new(
         "tab:lapla/Saturn/GM",
@@ -100,6 +129,32 @@ pub fn laplace_plane_artifacts(
     ));
     table.push(RegeneratedValue::new("tab:lapla/Saturn/a", 0.0, Unit::Km));
     table.push(RegeneratedValue::new("tab:lapla/Saturn/sin_i", 0.0, Unit::One));
+}
+
+/// The display rows of `tab:lapla`: the perturbers, Saturn, the sum and the bound on i0.
+fn budget_rows(
+    params: &Parameters,
+    budgets: &LaplacePlaneBudgets,
+    epimetheus: &LaplacePlaneBudgets,
+) -> Vec<Vec<String>> {
+    let mut rows: Vec<Vec<String>> = budgets
+        .as_printed
+        .perturbers
+        .iter()
+        .zip(&budgets.consistent.perturbers)
+        .zip(&epimetheus.consistent.perturbers)
+        .zip(&params.laplace.perturber)
+        .map(|(((printed, consistent), epimetheus), input)| {
+            vec![
+                printed.name.clone(),
+                format!("{:.4e}", printed.node_rate),
+                format!("{:.4e}", consistent.node_rate),
+                format!("{:.4e}", epimetheus.node_rate),
+                format!("{}", input.sin_inclination),
+            ]
+        })
+        .collect();
+    let saturn = budgets.consistent.saturn_node_rate_rad_per_year;
     rows.push(vec![
         "Saturn (equ:omegsat)".into(),
         format!("{saturn:.4}"),
@@ -121,18 +176,17 @@ pub fn laplace_plane_artifacts(
         format!("{:.3e}", epimetheus.consistent.inclination_bound_rad),
         "".into(),
     ]);
-    table.table = Some(TableRows {
-        header: [
-            "",
-            "ω as printed (Janus)",
-            "ω (rad/y), Janus",
-            "ω (rad/y), Epimetheus",
-            "sin i_k",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    });
+    rows
+}
+
+/// The notes of `tab:lapla`: the convention found for the printed ω, and the node rate of
+/// `equ:ascjanus` against the proper node rate of section 2, with the J4 term beside.
+fn add_budget_notes(
+    table: &mut Artifact,
+    params: &Parameters,
+    orbit: &BodyOrbitInputs,
+    budgets: &LaplacePlaneBudgets,
+) {
     table.note(format!(
         "Finding: the printed ω of the perturbers are −(M_i/M♄)(a/a_i)² b(a/a_i), with b the Laplace coefficient of equ:laplacoeff (s = 3/2, index 1), dimensionless: equ:omegi taken \
          literally has a factor 1/4 and no n, and the rate in rad/y has both (n/4); neither reproduces the print, this form does. \
@@ -141,6 +195,7 @@ pub fn laplace_plane_artifacts(
          hypergeometric series to 1e-12.",
         orbit.semi_major_axis_km, orbit.mean_motion_rad_per_year
     ));
+    let saturn = budgets.consistent.saturn_node_rate_rad_per_year;
     let ratio = params.saturn.radius_equatorial_km / orbit.semi_major_axis_km;
     let j4_term = 3.75 * params.saturn.j4 * orbit.mean_motion_rad_per_year * ratio.powi(4);
     table.note(format!(
@@ -153,6 +208,11 @@ pub fn laplace_plane_artifacts(
         budgets.consistent.total_node_rate,
         orbit.node_rate_rad_per_year
     ));
+}
+
+/// `text:laplace`: the bound on i0 in both conventions, both computed; the keyed one is the
+/// consistent bound, whose cause covers a printed bound between the two.
+fn inclination_bound_artifact(orbit: &BodyOrbitInputs, budgets: &LaplacePlaneBudgets) -> Artifact {
     let mut text = Artifact::new(
         "text:laplace",
         "Bound on the inclination of the Laplace plane (equ:izero)",
@@ -162,14 +222,14 @@ pub fn laplace_plane_artifacts(
         budgets.as_printed.inclination_bound_rad,
         budgets.consistent.inclination_bound_rad,
     );
-    // Two conventions, both computed: the cause covers a printed bound between them.
+    let mas = |rad: f64| rad * crate::units::ARCSEC_PER_RAD * 1e3;
     text.push(RegeneratedValue::new("text:laplace/i0/upper_bound_rad", consistent_bound, Unit::Rad).because_between(
         printed_bound,
         format!(
         "Keyed: the bound with every ω in rad/y, {consistent_bound:.3e} rad ({:.2} mas). The printed bound comes from the \
          as-printed mixture (dimensionless perturber terms against Saturn's rad/y): that convention gives {printed_bound:.3e} rad \
          here, which reproduces the print. The consistent bound is {:.0} times larger.",
-        consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3,
+        mas(consistent_bound),
         consistent_bound / printed_bound
     )));
     text.table = Some(TableRows {
@@ -180,12 +240,12 @@ pub fn laplace_plane_artifacts(
             vec![
                 "consistent (rad/y)".into(),
                 format!("{consistent_bound:.4e}"),
-                format!("{:.3}", consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3),
+                format!("{:.3}", mas(consistent_bound)),
             ],
             vec![
                 "as printed (mixed)".into(),
                 format!("{printed_bound:.4e}"),
-                format!("{:.5}", printed_bound * crate::units::ARCSEC_PER_RAD * 1e3),
+                format!("{:.5}", mas(printed_bound)),
             ],
         ],
     });
@@ -195,11 +255,11 @@ pub fn laplace_plane_artifacts(
          ({:.2e} rad at J2000) is still {:.0} times larger than the consistent bound, so Saturn's equator remains an \
          acceptable reference plane, with a margin smaller than the paper states.",
         consistent_bound / printed_bound,
-        consistent_bound * crate::units::ARCSEC_PER_RAD * 1e3,
+        mas(consistent_bound),
         orbit.inclination_rad,
         orbit.inclination_rad / consistent_bound
     ));
-    Ok(vec![table, text])
+    text
 }
 
 /// The labels and titles of the Laplace-plane artifacts, as [`laplace_plane_artifacts`] produces them.
