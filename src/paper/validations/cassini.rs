@@ -63,7 +63,8 @@ pub fn cassini_states_of(
 }
 
 /// The artifact `tab:lescassini`: the Cassini states of both satellites, and the numerical mean
-/// obliquities beside (owed when the rotation results are not available).
+/// obliquities beside (owed when the rotation results are not available). Per body: the states
+/// computed, then their values; then the table of both columns and the notes.
 pub fn cassini_states_artifact(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -74,124 +75,159 @@ pub fn cassini_states_artifact(
         "Theoretical Cassini states and numerical mean obliquities",
         Section::Validations,
     );
-    let mut results = vec![];
-    let label = art.label.clone();
+    let mut columns = vec![];
     for body in Body::BOTH {
         let orbit = orbits.body(body);
-        let c = cassini_states_of(params, body, orbit)?;
-        let name = body.name();
-        let key = |row: &str| label.key(row, name);
-        let i_arcmin = orbit.inclination_rad * ARCMIN_PER_RAD;
-        let alpha_reason = format!(
-            "α = (3/2) n (J2 + 2C22)/(C/MR²) (equ:alfa2) with our n = {:.4} rad/y (proper mode λ) and tab:param; the paper's α is slightly larger than this formula gives with any mean motion the paper prints (the n it used for α is not identified).",
-            orbit.mean_motion_rad_per_year
-        );
-        let inclination_reason = format!(
-            "ε1 ≈ sin I/(|α/Ω̇| − cos I) and the critical ratio depend on I: our I at J2000 from the drift fit of section 2 is {i_arcmin:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); with the paper's own α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs)."
-        );
-        let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
-        art.push(
-            RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, Unit::PerYear)
-                .noting(alpha_reason.clone()),
-        );
-        art.push(
-            RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, Unit::One)
-                .noting(alpha_reason),
-        );
-        art.push(
-            RegeneratedValue::new(
-                key("alpha_over_Omegadot_crit"),
-                c.critical_ratio_signed,
-                Unit::One,
-            )
-            .noting(inclination_reason.clone()),
-        );
-        let state1 = c.states.state1_rad.ok_or(AnalyticError::Numerical {
-            routine: "cassini_states_artifact",
-            reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 1"),
-        })?;
-        let state4 = c.states.state4_rad.ok_or(AnalyticError::Numerical {
-            routine: "cassini_states_artifact",
-            reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state 4"),
-        })?;
-        art.push(
-            RegeneratedValue::new(key("Cassini State 1"), state1 * ARCSEC_PER_RAD, Unit::Arcsec)
-                .noting(inclination_reason),
-        );
-        art.push(
-            RegeneratedValue::new(
-                key("Cassini State 2"),
-                c.states.state2_rad * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(far_states_reason),
-        );
-        art.push(
-            RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), Unit::Deg)
-                .noting(far_states_reason),
-        );
-        art.push(
-            RegeneratedValue::new(key("Cassini State 4"), state4 * DEG_PER_RAD, Unit::Deg)
-                .noting(far_states_reason),
-        );
-        match numerical_of(numerical, body) {
-            Some(r) => {
-                art.push(RegeneratedValue::new(
-                    key("Numerical simulations"),
-                    r.mean_obliquity_arcsec,
-                    Unit::Arcsec,
-                ));
-            }
-            None => {
-                art.owe(key("Numerical simulations"), numerical_owed_reason(numerical));
-            }
-        }
-        results.push((
-            c,
-            state1,
-            state4,
-            numerical_of(numerical, body).map(|r| r.mean_obliquity_arcsec),
-        ));
+        let column = CassiniColumn::of(params, body, orbit, numerical)?;
+        push_cassini_values(&mut art, body, orbit, &column, numerical);
+        columns.push(column);
     }
-    let row =
-        |label: &str, f: &dyn Fn(usize) -> String| -> Vec<String> { vec![label.to_string(), f(0), f(1)] };
-    let rows = vec![
-        row("α (rad/y), equ:alfa2", &|b| {
-            cell(results[b].0.alpha_rad_per_year, 2)
-        }),
-        row("α/Ω̇", &|b| cell(results[b].0.precession_ratio, 3)),
-        row("(α/Ω̇)_crit", &|b| cell(results[b].0.critical_ratio_signed, 4)),
-        row("Cassini State 1 (arcsec), root of equ:csavant", &|b| {
-            cell(results[b].1 * ARCSEC_PER_RAD, 4)
-        }),
-        row("Cassini State 1 (arcsec), equ:oblikhs (HS 2004)", &|b| {
-            cell(results[b].0.state1_hs2004_rad * ARCSEC_PER_RAD, 4)
-        }),
-        row("Cassini State 1 (arcsec), small-angle form", &|b| {
-            cell(results[b].0.small_angle_rad[0] * ARCSEC_PER_RAD, 4)
-        }),
-        row("Cassini State 2 (deg)", &|b| {
-            cell(results[b].0.states.state2_rad * DEG_PER_RAD, 4)
-        }),
-        row("Cassini State 3 (deg)", &|b| cell(results[b].0.state3_deg(), 4)),
-        row("Cassini State 4 (deg)", &|b| cell(results[b].2 * DEG_PER_RAD, 4)),
-        row("Numerical simulations (arcsec)", &|b| {
-            results[b].3.map_or("owed".into(), |v| cell(v, 3))
-        }),
-        row("input: n (rad/y)", &|b| {
-            cell(orbits.bodies[b].mean_motion_rad_per_year, 4)
-        }),
-        row("input: Ω̇ (rad/y)", &|b| {
-            cell(orbits.bodies[b].node_rate_rad_per_year, 4)
-        }),
-        row("input: I at J2000 (arcmin)", &|b| {
-            cell(orbits.bodies[b].inclination_rad * ARCMIN_PER_RAD, 4)
-        }),
-    ];
     art.table = Some(TableRows {
         header: vec!["quantity".into(), "Janus".into(), "Epimetheus".into()],
-        rows,
+        rows: cassini_rows(&columns, orbits),
     });
+    add_cassini_notes(&mut art);
+    Ok(art)
+}
+
+/// One body's column of `tab:lescassini`.
+struct CassiniColumn {
+    states: CassiniStatesOfBody,
+    /// States 1 and 4 (rad), which exist above the critical ratio.
+    state1_rad: f64,
+    state4_rad: f64,
+    /// The mean obliquity of the numerical runs (arcsec), when available.
+    numerical_arcsec: Option<f64>,
+}
+
+impl CassiniColumn {
+    fn of(
+        params: &Parameters,
+        body: Body,
+        orbit: &BodyOrbitInputs,
+        numerical: NumericalRotation,
+    ) -> Result<Self, ValidationError> {
+        let states = cassini_states_of(params, body, orbit)?;
+        let name = body.name();
+        let missing = |state: u8| AnalyticError::Numerical {
+            routine: "cassini_states_artifact",
+            reason: format!("{name}: |α/Ω̇| below the critical ratio, no Cassini state {state}"),
+        };
+        Ok(CassiniColumn {
+            state1_rad: states.states.state1_rad.ok_or_else(|| missing(1))?,
+            state4_rad: states.states.state4_rad.ok_or_else(|| missing(4))?,
+            states,
+            numerical_arcsec: numerical_of(numerical, body).map(|r| r.mean_obliquity_arcsec),
+        })
+    }
+}
+
+/// The values of one body, each with its remark: α and α/Ω̇ (they follow n), the critical ratio
+/// and state 1 (they follow I), states 2–4 (far from the pole, moved at the last digit), and the
+/// numerical mean obliquity or its reason owed.
+fn push_cassini_values(
+    art: &mut Artifact,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    column: &CassiniColumn,
+    numerical: NumericalRotation,
+) {
+    let name = body.name();
+    let label = art.label.clone();
+    let key = |row: &str| label.key(row, name);
+    let i_arcmin = orbit.inclination_rad * ARCMIN_PER_RAD;
+    let alpha_reason = format!(
+        "α = (3/2) n (J2 + 2C22)/(C/MR²) (equ:alfa2) with our n = {:.4} rad/y (proper mode λ) and tab:param; the paper's α is slightly larger than this formula gives with any mean motion the paper prints (the n it used for α is not identified).",
+        orbit.mean_motion_rad_per_year
+    );
+    let inclination_reason = format!(
+        "ε1 ≈ sin I/(|α/Ω̇| − cos I) and the critical ratio depend on I: our I at J2000 from the drift fit of section 2 is {i_arcmin:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); with the paper's own α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs)."
+    );
+    let far_states_reason = "States 2 and 4 sit at ∓90° ± (1/|α/Ω̇|) rad: the α row's small difference moves them by a few 1e-4 degrees, at the printed last digit; with the paper's α/Ω̇ and I as inputs the same root finder gives the printed digits (tests/validations.rs).";
+    let c = &column.states;
+    let values = [
+        RegeneratedValue::new(key("alpha"), c.alpha_rad_per_year, Unit::PerYear).noting(alpha_reason.clone()),
+        RegeneratedValue::new(key("alpha_over_Omegadot"), c.precession_ratio, Unit::One).noting(alpha_reason),
+        RegeneratedValue::new(
+            key("alpha_over_Omegadot_crit"),
+            c.critical_ratio_signed,
+            Unit::One,
+        )
+        .noting(inclination_reason.clone()),
+        RegeneratedValue::new(
+            key("Cassini State 1"),
+            column.state1_rad * ARCSEC_PER_RAD,
+            Unit::Arcsec,
+        )
+        .noting(inclination_reason),
+        RegeneratedValue::new(
+            key("Cassini State 2"),
+            c.states.state2_rad * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .noting(far_states_reason),
+        RegeneratedValue::new(key("Cassini State 3"), c.state3_deg(), Unit::Deg).noting(far_states_reason),
+        RegeneratedValue::new(key("Cassini State 4"), column.state4_rad * DEG_PER_RAD, Unit::Deg)
+            .noting(far_states_reason),
+    ];
+    art.values.extend(values);
+    match column.numerical_arcsec {
+        Some(obliquity_arcsec) => {
+            art.push(RegeneratedValue::new(
+                key("Numerical simulations"),
+                obliquity_arcsec,
+                Unit::Arcsec,
+            ));
+        }
+        None => {
+            art.owe(key("Numerical simulations"), numerical_owed_reason(numerical));
+        }
+    }
+}
+
+/// The display rows of `tab:lescassini`: one cell per body's column, then the orbital inputs.
+fn cassini_rows(columns: &[CassiniColumn], orbits: &OrbitInputs) -> Vec<Vec<String>> {
+    let row = |label: &str, f: &dyn Fn(&CassiniColumn) -> String| -> Vec<String> {
+        let mut row = vec![label.to_string()];
+        row.extend(columns.iter().map(f));
+        row
+    };
+    let input = |label: &str, f: &dyn Fn(&BodyOrbitInputs) -> String| -> Vec<String> {
+        let mut row = vec![label.to_string()];
+        row.extend(orbits.bodies.iter().map(f));
+        row
+    };
+    vec![
+        row("α (rad/y), equ:alfa2", &|c| cell(c.states.alpha_rad_per_year, 2)),
+        row("α/Ω̇", &|c| cell(c.states.precession_ratio, 3)),
+        row("(α/Ω̇)_crit", &|c| cell(c.states.critical_ratio_signed, 4)),
+        row("Cassini State 1 (arcsec), root of equ:csavant", &|c| {
+            cell(c.state1_rad * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 1 (arcsec), equ:oblikhs (HS 2004)", &|c| {
+            cell(c.states.state1_hs2004_rad * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 1 (arcsec), small-angle form", &|c| {
+            cell(c.states.small_angle_rad[0] * ARCSEC_PER_RAD, 4)
+        }),
+        row("Cassini State 2 (deg)", &|c| {
+            cell(c.states.states.state2_rad * DEG_PER_RAD, 4)
+        }),
+        row("Cassini State 3 (deg)", &|c| cell(c.states.state3_deg(), 4)),
+        row("Cassini State 4 (deg)", &|c| cell(c.state4_rad * DEG_PER_RAD, 4)),
+        row("Numerical simulations (arcsec)", &|c| {
+            c.numerical_arcsec.map_or("owed".into(), |v| cell(v, 3))
+        }),
+        input("input: n (rad/y)", &|o| cell(o.mean_motion_rad_per_year, 4)),
+        input("input: Ω̇ (rad/y)", &|o| cell(o.node_rate_rad_per_year, 4)),
+        input("input: I at J2000 (arcmin)", &|o| {
+            cell(o.inclination_rad * ARCMIN_PER_RAD, 4)
+        }),
+    ]
+}
+
+/// The notes of `tab:lescassini`: the inputs and the root finding, and what is found of α.
+fn add_cassini_notes(art: &mut Artifact) {
     art.note(
         "Inputs: n is the frequency of the proper mode λ, Ω̇ the proper node rate of each body, I the inclination at J2000 \
          of the drift fit (all regenerated in section 2); (J2 + 2C22)/(C/MR²) from tab:param. The states are the roots of \
@@ -202,7 +238,6 @@ pub fn cassini_states_artifact(
          the two ratios differ, so no single mean motion explains both, and the printed (J2, C22, C/MR²) are exactly those \
          derived from the moments. The convention behind the printed α is not identified; α/Ω̇ inherits the difference.",
     );
-    Ok(art)
 }
 
 // ---------------------------------------------------------------------------------------------
