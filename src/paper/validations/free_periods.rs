@@ -122,9 +122,14 @@ pub fn input_rounding_of_linear_periods(
     Ok(spread)
 }
 
+/// What the HS 2004 column is here: our own linearisation, not Henrard & Schwanen's expansion.
+const HS_2004_REASON: &str = "The HS 2004 column is a substitute theory: our own linearisation of the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength. Henrard & Schwanen's series expansion is not implemented here, so a difference from their printed periods has no cause found.";
+
 /// The artifact `tab:companafrek`: Numerical (section 3), HS 2004 (linearised averaged model),
 /// Analytical 1 (`equ:omegu`, `equ:tv`) and Analytical 2 (`equ:tv2` with the numerical
 /// obliquity), for both bodies; the Floquet periods of the linearised model are shown beside.
+/// Per body: the periods computed, their values and their display rows; then the table and the
+/// notes.
 pub fn free_periods_artifact(
     params: &Parameters,
     orbits: &OrbitInputs,
@@ -136,88 +141,12 @@ pub fn free_periods_artifact(
         Section::Validations,
     );
     let mut rows = vec![];
-    let hs_reason = "The HS 2004 column is a substitute theory: our own linearisation of the full Hamiltonian equ:Htotal on a circular orbit of the regenerated n, Ω̇ and I, averaged over the argument of latitude, with Saturn's J2 in the tidal strength. Henrard & Schwanen's series expansion is not implemented here, so a difference from their printed periods has no cause found.";
-    let label = art.label.clone();
     for body in Body::BOTH {
-        let name = body.name();
         let orbit = orbits.body(body);
         let p = free_periods_of(params, body, orbit, numerical_of(numerical, body))?;
-        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
-        art.push(RegeneratedValue::new(
-            key("T_u", "Analytical 1"),
-            p.t_u_equ_omegu_days,
-            Unit::Day,
-        ));
-        art.push(
-            RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, Unit::Day).noting(format!(
-                "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
-                cassini_states_of(params, body, orbit)?.alpha_rad_per_year
-            )),
-        );
-        let rounding = input_rounding_of_linear_periods(params, body, orbit)?;
-        for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-            art.push(
-                RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], Unit::Day)
-                    .noting(hs_reason)
-                    .with_input_rounding(rounding[m]),
-            );
-        }
-        match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
-            (Some(days), Some(t_v2)) => {
-                let rounding = p.numerical_input_rounding_rel.unwrap_or_default();
-                for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
-                    art.push(
-                        RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day)
-                            .with_input_rounding(rounding[m]),
-                    );
-                }
-                art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, Unit::Day));
-            }
-            _ => {
-                let reason = numerical_owed_reason(numerical);
-                for row in ["T_u", "T_v", "T_w"] {
-                    art.owe(key(row, "Numerical"), reason.clone());
-                }
-                art.owe(
-                    key("T_v", "Analytical 2"),
-                    format!("equ:tv2 with the numerical mean obliquity: {reason}"),
-                );
-            }
-        }
-        let owed = || "owed".to_string();
-        let num = |m: usize| p.numerical_days.map_or_else(owed, |d| cell(d[m], 5));
-        rows.push(vec![
-            format!("{name} T_u"),
-            num(0),
-            cell(p.linear_averaged_days[0], 5),
-            cell(p.t_u_equ_omegu_days, 5),
-            "-".into(),
-            cell(p.linear_floquet_days[0], 5),
-        ]);
-        rows.push(vec![
-            format!("{name} T_v"),
-            num(1),
-            cell(p.linear_averaged_days[1], 5),
-            cell(p.t_v_equ_tv_days, 5),
-            p.t_v_equ_tv2_numerical_days.map_or_else(owed, |t| cell(t, 5)),
-            cell(p.linear_floquet_days[1], 5),
-        ]);
-        rows.push(vec![
-            format!("{name} T_w"),
-            num(2),
-            cell(p.linear_averaged_days[2], 5),
-            "-".into(),
-            "-".into(),
-            cell(p.linear_floquet_days[2], 5),
-        ]);
-        rows.push(vec![
-            format!("{name} T_v, equ:tv2 with the analytical Cassini state 1"),
-            "-".into(),
-            "-".into(),
-            "-".into(),
-            cell(p.t_v_equ_tv2_cassini_days, 5),
-            "-".into(),
-        ]);
+        push_analytical_and_linear_periods(&mut art, params, body, orbit, &p)?;
+        push_numerical_periods(&mut art, body, &p, numerical);
+        rows.extend(free_period_rows(body.name(), &p));
     }
     art.table = Some(TableRows {
         header: [
@@ -232,6 +161,122 @@ pub fn free_periods_artifact(
         .to_vec(),
         rows,
     });
+    add_free_period_notes(&mut art);
+    Ok(art)
+}
+
+/// The Analytical 1 periods of one body, and its HS 2004 periods with the input-rounding
+/// allowance of the linearised model ([`input_rounding_of_linear_periods`]).
+fn push_analytical_and_linear_periods(
+    art: &mut Artifact,
+    params: &Parameters,
+    body: Body,
+    orbit: &BodyOrbitInputs,
+    p: &FreePeriodsOfBody,
+) -> Result<(), ValidationError> {
+    let label = art.label.clone();
+    let key = |row: &str, column: &str| label.qualified_key(body.name(), row, column);
+    art.push(RegeneratedValue::new(
+        key("T_u", "Analytical 1"),
+        p.t_u_equ_omegu_days,
+        Unit::Day,
+    ));
+    art.push(
+        RegeneratedValue::new(key("T_v", "Analytical 1"), p.t_v_equ_tv_days, Unit::Day).noting(format!(
+            "T_v = 2π/(α + Ω̇ cos I) (equ:tv): α carries the small difference of tab:lescassini (our α = {:.2} rad/y).",
+            cassini_states_of(params, body, orbit)?.alpha_rad_per_year
+        )),
+    );
+    let rounding = input_rounding_of_linear_periods(params, body, orbit)?;
+    for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+        art.push(
+            RegeneratedValue::new(key(row, "HS 2004"), p.linear_averaged_days[m], Unit::Day)
+                .noting(HS_2004_REASON)
+                .with_input_rounding(rounding[m]),
+        );
+    }
+    Ok(())
+}
+
+/// The Numerical periods of one body with the input-rounding allowance the runs measured, and
+/// its Analytical 2 T_v; owed with the reason when the runs are not available.
+fn push_numerical_periods(
+    art: &mut Artifact,
+    body: Body,
+    p: &FreePeriodsOfBody,
+    numerical: NumericalRotation,
+) {
+    let label = art.label.clone();
+    let key = |row: &str, column: &str| label.qualified_key(body.name(), row, column);
+    match (p.numerical_days, p.t_v_equ_tv2_numerical_days) {
+        (Some(days), Some(t_v2)) => {
+            let rounding = p.numerical_input_rounding_rel.unwrap_or_default();
+            for (m, row) in ["T_u", "T_v", "T_w"].into_iter().enumerate() {
+                art.push(
+                    RegeneratedValue::new(key(row, "Numerical"), days[m], Unit::Day)
+                        .with_input_rounding(rounding[m]),
+                );
+            }
+            art.push(RegeneratedValue::new(key("T_v", "Analytical 2"), t_v2, Unit::Day));
+        }
+        _ => {
+            let reason = numerical_owed_reason(numerical);
+            for row in ["T_u", "T_v", "T_w"] {
+                art.owe(key(row, "Numerical"), reason.clone());
+            }
+            art.owe(
+                key("T_v", "Analytical 2"),
+                format!("equ:tv2 with the numerical mean obliquity: {reason}"),
+            );
+        }
+    }
+}
+
+/// The display rows of one body: T_u, T_v and T_w in every column, then T_v of `equ:tv2` with
+/// the analytical Cassini state 1.
+fn free_period_rows(name: &str, p: &FreePeriodsOfBody) -> Vec<Vec<String>> {
+    let owed = || "owed".to_string();
+    let num = |m: usize| p.numerical_days.map_or_else(owed, |d| cell(d[m], 5));
+    vec![
+        vec![
+            format!("{name} T_u"),
+            num(0),
+            cell(p.linear_averaged_days[0], 5),
+            cell(p.t_u_equ_omegu_days, 5),
+            "-".into(),
+            cell(p.linear_floquet_days[0], 5),
+        ],
+        vec![
+            format!("{name} T_v"),
+            num(1),
+            cell(p.linear_averaged_days[1], 5),
+            cell(p.t_v_equ_tv_days, 5),
+            p.t_v_equ_tv2_numerical_days.map_or_else(owed, |t| cell(t, 5)),
+            cell(p.linear_floquet_days[1], 5),
+        ],
+        vec![
+            format!("{name} T_w"),
+            num(2),
+            cell(p.linear_averaged_days[2], 5),
+            "-".into(),
+            "-".into(),
+            cell(p.linear_floquet_days[2], 5),
+        ],
+        vec![
+            format!("{name} T_v, equ:tv2 with the analytical Cassini state 1"),
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            cell(p.t_v_equ_tv2_cassini_days, 5),
+            "-".into(),
+        ],
+    ]
+}
+
+/// The notes of `tab:companafrek`: the analytical formulas, what the HS 2004 and Floquet columns
+/// are, and where our linearisation and the printed HS 2004 column part.
+fn add_free_period_notes(art: &mut Artifact) {
+    let hs_reason = HS_2004_REASON;
     art.note(
         "Analytical 1: T_u = 2π/ω_u with ω_u = n √(3(B − A)/C) (equ:omegu, (B − A)/C of tab:param) and T_v = 2π/(α + Ω̇ cos I) \
          (equ:tv, α of equ:alfa2); Analytical 2: T_v = −2π ε0/(Ω̇ sin I) (equ:tv2) with ε0 the numerical mean obliquity. \
@@ -252,7 +297,6 @@ pub fn free_periods_artifact(
          2.3 % (Epimetheus) longer, a difference whose origin is not identified either. The linearisation itself is checked \
          against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (in the project's tests of the rotation runs).",
     );
-    Ok(art)
 }
 
 // ---------------------------------------------------------------------------------------------
