@@ -5,8 +5,10 @@
 //! residuals `tab:err`; the free periods `tab:freqlib`.
 
 use super::*;
-use crate::paper::artifact::FreeLibrationResponse;
 use crate::units::Unit;
+
+mod errors;
+pub(super) use errors::error_table;
 
 // ---------------------------------------------------------------------------------------
 // Frequency analyses of the output variables
@@ -246,6 +248,60 @@ pub(super) fn bounds(real: bool, extra: usize) -> Vec<(i32, i32)> {
 /// Tolerance of the naming, in resolution units.
 pub(super) const NAMING_TOLERANCE_RESOLUTIONS: f64 = 0.25;
 
+/// The terms of `spectrum` named by combinations of the proper modes `names` (λ ≥ 0 when
+/// `real`), in the series `convention`.
+fn named_output_terms(
+    spectrum: &Spectrum,
+    summary: &OrbitalSummary,
+    names: &[&'static str],
+    real: bool,
+    convention: SeriesConvention,
+) -> Result<Vec<NamedTerm>, RotationSectionError> {
+    Ok(name_terms(
+        spectrum,
+        &fundamentals_named(summary, names, &[])?,
+        bounds(real, names.len() - 2),
+        convention,
+        1.0,
+        NAMING_TOLERANCE_RESOLUTIONS,
+    ))
+}
+
+/// The combination columns of `tab:wobijan` (λ, φ, Ω_J) and `tab:wobiepi` (λ, φ, ϖ_E, Ω_E).
+fn wobble_names(body: Body) -> Vec<&'static str> {
+    let n = body_names(body);
+    match body {
+        Body::Janus => vec!["lambda", "phi", n.node],
+        Body::Epimetheus => vec!["lambda", "phi", n.varpi, n.node],
+    }
+}
+
+/// Marks each amplitude of a ψ table with the eccentricity at J2000 that forces it.
+fn remark_eccentricity_forcing(art: &mut Artifact, body: Body, summary: &OrbitalSummary) {
+    let name = body.name();
+    let e_at_j2000 = summary.eccentricity_at_j2000[crate::ephemeris::nbody::body_index(body)];
+    for v in art
+        .values
+        .iter_mut()
+        .filter(|v| v.key.column == Column::Amplitude && v.key.bar.is_none() && v.explanation.is_none())
+    {
+        v.explanation = Some(crate::paper::artifact::Explanation::remark(format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000).")));
+    }
+}
+
+/// The notes of the ψ, η and polar-motion tables: how they are analysed and named, and (ψ and
+/// η only, the first two) how the paper's phases read against ours.
+fn note_output_term_tables(arts: &mut [Artifact]) {
+    for a in arts.iter_mut() {
+        a.note(format!(
+            "NAFF of the final 100-year run sampled every 3 h ({TERMS_PER_SIGNAL} terms); each term named by the combination of the regenerated proper modes within {NAMING_TOLERANCE_RESOLUTIONS} resolution units of its frequency; the amplitude signed so that the phase lies within 90° of the combination's phase at J2000."
+        ));
+    }
+    for a in arts.iter_mut().take(2) {
+        a.note("Phases: where a printed phase differs from ours by 180° while the printed sign equals ours, the paper has written a negative amplitude without adding half a turn to its phase (it does so in some rows and not in others); the polar-motion tables, printed as moduli with their phases, show no such ambiguity.");
+    }
+}
+
 /// `tab:longijan`/`tab:longiepi`, `tab:latijan`/`tab:latiepi`, `tab:wobijan`/`tab:wobiepi`.
 pub(super) fn body_term_tables(
     body: Body,
@@ -259,59 +315,42 @@ pub(super) fn body_term_tables(
     };
     let name = body.name();
     let longi_names = ["lambda", "phi", n.varpi];
-    let psi_terms = name_terms(
-        &spectra.tidal_libration_deg,
-        &fundamentals_named(summary, &longi_names, &[])?,
-        bounds(true, 1),
-        SeriesConvention::Sine,
-        1.0,
-        NAMING_TOLERANCE_RESOLUTIONS,
-    );
     let lati_names = ["lambda", "phi", n.node];
-    let eta_terms = name_terms(
+    let wobble_names = wobble_names(body);
+    let sine = SeriesConvention::Sine;
+    let psi_terms = named_output_terms(&spectra.tidal_libration_deg, summary, &longi_names, true, sine)?;
+    let eta_terms = named_output_terms(
         &spectra.latitudinal_libration_arcsec,
-        &fundamentals_named(summary, &lati_names, &[])?,
-        bounds(true, 1),
-        SeriesConvention::Sine,
-        1.0,
-        NAMING_TOLERANCE_RESOLUTIONS,
-    );
-    let wobble_names: Vec<&str> = match body {
-        Body::Janus => vec!["lambda", "phi", n.node],
-        Body::Epimetheus => vec!["lambda", "phi", n.varpi, n.node],
-    };
-    let q_terms: Vec<NamedTerm> = name_terms(
+        summary,
+        &lati_names,
+        true,
+        sine,
+    )?;
+    let q_terms: Vec<NamedTerm> = named_output_terms(
         &spectra.polar_motion_m,
-        &fundamentals_named(summary, &wobble_names, &[])?,
-        bounds(false, wobble_names.len() - 2),
+        summary,
+        &wobble_names,
+        false,
         SeriesConvention::Exponential,
-        1.0,
-        NAMING_TOLERANCE_RESOLUTIONS,
-    )
+    )?
     .iter()
     .map(as_modulus_and_phase)
     .collect();
+    let title = |what: &str| format!("{what} of {name}");
     let mut longi_table = term_table_artifact(
         longi,
-        &format!("Tidal longitudinal librations ψ of {name}"),
+        &title("Tidal longitudinal librations ψ"),
         Section::Rotation,
         &longi_names,
         &psi_terms,
         Unit::Deg,
     );
-    let e_at_j2000 = summary.eccentricity_at_j2000[crate::ephemeris::nbody::body_index(body)];
-    for v in longi_table
-        .values
-        .iter_mut()
-        .filter(|v| v.key.column == Column::Amplitude && v.key.bar.is_none() && v.explanation.is_none())
-    {
-        v.explanation = Some(crate::paper::artifact::Explanation::remark(format!("ψ is forced by the eccentricity (equ:libtid: amplitude ∝ e): our e at J2000 is {e_at_j2000:.5e} (compare text:drift/{name}:e/value_at_J2000).")));
-    }
+    remark_eccentricity_forcing(&mut longi_table, body, summary);
     let mut arts = vec![
         longi_table,
         term_table_artifact(
             lati,
-            &format!("Latitudinal librations η of {name}"),
+            &title("Latitudinal librations η"),
             Section::Rotation,
             &lati_names,
             &eta_terms,
@@ -326,14 +365,7 @@ pub(super) fn body_term_tables(
             Unit::M,
         ),
     ];
-    for a in arts.iter_mut() {
-        a.note(format!(
-            "NAFF of the final 100-year run sampled every 3 h ({TERMS_PER_SIGNAL} terms); each term named by the combination of the regenerated proper modes within {NAMING_TOLERANCE_RESOLUTIONS} resolution units of its frequency; the amplitude signed so that the phase lies within 90° of the combination's phase at J2000."
-        ));
-    }
-    for a in arts.iter_mut().take(2) {
-        a.note("Phases: where a printed phase differs from ours by 180° while the printed sign equals ours, the paper has written a negative amplitude without adding half a turn to its phase (it does so in some rows and not in others); the polar-motion tables, printed as moduli with their phases, show no such ambiguity.");
-    }
+    note_output_term_tables(&mut arts);
     Ok(arts)
 }
 
@@ -466,233 +498,6 @@ pub(super) fn residuals_at_printed_length(
         ..spectrum.clone()
     };
     residuals(times_years, values, &cut, slope_per_year)
-}
-
-/// One output variable of `tab:err`: its samples, its spectrum, the slope removed before the
-/// analysis, and the printed table (label, rows) its representation is cut to.
-struct ErrorSignal<'a> {
-    variable: &'static str,
-    unit: Unit,
-    values: &'a [f64],
-    spectrum: &'a Spectrum,
-    slope_per_year: f64,
-    printed: (&'static str, usize),
-    /// The paper's representation holds terms it found but did not print (tab:obli2's caption:
-    /// the node terms of ε), so its error is read against every term analysed.
-    more_found_than_printed: bool,
-    /// The signal in the free-libration probe run and the probe's amplitude, where measured.
-    probe: Option<(Vec<f64>, f64)>,
-}
-
-/// Largest value of `values` minus their mean after the removal of `slope_per_year` t.
-fn excursion_above_mean(times_years: &[f64], values: &[f64], slope_per_year: f64) -> f64 {
-    let mean = times_years
-        .iter()
-        .zip(values)
-        .map(|(t, v)| v - slope_per_year * t)
-        .sum::<f64>()
-        / values.len() as f64;
-    values.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - mean
-}
-
-/// How the largest error of a representation and the excursion of its signal (`values`, with
-/// `slope_per_year` removed for the mean) answer the free libration of the probe run (`probe`,
-/// started `probe_amplitude` off the equilibrium), from our error and the probe's, read alike.
-fn free_libration_response(
-    t: &[f64],
-    values: &[f64],
-    slope_per_year: f64,
-    unit: Unit,
-    (probe, probe_amplitude): (&[f64], f64),
-    (error, probe_error): (f64, f64),
-) -> FreeLibrationResponse {
-    let excursion = excursion_above_mean(t, values, slope_per_year);
-    let probe_excursion = excursion_above_mean(t, probe, slope_per_year);
-    FreeLibrationResponse {
-        unit,
-        probe_amplitude,
-        excursion,
-        excursion_per_amplitude: (probe_excursion - excursion) / probe_amplitude,
-        value_per_amplitude: (probe_error - error) / probe_amplitude,
-    }
-}
-
-/// `tab:err`: maximum amplitude and maximum error of the quasi-periodic representations cut to
-/// the rows the paper prints (the paper compares its errors with those tables' terms), with
-/// the error of every term analysed beside it.
-pub(super) fn error_table(runs: &[BodyRotationRuns; 2], spectra: &[OutputSpectra; 2]) -> Artifact {
-    let mut art = Artifact::new(
-        "tab:err",
-        "Maximum amplitudes and errors of the quasi-periodic representations",
-        Section::Rotation,
-    );
-    let label = art.label.clone();
-    let mut rows = vec![];
-    for (run, spec) in runs.iter().zip(spectra) {
-        let t = times_years(&run.outputs);
-        let name = run.body.name();
-        let psi: Vec<f64> = run
-            .outputs
-            .iter()
-            .map(|s| s.tidal_libration_rad * DEG_PER_RAD)
-            .collect();
-        let eta: Vec<f64> = run
-            .outputs
-            .iter()
-            .map(|s| s.latitudinal_libration_rad * ARCSEC_PER_RAD)
-            .collect();
-        let epsilon: Vec<f64> = run
-            .outputs
-            .iter()
-            .map(|s| s.obliquity_rad * ARCSEC_PER_RAD)
-            .collect();
-        let probe_arcsec: Vec<f64> = run
-            .free_libration_probe
-            .obliquity_rad
-            .iter()
-            .map(|e| e * ARCSEC_PER_RAD)
-            .collect();
-        let probe_tilt_arcsec = run.free_libration_probe.tilt_rad * ARCSEC_PER_RAD;
-        let rows_printed = PRINTED_OUTPUT_ROWS[run.body as usize];
-        let signals = [
-            ErrorSignal {
-                variable: "psi",
-                unit: Unit::Deg,
-                values: &psi,
-                spectrum: &spec.tidal_libration_deg,
-                slope_per_year: 0.0,
-                printed: rows_printed[0],
-                more_found_than_printed: false,
-                probe: None,
-            },
-            ErrorSignal {
-                variable: "eta",
-                unit: Unit::Arcsec,
-                values: &eta,
-                spectrum: &spec.latitudinal_libration_arcsec,
-                slope_per_year: 0.0,
-                printed: rows_printed[1],
-                more_found_than_printed: false,
-                probe: None,
-            },
-            ErrorSignal {
-                variable: "epsilon",
-                unit: Unit::Arcsec,
-                values: &epsilon,
-                spectrum: &spec.obliquity_arcsec,
-                slope_per_year: spec.obliquity_slope_arcsec_per_year,
-                printed: rows_printed[2],
-                more_found_than_printed: true,
-                probe: Some((probe_arcsec, probe_tilt_arcsec)),
-            },
-        ];
-        for signal in signals {
-            let ErrorSignal {
-                variable,
-                unit,
-                values,
-                spectrum,
-                slope_per_year: slope,
-                printed: (table, count),
-                more_found_than_printed,
-                probe,
-            } = signal;
-            let every_term_of = |v: &[f64]| largest_magnitude(&residuals(&t, v, spectrum, slope));
-            let printed_length_of =
-                |v: &[f64]| largest_magnitude(&residuals_at_printed_length(&t, v, spectrum, slope, count));
-            let amplitude = largest_magnitude(values);
-            let error_every_term = every_term_of(values);
-            let error_printed_length = printed_length_of(values);
-            let key = |column: &str| label.qualified_key(name, variable, column);
-            art.push(RegeneratedValue::new(key("amplitude"), amplitude, unit));
-            let lengths = format!(
-                "{error_printed_length:.3} {unit} with the {count} terms {table} prints, {error_every_term:.3} {unit} with the {TERMS_PER_SIGNAL} terms analysed here"
-            );
-            let (error, other_reading, other_key, why) = if more_found_than_printed {
-                (
-                    error_every_term,
-                    error_printed_length,
-                    "error_at_printed_length",
-                    format!("{table}'s caption says the analysis found node terms it does not print, so the error is read against every term"),
-                )
-            } else {
-                (
-                    error_printed_length,
-                    error_every_term,
-                    "error_every_term",
-                    format!("the paper compares its errors with the terms {table} prints, so the error is read against those"),
-                )
-            };
-            let mut error_value =
-                RegeneratedValue::new(key("error"), error, unit).because_between(
-                    other_reading,
-                    format!(
-                        "The error depends on the length of the representation: {lengths}; {why}. A reading between the two is this error."
-                    ),
-                );
-            let response = probe.map(|(probe, probe_amplitude)| {
-                let probe_error = if more_found_than_printed {
-                    every_term_of(&probe)
-                } else {
-                    printed_length_of(&probe)
-                };
-                free_libration_response(
-                    &t,
-                    values,
-                    slope,
-                    unit,
-                    (&probe, probe_amplitude),
-                    (error, probe_error),
-                )
-            });
-            if let Some(r) = response {
-                error_value = error_value.with_free_libration_response(
-                    r,
-                    format!(
-                        "A free libration of amplitude A, which the damped start of our run leaves out, adds to the error: measured by a probe run started {a:.2} {unit} off the equilibrium, the largest excursion of ε above its mean grows from {exc:.4} {unit} by {de:.3}·A and the error by {dv:.3}·A.",
-                        a = r.probe_amplitude,
-                        exc = r.excursion,
-                        de = r.excursion_per_amplitude,
-                        dv = r.value_per_amplitude,
-                    ),
-                );
-                for (column, value) in [
-                    ("excursion", r.excursion),
-                    (
-                        "excursion_with_free_libration_probe",
-                        r.excursion + r.excursion_per_amplitude * r.probe_amplitude,
-                    ),
-                    (
-                        "error_with_free_libration_probe",
-                        error + r.value_per_amplitude * r.probe_amplitude,
-                    ),
-                ] {
-                    art.push(RegeneratedValue::new(key(column), value, unit));
-                    art.beyond_paper(key(column));
-                }
-            }
-            art.push(error_value);
-            art.push(RegeneratedValue::new(key(other_key), other_reading, unit));
-            art.beyond_paper(key(other_key));
-            rows.push(vec![
-                format!("{name} {variable}"),
-                format!("{amplitude:.4} {unit}"),
-                format!("{error_printed_length:.4} {unit} ({count} terms)"),
-                format!("{error_every_term:.4} {unit}"),
-            ]);
-        }
-    }
-    art.table = Some(TableRows {
-        header: vec![
-            "variable".into(),
-            "largest |x|".into(),
-            "largest |x − QP(x)|, series cut to the printed rows".into(),
-            format!("same, all {TERMS_PER_SIGNAL} terms"),
-        ],
-        rows,
-    });
-    art.note(format!("Measured on every 3-hour sample of the final runs. Our full table gives both errors: against each series cut to as many of its largest terms as the paper's table prints (tab:longijan … tab:obli2, whose amplitudes the paper compares the errors with), and against all {TERMS_PER_SIGNAL} terms analysed. The compared error of ψ and η is the first; that of ε the second, since tab:obli2's caption says the analysis found node terms it does not print. The paper read its values off plots. Beyond the paper, for ε: the final run restarted with its angular momentum tilted by {FREE_LIBRATION_PROBE_TILT_ARCSEC}″ (a free libration of that amplitude on the forced solution) gives how the error and the excursion of ε above its mean answer a free libration (the columns *_with_free_libration_probe); the comparison uses it with the excursion the paper prints (data/tolerances.toml, free_libration)."));
-    art
 }
 
 /// The note of `tab:freqlib` on the input-rounding allowance of one body's free periods.
