@@ -5,6 +5,7 @@
 //! of the force model.
 
 use super::*;
+use crate::paper::term_tables::NamedTerm;
 use crate::units::Unit;
 
 /// How a term table prints its amplitudes: the series form, the sign the paper gives the
@@ -14,6 +15,111 @@ pub(super) struct TermForm {
     pub(super) convention: SeriesConvention,
     pub(super) amplitude_sign: f64,
     pub(super) amplitude_unit: Unit,
+}
+
+/// The proper modes of a term table's combination columns, split into those the analysis
+/// found and those it did not.
+struct PresentModes<'a> {
+    /// Per column of the table: the mode, if found.
+    found: Vec<Option<Fundamental>>,
+    /// The names of the columns whose mode was not found.
+    absent: Vec<&'a str>,
+    /// The found modes, in column order.
+    fundamentals: Vec<Fundamental>,
+    /// The coefficient bounds of the found modes, in column order.
+    bounds: Vec<(i32, i32)>,
+}
+
+impl<'a> PresentModes<'a> {
+    fn of(modes: &ProperModes, names: &[&'a str], bounds: &[(i32, i32)]) -> Self {
+        let found: Vec<Option<Fundamental>> = names.iter().map(|n| mode(modes, n).cloned()).collect();
+        let absent = names
+            .iter()
+            .zip(&found)
+            .filter(|(_, f)| f.is_none())
+            .map(|(n, _)| *n)
+            .collect();
+        let present_bounds = bounds
+            .iter()
+            .zip(&found)
+            .filter(|(_, f)| f.is_some())
+            .map(|(b, _)| *b)
+            .collect();
+        PresentModes {
+            fundamentals: found.iter().flatten().cloned().collect(),
+            found,
+            absent,
+            bounds: present_bounds,
+        }
+    }
+
+    /// Writes a combination of the found modes in column order, 0 for an absent mode.
+    fn full_combination(&self, present: &[i32]) -> String {
+        let mut it = present.iter();
+        self.found
+            .iter()
+            .map(|f| {
+                if f.is_some() {
+                    it.next().copied().unwrap_or(0)
+                } else {
+                    0
+                }
+            })
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
+/// The section of a term table: the two printed in section 2, the others supplemental.
+fn term_table_section(label: &str) -> Section {
+    if label == "tab:smajan" || label == "tab:smaepim" {
+        Section::OrbitalMotion
+    } else {
+        Section::Supplemental
+    }
+}
+
+/// The display row of a term (`combination` written in full, `None` if unidentified).
+fn term_row(t: &NamedTerm, combination: Option<&str>) -> Vec<String> {
+    match combination {
+        None => vec![
+            t.rank.to_string(),
+            "unidentified".into(),
+            format!("{:.6}", t.frequency_rad_per_year),
+            format!("{:.6e}", t.modulus),
+            String::new(),
+        ],
+        Some(combo) => vec![
+            t.rank.to_string(),
+            combo.to_string(),
+            format!("{:.7}", t.frequency_rad_per_year),
+            format!("{:.6}", t.amplitude),
+            format!("{:.5}", t.period_days),
+        ],
+    }
+}
+
+/// The amplitude and (for a periodic term) period of the term keyed by `combination`.
+fn term_values(
+    label: &Label,
+    combination: &str,
+    t: &NamedTerm,
+    amplitude_unit: Unit,
+) -> Vec<RegeneratedValue> {
+    let mut values = vec![RegeneratedValue::new(
+        label.key(combination, Column::Amplitude),
+        t.amplitude,
+        amplitude_unit,
+    )];
+    if t.period_days.is_finite() {
+        values.push(RegeneratedValue::new(
+            label.key(combination, Column::Period),
+            t.period_days,
+            Unit::Day,
+        ));
+    }
+    values
 }
 
 /// A term table: terms of `spec` named by combinations of `names` within `bounds`.
@@ -31,103 +137,39 @@ pub(super) fn term_table(
     bounds: Vec<(i32, i32)>,
     form: TermForm,
 ) -> Artifact {
-    let TermForm {
-        convention,
-        amplitude_sign,
-        amplitude_unit,
-    } = form;
-    let section = if label == "tab:smajan" || label == "tab:smaepim" {
-        Section::OrbitalMotion
-    } else {
-        Section::Supplemental
-    };
-    let mut art = Artifact::new(label, title, section);
+    let mut art = Artifact::new(label, title, term_table_section(label));
     let label = art.label.clone();
-    let found: Vec<Option<Fundamental>> = names.iter().map(|n| mode(modes, n).cloned()).collect();
-    let absent: Vec<&str> = names
-        .iter()
-        .zip(&found)
-        .filter(|(_, f)| f.is_none())
-        .map(|(n, _)| *n)
-        .collect();
-    let fundamentals: Vec<Fundamental> = found.iter().flatten().cloned().collect();
-    let present_bounds: Vec<(i32, i32)> = bounds
-        .iter()
-        .zip(&found)
-        .filter(|(_, f)| f.is_some())
-        .map(|(b, _)| *b)
-        .collect();
-    if fundamentals.is_empty() {
+    let present = PresentModes::of(modes, names, &bounds);
+    if present.fundamentals.is_empty() {
         art.owe(
             label.all_keys(),
             "no proper mode of this table was found in the regenerated analysis",
         );
         return art;
     }
-    for name in &absent {
+    for name in &present.absent {
         art.owe(
             label.all_keys(),
             format!("{} {}", absent_mode_reason(name), slow_lines_of(spec)),
         );
     }
-    // Writes a combination of the present modes in the order of `names`, 0 for an absent mode.
-    let full_combination = |present: &[i32]| -> String {
-        let mut it = present.iter();
-        found
-            .iter()
-            .map(|f| {
-                if f.is_some() {
-                    it.next().copied().unwrap_or(0)
-                } else {
-                    0
-                }
-            })
-            .map(|c| c.to_string())
-            .collect::<Vec<_>>()
-            .join(",")
-    };
+    let terms = name_terms(
+        spec,
+        &present.fundamentals,
+        present.bounds.clone(),
+        form.convention,
+        form.amplitude_sign,
+        0.25,
+    );
     let mut rows = vec![];
     let mut seen = std::collections::BTreeSet::new();
-    for t in name_terms(
-        spec,
-        &fundamentals,
-        present_bounds,
-        convention,
-        amplitude_sign,
-        0.25,
-    ) {
-        let Some(present) = t.combination.as_deref() else {
-            rows.push(vec![
-                t.rank.to_string(),
-                "unidentified".into(),
-                format!("{:.6}", t.frequency_rad_per_year),
-                format!("{:.6e}", t.modulus),
-                String::new(),
-            ]);
-            continue;
-        };
-        let combo = full_combination(present);
-        rows.push(vec![
-            t.rank.to_string(),
-            combo.clone(),
-            format!("{:.7}", t.frequency_rad_per_year),
-            format!("{:.6}", t.amplitude),
-            format!("{:.5}", t.period_days),
-        ]);
-        if !seen.insert(combo.clone()) {
-            continue; // a second term on the same combination is shown in the table only
-        }
-        art.push(RegeneratedValue::new(
-            label.key(&combo, Column::Amplitude),
-            t.amplitude,
-            amplitude_unit,
-        ));
-        if t.period_days.is_finite() {
-            art.push(RegeneratedValue::new(
-                label.key(&combo, Column::Period),
-                t.period_days,
-                Unit::Day,
-            ));
+    for t in &terms {
+        let combo = t.combination.as_deref().map(|c| present.full_combination(c));
+        rows.push(term_row(t, combo.as_deref()));
+        // A second term on the same combination is shown in the table only.
+        if let Some(combo) = combo.filter(|c| seen.insert(c.clone())) {
+            art.values
+                .extend(term_values(&label, &combo, t, form.amplitude_unit));
         }
     }
     art.table = Some(TableRows {
@@ -135,16 +177,16 @@ pub(super) fn term_table(
             "N".into(),
             format!("combination ({})", names.join(", ")),
             "frequency (rad/y)".into(),
-            format!("amplitude ({amplitude_unit})"),
+            format!("amplitude ({})", form.amplitude_unit),
             "period (d)".into(),
         ],
         rows,
     });
-    if !absent.is_empty() {
+    if let Some(first) = present.absent.first() {
         art.note(format!(
             "Not found by the analysis, left out of the naming (0 in its place): {}. {}",
-            absent.join(", "),
-            absent_mode_reason(absent[0])
+            present.absent.join(", "),
+            absent_mode_reason(first)
         ));
     }
     art
