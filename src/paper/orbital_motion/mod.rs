@@ -222,65 +222,50 @@ fn fundamental(name: &str, term: crate::naff::Term) -> Fundamental {
     }
 }
 
-/// Frequency analysis of both bodies and their proper modes.
-pub fn analyse_orbits(
-    series: &[ElementSeries; 2],
-    terms: &TermBudget,
-) -> Result<(OrbitalSpectra, ProperModes), OrbitalAnalysisError> {
-    let [j, e] = series;
-    let exp_lambda = |s: &ElementSeries| {
-        s.mean_longitude_rad
-            .iter()
-            .map(|&l| Complex64::from_polar(1.0, l))
-            .collect::<Vec<_>>()
-    };
-    let lam_j = naff_complex("exp(i lambda_J)", j, exp_lambda(j), 1)?;
-    let lambda = fundamental("lambda", lam_j.terms[0]);
-    let a_j = naff_real("a_J", j, j.semi_major_axis_km.clone(), terms.semi_major_axis)?;
-    let a_e = naff_real("a_E", e, e.semi_major_axis_km.clone(), terms.semi_major_axis)?;
-    // φ: the strongest slow periodic term of a_J; its phase is that of a positive cos φ term.
-    let phi_term =
-        strongest_where(&a_j, |w| w > 0.0 && w < 5.0).ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?;
-    let phi = fundamental("phi", phi_term);
-    let z_j = naff_complex("z_J", j, j.eccentricity_vector.clone(), terms.eccentricity_vector)?;
-    let z_e = naff_complex("z_E", e, e.eccentricity_vector.clone(), terms.eccentricity_vector)?;
-    let zeta_j = naff_complex(
-        "zeta_J",
-        j,
-        j.inclination_vector.clone(),
-        terms.inclination_vector,
-    )?;
-    let zeta_e = naff_complex(
-        "zeta_E",
-        e,
-        e.inclination_vector.clone(),
-        terms.inclination_vector,
-    )?;
-    let slow = |w: f64| w.abs() < 100.0;
-    let varpi_j = fundamental(
-        "varpi_J",
-        strongest_where(&z_j, slow).ok_or(OrbitalAnalysisError::ModeNotFound("varpi_J"))?,
-    );
-    let varpi_e = fundamental(
-        "varpi_E",
-        strongest_where(&z_e, slow).ok_or(OrbitalAnalysisError::ModeNotFound("varpi_E"))?,
-    );
-    let omega_j = fundamental(
-        "Omega_J",
-        strongest_where(&zeta_j, slow).ok_or(OrbitalAnalysisError::ModeNotFound("Omega_J"))?,
-    );
-    let omega_e = fundamental(
-        "Omega_E",
-        strongest_where(&zeta_e, slow).ok_or(OrbitalAnalysisError::ModeNotFound("Omega_E"))?,
-    );
+/// e^{iλ} of a mean longitude series.
+fn exp_lambda(s: &ElementSeries) -> Vec<Complex64> {
+    s.mean_longitude_rad
+        .iter()
+        .map(|&l| Complex64::from_polar(1.0, l))
+        .collect()
+}
+
+/// A secular mode `name`: the strongest term of `spec` slower than 100 rad/y.
+fn secular_mode(name: &'static str, spec: &Spectrum) -> Result<Fundamental, OrbitalAnalysisError> {
+    let term = strongest_where(spec, |w| w.abs() < 100.0).ok_or(OrbitalAnalysisError::ModeNotFound(name))?;
+    Ok(fundamental(name, term))
+}
+
+/// The proper modes from λ and φ and the spectra of z and ζ of [Janus, Epimetheus]: the
+/// pericentre and node modes of each body, and ω when ζ_J has it.
+fn proper_modes(
+    lambda: Fundamental,
+    phi: Fundamental,
+    z: &[Spectrum; 2],
+    zeta: &[Spectrum; 2],
+) -> Result<ProperModes, OrbitalAnalysisError> {
+    let mut modes = vec![
+        lambda,
+        phi,
+        secular_mode("varpi_J", &z[0])?,
+        secular_mode("varpi_E", &z[1])?,
+        secular_mode("Omega_J", &zeta[0])?,
+        secular_mode("Omega_E", &zeta[1])?,
+    ];
     // ω: the long-period term of ζ_J (slower than the resolution of φ's harmonics).
-    let omega = strongest_where(&zeta_j, |w| w.abs() < SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR)
+    let omega = strongest_where(&zeta[0], |w| w.abs() < SLOW_MODE_MAX_FREQUENCY_RAD_PER_YEAR)
         .map(|t| fundamental("omega", t));
-    let mut modes = vec![lambda.clone(), phi.clone(), varpi_j, varpi_e, omega_j, omega_e];
-    if let Some(o) = omega {
-        modes.push(o);
-    }
-    // Mean longitudes after removal of the proper mode λ (and of π for Epimetheus).
+    modes.extend(omega);
+    Ok(modes)
+}
+
+/// The spectra of the mean longitudes after removal of the proper mode λ (and of π for
+/// Epimetheus), wrapped to ±π, [Janus, Epimetheus].
+fn mean_longitude_residual_spectra(
+    series: &[ElementSeries; 2],
+    lambda: &Fundamental,
+    terms: usize,
+) -> Result<[Spectrum; 2], OrbitalAnalysisError> {
     let residual = |s: &ElementSeries, offset: f64| -> Vec<f64> {
         (0..s.len())
             .map(|i| {
@@ -289,21 +274,46 @@ pub fn analyse_orbits(
             .map(|x| x - (2.0 * PI) * (x / (2.0 * PI)).round())
             .collect()
     };
-    let lr_j = naff_real("lambda_J - lambda", j, residual(j, 0.0), terms.mean_longitude)?;
-    let lr_e = naff_real(
-        "lambda_E - lambda + pi",
-        e,
-        residual(e, -PI),
-        terms.mean_longitude,
-    )?;
+    let [j, e] = series;
+    Ok([
+        naff_real("lambda_J - lambda", j, residual(j, 0.0), terms)?,
+        naff_real("lambda_E - lambda + pi", e, residual(e, -PI), terms)?,
+    ])
+}
+
+/// Frequency analysis of both bodies and their proper modes.
+pub fn analyse_orbits(
+    series: &[ElementSeries; 2],
+    terms: &TermBudget,
+) -> Result<(OrbitalSpectra, ProperModes), OrbitalAnalysisError> {
+    let [j, e] = series;
+    let lam_j = naff_complex("exp(i lambda_J)", j, exp_lambda(j), 1)?;
+    let lambda = fundamental("lambda", lam_j.terms[0]);
+    let a_j = naff_real("a_J", j, j.semi_major_axis_km.clone(), terms.semi_major_axis)?;
+    let a_e = naff_real("a_E", e, e.semi_major_axis_km.clone(), terms.semi_major_axis)?;
+    // φ: the strongest slow periodic term of a_J; its phase is that of a positive cos φ term.
+    let phi_term =
+        strongest_where(&a_j, |w| w > 0.0 && w < 5.0).ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?;
+    let phi = fundamental("phi", phi_term);
+    let (z_budget, zeta_budget) = (terms.eccentricity_vector, terms.inclination_vector);
+    let z = [
+        naff_complex("z_J", j, j.eccentricity_vector.clone(), z_budget)?,
+        naff_complex("z_E", e, e.eccentricity_vector.clone(), z_budget)?,
+    ];
+    let zeta = [
+        naff_complex("zeta_J", j, j.inclination_vector.clone(), zeta_budget)?,
+        naff_complex("zeta_E", e, e.inclination_vector.clone(), zeta_budget)?,
+    ];
+    let modes = proper_modes(lambda.clone(), phi, &z, &zeta)?;
+    let mean_longitude_residual = mean_longitude_residual_spectra(series, &lambda, terms.mean_longitude)?;
     let lam_e = naff_complex("exp(i lambda_E)", e, exp_lambda(e), 1)?;
     Ok((
         OrbitalSpectra {
             mean_longitude_exp: [lam_j, lam_e],
             semi_major_axis: [a_j, a_e],
-            mean_longitude_residual: [lr_j, lr_e],
-            eccentricity_vector: [z_j, z_e],
-            inclination_vector: [zeta_j, zeta_e],
+            mean_longitude_residual,
+            eccentricity_vector: z,
+            inclination_vector: zeta,
         },
         modes,
     ))
@@ -382,132 +392,150 @@ pub fn orbital_summary(
     summary
 }
 
-/// All section-2 artifacts from an ephemeris (sampled every `stride` epochs for the analysis),
-/// and the summary the later sections use.
-pub fn orbital_motion_artifacts(
-    eph: &SampledEphemeris,
-    model: &SaturnSystemModel,
-    stride: usize,
-    terms: &TermBudget,
-) -> Result<(Vec<Artifact>, OrbitalSummary), OrbitalAnalysisError> {
-    let series = [
-        element_series(eph, model, Body::Janus, stride)?,
-        element_series(eph, model, Body::Epimetheus, stride)?,
-    ];
-    let (spectra, modes) = analyse_orbits(&series, terms)?;
-    let mut out = vec![proper_modes_artifact(&modes)];
-    // Each printed term table: label, title, the analysed signal, the proper modes of its
-    // combinations with the range of each integer coefficient, and how the paper prints a term.
-    let ae = |w: i32| (-w, w);
-    let a_form = TermForm {
-        convention: SeriesConvention::Cosine,
-        amplitude_sign: 1.0,
-        amplitude_unit: Unit::Km,
-    };
-    let lambda_form = TermForm {
-        convention: SeriesConvention::Sine,
-        amplitude_sign: PAPER_SINE_SIGN,
-        amplitude_unit: Unit::Rad,
-    };
-    let vector_form = TermForm {
-        convention: SeriesConvention::Exponential,
-        amplitude_sign: 1.0,
-        amplitude_unit: Unit::One,
-    };
-    let tables = [
+/// How the paper prints a term of a (cosine, km).
+const SEMI_MAJOR_AXIS_FORM: TermForm = TermForm {
+    convention: SeriesConvention::Cosine,
+    amplitude_sign: 1.0,
+    amplitude_unit: Unit::Km,
+};
+
+/// How the paper prints a term of λ after removal of the proper mode (sine, rad).
+const MEAN_LONGITUDE_FORM: TermForm = TermForm {
+    convention: SeriesConvention::Sine,
+    amplitude_sign: PAPER_SINE_SIGN,
+    amplitude_unit: Unit::Rad,
+};
+
+/// How the paper prints a term of z or ζ (complex exponential, no unit).
+const VECTOR_FORM: TermForm = TermForm {
+    convention: SeriesConvention::Exponential,
+    amplitude_sign: 1.0,
+    amplitude_unit: Unit::One,
+};
+
+/// The coefficient range −w … w.
+fn within(w: i32) -> (i32, i32) {
+    (-w, w)
+}
+
+/// The printed term tables of a and λ (`tab:smajan`, `tab:smaepim`, `tab:lambjan`, `tab:lambepim`).
+fn longitude_term_tables(spectra: &OrbitalSpectra) -> [TermTableSpec<'_>; 4] {
+    [
         TermTableSpec {
             label: "tab:smajan",
             title: "Semi-major axis of Janus",
             spectrum: &spectra.semi_major_axis[0],
             names: &["lambda", "phi", "varpi_J"],
-            ranges: vec![ae(1), ae(30), ae(1)],
-            form: a_form,
+            ranges: vec![within(1), within(30), within(1)],
+            form: SEMI_MAJOR_AXIS_FORM,
         },
         TermTableSpec {
             label: "tab:smaepim",
             title: "Semi-major axis of Epimetheus",
             spectrum: &spectra.semi_major_axis[1],
             names: &["lambda", "phi", "varpi_E"],
-            ranges: vec![ae(1), ae(30), ae(1)],
-            form: a_form,
+            ranges: vec![within(1), within(30), within(1)],
+            form: SEMI_MAJOR_AXIS_FORM,
         },
         TermTableSpec {
             label: "tab:lambjan",
             title: "Mean longitude of Janus after removal of λ",
             spectrum: &spectra.mean_longitude_residual[0],
             names: &["phi", "omega"],
-            ranges: vec![ae(30), ae(3)],
-            form: lambda_form,
+            ranges: vec![within(30), within(3)],
+            form: MEAN_LONGITUDE_FORM,
         },
         TermTableSpec {
             label: "tab:lambepim",
             title: "Mean longitude of Epimetheus after removal of λ − π",
             spectrum: &spectra.mean_longitude_residual[1],
             names: &["phi"],
-            ranges: vec![ae(30)],
-            form: lambda_form,
+            ranges: vec![within(30)],
+            form: MEAN_LONGITUDE_FORM,
         },
+    ]
+}
+
+/// The printed term tables of z and ζ (`tab:zjan`, `tab:zepim`, `tab:zetajan`, `tab:zetaepim`).
+fn vector_term_tables(spectra: &OrbitalSpectra) -> [TermTableSpec<'_>; 4] {
+    [
         TermTableSpec {
             label: "tab:zjan",
             title: "z of Janus",
             spectrum: &spectra.eccentricity_vector[0],
             names: &["lambda", "phi", "varpi_J"],
-            ranges: vec![ae(1), ae(6), ae(1)],
-            form: vector_form,
+            ranges: vec![within(1), within(6), within(1)],
+            form: VECTOR_FORM,
         },
         TermTableSpec {
             label: "tab:zepim",
             title: "z of Epimetheus",
             spectrum: &spectra.eccentricity_vector[1],
             names: &["lambda", "phi", "varpi_E"],
-            ranges: vec![ae(1), ae(6), ae(1)],
-            form: vector_form,
+            ranges: vec![within(1), within(6), within(1)],
+            form: VECTOR_FORM,
         },
         TermTableSpec {
             label: "tab:zetajan",
             title: "ζ of Janus",
             spectrum: &spectra.inclination_vector[0],
             names: &["Omega_J", "omega"],
-            ranges: vec![ae(1), ae(2)],
-            form: vector_form,
+            ranges: vec![within(1), within(2)],
+            form: VECTOR_FORM,
         },
         TermTableSpec {
             label: "tab:zetaepim",
             title: "ζ of Epimetheus",
             spectrum: &spectra.inclination_vector[1],
             names: &["phi", "Omega_E", "omega"],
-            ranges: vec![ae(3), ae(1), ae(2)],
-            form: vector_form,
+            ranges: vec![within(3), within(1), within(2)],
+            form: VECTOR_FORM,
         },
-    ];
-    for spec in tables {
-        let mut art = term_table(
-            spec.label,
-            spec.title,
-            spec.spectrum,
-            &modes,
-            spec.names,
-            spec.ranges,
-            spec.form,
-        );
-        let constant_of = [("tab:smajan", Body::Janus), ("tab:smaepim", Body::Epimetheus)];
-        if let Some((_, body)) = constant_of.into_iter().find(|(l, _)| *l == spec.label) {
-            explain_constant_term(&mut art, model, body, mode(&modes, "lambda").map(|m| m.frequency));
-        }
-        out.push(art);
-    }
-    out.push(drift_artifact(&series));
-    let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
-    out.push(swap_artifact(
-        &series,
-        &swaps,
-        &spectra.semi_major_axis,
-        mode(&modes, "phi").ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?,
-    ));
-    out.push(horseshoe_artifact(&modes, model));
-    out.push(swap_figure_artifact(&series, &swaps)?);
+    ]
+}
+
+/// The eight printed term tables of section 2, the constant terms of a explained.
+fn section_term_tables(
+    spectra: &OrbitalSpectra,
+    modes: &ProperModes,
+    model: &SaturnSystemModel,
+) -> Vec<Artifact> {
+    let specs = longitude_term_tables(spectra)
+        .into_iter()
+        .chain(vector_term_tables(spectra));
+    let constant_of = [("tab:smajan", Body::Janus), ("tab:smaepim", Body::Epimetheus)];
+    let lambda = mode(modes, "lambda").map(|m| m.frequency);
+    specs
+        .map(|spec| {
+            let mut art = term_table(
+                spec.label,
+                spec.title,
+                spec.spectrum,
+                modes,
+                spec.names,
+                spec.ranges,
+                spec.form,
+            );
+            if let Some((_, body)) = constant_of.into_iter().find(|(l, _)| *l == spec.label) {
+                explain_constant_term(&mut art, model, body, lambda);
+            }
+            art
+        })
+        .collect()
+}
+
+/// `fig:distance`: the regenerated representation, cut to the paper's lengths and whole, and
+/// with shorter λ series, against the ephemeris.
+fn distance_artifact(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+    stride: usize,
+    spectra: &OrbitalSpectra,
+    modes: &ProperModes,
+    swaps: &[f64],
+) -> Result<Artifact, OrbitalAnalysisError> {
     let representation =
-        regenerated_representation(&spectra, &modes, "NAFF of the ephemeris's osculating elements")?;
+        regenerated_representation(spectra, modes, "NAFF of the ephemeris's osculating elements")?;
     let paper_cut = representation.truncated(
         &PAPER_SERIES_LENGTHS,
         "NAFF of the ephemeris's osculating elements, cut to the paper's table lengths",
@@ -522,14 +550,42 @@ pub fn orbital_motion_artifacts(
         &LONGITUDE_TRUNCATION_STUDY,
         stride,
     )?;
-    out.push(distance_figure_artifact(
+    Ok(distance_figure_artifact(
         &paper_length,
         &full,
         &by_terms,
-        &swaps,
+        swaps,
         least_separation_km(eph),
         0.5,
+    ))
+}
+
+/// All section-2 artifacts from an ephemeris (sampled every `stride` epochs for the analysis),
+/// and the summary the later sections use.
+pub fn orbital_motion_artifacts(
+    eph: &SampledEphemeris,
+    model: &SaturnSystemModel,
+    stride: usize,
+    terms: &TermBudget,
+) -> Result<(Vec<Artifact>, OrbitalSummary), OrbitalAnalysisError> {
+    let series = [
+        element_series(eph, model, Body::Janus, stride)?,
+        element_series(eph, model, Body::Epimetheus, stride)?,
+    ];
+    let (spectra, modes) = analyse_orbits(&series, terms)?;
+    let mut out = vec![proper_modes_artifact(&modes)];
+    out.extend(section_term_tables(&spectra, &modes, model));
+    out.push(drift_artifact(&series));
+    let swaps = swap_epochs_years(&series, SWAP_SMOOTHING_DAYS);
+    out.push(swap_artifact(
+        &series,
+        &swaps,
+        &spectra.semi_major_axis,
+        mode(&modes, "phi").ok_or(OrbitalAnalysisError::ModeNotFound("phi"))?,
     ));
+    out.push(horseshoe_artifact(&modes, model));
+    out.push(swap_figure_artifact(&series, &swaps)?);
+    out.push(distance_artifact(eph, model, stride, &spectra, &modes, &swaps)?);
     Ok((out, orbital_summary(&series, &spectra, &modes)))
 }
 
