@@ -158,6 +158,84 @@ pub fn distance_by_longitude_terms(
         .collect()
 }
 
+/// Largest distance of body `b` in `d` farther than `margin_years` from every swap.
+fn largest_far_from_swaps(
+    d: &RepresentationDistances,
+    b: usize,
+    swaps_years: &[f64],
+    margin_years: f64,
+) -> f64 {
+    d.times_years
+        .iter()
+        .zip(&d.distance_km[b])
+        .filter(|(t, _)| swaps_years.iter().all(|s| (*t - s).abs() > margin_years))
+        .map(|(_, v)| *v)
+        .fold(0.0, f64::max)
+}
+
+/// The panel of one body of `fig:distance`: each representation's distance, the largest of
+/// each time bin.
+fn distance_panel(body: Body, drawn: &[(&RepresentationDistances, &str); 2]) -> Panel {
+    let b = body as usize;
+    let series = drawn
+        .iter()
+        .map(|(d, name)| {
+            let years: Vec<f64> = d.times_years.iter().map(|t| 2000.0 + t).collect();
+            let (x, y) = max_per_bin(&years, &d.distance_km[b], FIGURE_BINS);
+            Series::points(*name, x, y)
+        })
+        .collect();
+    Panel {
+        title: body.name().into(),
+        x_label: "year (TDB)".into(),
+        y_label: "distance (km)".into(),
+        series,
+        frame: PanelFrame::Axes,
+    }
+}
+
+/// `text:distance/<body>/max_qp_error_km` at the paper's lengths (`worst_km`), with the
+/// distance of the λ series cut to the φ harmonics the paper prints for Janus as its cause.
+fn largest_distance_value(
+    text_label: &Label,
+    body: Body,
+    worst_km: f64,
+    by_longitude_terms: &[(usize, [f64; 2])],
+) -> RegeneratedValue {
+    let b = body as usize;
+    let value = RegeneratedValue::new(text_label.key(body.name(), "max_qp_error_km"), worst_km, Unit::Km);
+    let shorter = by_longitude_terms
+        .iter()
+        .find(|(count, _)| *count == JANUS_LONGITUDE_HARMONICS_PRINTED)
+        .map(|(_, worst)| worst[b]);
+    let Some(shorter) = shorter else {
+        return value;
+    };
+    value.because_between(
+        shorter,
+        format!(
+            "The largest distance is the truncation (Gibbs) error of the λ series at the swaps, a sawtooth whose coefficients fall off only as the square of the harmonic order of φ, so it depends steeply on how many λ terms are kept: {worst_km:.0} km with the {} of the paper's table, {shorter:.0} km with {JANUS_LONGITUDE_HARMONICS_PRINTED} (the φ harmonics the paper prints for Janus, tab:lambjan); the paper does not say how many its plot kept, and a reading between the two is this error.",
+            PAPER_SERIES_LENGTHS[b].mean_longitude
+        ),
+    )
+}
+
+/// The rows of the λ truncation study: the largest distance of both bodies per λ length.
+fn longitude_truncation_rows(by_longitude_terms: &[(usize, [f64; 2])]) -> Vec<Vec<String>> {
+    by_longitude_terms
+        .iter()
+        .map(|(count, worst)| {
+            vec![
+                format!("λ series of {count} terms (others as the paper's)"),
+                format!("{:.0} / {:.0}", worst[0], worst[1]),
+                String::new(),
+                String::new(),
+                String::new(),
+            ]
+        })
+        .collect()
+}
+
 /// `fig:distance`: the distance between the ephemeris and the regenerated quasi-periodic
 /// representation, Janus (left) and Epimetheus (right), drawn as the largest value of each of
 /// [`FIGURE_BINS`] time bins, for the series cut to the paper's table lengths
@@ -179,67 +257,25 @@ pub fn distance_figure_artifact(
         "Distance between the ephemeris and the periodic representation",
         Section::OrbitalMotion,
     );
-    let mut panels = vec![];
-    let mut rows = vec![];
-    let far_from_swaps = |d: &RepresentationDistances, b: usize| {
-        d.times_years
-            .iter()
-            .zip(&d.distance_km[b])
-            .filter(|(t, _)| swaps_years.iter().all(|s| (*t - s).abs() > swap_margin_years))
-            .map(|(_, v)| *v)
-            .fold(0.0, f64::max)
-    };
+    let far_from_swaps =
+        |d: &RepresentationDistances, b: usize| largest_far_from_swaps(d, b, swaps_years, swap_margin_years);
     let (worst_paper, worst_full) = (largest_distances_km(paper_length), largest_distances_km(full));
     let drawn = [
         (paper_length, "series cut as the paper's tables"),
         (full, "every term kept"),
-    ]
-    .map(|(d, name)| {
-        (
-            d,
-            name,
-            d.times_years.iter().map(|t| 2000.0 + t).collect::<Vec<f64>>(),
-        )
-    });
+    ];
     // The figure's artifact carries the numbers of the passage `text:distance` beside it.
     let text_label = Label::new("text:distance");
     // The paper prints the largest distance of Epimetheus only; Janus' goes beyond it.
     art.beyond_paper(text_label.row_keys(Body::Janus.name()));
+    let mut rows = vec![];
     for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let series = drawn
-            .iter()
-            .map(|(d, name, years)| {
-                let (x, y) = max_per_bin(years, &d.distance_km[b], FIGURE_BINS);
-                Series::points(*name, x, y)
-            })
-            .collect();
-        panels.push(Panel {
-            title: body.name().into(),
-            x_label: "year (TDB)".into(),
-            y_label: "distance (km)".into(),
-            series,
-            frame: PanelFrame::Axes,
-        });
-        let value = RegeneratedValue::new(
-            text_label.key(body.name(), "max_qp_error_km"),
+        art.push(largest_distance_value(
+            &text_label,
+            body,
             worst_paper[b],
-            Unit::Km,
-        );
-        let shorter = by_longitude_terms
-            .iter()
-            .find(|(count, _)| *count == JANUS_LONGITUDE_HARMONICS_PRINTED)
-            .map(|(_, worst)| worst[b]);
-        art.push(match shorter {
-            Some(shorter) => value.because_between(
-                shorter,
-                format!(
-                    "The largest distance is the truncation (Gibbs) error of the λ series at the swaps, a sawtooth whose coefficients fall off only as the square of the harmonic order of φ, so it depends steeply on how many λ terms are kept: {:.0} km with the {} of the paper's table, {shorter:.0} km with {JANUS_LONGITUDE_HARMONICS_PRINTED} (the φ harmonics the paper prints for Janus, tab:lambjan); the paper does not say how many its plot kept, and a reading between the two is this error.",
-                    worst_paper[b],
-                    PAPER_SERIES_LENGTHS[b].mean_longitude
-                ),
-            ),
-            None => value,
-        });
+            by_longitude_terms,
+        ));
         rows.push(vec![
             body.name().into(),
             format!("{:.0}", worst_paper[b]),
@@ -248,15 +284,8 @@ pub fn distance_figure_artifact(
             format!("{:.0}", far_from_swaps(full, b)),
         ]);
     }
-    for (count, worst) in by_longitude_terms {
-        rows.push(vec![
-            format!("λ series of {count} terms (others as the paper's)"),
-            format!("{:.0} / {:.0}", worst[0], worst[1]),
-            String::new(),
-            String::new(),
-            String::new(),
-        ]);
-    }
+    rows.extend(longitude_truncation_rows(by_longitude_terms));
+    let panels = Body::BOTH.map(|body| distance_panel(body, &drawn)).to_vec();
     art.figure = Some(Figure { panels, columns: 2 });
     if let Some((t, d)) = least_separation {
         art.push(RegeneratedValue::new(

@@ -111,6 +111,64 @@ pub fn swap_epochs_years(series: &[ElementSeries; 2], smoothing_days: f64) -> Ve
     swaps
 }
 
+/// Half the jump of a between the 1-year plateau means either side of each swap, mean over the
+/// swaps whose plateaus lie inside the span, [Janus, Epimetheus] (km).
+fn mean_half_jumps_km(series: &[ElementSeries; 2], swaps: &[f64]) -> [f64; 2] {
+    series.each_ref().map(|s| {
+        let mean_around = |t0: f64, t1: f64| -> f64 {
+            let vals: Vec<f64> = (0..s.len())
+                .filter(|&i| s.time_years(i) >= t0 && s.time_years(i) <= t1)
+                .map(|i| s.semi_major_axis_km[i])
+                .collect();
+            vals.iter().sum::<f64>() / vals.len().max(1) as f64
+        };
+        let mut half_jumps = vec![];
+        for &t in swaps {
+            let before = mean_around(t - 1.5, t - 0.5);
+            let after = mean_around(t + 0.5, t + 1.5);
+            if t - 1.5 > s.time_years(0) && t + 1.5 < s.time_years(s.len() - 1) {
+                half_jumps.push(0.5 * (after - before).abs());
+            }
+        }
+        half_jumps.iter().sum::<f64>() / half_jumps.len().max(1) as f64
+    })
+}
+
+/// The modulus of the strongest term of `spec` within a quarter of its resolution of φ.
+fn phi_term_modulus(spec: &Spectrum, phi: &Fundamental) -> Option<f64> {
+    spec.terms
+        .iter()
+        .filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution)
+        .map(|t| t.modulus())
+        .reduce(f64::max)
+}
+
+/// The swap amplitude values (the φ terms of a_J and a_E and their ratio), or their debts.
+fn push_swap_amplitudes(art: &mut Artifact, phi_terms: [Option<f64>; 2]) -> Option<Vec<String>> {
+    let keys = [
+        "text:swap/Janus/amplitude_km",
+        "text:swap/Epimetheus/amplitude_km",
+        "text:swap/Epimetheus_over_Janus/amplitude_ratio",
+    ];
+    let [Some(aj), Some(ae)] = phi_terms else {
+        for key in keys {
+            art.owe(key, "no φ term in the semi-major axis spectrum");
+        }
+        return None;
+    };
+    for (key, value, unit) in [
+        (keys[0], aj, Unit::Km),
+        (keys[1], ae, Unit::Km),
+        (keys[2], ae / aj, Unit::One),
+    ] {
+        art.push(RegeneratedValue::new(key, value, unit));
+    }
+    Some(vec![
+        "φ term of a (km), Janus / Epimetheus".into(),
+        format!("{aj:.3} / {ae:.3}"),
+    ])
+}
+
 /// Swaps: epochs, amplitudes and their ratio. The amplitude of the swap of each body is the
 /// modulus of the φ term of its semi-major axis (`semi_major_axis[b]`, the fundamental of the
 /// square wave the swaps draw in a); the table also gives half the jump between the 1-year
@@ -122,73 +180,9 @@ pub fn swap_artifact(
     phi: &Fundamental,
 ) -> Artifact {
     let mut art = Artifact::new("text:swap", "The orbital swaps", Section::OrbitalMotion);
-    let mut rows = vec![];
-    let mut amplitudes = [vec![], vec![]];
-    for (b, s) in series.iter().enumerate() {
-        let mean_around = |t0: f64, t1: f64| -> f64 {
-            let vals: Vec<f64> = (0..s.len())
-                .filter(|&i| s.time_years(i) >= t0 && s.time_years(i) <= t1)
-                .map(|i| s.semi_major_axis_km[i])
-                .collect();
-            vals.iter().sum::<f64>() / vals.len().max(1) as f64
-        };
-        for &t in swaps {
-            let before = mean_around(t - 1.5, t - 0.5);
-            let after = mean_around(t + 0.5, t + 1.5);
-            if t - 1.5 > s.time_years(0) && t + 1.5 < s.time_years(s.len() - 1) {
-                amplitudes[b].push(0.5 * (after - before).abs());
-            }
-        }
-    }
-    let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let (half_jump_j, half_jump_e) = (mean(&amplitudes[0]), mean(&amplitudes[1]));
-    let phi_amplitude = |spec: &Spectrum| {
-        spec.terms
-            .iter()
-            .filter(|t| (t.frequency - phi.frequency).abs() < 0.25 * spec.resolution)
-            .map(|t| t.modulus())
-            .reduce(f64::max)
-    };
-    match (
-        phi_amplitude(&semi_major_axis[0]),
-        phi_amplitude(&semi_major_axis[1]),
-    ) {
-        (Some(aj), Some(ae)) => {
-            art.push(RegeneratedValue::new(
-                "text:swap/Janus/amplitude_km",
-                aj,
-                Unit::Km,
-            ));
-            art.push(RegeneratedValue::new(
-                "text:swap/Epimetheus/amplitude_km",
-                ae,
-                Unit::Km,
-            ));
-            art.push(RegeneratedValue::new(
-                "text:swap/Epimetheus_over_Janus/amplitude_ratio",
-                ae / aj,
-                Unit::One,
-            ));
-            rows.push(vec![
-                "φ term of a (km), Janus / Epimetheus".into(),
-                format!("{aj:.3} / {ae:.3}"),
-            ]);
-        }
-        _ => {
-            art.owe(
-                "text:swap/Janus/amplitude_km",
-                "no φ term in the semi-major axis spectrum",
-            );
-            art.owe(
-                "text:swap/Epimetheus/amplitude_km",
-                "no φ term in the semi-major axis spectrum",
-            );
-            art.owe(
-                "text:swap/Epimetheus_over_Janus/amplitude_ratio",
-                "no φ term in the semi-major axis spectrum",
-            );
-        }
-    }
+    let [half_jump_j, half_jump_e] = mean_half_jumps_km(series, swaps);
+    let phi_terms = semi_major_axis.each_ref().map(|spec| phi_term_modulus(spec, phi));
+    let mut rows: Vec<Vec<String>> = push_swap_amplitudes(&mut art, phi_terms).into_iter().collect();
     rows.push(vec![
         "half jump of the 1-year plateau means (km), Janus / Epimetheus".into(),
         format!("{half_jump_j:.3} / {half_jump_e:.3}"),
@@ -359,6 +353,117 @@ pub fn swap_transition_years(
 /// its width (finer bins of a few 3-hourly samples would each catch only part of it).
 const ZOOM_BINS: usize = 300;
 
+/// Epochs of a series as decimal years (TDB).
+fn decimal_years(s: &ElementSeries) -> Vec<f64> {
+    (0..s.len()).map(|i| 2000.0 + s.time_years(i)).collect()
+}
+
+/// A series drawn as the filled range between the smallest and largest sample of each of
+/// `bins` time bins, so that a plateau reads as one band whose width is the short-period
+/// oscillation (its two edges drawn as points would read as two levels).
+fn binned_band(name: &str, t: &[f64], y: &[f64], bins: usize) -> Series {
+    let (x, lower, upper) = min_max_band(t, y, bins);
+    Series::band(name, x, lower, upper)
+}
+
+/// A panel of `fig:swap` against the year.
+fn year_panel(title: String, y_label: &str, series: Series) -> Panel {
+    Panel {
+        title,
+        x_label: "year (TDB)".into(),
+        y_label: y_label.into(),
+        series: vec![series],
+        frame: PanelFrame::Axes,
+    }
+}
+
+/// The swap panel (b) zooms on: the first after J2000, or the one nearest J2000.
+fn zoomed_swap(swaps_years: &[f64]) -> Option<f64> {
+    swaps_years.iter().copied().find(|&t| t > 0.0).or_else(|| {
+        swaps_years
+            .iter()
+            .copied()
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+    })
+}
+
+/// Panel (b) of `fig:swap`: a_E over ±0.6 y around `centre_years` (from J2000).
+fn zoom_panel(epimetheus: &ElementSeries, centre_years: f64, title: String) -> Panel {
+    let t_e = decimal_years(epimetheus);
+    let idx: Vec<usize> = (0..epimetheus.len())
+        .filter(|&i| (epimetheus.time_years(i) - centre_years).abs() <= 0.6)
+        .collect();
+    let zoom_t: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
+    let zoom_a: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
+    let band = binned_band("a_E (min–max per bin)", &zoom_t, &zoom_a, ZOOM_BINS);
+    year_panel(title, "a (km)", band)
+}
+
+/// λ_E minus its least-squares line over the whole span (our own slope), and that line.
+fn detrended_longitude(epimetheus: &ElementSeries) -> (LineFit, Vec<f64>) {
+    let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
+    let line = fit_line(&t_rel, &epimetheus.mean_longitude_rad);
+    let detrended = t_rel
+        .iter()
+        .zip(&epimetheus.mean_longitude_rad)
+        .map(|(t, l)| l - (line.slope * t + line.intercept))
+        .collect();
+    (line, detrended)
+}
+
+/// Mean duration (months) over the swaps of the rise of a_E from `level` to `1 − level` of its
+/// jump, with the number of swaps measured; `None` if none has both plateaus in the span.
+fn mean_transition_months(
+    epimetheus: &ElementSeries,
+    swaps_years: &[f64],
+    level: f64,
+) -> Option<(f64, usize)> {
+    let d: Vec<f64> = swaps_years
+        .iter()
+        .filter_map(|&t| swap_transition_years(epimetheus, t, TRANSITION_SMOOTHING_DAYS, level))
+        .collect();
+    (!d.is_empty()).then(|| (d.iter().sum::<f64>() / d.len() as f64 * MONTHS_PER_YEAR, d.len()))
+}
+
+/// The swap duration values (10–90 %, with the 2–98 % reading as its cause and beyond the
+/// paper) and their rows.
+///
+/// The regenerated duration is the 10–90 % rise time. The a profile reaches its plateaus only
+/// as 1/t (horseshoe encounter: the jump made goes as √(1 − θ_min/θ) while the separation θ
+/// grows linearly in t), so a duration read off a plot depends on the smallest departure from a
+/// plateau the plot shows; the 2–98 % time bounds what a panel resolves (about 1 mm of its 5 cm
+/// height for the jump), and the spread between the two is the cause's reach.
+fn push_transition(
+    art: &mut Artifact,
+    (rise_months, count): (f64, usize),
+    visible_months: f64,
+) -> [Vec<String>; 2] {
+    art.push(
+        RegeneratedValue::new("text:swap/transition/duration_months", rise_months, Unit::Month).because_between(
+            visible_months,
+            format!(
+                "The paper reads the duration off its plot. a approaches its plateaus only as 1/t (in the horseshoe encounter the jump made goes as √(1 − θ_min/θ) while the separation θ grows linearly), so the reading depends on the smallest departure the plot shows: our swaps take {rise_months:.2} months from 10 % to 90 % of the jump and {visible_months:.2} months from 2 % to 98 % (about the 1 mm of a 5-cm panel that a plot can show); a reading anywhere between the two is this transition."
+            ),
+        ),
+    );
+    art.beyond_paper("text:swap/transition_2_to_98/");
+    art.push(RegeneratedValue::new(
+        "text:swap/transition_2_to_98/duration_months",
+        visible_months,
+        Unit::Month,
+    ));
+    [
+        vec![
+            "swap duration of a_E, 10–90 % of the jump (months)".into(),
+            format!("{rise_months:.2} (mean of {count} swaps)"),
+        ],
+        vec![
+            "same, 2–98 % of the jump (months, beyond the paper)".into(),
+            format!("{visible_months:.2}"),
+        ],
+    ]
+}
+
 /// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
 /// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
 /// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
@@ -373,89 +478,42 @@ pub fn swap_figure_artifact(
         return Err(OrbitalAnalysisError::TooShort("fig:swap needs at least 3 epochs"));
     }
     let mut art = Artifact::new("fig:swap", "The orbital swap", Section::OrbitalMotion);
-    let years = |s: &ElementSeries| {
-        (0..s.len())
-            .map(|i| 2000.0 + s.time_years(i))
-            .collect::<Vec<f64>>()
-    };
-    let (t_e, t_j) = (years(epimetheus), years(janus));
-    // Each time bin is drawn as the filled range between its smallest and largest sample, so a
-    // plateau reads as one band whose width is the short-period oscillation (its two edges drawn
-    // as points would read as two levels).
-    let band_of = |name: &str, t: &[f64], y: &[f64], bins: usize| {
-        let (x, lower, upper) = min_max_band(t, y, bins);
-        Series::band(name, x, lower, upper)
-    };
-    let band = |name: &str, t: &[f64], y: &[f64]| band_of(name, t, y, FIGURE_BINS);
-    let panel_a = Panel {
-        title: "(a) semi-major axis of Epimetheus".into(),
-        x_label: "year (TDB)".into(),
-        y_label: "a (km)".into(),
-        series: vec![band(
-            "a_E (min–max per bin)",
-            &t_e,
-            &epimetheus.semi_major_axis_km,
-        )],
-        frame: PanelFrame::Axes,
-    };
-    // (b): ±0.6 y around the first swap after J2000 (or the one nearest J2000); without a
-    // swap in the span, around its middle, so that the figure keeps its four panels.
-    let zoom_swap = swaps_years.iter().copied().find(|&t| t > 0.0).or_else(|| {
-        swaps_years
-            .iter()
-            .copied()
-            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-    });
-    let (zoom_centre, zoom_title) = match zoom_swap {
-        Some(t0) => (t0, format!("(b) zoom on the swap of {:.2}", 2000.0 + t0)),
+    let (t_e, t_j) = (decimal_years(epimetheus), decimal_years(janus));
+    let band = |name: &str, t: &[f64], y: &[f64]| binned_band(name, t, y, FIGURE_BINS);
+    let panel_a = year_panel(
+        "(a) semi-major axis of Epimetheus".into(),
+        "a (km)",
+        band("a_E (min–max per bin)", &t_e, &epimetheus.semi_major_axis_km),
+    );
+    // (b): without a swap in the span, around its middle, so that the figure keeps its four panels.
+    let panel_b = match zoomed_swap(swaps_years) {
+        Some(t0) => zoom_panel(
+            epimetheus,
+            t0,
+            format!("(b) zoom on the swap of {:.2}", 2000.0 + t0),
+        ),
         None => {
             art.owe("text:swap/transition/", "no swap inside the ephemeris span");
             let middle = 0.5 * (epimetheus.time_years(0) + epimetheus.time_years(epimetheus.len() - 1));
-            (
+            zoom_panel(
+                epimetheus,
                 middle,
-                "(b) no swap in the span: ±0.6 y around its middle".to_string(),
+                "(b) no swap in the span: ±0.6 y around its middle".into(),
             )
         }
     };
-    let idx: Vec<usize> = (0..epimetheus.len())
-        .filter(|&i| (epimetheus.time_years(i) - zoom_centre).abs() <= 0.6)
-        .collect();
-    let zoom_t: Vec<f64> = idx.iter().map(|&i| t_e[i]).collect();
-    let zoom_a: Vec<f64> = idx.iter().map(|&i| epimetheus.semi_major_axis_km[i]).collect();
-    let panel_b = Panel {
-        title: zoom_title,
-        x_label: "year (TDB)".into(),
-        y_label: "a (km)".into(),
-        series: vec![band_of("a_E (min–max per bin)", &zoom_t, &zoom_a, ZOOM_BINS)],
-        frame: PanelFrame::Axes,
-    };
-    let panel_c = Panel {
-        title: "(c) semi-major axis of Janus".into(),
-        x_label: "year (TDB)".into(),
-        y_label: "a (km)".into(),
-        series: vec![band("a_J (min–max per bin)", &t_j, &janus.semi_major_axis_km)],
-        frame: PanelFrame::Axes,
-    };
-    // (d): λ_E minus its least-squares line over the whole span (our own slope).
-    let t_rel: Vec<f64> = (0..epimetheus.len()).map(|i| epimetheus.time_years(i)).collect();
-    let LineFit {
-        slope,
-        slope_sigma,
-        intercept,
-        ..
-    } = fit_line(&t_rel, &epimetheus.mean_longitude_rad);
-    let detrended: Vec<f64> = t_rel
-        .iter()
-        .zip(&epimetheus.mean_longitude_rad)
-        .map(|(t, l)| l - (slope * t + intercept))
-        .collect();
-    let panel_d = Panel {
-        title: format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
-        x_label: "year (TDB)".into(),
-        y_label: "λ_E − fitted line (rad)".into(),
-        series: vec![band("λ_E detrended (min–max per bin)", &t_e, &detrended)],
-        frame: PanelFrame::Axes,
-    };
+    let panel_c = year_panel(
+        "(c) semi-major axis of Janus".into(),
+        "a (km)",
+        band("a_J (min–max per bin)", &t_j, &janus.semi_major_axis_km),
+    );
+    let (line, detrended) = detrended_longitude(epimetheus);
+    let (slope, slope_sigma) = (line.slope, line.slope_sigma);
+    let panel_d = year_panel(
+        format!("(d) mean longitude of Epimetheus minus {slope:.8} rad/y · t"),
+        "λ_E − fitted line (rad)",
+        band("λ_E detrended (min–max per bin)", &t_e, &detrended),
+    );
     art.figure = Some(Figure {
         panels: vec![panel_a, panel_b, panel_c, panel_d],
         columns: 2,
@@ -465,47 +523,14 @@ pub fn swap_figure_artifact(
         slope,
         Unit::RadPerYear,
     ));
-    // The regenerated duration is the 10–90 % rise time. The a profile reaches its plateaus only
-    // as 1/t (horseshoe encounter: the jump made goes as √(1 − θ_min/θ) while the separation θ
-    // grows linearly in t), so a duration read off a plot depends on the smallest departure
-    // from a plateau the plot shows; the 2–98 % time bounds what a panel resolves (about 1 mm of
-    // its 5 cm height for the jump), and the spread between the two is the cause's reach.
-    let mean_months = |level: f64| {
-        let d: Vec<f64> = swaps_years
-            .iter()
-            .filter_map(|&t| swap_transition_years(epimetheus, t, TRANSITION_SMOOTHING_DAYS, level))
-            .collect();
-        (!d.is_empty()).then(|| (d.iter().sum::<f64>() / d.len() as f64 * MONTHS_PER_YEAR, d.len()))
-    };
-    let rise = mean_months(RISE_LEVEL);
-    let visible = mean_months(VISIBLE_LEVEL);
+    let rise = mean_transition_months(epimetheus, swaps_years, RISE_LEVEL);
+    let visible = mean_transition_months(epimetheus, swaps_years, VISIBLE_LEVEL);
     let mut rows = vec![vec![
         "slope removed from λ_E (rad/y)".to_string(),
         format!("{slope:.8} ± {slope_sigma:.1e}"),
     ]];
-    if let (Some((rise_months, count)), Some((visible_months, _))) = (rise, visible) {
-        art.push(
-            RegeneratedValue::new("text:swap/transition/duration_months", rise_months, Unit::Month).because_between(
-                visible_months,
-                format!(
-                    "The paper reads the duration off its plot. a approaches its plateaus only as 1/t (in the horseshoe encounter the jump made goes as √(1 − θ_min/θ) while the separation θ grows linearly), so the reading depends on the smallest departure the plot shows: our swaps take {rise_months:.2} months from 10 % to 90 % of the jump and {visible_months:.2} months from 2 % to 98 % (about the 1 mm of a 5-cm panel that a plot can show); a reading anywhere between the two is this transition."
-                ),
-            ),
-        );
-        art.beyond_paper("text:swap/transition_2_to_98/");
-        art.push(RegeneratedValue::new(
-            "text:swap/transition_2_to_98/duration_months",
-            visible_months,
-            Unit::Month,
-        ));
-        rows.push(vec![
-            "swap duration of a_E, 10–90 % of the jump (months)".into(),
-            format!("{rise_months:.2} (mean of {count} swaps)"),
-        ]);
-        rows.push(vec![
-            "same, 2–98 % of the jump (months, beyond the paper)".into(),
-            format!("{visible_months:.2}"),
-        ]);
+    if let (Some(rise), Some((visible_months, _))) = (rise, visible) {
+        rows.extend(push_transition(&mut art, rise, visible_months));
     }
     if rise.is_none() && !swaps_years.is_empty() {
         art.owe(
