@@ -23,6 +23,7 @@ use crate::paper::full_model_run::{
     full_model_run, FullModelPlan, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
 };
 use crate::paper::orbital_motion::OrbitalSummary;
+use crate::paper::rotation::BodyRotationSummary;
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, numerical_gamma_spread_deg, BodyOrbitInputs,
     NumericalRotation, OrbitInputs, RotationRunFailure, ValidationError,
@@ -122,66 +123,64 @@ fn interval_cell(i: &AsymmetricInterval, scale: f64, decimals: usize) -> String 
     )
 }
 
-/// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
-/// carries the central value only).
-pub fn propagated_uncertainty_artifact(
-    params: &Parameters,
-    orbits: &OrbitInputs,
-) -> Result<Artifact, ValidationError> {
-    let study = propagated_uncertainties(params, orbits)?;
-    let mut art = Artifact::new(
-        "tab:uncert",
-        "Uncertainty of the librations and of the obliquity",
-        Section::Discussion,
-    );
+/// The values of `tab:uncert` of one body: γ and ψ with their bars and, for Janus, the mean
+/// obliquity with its bars, each with the orbital element it is proportional to.
+fn push_uncertainty_values(
+    art: &mut Artifact,
+    body: Body,
+    s: &PropagatedUncertainty,
+    orbit: &BodyOrbitInputs,
+) {
     let label = art.label.clone();
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        let s = &study[b];
-        let e_reason = format!(
-            "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
-            orbits.body(body).eccentricity
+    let name = body.name();
+    let e_reason = format!(
+        "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+        orbit.eccentricity
+    );
+    art.push(
+        RegeneratedValue::new(
+            label.key("gamma", name),
+            s.gamma_rad.value * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .noting(e_reason.clone()),
+    );
+    art.push(
+        RegeneratedValue::new(label.key("psi", name), s.psi_rad.value * DEG_PER_RAD, Unit::Deg)
+            .noting(e_reason),
+    );
+    // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
+    // equ:libtid, equ:csavant with equ:cma), below and above the central value.
+    for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
+        art.push_interval_bars(
+            &label.key(row, name),
+            Unit::Deg,
+            interval.minus() * DEG_PER_RAD,
+            interval.plus() * DEG_PER_RAD,
         );
-        art.push(
-            RegeneratedValue::new(
-                label.key("gamma", name),
-                s.gamma_rad.value * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(e_reason.clone()),
-        );
-        art.push(
-            RegeneratedValue::new(label.key("psi", name), s.psi_rad.value * DEG_PER_RAD, Unit::Deg)
-                .noting(e_reason),
-        );
-        // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
-        // equ:libtid, equ:csavant with equ:cma), below and above the central value.
-        for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
-            art.push_interval_bars(
-                &label.key(row, name),
-                Unit::Deg,
-                interval.minus() * DEG_PER_RAD,
-                interval.plus() * DEG_PER_RAD,
-            );
-        }
-        if let Some(eps) = s.mean_obliquity_rad {
-            let key = label.key("Mean obliquity", name);
-            art.push_interval_bars(
-                &key,
-                Unit::Arcsec,
-                eps.minus() * ARCSEC_PER_RAD,
-                eps.plus() * ARCSEC_PER_RAD,
-            );
-            art.push(
-                RegeneratedValue::new(key, eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
-                    "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
-                    orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
-                )),
-            );
-        }
     }
-    let [j, e] = &study;
-    let rows = vec![
+    if let Some(eps) = s.mean_obliquity_rad {
+        let key = label.key("Mean obliquity", name);
+        art.push_interval_bars(
+            &key,
+            Unit::Arcsec,
+            eps.minus() * ARCSEC_PER_RAD,
+            eps.plus() * ARCSEC_PER_RAD,
+        );
+        art.push(
+            RegeneratedValue::new(key, eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
+                "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
+                orbit.inclination_rad * crate::units::ARCMIN_PER_RAD
+            )),
+        );
+    }
+}
+
+/// The display rows of `tab:uncert`: each propagated quantity of Janus (`j`) and Epimetheus (`e`).
+fn uncertainty_rows(j: &PropagatedUncertainty, e: &PropagatedUncertainty) -> Vec<Vec<String>> {
+    let obliquity =
+        |i: Option<AsymmetricInterval>| i.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3));
+    vec![
         vec![
             "(B − A)/C (tab:observ)".into(),
             interval_cell(&j.b_minus_a_over_c, 1.0, 3),
@@ -212,28 +211,22 @@ pub fn propagated_uncertainty_artifact(
         ],
         vec![
             "Mean obliquity (arcsec): model (C − A)/C, box extremes".into(),
-            j.mean_obliquity_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            obliquity(j.mean_obliquity_rad),
             "-".into(),
         ],
         vec![
             "Mean obliquity (arcsec): centred on equ:cma".into(),
-            j.mean_obliquity_ellipsoid_centred_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            obliquity(j.mean_obliquity_ellipsoid_centred_rad),
             "-".into(),
         ],
-    ];
-    art.table = Some(TableRows {
-        header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(),
-        rows,
-    });
-    art.note(
-        "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
-         the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
-         equ:csavant) over the extremes of (C − A)/C = (a² − c²)/(a² + b²) (equ:cma) on the 8 corners of the a, b, c error box.",
-    );
+    ]
+}
+
+/// The finding of `tab:uncert` on Janus: the ellipsoid relation against the model's (C − A)/C,
+/// and which reading of the box the keyed bars are.
+fn ellipsoid_finding_note(j: &PropagatedUncertainty) -> String {
     let jc = &j.c_minus_a_over_c_ellipsoid.interval;
-    art.note(format!(
+    format!(
         "Finding: the ellipsoid relation at the central semi-axes gives (C − A)/C = {:.4}, not the model's {:.4} \
          (tab:param moments); its box extremes are [{:.4}, {:.4}], i.e. {:.4} +{:.4} −{:.4} about the model's value. The paper's \
          bars are reproduced by the second reading (box extremes taken about the moments' value), which is the one keyed here; \
@@ -245,13 +238,171 @@ pub fn propagated_uncertainty_artifact(
         j.c_minus_a_over_c_model,
         jc.upper - j.c_minus_a_over_c_model,
         j.c_minus_a_over_c_model - jc.lower
-    ));
+    )
+}
+
+/// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
+/// carries the central value only).
+pub fn propagated_uncertainty_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<Artifact, ValidationError> {
+    let study = propagated_uncertainties(params, orbits)?;
+    let mut art = Artifact::new(
+        "tab:uncert",
+        "Uncertainty of the librations and of the obliquity",
+        Section::Discussion,
+    );
+    for (body, s) in Body::BOTH.into_iter().zip(&study) {
+        push_uncertainty_values(&mut art, body, s, orbits.body(body));
+    }
+    let [j, e] = &study;
+    art.table = Some(TableRows {
+        header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(),
+        rows: uncertainty_rows(j, e),
+    });
+    art.note(
+        "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
+         the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
+         equ:csavant) over the extremes of (C − A)/C = (a² − c²)/(a² + b²) (equ:cma) on the 8 corners of the a, b, c error box.",
+    );
+    art.note(ellipsoid_finding_note(j));
     art.note(format!(
         "Epimetheus: equ:cma gives (C − A)/C = {:.4} against {:.4} from the tab:param moments, confirming the paper's remark \
          that the body is far from a homogeneous ellipsoid; its mean obliquity is therefore not propagated (as in the paper).",
         e.c_minus_a_over_c_ellipsoid.interval.value, e.c_minus_a_over_c_model
     ));
     Ok(art)
+}
+
+/// The observed and closed-form columns of `tab:compobserv` of one body: the quoted
+/// observations, γ and the mean obliquity of the uncertainty study with their bars, and the
+/// offsets (0 in the model).
+fn push_mean_values(art: &mut Artifact, body: Body, s: &PropagatedUncertainty, orbit: &BodyOrbitInputs) {
+    let label = art.label.clone();
+    let name = body.name();
+    let key = |row: &str, column: &str| label.qualified_key(name, row, column);
+    for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
+        art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
+    }
+    let e_reason = format!(
+        "γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+        orbit.eccentricity
+    );
+    let mean_reason = match body {
+        Body::Janus => e_reason,
+        Body::Epimetheus => format!(
+            "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
+        ),
+    };
+    art.push(
+        RegeneratedValue::new(
+            key("gamma", "Mean values"),
+            s.gamma_rad.value * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .noting(mean_reason),
+    );
+    art.push_interval_bars(
+        &key("gamma", "Mean values"),
+        Unit::Deg,
+        s.gamma_rad.minus() * DEG_PER_RAD,
+        s.gamma_rad.plus() * DEG_PER_RAD,
+    );
+    if let Some(eps) = s.mean_obliquity_rad {
+        art.push_interval_bars(
+            &key("Obliquity epsilon", "Mean values"),
+            Unit::Arcsec,
+            eps.minus() * ARCSEC_PER_RAD,
+            eps.plus() * ARCSEC_PER_RAD,
+        );
+        art.push(
+            RegeneratedValue::new(
+                key("Obliquity epsilon", "Mean values"),
+                eps.value * ARCSEC_PER_RAD,
+                Unit::Arcsec,
+            )
+            .noting("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
+        );
+    }
+    for row in ["Longitudinal offset", "Latitudinal offset"] {
+        art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, Unit::Deg));
+    }
+}
+
+/// The numerical column of `tab:compobserv` of one body: γ (signed on the runs, with its
+/// spread) and the mean obliquity of section 3, or their debts when the runs are absent.
+fn push_simulated_values(
+    art: &mut Artifact,
+    body: Body,
+    r: Option<&BodyRotationSummary>,
+    numerical: NumericalRotation,
+) {
+    let label = art.label.clone();
+    let key = |row: &str| label.qualified_key(body.name(), row, "Our simulations");
+    let Some(r) = r else {
+        let reason = crate::paper::validations::numerical_owed_reason(numerical);
+        art.owe(key("gamma"), reason.clone());
+        art.owe(key("Obliquity epsilon"), reason);
+        return;
+    };
+    match numerical_gamma_rad(r) {
+        Ok(gamma) => {
+            art.push(RegeneratedValue::new(
+                key("gamma"),
+                gamma * DEG_PER_RAD,
+                Unit::Deg,
+            ));
+        }
+        Err(e) => {
+            art.owe(
+                key("gamma"),
+                format!("the sign of the amplitude is not measured: {e}"),
+            );
+        }
+    }
+    art.push_sigma(&key("gamma"), Unit::Deg, numerical_gamma_spread_deg(r));
+    art.push(RegeneratedValue::new(
+        key("Obliquity epsilon"),
+        r.mean_obliquity_arcsec,
+        Unit::Arcsec,
+    ));
+}
+
+/// The display rows of `tab:compobserv` of one body.
+fn comparison_rows(
+    body: Body,
+    s: &PropagatedUncertainty,
+    r: Option<&BodyRotationSummary>,
+) -> [Vec<String>; 3] {
+    let name = body.name();
+    let sims_gamma = r.map_or("owed".to_string(), |r| {
+        let spread = numerical_gamma_spread_deg(r);
+        numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
+            format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
+        })
+    });
+    [
+        vec![
+            format!("{name} γ (deg)"),
+            "see published".into(),
+            sims_gamma,
+            interval_cell(&s.gamma_rad, DEG_PER_RAD, 2),
+        ],
+        vec![
+            format!("{name} obliquity ε (arcsec)"),
+            "-".into(),
+            r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
+            s.mean_obliquity_rad
+                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
+        ],
+        vec![
+            format!("{name} longitudinal / latitudinal offset (deg)"),
+            "see published".into(),
+            "-".into(),
+            "0 / 0 (model)".into(),
+        ],
+    ]
 }
 
 /// The artifact `tab:compobserv`: our numerical results (section 3) and the closed-form propagation
@@ -270,119 +421,13 @@ pub fn comparison_with_observations_artifact(
         Section::Discussion,
     );
     let mut rows = vec![];
-    let label = art.label.clone();
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
-        let s = &study[b];
-        for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
-            art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
-        }
-        let e_reason = format!(
-            "γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
-            orbits.body(body).eccentricity
-        );
-        let mean_reason = match body {
-            Body::Janus => e_reason,
-            Body::Epimetheus => format!(
-                "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
-            ),
-        };
-        art.push(
-            RegeneratedValue::new(
-                key("gamma", "Mean values"),
-                s.gamma_rad.value * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(mean_reason),
-        );
-        art.push_interval_bars(
-            &key("gamma", "Mean values"),
-            Unit::Deg,
-            s.gamma_rad.minus() * DEG_PER_RAD,
-            s.gamma_rad.plus() * DEG_PER_RAD,
-        );
-        if let Some(eps) = s.mean_obliquity_rad {
-            art.push_interval_bars(
-                &key("Obliquity epsilon", "Mean values"),
-                Unit::Arcsec,
-                eps.minus() * ARCSEC_PER_RAD,
-                eps.plus() * ARCSEC_PER_RAD,
-            );
-            art.push(
-                RegeneratedValue::new(
-                    key("Obliquity epsilon", "Mean values"),
-                    eps.value * ARCSEC_PER_RAD,
-                    Unit::Arcsec,
-                )
-                .noting("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
-            );
-        }
-        for row in ["Longitudinal offset", "Latitudinal offset"] {
-            art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, Unit::Deg));
-        }
+    for (body, s) in Body::BOTH.into_iter().zip(&study) {
+        push_mean_values(&mut art, body, s, orbits.body(body));
         let r = numerical
             .ok()
             .map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
-        match r {
-            Some(r) => {
-                match numerical_gamma_rad(r) {
-                    Ok(gamma) => {
-                        art.push(RegeneratedValue::new(
-                            key("gamma", "Our simulations"),
-                            gamma * DEG_PER_RAD,
-                            Unit::Deg,
-                        ));
-                    }
-                    Err(e) => {
-                        art.owe(
-                            key("gamma", "Our simulations"),
-                            format!("the sign of the amplitude is not measured: {e}"),
-                        );
-                    }
-                }
-                art.push_sigma(
-                    &key("gamma", "Our simulations"),
-                    Unit::Deg,
-                    numerical_gamma_spread_deg(r),
-                );
-                art.push(RegeneratedValue::new(
-                    key("Obliquity epsilon", "Our simulations"),
-                    r.mean_obliquity_arcsec,
-                    Unit::Arcsec,
-                ));
-            }
-            None => {
-                let reason = crate::paper::validations::numerical_owed_reason(numerical);
-                art.owe(key("gamma", "Our simulations"), reason.clone());
-                art.owe(key("Obliquity epsilon", "Our simulations"), reason);
-            }
-        }
-        let sims_gamma = r.map_or("owed".to_string(), |r| {
-            let spread = numerical_gamma_spread_deg(r);
-            numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
-                format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
-            })
-        });
-        rows.push(vec![
-            format!("{name} γ (deg)"),
-            "see published".into(),
-            sims_gamma,
-            interval_cell(&s.gamma_rad, DEG_PER_RAD, 2),
-        ]);
-        rows.push(vec![
-            format!("{name} obliquity ε (arcsec)"),
-            "-".into(),
-            r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
-            s.mean_obliquity_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
-        ]);
-        rows.push(vec![
-            format!("{name} longitudinal / latitudinal offset (deg)"),
-            "see published".into(),
-            "-".into(),
-            "0 / 0 (model)".into(),
-        ]);
+        push_simulated_values(&mut art, body, r, numerical);
+        rows.extend(comparison_rows(body, s, r));
     }
     art.table = Some(TableRows {
         header: ["", "ttb2009", "Our simulations", "Mean values"]
