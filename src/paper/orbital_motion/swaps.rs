@@ -464,6 +464,23 @@ fn push_transition(
     ]
 }
 
+/// The swap duration of `fig:swap` (b) and its rows, or its debt when no swap has both
+/// plateaus inside the span (a span without swaps owes it from the zoom already).
+fn swap_duration(art: &mut Artifact, epimetheus: &ElementSeries, swaps_years: &[f64]) -> Vec<Vec<String>> {
+    let rise = mean_transition_months(epimetheus, swaps_years, RISE_LEVEL);
+    let visible = mean_transition_months(epimetheus, swaps_years, VISIBLE_LEVEL);
+    if let (Some(rise), Some((visible_months, _))) = (rise, visible) {
+        return push_transition(art, rise, visible_months).to_vec();
+    }
+    if rise.is_none() && !swaps_years.is_empty() {
+        art.owe(
+            "text:swap/transition/",
+            "no swap has both of its 1-year plateaus inside the ephemeris span",
+        );
+    }
+    vec![]
+}
+
 /// `fig:swap`: (a) the semi-major axis of Epimetheus over the whole span, (b) a zoom on the
 /// first swap after J2000, (c) the semi-major axis of Janus, (d) the mean longitude of
 /// Epimetheus minus its least-squares straight line. Values: the fitted slope of (d) (key
@@ -523,21 +540,11 @@ pub fn swap_figure_artifact(
         slope,
         Unit::RadPerYear,
     ));
-    let rise = mean_transition_months(epimetheus, swaps_years, RISE_LEVEL);
-    let visible = mean_transition_months(epimetheus, swaps_years, VISIBLE_LEVEL);
     let mut rows = vec![vec![
         "slope removed from λ_E (rad/y)".to_string(),
         format!("{slope:.8} ± {slope_sigma:.1e}"),
     ]];
-    if let (Some(rise), Some((visible_months, _))) = (rise, visible) {
-        rows.extend(push_transition(&mut art, rise, visible_months));
-    }
-    if rise.is_none() && !swaps_years.is_empty() {
-        art.owe(
-            "text:swap/transition/",
-            "no swap has both of its 1-year plateaus inside the ephemeris span",
-        );
-    }
+    rows.extend(swap_duration(&mut art, epimetheus, swaps_years));
     art.table = Some(TableRows {
         header: vec!["quantity".into(), "value".into()],
         rows,
