@@ -3,7 +3,7 @@
 //! `equ:libtid` with ω_u of `equ:omegu`; (C − A)/C from the ellipsoid relation `equ:cma` into the
 //! Cassini state 1 of `equ:csavant`), the comparison with the observations (`tab:compobserv`)
 //! and the sensitivity of Epimetheus' libration to (B − A)/C near the secondary resonance
-//! (`fig:errepime`).
+//! (`fig:errepime`, in the child module `errepime`, re-exported here).
 //!
 //! Inputs: `tab:observ` and `tab:param` ([`crate::params`]), the regenerated orbit of section 2
 //! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.

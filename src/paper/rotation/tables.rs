@@ -2,7 +2,7 @@
 //! final runs (ψ `equ:psicross`, η `equ:etacross`, ε, Q1 + iQ2 `equ:Q1`/`equ:Q2`) and their
 //! term tables `tab:longijan`, `tab:latijan`, `tab:longiepi`, `tab:latiepi`, `tab:obli2` (with
 //! the slope removed, `text:obliquity`), `tab:wobijan`, `tab:wobiepi`; the largest amplitudes and
-//! residuals `tab:err`; the free periods `tab:freqlib`.
+//! residuals `tab:err` (in the child module `errors`); the free periods `tab:freqlib`.
 
 use super::*;
 use crate::units::Unit;
