@@ -3,7 +3,7 @@
 //! `equ:libtid` with ω_u of `equ:omegu`; (C − A)/C from the ellipsoid relation `equ:cma` into the
 //! Cassini state 1 of `equ:csavant`), the comparison with the observations (`tab:compobserv`)
 //! and the sensitivity of Epimetheus' libration to (B − A)/C near the secondary resonance
-//! (`fig:errepime`).
+//! (`fig:errepime`, in the child module `errepime`, re-exported here).
 //!
 //! Inputs: `tab:observ` and `tab:param` ([`crate::params`]), the regenerated orbit of section 2
 //! ([`OrbitInputs`]) and the numerical rotation results of section 3 when available.
@@ -23,6 +23,7 @@ use crate::paper::full_model_run::{
     full_model_run, FullModelPlan, ERREPIME_DAMPING_DAYS, ERREPIME_DAMPING_RATE_PER_DAY,
 };
 use crate::paper::orbital_motion::OrbitalSummary;
+use crate::paper::rotation::BodyRotationSummary;
 use crate::paper::validations::{
     model_c_minus_a_over_c, numerical_gamma_rad, numerical_gamma_spread_deg, BodyOrbitInputs,
     NumericalRotation, OrbitInputs, RotationRunFailure, ValidationError,
@@ -35,6 +36,9 @@ use crate::rotation::orbit_input::KeplerianPrecessingOrbit;
 use crate::rotation::outputs::physical_libration_on_span;
 use crate::rotation::runs::RunSettings;
 use crate::units::{Unit, ARCSEC_PER_RAD, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+
+mod errepime;
+pub use errepime::*;
 
 /// The closed-form propagation of the `tab:observ` bars of one body (`tab:uncert`), angles in
 /// rad. The Monte Carlo counterpart through the full model is [`crate::paper::monte_carlo`].
@@ -119,66 +123,64 @@ fn interval_cell(i: &AsymmetricInterval, scale: f64, decimals: usize) -> String 
     )
 }
 
-/// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
-/// carries the central value only).
-pub fn propagated_uncertainty_artifact(
-    params: &Parameters,
-    orbits: &OrbitInputs,
-) -> Result<Artifact, ValidationError> {
-    let study = propagated_uncertainties(params, orbits)?;
-    let mut art = Artifact::new(
-        "tab:uncert",
-        "Uncertainty of the librations and of the obliquity",
-        Section::Discussion,
-    );
+/// The values of `tab:uncert` of one body: γ and ψ with their bars and, for Janus, the mean
+/// obliquity with its bars, each with the orbital element it is proportional to.
+fn push_uncertainty_values(
+    art: &mut Artifact,
+    body: Body,
+    s: &PropagatedUncertainty,
+    orbit: &BodyOrbitInputs,
+) {
     let label = art.label.clone();
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        let s = &study[b];
-        let e_reason = format!(
-            "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
-            orbits.body(body).eccentricity
+    let name = body.name();
+    let e_reason = format!(
+        "γ, ψ ∝ e: our e at J2000 from the drift fit of section 2 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+        orbit.eccentricity
+    );
+    art.push(
+        RegeneratedValue::new(
+            label.key("gamma", name),
+            s.gamma_rad.value * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .noting(e_reason.clone()),
+    );
+    art.push(
+        RegeneratedValue::new(label.key("psi", name), s.psi_rad.value * DEG_PER_RAD, Unit::Deg)
+            .noting(e_reason),
+    );
+    // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
+    // equ:libtid, equ:csavant with equ:cma), below and above the central value.
+    for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
+        art.push_interval_bars(
+            &label.key(row, name),
+            Unit::Deg,
+            interval.minus() * DEG_PER_RAD,
+            interval.plus() * DEG_PER_RAD,
         );
-        art.push(
-            RegeneratedValue::new(
-                label.key("gamma", name),
-                s.gamma_rad.value * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(e_reason.clone()),
-        );
-        art.push(
-            RegeneratedValue::new(label.key("psi", name), s.psi_rad.value * DEG_PER_RAD, Unit::Deg)
-                .noting(e_reason),
-        );
-        // The bars: the interval of the closed formulas over the tab:observ bars (equ:libfor,
-        // equ:libtid, equ:csavant with equ:cma), below and above the central value.
-        for (row, interval) in [("gamma", &s.gamma_rad), ("psi", &s.psi_rad)] {
-            art.push_interval_bars(
-                &label.key(row, name),
-                Unit::Deg,
-                interval.minus() * DEG_PER_RAD,
-                interval.plus() * DEG_PER_RAD,
-            );
-        }
-        if let Some(eps) = s.mean_obliquity_rad {
-            let key = label.key("Mean obliquity", name);
-            art.push_interval_bars(
-                &key,
-                Unit::Arcsec,
-                eps.minus() * ARCSEC_PER_RAD,
-                eps.plus() * ARCSEC_PER_RAD,
-            );
-            art.push(
-                RegeneratedValue::new(key, eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
-                    "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
-                    orbits.body(body).inclination_rad * crate::units::ARCMIN_PER_RAD
-                )),
-            );
-        }
     }
-    let [j, e] = &study;
-    let rows = vec![
+    if let Some(eps) = s.mean_obliquity_rad {
+        let key = label.key("Mean obliquity", name);
+        art.push_interval_bars(
+            &key,
+            Unit::Arcsec,
+            eps.minus() * ARCSEC_PER_RAD,
+            eps.plus() * ARCSEC_PER_RAD,
+        );
+        art.push(
+            RegeneratedValue::new(key, eps.value * ARCSEC_PER_RAD, Unit::Arcsec).noting(format!(
+                "The obliquity is Cassini state 1 (∝ I): our I at J2000 is {:.4} arcmin (compare text:drift/{name}:I/value_at_J2000); see tab:lescassini.",
+                orbit.inclination_rad * crate::units::ARCMIN_PER_RAD
+            )),
+        );
+    }
+}
+
+/// The display rows of `tab:uncert`: each propagated quantity of Janus (`j`) and Epimetheus (`e`).
+fn uncertainty_rows(j: &PropagatedUncertainty, e: &PropagatedUncertainty) -> Vec<Vec<String>> {
+    let obliquity =
+        |i: Option<AsymmetricInterval>| i.map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3));
+    vec![
         vec![
             "(B − A)/C (tab:observ)".into(),
             interval_cell(&j.b_minus_a_over_c, 1.0, 3),
@@ -209,28 +211,22 @@ pub fn propagated_uncertainty_artifact(
         ],
         vec![
             "Mean obliquity (arcsec): model (C − A)/C, box extremes".into(),
-            j.mean_obliquity_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            obliquity(j.mean_obliquity_rad),
             "-".into(),
         ],
         vec![
             "Mean obliquity (arcsec): centred on equ:cma".into(),
-            j.mean_obliquity_ellipsoid_centred_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 3)),
+            obliquity(j.mean_obliquity_ellipsoid_centred_rad),
             "-".into(),
         ],
-    ];
-    art.table = Some(TableRows {
-        header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(),
-        rows,
-    });
-    art.note(
-        "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
-         the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
-         equ:csavant) over the extremes of (C − A)/C = (a² − c²)/(a² + b²) (equ:cma) on the 8 corners of the a, b, c error box.",
-    );
+    ]
+}
+
+/// The finding of `tab:uncert` on Janus: the ellipsoid relation against the model's (C − A)/C,
+/// and which reading of the box the keyed bars are.
+fn ellipsoid_finding_note(j: &PropagatedUncertainty) -> String {
     let jc = &j.c_minus_a_over_c_ellipsoid.interval;
-    art.note(format!(
+    format!(
         "Finding: the ellipsoid relation at the central semi-axes gives (C − A)/C = {:.4}, not the model's {:.4} \
          (tab:param moments); its box extremes are [{:.4}, {:.4}], i.e. {:.4} +{:.4} −{:.4} about the model's value. The paper's \
          bars are reproduced by the second reading (box extremes taken about the moments' value), which is the one keyed here; \
@@ -242,13 +238,171 @@ pub fn propagated_uncertainty_artifact(
         j.c_minus_a_over_c_model,
         jc.upper - j.c_minus_a_over_c_model,
         j.c_minus_a_over_c_model - jc.lower
-    ));
+    )
+}
+
+/// The artifact `tab:uncert`; the bars are in the table and the notes (a regenerated value
+/// carries the central value only).
+pub fn propagated_uncertainty_artifact(
+    params: &Parameters,
+    orbits: &OrbitInputs,
+) -> Result<Artifact, ValidationError> {
+    let study = propagated_uncertainties(params, orbits)?;
+    let mut art = Artifact::new(
+        "tab:uncert",
+        "Uncertainty of the librations and of the obliquity",
+        Section::Discussion,
+    );
+    for (body, s) in Body::BOTH.into_iter().zip(&study) {
+        push_uncertainty_values(&mut art, body, s, orbits.body(body));
+    }
+    let [j, e] = &study;
+    art.table = Some(TableRows {
+        header: ["", "Janus", "Epimetheus"].map(String::from).to_vec(),
+        rows: uncertainty_rows(j, e),
+    });
+    art.note(
+        "Each map is monotone on its interval, so an interval's image is bounded by the images of its ends: γ and ψ over \
+         the (B − A)/C bars of tab:observ with ω_u = n √(3(B − A)/C), our e at J2000 and n; the mean obliquity (root of \
+         equ:csavant) over the extremes of (C − A)/C = (a² − c²)/(a² + b²) (equ:cma) on the 8 corners of the a, b, c error box.",
+    );
+    art.note(ellipsoid_finding_note(j));
     art.note(format!(
         "Epimetheus: equ:cma gives (C − A)/C = {:.4} against {:.4} from the tab:param moments, confirming the paper's remark \
          that the body is far from a homogeneous ellipsoid; its mean obliquity is therefore not propagated (as in the paper).",
         e.c_minus_a_over_c_ellipsoid.interval.value, e.c_minus_a_over_c_model
     ));
     Ok(art)
+}
+
+/// The observed and closed-form columns of `tab:compobserv` of one body: the quoted
+/// observations, γ and the mean obliquity of the uncertainty study with their bars, and the
+/// offsets (0 in the model).
+fn push_mean_values(art: &mut Artifact, body: Body, s: &PropagatedUncertainty, orbit: &BodyOrbitInputs) {
+    let label = art.label.clone();
+    let name = body.name();
+    let key = |row: &str, column: &str| label.qualified_key(name, row, column);
+    for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
+        art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
+    }
+    let e_reason = format!(
+        "γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
+        orbit.eccentricity
+    );
+    let mean_reason = match body {
+        Body::Janus => e_reason,
+        Body::Epimetheus => format!(
+            "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
+        ),
+    };
+    art.push(
+        RegeneratedValue::new(
+            key("gamma", "Mean values"),
+            s.gamma_rad.value * DEG_PER_RAD,
+            Unit::Deg,
+        )
+        .noting(mean_reason),
+    );
+    art.push_interval_bars(
+        &key("gamma", "Mean values"),
+        Unit::Deg,
+        s.gamma_rad.minus() * DEG_PER_RAD,
+        s.gamma_rad.plus() * DEG_PER_RAD,
+    );
+    if let Some(eps) = s.mean_obliquity_rad {
+        art.push_interval_bars(
+            &key("Obliquity epsilon", "Mean values"),
+            Unit::Arcsec,
+            eps.minus() * ARCSEC_PER_RAD,
+            eps.plus() * ARCSEC_PER_RAD,
+        );
+        art.push(
+            RegeneratedValue::new(
+                key("Obliquity epsilon", "Mean values"),
+                eps.value * ARCSEC_PER_RAD,
+                Unit::Arcsec,
+            )
+            .noting("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
+        );
+    }
+    for row in ["Longitudinal offset", "Latitudinal offset"] {
+        art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, Unit::Deg));
+    }
+}
+
+/// The numerical column of `tab:compobserv` of one body: γ (signed on the runs, with its
+/// spread) and the mean obliquity of section 3, or their debts when the runs are absent.
+fn push_simulated_values(
+    art: &mut Artifact,
+    body: Body,
+    r: Option<&BodyRotationSummary>,
+    numerical: NumericalRotation,
+) {
+    let label = art.label.clone();
+    let key = |row: &str| label.qualified_key(body.name(), row, "Our simulations");
+    let Some(r) = r else {
+        let reason = crate::paper::validations::numerical_owed_reason(numerical);
+        art.owe(key("gamma"), reason.clone());
+        art.owe(key("Obliquity epsilon"), reason);
+        return;
+    };
+    match numerical_gamma_rad(r) {
+        Ok(gamma) => {
+            art.push(RegeneratedValue::new(
+                key("gamma"),
+                gamma * DEG_PER_RAD,
+                Unit::Deg,
+            ));
+        }
+        Err(e) => {
+            art.owe(
+                key("gamma"),
+                format!("the sign of the amplitude is not measured: {e}"),
+            );
+        }
+    }
+    art.push_sigma(&key("gamma"), Unit::Deg, numerical_gamma_spread_deg(r));
+    art.push(RegeneratedValue::new(
+        key("Obliquity epsilon"),
+        r.mean_obliquity_arcsec,
+        Unit::Arcsec,
+    ));
+}
+
+/// The display rows of `tab:compobserv` of one body.
+fn comparison_rows(
+    body: Body,
+    s: &PropagatedUncertainty,
+    r: Option<&BodyRotationSummary>,
+) -> [Vec<String>; 3] {
+    let name = body.name();
+    let sims_gamma = r.map_or("owed".to_string(), |r| {
+        let spread = numerical_gamma_spread_deg(r);
+        numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
+            format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
+        })
+    });
+    [
+        vec![
+            format!("{name} γ (deg)"),
+            "see published".into(),
+            sims_gamma,
+            interval_cell(&s.gamma_rad, DEG_PER_RAD, 2),
+        ],
+        vec![
+            format!("{name} obliquity ε (arcsec)"),
+            "-".into(),
+            r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
+            s.mean_obliquity_rad
+                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
+        ],
+        vec![
+            format!("{name} longitudinal / latitudinal offset (deg)"),
+            "see published".into(),
+            "-".into(),
+            "0 / 0 (model)".into(),
+        ],
+    ]
 }
 
 /// The artifact `tab:compobserv`: our numerical results (section 3) and the closed-form propagation
@@ -267,119 +421,13 @@ pub fn comparison_with_observations_artifact(
         Section::Discussion,
     );
     let mut rows = vec![];
-    let label = art.label.clone();
-    for (b, body) in Body::BOTH.into_iter().enumerate() {
-        let name = body.name();
-        let key = |row: &str, column: &str| label.qualified_key(name, row, column);
-        let s = &study[b];
-        for row in ["gamma", "Longitudinal offset", "Latitudinal offset"] {
-            art.quote(key(row, "ttb2009"), "an observation of Tiscareno et al. (2009), quoted by the paper beside its results: nothing here computes it (data/parameters.toml holds the tab:observ shape inputs only)");
-        }
-        let e_reason = format!(
-            "γ ∝ e: our e at J2000 is {:.5e} (compare text:drift/{name}:e/value_at_J2000).",
-            orbits.body(body).eccentricity
-        );
-        let mean_reason = match body {
-            Body::Janus => e_reason,
-            Body::Epimetheus => format!(
-                "{e_reason} The uncertainty study gives the same γ as tab:uncert/gamma/Epimetheus; the paper prints a different value here than in its own tab:uncert (not reproduced: the same inputs give one value)."
-            ),
-        };
-        art.push(
-            RegeneratedValue::new(
-                key("gamma", "Mean values"),
-                s.gamma_rad.value * DEG_PER_RAD,
-                Unit::Deg,
-            )
-            .noting(mean_reason),
-        );
-        art.push_interval_bars(
-            &key("gamma", "Mean values"),
-            Unit::Deg,
-            s.gamma_rad.minus() * DEG_PER_RAD,
-            s.gamma_rad.plus() * DEG_PER_RAD,
-        );
-        if let Some(eps) = s.mean_obliquity_rad {
-            art.push_interval_bars(
-                &key("Obliquity epsilon", "Mean values"),
-                Unit::Arcsec,
-                eps.minus() * ARCSEC_PER_RAD,
-                eps.plus() * ARCSEC_PER_RAD,
-            );
-            art.push(
-                RegeneratedValue::new(
-                    key("Obliquity epsilon", "Mean values"),
-                    eps.value * ARCSEC_PER_RAD,
-                    Unit::Arcsec,
-                )
-                .noting("Cassini state 1 at our I; see tab:uncert and tab:lescassini."),
-            );
-        }
-        for row in ["Longitudinal offset", "Latitudinal offset"] {
-            art.push(RegeneratedValue::new(key(row, "Mean values"), 0.0, Unit::Deg));
-        }
+    for (body, s) in Body::BOTH.into_iter().zip(&study) {
+        push_mean_values(&mut art, body, s, orbits.body(body));
         let r = numerical
             .ok()
             .map(|summary| &summary.bodies[OrbitalSummary::index(body)]);
-        match r {
-            Some(r) => {
-                match numerical_gamma_rad(r) {
-                    Ok(gamma) => {
-                        art.push(RegeneratedValue::new(
-                            key("gamma", "Our simulations"),
-                            gamma * DEG_PER_RAD,
-                            Unit::Deg,
-                        ));
-                    }
-                    Err(e) => {
-                        art.owe(
-                            key("gamma", "Our simulations"),
-                            format!("the sign of the amplitude is not measured: {e}"),
-                        );
-                    }
-                }
-                art.push_sigma(
-                    &key("gamma", "Our simulations"),
-                    Unit::Deg,
-                    numerical_gamma_spread_deg(r),
-                );
-                art.push(RegeneratedValue::new(
-                    key("Obliquity epsilon", "Our simulations"),
-                    r.mean_obliquity_arcsec,
-                    Unit::Arcsec,
-                ));
-            }
-            None => {
-                let reason = crate::paper::validations::numerical_owed_reason(numerical);
-                art.owe(key("gamma", "Our simulations"), reason.clone());
-                art.owe(key("Obliquity epsilon", "Our simulations"), reason);
-            }
-        }
-        let sims_gamma = r.map_or("owed".to_string(), |r| {
-            let spread = numerical_gamma_spread_deg(r);
-            numerical_gamma_rad(r).map_or("owed (sign not measured)".to_string(), |gamma| {
-                format!("{:.3} ± {:.3}", gamma * DEG_PER_RAD, spread)
-            })
-        });
-        rows.push(vec![
-            format!("{name} γ (deg)"),
-            "see published".into(),
-            sims_gamma,
-            interval_cell(&s.gamma_rad, DEG_PER_RAD, 2),
-        ]);
-        rows.push(vec![
-            format!("{name} obliquity ε (arcsec)"),
-            "-".into(),
-            r.map_or("owed".to_string(), |r| format!("{:.2}", r.mean_obliquity_arcsec)),
-            s.mean_obliquity_rad
-                .map_or("-".into(), |i| interval_cell(&i, ARCSEC_PER_RAD, 2)),
-        ]);
-        rows.push(vec![
-            format!("{name} longitudinal / latitudinal offset (deg)"),
-            "see published".into(),
-            "-".into(),
-            "0 / 0 (model)".into(),
-        ]);
+        push_simulated_values(&mut art, body, r, numerical);
+        rows.extend(comparison_rows(body, s, r));
     }
     art.table = Some(TableRows {
         header: ["", "ttb2009", "Our simulations", "Mean values"]
@@ -392,276 +440,6 @@ pub fn comparison_with_observations_artifact(
          of the runs (section 3). Mean values: the uncertainty study (tab:uncert). The offsets of the sub-Saturn point are 0 \
          in the model, whose principal axes of inertia are aligned with the figure axes by construction.",
     );
-    Ok(art)
-}
-
-/// Points of the analytical curve of `fig:errepime`.
-pub const ERREPIME_CURVE_SAMPLES: usize = 401;
-
-/// The (B − A)/C window of `fig:errepime`: from 0.02 below the lower bound of `tab:observ` to
-/// just below the resonance 1/3 (where |γ| diverges), or 0.01 beyond the upper bound if that
-/// comes first.
-pub fn errepime_window(b_minus_a_over_c: &AsymmetricInterval) -> (f64, f64) {
-    let lo = (b_minus_a_over_c.lower - 0.02).max(1e-3);
-    let hi = (b_minus_a_over_c.upper + 0.01).min(1.0 / 3.0 - 2e-3);
-    (lo, hi)
-}
-
-/// Span (days) over which γ is measured in each beyond-paper run.
-pub const ERREPIME_MEASURE_DAYS: f64 = 200.0;
-
-/// One beyond-paper point of `fig:errepime`: the full rotation model (`equ:Htotal`, ABM10) of
-/// Epimetheus with (B − A)/C set to `b_minus_a_over_c` (A moved, B and C of `tab:param` kept, so
-/// that A ≤ B ≤ C holds across the bar), on a Keplerian orbit of the regenerated n, e, I, Ω̇ and
-/// ϖ̇ (no co-orbital swap). Free librations are removed by the paper's damped/undamped passes;
-/// returns the amplitude (rad) of γ at the anomalistic frequency n − ϖ̇, measured by projection
-/// over [`ERREPIME_MEASURE_DAYS`].
-pub fn numerical_physical_libration_rad(
-    params: &Parameters,
-    body: Body,
-    orbit: &BodyOrbitInputs,
-    b_minus_a_over_c: f64,
-) -> Result<f64, ValidationError> {
-    let fail = |failure: RotationRunFailure| ValidationError::RotationRun {
-        b_minus_a_over_c,
-        source: failure,
-    };
-    let mut varied = params.clone();
-    let sat = varied.satellite_mut(body);
-    sat.a_over_mr2 = sat.b_over_mr2 - b_minus_a_over_c * sat.c_over_mr2;
-    sat.j2 = sat.j2_from_moments();
-    sat.c22 = sat.c22_from_moments();
-    let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
-    let (n, node, pericentre) = (
-        per_day(orbit.mean_motion_rad_per_year),
-        per_day(orbit.node_rate_rad_per_year),
-        per_day(orbit.pericentre_rate_rad_per_year),
-    );
-    let model = RotationModel::from_parameters(&varied, body, n).map_err(|e| fail(e.into()))?;
-    let field = model
-        .saturn
-        .ok_or_else(|| fail(RotationRunFailure::NoSaturnField))?;
-    let circular = CircularPrecessingOrbit::from_mean_motion(n, node, orbit.inclination_rad, &field)
-        .map_err(|e| fail(e.into()))?;
-    let kepler = KeplerianPrecessingOrbit {
-        semi_major_axis_km: circular.radius_km,
-        eccentricity: orbit.eccentricity,
-        inclination_rad: orbit.inclination_rad,
-        mean_motion_rad_per_day: n,
-        mean_longitude_at_epoch_rad: 0.0,
-        node_at_epoch_rad: 0.0,
-        node_rate_rad_per_day: node,
-        pericentre_at_epoch_rad: 0.0,
-        pericentre_rate_rad_per_day: pericentre,
-        epoch_days: 0.0,
-        span_days: (-1.0, ERREPIME_DAMPING_DAYS.max(ERREPIME_MEASURE_DAYS) + 1.0),
-    };
-    let plan = FullModelPlan {
-        start_days: 0.0,
-        damping_days: ERREPIME_DAMPING_DAYS,
-        damping_rate_per_day: ERREPIME_DAMPING_RATE_PER_DAY,
-        final_days: ERREPIME_MEASURE_DAYS,
-        output_every_steps: RunSettings::new(0.0, 1.0).output_every_steps,
-    };
-    let run = full_model_run(&varied, body, n, node, orbit.inclination_rad, kepler, &plan)
-        .map_err(|e| fail(e.into()))?;
-    let gamma =
-        physical_libration_on_span(&run.outputs, 0.0, ERREPIME_MEASURE_DAYS).map_err(|e| fail(e.into()))?;
-    Ok(amplitude_at_frequency(
-        &gamma.times_days,
-        &gamma.libration_rad,
-        n - pericentre,
-    ))
-}
-
-/// |γ| (rad) with the forcing and free frequency of the full model of
-/// [`numerical_physical_libration_rad`] (forcing at n − ϖ̇, ω_u² = 3 (B − A)/C · G M♄ (1 + (5/2)
-/// J2 (R♄/a)²)/a³ for the orbit radius a of mean motion n about the oblate Saturn): `equ:libfor`
-/// (linear) and its first harmonic balance (the pendulum's amplitude-dependent frequency), as
-/// (linear, harmonic balance).
-pub fn model_physical_libration_rad(
-    params: &Parameters,
-    body: Body,
-    orbit: &BodyOrbitInputs,
-    b_minus_a_over_c: f64,
-) -> Result<(f64, f64), ValidationError> {
-    let fail = |failure: RotationRunFailure| ValidationError::RotationRun {
-        b_minus_a_over_c,
-        source: failure,
-    };
-    let per_day = |w: f64| w / DAYS_PER_JULIAN_YEAR;
-    let n = per_day(orbit.mean_motion_rad_per_year);
-    let model = RotationModel::from_parameters(params, body, n).map_err(|e| fail(e.into()))?;
-    let field = model
-        .saturn
-        .ok_or_else(|| fail(RotationRunFailure::NoSaturnField))?;
-    let circular = CircularPrecessingOrbit::from_mean_motion(
-        n,
-        per_day(orbit.node_rate_rad_per_year),
-        orbit.inclination_rad,
-        &field,
-    )
-    .map_err(|e| fail(e.into()))?;
-    let omega_u = (3.0 * b_minus_a_over_c * field.tidal_strength_per_day2(circular.radius_km)).sqrt();
-    let forcing = n - per_day(orbit.pericentre_rate_rad_per_year);
-    Ok((
-        physical_libration_amplitude(orbit.eccentricity, forcing, omega_u)?.abs(),
-        physical_libration_amplitude_harmonic_balance(orbit.eccentricity, forcing, omega_u)?.abs(),
-    ))
-}
-
-/// The (B − A)/C of the beyond-paper points: the ends and centre of the `tab:observ` bar and the
-/// midpoints between them.
-pub fn errepime_numerical_abscissae(b_minus_a_over_c: &AsymmetricInterval) -> [f64; 5] {
-    let (lo, mid, hi) = (
-        b_minus_a_over_c.lower,
-        b_minus_a_over_c.value,
-        b_minus_a_over_c.upper,
-    );
-    [lo, 0.5 * (lo + mid), mid, 0.5 * (mid + hi), hi]
-}
-
-/// The artifact `fig:errepime`: |γ| and |ψ| of Epimetheus against (B − A)/C from `equ:libfor`,
-/// `equ:libtid` with `equ:omegu`, our e and n; the `tab:observ` interval marked, the resonance
-/// (B − A)/C = 1/3 as a vertical line; beyond the paper, |γ| of short runs of the full model
-/// across the bar with, for them, `equ:libfor` evaluated with the model's own frequencies.
-pub fn errepime_figure_artifact(
-    params: &Parameters,
-    orbits: &OrbitInputs,
-) -> Result<Artifact, ValidationError> {
-    let body = Body::Epimetheus;
-    let orbit = orbits.body(body);
-    let (n, e) = (orbit.mean_motion_rad_per_year, orbit.eccentricity);
-    let s = propagated_uncertainty_of(params, body, orbit)?;
-    let (lo, hi) = errepime_window(&s.b_minus_a_over_c);
-    let x: Vec<f64> = (0..ERREPIME_CURVE_SAMPLES)
-        .map(|k| lo + (hi - lo) * k as f64 / (ERREPIME_CURVE_SAMPLES - 1) as f64)
-        .collect();
-    let mut gamma = Vec::with_capacity(x.len());
-    let mut psi = Vec::with_capacity(x.len());
-    let mut gamma_model = Vec::with_capacity(x.len());
-    let mut gamma_balance = Vec::with_capacity(x.len());
-    for &xi in &x {
-        let wu = free_longitudinal_frequency(n, xi)?;
-        gamma.push(physical_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
-        psi.push(tidal_libration_amplitude(e, n, wu)?.abs() * DEG_PER_RAD);
-        let (linear, balance) = model_physical_libration_rad(params, body, orbit, xi)?;
-        gamma_model.push(linear * DEG_PER_RAD);
-        gamma_balance.push(balance * DEG_PER_RAD);
-    }
-    let y_max = gamma
-        .iter()
-        .chain(&psi)
-        .chain(&gamma_model)
-        .cloned()
-        .fold(0.0, f64::max);
-    let marks = [
-        s.b_minus_a_over_c.lower,
-        s.b_minus_a_over_c.value,
-        s.b_minus_a_over_c.upper,
-    ];
-    let gamma_at = |xi: f64| -> Result<f64, ValidationError> {
-        Ok(physical_libration_amplitude(e, n, free_longitudinal_frequency(n, xi)?)?.abs() * DEG_PER_RAD)
-    };
-    let marked_y = marks
-        .iter()
-        .map(|&xi| gamma_at(xi))
-        .collect::<Result<Vec<f64>, _>>()?;
-    let runs_x = errepime_numerical_abscissae(&s.b_minus_a_over_c);
-    let runs_y = runs_x
-        .iter()
-        .map(|&xi| Ok(numerical_physical_libration_rad(params, body, orbit, xi)? * DEG_PER_RAD))
-        .collect::<Result<Vec<f64>, ValidationError>>()?;
-    let runs_model = runs_x
-        .iter()
-        .map(|&xi| model_physical_libration_rad(params, body, orbit, xi))
-        .collect::<Result<Vec<(f64, f64)>, ValidationError>>()?;
-    let panel = Panel {
-        title: format!("Epimetheus, e = {e:.5}"),
-        x_label: "(B − A)/C".into(),
-        y_label: "amplitude (deg)".into(),
-        series: vec![
-            Series::line("|γ|, closed formula of the forced libration", x.clone(), gamma),
-            Series::line("|ψ|, closed formula of the tidal libration", x.clone(), psi),
-            // Raised above the run dots by the renderer (highlighted markers are drawn last).
-            Series {
-                name: "observed bar of (B − A)/C: lower end, centre, upper end".into(),
-                x: marks.to_vec(),
-                y: marked_y.clone(),
-                style: SeriesStyle::Highlighted,
-            },
-            Series {
-                name: "resonance ω_u = n, (B − A)/C = 1/3".into(),
-                x: vec![1.0 / 3.0],
-                y: vec![y_max],
-                style: SeriesStyle::VerticalLine,
-            },
-            Series::line(
-                "|γ|, same formula at n − dϖ/dt with Saturn's J2 (beyond the paper)",
-                x.clone(),
-                gamma_model,
-            ),
-            Series::line(
-                "|γ|, same, nonlinear (harmonic balance)",
-                x.clone(),
-                gamma_balance,
-            ),
-            Series::points(
-                "|γ|, full-model runs (beyond the paper)",
-                runs_x.to_vec(),
-                runs_y.clone(),
-            ),
-        ],
-        frame: PanelFrame::Axes,
-    };
-    let mut art = Artifact::new(
-        "fig:errepime",
-        "Sensitivity of the librations of Epimetheus to (B − A)/C",
-        Section::Discussion,
-    );
-    art.figure = Some(Figure {
-        panels: vec![panel],
-        columns: 1,
-    });
-    let mut rows = vec![];
-    for (xi, (g, (linear, balance))) in runs_x.iter().zip(runs_y.iter().zip(&runs_model)) {
-        rows.push(vec![
-            format!("{xi:.4}"),
-            format!("{:.3}", gamma_at(*xi)?),
-            format!("{:.3}", linear * DEG_PER_RAD),
-            format!("{:.3}", balance * DEG_PER_RAD),
-            format!("{g:.3}"),
-        ]);
-    }
-    art.table = Some(TableRows {
-        header: [
-            "(B − A)/C",
-            "|γ| equ:libfor (deg)",
-            "|γ| equ:libfor, model frequencies (deg)",
-            "|γ| harmonic balance, model frequencies (deg)",
-            "|γ| full-model run (deg)",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    });
-    art.note(
-        "Analytical curve: γ = 2e·3x/(3x − 1) with x = (B − A)/C (equ:libfor with equ:omegu), independent of n; it diverges at \
-         the secondary resonance x = 1/3, which the upper error bar of tab:observ approaches.",
-    );
-    art.note(format!(
-        "Beyond the paper (which judged runs across the bar too costly): each point is a run of the full rotation model of \
-         Epimetheus with A moved to give the (B − A)/C shown, on a Keplerian orbit of our n, e, I, dΩ/dt and dϖ/dt (no \
-         co-orbital swap), damped for {ERREPIME_DAMPING_DAYS} d at {ERREPIME_DAMPING_RATE_PER_DAY}/d and integrated back, then \
-         measured over {ERREPIME_MEASURE_DAYS} d at the anomalistic frequency n − dϖ/dt. Two effects the paper's curve leaves \
-         out: (1) the model's own frequencies (forcing n − dϖ/dt, Saturn's J2 in the tidal strength) move the resonance below \
-         1/3, raising the linear curve; (2) the libration is a pendulum whose frequency drops with amplitude, which detunes it \
-         from the forcing: the first harmonic balance, f² G = ω_u² J1(2(G − 2e)), follows the runs (the harmonic-balance column of the figure's numbers), and at the \
-         upper end of the bar |γ| is {:.1}° in the runs against {:.1}° from equ:libfor. The lower bound of tab:uncert for \
-         Epimetheus, taken from the linear formula, is therefore too far from the centre.",
-        runs_y[4],
-        gamma_at(runs_x[4])?
-    ));
     Ok(art)
 }
 
