@@ -424,10 +424,10 @@ fn method_note(grids: &[(GridDefinition, Vec<UnitRecord>); 2]) -> String {
          Janus and {:.0} min for Epimetheus (the longest steps that keep |γ| within 1e-4 of the 15-min value; at longer \
          steps the damped pass fails: tests/inversion_step.rs prints the table), 1/|γ| linear in 1/((B − A)/C) between \
          nodes for each draw (exact for equ:libfor), the likelihood (Gaussian in the signed γ, model γ = −|γ| below the 1:1 \
-         resonance) averaged over the draws and integrated against each prior on 8001 points. A failed run (diverged, \
+         resonance) averaged over the draws and integrated against each prior on {} points. A failed run (diverged, \
          left synchronism) has likelihood 0: the observed body librates. Priors: the tab:observ bar as the sweep draws \
          it (split normal, truncated at 3σ), or uniform on [0.01, 1/3). Beside it, the same posterior with equ:libfor as \
-         the forward model (e of section 2) and the direct inverse 1/(3 (1 − 2e/γ)); the 128-sample prior sweep \
+         the forward model (e of section 2) and the direct inverse 1/(3 (1 − 2e/γ)); the prior sweep of text:uncertainty_mc \
          reweighted by the likelihood is an independent check (other runs, the 15-min step) of the shape-prior \
          posterior, with its effective sample size.",
         d0.master_seed,
@@ -435,7 +435,8 @@ fn method_note(grids: &[(GridDefinition, Vec<UnitRecord>); 2]) -> String {
         d0.nuisance_draws,
         grids[1].0.nodes.len(),
         d0.step.step_days() * 1440.0,
-        grids[1].0.step.step_days() * 1440.0
+        grids[1].0.step.step_days() * 1440.0,
+        crate::inversion::likelihood::FINE_POINTS
     )
 }
 

@@ -183,7 +183,7 @@ fn tidal_figure_artifact(panels: Vec<Panel>) -> Artifact {
         Section::Rotation,
     );
     fig.figure = Some(Figure { panels, columns: 2 });
-    fig.note("Each plotted series keeps the minimum and maximum of every bin of the 3-hourly samples, so the envelopes of the 0.7-day oscillations are drawn faithfully.");
+    fig.note("Each plotted series keeps the minimum and maximum of every bin of the 3-hourly samples, so the envelopes of the oscillations at the orbital period are drawn faithfully.");
     fig
 }
 

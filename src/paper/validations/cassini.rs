@@ -234,8 +234,8 @@ fn add_cassini_notes(art: &mut Artifact) {
          equ:csavant found by bracketing and bisection; state 3 is shown in [0°, 360°).",
     );
     art.note(
-        "Finding: with n = the λ frequency, α comes out about 0.15 % (Janus) and 0.12 % (Epimetheus) below the printed α; \
-         the two ratios differ, so no single mean motion explains both, and the printed (J2, C22, C/MR²) are exactly those \
+        "Finding: with n = the λ frequency, α comes out below the printed α for both bodies (the α rows give by how much), \
+         by fractions that differ, so no single mean motion explains both, and the printed (J2, C22, C/MR²) are exactly those \
          derived from the moments. The convention behind the printed α is not identified; α/Ω̇ inherits the difference.",
     );
 }

@@ -144,12 +144,14 @@ pub fn free_periods_artifact(
         Section::Validations,
     );
     let mut rows = vec![];
+    let mut periods = vec![];
     for body in Body::BOTH {
         let orbit = orbits.body(body);
         let p = free_periods_of(params, body, orbit, numerical_of(numerical, body))?;
         push_analytical_and_linear_periods(&mut art, params, body, orbit, &p)?;
         push_numerical_periods(&mut art, body, &p, numerical);
         rows.extend(free_period_rows(body.name(), &p));
+        periods.push(p);
     }
     art.table = Some(TableRows {
         header: [
@@ -164,7 +166,7 @@ pub fn free_periods_artifact(
         .to_vec(),
         rows,
     });
-    add_free_period_notes(&mut art);
+    add_free_period_notes(&mut art, &periods);
     Ok(art)
 }
 
@@ -278,28 +280,57 @@ fn free_period_rows(name: &str, p: &FreePeriodsOfBody) -> Vec<Vec<String>> {
     ]
 }
 
+/// How our averaged linearisation and its Floquet analysis differ, over both bodies (`periods`,
+/// in the order of [`Body::BOTH`]): the relative change of the averaged T_u against equ:omegu,
+/// the range of the Floquet T_v and T_w against the averaged ones, and the largest change of T_u.
+fn linearisation_differences(periods: &[FreePeriodsOfBody]) -> ([f64; 2], (f64, f64), f64) {
+    let rel = |a: f64, b: f64| a / b - 1.0;
+    let averaged_t_u = [0, 1].map(|b| rel(periods[b].linear_averaged_days[0], periods[b].t_u_equ_omegu_days));
+    let floquet: Vec<f64> = periods
+        .iter()
+        .flat_map(|p| [1, 2].map(|m| rel(p.linear_floquet_days[m], p.linear_averaged_days[m])))
+        .collect();
+    let range = floquet
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        });
+    let t_u = periods
+        .iter()
+        .map(|p| rel(p.linear_floquet_days[0], p.linear_averaged_days[0]).abs())
+        .fold(0.0, f64::max);
+    (averaged_t_u, range, t_u)
+}
+
 /// The notes of `tab:companafrek`: the analytical formulas, what the HS 2004 and Floquet columns
 /// are, and where our linearisation and the printed HS 2004 column part.
-fn add_free_period_notes(art: &mut Artifact) {
+fn add_free_period_notes(art: &mut Artifact, periods: &[FreePeriodsOfBody]) {
     let hs_reason = HS_2004_REASON;
+    let (averaged_t_u, (floquet_low, floquet_high), floquet_t_u) = linearisation_differences(periods);
+    let percent = |x: f64| format!("{:.2} %", 100.0 * x);
     art.note(
         "Analytical 1: T_u = 2π/ω_u with ω_u = n √(3(B − A)/C) (equ:omegu, (B − A)/C of tab:param) and T_v = 2π/(α + Ω̇ cos I) \
          (equ:tv, α of equ:alfa2); Analytical 2: T_v = −2π ε0/(Ω̇ sin I) (equ:tv2) with ε0 the numerical mean obliquity. \
          n, Ω̇ and I are those regenerated in section 2.",
     );
     art.note(format!(
-        "HS 2004 column: {hs_reason} Its T_u is equ:omegu shortened by about 0.13 %: with Saturn's J2 the orbit of mean motion n \
+        "HS 2004 column: {hs_reason} Its T_u differs from equ:omegu by {} (Janus) and {} (Epimetheus): with Saturn's J2 the orbit of mean motion n \
          has a slightly larger radius but a stronger tidal field, G M♄ (1 + (5/2) J2 (R♄/a)²)/a³ ≈ n² (1 + J2 (R♄/a)²). \
          The Floquet column of our full table is the analysis of the same circular orbit without averaging: on an inclined orbit the \
-         Hamiltonian keeps a modulation at twice the argument of latitude, which lengthens T_v and T_w by 9–22 % but leaves \
-         T_u unchanged to 1e-6. The numerical runs of section 3 follow the unaveraged dynamics, so their T_v and T_w are to be \
-         compared with the Floquet periods; most of the gap between the printed HS 2004 and Numerical columns is this averaging."
+         Hamiltonian keeps a modulation at twice the argument of latitude, which changes T_v and T_w by {} to {} but T_u by \
+         {:.1e} at most. The numerical runs of section 3 follow the unaveraged dynamics, so their T_v and T_w are to be \
+         compared with the Floquet periods; most of the gap between the printed HS 2004 and Numerical columns is this averaging.",
+        percent(averaged_t_u[0]),
+        percent(averaged_t_u[1]),
+        percent(floquet_low),
+        percent(floquet_high),
+        floquet_t_u,
     ));
     art.note(
-        "Where our linearisation and the printed HS 2004 column part (the rows of our full table): our T_u and T_v come out about 0.5 % longer \
-         for both bodies, a common factor such as a different mean motion or time scale in the printed computation would give \
-         (not identified; Henrard & Schwanen's expansion is not available here to check), and T_w about 0.8 % (Janus) and \
-         2.3 % (Epimetheus) longer, a difference whose origin is not identified either. The linearisation itself is checked \
+        "Where our linearisation and the printed HS 2004 column part (the deviations of the HS 2004 cells): our T_u and T_v come out longer \
+         for both bodies by a similar fraction, which a common factor such as a different mean motion or time scale in the printed computation would give \
+         (not identified; Henrard & Schwanen's expansion is not available here to check), and T_w longer by more, and by more for \
+         Epimetheus than for Janus, a difference whose origin is not identified either. The linearisation itself is checked \
          against equ:omegu and equ:tv in the limit I → 0 and against full-model runs (in the project's tests of the rotation runs).",
     );
 }

@@ -240,8 +240,8 @@ fn eccentricity_remark(body: Body, orbit: &BodyOrbitInputs) -> String {
     if body == Body::Epimetheus {
         remark.push_str(
             " Besides, the printed Analytical 2 of Epimetheus corresponds to ω_u = 2π/T_u with the printed Analytical 1 T_u of \
-             tab:companafrek, not to equ:omegu with the tab:param moments used here (which gives a T_u 0.02 % shorter and, so \
-             close to the resonance, a |γ| about 0.4 % larger).",
+             tab:companafrek, not to equ:omegu with the tab:param moments used here (compare the Analytical 1 T_u of Epimetheus in \
+             tab:companafrek with its print: so close to the resonance, a small change of T_u moves |γ| much more).",
         );
     }
     remark
