@@ -8,9 +8,11 @@
 //! amplitude (`fold_to_convention`), as in the paper's tables, where "a minus sign means a
 //! phase shift of 180°".
 
+use crate::key::{Column, Label};
 use crate::naff::combination::{fold_to_convention, CombinationSpace, Fundamental, SeriesConvention};
 use crate::naff::Spectrum;
-use crate::units::{DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
+use crate::paper::artifact::{RegeneratedValue, TableRows};
+use crate::units::{Unit, DAYS_PER_JULIAN_YEAR, DEG_PER_RAD};
 use std::f64::consts::PI;
 
 /// A term of a spectrum, named and written in a table's convention.
@@ -40,6 +42,124 @@ impl NamedTerm {
             .as_ref()
             .map(|k| k.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","))
     }
+}
+
+/// How a term table prints and keys its terms: the orbital-element tables of section 2 (and
+/// the supplemental ones) carry no phase column; the output tables of section 3 carry the phase
+/// at J2000 beside each periodic term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TermTableStyle {
+    /// N, combination, frequency, amplitude, period; an unidentified term shows its modulus.
+    Elements,
+    /// N, combination, frequency, amplitude, phase, period (∞ for the constant).
+    Outputs,
+}
+
+impl TermTableStyle {
+    /// The printed row of `term` (`combination` written in full, `None` if unidentified).
+    fn row(self, term: &NamedTerm, combination: Option<&str>) -> Vec<String> {
+        let t = term;
+        match (self, combination) {
+            (TermTableStyle::Elements, None) => vec![
+                t.rank.to_string(),
+                "unidentified".into(),
+                format!("{:.6}", t.frequency_rad_per_year),
+                format!("{:.6e}", t.modulus),
+                String::new(),
+            ],
+            (TermTableStyle::Elements, Some(combo)) => vec![
+                t.rank.to_string(),
+                combo.to_string(),
+                format!("{:.7}", t.frequency_rad_per_year),
+                format!("{:.6}", t.amplitude),
+                format!("{:.5}", t.period_days),
+            ],
+            (TermTableStyle::Outputs, combo) => vec![
+                t.rank.to_string(),
+                combo.unwrap_or("unidentified").to_string(),
+                format!("{:.6}", t.frequency_rad_per_year),
+                format!("{:.6}", t.amplitude),
+                format!("{:.3}", t.phase_deg),
+                if t.period_days.is_finite() {
+                    format!("{:.5}", t.period_days)
+                } else {
+                    "∞".into()
+                },
+            ],
+        }
+    }
+
+    /// The keyed values of the term named `combination`: its amplitude, and for a periodic term
+    /// its period (and, in the output tables, its phase).
+    fn values(
+        self,
+        label: &Label,
+        combination: &str,
+        t: &NamedTerm,
+        amplitude_unit: Unit,
+    ) -> Vec<RegeneratedValue> {
+        let mut values = vec![RegeneratedValue::new(
+            label.key(combination, Column::Amplitude),
+            t.amplitude,
+            amplitude_unit,
+        )];
+        if t.period_days.is_finite() {
+            if self == TermTableStyle::Outputs {
+                values.push(RegeneratedValue::new(
+                    label.key(combination, Column::Phase),
+                    t.phase_deg,
+                    Unit::Deg,
+                ));
+            }
+            values.push(RegeneratedValue::new(
+                label.key(combination, Column::Period),
+                t.period_days,
+                Unit::Day,
+            ));
+        }
+        values
+    }
+
+    /// The table's head, the combination column naming the modes `names`.
+    fn header(self, names: &[&str], amplitude_unit: Unit) -> Vec<String> {
+        let mut header = vec![
+            "N".into(),
+            format!("combination ({})", names.join(", ")),
+            "frequency (rad/y)".into(),
+            format!("amplitude ({amplitude_unit})"),
+        ];
+        if self == TermTableStyle::Outputs {
+            header.push("phase at J2000 (deg)".into());
+        }
+        header.push("period (d)".into());
+        header
+    }
+}
+
+/// A term table's printed rows and keyed values: one row per term of `terms` (each with its
+/// combination written as the keys write it, `None` if unidentified), and the values of the
+/// first term of each combination (a second term on the same combination is shown only).
+pub fn term_table_rows_and_values<'a>(
+    label: &Label,
+    style: TermTableStyle,
+    names: &[&str],
+    terms: impl IntoIterator<Item = (&'a NamedTerm, Option<String>)>,
+    amplitude_unit: Unit,
+) -> (TableRows, Vec<RegeneratedValue>) {
+    let mut seen = std::collections::BTreeSet::new();
+    let mut rows = vec![];
+    let mut values = vec![];
+    for (term, combination) in terms {
+        rows.push(style.row(term, combination.as_deref()));
+        if let Some(combo) = combination.filter(|c| seen.insert(c.clone())) {
+            values.extend(style.values(label, &combo, term, amplitude_unit));
+        }
+    }
+    let table = TableRows {
+        header: style.header(names, amplitude_unit),
+        rows,
+    };
+    (table, values)
 }
 
 /// The same term written as a positive modulus with its unfolded phase, as the paper's polar

@@ -5,7 +5,7 @@
 //! of the force model.
 
 use super::*;
-use crate::paper::term_tables::NamedTerm;
+use crate::paper::term_tables::{term_table_rows_and_values, TermTableStyle};
 use crate::units::Unit;
 
 /// How a term table prints its amplitudes: the series form, the sign the paper gives the
@@ -80,48 +80,6 @@ fn term_table_section(label: &str) -> Section {
     }
 }
 
-/// The display row of a term (`combination` written in full, `None` if unidentified).
-fn term_row(t: &NamedTerm, combination: Option<&str>) -> Vec<String> {
-    match combination {
-        None => vec![
-            t.rank.to_string(),
-            "unidentified".into(),
-            format!("{:.6}", t.frequency_rad_per_year),
-            format!("{:.6e}", t.modulus),
-            String::new(),
-        ],
-        Some(combo) => vec![
-            t.rank.to_string(),
-            combo.to_string(),
-            format!("{:.7}", t.frequency_rad_per_year),
-            format!("{:.6}", t.amplitude),
-            format!("{:.5}", t.period_days),
-        ],
-    }
-}
-
-/// The amplitude and (for a periodic term) period of the term keyed by `combination`.
-fn term_values(
-    label: &Label,
-    combination: &str,
-    t: &NamedTerm,
-    amplitude_unit: Unit,
-) -> Vec<RegeneratedValue> {
-    let mut values = vec![RegeneratedValue::new(
-        label.key(combination, Column::Amplitude),
-        t.amplitude,
-        amplitude_unit,
-    )];
-    if t.period_days.is_finite() {
-        values.push(RegeneratedValue::new(
-            label.key(combination, Column::Period),
-            t.period_days,
-            Unit::Day,
-        ));
-    }
-    values
-}
-
 /// A term table: terms of `spec` named by combinations of `names` within `bounds`.
 ///
 /// A mode of `names` that the analysis did not find (the slow mode ω, absent from the built-in
@@ -161,27 +119,17 @@ pub(super) fn term_table(
         form.amplitude_sign,
         0.25,
     );
-    let mut rows = vec![];
-    let mut seen = std::collections::BTreeSet::new();
-    for t in &terms {
-        let combo = t.combination.as_deref().map(|c| present.full_combination(c));
-        rows.push(term_row(t, combo.as_deref()));
-        // A second term on the same combination is shown in the table only.
-        if let Some(combo) = combo.filter(|c| seen.insert(c.clone())) {
-            art.values
-                .extend(term_values(&label, &combo, t, form.amplitude_unit));
-        }
-    }
-    art.table = Some(TableRows {
-        header: vec![
-            "N".into(),
-            format!("combination ({})", names.join(", ")),
-            "frequency (rad/y)".into(),
-            format!("amplitude ({})", form.amplitude_unit),
-            "period (d)".into(),
-        ],
-        rows,
-    });
+    let (table, values) = term_table_rows_and_values(
+        &label,
+        TermTableStyle::Elements,
+        names,
+        terms
+            .iter()
+            .map(|t| (t, t.combination.as_deref().map(|c| present.full_combination(c)))),
+        form.amplitude_unit,
+    );
+    art.values.extend(values);
+    art.table = Some(table);
     if let Some(first) = present.absent.first() {
         art.note(format!(
             "Not found by the analysis, left out of the naming (0 in its place): {}. {}",

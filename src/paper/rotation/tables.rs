@@ -5,6 +5,7 @@
 //! residuals `tab:err` (in the child module `errors`); the free periods `tab:freqlib`.
 
 use super::*;
+use crate::paper::term_tables::{term_table_rows_and_values, TermTableStyle};
 use crate::units::Unit;
 
 mod errors;
@@ -166,55 +167,17 @@ pub(super) fn term_table_artifact(
 ) -> Artifact {
     let mut art = Artifact::new(label, title, section);
     let label = art.label.clone();
-    let mut seen = std::collections::BTreeSet::new();
-    let mut rows = vec![];
-    for t in terms {
-        let combo = t.combination_key();
-        rows.push(vec![
-            t.rank.to_string(),
-            combo.clone().unwrap_or_else(|| "unidentified".into()),
-            format!("{:.6}", t.frequency_rad_per_year),
-            format!("{:.6}", t.amplitude),
-            format!("{:.3}", t.phase_deg),
-            if t.period_days.is_finite() {
-                format!("{:.5}", t.period_days)
-            } else {
-                "∞".into()
-            },
-        ]);
-        let Some(combo) = combo else { continue };
-        if !seen.insert(combo.clone()) {
-            continue;
-        }
-        art.push(RegeneratedValue::new(
-            label.key(&combo, Column::Amplitude),
-            t.amplitude,
-            amplitude_unit,
-        ));
-        if t.period_days.is_finite() {
-            art.push(RegeneratedValue::new(
-                label.key(&combo, Column::Phase),
-                t.phase_deg,
-                Unit::Deg,
-            ));
-            art.push(RegeneratedValue::new(
-                label.key(&combo, Column::Period),
-                t.period_days,
-                Unit::Day,
-            ));
-        }
+    let (table, values) = term_table_rows_and_values(
+        &label,
+        TermTableStyle::Outputs,
+        names,
+        terms.iter().map(|t| (t, t.combination_key())),
+        amplitude_unit,
+    );
+    for value in values {
+        art.push(value);
     }
-    art.table = Some(TableRows {
-        header: vec![
-            "N".into(),
-            format!("combination ({})", names.join(", ")),
-            "frequency (rad/y)".into(),
-            format!("amplitude ({amplitude_unit})"),
-            "phase at J2000 (deg)".into(),
-            "period (d)".into(),
-        ],
-        rows,
-    });
+    art.table = Some(table);
     art
 }
 
