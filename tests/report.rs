@@ -103,6 +103,50 @@ fn two_computations_give_byte_identical_results_and_tables_and_cover_every_publi
     let tex = std::fs::read_to_string(out1.join("paper.tex")).unwrap();
     assert!(tex.contains("\\keptfigure{figures/fig_cs.png}"));
     assert!(tex.contains("has no stage in this run"));
+    assert_links_resolve(&tex);
+}
+
+/// The arguments of every `command` + `open` … `close` in `tex` (`\\hyperlink{` … `}`).
+fn arguments<'a>(tex: &'a str, open: &str, close: char) -> Vec<&'a str> {
+    tex.match_indices(open)
+        .filter_map(|(at, _)| {
+            let rest = &tex[at + open.len()..];
+            rest.find(close).map(|end| &rest[..end])
+        })
+        .collect()
+}
+
+/// The PDF's links lead somewhere: every `\\hyperlink` to a `\\hypertarget` of the document,
+/// every equation reference (`\\hyperref[…]`) to a `\\label`ed equation, and there are some.
+fn assert_links_resolve(tex: &str) {
+    assert!(tex.contains("]{hyperref}"), "paper.tex does not load hyperref");
+    // Headings carry `\\hypertarget{name}{}`; a figure passes its name to `\\keptfigure{file}{name}`.
+    let figure_targets = arguments(tex, "\\keptfigure{", '\n')
+        .into_iter()
+        .filter_map(|line| line.split_once("}{").and_then(|(_, rest)| rest.split('}').next()));
+    let targets: std::collections::HashSet<&str> = arguments(tex, "\\hypertarget{", '}')
+        .into_iter()
+        .chain(figure_targets)
+        .collect();
+    let labels: std::collections::HashSet<&str> = arguments(tex, "\\label{", '}').into_iter().collect();
+    let links = arguments(tex, "\\hyperlink{", '}');
+    let references = arguments(tex, "\\hyperref[", ']');
+    assert!(
+        !links.is_empty() && !references.is_empty(),
+        "no table or equation link in paper.tex"
+    );
+    for link in links {
+        assert!(
+            targets.contains(link),
+            "\\hyperlink{{{link}}} has no \\hypertarget"
+        );
+    }
+    for reference in references {
+        assert!(
+            labels.contains(reference),
+            "\\hyperref[{reference}] has no \\label"
+        );
+    }
 }
 
 #[test]

@@ -360,11 +360,12 @@ fn subscripts_html(escaped: &str) -> String {
     out
 }
 
-/// LaTeX text (already escaped) with each equation label as `Eq.~(19)` and the label set by the
-/// `\eqlabel` macro of `templates/paper.tex.tera`.
+/// LaTeX text (already escaped) with each equation label as `Eq.~(19)`, a link to the equation
+/// (`\label`ed by its label in `templates/paper.tex.tera`), and the label set by the `\eqlabel`
+/// macro of the template.
 pub fn references_latex(escaped: &str) -> String {
     rewrite_references(escaped, |label, e| {
-        format!("Eq.~({}) \\eqlabel{{{label}}}", e.number)
+        format!("\\hyperref[{label}]{{Eq.~({})}} \\eqlabel{{{label}}}", e.number)
     })
 }
 
@@ -459,7 +460,7 @@ mod tests {
         );
         assert_eq!(
             references_latex("see equ:izero."),
-            "see Eq.~(A8) \\eqlabel{equ:izero}."
+            "see \\hyperref[equ:izero]{Eq.~(A8)} \\eqlabel{equ:izero}."
         );
     }
 }

@@ -3,7 +3,7 @@
 //! subscript typeset as one, and each equation label a reference to the typeset equation
 //! (`super::equations`).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
 /// report turned into math, anything else outside Latin-1 replaced by `?`.
@@ -197,24 +197,105 @@ fn report_symbol(c: char) -> Option<&'static str> {
     })
 }
 
-/// The `latex` filter: [`latex_escape`], then each equation label as `Eq.~(19)` and the label.
+/// The `latex` filter: [`latex_escape`], then each equation label as `Eq.~(19)` and the label,
+/// linked to the equation, and each label of a table or figure in `targets` (the labels the
+/// document shows, [`target_name`]) a link to its heading.
 pub(super) fn latex_filter(
+    targets: HashSet<String>,
+) -> impl Fn(&tera::Value, &HashMap<String, tera::Value>) -> tera::Result<tera::Value> + Sync + Send {
+    move |value, _| {
+        let text = match value {
+            tera::Value::String(s) => s.clone(),
+            tera::Value::Null => String::new(),
+            other => other.to_string(),
+        };
+        Ok(tera::Value::String(item_links_latex(
+            &super::equations::references_latex(&latex_escape(&text)),
+            &targets,
+        )))
+    }
+}
+
+/// The name of the PDF destination of a table's or figure's heading (`\hypertarget`): its label
+/// with `_` as `-`, so that the name needs no escaping.
+pub fn target_name(label: &str) -> String {
+    format!("item.{}", label.replace('_', "-"))
+}
+
+/// The `latex_target` filter: [`target_name`] of a label.
+pub(super) fn target_filter(
     value: &tera::Value,
     _: &HashMap<String, tera::Value>,
 ) -> tera::Result<tera::Value> {
-    let text = match value {
-        tera::Value::String(s) => s.clone(),
-        tera::Value::Null => String::new(),
-        other => other.to_string(),
-    };
-    Ok(tera::Value::String(super::equations::references_latex(
-        &latex_escape(&text),
+    Ok(tera::Value::String(target_name(
+        value.as_str().unwrap_or_default(),
     )))
+}
+
+/// Escaped LaTeX with each label `tab:…`, `fig:…`, `text:…` (or `fig01`-like paper labels) of
+/// `targets` set as a link to the heading of that table or figure; other text is kept.
+pub fn item_links_latex(escaped: &str, targets: &HashSet<String>) -> String {
+    let mut out = String::with_capacity(escaped.len());
+    let mut rest = escaped;
+    'scan: while !rest.is_empty() {
+        for prefix in ["tab:", "fig:", "text:"] {
+            let Some(tail) = rest.strip_prefix(prefix) else {
+                continue;
+            };
+            let starts_word = !out
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphanumeric() || c == '\\');
+            // The label's name: letters, digits and escaped underscores.
+            let mut len = 0;
+            let mut label = prefix.to_string();
+            loop {
+                let t = &tail[len..];
+                if let Some(c) = t.chars().next().filter(char::is_ascii_alphanumeric) {
+                    label.push(c);
+                    len += 1;
+                } else if t.starts_with("\\_") && t[2..].starts_with(|c: char| c.is_ascii_alphanumeric()) {
+                    label.push('_');
+                    len += 2;
+                } else {
+                    break;
+                }
+            }
+            if starts_word && len > 0 && targets.contains(&label) {
+                let shown = &rest[..prefix.len() + len];
+                out.push_str(&format!("\\hyperlink{{{}}}{{{shown}}}", target_name(&label)));
+                rest = &rest[prefix.len() + len..];
+                continue 'scan;
+            }
+        }
+        let c = rest.chars().next().expect("rest is not empty");
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_of_shown_items_become_links() {
+        let targets: HashSet<String> = ["tab:observ", "fig:uncertainty_mc"].map(String::from).into();
+        assert_eq!(
+            item_links_latex(&latex_escape("see tab:observ, fig:uncertainty_mc and tab:param."), &targets),
+            "see \\hyperlink{item.tab:observ}{tab:observ}, \\hyperlink{item.fig:uncertainty-mc}{fig:uncertainty\\_mc} and tab:param."
+        );
+        // Only whole labels: a longer name, or a label inside a word, is kept as it is.
+        assert_eq!(
+            item_links_latex("tab:observed xtab:observ", &targets),
+            "tab:observed xtab:observ"
+        );
+        assert_eq!(
+            item_links_latex("tab:observ/Janus:a", &targets),
+            "\\hyperlink{item.tab:observ}{tab:observ}/Janus:a"
+        );
+    }
 
     #[test]
     fn latex_escape_handles_specials_and_symbols() {

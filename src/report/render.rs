@@ -10,7 +10,7 @@
 pub use super::errata::ErratumView;
 use super::errata::{errata_of, without_repeated_sentences};
 pub use super::latex::latex_escape;
-use super::latex::latex_filter;
+use super::latex::{latex_filter, target_filter};
 use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
@@ -27,7 +27,7 @@ use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
 use crate::pipeline::EphemerisChoice;
 use serde::Serialize;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::PathBuf;
 
 const INDEX_TEMPLATE: &str = include_str!("../../templates/index.html.tera");
@@ -566,7 +566,20 @@ fn number_items(sections: &mut [SectionView]) {
     }
 }
 
-fn template_engine() -> Result<tera::Tera, RenderError> {
+/// The labels of the tables and figures the document shows (their headings are link targets).
+fn shown_labels(view: &ReportView) -> HashSet<String> {
+    view.sections
+        .iter()
+        .flat_map(|s| &s.items)
+        .flat_map(|item| {
+            let table = item.table.as_ref().map(|t| t.label.to_string());
+            let figure = item.figure.as_ref().map(|f| f.label.to_string());
+            table.into_iter().chain(figure)
+        })
+        .collect()
+}
+
+fn template_engine(view: &ReportView) -> Result<tera::Tera, RenderError> {
     let mut tera = tera::Tera::default();
     super::paper_tables::add_table_partials(&mut tera)?;
     tera.add_raw_template("index.html", INDEX_TEMPLATE)
@@ -579,7 +592,8 @@ fn template_engine() -> Result<tera::Tera, RenderError> {
             template: "templates/paper.tex.tera",
             source,
         })?;
-    tera.register_filter("latex", latex_filter);
+    tera.register_filter("latex", latex_filter(shown_labels(view)));
+    tera.register_filter("latex_target", target_filter);
     Ok(tera)
 }
 
@@ -604,7 +618,7 @@ fn render_template(
 /// The HTML page of a view.
 pub fn render_html(view: &ReportView) -> Result<String, RenderError> {
     render_template(
-        &template_engine()?,
+        &template_engine(view)?,
         "index.html",
         "templates/index.html.tera",
         view,
@@ -613,7 +627,12 @@ pub fn render_html(view: &ReportView) -> Result<String, RenderError> {
 
 /// The LaTeX article of a view.
 pub fn render_latex(view: &ReportView) -> Result<String, RenderError> {
-    render_template(&template_engine()?, "paper.tex", "templates/paper.tex.tera", view)
+    render_template(
+        &template_engine(view)?,
+        "paper.tex",
+        "templates/paper.tex.tera",
+        view,
+    )
 }
 
 /// First program of `names` found on `PATH`.

@@ -472,6 +472,26 @@ where
     Ok(())
 }
 
+/// The panel with every equation label of its texts (title, axes, legend) printed as the rest
+/// of the report prints it, "Eq. (38) equ:libfor" (`super::equations`).
+fn with_equation_numbers(panel: &Panel) -> Panel {
+    let text = super::equations::references_text;
+    Panel {
+        title: text(&panel.title),
+        x_label: text(&panel.x_label),
+        y_label: text(&panel.y_label),
+        series: panel
+            .series
+            .iter()
+            .map(|s| Series {
+                name: text(&s.name),
+                ..s.clone()
+            })
+            .collect(),
+        frame: panel.frame,
+    }
+}
+
 fn draw_figure<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     figure: &Figure,
@@ -483,7 +503,7 @@ where
     root.fill(&WHITE).map_err(failure)?;
     let areas = root.split_evenly(grid(figure));
     for (area, panel) in areas.iter().zip(&figure.panels) {
-        draw_panel(area, panel, sizes)?;
+        draw_panel(area, &with_equation_numbers(panel), sizes)?;
     }
     root.present().map_err(failure)
 }
