@@ -234,17 +234,24 @@ fn the_equation_checker_finds_missing_and_raw_labels() {
 }
 
 /// The same for `paper.tex`: each equation set once with its number, and no label outside the
-/// `\eqlabel` that sets it.
+/// `\eqlabel` that sets it and the `\label` and `\hyperref` of its link.
 fn latex_equation_problems(tex: &str) -> Vec<String> {
     let mut problems = vec![];
     for e in equations().unwrap() {
-        let display = format!("{}\n\\tag{{{}}}\n\\end{{equation}}", e.latex, e.number);
+        let display = format!(
+            "{}\n\\tag{{{}}}\\label{{{}}}\n\\end{{equation}}",
+            e.latex, e.number, e.label
+        );
         if tex.matches(&display).count() != 1 {
             problems.push(format!("{}: not set once as equation ({})", e.label, e.number));
         }
     }
     for (i, _) in tex.match_indices("equ:") {
-        if !tex[..i].ends_with("\\eqlabel{") {
+        // The label is printed by \eqlabel, or names the link target (\label, \hyperref).
+        if !["\\eqlabel{", "\\label{", "\\hyperref["]
+            .iter()
+            .any(|before| tex[..i].ends_with(before))
+        {
             problems.push(format!("raw label at …{}", &tex[i.saturating_sub(50)..i + 12]));
         }
     }
