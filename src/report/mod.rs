@@ -206,19 +206,7 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     let published = load_published_dir(&options.published_dir)?;
     // Lock the report directory before any work, so a second run into it is refused at once.
     let mut transaction = output::ReportTransaction::begin(&options.out_dir)?;
-    let cache = match &options.cache_dir {
-        Some(dir) => Cache::in_directory(dir, options.fresh),
-        None => Cache::disabled(),
-    };
-    let progress = if options.progress {
-        Progress::for_terminal()
-    } else {
-        Progress::hidden()
-    };
-    let pipeline = Pipeline::new(params, options.ephemeris.clone(), cache)
-        .with_progress(progress)
-        .with_mc_samples(options.mc_samples)
-        .computing_only(registry.computable(options.only));
+    let pipeline = pipeline_of(options, registry, params);
     lap("load inputs", &mut timings, &mut clock);
 
     let overall = pipeline
@@ -231,56 +219,10 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
     overall.finish_and_clear();
     // The stages' own times replace the lap of the loop.
     clock = Instant::now();
-    let mut artifacts = vec![];
-    let mut skipped = vec![];
-    for stage in registry.stages() {
-        let Some(done) = stage_runs.iter().find(|r| r.name == stage.name) else {
-            continue;
-        };
-        if done.outcome == StageOutcome::Skipped {
-            skipped.push(stage.name);
-        }
-        artifacts.extend(done.artifacts.iter().cloned());
-        timings.push(StageTiming {
-            name: done.name.to_string(),
-            seconds: done.seconds,
-            outcome: Some(done.outcome.clone()),
-        });
-    }
+    let (mut artifacts, skipped) = collect_stage_runs(registry, &stage_runs, &mut timings);
     let mut labels: Vec<&Label> = published.iter().map(|p| display_label(&p.key)).collect();
     labels.dedup();
-    // Labels whose section has no stage in this registry: missing, and said so.
-    let mut absent = Artifact::declarations("sections without a stage", Section::Supplemental);
-    for label in &labels {
-        if let Some(owner) =
-            owed_by(label.as_str()).filter(|o| !registry.stages().iter().any(|s| s.section == o.section))
-        {
-            absent.owe(
-                label.all_keys(),
-                format!("section `{}` has no stage in this run", owner.section.slug()),
-            );
-        }
-    }
-    artifacts.insert(0, absent);
-    if let Some(only) = options.only {
-        let mut note = Artifact::declarations("stages not run", only);
-        for stage in registry.stages().iter().filter(|s| skipped.contains(&s.name)) {
-            for label in labels
-                .iter()
-                .filter(|l| owed_by(l.as_str()).is_some_and(|o| o.section == stage.section))
-            {
-                note.owe(
-                    label.all_keys(),
-                    format!(
-                        "stage `{}` not run (--only {}) and not in the cache",
-                        stage.name,
-                        only.slug()
-                    ),
-                );
-            }
-        }
-        artifacts.insert(0, note);
-    }
+    artifacts.splice(0..0, missing_declarations(options, registry, &labels, &skipped));
     let reference = Reference::new(&published, &options.policy_file)?.with_fitted_ephemeris(matches!(
         pipeline.ephemeris(),
         crate::pipeline::EphemerisChoice::Builtin
@@ -312,6 +254,93 @@ pub fn run(options: &RunOptions, registry: &Registry) -> Result<RunOutcome, Repo
         written,
         pdf,
     })
+}
+
+/// The pipeline of a run: its parameters, ephemeris, stage cache and progress display, computing
+/// only the stages `--only` selects (and what they need).
+fn pipeline_of(options: &RunOptions, registry: &Registry, params: Parameters) -> Pipeline {
+    let cache = match &options.cache_dir {
+        Some(dir) => Cache::in_directory(dir, options.fresh),
+        None => Cache::disabled(),
+    };
+    let progress = if options.progress {
+        Progress::for_terminal()
+    } else {
+        Progress::hidden()
+    };
+    Pipeline::new(params, options.ephemeris.clone(), cache)
+        .with_progress(progress)
+        .with_mc_samples(options.mc_samples)
+        .computing_only(registry.computable(options.only))
+}
+
+/// The artifacts of the stage runs in the registry's order, each stage's time added to
+/// `timings`, and the names of the stages skipped (not run and not in the cache).
+fn collect_stage_runs(
+    registry: &Registry,
+    stage_runs: &[crate::pipeline::StageRun],
+    timings: &mut Vec<StageTiming>,
+) -> (Vec<Artifact>, Vec<&'static str>) {
+    let mut artifacts = vec![];
+    let mut skipped = vec![];
+    for stage in registry.stages() {
+        let Some(done) = stage_runs.iter().find(|r| r.name == stage.name) else {
+            continue;
+        };
+        if done.outcome == StageOutcome::Skipped {
+            skipped.push(stage.name);
+        }
+        artifacts.extend(done.artifacts.iter().cloned());
+        timings.push(StageTiming {
+            name: done.name.to_string(),
+            seconds: done.seconds,
+            outcome: Some(done.outcome.clone()),
+        });
+    }
+    (artifacts, skipped)
+}
+
+/// The declarations of what this run could not compute, said so: first, with `--only`, the
+/// labels of the `skipped` stages; then the labels whose section has no stage in the registry.
+fn missing_declarations(
+    options: &RunOptions,
+    registry: &Registry,
+    labels: &[&Label],
+    skipped: &[&'static str],
+) -> Vec<Artifact> {
+    let mut declarations = vec![];
+    if let Some(only) = options.only {
+        let mut note = Artifact::declarations("stages not run", only);
+        for stage in registry.stages().iter().filter(|s| skipped.contains(&s.name)) {
+            for label in labels
+                .iter()
+                .filter(|l| owed_by(l.as_str()).is_some_and(|o| o.section == stage.section))
+            {
+                note.owe(
+                    label.all_keys(),
+                    format!(
+                        "stage `{}` not run (--only {}) and not in the cache",
+                        stage.name,
+                        only.slug()
+                    ),
+                );
+            }
+        }
+        declarations.push(note);
+    }
+    let mut absent = Artifact::declarations("sections without a stage", Section::Supplemental);
+    for label in labels {
+        if let Some(owner) =
+            owed_by(label.as_str()).filter(|o| !registry.stages().iter().any(|s| s.section == o.section))
+        {
+            absent.owe(
+                label.all_keys(),
+                format!("section `{}` has no stage in this run", owner.section.slug()),
+            );
+        }
+    }
+    declarations.push(absent);
+    declarations
 }
 
 /// One line of the `--check` table: a value outside its tolerance, or missing.
