@@ -73,11 +73,11 @@ pub fn figure_cassini_states_artifact() -> Result<Artifact, AnalyticError> {
         .collect();
     artifact.table = Some(TableRows {
         header: [
-            "alpha_over_node_rate",
-            "inclination_rad",
+            "α/Ω̇",
+            "I (rad)",
             "state",
-            "obliquity_rad",
-            "obliquity_deg",
+            "obliquity ε (rad)",
+            "obliquity ε (deg)",
         ]
         .map(String::from)
         .to_vec(),
