@@ -22,9 +22,9 @@
 //! `text/plain` and a `text/html` one.
 
 use crate::comparison::{ComparisonRow, Status};
-use crate::key::{Column as KeyColumn, Label, ResultKey};
+use crate::key::{Label, ResultKey};
 use crate::paper::artifact::{Artifact, Figure};
-use crate::paper::published::PublishedSet;
+use crate::paper::published::{PublishedSet, TableShape};
 use crate::report::paper_tables::{render_table_html, view_of_label, PaperTableView, TABLE_CSS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -439,16 +439,7 @@ pub fn side_by_side(
         .table(label)
         .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
     let by_key: BTreeMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
-    let mut row_names: Vec<&str> = Vec::new();
-    let mut columns: Vec<&KeyColumn> = Vec::new();
-    for v in &table.values {
-        if !row_names.contains(&v.row.as_str()) {
-            row_names.push(&v.row);
-        }
-        if !columns.contains(&&v.column) {
-            columns.push(&v.column);
-        }
-    }
+    let shape = TableShape::of(&table.values);
     let mut header = Vec::new();
     if table.is_term_table() {
         header.push("N".to_string());
@@ -457,28 +448,22 @@ pub fn side_by_side(
         Some(names) => format!("combination ({})", names.join(", ")),
         None => "row".to_string(),
     });
-    for c in &columns {
-        let unit = table
-            .values
-            .iter()
-            .find(|v| v.column == **c)
-            .map(|v| v.unit.as_str())
-            .unwrap_or("");
+    for c in &shape.columns {
+        let unit = shape.first_unit(c).map_or("", |u| u.as_str());
         header.push(format!("{c} ({unit})"));
         header.push(format!("{c}, paper"));
         header.push(format!("{c}, status"));
     }
     let mut out = DisplayTable::new(format!("{label}: {}", table.title), header);
-    for row in &row_names {
+    for row in &shape.rows {
         let mut cells = Vec::new();
         if table.is_term_table() {
-            let n = table.values.iter().find(|v| v.row == *row).and_then(|v| v.n);
+            let n = shape.row_values(row).next().and_then(|v| v.n);
             cells.push(n.map_or_else(String::new, |n| n.to_string()));
         }
         cells.push(row.to_string());
-        for c in &columns {
-            let printed = table.values.iter().find(|v| v.row == *row && v.column == **c);
-            match printed {
+        for c in &shape.columns {
+            match shape.cell(row, c) {
                 None => cells.extend(["".to_string(), "".to_string(), "".to_string()]),
                 Some(p) => {
                     let comparison = by_key.get(&p.key);

@@ -33,7 +33,7 @@ use crate::comparison::golden::ResultsFile;
 use crate::comparison::{ComparisonRow, Status};
 use crate::key::{Column as KeyColumn, Label, ResultKey};
 use crate::notebook::DisplayTable;
-use crate::paper::published::{PublishedSet, PublishedValue};
+use crate::paper::published::{PublishedSet, PublishedValue, TableShape};
 use crate::params::Body;
 use crate::units::Unit;
 use polars::prelude::*;
@@ -259,24 +259,17 @@ pub fn paper_table_frame(
         .flat_map(|t| t.values.iter())
         .filter(under_label)
         .collect();
-    let (mut row_names, mut columns): (Vec<&str>, Vec<&KeyColumn>) = (vec![], vec![]);
-    for v in &values {
-        if !row_names.contains(&v.row.as_str()) {
-            row_names.push(&v.row);
-        }
-        if !columns.contains(&&v.column) {
-            columns.push(&v.column);
-        }
-    }
+    let shape = TableShape::of(values.iter().copied());
+    let (row_names, columns) = (shape.rows.clone(), shape.columns.clone());
     let by_key: std::collections::HashMap<&ResultKey, &ComparisonRow> =
         rows.iter().map(|r| (&r.key, r)).collect();
-    let cell = |row: &str, column: &KeyColumn| values.iter().find(|v| v.row == row && v.column == *column);
+    let cell = |row: &str, column: &KeyColumn| shape.cell(row, column);
     let mut out: Vec<Column> = vec![];
     let modes = table.combination.clone().unwrap_or_default();
     if table.is_term_table() && !typed.is_text() {
         let n: Vec<Option<i64>> = row_names
             .iter()
-            .map(|r| values.iter().find(|v| v.row == *r).and_then(|v| v.n))
+            .map(|r| shape.row_values(r).next().and_then(|v| v.n))
             .collect();
         out.push(Column::new("N".into(), n));
         for (index, mode) in modes.iter().enumerate() {
@@ -293,7 +286,7 @@ pub fn paper_table_frame(
         ));
     }
     for column in &columns {
-        let unit = values.iter().find(|v| v.column == **column).map(|v| v.unit);
+        let unit = shape.first_unit(column);
         let (mut regenerated, mut paper, mut status) = (vec![], vec![], vec![]);
         for row in &row_names {
             let printed = cell(row, column);

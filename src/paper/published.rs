@@ -221,6 +221,66 @@ impl PublishedTable {
     }
 }
 
+/// The printed shape of one label's values: its rows and its columns, each in the order the paper
+/// prints them (the order of first appearance in the transcription). The report's tables, the
+/// notebooks' side-by-side tables and the polars frames all lay a table out from it.
+#[derive(Debug, Clone)]
+pub struct TableShape<'a> {
+    /// Row names, in printed order.
+    pub rows: Vec<&'a str>,
+    /// Columns, in printed order.
+    pub columns: Vec<&'a Column>,
+    values: Vec<&'a PublishedValue>,
+}
+
+impl<'a> TableShape<'a> {
+    /// The shape of `values` (one label's printed values).
+    pub fn of(values: impl IntoIterator<Item = &'a PublishedValue>) -> Self {
+        let values: Vec<&PublishedValue> = values.into_iter().collect();
+        let (mut rows, mut columns): (Vec<&str>, Vec<&Column>) = (vec![], vec![]);
+        for v in &values {
+            if !rows.contains(&v.row.as_str()) {
+                rows.push(&v.row);
+            }
+            if !columns.contains(&&v.column) {
+                columns.push(&v.column);
+            }
+        }
+        TableShape {
+            rows,
+            columns,
+            values,
+        }
+    }
+
+    /// The printed value at `row` and `column`, if the paper prints one there.
+    pub fn cell(&self, row: &str, column: &Column) -> Option<&'a PublishedValue> {
+        self.values
+            .iter()
+            .copied()
+            .find(|v| v.row == row && v.column == *column)
+    }
+
+    /// The printed values of `row`, in printed order.
+    pub fn row_values<'s>(&'s self, row: &'s str) -> impl Iterator<Item = &'a PublishedValue> + 's {
+        self.values.iter().copied().filter(move |v| v.row == row)
+    }
+
+    /// The unit of the first printed value of `column`.
+    pub fn first_unit(&self, column: &Column) -> Option<Unit> {
+        self.values.iter().find(|v| v.column == *column).map(|v| v.unit)
+    }
+
+    /// The unit every printed value of `column` shares, if they share one and it is printed.
+    pub fn shared_unit(&self, column: &Column) -> Option<Unit> {
+        let mut units = self.values.iter().filter(|v| v.column == *column).map(|v| v.unit);
+        match units.next() {
+            Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => Some(first),
+            _ => None,
+        }
+    }
+}
+
 /// Errors met while loading `data/published/`.
 #[derive(Debug, Error)]
 pub enum PublishedError {
