@@ -568,82 +568,156 @@ pub fn paper_table_view(
     if label.is_text() {
         return text_passage_view(label, title, caption, values, rows_by_key, artifact);
     }
-    let mut columns: Vec<Column> = vec![];
-    let mut row_names: Vec<String> = vec![];
-    for v in values {
-        if !columns.contains(&v.column) {
-            columns.push(v.column.clone());
+    let shape = TableShape::of(table, values);
+    let rows = shape
+        .row_names
+        .iter()
+        .map(|name| shape.row_view(name, values, rows_by_key))
+        .collect();
+    let modes = mode_columns(table);
+    let wide = modes.len() + shape.value_columns.len() + usize::from(shape.is_term) > 7;
+    PaperTableView {
+        number: String::new(),
+        label: label.clone(),
+        anchor: file_stem(label.as_str()),
+        title: title.into(),
+        caption: caption.into(),
+        is_term_table: shape.is_term,
+        series: table
+            .series
+            .map(|s| format!("{s:?}").to_lowercase())
+            .unwrap_or_default(),
+        modes,
+        columns: shape.value_columns,
+        rows,
+        counts: TableCounts::of(rows_with_bars(values, rows_by_key)),
+        all_missing_reason: common_missing_reason(values, rows_by_key),
+        notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+        csv_file: format!("tables/{}.csv", file_stem(label.as_str())),
+        wide,
+        own: None,
+    }
+}
+
+/// The layout of a printed table: its value columns and row names in the order the values
+/// first name them, and how its rows are headed.
+struct TableShape {
+    columns: Vec<Column>,
+    /// One per entry of `columns`, as printed in the head.
+    value_columns: Vec<ValueColumn>,
+    row_names: Vec<String>,
+    /// A table of terms (rows are integer combinations of modes).
+    is_term: bool,
+    /// Rows alternate bodies and are grouped by variable ([`groups_by_variable`]).
+    by_variable: bool,
+}
+
+impl TableShape {
+    /// The shape of `table` from its printed `values`.
+    fn of(table: &PublishedTable, values: &[&PublishedValue]) -> Self {
+        let mut columns: Vec<Column> = vec![];
+        let mut row_names: Vec<String> = vec![];
+        for v in values {
+            if !columns.contains(&v.column) {
+                columns.push(v.column.clone());
+            }
+            if !row_names.contains(&v.row) {
+                row_names.push(v.row.clone());
+            }
         }
-        if !row_names.contains(&v.row) {
-            row_names.push(v.row.clone());
+        let value_columns = columns
+            .iter()
+            .map(|c| ValueColumn {
+                name: display_column(c.as_str()),
+                unit: shared_unit(values, c),
+            })
+            .collect();
+        TableShape {
+            columns,
+            value_columns,
+            by_variable: groups_by_variable(&row_names),
+            row_names,
+            is_term: table.is_term_table(),
         }
     }
-    // The unit the column's cells share, printed in its head (none for `unprinted`).
-    let unit_of = |column: &Column| {
-        let mut units = values.iter().filter(|v| v.column == *column).map(|v| v.unit);
-        match units.next() {
-            Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => first.to_string(),
-            _ => String::new(),
-        }
-    };
-    let value_columns: Vec<ValueColumn> = columns
-        .iter()
-        .map(|c| ValueColumn {
-            name: display_column(c.as_str()),
-            unit: unit_of(c),
-        })
-        .collect();
-    let is_term = table.is_term_table();
-    let by_variable = groups_by_variable(&row_names);
-    let rows = row_names
-        .iter()
-        .map(|name| {
-            let of_row: Vec<&&PublishedValue> = values.iter().filter(|v| &v.row == name).collect();
-            let cells = columns
-                .iter()
-                .zip(&value_columns)
-                .map(|(c, vc)| {
-                    of_row
-                        .iter()
-                        .find(|v| &v.column == c)
-                        .map(|v| cell_view(v, rows_by_key, !vc.unit.is_empty()))
-                })
-                .collect();
-            let (group, short) = match name.split_once(':') {
-                Some((body, variable)) if !is_term && by_variable => {
-                    (Some(variable_heading(variable)), body.to_string())
-                }
-                Some((g, r)) if !is_term => (Some(g.to_string()), r.to_string()),
-                _ => (None, name.clone()),
-            };
-            PaperRowView {
-                group,
-                name: display_name(&short),
-                n: of_row
+
+    /// The printed row `name`: its heading, its N and combination (term tables) and one cell
+    /// per value column.
+    fn row_view(
+        &self,
+        name: &str,
+        values: &[&PublishedValue],
+        rows_by_key: &HashMap<&ResultKey, &ComparisonRow>,
+    ) -> PaperRowView {
+        let of_row: Vec<&&PublishedValue> = values.iter().filter(|v| v.row == name).collect();
+        let cells = self
+            .columns
+            .iter()
+            .zip(&self.value_columns)
+            .map(|(c, vc)| {
+                of_row
                     .iter()
-                    .find_map(|v| v.n)
-                    .map(|n| n.to_string())
-                    .unwrap_or_default(),
-                combination: if is_term {
-                    name.split(',')
-                        .map(|k| {
-                            if k.trim() == "0" {
-                                "-".to_string()
-                            } else {
-                                k.trim().to_string()
-                            }
-                        })
-                        .collect()
-                } else {
-                    vec![]
-                },
-                cells,
+                    .find(|v| &v.column == c)
+                    .map(|v| cell_view(v, rows_by_key, !vc.unit.is_empty()))
+            })
+            .collect();
+        let (group, short) = self.group_and_name(name);
+        PaperRowView {
+            group,
+            name: display_name(&short),
+            n: of_row
+                .iter()
+                .find_map(|v| v.n)
+                .map(|n| n.to_string())
+                .unwrap_or_default(),
+            combination: if self.is_term {
+                printed_combination(name)
+            } else {
+                vec![]
+            },
+            cells,
+        }
+    }
+
+    /// The group heading of the row `name` (a body, or a variable when rows are grouped by
+    /// variable) and the name left for the row itself; term tables have no groups.
+    fn group_and_name(&self, name: &str) -> (Option<String>, String) {
+        match name.split_once(':') {
+            Some((body, variable)) if !self.is_term && self.by_variable => {
+                (Some(variable_heading(variable)), body.to_string())
+            }
+            Some((g, r)) if !self.is_term => (Some(g.to_string()), r.to_string()),
+            _ => (None, name.to_string()),
+        }
+    }
+}
+
+/// The unit the cells of `column` share, printed in its head (empty for `unprinted` or mixed
+/// units).
+fn shared_unit(values: &[&PublishedValue], column: &Column) -> String {
+    let mut units = values.iter().filter(|v| v.column == *column).map(|v| v.unit);
+    match units.next() {
+        Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => first.to_string(),
+        _ => String::new(),
+    }
+}
+
+/// The integers of a term row named `k1,k2,…`, with "-" for 0 as the paper prints it.
+fn printed_combination(name: &str) -> Vec<String> {
+    name.split(',')
+        .map(|k| {
+            if k.trim() == "0" {
+                "-".to_string()
+            } else {
+                k.trim().to_string()
             }
         })
-        .collect();
-    let counts = TableCounts::of(rows_with_bars(values, rows_by_key));
-    let all_missing_reason = common_missing_reason(values, rows_by_key);
-    let modes: Vec<ModeColumn> = if is_term {
+        .collect()
+}
+
+/// The mode columns of a term table (none for another table).
+fn mode_columns(table: &PublishedTable) -> Vec<ModeColumn> {
+    if table.is_term_table() {
         table
             .combination
             .iter()
@@ -652,28 +726,6 @@ pub fn paper_table_view(
             .collect()
     } else {
         vec![]
-    };
-    let wide = modes.len() + value_columns.len() + usize::from(is_term) > 7;
-    PaperTableView {
-        number: String::new(),
-        label: label.clone(),
-        anchor: file_stem(label.as_str()),
-        title: title.into(),
-        caption: caption.into(),
-        is_term_table: is_term,
-        series: table
-            .series
-            .map(|s| format!("{s:?}").to_lowercase())
-            .unwrap_or_default(),
-        modes,
-        columns: value_columns,
-        rows,
-        counts,
-        all_missing_reason,
-        notes: artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-        csv_file: format!("tables/{}.csv", file_stem(label.as_str())),
-        wide,
-        own: None,
     }
 }
 
