@@ -4,6 +4,9 @@
 //! `templates/paper.tex.tera` (LaTeX article, PNG figures; special characters escaped by the
 //! `latex` filter). Also the optional PDF build when `latexmk` or `pdflatex` is installed.
 //!
+//! Which labels are shown, in what order and section, and which notes are still to be shown,
+//! is arranged by the child module `render/layout.rs`; this file builds each item from it.
+//!
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
@@ -19,16 +22,19 @@ use super::paper_tables::{
     display_name, paper_table_view, printed_text, view_title, OwnRows, PaperTableView, TableCounts,
 };
 use super::plots::{self, PlotError};
-use super::{display_label, owed_by, owed_reason, PAPER_FIGURES};
+use super::{owed_reason, PAPER_FIGURES};
 use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
 use crate::key::{Label, ResultKey};
-use crate::paper::artifact::{Artifact, Section};
+use crate::paper::artifact::{Artifact, Section, TableRows};
 use crate::paper::catalog;
-use crate::paper::published::PublishedSet;
+use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
 use crate::pipeline::EphemerisChoice;
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::PathBuf;
+
+mod layout;
+use layout::{labels_in_order, section_index, section_of, values_by_label, ShownNotes, ValuesByLabel};
 
 const INDEX_TEMPLATE: &str = include_str!("../../templates/index.html.tera");
 const PAPER_TEMPLATE: &str = include_str!("../../templates/paper.tex.tera");
@@ -235,16 +241,6 @@ pub struct ReportView {
     pub figure_count: usize,
 }
 
-/// The section a label is shown in: the catalog's (the layout of the rebuilt paper), else the
-/// artifact's, else supplemental.
-fn section_of(label: &Label, artifacts: &[Artifact]) -> Section {
-    catalog::entry_of(label.as_str())
-        .map(|e| e.section)
-        .or_else(|| artifacts.iter().find(|a| a.label == *label).map(|a| a.section))
-        .or_else(|| owed_by(label.as_str()).map(|o| o.section))
-        .unwrap_or(Section::Supplemental)
-}
-
 /// The summaries of the sections, by slug (`templates/sections.toml`).
 fn section_summaries() -> Result<BTreeMap<String, String>, RenderError> {
     #[derive(serde::Deserialize)]
@@ -267,61 +263,120 @@ pub fn build_view(
     meta: &RunMetadata,
     svg_sizes: &HashMap<String, usize>,
 ) -> Result<(ReportView, BTreeMap<String, String>), RenderError> {
-    let summaries = section_summaries()?;
-    let mut csv_files = BTreeMap::new();
-    let rows_by_key: HashMap<&ResultKey, &ComparisonRow> = rows.iter().map(|r| (&r.key, r)).collect();
-    let artifact_of = |label: &Label| artifacts.iter().find(|a| a.label == *label);
-    // Published values grouped by label (a text passage is its own label), in file order.
-    let mut values_of: BTreeMap<
-        Label,
-        (
-            &crate::paper::published::PublishedTable,
-            Vec<&crate::paper::published::PublishedValue>,
-        ),
-    > = BTreeMap::new();
-    for table in published.tables() {
-        for v in &table.values {
-            values_of
-                .entry(display_label(&v.key).clone())
-                .or_insert((table, vec![]))
-                .1
-                .push(v);
-        }
-    }
-    let mut labels: Vec<Label> = values_of.keys().cloned().collect();
-    for (label, _) in PAPER_FIGURES {
-        if !labels.iter().any(|l| l == label) {
-            labels.push(Label::new(label));
-        }
-    }
-    for a in artifacts {
-        if !labels.contains(&a.label) && (a.figure.is_some() || a.table.is_some()) {
-            labels.push(a.label.clone());
-        }
-    }
-    labels.sort_by_key(|l| (catalog::rank(l.as_str()), l.clone()));
-    // A note shared by several artifacts of a section (the ephemeris used) is shown once, at its
-    // first artifact.
-    let mut shown_notes: std::collections::HashSet<(Section, String)> = std::collections::HashSet::new();
-    // A finding about what the print means is an erratum: the note at its table points to it.
-    let mut findings: Vec<(String, String)> = vec![];
-    let mut fresh_notes = |section: Section, label: &Label, notes: Vec<String>| -> Vec<String> {
-        notes
-            .into_iter()
-            .filter(|n| shown_notes.insert((section, n.clone())))
-            .map(|n| match n.strip_prefix("Finding: ") {
-                Some(finding) => {
-                    findings.push((label.to_string(), finding.to_string()));
-                    format!(
-                        "A finding on this table is listed with the errata (F{}).",
-                        findings.len()
-                    )
-                }
-                None => n,
-            })
-            .collect()
+    let inputs = ViewInputs {
+        published,
+        artifacts,
+        rows_by_key: rows.iter().map(|r| (&r.key, r)).collect(),
+        svg_sizes,
     };
-    let mut sections = Section::ALL
+    let values_of = values_by_label(published);
+    let items = gather_items(&inputs, &values_of, &labels_in_order(&values_of, artifacts))?;
+    let totals = TableCounts::of(rows.iter());
+    let errata = errata_of(rows, published, &items.notes.findings);
+    let view = ReportView {
+        meta: meta.clone(),
+        total_values: rows.len(),
+        reproduced_percent: totals.headline_percent.map_or("—".into(), |p| format!("{p:.1}")),
+        totals,
+        by_section: section_scores(rows, artifacts),
+        by_table: items.by_table,
+        deviations: deviation_views(rows, &errata),
+        errata,
+        sections: items.sections,
+        ledger: items.ledger,
+        table_count: items.table_count,
+        figure_count: items.figure_count,
+    };
+    Ok((view, items.csv_files))
+}
+
+/// What the items of the view are built from.
+struct ViewInputs<'a> {
+    published: &'a PublishedSet,
+    artifacts: &'a [Artifact],
+    rows_by_key: HashMap<&'a ResultKey, &'a ComparisonRow>,
+    /// The size of each rendered figure's SVG, by label.
+    svg_sizes: &'a HashMap<String, usize>,
+}
+
+impl ViewInputs<'_> {
+    /// The artifact of `label`, if the run made one.
+    fn artifact_of(&self, label: &Label) -> Option<&Artifact> {
+        self.artifacts.iter().find(|a| a.label == *label)
+    }
+
+    /// The artifact's own rows of `label`, if it has a table.
+    fn own_table_of(&self, label: &Label) -> Option<&TableRows> {
+        self.artifact_of(label).and_then(|a| a.table.as_ref())
+    }
+}
+
+/// The tables and figures of the view, gathered label by label, with what goes beside them.
+struct GatheredItems {
+    sections: Vec<SectionView>,
+    by_table: Vec<ScoreLine>,
+    ledger: Vec<LedgerView>,
+    table_count: usize,
+    /// The paper's figures shown (regenerated or owed).
+    figure_count: usize,
+    notes: ShownNotes,
+    /// CSV text by file name.
+    csv_files: BTreeMap<String, String>,
+}
+
+/// Places the table and the figure of each of `labels` in its section: a table for a
+/// published label, a figure for a paper figure or an artifact with no published value.
+fn gather_items(
+    inputs: &ViewInputs<'_>,
+    values_of: &ValuesByLabel<'_>,
+    labels: &[Label],
+) -> Result<GatheredItems, RenderError> {
+    let mut items = GatheredItems {
+        sections: empty_sections()?,
+        by_table: vec![],
+        ledger: vec![],
+        table_count: 0,
+        figure_count: 0,
+        notes: ShownNotes::default(),
+        csv_files: BTreeMap::new(),
+    };
+    for label in labels {
+        let section = section_of(label, inputs.artifacts);
+        let caption = catalog::entry_of(label.as_str())
+            .map(|e| e.caption)
+            .unwrap_or("Beyond the paper.");
+        if let Some((table, values)) = values_of.get(label) {
+            let view = table_item(inputs, label, caption, (table, values), section, &mut items);
+            items.sections[section_index(section)].items.push(ItemView {
+                kind: "table",
+                table: Some(view),
+                figure: None,
+            });
+            items.table_count += 1;
+        }
+        let paper_figure = label.is_figure() || PAPER_FIGURES.iter().any(|(l, _)| label == l);
+        let is_figure =
+            paper_figure || (!values_of.contains_key(label) && inputs.artifact_of(label).is_some());
+        if is_figure {
+            let view = figure_view(inputs, label, caption, paper_figure, section, &mut items);
+            if paper_figure {
+                items.figure_count += 1;
+            }
+            items.sections[section_index(section)].items.push(ItemView {
+                kind: "figure",
+                table: None,
+                figure: Some(view),
+            });
+        }
+    }
+    number_items(&mut items.sections);
+    Ok(items)
+}
+
+/// The sections of the paper, with their summaries and equations and no item yet.
+fn empty_sections() -> Result<Vec<SectionView>, RenderError> {
+    let summaries = section_summaries()?;
+    Section::ALL
         .iter()
         .map(|s| {
             Ok(SectionView {
@@ -332,142 +387,152 @@ pub fn build_view(
                 items: vec![],
             })
         })
-        .collect::<Result<Vec<SectionView>, RenderError>>()?;
-    let section_index = |s: Section| {
-        Section::ALL
-            .iter()
-            .position(|x| *x == s)
-            .unwrap_or(Section::ALL.len() - 1)
-    };
-    let (mut table_count, mut figure_count) = (0, 0);
-    let mut by_table = vec![];
-    let mut ledger = vec![];
-    for label in &labels {
-        let artifact = artifact_of(label);
-        let caption = catalog::entry_of(label.as_str())
-            .map(|e| e.caption)
-            .unwrap_or("Beyond the paper.");
-        let section = section_of(label, artifacts);
-        if let Some((table, values)) = values_of.get(label) {
-            let title = view_title(label, table);
-            let mut view = paper_table_view(label, &title, caption, table, values, &rows_by_key, artifact);
-            if !view.is_term_table {
-                view.own = artifact
-                    .and_then(|a| a.table.as_ref())
-                    .map(|t| OwnRows::of(label.as_str(), t));
-            }
-            view.notes = fresh_notes(section, label, view.notes);
-            let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &rows_by_key);
-            let csv_input: Vec<CsvComparisonRow<'_>> = values
-                .iter()
-                .filter_map(|p| {
-                    rows_by_key.get(&p.key).map(|c| CsvComparisonRow {
-                        row: &p.row,
-                        column: p.column.as_str(),
-                        printed: &p.printed,
-                        comparison: c,
-                    })
-                })
-                .collect();
-            csv_files.insert(view.csv_file.clone(), comparison_csv(&csv_input));
-            by_table.push(ScoreLine {
-                title: label.to_string(),
-                anchor: view.anchor.clone(),
-                counts: TableCounts::of(of_label.iter().copied()),
-            });
-            ledger.push(LedgerView {
-                label: label.to_string(),
-                anchor: view.anchor.clone(),
-                rows: of_label
-                    .iter()
-                    .map(|c| {
-                        let p = published.get(&c.key);
-                        RowView {
-                            key: c.key.to_string(),
-                            row: display_name(&c.key.row),
-                            column: display_name(c.key.column.as_str()),
-                            unit: c.unit.to_string(),
-                            published: p.map(printed_text).unwrap_or_default(),
-                            regenerated: format_option(c.value),
-                            rel_dev: format_option(c.rel_dev),
-                            tolerance: c.tolerance.clone(),
-                            class: c.class.to_string(),
-                            status: c.status.as_str().into(),
-                            reason: reason_text(c),
-                        }
-                    })
-                    .collect(),
-            });
-            if let Some(t) = artifact.and_then(|a| a.table.as_ref()) {
-                csv_files.insert(OwnRows::csv_file_of(label.as_str()), rows_csv(t));
-            }
-            sections[section_index(section)].items.push(ItemView {
-                kind: "table",
-                table: Some(view),
-                figure: None,
-            });
-            table_count += 1;
-        }
-        let paper_figure = label.is_figure() || PAPER_FIGURES.iter().any(|(l, _)| label == l);
-        let is_figure = paper_figure || (!values_of.contains_key(label) && artifact.is_some());
-        if is_figure {
-            let regenerated = artifact
-                .and_then(|a| a.table.as_ref())
-                .map(|t| OwnRows::of(label.as_str(), t));
-            if let (Some(view), Some(t)) = (&regenerated, artifact.and_then(|a| a.table.as_ref())) {
-                csv_files.insert(view.csv_file.clone(), rows_csv(t));
-            }
-            let has_figure = artifact.is_some_and(|a| a.figure.is_some());
-            let stem = file_stem(label.as_str());
-            let (svg_file, png_file) = (format!("figures/{stem}.svg"), format!("figures/{stem}.png"));
-            let light = svg_sizes
-                .get(label.as_str())
-                .is_some_and(|n| *n <= LIGHT_SVG_BYTES);
-            let default_title = PAPER_FIGURES
-                .iter()
-                .find(|(l, _)| label == l)
-                .map(|(_, t)| t.to_string());
-            let view = FigureView {
-                number: String::new(),
-                label: label.clone(),
-                anchor: stem.clone(),
-                title: artifact
-                    .map(|a| a.title.clone())
-                    .or(default_title)
-                    .unwrap_or_else(|| label.to_string()),
-                caption: caption.into(),
-                image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
-                svg_file: has_figure.then_some(svg_file),
-                png_file: has_figure.then_some(png_file),
-                missing_reason: (!has_figure && paper_figure).then(|| owed_reason(label.as_str())),
-                regenerated,
-                notes: fresh_notes(
-                    section,
-                    label,
-                    artifact.map(|a| a.notes.clone()).unwrap_or_default(),
-                ),
-            };
-            if paper_figure {
-                figure_count += 1;
-            }
-            sections[section_index(section)].items.push(ItemView {
-                kind: "figure",
-                table: None,
-                figure: Some(view),
-            });
-        }
+        .collect()
+}
+
+/// The printed table of `label` with its comparisons; its score line, its ledger and its CSV
+/// files (the comparison, and the artifact's own rows) go to `items`.
+fn table_item(
+    inputs: &ViewInputs<'_>,
+    label: &Label,
+    caption: &str,
+    (table, values): (&PublishedTable, &[&PublishedValue]),
+    section: Section,
+    items: &mut GatheredItems,
+) -> PaperTableView {
+    let artifact = inputs.artifact_of(label);
+    let title = view_title(label, table);
+    let mut view = paper_table_view(
+        label,
+        &title,
+        caption,
+        table,
+        values,
+        &inputs.rows_by_key,
+        artifact,
+    );
+    if !view.is_term_table {
+        view.own = inputs.own_table_of(label).map(|t| OwnRows::of(label.as_str(), t));
     }
-    number_items(&mut sections);
-    let totals = TableCounts::of(rows.iter());
-    let by_section = Section::ALL
+    view.notes = items.notes.fresh(section, label, view.notes);
+    let of_label: Vec<&ComparisonRow> = super::paper_tables::rows_with_bars(values, &inputs.rows_by_key);
+    items
+        .csv_files
+        .insert(view.csv_file.clone(), table_csv(values, &inputs.rows_by_key));
+    items.by_table.push(ScoreLine {
+        title: label.to_string(),
+        anchor: view.anchor.clone(),
+        counts: TableCounts::of(of_label.iter().copied()),
+    });
+    items.ledger.push(LedgerView {
+        label: label.to_string(),
+        anchor: view.anchor.clone(),
+        rows: of_label.iter().map(|c| ledger_row(c, inputs.published)).collect(),
+    });
+    if let Some(t) = inputs.own_table_of(label) {
+        items
+            .csv_files
+            .insert(OwnRows::csv_file_of(label.as_str()), rows_csv(t));
+    }
+    view
+}
+
+/// The CSV text of the comparisons of `values` (the judged ones).
+fn table_csv(values: &[&PublishedValue], rows_by_key: &HashMap<&ResultKey, &ComparisonRow>) -> String {
+    let csv_input: Vec<CsvComparisonRow<'_>> = values
+        .iter()
+        .filter_map(|p| {
+            rows_by_key.get(&p.key).map(|c| CsvComparisonRow {
+                row: &p.row,
+                column: p.column.as_str(),
+                printed: &p.printed,
+                comparison: c,
+            })
+        })
+        .collect();
+    comparison_csv(&csv_input)
+}
+
+/// One line of the ledger: the comparison `c` beside its printed value.
+fn ledger_row(c: &ComparisonRow, published: &PublishedSet) -> RowView {
+    RowView {
+        key: c.key.to_string(),
+        row: display_name(&c.key.row),
+        column: display_name(c.key.column.as_str()),
+        unit: c.unit.to_string(),
+        published: published.get(&c.key).map(printed_text).unwrap_or_default(),
+        regenerated: format_option(c.value),
+        rel_dev: format_option(c.rel_dev),
+        tolerance: c.tolerance.clone(),
+        class: c.class.to_string(),
+        status: c.status.as_str().into(),
+        reason: reason_text(c),
+    }
+}
+
+/// The figure of `label` (its files, or why it is owed when `paper_figure` and not drawn), with
+/// the artifact's own rows beside it (their CSV file goes to `items`).
+fn figure_view(
+    inputs: &ViewInputs<'_>,
+    label: &Label,
+    caption: &str,
+    paper_figure: bool,
+    section: Section,
+    items: &mut GatheredItems,
+) -> FigureView {
+    let artifact = inputs.artifact_of(label);
+    let regenerated = inputs.own_table_of(label).map(|t| OwnRows::of(label.as_str(), t));
+    if let (Some(view), Some(t)) = (&regenerated, inputs.own_table_of(label)) {
+        items.csv_files.insert(view.csv_file.clone(), rows_csv(t));
+    }
+    let has_figure = artifact.is_some_and(|a| a.figure.is_some());
+    let stem = file_stem(label.as_str());
+    let (svg_file, png_file) = (format!("figures/{stem}.svg"), format!("figures/{stem}.png"));
+    let light = inputs
+        .svg_sizes
+        .get(label.as_str())
+        .is_some_and(|n| *n <= LIGHT_SVG_BYTES);
+    let default_title = PAPER_FIGURES
+        .iter()
+        .find(|(l, _)| label == l)
+        .map(|(_, t)| t.to_string());
+    FigureView {
+        number: String::new(),
+        label: label.clone(),
+        anchor: stem.clone(),
+        title: artifact
+            .map(|a| a.title.clone())
+            .or(default_title)
+            .unwrap_or_else(|| label.to_string()),
+        caption: caption.into(),
+        image_file: has_figure.then(|| if light { svg_file.clone() } else { png_file.clone() }),
+        svg_file: has_figure.then_some(svg_file),
+        png_file: has_figure.then_some(png_file),
+        missing_reason: (!has_figure && paper_figure).then(|| owed_reason(label.as_str())),
+        regenerated,
+        notes: items.notes.fresh(
+            section,
+            label,
+            artifact.map(|a| a.notes.clone()).unwrap_or_default(),
+        ),
+    }
+}
+
+/// The counts by status of each section's comparisons.
+fn section_scores(rows: &[ComparisonRow], artifacts: &[Artifact]) -> Vec<ScoreLine> {
+    Section::ALL
         .iter()
         .map(|s| ScoreLine {
             title: s.title().into(),
             anchor: format!("section-{}", s.slug()),
             counts: TableCounts::of(rows.iter().filter(|r| section_of(&r.key.label, artifacts) == *s)),
         })
-        .collect();
-    let errata = errata_of(rows, published, &findings);
+        .collect()
+}
+
+/// The deviating values, in order, each with its cause: a pointer to its erratum, to the first
+/// deviation with the same cause, or the cause's text without sentences already given.
+fn deviation_views(rows: &[ComparisonRow], errata: &[ErratumView]) -> Vec<DeviationView> {
     let erratum_of: HashMap<&str, &str> = errata
         .iter()
         .filter(|e| !e.key.is_empty())
@@ -475,8 +540,7 @@ pub fn build_view(
         .collect();
     let mut first_with_reason: HashMap<String, usize> = HashMap::new();
     let mut first_with_sentence: HashMap<String, usize> = HashMap::new();
-    let deviations = rows
-        .iter()
+    rows.iter()
         .filter(|r| r.status == Status::Deviates)
         .enumerate()
         .map(|(i, r)| {
@@ -486,51 +550,38 @@ pub fn build_view(
                 first_with_reason.insert(text.clone(), i + 1);
             }
             let text = without_repeated_sentences(&text, i + 1, &mut first_with_sentence);
-            (r, text, shared)
-        })
-        .map(|(r, text, shared)| DeviationView {
-            key: r.key.to_string(),
-            anchor: file_stem(r.key.label.as_str()),
-            class: r.class.to_string(),
-            published: format_number(r.published),
-            regenerated: format_option(r.value),
-            rel_dev: r
-                .rel_dev
-                .map(|d| format!("{:+.3} %", 100.0 * d))
-                .unwrap_or_else(|| "—".into()),
-            kind: match &r.reason {
-                _ if r.known_unexplained.is_some() => "known, unexplained",
-                Some(Reason::Written { .. }) => "written cause",
-                Some(Reason::Propagated { .. }) => "carried from another cell",
-                Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
-                Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
-                Some(Reason::FreeLibrationInPrint { .. }) => "free libration in the print",
-                _ => "unexplained",
+            DeviationView {
+                key: r.key.to_string(),
+                anchor: file_stem(r.key.label.as_str()),
+                class: r.class.to_string(),
+                published: format_number(r.published),
+                regenerated: format_option(r.value),
+                rel_dev: r
+                    .rel_dev
+                    .map(|d| format!("{:+.3} %", 100.0 * d))
+                    .unwrap_or_else(|| "—".into()),
+                kind: deviation_kind(r).into(),
+                reason: match (erratum_of.get(r.key.to_string().as_str()), shared) {
+                    (Some(e), _) => format!("A print inconsistency of the paper: see erratum {e}."),
+                    (None, Some(n)) if !text.is_empty() => format!("Same as cause {n}."),
+                    _ => text,
+                },
             }
-            .into(),
-            reason: match (erratum_of.get(r.key.to_string().as_str()), shared) {
-                (Some(e), _) => format!("A print inconsistency of the paper: see erratum {e}."),
-                (None, Some(n)) if !text.is_empty() => format!("Same as cause {n}."),
-                _ => text,
-            },
         })
-        .collect();
-    let reproduced_percent = totals.headline_percent.map_or("—".into(), |p| format!("{p:.1}"));
-    let view = ReportView {
-        meta: meta.clone(),
-        totals,
-        total_values: rows.len(),
-        reproduced_percent,
-        by_section,
-        by_table,
-        deviations,
-        errata,
-        sections,
-        ledger,
-        table_count,
-        figure_count,
-    };
-    Ok((view, csv_files))
+        .collect()
+}
+
+/// The kind of cause a deviating row carries, in words.
+fn deviation_kind(row: &ComparisonRow) -> &'static str {
+    match &row.reason {
+        _ if row.known_unexplained.is_some() => "known, unexplained",
+        Some(Reason::Written { .. }) => "written cause",
+        Some(Reason::Propagated { .. }) => "carried from another cell",
+        Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
+        Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
+        Some(Reason::FreeLibrationInPrint { .. }) => "free libration in the print",
+        _ => "unexplained",
+    }
 }
 
 /// Gives every table and figure its number: the paper's ("Table 12", "Figure 4"), or beyond
