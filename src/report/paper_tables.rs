@@ -10,7 +10,7 @@ use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
 use crate::key::{BarPart, Column, Label, ResultKey};
 use crate::paper::artifact::{Artifact, TableRows};
-use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
+use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue, TableShape};
 use crate::units::Unit;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -568,7 +568,7 @@ pub fn paper_table_view(
     if label.is_text() {
         return text_passage_view(label, title, caption, values, rows_by_key, artifact);
     }
-    let shape = TableShape::of(table, values);
+    let shape = PrintedLayout::of(table, values);
     let rows = shape
         .row_names
         .iter()
@@ -601,7 +601,7 @@ pub fn paper_table_view(
 
 /// The layout of a printed table: its value columns and row names in the order the values
 /// first name them, and how its rows are headed.
-struct TableShape {
+struct PrintedLayout {
     columns: Vec<Column>,
     /// One per entry of `columns`, as printed in the head.
     value_columns: Vec<ValueColumn>,
@@ -612,27 +612,21 @@ struct TableShape {
     by_variable: bool,
 }
 
-impl TableShape {
-    /// The shape of `table` from its printed `values`.
+impl PrintedLayout {
+    /// The layout of `table` from its printed `values`, in their printed shape ([`TableShape`]).
     fn of(table: &PublishedTable, values: &[&PublishedValue]) -> Self {
-        let mut columns: Vec<Column> = vec![];
-        let mut row_names: Vec<String> = vec![];
-        for v in values {
-            if !columns.contains(&v.column) {
-                columns.push(v.column.clone());
-            }
-            if !row_names.contains(&v.row) {
-                row_names.push(v.row.clone());
-            }
-        }
+        let shape = TableShape::of(values.iter().copied());
+        let columns: Vec<Column> = shape.columns.iter().map(|&c| c.clone()).collect();
+        let row_names: Vec<String> = shape.rows.iter().map(|r| r.to_string()).collect();
         let value_columns = columns
             .iter()
             .map(|c| ValueColumn {
                 name: display_column(c.as_str()),
-                unit: shared_unit(values, c),
+                // The unit the column's cells share, printed in its head (none for `unprinted`).
+                unit: shape.shared_unit(c).map_or_else(String::new, |u| u.to_string()),
             })
             .collect();
-        TableShape {
+        PrintedLayout {
             columns,
             value_columns,
             by_variable: groups_by_variable(&row_names),
@@ -689,16 +683,6 @@ impl TableShape {
             Some((g, r)) if !self.is_term => (Some(g.to_string()), r.to_string()),
             _ => (None, name.to_string()),
         }
-    }
-}
-
-/// The unit the cells of `column` share, printed in its head (empty for `unprinted` or mixed
-/// units).
-fn shared_unit(values: &[&PublishedValue], column: &Column) -> String {
-    let mut units = values.iter().filter(|v| v.column == *column).map(|v| v.unit);
-    match units.next() {
-        Some(first) if first != Unit::Unprinted && units.all(|u| u == first) => first.to_string(),
-        _ => String::new(),
     }
 }
 
