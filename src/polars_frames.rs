@@ -260,7 +260,7 @@ pub fn paper_table_frame(
         .filter(under_label)
         .collect();
     let shape = TableShape::of(values.iter().copied());
-    let (row_names, columns) = (shape.rows.clone(), shape.columns.clone());
+    let (row_names, columns) = (&shape.rows, &shape.columns);
     let by_key: std::collections::HashMap<&ResultKey, &ComparisonRow> =
         rows.iter().map(|r| (&r.key, r)).collect();
     let cell = |row: &str, column: &KeyColumn| shape.cell(row, column);
@@ -285,10 +285,10 @@ pub fn paper_table_frame(
             row_names.iter().map(|r| r.to_string()).collect::<Vec<_>>(),
         ));
     }
-    for column in &columns {
+    for column in columns {
         let unit = shape.first_unit(column);
         let (mut regenerated, mut paper, mut status) = (vec![], vec![], vec![]);
-        for row in &row_names {
+        for row in row_names {
             let printed = cell(row, column);
             let compared = printed.and_then(|p| by_key.get(&p.key));
             regenerated.push(compared.and_then(|r| r.value));
