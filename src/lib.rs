@@ -9,10 +9,13 @@
 //!
 //! ```text
 //! :dep janus_epimetheus = { path = "..", package = "janus-epimetheus" }
-//! use janus_epimetheus::{cache::Cache, params::Parameters, pipeline::{EphemerisChoice, Pipeline}};
-//! let pipeline = Pipeline::new(Parameters::paper_default()?, EphemerisChoice::Builtin, Cache::disabled());
-//! let artifacts = pipeline.orbital_motion_artifacts()?;   // then notebook::artifact_table(&artifacts[0])
-//! let summary = pipeline.orbital_summary()?;              // what sections 3 and 4 take from section 2
+//! use janus_epimetheus::notebook::{NotebookChoices, NotebookSession, SectionRun};
+//! let choices = NotebookChoices { ephemeris_source: "builtin".into(), use_report_cache: true,
+//!     parameters_file: None, published_dir: "../data/published".into() };
+//! let (params, ephemeris, published, pipeline) = NotebookSession::open(&choices)?.into_parts();
+//! let (artifacts, labels, rows) = SectionRun::of(&pipeline, &published, Section::OrbitalMotion,
+//!     &[StageId::OrbitalMotion])?.show_summary().into_parts();   // as the report compares them
+//! let summary = pipeline.orbital_summary()?;   // what sections 3 and 4 take from section 2
 //! ```
 //!
 //! ## Layers

@@ -21,6 +21,12 @@
 //! `EVCXR_END_CONTENT` on standard output; [`DisplayTable::evcxr_display`] writes a
 //! `text/plain` and a `text/html` one.
 
+mod session;
+
+pub use session::{
+    input_source, scientific_or_dash, NotebookChoices, NotebookError, NotebookSession, SectionRun,
+};
+
 use crate::comparison::{ComparisonRow, Status};
 use crate::key::{Label, ResultKey};
 use crate::paper::artifact::{Artifact, Figure};
