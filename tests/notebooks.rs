@@ -362,3 +362,42 @@ fn label_extraction_ignores_words_that_merely_contain_a_prefix() {
         vec!["equ:tv".to_owned(), "fig:cs".to_owned(), "tab:lapla".to_owned()]
     );
 }
+
+/// The set-up a notebook must take from the library (`notebook::NotebookSession::open`,
+/// `notebook::SectionRun::of`) rather than write out again.
+const PLUMBING_CALLS: [&str; 5] = [
+    "Pipeline::new(",
+    "Parameters::from_toml_file(",
+    "Cache::in_directory(",
+    "report::owed_by(",
+    "fn source_of(",
+];
+
+#[test]
+fn notebooks_take_their_set_up_from_the_library() {
+    let mut found = Vec::new();
+    let mut opened = 0;
+    for name in EXPECTED_NOTEBOOKS {
+        let text = std::fs::read_to_string(notebooks_dir().join(name)).expect("readable notebook");
+        let notebook: Value = serde_json::from_str(&text).expect("valid JSON");
+        let code: String = notebook["cells"]
+            .as_array()
+            .expect("cells")
+            .iter()
+            .filter(|c| c["cell_type"] == "code")
+            .map(|c| cell_source(c).expect("cell source"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        found.extend(
+            PLUMBING_CALLS
+                .iter()
+                .filter(|call| code.contains(*call))
+                .map(|call| format!("{name}: {call}")),
+        );
+        opened += usize::from(code.contains("NotebookSession::open(&choices)"));
+    }
+    assert!(found.is_empty(), "notebooks that build their own set-up: {found:?}");
+    // Every notebook that runs a stage of the report opens through the session (B and R do not:
+    // B draws fig:cs from its own inputs, R reads results.json).
+    assert_eq!(opened, EXPECTED_NOTEBOOKS.len() - 2);
+}
