@@ -119,7 +119,9 @@ impl NotebookSession {
 
 impl SectionRun {
     /// The artifacts of `stages` (in order), compared over the labels the report places in
-    /// `section`, exactly as the report compares them.
+    /// `section`, as the report compares them. A cell that repeats the value of another
+    /// table gets the provenance `repeat` only when the stage of that table is among `stages`
+    /// (the validations repeat the rotation's tables, the discussion both).
     pub fn of(
         pipeline: &Pipeline,
         published: &PublishedSet,
