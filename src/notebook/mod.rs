@@ -528,10 +528,12 @@ pub fn paper_table(
     rows: &[ComparisonRow],
     published: &PublishedSet,
 ) -> Result<PaperTable, DisplayError> {
-    let view = Label::parse(label)
+    let mut view = Label::parse(label)
         .ok()
         .and_then(|typed| view_of_label(&typed, published, rows, None))
         .ok_or_else(|| DisplayError::UnknownLabel { label: label.into() })?;
+    // The paper's number ("Table 5"), as the report's heading gives it.
+    view.number = crate::paper::catalog::paper_number(label).unwrap_or_default();
     let of_label = rows_of_labels(rows, &[label]);
     let mut text = match side_by_side(label, rows, published) {
         Ok(table) => table.to_text(),

@@ -241,6 +241,16 @@ mod tests {
         )
         .expect("the inputs stage runs");
         assert!(run.summary_text().contains("tab:param"));
+        // The table is headed by the paper's number, as in the report.
+        let table =
+            super::super::paper_table("tab:param", &run.rows, &session.published).expect("tab:param shows");
+        let html = table.to_html().expect("the table renders");
+        let number = crate::paper::catalog::paper_number("tab:param").expect("tab:param is numbered");
+        assert!(
+            html.contains(&format!("<h3>{number}. ")),
+            "{}",
+            &html[..html.len().min(400)]
+        );
         assert!(run.labels.iter().any(|l| l == "tab:param"), "{:?}", run.labels);
         assert!(!run.rows.is_empty());
         assert!(run
