@@ -190,49 +190,49 @@ pub fn scientific_or_dash(value: Option<f64>, digits: usize) -> String {
 mod tests {
     use super::*;
 
-    #[test]
-    fn a_missing_parameter_file_is_named_in_the_error() {
-        let choices = NotebookChoices {
+    /// The paper's inputs on the built-in ephemeris, from the crate root, without the cache.
+    fn paper_choices() -> NotebookChoices {
+        NotebookChoices {
             ephemeris_source: "builtin".into(),
-            parameters_file: Some("no/such/parameters.toml".into()),
+            parameters_file: None,
             published_dir: "data/published".into(),
             use_report_cache: false,
-        };
-        let error = NotebookSession::open(&choices)
+        }
+    }
+
+    /// The error of opening a session on `choices`, which must fail.
+    fn opening_error(choices: &NotebookChoices) -> NotebookError {
+        NotebookSession::open(choices)
             .err()
-            .expect("a missing file must fail");
+            .expect("these choices must be refused")
+    }
+
+    #[test]
+    fn a_missing_parameter_file_is_named_in_the_error() {
+        let error = opening_error(&NotebookChoices {
+            parameters_file: Some("no/such/parameters.toml".into()),
+            ..paper_choices()
+        });
         assert!(error.to_string().contains("no/such/parameters.toml"), "{error}");
     }
 
     #[test]
     fn a_bad_ephemeris_source_and_a_bad_published_dir_are_refused() {
-        let mut choices = NotebookChoices {
+        let bad_source = NotebookChoices {
             ephemeris_source: "moon-tables".into(),
-            parameters_file: None,
-            published_dir: "data/published".into(),
-            use_report_cache: false,
+            ..paper_choices()
         };
-        assert!(matches!(
-            NotebookSession::open(&choices),
-            Err(NotebookError::Ephemeris(_))
-        ));
-        choices.ephemeris_source = "builtin".into();
-        choices.published_dir = "no/such/dir".into();
-        let error = NotebookSession::open(&choices)
-            .err()
-            .expect("a missing dir must fail");
+        assert!(matches!(opening_error(&bad_source), NotebookError::Ephemeris(_)));
+        let error = opening_error(&NotebookChoices {
+            published_dir: "no/such/dir".into(),
+            ..paper_choices()
+        });
         assert!(error.to_string().contains("no/such/dir"), "{error}");
     }
 
     #[test]
     fn the_inputs_section_compares_tab_param_as_the_report_does() {
-        let choices = NotebookChoices {
-            ephemeris_source: "builtin".into(),
-            parameters_file: None,
-            published_dir: "data/published".into(),
-            use_report_cache: false,
-        };
-        let session = NotebookSession::open(&choices).expect("the paper's inputs open");
+        let session = NotebookSession::open(&paper_choices()).expect("the paper's inputs open");
         let run = SectionRun::of(
             &session.pipeline,
             &session.published,
