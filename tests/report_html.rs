@@ -2,7 +2,8 @@
 //! HTML page is checked (every table and figure of the paper present by label, every image it
 //! shows a file of the report, at most 3 MB, nothing fetched, every equation of
 //! `templates/equations.toml` typeset in its section and every label of the prose a reference to
-//! a typeset equation, in the page and in `paper.tex`), then, when `/usr/bin/chromium`
+//! a typeset equation, in the page and in `paper.tex`, every link of the page to an element of it
+//! and every label of a shown table or figure in its prose a link), then, when `/usr/bin/chromium`
 //! exists, opened headless (DOM checked, no script errors, a screenshot); and, when `pdflatex`
 //! exists, `paper.tex` is compiled and its log must hold no error and no overfull box wider
 //! than 5 pt. Without Chromium or LaTeX those parts say they skipped.
@@ -211,6 +212,97 @@ fn equation_problems(document: &str) -> Vec<String> {
     problems
 }
 
+/// The page's links lead somewhere, and the prose names no shown item without linking it: every
+/// `href="#x"` has an element `id="x"`, and every label `tab:…`, `fig:…`, `text:…` of an item
+/// with a heading on the page (its id is the label's file stem, `tab_err`) printed in the text
+/// lies inside an `<a>`, unless it is what the page's structure prints beside the item itself:
+/// the label of a heading (`<h3>`) or of a line of the contents (`<li>`), an erratum's key
+/// (`<code>`), a ledger block's title (`<summary>`).
+fn item_link_problems(document: &str) -> Vec<String> {
+    let ids: BTreeSet<&str> = document
+        .match_indices(" id=\"")
+        .filter_map(|(i, _)| document[i + 5..].split('"').next())
+        .collect();
+    let mut problems = vec![];
+    for (i, _) in document.match_indices("href=\"#") {
+        let target = document[i + 7..].split('"').next().unwrap_or("");
+        if !ids.contains(target) {
+            problems.push(format!(
+                "a link to #{target}, which no element of the page has as id"
+            ));
+        }
+    }
+    let stem = |label: &str| -> String {
+        label
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    // The open elements (name, attributes) at each point of the text.
+    let mut open: Vec<(&str, &str)> = vec![];
+    let mut rest = document;
+    while let Some(lt) = rest.find('<') {
+        let text = &rest[..lt];
+        let tag_end = rest[lt..].find('>').map_or(rest.len(), |e| lt + e);
+        let tag = &rest[lt + 1..tag_end];
+        rest = &rest[(tag_end + 1).min(rest.len())..];
+        for prefix in ["tab:", "fig:", "text:"] {
+            for (at, _) in text.match_indices(prefix) {
+                if text[..at].ends_with(|c: char| c.is_alphanumeric() || c == ':') {
+                    continue;
+                }
+                let label: String = text[at..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == ':' || *c == '_')
+                    .collect();
+                let label = label.trim_end_matches(['_', ':']);
+                if !ids.contains(stem(label).as_str()) || open.iter().any(|(name, _)| *name == "a") {
+                    continue;
+                }
+                let top = open.last().copied().unwrap_or_default();
+                let parent = open.len().checked_sub(2).map_or("", |p| open[p].0);
+                let structural = matches!(top.0, "code" | "summary")
+                    || (top == ("span", " class=\"label\"") && matches!(parent, "h3" | "li"));
+                if !structural {
+                    problems.push(format!(
+                        "`{label}` is not linked: …{}",
+                        &text[at.saturating_sub(60)..at]
+                    ));
+                }
+            }
+        }
+        if let Some(name) = tag.strip_prefix('/') {
+            if let Some(p) = open.iter().rposition(|(n, _)| *n == name.trim()) {
+                open.truncate(p);
+            }
+        } else if !tag.ends_with('/') && !tag.starts_with('!') {
+            let name_end = tag.find(|c: char| c.is_whitespace()).unwrap_or(tag.len());
+            let name = &tag[..name_end];
+            if !matches!(name, "br" | "img" | "col" | "meta" | "input" | "link" | "hr") {
+                open.push((name, &tag[name_end..]));
+            }
+        }
+    }
+    problems
+}
+
+#[test]
+fn the_link_checker_finds_dead_and_missing_links() {
+    let page = "<section id=\"tab_a\"><h3>Table 1. A <span class=\"label\">tab:a</span></h3>\
+                <p class=\"note\">see <a href=\"#tab_a\">Table 1 <span class=\"label\">tab:a</span></a>, \
+                tab:a again, tab:nosuch and <a href=\"#tab_b\">b</a>.</p><code>tab:a/x</code></section>";
+    let problems = item_link_problems(page);
+    assert_eq!(problems.len(), 2, "{problems:?}");
+    assert!(problems[0].contains("#tab_b"), "{problems:?}");
+    assert!(problems[1].starts_with("`tab:a` is not linked"), "{problems:?}");
+}
+
 #[test]
 fn the_equation_checker_finds_missing_and_raw_labels() {
     let page = "<h2 id=\"section-rotation\">x</h2><div class=\"equation\" id=\"eq-Htotal\" data-label=\"equ:Htotal\">\
@@ -364,6 +456,8 @@ fn page_and_pdf_show_every_table_and_figure() {
         "notes point at nothing:\n{}",
         dangling.join("\n")
     );
+    let links = item_link_problems(&page);
+    assert!(links.is_empty(), "index.html:\n{}", links.join("\n"));
     let equations_shown = equation_problems(&page);
     assert!(
         equations_shown.is_empty(),

@@ -10,6 +10,7 @@
 //! typeset equation, "Eq. (19) equ:Htotal": a link in the HTML page, `Eq.~(19)` with the label in
 //! the PDF. `results.json` keeps the prose as the sections wrote it.
 
+use super::item_links::{item_links_html, ItemTargets};
 use crate::paper::artifact::Section;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -320,16 +321,18 @@ pub fn references_text(text: &str) -> String {
 
 /// HTML of plain text: escaped, the subscript of a one-letter symbol (`T_u`, `ξ_q`) set as one
 /// (the rule of the LaTeX filter), each equation label a link to the typeset equation followed
-/// by the label. "Eq." and its number are joined by a narrow no-break space, which justified
-/// text does not stretch.
-pub fn references_html(text: &str) -> String {
-    rewrite_references(&subscripts_html(&tera::escape_html(text)), |label, e| {
+/// by the label, and each label of a table, figure or passage of `targets` (the items the page
+/// shows) a link to its heading ([`super::item_links::item_links_html`]). "Eq." and its number
+/// are joined by a narrow no-break space, which justified text does not stretch.
+pub fn references_html(text: &str, targets: &ItemTargets) -> String {
+    let equations = rewrite_references(&subscripts_html(&tera::escape_html(text)), |label, e| {
         format!(
             "<a class=\"eqref\" href=\"#{}\">Eq.\u{202f}({})</a> <span class=\"label\">{label}</span>",
             anchor_of(label),
             e.number
         )
-    })
+    });
+    item_links_html(&equations, targets)
 }
 
 /// `T_u` → `T<sub>u</sub>` where the base is one letter standing alone and the subscript (at most
@@ -378,10 +381,18 @@ fn filter_input(value: &tera::Value) -> String {
     }
 }
 
-/// Tera filter `eqrefs` of the HTML templates: [`references_html`]; its output is HTML, so the
-/// template marks it `| safe`.
-pub fn html_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::Result<tera::Value> {
-    Ok(tera::Value::String(references_html(&filter_input(value))))
+/// Tera filter `eqrefs` of the HTML templates: [`references_html`] with the items of `targets`
+/// (none for a table shown on its own, as in a notebook); its output is HTML, so the template
+/// marks it `| safe`.
+pub fn html_filter(
+    targets: ItemTargets,
+) -> impl Fn(&tera::Value, &HashMap<String, tera::Value>) -> tera::Result<tera::Value> + Sync + Send {
+    move |value, _| {
+        Ok(tera::Value::String(references_html(
+            &filter_input(value),
+            &targets,
+        )))
+    }
 }
 
 /// Tera filter `eqrefs_text` for attributes (an image's `alt`): [`references_text`], escaped by
@@ -449,13 +460,16 @@ mod tests {
             references_text(text),
             "the Hamiltonian Eq. (19) equ:Htotal (Eq. (10) equ:kinrj, equ:nosuch); notequ:Htotal"
         );
-        let html = references_html("a < b, equ:Htotal");
+        let html = references_html("a < b, equ:Htotal", &ItemTargets::new());
         assert_eq!(
             html,
             "a &lt; b, <a class=\"eqref\" href=\"#eq-Htotal\">Eq.\u{202f}(19)</a> <span class=\"label\">equ:Htotal</span>"
         );
         assert_eq!(
-            references_html("T_u = 2π/ω_u, ξ_q; value_at_J2000, T_uvwxy, x_"),
+            references_html(
+                "T_u = 2π/ω_u, ξ_q; value_at_J2000, T_uvwxy, x_",
+                &ItemTargets::new()
+            ),
             "T<sub>u</sub> = 2π&#x2F;ω<sub>u</sub>, ξ<sub>q</sub>; value_at_J2000, T_uvwxy, x_"
         );
         assert_eq!(

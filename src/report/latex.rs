@@ -3,7 +3,8 @@
 //! subscript typeset as one, and each equation label a reference to the typeset equation
 //! (`super::equations`).
 
-use std::collections::{HashMap, HashSet};
+use super::item_links::{rewrite_item_labels, ItemTargets};
+use std::collections::HashMap;
 
 /// LaTeX text of a plain string: special characters escaped, the Unicode symbols of the
 /// report turned into math, anything else outside Latin-1 replaced by `?`.
@@ -201,7 +202,7 @@ fn report_symbol(c: char) -> Option<&'static str> {
 /// linked to the equation, and each label of a table or figure in `targets` (the labels the
 /// document shows, [`target_name`]) a link to its heading.
 pub(super) fn latex_filter(
-    targets: HashSet<String>,
+    targets: ItemTargets,
 ) -> impl Fn(&tera::Value, &HashMap<String, tera::Value>) -> tera::Result<tera::Value> + Sync + Send {
     move |value, _| {
         let text = match value {
@@ -222,6 +223,17 @@ pub fn target_name(label: &str) -> String {
     format!("item.{}", label.replace('_', "-"))
 }
 
+/// The `latex_label` filter: a label where it names the item it stands beside (a heading's or a
+/// caption's own label), escaped and not linked.
+pub(super) fn label_filter(
+    value: &tera::Value,
+    _: &HashMap<String, tera::Value>,
+) -> tera::Result<tera::Value> {
+    Ok(tera::Value::String(latex_escape(
+        value.as_str().unwrap_or_default(),
+    )))
+}
+
 /// The `latex_target` filter: [`target_name`] of a label.
 pub(super) fn target_filter(
     value: &tera::Value,
@@ -232,47 +244,19 @@ pub(super) fn target_filter(
     )))
 }
 
-/// Escaped LaTeX with each label `tab:…`, `fig:…`, `text:…` (or `fig01`-like paper labels) of
-/// `targets` set as a link to the heading of that table or figure; other text is kept.
-pub fn item_links_latex(escaped: &str, targets: &HashSet<String>) -> String {
-    let mut out = String::with_capacity(escaped.len());
-    let mut rest = escaped;
-    'scan: while !rest.is_empty() {
-        for prefix in ["tab:", "fig:", "text:"] {
-            let Some(tail) = rest.strip_prefix(prefix) else {
-                continue;
-            };
-            let starts_word = !out
-                .chars()
-                .next_back()
-                .is_some_and(|c| c.is_alphanumeric() || c == '\\');
-            // The label's name: letters, digits and escaped underscores.
-            let mut len = 0;
-            let mut label = prefix.to_string();
-            loop {
-                let t = &tail[len..];
-                if let Some(c) = t.chars().next().filter(char::is_ascii_alphanumeric) {
-                    label.push(c);
-                    len += 1;
-                } else if t.starts_with("\\_") && t[2..].starts_with(|c: char| c.is_ascii_alphanumeric()) {
-                    label.push('_');
-                    len += 2;
-                } else {
-                    break;
-                }
-            }
-            if starts_word && len > 0 && targets.contains(&label) {
-                let shown = &rest[..prefix.len() + len];
-                out.push_str(&format!("\\hyperlink{{{}}}{{{shown}}}", target_name(&label)));
-                rest = &rest[prefix.len() + len..];
-                continue 'scan;
-            }
-        }
-        let c = rest.chars().next().expect("rest is not empty");
-        out.push(c);
-        rest = &rest[c.len_utf8()..];
-    }
-    out
+/// Escaped LaTeX with each label `tab:…`, `fig:…`, `text:…` of `targets` set as a link to the
+/// heading of that table or figure ([`super::item_links::rewrite_item_labels`]): its number, if
+/// it has one, and the label in typewriter type as the headings set it ("Table~12 tab:err"); a
+/// label that starts a key is linked as written. Other text is kept.
+pub fn item_links_latex(escaped: &str, targets: &ItemTargets) -> String {
+    rewrite_item_labels(escaped, "\\_", "/", targets, |found| {
+        let shown = match (found.in_key, found.target.number.as_str()) {
+            (true, _) => found.shown.to_string(),
+            (false, "") => format!("\\texttt{{{}}}", found.shown),
+            (false, number) => format!("{} \\texttt{{{}}}", number.replace(' ', "~"), found.shown),
+        };
+        format!("\\hyperlink{{{}}}{{{shown}}}", target_name(found.label))
+    })
 }
 
 #[cfg(test)]
@@ -281,16 +265,34 @@ mod tests {
 
     #[test]
     fn labels_of_shown_items_become_links() {
-        let targets: HashSet<String> = ["tab:observ", "fig:uncertainty_mc"].map(String::from).into();
+        use super::super::item_links::ItemTarget;
+        let targets: ItemTargets = [
+            ("tab:observ", "Table 9"),
+            ("fig:uncertainty_mc", "Figure B1"),
+            ("text:drift", ""),
+        ]
+        .into_iter()
+        .map(|(l, n)| {
+            let target = ItemTarget {
+                anchor: String::new(),
+                number: n.into(),
+            };
+            (l.to_string(), target)
+        })
+        .collect();
         assert_eq!(
-            item_links_latex(&latex_escape("see tab:observ, fig:uncertainty_mc and tab:param."), &targets),
-            "see \\hyperlink{item.tab:observ}{tab:observ}, \\hyperlink{item.fig:uncertainty-mc}{fig:uncertainty\\_mc} and tab:param."
+            item_links_latex(
+                &latex_escape("see tab:observ, fig:uncertainty_mc, text:drift and tab:param."),
+                &targets
+            ),
+            "see \\hyperlink{item.tab:observ}{Table~9 \\texttt{tab:observ}}, \\hyperlink{item.fig:uncertainty-mc}{Figure~B1 \\texttt{fig:uncertainty\\_mc}}, \\hyperlink{item.text:drift}{\\texttt{text:drift}} and tab:param."
         );
         // Only whole labels: a longer name, or a label inside a word, is kept as it is.
         assert_eq!(
             item_links_latex("tab:observed xtab:observ", &targets),
             "tab:observed xtab:observ"
         );
+        // A key keeps its label as written.
         assert_eq!(
             item_links_latex("tab:observ/Janus:a", &targets),
             "\\hyperlink{item.tab:observ}{tab:observ}/Janus:a"

@@ -15,6 +15,7 @@
 pub mod equations;
 pub mod errata;
 pub mod invert_sweep;
+pub mod item_links;
 pub mod latex;
 pub mod output;
 pub mod paper_tables;

@@ -6,6 +6,7 @@
 //! counts) styled by `paper_table.css`, shared by the report's page and by the notebooks
 //! ([`render_table_html`], through `notebook_table.html.tera`).
 
+use super::item_links::ItemTargets;
 use super::output::file_stem;
 use crate::comparison::{ComparisonRow, Status};
 use crate::key::{BarPart, Column, Label, ResultKey};
@@ -34,10 +35,11 @@ pub struct TableTemplateError {
 }
 
 /// Adds the shared table partials (`paper_table.html`, `paper_table.css`) and the filters they use
-/// (`eqrefs`, `eqrefs_text`: equation labels as references) to a Tera engine;
-/// a template that imports or includes them must be added after.
-pub fn add_table_partials(tera: &mut tera::Tera) -> Result<(), TableTemplateError> {
-    tera.register_filter("eqrefs", super::equations::html_filter);
+/// (`eqrefs`, `eqrefs_text`: equation labels as references, and the labels of the items of
+/// `targets`, those the page shows, as links to them) to a Tera engine; a template that imports
+/// or includes them must be added after.
+pub fn add_table_partials(tera: &mut tera::Tera, targets: ItemTargets) -> Result<(), TableTemplateError> {
+    tera.register_filter("eqrefs", super::equations::html_filter(targets));
     tera.register_filter("eqrefs_text", super::equations::text_filter);
     tera.add_raw_templates([
         ("paper_table.html", TABLE_TEMPLATE),
@@ -58,7 +60,8 @@ pub fn render_table_html(view: &PaperTableView) -> Result<String, TableTemplateE
         source,
     };
     let mut tera = tera::Tera::default();
-    add_table_partials(&mut tera)?;
+    // A table shown on its own has no other item to link to.
+    add_table_partials(&mut tera, ItemTargets::new())?;
     tera.add_raw_template("notebook_table.html", NOTEBOOK_TABLE_TEMPLATE)
         .map_err(fail)?;
     let mut context = tera::Context::new();

@@ -12,8 +12,9 @@
 
 pub use super::errata::ErratumView;
 use super::errata::{errata_of, without_repeated_sentences};
+use super::item_links::{ItemTarget, ItemTargets};
 pub use super::latex::latex_escape;
-use super::latex::{latex_filter, target_filter};
+use super::latex::{label_filter, latex_filter, target_filter};
 use super::output::{
     comparison_csv, file_stem, results_json, rows_csv, CsvComparisonRow, OutputError, ReportTransaction,
 };
@@ -30,7 +31,7 @@ use crate::paper::catalog;
 use crate::paper::published::{PublishedSet, PublishedTable, PublishedValue};
 use crate::pipeline::EphemerisChoice;
 use serde::Serialize;
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
 mod layout;
@@ -617,14 +618,25 @@ fn number_items(sections: &mut [SectionView]) {
     }
 }
 
-/// The labels of the tables and figures the document shows (their headings are link targets).
-fn shown_labels(view: &ReportView) -> HashSet<String> {
+/// The tables, figures and passages the document shows, by label: the id of each heading and
+/// the number [`number_items`] gave it (the targets of the links of the prose).
+fn item_targets(view: &ReportView) -> ItemTargets {
+    let target = |anchor: &str, number: &str| ItemTarget {
+        anchor: anchor.to_string(),
+        number: number.to_string(),
+    };
     view.sections
         .iter()
         .flat_map(|s| &s.items)
         .flat_map(|item| {
-            let table = item.table.as_ref().map(|t| t.label.to_string());
-            let figure = item.figure.as_ref().map(|f| f.label.to_string());
+            let table = item
+                .table
+                .as_ref()
+                .map(|t| (t.label.to_string(), target(&t.anchor, &t.number)));
+            let figure = item
+                .figure
+                .as_ref()
+                .map(|f| (f.label.to_string(), target(&f.anchor, &f.number)));
             table.into_iter().chain(figure)
         })
         .collect()
@@ -632,7 +644,8 @@ fn shown_labels(view: &ReportView) -> HashSet<String> {
 
 fn template_engine(view: &ReportView) -> Result<tera::Tera, RenderError> {
     let mut tera = tera::Tera::default();
-    super::paper_tables::add_table_partials(&mut tera)?;
+    let targets = item_targets(view);
+    super::paper_tables::add_table_partials(&mut tera, targets.clone())?;
     tera.add_raw_template("index.html", INDEX_TEMPLATE)
         .map_err(|source| RenderError::Template {
             template: "templates/index.html.tera",
@@ -643,7 +656,8 @@ fn template_engine(view: &ReportView) -> Result<tera::Tera, RenderError> {
             template: "templates/paper.tex.tera",
             source,
         })?;
-    tera.register_filter("latex", latex_filter(shown_labels(view)));
+    tera.register_filter("latex", latex_filter(targets));
+    tera.register_filter("latex_label", label_filter);
     tera.register_filter("latex_target", target_filter);
     Ok(tera)
 }
