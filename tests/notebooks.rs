@@ -396,7 +396,10 @@ fn notebooks_take_their_set_up_from_the_library() {
         );
         opened += usize::from(code.contains("NotebookSession::open(&choices)"));
     }
-    assert!(found.is_empty(), "notebooks that build their own set-up: {found:?}");
+    assert!(
+        found.is_empty(),
+        "notebooks that build their own set-up: {found:?}"
+    );
     // Every notebook that runs a stage of the report opens through the session (B and R do not:
     // B draws fig:cs from its own inputs, R reads results.json).
     assert_eq!(opened, EXPECTED_NOTEBOOKS.len() - 2);

@@ -318,8 +318,47 @@ fn check_latex(out: &Path, temp: &Path) {
         .current_dir(&dir)
         .output()
         .unwrap();
-    let sparse = sparse_pages(&String::from_utf8_lossy(&text.stdout));
+    let text = String::from_utf8_lossy(&text.stdout);
+    let sparse = sparse_pages(&text);
     assert!(sparse.is_empty(), "nearly empty pages of paper.pdf: {sparse:?}");
+    let repeated = repeated_long_sentences(&text);
+    assert!(repeated.is_empty(), "sentences paper.pdf prints more than once: {repeated:#?}");
+}
+
+/// Shortest sentence, in characters, that the rebuilt paper should print only once.
+const LONG_SENTENCE_CHARS: usize = 100;
+
+/// The sentences of [`LONG_SENTENCE_CHARS`] or more that `pdftotext` output holds more than once
+/// (lines joined, words split at a line end rejoined, sentences cut at a full stop followed by a
+/// capital or an opening bracket).
+fn repeated_long_sentences(text: &str) -> Vec<String> {
+    let joined = text.replace("-\n", "").split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut sentences: Vec<&str> = vec![];
+    let mut start = 0;
+    for (i, _) in joined.match_indices(". ") {
+        let next = joined[i + 2..].chars().next();
+        if next.is_some_and(|c| c.is_uppercase() || c == '(') {
+            sentences.push(joined[start..=i].trim());
+            start = i + 2;
+        }
+    }
+    sentences.push(joined[start..].trim());
+    let mut seen = BTreeSet::new();
+    let mut repeated = BTreeSet::new();
+    for s in sentences.into_iter().filter(|s| s.chars().count() >= LONG_SENTENCE_CHARS) {
+        if !seen.insert(s) {
+            repeated.insert(s.to_string());
+        }
+    }
+    repeated.into_iter().collect()
+}
+
+#[test]
+fn the_sentence_check_finds_a_long_sentence_printed_twice() {
+    let long = "This sentence is long enough to count: the reader of the rebuilt paper should meet it only once in the whole document.";
+    let text = format!("{long} Short.\n\u{c}Other page. {long}\nEnd of the page.");
+    assert_eq!(repeated_long_sentences(&text), vec![long.to_string()]);
+    assert!(repeated_long_sentences(&format!("{long} Short.")).is_empty());
 }
 
 /// Fewest lines of text a page holds, the last page excepted: a page with less is nearly empty

@@ -24,26 +24,97 @@ pub struct ErratumView {
     pub evidence: String,
 }
 
-/// Sentences of 100 characters or more shorter than their first print: a cause that repeats
-/// a long sentence of an earlier cause says "(as in cause N)" in its place. `first` maps each
-/// long sentence to the cause that printed it first.
-pub(super) fn without_repeated_sentences(
-    text: &str,
-    cause: usize,
-    first: &mut HashMap<String, usize>,
-) -> String {
-    let mut out = String::new();
-    for sentence in text.split_inclusive(". ") {
-        let key = sentence.trim().to_string();
-        if key.chars().count() < 100 {
-            out.push_str(sentence);
-            continue;
+/// Shortest sentence, in characters, that the document prints only once.
+const LONG_SENTENCE_CHARS: usize = 100;
+
+/// The long sentences already printed, each with where it was printed ("cause 3", "the notes of
+/// Table 9"), so that a later text points there instead of printing it again.
+#[derive(Debug, Default)]
+pub(super) struct FirstPrints {
+    places: Vec<(String, String)>,
+}
+
+impl FirstPrints {
+    /// Records the long sentences of `text` as printed at `place`, unless printed before.
+    pub(super) fn record(&mut self, text: &str, place: &str) {
+        for sentence in text.split_inclusive(". ") {
+            let core = sentence_core(sentence).0;
+            if core.chars().count() >= LONG_SENTENCE_CHARS && self.earlier_print(core).is_none() {
+                self.places.push((core.to_string(), place.to_string()));
+            }
         }
-        match first.get(&key) {
-            Some(&n) if n != cause => out.push_str(&format!("(As in cause {n}.) ")),
-            _ => {
-                first.insert(key, cause);
+    }
+
+    /// Where a long sentence ending like `core` was printed, and the byte offset in `core` where
+    /// the shared ending starts (at a word boundary, with at least [`LONG_SENTENCE_CHARS`]
+    /// characters in common).
+    fn earlier_print(&self, core: &str) -> Option<(usize, &str)> {
+        self.places
+            .iter()
+            .filter_map(|(earlier, place)| shared_ending_start(core, earlier).map(|at| (at, place.as_str())))
+            .min_by_key(|(at, _)| *at)
+    }
+}
+
+/// A sentence without its surrounding space and its closing brackets (returned apart, so that a
+/// sentence that closes a parenthesis matches the same sentence printed without it).
+fn sentence_core(sentence: &str) -> (&str, &str) {
+    let trimmed = sentence.trim();
+    let core = trimmed.trim_end_matches(')');
+    (core, &trimmed[core.len()..])
+}
+
+/// Byte offset in `core` where the ending it shares with `earlier` starts, moved forward to a
+/// word boundary; `None` when less than [`LONG_SENTENCE_CHARS`] characters are shared.
+fn shared_ending_start(core: &str, earlier: &str) -> Option<usize> {
+    let shared_bytes: usize = core
+        .chars()
+        .rev()
+        .zip(earlier.chars().rev())
+        .take_while(|(a, b)| a == b)
+        .map(|(a, _)| a.len_utf8())
+        .sum();
+    let mut at = core.len() - shared_bytes;
+    let whole = at == 0 || (shared_bytes == earlier.len() && core[..at].ends_with(' '));
+    if !whole {
+        at += core[at..].find(' ')? + 1;
+    }
+    (core[at..].chars().count() >= LONG_SENTENCE_CHARS).then_some(at)
+}
+
+/// `text` with each long sentence already printed elsewhere replaced by a pointer to where it
+/// was printed (a run of sentences printed at one place gets one pointer); the other long
+/// sentences are recorded as printed at `place`.
+pub(super) fn without_repeated_sentences(text: &str, place: &str, first: &mut FirstPrints) -> String {
+    let mut out = String::new();
+    let mut last_pointer: Option<String> = None;
+    for sentence in text.split_inclusive(". ") {
+        let (core, closing) = sentence_core(sentence);
+        let earlier = (core.chars().count() >= LONG_SENTENCE_CHARS)
+            .then(|| first.earlier_print(core))
+            .flatten()
+            .filter(|(_, where_)| *where_ != place)
+            .map(|(at, where_)| (at, where_.to_string()));
+        match earlier {
+            Some((at, where_)) => {
+                out.push_str(&core[..at]);
+                if last_pointer.as_deref() != Some(where_.as_str()) || at > 0 {
+                    if out.is_empty() || out.ends_with(". ") {
+                        out.push_str(&format!("(As in {where_}.)"));
+                    } else {
+                        out.push_str(&format!("as in {where_}."));
+                    }
+                } else {
+                    out = out.trim_end().to_string();
+                }
+                out.push_str(closing);
+                out.push(' ');
+                last_pointer = Some(where_);
+            }
+            None => {
+                first.record(sentence, place);
                 out.push_str(sentence);
+                last_pointer = None;
             }
         }
     }
@@ -101,17 +172,40 @@ pub(super) fn errata_of(
 mod tests {
     use super::*;
 
+    const LONG: &str = "A sentence that is long enough to count as one the reader should not have to read twice in the list of causes.";
+
     #[test]
     fn a_long_sentence_is_printed_once() {
-        let long = "A sentence that is long enough to count as one the reader should not have to read twice in the list of causes.";
-        let mut first = HashMap::new();
+        let mut first = FirstPrints::default();
         assert_eq!(
-            without_repeated_sentences(&format!("{long} Short one."), 1, &mut first),
-            format!("{long} Short one.")
+            without_repeated_sentences(&format!("{LONG} Short one."), "cause 1", &mut first),
+            format!("{LONG} Short one.")
         );
         assert_eq!(
-            without_repeated_sentences(&format!("{long} Other short."), 2, &mut first),
+            without_repeated_sentences(&format!("{LONG} Other short."), "cause 2", &mut first),
             "(As in cause 1.) Other short."
         );
     }
+
+    #[test]
+    fn a_quoted_sentence_behind_another_opening_points_at_the_note_that_prints_it() {
+        let mut first = FirstPrints::default();
+        first.record(&format!("Column X: {LONG} {LONG2}"), "the notes of Table 9");
+        let cause =
+            format!("outside tolerance (2.3 % off); no cause found (the section remarks: {LONG} {LONG2})");
+        assert_eq!(
+            without_repeated_sentences(&cause, "cause 6", &mut first),
+            "outside tolerance (2.3 % off); no cause found (the section remarks: as in the notes of Table 9.)"
+        );
+    }
+
+    #[test]
+    fn short_shared_endings_are_kept() {
+        let mut first = FirstPrints::default();
+        first.record(LONG, "cause 1");
+        let other = "A different opening that still ends the same way, in the list of causes.";
+        assert_eq!(without_repeated_sentences(other, "cause 2", &mut first), other);
+    }
+
+    const LONG2: &str = "Another sentence of the same remark, long enough again to be printed only once on the page of the report.";
 }

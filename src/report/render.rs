@@ -11,7 +11,7 @@
 //! functions of the inputs alone.
 
 pub use super::errata::ErratumView;
-use super::errata::{errata_of, without_repeated_sentences};
+use super::errata::{errata_of, without_repeated_sentences, FirstPrints};
 pub use super::latex::latex_escape;
 use super::latex::{latex_filter, target_filter};
 use super::output::{
@@ -280,7 +280,7 @@ pub fn build_view(
         totals,
         by_section: section_scores(rows, artifacts),
         by_table: items.by_table,
-        deviations: deviation_views(rows, &errata),
+        deviations: deviation_views(rows, &errata, artifacts),
         errata,
         sections: items.sections,
         ledger: items.ledger,
@@ -532,14 +532,18 @@ fn section_scores(rows: &[ComparisonRow], artifacts: &[Artifact]) -> Vec<ScoreLi
 
 /// The deviating values, in order, each with its cause: a pointer to its erratum, to the first
 /// deviation with the same cause, or the cause's text without sentences already given.
-fn deviation_views(rows: &[ComparisonRow], errata: &[ErratumView]) -> Vec<DeviationView> {
+fn deviation_views(
+    rows: &[ComparisonRow],
+    errata: &[ErratumView],
+    artifacts: &[Artifact],
+) -> Vec<DeviationView> {
     let erratum_of: HashMap<&str, &str> = errata
         .iter()
         .filter(|e| !e.key.is_empty())
         .map(|e| (e.key.as_str(), e.number.as_str()))
         .collect();
     let mut first_with_reason: HashMap<String, usize> = HashMap::new();
-    let mut first_with_sentence: HashMap<String, usize> = HashMap::new();
+    let mut first_with_sentence = notes_printed(artifacts);
     rows.iter()
         .filter(|r| r.status == Status::Deviates)
         .enumerate()
@@ -549,7 +553,8 @@ fn deviation_views(rows: &[ComparisonRow], errata: &[ErratumView]) -> Vec<Deviat
             if shared.is_none() {
                 first_with_reason.insert(text.clone(), i + 1);
             }
-            let text = without_repeated_sentences(&text, i + 1, &mut first_with_sentence);
+            let text =
+                without_repeated_sentences(&text, &format!("cause {}", i + 1), &mut first_with_sentence);
             DeviationView {
                 key: r.key.to_string(),
                 anchor: file_stem(r.key.label.as_str()),
@@ -569,6 +574,20 @@ fn deviation_views(rows: &[ComparisonRow], errata: &[ErratumView]) -> Vec<Deviat
             }
         })
         .collect()
+}
+
+/// The long sentences of the notes under the paper's numbered tables and figures, each as printed
+/// in "the notes of Table N" (the causes point there rather than repeat them).
+fn notes_printed(artifacts: &[Artifact]) -> FirstPrints {
+    let mut first = FirstPrints::default();
+    for artifact in artifacts {
+        if let Some(number) = crate::paper::catalog::paper_number(artifact.label.as_str()) {
+            for note in &artifact.notes {
+                first.record(note, &format!("the notes of {number}"));
+            }
+        }
+    }
+    first
 }
 
 /// The kind of cause a deviating row carries, in words.
