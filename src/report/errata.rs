@@ -8,7 +8,6 @@ use crate::paper::catalog;
 use crate::paper::published::PublishedSet;
 use crate::units::format_number;
 use serde::Serialize;
-use std::collections::HashMap;
 
 /// One erratum of the paper: a printed number that its own numbers contradict, or a finding
 /// of a section about what the print means, with the evidence computed in the run.
