@@ -10,8 +10,8 @@
 //! Only `index.html` carries the run's date and host; the CSV tables and `results.json` are
 //! functions of the inputs alone.
 
+use super::errata::errata_of;
 pub use super::errata::ErratumView;
-use super::errata::{errata_of, without_repeated_sentences, FirstPrints};
 use super::item_links::{ItemTarget, ItemTargets};
 pub use super::latex::latex_escape;
 use super::latex::{label_filter, latex_filter, target_filter};
@@ -24,7 +24,7 @@ use super::paper_tables::{
 };
 use super::plots::{self, PlotError};
 use super::{owed_reason, PAPER_FIGURES};
-use crate::comparison::{Comparison, ComparisonRow, Reason, Status};
+use crate::comparison::{Comparison, ComparisonRow};
 use crate::key::{Label, ResultKey};
 use crate::paper::artifact::{Artifact, Section, TableRows};
 use crate::paper::catalog;
@@ -34,7 +34,10 @@ use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
+mod deviations;
 mod layout;
+use deviations::deviation_views;
+pub use deviations::DeviationView;
 use layout::{labels_in_order, section_index, section_of, values_by_label, ShownNotes, ValuesByLabel};
 
 const INDEX_TEMPLATE: &str = include_str!("../../templates/index.html.tera");
@@ -208,19 +211,6 @@ pub struct ScoreLine {
     pub title: String,
     pub anchor: String,
     pub counts: TableCounts,
-}
-
-/// A deviating value and why.
-#[derive(Debug, Clone, Serialize)]
-pub struct DeviationView {
-    pub key: String,
-    pub anchor: String,
-    pub class: String,
-    pub published: String,
-    pub regenerated: String,
-    pub rel_dev: String,
-    pub kind: String,
-    pub reason: String,
 }
 
 /// Everything the templates receive.
@@ -529,79 +519,6 @@ fn section_scores(rows: &[ComparisonRow], artifacts: &[Artifact]) -> Vec<ScoreLi
             counts: TableCounts::of(rows.iter().filter(|r| section_of(&r.key.label, artifacts) == *s)),
         })
         .collect()
-}
-
-/// The deviating values, in order, each with its cause: a pointer to its erratum, to the first
-/// deviation with the same cause, or the cause's text without sentences already given.
-fn deviation_views(
-    rows: &[ComparisonRow],
-    errata: &[ErratumView],
-    artifacts: &[Artifact],
-) -> Vec<DeviationView> {
-    let erratum_of: HashMap<&str, &str> = errata
-        .iter()
-        .filter(|e| !e.key.is_empty())
-        .map(|e| (e.key.as_str(), e.number.as_str()))
-        .collect();
-    let mut first_with_reason: HashMap<String, usize> = HashMap::new();
-    let mut first_with_sentence = notes_printed(artifacts);
-    rows.iter()
-        .filter(|r| r.status == Status::Deviates)
-        .enumerate()
-        .map(|(i, r)| {
-            let text = reason_text(r);
-            let shared = first_with_reason.get(&text).copied();
-            if shared.is_none() {
-                first_with_reason.insert(text.clone(), i + 1);
-            }
-            let text =
-                without_repeated_sentences(&text, &format!("cause {}", i + 1), &mut first_with_sentence);
-            DeviationView {
-                key: r.key.to_string(),
-                anchor: file_stem(r.key.label.as_str()),
-                class: r.class.to_string(),
-                published: format_number(r.published),
-                regenerated: format_option(r.value),
-                rel_dev: r
-                    .rel_dev
-                    .map(|d| format!("{:+.3} %", 100.0 * d))
-                    .unwrap_or_else(|| "—".into()),
-                kind: deviation_kind(r).into(),
-                reason: match (erratum_of.get(r.key.to_string().as_str()), shared) {
-                    (Some(e), _) => format!("A print inconsistency of the paper: see erratum {e}."),
-                    (None, Some(n)) if !text.is_empty() => format!("Same as cause {n}."),
-                    _ => text,
-                },
-            }
-        })
-        .collect()
-}
-
-/// The long sentences of the notes under the paper's numbered tables and figures, each as printed
-/// in "the notes of Table N" (the causes point there rather than repeat them).
-fn notes_printed(artifacts: &[Artifact]) -> FirstPrints {
-    let mut first = FirstPrints::default();
-    for artifact in artifacts {
-        if let Some(number) = crate::paper::catalog::paper_number(artifact.label.as_str()) {
-            for note in &artifact.notes {
-                first.record(note, &format!("the notes of {number}"));
-            }
-        }
-    }
-    first
-}
-
-/// The kind of cause a deviating row carries, in words.
-fn deviation_kind(row: &ComparisonRow) -> &'static str {
-    match &row.reason {
-        _ if row.known_unexplained.is_some() => "known, unexplained",
-        Some(Reason::Written { .. }) => "written cause",
-        Some(Reason::Propagated { .. }) => "carried from another cell",
-        Some(Reason::PrintInconsistency { .. }) => "print inconsistency",
-        Some(Reason::PublishedBreaksLaw { .. }) => "printed pair breaks a law",
-        Some(Reason::FreeLibrationInPrint { .. }) => "free libration in the print",
-        _ => "unexplained",
-    }
 }
 
 /// Gives every table and figure its number: the paper's ("Table 12", "Figure 4"), or beyond
