@@ -414,7 +414,10 @@ fn check_latex(out: &Path, temp: &Path) {
     let sparse = sparse_pages(&text);
     assert!(sparse.is_empty(), "nearly empty pages of paper.pdf: {sparse:?}");
     let repeated = repeated_long_sentences(&text);
-    assert!(repeated.is_empty(), "sentences paper.pdf prints more than once: {repeated:#?}");
+    assert!(
+        repeated.is_empty(),
+        "sentences paper.pdf prints more than once: {repeated:#?}"
+    );
 }
 
 /// Shortest sentence, in characters, that the rebuilt paper should print only once.
@@ -424,7 +427,11 @@ const LONG_SENTENCE_CHARS: usize = 100;
 /// (lines joined, words split at a line end rejoined, sentences cut at a full stop followed by a
 /// capital or an opening bracket).
 fn repeated_long_sentences(text: &str) -> Vec<String> {
-    let joined = text.replace("-\n", "").split_whitespace().collect::<Vec<_>>().join(" ");
+    let joined = text
+        .replace("-\n", "")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
     let mut sentences: Vec<&str> = vec![];
     let mut start = 0;
     for (i, _) in joined.match_indices(". ") {
@@ -437,7 +444,10 @@ fn repeated_long_sentences(text: &str) -> Vec<String> {
     sentences.push(joined[start..].trim());
     let mut seen = BTreeSet::new();
     let mut repeated = BTreeSet::new();
-    for s in sentences.into_iter().filter(|s| s.chars().count() >= LONG_SENTENCE_CHARS) {
+    for s in sentences
+        .into_iter()
+        .filter(|s| s.chars().count() >= LONG_SENTENCE_CHARS)
+    {
         if !seen.insert(s) {
             repeated.insert(s.to_string());
         }
