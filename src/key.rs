@@ -78,22 +78,32 @@ pub enum LabelKind {
 }
 
 impl LabelKind {
+    /// Every kind, in the order tables, figures, passages of the text.
+    pub const ALL: [LabelKind; 3] = [LabelKind::Table, LabelKind::Figure, LabelKind::Text];
+
+    /// The prefix of a label of this kind: `tab:`, `fig:`, `text:` (the paper's `fig01` aside).
+    pub fn prefix(self) -> &'static str {
+        match self {
+            LabelKind::Table => "tab:",
+            LabelKind::Figure => "fig:",
+            LabelKind::Text => "text:",
+        }
+    }
+
     /// The kind of the label `text`, if it is a label.
     pub fn of(text: &str) -> Option<LabelKind> {
-        let named = |prefix: &str| text.strip_prefix(prefix).is_some_and(|name| !name.is_empty());
-        if named("tab:") {
-            Some(LabelKind::Table)
-        } else if named("text:") {
-            Some(LabelKind::Text)
-        } else if named("fig:")
-            || text
-                .strip_prefix("fig")
+        let named = |kind: LabelKind| {
+            text.strip_prefix(kind.prefix())
+                .is_some_and(|name| !name.is_empty())
+        };
+        let numbered_figure = || {
+            text.strip_prefix("fig")
                 .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
-        {
-            Some(LabelKind::Figure)
-        } else {
-            None
-        }
+        };
+        LabelKind::ALL
+            .into_iter()
+            .find(|&kind| named(kind))
+            .or_else(|| numbered_figure().then_some(LabelKind::Figure))
     }
 }
 

@@ -6,6 +6,7 @@
 //! `paper.tex` (`super::latex`). A label the document does not show stays plain text, so no link
 //! leads nowhere. It computes nothing of the paper.
 
+use crate::key::LabelKind;
 use std::collections::BTreeMap;
 
 /// Where a shown item is and what the document calls it.
@@ -19,9 +20,6 @@ pub struct ItemTarget {
 
 /// The items a document shows, by label.
 pub type ItemTargets = BTreeMap<String, ItemTarget>;
-
-/// The prefixes of the labels of tables, figures and passages of the text.
-const PREFIXES: [&str; 3] = ["tab:", "fig:", "text:"];
 
 /// One label found in escaped text, as [`rewrite_item_labels`] hands it to its writer.
 pub struct Found<'a> {
@@ -54,7 +52,11 @@ pub fn rewrite_item_labels(
             .chars()
             .next_back()
             .is_some_and(|c| c.is_alphanumeric() || c == '\\' || c == ':');
-        for prefix in PREFIXES.into_iter().filter(|_| starts_word) {
+        for prefix in LabelKind::ALL
+            .map(LabelKind::prefix)
+            .into_iter()
+            .filter(|_| starts_word)
+        {
             let Some(tail) = rest.strip_prefix(prefix) else {
                 continue;
             };

@@ -229,9 +229,7 @@ pub(super) fn label_filter(
     value: &tera::Value,
     _: &HashMap<String, tera::Value>,
 ) -> tera::Result<tera::Value> {
-    Ok(tera::Value::String(latex_escape(
-        value.as_str().unwrap_or_default(),
-    )))
+    Ok(string_through(value, latex_escape))
 }
 
 /// The `latex_target` filter: [`target_name`] of a label.
@@ -239,9 +237,12 @@ pub(super) fn target_filter(
     value: &tera::Value,
     _: &HashMap<String, tera::Value>,
 ) -> tera::Result<tera::Value> {
-    Ok(tera::Value::String(target_name(
-        value.as_str().unwrap_or_default(),
-    )))
+    Ok(string_through(value, target_name))
+}
+
+/// A template string value passed through `f` (a value that is not a string as the empty one).
+fn string_through(value: &tera::Value, f: impl Fn(&str) -> String) -> tera::Value {
+    tera::Value::String(f(value.as_str().unwrap_or_default()))
 }
 
 /// Escaped LaTeX with each label `tab:…`, `fig:…`, `text:…` of `targets` set as a link to the
