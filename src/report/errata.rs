@@ -78,7 +78,13 @@ fn shared_ending_start(core: &str, earlier: &str) -> Option<usize> {
     if !whole {
         at += core[at..].find(' ')? + 1;
     }
-    (core[at..].chars().count() >= LONG_SENTENCE_CHARS).then_some(at)
+    // The shared ending must start a sentence or a clause, so that the pointer replaces a
+    // whole quotation, never the tail of a sentence that differs in a number.
+    let starts_clause = at == 0
+        || [": ", "(", "; "]
+            .iter()
+            .any(|opening| core[..at].ends_with(opening));
+    (starts_clause && core[at..].chars().count() >= LONG_SENTENCE_CHARS).then_some(at)
 }
 
 /// `text` with each long sentence already printed elsewhere replaced by a pointer to where it
@@ -117,7 +123,26 @@ pub(super) fn without_repeated_sentences(text: &str, place: &str, first: &mut Fi
             }
         }
     }
-    out.trim_end().to_string()
+    without_unmatched_closing_brackets(out.trim_end())
+}
+
+/// `text` without the closing brackets whose opening a pointer replaced.
+fn without_unmatched_closing_brackets(text: &str) -> String {
+    let mut depth = 0usize;
+    text.chars()
+        .filter(|&c| match c {
+            '(' => {
+                depth += 1;
+                true
+            }
+            ')' if depth == 0 => false,
+            ')' => {
+                depth -= 1;
+                true
+            }
+            _ => true,
+        })
+        .collect()
 }
 
 /// The errata: every cell whose print the paper's own numbers contradict (a print check of
@@ -195,6 +220,26 @@ mod tests {
         assert_eq!(
             without_repeated_sentences(&cause, "cause 6", &mut first),
             "outside tolerance (2.3 % off); no cause found (the section remarks: as in the notes of Table 9.)"
+        );
+    }
+
+    #[test]
+    fn a_sentence_that_differs_in_a_number_is_printed_whole() {
+        let mut first = FirstPrints::default();
+        let earlier = format!("Our closed form gives +0.09 km from the constant: {LONG}");
+        first.record(&earlier, "cause 1");
+        let later = format!("Our closed form gives +0.05 km from the constant: {LONG}");
+        assert_eq!(without_repeated_sentences(&later, "cause 2", &mut first), later);
+    }
+
+    #[test]
+    fn a_quotation_replaced_whole_leaves_no_closing_bracket() {
+        let mut first = FirstPrints::default();
+        let cause = format!("no cause found (the section remarks: {LONG} {LONG2})");
+        without_repeated_sentences(&cause, "cause 1", &mut first);
+        assert_eq!(
+            without_repeated_sentences(&cause, "cause 2", &mut first),
+            "(As in cause 1.)"
         );
     }
 
